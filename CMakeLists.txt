@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.22)
+project(aspomdp VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ASPOMDP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ASPOMDP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+
+# Debian's gringo package ships the clingo 5.4 C API library but no header; core/ declares
+# the functions it uses itself (see core/clingo_c_api.hpp).
+find_library(CLINGO_LIBRARY NAMES clingo libclingo.so.3 libclingo.so.3.0 REQUIRED)
+add_library(clingo::clingo UNKNOWN IMPORTED)
+set_target_properties(clingo::clingo PROPERTIES IMPORTED_LOCATION "${CLINGO_LIBRARY}")
+find_program(CLINGO_EXECUTABLE clingo)
+
+# The git revision is stamped into every results JSON and `aspomdp --version`.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                OUTPUT_VARIABLE ASPOMDP_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT ASPOMDP_GIT_REVISION)
+  set(ASPOMDP_GIT_REVISION "unknown")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(experiments)
+
+if(ASPOMDP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

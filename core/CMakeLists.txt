@@ -1,0 +1,26 @@
+# aspomdp_core: the reasoning library. It knows nothing of the simulator (nothing here may
+# include sim/): a real robot links this alone.
+set(kb_programs_cpp ${CMAKE_CURRENT_BINARY_DIR}/kb_programs.cpp)
+add_custom_command(
+  OUTPUT ${kb_programs_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${kb_programs_cpp}
+          -DRULES=${CMAKE_CURRENT_SOURCE_DIR}/kb/rules.lp
+          -DMULTISHOT=${CMAKE_CURRENT_SOURCE_DIR}/kb/multishot.lp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_lp.cmake
+  DEPENDS kb/rules.lp kb/multishot.lp embed_lp.cmake
+  COMMENT "Embedding the ASP knowledge-base programs")
+
+add_library(aspomdp_core
+  asp.cpp
+  kb_spec.cpp
+  knowledge_base.cpp
+  prior.cpp
+  text.cpp
+  ${kb_programs_cpp})
+add_library(aspomdp::core ALIAS aspomdp_core)
+target_compile_features(aspomdp_core PUBLIC cxx_std_20)
+target_compile_options(aspomdp_core PRIVATE -Wall -Wextra)
+target_include_directories(aspomdp_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(aspomdp_core
+  PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
+  PRIVATE clingo::clingo)

@@ -1,0 +1,111 @@
+// The one boundary between aspomdp and clingo.
+//
+// Control owns a clingo control object (move-only, freed on destruction). Answer sets are
+// copied out of the solver as sorted vectors of Symbol values, so nothing handed out points
+// into solver state that a later solve call would invalidate. Errors carry clingo's own
+// `file:line:col: error: ...` text, which the library reports through its logger rather
+// than through clingo_error_message().
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+struct clingo_control;  // defined by libclingo
+
+namespace aspomdp::asp {
+
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A ground clingo term. clingo interns symbols process-wide and never frees them, so the
+// 64-bit handle is a value: copy it freely, compare it, keep it after the control is gone.
+// (Interning also means: don't mint unbounded fresh constant names in a long run.)
+class Symbol {
+ public:
+  enum class Type { infimum, number, string, function, supremum };
+
+  Symbol() = default;
+  explicit Symbol(uint64_t raw) : raw_(raw) {}
+
+  static Symbol number(int value);
+  static Symbol id(std::string_view name, bool positive = true);
+  static Symbol function(std::string_view name, const std::vector<Symbol>& arguments,
+                         bool positive = true);
+
+  Type type() const;
+  int as_number() const;
+  std::string_view name() const;  // function (and constant) symbols only
+  std::vector<Symbol> arguments() const;
+  Symbol argument(size_t index) const;
+  size_t arity() const;
+  bool is_negative() const;  // classical negation: -holds(...)
+  bool is_function(std::string_view name, size_t arity) const;
+  std::string to_string() const;
+  uint64_t raw() const { return raw_; }
+
+  friend bool operator==(Symbol a, Symbol b);
+  friend bool operator<(Symbol a, Symbol b);  // clingo's structural total order
+
+ private:
+  uint64_t raw_ = 0;
+};
+
+// One answer set: the shown atoms, sorted in clingo's symbol order.
+struct AnswerSet {
+  std::vector<Symbol> atoms;
+
+  bool contains(std::string_view atom_text) const;
+  std::vector<std::string> to_strings() const;
+  size_t size() const { return atoms.size(); }
+  friend bool operator==(const AnswerSet&, const AnswerSet&) = default;
+};
+
+struct SolveResult {
+  bool satisfiable = false;
+  std::vector<AnswerSet> models;  // at most the --models limit given to the control
+};
+
+enum class Truth { free_value = 0, true_value = 1, false_value = 2 };
+
+class Control {
+ public:
+  // `options` are clingo command-line options, e.g. {"--models=2"}.
+  explicit Control(const std::vector<std::string>& options = {});
+  ~Control();
+  Control(Control&& other) noexcept;
+  Control& operator=(Control&& other) noexcept;
+  Control(const Control&) = delete;
+  Control& operator=(const Control&) = delete;
+
+  // Adds program text to the parameterless part `part`.
+  void add(std::string_view part, std::string_view program);
+  // Parses a file into the base part; syntax errors name the file, line and column.
+  void load(const std::string& path);
+  void ground(const std::vector<std::string>& parts = {"base"});
+
+  // Literal of a ground atom, or 0 when grounding did not produce it.
+  int32_t literal(Symbol atom) const;
+  void assign_external(int32_t literal, Truth value);
+
+  SolveResult solve();
+
+  // Messages clingo logged (warnings and errors) since construction.
+  const std::string& log() const;
+
+ private:
+  struct Logger;
+  [[noreturn]] void fail(std::string_view what) const;
+
+  ::clingo_control* control_ = nullptr;
+  std::unique_ptr<Logger> logger_;  // on the heap: clingo keeps its address across moves
+};
+
+std::string clingo_version();
+
+}  // namespace aspomdp::asp

@@ -1,0 +1,19 @@
+// Small text helpers for user-facing error messages.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace aspomdp {
+
+size_t edit_distance(std::string_view a, std::string_view b);
+
+// " (did you mean \"x\"?)" for the closest candidate within a plausible typo distance,
+// otherwise "". Appended to "unknown ..." errors.
+std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
+
+// A name usable as an ASP constant: starts with a lowercase letter, then letters, digits, '_'.
+bool is_asp_identifier(std::string_view name);
+
+}  // namespace aspomdp

@@ -1,0 +1,48 @@
+// aspomdp: mixed logical inference (ASP) and probabilistic planning (POMDPs) for robot search.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "core/asp.hpp"
+#include "core/kb_spec.hpp"
+#include "core/knowledge_base.hpp"
+#include "experiments/cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "aspomdp: knowledge bases in Answer Set Prolog (clingo) turned into priors for a hierarchy "
+      "of POMDPs, and paired Monte-Carlo experiments reproducing Zhang, Sridharan & Wyatt (T-RO "
+      "2015)."};
+  app.set_version_flag("--version", std::string("aspomdp ") + ASPOMDP_VERSION + " (git " +
+                                        ASPOMDP_GIT_REVISION + ", clingo " +
+                                        aspomdp::asp::clingo_version() + ")");
+  app.require_subcommand(1);
+  aspomdp::cli::Runner run;
+  aspomdp::cli::add_kb_commands(app, run);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "aspomdp: " << e.what() << "\n(run 'aspomdp --help' for usage)\n";
+    return 2;
+  }
+
+  try {
+    return run ? run() : 2;
+  } catch (const aspomdp::InputError& e) {
+    std::cerr << "aspomdp: " << e.what() << '\n';
+    return 2;
+  } catch (const aspomdp::KbError& e) {
+    std::cerr << "aspomdp: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "aspomdp: internal error: " << e.what() << '\n';
+    return 1;
+  }
+}
