@@ -1,1 +1,21 @@
+include(GoogleTest)
 
+add_executable(aspomdp_tests
+  test_asp.cpp
+  test_kb_behaviours.cpp
+  test_kb_equivalence.cpp
+  test_kb_input.cpp
+  test_prior.cpp
+  test_cli.cpp)
+target_link_libraries(aspomdp_tests PRIVATE aspomdp::core GTest::gtest_main)
+target_compile_options(aspomdp_tests PRIVATE -Wall -Wextra)
+target_compile_definitions(aspomdp_tests PRIVATE
+  ASPOMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ASPOMDP_CLI="$<TARGET_FILE:aspomdp>")
+add_dependencies(aspomdp_tests aspomdp)
+gtest_discover_tests(aspomdp_tests DISCOVERY_TIMEOUT 60)
+
+# core must stay free of the simulator: no file under core/ may include anything from sim/.
+add_test(NAME core_does_not_include_sim
+  COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${PROJECT_SOURCE_DIR}/core
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_layering.cmake)

@@ -49,18 +49,21 @@ holds(F,I+1) :- basic_fluent(F), holds(F,I), step(I+1), not -holds(F,I+1).
 
 % ---- Defaults: "members of class C are usually in room R" ----
 % in(X,R) <- C(X), not ab(d(X)), not -in(X,R)    (§III-A)
-holds(in(X,R),I) :- use_defaults, default_class(D,C), default_room(D,R), member(X,C), step(I),
-                    not ab(D,X), not -holds(in(X,R),I).
+% Defaults describe the initial situation (step 1) and inertia carries them forward. Applied
+% at every step, a default would compete with inertia once an observation at step 1 has
+% placed X elsewhere (two answer sets at step 2).
+holds(in(X,R),1) :- use_defaults, default_class(D,C), default_room(D,R), member(X,C),
+                    not ab(D,X), not -holds(in(X,R),1).
 % Weak exception, both forms of the paper: the default does not apply to a known E, nor to a
 % member of C that might be an E.
 ab(D,X) :- weak_exception(D,E), member(X,E).
 ab(D,X) :- weak_exception(D,E), default_class(D,C), member(X,C), not -member(X,E).
 % Strong exception: members of E are not in the default's room. An observation of X in that
 % room wins over it (the world is what the sensors say; the exception is only a belief).
--holds(in(X,R),I) :- use_defaults, strong_exception(D,E), default_room(D,R), member(X,E),
-                     step(I), not located(X,R,I).
-located(X,R,I) :- obs(in(X,R),J), step(I), J <= I.
-located(X,R,I) :- holds(on(X,Y),I), located(Y,R,I).
+-holds(in(X,R),1) :- use_defaults, strong_exception(D,E), default_room(D,R), member(X,E),
+                     not located(X,R).
+located(X,R) :- obs(in(X,R),1).
+located(X,R) :- initially_on(X,Y), located(Y,R).
 
 #show holds/2.
 #show -holds/2.

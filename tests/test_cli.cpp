@@ -1,0 +1,134 @@
+// The aspomdp binary as a user runs it: exit status, stdout, stderr.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/test_support.hpp"
+
+namespace aspomdp {
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+CliRun run_cli(const std::string& arguments) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto err_file = dir / ("aspomdp_cli_stderr_" + std::to_string(::getpid()));
+  const std::string command = std::string(ASPOMDP_CLI) + " " + arguments + " 2>" + err_file.string();
+  CliRun run;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::array<char, 4096> buffer{};
+  size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.out.append(buffer.data(), n);
+  const int raw = ::pclose(pipe);
+  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream in(err_file);
+  run.err.assign(std::istreambuf_iterator<char>(in), {});
+  std::filesystem::remove(err_file);
+  return run;
+}
+
+std::string config(const std::string& name) { return (testing::source_dir() / "configs" / name).string(); }
+
+TEST(Cli, PriorJsonIsThePapersExample) {
+  const CliRun run = run_cli("prior --kb " + config("example_fig2.json") + " --target printer --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto out = nlohmann::json::parse(run.out);
+  EXPECT_EQ(out["rooms"], (nlohmann::json{"bedroom", "study", "kitchen"}));
+  const std::vector<double> alpha = {0.250, 1.141, 0.375}, prior = {0.142, 0.646, 0.212};
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(out["alpha"][k].get<double>(), alpha[k], 5e-4);
+    EXPECT_NEAR(out["prior"][k].get<double>(), prior[k], 5e-4);
+    EXPECT_NEAR(out["prior_mixed"][k].get<double>(), 0.95 * out["prior"][k].get<double>() + 0.05 / 3, 1e-12);
+  }
+  EXPECT_GT(out["answer_set_size"].get<int>(), 0);
+  // The reference path prints the same object.
+  const CliRun fresh = run_cli("prior --kb " + config("example_fig2.json") + " --target printer --json --fresh");
+  EXPECT_EQ(fresh.out, run.out);
+}
+
+TEST(Cli, PriorTableAndEpsilon) {
+  const CliRun run = run_cli("prior --kb " + config("example_fig2.json") + " --target printer --epsilon 0");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("study                 1.141      0.646        0.646"), std::string::npos) << run.out;
+}
+
+TEST(Cli, AnswerSetListsLiterals) {
+  const CliRun run = run_cli("answer-set --kb " + config("example_fig2.json"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("holds(in(book4,kitchen),2)\n"), std::string::npos);
+  EXPECT_NE(run.out.find("holds(exists(computer_access,study),1)\n"), std::string::npos);
+}
+
+TEST(Cli, VersionAndHelp) {
+  const CliRun version = run_cli("--version");
+  EXPECT_EQ(version.status, 0);
+  EXPECT_EQ(version.out.rfind("aspomdp ", 0), 0u) << version.out;
+  EXPECT_NE(version.out.find("clingo 5.4"), std::string::npos) << version.out;
+  const CliRun help = run_cli("--help");
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("prior"), std::string::npos);
+}
+
+// Bad input: one line on stderr naming the file and the entry, exit 2, nothing on stdout.
+void expect_input_error(const CliRun& run, const std::string& fragment) {
+  EXPECT_EQ(run.status, 2) << run.err;
+  EXPECT_TRUE(run.out.empty()) << run.out;
+  EXPECT_NE(run.err.find(fragment), std::string::npos) << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+}
+
+TEST(Cli, BadInputExitsWithStatus2) {
+  const auto dir = testing::temp_dir("cli_bad");
+  const auto broken = testing::write_file(dir / "broken.json", "{\"rooms\": [\"a\",]}");
+  expect_input_error(run_cli("prior --kb " + broken.string() + " --target x"),
+                     broken.string() + ":1:");
+  expect_input_error(run_cli("prior --kb " + config("example_fig2.json") + " --target printr"),
+                     "example_fig2.json: --target: unknown class \"printr\" (did you mean \"printer\"?)");
+  const auto cycle = testing::write_file(
+      dir / "cycle.json",
+      R"({"rooms": ["a"], "classes": {"object": null, "x": "y", "y": "x"}, "objects": []})");
+  expect_input_error(run_cli("prior --kb " + cycle.string() + " --target x"),
+                     "cycle.json: classes: cycle in the class tree");
+  const auto duplicate = testing::write_file(
+      dir / "duplicate.json",
+      R"({"rooms": ["a"], "classes": {"object": null}, "objects": [{"name": "o", "class": "object"}, {"name": "o", "class": "object"}]})");
+  expect_input_error(run_cli("prior --kb " + duplicate.string() + " --target object"),
+                     "duplicate.json: objects[1] \"o\": duplicate object name");
+  const auto unknown_room = testing::write_file(
+      dir / "room.json",
+      R"({"rooms": ["a"], "classes": {"object": null}, "objects": [{"name": "o", "class": "object", "room": "b"}]})");
+  expect_input_error(run_cli("prior --kb " + unknown_room.string() + " --target object"),
+                     "room.json: objects[0] \"o\".room: unknown room \"b\"");
+  expect_input_error(run_cli("prior --kb " + (dir / "missing.json").string() + " --target x"),
+                     "missing.json: cannot open file");
+  expect_input_error(run_cli("prior --kb " + config("example_fig2.json") + " --target printer --epsilon 2"),
+                     "--epsilon");
+}
+
+TEST(Cli, UsageErrorsExitWithStatus2) {
+  EXPECT_EQ(run_cli("").status, 2);
+  EXPECT_EQ(run_cli("prior --target printer").status, 2);  // --kb missing
+  EXPECT_EQ(run_cli("no-such-command").status, 2);
+}
+
+TEST(Cli, KbWithoutAUniqueAnswerSetExitsWithStatus2) {
+  const auto dir = testing::temp_dir("cli_two");
+  const auto two = testing::write_file(dir / "two.json", R"({"rooms": ["a", "b"],
+    "classes": {"object": null, "x": "object"},
+    "defaults": [{"class": "object", "room": "a"}, {"class": "x", "room": "b"}],
+    "objects": [{"name": "o", "class": "x"}]})");
+  expect_input_error(run_cli("prior --kb " + two.string() + " --target x"), "more than one answer set");
+  const auto lp = testing::write_file(dir / "bad.lp", "a :- b\n");
+  expect_input_error(run_cli("answer-set --kb " + config("example_fig2.json") + " --lp " + lp.string()),
+                     lp.string() + ":2:");
+}
+
+}  // namespace
+}  // namespace aspomdp

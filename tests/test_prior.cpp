@@ -1,0 +1,137 @@
+// The answer-set prior of §III-C1, Eq. (2)-(5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/knowledge_base.hpp"
+#include "core/prior.hpp"
+#include "tests/test_support.hpp"
+
+namespace aspomdp {
+namespace {
+
+RoomPrior prior_for(const KbSpec& spec, const std::string& target, bool defaults = true,
+                    double epsilon = 0.05) {
+  MultiShotKnowledgeBase kb(spec);
+  const asp::AnswerSet answer = kb.answer(initial_query(spec, defaults));
+  return room_prior(spec.classes, count_objects_by_room(spec, answer), spec.classes.find(target),
+                    epsilon);
+}
+
+// Golden: the paper's worked example (§III-C1, p. 702): alpha = [0.250, 1.141, 0.375] and
+// b_KB = [0.142, 0.646, 0.212], printed to 3 decimals, hence the 5e-4 tolerance.
+TEST(Prior, PaperFigure2Example) {
+  const KbSpec spec = load_kb(testing::source_dir() / "configs/example_fig2.json");
+  const RoomPrior p = prior_for(spec, "printer");
+  ASSERT_EQ(spec.rooms, (std::vector<std::string>{"bedroom", "study", "kitchen"}));
+  const std::vector<double> alpha = {0.250, 1.141, 0.375}, prior = {0.142, 0.646, 0.212};
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_NEAR(p.alpha[k], alpha[k], 5e-4) << spec.rooms[k];
+    EXPECT_NEAR(p.prior[k], prior[k], 5e-4) << spec.rooms[k];
+  }
+  // Hand calculation of the study's alpha, all terms exact:
+  // computer 1/3 + fax 1/3 + book (ln 3 + 1)/8 + magazine (ln 2 + 1)/8.
+  EXPECT_NEAR(p.alpha[1], 2.0 / 3.0 + (std::log(3.0) + 1) / 8 + (std::log(2.0) + 1) / 8, 1e-12);
+  // Epsilon mixture: (1 - 0.05) * prior + 0.05 / 3.
+  for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(p.prior_mixed[k], 0.95 * p.prior[k] + 0.05 / 3, 1e-12);
+}
+
+// A deeper, uneven tree. object -> {a, b}; a -> {a1, a2, a3}; a1 -> {x, y}; b -> {z}.
+// Target x (under a1 under a).
+const char* kDeep = R"({
+  "rooms": ["r1", "r2", "r3"],
+  "classes": {"object": null, "a": "object", "b": "object", "a1": "a", "a2": "a", "a3": "a",
+              "x": "a1", "y": "a1", "z": "b"},
+  "defaults": [%DEFAULTS%],
+  "objects": [
+    {"name": "x1", "class": "x", "room": "r1"}, {"name": "x2", "class": "x", "room": "r1"},
+    {"name": "y1", "class": "y", "room": "r2"},
+    {"name": "a2_1", "class": "a2", "room": "r2"},
+    {"name": "z1", "class": "z", "room": "r3"}, {"name": "z2", "class": "z", "room": "r3"},
+    {"name": "z3", "class": "z"},
+    {"name": "x3", "class": "x"}]
+})";
+
+std::string deep(const std::string& defaults) {
+  std::string text = kDeep;
+  text.replace(text.find("%DEFAULTS%"), 10, defaults);
+  return text;
+}
+
+TEST(Prior, DeepUnevenHierarchyByHand) {
+  const KbSpec spec = testing::kb_from_json(deep(""));
+  const RoomPrior p = prior_for(spec, "x");
+  // r1: two x, LCA(x, x) = x, H = 1: ln 2 + 1.
+  EXPECT_NEAR(p.alpha[0], std::log(2.0) + 1, 1e-12);
+  // r2: y (LCA a1, path y -> a1: W = 2) = 1/2; a2 (LCA a, path a2 -> a: W = 3) = 1/3.
+  EXPECT_NEAR(p.alpha[1], 0.5 + 1.0 / 3.0, 1e-12);
+  // r3: two z, LCA object, path z -> b (1 child) -> object (2 children): (ln 2 + 1)/2.
+  EXPECT_NEAR(p.alpha[2], (std::log(2.0) + 1) / 2, 1e-12);
+  const double total = p.alpha[0] + p.alpha[1] + p.alpha[2];
+  for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(p.prior[k], p.alpha[k] / total, 1e-12);
+}
+
+// With "members of b are usually in r2", the unknown z3 is placed in r2 by the default and
+// adds (ln 1 + 1)/2 = 1/2 there; without defaults nothing changes. x3 (the target's class,
+// room unknown, no default for x) counts nowhere.
+TEST(Prior, DefaultsAddSupport) {
+  const KbSpec spec = testing::kb_from_json(deep(R"({"class": "b", "room": "r2"})"));
+  const RoomPrior with = prior_for(spec, "x", true);
+  const RoomPrior without = prior_for(spec, "x", false);
+  EXPECT_NEAR(without.alpha[1], 0.5 + 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(with.alpha[1], 0.5 + 1.0 / 3.0 + 0.5, 1e-12);
+  EXPECT_NEAR(with.alpha[0], without.alpha[0], 1e-12);
+  // z1, z2 are known in r3: the default does not move them.
+  EXPECT_NEAR(with.alpha[2], without.alpha[2], 1e-12);
+}
+
+// A default for the target's own class: the target-class instance with unknown room (x3) is
+// placed in r3 and counts with the full weight of its class there: ln 1 + 1 = 1.
+TEST(Prior, DefaultForTheTargetClass) {
+  const KbSpec spec = testing::kb_from_json(deep(R"({"class": "x", "room": "r3"})"));
+  const RoomPrior p = prior_for(spec, "x", true);
+  EXPECT_NEAR(p.alpha[2], (std::log(2.0) + 1) / 2 + 1.0, 1e-12);
+  // The trial's target must not vouch for itself: excluding x3 removes exactly that term.
+  MultiShotKnowledgeBase kb(spec);
+  const asp::AnswerSet answer = kb.answer(initial_query(spec));
+  const RoomPrior excluded = room_prior(spec.classes,
+                                        count_objects_by_room(spec, answer, 0, spec.find_object("x3")),
+                                        spec.classes.find("x"));
+  EXPECT_NEAR(excluded.alpha[2], (std::log(2.0) + 1) / 2, 1e-12);
+}
+
+TEST(Prior, NoKnowledgeGivesTheUniformPrior) {
+  const KbSpec spec = testing::kb_from_json(R"({"rooms": ["r1", "r2", "r3", "r4"],
+      "classes": {"object": null, "a": "object"}, "objects": [{"name": "a1", "class": "a"}]})");
+  const RoomPrior p = prior_for(spec, "a");
+  for (size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(p.alpha[k], 0.0);
+    EXPECT_DOUBLE_EQ(p.prior[k], 0.25);
+    EXPECT_DOUBLE_EQ(p.prior_mixed[k], 0.25);
+  }
+}
+
+// Eq. (3) directly: the dilution multiplies the child counts of every class above the primary
+// class up to and including the LCA.
+TEST(Prior, ClassSupportEquation3) {
+  const KbSpec spec = testing::kb_from_json(deep(""));
+  const ClassTree& t = spec.classes;
+  EXPECT_EQ(class_support(t, t.find("x"), t.find("x"), 0), 0.0);                      // Eq. (2)
+  EXPECT_NEAR(class_support(t, t.find("x"), t.find("x"), 3), std::log(3.0) + 1, 1e-12);
+  EXPECT_NEAR(class_support(t, t.find("y"), t.find("x"), 1), 1.0 / 2, 1e-12);
+  EXPECT_NEAR(class_support(t, t.find("z"), t.find("x"), 1), 1.0 / (1 * 2), 1e-12);
+  EXPECT_NEAR(class_support(t, t.find("x"), t.find("z"), 1), 1.0 / (2 * 3 * 2), 1e-12);
+  // A target that is an inner class: LCA(x, a) = a.
+  EXPECT_NEAR(class_support(t, t.find("x"), t.find("a"), 1), 1.0 / (2 * 3), 1e-12);
+  EXPECT_NEAR(class_support(t, t.find("x"), t.find("x"), 1, 0.5), 0.5, 1e-12);  // xi
+}
+
+TEST(Prior, EpsilonOutsideTheUnitIntervalIsRejected) {
+  const KbSpec spec = testing::kb_from_json(deep(""));
+  RoomClassCounts counts(3, spec.classes.size());
+  EXPECT_THROW(room_prior(spec.classes, counts, 0, 1.5), std::invalid_argument);
+  EXPECT_THROW(room_prior(spec.classes, counts, 0, -0.1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace aspomdp
