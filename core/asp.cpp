@@ -140,6 +140,7 @@ std::vector<std::string> AnswerSet::to_strings() const {
   std::vector<std::string> out;
   out.reserve(atoms.size());
   for (Symbol s : atoms) out.push_back(s.to_string());
+  std::sort(out.begin(), out.end());
   return out;
 }
 
@@ -255,7 +256,8 @@ SolveResult Control::solve() {
     AnswerSet answer;
     answer.atoms.reserve(size);
     for (clingo_symbol_t s : buffer) answer.atoms.emplace_back(s);
-    std::sort(answer.atoms.begin(), answer.atoms.end());
+    std::sort(answer.atoms.begin(), answer.atoms.end(),
+              [](Symbol a, Symbol b) { return a.raw() < b.raw(); });
     result.models.push_back(std::move(answer));
     if (!(ok = clingo_solve_handle_resume(handle))) break;
   }

@@ -56,12 +56,14 @@ class Symbol {
   uint64_t raw_ = 0;
 };
 
-// One answer set: the shown atoms, sorted in clingo's symbol order.
+// One answer set: the shown atoms. `atoms` is in canonical order within the process (by the
+// interned handle: two answer sets with the same atoms compare equal, and sorting costs no
+// calls into clingo); to_strings() is sorted by text, the same in every run.
 struct AnswerSet {
   std::vector<Symbol> atoms;
 
   bool contains(std::string_view atom_text) const;
-  std::vector<std::string> to_strings() const;
+  std::vector<std::string> to_strings() const;  // sorted by text
   size_t size() const { return atoms.size(); }
   friend bool operator==(const AnswerSet&, const AnswerSet&) = default;
 };

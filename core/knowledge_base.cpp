@@ -62,14 +62,14 @@ std::vector<Observation> minimal_conflict(const KbQuery& query,
 }
 
 [[noreturn]] void report_several(const KbSpec& kb, const asp::SolveResult& result) {
-  const auto& a = result.models[0].atoms;
-  const auto& b = result.models[1].atoms;
-  std::vector<asp::Symbol> only_a, only_b;
+  const std::vector<std::string> a = result.models[0].to_strings();
+  const std::vector<std::string> b = result.models[1].to_strings();
+  std::vector<std::string> only_a, only_b;
   std::set_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(only_a));
   std::set_difference(b.begin(), b.end(), a.begin(), a.end(), std::back_inserter(only_b));
-  auto list = [](const std::vector<asp::Symbol>& atoms) {
+  auto list = [](const std::vector<std::string>& atoms) {
     std::string out;
-    for (size_t i = 0; i < atoms.size() && i < 4; ++i) out += (i ? ", " : "") + atoms[i].to_string();
+    for (size_t i = 0; i < atoms.size() && i < 4; ++i) out += (i ? ", " : "") + atoms[i];
     if (atoms.size() > 4) out += ", ...";
     return out.empty() ? std::string("nothing") : out;
   };

@@ -1,1 +1,7 @@
+find_package(benchmark REQUIRED)
 
+add_executable(bench_kb bench_kb.cpp)
+target_link_libraries(bench_kb PRIVATE aspomdp::core benchmark::benchmark)
+target_compile_definitions(bench_kb PRIVATE
+  ASPOMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CLINGO_EXECUTABLE="${CLINGO_EXECUTABLE}")
