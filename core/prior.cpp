@@ -3,30 +3,37 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 
 namespace aspomdp {
 
-RoomClassCounts count_objects_by_room(const KbSpec& kb, const asp::AnswerSet& answer, int step,
-                                      int exclude_object) {
+RoomCounter::RoomCounter(const KbSpec& kb, int step)
+    : rooms_(kb.rooms.size()), classes_(kb.classes.size()) {
   if (step == 0) step = kb.steps;
-  std::unordered_map<std::string_view, int> object_index, room_index;
-  for (size_t i = 0; i < kb.objects.size(); ++i) object_index.emplace(kb.objects[i].name, static_cast<int>(i));
-  for (size_t r = 0; r < kb.rooms.size(); ++r) room_index.emplace(kb.rooms[r], static_cast<int>(r));
+  const asp::Symbol step_symbol = asp::Symbol::number(step);
+  for (size_t o = 0; o < kb.objects.size(); ++o) {
+    const asp::Symbol object = asp::Symbol::id(kb.objects[o].name);
+    for (size_t r = 0; r < kb.rooms.size(); ++r) {
+      const asp::Symbol in = asp::Symbol::function("in", {object, asp::Symbol::id(kb.rooms[r])});
+      const asp::Symbol holds = asp::Symbol::function("holds", {in, step_symbol});
+      placements_.emplace(holds.raw(), Placement{static_cast<int>(o), static_cast<int>(r),
+                                                 kb.objects[o].cls});
+    }
+  }
+}
 
-  RoomClassCounts counts(kb.rooms.size(), kb.classes.size());
+RoomClassCounts RoomCounter::count(const asp::AnswerSet& answer, int exclude_object) const {
+  RoomClassCounts counts(rooms_, classes_);
   for (asp::Symbol atom : answer.atoms) {
-    if (atom.is_negative() || !atom.is_function("holds", 2)) continue;
-    const asp::Symbol fluent = atom.argument(0);
-    if (!fluent.is_function("in", 2) || atom.argument(1).as_number() != step) continue;
-    const auto object = object_index.find(fluent.argument(0).name());
-    const auto room = room_index.find(fluent.argument(1).name());
-    if (object == object_index.end() || room == room_index.end()) continue;
-    if (object->second == exclude_object) continue;
-    ++counts.at(static_cast<size_t>(room->second),
-                static_cast<size_t>(kb.objects[static_cast<size_t>(object->second)].cls));
+    const auto it = placements_.find(atom.raw());
+    if (it == placements_.end() || it->second.object == exclude_object) continue;
+    ++counts.at(static_cast<size_t>(it->second.room), static_cast<size_t>(it->second.cls));
   }
   return counts;
+}
+
+RoomClassCounts count_objects_by_room(const KbSpec& kb, const asp::AnswerSet& answer, int step,
+                                      int exclude_object) {
+  return RoomCounter(kb, step).count(answer, exclude_object);
 }
 
 double class_support(const ClassTree& classes, int cls, int target, int count, double xi) {

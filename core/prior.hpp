@@ -1,6 +1,8 @@
 // From an answer set to the multinomial prior over rooms (paper §III-C1, Eq. 2-5).
 #pragma once
 
+#include <cstdint>
+#include <unordered_map>
 #include <vector>
 
 #include "core/asp.hpp"
@@ -20,6 +22,22 @@ class RoomClassCounts {
  private:
   size_t classes_;
   std::vector<int> counts_;
+};
+
+// Counts, for many answer sets of one KB, the positive literals holds(in(O,R),step) by O's
+// class. The literals' symbols are built once: clingo interns symbols, so recognising an atom
+// is one hash lookup instead of a walk through its structure.
+class RoomCounter {
+ public:
+  explicit RoomCounter(const KbSpec& kb, int step = 0);
+  RoomClassCounts count(const asp::AnswerSet& answer, int exclude_object = -1) const;
+
+ private:
+  struct Placement {
+    int object, room, cls;
+  };
+  size_t rooms_, classes_;
+  std::unordered_map<uint64_t, Placement> placements_;  // raw symbol of holds(in(O,R),step)
 };
 
 // Counts the positive literals holds(in(O,R),step) of the answer set by O's class: the

@@ -45,8 +45,8 @@ KbQuery revised_query() {
 }
 
 void use(const KbSpec& kb, const asp::AnswerSet& answer, benchmark::State& state) {
-  const RoomPrior prior = room_prior(kb.classes, count_objects_by_room(kb, answer),
-                                     kb.classes.find("cookbook"));
+  static const RoomCounter counter(kb);
+  const RoomPrior prior = room_prior(kb.classes, counter.count(answer), kb.classes.find("cookbook"));
   benchmark::DoNotOptimize(prior.prior.data());
   state.counters["answer_set_size"] = static_cast<double>(answer.size());
 }
