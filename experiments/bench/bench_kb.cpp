@@ -45,7 +45,7 @@ KbQuery revised_query() {
 }
 
 void use(const KbSpec& kb, const asp::AnswerSet& answer, benchmark::State& state) {
-  static const RoomCounter counter(kb);
+  static const RoomCounter counter(paper_kb());
   const RoomPrior prior = room_prior(kb.classes, counter.count(answer), kb.classes.find("cookbook"));
   benchmark::DoNotOptimize(prior.prior.data());
   state.counters["answer_set_size"] = static_cast<double>(answer.size());
@@ -86,6 +86,27 @@ void BM_Query_MultiShot(benchmark::State& state) {
   for (auto _ : state) use(kb.spec(), kb.answer(queries[i++ & 1]), state);
 }
 BENCHMARK(BM_Query_MultiShot)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+
+// The same KB with a single time step (knowledge only grows: every observation is at step 1),
+// alternating between two step-1 queries. clingo's cost is linear in the steps grounded.
+void BM_Query_MultiShotOneStep(benchmark::State& state) {
+  KbSpec one_step = paper_kb();
+  one_step.steps = 1;
+  MultiShotKnowledgeBase kb(one_step);
+  KbQuery grown = paper_query();
+  grown.observations.push_back({2, 3, 1});
+  const KbQuery queries[2] = {paper_query(), grown};
+  const RoomCounter counter(kb.spec());
+  size_t i = 0;
+  for (auto _ : state) {
+    const asp::AnswerSet answer = kb.answer(queries[i++ & 1]);
+    const RoomPrior prior = room_prior(kb.spec().classes, counter.count(answer),
+                                       kb.spec().classes.find("cookbook"));
+    benchmark::DoNotOptimize(prior.prior.data());
+    state.counters["answer_set_size"] = static_cast<double>(answer.size());
+  }
+}
+BENCHMARK(BM_Query_MultiShotOneStep)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 // Only solving and reading back, without the prior: the share of (c) spent in clingo.
 void BM_Query_MultiShotAnswerOnly(benchmark::State& state) {
