@@ -15,6 +15,7 @@ add_library(aspomdp_core
   kb_spec.cpp
   knowledge_base.cpp
   prior.cpp
+  scene_pomdp.cpp
   text.cpp
   ${kb_programs_cpp})
 add_library(aspomdp::core ALIAS aspomdp_core)

@@ -6,6 +6,7 @@ add_executable(aspomdp_tests
   test_kb_equivalence.cpp
   test_kb_input.cpp
   test_prior.cpp
+  test_scene_pomdp.cpp
   test_cli.cpp)
 target_link_libraries(aspomdp_tests PRIVATE aspomdp::core GTest::gtest_main)
 target_compile_options(aspomdp_tests PRIVATE -Wall -Wextra)

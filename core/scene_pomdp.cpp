@@ -1,0 +1,2 @@
+// Being written: see scene_pomdp.hpp.
+#include "core/scene_pomdp.hpp"
