@@ -32,6 +32,7 @@ if(NOT ASPOMDP_GIT_REVISION)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(sim)
 add_subdirectory(experiments)
 
 if(ASPOMDP_BUILD_TESTS)

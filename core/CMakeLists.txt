@@ -12,6 +12,9 @@ add_custom_command(
 
 add_library(aspomdp_core
   asp.cpp
+  belief.cpp
+  grid_map.cpp
+  search_policy.cpp
   kb_spec.cpp
   knowledge_base.cpp
   prior.cpp

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_fields.hpp"
 #include "core/text.hpp"
 
 namespace aspomdp {
@@ -117,52 +118,7 @@ std::string line_column(std::string_view text, size_t byte) {
   return std::to_string(line) + ":" + std::to_string(column);
 }
 
-// Reads fields of one JSON object, rejecting keys it does not know (typos would otherwise
-// be silently ignored).
-class Fields {
- public:
-  Fields(const json& object, std::string where, const std::string& source,
-         std::vector<std::string> known)
-      : object_(object), where_(std::move(where)), source_(source) {
-    if (!object.is_object()) fail("expected a JSON object");
-    for (const auto& [key, value] : object.items()) {
-      if (std::find(known.begin(), known.end(), key) == known.end()) {
-        throw InputError(source_ + ": " + where_ + ": unknown key \"" + key + "\"" +
-                         did_you_mean(key, known));
-      }
-    }
-  }
-
-  [[noreturn]] void fail(const std::string& problem) const {
-    throw InputError(source_ + ": " + where_ + ": " + problem);
-  }
-  bool has(const char* key) const { return object_.contains(key) && !object_[key].is_null(); }
-  const json& get(const char* key) const {
-    if (!object_.contains(key)) fail(std::string("missing key \"") + key + "\"");
-    return object_[key];
-  }
-  std::string string(const char* key) const {
-    const json& v = get(key);
-    if (!v.is_string()) fail(std::string("\"") + key + "\" must be a string");
-    return v.get<std::string>();
-  }
-  std::vector<std::string> strings(const char* key, bool required) const {
-    if (!required && !has(key)) return {};
-    const json& v = get(key);
-    if (!v.is_array()) fail(std::string("\"") + key + "\" must be a list of strings");
-    std::vector<std::string> out;
-    for (const json& e : v) {
-      if (!e.is_string()) fail(std::string("\"") + key + "\" must be a list of strings");
-      out.push_back(e.get<std::string>());
-    }
-    return out;
-  }
-
- private:
-  const json& object_;
-  std::string where_;
-  const std::string& source_;
-};
+using Fields = JsonFields;
 
 void require_identifier(const std::string& source, const std::string& where,
                         const std::string& name) {

@@ -1,8 +1,15 @@
-# experiments: the CLI and the micro-benchmarks (later also strategies, sweeps, writers).
+# experiments: strategies wired into trials, the CLI and the micro-benchmarks.
+add_library(aspomdp_experiments
+  trial_runner.cpp)
+add_library(aspomdp::experiments ALIAS aspomdp_experiments)
+target_compile_options(aspomdp_experiments PRIVATE -Wall -Wextra)
+target_link_libraries(aspomdp_experiments PUBLIC aspomdp::sim)
+
 add_executable(aspomdp
   cli/main.cpp
-  cli/kb_commands.cpp)
-target_link_libraries(aspomdp PRIVATE aspomdp::core CLI11::CLI11)
+  cli/kb_commands.cpp
+  cli/trial_command.cpp)
+target_link_libraries(aspomdp PRIVATE aspomdp::experiments CLI11::CLI11)
 target_compile_options(aspomdp PRIVATE -Wall -Wextra)
 target_compile_definitions(aspomdp PRIVATE
   ASPOMDP_VERSION="${PROJECT_VERSION}"

@@ -12,5 +12,7 @@ using Runner = std::function<int()>;
 
 // Adds `prior` and `answer-set`; `run` is set to the chosen command's body.
 void add_kb_commands(CLI::App& app, Runner& run);
+// Adds `trial`.
+void add_trial_command(CLI::App& app, Runner& run);
 
 }  // namespace aspomdp::cli

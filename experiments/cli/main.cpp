@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   aspomdp::cli::Runner run;
   aspomdp::cli::add_kb_commands(app, run);
+  aspomdp::cli::add_trial_command(app, run);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,72 @@
+// The robot's belief over the target's cell (§III-C2).
+//
+// Two factors are kept apart, so that a new prior from the KB can be combined with every
+// observation made so far:
+//   b^O_i  -- the likelihood of the observation sequence if the target is in cell i (Eq. 6)
+//   b^KB_i -- the room prior from the answer set, spread over the room's cells
+// and the posterior is b_i ∝ b^O_i · b^KB_i (Eq. 7).
+//
+// An observation multiplies the cells in the field of view by their own likelihoods and every
+// other cell by one common factor. That common factor is folded into a global scale (which
+// cancels in the normalised posterior) instead of touching all N cells, so an update costs
+// O(|field of view|), whatever N is.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/grid_map.hpp"
+
+namespace aspomdp {
+
+// The robot's (learned) model of what a scene reports: the scene says "present" with
+// probability fp + (tp - fp) * visibility when the target is in a field-of-view cell, and
+// with probability fp when it is elsewhere.
+struct SceneSensorModel {
+  double true_positive = 0.9;   // target at the scene's centre
+  double false_positive = 0.05; // target not in the field of view
+  double scene_time = 1.0;      // expected time to analyse one scene (learned too)
+
+  double p_present(double visibility) const {
+    return false_positive + (true_positive - false_positive) * visibility;
+  }
+};
+
+class CellBelief {
+ public:
+  explicit CellBelief(const Eigen::VectorXd& prior);  // b^KB; normalised here
+
+  int size() const { return static_cast<int>(prior_.size()); }
+
+  // Eq. (6): multiply b^O by the scene's likelihood. `fov` lists the cells of the scene and
+  // `inside[j]` is P(observation | target in fov[j].cell); `outside` is the same for every other
+  // cell. Cost O(|fov|) unless `outside` is 0 (a perfect sensor), which costs O(N).
+  void observe(std::span<const FovCell> fov, std::span<const double> inside, double outside);
+  // The usual case: a present/absent scene observation under `model`.
+  void observe_scene(std::span<const FovCell> fov, const SceneSensorModel& model, bool present);
+
+  // Eq. (7): a new prior from the KB, combined with every observation kept so far (reuse).
+  void set_prior(const Eigen::VectorXd& prior);
+  // The "discard" strategy: forget the observation sequence (b^O = 1).
+  void discard_observations();
+
+  double probability(int cell) const { return weight_[cell] / total_; }
+  Eigen::VectorXd posterior() const { return weight_ / total_; }
+  double total_in(std::span<const FovCell> fov) const;  // posterior mass of the cells listed
+  int mode() const;                                      // O(N); ties: lowest cell index
+  double entropy() const;                                // nats, O(N)
+  // Relative likelihood b^O_i / max_j b^O_j (the global scale is arbitrary).
+  Eigen::VectorXd relative_likelihood() const;
+  const Eigen::VectorXd& prior() const { return prior_; }
+
+ private:
+  void rescale_if_needed();
+  Eigen::VectorXd prior_;       // b^KB, sums to 1
+  Eigen::VectorXd likelihood_;  // b^O up to a global factor
+  Eigen::VectorXd weight_;      // likelihood_ .* prior_: the unnormalised posterior
+  double total_ = 1.0;          // sum of weight_, maintained incrementally
+};
+
+}  // namespace aspomdp

@@ -1,0 +1,130 @@
+#include "core/grid_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace aspomdp {
+
+GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, FovWeights fov)
+    : rooms_(std::move(rooms)), fov_weights_(fov) {
+  if (rooms_.empty()) throw std::invalid_argument("map: no rooms");
+  int max_x = std::numeric_limits<int>::min(), max_y = max_x;
+  min_x_ = min_y_ = std::numeric_limits<int>::max();
+  for (const RoomRect& r : rooms_) {
+    if (r.width < 1 || r.height < 1) {
+      throw std::invalid_argument("map: room \"" + r.name + "\" must be at least 1x1 cells");
+    }
+    min_x_ = std::min(min_x_, r.x);
+    min_y_ = std::min(min_y_, r.y);
+    max_x = std::max(max_x, r.x + r.width);
+    max_y = std::max(max_y, r.y + r.height);
+  }
+  grid_width_ = max_x - min_x_;
+  grid_height_ = max_y - min_y_;
+  cell_index_.assign(static_cast<size_t>(grid_width_) * grid_height_, -1);
+  room_cells_.assign(rooms_.size(), {});
+  for (size_t r = 0; r < rooms_.size(); ++r) {
+    const RoomRect& room = rooms_[r];
+    for (int y = room.y; y < room.y + room.height; ++y) {
+      for (int x = room.x; x < room.x + room.width; ++x) {
+        int& slot = cell_index_[static_cast<size_t>(y - min_y_) * grid_width_ + (x - min_x_)];
+        if (slot >= 0) {
+          throw std::invalid_argument("map: rooms \"" + rooms_[cell_room_[slot]].name + "\" and \"" +
+                                      room.name + "\" overlap at cell (" + std::to_string(x) + ", " +
+                                      std::to_string(y) + ")");
+        }
+        slot = static_cast<int>(cell_room_.size());
+        room_cells_[r].push_back(slot);
+        cell_room_.push_back(static_cast<int>(r));
+        cell_x_.push_back(x);
+        cell_y_.push_back(y);
+      }
+    }
+  }
+  const int n = cells();
+  neighbours_.assign(n, {});
+  for (int c = 0; c < n; ++c) {
+    const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+    for (int d = 0; d < 4; ++d) {
+      const int other = cell_at(cell_x_[c] + dx[d], cell_y_[c] + dy[d]);
+      if (other >= 0 && cell_room_[other] == cell_room_[c]) neighbours_[c].push_back(other);
+    }
+  }
+  for (const Door& door : doors) {
+    const int a = cell_at(door.ax, door.ay), b = cell_at(door.bx, door.by);
+    const std::string where = "map: door (" + std::to_string(door.ax) + "," + std::to_string(door.ay) +
+                              ")-(" + std::to_string(door.bx) + "," + std::to_string(door.by) + ")";
+    if (a < 0 || b < 0) throw std::invalid_argument(where + ": a door cell lies outside every room");
+    if (std::abs(door.ax - door.bx) + std::abs(door.ay - door.by) != 1) {
+      throw std::invalid_argument(where + ": door cells must share an edge");
+    }
+    if (cell_room_[a] == cell_room_[b]) throw std::invalid_argument(where + ": both cells are in one room");
+    neighbours_[a].push_back(b);
+    neighbours_[b].push_back(a);
+  }
+  std::vector<int> reach;
+  distances_from(0, reach);
+  for (int c = 0; c < n; ++c) {
+    if (reach[c] < 0) {
+      throw std::invalid_argument("map: room \"" + rooms_[cell_room_[c]].name +
+                                  "\" cannot be reached from room \"" + rooms_[cell_room_[0]].name +
+                                  "\" (add a door)");
+    }
+  }
+  fov_.assign(n, {});
+  for (int c = 0; c < n; ++c) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int other = cell_at(cell_x_[c] + dx, cell_y_[c] + dy);
+        if (other < 0 || cell_room_[other] != cell_room_[c]) continue;
+        const int offset = std::abs(dx) + std::abs(dy);
+        const double visibility = offset == 0 ? 1.0 : offset == 1 ? fov.edge : fov.diagonal;
+        fov_[c].push_back({other, visibility});
+      }
+    }
+  }
+}
+
+int GridMap::cell_at(int x, int y) const {
+  if (x < min_x_ || y < min_y_ || x >= min_x_ + grid_width_ || y >= min_y_ + grid_height_) return -1;
+  return cell_index_[static_cast<size_t>(y - min_y_) * grid_width_ + (x - min_x_)];
+}
+
+void GridMap::distances_from(int from, std::vector<int>& out) const {
+  out.assign(cell_room_.size(), -1);
+  std::vector<int> queue;
+  queue.reserve(cell_room_.size());
+  queue.push_back(from);
+  out[from] = 0;
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const int c = queue[head];
+    for (int next : neighbours_[c]) {
+      if (out[next] < 0) {
+        out[next] = out[c] + 1;
+        queue.push_back(next);
+      }
+    }
+  }
+}
+
+double GridMap::euclidean(int a, int b) const {
+  const double dx = cell_x_[a] - cell_x_[b], dy = cell_y_[a] - cell_y_[b];
+  return std::sqrt(dx * dx + dy * dy);
+}
+
+GridMap row_of_rooms(const std::vector<std::string>& names, int width, int height, FovWeights fov) {
+  std::vector<RoomRect> rooms;
+  std::vector<Door> doors;
+  for (size_t i = 0; i < names.size(); ++i) {
+    rooms.push_back({names[i], static_cast<int>(i) * width, 0, width, height});
+    if (i > 0) {
+      const int x = static_cast<int>(i) * width;
+      doors.push_back({x - 1, height / 2, x, height / 2});
+    }
+  }
+  return GridMap(std::move(rooms), doors, fov);
+}
+
+}  // namespace aspomdp

@@ -1,0 +1,74 @@
+// The robot's map: rooms as rectangles of cells on one global grid, doors joining cells of
+// neighbouring rooms. The robot learns this map (paper §IV-B); it is not ground truth about
+// objects, so it lives in core.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace aspomdp {
+
+struct RoomRect {
+  std::string name;
+  int x = 0, y = 0;           // lower-left cell on the global grid
+  int width = 1, height = 1;  // in cells
+};
+
+// A door joins two edge-adjacent cells (given by global grid coordinates) of different rooms.
+struct Door {
+  int ax = 0, ay = 0, bx = 0, by = 0;
+};
+
+// One cell of the field of view of a scene and how well the target would be seen there.
+struct FovCell {
+  int cell = 0;
+  double visibility = 1.0;  // 1 at the scene's centre, decaying with the offset
+};
+
+struct FovWeights {
+  double edge = 0.6;      // a cell sharing an edge with the centre
+  double diagonal = 0.35; // a cell sharing a corner
+};
+
+class GridMap {
+ public:
+  GridMap() = default;
+  // Throws std::invalid_argument when rooms overlap, a door joins cells that are not
+  // neighbours in different rooms, or some room cannot be reached from another.
+  GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, FovWeights fov);
+
+  int cells() const { return static_cast<int>(cell_room_.size()); }
+  int rooms() const { return static_cast<int>(rooms_.size()); }
+  const RoomRect& room(int r) const { return rooms_[r]; }
+  int room_of(int cell) const { return cell_room_[cell]; }
+  const std::vector<int>& cells_of_room(int r) const { return room_cells_[r]; }
+  int cell_x(int cell) const { return cell_x_[cell]; }
+  int cell_y(int cell) const { return cell_y_[cell]; }
+  int cell_at(int x, int y) const;  // -1 outside every room
+
+  // Walking distance in cells (4-connected moves inside rooms, plus doors), from `from` to
+  // every cell: one breadth-first search, O(cells).
+  void distances_from(int from, std::vector<int>& out) const;
+  // Straight-line distance between cell centres, in cells: the localisation error.
+  double euclidean(int a, int b) const;
+
+  // The scene seen from viewpoint `centre`: the centre and its 8 neighbours in the same room.
+  const std::vector<FovCell>& field_of_view(int centre) const { return fov_[centre]; }
+  const FovWeights& fov_weights() const { return fov_weights_; }
+
+ private:
+  std::vector<RoomRect> rooms_;
+  std::vector<int> cell_room_, cell_x_, cell_y_;
+  std::vector<std::vector<int>> room_cells_;
+  std::vector<std::vector<int>> neighbours_;  // walking graph
+  std::vector<std::vector<FovCell>> fov_;
+  FovWeights fov_weights_;
+  int min_x_ = 0, min_y_ = 0, grid_width_ = 0, grid_height_ = 0;
+  std::vector<int> cell_index_;  // global grid -> cell, -1 outside rooms
+};
+
+// A row of equal rooms joined by a door in the middle of each shared wall (the paper's
+// simulated domain, §IV-A); used by tests and benchmarks to build maps of any size.
+GridMap row_of_rooms(const std::vector<std::string>& names, int width, int height, FovWeights fov = {});
+
+}  // namespace aspomdp

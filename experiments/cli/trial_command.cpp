@@ -1,0 +1,127 @@
+// `aspomdp trial`: one discrete-event trial, printed as one JSON object.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/cli/commands.hpp"
+#include "experiments/trial_runner.hpp"
+
+namespace aspomdp::cli {
+
+namespace {
+
+struct TrialOptionsCli {
+  std::string config;
+  std::string strategy = "asp_pomdp";
+  uint64_t seed = 1;
+  uint64_t trial = 0;
+  double knowledge = 0.4;
+  bool no_defaults = false;
+  std::string trace_path;
+  std::string start;  // "x,y"
+};
+
+int parse_start(const DomainConfig& domain, const std::string& text) {
+  int x = 0, y = 0;
+  char comma = 0;
+  std::istringstream in(text);
+  if (!(in >> x >> comma >> y) || comma != ',' || !in.eof()) {
+    throw InputError("--start \"" + text + "\": expected x,y (cell coordinates)");
+  }
+  const int cell = domain.map.cell_at(x, y);
+  if (cell < 0) throw InputError("--start " + text + ": outside the map of " + domain.source);
+  return cell;
+}
+
+nlohmann::json cell_json(const DomainConfig& d, int cell) {
+  if (cell < 0) return nullptr;
+  return {{"index", cell}, {"x", d.map.cell_x(cell)}, {"y", d.map.cell_y(cell)},
+          {"room", d.kb.rooms[static_cast<size_t>(d.map.room_of(cell))]}};
+}
+
+int run_trial_command(const TrialOptionsCli& o) {
+  if (!(o.knowledge >= 0 && o.knowledge <= 1)) {
+    throw InputError("--knowledge " + std::to_string(o.knowledge) + ": must lie in [0, 1]");
+  }
+  const StrategySpec& strategy = find_strategy(o.strategy);
+  const DomainConfig domain = load_domain(o.config);
+  TrialSettings settings;
+  settings.knowledge = o.knowledge;
+  settings.defaults = !o.no_defaults;
+  if (!o.start.empty()) settings.start_cell = parse_start(domain, o.start);
+
+  std::unique_ptr<std::ofstream> trace_file;
+  TraceSink sink;
+  if (!o.trace_path.empty()) {
+    trace_file = std::make_unique<std::ofstream>(o.trace_path + ".tmp");
+    if (!*trace_file) throw InputError(o.trace_path + ": cannot write the trace file");
+    sink = [&](const TraceEvent& e) {
+      nlohmann::json top = nlohmann::json::array();
+      for (const auto& [cell, p] : e.top) top.push_back({cell, p});
+      nlohmann::json line = {{"t", e.time}, {"event", e.kind}, {"cell", e.cell},
+                             {"entropy", e.entropy}, {"top", top}};
+      if (e.present >= 0) line["present"] = e.present == 1;
+      *trace_file << line.dump() << '\n';
+    };
+  }
+
+  TrialContext context(domain, o.seed);
+  const TrialRecord record = context.run(strategy, o.trial, settings, sink ? &sink : nullptr);
+  if (trace_file) {
+    trace_file->close();
+    std::filesystem::rename(o.trace_path + ".tmp", o.trace_path);
+  }
+  const TrialResult& r = record.result;
+  const World& w = record.world;
+  const int target = w.target >= 0 ? w.target : w.removed_object;
+  nlohmann::json out = {
+      {"strategy", strategy.name},
+      {"seed", o.seed},
+      {"trial", o.trial},
+      {"knowledge", o.knowledge},
+      {"defaults", settings.defaults},
+      {"target", domain.kb.objects[static_cast<size_t>(target)].name},
+      {"target_class", domain.kb.classes.name(w.target_class)},
+      {"target_present", r.target_present},
+      {"found", r.terminated_by == Termination::claimed},
+      {"start_cell", cell_json(domain, w.start_cell)},
+      {"true_cell", cell_json(domain, r.true_cell)},
+      {"reported_cell", cell_json(domain, r.reported_cell)},
+      {"error_cells", r.error_cells},
+      {"accuracy", r.accuracy},
+      {"time", r.time},
+      {"events", r.events},
+      {"scenes", r.scenes},
+      {"terminated_by", to_string(r.terminated_by)},
+      {"room_prior", record.room_prior},
+      {"calibration",
+       {{"true_positive", record.calibration.model.true_positive},
+        {"false_positive", record.calibration.model.false_positive},
+        {"scene_time", record.calibration.model.scene_time},
+        {"scenes", record.calibration.scenes}}}};
+  std::cout << out.dump() << '\n';
+  return 0;
+}
+
+}  // namespace
+
+void add_trial_command(CLI::App& app, Runner& run) {
+  auto o = std::make_shared<TrialOptionsCli>();
+  CLI::App* trial = app.add_subcommand("trial", "run one discrete-event trial and print its result as JSON");
+  trial->add_option("--config", o->config, "domain file (e.g. configs/domain_paper.json)")->required();
+  trial->add_option("--strategy", o->strategy, "pomdp_only | asp_pomdp | heuristic")->capture_default_str();
+  trial->add_option("--seed", o->seed, "master seed")->capture_default_str();
+  trial->add_option("--trial", o->trial, "trial index (worlds are keyed by seed and index)")->capture_default_str();
+  trial->add_option("--knowledge", o->knowledge, "fraction of the other objects whose room is known")
+      ->capture_default_str();
+  trial->add_flag("--no-defaults", o->no_defaults, "reason without the KB's default rules");
+  trial->add_option("--start", o->start, "robot start cell x,y (default: drawn)");
+  trial->add_option("--trace", o->trace_path, "write one JSON line per event to this file");
+  trial->callback([&run, o] { run = [o] { return run_trial_command(*o); }; });
+}
+
+}  // namespace aspomdp::cli

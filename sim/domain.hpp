@@ -1,0 +1,64 @@
+// A simulated domain (§IV-A): the map, the objects and their classes (the KB file), how the
+// world places them, and the sensor's true behaviour. Every number comes from the JSON file;
+// see configs/domain_paper.json for the fields and README.md for which values are the paper's.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/grid_map.hpp"
+#include "core/kb_spec.hpp"
+#include "core/scene_pomdp.hpp"
+
+namespace aspomdp {
+
+// Rows: truth (target, not target); columns: operator says (match, no match). Rows sum to 1.
+using Confusion = std::array<std::array<double, 2>, 2>;
+
+struct OperatorSpec {
+  std::string name;
+  double time = 1.0;
+  Confusion default_confusion{};               // for target classes not listed
+  std::vector<std::pair<int, Confusion>> by_class;  // (target class index, confusion)
+  const Confusion& confusion_for(int target_class) const;
+};
+
+struct SearchSettings {
+  double tau_plus = 0.8;        // claim a cell when its posterior exceeds this (paper: 0.8)
+  double time_limit = 1000;     // simulation time units
+  double distance_cost = 0.02;  // information-gain policy: nats per unit of travel time
+  double prior_epsilon = 0.05;  // uniform mixture in the planning prior (SPEC §3)
+  double accuracy_sigma = 1.0;  // accuracy = exp(-d^2 / 2 sigma^2), d in cells
+  int calibration_scenes = 4000;
+};
+
+struct DomainConfig {
+  std::string source;
+  KbSpec kb;     // classes, defaults, objects; its rooms are the map's rooms, in order
+  GridMap map;
+  double p_default = 0.8;  // an object is in its default room with this probability
+  double move_time = 1.0;  // per cell walked
+  double scene_time = 0.5; // capturing a scene and extracting its ROIs, before any operator
+  double observation_noise_sigma = 0.0;  // extra Gaussian noise on detector scores (Fig. 6)
+  int max_rois = 4;
+  std::vector<OperatorSpec> operators;
+  LowLevelModel low_level;    // operators filled in per target class
+  HighLevelModel high_level;
+  SearchSettings search;
+  // Where the world puts each object "by default": the room the KB's defaults give it (no
+  // observations), or -1 where the defaults make no claim (then any room is equally likely).
+  std::vector<int> default_room;
+
+  int primary_class_of(int object) const { return kb.objects[static_cast<size_t>(object)].cls; }
+  // The robot's LL model for a target class: the operators with that class's confusion.
+  LowLevelModel low_level_for(int target_class) const;
+};
+
+// Reads and validates; throws InputError naming the file and the field.
+DomainConfig load_domain(const std::filesystem::path& path);
+DomainConfig parse_domain(const nlohmann::json& document, const std::string& source,
+                          const std::filesystem::path& base_dir);
+
+}  // namespace aspomdp

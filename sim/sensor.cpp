@@ -1,0 +1,109 @@
+#include "sim/sensor.hpp"
+
+#include <cmath>
+
+#include <boost/math/distributions/normal.hpp>
+
+namespace aspomdp {
+
+namespace {
+
+// Extra detector noise (Fig. 6): an operator says "match" when a latent score
+// Phi^-1(p) + N(0, 1) + N(0, sigma^2) is positive. With sigma = 0 that is P(match) = p; noise
+// pulls every rate towards 1/2: P = Phi(Phi^-1(p) / sqrt(1 + sigma^2)).
+double with_noise(double p, double sigma) {
+  if (sigma <= 0 || p <= 0 || p >= 1) return p;
+  const boost::math::normal standard;
+  return boost::math::cdf(standard, boost::math::quantile(standard, p) / std::sqrt(1 + sigma * sigma));
+}
+
+}  // namespace
+
+SceneSimulator::SceneSimulator(const DomainConfig& domain, int target_class)
+    : domain_(domain), target_class_(target_class) {
+  policy_ = std::make_unique<ScenePolicy>(LowLevelPolicy(domain.low_level_for(target_class)),
+                                          domain.high_level);
+  for (const OperatorSpec& op : domain.operators) {
+    const Confusion& c = op.confusion_for(target_class);
+    p_match_.push_back({with_noise(c[0][0], domain.observation_noise_sigma),
+                        with_noise(c[1][0], domain.observation_noise_sigma)});
+  }
+}
+
+SceneOutcome SceneSimulator::analyse(const World& world, int viewpoint, Rng& rng) const {
+  struct Roi {
+    bool target;
+  };
+  Roi rois[64];
+  int count = 0;
+  const auto& fov = domain_.map.field_of_view(viewpoint);
+  // Objects are few (tens): scanning them beats keeping a per-cell index per world.
+  for (size_t o = 0; o < world.object_cell.size(); ++o) {
+    if (static_cast<int>(o) == world.removed_object) continue;
+    for (const FovCell& f : fov) {
+      if (world.object_cell[o] != f.cell) continue;
+      if (rng.bernoulli(f.visibility) && count < 64) rois[count++] = {static_cast<int>(o) == world.target};
+      break;
+    }
+  }
+  // More candidates than the scene processing handles: a random subset (shuffle, then cut).
+  for (int i = count; i > 1; --i) std::swap(rois[i - 1], rois[rng.below(static_cast<uint64_t>(i))]);
+  count = std::min(count, domain_.max_rois);
+
+  SceneOutcome outcome;
+  outcome.rois = count;
+  for (int i = 0; i < count; ++i) outcome.target_in_rois |= rois[i].target;
+  const SceneResult result = policy_->run(count, [&](int roi, int op) {
+    return rng.bernoulli(p_match_[static_cast<size_t>(op)][rois[roi].target ? 0 : 1]);
+  });
+  outcome.present = result.present;
+  outcome.time = domain_.scene_time + result.time;
+  return outcome;
+}
+
+Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed) {
+  // Calibration worlds are ordinary random worlds (the robot has seen such rooms before); the
+  // scene is taken centred on the target (true positives) or away from it (false positives).
+  const int n = domain.search.calibration_scenes;
+  int hits = 0, false_alarms = 0;
+  double time = 0;
+  for (int i = 0; i < n; ++i) {
+    World world = generate_world(domain, seed ^ 0x5ca1ab1eULL, static_cast<uint64_t>(i), {});
+    // Calibrate for the simulator's class: make an object of that class the target.
+    Rng rng(seed, static_cast<uint64_t>(i), Stream::calibration, {static_cast<uint64_t>(simulator.target_class())});
+    std::vector<int> candidates;
+    for (size_t o = 0; o < domain.kb.objects.size(); ++o) {
+      if (domain.primary_class_of(static_cast<int>(o)) == simulator.target_class()) candidates.push_back(static_cast<int>(o));
+    }
+    if (candidates.empty()) throw std::invalid_argument(domain.source + ": no object of the target class");
+    world.target = candidates[rng.below(candidates.size())];
+    world.target_class = simulator.target_class();
+    const int target_cell = world.target_cell();
+    const SceneOutcome on = simulator.analyse(world, target_cell, rng);
+    hits += on.present;
+    time += on.time;
+    // A viewpoint whose field of view misses the target.
+    int away = target_cell;
+    for (int tries = 0; tries < 1000; ++tries) {
+      away = static_cast<int>(rng.below(static_cast<uint64_t>(domain.map.cells())));
+      bool sees = false;
+      for (const FovCell& f : domain.map.field_of_view(away)) sees |= f.cell == target_cell;
+      if (!sees) break;
+    }
+    const SceneOutcome off = simulator.analyse(world, away, rng);
+    false_alarms += off.present;
+    time += off.time;
+  }
+  Calibration c;
+  c.scenes = n;
+  c.model.scene_time = time / (2.0 * n);
+  // Keep the learned rates off 0 and 1: a rate of exactly 0 would make one contrary
+  // observation impossible under the robot's model (add-one smoothing).
+  c.model.true_positive = (hits + 1.0) / (n + 2.0);
+  c.model.false_positive = (false_alarms + 1.0) / (n + 2.0);
+  c.tp_stderr = std::sqrt(c.model.true_positive * (1 - c.model.true_positive) / n);
+  c.fp_stderr = std::sqrt(c.model.false_positive * (1 - c.model.false_positive) / n);
+  return c;
+}
+
+}  // namespace aspomdp

@@ -1,0 +1,55 @@
+// The world's side of scene processing: which regions of interest a scene contains and what
+// each visual operator truly answers on them, with the world's noise. The robot's side -- the
+// SP-POMDP policies deciding which operator to run -- is core/scene_pomdp.hpp.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/belief.hpp"
+#include "core/random.hpp"
+#include "core/scene_pomdp.hpp"
+#include "sim/domain.hpp"
+#include "sim/world.hpp"
+
+namespace aspomdp {
+
+struct SceneOutcome {
+  bool present = false;
+  double time = 0;  // scene capture + every operator applied
+  int rois = 0;
+  bool target_in_rois = false;
+};
+
+class SceneSimulator {
+ public:
+  // Solves the robot's SP-POMDPs for `target_class` (LL and HL) once.
+  SceneSimulator(const DomainConfig& domain, int target_class);
+
+  // Analyses the scene seen from `viewpoint`: objects in its field of view become ROIs when
+  // seen (probability = their cell's visibility), at most max_rois of them; the HL/LL
+  // policies run on them and the world answers each operator from its true confusion.
+  SceneOutcome analyse(const World& world, int viewpoint, Rng& rng) const;
+
+  const ScenePolicy& policy() const { return *policy_; }
+  int target_class() const { return target_class_; }
+
+ private:
+  const DomainConfig& domain_;
+  int target_class_;
+  std::unique_ptr<ScenePolicy> policy_;
+  // P(match) per operator for an ROI holding the target [0] or something else [1], after the
+  // extra observation noise.
+  std::vector<std::array<double, 2>> p_match_;
+};
+
+// The robot's learned scene model: true/false positive rates and mean scene time, estimated by
+// Monte-Carlo calibration runs on random worlds (stream `calibration`, independent of trials).
+struct Calibration {
+  SceneSensorModel model;
+  int scenes = 0;
+  double tp_stderr = 0, fp_stderr = 0;
+};
+Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed);
+
+}  // namespace aspomdp
