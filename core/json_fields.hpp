@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -81,8 +82,9 @@ class JsonFields {
 
  private:
   static std::string format(double x) {
-    nlohmann::json j = x;
-    return j.dump();
+    std::ostringstream out;
+    out << x;
+    return out.str();
   }
   const nlohmann::json& object_;
   std::string where_;

@@ -7,8 +7,11 @@ add_executable(aspomdp_tests
   test_kb_input.cpp
   test_prior.cpp
   test_scene_pomdp.cpp
-  test_cli.cpp)
-target_link_libraries(aspomdp_tests PRIVATE aspomdp::core GTest::gtest_main)
+  test_cli.cpp
+  test_belief.cpp
+  test_search_policy.cpp
+  test_sim.cpp)
+target_link_libraries(aspomdp_tests PRIVATE aspomdp::experiments GTest::gtest_main)
 target_compile_options(aspomdp_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(aspomdp_tests PRIVATE
   ASPOMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,0 +1,170 @@
+// The simulated world and whole trials.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/trial_runner.hpp"
+#include "sim/domain.hpp"
+#include "sim/world.hpp"
+#include "tests/test_support.hpp"
+
+namespace aspomdp {
+namespace {
+
+const DomainConfig& paper_domain() {
+  static const DomainConfig d = load_domain(testing::source_dir() / "configs/domain_paper.json");
+  return d;
+}
+
+TEST(Domain, PaperDomainLoads) {
+  const DomainConfig& d = paper_domain();
+  EXPECT_EQ(d.map.cells(), 100);
+  EXPECT_EQ(d.kb.objects.size(), 50u);
+  EXPECT_EQ(d.operators.size(), 3u);
+  // The world's default rooms come from the KB's defaults: cookbooks are the exception to
+  // "books are in the study" and have their own default, the kitchen.
+  const int cookbook = d.kb.find_object("cookbook1"), textbook = d.kb.find_object("textbook1");
+  EXPECT_EQ(d.kb.rooms[static_cast<size_t>(d.default_room[static_cast<size_t>(cookbook)])], "kitchen");
+  EXPECT_EQ(d.kb.rooms[static_cast<size_t>(d.default_room[static_cast<size_t>(textbook)])], "study");
+}
+
+TEST(World, SameSeedSameWorldAndNestedKnowledge) {
+  const DomainConfig& d = paper_domain();
+  const World a = generate_world(d, 42, 7, {0.4, 0, -1});
+  const World b = generate_world(d, 42, 7, {0.4, 0, -1});
+  EXPECT_EQ(a.object_cell, b.object_cell);
+  EXPECT_EQ(a.target, b.target);
+  EXPECT_EQ(a.start_cell, b.start_cell);
+  EXPECT_EQ(a.known_objects, b.known_objects);
+  EXPECT_EQ(a.known_objects.size(), 20u);  // round(0.4 * 49)
+  const World more = generate_world(d, 42, 7, {0.8, 0, -1});
+  EXPECT_EQ(more.object_cell, a.object_cell);  // knowledge does not change the world
+  for (size_t i = 0; i < a.known_objects.size(); ++i) EXPECT_EQ(more.known_objects[i], a.known_objects[i]);
+  for (int o : a.known_objects) EXPECT_NE(o, a.target);
+  EXPECT_NE(generate_world(d, 43, 7, {}).object_cell, a.object_cell);
+}
+
+// Placement: P(object in its default room) = p_default = 0.8. Over 400 worlds x 50 objects
+// (n = 20000, sigma = sqrt(0.8 * 0.2 / n) = 0.0028) the fraction lies within 4 sigma.
+TEST(World, ObjectsAreInTheirDefaultRoomWithPDefault) {
+  const DomainConfig& d = paper_domain();
+  int home = 0, n = 0;
+  for (uint64_t t = 0; t < 400; ++t) {
+    const World w = generate_world(d, 1, t, {});
+    for (size_t o = 0; o < w.object_cell.size(); ++o) {
+      if (d.default_room[o] < 0) continue;
+      ++n;
+      home += d.map.room_of(w.object_cell[o]) == d.default_room[o];
+    }
+  }
+  const double fraction = static_cast<double>(home) / n, sigma = std::sqrt(0.8 * 0.2 / n);
+  EXPECT_NEAR(fraction, 0.8, 4 * sigma);
+}
+
+TEST(World, AbsentTargetsAtTheRequestedRate) {
+  const DomainConfig& d = paper_domain();
+  int absent = 0;
+  const int n = 2000;
+  for (int t = 0; t < n; ++t) absent += !generate_world(d, 5, static_cast<uint64_t>(t), {0, 0.5, -1}).target_present();
+  EXPECT_NEAR(static_cast<double>(absent) / n, 0.5, 4 * std::sqrt(0.25 / n));
+}
+
+std::filesystem::path perfect_domain() {
+  const auto dir = testing::temp_dir("perfect_domain");
+  nlohmann::json domain = nlohmann::json::parse(R"({
+    "kb": {"rooms": ["a", "b"], "classes": {"object": null, "mug": "object", "pen": "object"},
+           "objects": [{"name": "mug1", "class": "mug"}, {"name": "pen1", "class": "pen"}]},
+    "map": {"rooms": [{"name": "a", "x": 0, "y": 0, "width": 4, "height": 4},
+                      {"name": "b", "x": 4, "y": 0, "width": 4, "height": 4}],
+            "doors": [[3, 1, 4, 1]]},
+    "fov": {"edge": 1.0, "diagonal": 1.0},
+    "sensor": {"operators": [{"name": "oracle", "time": 0.1,
+                              "confusion": {"default": [[1.0, 0.0], [0.0, 1.0]]}}]},
+    "search": {"calibration_scenes": 200, "time_limit": 500}
+  })");
+  testing::write_file(dir / "domain.json", domain.dump());
+  return dir / "domain.json";
+}
+
+// A perfect sensor that sees its whole field of view: the robot must localise the target
+// exactly, whatever the start.
+TEST(Trial, PerfectSensorFindsTheTarget) {
+  const DomainConfig d = load_domain(perfect_domain());
+  TrialContext context(d, 3);
+  for (uint64_t t = 0; t < 20; ++t) {
+    const TrialRecord r = context.run(find_strategy("pomdp_only"), t, {});
+    EXPECT_EQ(r.result.terminated_by, Termination::claimed) << "trial " << t;
+    EXPECT_EQ(r.result.reported_cell, r.result.true_cell) << "trial " << t;
+    EXPECT_DOUBLE_EQ(r.result.accuracy, 1.0);
+  }
+  // Calibration learns the perfect rates (add-one smoothed: (n + 1)/(n + 2) and 1/(n + 2)).
+  const Calibration& c = context.calibration(d.primary_class_of(0));
+  EXPECT_NEAR(c.model.true_positive, 201.0 / 202.0, 1e-12);
+  EXPECT_NEAR(c.model.false_positive, 1.0 / 202.0, 1e-12);
+}
+
+TEST(Trial, SameSeedSameResult) {
+  const DomainConfig& d = paper_domain();
+  for (const char* name : {"pomdp_only", "asp_pomdp", "heuristic"}) {
+    TrialContext a(d, 11), b(d, 11);
+    for (uint64_t t = 0; t < 5; ++t) {
+      const TrialResult x = a.run(find_strategy(name), t, {0.4, true, 0, -1}).result;
+      const TrialResult y = b.run(find_strategy(name), t, {0.4, true, 0, -1}).result;
+      EXPECT_EQ(x.reported_cell, y.reported_cell);
+      EXPECT_EQ(x.time, y.time);
+      EXPECT_EQ(x.events, y.events);
+    }
+  }
+}
+
+// Knowledge helps: over 60 paired trials at full knowledge, the KB prior finds targets in
+// less time on average than the uniform prior (a qualitative claim of Fig. 5 that holds by a
+// wide margin in this domain; the paired difference is far beyond its standard error).
+TEST(Trial, KnowledgeShortensTheSearch) {
+  const DomainConfig& d = paper_domain();
+  TrialContext context(d, 2);
+  double with = 0, without = 0;
+  for (uint64_t t = 0; t < 60; ++t) {
+    with += context.run(find_strategy("asp_pomdp"), t, {1.0, true, 0, -1}).result.time;
+    without += context.run(find_strategy("pomdp_only"), t, {1.0, true, 0, -1}).result.time;
+  }
+  EXPECT_LT(with, 0.8 * without) << "asp_pomdp " << with / 60 << " vs pomdp_only " << without / 60;
+}
+
+std::string domain_error(const std::string& from, const std::string& to) {
+  std::string text = testing::source_dir().string() + "/configs/domain_paper.json";
+  std::ifstream in(text);
+  std::string json((std::istreambuf_iterator<char>(in)), {});
+  const size_t at = json.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  json.replace(at, from.size(), to);
+  const auto dir = testing::temp_dir("bad_domain");
+  std::filesystem::copy_file(testing::source_dir() / "configs/kb_paper.json", dir / "kb_paper.json");
+  testing::write_file(dir / "domain.json", json);
+  try {
+    load_domain(dir / "domain.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(Domain, BadDomainsNameFileAndField) {
+  const std::string disconnected = domain_error("[9, 2, 10, 2],", "");
+  EXPECT_NE(disconnected.find("domain.json: map: room \"kitchen\" cannot be reached"), std::string::npos) << disconnected;
+  const std::string probability = domain_error("\"p_default\": 0.8", "\"p_default\": 1.3");
+  EXPECT_NE(probability.find("domain.json: top level: \"p_default\" = 1.3 is outside [0, 1]"), std::string::npos) << probability;
+  const std::string rows = domain_error("[[0.75, 0.25], [0.25, 0.75]]", "[[0.75, 0.3], [0.25, 0.75]]");
+  EXPECT_NE(rows.find("domain.json: sensor.operators[0].confusion.default: row 0 sums to 1.05, not 1"), std::string::npos) << rows;
+  const std::string entry = domain_error("[[0.8, 0.2], [0.15, 0.85]]", "[[1.2, -0.2], [0.15, 0.85]]");
+  EXPECT_NE(entry.find("confusion.default: entry [0][0] = 1.2 is not a probability"), std::string::npos) << entry;
+  const std::string room = domain_error("\"name\": \"kitchen\", \"x\": 10", "\"name\": \"kichen\", \"x\": 10");
+  EXPECT_NE(room.find("map.rooms[2]: \"kichen\" but the KB's room 2 is \"kitchen\""), std::string::npos) << room;
+  const std::string key = domain_error("\"move_time\"", "\"move_tme\"");
+  EXPECT_NE(key.find("unknown key \"move_tme\" (did you mean \"move_time\"?)"), std::string::npos) << key;
+}
+
+}  // namespace
+}  // namespace aspomdp
