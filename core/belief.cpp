@@ -20,9 +20,9 @@ Eigen::VectorXd normalised(const Eigen::VectorXd& prior) {
 
 }  // namespace
 
-CellBelief::CellBelief(const Eigen::VectorXd& prior)
-    : prior_(normalised(prior)), likelihood_(Eigen::VectorXd::Ones(prior.size())), weight_(prior_) {
-  total_ = weight_.sum();
+CellBelief::CellBelief(const Eigen::VectorXd& prior) : prior_(normalised(prior)) {
+  cells_.resize(2, prior_.size());
+  discard_observations();
 }
 
 void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> inside,
@@ -30,11 +30,11 @@ void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> i
   if (fov.size() != inside.size()) throw std::invalid_argument("belief: fov/likelihood size mismatch");
   if (!(outside > 1e-300)) {
     // Nothing outside the field of view can explain this observation: zero it all, O(N).
-    Eigen::VectorXd keep = Eigen::VectorXd::Zero(size());
-    for (size_t j = 0; j < fov.size(); ++j) keep[fov[j].cell] = inside[j] * likelihood_[fov[j].cell];
-    likelihood_ = keep;
-    weight_ = likelihood_.cwiseProduct(prior_);
-    total_ = weight_.sum();
+    Eigen::ArrayXd keep = Eigen::ArrayXd::Zero(size());
+    for (size_t j = 0; j < fov.size(); ++j) keep[fov[j].cell] = inside[j] * cells_(0, fov[j].cell);
+    cells_.row(0) = keep.transpose();
+    cells_.row(1) = cells_.row(0) * prior_.array().transpose();
+    total_ = cells_.row(1).sum();
     if (!(total_ > 0)) throw std::domain_error("belief: observation has probability 0 under the model");
     return;
   }
@@ -43,14 +43,15 @@ void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> i
   double before = 0, after = 0;
   for (size_t j = 0; j < fov.size(); ++j) {
     const int c = fov[j].cell;
-    before += weight_[c];
-    likelihood_[c] *= inside[j] / outside;
-    weight_[c] = likelihood_[c] * prior_[c];
-    after += weight_[c];
+    const double ratio = inside[j] / outside;
+    before += cells_(1, c);
+    cells_(0, c) *= ratio;
+    cells_(1, c) *= ratio;
+    after += cells_(1, c);
   }
   const double updated = total_ - before + after;
   // Subtracting a mass that was nearly all of the total loses digits: then sum afresh.
-  total_ = (updated < 1e-6 * total_) ? weight_.sum() : updated;
+  total_ = (updated < 1e-6 * total_) ? cells_.row(1).sum() : updated;
   if (!(total_ > 0)) throw std::domain_error("belief: observation has probability 0 under the model");
   rescale_if_needed();
 }
@@ -71,11 +72,11 @@ void CellBelief::rescale_if_needed() {
   // Long sequences drift the global scale; renormalise (O(N)) only when it nears the limits
   // of double, which takes hundreds of observations.
   if (total_ > 1e-200 && total_ < 1e200) return;
-  const double max = likelihood_.maxCoeff();
+  const double max = cells_.row(0).maxCoeff();
   if (!(max > 0)) return;
-  likelihood_ /= max;
-  weight_ = likelihood_.cwiseProduct(prior_);
-  total_ = weight_.sum();
+  cells_.row(0) /= max;
+  cells_.row(1) = cells_.row(0) * prior_.array().transpose();
+  total_ = cells_.row(1).sum();
 }
 
 void CellBelief::set_prior(const Eigen::VectorXd& prior) {
@@ -84,46 +85,47 @@ void CellBelief::set_prior(const Eigen::VectorXd& prior) {
                                 " cells, expected " + std::to_string(prior_.size()));
   }
   prior_ = normalised(prior);
-  weight_ = likelihood_.cwiseProduct(prior_);  // Eq. (7)
-  total_ = weight_.sum();
+  cells_.row(1) = cells_.row(0) * prior_.array().transpose();  // Eq. (7)
+  total_ = cells_.row(1).sum();
   if (!(total_ > 0)) {
     // The new prior rules out every cell the observations allow: the KB and the sensors
     // disagree completely. Trust the observations alone rather than divide by zero.
-    weight_ = likelihood_;
-    total_ = weight_.sum();
+    cells_.row(1) = cells_.row(0);
+    total_ = cells_.row(1).sum();
   }
 }
 
 void CellBelief::discard_observations() {
-  likelihood_.setOnes();
-  weight_ = prior_;
-  total_ = weight_.sum();
+  cells_.row(0).setOnes();
+  cells_.row(1) = prior_.array().transpose();
+  total_ = cells_.row(1).sum();
 }
 
 double CellBelief::total_in(std::span<const FovCell> fov) const {
   double mass = 0;
-  for (const FovCell& f : fov) mass += weight_[f.cell];
+  for (const FovCell& f : fov) mass += cells_(1, f.cell);
   return mass / total_;
 }
 
 int CellBelief::mode() const {
   Eigen::Index best = 0;
-  weight_.maxCoeff(&best);
+  cells_.row(1).maxCoeff(&best);
   return static_cast<int>(best);
 }
 
 double CellBelief::entropy() const {
   double h = 0;
-  for (Eigen::Index i = 0; i < weight_.size(); ++i) {
-    const double p = weight_[i] / total_;
+  for (Eigen::Index i = 0; i < cells_.cols(); ++i) {
+    const double p = cells_(1, i) / total_;
     if (p > 0) h -= p * std::log(p);
   }
   return h;
 }
 
 Eigen::VectorXd CellBelief::relative_likelihood() const {
-  const double max = likelihood_.maxCoeff();
-  return max > 0 ? Eigen::VectorXd(likelihood_ / max) : likelihood_;
+  const Eigen::VectorXd likelihood = cells_.row(0).transpose().matrix();
+  const double max = likelihood.maxCoeff();
+  return max > 0 ? Eigen::VectorXd(likelihood / max) : likelihood;
 }
 
 }  // namespace aspomdp

@@ -52,8 +52,8 @@ class CellBelief {
   // The "discard" strategy: forget the observation sequence (b^O = 1).
   void discard_observations();
 
-  double probability(int cell) const { return weight_[cell] / total_; }
-  Eigen::VectorXd posterior() const { return weight_ / total_; }
+  double probability(int cell) const { return cells_(1, cell) / total_; }
+  Eigen::VectorXd posterior() const { return cells_.row(1).transpose().matrix() / total_; }
   double total_in(std::span<const FovCell> fov) const;  // posterior mass of the cells listed
   int mode() const;                                      // O(N); ties: lowest cell index
   double entropy() const;                                // nats, O(N)
@@ -63,10 +63,11 @@ class CellBelief {
 
  private:
   void rescale_if_needed();
-  Eigen::VectorXd prior_;       // b^KB, sums to 1
-  Eigen::VectorXd likelihood_;  // b^O up to a global factor
-  Eigen::VectorXd weight_;      // likelihood_ .* prior_: the unnormalised posterior
-  double total_ = 1.0;          // sum of weight_, maintained incrementally
+  Eigen::VectorXd prior_;  // b^KB, sums to 1
+  // Per cell, side by side so that an update touches one cache line per cell:
+  // row 0 = b^O up to a global factor, row 1 = row 0 * b^KB, the unnormalised posterior.
+  Eigen::Array2Xd cells_;
+  double total_ = 1.0;  // sum of row 1, maintained incrementally
 };
 
 }  // namespace aspomdp

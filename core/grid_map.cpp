@@ -81,7 +81,7 @@ GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, Fo
         if (other < 0 || cell_room_[other] != cell_room_[c]) continue;
         const int offset = std::abs(dx) + std::abs(dy);
         const double visibility = offset == 0 ? 1.0 : offset == 1 ? fov.edge : fov.diagonal;
-        fov_[c].push_back({other, visibility});
+        fov_[c].push_back({other, visibility, offset});
       }
     }
   }

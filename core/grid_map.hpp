@@ -23,6 +23,7 @@ struct Door {
 struct FovCell {
   int cell = 0;
   double visibility = 1.0;  // 1 at the scene's centre, decaying with the offset
+  int ring = 0;             // 0 centre, 1 edge neighbour, 2 corner neighbour
 };
 
 struct FovWeights {

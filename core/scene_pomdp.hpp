@@ -116,7 +116,9 @@ class ScenePolicy {
   const HighLevelModel& model() const { return model_; }
 
  private:
-  // HL policy trees, one per ROI count (implementation detail; see scene_pomdp.cpp).
+  // HL policy trees, one per ROI count (implementation detail; see scene_pomdp.cpp). Histories
+  // with the same answer counts per ROI have the same belief and share a node, so a "tree" is
+  // a DAG in breadth-first order (children have larger indices than their parents).
   struct TreeNode {
     int action = -1;         // ROI to examine, or -1 for "declare"
     int declare = -1;        // when declaring: ROI index, or -1 for "none"

@@ -13,29 +13,31 @@ double x_log_x(double x) { return x > 0 ? x * std::log(x) : 0.0; }
 // is q_i = p_i L_i / P(z). Cells outside F all scale by L_o / P(z), so their share of the
 // posterior entropy follows from A = sum_i p_i log p_i and the sums over F alone:
 //   sum_{i not in F} q_i log q_i = (L_o/P) [ (A - A_F) + (1 - m_F) log(L_o/P) ].
-// That makes the expected entropy after the scene an O(|F|) computation.
+// That makes the expected entropy after one scene an O(|F|) computation.
 double InformationGainPolicy::information_gain(const SearchContext& context, int cell,
                                                double sum_p_log_p) {
   const auto& fov = context.map.field_of_view(cell);
   const SceneSensorModel& model = context.model;
   double mass = 0, a_fov = 0;
-  double p[16], present[16];
-  const size_t n = fov.size();
-  for (size_t j = 0; j < n; ++j) {
-    p[j] = context.belief.probability(fov[j].cell);
-    present[j] = model.p_present(fov[j].visibility);
-    mass += p[j];
-    a_fov += x_log_x(p[j]);
+  for (const FovCell& f : fov) {
+    const double p = context.belief.probability(f.cell);
+    mass += p;
+    a_fov += x_log_x(p);
   }
   const double rest = std::max(0.0, 1.0 - mass), a_rest = sum_p_log_p - a_fov;
   double expected_entropy = 0;
   for (int z = 0; z < 2; ++z) {
     const double outside = z ? model.false_positive : 1.0 - model.false_positive;
-    double p_z = rest * outside, inside_terms = 0;
-    for (size_t j = 0; j < n; ++j) p_z += p[j] * (z ? present[j] : 1.0 - present[j]);
+    double p_z = rest * outside;
+    for (const FovCell& f : fov) {
+      const double l = z ? model.p_present(f.visibility) : 1.0 - model.p_present(f.visibility);
+      p_z += context.belief.probability(f.cell) * l;
+    }
     if (p_z <= 0) continue;
-    for (size_t j = 0; j < n; ++j) {
-      inside_terms += x_log_x(p[j] * (z ? present[j] : 1.0 - present[j]) / p_z);
+    double inside_terms = 0;
+    for (const FovCell& f : fov) {
+      const double l = z ? model.p_present(f.visibility) : 1.0 - model.p_present(f.visibility);
+      inside_terms += x_log_x(context.belief.probability(f.cell) * l / p_z);
     }
     const double scale = outside / p_z;
     const double outside_terms = scale > 0 ? scale * (a_rest + rest * std::log(scale)) : 0.0;
@@ -44,16 +46,75 @@ double InformationGainPolicy::information_gain(const SearchContext& context, int
   return -sum_p_log_p - expected_entropy;
 }
 
+// All viewpoints at once. The likelihood in the field of view depends only on the ring
+// (centre, edge, corner), so each viewpoint needs six sums over its field of view -- the
+// posterior mass M_k and the p log p mass A_k per ring k, i.e. the belief and p log p
+// convolved with the ring kernels -- and then, with L_k the ring's likelihood for outcome z,
+//   P(z)            = sum_k M_k L_k + (1 - m) L_o
+//   sum_F q log q   = [ sum_k (A_k L_k + M_k L_k log L_k) - log P(z) sum_k M_k L_k ] / P(z)
+// plus the outside share above. The logarithms left (log P(z)) are taken for all viewpoints
+// together, vectorised.
+void InformationGainPolicy::information_gains(const SearchContext& context, Eigen::VectorXd& gains) {
+  const int n = context.map.cells();
+  const SceneSensorModel& model = context.model;
+  p_.resize(n);
+  for (int i = 0; i < n; ++i) p_[i] = context.belief.probability(i);
+  p_log_p_ = (p_ > 0).select(p_ * p_.max(1e-300).log(), 0.0);
+  const double sum_p_log_p = p_log_p_.sum();
+  double visibility[3] = {1.0, context.map.fov_weights().edge, context.map.fov_weights().diagonal};
+  for (int k = 0; k < 3; ++k) {
+    mass_[k].setZero(n);
+    mass_log_[k].setZero(n);
+  }
+  for (int c = 0; c < n; ++c) {
+    for (const FovCell& f : context.map.field_of_view(c)) {
+      mass_[f.ring][c] += p_[f.cell];
+      mass_log_[f.ring][c] += p_log_p_[f.cell];
+    }
+  }
+  double l_present[3], l_absent[3], ll_present[3], ll_absent[3];
+  for (int k = 0; k < 3; ++k) {
+    l_present[k] = model.p_present(visibility[k]);
+    l_absent[k] = 1.0 - l_present[k];
+    ll_present[k] = x_log_x(l_present[k]);
+    ll_absent[k] = x_log_x(l_absent[k]);
+  }
+  const Eigen::ArrayXd mass = mass_[0] + mass_[1] + mass_[2];
+  const Eigen::ArrayXd a_fov = mass_log_[0] + mass_log_[1] + mass_log_[2];
+  const Eigen::ArrayXd rest = (1.0 - mass).max(0.0);
+  const Eigen::ArrayXd a_rest = sum_p_log_p - a_fov;
+  Eigen::ArrayXd expected_entropy = Eigen::ArrayXd::Zero(n);
+  for (int z = 0; z < 2; ++z) {
+    const double* l = z ? l_present : l_absent;
+    const double* ll = z ? ll_present : ll_absent;
+    const double outside = z ? model.false_positive : 1.0 - model.false_positive;
+    const Eigen::ArrayXd inside_mass = mass_[0] * l[0] + mass_[1] * l[1] + mass_[2] * l[2];
+    const Eigen::ArrayXd p_z = inside_mass + rest * outside;
+    const Eigen::ArrayXd log_p_z = p_z.max(1e-300).log();
+    const Eigen::ArrayXd inside_terms =
+        (mass_log_[0] * l[0] + mass_log_[1] * l[1] + mass_log_[2] * l[2] + mass_[0] * ll[0] +
+         mass_[1] * ll[1] + mass_[2] * ll[2] - log_p_z * inside_mass) /
+        p_z.max(1e-300);
+    const double log_outside = outside > 0 ? std::log(outside) : 0.0;
+    const Eigen::ArrayXd scale = outside / p_z.max(1e-300);
+    const Eigen::ArrayXd outside_terms =
+        outside > 0 ? Eigen::ArrayXd(scale * (a_rest + rest * (log_outside - log_p_z)))
+                    : Eigen::ArrayXd::Zero(n);
+    expected_entropy += (p_z > 0).select(p_z * -(inside_terms + outside_terms), 0.0);
+  }
+  gains = (-sum_p_log_p - expected_entropy).matrix();
+}
+
 int InformationGainPolicy::next_scene(const SearchContext& context) {
   const int n = context.map.cells();
-  double sum_p_log_p = 0;
-  for (int i = 0; i < n; ++i) sum_p_log_p += x_log_x(context.belief.probability(i));
+  information_gains(context, gains_);
   context.map.distances_from(context.robot_cell, distances_);
   int best = 0;
   double best_value = -std::numeric_limits<double>::infinity();
+  const double scene_time = std::max(context.model.scene_time, 1e-9);
   for (int c = 0; c < n; ++c) {
-    const double value = information_gain(context, c, sum_p_log_p) -
-                         distance_cost_ * distances_[c] * context.move_time;
+    const double cost = distances_[static_cast<size_t>(c)] * context.move_time + scene_time;
+    const double value = gains_[c] / cost;
     if (value > best_value) {
       best_value = value;
       best = c;

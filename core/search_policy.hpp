@@ -28,19 +28,27 @@ class SearchPolicy {
 
 // Expected entropy reduction of analysing the scene centred at each cell, computed for all
 // cells at once: the belief (and p log p) convolved with the field-of-view detection kernel,
-// the convolutional policy of the paper's ref. [28]. Value = information gain (nats) minus
-// distance_cost * travel time. O(N * |fov|) per decision.
+// the convolutional policy of the paper's ref. [28]. The entropy reduction is traded against
+// the cost of getting there: value = information gain / (travel time + scene time), nats per
+// time unit. (A difference IG - c * distance needs c in nats per cell, which has no natural
+// scale: too large and the robot stays put re-analysing an empty scene forever.)
+// O(N * |fov|) per decision.
 class InformationGainPolicy final : public SearchPolicy {
  public:
-  explicit InformationGainPolicy(double distance_cost) : distance_cost_(distance_cost) {}
+  InformationGainPolicy() = default;
   int next_scene(const SearchContext& context) override;
   std::string name() const override { return "information_gain"; }
   // The expected information gain of the scene centred at `cell` (exposed for tests).
+  // The expected information gain of every viewpoint at once (what next_scene ranks).
+  void information_gains(const SearchContext& context, Eigen::VectorXd& gains);
+  // One viewpoint, computed directly from the field of view (the reference the all-at-once
+  // computation is tested against).
   static double information_gain(const SearchContext& context, int cell, double sum_p_log_p);
 
  private:
-  double distance_cost_;
   std::vector<int> distances_;
+  Eigen::ArrayXd p_, p_log_p_, mass_[3], mass_log_[3], p_present_, log_present_, log_absent_;
+  Eigen::VectorXd gains_;
 };
 
 // Greedy heuristic (Table I): head for the most probable cell; ties go to the nearest.

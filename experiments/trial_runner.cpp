@@ -99,7 +99,7 @@ TrialRecord TrialContext::run(const StrategySpec& strategy, uint64_t trial,
                               ? Eigen::VectorXd::Constant(domain_.map.cells(), 1.0)
                               : cell_prior(record.room_prior);
 
-  InformationGainPolicy information_gain(domain_.search.distance_cost);
+  InformationGainPolicy information_gain;
   GreedyPolicy greedy;
   Robot robot{CellBelief(prior),
               strategy.policy == StrategySpec::Policy::greedy ? static_cast<SearchPolicy*>(&greedy)

@@ -70,17 +70,27 @@ TEST(InformationGain, MatchesTheDirectComputation) {
     EXPECT_NEAR(InformationGainPolicy::information_gain(context, c, a), belief.entropy() - expected_after, 1e-12)
         << "cell " << c;
   }
+  // The all-viewpoints-at-once computation that the policy ranks agrees with the direct one.
+  InformationGainPolicy policy;
+  Eigen::VectorXd gains;
+  policy.information_gains(context, gains);
+  for (int c = 0; c < map.cells(); ++c) {
+    EXPECT_NEAR(gains[c], InformationGainPolicy::information_gain(context, c, a), 1e-12) << "cell " << c;
+  }
 }
 
-TEST(InformationGain, PrefersTheScenesWhereTheMassIs) {
+// Two equally likely hot spots: the policy looks where the mass is, and of the two it takes
+// the nearer (information per unit of travel and analysis time).
+TEST(InformationGain, LooksWhereTheMassIsAndNearerFirst) {
   const GridMap map = row_of_rooms({"a", "b"}, 5, 5);
   Eigen::VectorXd prior = Eigen::VectorXd::Constant(map.cells(), 0.1);
-  const int hot = map.cell_at(7, 2);
-  prior[hot] = 5.0;
+  const int left = map.cell_at(2, 2), right = map.cell_at(7, 2);
+  prior[left] = prior[right] = 5.0;
   CellBelief belief(prior);
   const SceneSensorModel model{0.9, 0.05, 1.0};
-  InformationGainPolicy policy(0.0);
-  EXPECT_EQ(policy.next_scene({map, belief, model, map.cell_at(0, 0), 1.0}), hot);
+  InformationGainPolicy policy;
+  EXPECT_EQ(policy.next_scene({map, belief, model, map.cell_at(1, 2), 1.0}), left);
+  EXPECT_EQ(policy.next_scene({map, belief, model, map.cell_at(8, 2), 1.0}), right);
 }
 
 TEST(Greedy, HeadsForTheMostProbableCellAndBreaksTiesByDistance) {

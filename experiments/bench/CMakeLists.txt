@@ -5,3 +5,7 @@ target_link_libraries(bench_kb PRIVATE aspomdp::core benchmark::benchmark)
 target_compile_definitions(bench_kb PRIVATE
   ASPOMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CLINGO_EXECUTABLE="${CLINGO_EXECUTABLE}")
+
+add_executable(bench_search bench_search.cpp)
+target_link_libraries(bench_search PRIVATE aspomdp::experiments benchmark::benchmark)
+target_compile_definitions(bench_search PRIVATE ASPOMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
