@@ -130,5 +130,48 @@ TEST(Cli, KbWithoutAUniqueAnswerSetExitsWithStatus2) {
                      lp.string() + ":2:");
 }
 
+TEST(Cli, TrialIsOneJsonObjectAndRepeatable) {
+  const auto dir = testing::temp_dir("cli_trial");
+  const std::string args = "trial --config " + config("domain_paper.json") +
+                           " --strategy asp_pomdp --seed 7 --knowledge 0.6 --trace " + (dir / "t.jsonl").string();
+  const CliRun first = run_cli(args);
+  ASSERT_EQ(first.status, 0) << first.err;
+  const auto out = nlohmann::json::parse(first.out);
+  for (const char* key : {"found", "reported_cell", "true_cell", "error_cells", "accuracy", "time", "events",
+                          "terminated_by", "calibration", "room_prior"}) {
+    EXPECT_TRUE(out.contains(key)) << key;
+  }
+  EXPECT_EQ(out["strategy"], "asp_pomdp");
+  EXPECT_EQ(out["target_present"], true);
+  // The trace: one JSON object per event, then the end; times never decrease.
+  std::ifstream trace(dir / "t.jsonl");
+  std::string line;
+  int lines = 0;
+  double last = 0;
+  while (std::getline(trace, line)) {
+    const auto event = nlohmann::json::parse(line);
+    EXPECT_GE(event["t"].get<double>(), last);
+    last = event["t"].get<double>();
+    EXPECT_TRUE(event.contains("entropy"));
+    EXPECT_LE(event["top"].size(), 3u);
+    ++lines;
+  }
+  EXPECT_EQ(lines, out["events"].get<int>() + 1);
+  const CliRun second = run_cli(args);
+  EXPECT_EQ(second.out, first.out);  // same seed, same output
+}
+
+TEST(Cli, TrialBadInput) {
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --strategy asp_pomdpp"),
+                     "unknown strategy \"asp_pomdpp\" (did you mean \"asp_pomdp\"?)");
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --start 30,2"),
+                     "--start 30,2: outside the map");
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --knowledge 1.5"),
+                     "--knowledge");
+  const auto dir = testing::temp_dir("cli_trial_bad");
+  testing::write_file(dir / "d.json", R"({"kb": "missing.json", "map": {"rooms": []}, "sensor": {}})");
+  expect_input_error(run_cli("trial --config " + (dir / "d.json").string()), "missing.json: cannot open file");
+}
+
 }  // namespace
 }  // namespace aspomdp
