@@ -15,7 +15,9 @@ add_library(aspomdp_core
   belief.cpp
   grid_map.cpp
   search_policy.cpp
+  statistics.cpp
   kb_spec.cpp
+  metareasoning.cpp
   knowledge_base.cpp
   prior.cpp
   scene_pomdp.cpp
@@ -27,4 +29,4 @@ target_compile_options(aspomdp_core PRIVATE -Wall -Wextra)
 target_include_directories(aspomdp_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aspomdp_core
   PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE clingo::clingo)
+  PRIVATE clingo::clingo Boost::headers)

@@ -10,7 +10,9 @@ add_executable(aspomdp_tests
   test_cli.cpp
   test_belief.cpp
   test_search_policy.cpp
-  test_sim.cpp)
+  test_sim.cpp
+  test_statistics.cpp
+  test_metareasoning.cpp)
 target_link_libraries(aspomdp_tests PRIVATE aspomdp::experiments GTest::gtest_main)
 target_compile_options(aspomdp_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(aspomdp_tests PRIVATE
