@@ -1,41 +1,39 @@
 #include "experiments/trial_runner.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <set>
+
 #include "core/text.hpp"
 
 namespace aspomdp {
 
-namespace {
-
-const std::vector<StrategySpec>& registry() {
-  static const std::vector<StrategySpec> strategies = {
-      {"pomdp_only", StrategySpec::Prior::uniform, StrategySpec::Policy::information_gain,
-       "the hierarchy of POMDPs alone: uniform prior over cells"},
-      {"asp_pomdp", StrategySpec::Prior::knowledge_base, StrategySpec::Policy::information_gain,
-       "answer-set prior (Eq. 2-5) with the POMDP hierarchy, static KB"},
-      {"heuristic", StrategySpec::Prior::knowledge_base, StrategySpec::Policy::greedy,
-       "answer-set prior, greedy: head for the most probable cell (Table I)"},
+const std::vector<StrategyInfo>& strategies() {
+  static const std::vector<StrategyInfo> all = {
+      {"asp_only", "answer-set room ranking alone (Fig. 4): no search; top-1 / top-2 room"},
+      {"pomdp_only", "the hierarchy of POMDPs alone: uniform prior over cells"},
+      {"asp_pomdp", "answer-set prior (Eq. 2-5) with the POMDP hierarchy, static KB"},
+      {"dynamic_kb", "asp_pomdp whose KB is revised every revision_period (Eq. 7)"},
+      {"trust_factor", "ref. [2]: heuristic ASP belief merged with the POMDP belief by a weighted power mean"},
+      {"heuristic", "answer-set prior, greedy: head for the most probable cell (Table I)"},
   };
-  return strategies;
-}
-
-}  // namespace
-
-const StrategySpec& find_strategy(const std::string& name) {
-  for (const StrategySpec& s : registry()) {
-    if (s.name == name) return s;
-  }
-  throw InputError("unknown strategy \"" + name + "\"" + did_you_mean(name, strategy_names()) +
-                   "; known: " + [] {
-                     std::string all;
-                     for (const std::string& n : strategy_names()) all += (all.empty() ? "" : ", ") + n;
-                     return all;
-                   }());
+  return all;
 }
 
 std::vector<std::string> strategy_names() {
   std::vector<std::string> names;
-  for (const StrategySpec& s : registry()) names.push_back(s.name);
+  for (const StrategyInfo& s : strategies()) names.push_back(s.name);
   return names;
+}
+
+const StrategyInfo& find_strategy(const std::string& name) {
+  for (const StrategyInfo& s : strategies()) {
+    if (s.name == name) return s;
+  }
+  std::string all;
+  for (const std::string& n : strategy_names()) all += (all.empty() ? "" : ", ") + n;
+  throw InputError("unknown strategy \"" + name + "\"" + did_you_mean(name, strategy_names()) +
+                   "; known: " + all);
 }
 
 TrialContext::TrialContext(const DomainConfig& domain, uint64_t seed)
@@ -55,17 +53,24 @@ const Calibration& TrialContext::calibration(int target_class) {
   return it->second;
 }
 
-RoomPrior TrialContext::kb_room_prior(const World& world, bool defaults) {
+KbPrior TrialContext::kb_prior(const World& world, const std::vector<int>& known, bool defaults) {
   KbQuery query;
   query.use_defaults = defaults;
-  for (int o : world.known_objects) {
+  for (int o : known) {
     query.observations.push_back({o, domain_.map.room_of(world.object_cell[static_cast<size_t>(o)]), 1});
   }
   const asp::AnswerSet answer = kb_.answer(query);
   // The target never vouches for itself (nor, when absent, the object taken out).
   const int target = world.target >= 0 ? world.target : world.removed_object;
-  return room_prior(domain_.kb.classes, counter_.count(answer, target), world.target_class,
-                    domain_.search.prior_epsilon);
+  const RoomClassCounts counts = counter_.count(answer, target);
+  KbPrior out;
+  out.prior = room_prior(domain_.kb.classes, counts, world.target_class, domain_.search.prior_epsilon);
+  for (size_t r = 0; r < counts.rooms(); ++r) {
+    const int n = counts.at(r, static_cast<size_t>(world.target_class));
+    out.counts_of_target_class.push_back(n);
+    out.has_instance_of_target_class |= n > 0;
+  }
+  return out;
 }
 
 Eigen::VectorXd TrialContext::cell_prior(const std::vector<double>& room_prior) const {
@@ -78,40 +83,167 @@ Eigen::VectorXd TrialContext::cell_prior(const std::vector<double>& room_prior) 
   return prior;
 }
 
-TrialRecord TrialContext::run(const StrategySpec& strategy, uint64_t trial,
-                              const TrialSettings& settings, const TraceSink* trace) {
+namespace {
+
+// Weighted power mean of two distributions, renormalised (ref. [2]'s r-norm; r = 0 is the
+// weighted geometric mean, its limit).
+Eigen::VectorXd power_mean(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double w, double r) {
+  Eigen::ArrayXd merged;
+  if (std::abs(r) < 1e-12) {
+    merged = (w * a.array().max(1e-300).log() + (1 - w) * b.array().max(1e-300).log()).exp();
+  } else {
+    merged = (w * a.array().max(0.0).pow(r) + (1 - w) * b.array().max(0.0).pow(r)).pow(1.0 / r);
+  }
+  const double sum = merged.sum();
+  return sum > 0 ? Eigen::VectorXd(merged / sum) : Eigen::VectorXd(b);
+}
+
+void rank_rooms(TrialRecord& record) {
+  std::vector<int> order(record.room_prior.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  // Ties are broken by room index: deterministic, and no strategy is favoured.
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return record.room_prior[static_cast<size_t>(a)] > record.room_prior[static_cast<size_t>(b)];
+  });
+  if (record.true_room >= 0) {
+    record.top1_correct = order[0] == record.true_room;
+    record.top2_correct = record.top1_correct || (order.size() > 1 && order[1] == record.true_room);
+  }
+}
+
+}  // namespace
+
+TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions& options,
+                              uint64_t trial, const TrialSettings& settings, const TraceSink* trace) {
+  find_strategy(strategy);
   TrialRecord record;
   record.world = generate_world(domain_, seed_, trial,
                                 {settings.knowledge, settings.p_target_absent, settings.start_cell});
   const World& world = record.world;
+  record.true_room = world.target_present() ? domain_.map.room_of(world.target_cell()) : -1;
   const SceneSimulator& sim = simulator(world.target_class);
   record.calibration = calibration(world.target_class);
-
   const int rooms = domain_.map.rooms();
-  if (strategy.prior == StrategySpec::Prior::knowledge_base) {
-    record.room_prior = kb_room_prior(world, settings.defaults).prior_mixed;
+
+  const bool uses_kb = strategy != "pomdp_only";
+  const bool defaults = options.defaults && strategy != "trust_factor";  // ref. [2] had none
+  KbPrior kb;
+  if (uses_kb) kb = kb_prior(world, world.known_objects, defaults);
+
+  if (strategy == "trust_factor") {
+    // The heuristic ASP belief of ref. [2]: rooms ranked by the known instances of the
+    // target's class, plus one so that no room is ruled out.
+    double total = 0;
+    record.room_prior.assign(static_cast<size_t>(rooms), 0.0);
+    for (int r = 0; r < rooms; ++r) total += record.room_prior[static_cast<size_t>(r)] = 1.0 + kb.counts_of_target_class[static_cast<size_t>(r)];
+    for (double& p : record.room_prior) p /= total;
+  } else if (uses_kb) {
+    record.room_prior = kb.prior.prior_mixed;
   } else {
     record.room_prior.assign(static_cast<size_t>(rooms), 1.0 / rooms);
   }
-  // A uniform room prior over unequal rooms is not uniform over cells: pomdp_only is uniform
-  // over cells.
-  Eigen::VectorXd prior = strategy.prior == StrategySpec::Prior::uniform
-                              ? Eigen::VectorXd::Constant(domain_.map.cells(), 1.0)
-                              : cell_prior(record.room_prior);
+  rank_rooms(record);
+
+  if (strategy == "asp_only") {
+    // Fig. 4: the answer set's room ranking is the whole answer; no cell, no time.
+    TrialResult& r = record.result;
+    r.target_present = world.target_present();
+    r.true_cell = world.target_cell();
+    r.terminated_by = Termination::claimed;
+    r.accuracy = record.top1_correct ? 1.0 : 0.0;
+    r.error_cells = std::nan("");
+    return record;
+  }
+
+  // pomdp_only and trust_factor start the POMDP belief uniform over cells (trust_factor adds
+  // the ASP belief only when merging); the others start from the answer-set prior.
+  const bool uniform_start = strategy == "pomdp_only" || strategy == "trust_factor";
+  const Eigen::VectorXd prior = uniform_start ? Eigen::VectorXd::Constant(domain_.map.cells(), 1.0)
+                                              : cell_prior(record.room_prior);
 
   InformationGainPolicy information_gain;
   GreedyPolicy greedy;
   Robot robot{CellBelief(prior),
-              strategy.policy == StrategySpec::Policy::greedy ? static_cast<SearchPolicy*>(&greedy)
-                                                              : &information_gain,
+              strategy == "heuristic" ? static_cast<SearchPolicy*>(&greedy) : &information_gain,
               record.calibration.model,
-              {},
-              {},
-              0,
-              false};
-  const TrialOptions options{domain_.search.time_limit, domain_.search.tau_plus,
-                             domain_.search.accuracy_sigma};
-  record.result = run_trial(domain_, world, sim, robot, options, seed_, trial, trace);
+              {}, {}, {}, {}, 0, false};
+
+  if (strategy == "trust_factor") {
+    const Eigen::VectorXd asp_cells = cell_prior(record.room_prior);
+    robot.decision_belief = [asp_cells, w = options.trust_w, r = options.trust_r](const CellBelief& b) {
+      return power_mean(asp_cells, b.posterior(), w, r);
+    };
+  }
+
+  std::vector<int> known = world.known_objects;
+  if (strategy == "dynamic_kb") {
+    // Commitments: an object standing in the centre cell of an analysed scene is seen with
+    // high certainty; its room goes into the KB at the next revision.
+    std::set<int> seen;
+    robot.on_scene = [&, this](int viewpoint, bool) {
+      for (size_t o = 0; o < world.object_cell.size(); ++o) {
+        const int object = static_cast<int>(o);
+        if (world.object_cell[o] == viewpoint && object != world.target && object != world.removed_object) {
+          seen.insert(object);
+        }
+      }
+    };
+    robot.revision_period = settings.revision_period;
+    robot.discard_on_revision = !options.observation_reuse;
+    robot.revise_prior = [&, this](double, int revision) -> std::optional<Eigen::VectorXd> {
+      std::set<int> known_set(known.begin(), known.end());
+      known_set.insert(seen.begin(), seen.end());
+      // revision_count objects the robot learns about (from people, from other robots).
+      std::vector<int> unknown;
+      for (size_t o = 0; o < world.object_cell.size(); ++o) {
+        const int object = static_cast<int>(o);
+        if (!known_set.count(object) && object != world.target && object != world.removed_object) {
+          unknown.push_back(object);
+        }
+      }
+      Rng pick(seed_, trial, Stream::revision, {static_cast<uint64_t>(revision)});
+      for (int i = 0; i < settings.revision_count && !unknown.empty(); ++i) {
+        const size_t j = pick.below(unknown.size());
+        known_set.insert(unknown[j]);
+        unknown.erase(unknown.begin() + static_cast<long>(j));
+      }
+      if (known_set.size() == known.size()) return std::nullopt;
+      known.assign(known_set.begin(), known_set.end());
+      return cell_prior(kb_prior(world, known, defaults).prior.prior_mixed);
+    };
+  }
+
+  std::unique_ptr<ExistenceReasoner> existence;
+  if (options.metareasoning != "baseline") {
+    MetareasoningSettings m;
+    m.approach = options.metareasoning;
+    // alpha' = historical support plus the answer set's evidence (an instance of the class).
+    m.prior = {settings.beta_alpha + (kb.has_instance_of_target_class ? settings.kb_evidence : 0.0),
+               settings.beta_beta};
+    m.value_ub = settings.value_ub;
+    m.initial_samples = settings.samples;
+    m.max_samples = settings.max_samples;
+    m.tau_minus = settings.tau_minus;
+    existence = make_existence_reasoner(m, Rng(seed_, trial, Stream::strategy));
+    const SceneSensorModel& model = record.calibration.model;
+    robot.stop_rule = [&, tau = settings.tau_minus](const CellBelief& before, int viewpoint, bool present) {
+      double in_fov = 0, fov_mass = 0;
+      for (const FovCell& f : domain_.map.field_of_view(viewpoint)) {
+        const double p = before.probability(f.cell);
+        const double o = model.p_present(f.visibility);
+        in_fov += (present ? o : 1 - o) * p;  // Eq. (9), first sum
+        fov_mass += p;
+      }
+      existence->observe(step_likelihood(present, in_fov, std::max(0.0, 1 - fov_mass),
+                                         model.false_positive, 1 - model.false_positive));
+      return existence->stop(tau);
+    };
+  }
+
+  const TrialOptions trial_options{settings.time_limit >= 0 ? settings.time_limit : domain_.search.time_limit,
+                                   settings.tau_plus > 0 ? settings.tau_plus : domain_.search.tau_plus,
+                                   domain_.search.accuracy_sigma};
+  record.result = run_trial(domain_, world, sim, robot, trial_options, seed_, trial, trace);
   return record;
 }
 

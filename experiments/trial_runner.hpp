@@ -1,5 +1,6 @@
 // Strategies wired into trials: a registry of named strategies (compositions of a prior, a
-// search policy and options), and the per-thread context that runs one trial of one strategy.
+// search policy, a KB reviser, a belief merge and a metareasoner), and the per-thread context
+// that runs one trial of one strategy.
 #pragma once
 
 #include <map>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "core/knowledge_base.hpp"
+#include "core/metareasoning.hpp"
 #include "core/prior.hpp"
 #include "sim/domain.hpp"
 #include "sim/sensor.hpp"
@@ -16,29 +18,56 @@
 
 namespace aspomdp {
 
-struct StrategySpec {
-  std::string name;
-  enum class Prior { uniform, knowledge_base } prior = Prior::uniform;
-  enum class Policy { information_gain, greedy } policy = Policy::information_gain;
-  std::string description;
+// How one strategy entry of an experiment is configured.
+struct StrategyOptions {
+  std::string kind = "asp_pomdp";      // registry name
+  bool defaults = true;                // use the KB's default rules
+  std::string metareasoning = "baseline";
+  bool observation_reuse = true;       // dynamic_kb: reuse (default) or discard b^O on revision
+  double trust_w = 0.5;                // trust_factor: weight of the ASP belief
+  double trust_r = 1.0;                // trust_factor: power of the mean (0 = geometric)
 };
 
-// Throws InputError "unknown strategy "x" (did you mean ...)" for names not registered.
-const StrategySpec& find_strategy(const std::string& name);
-std::vector<std::string> strategy_names();
-
+// The parameters a sweep may vary (one point of it).
 struct TrialSettings {
   double knowledge = 0.0;
-  bool defaults = true;
   double p_target_absent = 0.0;
   int start_cell = -1;
+  double time_limit = -1;   // < 0: the domain's
+  double tau_plus = -1;     // < 0: the domain's
+  double tau_minus = 0.7;
+  double beta_alpha = 6, beta_beta = 2;  // historical counts (alpha', beta' before the KB)
+  double kb_evidence = 1;   // added to alpha' when the answer set holds an instance of the class
+  double value_ub = 0.9;
+  int samples = 100;        // sampling: N_0
+  int max_samples = 10000;
+  double revision_period = 20;  // dynamic_kb
+  int revision_count = 2;
 };
+
+struct StrategyInfo {
+  std::string name;
+  std::string description;
+};
+const std::vector<StrategyInfo>& strategies();
+// Throws InputError "unknown strategy "x" (did you mean ...); known: ...".
+const StrategyInfo& find_strategy(const std::string& name);
+std::vector<std::string> strategy_names();
 
 struct TrialRecord {
   TrialResult result;
   World world;
   Calibration calibration;
   std::vector<double> room_prior;  // the planning prior over rooms the robot started with
+  int true_room = -1;
+  bool top1_correct = false;       // the true room is the prior's most likely room
+  bool top2_correct = false;       // ... or its second
+};
+
+struct KbPrior {
+  RoomPrior prior;
+  bool has_instance_of_target_class = false;  // answer-set evidence for existence
+  std::vector<int> counts_of_target_class;    // per room
 };
 
 // Everything a thread needs to run trials on one domain: its own clingo control (controls are
@@ -47,17 +76,18 @@ class TrialContext {
  public:
   TrialContext(const DomainConfig& domain, uint64_t seed);
 
-  TrialRecord run(const StrategySpec& strategy, uint64_t trial, const TrialSettings& settings,
-                  const TraceSink* trace = nullptr);
+  TrialRecord run(const std::string& strategy, const StrategyOptions& options, uint64_t trial,
+                  const TrialSettings& settings, const TraceSink* trace = nullptr);
 
-  // b^KB over rooms for the world's target, from the answer set (Eq. 2-5, epsilon-mixed).
-  RoomPrior kb_room_prior(const World& world, bool defaults);
+  // The answer-set prior over rooms for the world's target, given which objects are known.
+  KbPrior kb_prior(const World& world, const std::vector<int>& known, bool defaults);
   // Room prior spread uniformly over each room's cells.
   Eigen::VectorXd cell_prior(const std::vector<double>& room_prior) const;
 
   const SceneSimulator& simulator(int target_class);
   const Calibration& calibration(int target_class);
   const DomainConfig& domain() const { return domain_; }
+  uint64_t seed() const { return seed_; }
 
  private:
   const DomainConfig& domain_;

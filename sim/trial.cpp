@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <queue>
 #include <unordered_map>
 
@@ -90,8 +91,15 @@ TrialResult run_trial(const DomainConfig& domain, const World& world,
     e.top = top_cells(robot.belief, 3);
     (*trace)(e);
   };
+  // The belief decisions are made on: the robot's own, or the trust-factor merge of it.
+  std::optional<CellBelief> merged;
+  auto decision = [&]() -> const CellBelief& {
+    if (!robot.decision_belief) return robot.belief;
+    merged.emplace(robot.decision_belief(robot.belief));
+    return *merged;
+  };
   auto plan = [&] {
-    const SearchContext context{map, robot.belief, robot.model, robot_cell, domain.move_time};
+    const SearchContext context{map, decision(), robot.model, robot_cell, domain.move_time};
     const int viewpoint = robot.policy->next_scene(context);
     map.distances_from(robot_cell, distances);
     queue.schedule(now + distances[static_cast<size_t>(viewpoint)] * domain.move_time,
@@ -124,14 +132,17 @@ TrialResult run_trial(const DomainConfig& domain, const World& world,
       case EventKind::scene_analysed: {
         ++result.scenes;
         const auto& fov = map.field_of_view(event.cell);
+        const bool give_up = robot.stop_rule && robot.stop_rule(robot.belief, event.cell, event.present);
         robot.belief.observe_scene(fov, robot.model, event.present);  // Eq. (6)
+        if (robot.on_scene) robot.on_scene(event.cell, event.present);
         emit("scene_analysed", event.present ? 1 : 0);
-        const int mode = robot.belief.mode();
-        if (robot.belief.probability(mode) > options.tau_plus) {
+        const CellBelief& deciding = decision();
+        const int mode = deciding.mode();
+        if (deciding.probability(mode) > options.tau_plus) {
           result.terminated_by = Termination::claimed;
           result.reported_cell = mode;
           done = true;
-        } else if (robot.stop_rule && robot.stop_rule(robot.belief, event.cell, event.present)) {
+        } else if (give_up) {
           result.terminated_by = Termination::stopped;
           result.reported_cell = -1;
           done = true;
@@ -152,7 +163,7 @@ TrialResult run_trial(const DomainConfig& domain, const World& world,
       }
       case EventKind::time_limit:
         result.terminated_by = Termination::time_limit;
-        result.reported_cell = robot.belief.mode();
+        result.reported_cell = decision().mode();
         emit("time_limit", -1);
         done = true;
         break;

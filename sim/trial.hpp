@@ -4,10 +4,11 @@
 //   t = 0: the robot plans: its search policy picks a viewpoint from its belief.
 //   move_complete    -- after path length x move_time; the robot stands at the viewpoint and
 //                       starts analysing the scene (the SP-POMDP; the world answers operators).
-//   scene_analysed   -- after scene_time + operator times. Observe: the belief takes the
-//                       scene's present/absent (Eq. 6). Stop checks, in order: a cell's
-//                       posterior > tau+ (claim it: "claimed"); the stop rule (metareasoning:
-//                       "stopped"). Otherwise plan again.
+//   scene_analysed   -- after scene_time + operator times. The stop rule (metareasoning) sees
+//                       the observation with the belief as it was before it (Eq. 9 needs
+//                       b_t); then the belief takes the scene's present/absent (Eq. 6). Stop
+//                       checks, in order: a cell's posterior > tau+ (claim it: "claimed");
+//                       the stop rule's verdict ("stopped"). Otherwise plan again.
 //   kb_revision      -- every revision period, if the robot has a KB reviser: the reviser
 //                       returns a new cell prior and the belief is recomputed by Eq. (7). A
 //                       revision does not interrupt a move or a scene.
@@ -62,8 +63,14 @@ struct Robot {
   CellBelief belief;
   SearchPolicy* policy = nullptr;
   SceneSensorModel model;  // learned
-  // Metareasoning hook: after each scene observation, true = give up (target absent).
-  std::function<bool(const CellBelief& belief, int viewpoint, bool present)> stop_rule;
+  // Metareasoning hook: sees each scene observation with the belief before its update;
+  // true = give up (the target is judged absent).
+  std::function<bool(const CellBelief& before, int viewpoint, bool present)> stop_rule;
+  // Told of every analysed scene (e.g. to commit what was seen to a dynamic KB).
+  std::function<void(int viewpoint, bool present)> on_scene;
+  // Trust factor (ref. [2]): the belief that decisions use, merged from the POMDP belief; the
+  // search policy and the tau+ check see this instead of `belief` when it is set.
+  std::function<Eigen::VectorXd(const CellBelief& belief)> decision_belief;
   // Dynamic KB: called at each revision time; returns the new cell prior (b^KB) or nothing.
   std::function<std::optional<Eigen::VectorXd>(double time, int revision)> revise_prior;
   double revision_period = 0;  // > 0 with revise_prior

@@ -94,7 +94,7 @@ TEST(Trial, PerfectSensorFindsTheTarget) {
   const DomainConfig d = load_domain(perfect_domain());
   TrialContext context(d, 3);
   for (uint64_t t = 0; t < 20; ++t) {
-    const TrialRecord r = context.run(find_strategy("pomdp_only"), t, {});
+    const TrialRecord r = context.run("pomdp_only", {}, t, {});
     EXPECT_EQ(r.result.terminated_by, Termination::claimed) << "trial " << t;
     EXPECT_EQ(r.result.reported_cell, r.result.true_cell) << "trial " << t;
     EXPECT_DOUBLE_EQ(r.result.accuracy, 1.0);
@@ -110,8 +110,8 @@ TEST(Trial, SameSeedSameResult) {
   for (const char* name : {"pomdp_only", "asp_pomdp", "heuristic"}) {
     TrialContext a(d, 11), b(d, 11);
     for (uint64_t t = 0; t < 5; ++t) {
-      const TrialResult x = a.run(find_strategy(name), t, {0.4, true, 0, -1}).result;
-      const TrialResult y = b.run(find_strategy(name), t, {0.4, true, 0, -1}).result;
+      const TrialResult x = a.run(name, {}, t, {0.4}).result;
+      const TrialResult y = b.run(name, {}, t, {0.4}).result;
       EXPECT_EQ(x.reported_cell, y.reported_cell);
       EXPECT_EQ(x.time, y.time);
       EXPECT_EQ(x.events, y.events);
@@ -127,8 +127,8 @@ TEST(Trial, KnowledgeShortensTheSearch) {
   TrialContext context(d, 2);
   double with = 0, without = 0;
   for (uint64_t t = 0; t < 60; ++t) {
-    with += context.run(find_strategy("asp_pomdp"), t, {1.0, true, 0, -1}).result.time;
-    without += context.run(find_strategy("pomdp_only"), t, {1.0, true, 0, -1}).result.time;
+    with += context.run("asp_pomdp", {}, t, {1.0}).result.time;
+    without += context.run("pomdp_only", {}, t, {1.0}).result.time;
   }
   EXPECT_LT(with, 0.8 * without) << "asp_pomdp " << with / 60 << " vs pomdp_only " << without / 60;
 }

@@ -83,11 +83,10 @@ void trial_benchmark(benchmark::State& state, const char* strategy, double knowl
     for (const auto& o : paper_domain().kb.objects) used |= o.cls == c;
     if (used) context.calibration(c);
   }
-  const StrategySpec& spec = find_strategy(strategy);
   uint64_t trial = 0;
   double scenes = 0;
   for (auto _ : state) {
-    const TrialRecord r = context.run(spec, trial++, {knowledge, true, 0, -1});
+    const TrialRecord r = context.run(strategy, {}, trial++, {knowledge});
     scenes += r.result.scenes;
   }
   state.counters["scenes_per_trial"] = scenes / static_cast<double>(trial);

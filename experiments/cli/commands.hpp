@@ -14,5 +14,7 @@ using Runner = std::function<int()>;
 void add_kb_commands(CLI::App& app, Runner& run);
 // Adds `trial`.
 void add_trial_command(CLI::App& app, Runner& run);
+// Adds `run` and `stats`.
+void add_run_commands(CLI::App& app, Runner& run);
 
 }  // namespace aspomdp::cli

@@ -1,4 +1,5 @@
 // `aspomdp trial`: one discrete-event trial, printed as one JSON object.
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -23,6 +24,8 @@ struct TrialOptionsCli {
   bool no_defaults = false;
   std::string trace_path;
   std::string start;  // "x,y"
+  std::string metareasoning = "baseline";
+  double p_absent = 0.0;
 };
 
 int parse_start(const DomainConfig& domain, const std::string& text) {
@@ -47,12 +50,12 @@ int run_trial_command(const TrialOptionsCli& o) {
   if (!(o.knowledge >= 0 && o.knowledge <= 1)) {
     throw InputError("--knowledge " + std::to_string(o.knowledge) + ": must lie in [0, 1]");
   }
-  const StrategySpec& strategy = find_strategy(o.strategy);
+  find_strategy(o.strategy);
   const DomainConfig domain = load_domain(o.config);
   TrialSettings settings;
   settings.knowledge = o.knowledge;
-  settings.defaults = !o.no_defaults;
   if (!o.start.empty()) settings.start_cell = parse_start(domain, o.start);
+  settings.p_target_absent = o.p_absent;
 
   std::unique_ptr<std::ofstream> trace_file;
   TraceSink sink;
@@ -70,7 +73,10 @@ int run_trial_command(const TrialOptionsCli& o) {
   }
 
   TrialContext context(domain, o.seed);
-  const TrialRecord record = context.run(strategy, o.trial, settings, sink ? &sink : nullptr);
+  StrategyOptions options;
+  options.defaults = !o.no_defaults;
+  options.metareasoning = o.metareasoning;
+  const TrialRecord record = context.run(o.strategy, options, o.trial, settings, sink ? &sink : nullptr);
   if (trace_file) {
     trace_file->close();
     std::filesystem::rename(o.trace_path + ".tmp", o.trace_path);
@@ -79,19 +85,22 @@ int run_trial_command(const TrialOptionsCli& o) {
   const World& w = record.world;
   const int target = w.target >= 0 ? w.target : w.removed_object;
   nlohmann::json out = {
-      {"strategy", strategy.name},
+      {"strategy", o.strategy},
+      {"metareasoning", o.metareasoning},
       {"seed", o.seed},
       {"trial", o.trial},
       {"knowledge", o.knowledge},
-      {"defaults", settings.defaults},
+      {"defaults", !o.no_defaults},
       {"target", domain.kb.objects[static_cast<size_t>(target)].name},
       {"target_class", domain.kb.classes.name(w.target_class)},
       {"target_present", r.target_present},
-      {"found", r.terminated_by == Termination::claimed},
+      {"found", r.terminated_by == Termination::claimed && r.target_present},
+      {"top1_correct", record.top1_correct},
+      {"top2_correct", record.top2_correct},
       {"start_cell", cell_json(domain, w.start_cell)},
       {"true_cell", cell_json(domain, r.true_cell)},
       {"reported_cell", cell_json(domain, r.reported_cell)},
-      {"error_cells", r.error_cells},
+      {"error_cells", std::isnan(r.error_cells) ? nlohmann::json(nullptr) : nlohmann::json(r.error_cells)},
       {"accuracy", r.accuracy},
       {"time", r.time},
       {"events", r.events},
@@ -113,7 +122,13 @@ void add_trial_command(CLI::App& app, Runner& run) {
   auto o = std::make_shared<TrialOptionsCli>();
   CLI::App* trial = app.add_subcommand("trial", "run one discrete-event trial and print its result as JSON");
   trial->add_option("--config", o->config, "domain file (e.g. configs/domain_paper.json)")->required();
-  trial->add_option("--strategy", o->strategy, "pomdp_only | asp_pomdp | heuristic")->capture_default_str();
+  trial->add_option("--strategy", o->strategy,
+                    "asp_only | pomdp_only | asp_pomdp | dynamic_kb | trust_factor | heuristic")
+      ->capture_default_str();
+  trial->add_option("--metareasoning", o->metareasoning,
+                    "baseline | expectation | upper_bound | sampling | exact")->capture_default_str();
+  trial->add_option("--p-absent", o->p_absent, "probability that the target is not in the world")
+      ->capture_default_str();
   trial->add_option("--seed", o->seed, "master seed")->capture_default_str();
   trial->add_option("--trial", o->trial, "trial index (worlds are keyed by seed and index)")->capture_default_str();
   trial->add_option("--knowledge", o->knowledge, "fraction of the other objects whose room is known")

@@ -1,0 +1,90 @@
+// Paired experiments: a sweep of trial settings x strategies x trials, run in parallel with
+// oneTBB, written as CSV (one row per trial x strategy x point) and a JSON summary with
+// per-strategy statistics and paired tests between every two strategies.
+//
+// Trials are values and results are rows: every (point, trial) job is enumerated up front,
+// each runs all strategies on the same world (paired), results land in a pre-sized vector,
+// and files are written in index order -- byte-identical for any thread count.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/trial_runner.hpp"
+
+namespace aspomdp {
+
+struct StrategyEntry {
+  std::string name;  // label in the outputs
+  std::string kind;  // registry name
+  StrategyOptions options;
+};
+
+struct SweepAxis {
+  std::string parameter;
+  std::vector<double> values;
+};
+
+struct ExperimentConfig {
+  std::string name;
+  std::string source;
+  nlohmann::json document;  // echoed into summary.json
+  std::filesystem::path domain_path;
+  int trials = 100;
+  uint64_t seed = 1;
+  std::vector<StrategyEntry> strategies;
+  nlohmann::json settings = nlohmann::json::object();  // parameter -> value, before the sweep
+  std::vector<SweepAxis> sweep;                         // cartesian product, in order
+};
+
+// The parameters a sweep or --set may name.
+const std::vector<std::string>& parameter_names();
+
+ExperimentConfig load_experiment(const std::filesystem::path& path);
+// --set key=value (a parameter, or trials / seed). Throws InputError with a suggestion.
+void apply_override(ExperimentConfig& config, const std::string& assignment);
+
+struct PointSettings {
+  std::vector<double> values;  // one per sweep axis
+  TrialSettings trial;
+  double observation_noise_sigma = -1;  // domain override, < 0: the domain's own
+};
+// Every point of the sweep with its settings; validates values (tau in (0,1), beta > 0, ...).
+std::vector<PointSettings> expand_sweep(const ExperimentConfig& config);
+
+struct RunOptions {
+  int threads = 0;  // 0: oneTBB's default
+  std::filesystem::path out = "results";
+  bool progress = true;
+};
+
+struct ExperimentRow {
+  int point = 0;
+  uint64_t trial = 0;
+  int strategy = 0;
+  TrialRecord record;
+};
+
+struct ExperimentResult {
+  std::vector<std::string> class_names, room_names;  // of the domain, for the CSV
+  std::vector<PointSettings> points;
+  std::vector<ExperimentRow> rows;  // point-major, then trial, then strategy
+  double seconds = 0;
+};
+
+ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions& options);
+void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
+                   const std::filesystem::path& directory);
+// Creates DIRECTORY/<experiment> and proves it writable, before a long run starts.
+void check_output_directory(const ExperimentConfig& config, const std::filesystem::path& directory);
+
+// Metrics that summaries and paired tests cover.
+const std::vector<std::string>& metric_names();
+double metric_value(const TrialRecord& record, const std::string& metric);  // NaN: not defined
+
+std::string format_number(double x);  // shortest round-trip text; "" for NaN
+
+}  // namespace aspomdp

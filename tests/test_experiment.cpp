@@ -1,0 +1,120 @@
+// Paired experiments end to end: thread-count invariance, a golden summary, bad input.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/experiment.hpp"
+#include "tests/test_support.hpp"
+
+namespace aspomdp {
+namespace {
+
+std::string read(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+ExperimentConfig smoke() { return load_experiment(testing::source_dir() / "configs/smoke.json"); }
+
+TEST(Experiment, ByteIdenticalForOneAndTwoThreads) {
+  const ExperimentConfig config = smoke();
+  const auto one = testing::temp_dir("threads_1"), two = testing::temp_dir("threads_2");
+  write_outputs(config, run_experiment(config, {1, one, false}), one);
+  write_outputs(config, run_experiment(config, {2, two, false}), two);
+  const std::string csv = read(one / "smoke/trials.csv");
+  EXPECT_EQ(csv, read(two / "smoke/trials.csv"));
+  EXPECT_EQ(read(one / "smoke/summary.json"), read(two / "smoke/summary.json"));
+  // 2 points x 6 trials x 12 strategies rows, plus the header.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 * 6 * 12 + 1);
+}
+
+// The summary's statistics against the committed expected file. Regenerate after a deliberate
+// change with ASPOMDP_UPDATE_GOLDEN=1 (then review the diff before committing it).
+TEST(Experiment, SmokeSummaryMatchesTheGoldenFile) {
+  const ExperimentConfig config = smoke();
+  const auto dir = testing::temp_dir("golden");
+  write_outputs(config, run_experiment(config, {2, dir, false}), dir);
+  nlohmann::json summary = nlohmann::json::parse(read(dir / "smoke/summary.json"));
+  const nlohmann::json actual = {{"points", summary["points"]}, {"pairs", summary["pairs"]}};
+  const auto golden_path = testing::source_dir() / "tests/golden/smoke_summary.json";
+  if (std::getenv("ASPOMDP_UPDATE_GOLDEN") != nullptr) {
+    std::filesystem::create_directories(golden_path.parent_path());
+    std::ofstream(golden_path) << actual.dump(1) << '\n';
+    GTEST_SKIP() << "golden file rewritten: " << golden_path;
+  }
+  ASSERT_TRUE(std::filesystem::exists(golden_path)) << "missing " << golden_path << " (run with ASPOMDP_UPDATE_GOLDEN=1)";
+  const nlohmann::json expected = nlohmann::json::parse(read(golden_path));
+  const nlohmann::json patch = nlohmann::json::diff(expected, actual);
+  EXPECT_TRUE(patch.empty()) << "summary differs from " << golden_path << ":\n" << patch.dump(1).substr(0, 3000);
+}
+
+TEST(Experiment, SummaryHasThePairsOfEveryTwoStrategies) {
+  ExperimentConfig config = smoke();
+  const auto dir = testing::temp_dir("pairs");
+  write_outputs(config, run_experiment(config, {2, dir, false}), dir);
+  const auto summary = nlohmann::json::parse(read(dir / "smoke/summary.json"));
+  EXPECT_EQ(summary["points"].size(), 2u);
+  EXPECT_FALSE(summary["git_revision"].get<std::string>().empty());
+  int found = 0;
+  for (const auto& pair : summary["pairs"]) {
+    if (pair["a"] == "pomdp_only" && pair["b"] == "asp_pomdp" && pair["metric"] == "time") {
+      ++found;
+      EXPECT_EQ(pair["n"], 6);
+      EXPECT_TRUE(pair.contains("p_t") && pair.contains("p_wilcoxon") && pair.contains("ci95"));
+    }
+  }
+  EXPECT_EQ(found, 2);  // one per point
+  const auto& asp_only = summary["points"][0]["strategies"]["asp_only"];
+  EXPECT_EQ(asp_only["error_cells"]["n"], 0);  // undefined for a room-level answer
+}
+
+std::string load_error(const std::string& from, const std::string& to) {
+  std::string text = read(testing::source_dir() / "configs/smoke.json");
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const auto dir = testing::temp_dir("bad_experiment");
+  testing::write_file(dir / "x.json", text);
+  std::filesystem::copy_file(testing::source_dir() / "configs/domain_paper.json", dir / "domain_paper.json");
+  std::filesystem::copy_file(testing::source_dir() / "configs/kb_paper.json", dir / "kb_paper.json");
+  try {
+    load_experiment(dir / "x.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(Experiment, BadInputIsRefusedWithTheEntryNamed) {
+  EXPECT_NE(load_error("\"strategy\": \"heuristic\"", "\"strategy\": \"heuristik\"")
+                .find("strategies[7]: unknown strategy \"heuristik\" (did you mean \"heuristic\"?)"),
+            std::string::npos);
+  EXPECT_NE(load_error("[0.2, 0.8]", "[]").find("sweep.knowledge: an empty sweep"), std::string::npos);
+  EXPECT_NE(load_error("\"tau_minus\": 0.7", "\"tau_minus\": 1.2").find("tau_minus = 1.2: must lie in (0, 1)"),
+            std::string::npos);
+  EXPECT_NE(load_error("\"tau_minus\": 0.7", "\"beta_beta\": 0").find("beta_beta = 0: beta parameters must be > 0"),
+            std::string::npos);
+  EXPECT_NE(load_error("\"revision_count\": 2", "\"revison_count\": 2")
+                .find("unknown parameter \"revison_count\" (did you mean \"revision_count\"?)"),
+            std::string::npos);
+  EXPECT_NE(load_error("\"metareasoning\": \"exact\"", "\"metareasoning\": \"exakt\"")
+                .find("unknown metareasoning \"exakt\" (did you mean \"exact\"?)"),
+            std::string::npos);
+  ExperimentConfig config = smoke();
+  EXPECT_THROW(apply_override(config, "knowledge=2"), InputError);
+  EXPECT_THROW(apply_override(config, "knowlege=0.5"), InputError);
+  apply_override(config, "knowledge=0.5");  // replaces the sweep axis
+  EXPECT_EQ(expand_sweep(config).size(), 1u);
+}
+
+TEST(Experiment, UnwritableOutputDirectoryIsRefusedBeforeRunning) {
+  const auto dir = testing::temp_dir("unwritable");
+  testing::write_file(dir / "a_file", "x");
+  EXPECT_THROW(check_output_directory(smoke(), dir / "a_file"), InputError);
+}
+
+}  // namespace
+}  // namespace aspomdp
