@@ -51,12 +51,15 @@ std::string format_number(double x) {
 double metric_value(const TrialRecord& record, const std::string& metric) {
   const TrialResult& r = record.result;
   if (metric == "accuracy") return r.accuracy;
-  if (metric == "time") return r.time;
+  if (metric == "time") return record.room_level_only ? std::nan("") : r.time;
   if (metric == "error_cells") return r.error_cells;
-  if (metric == "found") return r.terminated_by == Termination::claimed && r.target_present ? 1 : 0;
+  if (metric == "found") {
+    if (record.room_level_only) return std::nan("");
+    return r.terminated_by == Termination::claimed && r.target_present ? 1 : 0;
+  }
   if (metric == "top1_correct") return record.true_room < 0 ? std::nan("") : record.top1_correct;
   if (metric == "top2_correct") return record.true_room < 0 ? std::nan("") : record.top2_correct;
-  if (metric == "scenes") return r.scenes;
+  if (metric == "scenes") return record.room_level_only ? std::nan("") : r.scenes;
   throw InputError("unknown metric \"" + metric + "\"" + did_you_mean(metric, metric_names()));
 }
 
@@ -312,9 +315,16 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<size_t>(options.threads));
   }
+  const auto start = std::chrono::steady_clock::now();
+  // Scene models per point (they depend on the domain's noise), shared by every thread.
+  std::vector<std::unique_ptr<DomainModels>> models(points);
+  for (size_t p = 0; p < points; ++p) {
+    const bool same_as_first = p > 0 && domains[p].observation_noise_sigma == domains[0].observation_noise_sigma;
+    if (!same_as_first) models[p] = std::make_unique<DomainModels>(domains[p], config.seed);
+  }
+  auto models_for = [&](size_t p) -> const DomainModels* { return models[p] ? models[p].get() : models[0].get(); };
   // One context per thread and point: clingo controls are not shared between threads.
   tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TrialContext>>> contexts;
-  const auto start = std::chrono::steady_clock::now();
   {
     Progress progress(points * trials, options.progress, config.name);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, points * trials, 4), [&](const tbb::blocked_range<size_t>& range) {
@@ -323,7 +333,7 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
       for (size_t job = range.begin(); job != range.end(); ++job) {
         const size_t point = job / trials;
         const uint64_t trial = job % trials;
-        if (!mine[point]) mine[point] = std::make_unique<TrialContext>(domains[point], config.seed);
+        if (!mine[point]) mine[point] = std::make_unique<TrialContext>(domains[point], config.seed, models_for(point));
         for (size_t s = 0; s < strategies; ++s) {
           ExperimentRow& row = result.rows[job * strategies + s];
           row.point = static_cast<int>(point);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <set>
 
+#include <tbb/parallel_for.h>
+
 #include "core/text.hpp"
 
 namespace aspomdp {
@@ -36,16 +38,44 @@ const StrategyInfo& find_strategy(const std::string& name) {
                    "; known: " + all);
 }
 
-TrialContext::TrialContext(const DomainConfig& domain, uint64_t seed)
-    : domain_(domain), seed_(seed), kb_(domain.kb), counter_(domain.kb) {}
+DomainModels::DomainModels(const DomainConfig& domain, uint64_t seed)
+    : simulators_(domain.kb.classes.size()), calibrations_(domain.kb.classes.size()) {
+  std::vector<int> used;
+  for (size_t c = 0; c < domain.kb.classes.size(); ++c) {
+    for (const KbObject& o : domain.kb.objects) {
+      if (o.cls == static_cast<int>(c)) {
+        used.push_back(static_cast<int>(c));
+        break;
+      }
+    }
+  }
+  tbb::parallel_for(size_t{0}, used.size(), [&](size_t i) {
+    const int c = used[i];
+    simulators_[static_cast<size_t>(c)] = std::make_unique<SceneSimulator>(domain, c);
+    calibrations_[static_cast<size_t>(c)] = calibrate(domain, *simulators_[static_cast<size_t>(c)], seed);
+  });
+}
+
+const SceneSimulator& DomainModels::simulator(int target_class) const {
+  return *simulators_.at(static_cast<size_t>(target_class));
+}
+
+const Calibration& DomainModels::calibration(int target_class) const {
+  return calibrations_.at(static_cast<size_t>(target_class));
+}
+
+TrialContext::TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared)
+    : domain_(domain), seed_(seed), shared_(shared), kb_(domain.kb), counter_(domain.kb) {}
 
 const SceneSimulator& TrialContext::simulator(int target_class) {
+  if (shared_ != nullptr) return shared_->simulator(target_class);
   auto& slot = simulators_[target_class];
   if (!slot) slot = std::make_unique<SceneSimulator>(domain_, target_class);
   return *slot;
 }
 
 const Calibration& TrialContext::calibration(int target_class) {
+  if (shared_ != nullptr) return shared_->calibration(target_class);
   auto it = calibrations_.find(target_class);
   if (it == calibrations_.end()) {
     it = calibrations_.emplace(target_class, calibrate(domain_, simulator(target_class), seed_)).first;
@@ -146,6 +176,7 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
 
   if (strategy == "asp_only") {
     // Fig. 4: the answer set's room ranking is the whole answer; no cell, no time.
+    record.room_level_only = true;
     TrialResult& r = record.result;
     r.target_present = world.target_present();
     r.true_cell = world.target_cell();
@@ -176,10 +207,10 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
   }
 
   std::vector<int> known = world.known_objects;
+  std::set<int> seen;  // outlives the trial: the hooks below refer to it
   if (strategy == "dynamic_kb") {
     // Commitments: an object standing in the centre cell of an analysed scene is seen with
     // high certainty; its room goes into the KB at the next revision.
-    std::set<int> seen;
     robot.on_scene = [&, this](int viewpoint, bool) {
       for (size_t o = 0; o < world.object_cell.size(); ++o) {
         const int object = static_cast<int>(o);

@@ -25,7 +25,7 @@ struct StrategyOptions {
   std::string metareasoning = "baseline";
   bool observation_reuse = true;       // dynamic_kb: reuse (default) or discard b^O on revision
   double trust_w = 0.5;                // trust_factor: weight of the ASP belief
-  double trust_r = 1.0;                // trust_factor: power of the mean (0 = geometric)
+  double trust_r = 0.0;                // trust_factor: power of the mean (0 = geometric)
 };
 
 // The parameters a sweep may vary (one point of it).
@@ -62,6 +62,7 @@ struct TrialRecord {
   int true_room = -1;
   bool top1_correct = false;       // the true room is the prior's most likely room
   bool top2_correct = false;       // ... or its second
+  bool room_level_only = false;    // asp_only: a room ranking, no search (no cell, no time)
 };
 
 struct KbPrior {
@@ -70,11 +71,25 @@ struct KbPrior {
   std::vector<int> counts_of_target_class;    // per room
 };
 
+// The robot's scene models for every target class of a domain: SP-POMDP policies and
+// calibrations. Built once, in parallel over classes, then shared read-only by all threads.
+class DomainModels {
+ public:
+  DomainModels(const DomainConfig& domain, uint64_t seed);
+  const SceneSimulator& simulator(int target_class) const;
+  const Calibration& calibration(int target_class) const;
+
+ private:
+  std::vector<std::unique_ptr<SceneSimulator>> simulators_;  // by class; null: no objects
+  std::vector<Calibration> calibrations_;
+};
+
 // Everything a thread needs to run trials on one domain: its own clingo control (controls are
 // not shared between threads), and the scene policies and calibrations per target class.
 class TrialContext {
  public:
-  TrialContext(const DomainConfig& domain, uint64_t seed);
+  // `shared`: models built beforehand (a sweep); without, they are built on first use.
+  TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared = nullptr);
 
   TrialRecord run(const std::string& strategy, const StrategyOptions& options, uint64_t trial,
                   const TrialSettings& settings, const TraceSink* trace = nullptr);
@@ -92,6 +107,7 @@ class TrialContext {
  private:
   const DomainConfig& domain_;
   uint64_t seed_;
+  const DomainModels* shared_;
   MultiShotKnowledgeBase kb_;
   RoomCounter counter_;
   std::map<int, std::unique_ptr<SceneSimulator>> simulators_;
