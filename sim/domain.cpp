@@ -203,10 +203,9 @@ DomainConfig parse_domain(const json& document, const std::string& source,
 
   if (top.has("search")) {
     JsonFields s(top.get("search"), "search", source,
-                 {"tau_plus", "time_limit", "distance_cost", "prior_epsilon", "accuracy_sigma", "calibration_scenes"});
+                 {"tau_plus", "time_limit", "prior_epsilon", "accuracy_sigma", "calibration_scenes"});
     d.search.tau_plus = s.number("tau_plus", d.search.tau_plus, 1e-9, 1 - 1e-9);
     d.search.time_limit = s.number("time_limit", d.search.time_limit, 0, 1e12);
-    d.search.distance_cost = s.number("distance_cost", d.search.distance_cost, 0, 1e6);
     d.search.prior_epsilon = s.probability("prior_epsilon", d.search.prior_epsilon);
     d.search.accuracy_sigma = s.number("accuracy_sigma", d.search.accuracy_sigma, 1e-9, 1e9);
     d.search.calibration_scenes = s.integer("calibration_scenes", d.search.calibration_scenes, 10, 10000000);
