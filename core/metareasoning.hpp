@@ -32,6 +32,8 @@ StepLikelihood step_likelihood(bool present, double in_fov_likelihood, double ou
                                double false_positive, double true_negative);
 
 // One verb: take the next observation's likelihoods, then say p(not E | o_1:t).
+// observe() throws std::invalid_argument for a negative or non-finite likelihood, or when the
+// sequence so far has zero likelihood under both E and not E (the state is then unchanged).
 class ExistenceReasoner {
  public:
   virtual ~ExistenceReasoner() = default;
@@ -45,6 +47,8 @@ struct MetareasoningSettings {
   std::string approach = "baseline";  // baseline | expectation | upper_bound | sampling | exact
   BetaPrior prior;
   double value_ub = 0.9;           // upper_bound: theta is the value_ub quantile of the beta
+  // sampling: after each observation Eq. (14) gives N_t; samples are added (never removed) up
+  // to min(N_t, max_samples); mean == tau_minus (Eq. 14 divides by zero) takes max_samples.
   int initial_samples = 100;       // sampling: N_0
   int max_samples = 10000;         // sampling: cap on the adaptive count of Eq. (14)
   double z = 1.645;                // sampling: z_sigma of Eq. (14) (90 % confidence)
@@ -53,7 +57,8 @@ struct MetareasoningSettings {
 
 // The approaches by name; `rng` feeds the sampling approach (a trial's strategy stream).
 // Throws std::invalid_argument for an unknown approach or invalid settings (alpha or beta
-// <= 0, value_ub or tau_minus outside (0, 1), sample counts < 1).
+// <= 0, value_ub or tau_minus outside (0, 1), sample counts < 1, max_samples <
+// initial_samples, z <= 0), whichever approach is named.
 std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSettings& settings,
                                                            Rng rng);
 
