@@ -3,7 +3,8 @@ add_library(aspomdp_experiments
   experiment.cpp
   trial_runner.cpp)
 add_library(aspomdp::experiments ALIAS aspomdp_experiments)
-target_compile_options(aspomdp_experiments PRIVATE -Wall -Wextra)
+# -Wno-restrict: GCC 12 reports a false positive for string concatenation (GCC bug 105329).
+target_compile_options(aspomdp_experiments PRIVATE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_link_libraries(aspomdp_experiments PUBLIC aspomdp::sim TBB::tbb)
 target_compile_definitions(aspomdp_experiments PRIVATE ASPOMDP_GIT_REVISION="${ASPOMDP_GIT_REVISION}")
 

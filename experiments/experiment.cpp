@@ -37,7 +37,8 @@ const std::vector<std::string>& parameter_names() {
 
 const std::vector<std::string>& metric_names() {
   static const std::vector<std::string> names = {"accuracy", "time", "error_cells", "found",
-                                                 "top1_correct", "top2_correct", "scenes"};
+                                                 "top1_correct", "top2_correct", "scenes",
+                                                 "existence_error"};
   return names;
 }
 
@@ -60,6 +61,7 @@ double metric_value(const TrialRecord& record, const std::string& metric) {
   if (metric == "top1_correct") return record.true_room < 0 ? std::nan("") : record.top1_correct;
   if (metric == "top2_correct") return record.true_room < 0 ? std::nan("") : record.top2_correct;
   if (metric == "scenes") return record.room_level_only ? std::nan("") : r.scenes;
+  if (metric == "existence_error") return record.existence_error;
   throw InputError("unknown metric \"" + metric + "\"" + did_you_mean(metric, metric_names()));
 }
 
@@ -391,7 +393,7 @@ void write_outputs(const ExperimentConfig& config, const ExperimentResult& resul
   std::string csv = "experiment,point,trial,strategy,seed";
   for (const SweepAxis& axis : config.sweep) csv += "," + axis.parameter;
   csv += ",target_class,target_present,true_room,true_cell,reported_cell,error_cells,accuracy,time,"
-         "terminated_by,scenes,events,revisions,found,top1_correct,top2_correct\n";
+         "terminated_by,scenes,events,revisions,found,top1_correct,top2_correct,existence_error\n";
   for (const ExperimentRow& row : result.rows) {
     const TrialRecord& r = row.record;
     csv += config.name + "," + std::to_string(row.point) + "," + std::to_string(row.trial) + "," +
@@ -406,7 +408,7 @@ void write_outputs(const ExperimentConfig& config, const ExperimentResult& resul
     csv += "," + std::to_string(r.result.scenes) + "," + std::to_string(r.result.events) + "," +
            std::to_string(r.result.revisions);
     csv += "," + format_number(metric_value(r, "found")) + "," + format_number(metric_value(r, "top1_correct")) +
-           "," + format_number(metric_value(r, "top2_correct")) + "\n";
+           "," + format_number(metric_value(r, "top2_correct")) + "," + format_number(r.existence_error) + "\n";
   }
 
   // summary.json: per point and strategy, every metric; paired tests for every two strategies.

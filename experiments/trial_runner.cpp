@@ -244,7 +244,9 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
     };
   }
 
-  std::unique_ptr<ExistenceReasoner> existence;
+  std::unique_ptr<ExistenceReasoner> existence, reference;
+  double error_sum = 0;
+  int error_steps = 0;
   if (options.metareasoning != "baseline") {
     MetareasoningSettings m;
     m.approach = options.metareasoning;
@@ -256,6 +258,11 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
     m.max_samples = settings.max_samples;
     m.tau_minus = settings.tau_minus;
     existence = make_existence_reasoner(m, Rng(seed_, trial, Stream::strategy));
+    if (m.approach != "exact") {
+      MetareasoningSettings exact = m;
+      exact.approach = "exact";
+      reference = make_existence_reasoner(exact, Rng(seed_, trial, Stream::strategy));
+    }
     const SceneSensorModel& model = record.calibration.model;
     robot.stop_rule = [&, tau = settings.tau_minus](const CellBelief& before, int viewpoint, bool present) {
       double in_fov = 0, fov_mass = 0;
@@ -265,8 +272,14 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
         in_fov += (present ? o : 1 - o) * p;  // Eq. (9), first sum
         fov_mass += p;
       }
-      existence->observe(step_likelihood(present, in_fov, std::max(0.0, 1 - fov_mass),
-                                         model.false_positive, 1 - model.false_positive));
+      const StepLikelihood step = step_likelihood(present, in_fov, std::max(0.0, 1 - fov_mass),
+                                                  model.false_positive, 1 - model.false_positive);
+      existence->observe(step);
+      if (reference) {
+        reference->observe(step);
+        error_sum += std::abs(existence->p_absent() - reference->p_absent());
+        ++error_steps;
+      }
       return existence->stop(tau);
     };
   }
@@ -275,6 +288,7 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
                                    settings.tau_plus > 0 ? settings.tau_plus : domain_.search.tau_plus,
                                    domain_.search.accuracy_sigma};
   record.result = run_trial(domain_, world, sim, robot, trial_options, seed_, trial, trace);
+  if (error_steps > 0) record.existence_error = error_sum / error_steps;
   return record;
 }
 

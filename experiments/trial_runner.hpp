@@ -3,6 +3,7 @@
 // that runs one trial of one strategy.
 #pragma once
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -63,6 +64,9 @@ struct TrialRecord {
   bool top1_correct = false;       // the true room is the prior's most likely room
   bool top2_correct = false;       // ... or its second
   bool room_level_only = false;    // asp_only: a room ranking, no search (no cell, no time)
+  // Metareasoning approximations: mean |p(not E | o) - exact Eq. (10)| over the trial's
+  // observations -- the error of the approximation; NaN for baseline and exact.
+  double existence_error = std::nan("");
 };
 
 struct KbPrior {

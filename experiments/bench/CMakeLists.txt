@@ -9,3 +9,6 @@ target_compile_definitions(bench_kb PRIVATE
 add_executable(bench_search bench_search.cpp)
 target_link_libraries(bench_search PRIVATE aspomdp::experiments benchmark::benchmark)
 target_compile_definitions(bench_search PRIVATE ASPOMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_metareasoning bench_metareasoning.cpp)
+target_link_libraries(bench_metareasoning PRIVATE aspomdp::core benchmark::benchmark)
