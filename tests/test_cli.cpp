@@ -173,5 +173,48 @@ TEST(Cli, TrialBadInput) {
   expect_input_error(run_cli("trial --config " + (dir / "d.json").string()), "missing.json: cannot open file");
 }
 
+TEST(Cli, RunThenStatsReproducesTheSummaryPairs) {
+  const auto dir = testing::temp_dir("cli_run");
+  const CliRun run = run_cli("run " + config("smoke.json") + " --trials 4 --threads 2 --quiet --out " + dir.string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_TRUE(run.out.empty());
+  const auto summary = nlohmann::json::parse(std::ifstream(dir / "smoke/summary.json"));
+  EXPECT_EQ(summary["trials"], 4);
+  const CliRun stats = run_cli("stats " + (dir / "smoke/trials.csv").string() + " --metric time --pair pomdp_only,asp_pomdp");
+  ASSERT_EQ(stats.status, 0) << stats.err;
+  const auto tests = nlohmann::json::parse(stats.out);
+  ASSERT_EQ(tests.size(), 2u);  // one per sweep point
+  for (const auto& pair : summary["pairs"]) {
+    if (pair["a"] != "pomdp_only" || pair["b"] != "asp_pomdp" || pair["metric"] != "time") continue;
+    const double knowledge = pair["point"]["knowledge"].get<double>();
+    const auto& mine = tests[knowledge < 0.5 ? 0 : 1];
+    EXPECT_EQ(mine["n"], pair["n"]);
+    EXPECT_DOUBLE_EQ(mine["mean_diff"].get<double>(), pair["mean_diff"].get<double>());
+    EXPECT_DOUBLE_EQ(mine["p_t"].get<double>(), pair["p_t"].get<double>());
+    EXPECT_DOUBLE_EQ(mine["p_wilcoxon"].get<double>(), pair["p_wilcoxon"].get<double>());
+  }
+  expect_input_error(run_cli("stats " + (dir / "smoke/trials.csv").string() + " --metric time --pair pomdp_only,asp_pomdq"),
+                     "no strategy \"asp_pomdq\" (did you mean \"asp_pomdp\"?)");
+}
+
+TEST(Cli, BadRunLeavesEarlierResultsUntouched) {
+  const auto dir = testing::temp_dir("cli_run_bad");
+  ASSERT_EQ(run_cli("run " + config("smoke.json") + " --trials 2 --quiet --out " + dir.string()).status, 0);
+  const auto csv = dir / "smoke/trials.csv";
+  const auto before = std::filesystem::last_write_time(csv);
+  std::ifstream in(csv);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --out " + dir.string() + " --set tau_minus=1.5"),
+                     "tau_minus = 1.5: must lie in (0, 1)");
+  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --out " + dir.string() + " --set knowlege=0.5"),
+                     "unknown parameter \"knowlege\" (did you mean \"knowledge\"?)");
+  testing::write_file(dir / "a_file", "x");
+  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --out " + (dir / "a_file").string()),
+                     "cannot create the output directory");
+  EXPECT_EQ(std::filesystem::last_write_time(csv), before);
+  std::ifstream again(csv);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), {}), text);
+}
+
 }  // namespace
 }  // namespace aspomdp
