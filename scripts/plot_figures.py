@@ -1,0 +1,204 @@
+"""Figures 4-8 and the reuse ablation from aspomdp's summary.json / trials.csv files.
+
+Each figure reads RESULTS/<experiment>/ and writes RESULTS/figures/<experiment>.png. Error
+bars are the 95 % confidence intervals of summary.json. Experiments that were not run are
+skipped with a note.
+"""
+import csv
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def load(results, name):
+    path = os.path.join(results, name, "summary.json")
+    if not os.path.exists(path):
+        print(f"plot: {path} missing, skipping {name}")
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def series(summary, strategy, metric, axis, where=None):
+    xs, ys, lo, hi = [], [], [], []
+    for p in summary["points"]:
+        point = p["point"]
+        if where and any(point.get(k) != v for k, v in where.items()):
+            continue
+        s = p["strategies"][strategy][metric]
+        if s["n"] == 0:
+            continue
+        xs.append(point[axis])
+        ys.append(s["mean"])
+        lo.append(s["mean"] - s["ci95"][0])
+        hi.append(s["ci95"][1] - s["mean"])
+    return xs, ys, [lo, hi]
+
+
+def save(fig, results, name):
+    out = os.path.join(results, "figures")
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, name + ".png")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    print(f"plot: wrote {path}")
+
+
+def fig4(results):
+    s = load(results, "fig4")
+    if not s:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for strategy, label, style in [("asp_defaults", "with defaults", "-"), ("asp_no_defaults", "without defaults", "--")]:
+        for metric, marker, name in [("top1_correct", "o", "top-1"), ("top2_correct", "s", "top-2")]:
+            x, y, err = series(s, strategy, metric, "knowledge")
+            ax.errorbar([100 * v for v in x], y, yerr=err, linestyle=style, marker=marker, capsize=3,
+                        label=f"{name}, {label}")
+    ax.set_xlabel("domain knowledge (% of objects with known room)")
+    ax.set_ylabel("room-level accuracy (ASP only)")
+    ax.set_ylim(0, 1.02)
+    ax.set_title("Fig. 4: ASP-only target room accuracy")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    save(fig, results, "fig4")
+
+
+def fig5(results):
+    s = load(results, "fig5")
+    if not s:
+        return
+    fig, left = plt.subplots(figsize=(6.5, 4))
+    right = left.twinx()
+    limits = sorted({p["point"]["time_limit"] for p in s["points"]})
+    long_limit, short_limit = max(limits), min(limits)
+    for strategy, name in [("asp_pomdp", "ASP+POMDP"), ("pomdp_only", "POMDP only")]:
+        x, y, err = series(s, strategy, "time", "knowledge", {"time_limit": long_limit})
+        left.errorbar([100 * v for v in x], y, yerr=err, color="tab:blue", marker="^",
+                      linestyle="-" if strategy == "asp_pomdp" else ":", capsize=3, label=f"time, {name}")
+        x, y, err = series(s, strategy, "accuracy", "knowledge", {"time_limit": short_limit})
+        right.errorbar([100 * v for v in x], y, yerr=err, color="tab:red", marker="*",
+                       linestyle="-" if strategy == "asp_pomdp" else ":", capsize=3, label=f"accuracy, {name}")
+    left.set_xlabel("domain knowledge (%)")
+    left.set_ylabel(f"localization time (simulation units, limit {long_limit:g})", color="tab:blue")
+    right.set_ylabel(f"accuracy at {short_limit:g} time units", color="tab:red")
+    right.set_ylim(0, 1.02)
+    lines = left.get_legend_handles_labels()[0] + right.get_legend_handles_labels()[0]
+    labels = left.get_legend_handles_labels()[1] + right.get_legend_handles_labels()[1]
+    left.legend(lines, labels, fontsize=8, loc="center right")
+    left.set_title("Fig. 5: ASP+POMDP vs POMDP only")
+    left.grid(alpha=0.3)
+    save(fig, results, "fig5")
+
+
+def read_rows(results, name):
+    path = os.path.join(results, name, "trials.csv")
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def fig6(results):
+    if not load(results, "fig6"):
+        return
+    rows = read_rows(results, "fig6")
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for strategy, label in [("dynamic_kb", "dynamic KB"), ("static_kb", "static KB"), ("trust_factor", "trust factor")]:
+        errors = sorted(float(r["error_cells"]) for r in rows if r["strategy"] == strategy and r["error_cells"])
+        if not errors:
+            continue
+        n = len(errors)
+        ax.step(errors, [100 * (i + 1) / n for i in range(n)], where="post", label=f"{label} (n={n})")
+    ax.set_xlabel("localization error (grid cells)")
+    ax.set_ylabel("% of trials with error below")
+    ax.set_xlim(0, 12)
+    ax.set_ylim(0, 100)
+    ax.axvline(4, color="grey", linewidth=0.8, linestyle=":")
+    ax.set_title("Fig. 6: error CDF, 20 % knowledge, extra noise")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    save(fig, results, "fig6")
+
+
+def fig7(results):
+    s = load(results, "fig7")
+    if not s:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4))
+    x, y, yerr = series(s, "baseline", "accuracy", "time_limit")
+    times = [p["strategies"]["baseline"]["time"]["mean"] for p in s["points"]]
+    ax.errorbar(times, y, yerr=yerr, color="black", marker="+", capsize=3, label="baseline (time limits)")
+    largest = max(p["point"]["time_limit"] for p in s["points"])
+    for strategy, marker in [("expectation", "o"), ("upper_bound", "s"), ("sampling", "D"), ("exact", "x")]:
+        for p in s["points"]:
+            if p["point"]["time_limit"] != largest or strategy not in p["strategies"]:
+                continue
+            t, a = p["strategies"][strategy]["time"], p["strategies"][strategy]["accuracy"]
+            ax.errorbar([t["mean"]], [a["mean"]], xerr=[[t["mean"] - t["ci95"][0]], [t["ci95"][1] - t["mean"]]],
+                        yerr=[[a["mean"] - a["ci95"][0]], [a["ci95"][1] - a["mean"]]], marker=marker,
+                        linestyle="none", capsize=3, label=f"{strategy} (limit {largest:g})")
+    ax.set_xlabel("mean localization time (simulation units)")
+    ax.set_ylabel("accuracy (absent target: 1 if declared absent)")
+    ax.set_title("Fig. 7: metareasoning, tau- = 0.7")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    save(fig, results, "fig7")
+
+
+def fig8(results):
+    s = load(results, "fig8")
+    if not s:
+        return
+    sets = [(p["point"]["beta_alpha"], p["point"]["beta_beta"]) for p in s["points"]]
+    diagonal = [ab for ab in sets if abs(ab[0] / (ab[0] + ab[1]) - 0.75) < 1e-9]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    strategies = ["expectation", "upper_bound", "sampling"]
+    width = 0.8 / len(strategies)
+    for i, strategy in enumerate(strategies):
+        means, errs = [], [[], []]
+        for a, b in diagonal:
+            p = next(p for p in s["points"] if (p["point"]["beta_alpha"], p["point"]["beta_beta"]) == (a, b))
+            t = p["strategies"][strategy]["time"]
+            means.append(t["mean"])
+            errs[0].append(t["mean"] - t["ci95"][0])
+            errs[1].append(t["ci95"][1] - t["mean"])
+        ax.bar([j + i * width for j in range(len(diagonal))], means, width, yerr=errs, capsize=3, label=strategy)
+    ax.set_xticks([j + width for j in range(len(diagonal))])
+    ax.set_xticklabels([f"({a:g}, {b:g})" for a, b in diagonal])
+    ax.set_xlabel("beta prior (alpha', beta'), all with mean 0.75")
+    ax.set_ylabel("localization time (simulation units)")
+    ax.set_title("Fig. 8: time vs beta parameters, tau- = 0.85")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3, axis="y")
+    save(fig, results, "fig8")
+
+
+def ablation(results):
+    s = load(results, "ablation_reuse")
+    if not s:
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(6.5, 3.5))
+    names = ["reuse", "discard"]
+    for ax, metric, label in [(axes[0], "accuracy", "accuracy"), (axes[1], "time", "time (simulation units)")]:
+        stats = [s["points"][0]["strategies"][n][metric] for n in names]
+        ax.bar(names, [v["mean"] for v in stats],
+               yerr=[[v["mean"] - v["ci95"][0] for v in stats], [v["ci95"][1] - v["mean"] for v in stats]], capsize=4,
+               color=["tab:green", "tab:grey"])
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3, axis="y")
+    fig.suptitle("Observation reuse vs discard on KB revision")
+    save(fig, results, "ablation_reuse")
+
+
+def main():
+    results = sys.argv[1] if len(sys.argv) > 1 else "results"
+    for draw in (fig4, fig5, fig6, fig7, fig8, ablation):
+        draw(results)
+
+
+if __name__ == "__main__":
+    main()
