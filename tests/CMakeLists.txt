@@ -13,7 +13,8 @@ add_executable(aspomdp_tests
   test_sim.cpp
   test_statistics.cpp
   test_metareasoning.cpp
-  test_experiment.cpp)
+  test_experiment.cpp
+  test_paper.cpp)
 target_link_libraries(aspomdp_tests PRIVATE aspomdp::experiments GTest::gtest_main)
 target_compile_options(aspomdp_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(aspomdp_tests PRIVATE

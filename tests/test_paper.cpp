@@ -1,0 +1,105 @@
+// The paper's experiments at tiny scale, end to end, checking the qualitative claims that
+// must hold at any scale (configs/paper.json lists the experiments). The margins asserted are
+// far larger than the sampling noise at these trial counts (checked on several seeds).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/experiment.hpp"
+#include "tests/test_support.hpp"
+
+namespace aspomdp {
+namespace {
+
+ExperimentResult run(const std::string& name, int trials, ExperimentConfig* out_config = nullptr) {
+  ExperimentConfig config = load_experiment(testing::source_dir() / "configs" / (name + ".json"));
+  config.trials = trials;
+  ExperimentResult result = run_experiment(config, {0, testing::temp_dir("paper_" + name), false});
+  if (out_config != nullptr) *out_config = config;
+  return result;
+}
+
+// Mean of a metric for one strategy over the rows of the points accepted by `at`.
+template <typename Filter>
+double mean(const ExperimentConfig& config, const ExperimentResult& result, const std::string& strategy,
+            const std::string& metric, Filter at) {
+  double sum = 0;
+  int n = 0;
+  for (const ExperimentRow& row : result.rows) {
+    if (config.strategies[static_cast<size_t>(row.strategy)].name != strategy) continue;
+    if (!at(result.points[static_cast<size_t>(row.point)], row.record)) continue;
+    const double v = metric_value(row.record, metric);
+    if (std::isnan(v)) continue;
+    sum += v;
+    ++n;
+  }
+  EXPECT_GT(n, 0) << strategy << " " << metric;
+  return sum / n;
+}
+
+TEST(Paper, EveryExperimentOfPaperJsonLoads) {
+  std::ifstream in(testing::source_dir() / "configs/paper.json");
+  const auto paper = nlohmann::json::parse(in);
+  for (const auto& name : paper["experiments"]) {
+    EXPECT_NO_THROW(load_experiment(testing::source_dir() / "configs" / (name.get<std::string>() + ".json"))) << name;
+    EXPECT_TRUE(paper["quick_trials"].contains(name.get<std::string>())) << name;
+  }
+}
+
+TEST(Paper, Fig4AspOnlyAccuracyRisesWithKnowledgeAndDefaultsHelpWhenItIsLow) {
+  ExperimentConfig config;
+  const ExperimentResult r = run("fig4", 300, &config);
+  auto knowledge = [](double k) { return [k](const PointSettings& p, const TrialRecord&) { return p.trial.knowledge == k; }; };
+  const double none_low = mean(config, r, "asp_no_defaults", "top1_correct", knowledge(0.0));
+  const double none_high = mean(config, r, "asp_no_defaults", "top1_correct", knowledge(1.0));
+  const double defaults_low = mean(config, r, "asp_defaults", "top1_correct", knowledge(0.0));
+  EXPECT_GT(none_high, none_low + 0.3);      // ~0.25 (a guess among 4 rooms) -> ~0.75
+  EXPECT_GT(defaults_low, none_low + 0.3);   // defaults: ~0.8 with no knowledge at all
+  EXPECT_GE(mean(config, r, "asp_no_defaults", "top2_correct", knowledge(0.4)),
+            mean(config, r, "asp_no_defaults", "top1_correct", knowledge(0.4)));
+}
+
+TEST(Paper, Fig5MoreKnowledgeShortensTheSearch) {
+  ExperimentConfig config;
+  const ExperimentResult r = run("fig5", 80, &config);
+  auto at = [](double k, double limit) {
+    return [k, limit](const PointSettings& p, const TrialRecord&) {
+      return p.trial.knowledge == k && p.trial.time_limit == limit;
+    };
+  };
+  const double none = mean(config, r, "asp_pomdp", "time", at(0.0, 1000));
+  const double full = mean(config, r, "asp_pomdp", "time", at(1.0, 1000));
+  EXPECT_LT(full, 0.85 * none) << none << " -> " << full;
+  EXPECT_LT(mean(config, r, "asp_pomdp", "time", at(1.0, 1000)), mean(config, r, "pomdp_only", "time", at(1.0, 1000)));
+  EXPECT_GT(mean(config, r, "asp_pomdp", "accuracy", at(1.0, 100)), mean(config, r, "pomdp_only", "accuracy", at(1.0, 100)));
+}
+
+TEST(Paper, Fig7MetareasoningStopsAbsentTargetTrialsEarlier) {
+  ExperimentConfig config;
+  const ExperimentResult r = run("fig7", 60, &config);
+  auto absent_at_200 = [](const PointSettings& p, const TrialRecord& t) {
+    return p.trial.time_limit == 200 && !t.world.target_present();
+  };
+  // The baseline cannot stop early: it runs every absent-target trial to the limit.
+  const double baseline = mean(config, r, "baseline", "time", absent_at_200);
+  EXPECT_DOUBLE_EQ(baseline, 200.0);
+  // The expectation approach (which ignores the beta's variance) gives up soonest; sampling
+  // and exact use the variance and are more cautious, but still stop some trials early.
+  EXPECT_LT(mean(config, r, "expectation", "time", absent_at_200), 0.95 * baseline);
+  for (const char* approach : {"sampling", "exact"}) {
+    EXPECT_LT(mean(config, r, approach, "time", absent_at_200), baseline) << approach;
+  }
+}
+
+TEST(Paper, ReuseBeatsDiscard) {
+  ExperimentConfig config;
+  const ExperimentResult r = run("ablation_reuse", 80, &config);
+  auto all = [](const PointSettings&, const TrialRecord&) { return true; };
+  EXPECT_GT(mean(config, r, "reuse", "accuracy", all), mean(config, r, "discard", "accuracy", all) + 0.1);
+}
+
+}  // namespace
+}  // namespace aspomdp
