@@ -25,7 +25,8 @@ add_library(aspomdp_core
   ${kb_programs_cpp})
 add_library(aspomdp::core ALIAS aspomdp_core)
 target_compile_features(aspomdp_core PUBLIC cxx_std_20)
-target_compile_options(aspomdp_core PRIVATE -Wall -Wextra)
+# -Wno-restrict: GCC 12 false positive on string concatenation (GCC bug 105329).
+target_compile_options(aspomdp_core PRIVATE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_include_directories(aspomdp_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aspomdp_core
   PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen

@@ -73,6 +73,16 @@ GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, Fo
                                   "\" (add a door)");
     }
   }
+  // Extreme cells lie on the bounding box's corners, but rooms need not fill it: check all
+  // cells against the four corner-most ones (O(N)).
+  for (int corner = 0; corner < 4; ++corner) {
+    int best = 0;
+    for (int c = 1; c < n; ++c) {
+      const int sx = (corner & 1) ? 1 : -1, sy = (corner & 2) ? 1 : -1;
+      if (sx * cell_x_[c] + sy * cell_y_[c] > sx * cell_x_[best] + sy * cell_y_[best]) best = c;
+    }
+    for (int c = 0; c < n; ++c) diameter_ = std::max(diameter_, euclidean(best, c));
+  }
   fov_.assign(n, {});
   for (int c = 0; c < n; ++c) {
     for (int dy = -1; dy <= 1; ++dy) {

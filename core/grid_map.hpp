@@ -52,6 +52,8 @@ class GridMap {
   void distances_from(int from, std::vector<int>& out) const;
   // Straight-line distance between cell centres, in cells: the localisation error.
   double euclidean(int a, int b) const;
+  // The largest straight-line distance between two cells: the error of a missed target.
+  double diameter() const { return diameter_; }
 
   // The scene seen from viewpoint `centre`: the centre and its 8 neighbours in the same room.
   const std::vector<FovCell>& field_of_view(int centre) const { return fov_[centre]; }
@@ -64,6 +66,7 @@ class GridMap {
   std::vector<std::vector<int>> neighbours_;  // walking graph
   std::vector<std::vector<FovCell>> fov_;
   FovWeights fov_weights_;
+  double diameter_ = 0;
   int min_x_ = 0, min_y_ = 0, grid_width_ = 0, grid_height_ = 0;
   std::vector<int> cell_index_;  // global grid -> cell, -1 outside rooms
 };

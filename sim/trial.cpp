@@ -179,13 +179,13 @@ TrialResult run_trial(const DomainConfig& domain, const World& world,
     } else {
       // Declared absent while it was there: no location, no accuracy. The error is reported
       // as the map's diameter so that error CDFs count it as a miss.
-      result.error_cells = std::hypot(map.cells(), 1.0);
+      result.error_cells = map.diameter();
       result.accuracy = 0;
     }
   } else {
     const bool declared_absent = result.reported_cell < 0;
     result.accuracy = declared_absent ? 1.0 : 0.0;
-    result.error_cells = declared_absent ? 0.0 : std::hypot(map.cells(), 1.0);
+    result.error_cells = declared_absent ? 0.0 : map.diameter();
   }
   if (trace != nullptr) {
     TraceEvent e;

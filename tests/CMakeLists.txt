@@ -16,7 +16,8 @@ add_executable(aspomdp_tests
   test_experiment.cpp
   test_paper.cpp)
 target_link_libraries(aspomdp_tests PRIVATE aspomdp::experiments GTest::gtest_main)
-target_compile_options(aspomdp_tests PRIVATE -Wall -Wextra)
+# -Wno-restrict: GCC 12 false positive on string concatenation (GCC bug 105329).
+target_compile_options(aspomdp_tests PRIVATE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_compile_definitions(aspomdp_tests PRIVATE
   ASPOMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ASPOMDP_CLI="$<TARGET_FILE:aspomdp>")

@@ -1,4 +1,5 @@
 // aspomdp: mixed logical inference (ASP) and probabilistic planning (POMDPs) for robot search.
+#include <algorithm>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -6,6 +7,7 @@
 #include "core/asp.hpp"
 #include "core/kb_spec.hpp"
 #include "core/knowledge_base.hpp"
+#include "core/text.hpp"
 #include "experiments/cli/commands.hpp"
 
 int main(int argc, char** argv) {
@@ -31,7 +33,17 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "aspomdp: " << e.what() << "\n(run 'aspomdp --help' for usage)\n";
+    std::vector<std::string> commands;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+      commands.push_back(sub->get_name());
+    }
+    if (argc > 1 && argv[1][0] != '-' &&
+        std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+      std::cerr << "aspomdp: unknown command \"" << argv[1] << "\"" << aspomdp::did_you_mean(argv[1], commands)
+                << " (run 'aspomdp --help' for usage)\n";
+    } else {
+      std::cerr << "aspomdp: " << e.what() << " (run 'aspomdp --help' for usage)\n";
+    }
     return 2;
   }
 

@@ -80,6 +80,7 @@ int stats_command(const StatsCli& o) {
   const size_t comma = o.pair.find(',');
   if (comma == std::string::npos) throw InputError("--pair " + o.pair + ": expected A,B (two strategy names)");
   const std::string a = o.pair.substr(0, comma), b = o.pair.substr(comma + 1);
+  if (a == b) throw InputError("--pair " + o.pair + ": name two different strategies");
   // (point, trial) -> value for a and for b
   std::map<std::pair<long, long>, std::pair<double, double>> values;
   std::vector<std::string> names;
@@ -127,7 +128,7 @@ void add_run_commands(CLI::App& app, Runner& run) {
   auto o = std::make_shared<RunCli>();
   CLI::App* cmd = app.add_subcommand("run", "run a paired experiment (a sweep x strategies x trials) in parallel");
   cmd->add_option("config", o->config, "experiment file (e.g. configs/smoke.json)")->required();
-  cmd->add_option("--trials", o->trials, "trials per sweep point (overrides the file)");
+  cmd->add_option("--trials", o->trials, "trials per sweep point (overrides the file)")->check(CLI::Range(1, 100000000));
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "master seed (overrides the file)");
   cmd->add_option("--out", o->out, "output directory; files go to OUT/<experiment>/")->capture_default_str();

@@ -1,4 +1,5 @@
 // `aspomdp trial`: one discrete-event trial, printed as one JSON object.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -8,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/trial_runner.hpp"
 
@@ -51,6 +53,15 @@ int run_trial_command(const TrialOptionsCli& o) {
     throw InputError("--knowledge " + std::to_string(o.knowledge) + ": must lie in [0, 1]");
   }
   find_strategy(o.strategy);
+  const std::vector<std::string> approaches = {"baseline", "expectation", "upper_bound", "sampling", "exact"};
+  if (std::find(approaches.begin(), approaches.end(), o.metareasoning) == approaches.end()) {
+    throw InputError("--metareasoning \"" + o.metareasoning + "\": unknown approach" +
+                     did_you_mean(o.metareasoning, approaches) +
+                     "; known: baseline, expectation, upper_bound, sampling, exact");
+  }
+  if (!(o.p_absent >= 0 && o.p_absent <= 1)) {
+    throw InputError("--p-absent " + std::to_string(o.p_absent) + ": must lie in [0, 1]");
+  }
   const DomainConfig domain = load_domain(o.config);
   TrialSettings settings;
   settings.knowledge = o.knowledge;
@@ -94,7 +105,8 @@ int run_trial_command(const TrialOptionsCli& o) {
       {"target", domain.kb.objects[static_cast<size_t>(target)].name},
       {"target_class", domain.kb.classes.name(w.target_class)},
       {"target_present", r.target_present},
-      {"found", r.terminated_by == Termination::claimed && r.target_present},
+      {"found", !record.room_level_only && r.terminated_by == Termination::claimed && r.target_present},
+      {"revisions", r.revisions},
       {"top1_correct", record.top1_correct},
       {"top2_correct", record.top2_correct},
       {"start_cell", cell_json(domain, w.start_cell)},
