@@ -138,7 +138,8 @@ ExperimentConfig load_experiment(const std::filesystem::path& path) {
   c.source = path.string();
   c.document = load_json_file(path);
   JsonFields top(c.document, "top level", c.source,
-                 {"experiment", "description", "domain", "trials", "seed", "strategies", "settings", "sweep", "paper"});
+                 {"experiment", "description", "domain", "trials", "seed", "strategies", "settings", "sweep",
+                  "target_classes", "paper"});
   c.name = top.string("experiment");
   if (!is_asp_identifier(c.name)) top.fail("\"experiment\" must be a plain name (lowercase letters, digits, _)");
   c.domain_path = top.string("domain");
@@ -156,6 +157,7 @@ ExperimentConfig load_experiment(const std::filesystem::path& path) {
       }
     }
   }
+  c.target_classes = top.strings("target_classes", false);
   if (top.has("settings")) {
     const json& settings = top.get("settings");
     if (!settings.is_object()) top.fail("\"settings\" must be an object {parameter: value}");
@@ -300,6 +302,11 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
   ExperimentResult result;
   result.points = expand_sweep(config);
   const DomainConfig base_domain = load_domain(config.domain_path);
+  std::vector<int> target_classes;
+  for (const std::string& name : config.target_classes) {
+    target_classes.push_back(base_domain.kb.require_class(name, config.source + ": target_classes"));
+  }
+  for (PointSettings& p : result.points) p.trial.target_classes = target_classes;
   result.class_names = base_domain.kb.classes.names();
   result.room_names = base_domain.kb.rooms;
   std::vector<DomainConfig> domains;  // one per point when the sweep changes the domain

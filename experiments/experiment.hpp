@@ -38,6 +38,7 @@ struct ExperimentConfig {
   std::vector<StrategyEntry> strategies;
   nlohmann::json settings = nlohmann::json::object();  // parameter -> value, before the sweep
   std::vector<SweepAxis> sweep;                         // cartesian product, in order
+  std::vector<std::string> target_classes;              // the target is drawn among these
 };
 
 // The parameters a sweep or --set may name.

@@ -148,7 +148,8 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
   find_strategy(strategy);
   TrialRecord record;
   record.world = generate_world(domain_, seed_, trial,
-                                {settings.knowledge, settings.p_target_absent, settings.start_cell});
+                                {settings.knowledge, settings.p_target_absent, settings.start_cell,
+                                 settings.target_classes});
   const World& world = record.world;
   record.true_room = world.target_present() ? domain_.map.room_of(world.target_cell()) : -1;
   const SceneSimulator& sim = simulator(world.target_class);

@@ -34,6 +34,7 @@ struct TrialSettings {
   double knowledge = 0.0;
   double p_target_absent = 0.0;
   int start_cell = -1;
+  std::vector<int> target_classes;  // empty: any object may be the target
   double time_limit = -1;   // < 0: the domain's
   double tau_plus = -1;     // < 0: the domain's
   double tau_minus = 0.7;

@@ -194,9 +194,40 @@ def ablation(results):
     save(fig, results, "ablation_reuse")
 
 
+def table1(results):
+    targets = [t for t in ("microwave", "humanoid") if load(results, f"table1_{t}")]
+    if not targets:
+        return
+    rows = [("Heuristic", "heuristic", (2.96, 1.78)), ("POMDP only", "pomdp_only", (1.96, 1.32)), ("ASP + POMDP", "asp_pomdp", (1, 1))]
+    factors = {}
+    for t in targets:
+        st = load(results, f"table1_{t}")["points"][0]["strategies"]
+        base = st["asp_pomdp"]["time"]["mean"]
+        factors[t] = {name: st[name]["time"]["mean"] / base for _, name, _ in rows}
+    lines = ["| strategy | " + " | ".join(f"{t} (ours) | {t} (paper)" for t in targets) + " |",
+             "|---|" + "---|---|" * len(targets)]
+    for label, name, paper in rows:
+        cells = []
+        for t in targets:
+            cells += [f"{factors[t][name]:.2f}", f"{paper[0 if t == 'microwave' else 1]:g}"]
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    out = os.path.join(results, "figures")
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, "table1.md"), "w") as f:
+        f.write("Table I: localization time as a factor of ASP + POMDP's (office domain)\n\n" + "\n".join(lines) + "\n")
+    fig, ax = plt.subplots(figsize=(6.5, 1.8))
+    ax.axis("off")
+    header = ["strategy"] + [f"{t} ours / paper" for t in targets]
+    body = [[label] + [f"{factors[t][name]:.2f} / {paper[0 if t == 'microwave' else 1]:g}" for t in targets]
+            for label, name, paper in rows]
+    ax.table(cellText=body, colLabels=header, loc="center").scale(1, 1.4)
+    ax.set_title("Table I: localization time, factor of ASP + POMDP")
+    save(fig, results, "table1")
+
+
 def main():
     results = sys.argv[1] if len(sys.argv) > 1 else "results"
-    for draw in (fig4, fig5, fig6, fig7, fig8, ablation):
+    for draw in (fig4, fig5, fig6, fig7, fig8, ablation, table1):
         draw(results)
 
 

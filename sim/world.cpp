@@ -1,5 +1,6 @@
 #include "sim/world.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -36,7 +37,15 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   }
 
   Rng pick(seed, trial, Stream::target);
-  const int target = static_cast<int>(pick.below(static_cast<uint64_t>(objects)));
+  std::vector<int> candidates;
+  for (int o = 0; o < objects; ++o) {
+    const bool wanted = options.target_classes.empty() ||
+                        std::find(options.target_classes.begin(), options.target_classes.end(),
+                                  domain.primary_class_of(o)) != options.target_classes.end();
+    if (wanted) candidates.push_back(o);
+  }
+  if (candidates.empty()) throw std::invalid_argument(domain.source + ": no object of the requested target classes");
+  const int target = candidates[pick.below(candidates.size())];
   world.target_class = domain.primary_class_of(target);
   const bool absent = pick.bernoulli(options.p_target_absent);
   world.target = absent ? -1 : target;

@@ -26,6 +26,7 @@ struct WorldOptions {
   double knowledge = 0.0;       // fraction of the other objects whose room the robot is told
   double p_target_absent = 0.0; // metareasoning trials: the target is removed from the world
   int start_cell = -1;          // -1: drawn uniformly
+  std::vector<int> target_classes;  // draw the target among objects of these classes; empty: any
 };
 
 // Knowledge levels are nested: for one (seed, trial) the objects known at 20 % are among
