@@ -90,7 +90,7 @@ def fig5(results):
     right.set_ylim(0, 1.02)
     lines = left.get_legend_handles_labels()[0] + right.get_legend_handles_labels()[0]
     labels = left.get_legend_handles_labels()[1] + right.get_legend_handles_labels()[1]
-    left.legend(lines, labels, fontsize=8, loc="center right")
+    left.legend(lines, labels, fontsize=8, loc="lower left")
     left.set_title("Fig. 5: ASP+POMDP vs POMDP only")
     left.grid(alpha=0.3)
     save(fig, results, "fig5")
