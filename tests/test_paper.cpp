@@ -49,6 +49,24 @@ TEST(Paper, EveryExperimentOfPaperJsonLoads) {
   }
 }
 
+// Every experiment of paper.json, every strategy, end to end at a tiny scale: it runs, every
+// row has a finite time (asp_only: none), accuracies lie in [0, 1].
+TEST(Paper, EveryExperimentRunsEndToEndAtTinyScale) {
+  std::ifstream in(testing::source_dir() / "configs/paper.json");
+  const auto paper = nlohmann::json::parse(in);
+  for (const auto& name : paper["experiments"]) {
+    ExperimentConfig config;
+    const ExperimentResult r = run(name.get<std::string>(), 3, &config);
+    EXPECT_EQ(r.rows.size(), r.points.size() * 3 * config.strategies.size()) << name;
+    for (const ExperimentRow& row : r.rows) {
+      const double accuracy = metric_value(row.record, "accuracy");
+      EXPECT_GE(accuracy, 0.0) << name;
+      EXPECT_LE(accuracy, 1.0) << name;
+      if (!row.record.room_level_only) EXPECT_TRUE(std::isfinite(row.record.result.time)) << name;
+    }
+  }
+}
+
 TEST(Paper, Fig4AspOnlyAccuracyRisesWithKnowledgeAndDefaultsHelpWhenItIsLow) {
   ExperimentConfig config;
   const ExperimentResult r = run("fig4", 300, &config);
