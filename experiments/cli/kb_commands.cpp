@@ -8,6 +8,7 @@
 #include "core/kb_spec.hpp"
 #include "core/knowledge_base.hpp"
 #include "core/prior.hpp"
+#include "experiments/experiment.hpp"
 #include "experiments/cli/commands.hpp"
 
 namespace aspomdp::cli {
@@ -59,7 +60,7 @@ LoadedKb load_and_answer(const KbOptions& options) {
 
 int run_prior(const KbOptions& options, const std::string& target, double epsilon) {
   if (!(epsilon >= 0.0 && epsilon <= 1.0)) {
-    throw InputError("--epsilon " + std::to_string(epsilon) + ": must lie in [0, 1]");
+    throw InputError("--epsilon " + format_number(epsilon) + ": must lie in [0, 1]");
   }
   // Parse and check the target before any solving so a typo fails fast.
   const KbSpec checked = load_kb(options.kb_path);

@@ -11,6 +11,7 @@
 
 #include "core/text.hpp"
 #include "experiments/cli/commands.hpp"
+#include "experiments/experiment.hpp"
 #include "experiments/trial_runner.hpp"
 
 namespace aspomdp::cli {
@@ -50,7 +51,7 @@ nlohmann::json cell_json(const DomainConfig& d, int cell) {
 
 int run_trial_command(const TrialOptionsCli& o) {
   if (!(o.knowledge >= 0 && o.knowledge <= 1)) {
-    throw InputError("--knowledge " + std::to_string(o.knowledge) + ": must lie in [0, 1]");
+    throw InputError("--knowledge " + format_number(o.knowledge) + ": must lie in [0, 1]");
   }
   find_strategy(o.strategy);
   const std::vector<std::string> approaches = {"baseline", "expectation", "upper_bound", "sampling", "exact"};
@@ -60,7 +61,7 @@ int run_trial_command(const TrialOptionsCli& o) {
                      "; known: baseline, expectation, upper_bound, sampling, exact");
   }
   if (!(o.p_absent >= 0 && o.p_absent <= 1)) {
-    throw InputError("--p-absent " + std::to_string(o.p_absent) + ": must lie in [0, 1]");
+    throw InputError("--p-absent " + format_number(o.p_absent) + ": must lie in [0, 1]");
   }
   const DomainConfig domain = load_domain(o.config);
   TrialSettings settings;
