@@ -462,11 +462,16 @@ double sample_beta(const BetaPrior& prior, Rng& rng) {
   return logistic(g.log_x - g.log_y);
 }
 
+const std::vector<std::string>& existence_approaches() {
+  static const std::vector<std::string> names = {"baseline", "expectation", "upper_bound", "sampling", "exact"};
+  return names;
+}
+
 std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSettings& settings,
                                                            Rng rng) {
   const std::string& a = settings.approach;
-  if (a != "baseline" && a != "expectation" && a != "upper_bound" && a != "sampling" &&
-      a != "exact")
+  const auto& known = existence_approaches();
+  if (std::find(known.begin(), known.end(), a) == known.end())
     throw std::invalid_argument("metareasoning: unknown approach '" + a + "' (known: " +
                                 kApproaches + ")");
   check_settings(settings);

@@ -55,6 +55,9 @@ struct MetareasoningSettings {
   double tau_minus = 0.7;          // Eq. (14) uses it; stop when p(not E | o) > tau_minus
 };
 
+// The approach names make_existence_reasoner accepts, in the paper's order.
+const std::vector<std::string>& existence_approaches();
+
 // The approaches by name; `rng` feeds the sampling approach (a trial's strategy stream).
 // Throws std::invalid_argument for an unknown approach or invalid settings (alpha or beta
 // <= 0, value_ub or tau_minus outside (0, 1), sample counts < 1, max_samples <

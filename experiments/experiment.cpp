@@ -96,7 +96,7 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
   }
   if (f.has("metareasoning")) {
     e.options.metareasoning = f.string("metareasoning");
-    const std::vector<std::string> approaches = {"baseline", "expectation", "upper_bound", "sampling", "exact"};
+    const std::vector<std::string>& approaches = existence_approaches();
     if (std::find(approaches.begin(), approaches.end(), e.options.metareasoning) == approaches.end()) {
       f.fail("unknown metareasoning \"" + e.options.metareasoning + "\"" +
              did_you_mean(e.options.metareasoning, approaches) +

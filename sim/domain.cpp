@@ -1,5 +1,6 @@
 #include "sim/domain.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -62,11 +63,13 @@ std::vector<int> default_rooms(const KbSpec& kb) {
   }
   FreshKnowledgeBase reasoner(bare);
   const asp::AnswerSet answer = reasoner.answer({{}, true});
+  // Print the answer set once, sorted, rather than once per (object, room) looked up.
+  const std::vector<std::string> atoms = answer.to_strings();
   std::vector<int> rooms(kb.objects.size(), -1);
   for (size_t o = 0; o < kb.objects.size(); ++o) {
     for (size_t r = 0; r < kb.rooms.size(); ++r) {
       const std::string atom = "holds(in(" + kb.objects[o].name + "," + kb.rooms[r] + "),1)";
-      if (answer.contains(atom)) rooms[o] = static_cast<int>(r);
+      if (std::binary_search(atoms.begin(), atoms.end(), atom)) rooms[o] = static_cast<int>(r);
     }
   }
   return rooms;

@@ -54,7 +54,7 @@ int run_trial_command(const TrialOptionsCli& o) {
     throw InputError("--knowledge " + format_number(o.knowledge) + ": must lie in [0, 1]");
   }
   find_strategy(o.strategy);
-  const std::vector<std::string> approaches = {"baseline", "expectation", "upper_bound", "sampling", "exact"};
+  const std::vector<std::string>& approaches = existence_approaches();
   if (std::find(approaches.begin(), approaches.end(), o.metareasoning) == approaches.end()) {
     throw InputError("--metareasoning \"" + o.metareasoning + "\": unknown approach" +
                      did_you_mean(o.metareasoning, approaches) +
