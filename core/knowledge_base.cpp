@@ -13,6 +13,11 @@ namespace {
 
 // --models=2: the paper assumes a single answer set, so ask for a second one to detect it.
 const std::vector<std::string> kControlOptions = {"--models=2"};
+// The hot path adds --heuristic=None: with the observations assigned, our axioms decide every
+// atom by propagation alone (clasp reports 0 choices), so the decision heuristic's per-solve
+// set-up over all variables is pure cost: 8-10 % of the instructions per query (callgrind,
+// paper-sized KB). A KB that does need search still gets complete search, just unguided.
+const std::vector<std::string> kMultiShotOptions = {"--models=2", "--heuristic=None"};
 
 std::string observation_text(const KbSpec& kb, const Observation& o) {
   return "holds(in(" + kb.objects[o.object].name + "," + kb.rooms[o.room] + ")," +
@@ -190,7 +195,7 @@ asp::AnswerSet FreshKnowledgeBase::answer(const KbQuery& query) {
 // ---- Hot path: ground once, answer by externals ----
 
 MultiShotKnowledgeBase::MultiShotKnowledgeBase(KbSpec kb)
-    : kb_(std::move(kb)), control_(kControlOptions) {
+    : kb_(std::move(kb)), control_(kMultiShotOptions) {
   load_user_programs(kb_, control_);
   as_program_error(kb_, [&] {
     control_.add("base", kKbRulesLp);

@@ -64,8 +64,25 @@ const Calibration& DomainModels::calibration(int target_class) const {
   return calibrations_.at(static_cast<size_t>(target_class));
 }
 
+namespace {
+
+// A trial asks the KB about one situation: the objects it knows, each observed at step 1, and
+// nothing observed later. Past step 1 such an answer set only copies step 1 by inertia, so
+// the trial grounds a single step: it halves clingo's work per query (tests/test_kb_equivalence
+// checks that the last step's placements agree with the full horizon's).
+KbSpec snapshot_kb(KbSpec kb) {
+  kb.steps = 1;
+  return kb;
+}
+
+}  // namespace
+
 TrialContext::TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared)
-    : domain_(domain), seed_(seed), shared_(shared), kb_(domain.kb), counter_(domain.kb) {}
+    : domain_(domain),
+      seed_(seed),
+      shared_(shared),
+      kb_(snapshot_kb(domain.kb)),
+      counter_(kb_.spec()) {}
 
 const SceneSimulator& TrialContext::simulator(int target_class) {
   if (shared_ != nullptr) return shared_->simulator(target_class);

@@ -116,5 +116,49 @@ TEST(KbEquivalence, MultiShotMatchesFreshOnRandomKbs) {
   EXPECT_GT(errors, 5);
 }
 
+
+// What a trial relies on (experiments/trial_runner.cpp, snapshot_kb): when every observation
+// is at step 1, the answer set at the last step of the full horizon is the one-step answer set
+// with its step renumbered, and the two programs fail alike. Past step 1 only inertia acts.
+std::string at_step(const std::string& outcome_text, int step) {
+  if (outcome_text.rfind("ok:", 0) != 0) return outcome_text.substr(0, outcome_text.find(':'));
+  const std::string suffix = "," + std::to_string(step) + ")";
+  std::string kept = "ok:";
+  size_t begin = 3;
+  while (begin < outcome_text.size()) {
+    const size_t end = outcome_text.find(' ', begin);
+    const std::string atom = outcome_text.substr(begin, end - begin);
+    if (atom.size() > suffix.size() && atom.compare(atom.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      kept += atom.substr(0, atom.size() - suffix.size()) + ",*) ";
+    }
+    begin = end + 1;
+  }
+  return kept;
+}
+
+TEST(KbEquivalence, OneStepSnapshotEqualsTheLastStepWhenNothingIsObservedLater) {
+  std::mt19937_64 rng(19);
+  int answered = 0, errors = 0;
+  for (int k = 0; k < 30; ++k) {
+    const nlohmann::json document = random_kb(rng);
+    KbSpec full = parse_kb(document, "random" + std::to_string(k), {});
+    full.steps = 2 + k % 2;
+    KbSpec snapshot = full;
+    snapshot.steps = 1;
+    FreshKnowledgeBase reference(full);
+    MultiShotKnowledgeBase one_step(snapshot);
+    for (int q = 0; q < 10; ++q) {
+      KbQuery query = random_query(snapshot, rng);  // every observation at step 1
+      const std::string expected = at_step(outcome(reference, query), full.steps);
+      ASSERT_EQ(at_step(outcome(one_step, query), 1), expected) << "KB " << document.dump() << " query " << q;
+      (expected.rfind("ok:", 0) == 0 ? answered : errors) += 1;
+    }
+  }
+  // Observations all at step 1 contradict each other often (one object, two rooms): both
+  // outcomes must be well represented.
+  EXPECT_GT(answered, 100);
+  EXPECT_GT(errors, 50);
+}
+
 }  // namespace
 }  // namespace aspomdp

@@ -1,8 +1,12 @@
 // One knowledge-base query on the paper-sized KB (configs/kb_paper.json: 50 objects, 4 rooms,
-// 10 primary classes, defaults with the cookbook exception, 40 % of the rooms known), three ways:
+// 10 primary classes, defaults with the cookbook exception, 40 % of the objects' rooms known),
+// three ways, side by side:
 //   (a) spawning the clingo binary on the whole program (what a script would do),
 //   (b) a fresh in-process control per query (FreshKnowledgeBase, the reference path),
 //   (c) multi-shot: ground once, answer by assigning externals (MultiShotKnowledgeBase).
+// The query is the one a trial asks (experiments/trial_runner.cpp): what is known, observed at
+// step 1, on the one-step program a trial grounds. The *Revision variants ask the KB's own
+// two-step program with a revision at step 2, the paper's prml case.
 // Every variant reads the answer set back and builds the prior, so they do the same work.
 // Run via scripts/bench, which reports medians over repetitions.
 #include <benchmark/benchmark.h>
@@ -21,8 +25,17 @@ namespace {
 
 using namespace aspomdp;
 
-const KbSpec& paper_kb() {
+const KbSpec& paper_kb() {  // two steps, as configs/kb_paper.json leaves the default
   static const KbSpec kb = load_kb(std::filesystem::path(ASPOMDP_SOURCE_DIR) / "configs/kb_paper.json");
+  return kb;
+}
+
+const KbSpec& trial_kb() {  // what a trial grounds: the same KB at one step
+  static const KbSpec kb = [] {
+    KbSpec one_step = paper_kb();
+    one_step.steps = 1;
+    return one_step;
+  }();
   return kb;
 }
 
@@ -36,8 +49,15 @@ KbQuery paper_query() {
   return query;
 }
 
-// The same query plus one revision at step 2: alternating the two makes multi-shot change
-// externals every iteration, as a trial with a dynamic KB does.
+// One more object known: alternating the two makes multi-shot change externals every
+// iteration, as consecutive trials do.
+KbQuery grown_query() {
+  KbQuery query = paper_query();
+  query.observations.push_back({2, 3, 1});
+  return query;
+}
+
+// The same query plus one revision at step 2 (the object's room, observed again elsewhere).
 KbQuery revised_query() {
   KbQuery query = paper_query();
   query.observations.push_back({2, 3, 2});
@@ -45,16 +65,16 @@ KbQuery revised_query() {
 }
 
 void use(const KbSpec& kb, const asp::AnswerSet& answer, benchmark::State& state) {
-  static const RoomCounter counter(paper_kb());
+  static const RoomCounter one_step_counter(trial_kb()), two_step_counter(paper_kb());
+  const RoomCounter& counter = kb.steps == 1 ? one_step_counter : two_step_counter;
   const RoomPrior prior = room_prior(kb.classes, counter.count(answer), kb.classes.find("cookbook"));
   benchmark::DoNotOptimize(prior.prior.data());
   state.counters["answer_set_size"] = static_cast<double>(answer.size());
 }
 
-void BM_Query_ClingoSubprocess(benchmark::State& state) {
-  const KbSpec& kb = paper_kb();
+void query_by_subprocess(benchmark::State& state, const KbSpec& kb, const KbQuery& query) {
   const auto file = std::filesystem::temp_directory_path() / "aspomdp_bench_kb.lp";
-  std::ofstream(file) << full_program_text(kb, paper_query());
+  std::ofstream(file) << full_program_text(kb, query);
   const std::string command = std::string(CLINGO_EXECUTABLE) + " --outf=2 --models=2 " + file.string() + " 2>/dev/null";
   size_t atoms = 0;
   for (auto _ : state) {
@@ -70,48 +90,50 @@ void BM_Query_ClingoSubprocess(benchmark::State& state) {
   }
   state.counters["answer_set_size"] = static_cast<double>(atoms);
 }
-BENCHMARK(BM_Query_ClingoSubprocess)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
-void BM_Query_FreshControl(benchmark::State& state) {
-  FreshKnowledgeBase kb(paper_kb());
-  const KbQuery query = paper_query();
+void query_by_fresh_control(benchmark::State& state, const KbSpec& spec, const KbQuery& query) {
+  FreshKnowledgeBase kb(spec);
   for (auto _ : state) use(kb.spec(), kb.answer(query), state);
 }
-BENCHMARK(BM_Query_FreshControl)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
-void BM_Query_MultiShot(benchmark::State& state) {
-  MultiShotKnowledgeBase kb(paper_kb());
-  const KbQuery queries[2] = {paper_query(), revised_query()};
+void query_by_multishot(benchmark::State& state, const KbSpec& spec, const KbQuery& a, const KbQuery& b) {
+  MultiShotKnowledgeBase kb(spec);
+  const KbQuery queries[2] = {a, b};
   size_t i = 0;
   for (auto _ : state) use(kb.spec(), kb.answer(queries[i++ & 1]), state);
 }
+
+void BM_Query_ClingoSubprocess(benchmark::State& state) { query_by_subprocess(state, trial_kb(), paper_query()); }
+BENCHMARK(BM_Query_ClingoSubprocess)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+
+void BM_Query_FreshControl(benchmark::State& state) { query_by_fresh_control(state, trial_kb(), paper_query()); }
+BENCHMARK(BM_Query_FreshControl)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+
+void BM_Query_MultiShot(benchmark::State& state) {
+  query_by_multishot(state, trial_kb(), paper_query(), grown_query());
+}
 BENCHMARK(BM_Query_MultiShot)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
-// The same KB with a single time step (knowledge only grows: every observation is at step 1),
-// alternating between two step-1 queries. clingo's cost is linear in the steps grounded.
-void BM_Query_MultiShotOneStep(benchmark::State& state) {
-  KbSpec one_step = paper_kb();
-  one_step.steps = 1;
-  MultiShotKnowledgeBase kb(one_step);
-  KbQuery grown = paper_query();
-  grown.observations.push_back({2, 3, 1});
-  const KbQuery queries[2] = {paper_query(), grown};
-  const RoomCounter counter(kb.spec());
-  size_t i = 0;
-  for (auto _ : state) {
-    const asp::AnswerSet answer = kb.answer(queries[i++ & 1]);
-    const RoomPrior prior = room_prior(kb.spec().classes, counter.count(answer),
-                                       kb.spec().classes.find("cookbook"));
-    benchmark::DoNotOptimize(prior.prior.data());
-    state.counters["answer_set_size"] = static_cast<double>(answer.size());
-  }
+void BM_Revision_ClingoSubprocess(benchmark::State& state) {
+  query_by_subprocess(state, paper_kb(), revised_query());
 }
-BENCHMARK(BM_Query_MultiShotOneStep)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_Revision_ClingoSubprocess)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+
+void BM_Revision_FreshControl(benchmark::State& state) {
+  query_by_fresh_control(state, paper_kb(), revised_query());
+}
+BENCHMARK(BM_Revision_FreshControl)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+
+// Alternates the step-1 query with its step-2 revision on the two-step program.
+void BM_Revision_MultiShot(benchmark::State& state) {
+  query_by_multishot(state, paper_kb(), paper_query(), revised_query());
+}
+BENCHMARK(BM_Revision_MultiShot)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 // Only solving and reading back, without the prior: the share of (c) spent in clingo.
 void BM_Query_MultiShotAnswerOnly(benchmark::State& state) {
-  MultiShotKnowledgeBase kb(paper_kb());
-  const KbQuery queries[2] = {paper_query(), revised_query()};
+  MultiShotKnowledgeBase kb(trial_kb());
+  const KbQuery queries[2] = {paper_query(), grown_query()};
   size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(kb.answer(queries[i++ & 1]).atoms.data());
 }
