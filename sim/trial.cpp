@@ -183,9 +183,13 @@ TrialResult run_trial(const DomainConfig& domain, const World& world,
       result.accuracy = 0;
     }
   } else {
-    const bool declared_absent = result.reported_cell < 0;
-    result.accuracy = declared_absent ? 1.0 : 0.0;
-    result.error_cells = declared_absent ? 0.0 : map.diameter();
+    // Right unless the robot claimed a cell. Running out of time means "the target is not
+    // found" (§III-B), which is the truth here: the belief's mode is only a best guess at a
+    // present target. Without this the baseline of Fig. 7 could never pass accuracy 0.5 with
+    // half the targets absent, where the paper's reaches 0.85.
+    const bool claimed = result.terminated_by == Termination::claimed;
+    result.accuracy = claimed ? 0.0 : 1.0;
+    result.error_cells = claimed ? map.diameter() : 0.0;
   }
   if (trace != nullptr) {
     TraceEvent e;

@@ -39,8 +39,8 @@ struct TrialResult {
   int true_cell = -1;      // -1 when absent
   int reported_cell = -1;  // the claimed cell, or the belief's mode at the end; -1 when the
                            // robot declared the target absent
-  double error_cells = 0;  // Euclidean distance, cells (0 when absent and declared absent)
-  double accuracy = 0;     // exp(-d^2 / 2 sigma^2); absent target: 1 if declared absent, else 0
+  double error_cells = 0;  // Euclidean distance, cells (absent target: 0 unless a cell was claimed)
+  double accuracy = 0;     // exp(-d^2 / 2 sigma^2); absent target: 1 unless a cell was claimed
   double time = 0;
   int events = 0;
   int scenes = 0;

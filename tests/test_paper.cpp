@@ -62,7 +62,9 @@ TEST(Paper, EveryExperimentRunsEndToEndAtTinyScale) {
       const double accuracy = metric_value(row.record, "accuracy");
       EXPECT_GE(accuracy, 0.0) << name;
       EXPECT_LE(accuracy, 1.0) << name;
-      if (!row.record.room_level_only) EXPECT_TRUE(std::isfinite(row.record.result.time)) << name;
+      if (!row.record.room_level_only) {
+        EXPECT_TRUE(std::isfinite(row.record.result.time)) << name;
+      }
     }
   }
 }

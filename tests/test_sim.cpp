@@ -119,6 +119,30 @@ TEST(Trial, SameSeedSameResult) {
   }
 }
 
+// Running out of time reports "not found" (§III-B): right for an absent target, and a present
+// one is scored at the belief's mode. 15 time units are too few to search 100 cells.
+TEST(Trial, TimeLimitScoresAbsentTargetsAsNotFound) {
+  const DomainConfig& d = paper_domain();
+  TrialContext context(d, 3);
+  for (uint64_t t = 0; t < 5; ++t) {
+    TrialSettings absent;
+    absent.p_target_absent = 1.0;
+    absent.time_limit = 15;
+    const TrialResult r = context.run("asp_pomdp", {}, t, absent).result;
+    ASSERT_FALSE(r.target_present);
+    EXPECT_EQ(r.terminated_by, Termination::time_limit);
+    EXPECT_EQ(r.accuracy, 1.0);
+    EXPECT_EQ(r.error_cells, 0.0);
+
+    TrialSettings present;
+    present.time_limit = 15;
+    const TrialResult q = context.run("pomdp_only", {}, t, present).result;
+    if (q.terminated_by != Termination::time_limit) continue;
+    EXPECT_GE(q.reported_cell, 0);
+    EXPECT_NEAR(q.accuracy, std::exp(-q.error_cells * q.error_cells / 2), 1e-12);
+  }
+}
+
 // Knowledge helps: over 60 paired trials at full knowledge, the KB prior finds targets in
 // less time on average than the uniform prior (a qualitative claim of Fig. 5 that holds by a
 // wide margin in this domain; the paired difference is far beyond its standard error).
