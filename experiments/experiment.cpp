@@ -77,7 +77,7 @@ void check_parameter(const std::string& name, const std::string& where) {
 StrategyEntry parse_strategy(const json& value, const std::string& source, size_t index) {
   const std::string where = "strategies[" + std::to_string(index) + "]";
   JsonFields f(value, where, source,
-               {"name", "strategy", "defaults", "metareasoning", "observation_reuse", "w", "r"});
+               {"name", "strategy", "defaults", "metareasoning", "observation_reuse", "w", "r", "prior"});
   StrategyEntry e;
   e.kind = f.string("strategy");
   try {
@@ -93,6 +93,15 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
   if (f.has("observation_reuse")) {
     if (!f.get("observation_reuse").is_boolean()) f.fail("\"observation_reuse\" must be true or false");
     e.options.observation_reuse = f.get("observation_reuse").get<bool>();
+  }
+  if (f.has("prior")) {
+    const std::string prior = f.string("prior");
+    if (e.kind != "heuristic") f.fail("\"prior\" applies to the heuristic strategy only");
+    if (prior != "answer_set" && prior != "uniform") {
+      f.fail("unknown prior \"" + prior + "\"" + did_you_mean(prior, {"answer_set", "uniform"}) +
+             "; known: answer_set, uniform");
+    }
+    e.options.answer_set_prior = prior == "answer_set";
   }
   if (f.has("metareasoning")) {
     e.options.metareasoning = f.string("metareasoning");
@@ -171,12 +180,29 @@ ExperimentConfig load_experiment(const std::filesystem::path& path) {
     const json& sweep = top.get("sweep");
     if (!sweep.is_object()) top.fail("\"sweep\" must be an object {parameter: [values]}");
     for (const auto& [key, values] : sweep.items()) {
-      check_parameter(key, c.source + ": sweep");
+      if (key != "target_classes") check_parameter(key, c.source + ": sweep");
       if (!values.is_array() || values.empty()) {
         throw InputError(c.source + ": sweep." + key + ": an empty sweep (give at least one value)");
       }
-      SweepAxis axis{key, {}};
+      SweepAxis axis{key, {}, {}};
       for (const json& v : values) {
+        if (key == "target_classes") {
+          // A class name, or a list of them to draw the target among.
+          std::vector<std::string> set;
+          if (v.is_string()) set.push_back(v.get<std::string>());
+          if (v.is_array()) {
+            for (const json& name : v) {
+              if (name.is_string()) set.push_back(name.get<std::string>());
+            }
+          }
+          if (set.empty() || (v.is_array() && set.size() != v.size())) {
+            throw InputError(c.source + ": sweep.target_classes: each value must be a class name or a "
+                             "non-empty list of class names");
+          }
+          axis.values.push_back(static_cast<double>(axis.class_sets.size()));
+          axis.class_sets.push_back(std::move(set));
+          continue;
+        }
         if (!v.is_number()) throw InputError(c.source + ": sweep." + key + ": values must be numbers");
         axis.values.push_back(v.get<double>());
       }
@@ -215,6 +241,15 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
   expand_sweep(config);
 }
 
+std::string axis_value_text(const SweepAxis& axis, double value) {
+  if (axis.class_sets.empty()) return format_number(value);
+  std::string text;
+  for (const std::string& name : axis.class_sets.at(static_cast<size_t>(value))) {
+    text += (text.empty() ? "" : "|") + name;
+  }
+  return text;
+}
+
 std::vector<PointSettings> expand_sweep(const ExperimentConfig& config) {
   PointSettings base;
   for (const auto& [key, value] : config.settings.items()) {
@@ -227,7 +262,11 @@ std::vector<PointSettings> expand_sweep(const ExperimentConfig& config) {
       for (double v : axis.values) {
         PointSettings q = p;
         q.values.push_back(v);
-        set_parameter(q, axis.parameter, v, config.source + ": sweep");
+        if (axis.class_sets.empty()) {
+          set_parameter(q, axis.parameter, v, config.source + ": sweep");
+        } else {
+          q.target_classes = axis.class_sets[static_cast<size_t>(v)];
+        }
         next.push_back(std::move(q));
       }
     }
@@ -302,11 +341,13 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
   ExperimentResult result;
   result.points = expand_sweep(config);
   const DomainConfig base_domain = load_domain(config.domain_path);
-  std::vector<int> target_classes;
-  for (const std::string& name : config.target_classes) {
-    target_classes.push_back(base_domain.kb.require_class(name, config.source + ": target_classes"));
+  for (PointSettings& p : result.points) {
+    const bool swept = !p.target_classes.empty();
+    for (const std::string& name : swept ? p.target_classes : config.target_classes) {
+      p.trial.target_classes.push_back(base_domain.kb.require_class(
+          name, config.source + (swept ? ": sweep.target_classes" : ": target_classes")));
+    }
   }
-  for (PointSettings& p : result.points) p.trial.target_classes = target_classes;
   result.class_names = base_domain.kb.classes.names();
   result.room_names = base_domain.kb.rooms;
   std::vector<DomainConfig> domains;  // one per point when the sweep changes the domain
@@ -405,7 +446,8 @@ void write_outputs(const ExperimentConfig& config, const ExperimentResult& resul
     const TrialRecord& r = row.record;
     csv += config.name + "," + std::to_string(row.point) + "," + std::to_string(row.trial) + "," +
            config.strategies[static_cast<size_t>(row.strategy)].name + "," + std::to_string(config.seed);
-    for (double v : result.points[static_cast<size_t>(row.point)].values) csv += "," + format_number(v);
+    const std::vector<double>& values = result.points[static_cast<size_t>(row.point)].values;
+    for (size_t a = 0; a < values.size(); ++a) csv += "," + axis_value_text(config.sweep[a], values[a]);
     csv += "," + result.class_names[static_cast<size_t>(r.world.target_class)];
     csv += std::string(",") + (r.result.target_present ? "1" : "0");
     csv += "," + (r.true_room >= 0 ? result.room_names[static_cast<size_t>(r.true_room)] : std::string());
@@ -423,7 +465,14 @@ void write_outputs(const ExperimentConfig& config, const ExperimentResult& resul
   json points = json::array(), pairs = json::array();
   for (size_t p = 0; p < result.points.size(); ++p) {
     json point_values = json::object();
-    for (size_t a = 0; a < config.sweep.size(); ++a) point_values[config.sweep[a].parameter] = result.points[p].values[a];
+    for (size_t a = 0; a < config.sweep.size(); ++a) {
+      const SweepAxis& axis = config.sweep[a];
+      if (axis.class_sets.empty()) {
+        point_values[axis.parameter] = result.points[p].values[a];
+      } else {
+        point_values[axis.parameter] = axis_value_text(axis, result.points[p].values[a]);
+      }
+    }
     auto values = [&](size_t s, const std::string& metric) {
       std::vector<double> out;
       for (size_t t = 0; t < trials; ++t) {

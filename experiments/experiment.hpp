@@ -26,7 +26,13 @@ struct StrategyEntry {
 struct SweepAxis {
   std::string parameter;
   std::vector<double> values;
+  // Only for the "target_classes" axis, whose values are class names: the class sets, one per
+  // point (values then hold their positions 0, 1, ...).
+  std::vector<std::vector<std::string>> class_sets;
 };
+// How a sweep value appears in trials.csv and summary.json: the number, or for the
+// "target_classes" axis the class names joined by "|".
+std::string axis_value_text(const SweepAxis& axis, double value);
 
 struct ExperimentConfig {
   std::string name;
@@ -39,6 +45,7 @@ struct ExperimentConfig {
   nlohmann::json settings = nlohmann::json::object();  // parameter -> value, before the sweep
   std::vector<SweepAxis> sweep;                         // cartesian product, in order
   std::vector<std::string> target_classes;              // the target is drawn among these
+                                                        // (a sweep may vary them per point)
 };
 
 // The parameters a sweep or --set may name.
@@ -51,6 +58,7 @@ void apply_override(ExperimentConfig& config, const std::string& assignment);
 struct PointSettings {
   std::vector<double> values;  // one per sweep axis
   TrialSettings trial;
+  std::vector<std::string> target_classes;  // from a "target_classes" sweep; empty: the config's
   double observation_noise_sigma = -1;  // domain override, < 0: the domain's own
 };
 // Every point of the sweep with its settings; validates values (tau in (0,1), beta > 0, ...).

@@ -17,7 +17,7 @@ const std::vector<StrategyInfo>& strategies() {
       {"asp_pomdp", "answer-set prior (Eq. 2-5) with the POMDP hierarchy, static KB"},
       {"dynamic_kb", "asp_pomdp whose KB is revised every revision_period (Eq. 7)"},
       {"trust_factor", "ref. [2]: heuristic ASP belief merged with the POMDP belief by a weighted power mean"},
-      {"heuristic", "answer-set prior, greedy: head for the most probable cell (Table I)"},
+      {"heuristic", "greedy: head for the most probable cell (Table I); \"prior\": answer_set (default) or uniform"},
   };
   return all;
 }
@@ -173,7 +173,9 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
   record.calibration = calibration(world.target_class);
   const int rooms = domain_.map.rooms();
 
-  const bool uses_kb = strategy != "pomdp_only";
+  // Table I's heuristic baseline may run without the KB: greedy on a uniform belief.
+  const bool kb_free_heuristic = strategy == "heuristic" && !options.answer_set_prior;
+  const bool uses_kb = strategy != "pomdp_only" && !kb_free_heuristic;
   const bool defaults = options.defaults && strategy != "trust_factor";  // ref. [2] had none
   KbPrior kb;
   if (uses_kb) kb = kb_prior(world, world.known_objects, defaults);
@@ -204,9 +206,9 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
     return record;
   }
 
-  // pomdp_only and trust_factor start the POMDP belief uniform over cells (trust_factor adds
+  // pomdp_only, trust_factor and the KB-free heuristic start the POMDP belief uniform over cells (trust_factor adds
   // the ASP belief only when merging); the others start from the answer-set prior.
-  const bool uniform_start = strategy == "pomdp_only" || strategy == "trust_factor";
+  const bool uniform_start = strategy == "pomdp_only" || strategy == "trust_factor" || kb_free_heuristic;
   const Eigen::VectorXd prior = uniform_start ? Eigen::VectorXd::Constant(domain_.map.cells(), 1.0)
                                               : cell_prior(record.room_prior);
 

@@ -27,6 +27,7 @@ struct StrategyOptions {
   bool observation_reuse = true;       // dynamic_kb: reuse (default) or discard b^O on revision
   double trust_w = 0.5;                // trust_factor: weight of the ASP belief
   double trust_r = 0.0;                // trust_factor: power of the mean (0 = geometric)
+  bool answer_set_prior = true;        // heuristic: start from the answer-set prior (or uniform)
 };
 
 // The parameters a sweep may vary (one point of it).

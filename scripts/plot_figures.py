@@ -195,33 +195,48 @@ def ablation(results):
 
 
 def table1(results):
-    targets = [t for t in ("microwave", "humanoid") if load(results, f"table1_{t}")]
-    if not targets:
+    summary = load(results, "table1")
+    if not summary:
         return
-    rows = [("Heuristic", "heuristic", (2.96, 1.78)), ("POMDP only", "pomdp_only", (1.96, 1.32)), ("ASP + POMDP", "asp_pomdp", (1, 1))]
-    factors = {}
-    for t in targets:
-        st = load(results, f"table1_{t}")["points"][0]["strategies"]
+    paper = {"microwave": {"heuristic": 2.96, "pomdp_only": 1.96, "asp_pomdp": 1},
+             "humanoid": {"heuristic": 1.78, "pomdp_only": 1.32, "asp_pomdp": 1}}
+    rows = [("Heuristic (uniform belief)", "heuristic"), ("POMDP only", "pomdp_only"),
+            ("ASP + POMDP", "asp_pomdp"), ("Heuristic on the answer-set prior (ours)", "heuristic_asp")]
+    targets, factors = [], {}
+    for point in summary["points"]:
+        target = point["point"]["target_classes"]
+        st = point["strategies"]
         base = st["asp_pomdp"]["time"]["mean"]
-        factors[t] = {name: st[name]["time"]["mean"] / base for _, name, _ in rows}
+        targets.append(target)
+        factors[target] = {name: st[name]["time"]["mean"] / base for _, name in rows if name in st}
+    rows = [(label, name) for label, name in rows if all(name in factors[t] for t in targets)]
+
+    def paper_value(target, name):
+        value = paper.get(target, {}).get(name)
+        return "–" if value is None else f"{value:g}"
+
     lines = ["| strategy | " + " | ".join(f"{t} (ours) | {t} (paper)" for t in targets) + " |",
              "|---|" + "---|---|" * len(targets)]
-    for label, name, paper in rows:
+    for label, name in rows:
         cells = []
         for t in targets:
-            cells += [f"{factors[t][name]:.2f}", f"{paper[0 if t == 'microwave' else 1]:g}"]
+            cells += [f"{factors[t][name]:.2f}", paper_value(t, name)]
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     out = os.path.join(results, "figures")
     os.makedirs(out, exist_ok=True)
+    n = summary["points"][0]["strategies"]["asp_pomdp"]["time"]["n"]
     with open(os.path.join(out, "table1.md"), "w") as f:
-        f.write("Table I: localization time as a factor of ASP + POMDP's (office domain)\n\n" + "\n".join(lines) + "\n")
-    fig, ax = plt.subplots(figsize=(6.5, 1.8))
+        f.write(f"Table I: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
+                + "\n".join(lines) + "\n")
+    fig, ax = plt.subplots(figsize=(7.5, 2.0))
     ax.axis("off")
-    header = ["strategy"] + [f"{t} ours / paper" for t in targets]
-    body = [[label] + [f"{factors[t][name]:.2f} / {paper[0 if t == 'microwave' else 1]:g}" for t in targets]
-            for label, name, paper in rows]
-    ax.table(cellText=body, colLabels=header, loc="center").scale(1, 1.4)
-    ax.set_title("Table I: localization time, factor of ASP + POMDP")
+    header = ["strategy"] + [f"{t}: ours / paper" for t in targets]
+    body = [[label] + [f"{factors[t][name]:.2f} / {paper_value(t, name)}" for t in targets] for label, name in rows]
+    table = ax.table(cellText=body, colLabels=header, loc="center", cellLoc="center")
+    table.auto_set_font_size(False)
+    table.set_fontsize(10)
+    table.scale(1, 1.4)
+    ax.set_title(f"Table I: localization time, factor of ASP + POMDP ({n} paired trials per target)")
     save(fig, results, "table1")
 
 

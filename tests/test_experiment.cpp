@@ -103,11 +103,53 @@ TEST(Experiment, BadInputIsRefusedWithTheEntryNamed) {
   EXPECT_NE(load_error("\"metareasoning\": \"exact\"", "\"metareasoning\": \"exakt\"")
                 .find("unknown metareasoning \"exakt\" (did you mean \"exact\"?)"),
             std::string::npos);
+  EXPECT_NE(load_error("\"knowledge\": [0.2, 0.8]", "\"target_classes\": [\"cup\", 3]")
+                .find("sweep.target_classes: each value must be a class name or a non-empty list"),
+            std::string::npos);
+  EXPECT_NE(load_error("{\"strategy\": \"pomdp_only\"}", "{\"strategy\": \"pomdp_only\", \"prior\": \"uniform\"}")
+                .find("strategies[1]: \"prior\" applies to the heuristic strategy only"),
+            std::string::npos);
+  EXPECT_NE(load_error("{\"strategy\": \"heuristic\"}", "{\"strategy\": \"heuristic\", \"prior\": \"unifrom\"}")
+                .find("unknown prior \"unifrom\" (did you mean \"uniform\"?)"),
+            std::string::npos);
   ExperimentConfig config = smoke();
   EXPECT_THROW(apply_override(config, "knowledge=2"), InputError);
   EXPECT_THROW(apply_override(config, "knowlege=0.5"), InputError);
   apply_override(config, "knowledge=0.5");  // replaces the sweep axis
   EXPECT_EQ(expand_sweep(config).size(), 1u);
+}
+
+// Table I sweeps the target class by name: each point's targets come from its own classes, and
+// the CSV and summary show the names.
+TEST(Experiment, TargetClassSweepDrawsEachPointsTargetsFromItsClasses) {
+  ExperimentConfig config = load_experiment(testing::source_dir() / "configs/table1.json");
+  config.trials = 3;
+  config.sweep = {{"target_classes", {0, 1}, {{"microwave"}, {"humanoid", "printer"}}}};
+  const auto dir = testing::temp_dir("class_sweep");
+  write_outputs(config, run_experiment(config, {2, dir, false}), dir);
+  std::ifstream csv(dir / "table1/trials.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_NE(line.find(",seed,target_classes,target_class,"), std::string::npos) << line;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    const bool first = line.find(",microwave,microwave,") != std::string::npos;
+    const bool second = line.find(",humanoid|printer,humanoid,") != std::string::npos ||
+                        line.find(",humanoid|printer,printer,") != std::string::npos;
+    EXPECT_TRUE(first != second) << line;
+  }
+  EXPECT_EQ(rows, 2 * 3 * 4);
+  const auto summary = nlohmann::json::parse(read(dir / "table1/summary.json"));
+  EXPECT_EQ(summary["points"][1]["point"]["target_classes"], "humanoid|printer");
+
+  config.sweep[0].class_sets[1] = {"humanoyd"};
+  try {
+    run_experiment(config, {1, dir, false});
+    ADD_FAILURE() << "an unknown class was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sweep.target_classes"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Experiment, UnwritableOutputDirectoryIsRefusedBeforeRunning) {

@@ -143,6 +143,19 @@ TEST(Trial, TimeLimitScoresAbsentTargetsAsNotFound) {
   }
 }
 
+// Table I's heuristic baseline without the KB: its room belief is uniform whatever is known,
+// while the default heuristic starts from the answer-set prior.
+TEST(Trial, HeuristicWithoutTheKbStartsUniform) {
+  const DomainConfig& d = paper_domain();
+  TrialContext context(d, 4);
+  StrategyOptions uniform;
+  uniform.answer_set_prior = false;
+  const TrialRecord plain = context.run("heuristic", uniform, 0, {1.0});
+  for (double p : plain.room_prior) EXPECT_DOUBLE_EQ(p, 0.25);
+  const TrialRecord informed = context.run("heuristic", {}, 0, {1.0});
+  EXPECT_GT(*std::max_element(informed.room_prior.begin(), informed.room_prior.end()), 0.4);
+}
+
 // Knowledge helps: over 60 paired trials at full knowledge, the KB prior finds targets in
 // less time on average than the uniform prior (a qualitative claim of Fig. 5 that holds by a
 // wide margin in this domain; the paired difference is far beyond its standard error).
