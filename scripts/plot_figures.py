@@ -134,15 +134,25 @@ def fig7(results):
     ax.errorbar(times, y, yerr=yerr, color="black", marker="+", capsize=3, label="baseline (time limits)")
     largest = max(p["point"]["time_limit"] for p in s["points"])
     for strategy, marker in [("expectation", "o"), ("upper_bound", "s"), ("sampling", "D"), ("exact", "x")]:
-        for p in s["points"]:
-            if p["point"]["time_limit"] != largest or strategy not in p["strategies"]:
+        points = [p for p in s["points"] if strategy in p["strategies"]]
+        if not points:
+            continue
+        # The approach at every time limit, faint: where giving up early pays off.
+        curve = ax.plot([p["strategies"][strategy]["time"]["mean"] for p in points],
+                        [p["strategies"][strategy]["accuracy"]["mean"] for p in points],
+                        linestyle=":", alpha=0.5, marker=marker, markersize=3)[0]
+        for p in points:
+            if p["point"]["time_limit"] != largest:
                 continue
             t, a = p["strategies"][strategy]["time"], p["strategies"][strategy]["accuracy"]
             ax.errorbar([t["mean"]], [a["mean"]], xerr=[[t["mean"] - t["ci95"][0]], [t["ci95"][1] - t["mean"]]],
                         yerr=[[a["mean"] - a["ci95"][0]], [a["ci95"][1] - a["mean"]]], marker=marker,
-                        linestyle="none", capsize=3, label=f"{strategy} (limit {largest:g})")
+                        color=curve.get_color(), linestyle="none", capsize=3, label=f"{strategy} (limit {largest:g})")
+    # The paper's two readings of its Fig. 7 (text of §IV-A): accuracy 0.85 at these times.
+    ax.plot([85], [0.85], marker="P", color="grey", linestyle="none", markersize=9, label="paper: baseline, 0.85 at 85")
+    ax.plot([67], [0.85], marker="*", color="grey", linestyle="none", markersize=11, label="paper: sampling, 0.85 at 67")
     ax.set_xlabel("mean localization time (simulation units)")
-    ax.set_ylabel("accuracy (absent target: 1 if declared absent)")
+    ax.set_ylabel("accuracy (absent target: 1 unless a cell is claimed)")
     ax.set_title("Fig. 7: metareasoning, tau- = 0.7")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
