@@ -211,7 +211,7 @@ def table1(results):
     paper = {"microwave": {"heuristic": 2.96, "pomdp_only": 1.96, "asp_pomdp": 1},
              "humanoid": {"heuristic": 1.78, "pomdp_only": 1.32, "asp_pomdp": 1}}
     rows = [("Heuristic (uniform belief)", "heuristic"), ("POMDP only", "pomdp_only"),
-            ("ASP + POMDP", "asp_pomdp"), ("Heuristic on the answer-set prior (ours)", "heuristic_asp")]
+            ("ASP + POMDP", "asp_pomdp"), ("Heuristic, answer-set prior (ours)", "heuristic_asp")]
     targets, factors = [], {}
     for point in summary["points"]:
         target = point["point"]["target_classes"]
@@ -242,7 +242,9 @@ def table1(results):
     ax.axis("off")
     header = ["strategy"] + [f"{t}: ours / paper" for t in targets]
     body = [[label] + [f"{factors[t][name]:.2f} / {paper_value(t, name)}" for t in targets] for label, name in rows]
-    table = ax.table(cellText=body, colLabels=header, loc="center", cellLoc="center")
+    first = 0.4
+    widths = [first] + [(1 - first) / len(targets)] * len(targets)
+    table = ax.table(cellText=body, colLabels=header, loc="center", cellLoc="center", colWidths=widths)
     table.auto_set_font_size(False)
     table.set_fontsize(10)
     table.scale(1, 1.4)
