@@ -112,6 +112,12 @@ TEST(Paper, Fig7MetareasoningStopsAbsentTargetTrialsEarlier) {
   for (const char* approach : {"sampling", "exact"}) {
     EXPECT_LT(mean(config, r, approach, "time", absent_at_200), baseline) << approach;
   }
+  // "The robot can localize the target more accurately if given more time": running out of
+  // time reports "not found", right for the absent half, so the baseline's accuracy climbs
+  // with its limit (0.69 at 25 units to 0.94 at 200 at full scale; the standard error of
+  // each mean is below 0.06 at 60 trials).
+  auto limit = [](double t) { return [t](const PointSettings& p, const TrialRecord&) { return p.trial.time_limit == t; }; };
+  EXPECT_GT(mean(config, r, "baseline", "accuracy", limit(200)), mean(config, r, "baseline", "accuracy", limit(25)) + 0.1);
 }
 
 TEST(Paper, ReuseBeatsDiscard) {
