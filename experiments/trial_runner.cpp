@@ -69,7 +69,7 @@ namespace {
 // A trial asks the KB about one situation: the objects it knows, each observed at step 1, and
 // nothing observed later. Past step 1 such an answer set only copies step 1 by inertia, so
 // the trial grounds a single step: it halves clingo's work per query (tests/test_kb_equivalence
-// checks that the last step's placements agree with the full horizon's).
+// checks that the one-step answer set equals the last step of the full horizon's).
 KbSpec snapshot_kb(KbSpec kb) {
   kb.steps = 1;
   return kb;

@@ -116,7 +116,6 @@ TEST(KbEquivalence, MultiShotMatchesFreshOnRandomKbs) {
   EXPECT_GT(errors, 5);
 }
 
-
 // What a trial relies on (experiments/trial_runner.cpp, snapshot_kb): when every observation
 // is at step 1, the answer set at the last step of the full horizon is the one-step answer set
 // with its step renumbered, and the two programs fail alike. Past step 1 only inertia acts.
@@ -148,7 +147,7 @@ TEST(KbEquivalence, OneStepSnapshotEqualsTheLastStepWhenNothingIsObservedLater) 
     FreshKnowledgeBase reference(full);
     MultiShotKnowledgeBase one_step(snapshot);
     for (int q = 0; q < 10; ++q) {
-      KbQuery query = random_query(snapshot, rng);  // every observation at step 1
+      const KbQuery query = random_query(snapshot, rng);  // every observation at step 1
       const std::string expected = at_step(outcome(reference, query), full.steps);
       ASSERT_EQ(at_step(outcome(one_step, query), 1), expected) << "KB " << document.dump() << " query " << q;
       (expected.rfind("ok:", 0) == 0 ? answered : errors) += 1;

@@ -57,7 +57,8 @@ KbQuery grown_query() {
   return query;
 }
 
-// The same query plus one revision at step 2 (the object's room, observed again elsewhere).
+// The same query plus a revision at step 2: object 2, unknown and so placed by its default at
+// step 1, is observed in room 3 at step 2.
 KbQuery revised_query() {
   KbQuery query = paper_query();
   query.observations.push_back({2, 3, 2});
