@@ -6,6 +6,7 @@ skipped with a note.
 """
 import csv
 import json
+import math
 import os
 import sys
 
@@ -112,9 +113,14 @@ def fig6(results):
         if not errors:
             continue
         n = len(errors)
-        ax.step(errors, [100 * (i + 1) / n for i in range(n)], where="post", label=f"{label} (n={n})")
+        cdf = [100 * (i + 1) / n for i in range(n)]
+        line = ax.step(errors, cdf, where="post", label=f"{label} (n={n})")[0]
+        # 95 % confidence band of the whole curve (Dvoretzky-Kiefer-Wolfowitz).
+        half = 100 * math.sqrt(math.log(2 / 0.05) / (2 * n))
+        ax.fill_between(errors, [max(0, c - half) for c in cdf], [min(100, c + half) for c in cdf],
+                        step="post", color=line.get_color(), alpha=0.15, linewidth=0)
     ax.set_xlabel("localization error (grid cells)")
-    ax.set_ylabel("% of trials with error below")
+    ax.set_ylabel("% of trials with error at most x (95 % band)")
     ax.set_xlim(0, 12)
     ax.set_ylim(0, 100)
     ax.axvline(4, color="grey", linewidth=0.8, linestyle=":")
