@@ -210,6 +210,38 @@ def ablation(results):
     save(fig, results, "ablation_reuse")
 
 
+def ablation_trust(results):
+    s = load(results, "ablation_trust")
+    if not s:
+        return
+    rows = read_rows(results, "ablation_trust")
+    names = [e["name"] for e in s["config"]["strategies"]] if "config" in s else sorted({r["strategy"] for r in rows})
+    fractions, low, high = [], [], []
+    for name in names:
+        errors = [float(r["error_cells"]) for r in rows if r["strategy"] == name and r["error_cells"]]
+        n, k = len(errors), sum(e <= 4 for e in errors)
+        # Wilson score interval, 95 %.
+        z, p = 1.96, k / n
+        centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+        half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+        fractions.append(100 * p)
+        low.append(100 * (p - (centre - half)))
+        high.append(100 * ((centre + half) - p))
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    colours = ["tab:orange" if n == "static_kb" else "tab:green" for n in names]
+    ax.bar(range(len(names)), fractions, yerr=[low, high], capsize=4, color=colours)
+    ax.axhline(66, color="grey", linestyle="--", linewidth=1, label="paper: trust factor, 66 %")
+    ax.axhline(80, color="grey", linestyle=":", linewidth=1, label="paper: dynamic KB, 80 %")
+    ax.set_xticks(range(len(names)))
+    ax.set_xticklabels([n.replace("trust_", "trust\n").replace("_", " ") for n in names], fontsize=8)
+    ax.set_ylabel("% of trials with error ≤ 4 cells (95 % CI)")
+    ax.set_ylim(0, 100)
+    ax.set_title("Trust factor: the merge's weight w and power r (Fig. 6 settings)")
+    ax.legend(fontsize=8, loc="lower left")
+    ax.grid(alpha=0.3, axis="y")
+    save(fig, results, "ablation_trust")
+
+
 def table1(results):
     summary = load(results, "table1")
     if not summary:
@@ -260,7 +292,7 @@ def table1(results):
 
 def main():
     results = sys.argv[1] if len(sys.argv) > 1 else "results"
-    for draw in (fig4, fig5, fig6, fig7, fig8, ablation, table1):
+    for draw in (fig4, fig5, fig6, fig7, fig8, ablation, ablation_trust, table1):
         draw(results)
 
 
