@@ -130,8 +130,8 @@ def fig6(results):
     save(fig, results, "fig6")
 
 
-def fig7(results):
-    s = load(results, "fig7")
+def fig7(results, name="fig7", title="Fig. 7: metareasoning, tau- = 0.7", paper_points=True):
+    s = load(results, name)
     if not s:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -154,15 +154,20 @@ def fig7(results):
             ax.errorbar([t["mean"]], [a["mean"]], xerr=[[t["mean"] - t["ci95"][0]], [t["ci95"][1] - t["mean"]]],
                         yerr=[[a["mean"] - a["ci95"][0]], [a["ci95"][1] - a["mean"]]], marker=marker,
                         color=curve.get_color(), linestyle="none", capsize=3, label=f"{strategy} (limit {largest:g})")
-    # The paper's two readings of its Fig. 7 (text of §IV-A): accuracy 0.85 at these times.
-    ax.plot([85], [0.85], marker="P", color="grey", linestyle="none", markersize=9, label="paper: baseline, 0.85 at 85")
-    ax.plot([67], [0.85], marker="*", color="grey", linestyle="none", markersize=11, label="paper: sampling, 0.85 at 67")
+    if paper_points:
+        # The paper's two readings of its Fig. 7 (text of §IV-A): accuracy 0.85 at these times.
+        ax.plot([85], [0.85], marker="P", color="grey", linestyle="none", markersize=9, label="paper: baseline, 0.85 at 85")
+        ax.plot([67], [0.85], marker="*", color="grey", linestyle="none", markersize=11, label="paper: sampling, 0.85 at 67")
     ax.set_xlabel("mean localization time (simulation units)")
     ax.set_ylabel("accuracy (absent target: 1 unless a cell is claimed)")
-    ax.set_title("Fig. 7: metareasoning, tau- = 0.7")
+    ax.set_title(title)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    save(fig, results, "fig7")
+    save(fig, results, name)
+
+
+def fig7_office(results):
+    fig7(results, "fig7_office", "Metareasoning on the office floor (ours), tau- = 0.7", paper_points=False)
 
 
 def fig8(results):
@@ -292,7 +297,7 @@ def table1(results):
 
 def main():
     results = sys.argv[1] if len(sys.argv) > 1 else "results"
-    for draw in (fig4, fig5, fig6, fig7, fig8, ablation, ablation_trust, table1):
+    for draw in (fig4, fig5, fig6, fig7, fig7_office, fig8, ablation, ablation_trust, table1):
         draw(results)
 
 
