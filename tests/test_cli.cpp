@@ -168,6 +168,10 @@ TEST(Cli, TrialBadInput) {
                      "--start 30,2: outside the map");
   expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --knowledge 1.5"),
                      "--knowledge");
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --strategy heuristic --prior unifrom"),
+                     "--prior \"unifrom\": unknown prior (did you mean \"uniform\"?)");
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --prior uniform"),
+                     "--prior applies to --strategy heuristic only");
   const auto dir = testing::temp_dir("cli_trial_bad");
   testing::write_file(dir / "d.json", R"({"kb": "missing.json", "map": {"rooms": []}, "sensor": {}})");
   expect_input_error(run_cli("trial --config " + (dir / "d.json").string()), "missing.json: cannot open file");

@@ -28,6 +28,7 @@ struct TrialOptionsCli {
   std::string trace_path;
   std::string start;  // "x,y"
   std::string metareasoning = "baseline";
+  std::string prior;  // heuristic only: answer_set (when empty) or uniform
   double p_absent = 0.0;
 };
 
@@ -60,6 +61,13 @@ int run_trial_command(const TrialOptionsCli& o) {
                      did_you_mean(o.metareasoning, approaches) +
                      "; known: baseline, expectation, upper_bound, sampling, exact");
   }
+  if (!o.prior.empty()) {
+    if (o.strategy != "heuristic") throw InputError("--prior applies to --strategy heuristic only");
+    if (o.prior != "answer_set" && o.prior != "uniform") {
+      throw InputError("--prior \"" + o.prior + "\": unknown prior" + did_you_mean(o.prior, {"answer_set", "uniform"}) +
+                       "; known: answer_set, uniform");
+    }
+  }
   if (!(o.p_absent >= 0 && o.p_absent <= 1)) {
     throw InputError("--p-absent " + format_number(o.p_absent) + ": must lie in [0, 1]");
   }
@@ -88,6 +96,7 @@ int run_trial_command(const TrialOptionsCli& o) {
   StrategyOptions options;
   options.defaults = !o.no_defaults;
   options.metareasoning = o.metareasoning;
+  options.answer_set_prior = o.prior != "uniform";
   const TrialRecord record = context.run(o.strategy, options, o.trial, settings, sink ? &sink : nullptr);
   if (trace_file) {
     trace_file->close();
@@ -147,6 +156,8 @@ void add_trial_command(CLI::App& app, Runner& run) {
   trial->add_option("--knowledge", o->knowledge, "fraction of the other objects whose room is known")
       ->capture_default_str();
   trial->add_flag("--no-defaults", o->no_defaults, "reason without the KB's default rules");
+  trial->add_option("--prior", o->prior,
+                    "heuristic only: answer_set (default) | uniform (no KB, Table I's baseline)");
   trial->add_option("--start", o->start, "robot start cell x,y (default: drawn)");
   trial->add_option("--trace", o->trace_path, "write one JSON line per event to this file");
   trial->callback([&run, o] { run = [o] { return run_trial_command(*o); }; });
