@@ -78,12 +78,18 @@ std::vector<Observation> minimal_conflict(const KbQuery& query,
     if (atoms.size() > 4) out += ", ...";
     return out.empty() ? std::string("nothing") : out;
   };
+  // Answer sets can differ only in atoms that are not shown (holds/2 and -holds/2 are): a
+  // choice in a user's program over atoms of its own, say.
+  const std::string difference =
+      only_a.empty() && only_b.empty()
+          ? "they differ only in atoms other than holds/2 and -holds/2 (a choice or disjunction "
+            "in an added program?)"
+          : "one holds " + list(only_a) + " where another holds " + list(only_b);
   throw KbError(KbError::Kind::several_answer_sets,
                 kb.source +
                     ": the knowledge base has more than one answer set (the paper assumes exactly "
-                    "one); one holds " +
-                    list(only_a) + " where another holds " + list(only_b) +
-                    ": add an exception or a fact that decides between them");
+                    "one); " +
+                    difference + ": add an exception or a fact that decides between them");
 }
 
 asp::AnswerSet unique_answer(const KbSpec& kb, const KbQuery& query, asp::SolveResult result,

@@ -13,6 +13,9 @@ size_t edit_distance(std::string_view a, std::string_view b);
 // otherwise "". Appended to "unknown ..." errors.
 std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates);
 
+// The items separated by `separator`: "a, b, c".
+std::string join(const std::vector<std::string>& items, std::string_view separator = ", ");
+
 // A name usable as an ASP constant: starts with a lowercase letter, then letters, digits, '_'.
 bool is_asp_identifier(std::string_view name);
 

@@ -109,8 +109,11 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
     if (std::find(approaches.begin(), approaches.end(), e.options.metareasoning) == approaches.end()) {
       f.fail("unknown metareasoning \"" + e.options.metareasoning + "\"" +
              did_you_mean(e.options.metareasoning, approaches) +
-             "; known: baseline, expectation, upper_bound, sampling, exact");
+             "; known: " + join(approaches));
     }
+  }
+  if (e.kind == "asp_only" && e.options.metareasoning != "baseline") {
+    f.fail("\"metareasoning\" applies to the search strategies; asp_only does not search");
   }
   e.options.trust_w = f.probability("w", e.options.trust_w);
   e.options.trust_r = f.number("r", e.options.trust_r, -100, 100);
@@ -153,6 +156,7 @@ ExperimentConfig load_experiment(const std::filesystem::path& path) {
   if (!is_asp_identifier(c.name)) top.fail("\"experiment\" must be a plain name (lowercase letters, digits, _)");
   c.domain_path = top.string("domain");
   if (c.domain_path.is_relative()) c.domain_path = path.parent_path() / c.domain_path;
+  if (!std::filesystem::exists(c.domain_path)) top.fail("\"domain\": " + c.domain_path.string() + ": no such file");
   c.trials = top.integer("trials", c.trials, 1, 100000000);
   c.seed = static_cast<uint64_t>(top.integer("seed", 1, 0, 2147483647));
   const json& strategies = top.get("strategies");
@@ -181,9 +185,8 @@ ExperimentConfig load_experiment(const std::filesystem::path& path) {
     if (!sweep.is_object()) top.fail("\"sweep\" must be an object {parameter: [values]}");
     for (const auto& [key, values] : sweep.items()) {
       if (key != "target_classes") check_parameter(key, c.source + ": sweep");
-      if (!values.is_array() || values.empty()) {
-        throw InputError(c.source + ": sweep." + key + ": an empty sweep (give at least one value)");
-      }
+      if (!values.is_array()) throw InputError(c.source + ": sweep." + key + ": must be a list of values, as [" + values.dump() + "]");
+      if (values.empty()) throw InputError(c.source + ": sweep." + key + ": an empty sweep (give at least one value)");
       SweepAxis axis{key, {}, {}};
       for (const json& v : values) {
         if (key == "target_classes") {
@@ -217,6 +220,9 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos) throw InputError("--set " + assignment + ": expected key=value");
   const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  if (key == "target_classes") {
+    throw InputError("--set target_classes: a list of class names; set it (or its sweep) in " + config.source);
+  }
   double value = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc() || end != text.data() + text.size()) {
@@ -234,6 +240,8 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
     if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
       throw InputError("--set: unknown parameter \"" + key + "\"" + did_you_mean(key, keys));
     }
+    PointSettings check;
+    set_parameter(check, key, value, "--set");  // blames the command line, not the file
     config.settings[key] = value;
     // A parameter set on the command line replaces its sweep axis.
     std::erase_if(config.sweep, [&](const SweepAxis& a) { return a.parameter == key; });
@@ -343,9 +351,18 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
   const DomainConfig base_domain = load_domain(config.domain_path);
   for (PointSettings& p : result.points) {
     const bool swept = !p.target_classes.empty();
+    const std::string where = config.source + (swept ? ": sweep.target_classes" : ": target_classes");
     for (const std::string& name : swept ? p.target_classes : config.target_classes) {
-      p.trial.target_classes.push_back(base_domain.kb.require_class(
-          name, config.source + (swept ? ": sweep.target_classes" : ": target_classes")));
+      p.trial.target_classes.push_back(base_domain.kb.require_class(name, where));
+    }
+    if (p.trial.target_classes.empty()) continue;
+    bool any = false;
+    for (const KbObject& object : base_domain.kb.objects) {
+      for (int c : p.trial.target_classes) any |= base_domain.kb.classes.is_ancestor_or_self(c, object.cls);
+    }
+    if (!any) {
+      const std::vector<std::string>& names = swept ? p.target_classes : config.target_classes;
+      throw InputError(where + ": no object of " + join(names) + " (or a subclass) in " + base_domain.kb.source);
     }
   }
   result.class_names = base_domain.kb.classes.names();
@@ -421,21 +438,28 @@ json summary_json(const Summary& s) {
 
 void check_output_directory(const ExperimentConfig& config, const std::filesystem::path& directory) {
   const std::filesystem::path dir = directory / config.name;
+  // The folders this check creates, deepest last: it removes them again, so that a run refused
+  // later (a missing domain file, say) leaves no empty output folder behind.
+  std::vector<std::filesystem::path> created;
+  for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p); p = p.parent_path()) {
+    created.insert(created.begin(), p);
+    if (p == p.parent_path()) break;
+  }
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error) throw InputError(dir.string() + ": cannot create the output directory: " + error.message());
   const std::filesystem::path probe = dir / ".write_test";
-  {
-    std::ofstream out(probe);
-    if (!out) throw InputError(dir.string() + ": the output directory is not writable");
-  }
+  const bool writable = static_cast<bool>(std::ofstream(probe));
   std::filesystem::remove(probe, error);
+  for (auto p = created.rbegin(); p != created.rend(); ++p) std::filesystem::remove(*p, error);
+  if (!writable) throw InputError(dir.string() + ": the output directory is not writable");
 }
 
 void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
                    const std::filesystem::path& directory) {
   check_output_directory(config, directory);
   const std::filesystem::path dir = directory / config.name;
+  std::filesystem::create_directories(dir);
 
   // trials.csv, in index order.
   std::string csv = "experiment,point,trial,strategy,seed";
@@ -452,9 +476,11 @@ void write_outputs(const ExperimentConfig& config, const ExperimentResult& resul
     csv += std::string(",") + (r.result.target_present ? "1" : "0");
     csv += "," + (r.true_room >= 0 ? result.room_names[static_cast<size_t>(r.true_room)] : std::string());
     csv += "," + std::to_string(r.result.true_cell) + "," + std::to_string(r.result.reported_cell);
+    // Through metric_value, so that what a strategy does not define (asp_only's time and
+    // scenes) is empty here as it is absent from summary.json.
     csv += "," + format_number(r.result.error_cells) + "," + format_number(r.result.accuracy) + "," +
-           format_number(r.result.time) + "," + to_string(r.result.terminated_by);
-    csv += "," + std::to_string(r.result.scenes) + "," + std::to_string(r.result.events) + "," +
+           format_number(metric_value(r, "time")) + "," + to_string(r.result.terminated_by);
+    csv += "," + format_number(metric_value(r, "scenes")) + "," + std::to_string(r.result.events) + "," +
            std::to_string(r.result.revisions);
     csv += "," + format_number(metric_value(r, "found")) + "," + format_number(metric_value(r, "top1_correct")) +
            "," + format_number(metric_value(r, "top2_correct")) + "," + format_number(r.existence_error) + "\n";

@@ -179,6 +179,7 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
   const bool defaults = options.defaults && strategy != "trust_factor";  // ref. [2] had none
   KbPrior kb;
   if (uses_kb) kb = kb_prior(world, world.known_objects, defaults);
+  record.defaults_used = uses_kb && defaults;
 
   if (strategy == "trust_factor") {
     // The heuristic ASP belief of ref. [2]: rooms ranked by the known instances of the

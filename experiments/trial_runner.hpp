@@ -66,6 +66,8 @@ struct TrialRecord {
   bool top1_correct = false;       // the true room is the prior's most likely room
   bool top2_correct = false;       // ... or its second
   bool room_level_only = false;    // asp_only: a room ranking, no search (no cell, no time)
+  bool defaults_used = false;      // the KB's defaults took part (never for trust_factor or
+                                   // the strategies without a KB)
   // Metareasoning approximations: mean |p(not E | o) - exact Eq. (10)| over the trial's
   // observations -- the error of the approximation; NaN for baseline and exact.
   double existence_error = std::nan("");

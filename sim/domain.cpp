@@ -89,6 +89,7 @@ DomainConfig parse_domain(const json& document, const std::string& source,
   if (kb.is_string()) {
     std::filesystem::path path = kb.get<std::string>();
     if (path.is_relative()) path = base_dir / path;
+    if (!std::filesystem::exists(path)) top.fail("\"kb\": " + path.string() + ": no such file");
     d.kb = load_kb(path);
   } else {
     d.kb = parse_kb(kb, source + " (kb)", base_dir);
@@ -207,7 +208,7 @@ DomainConfig parse_domain(const json& document, const std::string& source,
   if (top.has("search")) {
     JsonFields s(top.get("search"), "search", source,
                  {"tau_plus", "time_limit", "prior_epsilon", "accuracy_sigma", "calibration_scenes"});
-    d.search.tau_plus = s.number("tau_plus", d.search.tau_plus, 1e-9, 1 - 1e-9);
+    d.search.tau_plus = s.open_probability("tau_plus", d.search.tau_plus);
     d.search.time_limit = s.number("time_limit", d.search.time_limit, 0, 1e12);
     d.search.prior_epsilon = s.probability("prior_epsilon", d.search.prior_epsilon);
     d.search.accuracy_sigma = s.number("accuracy_sigma", d.search.accuracy_sigma, 1e-9, 1e9);

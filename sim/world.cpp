@@ -39,9 +39,9 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   Rng pick(seed, trial, Stream::target);
   std::vector<int> candidates;
   for (int o = 0; o < objects; ++o) {
-    const bool wanted = options.target_classes.empty() ||
-                        std::find(options.target_classes.begin(), options.target_classes.end(),
-                                  domain.primary_class_of(o)) != options.target_classes.end();
+    // A class stands for its subclasses too: target "book" draws among textbooks and cookbooks.
+    bool wanted = options.target_classes.empty();
+    for (int c : options.target_classes) wanted |= domain.kb.classes.is_ancestor_or_self(c, domain.primary_class_of(o));
     if (wanted) candidates.push_back(o);
   }
   if (candidates.empty()) throw std::invalid_argument(domain.source + ": no object of the requested target classes");

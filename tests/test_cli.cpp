@@ -125,6 +125,10 @@ TEST(Cli, KbWithoutAUniqueAnswerSetExitsWithStatus2) {
     "defaults": [{"class": "object", "room": "a"}, {"class": "x", "room": "b"}],
     "objects": [{"name": "o", "class": "x"}]})");
   expect_input_error(run_cli("prior --kb " + two.string() + " --target x"), "more than one answer set");
+  // A choice over atoms of the user's own: the answer sets differ in nothing shown.
+  const auto choice = testing::write_file(dir / "choice.lp", "{ extra }.\n");
+  expect_input_error(run_cli("answer-set --kb " + config("example_fig2.json") + " --lp " + choice.string()),
+                     "they differ only in atoms other than holds/2 and -holds/2");
   const auto lp = testing::write_file(dir / "bad.lp", "a :- b\n");
   expect_input_error(run_cli("answer-set --kb " + config("example_fig2.json") + " --lp " + lp.string()),
                      lp.string() + ":2:");
@@ -174,7 +178,30 @@ TEST(Cli, TrialBadInput) {
                      "--prior applies to --strategy heuristic only");
   const auto dir = testing::temp_dir("cli_trial_bad");
   testing::write_file(dir / "d.json", R"({"kb": "missing.json", "map": {"rooms": []}, "sensor": {}})");
-  expect_input_error(run_cli("trial --config " + (dir / "d.json").string()), "missing.json: cannot open file");
+  expect_input_error(run_cli("trial --config " + (dir / "d.json").string()), "\"kb\": ");
+  expect_input_error(run_cli("trial --config " + (dir / "d.json").string()), "missing.json: no such file");
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --knowlege 0.4"),
+                     "unknown option \"--knowlege\" (did you mean \"--knowledge\"?)");
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --seed -1"),
+                     "\"-1\" must be a non-negative integer");
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --strategy asp_only --metareasoning exact"),
+                     "asp_only does not search");
+}
+
+// A run refused after its output folder was checked leaves no empty folder behind.
+TEST(Cli, RefusedRunCreatesNoOutputFolder) {
+  const auto dir = testing::temp_dir("cli_refused");
+  const auto domain = config("domain_office.json");
+  testing::write_file(dir / "x.json", R"({"experiment": "x", "domain": ")" + domain + R"(", "trials": 2,
+    "strategies": [{"strategy": "asp_pomdp"}], "sweep": {"target_classes": ["humanoidd"]}})");
+  expect_input_error(run_cli("run " + (dir / "x.json").string() + " --out " + (dir / "out").string()),
+                     "unknown class \"humanoidd\" (did you mean \"humanoid\"?)");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  testing::write_file(dir / "y.json", R"({"experiment": "y", "domain": "nowhere.json", "trials": 2,
+    "strategies": [{"strategy": "asp_pomdp"}]})");
+  expect_input_error(run_cli("run " + (dir / "y.json").string() + " --out " + (dir / "out").string()),
+                     "\"domain\": ");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 TEST(Cli, RunThenStatsReproducesTheSummaryPairs) {
@@ -199,6 +226,12 @@ TEST(Cli, RunThenStatsReproducesTheSummaryPairs) {
   }
   expect_input_error(run_cli("stats " + (dir / "smoke/trials.csv").string() + " --metric time --pair pomdp_only,asp_pomdq"),
                      "no strategy \"asp_pomdq\" (did you mean \"asp_pomdp\"?)");
+  expect_input_error(run_cli("stats " + (dir / "smoke/trials.csv").string() + " --metric target_class --pair pomdp_only,asp_pomdp"),
+                     "column \"target_class\" holds");
+  // asp_only has no time: its cells are empty, so stats finds no pairs, as summary.json has none.
+  const CliRun none = run_cli("stats " + (dir / "smoke/trials.csv").string() + " --metric time --pair asp_only,asp_pomdp");
+  ASSERT_EQ(none.status, 0) << none.err;
+  EXPECT_EQ(nlohmann::json::parse(none.out).size(), 0u);
 }
 
 TEST(Cli, BadRunLeavesEarlierResultsUntouched) {

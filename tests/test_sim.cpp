@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -48,6 +49,18 @@ TEST(World, SameSeedSameWorldAndNestedKnowledge) {
 
 // Placement: P(object in its default room) = p_default = 0.8. Over 400 worlds x 50 objects
 // (n = 20000, sigma = sqrt(0.8 * 0.2 / n) = 0.0028) the fraction lies within 4 sigma.
+// A target class stands for its subclasses: "book" draws textbooks and cookbooks.
+TEST(World, TargetClassIncludesItsSubclasses) {
+  const DomainConfig& d = paper_domain();
+  const int book = d.kb.classes.find("book");
+  std::set<std::string> drawn;
+  for (uint64_t t = 0; t < 40; ++t) {
+    const World w = generate_world(d, 8, t, {0.4, 0, -1, {book}});
+    drawn.insert(d.kb.classes.name(w.target_class));
+  }
+  EXPECT_EQ(drawn, (std::set<std::string>{"cookbook", "textbook"}));
+}
+
 TEST(World, ObjectsAreInTheirDefaultRoomWithPDefault) {
   const DomainConfig& d = paper_domain();
   int home = 0, n = 0;

@@ -1,4 +1,5 @@
 // `aspomdp run` (a paired sweep in parallel) and `aspomdp stats` (a paired test from a CSV).
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -42,8 +43,10 @@ int run_command(const RunCli& o) {
   const ExperimentResult result = run_experiment(config, options);
   write_outputs(config, result, o.out);
   const size_t trials = result.rows.size();
-  std::fprintf(stderr, "%s: %zu trial rows (%zu points x %d trials x %zu strategies) in %.2f s -> %s/%s/\n",
-               config.name.c_str(), trials, result.points.size(), config.trials, config.strategies.size(),
+  if (o.quiet) return 0;
+  std::fprintf(stderr, "%s: %zu trial rows (%zu point%s x %d trials x %zu strategies) in %.2f s -> %s/%s/\n",
+               config.name.c_str(), trials, result.points.size(), result.points.size() == 1 ? "" : "s",
+               config.trials, config.strategies.size(),
                result.seconds, o.out.c_str(), config.name.c_str());
   return 0;
 }
@@ -81,6 +84,17 @@ int stats_command(const StatsCli& o) {
   if (comma == std::string::npos) throw InputError("--pair " + o.pair + ": expected A,B (two strategy names)");
   const std::string a = o.pair.substr(0, comma), b = o.pair.substr(comma + 1);
   if (a == b) throw InputError("--pair " + o.pair + ": name two different strategies");
+  // An empty cell is a value the metric does not define (NaN); anything else must be a number.
+  auto number = [&](const std::string& cell, const std::string& name, size_t row) {
+    if (cell.empty()) return std::nan("");
+    double value = 0;
+    const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
+    if (ec != std::errc() || end != cell.data() + cell.size()) {
+      throw InputError(o.csv + ":" + std::to_string(row) + ": column \"" + name + "\" holds \"" + cell +
+                       "\", not a number (compare numeric columns: " + join(metric_names(), ", ") + ")");
+    }
+    return value;
+  };
   // (point, trial) -> value for a and for b
   std::map<std::pair<long, long>, std::pair<double, double>> values;
   std::vector<std::string> names;
@@ -95,8 +109,9 @@ int stats_command(const StatsCli& o) {
     const std::string& s = cells[strategy_col];
     if (std::find(names.begin(), names.end(), s) == names.end()) names.push_back(s);
     if (s != a && s != b) continue;
-    const double v = cells[metric_col].empty() ? std::nan("") : std::stod(cells[metric_col]);
-    auto& slot = values.try_emplace({std::stol(cells[point_col]), std::stol(cells[trial_col])},
+    const double v = number(cells[metric_col], o.metric, row);
+    auto& slot = values.try_emplace({static_cast<long>(number(cells[point_col], "point", row)),
+                                     static_cast<long>(number(cells[trial_col], "trial", row))},
                                     std::nan(""), std::nan("")).first->second;
     (s == a ? slot.first : slot.second) = v;
   }
@@ -133,7 +148,7 @@ void add_run_commands(CLI::App& app, Runner& run) {
   cmd->add_option("--seed", o->seed, "master seed (overrides the file)");
   cmd->add_option("--out", o->out, "output directory; files go to OUT/<experiment>/")->capture_default_str();
   cmd->add_option("--set", o->sets, "override a parameter: key=value (repeatable)");
-  cmd->add_flag("--quiet", o->quiet, "no progress output");
+  cmd->add_flag("--quiet", o->quiet, "print nothing but errors");
   cmd->callback([&run, o] { run = [o] { return run_command(*o); }; });
 
   auto s = std::make_shared<StatsCli>();

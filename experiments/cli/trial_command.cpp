@@ -59,7 +59,10 @@ int run_trial_command(const TrialOptionsCli& o) {
   if (std::find(approaches.begin(), approaches.end(), o.metareasoning) == approaches.end()) {
     throw InputError("--metareasoning \"" + o.metareasoning + "\": unknown approach" +
                      did_you_mean(o.metareasoning, approaches) +
-                     "; known: baseline, expectation, upper_bound, sampling, exact");
+                     "; known: " + join(approaches));
+  }
+  if (o.strategy == "asp_only" && o.metareasoning != "baseline") {
+    throw InputError("--metareasoning applies to the search strategies; asp_only does not search");
   }
   if (!o.prior.empty()) {
     if (o.strategy != "heuristic") throw InputError("--prior applies to --strategy heuristic only");
@@ -111,7 +114,7 @@ int run_trial_command(const TrialOptionsCli& o) {
       {"seed", o.seed},
       {"trial", o.trial},
       {"knowledge", o.knowledge},
-      {"defaults", !o.no_defaults},
+      {"defaults", record.defaults_used},
       {"target", domain.kb.objects[static_cast<size_t>(target)].name},
       {"target_class", domain.kb.classes.name(w.target_class)},
       {"target_present", r.target_present},
@@ -151,8 +154,16 @@ void add_trial_command(CLI::App& app, Runner& run) {
                     "baseline | expectation | upper_bound | sampling | exact")->capture_default_str();
   trial->add_option("--p-absent", o->p_absent, "probability that the target is not in the world")
       ->capture_default_str();
-  trial->add_option("--seed", o->seed, "master seed")->capture_default_str();
-  trial->add_option("--trial", o->trial, "trial index (worlds are keyed by seed and index)")->capture_default_str();
+  // Unsigned options would take "-1" as 2^64 - 1.
+  const CLI::Validator non_negative(
+      [](std::string& text) {
+        return !text.empty() && text[0] == '-' ? "\"" + text + "\" must be a non-negative integer" : std::string();
+      },
+      "N >= 0");
+  trial->add_option("--seed", o->seed, "master seed")->capture_default_str()->check(non_negative);
+  trial->add_option("--trial", o->trial, "trial index (worlds are keyed by seed and index)")
+      ->capture_default_str()
+      ->check(non_negative);
   trial->add_option("--knowledge", o->knowledge, "fraction of the other objects whose room is known")
       ->capture_default_str();
   trial->add_flag("--no-defaults", o->no_defaults, "reason without the KB's default rules");
