@@ -120,6 +120,8 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
   return e;
 }
 
+}  // namespace
+
 void set_parameter(PointSettings& p, const std::string& name, double v, const std::string& where) {
   auto require = [&](bool ok, const std::string& rule) {
     if (!ok) throw InputError(where + ": " + name + " = " + format_number(v) + ": " + rule);
@@ -142,8 +144,6 @@ void set_parameter(PointSettings& p, const std::string& name, double v, const st
   else check_parameter(name, where);
   if (t.max_samples < t.samples) t.max_samples = t.samples;
 }
-
-}  // namespace
 
 ExperimentConfig load_experiment(const std::filesystem::path& path) {
   ExperimentConfig c;
@@ -216,18 +216,25 @@ ExperimentConfig load_experiment(const std::filesystem::path& path) {
   return c;
 }
 
-void apply_override(ExperimentConfig& config, const std::string& assignment) {
+std::pair<std::string, double> parse_assignment(const std::string& assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos) throw InputError("--set " + assignment + ": expected key=value");
   const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
-  if (key == "target_classes") {
-    throw InputError("--set target_classes: a list of class names; set it (or its sweep) in " + config.source);
-  }
   double value = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
   if (ec != std::errc() || end != text.data() + text.size()) {
     throw InputError("--set " + assignment + ": \"" + text + "\" is not a number");
   }
+  return {key, value};
+}
+
+void apply_override(ExperimentConfig& config, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos) throw InputError("--set " + assignment + ": expected key=value");
+  if (assignment.substr(0, eq) == "target_classes") {
+    throw InputError("--set target_classes: a list of class names; set it (or its sweep) in " + config.source);
+  }
+  const auto [key, value] = parse_assignment(assignment);
   if (key == "trials") {
     if (value < 1) throw InputError("--set trials: must be at least 1");
     config.trials = static_cast<int>(value);

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -61,6 +62,10 @@ struct PointSettings {
   std::vector<std::string> target_classes;  // from a "target_classes" sweep; empty: the config's
   double observation_noise_sigma = -1;  // domain override, < 0: the domain's own
 };
+// "key=value" with a number for value; throws InputError naming the assignment.
+std::pair<std::string, double> parse_assignment(const std::string& assignment);
+// Sets one parameter (a name of parameter_names()), checking its range; errors start with `where`.
+void set_parameter(PointSettings& p, const std::string& name, double value, const std::string& where);
 // Every point of the sweep with its settings; validates values (tau in (0,1), beta > 0, ...).
 std::vector<PointSettings> expand_sweep(const ExperimentConfig& config);
 

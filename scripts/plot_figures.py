@@ -281,6 +281,7 @@ def table1(results):
     with open(os.path.join(out, "table1.md"), "w") as f:
         f.write(f"Table I: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
                 + "\n".join(lines) + "\n")
+    print(f"plot: wrote {os.path.join(out, 'table1.md')}")
     fig, ax = plt.subplots(figsize=(7.5, 2.0))
     ax.axis("off")
     header = ["strategy"] + [f"{t}: ours / paper" for t in targets]

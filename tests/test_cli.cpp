@@ -188,6 +188,18 @@ TEST(Cli, TrialBadInput) {
                      "asp_only does not search");
 }
 
+// trial --set takes the experiment parameters: a 5-unit limit ends the search at 5 units.
+TEST(Cli, TrialSetsExperimentParameters) {
+  const CliRun run = run_cli("trial --config " + config("domain_paper.json") + " --set time_limit=5 --set knowledge=0.8");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto out = nlohmann::json::parse(run.out);
+  EXPECT_EQ(out["terminated_by"], "time_limit");
+  EXPECT_DOUBLE_EQ(out["time"].get<double>(), 5.0);
+  EXPECT_DOUBLE_EQ(out["knowledge"].get<double>(), 0.8);
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --set tau_minu=0.5"),
+                     "unknown parameter \"tau_minu\" (did you mean \"tau_minus\"?)");
+}
+
 // A run refused after its output folder was checked leaves no empty folder behind.
 TEST(Cli, RefusedRunCreatesNoOutputFolder) {
   const auto dir = testing::temp_dir("cli_refused");

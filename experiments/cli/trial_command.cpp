@@ -29,6 +29,7 @@ struct TrialOptionsCli {
   std::string start;  // "x,y"
   std::string metareasoning = "baseline";
   std::string prior;  // heuristic only: answer_set (when empty) or uniform
+  std::vector<std::string> sets;  // --set key=value: the experiment parameters
   double p_absent = 0.0;
 };
 
@@ -74,11 +75,20 @@ int run_trial_command(const TrialOptionsCli& o) {
   if (!(o.p_absent >= 0 && o.p_absent <= 1)) {
     throw InputError("--p-absent " + format_number(o.p_absent) + ": must lie in [0, 1]");
   }
-  const DomainConfig domain = load_domain(o.config);
-  TrialSettings settings;
-  settings.knowledge = o.knowledge;
+  DomainConfig domain = load_domain(o.config);
+  PointSettings point;
+  point.trial.knowledge = o.knowledge;
+  point.trial.p_target_absent = o.p_absent;
+  for (const std::string& assignment : o.sets) {
+    const auto [key, value] = parse_assignment(assignment);
+    if (std::find(parameter_names().begin(), parameter_names().end(), key) == parameter_names().end()) {
+      throw InputError("--set: unknown parameter \"" + key + "\"" + did_you_mean(key, parameter_names()));
+    }
+    set_parameter(point, key, value, "--set");
+  }
+  if (point.observation_noise_sigma >= 0) domain.observation_noise_sigma = point.observation_noise_sigma;
+  TrialSettings settings = point.trial;
   if (!o.start.empty()) settings.start_cell = parse_start(domain, o.start);
-  settings.p_target_absent = o.p_absent;
 
   std::unique_ptr<std::ofstream> trace_file;
   TraceSink sink;
@@ -113,7 +123,7 @@ int run_trial_command(const TrialOptionsCli& o) {
       {"metareasoning", o.metareasoning},
       {"seed", o.seed},
       {"trial", o.trial},
-      {"knowledge", o.knowledge},
+      {"knowledge", settings.knowledge},
       {"defaults", record.defaults_used},
       {"target", domain.kb.objects[static_cast<size_t>(target)].name},
       {"target_class", domain.kb.classes.name(w.target_class)},
@@ -171,6 +181,8 @@ void add_trial_command(CLI::App& app, Runner& run) {
                     "heuristic only: answer_set (default) | uniform (no KB, Table I's baseline)");
   trial->add_option("--start", o->start, "robot start cell x,y (default: drawn)");
   trial->add_option("--trace", o->trace_path, "write one JSON line per event to this file");
+  trial->add_option("--set", o->sets,
+                    "key=value, any experiment parameter (time_limit, tau_minus, beta_alpha, ...; see README)");
   trial->callback([&run, o] { run = [o] { return run_trial_command(*o); }; });
 }
 
