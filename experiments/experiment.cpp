@@ -360,7 +360,13 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
     const bool swept = !p.target_classes.empty();
     const std::string where = config.source + (swept ? ": sweep.target_classes" : ": target_classes");
     for (const std::string& name : swept ? p.target_classes : config.target_classes) {
-      p.trial.target_classes.push_back(base_domain.kb.require_class(name, where));
+      const int c = base_domain.kb.classes.find(name);
+      if (c == ClassTree::kNone) {
+        throw InputError(where + ": unknown class \"" + name + "\"" +
+                         did_you_mean(name, base_domain.kb.classes.names()) + " (classes of " +
+                         base_domain.kb.source + ")");
+      }
+      p.trial.target_classes.push_back(c);
     }
     if (p.trial.target_classes.empty()) continue;
     bool any = false;
