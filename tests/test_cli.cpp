@@ -166,26 +166,25 @@ TEST(Cli, TrialIsOneJsonObjectAndRepeatable) {
 }
 
 TEST(Cli, TrialBadInput) {
-  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --strategy asp_pomdpp"),
-                     "unknown strategy \"asp_pomdpp\" (did you mean \"asp_pomdp\"?)");
-  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --start 30,2"),
-                     "--start 30,2: outside the map");
-  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --knowledge 1.5"),
-                     "--knowledge");
-  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --strategy heuristic --prior unifrom"),
-                     "--prior \"unifrom\": unknown prior (did you mean \"uniform\"?)");
-  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --prior uniform"),
-                     "--prior applies to --strategy heuristic only");
   const auto dir = testing::temp_dir("cli_trial_bad");
-  testing::write_file(dir / "d.json", R"({"kb": "missing.json", "map": {"rooms": []}, "sensor": {}})");
-  expect_input_error(run_cli("trial --config " + (dir / "d.json").string()), "\"kb\": ");
-  expect_input_error(run_cli("trial --config " + (dir / "d.json").string()), "missing.json: no such file");
-  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --knowlege 0.4"),
-                     "unknown option \"--knowlege\" (did you mean \"--knowledge\"?)");
-  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --seed -1"),
-                     "\"-1\" must be a non-negative integer");
-  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --strategy asp_only --metareasoning exact"),
-                     "asp_only does not search");
+  const auto missing_kb = testing::write_file(dir / "d.json", R"({"kb": "missing.json", "map": {"rooms": []}, "sensor": {}})");
+  const std::string paper = "trial --config " + config("domain_paper.json");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {paper + " --strategy asp_pomdpp", "unknown strategy \"asp_pomdpp\" (did you mean \"asp_pomdp\"?)"},
+      {paper + " --start 30,2", "--start 30,2: outside the map"},
+      {paper + " --knowledge 1.5", "--knowledge"},
+      {paper + " --strategy heuristic --prior unifrom", "--prior \"unifrom\": unknown prior (did you mean \"uniform\"?)"},
+      {paper + " --prior uniform", "--prior applies to --strategy heuristic only"},
+      {"trial --config " + missing_kb.string(), "\"kb\": "},
+      {"trial --config " + missing_kb.string(), "missing.json: no such file"},
+      {paper + " --knowlege 0.4", "unknown option \"--knowlege\" (did you mean \"--knowledge\"?)"},
+      {paper + " --seed -1", "\"-1\" must be a non-negative integer"},
+      {paper + " --strategy asp_only --metareasoning exact", "asp_only does not search"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    SCOPED_TRACE(arguments);
+    expect_input_error(run_cli(arguments), message);
+  }
 }
 
 // trial --set takes the experiment parameters: a 5-unit limit ends the search at 5 units.
