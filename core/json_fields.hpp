@@ -71,7 +71,7 @@ class JsonFields {
   // A threshold strictly between 0 and 1 (tau+, say).
   double open_probability(const char* key, double fallback) const {
     const double x = number(key, fallback, 0, 1);
-    if (!(x > 0 && x < 1)) fail(std::string("\"") + key + "\" = " + get(key).dump() + " must lie in (0, 1)");
+    if (!(x > 0 && x < 1)) fail(std::string("\"") + key + "\" = " + get(key).dump() + ": must lie in (0, 1)");
     return x;
   }
   int integer(const char* key, int fallback, int lo, int hi) const {

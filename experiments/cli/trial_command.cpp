@@ -81,10 +81,7 @@ int run_trial_command(const TrialOptionsCli& o) {
   point.trial.p_target_absent = o.p_absent;
   for (const std::string& assignment : o.sets) {
     const auto [key, value] = parse_assignment(assignment);
-    if (std::find(parameter_names().begin(), parameter_names().end(), key) == parameter_names().end()) {
-      throw InputError("--set: unknown parameter \"" + key + "\"" + did_you_mean(key, parameter_names()));
-    }
-    set_parameter(point, key, value, "--set");
+    set_parameter(point, key, value, "--set");  // refuses unknown names, with a suggestion
   }
   if (point.observation_noise_sigma >= 0) domain.observation_noise_sigma = point.observation_noise_sigma;
   TrialSettings settings = point.trial;
