@@ -229,9 +229,7 @@ std::pair<std::string, double> parse_assignment(const std::string& assignment) {
 }
 
 void apply_override(ExperimentConfig& config, const std::string& assignment) {
-  const size_t eq = assignment.find('=');
-  if (eq == std::string::npos) throw InputError("--set " + assignment + ": expected key=value");
-  if (assignment.substr(0, eq) == "target_classes") {
+  if (assignment.substr(0, assignment.find('=')) == "target_classes") {
     throw InputError("--set target_classes: a list of class names; set it (or its sweep) in " + config.source);
   }
   const auto [key, value] = parse_assignment(assignment);
@@ -258,11 +256,7 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
 
 std::string axis_value_text(const SweepAxis& axis, double value) {
   if (axis.class_sets.empty()) return format_number(value);
-  std::string text;
-  for (const std::string& name : axis.class_sets.at(static_cast<size_t>(value))) {
-    text += (text.empty() ? "" : "|") + name;
-  }
-  return text;
+  return join(axis.class_sets.at(static_cast<size_t>(value)), "|");
 }
 
 std::vector<PointSettings> expand_sweep(const ExperimentConfig& config) {
