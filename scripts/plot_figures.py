@@ -25,8 +25,13 @@ def load(results, name):
         return json.load(f)
 
 
+def error_bars(stats):
+    """matplotlib's [below, above] error-bar lengths for summary.json statistics: their 95 % CIs."""
+    return [[s["mean"] - s["ci95"][0] for s in stats], [s["ci95"][1] - s["mean"] for s in stats]]
+
+
 def series(summary, strategy, metric, axis, where=None):
-    xs, ys, lo, hi = [], [], [], []
+    xs, stats = [], []
     for p in summary["points"]:
         point = p["point"]
         if where and any(point.get(k) != v for k, v in where.items()):
@@ -35,10 +40,8 @@ def series(summary, strategy, metric, axis, where=None):
         if s["n"] == 0:
             continue
         xs.append(point[axis])
-        ys.append(s["mean"])
-        lo.append(s["mean"] - s["ci95"][0])
-        hi.append(s["ci95"][1] - s["mean"])
-    return xs, ys, [lo, hi]
+        stats.append(s)
+    return xs, [s["mean"] for s in stats], error_bars(stats)
 
 
 def save(fig, results, name):
@@ -151,8 +154,7 @@ def fig7(results, name="fig7", title="Fig. 7: metareasoning, tau- = 0.7", paper_
             if p["point"]["time_limit"] != largest:
                 continue
             t, a = p["strategies"][strategy]["time"], p["strategies"][strategy]["accuracy"]
-            ax.errorbar([t["mean"]], [a["mean"]], xerr=[[t["mean"] - t["ci95"][0]], [t["ci95"][1] - t["mean"]]],
-                        yerr=[[a["mean"] - a["ci95"][0]], [a["ci95"][1] - a["mean"]]], marker=marker,
+            ax.errorbar([t["mean"]], [a["mean"]], xerr=error_bars([t]), yerr=error_bars([a]), marker=marker,
                         color=curve.get_color(), linestyle="none", capsize=3, label=f"{strategy} (limit {largest:g})")
     if paper_points:
         # The paper's two readings of its Fig. 7 (text of §IV-A): accuracy 0.85 at these times.
@@ -180,14 +182,10 @@ def fig8(results):
     strategies = ["expectation", "upper_bound", "sampling"]
     width = 0.8 / len(strategies)
     for i, strategy in enumerate(strategies):
-        means, errs = [], [[], []]
-        for a, b in diagonal:
-            p = next(p for p in s["points"] if (p["point"]["beta_alpha"], p["point"]["beta_beta"]) == (a, b))
-            t = p["strategies"][strategy]["time"]
-            means.append(t["mean"])
-            errs[0].append(t["mean"] - t["ci95"][0])
-            errs[1].append(t["ci95"][1] - t["mean"])
-        ax.bar([j + i * width for j in range(len(diagonal))], means, width, yerr=errs, capsize=3, label=strategy)
+        times = [next(p for p in s["points"] if (p["point"]["beta_alpha"], p["point"]["beta_beta"]) == ab)
+                 ["strategies"][strategy]["time"] for ab in diagonal]
+        ax.bar([j + i * width for j in range(len(diagonal))], [t["mean"] for t in times], width,
+               yerr=error_bars(times), capsize=3, label=strategy)
     ax.set_xticks([j + width for j in range(len(diagonal))])
     ax.set_xticklabels([f"({a:g}, {b:g})" for a, b in diagonal])
     ax.set_xlabel("beta prior (alpha', beta'), all with mean 0.75")
@@ -206,9 +204,7 @@ def ablation(results):
     names = ["reuse", "discard"]
     for ax, metric, label in [(axes[0], "accuracy", "accuracy"), (axes[1], "time", "time (simulation units)")]:
         stats = [s["points"][0]["strategies"][n][metric] for n in names]
-        ax.bar(names, [v["mean"] for v in stats],
-               yerr=[[v["mean"] - v["ci95"][0] for v in stats], [v["ci95"][1] - v["mean"] for v in stats]], capsize=4,
-               color=["tab:green", "tab:grey"])
+        ax.bar(names, [v["mean"] for v in stats], yerr=error_bars(stats), capsize=4, color=["tab:green", "tab:grey"])
         ax.set_ylabel(label)
         ax.grid(alpha=0.3, axis="y")
     fig.suptitle("Observation reuse vs discard on KB revision")
