@@ -51,6 +51,16 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
 
+// The reward structure both levels share.
+void validate_rewards(const std::string& model, double reward_correct, double reward_wrong,
+                      double time_cost, int horizon) {
+  require(std::isfinite(reward_correct) && std::isfinite(reward_wrong) && reward_correct > reward_wrong,
+          model + ": reward_correct must exceed reward_wrong, got " + std::to_string(reward_correct) +
+              " <= " + std::to_string(reward_wrong));
+  require(is_nonnegative(time_cost), model + ": time_cost must be >= 0, got " + std::to_string(time_cost));
+  require(horizon >= 0, model + ": horizon must be >= 0, got " + std::to_string(horizon));
+}
+
 void validate(const LowLevelModel& m) {
   require(!m.operators.empty(), "LowLevelModel: at least one visual operator is needed");
   for (size_t k = 0; k < m.operators.size(); ++k) {
@@ -65,13 +75,7 @@ void validate(const LowLevelModel& m) {
   }
   require(is_probability(m.prior_target),
           "LowLevelModel: prior_target must lie in [0, 1], got " + std::to_string(m.prior_target));
-  require(std::isfinite(m.reward_correct) && std::isfinite(m.reward_wrong) &&
-              m.reward_correct > m.reward_wrong,
-          "LowLevelModel: reward_correct must exceed reward_wrong, got " +
-              std::to_string(m.reward_correct) + " <= " + std::to_string(m.reward_wrong));
-  require(is_nonnegative(m.time_cost),
-          "LowLevelModel: time_cost must be >= 0, got " + std::to_string(m.time_cost));
-  require(m.horizon >= 0, "LowLevelModel: horizon must be >= 0, got " + std::to_string(m.horizon));
+  validate_rewards("LowLevelModel", m.reward_correct, m.reward_wrong, m.time_cost, m.horizon);
   require(m.grid_points >= 3,
           "LowLevelModel: grid_points must be >= 3, got " + std::to_string(m.grid_points));
 }
@@ -81,13 +85,7 @@ void validate(const HighLevelModel& m) {
           "HighLevelModel: max_rois must be >= 1, got " + std::to_string(m.max_rois));
   require(is_probability(m.prior_none),
           "HighLevelModel: prior_none must lie in [0, 1], got " + std::to_string(m.prior_none));
-  require(std::isfinite(m.reward_correct) && std::isfinite(m.reward_wrong) &&
-              m.reward_correct > m.reward_wrong,
-          "HighLevelModel: reward_correct must exceed reward_wrong, got " +
-              std::to_string(m.reward_correct) + " <= " + std::to_string(m.reward_wrong));
-  require(is_nonnegative(m.time_cost),
-          "HighLevelModel: time_cost must be >= 0, got " + std::to_string(m.time_cost));
-  require(m.horizon >= 0, "HighLevelModel: horizon must be >= 0, got " + std::to_string(m.horizon));
+  validate_rewards("HighLevelModel", m.reward_correct, m.reward_wrong, m.time_cost, m.horizon);
 }
 
 void require_belief(double p) {
