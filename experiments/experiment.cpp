@@ -443,6 +443,13 @@ json summary_json(const Summary& s) {
 
 }  // namespace
 
+json paired_test_json(const json& point, const std::string& a, const std::string& b,
+                      const std::string& metric, const PairedTest& test) {
+  return {{"point", point}, {"a", a}, {"b", b}, {"metric", metric}, {"n", test.n},
+          {"mean_diff", test.mean_diff}, {"ci95", {test.ci_low, test.ci_high}}, {"t", test.t},
+          {"p_t", test.p_t}, {"wilcoxon_w", test.wilcoxon_w}, {"p_wilcoxon", test.p_wilcoxon}};
+}
+
 void check_output_directory(const ExperimentConfig& config, const std::filesystem::path& directory) {
   const std::filesystem::path dir = directory / config.name;
   // The folders this check creates, deepest last: it removes them again, so that a run refused
@@ -535,12 +542,8 @@ void write_outputs(const ExperimentConfig& config, const ExperimentResult& resul
             }
           }
           if (x.empty()) continue;
-          const PairedTest test = paired_test(x, y);
-          pairs.push_back({{"point", point_values}, {"a", config.strategies[a].name},
-                           {"b", config.strategies[b].name}, {"metric", metric}, {"n", test.n},
-                           {"mean_diff", test.mean_diff}, {"ci95", {test.ci_low, test.ci_high}},
-                           {"t", test.t}, {"p_t", test.p_t}, {"wilcoxon_w", test.wilcoxon_w},
-                           {"p_wilcoxon", test.p_wilcoxon}});
+          pairs.push_back(paired_test_json(point_values, config.strategies[a].name,
+                                           config.strategies[b].name, metric, paired_test(x, y)));
         }
       }
     }

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/statistics.hpp"
 #include "experiments/trial_runner.hpp"
 
 namespace aspomdp {
@@ -93,6 +94,9 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
 void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
                    const std::filesystem::path& directory);
 // Creates DIRECTORY/<experiment> and proves it writable, before a long run starts.
+// One paired comparison as summary.json's "pairs" and `aspomdp stats` print it.
+nlohmann::json paired_test_json(const nlohmann::json& point, const std::string& a, const std::string& b,
+                                const std::string& metric, const PairedTest& test);
 void check_output_directory(const ExperimentConfig& config, const std::filesystem::path& directory);
 
 // Metrics that summaries and paired tests cover.

@@ -128,10 +128,7 @@ int stats_command(const StatsCli& o) {
     by_point[key.first].second.push_back(v.second);
   }
   for (const auto& [point, v] : by_point) {
-    const PairedTest t = paired_test(v.first, v.second);
-    out.push_back({{"point", point}, {"a", a}, {"b", b}, {"metric", o.metric}, {"n", t.n},
-                   {"mean_diff", t.mean_diff}, {"ci95", {t.ci_low, t.ci_high}}, {"t", t.t},
-                   {"p_t", t.p_t}, {"wilcoxon_w", t.wilcoxon_w}, {"p_wilcoxon", t.p_wilcoxon}});
+    out.push_back(paired_test_json(point, a, b, o.metric, paired_test(v.first, v.second)));
   }
   std::cout << out.dump() << '\n';
   return 0;
