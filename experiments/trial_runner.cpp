@@ -207,9 +207,9 @@ TrialRecord TrialContext::run(const std::string& strategy, const StrategyOptions
     return record;
   }
 
-  // pomdp_only, trust_factor and the KB-free heuristic start the POMDP belief uniform over cells (trust_factor adds
-  // the ASP belief only when merging); the others start from the answer-set prior.
-  const bool uniform_start = strategy == "pomdp_only" || strategy == "trust_factor" || kb_free_heuristic;
+  // Without a KB the POMDP belief starts uniform over cells, and so does trust_factor's (it
+  // adds the ASP belief only when merging); the others start from the answer-set prior.
+  const bool uniform_start = !uses_kb || strategy == "trust_factor";
   const Eigen::VectorXd prior = uniform_start ? Eigen::VectorXd::Constant(domain_.map.cells(), 1.0)
                                               : cell_prior(record.room_prior);
 
