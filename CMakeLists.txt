@@ -22,14 +22,22 @@ add_library(clingo::clingo UNKNOWN IMPORTED)
 set_target_properties(clingo::clingo PROPERTIES IMPORTED_LOCATION "${CLINGO_LIBRARY}")
 find_program(CLINGO_EXECUTABLE clingo)
 
-# The git revision is stamped into every results JSON and `aspomdp --version`.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE ASPOMDP_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT ASPOMDP_GIT_REVISION)
-  set(ASPOMDP_GIT_REVISION "unknown")
-endif()
+# Warnings, set once for every target of ours. -Wno-restrict: GCC 12 false positive on string
+# concatenation (GCC bug 105329).
+add_library(aspomdp_warnings INTERFACE)
+target_compile_options(aspomdp_warnings INTERFACE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+
+# The git revision (with "-dirty" for uncommitted changes) is stamped into every results JSON
+# and `aspomdp --version`. It is read at every build, not only at configure time.
+set(ASPOMDP_REVISION_HEADER ${CMAKE_BINARY_DIR}/generated/aspomdp_revision.hpp)
+add_custom_target(aspomdp_revision_stamp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${ASPOMDP_REVISION_HEADER}
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${ASPOMDP_REVISION_HEADER}
+  COMMENT "Reading the git revision")
+add_library(aspomdp_revision INTERFACE)
+add_dependencies(aspomdp_revision aspomdp_revision_stamp)
+target_include_directories(aspomdp_revision INTERFACE ${CMAKE_BINARY_DIR}/generated)
 
 add_subdirectory(core)
 add_subdirectory(sim)

@@ -11,6 +11,7 @@ add_custom_command(
   COMMENT "Embedding the ASP knowledge-base programs")
 
 add_library(aspomdp_core
+  agent.cpp
   asp.cpp
   belief.cpp
   grid_map.cpp
@@ -18,6 +19,7 @@ add_library(aspomdp_core
   statistics.cpp
   kb_spec.cpp
   metareasoning.cpp
+  kb_prior.cpp
   knowledge_base.cpp
   prior.cpp
   scene_pomdp.cpp
@@ -25,9 +27,7 @@ add_library(aspomdp_core
   ${kb_programs_cpp})
 add_library(aspomdp::core ALIAS aspomdp_core)
 target_compile_features(aspomdp_core PUBLIC cxx_std_20)
-# -Wno-restrict: GCC 12 false positive on string concatenation (GCC bug 105329).
-target_compile_options(aspomdp_core PRIVATE -Wall -Wextra $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_include_directories(aspomdp_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aspomdp_core
   PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE clingo::clingo Boost::headers)
+  PRIVATE clingo::clingo Boost::headers aspomdp_warnings)

@@ -60,12 +60,8 @@ void CellBelief::observe_scene(std::span<const FovCell> fov, const SceneSensorMo
                                bool present) {
   double inside[16];
   if (fov.size() > 16) throw std::invalid_argument("belief: field of view larger than 16 cells");
-  for (size_t j = 0; j < fov.size(); ++j) {
-    const double p = model.p_present(fov[j].visibility);
-    inside[j] = present ? p : 1.0 - p;
-  }
-  const double outside = present ? model.false_positive : 1.0 - model.false_positive;
-  observe(fov, std::span<const double>(inside, fov.size()), outside);
+  for (size_t j = 0; j < fov.size(); ++j) inside[j] = model.likelihood(fov[j].visibility, present);
+  observe(fov, std::span<const double>(inside, fov.size()), model.outside_likelihood(present));
 }
 
 void CellBelief::rescale_if_needed() {
@@ -126,6 +122,17 @@ Eigen::VectorXd CellBelief::relative_likelihood() const {
   const Eigen::VectorXd likelihood = cells_.row(0).transpose().matrix();
   const double max = likelihood.maxCoeff();
   return max > 0 ? Eigen::VectorXd(likelihood / max) : likelihood;
+}
+
+FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov,
+                             const SceneSensorModel& model, bool present) {
+  FovLikelihood out;
+  for (const FovCell& f : fov) {
+    const double p = belief.probability(f.cell);
+    out.likelihood += model.likelihood(f.visibility, present) * p;
+    out.mass += p;
+  }
+  return out;
 }
 
 }  // namespace aspomdp

@@ -32,6 +32,14 @@ struct SceneSensorModel {
   double p_present(double visibility) const {
     return false_positive + (true_positive - false_positive) * visibility;
   }
+  // O(o | target in a field-of-view cell of this visibility): the factor Eq. (6) multiplies in,
+  // the term Eq. (9) sums, the likelihood the information gain weighs.
+  double likelihood(double visibility, bool present) const {
+    const double p = p_present(visibility);
+    return present ? p : 1.0 - p;
+  }
+  // O(o | target outside the field of view).
+  double outside_likelihood(bool present) const { return present ? false_positive : 1.0 - false_positive; }
 };
 
 class CellBelief {
@@ -69,5 +77,14 @@ class CellBelief {
   Eigen::Array2Xd cells_;
   double total_ = 1.0;  // sum of row 1, maintained incrementally
 };
+
+// The field of view's share of a scene observation under a belief: Eq. (9)'s first sum,
+// sum_{i in FoV} O(o | i) b(i), and the belief's mass in the field of view.
+struct FovLikelihood {
+  double likelihood = 0;
+  double mass = 0;
+};
+FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov,
+                             const SceneSensorModel& model, bool present);
 
 }  // namespace aspomdp

@@ -9,10 +9,12 @@
 #include <boost/math/distributions/beta.hpp>
 #include <boost/math/quadrature/exp_sinh.hpp>
 
+#include "core/kb_spec.hpp"
+#include "core/text.hpp"
+
 namespace aspomdp {
 namespace {
 
-constexpr const char* kApproaches = "baseline, expectation, upper_bound, sampling, exact";
 
 // 1 / (1 + e^-x): exact 0 and 1 at -inf and +inf, and full relative precision for the small
 // tail, which is what lets p(not E | o) keep its digits when it is tiny.
@@ -462,31 +464,51 @@ double sample_beta(const BetaPrior& prior, Rng& rng) {
   return logistic(g.log_x - g.log_y);
 }
 
+const std::vector<ExistenceApproach>& existence_approach_table() {
+  using Make = ExistenceApproach::Make;
+  static const std::vector<ExistenceApproach> table = {
+      {"baseline", "never gives up (no existence reasoning)", false, false,
+       Make([](const MetareasoningSettings&, Rng) { return std::make_unique<BaselineReasoner>(); })},
+      {"expectation", "theta = alpha' / (alpha' + beta'), the beta's mean (§III-D1)", true, false,
+       Make([](const MetareasoningSettings& s, Rng) {
+         return std::make_unique<PointThetaReasoner>("expectation", s.prior.alpha / (s.prior.alpha + s.prior.beta));
+       })},
+      {"upper_bound", "theta = the value_ub quantile of the beta (§III-D2)", true, false,
+       Make([](const MetareasoningSettings& s, Rng) {
+         // theta with integral_0^theta f = value_ub.
+         const boost::math::beta_distribution<double> density(s.prior.alpha, s.prior.beta);
+         return std::make_unique<PointThetaReasoner>("upper_bound", boost::math::quantile(density, s.value_ub));
+       })},
+      {"sampling", "Monte-Carlo over theta, N_0 = samples grown by Eq. (14) up to max_samples (§III-D3)", true,
+       false, Make([](const MetareasoningSettings& s, Rng rng) { return std::make_unique<SamplingReasoner>(s, rng); })},
+      {"exact", "Eq. (10) by numerical quadrature (ours: the reference the others are measured against)", true,
+       true, Make([](const MetareasoningSettings& s, Rng) { return std::make_unique<ExactReasoner>(s.prior); })},
+  };
+  return table;
+}
+
 const std::vector<std::string>& existence_approaches() {
-  static const std::vector<std::string> names = {"baseline", "expectation", "upper_bound", "sampling", "exact"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const ExistenceApproach& a : existence_approach_table()) out.push_back(a.name);
+    return out;
+  }();
   return names;
+}
+
+const ExistenceApproach& find_existence_approach(const std::string& name) {
+  for (const ExistenceApproach& a : existence_approach_table()) {
+    if (a.name == name) return a;
+  }
+  throw InputError("unknown approach \"" + name + "\"" + did_you_mean(name, existence_approaches()) +
+                   "; known: " + join(existence_approaches()));
 }
 
 std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSettings& settings,
                                                            Rng rng) {
-  const std::string& a = settings.approach;
-  const auto& known = existence_approaches();
-  if (std::find(known.begin(), known.end(), a) == known.end())
-    throw std::invalid_argument("metareasoning: unknown approach '" + a + "' (known: " +
-                                kApproaches + ")");
+  const ExistenceApproach& approach = find_existence_approach(settings.approach);
   check_settings(settings);
-  const BetaPrior& p = settings.prior;
-  if (a == "baseline") return std::make_unique<BaselineReasoner>();
-  if (a == "expectation")
-    return std::make_unique<PointThetaReasoner>(a, p.alpha / (p.alpha + p.beta));
-  if (a == "upper_bound") {
-    // theta with integral_0^theta f = value_ub (§III-D2).
-    const boost::math::beta_distribution<double> density(p.alpha, p.beta);
-    return std::make_unique<PointThetaReasoner>(a, boost::math::quantile(density,
-                                                                         settings.value_ub));
-  }
-  if (a == "sampling") return std::make_unique<SamplingReasoner>(settings, rng);
-  return std::make_unique<ExactReasoner>(p);
+  return approach.make(settings, rng);
 }
 
 }  // namespace aspomdp

@@ -8,6 +8,7 @@
 // computed by one of the approaches below; the robot stops when it exceeds tau-.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,13 +56,25 @@ struct MetareasoningSettings {
   double tau_minus = 0.7;          // Eq. (14) uses it; stop when p(not E | o) > tau_minus
 };
 
-// The approach names make_existence_reasoner accepts, in the paper's order.
-const std::vector<std::string>& existence_approaches();
+// The approaches, registered once by name: what each is, and a factory. `rng` feeds the
+// sampling approach (a trial's strategy stream).
+struct ExistenceApproach {
+  using Make = std::function<std::unique_ptr<ExistenceReasoner>(const MetareasoningSettings&, Rng)>;
+  std::string name;
+  std::string description;
+  bool can_give_up = true;  // false for the baseline, which never stops a search
+  bool exact = false;       // the reference itself: its error is not measured
+  Make make;
+};
+const std::vector<ExistenceApproach>& existence_approach_table();  // in the paper's order
+const std::vector<std::string>& existence_approaches();            // their names
+// Throws InputError "unknown approach "x" (did you mean ...); known: ...".
+const ExistenceApproach& find_existence_approach(const std::string& name);
 
-// The approaches by name; `rng` feeds the sampling approach (a trial's strategy stream).
-// Throws std::invalid_argument for an unknown approach or invalid settings (alpha or beta
-// <= 0, value_ub or tau_minus outside (0, 1), sample counts < 1, max_samples <
-// initial_samples, z <= 0), whichever approach is named.
+// The approach named in `settings`. Throws InputError for an unknown name, and
+// std::invalid_argument for invalid settings (alpha or beta <= 0, value_ub or tau_minus
+// outside (0, 1), sample counts < 1, max_samples < initial_samples, z <= 0), whichever
+// approach is named.
 std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSettings& settings,
                                                            Rng rng);
 

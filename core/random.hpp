@@ -22,6 +22,7 @@ enum class Stream : uint64_t {
   strategy = 6,     // a strategy's own draws (e.g. metareasoning samples)
   calibration = 7,  // the robot's calibration runs
   revision = 8,     // dynamic-KB revisions
+  recognition = 9,  // which objects a scene recognises, keyed by (scene cell, visit)
 };
 
 inline uint64_t splitmix64(uint64_t x) {

@@ -18,29 +18,21 @@ double InformationGainPolicy::information_gain(const SearchContext& context, int
                                                double sum_p_log_p) {
   const auto& fov = context.map.field_of_view(cell);
   const SceneSensorModel& model = context.model;
-  double mass = 0, a_fov = 0;
-  for (const FovCell& f : fov) {
-    const double p = context.belief.probability(f.cell);
-    mass += p;
-    a_fov += x_log_x(p);
-  }
-  const double rest = std::max(0.0, 1.0 - mass), a_rest = sum_p_log_p - a_fov;
+  double a_fov = 0;
+  for (const FovCell& f : fov) a_fov += x_log_x(context.belief.probability(f.cell));
   double expected_entropy = 0;
   for (int z = 0; z < 2; ++z) {
-    const double outside = z ? model.false_positive : 1.0 - model.false_positive;
-    double p_z = rest * outside;
-    for (const FovCell& f : fov) {
-      const double l = z ? model.p_present(f.visibility) : 1.0 - model.p_present(f.visibility);
-      p_z += context.belief.probability(f.cell) * l;
-    }
+    const FovLikelihood in_view = fov_likelihood(context.belief, fov, model, z == 1);
+    const double rest = std::max(0.0, 1.0 - in_view.mass);
+    const double outside = model.outside_likelihood(z == 1);
+    const double p_z = rest * outside + in_view.likelihood;
     if (p_z <= 0) continue;
     double inside_terms = 0;
     for (const FovCell& f : fov) {
-      const double l = z ? model.p_present(f.visibility) : 1.0 - model.p_present(f.visibility);
-      inside_terms += x_log_x(context.belief.probability(f.cell) * l / p_z);
+      inside_terms += x_log_x(context.belief.probability(f.cell) * model.likelihood(f.visibility, z == 1) / p_z);
     }
     const double scale = outside / p_z;
-    const double outside_terms = scale > 0 ? scale * (a_rest + rest * std::log(scale)) : 0.0;
+    const double outside_terms = scale > 0 ? scale * (sum_p_log_p - a_fov + rest * std::log(scale)) : 0.0;
     expected_entropy += p_z * -(inside_terms + outside_terms);
   }
   return -sum_p_log_p - expected_entropy;

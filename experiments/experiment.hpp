@@ -8,6 +8,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,13 +16,15 @@
 #include <nlohmann/json.hpp>
 
 #include "core/statistics.hpp"
+#include "experiments/parameters.hpp"
+#include "experiments/strategy.hpp"
 #include "experiments/trial_runner.hpp"
 
 namespace aspomdp {
 
 struct StrategyEntry {
-  std::string name;  // label in the outputs
-  std::string kind;  // registry name
+  std::string name;                  // label in the outputs
+  const Strategy* strategy = nullptr;  // in the registry
   StrategyOptions options;
 };
 
@@ -50,29 +53,15 @@ struct ExperimentConfig {
                                                         // (a sweep may vary them per point)
 };
 
-// The parameters a sweep or --set may name.
-const std::vector<std::string>& parameter_names();
-
 ExperimentConfig load_experiment(const std::filesystem::path& path);
 // --set key=value (a parameter, or trials / seed). Throws InputError with a suggestion.
 void apply_override(ExperimentConfig& config, const std::string& assignment);
 
-struct PointSettings {
-  std::vector<double> values;  // one per sweep axis
-  TrialSettings trial;
-  std::vector<std::string> target_classes;  // from a "target_classes" sweep; empty: the config's
-  double observation_noise_sigma = -1;  // domain override, < 0: the domain's own
-};
-// "key=value" with a number for value; throws InputError naming the assignment.
-std::pair<std::string, double> parse_assignment(const std::string& assignment);
-// Sets one parameter (a name of parameter_names()), checking its range; errors start with `where`.
-void set_parameter(PointSettings& p, const std::string& name, double value, const std::string& where);
 // Every point of the sweep with its settings; validates values (tau in (0,1), beta > 0, ...).
 std::vector<PointSettings> expand_sweep(const ExperimentConfig& config);
 
 struct RunOptions {
   int threads = 0;  // 0: oneTBB's default
-  std::filesystem::path out = "results";
   bool progress = true;
 };
 
@@ -91,13 +80,26 @@ struct ExperimentResult {
 };
 
 ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions& options);
+
+// One column of trials.csv (and of any table built from the rows): its name, and its text for
+// a row ("" where the row's strategy does not define it).
+struct Column {
+  std::string name;
+  std::function<std::string(const ExperimentRow& row)> text;
+};
+// The columns in order: identity, one per sweep axis, the truth, the outcome.
+std::vector<Column> trial_columns(const ExperimentConfig& config, const ExperimentResult& result);
+
 void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
                    const std::filesystem::path& directory);
-// Creates DIRECTORY/<experiment> and proves it writable, before a long run starts.
 // One paired comparison as summary.json's "pairs" and `aspomdp stats` print it.
 nlohmann::json paired_test_json(const nlohmann::json& point, const std::string& a, const std::string& b,
                                 const std::string& metric, const PairedTest& test);
+// Creates DIRECTORY/<experiment> and proves it writable, before a long run starts.
 void check_output_directory(const ExperimentConfig& config, const std::filesystem::path& directory);
+
+// The git revision this binary was built from; "-dirty" marks uncommitted changes.
+const char* git_revision();
 
 // Metrics that summaries and paired tests cover.
 const std::vector<std::string>& metric_names();

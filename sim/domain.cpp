@@ -20,9 +20,9 @@ const Confusion& OperatorSpec::confusion_for(int target_class) const {
 }
 
 LowLevelModel DomainConfig::low_level_for(int target_class) const {
-  LowLevelModel model = low_level;
+  LowLevelModel model = robot.low_level;
   model.operators.clear();
-  for (const OperatorSpec& op : operators) {
+  for (const OperatorSpec& op : world.operators) {
     const Confusion& c = op.confusion_for(target_class);
     model.operators.push_back({op.name, op.time, c[0][0], c[1][0]});
   }
@@ -75,34 +75,17 @@ std::vector<int> default_rooms(const KbSpec& kb) {
   return rooms;
 }
 
-}  // namespace
-
-DomainConfig parse_domain(const json& document, const std::string& source,
-                          const std::filesystem::path& base_dir) {
-  DomainConfig d;
-  d.source = source;
-  JsonFields top(document, "top level", source,
-                 {"description", "kb", "map", "p_default", "move_time", "scene_time", "fov", "sensor", "search"});
-
-  // The KB: a file name (relative to this file) or the KB object itself.
+// The KB: a file name (relative to the domain file) or the KB object itself.
+KbSpec parse_kb_field(const JsonFields& top, const std::string& source, const std::filesystem::path& base_dir) {
   const json& kb = top.get("kb");
-  if (kb.is_string()) {
-    std::filesystem::path path = kb.get<std::string>();
-    if (path.is_relative()) path = base_dir / path;
-    if (!std::filesystem::exists(path)) top.fail("\"kb\": " + path.string() + ": no such file");
-    d.kb = load_kb(path);
-  } else {
-    d.kb = parse_kb(kb, source + " (kb)", base_dir);
-  }
+  if (!kb.is_string()) return parse_kb(kb, source + " (kb)", base_dir);
+  std::filesystem::path path = kb.get<std::string>();
+  if (path.is_relative()) path = base_dir / path;
+  if (!std::filesystem::exists(path)) top.fail("\"kb\": " + path.string() + ": no such file");
+  return load_kb(path);
+}
 
-  // Map.
-  FovWeights fov;
-  if (top.has("fov")) {
-    JsonFields f(top.get("fov"), "fov", source, {"edge", "diagonal"});
-    fov.edge = f.probability("edge", fov.edge);
-    fov.diagonal = f.probability("diagonal", fov.diagonal);
-  }
-  JsonFields map(top.get("map"), "map", source, {"rooms", "doors"});
+std::vector<RoomRect> parse_rooms(const JsonFields& map, const KbSpec& kb, const std::string& source) {
   const json& rooms = map.get("rooms");
   if (!rooms.is_array() || rooms.empty()) map.fail("\"rooms\" must be a non-empty list");
   std::vector<RoomRect> rects;
@@ -116,107 +99,149 @@ DomainConfig parse_domain(const json& document, const std::string& source,
     rect.height = r.integer("height", 5, 1, 10000);
     rects.push_back(rect);
   }
-  if (rects.size() != d.kb.rooms.size()) {
-    map.fail("has " + std::to_string(rects.size()) + " rooms but the KB has " + std::to_string(d.kb.rooms.size()));
+  if (rects.size() != kb.rooms.size()) {
+    map.fail("has " + std::to_string(rects.size()) + " rooms but the KB has " + std::to_string(kb.rooms.size()));
   }
   for (size_t i = 0; i < rects.size(); ++i) {
-    if (rects[i].name != d.kb.rooms[i]) {
+    if (rects[i].name != kb.rooms[i]) {
       throw InputError(source + ": map.rooms[" + std::to_string(i) + "]: \"" + rects[i].name +
-                       "\" but the KB's room " + std::to_string(i) + " is \"" + d.kb.rooms[i] +
+                       "\" but the KB's room " + std::to_string(i) + " is \"" + kb.rooms[i] +
                        "\" (same rooms, same order)");
     }
   }
+  return rects;
+}
+
+std::vector<Door> parse_doors(const JsonFields& map, const std::string& source) {
   std::vector<Door> doors;
-  if (map.has("doors")) {
-    const json& list = map.get("doors");
-    if (!list.is_array()) map.fail("\"doors\" must be a list of [x1, y1, x2, y2]");
-    for (size_t i = 0; i < list.size(); ++i) {
-      const json& door = list[i];
-      if (!door.is_array() || door.size() != 4 ||
-          !std::all_of(door.begin(), door.end(), [](const json& v) { return v.is_number_integer(); })) {
-        throw InputError(source + ": map.doors[" + std::to_string(i) + "]: must be [x1, y1, x2, y2]");
-      }
-      doors.push_back({door[0].get<int>(), door[1].get<int>(), door[2].get<int>(), door[3].get<int>()});
+  if (!map.has("doors")) return doors;
+  const json& list = map.get("doors");
+  if (!list.is_array()) map.fail("\"doors\" must be a list of [x1, y1, x2, y2]");
+  for (size_t i = 0; i < list.size(); ++i) {
+    const json& door = list[i];
+    if (!door.is_array() || door.size() != 4 ||
+        !std::all_of(door.begin(), door.end(), [](const json& v) { return v.is_number_integer(); })) {
+      throw InputError(source + ": map.doors[" + std::to_string(i) + "]: must be [x1, y1, x2, y2]");
     }
+    doors.push_back({door[0].get<int>(), door[1].get<int>(), door[2].get<int>(), door[3].get<int>()});
   }
+  return doors;
+}
+
+GridMap parse_map(const JsonFields& top, const KbSpec& kb, const std::string& source) {
+  FovWeights fov;
+  if (top.has("fov")) {
+    JsonFields f(top.get("fov"), "fov", source, {"edge", "diagonal"});
+    fov.edge = f.probability("edge", fov.edge);
+    fov.diagonal = f.probability("diagonal", fov.diagonal);
+  }
+  JsonFields map(top.get("map"), "map", source, {"rooms", "doors"});
+  const std::vector<RoomRect> rooms = parse_rooms(map, kb, source);
+  const std::vector<Door> doors = parse_doors(map, source);
   try {
-    d.map = GridMap(rects, doors, fov);
+    return GridMap(rooms, doors, fov);
   } catch (const std::invalid_argument& e) {
     throw InputError(source + ": " + e.what());
   }
+}
 
-  d.p_default = top.probability("p_default", d.p_default);
-  d.move_time = top.number("move_time", d.move_time, 0, 1e9);
-  d.scene_time = top.number("scene_time", d.scene_time, 0, 1e9);
+OperatorSpec parse_operator(const json& value, const ClassTree& classes, const std::string& source, size_t i) {
+  const std::string where = "sensor.operators[" + std::to_string(i) + "]";
+  JsonFields o(value, where, source, {"name", "time", "confusion"});
+  OperatorSpec op;
+  op.name = o.string("name");
+  op.time = o.number("time", 1.0, 0, 1e9);
+  std::vector<std::string> keys = classes.names();
+  keys.push_back("default");
+  JsonFields confusion(o.get("confusion"), where + ".confusion", source, keys);
+  if (!confusion.has("default")) confusion.fail("needs a \"default\" matrix");
+  for (const auto& [key, matrix] : o.get("confusion").items()) {
+    const Confusion c = parse_confusion(matrix, source, where + ".confusion." + key);
+    if (key == "default") {
+      op.default_confusion = c;
+    } else {
+      op.by_class.emplace_back(classes.find(key), c);
+    }
+  }
+  return op;
+}
 
-  // Sensor: the operators' true confusion per target class, and the SP-POMDP's rewards.
-  JsonFields sensor(top.get("sensor"), "sensor", source,
-                    {"observation_noise_sigma", "max_rois", "operators", "low_level", "high_level"});
-  d.observation_noise_sigma = sensor.number("observation_noise_sigma", 0.0, 0, 100);
-  d.max_rois = sensor.integer("max_rois", d.max_rois, 1, 4);
+// The sensor's truth: the operators' confusion per target class, the noise, recognition.
+void parse_sensor_truth(const JsonFields& sensor, const ClassTree& classes, const std::string& source,
+                        WorldTruth& world) {
+  world.observation_noise_sigma = sensor.number("observation_noise_sigma", 0.0, 0, 100);
+  world.max_rois = sensor.integer("max_rois", world.max_rois, 1, 4);
   const json& operators = sensor.get("operators");
   if (!operators.is_array() || operators.empty()) sensor.fail("\"operators\" must be a non-empty list");
-  for (size_t i = 0; i < operators.size(); ++i) {
-    const std::string where = "sensor.operators[" + std::to_string(i) + "]";
-    JsonFields o(operators[i], where, source, {"name", "time", "confusion"});
-    OperatorSpec op;
-    op.name = o.string("name");
-    op.time = o.number("time", 1.0, 0, 1e9);
-    JsonFields confusion(o.get("confusion"), where + ".confusion", source, [&] {
-      std::vector<std::string> keys = d.kb.classes.names();
-      keys.push_back("default");
-      return keys;
-    }());
-    if (!confusion.has("default")) confusion.fail("needs a \"default\" matrix");
-    for (const auto& [key, value] : o.get("confusion").items()) {
-      const Confusion c = parse_confusion(value, source, where + ".confusion." + key);
-      if (key == "default") {
-        op.default_confusion = c;
-      } else {
-        op.by_class.emplace_back(d.kb.classes.find(key), c);
-      }
-    }
-    d.operators.push_back(std::move(op));
+  for (size_t i = 0; i < operators.size(); ++i) world.operators.push_back(parse_operator(operators[i], classes, source, i));
+  if (sensor.has("recognition")) {
+    JsonFields r(sensor.get("recognition"), "sensor.recognition", source, {"true_positive", "false_identity"});
+    world.recognition.true_positive = r.probability("true_positive", world.recognition.true_positive);
+    world.recognition.false_identity = r.probability("false_identity", world.recognition.false_identity);
   }
+}
+
+// The robot's SP-POMDP models (§III-B): rewards, time cost, horizons.
+void parse_scene_models(const JsonFields& sensor, const std::string& source, int max_rois, RobotSettings& robot) {
   if (sensor.has("low_level")) {
     JsonFields ll(sensor.get("low_level"), "sensor.low_level", source,
                   {"prior_target", "reward_correct", "reward_wrong", "time_cost", "horizon", "grid_points"});
-    d.low_level.prior_target = ll.probability("prior_target", d.low_level.prior_target);
-    d.low_level.reward_correct = ll.number("reward_correct", d.low_level.reward_correct, -1e6, 1e6);
-    d.low_level.reward_wrong = ll.number("reward_wrong", d.low_level.reward_wrong, -1e6, 1e6);
-    d.low_level.time_cost = ll.number("time_cost", d.low_level.time_cost, 0, 1e6);
-    d.low_level.horizon = ll.integer("horizon", d.low_level.horizon, 0, 50);
-    d.low_level.grid_points = ll.integer("grid_points", d.low_level.grid_points, 3, 1000001);
-    if (d.low_level.reward_correct <= d.low_level.reward_wrong) {
-      ll.fail("\"reward_correct\" must exceed \"reward_wrong\"");
-    }
+    LowLevelModel& m = robot.low_level;
+    m.prior_target = ll.probability("prior_target", m.prior_target);
+    m.reward_correct = ll.number("reward_correct", m.reward_correct, -1e6, 1e6);
+    m.reward_wrong = ll.number("reward_wrong", m.reward_wrong, -1e6, 1e6);
+    m.time_cost = ll.number("time_cost", m.time_cost, 0, 1e6);
+    m.horizon = ll.integer("horizon", m.horizon, 0, 50);
+    m.grid_points = ll.integer("grid_points", m.grid_points, 3, 1000001);
+    if (m.reward_correct <= m.reward_wrong) ll.fail("\"reward_correct\" must exceed \"reward_wrong\"");
   }
-  d.high_level.max_rois = d.max_rois;
+  robot.high_level.max_rois = max_rois;
   if (sensor.has("high_level")) {
     JsonFields hl(sensor.get("high_level"), "sensor.high_level", source,
                   {"prior_none", "reward_correct", "reward_wrong", "time_cost", "horizon"});
-    d.high_level.prior_none = hl.probability("prior_none", d.high_level.prior_none);
-    d.high_level.reward_correct = hl.number("reward_correct", d.high_level.reward_correct, -1e6, 1e6);
-    d.high_level.reward_wrong = hl.number("reward_wrong", d.high_level.reward_wrong, -1e6, 1e6);
-    d.high_level.time_cost = hl.number("time_cost", d.high_level.time_cost, 0, 1e6);
-    d.high_level.horizon = hl.integer("horizon", d.high_level.horizon, 0, 12);
-    if (d.high_level.reward_correct <= d.high_level.reward_wrong) {
-      hl.fail("\"reward_correct\" must exceed \"reward_wrong\"");
-    }
+    HighLevelModel& m = robot.high_level;
+    m.prior_none = hl.probability("prior_none", m.prior_none);
+    m.reward_correct = hl.number("reward_correct", m.reward_correct, -1e6, 1e6);
+    m.reward_wrong = hl.number("reward_wrong", m.reward_wrong, -1e6, 1e6);
+    m.time_cost = hl.number("time_cost", m.time_cost, 0, 1e6);
+    m.horizon = hl.integer("horizon", m.horizon, 0, 12);
+    if (m.reward_correct <= m.reward_wrong) hl.fail("\"reward_correct\" must exceed \"reward_wrong\"");
   }
+}
 
-  if (top.has("search")) {
-    JsonFields s(top.get("search"), "search", source,
-                 {"tau_plus", "time_limit", "prior_epsilon", "accuracy_sigma", "calibration_scenes"});
-    d.search.tau_plus = s.open_probability("tau_plus", d.search.tau_plus);
-    d.search.time_limit = s.number("time_limit", d.search.time_limit, 0, 1e12);
-    d.search.prior_epsilon = s.probability("prior_epsilon", d.search.prior_epsilon);
-    d.search.accuracy_sigma = s.number("accuracy_sigma", d.search.accuracy_sigma, 1e-9, 1e9);
-    d.search.calibration_scenes = s.integer("calibration_scenes", d.search.calibration_scenes, 10, 10000000);
-  }
+SearchSettings parse_search(const JsonFields& top, const std::string& source) {
+  SearchSettings search;
+  if (!top.has("search")) return search;
+  JsonFields s(top.get("search"), "search", source,
+               {"tau_plus", "time_limit", "prior_epsilon", "accuracy_sigma", "calibration_scenes"});
+  search.tau_plus = s.open_probability("tau_plus", search.tau_plus);
+  search.time_limit = s.number("time_limit", search.time_limit, 0, 1e12);
+  search.prior_epsilon = s.probability("prior_epsilon", search.prior_epsilon);
+  search.accuracy_sigma = s.number("accuracy_sigma", search.accuracy_sigma, 1e-9, 1e9);
+  search.calibration_scenes = s.integer("calibration_scenes", search.calibration_scenes, 10, 10000000);
+  return search;
+}
 
+}  // namespace
+
+DomainConfig parse_domain(const json& document, const std::string& source,
+                          const std::filesystem::path& base_dir) {
+  DomainConfig d;
+  d.source = source;
+  JsonFields top(document, "top level", source,
+                 {"description", "kb", "map", "p_default", "move_time", "scene_time", "fov", "sensor", "search"});
+  d.kb = parse_kb_field(top, source, base_dir);
+  d.map = parse_map(top, d.kb, source);
+  d.world.p_default = top.probability("p_default", d.world.p_default);
+  d.world.move_time = top.number("move_time", d.world.move_time, 0, 1e9);
+  d.world.scene_time = top.number("scene_time", d.world.scene_time, 0, 1e9);
+  JsonFields sensor(top.get("sensor"), "sensor", source,
+                    {"observation_noise_sigma", "max_rois", "operators", "recognition", "low_level", "high_level"});
+  parse_sensor_truth(sensor, d.kb.classes, source, d.world);
+  parse_scene_models(sensor, source, d.world.max_rois, d.robot);
+  d.robot.search = parse_search(top, source);
   try {
-    d.default_room = default_rooms(d.kb);
+    d.world.default_room = default_rooms(d.kb);
   } catch (const KbError& e) {
     throw InputError(source + ": the KB's defaults do not give one answer set: " + e.what());
   }

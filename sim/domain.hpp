@@ -25,6 +25,29 @@ struct OperatorSpec {
   const Confusion& confusion_for(int target_class) const;
 };
 
+// How the robot recognises the objects it sees (the dynamic KB's commitments): an object in a
+// scene's centre cell is recognised with `true_positive`; a recognition names another object
+// with `false_identity`.
+struct Recognition {
+  double true_positive = 0.92;
+  double false_identity = 0.05;
+};
+
+// The world's truth: how objects are placed, how long moving and sensing take, what the visual
+// operators truly answer. The robot never reads these; it learns its scene model by calibration.
+struct WorldTruth {
+  double p_default = 0.8;  // an object is in its default room with this probability
+  double move_time = 1.0;  // per cell walked
+  double scene_time = 0.5; // capturing a scene and extracting its ROIs, before any operator
+  double observation_noise_sigma = 0.0;  // extra Gaussian noise on detector scores (Fig. 6)
+  int max_rois = 4;
+  std::vector<OperatorSpec> operators;
+  Recognition recognition;
+  // Where the world puts each object "by default": the room the KB's defaults give it (no
+  // observations), or -1 where the defaults make no claim (then any room is equally likely).
+  std::vector<int> default_room;
+};
+
 struct SearchSettings {
   double tau_plus = 0.8;        // claim a cell when its posterior exceeds this (paper: 0.8)
   double time_limit = 1000;     // simulation time units
@@ -33,22 +56,19 @@ struct SearchSettings {
   int calibration_scenes = 4000;
 };
 
+// The robot's side: its SP-POMDP models' rewards and horizons, and how it searches.
+struct RobotSettings {
+  LowLevelModel low_level;    // operators filled in per target class
+  HighLevelModel high_level;
+  SearchSettings search;
+};
+
 struct DomainConfig {
   std::string source;
   KbSpec kb;     // classes, defaults, objects; its rooms are the map's rooms, in order
   GridMap map;
-  double p_default = 0.8;  // an object is in its default room with this probability
-  double move_time = 1.0;  // per cell walked
-  double scene_time = 0.5; // capturing a scene and extracting its ROIs, before any operator
-  double observation_noise_sigma = 0.0;  // extra Gaussian noise on detector scores (Fig. 6)
-  int max_rois = 4;
-  std::vector<OperatorSpec> operators;
-  LowLevelModel low_level;    // operators filled in per target class
-  HighLevelModel high_level;
-  SearchSettings search;
-  // Where the world puts each object "by default": the room the KB's defaults give it (no
-  // observations), or -1 where the defaults make no claim (then any room is equally likely).
-  std::vector<int> default_room;
+  WorldTruth world;
+  RobotSettings robot;
 
   int primary_class_of(int object) const { return kb.objects[static_cast<size_t>(object)].cls; }
   // The robot's LL model for a target class: the operators with that class's confusion.

@@ -22,11 +22,11 @@ double with_noise(double p, double sigma) {
 SceneSimulator::SceneSimulator(const DomainConfig& domain, int target_class)
     : domain_(domain), target_class_(target_class) {
   policy_ = std::make_unique<ScenePolicy>(LowLevelPolicy(domain.low_level_for(target_class)),
-                                          domain.high_level);
-  for (const OperatorSpec& op : domain.operators) {
+                                          domain.robot.high_level);
+  for (const OperatorSpec& op : domain.world.operators) {
     const Confusion& c = op.confusion_for(target_class);
-    p_match_.push_back({with_noise(c[0][0], domain.observation_noise_sigma),
-                        with_noise(c[1][0], domain.observation_noise_sigma)});
+    p_match_.push_back({with_noise(c[0][0], domain.world.observation_noise_sigma),
+                        with_noise(c[1][0], domain.world.observation_noise_sigma)});
   }
 }
 
@@ -48,7 +48,7 @@ SceneOutcome SceneSimulator::analyse(const World& world, int viewpoint, Rng& rng
   }
   // More candidates than the scene processing handles: a random subset (shuffle, then cut).
   for (int i = count; i > 1; --i) std::swap(rois[i - 1], rois[rng.below(static_cast<uint64_t>(i))]);
-  count = std::min(count, domain_.max_rois);
+  count = std::min(count, domain_.world.max_rois);
 
   SceneOutcome outcome;
   outcome.rois = count;
@@ -57,14 +57,32 @@ SceneOutcome SceneSimulator::analyse(const World& world, int viewpoint, Rng& rng
     return rng.bernoulli(p_match_[static_cast<size_t>(op)][rois[roi].target ? 0 : 1]);
   });
   outcome.present = result.present;
-  outcome.time = domain_.scene_time + result.time;
+  outcome.time = domain_.world.scene_time + result.time;
   return outcome;
+}
+
+std::vector<int> SceneSimulator::recognise(const World& world, int viewpoint, Rng& rng) const {
+  const Recognition& r = domain_.world.recognition;
+  std::vector<int> recognised;
+  const int objects = static_cast<int>(world.object_cell.size());
+  for (int o = 0; o < objects; ++o) {
+    if (world.object_cell[static_cast<size_t>(o)] != viewpoint || o == world.target || o == world.removed_object) continue;
+    if (!rng.bernoulli(r.true_positive)) continue;
+    int named = o;
+    if (objects > 1 && rng.bernoulli(r.false_identity)) {
+      // Mistaken for another object of the domain, uniformly.
+      named = static_cast<int>(rng.below(static_cast<uint64_t>(objects - 1)));
+      if (named >= o) ++named;
+    }
+    recognised.push_back(named);
+  }
+  return recognised;
 }
 
 Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed) {
   // Calibration worlds are ordinary random worlds (the robot has seen such rooms before); the
   // scene is taken centred on the target (true positives) or away from it (false positives).
-  const int n = domain.search.calibration_scenes;
+  const int n = domain.robot.search.calibration_scenes;
   int hits = 0, false_alarms = 0;
   double time = 0;
   for (int i = 0; i < n; ++i) {
@@ -75,7 +93,7 @@ Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulato
     for (size_t o = 0; o < domain.kb.objects.size(); ++o) {
       if (domain.primary_class_of(static_cast<int>(o)) == simulator.target_class()) candidates.push_back(static_cast<int>(o));
     }
-    if (candidates.empty()) throw std::invalid_argument(domain.source + ": no object of the target class");
+    if (candidates.empty()) throw InputError(domain.source + ": no object of class \"" + domain.kb.classes.name(simulator.target_class()) + "\" to calibrate the scene model on");
     world.target = candidates[rng.below(candidates.size())];
     world.target_class = simulator.target_class();
     const int target_cell = world.target_cell();

@@ -31,6 +31,12 @@ class SceneSimulator {
   // policies run on them and the world answers each operator from its true confusion.
   SceneOutcome analyse(const World& world, int viewpoint, Rng& rng) const;
 
+  // The objects the robot recognises in the scene's centre cell (what a dynamic KB commits):
+  // each object standing there (the search target aside: that is the scene analysis's job) is
+  // recognised with the domain's recognition.true_positive and then named wrongly, as a
+  // uniformly drawn other object, with recognition.false_identity.
+  std::vector<int> recognise(const World& world, int viewpoint, Rng& rng) const;
+
   const ScenePolicy& policy() const { return *policy_; }
   int target_class() const { return target_class_; }
 

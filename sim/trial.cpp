@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <deque>
 #include <queue>
 #include <unordered_map>
 
@@ -66,115 +67,140 @@ std::vector<std::pair<int, double>> top_cells(const CellBelief& belief, int k) {
 
 }  // namespace
 
-TrialResult run_trial(const DomainConfig& domain, const World& world,
-                      const SceneSimulator& simulator, Robot& robot, const TrialOptions& options,
-                      uint64_t seed, uint64_t trial, const TraceSink* trace) {
-  const GridMap& map = domain.map;
-  TrialResult result;
-  result.target_present = world.target_present();
-  result.true_cell = world.target_cell();
+namespace {
 
-  EventQueue queue;
-  int robot_cell = world.start_cell;
-  double now = 0;
-  std::vector<int> distances;
-  std::unordered_map<int, uint64_t> visits;  // per viewpoint: keys the sensor's random stream
+// One trial's event loop: the world (truth, simulator) on one side, the agent on the other.
+class TrialLoop {
+ public:
+  TrialLoop(const DomainConfig& domain, const World& world, const SceneSimulator& simulator, Agent& agent,
+            uint64_t seed, uint64_t trial, const TraceSink* trace)
+      : domain_(domain), world_(world), simulator_(simulator), agent_(agent), seed_(seed), trial_(trial),
+        trace_(trace), robot_cell_(world.start_cell) {}
 
-  auto emit = [&](const char* kind, int present) {
-    if (trace == nullptr) return;
-    TraceEvent e;
-    e.time = now;
-    e.kind = kind;
-    e.cell = robot_cell;
-    e.present = present;
-    e.entropy = robot.belief.entropy();
-    e.top = top_cells(robot.belief, 3);
-    (*trace)(e);
-  };
-  // The belief decisions are made on: the robot's own, or the trust-factor merge of it.
-  std::optional<CellBelief> merged;
-  auto decision = [&]() -> const CellBelief& {
-    if (!robot.decision_belief) return robot.belief;
-    merged.emplace(robot.decision_belief(robot.belief));
-    return *merged;
-  };
-  auto plan = [&] {
-    const SearchContext context{map, decision(), robot.model, robot_cell, domain.move_time};
-    const int viewpoint = robot.policy->next_scene(context);
-    map.distances_from(robot_cell, distances);
-    queue.schedule(now + distances[static_cast<size_t>(viewpoint)] * domain.move_time,
-                   EventKind::move_complete, viewpoint);
-  };
-
-  queue.schedule(options.time_limit, EventKind::time_limit);
-  if (robot.revise_prior && robot.revision_period > 0) {
-    queue.schedule(robot.revision_period, EventKind::kb_revision);
-  }
-  plan();
-
-  bool done = false;
-  while (!done && !queue.empty()) {
-    const Event event = queue.pop();
-    now = event.time;
-    ++result.events;
-    switch (event.kind) {
-      case EventKind::move_complete: {
-        robot_cell = event.cell;
-        emit("move_complete", -1);
-        // Common random numbers: the noise of the v-th visit to a viewpoint is the same under
-        // every strategy of this trial.
-        Rng noise(seed, trial, Stream::sensor,
-                  {static_cast<uint64_t>(event.cell), visits[event.cell]++});
-        const SceneOutcome outcome = simulator.analyse(world, event.cell, noise);
-        queue.schedule(now + outcome.time, EventKind::scene_analysed, event.cell, outcome.present);
-        break;
-      }
-      case EventKind::scene_analysed: {
-        ++result.scenes;
-        const auto& fov = map.field_of_view(event.cell);
-        const bool give_up = robot.stop_rule && robot.stop_rule(robot.belief, event.cell, event.present);
-        robot.belief.observe_scene(fov, robot.model, event.present);  // Eq. (6)
-        if (robot.on_scene) robot.on_scene(event.cell, event.present);
-        emit("scene_analysed", event.present ? 1 : 0);
-        const CellBelief& deciding = decision();
-        const int mode = deciding.mode();
-        if (deciding.probability(mode) > options.tau_plus) {
-          result.terminated_by = Termination::claimed;
-          result.reported_cell = mode;
-          done = true;
-        } else if (give_up) {
-          result.terminated_by = Termination::stopped;
-          result.reported_cell = -1;
-          done = true;
-        } else {
-          plan();
-        }
-        break;
-      }
-      case EventKind::kb_revision: {
-        ++result.revisions;
-        if (auto prior = robot.revise_prior(now, result.revisions)) {
-          if (robot.discard_on_revision) robot.belief.discard_observations();
-          robot.belief.set_prior(*prior);  // Eq. (7)
-        }
-        emit("kb_revision", -1);
-        queue.schedule(now + robot.revision_period, EventKind::kb_revision);
-        break;
-      }
-      case EventKind::time_limit:
-        result.terminated_by = Termination::time_limit;
-        result.reported_cell = decision().mode();
-        emit("time_limit", -1);
-        done = true;
-        break;
+  TrialResult run(const TrialOptions& options) {
+    result_.target_present = world_.target_present();
+    result_.true_cell = world_.target_cell();
+    queue_.schedule(options.time_limit, EventKind::time_limit);
+    if (agent_.revision_period() > 0) queue_.schedule(agent_.revision_period(), EventKind::kb_revision);
+    plan();
+    bool done = false;
+    while (!done && !queue_.empty()) {
+      const Event event = queue_.pop();
+      now_ = event.time;
+      ++result_.events;
+      done = handle(event, options);
     }
+    result_.time = std::min(now_, options.time_limit);
+    return result_;
   }
-  result.time = std::min(now, options.time_limit);
 
+  void emit(const char* kind, int present, double time) const {
+    if (trace_ == nullptr) return;
+    TraceEvent e;
+    e.time = time;
+    e.kind = kind;
+    e.cell = robot_cell_;
+    e.present = present;
+    e.entropy = agent_.belief().entropy();
+    e.top = top_cells(agent_.belief(), 3);
+    (*trace_)(e);
+  }
+
+ private:
+  void plan() {
+    const int viewpoint = agent_.next_viewpoint(robot_cell_);
+    domain_.map.distances_from(robot_cell_, distances_);
+    queue_.schedule(now_ + distances_[static_cast<size_t>(viewpoint)] * domain_.world.move_time,
+                    EventKind::move_complete, viewpoint);
+  }
+
+  // True when the trial ends.
+  bool handle(const Event& event, const TrialOptions& options) {
+    switch (event.kind) {
+      case EventKind::move_complete: arrive(event.cell); return false;
+      case EventKind::scene_analysed: return analysed(event, options);
+      case EventKind::kb_revision: revise(); return false;
+      case EventKind::time_limit:
+        result_.terminated_by = Termination::time_limit;
+        result_.reported_cell = agent_.best_guess();
+        emit("time_limit", -1, now_);
+        return true;
+    }
+    return true;
+  }
+
+  void arrive(int cell) {
+    robot_cell_ = cell;
+    emit("move_complete", -1, now_);
+    // Common random numbers: the noise of the v-th visit to a viewpoint is the same under
+    // every strategy of this trial.
+    const uint64_t visit = visits_[cell]++;
+    Rng noise(seed_, trial_, Stream::sensor, {static_cast<uint64_t>(cell), visit});
+    const SceneOutcome outcome = simulator_.analyse(world_, cell, noise);
+    Rng recognition(seed_, trial_, Stream::recognition, {static_cast<uint64_t>(cell), visit});
+    reports_.push_back({cell, outcome.present, simulator_.recognise(world_, cell, recognition)});
+    queue_.schedule(now_ + outcome.time, EventKind::scene_analysed, cell, outcome.present);
+  }
+
+  bool analysed(const Event& event, const TrialOptions& options) {
+    ++result_.scenes;
+    const SceneReport report = std::move(reports_.front());
+    reports_.pop_front();
+    const Agent::Verdict verdict = agent_.observe(report, options.tau_plus);
+    emit("scene_analysed", event.present ? 1 : 0, now_);
+    if (verdict == Agent::Verdict::claim) {
+      result_.terminated_by = Termination::claimed;
+      result_.reported_cell = agent_.claimed_cell();
+      return true;
+    }
+    if (verdict == Agent::Verdict::give_up) {
+      result_.terminated_by = Termination::stopped;
+      result_.reported_cell = -1;
+      return true;
+    }
+    plan();
+    return false;
+  }
+
+  void revise() {
+    ++result_.revisions;
+    agent_.revise(result_.revisions);
+    emit("kb_revision", -1, now_);
+    queue_.schedule(now_ + agent_.revision_period(), EventKind::kb_revision);
+  }
+
+  const DomainConfig& domain_;
+  const World& world_;
+  const SceneSimulator& simulator_;
+  Agent& agent_;
+  uint64_t seed_, trial_;
+  const TraceSink* trace_;
+  EventQueue queue_;
+  TrialResult result_;
+  int robot_cell_;
+  double now_ = 0;
+  std::vector<int> distances_;
+  std::unordered_map<int, uint64_t> visits_;  // per viewpoint: keys the sensor's random streams
+  std::deque<SceneReport> reports_;           // scenes under analysis, in order
+};
+
+}  // namespace
+
+TrialResult run_trial(const DomainConfig& domain, const World& world, const SceneSimulator& simulator,
+                      Agent& agent, const TrialOptions& options, uint64_t seed, uint64_t trial,
+                      const TraceSink* trace) {
+  TrialLoop loop(domain, world, simulator, agent, seed, trial, trace);
+  TrialResult result = loop.run(options);
+  score(domain.map, world, options.accuracy_sigma, result);
+  loop.emit("end", -1, result.time);
+  return result;
+}
+
+void score(const GridMap& map, const World& world, double accuracy_sigma, TrialResult& result) {
   if (world.target_present()) {
     if (result.reported_cell >= 0) {
       result.error_cells = map.euclidean(result.reported_cell, result.true_cell);
-      const double s = options.accuracy_sigma;
+      const double s = accuracy_sigma;
       result.accuracy = std::exp(-result.error_cells * result.error_cells / (2 * s * s));
     } else {
       // Declared absent while it was there: no location, no accuracy. The error is reported
@@ -182,25 +208,15 @@ TrialResult run_trial(const DomainConfig& domain, const World& world,
       result.error_cells = map.diameter();
       result.accuracy = 0;
     }
-  } else {
-    // Right unless the robot claimed a cell. Running out of time means "the target is not
-    // found" (§III-B), which is the truth here: the belief's mode is only a best guess at a
-    // present target. Without this the baseline of Fig. 7 could never pass accuracy 0.5 with
-    // half the targets absent, where the paper's reaches 0.85.
-    const bool claimed = result.terminated_by == Termination::claimed;
-    result.accuracy = claimed ? 0.0 : 1.0;
-    result.error_cells = claimed ? map.diameter() : 0.0;
+    return;
   }
-  if (trace != nullptr) {
-    TraceEvent e;
-    e.time = result.time;
-    e.kind = "end";
-    e.cell = robot_cell;
-    e.entropy = robot.belief.entropy();
-    e.top = top_cells(robot.belief, 3);
-    (*trace)(e);
-  }
-  return result;
+  // Right unless the robot claimed a cell. Running out of time means "the target is not
+  // found" (§III-B), which is the truth here: the belief's mode is only a best guess at a
+  // present target. Without this the baseline of Fig. 7 could never pass accuracy 0.5 with
+  // half the targets absent, where the paper's reaches 0.85.
+  const bool claimed = result.terminated_by == Termination::claimed;
+  result.accuracy = claimed ? 0.0 : 1.0;
+  result.error_cells = claimed ? map.diameter() : 0.0;
 }
 
 }  // namespace aspomdp

@@ -3,12 +3,14 @@
 //
 //   t = 0: the robot plans: its search policy picks a viewpoint from its belief.
 //   move_complete    -- after path length x move_time; the robot stands at the viewpoint and
-//                       starts analysing the scene (the SP-POMDP; the world answers operators).
-//   scene_analysed   -- after scene_time + operator times. The stop rule (metareasoning) sees
-//                       the observation with the belief as it was before it (Eq. 9 needs
-//                       b_t); then the belief takes the scene's present/absent (Eq. 6). Stop
-//                       checks, in order: a cell's posterior > tau+ (claim it: "claimed");
-//                       the stop rule's verdict ("stopped"). Otherwise plan again.
+//                       starts analysing the scene (the SP-POMDP; the world answers operators,
+//                       and says which other objects the robot recognises there).
+//   scene_analysed   -- after scene_time + operator times. The existence monitor
+//                       (metareasoning) sees the observation with the belief as it was before
+//                       it (Eq. 9 needs b_t); then the belief takes the scene's present/absent
+//                       (Eq. 6) and a KB reviser is told what was recognised. Stop checks, in
+//                       order: a cell's posterior > tau+ (claim it: "claimed"); the monitor's
+//                       verdict ("stopped"). Otherwise plan again.
 //   kb_revision      -- every revision period, if the robot has a KB reviser: the reviser
 //                       returns a new cell prior and the belief is recomputed by Eq. (7). A
 //                       revision does not interrupt a move or a scene.
@@ -16,7 +18,8 @@
 //
 // Events at equal times run in the order they were scheduled. Time counts movement and scene
 // analysis; reasoning takes no simulated time. The world holds the truth and the noise; the
-// robot holds only its belief, its policy and its (learned) sensor model.
+// robot (core/agent.hpp) holds only its belief, its roles and its (learned) sensor model, and
+// learns about the world only through SceneReports and its informant.
 #pragma once
 
 #include <functional>
@@ -24,8 +27,8 @@
 #include <string>
 #include <vector>
 
-#include "core/belief.hpp"
-#include "core/search_policy.hpp"
+#include "core/agent.hpp"
+#include "core/kb_prior.hpp"
 #include "sim/sensor.hpp"
 #include "sim/world.hpp"
 
@@ -58,33 +61,28 @@ struct TraceEvent {
 };
 using TraceSink = std::function<void(const TraceEvent&)>;
 
-// What a strategy gives the robot.
-struct Robot {
-  CellBelief belief;
-  SearchPolicy* policy = nullptr;
-  SceneSensorModel model;  // learned
-  // Metareasoning hook: sees each scene observation with the belief before its update;
-  // true = give up (the target is judged absent).
-  std::function<bool(const CellBelief& before, int viewpoint, bool present)> stop_rule;
-  // Told of every analysed scene (e.g. to commit what was seen to a dynamic KB).
-  std::function<void(int viewpoint, bool present)> on_scene;
-  // Trust factor (ref. [2]): the belief that decisions use, merged from the POMDP belief; the
-  // search policy and the tau+ check see this instead of `belief` when it is set.
-  std::function<Eigen::VectorXd(const CellBelief& belief)> decision_belief;
-  // Dynamic KB: called at each revision time; returns the new cell prior (b^KB) or nothing.
-  std::function<std::optional<Eigen::VectorXd>(double time, int revision)> revise_prior;
-  double revision_period = 0;  // > 0 with revise_prior
-  bool discard_on_revision = false;  // "discard" instead of "reuse" (§III-C2)
-};
-
 struct TrialOptions {
   double time_limit = 1000;
   double tau_plus = 0.8;
   double accuracy_sigma = 1.0;
 };
 
-TrialResult run_trial(const DomainConfig& domain, const World& world,
-                      const SceneSimulator& simulator, Robot& robot, const TrialOptions& options,
-                      uint64_t seed, uint64_t trial, const TraceSink* trace = nullptr);
+// The loop above, for one agent in one world; then score() judges where it ended.
+TrialResult run_trial(const DomainConfig& domain, const World& world, const SceneSimulator& simulator,
+                      Agent& agent, const TrialOptions& options, uint64_t seed, uint64_t trial,
+                      const TraceSink* trace = nullptr);
+// Error and accuracy of a finished trial (`result` holds how it ended and the reported cell).
+void score(const GridMap& map, const World& world, double accuracy_sigma, TrialResult& result);
+
+// The dynamic KB's informant, answering from the world's truth.
+class WorldInformant final : public Informant {
+ public:
+  WorldInformant(const GridMap& map, const World& world) : map_(map), world_(world) {}
+  int room_of(int object) const override { return map_.room_of(world_.object_cell[static_cast<size_t>(object)]); }
+
+ private:
+  const GridMap& map_;
+  const World& world_;
+};
 
 }  // namespace aspomdp

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <stdexcept>
+#include <string>
 
 #include "core/random.hpp"
 
@@ -14,7 +14,7 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   const GridMap& map = domain.map;
   const int objects = static_cast<int>(domain.kb.objects.size());
   const int rooms = map.rooms();
-  if (objects == 0) throw std::invalid_argument(domain.source + ": the domain has no objects");
+  if (objects == 0) throw InputError(domain.source + ": the domain has no objects");
   World world;
 
   // Placement (§IV-A): the default room with probability p_default, else one of the other
@@ -22,11 +22,11 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   Rng place(seed, trial, Stream::world);
   world.object_cell.resize(static_cast<size_t>(objects));
   for (int o = 0; o < objects; ++o) {
-    const int home = domain.default_room[static_cast<size_t>(o)];
+    const int home = domain.world.default_room[static_cast<size_t>(o)];
     int room = 0;
     if (home < 0 || rooms == 1) {
       room = static_cast<int>(place.below(static_cast<uint64_t>(rooms)));
-    } else if (place.bernoulli(domain.p_default)) {
+    } else if (place.bernoulli(domain.world.p_default)) {
       room = home;
     } else {
       room = static_cast<int>(place.below(static_cast<uint64_t>(rooms - 1)));
@@ -44,7 +44,7 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
     for (int c : options.target_classes) wanted |= domain.kb.classes.is_ancestor_or_self(c, domain.primary_class_of(o));
     if (wanted) candidates.push_back(o);
   }
-  if (candidates.empty()) throw std::invalid_argument(domain.source + ": no object of the requested target classes");
+  if (candidates.empty()) throw InputError(domain.source + ": no object of the requested target classes");
   const int target = candidates[pick.below(candidates.size())];
   world.target_class = domain.primary_class_of(target);
   const bool absent = pick.bernoulli(options.p_target_absent);
@@ -52,7 +52,7 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   world.removed_object = absent ? target : -1;
 
   if (options.start_cell >= 0) {
-    if (options.start_cell >= map.cells()) throw std::invalid_argument("start cell outside the map");
+    if (options.start_cell >= map.cells()) throw InputError(domain.source + ": start cell " + std::to_string(options.start_cell) + " is outside the map");
     world.start_cell = options.start_cell;
   } else {
     Rng start(seed, trial, Stream::start);
@@ -61,7 +61,7 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
 
   // Known objects: a random order of the others, of which the first round(k * (n - 1)).
   if (!(options.knowledge >= 0 && options.knowledge <= 1)) {
-    throw std::invalid_argument("knowledge must lie in [0, 1]");
+    throw InputError("knowledge must lie in [0, 1]");
   }
   std::vector<int> others;
   for (int o = 0; o < objects; ++o) {

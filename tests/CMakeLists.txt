@@ -15,11 +15,9 @@ add_executable(aspomdp_tests
   test_metareasoning.cpp
   test_experiment.cpp
   test_paper.cpp)
-target_link_libraries(aspomdp_tests PRIVATE aspomdp::experiments GTest::gtest_main)
-# -Wno-restrict: GCC 12 false positive on string concatenation (GCC bug 105329).
+target_link_libraries(aspomdp_tests PRIVATE aspomdp::experiments GTest::gtest_main aspomdp_warnings)
 # Tests build settings by naming only the leading fields ({0.4} = knowledge 0.4).
-target_compile_options(aspomdp_tests PRIVATE -Wall -Wextra -Wno-missing-field-initializers
-                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+target_compile_options(aspomdp_tests PRIVATE -Wno-missing-field-initializers)
 target_compile_definitions(aspomdp_tests PRIVATE
   ASPOMDP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ASPOMDP_CLI="$<TARGET_FILE:aspomdp>")

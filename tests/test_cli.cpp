@@ -173,7 +173,7 @@ TEST(Cli, TrialBadInput) {
       {paper + " --strategy asp_pomdpp", "unknown strategy \"asp_pomdpp\" (did you mean \"asp_pomdp\"?)"},
       {paper + " --start 30,2", "--start 30,2: outside the map"},
       {paper + " --knowledge 1.5", "--knowledge"},
-      {paper + " --strategy heuristic --prior unifrom", "--prior \"unifrom\": unknown prior (did you mean \"uniform\"?)"},
+      {paper + " --strategy heuristic --prior unifrom", "--prior: unknown prior \"unifrom\" (did you mean \"uniform\"?)"},
       {paper + " --prior uniform", "--prior applies to --strategy heuristic only"},
       {"trial --config " + missing_kb.string(), "\"kb\": "},
       {"trial --config " + missing_kb.string(), "missing.json: no such file"},

@@ -22,8 +22,8 @@ ExperimentConfig smoke() { return load_experiment(testing::source_dir() / "confi
 TEST(Experiment, ByteIdenticalForOneAndTwoThreads) {
   const ExperimentConfig config = smoke();
   const auto one = testing::temp_dir("threads_1"), two = testing::temp_dir("threads_2");
-  write_outputs(config, run_experiment(config, {1, one, false}), one);
-  write_outputs(config, run_experiment(config, {2, two, false}), two);
+  write_outputs(config, run_experiment(config, {1, false}), one);
+  write_outputs(config, run_experiment(config, {2, false}), two);
   const std::string csv = read(one / "smoke/trials.csv");
   EXPECT_EQ(csv, read(two / "smoke/trials.csv"));
   EXPECT_EQ(read(one / "smoke/summary.json"), read(two / "smoke/summary.json"));
@@ -36,7 +36,7 @@ TEST(Experiment, ByteIdenticalForOneAndTwoThreads) {
 TEST(Experiment, SmokeSummaryMatchesTheGoldenFile) {
   const ExperimentConfig config = smoke();
   const auto dir = testing::temp_dir("golden");
-  write_outputs(config, run_experiment(config, {2, dir, false}), dir);
+  write_outputs(config, run_experiment(config, {2, false}), dir);
   nlohmann::json summary = nlohmann::json::parse(read(dir / "smoke/summary.json"));
   const nlohmann::json actual = {{"points", summary["points"]}, {"pairs", summary["pairs"]}};
   const auto golden_path = testing::source_dir() / "tests/golden/smoke_summary.json";
@@ -54,7 +54,7 @@ TEST(Experiment, SmokeSummaryMatchesTheGoldenFile) {
 TEST(Experiment, SummaryHasThePairsOfEveryTwoStrategies) {
   ExperimentConfig config = smoke();
   const auto dir = testing::temp_dir("pairs");
-  write_outputs(config, run_experiment(config, {2, dir, false}), dir);
+  write_outputs(config, run_experiment(config, {2, false}), dir);
   const auto summary = nlohmann::json::parse(read(dir / "smoke/summary.json"));
   EXPECT_EQ(summary["points"].size(), 2u);
   EXPECT_FALSE(summary["git_revision"].get<std::string>().empty());
@@ -126,7 +126,7 @@ TEST(Experiment, TargetClassSweepDrawsEachPointsTargetsFromItsClasses) {
   config.trials = 3;
   config.sweep = {{"target_classes", {0, 1}, {{"microwave"}, {"humanoid", "printer"}}}};
   const auto dir = testing::temp_dir("class_sweep");
-  write_outputs(config, run_experiment(config, {2, dir, false}), dir);
+  write_outputs(config, run_experiment(config, {2, false}), dir);
   std::ifstream csv(dir / "table1/trials.csv");
   std::string line;
   std::getline(csv, line);
@@ -145,7 +145,7 @@ TEST(Experiment, TargetClassSweepDrawsEachPointsTargetsFromItsClasses) {
 
   config.sweep[0].class_sets[1] = {"humanoyd"};
   try {
-    run_experiment(config, {1, dir, false});
+    run_experiment(config, {1, false});
     ADD_FAILURE() << "an unknown class was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("sweep.target_classes"), std::string::npos) << e.what();

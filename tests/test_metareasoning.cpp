@@ -3,6 +3,7 @@
 // linear-space formulas instead of the implementation's log odds), by a closed form, or by
 // scipy / mpmath with the command given.
 #include "core/metareasoning.hpp"
+#include "core/kb_spec.hpp"
 
 #include <gtest/gtest.h>
 
@@ -612,8 +613,16 @@ TEST(MetareasoningSettingsValidation, InvalidSettingsThrow) {
     change(s);
     return s;
   };
-  throws(with([](auto& s) { s.approach = "oracle"; }),
-         "unknown approach 'oracle' (known: baseline, expectation, upper_bound, sampling, exact)");
+  // An unknown approach is bad input (exit 2 at the CLI), never a fallback to another one.
+  try {
+    make_existence_reasoner(with([](auto& s) { s.approach = "exakt"; }), test_rng(1));
+    ADD_FAILURE() << "an unknown approach was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown approach \"exakt\" (did you mean \"exact\"?); known: baseline, "
+                                         "expectation, upper_bound, sampling, exact"),
+              std::string::npos)
+        << e.what();
+  }
   throws(with([](auto& s) { s.prior.alpha = 0; }), "alpha");
   throws(with([](auto& s) { s.prior.alpha = -1; }), "alpha");
   throws(with([](auto& s) { s.prior.alpha = std::nan(""); }), "alpha");

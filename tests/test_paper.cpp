@@ -17,7 +17,7 @@ namespace {
 ExperimentResult run(const std::string& name, int trials, ExperimentConfig* out_config = nullptr) {
   ExperimentConfig config = load_experiment(testing::source_dir() / "configs" / (name + ".json"));
   config.trials = trials;
-  ExperimentResult result = run_experiment(config, {0, testing::temp_dir("paper_" + name), false});
+  ExperimentResult result = run_experiment(config, {0, false});
   if (out_config != nullptr) *out_config = config;
   return result;
 }

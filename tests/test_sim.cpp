@@ -23,12 +23,12 @@ TEST(Domain, PaperDomainLoads) {
   const DomainConfig& d = paper_domain();
   EXPECT_EQ(d.map.cells(), 100);
   EXPECT_EQ(d.kb.objects.size(), 50u);
-  EXPECT_EQ(d.operators.size(), 3u);
+  EXPECT_EQ(d.world.operators.size(), 3u);
   // The world's default rooms come from the KB's defaults: cookbooks are the exception to
   // "books are in the study" and have their own default, the kitchen.
   const int cookbook = d.kb.find_object("cookbook1"), textbook = d.kb.find_object("textbook1");
-  EXPECT_EQ(d.kb.rooms[static_cast<size_t>(d.default_room[static_cast<size_t>(cookbook)])], "kitchen");
-  EXPECT_EQ(d.kb.rooms[static_cast<size_t>(d.default_room[static_cast<size_t>(textbook)])], "study");
+  EXPECT_EQ(d.kb.rooms[static_cast<size_t>(d.world.default_room[static_cast<size_t>(cookbook)])], "kitchen");
+  EXPECT_EQ(d.kb.rooms[static_cast<size_t>(d.world.default_room[static_cast<size_t>(textbook)])], "study");
 }
 
 TEST(World, SameSeedSameWorldAndNestedKnowledge) {
@@ -67,9 +67,9 @@ TEST(World, ObjectsAreInTheirDefaultRoomWithPDefault) {
   for (uint64_t t = 0; t < 400; ++t) {
     const World w = generate_world(d, 1, t, {});
     for (size_t o = 0; o < w.object_cell.size(); ++o) {
-      if (d.default_room[o] < 0) continue;
+      if (d.world.default_room[o] < 0) continue;
       ++n;
-      home += d.map.room_of(w.object_cell[o]) == d.default_room[o];
+      home += d.map.room_of(w.object_cell[o]) == d.world.default_room[o];
     }
   }
   const double fraction = static_cast<double>(home) / n, sigma = std::sqrt(0.8 * 0.2 / n);
@@ -161,9 +161,7 @@ TEST(Trial, TimeLimitScoresAbsentTargetsAsNotFound) {
 TEST(Trial, HeuristicWithoutTheKbStartsUniform) {
   const DomainConfig& d = paper_domain();
   TrialContext context(d, 4);
-  StrategyOptions uniform;
-  uniform.answer_set_prior = false;
-  const TrialRecord plain = context.run("heuristic", uniform, 0, {1.0});
+  const TrialRecord plain = context.run("heuristic", {{"prior", "uniform"}}, 0, {1.0});
   for (double p : plain.room_prior) EXPECT_DOUBLE_EQ(p, 0.25);
   const TrialRecord informed = context.run("heuristic", {}, 0, {1.0});
   EXPECT_GT(*std::max_element(informed.room_prior.begin(), informed.room_prior.end()), 0.4);

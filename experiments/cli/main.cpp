@@ -9,6 +9,7 @@
 #include "core/knowledge_base.hpp"
 #include "core/text.hpp"
 #include "experiments/cli/commands.hpp"
+#include "experiments/experiment.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -16,7 +17,7 @@ int main(int argc, char** argv) {
       "of POMDPs, and paired Monte-Carlo experiments reproducing Zhang, Sridharan & Wyatt (T-RO "
       "2015)."};
   app.set_version_flag("--version", std::string("aspomdp ") + ASPOMDP_VERSION + " (git " +
-                                        ASPOMDP_GIT_REVISION + ", clingo " +
+                                        aspomdp::git_revision() + ", clingo " +
                                         aspomdp::asp::clingo_version() + ")");
   app.require_subcommand(1);
   aspomdp::cli::Runner run;

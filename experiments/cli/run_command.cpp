@@ -38,7 +38,6 @@ int run_command(const RunCli& o) {
   check_output_directory(config, o.out);  // fail before the run, not after it
   RunOptions options;
   options.threads = o.threads;
-  options.out = o.out;
   options.progress = !o.quiet;
   const ExperimentResult result = run_experiment(config, options);
   write_outputs(config, result, o.out);

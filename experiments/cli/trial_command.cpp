@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -27,8 +28,9 @@ struct TrialOptionsCli {
   bool no_defaults = false;
   std::string trace_path;
   std::string start;  // "x,y"
-  std::string metareasoning = "baseline";
-  std::string prior;  // heuristic only: answer_set (when empty) or uniform
+  std::string metareasoning;      // empty: the strategy's default
+  std::string prior;              // empty: the strategy's default
+  std::vector<std::string> options;  // --option name=value: any option of the strategy
   std::vector<std::string> sets;  // --set key=value: the experiment parameters
   double p_absent = 0.0;
 };
@@ -51,31 +53,34 @@ nlohmann::json cell_json(const DomainConfig& d, int cell) {
           {"room", d.kb.rooms[static_cast<size_t>(d.map.room_of(cell))]}};
 }
 
-int run_trial_command(const TrialOptionsCli& o) {
+// The strategy's options from the command line: the shorthand flags and --option name=value
+// (a value that reads as JSON -- true, 0.5 -- is taken as such, anything else as text).
+StrategyOptions cli_strategy_options(const TrialOptionsCli& o, const Strategy& strategy) {
+  nlohmann::json given = nlohmann::json::object();
+  std::map<std::string, std::string> flag_of = {{"defaults", "--no-defaults"}};
+  if (o.no_defaults) given["defaults"] = false;
+  if (!o.metareasoning.empty()) given["metareasoning"] = o.metareasoning;
+  if (!o.prior.empty()) given["prior"] = o.prior;
+  for (const std::string& assignment : o.options) {
+    const size_t eq = assignment.find('=');
+    if (eq == std::string::npos) throw InputError("--option " + assignment + ": expected name=value");
+    const std::string name = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+    const nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+    given[name] = value.is_discarded() ? nlohmann::json(text) : value;
+    flag_of[name] = "--option " + name;
+  }
+  return strategy_options(strategy, given, [&](const std::string& name) {
+    return flag_of.count(name) ? flag_of[name] : "--" + name;
+  }, true);
+}
+
+TrialSettings cli_trial_settings(const TrialOptionsCli& o, DomainConfig& domain) {
   if (!(o.knowledge >= 0 && o.knowledge <= 1)) {
     throw InputError("--knowledge " + format_number(o.knowledge) + ": must lie in [0, 1]");
-  }
-  find_strategy(o.strategy);
-  const std::vector<std::string>& approaches = existence_approaches();
-  if (std::find(approaches.begin(), approaches.end(), o.metareasoning) == approaches.end()) {
-    throw InputError("--metareasoning \"" + o.metareasoning + "\": unknown approach" +
-                     did_you_mean(o.metareasoning, approaches) +
-                     "; known: " + join(approaches));
-  }
-  if (o.strategy == "asp_only" && o.metareasoning != "baseline") {
-    throw InputError("--metareasoning applies to the search strategies; asp_only does not search");
-  }
-  if (!o.prior.empty()) {
-    if (o.strategy != "heuristic") throw InputError("--prior applies to --strategy heuristic only");
-    if (o.prior != "answer_set" && o.prior != "uniform") {
-      throw InputError("--prior \"" + o.prior + "\": unknown prior" + did_you_mean(o.prior, {"answer_set", "uniform"}) +
-                       "; known: answer_set, uniform");
-    }
   }
   if (!(o.p_absent >= 0 && o.p_absent <= 1)) {
     throw InputError("--p-absent " + format_number(o.p_absent) + ": must lie in [0, 1]");
   }
-  DomainConfig domain = load_domain(o.config);
   PointSettings point;
   point.trial.knowledge = o.knowledge;
   point.trial.p_target_absent = o.p_absent;
@@ -83,68 +88,77 @@ int run_trial_command(const TrialOptionsCli& o) {
     const auto [key, value] = parse_assignment(assignment);
     set_parameter(point, key, value, "--set");  // refuses unknown names, with a suggestion
   }
-  if (point.observation_noise_sigma >= 0) domain.observation_noise_sigma = point.observation_noise_sigma;
+  apply_domain_parameters(point, domain);
   TrialSettings settings = point.trial;
   if (!o.start.empty()) settings.start_cell = parse_start(domain, o.start);
+  return settings;
+}
+
+nlohmann::json trace_line(const TraceEvent& e) {
+  nlohmann::json top = nlohmann::json::array();
+  for (const auto& [cell, p] : e.top) top.push_back({cell, p});
+  nlohmann::json line = {{"t", e.time}, {"event", e.kind}, {"cell", e.cell}, {"entropy", e.entropy}, {"top", top}};
+  if (e.present >= 0) line["present"] = e.present == 1;
+  return line;
+}
+
+nlohmann::json record_json(const TrialOptionsCli& o, const DomainConfig& domain, const TrialSettings& settings,
+                           const StrategyOptions& options, const TrialRecord& record) {
+  const TrialResult& r = record.result;
+  const World& w = record.world;
+  const int target = w.target >= 0 ? w.target : w.removed_object;
+  const Calibration& c = record.calibration;
+  return {{"strategy", o.strategy},
+          {"options", options.values()},
+          {"metareasoning", options.has("metareasoning") ? options.values()["metareasoning"] : nlohmann::json()},
+          {"seed", o.seed},
+          {"trial", o.trial},
+          {"knowledge", settings.knowledge},
+          {"defaults", record.defaults_used},
+          {"target", domain.kb.objects[static_cast<size_t>(target)].name},
+          {"target_class", domain.kb.classes.name(w.target_class)},
+          {"target_present", r.target_present},
+          {"found", !record.room_level_only && r.terminated_by == Termination::claimed && r.target_present},
+          {"revisions", r.revisions},
+          {"top1_correct", record.top1_correct},
+          {"top2_correct", record.top2_correct},
+          {"start_cell", cell_json(domain, w.start_cell)},
+          {"true_cell", cell_json(domain, r.true_cell)},
+          {"reported_cell", cell_json(domain, r.reported_cell)},
+          {"error_cells", std::isnan(r.error_cells) ? nlohmann::json(nullptr) : nlohmann::json(r.error_cells)},
+          {"accuracy", r.accuracy},
+          {"time", r.time},
+          {"events", r.events},
+          {"scenes", r.scenes},
+          {"terminated_by", to_string(r.terminated_by)},
+          {"room_prior", record.room_prior},
+          {"calibration",
+           {{"true_positive", c.model.true_positive},
+            {"false_positive", c.model.false_positive},
+            {"scene_time", c.model.scene_time},
+            {"scenes", c.scenes}}}};
+}
+
+int run_trial_command(const TrialOptionsCli& o) {
+  const Strategy& strategy = find_strategy(o.strategy);
+  const StrategyOptions options = cli_strategy_options(o, strategy);
+  DomainConfig domain = load_domain(o.config);
+  const TrialSettings settings = cli_trial_settings(o, domain);
 
   std::unique_ptr<std::ofstream> trace_file;
   TraceSink sink;
   if (!o.trace_path.empty()) {
     trace_file = std::make_unique<std::ofstream>(o.trace_path + ".tmp");
     if (!*trace_file) throw InputError(o.trace_path + ": cannot write the trace file");
-    sink = [&](const TraceEvent& e) {
-      nlohmann::json top = nlohmann::json::array();
-      for (const auto& [cell, p] : e.top) top.push_back({cell, p});
-      nlohmann::json line = {{"t", e.time}, {"event", e.kind}, {"cell", e.cell},
-                             {"entropy", e.entropy}, {"top", top}};
-      if (e.present >= 0) line["present"] = e.present == 1;
-      *trace_file << line.dump() << '\n';
-    };
+    sink = [&](const TraceEvent& e) { *trace_file << trace_line(e).dump() << '\n'; };
   }
-
   TrialContext context(domain, o.seed);
-  StrategyOptions options;
-  options.defaults = !o.no_defaults;
-  options.metareasoning = o.metareasoning;
-  options.answer_set_prior = o.prior != "uniform";
-  const TrialRecord record = context.run(o.strategy, options, o.trial, settings, sink ? &sink : nullptr);
+  const TrialRecord record = context.run(strategy, options, o.trial, settings, sink ? &sink : nullptr);
   if (trace_file) {
     trace_file->close();
     std::filesystem::rename(o.trace_path + ".tmp", o.trace_path);
   }
-  const TrialResult& r = record.result;
-  const World& w = record.world;
-  const int target = w.target >= 0 ? w.target : w.removed_object;
-  nlohmann::json out = {
-      {"strategy", o.strategy},
-      {"metareasoning", o.metareasoning},
-      {"seed", o.seed},
-      {"trial", o.trial},
-      {"knowledge", settings.knowledge},
-      {"defaults", record.defaults_used},
-      {"target", domain.kb.objects[static_cast<size_t>(target)].name},
-      {"target_class", domain.kb.classes.name(w.target_class)},
-      {"target_present", r.target_present},
-      {"found", !record.room_level_only && r.terminated_by == Termination::claimed && r.target_present},
-      {"revisions", r.revisions},
-      {"top1_correct", record.top1_correct},
-      {"top2_correct", record.top2_correct},
-      {"start_cell", cell_json(domain, w.start_cell)},
-      {"true_cell", cell_json(domain, r.true_cell)},
-      {"reported_cell", cell_json(domain, r.reported_cell)},
-      {"error_cells", std::isnan(r.error_cells) ? nlohmann::json(nullptr) : nlohmann::json(r.error_cells)},
-      {"accuracy", r.accuracy},
-      {"time", r.time},
-      {"events", r.events},
-      {"scenes", r.scenes},
-      {"terminated_by", to_string(r.terminated_by)},
-      {"room_prior", record.room_prior},
-      {"calibration",
-       {{"true_positive", record.calibration.model.true_positive},
-        {"false_positive", record.calibration.model.false_positive},
-        {"scene_time", record.calibration.model.scene_time},
-        {"scenes", record.calibration.scenes}}}};
-  std::cout << out.dump() << '\n';
+  std::cout << record_json(o, domain, settings, options, record).dump() << '\n';
   return 0;
 }
 
@@ -154,11 +168,9 @@ void add_trial_command(CLI::App& app, Runner& run) {
   auto o = std::make_shared<TrialOptionsCli>();
   CLI::App* trial = app.add_subcommand("trial", "run one discrete-event trial and print its result as JSON");
   trial->add_option("--config", o->config, "domain file (e.g. configs/domain_paper.json)")->required();
-  trial->add_option("--strategy", o->strategy,
-                    "asp_only | pomdp_only | asp_pomdp | dynamic_kb | trust_factor | heuristic")
+  trial->add_option("--strategy", o->strategy, join(strategy_names(), " | ") + " (README: \"Strategies\")")
       ->capture_default_str();
-  trial->add_option("--metareasoning", o->metareasoning,
-                    "baseline | expectation | upper_bound | sampling | exact")->capture_default_str();
+  trial->add_option("--metareasoning", o->metareasoning, join(existence_approaches(), " | ") + " (default baseline)");
   trial->add_option("--p-absent", o->p_absent, "probability that the target is not in the world")
       ->capture_default_str();
   // Unsigned options would take "-1" as 2^64 - 1.
@@ -178,6 +190,7 @@ void add_trial_command(CLI::App& app, Runner& run) {
                     "heuristic only: answer_set (default) | uniform (no KB, Table I's baseline)");
   trial->add_option("--start", o->start, "robot start cell x,y (default: drawn)");
   trial->add_option("--trace", o->trace_path, "write one JSON line per event to this file");
+  trial->add_option("--option", o->options, "name=value, any option of the strategy (e.g. w=0.7 for trust_factor)");
   trial->add_option("--set", o->sets,
                     "key=value, any experiment parameter (time_limit, tau_minus, beta_alpha, ...; see README)");
   trial->callback([&run, o] { run = [o] { return run_trial_command(*o); }; });

@@ -1,0 +1,70 @@
+#include "core/agent.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aspomdp {
+
+ExistenceMonitor::ExistenceMonitor(std::unique_ptr<ExistenceReasoner> reasoner,
+                                   std::unique_ptr<ExistenceReasoner> reference, double tau_minus)
+    : reasoner_(std::move(reasoner)), reference_(std::move(reference)), tau_minus_(tau_minus) {}
+
+bool ExistenceMonitor::observe(const CellBelief& before, std::span<const FovCell> fov,
+                               const SceneSensorModel& model, bool present) {
+  const FovLikelihood in_view = fov_likelihood(before, fov, model, present);
+  const StepLikelihood step = step_likelihood(present, in_view.likelihood, std::max(0.0, 1 - in_view.mass),
+                                              model.false_positive, 1 - model.false_positive);  // Eq. (9)
+  reasoner_->observe(step);
+  if (reference_) {
+    reference_->observe(step);
+    error_sum_ += std::abs(reasoner_->p_absent() - reference_->p_absent());
+    ++error_steps_;
+  }
+  return reasoner_->stop(tau_minus_);
+}
+
+double ExistenceMonitor::mean_error() const {
+  return error_steps_ > 0 ? error_sum_ / error_steps_ : std::nan("");
+}
+
+Agent::Agent(const GridMap& map, double move_time, CellBelief belief, std::unique_ptr<SearchPolicy> policy,
+             SceneSensorModel model)
+    : map_(map), move_time_(move_time), belief_(std::move(belief)), policy_(std::move(policy)), model_(model) {}
+
+const CellBelief& Agent::decision_belief() {
+  if (!merge_) return belief_;
+  merged_.emplace(merge_->merge(belief_));
+  return *merged_;
+}
+
+int Agent::next_viewpoint(int robot_cell) {
+  return policy_->next_scene({map_, decision_belief(), model_, robot_cell, move_time_});
+}
+
+Agent::Verdict Agent::observe(const SceneReport& report, double tau_plus) {
+  const auto& fov = map_.field_of_view(report.viewpoint);
+  const bool give_up = existence_ && existence_->observe(belief_, fov, model_, report.present);
+  belief_.observe_scene(fov, model_, report.present);  // Eq. (6)
+  if (reviser_) reviser_->sensed(report);
+  const CellBelief& deciding = decision_belief();
+  const int mode = deciding.mode();
+  if (deciding.probability(mode) > tau_plus) {
+    claimed_ = mode;
+    return Verdict::claim;
+  }
+  return give_up ? Verdict::give_up : Verdict::search_on;
+}
+
+bool Agent::revise(int revision) {
+  std::optional<Eigen::VectorXd> prior = reviser_->revise(revision);
+  if (!prior) return false;
+  if (reviser_->discards_observations()) belief_.discard_observations();
+  belief_.set_prior(*prior);  // Eq. (7)
+  return true;
+}
+
+int Agent::best_guess() { return decision_belief().mode(); }
+
+double Agent::existence_error() const { return existence_ ? existence_->mean_error() : std::nan(""); }
+
+}  // namespace aspomdp

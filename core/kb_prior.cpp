@@ -1,0 +1,80 @@
+#include "core/kb_prior.hpp"
+
+namespace aspomdp {
+
+namespace {
+
+KbSpec one_step(KbSpec kb) {
+  kb.steps = 1;
+  return kb;
+}
+
+}  // namespace
+
+AnswerSetPriors::AnswerSetPriors(const KbSpec& kb) : kb_(one_step(kb)), counter_(kb_.spec()) {}
+
+KbPrior AnswerSetPriors::prior(const std::vector<Observation>& known, bool defaults, const SearchTask& task,
+                               double epsilon) {
+  KbQuery query;
+  query.use_defaults = defaults;
+  query.observations = known;
+  const asp::AnswerSet answer = kb_.answer(query);
+  const RoomClassCounts counts = counter_.count(answer, task.object);
+  KbPrior out;
+  out.prior = room_prior(spec().classes, counts, task.target_class, epsilon);  // Eq. (2)-(5)
+  for (size_t r = 0; r < counts.rooms(); ++r) {
+    const int n = counts.at(r, static_cast<size_t>(task.target_class));
+    out.counts_of_target_class.push_back(n);
+    out.has_instance_of_target_class |= n > 0;
+  }
+  return out;
+}
+
+Eigen::VectorXd spread_over_cells(const GridMap& map, const std::vector<double>& room_prior) {
+  Eigen::VectorXd prior(map.cells());
+  for (int c = 0; c < map.cells(); ++c) {
+    const int room = map.room_of(c);
+    prior[c] = room_prior[static_cast<size_t>(room)] / static_cast<double>(map.cells_of_room(room).size());
+  }
+  return prior;
+}
+
+KbReviser::KbReviser(AnswerSetPriors& kb, const GridMap& map, const Informant& informant, SearchTask task,
+                     const std::vector<Observation>& known, KbRevisionSettings settings, uint64_t seed,
+                     uint64_t trial)
+    : kb_(kb), map_(map), informant_(informant), task_(task), settings_(settings), seed_(seed), trial_(trial) {
+  for (const Observation& o : known) rooms_[o.object] = o.room;
+}
+
+void KbReviser::learn(int object, int room) {
+  if (object == task_.object) return;  // the target is what the search itself finds
+  auto [slot, added] = rooms_.try_emplace(object, room);
+  if (added || slot->second != room) changed_ = true;
+  slot->second = room;
+}
+
+void KbReviser::sensed(const SceneReport& report) {
+  const int room = map_.room_of(report.viewpoint);
+  for (int object : report.recognised) learn(object, room);
+}
+
+std::optional<Eigen::VectorXd> KbReviser::revise(int revision) {
+  std::vector<int> unknown;
+  const int objects = static_cast<int>(kb_.spec().objects.size());
+  for (int o = 0; o < objects; ++o) {
+    if (!rooms_.count(o) && o != task_.object) unknown.push_back(o);
+  }
+  Rng pick(seed_, trial_, Stream::revision, {static_cast<uint64_t>(revision)});
+  for (int i = 0; i < settings_.count && !unknown.empty(); ++i) {
+    const size_t j = pick.below(unknown.size());
+    learn(unknown[j], informant_.room_of(unknown[j]));
+    unknown.erase(unknown.begin() + static_cast<long>(j));
+  }
+  if (!changed_) return std::nullopt;
+  changed_ = false;
+  std::vector<Observation> known;
+  for (const auto& [object, room] : rooms_) known.push_back({object, room, 1});
+  return spread_over_cells(map_, kb_.prior(known, settings_.defaults, task_, settings_.epsilon).prior.prior_mixed);
+}
+
+}  // namespace aspomdp

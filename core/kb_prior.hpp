@@ -1,0 +1,96 @@
+// The robot's KB as a trial uses it: what the robot knows (rooms of objects, observed at step
+// 1) turned into the answer-set prior over rooms for its target (Eq. 2-5), and the dynamic
+// KB's reviser that adds what it learns during the search (§III-C2, Eq. 7).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/agent.hpp"
+#include "core/grid_map.hpp"
+#include "core/kb_spec.hpp"
+#include "core/knowledge_base.hpp"
+#include "core/prior.hpp"
+#include "core/random.hpp"
+
+namespace aspomdp {
+
+struct KbPrior {
+  RoomPrior prior;
+  bool has_instance_of_target_class = false;  // answer-set evidence for existence (Eq. 8's alpha')
+  std::vector<int> counts_of_target_class;    // per room
+};
+
+// What the robot searches for: one object of the KB, and its primary class.
+struct SearchTask {
+  int object = -1;
+  int target_class = 0;
+};
+
+// One clingo control per instance (controls are not shared between threads).
+class AnswerSetPriors {
+ public:
+  // A trial asks the KB about one situation: the objects it knows, each observed at step 1,
+  // and nothing observed later. Past step 1 such an answer set only copies step 1 by inertia,
+  // so the KB is grounded at a single step: it halves clingo's work per query
+  // (tests/test_kb_equivalence checks that the one-step answer set equals the last step of the
+  // full horizon's).
+  explicit AnswerSetPriors(const KbSpec& kb);
+  // The target never vouches for itself: its own object is left out of the counts.
+  KbPrior prior(const std::vector<Observation>& known, bool defaults, const SearchTask& task, double epsilon);
+  const KbSpec& spec() const { return kb_.spec(); }
+
+ private:
+  MultiShotKnowledgeBase kb_;
+  RoomCounter counter_;
+};
+
+// A room prior spread uniformly over each room's cells.
+Eigen::VectorXd spread_over_cells(const GridMap& map, const std::vector<double>& room_prior);
+
+// Someone who tells the robot where an object is (people, other robots): the dynamic KB's
+// outside source. The simulator answers from the world's truth.
+class Informant {
+ public:
+  virtual ~Informant() = default;
+  virtual int room_of(int object) const = 0;
+};
+
+// The dynamic KB: every `period` the robot asks about `count` randomly chosen objects whose
+// room it does not know, adds what it recognised in the scenes analysed since (commitments:
+// the room of the scene's viewpoint), and re-solves the KB; the new room prior enters Eq. (7).
+// A later fact about an object replaces an earlier one, so the KB never holds two rooms for it.
+struct KbRevisionSettings {
+  double period = 20;
+  int count = 2;
+  bool defaults = true;
+  bool discard_observations = false;
+  double epsilon = 0.05;
+};
+
+class KbReviser final : public PriorReviser {
+ public:
+  KbReviser(AnswerSetPriors& kb, const GridMap& map, const Informant& informant, SearchTask task,
+            const std::vector<Observation>& known, KbRevisionSettings settings, uint64_t seed, uint64_t trial);
+  void sensed(const SceneReport& report) override;
+  std::optional<Eigen::VectorXd> revise(int revision) override;
+  double period() const override { return settings_.period; }
+  bool discards_observations() const override { return settings_.discard_observations; }
+
+ private:
+  void learn(int object, int room);
+
+  AnswerSetPriors& kb_;
+  const GridMap& map_;
+  const Informant& informant_;
+  SearchTask task_;
+  KbRevisionSettings settings_;
+  uint64_t seed_, trial_;
+  std::map<int, int> rooms_;  // object -> the room the robot believes
+  bool changed_ = false;
+};
+
+}  // namespace aspomdp

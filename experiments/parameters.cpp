@@ -1,0 +1,135 @@
+#include "experiments/parameters.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "core/text.hpp"
+#include "experiments/experiment.hpp"
+
+namespace aspomdp {
+
+const char* to_string(ParameterScope scope) {
+  switch (scope) {
+    case ParameterScope::trial: return "trial";
+    case ParameterScope::domain: return "domain";
+    case ParameterScope::strategy: return "strategy";
+  }
+  return "?";
+}
+
+namespace {
+
+using Check = std::function<std::string(double)>;
+
+Check unit_closed() {
+  return [](double v) { return v >= 0 && v <= 1 ? "" : "must lie in [0, 1]"; };
+}
+Check unit_open() {
+  return [](double v) { return v > 0 && v < 1 ? "" : "must lie in (0, 1)"; };
+}
+Check positive(const char* rule = "must be positive") {
+  return [rule](double v) { return v > 0 && std::isfinite(v) ? "" : rule; };
+}
+Check non_negative() {
+  return [](double v) { return v >= 0 && std::isfinite(v) ? "" : "must be >= 0"; };
+}
+Check integer_at_least(int low, const char* rule) {
+  return [low, rule](double v) { return v >= low && v == std::floor(v) && v < 2e9 ? "" : rule; };
+}
+
+// A trial or strategy parameter stored in one field of TrialSettings.
+template <typename Field>
+std::function<void(PointSettings&, double)> field(Field TrialSettings::*member) {
+  return [member](PointSettings& p, double v) { p.trial.*member = static_cast<Field>(v); };
+}
+
+// A domain parameter: recorded by name at the point, applied to the domain copy it runs on.
+std::function<void(PointSettings&, double)> domain_value(const std::string& name) {
+  return [name](PointSettings& p, double v) { p.domain[name] = v; };
+}
+
+}  // namespace
+
+const std::vector<Parameter>& parameters() {
+  using S = ParameterScope;
+  static const std::vector<Parameter> table = {
+      {"knowledge", S::trial, "0", "fraction of the other objects whose room the KB knows", unit_closed(),
+       field(&TrialSettings::knowledge), nullptr},
+      {"p_target_absent", S::trial, "0", "probability that the target is taken out of the world", unit_closed(),
+       field(&TrialSettings::p_target_absent), nullptr},
+      {"time_limit", S::trial, "the domain's (1000)", "the search's time limit", positive(),
+       field(&TrialSettings::time_limit), nullptr},
+      {"tau_plus", S::trial, "the domain's (0.8)", "the posterior a cell needs to be claimed", unit_open(),
+       field(&TrialSettings::tau_plus), nullptr},
+      {"tau_minus", S::strategy, "0.7", "metareasoning gives up when p(¬E \\| o) exceeds it", unit_open(),
+       field(&TrialSettings::tau_minus), nullptr},
+      {"beta_alpha", S::strategy, "6", "the historical beta count α′ (before the KB)",
+       positive("beta parameters must be > 0"), field(&TrialSettings::beta_alpha), nullptr},
+      {"beta_beta", S::strategy, "2", "the historical beta count β′", positive("beta parameters must be > 0"),
+       field(&TrialSettings::beta_beta), nullptr},
+      {"kb_evidence", S::strategy, "1", "added to α′ when the answer set holds an instance of the target's class",
+       non_negative(), field(&TrialSettings::kb_evidence), nullptr},
+      {"value_ub", S::strategy, "0.9", "upper bound: the beta quantile taken as θ", unit_open(),
+       field(&TrialSettings::value_ub), nullptr},
+      {"samples", S::strategy, "100", "sampling: N₀", integer_at_least(1, "must be a positive integer"),
+       field(&TrialSettings::samples), nullptr},
+      {"max_samples", S::strategy, "10000", "sampling: the cap of Eq. 14 (raised to `samples` if below)",
+       integer_at_least(1, "must be a positive integer"), field(&TrialSettings::max_samples), nullptr},
+      {"revision_period", S::strategy, "20", "dynamic KB: time between revisions", positive(),
+       field(&TrialSettings::revision_period), nullptr},
+      {"revision_count", S::strategy, "2", "dynamic KB: objects whose rooms the robot is told at each revision",
+       integer_at_least(0, "must be a non-negative integer"), field(&TrialSettings::revision_count), nullptr},
+      {"observation_noise_sigma", S::domain, "the domain's (0)", "extra sensor noise on detector scores (Fig. 6)",
+       non_negative(), domain_value("observation_noise_sigma"),
+       [](DomainConfig& d, double v) { d.world.observation_noise_sigma = v; }},
+  };
+  return table;
+}
+
+std::vector<std::string> parameter_names() {
+  std::vector<std::string> names;
+  for (const Parameter& p : parameters()) names.push_back(p.name);
+  return names;
+}
+
+const Parameter& find_parameter(const std::string& name, const std::string& where) {
+  for (const Parameter& p : parameters()) {
+    if (p.name == name) return p;
+  }
+  throw InputError(where + ": unknown parameter \"" + name + "\"" + did_you_mean(name, parameter_names()));
+}
+
+void set_parameter(PointSettings& point, const std::string& name, double value, const std::string& where) {
+  const Parameter& p = find_parameter(name, where);
+  const std::string problem = p.check(value);
+  if (!problem.empty()) throw InputError(where + ": " + name + " = " + format_number(value) + ": " + problem);
+  p.set(point, value);
+  TrialSettings& t = point.trial;
+  if (t.max_samples < t.samples) t.max_samples = t.samples;
+}
+
+void apply_domain_parameters(const PointSettings& point, DomainConfig& domain) {
+  for (const auto& [name, value] : point.domain) find_parameter(name, "domain").apply_to_domain(domain, value);
+}
+
+std::string parameter_table_markdown() {
+  std::string out = "| parameter | applies to | default | meaning |\n|---|---|---|---|\n";
+  for (const Parameter& p : parameters()) {
+    out += "| `" + p.name + "` | " + to_string(p.scope) + " | " + p.default_text + " | " + p.doc + " |\n";
+  }
+  return out;
+}
+
+std::pair<std::string, double> parse_assignment(const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos) throw InputError("--set " + assignment + ": expected key=value");
+  const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  double value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size()) {
+    throw InputError("--set " + assignment + ": \"" + text + "\" is not a number");
+  }
+  return {key, value};
+}
+
+}  // namespace aspomdp

@@ -1,0 +1,69 @@
+#include "experiments/strategies/compose.hpp"
+
+#include "core/metareasoning.hpp"
+#include "core/text.hpp"
+#include "experiments/experiment.hpp"
+
+namespace aspomdp {
+
+OptionSpec boolean_option(const std::string& name, bool fallback, const std::string& doc) {
+  return {name, doc, fallback, [](const nlohmann::json& v) { return v.is_boolean() ? "" : "must be true or false"; }};
+}
+
+OptionSpec number_option(const std::string& name, double fallback, double low, double high, const std::string& doc) {
+  return {name, doc, fallback, [low, high](const nlohmann::json& v) -> std::string {
+            if (!v.is_number()) return "must be a number";
+            const double x = v.get<double>();
+            if (x >= low && x <= high) return "";
+            return "= " + format_number(x) + " is outside [" + format_number(low) + ", " + format_number(high) + "]";
+          }};
+}
+
+OptionSpec choice_option(const std::string& name, const std::string& fallback, const std::vector<std::string>& choices,
+                         const std::string& kind, const std::string& doc) {
+  return {name, doc, fallback, [choices, kind](const nlohmann::json& v) -> std::string {
+            if (!v.is_string()) return "must be one of " + join(choices);
+            const std::string x = v.get<std::string>();
+            if (std::find(choices.begin(), choices.end(), x) != choices.end()) return "";
+            return "unknown " + kind + " \"" + x + "\"" + did_you_mean(x, choices) + "; known: " + join(choices);
+          }};
+}
+
+OptionSpec defaults_option() {
+  return boolean_option("defaults", true, "reason with the KB's default rules");
+}
+
+OptionSpec metareasoning_option() {
+  return choice_option("metareasoning", "baseline", existence_approaches(), "metareasoning",
+                       "how the robot decides the target is absent (§III-D)");
+}
+
+std::vector<double> uniform_rooms(int rooms) { return std::vector<double>(static_cast<size_t>(rooms), 1.0 / rooms); }
+
+std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::VectorXd& cell_prior,
+                                    std::unique_ptr<SearchPolicy> policy, bool answer_set_evidence) {
+  auto agent = std::make_unique<Agent>(in.map, in.move_time, CellBelief(cell_prior), std::move(policy), in.model);
+  const ExistenceApproach& approach = find_existence_approach(in.options.text("metareasoning"));
+  if (!approach.can_give_up) return agent;
+  const TrialSettings& t = in.settings;
+  MetareasoningSettings m;
+  m.approach = approach.name;
+  m.prior = {t.beta_alpha + (answer_set_evidence ? t.kb_evidence : 0.0), t.beta_beta};  // Eq. (8)
+  m.value_ub = t.value_ub;
+  m.initial_samples = t.samples;
+  m.max_samples = t.max_samples;
+  m.tau_minus = t.tau_minus;
+  auto reasoner = make_existence_reasoner(m, Rng(in.seed, in.trial, Stream::strategy));
+  std::unique_ptr<ExistenceReasoner> reference;
+  if (!approach.exact) {
+    MetareasoningSettings exact = m;
+    for (const ExistenceApproach& a : existence_approach_table()) {
+      if (a.exact) exact.approach = a.name;
+    }
+    reference = make_existence_reasoner(exact, Rng(in.seed, in.trial, Stream::strategy));
+  }
+  agent->monitor_existence(std::make_unique<ExistenceMonitor>(std::move(reasoner), std::move(reference), t.tau_minus));
+  return agent;
+}
+
+}  // namespace aspomdp

@@ -1,0 +1,30 @@
+// Building blocks the strategy files share: option specs and the composition of a searching
+// robot from its roles.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "experiments/strategy.hpp"
+
+namespace aspomdp {
+
+OptionSpec boolean_option(const std::string& name, bool fallback, const std::string& doc);
+OptionSpec number_option(const std::string& name, double fallback, double low, double high, const std::string& doc);
+// One of `choices`; `kind` names them in errors ("unknown prior \"x\"").
+OptionSpec choice_option(const std::string& name, const std::string& fallback, const std::vector<std::string>& choices,
+                         const std::string& kind, const std::string& doc);
+OptionSpec defaults_option();       // "defaults": reason with the KB's default rules
+OptionSpec metareasoning_option();  // "metareasoning": an approach of core/metareasoning.hpp
+
+std::vector<double> uniform_rooms(int rooms);
+
+// A searching robot: its belief starts from `cell_prior` (any positive weights), it picks
+// scenes with `policy`, and, when the "metareasoning" option names an approach that can give
+// up, an existence monitor with alpha' = beta_alpha + kb_evidence if `answer_set_evidence`
+// (an instance of the target's class in the answer set), beta' = beta_beta (Eq. 8).
+std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::VectorXd& cell_prior,
+                                    std::unique_ptr<SearchPolicy> policy, bool answer_set_evidence);
+
+}  // namespace aspomdp

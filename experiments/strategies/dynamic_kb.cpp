@@ -1,0 +1,37 @@
+// Dynamic KB (§III-C2): asp_pomdp whose KB is revised during the search with what the robot
+// is told and what it recognised; the new prior enters by Eq. (7).
+#include "experiments/strategies/builtin.hpp"
+#include "experiments/strategies/compose.hpp"
+
+namespace aspomdp {
+
+Strategy dynamic_kb_strategy() {
+  return {"dynamic_kb",
+          "`asp_pomdp` whose KB is revised every `revision_period` with the true rooms of `revision_count` "
+          "randomly chosen objects it did not know, plus commitments: the objects it recognised in the centre "
+          "cell of an analysed scene (a noisy recognition, `sensor.recognition`), placed in that scene's room; "
+          "the new prior enters by Eq. 7, reusing the observation likelihood (`\"observation_reuse\": false` "
+          "discards it)",
+          true,
+          {defaults_option(), metareasoning_option(),
+           boolean_option("observation_reuse", true, "keep b^O on a revision (reuse) or reset it (discard)")},
+          [](const StrategyInputs& in) {
+            StrategyPlan plan;
+            plan.defaults_used = in.options.flag("defaults");
+            const KbPrior kb = in.answer_set_prior(plan.defaults_used);
+            plan.room_prior = kb.prior.prior_mixed;
+            plan.agent = search_agent(in, spread_over_cells(in.map, plan.room_prior),
+                                      std::make_unique<InformationGainPolicy>(), kb.has_instance_of_target_class);
+            KbRevisionSettings revision;
+            revision.period = in.settings.revision_period;
+            revision.count = in.settings.revision_count;
+            revision.defaults = plan.defaults_used;
+            revision.discard_observations = !in.options.flag("observation_reuse");
+            revision.epsilon = in.prior_epsilon;
+            plan.agent->revise_with(std::make_unique<KbReviser>(in.kb, in.map, in.informant, in.task, in.known,
+                                                                revision, in.seed, in.trial));
+            return plan;
+          }};
+}
+
+}  // namespace aspomdp

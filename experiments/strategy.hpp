@@ -1,0 +1,100 @@
+// Strategies as recipes of role objects, registered once.
+//
+// A strategy entry holds its name, a description, the options it accepts (each with its
+// default and its check) and a factory that composes the robot from the roles of core/: a
+// prior (the answer set's, or none), a search policy, and optionally a belief merge, a KB
+// reviser and an existence monitor. The trial runner, the config loader, the CLI and the
+// README's table all read the registry; nothing compares strategy names.
+//
+// Adding a strategy: write one file under experiments/strategies/ defining a function that
+// returns its Strategy, and add one line to the list in experiments/strategies/builtin.cpp
+// (or call register_strategy() before running, as tests/test_strategy.cpp does).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/agent.hpp"
+#include "core/kb_prior.hpp"
+#include "experiments/parameters.hpp"
+
+namespace aspomdp {
+
+struct OptionSpec {
+  std::string name;
+  std::string doc;
+  nlohmann::json fallback;  // the value when the option is not given
+  // "" when the value is fine, else the problem ("must be true or false").
+  std::function<std::string(const nlohmann::json&)> check;
+};
+
+// A strategy's options, every accepted one present (given or defaulted).
+class StrategyOptions {
+ public:
+  StrategyOptions() = default;
+  explicit StrategyOptions(nlohmann::json values) : values_(std::move(values)) {}
+  bool flag(const std::string& name) const { return value(name).get<bool>(); }
+  double number(const std::string& name) const { return value(name).get<double>(); }
+  std::string text(const std::string& name) const { return value(name).get<std::string>(); }
+  bool has(const std::string& name) const { return values_.contains(name); }
+  const nlohmann::json& values() const { return values_; }
+
+ private:
+  const nlohmann::json& value(const std::string& name) const;
+  nlohmann::json values_ = nlohmann::json::object();
+};
+
+// What a factory composes the robot from: the robot's knowledge and settings, never the world.
+struct StrategyInputs {
+  const GridMap& map;
+  double move_time;      // the robot's own speed, per cell
+  double prior_epsilon;  // the uniform share mixed into the answer-set prior
+  SearchTask task;
+  const std::vector<Observation>& known;  // the rooms the robot is told at the start
+  const TrialSettings& settings;
+  const StrategyOptions& options;
+  const SceneSensorModel& model;  // learned by calibration
+  AnswerSetPriors& kb;
+  const Informant& informant;
+  uint64_t seed, trial;  // for the roles' own random streams
+
+  KbPrior answer_set_prior(bool defaults) const { return kb.prior(known, defaults, task, prior_epsilon); }
+};
+
+struct StrategyPlan {
+  std::vector<double> room_prior;  // the planning prior over rooms (ranked for top1 / top2)
+  bool defaults_used = false;      // the KB's defaults took part
+  std::unique_ptr<Agent> agent;    // null: the room ranking is the whole answer (no search)
+};
+
+struct Strategy {
+  std::string name;
+  std::string description;
+  bool searches = true;  // false: a room ranking, no search (asp_only)
+  std::vector<OptionSpec> options;
+  std::function<StrategyPlan(const StrategyInputs&)> compose;
+};
+
+// Every strategy: the built-in ones (experiments/strategies/builtin.cpp), then those
+// registered since. Register before running trials (the registry is not locked).
+const std::vector<Strategy>& strategies();
+void register_strategy(Strategy strategy);
+std::vector<std::string> strategy_names();
+// Throws InputError "unknown strategy "x" (did you mean ...); known: ...".
+const Strategy& find_strategy(const std::string& name);
+
+// The options of `strategy` from `given` (option -> value), defaults filled in. A problem is
+// reported as `label(option) + ": " + problem`; an option the strategy does not take, by
+// which strategies do take it. `cli` words that as "--x applies to --strategy y only".
+StrategyOptions strategy_options(const Strategy& strategy, const nlohmann::json& given,
+                                 const std::function<std::string(const std::string&)>& label, bool cli);
+// Every option name any strategy accepts.
+std::vector<std::string> option_names();
+// The README's strategy table, from the registry.
+std::string strategy_table_markdown();
+
+}  // namespace aspomdp
