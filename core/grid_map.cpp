@@ -10,6 +10,15 @@ namespace aspomdp {
 GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, FovWeights fov)
     : rooms_(std::move(rooms)), fov_weights_(fov) {
   if (rooms_.empty()) throw std::invalid_argument("map: no rooms");
+  lay_out_cells();
+  connect_cells(doors);
+  check_reachable();
+  measure_diameter();
+  build_fields_of_view();
+}
+
+// Cells numbered room by room, each room row by row from its corner.
+void GridMap::lay_out_cells() {
   int max_x = std::numeric_limits<int>::min(), max_y = max_x;
   min_x_ = min_y_ = std::numeric_limits<int>::max();
   for (const RoomRect& r : rooms_) {
@@ -43,6 +52,10 @@ GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, Fo
       }
     }
   }
+}
+
+// Moves: to an edge neighbour in the same room, or through a door.
+void GridMap::connect_cells(const std::vector<Door>& doors) {
   const int n = cells();
   neighbours_.assign(n, {});
   for (int c = 0; c < n; ++c) {
@@ -64,17 +77,24 @@ GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, Fo
     neighbours_[a].push_back(b);
     neighbours_[b].push_back(a);
   }
+}
+
+void GridMap::check_reachable() const {
   std::vector<int> reach;
   distances_from(0, reach);
-  for (int c = 0; c < n; ++c) {
+  for (int c = 0; c < cells(); ++c) {
     if (reach[c] < 0) {
       throw std::invalid_argument("map: room \"" + rooms_[cell_room_[c]].name +
                                   "\" cannot be reached from room \"" + rooms_[cell_room_[0]].name +
                                   "\" (add a door)");
     }
   }
-  // Extreme cells lie on the bounding box's corners, but rooms need not fill it: check all
-  // cells against the four corner-most ones (O(N)).
+}
+
+// Extreme cells lie on the bounding box's corners, but rooms need not fill it: check all cells
+// against the four corner-most ones (O(N)).
+void GridMap::measure_diameter() {
+  const int n = cells();
   for (int corner = 0; corner < 4; ++corner) {
     int best = 0;
     for (int c = 1; c < n; ++c) {
@@ -83,6 +103,11 @@ GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, Fo
     }
     for (int c = 0; c < n; ++c) diameter_ = std::max(diameter_, euclidean(best, c));
   }
+}
+
+// A scene covers its cell and the 8 around it that lie in the same room.
+void GridMap::build_fields_of_view() {
+  const int n = cells();
   fov_.assign(n, {});
   for (int c = 0; c < n; ++c) {
     for (int dy = -1; dy <= 1; ++dy) {
@@ -90,7 +115,7 @@ GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, Fo
         const int other = cell_at(cell_x_[c] + dx, cell_y_[c] + dy);
         if (other < 0 || cell_room_[other] != cell_room_[c]) continue;
         const int offset = std::abs(dx) + std::abs(dy);
-        const double visibility = offset == 0 ? 1.0 : offset == 1 ? fov.edge : fov.diagonal;
+        const double visibility = offset == 0 ? 1.0 : offset == 1 ? fov_weights_.edge : fov_weights_.diagonal;
         fov_[c].push_back({other, visibility, offset});
       }
     }

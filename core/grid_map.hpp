@@ -60,6 +60,12 @@ class GridMap {
   const FovWeights& fov_weights() const { return fov_weights_; }
 
  private:
+  void lay_out_cells();
+  void connect_cells(const std::vector<Door>& doors);
+  void check_reachable() const;
+  void measure_diameter();
+  void build_fields_of_view();
+
   std::vector<RoomRect> rooms_;
   std::vector<int> cell_room_, cell_x_, cell_y_;
   std::vector<std::vector<int>> room_cells_;

@@ -151,14 +151,9 @@ json load_json_file(const std::filesystem::path& path) {
   return parse_json_text(text.str(), path.string());
 }
 
-KbSpec parse_kb(const json& document, const std::string& source,
-                const std::filesystem::path& base_dir) {
-  KbSpec kb;
-  kb.source = source;
-  Fields top(document, "top level", source,
-             {"rooms", "classes", "defaults", "objects", "steps", "programs", "description"});
+namespace {
 
-  // Rooms.
+void parse_rooms(const Fields& top, const std::string& source, KbSpec& kb) {
   kb.rooms = top.strings("rooms", true);
   if (kb.rooms.empty()) top.fail("\"rooms\" is empty");
   for (size_t i = 0; i < kb.rooms.size(); ++i) {
@@ -168,9 +163,11 @@ KbSpec parse_kb(const json& document, const std::string& source,
       throw InputError(source + ": " + where + ": duplicate room \"" + kb.rooms[i] + "\"");
     }
   }
+}
 
-  // Classes: {"child": "parent" | null}. JSON object order is not kept by nlohmann's default
-  // map, so classes are indexed in sorted name order: deterministic whatever the file order.
+// Classes: {"child": "parent" | null}. JSON object order is not kept by nlohmann's default
+// map, so classes are indexed in sorted name order: deterministic whatever the file order.
+void parse_classes(const Fields& top, const std::string& source, KbSpec& kb) {
   const json& classes = top.get("classes");
   if (!classes.is_object() || classes.empty()) {
     top.fail("\"classes\" must be an object {\"class\": \"parent\" or null}");
@@ -199,41 +196,45 @@ KbSpec parse_kb(const json& document, const std::string& source,
     parents.push_back(static_cast<int>(it - class_names.begin()));
   }
   kb.classes = ClassTree(class_names, parents, source + ": classes");
+}
 
-  // Defaults.
-  if (top.has("defaults")) {
-    const json& defaults = top.get("defaults");
-    if (!defaults.is_array()) top.fail("\"defaults\" must be a list");
-    for (size_t i = 0; i < defaults.size(); ++i) {
-      const std::string where = "defaults[" + std::to_string(i) + "]";
-      Fields f(defaults[i], where, source,
-               {"class", "room", "weak_exceptions", "strong_exceptions", "note"});
-      DefaultRule rule;
-      rule.cls = kb.require_class(f.string("class"), where + ".class");
-      const std::string room = f.string("room");
-      rule.room = kb.find_room(room);
-      if (rule.room < 0) {
-        f.fail("unknown room \"" + room + "\"" + did_you_mean(room, kb.rooms));
-      }
-      auto exceptions = [&](const char* key) {
-        std::vector<int> out;
-        for (const std::string& e : f.strings(key, false)) {
-          const int c = kb.require_class(e, where + "." + key);
-          if (!kb.classes.is_ancestor_or_self(rule.cls, c) || c == rule.cls) {
-            f.fail(std::string(key) + ": \"" + e + "\" is not a subclass of \"" +
-                   kb.classes.name(rule.cls) + "\"");
-          }
-          out.push_back(c);
-        }
-        return out;
-      };
-      rule.weak_exceptions = exceptions("weak_exceptions");
-      rule.strong_exceptions = exceptions("strong_exceptions");
-      kb.defaults.push_back(std::move(rule));
-    }
+DefaultRule parse_default(const json& value, size_t i, const std::string& source, const KbSpec& kb) {
+  const std::string where = "defaults[" + std::to_string(i) + "]";
+  Fields f(value, where, source,
+           {"class", "room", "weak_exceptions", "strong_exceptions", "note"});
+  DefaultRule rule;
+  rule.cls = kb.require_class(f.string("class"), where + ".class");
+  const std::string room = f.string("room");
+  rule.room = kb.find_room(room);
+  if (rule.room < 0) {
+    f.fail("unknown room \"" + room + "\"" + did_you_mean(room, kb.rooms));
   }
+  auto exceptions = [&](const char* key) {
+    std::vector<int> out;
+    for (const std::string& e : f.strings(key, false)) {
+      const int c = kb.require_class(e, where + "." + key);
+      if (!kb.classes.is_ancestor_or_self(rule.cls, c) || c == rule.cls) {
+        f.fail(std::string(key) + ": \"" + e + "\" is not a subclass of \"" +
+               kb.classes.name(rule.cls) + "\"");
+      }
+      out.push_back(c);
+    }
+    return out;
+  };
+  rule.weak_exceptions = exceptions("weak_exceptions");
+  rule.strong_exceptions = exceptions("strong_exceptions");
+  return rule;
+}
 
-  // Objects.
+void parse_defaults(const Fields& top, const std::string& source, KbSpec& kb) {
+  if (!top.has("defaults")) return;
+  const json& defaults = top.get("defaults");
+  if (!defaults.is_array()) top.fail("\"defaults\" must be a list");
+  for (size_t i = 0; i < defaults.size(); ++i) kb.defaults.push_back(parse_default(defaults[i], i, source, kb));
+}
+
+// Objects; returns the "on" names to resolve once every object is known.
+std::vector<std::pair<size_t, std::string>> parse_objects(const Fields& top, const std::string& source, KbSpec& kb) {
   const json& objects = top.get("objects");
   if (!objects.is_array()) top.fail("\"objects\" must be a list");
   std::map<std::string, size_t> first_seen;
@@ -262,6 +263,10 @@ KbSpec parse_kb(const json& document, const std::string& source,
     if (f.has("on")) on_names.emplace_back(i, f.string("on"));
     kb.objects.push_back(std::move(object));
   }
+  return on_names;
+}
+
+void resolve_on(const std::vector<std::pair<size_t, std::string>>& on_names, const std::string& source, KbSpec& kb) {
   for (const auto& [i, name] : on_names) {
     const int o = kb.find_object(name);
     const std::string where = "objects[" + std::to_string(i) + "] \"" + kb.objects[i].name + "\".on";
@@ -274,7 +279,10 @@ KbSpec parse_kb(const json& document, const std::string& source,
     if (o == static_cast<int>(i)) throw InputError(source + ": " + where + ": an object cannot be on itself");
     kb.objects[i].on = o;
   }
+}
 
+void parse_steps_and_programs(const Fields& top, const std::string& source, const std::filesystem::path& base_dir,
+                              KbSpec& kb) {
   if (top.has("steps")) {
     const json& steps = top.get("steps");
     if (!steps.is_number_integer() || steps.get<int>() < 1 || steps.get<int>() > 100) {
@@ -290,6 +298,21 @@ KbSpec parse_kb(const json& document, const std::string& source,
     }
     kb.programs.push_back(p);
   }
+}
+
+}  // namespace
+
+KbSpec parse_kb(const json& document, const std::string& source,
+                const std::filesystem::path& base_dir) {
+  KbSpec kb;
+  kb.source = source;
+  Fields top(document, "top level", source,
+             {"rooms", "classes", "defaults", "objects", "steps", "programs", "description"});
+  parse_rooms(top, source, kb);
+  parse_classes(top, source, kb);
+  parse_defaults(top, source, kb);
+  resolve_on(parse_objects(top, source, kb), source, kb);
+  parse_steps_and_programs(top, source, base_dir, kb);
   return kb;
 }
 
