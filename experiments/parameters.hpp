@@ -29,6 +29,7 @@ struct TrialSettings {
   int max_samples = 10000;
   double revision_period = 20;  // dynamic_kb
   int revision_count = 2;
+  friend bool operator==(const TrialSettings&, const TrialSettings&) = default;
 };
 
 // One point of a sweep.
@@ -39,6 +40,7 @@ struct PointSettings {
   // The domain-level parameters set at this point, by name: they change the world, so points
   // share scene models (SP-POMDP policies, calibrations) only when these are equal.
   std::map<std::string, double> domain;
+  friend bool operator==(const PointSettings&, const PointSettings&) = default;
 };
 
 enum class ParameterScope { trial, domain, strategy };

@@ -100,9 +100,9 @@ StrategyOptions strategy_options(const Strategy& strategy, const nlohmann::json&
   return StrategyOptions(std::move(values));
 }
 
-std::string strategy_table_markdown() {
+std::string strategy_table_markdown(const std::vector<Strategy>& list) {
   std::string out = "| name | options | what |\n|---|---|---|\n";
-  for (const Strategy& s : strategies()) {
+  for (const Strategy& s : list) {
     std::vector<std::string> options;
     for (const OptionSpec& o : s.options) options.push_back("`" + o.name + "`");
     out += "| `" + s.name + "` | " + (options.empty() ? "" : join(options)) + " | " + s.description + " |\n";

@@ -94,7 +94,7 @@ StrategyOptions strategy_options(const Strategy& strategy, const nlohmann::json&
                                  const std::function<std::string(const std::string&)>& label, bool cli);
 // Every option name any strategy accepts.
 std::vector<std::string> option_names();
-// The README's strategy table, from the registry.
-std::string strategy_table_markdown();
+// The README's strategy table, from a list of strategies (the registry's, by default).
+std::string strategy_table_markdown(const std::vector<Strategy>& list = strategies());
 
 }  // namespace aspomdp

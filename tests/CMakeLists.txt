@@ -12,6 +12,7 @@ add_executable(aspomdp_tests
   test_search_policy.cpp
   test_sim.cpp
   test_statistics.cpp
+  test_strategy.cpp
   test_metareasoning.cpp
   test_experiment.cpp
   test_paper.cpp)

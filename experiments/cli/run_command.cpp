@@ -147,6 +147,11 @@ void add_run_commands(CLI::App& app, Runner& run) {
   cmd->add_flag("--quiet", o->quiet, "print nothing but errors");
   cmd->callback([&run, o] { run = [o] { return run_command(*o); }; });
 
+  app.add_subcommand("strategies", "list the registered strategies and their options (a markdown table)")
+      ->callback([&run] { run = [] { std::cout << strategy_table_markdown(); return 0; }; });
+  app.add_subcommand("parameters", "list the experiment parameters, where they apply and their defaults")
+      ->callback([&run] { run = [] { std::cout << parameter_table_markdown(); return 0; }; });
+
   auto s = std::make_shared<StatsCli>();
   CLI::App* stats = app.add_subcommand("stats", "paired t-test and Wilcoxon signed-rank test from a trials.csv");
   stats->add_option("csv", s->csv, "trials.csv written by `aspomdp run`")->required();

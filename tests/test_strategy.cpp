@@ -1,0 +1,237 @@
+// The strategy registry and the parameter table: a strategy defined here alone runs end to
+// end; the README's tables are the registry's and the table's; no parameter can be accepted
+// and ignored; the dynamic KB learns what the robot sensed, not the truth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/kb_prior.hpp"
+#include "experiments/experiment.hpp"
+#include "experiments/strategies/builtin.hpp"
+#include "experiments/strategies/compose.hpp"
+#include "tests/test_support.hpp"
+
+namespace aspomdp {
+namespace {
+
+// A lawn-mower sweep: viewpoints in cell order, `stride` cells apart, whatever the belief.
+class SweepPolicy final : public SearchPolicy {
+ public:
+  explicit SweepPolicy(int stride) : stride_(stride) {}
+  int next_scene(const SearchContext& context) override {
+    next_ = (next_ + stride_) % context.map.cells();
+    return next_;
+  }
+  std::string name() const override { return "sweep"; }
+
+ private:
+  int stride_;
+  int next_ = 0;
+};
+
+// The whole definition of a new strategy: a name, a description, its options, a factory.
+Strategy sweep_strategy() {
+  return {"test_sweep",
+          "visits cells in order, `stride` apart, from the answer-set prior (a test-only strategy)",
+          true,
+          {metareasoning_option(), number_option("stride", 3, 1, 1000, "cells between viewpoints")},
+          [](const StrategyInputs& in) {
+            StrategyPlan plan;
+            const KbPrior kb = in.answer_set_prior(true);
+            plan.room_prior = kb.prior.prior_mixed;
+            plan.defaults_used = true;
+            plan.agent = search_agent(in, spread_over_cells(in.map, plan.room_prior),
+                                      std::make_unique<SweepPolicy>(static_cast<int>(in.options.number("stride"))),
+                                      kb.has_instance_of_target_class);
+            return plan;
+          }};
+}
+
+const Strategy& registered_sweep() {
+  static const bool once = [] {
+    register_strategy(sweep_strategy());
+    return true;
+  }();
+  (void)once;
+  return find_strategy("test_sweep");
+}
+
+TEST(StrategyRegistry, AStrategyDefinedInThisFileRunsThroughRunExperiment) {
+  registered_sweep();
+  const auto dir = testing::temp_dir("test_sweep");
+  testing::write_file(dir / "x.json", R"({"experiment": "sweep", "domain": ")" +
+                                          (testing::source_dir() / "configs/domain_paper.json").string() + R"(",
+    "trials": 4, "seed": 2, "settings": {"knowledge": 0.5, "time_limit": 400},
+    "strategies": [{"strategy": "test_sweep", "stride": 7}, {"strategy": "asp_pomdp"}]})");
+  const ExperimentConfig config = load_experiment(dir / "x.json");
+  const ExperimentResult result = run_experiment(config, {1, false});
+  ASSERT_EQ(result.rows.size(), 8u);
+  for (const ExperimentRow& row : result.rows) {
+    const TrialResult& r = row.record.result;
+    EXPECT_GT(r.scenes, 0);
+    EXPECT_LE(r.time, 400.0);
+    EXPECT_GE(r.accuracy, 0.0);
+    EXPECT_LE(r.accuracy, 1.0);
+  }
+  // Paired: both strategies met the same target in trial t.
+  for (size_t t = 0; t < 4; ++t) EXPECT_EQ(result.rows[2 * t].record.result.true_cell, result.rows[2 * t + 1].record.result.true_cell);
+  write_outputs(config, result, dir);
+  std::ifstream csv(dir / "sweep/trials.csv");
+  const std::string text((std::istreambuf_iterator<char>(csv)), {});
+  EXPECT_NE(text.find(",test_sweep,"), std::string::npos);
+}
+
+TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
+  const Strategy& sweep = registered_sweep();
+  auto quoted = [](const std::string& o) { return "\"" + o + "\""; };
+  auto problem = [&](const Strategy& s, const nlohmann::json& given) {
+    try {
+      strategy_options(s, given, quoted, false);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(strategy_options(sweep, nlohmann::json::object(), quoted, false).number("stride"), 3);
+  EXPECT_EQ(problem(sweep, {{"stride", 0}}), "\"stride\": = 0 is outside [1, 1000]");
+  EXPECT_EQ(problem(sweep, {{"strid", 2}}),
+            "\"strid\": not an option of any strategy (did you mean \"stride\"?); test_sweep takes: metareasoning, stride");
+  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"stride", 2}}), "\"stride\" applies to the test_sweep strategy only");
+  EXPECT_EQ(problem(find_strategy("asp_only"), {{"metareasoning", "exact"}}),
+            "\"metareasoning\" applies to the search strategies; asp_only does not search");
+  EXPECT_EQ(problem(find_strategy("trust_factor"), {{"defaults", true}}),
+            "\"defaults\": trust_factor reasons without defaults, as ref. [2] did: must be false");
+  EXPECT_NE(problem(find_strategy("asp_pomdp"), {{"metareasoning", "oracle"}}).find("unknown metareasoning \"oracle\""),
+            std::string::npos);
+}
+
+// The README's table between its header row and the first line that is not a table row.
+std::string readme_table(const std::string& header) {
+  std::ifstream in(testing::source_dir() / "README.md");
+  std::string line, table;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line == header) inside = true;
+    if (!inside) continue;
+    if (line.empty() || line[0] != '|') break;
+    table += line + "\n";
+  }
+  return table;
+}
+
+TEST(StrategyRegistry, TheReadmeListsExactlyTheBuiltInStrategies) {
+  EXPECT_EQ(readme_table("| name | options | what |"), strategy_table_markdown(builtin_strategies()))
+      << "README.md's strategy table differs from the registry; paste:\n"
+      << strategy_table_markdown(builtin_strategies());
+}
+
+TEST(ParameterTable, TheReadmeListsExactlyTheTable) {
+  EXPECT_EQ(readme_table("| parameter | applies to | default | meaning |"), parameter_table_markdown())
+      << "README.md's parameter table differs from experiments/parameters.cpp; paste:\n"
+      << parameter_table_markdown();
+}
+
+// No parameter is accepted and ignored: setting each to a valid value other than its default
+// changes the point's settings (a domain parameter: its sharing key too).
+TEST(ParameterTable, EveryParameterHasAnEffect) {
+  for (const Parameter& p : parameters()) {
+    SCOPED_TRACE(p.name);
+    bool changed = false;
+    for (double v : {0.35, 0.6, 3.0, 7.0, 250.0}) {
+      if (!p.check(v).empty()) continue;
+      PointSettings point;
+      set_parameter(point, p.name, v, "test");
+      changed |= !(point == PointSettings{});
+      if (p.scope == ParameterScope::domain) {
+        EXPECT_EQ(point.domain.at(p.name), v);
+        EXPECT_TRUE(static_cast<bool>(p.apply_to_domain));
+      }
+    }
+    EXPECT_TRUE(changed);
+  }
+  PointSettings point;
+  EXPECT_THROW(set_parameter(point, "tau_minus", 1.5, "here"), InputError);
+  EXPECT_THROW(set_parameter(point, "knowlege", 0.5, "here"), InputError);
+}
+
+// ---- the dynamic KB learns what it sensed --------------------------------------------------
+
+class FixedInformant final : public Informant {
+ public:
+  int room_of(int) const override { return 0; }
+};
+
+KbSpec three_rooms() {
+  return testing::kb_from_json(R"({
+    "rooms": ["bedroom", "study", "kitchen"],
+    "classes": {"object": null, "book": "object", "cup": "object"},
+    "objects": [{"name": "book1", "class": "book"}, {"name": "book2", "class": "book"},
+                {"name": "cup1", "class": "cup"}]})");
+}
+
+GridMap three_by_three() {
+  return GridMap({{"bedroom", 0, 0, 3, 3}, {"study", 3, 0, 3, 3}, {"kitchen", 6, 0, 3, 3}},
+                 {{2, 1, 3, 1}, {5, 1, 6, 1}}, {});
+}
+
+// A recognised object's room is the scene's room; the target is never committed; nothing
+// new, no new prior.
+TEST(KbReviser, CommitsTheRecognisedObjectsInTheScenesRoom) {
+  const KbSpec kb = three_rooms();
+  const GridMap map = three_by_three();
+  AnswerSetPriors priors(kb);
+  const FixedInformant informant;
+  KbRevisionSettings settings;
+  settings.count = 0;  // no informant: only what the robot recognises
+  settings.epsilon = 0;
+  const SearchTask task{0, kb.classes.find("book")};  // looking for book1
+  KbReviser reviser(priors, map, informant, task, {}, settings, 1, 0);
+  EXPECT_FALSE(reviser.revise(1).has_value());
+  reviser.sensed({map.cell_at(4, 1), true, {0}});  // the target itself: not committed
+  EXPECT_FALSE(reviser.revise(2).has_value());
+  reviser.sensed({map.cell_at(4, 1), false, {1}});  // book2, seen in the study
+  const auto prior = reviser.revise(3);
+  ASSERT_TRUE(prior.has_value());
+  // Eq. (2)-(5): the study holds the only known book, so all the mass is there, 1/9 a cell.
+  EXPECT_NEAR((*prior)[map.cell_at(4, 1)], 1.0 / 9, 1e-12);
+  EXPECT_NEAR((*prior)[map.cell_at(0, 0)], 0.0, 1e-12);
+  EXPECT_FALSE(reviser.revise(4).has_value());
+  reviser.sensed({map.cell_at(7, 1), false, {1}});  // book2 again, now in the kitchen: replaces
+  const auto moved = reviser.revise(5);
+  ASSERT_TRUE(moved.has_value());
+  EXPECT_NEAR((*moved)[map.cell_at(7, 1)], 1.0 / 9, 1e-12);
+}
+
+// The simulator's recognitions follow the domain's sensor.recognition: an object alone in the
+// scene's centre cell is named rightly with tp (1 - fi) and wrongly with tp fi. 20 000 scenes:
+// the bound is 4 binomial standard deviations.
+TEST(Recognition, RatesFollowTheDomainsRecognitionModel) {
+  const DomainConfig domain = load_domain(testing::source_dir() / "configs/domain_paper.json");
+  const World world = generate_world(domain, 5, 0, {});
+  int object = -1;
+  for (size_t o = 0; o < world.object_cell.size() && object < 0; ++o) {
+    if (static_cast<int>(o) == world.target) continue;
+    const int cell = world.object_cell[o];
+    if (std::count(world.object_cell.begin(), world.object_cell.end(), cell) == 1) object = static_cast<int>(o);
+  }
+  ASSERT_GE(object, 0);
+  const SceneSimulator simulator(domain, world.target_class);
+  const int n = 20000;
+  int right = 0, wrong = 0;
+  for (int i = 0; i < n; ++i) {
+    Rng rng(1, static_cast<uint64_t>(i), Stream::recognition);
+    for (int named : simulator.recognise(world, world.object_cell[static_cast<size_t>(object)], rng)) {
+      (named == object ? right : wrong) += 1;
+    }
+  }
+  const Recognition& r = domain.world.recognition;
+  const double p_right = r.true_positive * (1 - r.false_identity), p_wrong = r.true_positive * r.false_identity;
+  EXPECT_NEAR(right / double(n), p_right, 4 * std::sqrt(p_right * (1 - p_right) / n));
+  EXPECT_NEAR(wrong / double(n), p_wrong, 4 * std::sqrt(p_wrong * (1 - p_wrong) / n));
+}
+
+}  // namespace
+}  // namespace aspomdp
