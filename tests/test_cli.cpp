@@ -180,6 +180,10 @@ TEST(Cli, TrialBadInput) {
       {paper + " --knowlege 0.4", "unknown option \"--knowlege\" (did you mean \"--knowledge\"?)"},
       {paper + " --seed -1", "\"-1\" must be a non-negative integer"},
       {paper + " --strategy asp_only --metareasoning exact", "asp_only does not search"},
+      {paper + " --strategy trust_factor --option w=2", "--option w: 2 is outside [0, 1]"},
+      {paper + " --strategy asp_pomdp --option w=0.5", "--option w applies to --strategy trust_factor only"},
+      {paper + " --option observaton_reuse=false",
+       "--option observaton_reuse: not an option of any strategy (did you mean \"observation_reuse\"?)"},
   };
   for (const auto& [arguments, message] : cases) {
     SCOPED_TRACE(arguments);
@@ -188,6 +192,18 @@ TEST(Cli, TrialBadInput) {
 }
 
 // trial --set takes the experiment parameters: a 5-unit limit ends the search at 5 units.
+// trial --option sets a strategy's own options; the output echoes every option used.
+TEST(Cli, TrialTakesTheStrategysOptions) {
+  const CliRun run = run_cli("trial --config " + config("domain_paper.json") +
+                             " --strategy trust_factor --option w=0.7 --option r=0.5");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto out = nlohmann::json::parse(run.out);
+  EXPECT_DOUBLE_EQ(out["options"]["w"].get<double>(), 0.7);
+  EXPECT_DOUBLE_EQ(out["options"]["r"].get<double>(), 0.5);
+  EXPECT_EQ(out["options"]["metareasoning"], "baseline");
+  EXPECT_EQ(out["defaults"], false);
+}
+
 TEST(Cli, TrialSetsExperimentParameters) {
   const CliRun run = run_cli("trial --config " + config("domain_paper.json") + " --set time_limit=5 --set knowledge=0.8");
   ASSERT_EQ(run.status, 0) << run.err;

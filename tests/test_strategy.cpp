@@ -96,7 +96,7 @@ TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
     return std::string("(accepted)");
   };
   EXPECT_EQ(strategy_options(sweep, nlohmann::json::object(), quoted, false).number("stride"), 3);
-  EXPECT_EQ(problem(sweep, {{"stride", 0}}), "\"stride\": = 0 is outside [1, 1000]");
+  EXPECT_EQ(problem(sweep, {{"stride", 0}}), "\"stride\": 0 is outside [1, 1000]");
   EXPECT_EQ(problem(sweep, {{"strid", 2}}),
             "\"strid\": not an option of any strategy (did you mean \"stride\"?); test_sweep takes: metareasoning, stride");
   EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"stride", 2}}), "\"stride\" applies to the test_sweep strategy only");

@@ -15,7 +15,7 @@ OptionSpec number_option(const std::string& name, double fallback, double low, d
             if (!v.is_number()) return "must be a number";
             const double x = v.get<double>();
             if (x >= low && x <= high) return "";
-            return "= " + format_number(x) + " is outside [" + format_number(low) + ", " + format_number(high) + "]";
+            return format_number(x) + " is outside [" + format_number(low) + ", " + format_number(high) + "]";
           }};
 }
 
