@@ -15,13 +15,9 @@ Strategy dynamic_kb_strategy() {
           true,
           {defaults_option(), metareasoning_option(),
            boolean_option("observation_reuse", true, "keep b^O on a revision (reuse) or reset it (discard)")},
-          [](const StrategyInputs& in) {
-            StrategyPlan plan;
-            plan.defaults_used = in.options.flag("defaults");
-            const KbPrior kb = in.answer_set_prior(plan.defaults_used);
-            plan.room_prior = kb.prior.prior_mixed;
-            plan.agent = search_agent(in, spread_over_cells(in.map, plan.room_prior),
-                                      std::make_unique<InformationGainPolicy>(), kb.has_instance_of_target_class);
+          [static_kb = asp_pomdp_strategy()](const StrategyInputs& in) {
+            // The static KB's robot, and a reviser on top.
+            StrategyPlan plan = static_kb.compose(in);
             KbRevisionSettings revision;
             revision.period = in.settings.revision_period;
             revision.count = in.settings.revision_count;
