@@ -31,9 +31,12 @@ Agent::Agent(const GridMap& map, double move_time, CellBelief belief, std::uniqu
              SceneSensorModel model)
     : map_(map), move_time_(move_time), belief_(std::move(belief)), policy_(std::move(policy)), model_(model) {}
 
+// The merge is O(N) with a log and an exp per cell; it is taken once per belief change, not
+// once for the tau+ check and again for the next plan.
 const CellBelief& Agent::decision_belief() {
   if (!merge_) return belief_;
-  merged_.emplace(merge_->merge(belief_));
+  if (merged_stale_) merged_.emplace(merge_->merge(belief_));
+  merged_stale_ = false;
   return *merged_;
 }
 
@@ -45,6 +48,7 @@ Agent::Verdict Agent::observe(const SceneReport& report, double tau_plus) {
   const auto& fov = map_.field_of_view(report.viewpoint);
   const bool give_up = existence_ && existence_->observe(belief_, fov, model_, report.present);
   belief_.observe_scene(fov, model_, report.present);  // Eq. (6)
+  merged_stale_ = true;
   if (reviser_) reviser_->sensed(report);
   const CellBelief& deciding = decision_belief();
   const int mode = deciding.mode();
@@ -60,6 +64,7 @@ bool Agent::revise(int revision) {
   if (!prior) return false;
   if (reviser_->discards_observations()) belief_.discard_observations();
   belief_.set_prior(*prior);  // Eq. (7)
+  merged_stale_ = true;
   return true;
 }
 

@@ -97,6 +97,9 @@ class Agent {
   const CellBelief& belief() const { return belief_; }
   const SceneSensorModel& model() const { return model_; }
   double revision_period() const { return reviser_ ? reviser_->period() : 0.0; }
+  // Whether SceneReport::recognised is read at all (by the reviser): the simulator spares the
+  // recognition draw otherwise.
+  bool uses_recognitions() const { return reviser_ != nullptr; }
   double existence_error() const;
 
  private:
@@ -110,7 +113,8 @@ class Agent {
   std::unique_ptr<BeliefMerge> merge_;
   std::unique_ptr<PriorReviser> reviser_;
   std::unique_ptr<ExistenceMonitor> existence_;
-  std::optional<CellBelief> merged_;
+  std::optional<CellBelief> merged_;  // the merge of the current belief_, when up to date
+  bool merged_stale_ = true;
   int claimed_ = -1;
 };
 

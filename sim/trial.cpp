@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <deque>
 #include <queue>
 #include <unordered_map>
 
@@ -27,7 +26,6 @@ struct Event {
   uint64_t sequence;  // scheduling order: breaks ties between equal times deterministically
   EventKind kind;
   int cell;
-  bool present;
   friend bool operator>(const Event& a, const Event& b) {
     return a.time != b.time ? a.time > b.time : a.sequence > b.sequence;
   }
@@ -35,8 +33,8 @@ struct Event {
 
 class EventQueue {
  public:
-  void schedule(double time, EventKind kind, int cell = -1, bool present = false) {
-    queue_.push({time, next_++, kind, cell, present});
+  void schedule(double time, EventKind kind, int cell = -1) {
+    queue_.push({time, next_++, kind, cell});
   }
   Event pop() {
     Event e = queue_.top();
@@ -118,7 +116,7 @@ class TrialLoop {
   bool handle(const Event& event, const TrialOptions& options) {
     switch (event.kind) {
       case EventKind::move_complete: arrive(event.cell); return false;
-      case EventKind::scene_analysed: return analysed(event, options);
+      case EventKind::scene_analysed: return analysed(options);
       case EventKind::kb_revision: revise(); return false;
       case EventKind::time_limit:
         result_.terminated_by = Termination::time_limit;
@@ -137,17 +135,19 @@ class TrialLoop {
     const uint64_t visit = visits_[cell]++;
     Rng noise(seed_, trial_, Stream::sensor, {static_cast<uint64_t>(cell), visit});
     const SceneOutcome outcome = simulator_.analyse(world_, cell, noise);
-    Rng recognition(seed_, trial_, Stream::recognition, {static_cast<uint64_t>(cell), visit});
-    reports_.push_back({cell, outcome.present, simulator_.recognise(world_, cell, recognition)});
-    queue_.schedule(now_ + outcome.time, EventKind::scene_analysed, cell, outcome.present);
+    analysing_ = {cell, outcome.present, {}};
+    // Object recognition runs only for a robot that uses it (a KB reviser commits it).
+    if (agent_.uses_recognitions()) {
+      Rng recognition(seed_, trial_, Stream::recognition, {static_cast<uint64_t>(cell), visit});
+      analysing_.recognised = simulator_.recognise(world_, cell, recognition);
+    }
+    queue_.schedule(now_ + outcome.time, EventKind::scene_analysed, cell);
   }
 
-  bool analysed(const Event& event, const TrialOptions& options) {
+  bool analysed(const TrialOptions& options) {
     ++result_.scenes;
-    const SceneReport report = std::move(reports_.front());
-    reports_.pop_front();
-    const Agent::Verdict verdict = agent_.observe(report, options.tau_plus);
-    emit("scene_analysed", event.present ? 1 : 0, now_);
+    const Agent::Verdict verdict = agent_.observe(analysing_, options.tau_plus);
+    emit("scene_analysed", analysing_.present ? 1 : 0, now_);
     if (verdict == Agent::Verdict::claim) {
       result_.terminated_by = Termination::claimed;
       result_.reported_cell = agent_.claimed_cell();
@@ -181,7 +181,7 @@ class TrialLoop {
   double now_ = 0;
   std::vector<int> distances_;
   std::unordered_map<int, uint64_t> visits_;  // per viewpoint: keys the sensor's random streams
-  std::deque<SceneReport> reports_;           // scenes under analysis, in order
+  SceneReport analysing_;  // the scene under analysis (one at a time: the robot plans after each)
 };
 
 }  // namespace
