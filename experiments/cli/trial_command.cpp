@@ -168,7 +168,7 @@ void add_trial_command(CLI::App& app, Runner& run) {
   auto o = std::make_shared<TrialOptionsCli>();
   CLI::App* trial = app.add_subcommand("trial", "run one discrete-event trial and print its result as JSON");
   trial->add_option("--config", o->config, "domain file (e.g. configs/domain_paper.json)")->required();
-  trial->add_option("--strategy", o->strategy, join(strategy_names(), " | ") + " (README: \"Strategies\")")
+  trial->add_option("--strategy", o->strategy, join(strategy_names(), " | ") + " ('aspomdp strategies' lists their options)")
       ->capture_default_str();
   trial->add_option("--metareasoning", o->metareasoning, join(existence_approaches(), " | ") + " (default baseline)");
   trial->add_option("--p-absent", o->p_absent, "probability that the target is not in the world")
