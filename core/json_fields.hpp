@@ -33,6 +33,7 @@ class JsonFields {
     throw InputError(source_ + ": " + where_ + ": " + problem);
   }
   const std::string& where() const { return where_; }
+  const std::string& source() const { return source_; }
   std::string at(const std::string& key) const { return where_ + "." + key; }
   bool has(const char* key) const { return object_.contains(key) && !object_[key].is_null(); }
   const nlohmann::json& get(const char* key) const {

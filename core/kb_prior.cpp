@@ -25,9 +25,19 @@ KbPrior AnswerSetPriors::prior(const std::vector<Observation>& known, bool defau
   for (size_t r = 0; r < counts.rooms(); ++r) {
     const int n = counts.at(r, static_cast<size_t>(task.target_class));
     out.counts_of_target_class.push_back(n);
-    out.has_instance_of_target_class |= n > 0;
   }
   return out;
+}
+
+bool AnswerSetPriors::places_observed_instance(const std::vector<Observation>& known, const SearchTask& task) {
+  KbQuery query;
+  query.use_defaults = false;
+  query.observations = known;
+  const RoomClassCounts counts = counter_.count(kb_.answer(query), task.object);
+  for (size_t r = 0; r < counts.rooms(); ++r) {
+    if (counts.at(r, static_cast<size_t>(task.target_class)) > 0) return true;
+  }
+  return false;
 }
 
 Eigen::VectorXd spread_over_cells(const GridMap& map, const std::vector<double>& room_prior) {

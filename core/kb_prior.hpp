@@ -20,7 +20,6 @@ namespace aspomdp {
 
 struct KbPrior {
   RoomPrior prior;
-  bool has_instance_of_target_class = false;  // answer-set evidence for existence (Eq. 8's alpha')
   std::vector<int> counts_of_target_class;    // per room
 };
 
@@ -41,6 +40,10 @@ class AnswerSetPriors {
   explicit AnswerSetPriors(const KbSpec& kb);
   // The target never vouches for itself: its own object is left out of the counts.
   KbPrior prior(const std::vector<Observation>& known, bool defaults, const SearchTask& task, double epsilon);
+  // Eq. 8's answer-set evidence for existence: whether the answer set places an instance of
+  // the target's class (other than the target) from what the robot was told, defaults left
+  // out -- a default places every class somewhere, whether it exists here or not.
+  bool places_observed_instance(const std::vector<Observation>& known, const SearchTask& task);
   const KbSpec& spec() const { return kb_.spec(); }
 
  private:

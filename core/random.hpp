@@ -23,6 +23,7 @@ enum class Stream : uint64_t {
   calibration = 7,  // the robot's calibration runs
   revision = 8,     // dynamic-KB revisions
   recognition = 9,  // which objects a scene recognises, keyed by (scene cell, visit)
+  existence = 10,   // the target class's existence rate, the robot's history, its presence
 };
 
 inline uint64_t splitmix64(uint64_t x) {

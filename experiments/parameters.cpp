@@ -55,8 +55,14 @@ const std::vector<Parameter>& parameters() {
   static const std::vector<Parameter> table = {
       {"knowledge", S::trial, "0", "fraction of the other objects whose room the KB knows", unit_closed(),
        field(&TrialSettings::knowledge), nullptr},
-      {"p_target_absent", S::trial, "0", "probability that the target is taken out of the world", unit_closed(),
+      {"p_target_absent", S::trial, "0", "probability that the target's class is left out of the world", unit_closed(),
        field(&TrialSettings::p_target_absent), nullptr},
+      {"history_domains", S::trial, "−1 (off)",
+       "≥ 0: the history model — comparable domains the robot has searched; the class's presence and "
+       "α′, β′ follow from the domain's `existence.hyper_prior` (replaces `p_target_absent`, `beta_alpha`, "
+       "`beta_beta`)",
+       integer_at_least(-1, "must be -1 (off) or a non-negative integer"), field(&TrialSettings::history_domains),
+       nullptr},
       {"time_limit", S::trial, "the domain's (1000)", "the search's time limit", positive(),
        field(&TrialSettings::time_limit), nullptr},
       {"tau_plus", S::trial, "the domain's (0.8)", "the posterior a cell needs to be claimed", unit_open(),
@@ -67,7 +73,8 @@ const std::vector<Parameter>& parameters() {
        positive("beta parameters must be > 0"), field(&TrialSettings::beta_alpha), nullptr},
       {"beta_beta", S::strategy, "2", "the historical beta count β′", positive("beta parameters must be > 0"),
        field(&TrialSettings::beta_beta), nullptr},
-      {"kb_evidence", S::strategy, "1", "added to α′ when the answer set holds an instance of the target's class",
+      {"kb_evidence", S::strategy, "1",
+       "added to α′ when the answer set places an instance of the target's class from what the robot was told",
        non_negative(), field(&TrialSettings::kb_evidence), nullptr},
       {"value_ub", S::strategy, "0.9", "upper bound: the beta quantile taken as θ", unit_open(),
        field(&TrialSettings::value_ub), nullptr},
@@ -82,6 +89,10 @@ const std::vector<Parameter>& parameters() {
       {"observation_noise_sigma", S::domain, "the domain's (0)", "extra sensor noise on detector scores (Fig. 6)",
        non_negative(), domain_value("observation_noise_sigma"),
        [](DomainConfig& d, double v) { d.world.observation_noise_sigma = v; }},
+      {"p_cluster", S::domain, "the domain's (0.95)", "clustered world: an instance stands in its class's room",
+       unit_closed(), domain_value("p_cluster"), [](DomainConfig& d, double v) { d.world.p_cluster = v; }},
+      {"p_default", S::domain, "the domain's (0.8)", "a class (independent world: an object) is in its default room",
+       unit_closed(), domain_value("p_default"), [](DomainConfig& d, double v) { d.world.p_default = v; }},
   };
   return table;
 }

@@ -23,7 +23,8 @@ struct TrialSettings {
   double tau_plus = -1;     // < 0: the domain's
   double tau_minus = 0.7;
   double beta_alpha = 6, beta_beta = 2;  // historical counts (alpha', beta' before the KB)
-  double kb_evidence = 1;   // added to alpha' when the answer set holds an instance of the class
+  double kb_evidence = 1;   // added to alpha' when the answer set places an instance of the class
+  int history_domains = -1; // >= 0: the history model of existence (sim/world.hpp)
   double value_ub = 0.9;
   int samples = 100;        // sampling: N_0
   int max_samples = 10000;

@@ -60,6 +60,7 @@ struct StrategyInputs {
   const SceneSensorModel& model;  // learned by calibration
   AnswerSetPriors& kb;
   const Informant& informant;
+  BetaPrior history;  // alpha', beta' from the robot's history, before the answer set (Eq. 8)
   uint64_t seed, trial;  // for the roles' own random streams
 
   KbPrior answer_set_prior(bool defaults) const { return kb.prior(known, defaults, task, prior_epsilon); }

@@ -85,6 +85,17 @@ std::vector<Observation> briefing(const GridMap& map, const World& world) {
   return known;
 }
 
+// What the robot's history says about the target's existence, before the answer set's
+// evidence (alpha', beta' of Eq. 8): the experiment's fixed counts, or under the history
+// model the domain's hyper-prior updated with the found / not-found counts of the comparable
+// domains -- the exact posterior of the class's existence rate.
+BetaPrior existence_prior(const DomainConfig& domain, const TrialSettings& settings, const World& world) {
+  if (settings.history_domains < 0) return {settings.beta_alpha, settings.beta_beta};
+  const BetaPrior& hyper = domain.world.existence_hyper_prior;
+  const ExistenceHistory& h = world.history;
+  return {hyper.alpha + h.found, hyper.beta + (h.searches - h.found)};
+}
+
 }  // namespace
 
 TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
@@ -92,19 +103,19 @@ TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& o
   TrialRecord record;
   record.world = generate_world(domain_, seed_, trial,
                                 {settings.knowledge, settings.p_target_absent, settings.start_cell,
-                                 settings.target_classes});
+                                 settings.target_classes, settings.history_domains});
   const World& world = record.world;
   record.true_room = world.target_present() ? domain_.map.room_of(world.target_cell()) : -1;
   const SceneSimulator& sim = simulator(world.target_class);
   record.calibration = calibration(world.target_class);
 
   // The robot searches for its target object; when the world lacks it, for the one removed.
-  const SearchTask task{world.target >= 0 ? world.target : world.removed_object, world.target_class};
+  const SearchTask task{world.searched_object, world.target_class};
   const std::vector<Observation> known = briefing(domain_.map, world);
   const WorldInformant informant(domain_.map, world);
   const StrategyInputs inputs{domain_.map, domain_.world.move_time, domain_.robot.search.prior_epsilon,
                               task, known, settings, options, record.calibration.model, kb_, informant,
-                              seed_, trial};
+                              existence_prior(domain_, settings, world), seed_, trial};
   StrategyPlan plan = strategy.compose(inputs);
   record.room_prior = plan.room_prior;
   record.defaults_used = plan.defaults_used;

@@ -7,10 +7,22 @@
 #include "core/json_fields.hpp"
 #include "core/knowledge_base.hpp"
 #include "core/prior.hpp"
+#include "core/random.hpp"
+#include "core/text.hpp"
 
 namespace aspomdp {
 
 using nlohmann::json;
+
+const char* to_string(Placement placement) {
+  return placement == Placement::clustered ? "clustered" : "independent";
+}
+
+bool camera_sees(double radius, int dx_cells, int dy_cells, const std::array<double, 2>& offset) {
+  const double dx = dx_cells + offset[0] - 0.5;
+  const double dy = dy_cells + offset[1] - 0.5;
+  return dx * dx + dy * dy <= radius * radius;
+}
 
 const Confusion& OperatorSpec::confusion_for(int target_class) const {
   for (const auto& [cls, confusion] : by_class) {
@@ -128,13 +140,44 @@ std::vector<Door> parse_doors(const JsonFields& map, const std::string& source) 
   return doors;
 }
 
-GridMap parse_map(const JsonFields& top, const KbSpec& kb, const std::string& source) {
-  FovWeights fov;
-  if (top.has("fov")) {
-    JsonFields f(top.get("fov"), "fov", source, {"edge", "diagonal"});
-    fov.edge = f.probability("edge", fov.edge);
-    fov.diagonal = f.probability("diagonal", fov.diagonal);
+// What the robot learns about its camera (calibration scenes): how often an object in an
+// edge or corner neighbour of the viewpoint's cell lies within the camera's radius, for
+// positions uniform in the cell. These are the robot's field-of-view weights (Eq. 6, 9).
+FovWeights learn_fov_weights(double camera_radius, int scenes) {
+  FovWeights learned;
+  for (int ring = 1; ring <= 2; ++ring) {
+    Rng rng(0, 0, Stream::calibration, {0xF0, static_cast<uint64_t>(ring)});
+    int seen = 0;
+    for (int i = 0; i < scenes; ++i) {
+      const std::array<double, 2> offset{rng.uniform(), rng.uniform()};
+      seen += camera_sees(camera_radius, 1, ring == 2 ? 1 : 0, offset);
+    }
+    (ring == 1 ? learned.edge : learned.diagonal) = (seen + 0.5) / (scenes + 1.0);
   }
+  return learned;
+}
+
+// "fov": {"camera_radius": r} (the geometric camera), or the older fixed visibilities
+// {"edge": e, "diagonal": d}.
+FovWeights parse_fov(const JsonFields& top, int calibration_scenes, WorldTruth& world) {
+  FovWeights fov;
+  if (!top.has("fov")) {
+    world.camera_radius = 1.0;
+    return learn_fov_weights(world.camera_radius, calibration_scenes);
+  }
+  JsonFields f(top.get("fov"), "fov", top.source(), {"camera_radius", "edge", "diagonal"});
+  if (f.has("camera_radius")) {
+    if (f.has("edge") || f.has("diagonal")) f.fail("give either \"camera_radius\" or \"edge\" and \"diagonal\", not both");
+    world.camera_radius = f.number("camera_radius", 1.0, 0.5, 1.5);
+    return learn_fov_weights(world.camera_radius, calibration_scenes);
+  }
+  world.camera_radius = 0;
+  fov.edge = f.probability("edge", fov.edge);
+  fov.diagonal = f.probability("diagonal", fov.diagonal);
+  return fov;
+}
+
+GridMap parse_map(const JsonFields& top, const KbSpec& kb, const FovWeights& fov, const std::string& source) {
   JsonFields map(top.get("map"), "map", source, {"rooms", "doors"});
   const std::vector<RoomRect> rooms = parse_rooms(map, kb, source);
   const std::vector<Door> doors = parse_doors(map, source);
@@ -142,6 +185,32 @@ GridMap parse_map(const JsonFields& top, const KbSpec& kb, const std::string& so
     return GridMap(rooms, doors, fov);
   } catch (const std::invalid_argument& e) {
     throw InputError(source + ": " + e.what());
+  }
+}
+
+// How the world places objects and how often the target's class exists (README, "Domain files").
+void parse_placement(const JsonFields& top, WorldTruth& world) {
+  if (top.has("placement")) {
+    const std::string p = top.string("placement");
+    if (p == "clustered") {
+      world.placement = Placement::clustered;
+    } else if (p == "independent") {
+      world.placement = Placement::independent;
+    } else {
+      top.fail("\"placement\": unknown placement \"" + p + "\"" + did_you_mean(p, {"clustered", "independent"}) +
+               "; known: clustered, independent");
+    }
+  }
+  world.p_default = top.probability("p_default", world.p_default);
+  world.p_cluster = top.probability("p_cluster", world.p_cluster);
+  if (top.has("existence")) {
+    JsonFields e(top.get("existence"), "existence", top.source(), {"hyper_prior"});
+    const nlohmann::json& h = e.get("hyper_prior");
+    if (!h.is_array() || h.size() != 2 || !h[0].is_number() || !h[1].is_number() || !(h[0].get<double>() > 0) ||
+        !(h[1].get<double>() > 0) || !std::isfinite(h[0].get<double>()) || !std::isfinite(h[1].get<double>())) {
+      e.fail("\"hyper_prior\" must be [a, b], two positive numbers (the beta of a class's existence rate)");
+    }
+    world.existence_hyper_prior = {h[0].get<double>(), h[1].get<double>()};
   }
 }
 
@@ -229,17 +298,18 @@ DomainConfig parse_domain(const json& document, const std::string& source,
   DomainConfig d;
   d.source = source;
   JsonFields top(document, "top level", source,
-                 {"description", "kb", "map", "p_default", "move_time", "scene_time", "fov", "sensor", "search"});
+                 {"description", "kb", "map", "placement", "p_default", "p_cluster", "existence", "move_time",
+                  "scene_time", "fov", "sensor", "search"});
   d.kb = parse_kb_field(top, source, base_dir);
-  d.map = parse_map(top, d.kb, source);
-  d.world.p_default = top.probability("p_default", d.world.p_default);
+  d.robot.search = parse_search(top, source);
+  d.map = parse_map(top, d.kb, parse_fov(top, d.robot.search.calibration_scenes, d.world), source);
+  parse_placement(top, d.world);
   d.world.move_time = top.number("move_time", d.world.move_time, 0, 1e9);
   d.world.scene_time = top.number("scene_time", d.world.scene_time, 0, 1e9);
   JsonFields sensor(top.get("sensor"), "sensor", source,
                     {"observation_noise_sigma", "max_rois", "operators", "recognition", "low_level", "high_level"});
   parse_sensor_truth(sensor, d.kb.classes, source, d.world);
   parse_scene_models(sensor, source, d.world.max_rois, d.robot);
-  d.robot.search = parse_search(top, source);
   try {
     d.world.default_room = default_rooms(d.kb);
   } catch (const KbError& e) {

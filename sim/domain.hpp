@@ -10,6 +10,7 @@
 
 #include "core/grid_map.hpp"
 #include "core/kb_spec.hpp"
+#include "core/metareasoning.hpp"
 #include "core/scene_pomdp.hpp"
 
 namespace aspomdp {
@@ -35,8 +36,20 @@ struct Recognition {
 
 // The world's truth: how objects are placed, how long moving and sensing take, what the visual
 // operators truly answer. The robot never reads these; it learns its scene model by calibration.
+enum class Placement { clustered, independent };
+const char* to_string(Placement placement);
+
 struct WorldTruth {
-  double p_default = 0.8;  // an object is in its default room with this probability
+  Placement placement = Placement::clustered;  // sim/world.hpp says how each places objects
+  double p_default = 0.8;  // a class (clustered) or object (independent) is in its default room
+  double p_cluster = 0.95; // clustered: an instance stands in its class's room
+  // The camera sees an object when its position lies within this many cells of the viewpoint
+  // cell's centre (and in the same room); 0: the older fixed visibilities of the map's
+  // field of view (edge, diagonal), drawn afresh at every look.
+  double camera_radius = 1.0;
+  // Each class's long-run existence rate in comparable domains is drawn from this beta (the
+  // history model of metareasoning trials).
+  BetaPrior existence_hyper_prior{1, 1};
   double move_time = 1.0;  // per cell walked
   double scene_time = 0.5; // capturing a scene and extracting its ROIs, before any operator
   double observation_noise_sigma = 0.0;  // extra Gaussian noise on detector scores (Fig. 6)
@@ -74,6 +87,10 @@ struct DomainConfig {
   // The robot's LL model for a target class: the operators with that class's confusion.
   LowLevelModel low_level_for(int target_class) const;
 };
+
+// Whether a camera at the centre of a viewpoint cell sees a point `offset` ([0, 1)^2 from the
+// lower-left corner) inside the cell `dx_cells`, `dy_cells` away (same room assumed).
+bool camera_sees(double radius, int dx_cells, int dy_cells, const std::array<double, 2>& offset);
 
 // Reads and validates; throws InputError naming the file and the field.
 DomainConfig load_domain(const std::filesystem::path& path);

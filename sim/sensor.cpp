@@ -36,13 +36,21 @@ SceneOutcome SceneSimulator::analyse(const World& world, int viewpoint, Rng& rng
   };
   Roi rois[64];
   int count = 0;
-  const auto& fov = domain_.map.field_of_view(viewpoint);
+  const GridMap& map = domain_.map;
+  const auto& fov = map.field_of_view(viewpoint);
+  const double radius = domain_.world.camera_radius;
   // Objects are few (tens): scanning them beats keeping a per-cell index per world.
   for (size_t o = 0; o < world.object_cell.size(); ++o) {
-    if (static_cast<int>(o) == world.removed_object) continue;
+    const int cell = world.object_cell[o];
+    if (cell < 0) continue;  // not in this world
     for (const FovCell& f : fov) {
-      if (world.object_cell[o] != f.cell) continue;
-      if (rng.bernoulli(f.visibility) && count < 64) rois[count++] = {static_cast<int>(o) == world.target};
+      if (cell != f.cell) continue;
+      // The geometric camera sees what lies within its radius; the older model draws each
+      // look afresh with the cell's visibility.
+      const bool seen = radius > 0 ? camera_sees(radius, map.cell_x(cell) - map.cell_x(viewpoint),
+                                                 map.cell_y(cell) - map.cell_y(viewpoint), world.object_offset[o])
+                                   : rng.bernoulli(f.visibility);
+      if (seen && count < 64) rois[count++] = {static_cast<int>(o) == world.target};
       break;
     }
   }
@@ -66,7 +74,7 @@ std::vector<int> SceneSimulator::recognise(const World& world, int viewpoint, Rn
   std::vector<int> recognised;
   const int objects = static_cast<int>(world.object_cell.size());
   for (int o = 0; o < objects; ++o) {
-    if (world.object_cell[static_cast<size_t>(o)] != viewpoint || o == world.target || o == world.removed_object) continue;
+    if (world.object_cell[static_cast<size_t>(o)] != viewpoint || o == world.searched_object) continue;
     if (!rng.bernoulli(r.true_positive)) continue;
     int named = o;
     if (objects > 1 && rng.bernoulli(r.false_identity)) {
@@ -94,7 +102,7 @@ Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulato
       if (domain.primary_class_of(static_cast<int>(o)) == simulator.target_class()) candidates.push_back(static_cast<int>(o));
     }
     if (candidates.empty()) throw InputError(domain.source + ": no object of class \"" + domain.kb.classes.name(simulator.target_class()) + "\" to calibrate the scene model on");
-    world.target = candidates[rng.below(candidates.size())];
+    world.target = world.searched_object = candidates[rng.below(candidates.size())];
     world.target_class = simulator.target_class();
     const int target_cell = world.target_cell();
     const SceneOutcome on = simulator.analyse(world, target_cell, rng);

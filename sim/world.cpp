@@ -5,72 +5,158 @@
 #include <numeric>
 #include <string>
 
+#include "core/metareasoning.hpp"
 #include "core/random.hpp"
 
 namespace aspomdp {
 
-World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
-                     const WorldOptions& options) {
-  const GridMap& map = domain.map;
-  const int objects = static_cast<int>(domain.kb.objects.size());
-  const int rooms = map.rooms();
-  if (objects == 0) throw InputError(domain.source + ": the domain has no objects");
-  World world;
+namespace {
 
-  // Placement (§IV-A): the default room with probability p_default, else one of the other
-  // rooms uniformly; a uniform cell inside the room.
-  Rng place(seed, trial, Stream::world);
-  world.object_cell.resize(static_cast<size_t>(objects));
-  for (int o = 0; o < objects; ++o) {
-    const int home = domain.world.default_room[static_cast<size_t>(o)];
-    int room = 0;
-    if (home < 0 || rooms == 1) {
-      room = static_cast<int>(place.below(static_cast<uint64_t>(rooms)));
-    } else if (place.bernoulli(domain.world.p_default)) {
-      room = home;
-    } else {
-      room = static_cast<int>(place.below(static_cast<uint64_t>(rooms - 1)));
-      if (room >= home) ++room;
-    }
-    const auto& cells = map.cells_of_room(room);
-    world.object_cell[static_cast<size_t>(o)] = cells[place.below(cells.size())];
+// A room other than `excluded`, uniformly (any room when `excluded` is -1).
+int other_room(int rooms, int excluded, Rng& rng) {
+  if (excluded < 0 || rooms == 1) return static_cast<int>(rng.below(static_cast<uint64_t>(rooms)));
+  int room = static_cast<int>(rng.below(static_cast<uint64_t>(rooms - 1)));
+  return room >= excluded ? room + 1 : room;
+}
+
+// `home` with probability p, else another room uniformly; no home: any room.
+int usually_in(int rooms, int home, double p, Rng& rng) {
+  if (home < 0) return other_room(rooms, -1, rng);
+  return rng.bernoulli(p) ? home : other_room(rooms, home, rng);
+}
+
+// The room of every object that stands on nothing (Postulate 1's clusters, or independent).
+std::vector<int> draw_rooms(const DomainConfig& domain, Rng& place) {
+  const WorldTruth& truth = domain.world;
+  const int rooms = domain.map.rooms();
+  const size_t objects = domain.kb.objects.size();
+  std::vector<int> room(objects, -1);
+  if (truth.placement == Placement::independent) {
+    for (size_t o = 0; o < objects; ++o) room[o] = usually_in(rooms, truth.default_room[o], truth.p_default, place);
+    return room;
   }
+  // Each primary class with objects draws its room once, in class order; its instances follow.
+  std::vector<int> class_room(domain.kb.classes.size(), -2);
+  for (size_t o = 0; o < objects; ++o) {
+    int& cluster = class_room[static_cast<size_t>(domain.primary_class_of(static_cast<int>(o)))];
+    // Objects of one primary class share their default room (defaults follow the class tree).
+    if (cluster == -2) cluster = usually_in(rooms, truth.default_room[o], truth.p_default, place);
+  }
+  for (size_t o = 0; o < objects; ++o) {
+    const int cluster = class_room[static_cast<size_t>(domain.primary_class_of(static_cast<int>(o)))];
+    room[o] = usually_in(rooms, cluster, truth.p_cluster, place);
+  }
+  return room;
+}
 
+// The object at the bottom of the stack `object` stands on (the KB refuses cycles).
+int support_of(const KbSpec& kb, int object) {
+  int at = object;
+  while (kb.objects[static_cast<size_t>(at)].on) at = *kb.objects[static_cast<size_t>(at)].on;
+  return at;
+}
+
+void place_objects(const DomainConfig& domain, uint64_t seed, uint64_t trial, World& world) {
+  const GridMap& map = domain.map;
+  const size_t objects = domain.kb.objects.size();
+  Rng place(seed, trial, Stream::world);
+  const std::vector<int> room = draw_rooms(domain, place);
+  world.object_cell.assign(objects, -1);
+  world.object_offset.assign(objects, {0.5, 0.5});
+  for (size_t o = 0; o < objects; ++o) {
+    if (domain.kb.objects[o].on) continue;
+    const auto& cells = map.cells_of_room(room[o]);
+    world.object_cell[o] = cells[place.below(cells.size())];
+  }
+  for (size_t o = 0; o < objects; ++o) {
+    world.object_cell[o] = world.object_cell[static_cast<size_t>(support_of(domain.kb, static_cast<int>(o)))];
+    world.object_offset[o] = {place.uniform(), place.uniform()};
+  }
+}
+
+void choose_target(const DomainConfig& domain, uint64_t seed, uint64_t trial, const WorldOptions& options,
+                   World& world) {
   Rng pick(seed, trial, Stream::target);
   std::vector<int> candidates;
-  for (int o = 0; o < objects; ++o) {
+  for (int o = 0; o < static_cast<int>(domain.kb.objects.size()); ++o) {
     // A class stands for its subclasses too: target "book" draws among textbooks and cookbooks.
     bool wanted = options.target_classes.empty();
     for (int c : options.target_classes) wanted |= domain.kb.classes.is_ancestor_or_self(c, domain.primary_class_of(o));
     if (wanted) candidates.push_back(o);
   }
   if (candidates.empty()) throw InputError(domain.source + ": no object of the requested target classes");
-  const int target = candidates[pick.below(candidates.size())];
-  world.target_class = domain.primary_class_of(target);
-  const bool absent = pick.bernoulli(options.p_target_absent);
-  world.target = absent ? -1 : target;
-  world.removed_object = absent ? target : -1;
+  world.searched_object = candidates[pick.below(candidates.size())];
+  world.target_class = domain.primary_class_of(world.searched_object);
+}
 
+// Whether the target's class exists here: a fixed rate, or the history model (§III-D).
+bool class_exists(const DomainConfig& domain, uint64_t seed, uint64_t trial, const WorldOptions& options,
+                  World& world) {
+  if (options.history_domains < 0) {
+    Rng presence(seed, trial, Stream::target, {1});
+    return !presence.bernoulli(options.p_target_absent);
+  }
+  Rng existence(seed, trial, Stream::existence);
+  ExistenceHistory& h = world.history;
+  h.rate = sample_beta(domain.world.existence_hyper_prior, existence);
+  h.searches = options.history_domains;
+  for (int d = 0; d < h.searches; ++d) h.found += existence.bernoulli(h.rate);
+  return existence.bernoulli(h.rate);
+}
+
+// Takes the target's class out of the world, and whatever stands on its instances.
+void remove_class(const DomainConfig& domain, int target_class, World& world) {
+  const KbSpec& kb = domain.kb;
+  for (size_t o = 0; o < kb.objects.size(); ++o) {
+    for (int at = static_cast<int>(o);; at = *kb.objects[static_cast<size_t>(at)].on) {
+      if (kb.objects[static_cast<size_t>(at)].cls == target_class) world.object_cell[o] = -1;
+      if (!kb.objects[static_cast<size_t>(at)].on) break;
+    }
+  }
+}
+
+void choose_start(const DomainConfig& domain, uint64_t seed, uint64_t trial, const WorldOptions& options,
+                  World& world) {
+  const GridMap& map = domain.map;
   if (options.start_cell >= 0) {
     if (options.start_cell >= map.cells()) throw InputError(domain.source + ": start cell " + std::to_string(options.start_cell) + " is outside the map");
     world.start_cell = options.start_cell;
-  } else {
-    Rng start(seed, trial, Stream::start);
-    world.start_cell = static_cast<int>(start.below(static_cast<uint64_t>(map.cells())));
+    return;
   }
+  Rng start(seed, trial, Stream::start);
+  world.start_cell = static_cast<int>(start.below(static_cast<uint64_t>(map.cells())));
+}
 
-  // Known objects: a random order of the others, of which the first round(k * (n - 1)).
-  if (!(options.knowledge >= 0 && options.knowledge <= 1)) {
-    throw InputError("knowledge must lie in [0, 1]");
-  }
+// Known objects: a random order of all the others, of which those in this world, the first
+// round(k * their number). The order does not depend on k, so levels are nested.
+void choose_known(const DomainConfig& domain, uint64_t seed, uint64_t trial, double knowledge, World& world) {
+  if (!(knowledge >= 0 && knowledge <= 1)) throw InputError("knowledge must lie in [0, 1]");
   std::vector<int> others;
-  for (int o = 0; o < objects; ++o) {
-    if (o != target) others.push_back(o);
+  for (int o = 0; o < static_cast<int>(domain.kb.objects.size()); ++o) {
+    if (o != world.searched_object) others.push_back(o);
   }
   Rng order(seed, trial, Stream::knowledge);
   for (size_t i = others.size(); i > 1; --i) std::swap(others[i - 1], others[order.below(i)]);
-  const size_t known = static_cast<size_t>(std::lround(options.knowledge * static_cast<double>(others.size())));
+  std::erase_if(others, [&](int o) { return !world.in_world(o); });
+  const size_t known = static_cast<size_t>(std::lround(knowledge * static_cast<double>(others.size())));
   world.known_objects.assign(others.begin(), others.begin() + static_cast<long>(known));
+}
+
+}  // namespace
+
+World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
+                     const WorldOptions& options) {
+  if (domain.kb.objects.empty()) throw InputError(domain.source + ": the domain has no objects");
+  World world;
+  place_objects(domain, seed, trial, world);
+  choose_target(domain, seed, trial, options, world);
+  if (class_exists(domain, seed, trial, options, world)) {
+    world.target = world.searched_object;
+  } else {
+    remove_class(domain, world.target_class, world);
+  }
+  choose_start(domain, seed, trial, options, world);
+  choose_known(domain, seed, trial, options.knowledge, world);
   return world;
 }
 

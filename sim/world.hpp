@@ -1,8 +1,10 @@
-// One trial's ground truth: where every object is, which is the target (or none), where the
-// robot starts, and which objects' rooms the robot is told. Drawn from streams derived from
-// (seed, trial), so every strategy run on trial i meets the same world (paired trials).
+// One trial's ground truth: where every object is, which is the target (and whether its class
+// exists here), where the robot starts, which objects' rooms the robot is told, and the
+// robot's history of comparable domains. Drawn from streams derived from (seed, trial), so
+// every strategy run on trial i meets the same world (paired trials).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -10,27 +12,50 @@
 
 namespace aspomdp {
 
+// The robot's record of earlier searches for the target's class in `searches` comparable
+// domains, `found` of which held it (§III-D: the historical part of alpha', beta').
+struct ExistenceHistory {
+  int searches = 0;
+  int found = 0;
+  double rate = 0;  // the class's long-run existence rate these were drawn from (truth)
+};
+
 struct World {
-  std::vector<int> object_cell;  // truth, per KB object
-  int target = -1;               // object index; -1 when the target does not exist
-  int target_class = 0;          // the class searched for (also when absent)
-  int removed_object = -1;       // the would-be target, taken out of the world when absent
+  std::vector<int> object_cell;  // truth, per KB object; -1: not in this world
+  // Where inside its cell each object stands, in [0, 1)^2 from the cell's lower-left corner:
+  // what decides whether a scene's camera sees it (a geometric field of view).
+  std::vector<std::array<double, 2>> object_offset;
+  int searched_object = -1;  // the object the robot looks for (in the world or not)
+  int target = -1;           // = searched_object when its class exists here, else -1
+  int target_class = 0;      // the searched object's primary class
   int start_cell = 0;
   std::vector<int> known_objects;  // objects whose room the robot is told (never the target)
+  ExistenceHistory history;        // drawn only when the experiment uses the history model
 
   bool target_present() const { return target >= 0; }
+  bool in_world(int object) const { return object_cell[static_cast<size_t>(object)] >= 0; }
   int target_cell() const { return target >= 0 ? object_cell[static_cast<size_t>(target)] : -1; }
 };
 
 struct WorldOptions {
-  double knowledge = 0.0;       // fraction of the other objects whose room the robot is told
-  double p_target_absent = 0.0; // metareasoning trials: the target is removed from the world
+  double knowledge = 0.0;       // fraction of the other objects here whose room the robot is told
+  double p_target_absent = 0.0; // the target's class is left out of the world (fixed rate)
   int start_cell = -1;          // -1: drawn uniformly
   std::vector<int> target_classes;  // draw the target among objects of these classes; empty: any
+  // >= 0: the history model (§III-D, README "Existence"): the class's existence rate is drawn
+  // from the domain's hyper-prior, the robot's history is this many comparable domains drawn
+  // from that rate, and the class exists here with that rate (p_target_absent is not used).
+  int history_domains = -1;
 };
 
-// Knowledge levels are nested: for one (seed, trial) the objects known at 20 % are among
-// those known at 40 %, so a sweep over knowledge is paired too.
+// Placement (§IV-A, Postulate 1), per domain.world.placement:
+//   clustered   -- each primary class draws its room (its default room with p_default, else
+//                  another room uniformly); each instance stands in its class's room with
+//                  p_cluster, else in another room uniformly;
+//   independent -- each object in its own default room with p_default, else elsewhere.
+// An object standing on another shares its cell. When the target's class is absent, none of
+// its instances is in the world (nor what stands on them). Knowledge levels are nested: for
+// one (seed, trial) the objects known at 20 % are among those known at 40 %.
 World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
                      const WorldOptions& options);
 

@@ -45,7 +45,7 @@ Strategy sweep_strategy() {
             plan.defaults_used = true;
             plan.agent = search_agent(in, spread_over_cells(in.map, plan.room_prior),
                                       std::make_unique<SweepPolicy>(static_cast<int>(in.options.number("stride"))),
-                                      kb.has_instance_of_target_class);
+                                      true);
             return plan;
           }};
 }

@@ -106,7 +106,7 @@ nlohmann::json record_json(const TrialOptionsCli& o, const DomainConfig& domain,
                            const StrategyOptions& options, const TrialRecord& record) {
   const TrialResult& r = record.result;
   const World& w = record.world;
-  const int target = w.target >= 0 ? w.target : w.removed_object;
+  const int target = w.searched_object;
   const Calibration& c = record.calibration;
   return {{"strategy", o.strategy},
           {"options", options.values()},

@@ -14,7 +14,7 @@ Strategy asp_pomdp_strategy() {
             const KbPrior kb = in.answer_set_prior(plan.defaults_used);
             plan.room_prior = kb.prior.prior_mixed;
             plan.agent = search_agent(in, spread_over_cells(in.map, plan.room_prior),
-                                      std::make_unique<InformationGainPolicy>(), kb.has_instance_of_target_class);
+                                      std::make_unique<InformationGainPolicy>(), true);
             return plan;
           }};
 }

@@ -41,14 +41,15 @@ OptionSpec metareasoning_option() {
 std::vector<double> uniform_rooms(int rooms) { return std::vector<double>(static_cast<size_t>(rooms), 1.0 / rooms); }
 
 std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::VectorXd& cell_prior,
-                                    std::unique_ptr<SearchPolicy> policy, bool answer_set_evidence) {
+                                    std::unique_ptr<SearchPolicy> policy, bool uses_kb) {
   auto agent = std::make_unique<Agent>(in.map, in.move_time, CellBelief(cell_prior), std::move(policy), in.model);
   const ExistenceApproach& approach = find_existence_approach(in.options.text("metareasoning"));
   if (!approach.can_give_up) return agent;
   const TrialSettings& t = in.settings;
   MetareasoningSettings m;
   m.approach = approach.name;
-  m.prior = {t.beta_alpha + (answer_set_evidence ? t.kb_evidence : 0.0), t.beta_beta};  // Eq. (8)
+  const bool evidence = uses_kb && in.kb.places_observed_instance(in.known, in.task);
+  m.prior = {in.history.alpha + (evidence ? t.kb_evidence : 0.0), in.history.beta};  // Eq. (8)
   m.value_ub = t.value_ub;
   m.initial_samples = t.samples;
   m.max_samples = t.max_samples;

@@ -22,9 +22,10 @@ std::vector<double> uniform_rooms(int rooms);
 
 // A searching robot: its belief starts from `cell_prior` (any positive weights), it picks
 // scenes with `policy`, and, when the "metareasoning" option names an approach that can give
-// up, an existence monitor with alpha' = beta_alpha + kb_evidence if `answer_set_evidence`
-// (an instance of the target's class in the answer set), beta' = beta_beta (Eq. 8).
+// up, an existence monitor with (Eq. 8) alpha' = the history's alpha + kb_evidence if
+// `uses_kb` and the answer set places an instance of the target's class from what the robot
+// was told (not by a default), beta' = the history's beta.
 std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::VectorXd& cell_prior,
-                                    std::unique_ptr<SearchPolicy> policy, bool answer_set_evidence);
+                                    std::unique_ptr<SearchPolicy> policy, bool uses_kb);
 
 }  // namespace aspomdp

@@ -60,7 +60,7 @@ Strategy trust_factor_strategy() {
             for (double& p : plan.room_prior) p /= total;
             // The POMDP belief starts uniform; the ASP belief enters only through the merge.
             plan.agent = search_agent(in, Eigen::VectorXd::Constant(in.map.cells(), 1.0),
-                                      std::make_unique<InformationGainPolicy>(), kb.has_instance_of_target_class);
+                                      std::make_unique<InformationGainPolicy>(), true);
             plan.agent->merge_with(std::make_unique<PowerMeanMerge>(spread_over_cells(in.map, plan.room_prior),
                                                                     in.options.number("w"), in.options.number("r")));
             return plan;
