@@ -153,6 +153,40 @@ json load_json_file(const std::filesystem::path& path) {
 
 namespace {
 
+nlohmann::json load_extending(const std::filesystem::path& path, const std::vector<std::string>& path_keys,
+                              int depth) {
+  json document = load_json_file(path);
+  if (!document.is_object() || !document.contains("extends")) return document;
+  const json& extends = document["extends"];
+  if (!extends.is_string()) throw InputError(path.string() + ": \"extends\" must be a file name");
+  if (depth >= 8) throw InputError(path.string() + ": \"extends\" goes more than 8 files deep (a cycle?)");
+  std::filesystem::path base_path = extends.get<std::string>();
+  if (base_path.is_relative()) base_path = path.parent_path() / base_path;
+  if (!std::filesystem::exists(base_path)) {
+    throw InputError(path.string() + ": \"extends\": " + base_path.string() + ": no such file");
+  }
+  json base = load_extending(base_path, path_keys, depth + 1);
+  if (!base.is_object()) throw InputError(base_path.string() + ": expected a JSON object (extended by " + path.string() + ")");
+  for (const std::string& key : path_keys) {
+    if (!base.contains(key) || !base[key].is_string()) continue;
+    const std::filesystem::path file = base[key].get<std::string>();
+    if (file.is_relative()) {
+      base[key] = std::filesystem::relative(base_path.parent_path() / file, path.parent_path().empty() ? "." : path.parent_path()).string();
+    }
+  }
+  document.erase("extends");
+  base.merge_patch(document);
+  return base;
+}
+
+}  // namespace
+
+json load_json_extending(const std::filesystem::path& path, const std::vector<std::string>& path_keys) {
+  return load_extending(path, path_keys, 0);
+}
+
+namespace {
+
 void parse_rooms(const Fields& top, const std::string& source, KbSpec& kb) {
   kb.rooms = top.strings("rooms", true);
   if (kb.rooms.empty()) top.fail("\"rooms\" is empty");

@@ -94,5 +94,11 @@ KbSpec load_kb(const std::filesystem::path& path);
 // Parses JSON text; a syntax error names source, line and column.
 nlohmann::json parse_json_text(std::string_view text, const std::string& source);
 nlohmann::json load_json_file(const std::filesystem::path& path);
+// A file that may start from another: {"extends": "base.json", ...changes}. The changes are
+// merged into the base as a JSON merge patch (RFC 7386: objects merge key by key, anything
+// else replaces, null deletes). The base's relative file names under `path_keys` (top-level
+// string fields such as "kb" or "domain") are resolved against the base's folder, so the
+// result reads as if written beside `path`. Bases may extend bases, up to 8 deep.
+nlohmann::json load_json_extending(const std::filesystem::path& path, const std::vector<std::string>& path_keys);
 
 }  // namespace aspomdp

@@ -142,7 +142,7 @@ void parse_sweep(const JsonFields& top, ExperimentConfig& c) {
 ExperimentConfig load_experiment(const std::filesystem::path& path) {
   ExperimentConfig c;
   c.source = path.string();
-  c.document = load_json_file(path);
+  c.document = load_json_extending(path, {"domain"});
   JsonFields top(c.document, "top level", c.source,
                  {"experiment", "description", "domain", "trials", "seed", "strategies", "settings", "sweep",
                   "target_classes", "paper"});

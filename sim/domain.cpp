@@ -319,7 +319,7 @@ DomainConfig parse_domain(const json& document, const std::string& source,
 }
 
 DomainConfig load_domain(const std::filesystem::path& path) {
-  return parse_domain(load_json_file(path), path.string(), path.parent_path());
+  return parse_domain(load_json_extending(path, {"kb"}), path.string(), path.parent_path());
 }
 
 }  // namespace aspomdp

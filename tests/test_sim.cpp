@@ -61,8 +61,12 @@ TEST(World, TargetClassIncludesItsSubclasses) {
   EXPECT_EQ(drawn, (std::set<std::string>{"cookbook", "textbook"}));
 }
 
-TEST(World, ObjectsAreInTheirDefaultRoomWithPDefault) {
-  const DomainConfig& d = paper_domain();
+// Independent placement: P(object in its default room) = p_default = 0.8. Over 400 worlds x
+// the objects with a default room (n ~ 18000, sigma = sqrt(0.8 * 0.2 / n) = 0.003) the
+// fraction lies within 4 sigma.
+TEST(World, IndependentObjectsAreInTheirDefaultRoomWithPDefault) {
+  DomainConfig d = paper_domain();
+  d.world.placement = Placement::independent;
   int home = 0, n = 0;
   for (uint64_t t = 0; t < 400; ++t) {
     const World w = generate_world(d, 1, t, {});
@@ -76,12 +80,141 @@ TEST(World, ObjectsAreInTheirDefaultRoomWithPDefault) {
   EXPECT_NEAR(fraction, 0.8, 4 * sigma);
 }
 
+// Clustered placement, against its closed forms (R = 4 rooms, p_d = 0.8, p_c = 0.95):
+//   P(an instance in its default room) = p_d p_c + (1 - p_d)(1 - p_c)/(R - 1) = 0.76333;
+//   P(two instances of one class share a room) = p_c^2 + (1 - p_c)^2/(R - 1) = 0.90333.
+// 1000 worlds: ~45000 instances with a default room, ~100000 pairs (not independent within a
+// world, so the pair bound uses the number of worlds x classes, 10000, as n: sigma <= 0.003).
+TEST(World, ClusteredInstancesShareTheirClassRoom) {
+  const DomainConfig& d = paper_domain();
+  ASSERT_EQ(d.world.placement, Placement::clustered);
+  const double pd = d.world.p_default, pc = d.world.p_cluster, rooms = d.map.rooms();
+  int home = 0, n = 0, shared = 0, pairs = 0;
+  for (uint64_t t = 0; t < 1000; ++t) {
+    const World w = generate_world(d, 2, t, {});
+    for (size_t o = 0; o < w.object_cell.size(); ++o) {
+      const int room = d.map.room_of(w.object_cell[o]);
+      if (d.world.default_room[o] >= 0) {
+        ++n;
+        home += room == d.world.default_room[o];
+      }
+      for (size_t p = o + 1; p < w.object_cell.size(); ++p) {
+        if (d.primary_class_of(static_cast<int>(p)) != d.primary_class_of(static_cast<int>(o))) continue;
+        ++pairs;
+        shared += d.map.room_of(w.object_cell[p]) == room;
+      }
+    }
+  }
+  const double p_home = pd * pc + (1 - pd) * (1 - pc) / (rooms - 1);
+  EXPECT_NEAR(static_cast<double>(home) / n, p_home, 4 * std::sqrt(p_home * (1 - p_home) / n));
+  const double p_pair = pc * pc + (1 - pc) * (1 - pc) / (rooms - 1);
+  EXPECT_NEAR(static_cast<double>(shared) / pairs, p_pair, 4 * std::sqrt(p_pair * (1 - p_pair) / 10000));
+}
+
+// The camera's learned field-of-view weights are the geometry's closed forms: the share of a
+// neighbour cell within one cell of the viewpoint's centre, sqrt(3)/4 + pi/6 - 1/2 for an
+// edge neighbour and pi/12 - sqrt(3)/4 + 1/4 for a corner, learned from 4000 positions each.
+TEST(Domain, TheRobotLearnsTheCamerasFieldOfView) {
+  const DomainConfig& d = paper_domain();
+  ASSERT_DOUBLE_EQ(d.world.camera_radius, 1.0);
+  const double edge = std::sqrt(3.0) / 4 + M_PI / 6 - 0.5, corner = M_PI / 12 - std::sqrt(3.0) / 4 + 0.25;
+  const double n = d.robot.search.calibration_scenes;
+  EXPECT_NEAR(d.map.fov_weights().edge, edge, 4 * std::sqrt(edge * (1 - edge) / n));
+  EXPECT_NEAR(d.map.fov_weights().diagonal, corner, 4 * std::sqrt(corner * (1 - corner) / n));
+}
+
 TEST(World, AbsentTargetsAtTheRequestedRate) {
   const DomainConfig& d = paper_domain();
   int absent = 0;
   const int n = 2000;
   for (int t = 0; t < n; ++t) absent += !generate_world(d, 5, static_cast<uint64_t>(t), {0, 0.5, -1}).target_present();
   EXPECT_NEAR(static_cast<double>(absent) / n, 0.5, 4 * std::sqrt(0.25 / n));
+}
+
+// "Absent" means the class is absent: no instance of the target's class is in the world, and
+// the robot is told only about objects that are.
+TEST(World, AnAbsentTargetTakesItsWholeClassAway) {
+  const DomainConfig& d = paper_domain();
+  int absent = 0;
+  for (uint64_t t = 0; t < 200; ++t) {
+    const World w = generate_world(d, 6, t, {1.0, 0.5, -1});
+    int siblings_here = 0;
+    for (size_t o = 0; o < w.object_cell.size(); ++o) {
+      if (static_cast<int>(o) != w.searched_object && d.primary_class_of(static_cast<int>(o)) == w.target_class) {
+        siblings_here += w.in_world(static_cast<int>(o));
+      }
+    }
+    for (int o : w.known_objects) EXPECT_TRUE(w.in_world(o));
+    if (w.target_present()) {
+      EXPECT_GT(siblings_here, 0);
+      EXPECT_EQ(w.known_objects.size(), w.object_cell.size() - 1);  // all knowledge: every other object
+      continue;
+    }
+    ++absent;
+    EXPECT_FALSE(w.in_world(w.searched_object));
+    EXPECT_EQ(siblings_here, 0) << "trial " << t;
+  }
+  EXPECT_GT(absent, 60);
+}
+
+// The history model (§III-D): the robot's beta after its history, (a + found, b + n - found),
+// is the posterior of the process that drew the world, so among trials with `found` = k the
+// class exists at the rate (a + k) / (a + b + n). Checked per k over 40000 trials (n = 6,
+// Beta(1, 1)): each bucket holds ~5700 trials, sigma <= 0.0066, bound 4 sigma; and the mean of
+// the posterior means equals the overall presence rate.
+TEST(World, TheHistoryBetaIsThePosteriorOfTheWorldsExistence) {
+  const DomainConfig& d = paper_domain();
+  const BetaPrior hyper = d.world.existence_hyper_prior;
+  const int n = 6, trials = 40000;
+  std::vector<int> count(n + 1), present(n + 1);
+  double mean_posterior = 0;
+  int total_present = 0;
+  for (int t = 0; t < trials; ++t) {
+    WorldOptions options;
+    options.history_domains = n;
+    const World w = generate_world(d, 11, static_cast<uint64_t>(t), options);
+    ASSERT_EQ(w.history.searches, n);
+    ++count[static_cast<size_t>(w.history.found)];
+    present[static_cast<size_t>(w.history.found)] += w.target_present();
+    total_present += w.target_present();
+    mean_posterior += (hyper.alpha + w.history.found) / (hyper.alpha + hyper.beta + n);
+  }
+  for (int k = 0; k <= n; ++k) {
+    const double expected = (hyper.alpha + k) / (hyper.alpha + hyper.beta + n);
+    const auto m = static_cast<double>(count[static_cast<size_t>(k)]);
+    ASSERT_GT(m, 1000) << "found = " << k;
+    EXPECT_NEAR(present[static_cast<size_t>(k)] / m, expected, 4 * std::sqrt(expected * (1 - expected) / m)) << "found = " << k;
+  }
+  EXPECT_NEAR(mean_posterior / trials, static_cast<double>(total_present) / trials, 4 * std::sqrt(0.25 / trials));
+}
+
+// An object standing on another shares its cell in every world, both placements.
+TEST(World, AnObjectOnAnotherSharesItsCell) {
+  const auto dir = testing::temp_dir("on_domain");
+  nlohmann::json domain = nlohmann::json::parse(R"({
+    "kb": {"rooms": ["a", "b", "c"], "classes": {"object": null, "pillow": "object", "sofa": "object"},
+           "defaults": [{"class": "sofa", "room": "a"}],
+           "objects": [{"name": "sofa1", "class": "sofa"}, {"name": "pillow1", "class": "pillow", "on": "sofa1"},
+                       {"name": "pillow2", "class": "pillow", "on": "pillow1"}, {"name": "pillow3", "class": "pillow"}]},
+    "map": {"rooms": [{"name": "a", "x": 0, "y": 0, "width": 3, "height": 3},
+                      {"name": "b", "x": 3, "y": 0, "width": 3, "height": 3},
+                      {"name": "c", "x": 6, "y": 0, "width": 3, "height": 3}],
+            "doors": [[2, 1, 3, 1], [5, 1, 6, 1]]},
+    "sensor": {"operators": [{"name": "o", "time": 0.1, "confusion": {"default": [[0.9, 0.1], [0.1, 0.9]]}}]}
+  })");
+  for (const char* placement : {"clustered", "independent"}) {
+    domain["placement"] = placement;
+    testing::write_file(dir / "domain.json", domain.dump());
+    const DomainConfig d = load_domain(dir / "domain.json");
+    int pillow_apart = 0;
+    for (uint64_t t = 0; t < 300; ++t) {
+      const World w = generate_world(d, 4, t, {});
+      EXPECT_EQ(w.object_cell[1], w.object_cell[0]) << placement << " trial " << t;
+      EXPECT_EQ(w.object_cell[2], w.object_cell[0]) << placement << " trial " << t;
+      pillow_apart += w.object_cell[3] != w.object_cell[0];
+    }
+    EXPECT_GT(pillow_apart, 200) << placement;  // a pillow on nothing is placed on its own
+  }
 }
 
 std::filesystem::path perfect_domain() {
