@@ -58,6 +58,10 @@ class GridMap {
   // The scene seen from viewpoint `centre`: the centre and its 8 neighbours in the same room.
   const std::vector<FovCell>& field_of_view(int centre) const { return fov_[centre]; }
   const FovWeights& fov_weights() const { return fov_weights_; }
+  void set_fov_weights(const FovWeights& weights) {
+    fov_weights_ = weights;
+    build_fields_of_view();
+  }
 
  private:
   void lay_out_cells();

@@ -91,6 +91,10 @@ const std::vector<Parameter>& parameters() {
        [](DomainConfig& d, double v) { d.world.observation_noise_sigma = v; }},
       {"p_cluster", S::domain, "the domain's (0.95)", "clustered world: an instance stands in its class's room",
        unit_closed(), domain_value("p_cluster"), [](DomainConfig& d, double v) { d.world.p_cluster = v; }},
+      {"camera_radius", S::domain, "the domain's (1)",
+       "how far (cells) from the viewpoint's centre the camera sees; the robot learns its field of view again",
+       [](double v) { return v >= 0.5 && v <= 1.5 ? "" : "must lie in [0.5, 1.5]"; }, domain_value("camera_radius"),
+       [](DomainConfig& d, double v) { set_camera_radius(d, v); }},
       {"p_default", S::domain, "the domain's (0.8)", "a class (independent world: an object) is in its default room",
        unit_closed(), domain_value("p_default"), [](DomainConfig& d, double v) { d.world.p_default = v; }},
   };

@@ -318,6 +318,11 @@ DomainConfig parse_domain(const json& document, const std::string& source,
   return d;
 }
 
+void set_camera_radius(DomainConfig& domain, double radius) {
+  domain.world.camera_radius = radius;
+  if (radius > 0) domain.map.set_fov_weights(learn_fov_weights(radius, domain.robot.search.calibration_scenes));
+}
+
 DomainConfig load_domain(const std::filesystem::path& path) {
   return parse_domain(load_json_extending(path, {"kb"}), path.string(), path.parent_path());
 }

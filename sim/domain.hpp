@@ -92,6 +92,10 @@ struct DomainConfig {
 // lower-left corner) inside the cell `dx_cells`, `dy_cells` away (same room assumed).
 bool camera_sees(double radius, int dx_cells, int dy_cells, const std::array<double, 2>& offset);
 
+// A new camera radius (0: the map's fixed visibilities), with the robot's field-of-view weights
+// learned again for it.
+void set_camera_radius(DomainConfig& domain, double radius);
+
 // Reads and validates; throws InputError naming the file and the field.
 DomainConfig load_domain(const std::filesystem::path& path);
 DomainConfig parse_domain(const nlohmann::json& document, const std::string& source,
