@@ -54,40 +54,43 @@ def save(fig, results, name):
     print(f"plot: wrote {path}")
 
 
-def fig4(results):
-    s = load(results, "fig4")
+INDEPENDENT = " (independent world)"
+
+
+def fig4(results, name="fig4", world=""):
+    s = load(results, name)
     if not s:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
     for strategy, label, style in [("asp_defaults", "with defaults", "-"), ("asp_no_defaults", "without defaults", "--")]:
-        for metric, marker, name in [("top1_correct", "o", "top-1"), ("top2_correct", "s", "top-2")]:
+        for metric, marker, rank in [("top1_correct", "o", "top-1"), ("top2_correct", "s", "top-2")]:
             x, y, err = series(s, strategy, metric, "knowledge")
             ax.errorbar([100 * v for v in x], y, yerr=err, linestyle=style, marker=marker, capsize=3,
-                        label=f"{name}, {label}")
+                        label=f"{rank}, {label}")
     ax.set_xlabel("domain knowledge (% of objects with known room)")
     ax.set_ylabel("room-level accuracy (ASP only)")
     ax.set_ylim(0, 1.02)
-    ax.set_title("Fig. 4: ASP-only target room accuracy")
+    ax.set_title("Fig. 4: ASP-only target room accuracy" + world)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    save(fig, results, "fig4")
+    save(fig, results, name)
 
 
-def fig5(results):
-    s = load(results, "fig5")
+def fig5(results, name="fig5", world=""):
+    s = load(results, name)
     if not s:
         return
     fig, left = plt.subplots(figsize=(6.5, 4))
     right = left.twinx()
     limits = sorted({p["point"]["time_limit"] for p in s["points"]})
     long_limit, short_limit = max(limits), min(limits)
-    for strategy, name in [("asp_pomdp", "ASP+POMDP"), ("pomdp_only", "POMDP only")]:
+    for strategy, label in [("asp_pomdp", "ASP+POMDP"), ("pomdp_only", "POMDP only")]:
         x, y, err = series(s, strategy, "time", "knowledge", {"time_limit": long_limit})
         left.errorbar([100 * v for v in x], y, yerr=err, color="tab:blue", marker="^",
-                      linestyle="-" if strategy == "asp_pomdp" else ":", capsize=3, label=f"time, {name}")
+                      linestyle="-" if strategy == "asp_pomdp" else ":", capsize=3, label=f"time, {label}")
         x, y, err = series(s, strategy, "accuracy", "knowledge", {"time_limit": short_limit})
         right.errorbar([100 * v for v in x], y, yerr=err, color="tab:red", marker="*",
-                       linestyle="-" if strategy == "asp_pomdp" else ":", capsize=3, label=f"accuracy, {name}")
+                       linestyle="-" if strategy == "asp_pomdp" else ":", capsize=3, label=f"accuracy, {label}")
     left.set_xlabel("domain knowledge (%)")
     left.set_ylabel(f"localization time (simulation units, limit {long_limit:g})", color="tab:blue")
     right.set_ylabel(f"accuracy at {short_limit:g} time units", color="tab:red")
@@ -95,9 +98,9 @@ def fig5(results):
     lines = left.get_legend_handles_labels()[0] + right.get_legend_handles_labels()[0]
     labels = left.get_legend_handles_labels()[1] + right.get_legend_handles_labels()[1]
     left.legend(lines, labels, fontsize=8, loc="lower left")
-    left.set_title("Fig. 5: ASP+POMDP vs POMDP only")
+    left.set_title("Fig. 5: ASP+POMDP vs POMDP only" + world)
     left.grid(alpha=0.3)
-    save(fig, results, "fig5")
+    save(fig, results, name)
 
 
 def read_rows(results, name):
@@ -106,10 +109,10 @@ def read_rows(results, name):
         return list(csv.DictReader(f))
 
 
-def fig6(results):
-    if not load(results, "fig6"):
+def fig6(results, name="fig6", world=""):
+    if not load(results, name):
         return
-    rows = read_rows(results, "fig6")
+    rows = read_rows(results, name)
     fig, ax = plt.subplots(figsize=(6, 4))
     for strategy, label in [("dynamic_kb", "dynamic KB"), ("static_kb", "static KB"), ("trust_factor", "trust factor")]:
         errors = sorted(float(r["error_cells"]) for r in rows if r["strategy"] == strategy and r["error_cells"])
@@ -127,10 +130,10 @@ def fig6(results):
     ax.set_xlim(0, 12)
     ax.set_ylim(0, 100)
     ax.axvline(4, color="grey", linewidth=0.8, linestyle=":")
-    ax.set_title("Fig. 6: error CDF, 20 % knowledge, extra noise")
+    ax.set_title("Fig. 6: error CDF, 20 % knowledge, extra noise" + world)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    save(fig, results, "fig6")
+    save(fig, results, name)
 
 
 def fig7(results, name="fig7", title="Fig. 7: metareasoning, tau- = 0.7", paper_points=True):
@@ -172,8 +175,8 @@ def fig7_office(results):
     fig7(results, "fig7_office", "Metareasoning on the office floor (ours), tau- = 0.7", paper_points=False)
 
 
-def fig8(results):
-    s = load(results, "fig8")
+def fig8(results, name="fig8", world=""):
+    s = load(results, name)
     if not s:
         return
     sets = [(p["point"]["beta_alpha"], p["point"]["beta_beta"]) for p in s["points"]]
@@ -190,14 +193,14 @@ def fig8(results):
     ax.set_xticklabels([f"({a:g}, {b:g})" for a, b in diagonal])
     ax.set_xlabel("beta prior (alpha', beta'), all with mean 0.75")
     ax.set_ylabel("localization time (simulation units)")
-    ax.set_title("Fig. 8: time vs beta parameters, tau- = 0.85")
+    ax.set_title("Fig. 8: time vs beta parameters, tau- = 0.85" + world)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, axis="y")
-    save(fig, results, "fig8")
+    save(fig, results, name)
 
 
-def ablation(results):
-    s = load(results, "ablation_reuse")
+def ablation(results, name="ablation_reuse", world=""):
+    s = load(results, name)
     if not s:
         return
     fig, axes = plt.subplots(1, 2, figsize=(6.5, 3.5))
@@ -207,8 +210,8 @@ def ablation(results):
         ax.bar(names, [v["mean"] for v in stats], yerr=error_bars(stats), capsize=4, color=["tab:green", "tab:grey"])
         ax.set_ylabel(label)
         ax.grid(alpha=0.3, axis="y")
-    fig.suptitle("Observation reuse vs discard on KB revision")
-    save(fig, results, "ablation_reuse")
+    fig.suptitle("Observation reuse vs discard on KB revision" + world)
+    save(fig, results, name)
 
 
 def ablation_trust(results):
@@ -243,8 +246,8 @@ def ablation_trust(results):
     save(fig, results, "ablation_trust")
 
 
-def table1(results):
-    summary = load(results, "table1")
+def table1(results, experiment="table1", world=""):
+    summary = load(results, experiment)
     if not summary:
         return
     paper = {"microwave": {"heuristic": 2.96, "pomdp_only": 1.96, "asp_pomdp": 1},
@@ -274,10 +277,10 @@ def table1(results):
     out = os.path.join(results, "figures")
     os.makedirs(out, exist_ok=True)
     n = summary["points"][0]["strategies"]["asp_pomdp"]["time"]["n"]
-    with open(os.path.join(out, "table1.md"), "w") as f:
-        f.write(f"Table I: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
+    with open(os.path.join(out, experiment + ".md"), "w") as f:
+        f.write(f"Table I{world}: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
                 + "\n".join(lines) + "\n")
-    print(f"plot: wrote {os.path.join(out, 'table1.md')}")
+    print(f"plot: wrote {os.path.join(out, experiment + '.md')}")
     fig, ax = plt.subplots(figsize=(7.5, 2.0))
     ax.axis("off")
     header = ["strategy"] + [f"{t}: ours / paper" for t in targets]
@@ -288,13 +291,105 @@ def table1(results):
     table.auto_set_font_size(False)
     table.set_fontsize(10)
     table.scale(1, 1.4)
-    ax.set_title(f"Table I: localization time, factor of ASP + POMDP ({n} paired trials per target)")
-    save(fig, results, "table1")
+    ax.set_title(f"Table I{world}: time as a factor of ASP + POMDP's ({n} paired trials per target)")
+    save(fig, results, experiment)
+
+
+def baseline_time_at(s, accuracy, where=None):
+    """The baseline's mean time on its time-limit curve at `accuracy` (linear interpolation);
+    None beyond the curve's ends."""
+    curve = []
+    for p in s["points"]:
+        if where and any(p["point"].get(k) != v for k, v in where.items()):
+            continue
+        st = p["strategies"]["baseline"]
+        curve.append((st["accuracy"]["mean"], st["time"]["mean"]))
+    curve.sort()
+    for (a0, t0), (a1, t1) in zip(curve, curve[1:]):
+        if a0 <= accuracy <= a1 and a1 > a0:
+            return t0 + (t1 - t0) * (accuracy - a0) / (a1 - a0)
+    return None
+
+
+def sensitivity(results):
+    """The headline numbers of Fig. 4, 5 and 7 against the values they depend on."""
+    cluster, history, camera = (load(results, n) for n in ("sensitivity_cluster", "sensitivity_history",
+                                                           "sensitivity_camera"))
+    if not (cluster and history and camera):
+        return
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    ax = axes[0]
+    for strategy, metric, knowledge, label, style in [
+            ("asp_no_defaults", "top1_correct", 1.0, "Fig. 4 top-1, no defaults, all knowledge (paper ≈ 1)", "-o"),
+            ("asp_no_defaults", "top1_correct", 0.4, "Fig. 4 top-1, no defaults, 40 % (paper ≈ 0.7)", "-s"),
+            ("asp_no_defaults", "top2_correct", 0.4, "Fig. 4 top-2, 40 % (paper ≈ 0.9)", "-^"),
+            ("asp_pomdp", "accuracy", 1.0, "Fig. 5 accuracy at 100 units, all knowledge (paper 0.96)", "-D")]:
+        x, y, err = series(cluster, strategy, metric, "p_cluster", {"knowledge": knowledge})
+        ax.errorbar(x, y, yerr=err, fmt=style, capsize=3, markersize=4, label=label)
+    ax.axvline(0.95, color="grey", linestyle=":", linewidth=1)
+    ax.set_xlabel("p_cluster (ours: 0.95, dotted)")
+    ax.set_ylabel("accuracy")
+    ax.set_ylim(0, 1.02)
+    ax.set_title("Clustered world: Fig. 4 / 5 against p_cluster")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.grid(alpha=0.3)
+
+    ax = axes[1]
+    largest = max(p["point"]["time_limit"] for p in history["points"])
+    domains = sorted({p["point"]["history_domains"] for p in history["points"]})
+    ratios, accuracies = [], []
+    for n in domains:
+        point = next(p for p in history["points"]
+                     if p["point"]["history_domains"] == n and p["point"]["time_limit"] == largest)
+        st = point["strategies"]["sampling"]
+        t = baseline_time_at(history, st["accuracy"]["mean"], {"history_domains": n})
+        ratios.append(t / st["time"]["mean"] if t else float("nan"))
+        accuracies.append(st["accuracy"]["mean"])
+    ax.plot(domains, ratios, "-o", label=f"baseline time at sampling's accuracy ÷ sampling's time (limit {largest:g})")
+    ax.axhline(85 / 67, color="grey", linestyle="--", linewidth=1, label="paper: 85 / 67 = 1.27 (at accuracy 0.85)")
+    ax.axhline(1, color="black", linewidth=0.6)
+    ax.axvline(6, color="grey", linestyle=":", linewidth=1)
+    twin = ax.twinx()
+    twin.plot(domains, accuracies, "--s", color="tab:red", markersize=4, label="sampling's accuracy")
+    twin.set_ylabel("sampling's accuracy", color="tab:red")
+    twin.set_ylim(0.5, 1.0)
+    ax.set_xlabel("history_domains (ours: 6, dotted)")
+    ax.set_ylabel("time saved at equal accuracy (ratio)")
+    ax.set_title("Fig. 7: sampling against the baseline's curve")
+    lines = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
+    labels = ax.get_legend_handles_labels()[1] + twin.get_legend_handles_labels()[1]
+    ax.legend(lines, labels, fontsize=7, loc="upper right")
+    ax.grid(alpha=0.3)
+
+    ax = axes[2]
+    limits = sorted({p["point"]["time_limit"] for p in camera["points"]})
+    for limit, style in zip(limits, ["-D", "-o"]):
+        x, y, err = series(camera, "asp_pomdp", "accuracy", "camera_radius", {"time_limit": limit})
+        ax.errorbar(x, y, yerr=err, fmt=style, capsize=3, markersize=4,
+                    label=f"Fig. 5 accuracy, all knowledge, limit {limit:g}")
+    ax.axhline(0.96, color="grey", linestyle="--", linewidth=1, label="paper: 0.96 (limit 100)")
+    ax.axvline(1.0, color="grey", linestyle=":", linewidth=1)
+    ax.set_xlabel("camera radius, cells (ours: 1, dotted)")
+    ax.set_ylabel("accuracy")
+    ax.set_ylim(0, 1.02)
+    ax.set_title("Fig. 5 against the camera's reach")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.grid(alpha=0.3)
+    save(fig, results, "sensitivity")
+
+
+def independent_world(draw, name):
+    return lambda results: draw(results, name + "_independent", INDEPENDENT)
 
 
 def main():
     results = sys.argv[1] if len(sys.argv) > 1 else "results"
-    for draw in (fig4, fig5, fig6, fig7, fig7_office, fig8, ablation, ablation_trust, table1):
+    clustered = (fig4, fig5, fig6, fig7, fig7_office, fig8, ablation, ablation_trust, table1)
+    independent = [independent_world(draw, name) for draw, name in
+                   [(fig4, "fig4"), (fig5, "fig5"), (fig6, "fig6"), (fig8, "fig8"), (ablation, "ablation_reuse"),
+                    (table1, "table1")]]
+    independent.append(lambda r: fig7(r, "fig7_independent", "Fig. 7: metareasoning, tau- = 0.7" + INDEPENDENT))
+    for draw in (*clustered, *independent, sensitivity):
         draw(results)
 
 
