@@ -77,7 +77,7 @@ std::optional<Eigen::VectorXd> KbReviser::revise(int revision) {
   Rng pick(seed_, trial_, Stream::revision, {static_cast<uint64_t>(revision)});
   for (int i = 0; i < settings_.count && !unknown.empty(); ++i) {
     const size_t j = pick.below(unknown.size());
-    learn(unknown[j], informant_.room_of(unknown[j]));
+    if (const std::optional<int> room = informant_.room_of(unknown[j], revision)) learn(unknown[j], *room);
     unknown.erase(unknown.begin() + static_cast<long>(j));
   }
   if (!changed_) return std::nullopt;

@@ -54,12 +54,12 @@ class AnswerSetPriors {
 // A room prior spread uniformly over each room's cells.
 Eigen::VectorXd spread_over_cells(const GridMap& map, const std::vector<double>& room_prior);
 
-// Someone who tells the robot where an object is (people, other robots): the dynamic KB's
-// outside source. The simulator answers from the world's truth.
+// What the robot learns about an object it asks after at a revision (the paper: "to simulate
+// learning from sensor inputs"): the room it is told, or nothing when nobody can say.
 class Informant {
  public:
   virtual ~Informant() = default;
-  virtual int room_of(int object) const = 0;
+  virtual std::optional<int> room_of(int object, int revision) const = 0;
 };
 
 // The dynamic KB: every `period` the robot asks about `count` randomly chosen objects whose

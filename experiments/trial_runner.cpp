@@ -112,7 +112,7 @@ TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& o
   // The robot searches for its target object; when the world lacks it, for the one removed.
   const SearchTask task{world.searched_object, world.target_class};
   const std::vector<Observation> known = briefing(domain_.map, world);
-  const WorldInformant informant(domain_.map, world);
+  const WorldInformant informant(domain_, world, seed_, trial);
   const StrategyInputs inputs{domain_.map, domain_.world.move_time, domain_.robot.search.prior_epsilon,
                               task, known, settings, options, record.calibration.model, kb_, informant,
                               existence_prior(domain_, settings, world), seed_, trial};

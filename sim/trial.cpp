@@ -196,6 +196,16 @@ TrialResult run_trial(const DomainConfig& domain, const World& world, const Scen
   return result;
 }
 
+std::optional<int> WorldInformant::room_of(int object, int revision) const {
+  if (!world_.in_world(object)) return std::nullopt;
+  const GridMap& map = domain_.map;
+  const int room = map.room_of(world_.object_cell[static_cast<size_t>(object)]);
+  Rng noise(seed_, trial_, Stream::revision, {static_cast<uint64_t>(revision), static_cast<uint64_t>(object), 1});
+  if (map.rooms() < 2 || !noise.bernoulli(domain_.world.recognition.false_identity)) return room;
+  const int other = static_cast<int>(noise.below(static_cast<uint64_t>(map.rooms() - 1)));
+  return other >= room ? other + 1 : other;
+}
+
 void score(const GridMap& map, const World& world, double accuracy_sigma, TrialResult& result) {
   if (world.target_present()) {
     if (result.reported_cell >= 0) {

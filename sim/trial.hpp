@@ -74,15 +74,19 @@ TrialResult run_trial(const DomainConfig& domain, const World& world, const Scen
 // Error and accuracy of a finished trial (`result` holds how it ended and the reported cell).
 void score(const GridMap& map, const World& world, double accuracy_sigma, TrialResult& result);
 
-// The dynamic KB's informant, answering from the world's truth.
+// The dynamic KB's informant: what the robot's recognition would report about an object, not
+// the truth. The object's room, except that with the recognition's false_identity rate the
+// report is another room (drawn uniformly); nothing about an object not in this world.
 class WorldInformant final : public Informant {
  public:
-  WorldInformant(const GridMap& map, const World& world) : map_(map), world_(world) {}
-  int room_of(int object) const override { return map_.room_of(world_.object_cell[static_cast<size_t>(object)]); }
+  WorldInformant(const DomainConfig& domain, const World& world, uint64_t seed, uint64_t trial)
+      : domain_(domain), world_(world), seed_(seed), trial_(trial) {}
+  std::optional<int> room_of(int object, int revision) const override;
 
  private:
-  const GridMap& map_;
+  const DomainConfig& domain_;
   const World& world_;
+  uint64_t seed_, trial_;
 };
 
 }  // namespace aspomdp

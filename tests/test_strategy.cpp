@@ -161,7 +161,7 @@ TEST(ParameterTable, EveryParameterHasAnEffect) {
 
 class FixedInformant final : public Informant {
  public:
-  int room_of(int) const override { return 0; }
+  std::optional<int> room_of(int, int) const override { return 0; }
 };
 
 KbSpec three_rooms() {

@@ -7,8 +7,9 @@ namespace aspomdp {
 
 Strategy dynamic_kb_strategy() {
   return {"dynamic_kb",
-          "`asp_pomdp` whose KB is revised every `revision_period` with the true rooms of `revision_count` "
-          "randomly chosen objects it did not know, plus commitments: the objects it recognised in the centre "
+          "`asp_pomdp` whose KB is revised every `revision_period` with the rooms of `revision_count` "
+          "randomly chosen objects it did not know, as its recognition reports them (a wrong room with "
+          "`sensor.recognition.false_identity`), plus commitments: the objects it recognised in the centre "
           "cell of an analysed scene (a noisy recognition, `sensor.recognition`), placed in that scene's room; "
           "the new prior enters by Eq. 7, reusing the observation likelihood (`\"observation_reuse\": false` "
           "discards it)",
