@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -82,6 +83,23 @@ TEST(Paper, Fig4AspOnlyAccuracyRisesWithKnowledgeAndDefaultsHelpWhenItIsLow) {
             mean(config, r, "asp_no_defaults", "top1_correct", knowledge(0.4)));
 }
 
+// Postulate 1's clusters are what lets the answer set name the target's room: with all other
+// rooms known, top-1 is ~0.91 in the clustered world against ~0.75 (about p_default) in the
+// independent one, and only in the clustered world do defaults plus knowledge keep improving
+// (0.75 -> 0.91; independent: 0.80 -> 0.75). At 300 trials a top-1 mean's standard error is at
+// most 0.029, so the 0.08 and 0.06 margins are about 2-3 standard errors of the differences
+// below the full-scale gaps of 0.155 and 0.156.
+TEST(Paper, Fig4ClustersLetTheAnswerSetNameTheRoom) {
+  ExperimentConfig clustered_config, independent_config;
+  const ExperimentResult clustered = run("fig4", 300, &clustered_config);
+  const ExperimentResult independent = run("fig4_independent", 300, &independent_config);
+  auto knowledge = [](double k) { return [k](const PointSettings& p, const TrialRecord&) { return p.trial.knowledge == k; }; };
+  EXPECT_GT(mean(clustered_config, clustered, "asp_no_defaults", "top1_correct", knowledge(1.0)),
+            mean(independent_config, independent, "asp_no_defaults", "top1_correct", knowledge(1.0)) + 0.08);
+  EXPECT_GT(mean(clustered_config, clustered, "asp_defaults", "top1_correct", knowledge(1.0)),
+            mean(clustered_config, clustered, "asp_defaults", "top1_correct", knowledge(0.0)) + 0.06);
+}
+
 TEST(Paper, Fig5MoreKnowledgeShortensTheSearch) {
   ExperimentConfig config;
   const ExperimentResult r = run("fig5", 80, &config);
@@ -103,6 +121,10 @@ TEST(Paper, Fig7MetareasoningStopsAbsentTargetTrialsEarlier) {
   auto absent_at_200 = [](const PointSettings& p, const TrialRecord& t) {
     return p.trial.time_limit == 200 && !t.world.target_present();
   };
+  // Under the history model the robot's beta differs from trial to trial.
+  std::set<int> found;
+  for (const ExperimentRow& row : r.rows) found.insert(row.record.world.history.found);
+  EXPECT_GE(found.size(), 4u);
   // The baseline cannot stop early: it runs every absent-target trial to the limit.
   const double baseline = mean(config, r, "baseline", "time", absent_at_200);
   EXPECT_DOUBLE_EQ(baseline, 200.0);
