@@ -320,8 +320,10 @@ def fig7_variance_pays(r, w):
         return run.mean(a, "accuracy", time_limit=largest) - on_curve if on_curve is not None else float("nan")
 
     g = {a: gain(a) for a in APPROACHES}
-    ok = g["sampling"] > g["expectation"] and g["upper_bound"] > g["expectation"]
-    return ", ".join(f"{a} {g[a]:+.3f}" for a in APPROACHES) + " over the baseline's curve", HOLDS if ok else DIFFERS
+    # "Better" beyond noise: an accuracy mean's standard error at 5000 trials is ~0.005.
+    margin = min(g["sampling"], g["upper_bound"]) - g["expectation"]
+    verdict = HOLDS if margin > 0.005 else CLOSE if margin > 0 else DIFFERS
+    return ", ".join(f"{a} {g[a]:+.3f}" for a in APPROACHES) + " over the baseline's curve", verdict
 
 
 SETS = [(3, 1), (6, 2), (30, 10)]

@@ -136,7 +136,11 @@ nlohmann::json record_json(const TrialOptionsCli& o, const DomainConfig& domain,
            {{"true_positive", c.model.true_positive},
             {"false_positive", c.model.false_positive},
             {"scene_time", c.model.scene_time},
-            {"scenes", c.scenes}}}};
+            {"scenes", c.scenes}}},
+          // The history model's draws: the class's existence rate and the robot's record.
+          {"history", settings.history_domains < 0
+                          ? nlohmann::json(nullptr)
+                          : nlohmann::json{{"searches", w.history.searches}, {"found", w.history.found}, {"rate", w.history.rate}}}};
 }
 
 int run_trial_command(const TrialOptionsCli& o) {
