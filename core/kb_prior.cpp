@@ -40,6 +40,15 @@ bool AnswerSetPriors::places_observed_instance(const std::vector<Observation>& k
   return false;
 }
 
+std::string AnswerSetPriors::conflict(const std::vector<Observation>& facts) {
+  try {
+    kb_.answer({facts, false});
+    return "";
+  } catch (const KbError& e) {
+    return e.what();
+  }
+}
+
 Eigen::VectorXd spread_over_cells(const GridMap& map, const std::vector<double>& room_prior) {
   Eigen::VectorXd prior(map.cells());
   for (int c = 0; c < map.cells(); ++c) {
@@ -54,6 +63,7 @@ KbReviser::KbReviser(AnswerSetPriors& kb, const GridMap& map, const Informant& i
                      uint64_t trial)
     : kb_(kb), map_(map), informant_(informant), task_(task), settings_(settings), seed_(seed), trial_(trial) {
   for (const Observation& o : known) rooms_[o.object] = o.room;
+  committed_ = rooms_;
 }
 
 void KbReviser::learn(int object, int room) {
@@ -61,11 +71,22 @@ void KbReviser::learn(int object, int room) {
   auto [slot, added] = rooms_.try_emplace(object, room);
   if (added || slot->second != room) changed_ = true;
   slot->second = room;
+  learnt_.emplace_back(object, room);
 }
 
 void KbReviser::sensed(const SceneReport& report) {
   const int room = map_.room_of(report.viewpoint);
   for (int object : report.recognised) learn(object, room);
+}
+
+std::vector<Observation> KbReviser::facts(const std::map<int, int>& rooms) const {
+  std::vector<Observation> known;
+  for (const auto& [object, room] : rooms) known.push_back({object, room, 1});
+  return known;
+}
+
+KbPrior KbReviser::prior_of(const std::map<int, int>& rooms) {
+  return kb_.prior(facts(rooms), settings_.defaults, task_, settings_.epsilon);
 }
 
 std::optional<Eigen::VectorXd> KbReviser::revise(int revision) {
@@ -82,9 +103,26 @@ std::optional<Eigen::VectorXd> KbReviser::revise(int revision) {
   }
   if (!changed_) return std::nullopt;
   changed_ = false;
-  std::vector<Observation> known;
-  for (const auto& [object, room] : rooms_) known.push_back({object, room, 1});
-  return spread_over_cells(map_, kb_.prior(known, settings_.defaults, task_, settings_.epsilon).prior.prior_mixed);
+  std::optional<KbPrior> kb;
+  try {
+    kb = prior_of(rooms_);
+  } catch (const KbError&) {
+    // Some commitment contradicts the KB: keep the consistent ones, in the order learnt.
+    rooms_ = committed_;
+    for (const auto& [object, room] : learnt_) {
+      std::map<int, int> trial_rooms = rooms_;
+      trial_rooms[object] = room;
+      try {
+        kb = prior_of(trial_rooms);
+        rooms_ = std::move(trial_rooms);
+      } catch (const KbError&) {
+      }
+    }
+    if (!kb) kb = prior_of(rooms_);
+  }
+  committed_ = rooms_;
+  learnt_.clear();
+  return spread_over_cells(map_, kb->prior.prior_mixed);
 }
 
 }  // namespace aspomdp

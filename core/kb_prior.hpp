@@ -44,6 +44,9 @@ class AnswerSetPriors {
   // the target's class (other than the target) from what the robot was told, defaults left
   // out -- a default places every class somewhere, whether it exists here or not.
   bool places_observed_instance(const std::vector<Observation>& known, const SearchTask& task);
+  // Whether these facts (every object's room, say) agree with the KB's rules: "" when they
+  // do, else clingo's account of the conflict. Defaults are left out: they give way to facts.
+  std::string conflict(const std::vector<Observation>& facts);
   const KbSpec& spec() const { return kb_.spec(); }
 
  private:
@@ -66,6 +69,10 @@ class Informant {
 // room it does not know, adds what it recognised in the scenes analysed since (commitments:
 // the room of the scene's viewpoint), and re-solves the KB; the new room prior enters Eq. (7).
 // A later fact about an object replaces an earlier one, so the KB never holds two rooms for it.
+// Sensing is noisy: a commitment that contradicts the KB (a book seen in the bedroom while the
+// shelf it stands on is known to be in the office) leaves it without an answer set. Such a
+// revision keeps what it can: the new facts are tried one at a time, in the order learnt, and
+// each that contradicts the KB with the ones kept before it is rejected.
 struct KbRevisionSettings {
   double period = 20;
   int count = 2;
@@ -85,6 +92,8 @@ class KbReviser final : public PriorReviser {
 
  private:
   void learn(int object, int room);
+  std::vector<Observation> facts(const std::map<int, int>& rooms) const;
+  KbPrior prior_of(const std::map<int, int>& rooms);
 
   AnswerSetPriors& kb_;
   const GridMap& map_;
@@ -92,7 +101,9 @@ class KbReviser final : public PriorReviser {
   SearchTask task_;
   KbRevisionSettings settings_;
   uint64_t seed_, trial_;
-  std::map<int, int> rooms_;  // object -> the room the robot believes
+  std::map<int, int> rooms_;      // object -> the room the robot believes
+  std::map<int, int> committed_;  // rooms_ as of the last revision the KB accepted
+  std::vector<std::pair<int, int>> learnt_;  // (object, room) since then, in order
   bool changed_ = false;
 };
 

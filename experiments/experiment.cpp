@@ -328,6 +328,15 @@ PointDomains point_domains(const DomainConfig& base, const std::vector<PointSett
   return out;
 }
 
+// " (knowledge = 0.4, time_limit = 100)": a point's sweep values, for messages.
+std::string point_text(const ExperimentConfig& config, const PointSettings& point) {
+  std::vector<std::string> parts;
+  for (size_t a = 0; a < config.sweep.size() && a < point.values.size(); ++a) {
+    parts.push_back(config.sweep[a].parameter + " = " + axis_value_text(config.sweep[a], point.values[a]));
+  }
+  return parts.empty() ? "" : " (" + join(parts) + ")";
+}
+
 }  // namespace
 
 ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions& options) {
@@ -369,7 +378,12 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
           row.trial = trial;
           row.strategy = static_cast<int>(s);
           const StrategyEntry& entry = config.strategies[s];
-          row.record = mine[point]->run(*entry.strategy, entry.options, trial, result.points[point].trial);
+          try {
+            row.record = mine[point]->run(*entry.strategy, entry.options, trial, result.points[point].trial);
+          } catch (const InputError& e) {
+            throw InputError(config.source + ": point " + std::to_string(point) + point_text(config, result.points[point]) +
+                             ", strategy \"" + entry.name + "\": " + e.what());
+          }
         }
         progress.add(1);
       }

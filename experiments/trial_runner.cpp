@@ -52,6 +52,15 @@ const Calibration& TrialContext::calibration(int target_class) {
   return it->second;
 }
 
+// The world as KB facts: every object here in its room, at step 1.
+std::vector<Observation> TrialContext::world_facts(const World& world) const {
+  std::vector<Observation> facts;
+  for (int o = 0; o < static_cast<int>(world.object_cell.size()); ++o) {
+    if (world.in_world(o)) facts.push_back({o, domain_.map.room_of(world.object_cell[static_cast<size_t>(o)]), 1});
+  }
+  return facts;
+}
+
 namespace {
 
 void rank_rooms(TrialRecord& record) {
@@ -100,10 +109,29 @@ BetaPrior existence_prior(const DomainConfig& domain, const TrialSettings& setti
 
 TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
                               const TrialSettings& settings, const TraceSink* trace) {
+  try {
+    return run_unchecked(strategy, options, trial, settings, trace);
+  } catch (const KbError& e) {
+    // Which facts were whose: the robot's KB in a trial is the file's classes, defaults and
+    // rules, with the rooms the simulated world told it (the file's own rooms are dropped).
+    std::string rules = domain_.kb.source;
+    for (const auto& program : domain_.kb.programs) rules += ", " + program.string();
+    throw InputError(domain_.kb.source + ": trial " + std::to_string(trial) + " (seed " + std::to_string(seed_) +
+                     ", strategy " + strategy.name + "): the KB has no single answer set for this trial: " + e.what() +
+                     ". The holds(in(...),1) facts come from the simulated world (the rooms the robot was told, "
+                     "and what it learnt during the search); the rules from " + rules);
+  }
+}
+
+TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
+                                        const TrialSettings& settings, const TraceSink* trace) {
   TrialRecord record;
-  record.world = generate_world(domain_, seed_, trial,
-                                {settings.knowledge, settings.p_target_absent, settings.start_cell,
-                                 settings.target_classes, settings.history_domains});
+  WorldOptions world_options{settings.knowledge, settings.p_target_absent, settings.start_cell,
+                             settings.target_classes, settings.history_domains, nullptr};
+  // The built-in axioms hold by construction (one room each, `on` shares it); rules of the
+  // user's own .lp files are checked with clingo, and a world breaking one is drawn again.
+  if (!domain_.kb.programs.empty()) world_options.obeys_kb = [this](const World& w) { return kb_.conflict(world_facts(w)); };
+  record.world = generate_world(domain_, seed_, trial, world_options);
   const World& world = record.world;
   record.true_room = world.target_present() ? domain_.map.room_of(world.target_cell()) : -1;
   const SceneSimulator& sim = simulator(world.target_class);

@@ -67,6 +67,9 @@ class TrialContext {
  private:
   const DomainConfig& domain_;
   uint64_t seed_;
+  std::vector<Observation> world_facts(const World& world) const;
+  TrialRecord run_unchecked(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
+                            const TrialSettings& settings, const TraceSink* trace);
   const DomainModels* shared_;
   AnswerSetPriors kb_;
   std::map<int, std::unique_ptr<SceneSimulator>> simulators_;

@@ -56,10 +56,13 @@ int support_of(const KbSpec& kb, int object) {
   return at;
 }
 
-void place_objects(const DomainConfig& domain, uint64_t seed, uint64_t trial, World& world) {
+// Draw `attempt` of the placement; attempt 0 is the stream's first (worlds whose KB has no
+// rules of its own are always drawn once).
+void place_objects(const DomainConfig& domain, uint64_t seed, uint64_t trial, int attempt, World& world) {
   const GridMap& map = domain.map;
   const size_t objects = domain.kb.objects.size();
-  Rng place(seed, trial, Stream::world);
+  Rng place = attempt == 0 ? Rng(seed, trial, Stream::world)
+                           : Rng(seed, trial, Stream::world, {static_cast<uint64_t>(attempt)});
   const std::vector<int> room = draw_rooms(domain, place);
   world.object_cell.assign(objects, -1);
   world.object_offset.assign(objects, {0.5, 0.5});
@@ -148,12 +151,23 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
                      const WorldOptions& options) {
   if (domain.kb.objects.empty()) throw InputError(domain.source + ": the domain has no objects");
   World world;
-  place_objects(domain, seed, trial, world);
   choose_target(domain, seed, trial, options, world);
-  if (class_exists(domain, seed, trial, options, world)) {
-    world.target = world.searched_object;
-  } else {
-    remove_class(domain, world.target_class, world);
+  const bool exists = class_exists(domain, seed, trial, options, world);
+  for (int attempt = 0;; ++attempt) {
+    place_objects(domain, seed, trial, attempt, world);
+    if (exists) {
+      world.target = world.searched_object;
+    } else {
+      remove_class(domain, world.target_class, world);
+    }
+    if (!options.obeys_kb) break;
+    const std::string conflict = options.obeys_kb(world);
+    if (conflict.empty()) break;
+    if (attempt + 1 == max_world_draws) {
+      throw InputError(domain.source + ": trial " + std::to_string(trial) + " (seed " + std::to_string(seed) +
+                       "): no placement obeys the KB's rules in " + std::to_string(max_world_draws) +
+                       " draws; the last one broke them: " + conflict);
+    }
   }
   choose_start(domain, seed, trial, options, world);
   choose_known(domain, seed, trial, options.knowledge, world);

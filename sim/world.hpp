@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "sim/domain.hpp"
@@ -46,7 +48,11 @@ struct WorldOptions {
   // from the domain's hyper-prior, the robot's history is this many comparable domains drawn
   // from that rate, and the class exists here with that rate (p_target_absent is not used).
   int history_domains = -1;
+  // Whether a drawn world obeys the KB's own rules ("" when it does, else the conflict). A world
+  // that does not is drawn again, from the next attempt's stream, up to `max_world_draws` times.
+  std::function<std::string(const World&)> obeys_kb;
 };
+inline constexpr int max_world_draws = 1000;
 
 // Placement (§IV-A, Postulate 1), per domain.world.placement:
 //   clustered   -- each primary class draws its room (its default room with p_default, else
@@ -55,7 +61,9 @@ struct WorldOptions {
 //   independent -- each object in its own default room with p_default, else elsewhere.
 // An object standing on another shares its cell. When the target's class is absent, none of
 // its instances is in the world (nor what stands on them). Knowledge levels are nested: for
-// one (seed, trial) the objects known at 20 % are among those known at 40 %.
+// one (seed, trial) the objects known at 20 % are among those known at 40 %. With `obeys_kb`
+// the placement is redrawn until the KB's rules hold; after max_world_draws an InputError
+// names the trial, the seed and the last conflict.
 World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
                      const WorldOptions& options);
 

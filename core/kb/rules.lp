@@ -37,8 +37,10 @@ holds(exists(C,R),I) :- holds(in(O,R),I), is(O,C).
 holds(exists(C1,R),I) :- holds(exists(C2,R),I), subclass(C2,C1).
 % (3) an object is in one room only.
 -holds(in(O,R2),I) :- holds(in(O,R1),I), room(R2), R1 != R2.
-% An object standing on another is in the same room ("books are on the bookshelf").
+% An object standing on another is in the same room ("books are on the bookshelf"), both ways:
+% where the book is seen, so is its shelf (else the shelf's default would contradict the sighting).
 holds(in(O1,R),I) :- holds(on(O1,O2),I), holds(in(O2,R),I).
+holds(in(O2,R),I) :- holds(on(O1,O2),I), holds(in(O1,R),I).
 
 % ---- Closed world assumption for defined fluents ----
 -holds(F,I) :- defined_fluent(F), step(I), not holds(F,I).
@@ -54,6 +56,11 @@ holds(F,I+1) :- basic_fluent(F), holds(F,I), step(I+1), not -holds(F,I+1).
 % placed X elsewhere (two answer sets at step 2).
 holds(in(X,R),1) :- use_defaults, default_class(D,C), default_room(D,R), member(X,C),
                     not ab(D,X), not -holds(in(X,R),1).
+% An object standing on another takes its room from its support, never from a default of its own
+% class: a pillow on the sofa is where the sofa is. (Else a stack whose members' defaults name
+% different rooms would have one answer set per default.)
+stacked(X) :- initially_on(X,_).
+ab(D,X) :- default_class(D,_), stacked(X).
 % Weak exception, both forms of the paper: the default does not apply to a known E, nor to a
 % member of C that might be an E.
 ab(D,X) :- weak_exception(D,E), member(X,E).
@@ -61,9 +68,10 @@ ab(D,X) :- weak_exception(D,E), default_class(D,C), member(X,C), not -member(X,E
 % Strong exception: members of E are not in the default's room. An observation of X in that
 % room wins over it (the world is what the sensors say; the exception is only a belief).
 -holds(in(X,R),1) :- use_defaults, strong_exception(D,E), default_room(D,R), member(X,E),
-                     not located(X,R).
+                     not located(X,R), not stacked(X).
 located(X,R) :- obs(in(X,R),1).
 located(X,R) :- initially_on(X,Y), located(Y,R).
+located(Y,R) :- initially_on(X,Y), located(X,R).
 
 #show holds/2.
 #show -holds/2.
