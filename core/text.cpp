@@ -55,4 +55,19 @@ std::string join(const std::vector<std::string>& items, std::string_view separat
   return out;
 }
 
+std::vector<std::string> split(std::string_view text, std::string_view separators) {
+  std::vector<std::string> pieces;
+  std::string piece;
+  for (char c : text) {
+    if (separators.find(c) == std::string_view::npos) {
+      piece += c;
+    } else if (!piece.empty()) {
+      pieces.push_back(std::move(piece));
+      piece.clear();
+    }
+  }
+  if (!piece.empty()) pieces.push_back(piece);
+  return pieces;
+}
+
 }  // namespace aspomdp

@@ -16,6 +16,9 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
 // The items separated by `separator`: "a, b, c".
 std::string join(const std::vector<std::string>& items, std::string_view separator = ", ");
 
+// The non-empty pieces of `text` between any of the `separators` characters.
+std::vector<std::string> split(std::string_view text, std::string_view separators);
+
 // A name usable as an ASP constant: starts with a lowercase letter, then letters, digits, '_'.
 bool is_asp_identifier(std::string_view name);
 

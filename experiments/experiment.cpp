@@ -165,6 +165,17 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
   if (assignment.substr(0, assignment.find('=')) == "target_classes") {
     throw InputError("--set target_classes: a list of class names; set it (or its sweep) in " + config.source);
   }
+  {
+    // The name first: "--set observation_reuse=false" is an unknown parameter, not a bad number.
+    const std::string name = assignment.substr(0, assignment.find('='));
+    std::vector<std::string> keys = parameter_names();
+    keys.push_back("trials");
+    keys.push_back("seed");
+    if (assignment.find('=') != std::string::npos && std::find(keys.begin(), keys.end(), name) == keys.end()) {
+      throw InputError("--set: unknown parameter \"" + name + "\"" + did_you_mean(name, keys) +
+                       " (strategy options are set per strategy in " + config.source + ")");
+    }
+  }
   const auto [key, value] = parse_assignment(assignment);
   if (key == "trials") {
     if (value < 1) throw InputError("--set trials: must be at least 1");

@@ -1,12 +1,17 @@
 // The aspomdp binary as a user runs it: exit status, stdout, stderr.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <fstream>
+#include <map>
 #include <cstdio>
 #include <sys/wait.h>
 
 #include <nlohmann/json.hpp>
 
+#include "core/text.hpp"
+#include "experiments/experiment.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {
@@ -213,6 +218,48 @@ TEST(Cli, TrialSetsExperimentParameters) {
   EXPECT_DOUBLE_EQ(out["knowledge"].get<double>(), 0.8);
   expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --set tau_minu=0.5"),
                      "unknown parameter \"tau_minu\" (did you mean \"tau_minus\"?)");
+}
+
+// Any row of a run can be rerun alone: `trial` with the row's seed, trial index, strategy, its
+// options and the point's parameters (all through --set) gives the same row. Fig. 6's setting
+// (dynamic KB, trust factor with its w and r, extra noise, a domain parameter) at 4 trials.
+TEST(Cli, TrialRerunsAnyRowOfARun) {
+  const auto dir = testing::temp_dir("cli_rerun");
+  ASSERT_EQ(run_cli("run " + config("fig6.json") + " --trials 4 --quiet --out " + dir.string()).status, 0);
+  std::ifstream csv(dir / "fig6" / "trials.csv");
+  std::string line;
+  std::getline(csv, line);
+  const std::vector<std::string> header = split(line, ",");
+  auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::map<std::string, std::string> options = {
+      {"dynamic_kb", "--strategy dynamic_kb --set defaults=false"},
+      {"static_kb", "--strategy asp_pomdp --set defaults=false"},
+      {"trust_factor", "--strategy trust_factor --set defaults=false --set w=0.5 --set r=0"}};
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    const std::vector<std::string> row = split(line, ",");
+    const std::string strategy = row[column("strategy")];
+    const CliRun rerun = run_cli("trial --config " + config("domain_paper.json") + " " + options.at(strategy) +
+                                 " --seed 6 --trial " + row[column("trial")] +
+                                 " --set knowledge=0.2 --set time_limit=100 --set observation_noise_sigma=0.5"
+                                 " --set revision_period=10 --set revision_count=3");
+    ASSERT_EQ(rerun.status, 0) << rerun.err;
+    const auto out = nlohmann::json::parse(rerun.out);
+    EXPECT_EQ(format_number(out["time"].get<double>()), row[column("time")]) << line;
+    EXPECT_EQ(format_number(out["accuracy"].get<double>()), row[column("accuracy")]) << line;
+    EXPECT_EQ(std::to_string(out["scenes"].get<int>()), row[column("scenes")]) << line;
+    EXPECT_EQ(std::to_string(out["reported_cell"]["index"].get<int>()), row[column("reported_cell")]) << line;
+    EXPECT_EQ(out["terminated_by"].get<std::string>(), row[column("terminated_by")]) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 12);
+  // A name is checked before its value.
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --set observation_reuse=maybe"),
+                     "observation_reuse");
+  expect_input_error(run_cli("run " + config("smoke.json") + " --set observation_reuse=false --out " + dir.string()),
+                     "unknown parameter \"observation_reuse\"");
 }
 
 // A run refused after its output folder was checked leaves no empty folder behind.

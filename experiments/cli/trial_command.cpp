@@ -31,7 +31,8 @@ struct TrialOptionsCli {
   std::string metareasoning;      // empty: the strategy's default
   std::string prior;              // empty: the strategy's default
   std::vector<std::string> options;  // --option name=value: any option of the strategy
-  std::vector<std::string> sets;  // --set key=value: the experiment parameters
+  std::vector<std::string> sets;  // --set key=value: a parameter, a strategy option or target_classes
+  std::vector<std::string> target_classes;  // --target-class C
   double p_absent = 0.0;
 };
 
@@ -74,6 +75,35 @@ StrategyOptions cli_strategy_options(const TrialOptionsCli& o, const Strategy& s
   }, true);
 }
 
+// --set takes anything a row of an experiment has, so that any trial of a run can be rerun
+// alone: a strategy option (as --option), target_classes (names joined by | or ,), or an
+// experiment parameter. The name is checked before the value.
+TrialOptionsCli route_sets(TrialOptionsCli o) {
+  std::vector<std::string> parameters;
+  const std::vector<std::string> options = option_names();
+  for (const std::string& assignment : o.sets) {
+    const size_t eq = assignment.find('=');
+    if (eq == std::string::npos) throw InputError("--set " + assignment + ": expected key=value");
+    const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+    if (std::find(options.begin(), options.end(), key) != options.end()) {
+      o.options.push_back(assignment);
+    } else if (key == "target_classes") {
+      for (const std::string& name : split(value, "|,")) o.target_classes.push_back(name);
+    } else {
+      std::vector<std::string> known = parameter_names();
+      known.insert(known.end(), options.begin(), options.end());
+      known.push_back("target_classes");
+      if (std::find(known.begin(), known.end(), key) == known.end()) {
+        throw InputError("--set: unknown parameter \"" + key + "\"" + did_you_mean(key, known) +
+                         " (--set takes parameters, strategy options and target_classes)");
+      }
+      parameters.push_back(assignment);
+    }
+  }
+  o.sets = parameters;
+  return o;
+}
+
 TrialSettings cli_trial_settings(const TrialOptionsCli& o, DomainConfig& domain) {
   if (!(o.knowledge >= 0 && o.knowledge <= 1)) {
     throw InputError("--knowledge " + format_number(o.knowledge) + ": must lie in [0, 1]");
@@ -90,6 +120,7 @@ TrialSettings cli_trial_settings(const TrialOptionsCli& o, DomainConfig& domain)
   }
   apply_domain_parameters(point, domain);
   TrialSettings settings = point.trial;
+  for (const std::string& name : o.target_classes) settings.target_classes.push_back(domain.kb.require_class(name, "--target-class"));
   if (!o.start.empty()) settings.start_cell = parse_start(domain, o.start);
   return settings;
 }
@@ -143,7 +174,8 @@ nlohmann::json record_json(const TrialOptionsCli& o, const DomainConfig& domain,
                           : nlohmann::json{{"searches", w.history.searches}, {"found", w.history.found}, {"rate", w.history.rate}}}};
 }
 
-int run_trial_command(const TrialOptionsCli& o) {
+int run_trial_command(const TrialOptionsCli& given) {
+  const TrialOptionsCli o = route_sets(given);
   const Strategy& strategy = find_strategy(o.strategy);
   const StrategyOptions options = cli_strategy_options(o, strategy);
   DomainConfig domain = load_domain(o.config);
@@ -157,7 +189,16 @@ int run_trial_command(const TrialOptionsCli& o) {
     sink = [&](const TraceEvent& e) { *trace_file << trace_line(e).dump() << '\n'; };
   }
   TrialContext context(domain, o.seed);
-  const TrialRecord record = context.run(strategy, options, o.trial, settings, sink ? &sink : nullptr);
+  TrialRecord record;
+  try {
+    record = context.run(strategy, options, o.trial, settings, sink ? &sink : nullptr);
+  } catch (...) {
+    if (trace_file) {
+      trace_file.reset();
+      std::filesystem::remove(o.trace_path + ".tmp");  // no half-written trace left behind
+    }
+    throw;
+  }
   if (trace_file) {
     trace_file->close();
     std::filesystem::rename(o.trace_path + ".tmp", o.trace_path);
@@ -196,7 +237,9 @@ void add_trial_command(CLI::App& app, Runner& run) {
   trial->add_option("--trace", o->trace_path, "write one JSON line per event to this file");
   trial->add_option("--option", o->options, "name=value, any option of the strategy (e.g. w=0.7 for trust_factor)");
   trial->add_option("--set", o->sets,
-                    "key=value, any experiment parameter (time_limit, tau_minus, beta_alpha, ...; see README)");
+                    "key=value: any experiment parameter (time_limit, tau_minus, ...; see README), any strategy "
+                    "option (w=0.7, observation_reuse=false) or target_classes=a|b: what a row of a run has");
+  trial->add_option("--target-class", o->target_classes, "draw the target among objects of this class (repeatable)");
   trial->callback([&run, o] { run = [o] { return run_trial_command(*o); }; });
 }
 
