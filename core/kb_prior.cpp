@@ -13,15 +13,36 @@ KbSpec one_step(KbSpec kb) {
 
 AnswerSetPriors::AnswerSetPriors(const KbSpec& kb) : kb_(one_step(kb)), counter_(kb_.spec()) {}
 
+std::vector<bool> excluded_rooms(const KbSpec& kb, const asp::AnswerSet& hard, int object, bool defaults) {
+  const KbObject& o = kb.objects[static_cast<size_t>(object)];
+  std::vector<bool> excluded(kb.rooms.size(), false);
+  for (size_t r = 0; r < kb.rooms.size(); ++r) {
+    excluded[r] = hard.contains("-holds(in(" + o.name + "," + kb.rooms[r] + "),1)");
+  }
+  if (!defaults || o.on) return excluded;
+  for (const DefaultRule& rule : kb.defaults) {
+    if (!kb.classes.is_ancestor_or_self(rule.cls, o.cls)) continue;
+    for (int e : rule.strong_exceptions) {
+      if (kb.classes.is_ancestor_or_self(e, o.cls)) excluded[static_cast<size_t>(rule.room)] = true;
+    }
+  }
+  return excluded;
+}
+
 KbPrior AnswerSetPriors::prior(const std::vector<Observation>& known, bool defaults, const SearchTask& task,
-                               double epsilon) {
+                               double epsilon, bool exclusions) {
   KbQuery query;
   query.use_defaults = defaults;
   query.observations = known;
   const asp::AnswerSet answer = kb_.answer(query);
   const RoomClassCounts counts = counter_.count(answer, task.object);
   KbPrior out;
-  out.prior = room_prior(spec().classes, counts, task.target_class, epsilon);  // Eq. (2)-(5)
+  std::vector<bool> excluded;
+  if (exclusions) {
+    query.use_defaults = false;
+    excluded = excluded_rooms(spec(), kb_.answer(query), task.object, defaults);
+  }
+  out.prior = room_prior(spec().classes, counts, task.target_class, epsilon, 1.0, excluded);  // Eq. (2)-(5)
   for (size_t r = 0; r < counts.rooms(); ++r) {
     const int n = counts.at(r, static_cast<size_t>(task.target_class));
     out.counts_of_target_class.push_back(n);
@@ -86,7 +107,7 @@ std::vector<Observation> KbReviser::facts(const std::map<int, int>& rooms) const
 }
 
 KbPrior KbReviser::prior_of(const std::map<int, int>& rooms) {
-  return kb_.prior(facts(rooms), settings_.defaults, task_, settings_.epsilon);
+  return kb_.prior(facts(rooms), settings_.defaults, task_, settings_.epsilon, settings_.exclusions);
 }
 
 std::optional<Eigen::VectorXd> KbReviser::revise(int revision) {

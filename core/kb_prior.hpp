@@ -39,7 +39,10 @@ class AnswerSetPriors {
   // full horizon's).
   explicit AnswerSetPriors(const KbSpec& kb);
   // The target never vouches for itself: its own object is left out of the counts.
-  KbPrior prior(const std::vector<Observation>& known, bool defaults, const SearchTask& task, double epsilon);
+  // `exclusions`: rooms where the answer set says the target cannot be get no support
+  // (excluded_rooms below); off, the paper's Eq. 2-5.
+  KbPrior prior(const std::vector<Observation>& known, bool defaults, const SearchTask& task, double epsilon,
+                bool exclusions = false);
   // Eq. 8's answer-set evidence for existence: whether the answer set places an instance of
   // the target's class (other than the target) from what the robot was told, defaults left
   // out -- a default places every class somewhere, whether it exists here or not.
@@ -53,6 +56,13 @@ class AnswerSetPriors {
   MultiShotKnowledgeBase kb_;
   RoomCounter counter_;
 };
+
+// Negative knowledge about `object`, per room: the KB's hard conclusions -holds(in(object, r), 1)
+// in `hard`, an answer set without defaults (with them, every object placed by a default would
+// be "not" in all other rooms); and, when `defaults` is on, the room of each default whose
+// strong exception covers the object's class ("cookbooks are not in the study"), unless the
+// object stands on another (then its support decides).
+std::vector<bool> excluded_rooms(const KbSpec& kb, const asp::AnswerSet& hard, int object, bool defaults);
 
 // A room prior spread uniformly over each room's cells.
 Eigen::VectorXd spread_over_cells(const GridMap& map, const std::vector<double>& room_prior);
@@ -77,6 +87,7 @@ struct KbRevisionSettings {
   double period = 20;
   int count = 2;
   bool defaults = true;
+  bool exclusions = false;
   bool discard_observations = false;
   double epsilon = 0.05;
 };

@@ -48,7 +48,7 @@ double class_support(const ClassTree& classes, int cls, int target, int count, d
 }
 
 RoomPrior room_prior(const ClassTree& classes, const RoomClassCounts& counts, int target,
-                     double epsilon, double xi) {
+                     double epsilon, double xi, const std::vector<bool>& excluded) {
   if (!(epsilon >= 0.0 && epsilon <= 1.0)) {
     throw std::invalid_argument("prior epsilon must lie in [0, 1], got " + std::to_string(epsilon));
   }
@@ -60,14 +60,22 @@ RoomPrior room_prior(const ClassTree& classes, const RoomClassCounts& counts, in
       out.alpha[k] += class_support(classes, static_cast<int>(c), target, counts.at(k, c), xi);  // Eq. (4)
     }
   }
+  auto is_excluded = [&](size_t k) { return k < excluded.size() && excluded[k]; };
+  size_t open_rooms = 0;
+  for (size_t k = 0; k < rooms; ++k) {
+    if (is_excluded(k)) out.alpha[k] = 0.0;
+    open_rooms += !is_excluded(k);
+  }
   double total = 0.0;
   for (double a : out.alpha) total += a;
   const double uniform = rooms == 0 ? 0.0 : 1.0 / static_cast<double>(rooms);
   out.prior.resize(rooms);
   out.prior_mixed.resize(rooms);
   for (size_t k = 0; k < rooms; ++k) {
-    // Eq. (5); with no support anywhere the KB says nothing, which is the uniform prior.
-    out.prior[k] = total > 0.0 ? out.alpha[k] / total : uniform;
+    // Eq. (5); with no support anywhere the KB says nothing, which is the uniform prior (over
+    // the rooms not excluded; over all if every room is).
+    const double nothing_known = open_rooms == 0 ? uniform : is_excluded(k) ? 0.0 : 1.0 / static_cast<double>(open_rooms);
+    out.prior[k] = total > 0.0 ? out.alpha[k] / total : nothing_known;
     out.prior_mixed[k] = (1.0 - epsilon) * out.prior[k] + epsilon * uniform;
   }
   return out;

@@ -63,7 +63,9 @@ struct StrategyInputs {
   BetaPrior history;  // alpha', beta' from the robot's history, before the answer set (Eq. 8)
   uint64_t seed, trial;  // for the roles' own random streams
 
-  KbPrior answer_set_prior(bool defaults) const { return kb.prior(known, defaults, task, prior_epsilon); }
+  KbPrior answer_set_prior(bool defaults, bool exclusions = false) const {
+    return kb.prior(known, defaults, task, prior_epsilon, exclusions);
+  }
 };
 
 struct StrategyPlan {

@@ -262,6 +262,41 @@ TEST(Cli, TrialRerunsAnyRowOfARun) {
                      "unknown parameter \"observation_reuse\"");
 }
 
+// Negative knowledge (--exclusions): a user rule ("tools are never in the bathroom") and a
+// strong exception ("cookbooks are not in the office", with defaults) give those rooms no
+// support; the epsilon mixture still leaves each 0.05 / 5 = 0.01. Off, the paper's Eq. 2-5 give
+// the bathroom a share from the toothbrushes and the shelves.
+TEST(Cli, PriorExclusionsZeroTheRoomsTheAnswerSetRulesOut) {
+  const std::string kb = (testing::source_dir() / "configs/examples/flat/kb_flat.json").string();
+  auto prior = [&](const std::string& extra) {
+    const CliRun run = run_cli("prior --kb " + kb + " --json " + extra);
+    EXPECT_EQ(run.status, 0) << run.err;
+    return nlohmann::json::parse(run.out);
+  };
+  const auto plain = prior("--target hammer"), excluded = prior("--target hammer --exclusions");
+  EXPECT_GT(plain["prior"][1].get<double>(), 0.05);  // rooms: bedroom, bathroom, hall, kitchen, office
+  EXPECT_EQ(excluded["excluded"], (nlohmann::json{false, true, false, false, false}));
+  EXPECT_DOUBLE_EQ(excluded["alpha"][1].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(excluded["prior"][1].get<double>(), 0.0);
+  EXPECT_NEAR(excluded["prior_mixed"][1].get<double>(), 0.01, 1e-12);
+  // The other rooms keep their alphas; the prior renormalises over them.
+  const double rest = 1.0 - plain["prior"][1].get<double>();
+  EXPECT_NEAR(excluded["prior"][2].get<double>(), plain["prior"][2].get<double>() / rest, 1e-12);
+  const auto cookbook = prior("--target cookbook --exclusions");
+  EXPECT_EQ(cookbook["excluded"], (nlohmann::json{false, false, false, false, true}));
+  EXPECT_EQ(prior("--target cookbook --exclusions --no-defaults")["excluded"],
+            (nlohmann::json{false, false, false, false, false}));
+  EXPECT_TRUE(plain["excluded"].is_null());
+}
+
+TEST(Cli, AnswerSetFilter) {
+  const CliRun run = run_cli("answer-set --kb " + (testing::source_dir() / "configs/examples/flat/kb_flat.json").string() +
+                             " --filter 'in(hammer1,'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_EQ(run.out.find("holds(in(hammer1,hall),1)\n") != std::string::npos, true) << run.out;
+  EXPECT_EQ(std::count(run.out.begin(), run.out.end(), '\n'), 10);  // 5 rooms x 2 steps
+}
+
 // A run refused after its output folder was checked leaves no empty folder behind.
 TEST(Cli, RefusedRunCreatesNoOutputFolder) {
   const auto dir = testing::temp_dir("cli_refused");

@@ -72,6 +72,22 @@ TEST(OwnKb, StacksFollowTheirSupport) {
   EXPECT_TRUE(holds(defaults, "holds(in(pillow3,bedroom),1)"));   // on nothing: its default
 }
 
+// The trial's prior with "exclusions": the user rule rules the bathroom out for a tool target,
+// so it keeps only the epsilon share, 0.05 / 5 rooms; without the option it has more.
+TEST(OwnKb, ExclusionsReachTheTrialsPrior) {
+  const DomainConfig domain = load_domain(flat() / "domain_flat.json");
+  TrialContext context(domain, 2);
+  TrialSettings settings;
+  settings.target_classes = {domain.kb.classes.find("hammer")};
+  const int bathroom = domain.kb.find_room("bathroom");
+  for (const char* strategy : {"asp_only", "asp_pomdp", "dynamic_kb", "heuristic"}) {
+    const TrialRecord with = context.run(strategy, {{"exclusions", true}}, 0, settings);
+    const TrialRecord without = context.run(strategy, {{"exclusions", false}}, 0, settings);
+    EXPECT_NEAR(with.room_prior[static_cast<size_t>(bathroom)], 0.01, 1e-12) << strategy;
+    EXPECT_GT(without.room_prior[static_cast<size_t>(bathroom)], 0.02) << strategy;
+  }
+}
+
 std::filesystem::path domain_with_rule(const std::string& name, const std::string& rule) {
   const auto dir = testing::temp_dir(name);
   const auto kb = dir / "kb.json", domain = dir / "domain.json";

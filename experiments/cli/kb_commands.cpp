@@ -5,9 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/kb_prior.hpp"
 #include "core/kb_spec.hpp"
 #include "core/knowledge_base.hpp"
 #include "core/prior.hpp"
+#include "core/text.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/cli/commands.hpp"
 
@@ -21,6 +23,8 @@ struct KbOptions {
   bool no_defaults = false;
   bool fresh = false;
   bool json = false;
+  bool exclusions = false;  // prior only
+  std::string filter;       // answer-set only: keep literals containing this text
 };
 
 void add_kb_options(CLI::App& command, KbOptions& options) {
@@ -68,7 +72,19 @@ int run_prior(const KbOptions& options, const std::string& target, double epsilo
   const LoadedKb loaded = load_and_answer(options);
   const int target_class = loaded.spec.classes.find(target);
   const RoomClassCounts counts = count_objects_by_room(loaded.spec, loaded.answer);
-  const RoomPrior prior = room_prior(loaded.spec.classes, counts, target_class, epsilon);
+  std::vector<bool> excluded;
+  if (options.exclusions) {
+    // The target is a hypothetical new instance of its class: what the KB's hard rules say of
+    // any such object (answered without defaults; strong exceptions when defaults are on).
+    KbSpec with_target = loaded.spec;
+    std::string name = "hypothetical_" + target;
+    while (with_target.find_object(name) >= 0) name += "_";
+    with_target.objects.push_back({name, target_class, std::nullopt, std::nullopt});
+    FreshKnowledgeBase hard(with_target);
+    excluded = excluded_rooms(with_target, hard.answer(initial_query(with_target, false)),
+                              static_cast<int>(with_target.objects.size()) - 1, !options.no_defaults);
+  }
+  const RoomPrior prior = room_prior(loaded.spec.classes, counts, target_class, epsilon, 1.0, excluded);
 
   if (options.json) {
     nlohmann::json out = {{"rooms", loaded.spec.rooms},
@@ -78,7 +94,8 @@ int run_prior(const KbOptions& options, const std::string& target, double epsilo
                           {"answer_set_size", loaded.answer.size()},
                           {"target", target},
                           {"epsilon", epsilon},
-                          {"defaults", !options.no_defaults}};
+                          {"defaults", !options.no_defaults},
+                          {"excluded", options.exclusions ? nlohmann::json(excluded) : nlohmann::json(nullptr)}};
     std::cout << out.dump() << '\n';
     return 0;
   }
@@ -92,12 +109,22 @@ int run_prior(const KbOptions& options, const std::string& target, double epsilo
   }
   std::printf("alpha: Eq. (4); prior: Eq. (5); prior_mixed: (1 - %.3g) * prior + %.3g * uniform\n",
               epsilon, epsilon);
+  if (options.exclusions) {
+    std::vector<std::string> rooms;
+    for (size_t k = 0; k < excluded.size(); ++k) {
+      if (excluded[k]) rooms.push_back(loaded.spec.rooms[k]);
+    }
+    std::printf("excluded (no support): %s\n", rooms.empty() ? "none" : join(rooms).c_str());
+  }
   return 0;
 }
 
 int run_answer_set(const KbOptions& options) {
   const LoadedKb loaded = load_and_answer(options);
-  const std::vector<std::string> atoms = loaded.answer.to_strings();
+  std::vector<std::string> atoms = loaded.answer.to_strings();
+  if (!options.filter.empty()) {
+    std::erase_if(atoms, [&](const std::string& atom) { return atom.find(options.filter) == std::string::npos; });
+  }
   if (options.json) {
     std::cout << nlohmann::json{{"answer_set", atoms}, {"size", atoms.size()}}.dump() << '\n';
     return 0;
@@ -120,6 +147,9 @@ void add_kb_commands(CLI::App& app, Runner& run) {
   prior->add_option("--epsilon", *epsilon,
                     "weight of the uniform distribution mixed into the prior for planning")
       ->capture_default_str();
+  prior->add_flag("--exclusions", options->exclusions,
+                  "rooms where the answer set says a new instance of the target class cannot be get no support "
+                  "(README, \"Negative knowledge\")");
   prior->callback([&run, options, target, epsilon] {
     run = [options, target, epsilon] { return run_prior(*options, *target, *epsilon); };
   });
@@ -128,6 +158,8 @@ void add_kb_commands(CLI::App& app, Runner& run) {
   CLI::App* answer = app.add_subcommand(
       "answer-set", "the knowledge base's unique answer set (holds/2 and -holds/2 literals)");
   add_kb_options(*answer, *answer_options);
+  answer->add_option("--filter", answer_options->filter,
+                     "print only the literals containing this text (e.g. \"in(hammer1,\" or \"bathroom\")");
   answer->callback([&run, answer_options] {
     run = [answer_options] { return run_answer_set(*answer_options); };
   });

@@ -26,6 +26,7 @@ struct TrialOptionsCli {
   uint64_t trial = 0;
   double knowledge = 0.4;
   bool no_defaults = false;
+  bool exclusions = false;
   std::string trace_path;
   std::string start;  // "x,y"
   std::string metareasoning;      // empty: the strategy's default
@@ -60,6 +61,10 @@ StrategyOptions cli_strategy_options(const TrialOptionsCli& o, const Strategy& s
   nlohmann::json given = nlohmann::json::object();
   std::map<std::string, std::string> flag_of = {{"defaults", "--no-defaults"}};
   if (o.no_defaults) given["defaults"] = false;
+  if (o.exclusions) {
+    given["exclusions"] = true;
+    flag_of["exclusions"] = "--exclusions";
+  }
   if (!o.metareasoning.empty()) given["metareasoning"] = o.metareasoning;
   if (!o.prior.empty()) given["prior"] = o.prior;
   for (const std::string& assignment : o.options) {
@@ -231,6 +236,7 @@ void add_trial_command(CLI::App& app, Runner& run) {
   trial->add_option("--knowledge", o->knowledge, "fraction of the other objects whose room is known")
       ->capture_default_str();
   trial->add_flag("--no-defaults", o->no_defaults, "reason without the KB's default rules");
+  trial->add_flag("--exclusions", o->exclusions, "negative knowledge: rooms the answer set rules out get no support");
   trial->add_option("--prior", o->prior,
                     "heuristic only: answer_set (default) | uniform (no KB, Table I's baseline)");
   trial->add_option("--start", o->start, "robot start cell x,y (default: drawn)");

@@ -38,6 +38,11 @@ OptionSpec metareasoning_option() {
                        "how the robot decides the target is absent (§III-D)");
 }
 
+OptionSpec exclusions_option() {
+  return boolean_option("exclusions", false,
+                        "rooms where the answer set says the target cannot be get no support (off: the paper's Eq. 2–5)");
+}
+
 std::vector<double> uniform_rooms(int rooms) { return std::vector<double>(static_cast<size_t>(rooms), 1.0 / rooms); }
 
 std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::VectorXd& cell_prior,

@@ -17,6 +17,7 @@ OptionSpec choice_option(const std::string& name, const std::string& fallback, c
                          const std::string& kind, const std::string& doc);
 OptionSpec defaults_option();       // "defaults": reason with the KB's default rules
 OptionSpec metareasoning_option();  // "metareasoning": an approach of core/metareasoning.hpp
+OptionSpec exclusions_option();     // "exclusions": negative knowledge zeroes a room's support
 
 std::vector<double> uniform_rooms(int rooms);
 

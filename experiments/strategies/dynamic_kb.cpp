@@ -14,7 +14,7 @@ Strategy dynamic_kb_strategy() {
           "the new prior enters by Eq. 7, reusing the observation likelihood (`\"observation_reuse\": false` "
           "discards it)",
           true,
-          {defaults_option(), metareasoning_option(),
+          {defaults_option(), metareasoning_option(), exclusions_option(),
            boolean_option("observation_reuse", true, "keep b^O on a revision (reuse) or reset it (discard)")},
           [static_kb = asp_pomdp_strategy()](const StrategyInputs& in) {
             // The static KB's robot, and a reviser on top.
@@ -23,6 +23,7 @@ Strategy dynamic_kb_strategy() {
             revision.period = in.settings.revision_period;
             revision.count = in.settings.revision_count;
             revision.defaults = plan.defaults_used;
+            revision.exclusions = in.options.flag("exclusions");
             revision.discard_observations = !in.options.flag("observation_reuse");
             revision.epsilon = in.prior_epsilon;
             plan.agent->revise_with(std::make_unique<KbReviser>(in.kb, in.map, in.informant, in.task, in.known,

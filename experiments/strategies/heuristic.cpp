@@ -10,7 +10,7 @@ Strategy heuristic_strategy() {
           "the answer-set prior, `\"uniform\"` from a uniform belief with no KB (Table I's baseline, "
           "`configs/table1.json`)",
           true,
-          {defaults_option(), metareasoning_option(),
+          {defaults_option(), metareasoning_option(), exclusions_option(),
            choice_option("prior", "answer_set", {"answer_set", "uniform"}, "prior",
                          "start from the answer-set prior or, without the KB, from a uniform belief")},
           [](const StrategyInputs& in) {
@@ -23,7 +23,7 @@ Strategy heuristic_strategy() {
               return plan;
             }
             plan.defaults_used = in.options.flag("defaults");
-            const KbPrior kb = in.answer_set_prior(plan.defaults_used);
+            const KbPrior kb = in.answer_set_prior(plan.defaults_used, in.options.flag("exclusions"));
             plan.room_prior = kb.prior.prior_mixed;
             plan.agent = search_agent(in, spread_over_cells(in.map, plan.room_prior), std::make_unique<GreedyPolicy>(),
                                       true);
