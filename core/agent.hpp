@@ -49,6 +49,8 @@ class PriorReviser {
   virtual double period() const = 0;  // time between revisions, > 0
   // §III-C2: "discard" resets b^O on a revision; "reuse" (false) keeps it.
   virtual bool discards_observations() const = 0;
+  // The facts the last revision committed, (object, room) in the order learnt (for traces).
+  virtual std::vector<std::pair<int, int>> last_committed() const { return {}; }
 };
 
 // Metareasoning (§III-D): feeds each scene's Eq. (9) likelihoods to an existence reasoner and
@@ -97,6 +99,9 @@ class Agent {
   const CellBelief& belief() const { return belief_; }
   const SceneSensorModel& model() const { return model_; }
   double revision_period() const { return reviser_ ? reviser_->period() : 0.0; }
+  std::vector<std::pair<int, int>> last_committed() const {
+    return reviser_ ? reviser_->last_committed() : std::vector<std::pair<int, int>>{};
+  }
   // Whether SceneReport::recognised is read at all (by the reviser): the simulator spares the
   // recognition draw otherwise.
   bool uses_recognitions() const { return reviser_ != nullptr; }

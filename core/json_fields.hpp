@@ -24,7 +24,7 @@ class JsonFields {
     for (const auto& [key, value] : object.items()) {
       if (std::find(known.begin(), known.end(), key) == known.end()) {
         throw InputError(source_ + ": " + where_ + ": unknown key \"" + key + "\"" +
-                         did_you_mean(key, known));
+                         did_you_mean(key, known) + "; valid keys: " + join(known));
       }
     }
   }

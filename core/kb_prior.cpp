@@ -122,6 +122,7 @@ std::optional<Eigen::VectorXd> KbReviser::revise(int revision) {
     if (const std::optional<int> room = informant_.room_of(unknown[j], revision)) learn(unknown[j], *room);
     unknown.erase(unknown.begin() + static_cast<long>(j));
   }
+  last_committed_.clear();
   if (!changed_) return std::nullopt;
   changed_ = false;
   std::optional<KbPrior> kb;
@@ -140,6 +141,11 @@ std::optional<Eigen::VectorXd> KbReviser::revise(int revision) {
       }
     }
     if (!kb) kb = prior_of(rooms_);
+  }
+  last_committed_.clear();
+  for (const auto& [object, room] : learnt_) {
+    const auto kept = rooms_.find(object);
+    if (kept != rooms_.end() && kept->second == room) last_committed_.emplace_back(object, room);
   }
   committed_ = rooms_;
   learnt_.clear();

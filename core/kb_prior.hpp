@@ -100,6 +100,7 @@ class KbReviser final : public PriorReviser {
   std::optional<Eigen::VectorXd> revise(int revision) override;
   double period() const override { return settings_.period; }
   bool discards_observations() const override { return settings_.discard_observations; }
+  std::vector<std::pair<int, int>> last_committed() const override { return last_committed_; }
 
  private:
   void learn(int object, int room);
@@ -115,6 +116,7 @@ class KbReviser final : public PriorReviser {
   std::map<int, int> rooms_;      // object -> the room the robot believes
   std::map<int, int> committed_;  // rooms_ as of the last revision the KB accepted
   std::vector<std::pair<int, int>> learnt_;  // (object, room) since then, in order
+  std::vector<std::pair<int, int>> last_committed_;  // what the last revision kept of learnt_
   bool changed_ = false;
 };
 

@@ -241,7 +241,8 @@ DefaultRule parse_default(const json& value, size_t i, const std::string& source
   const std::string room = f.string("room");
   rule.room = kb.find_room(room);
   if (rule.room < 0) {
-    f.fail("unknown room \"" + room + "\"" + did_you_mean(room, kb.rooms));
+    throw InputError(source + ": " + f.at("room") + ": unknown room \"" + room + "\"" + did_you_mean(room, kb.rooms) +
+                     "; the KB's rooms: " + join(kb.rooms));
   }
   auto exceptions = [&](const char* key) {
     std::vector<int> out;

@@ -24,7 +24,7 @@ using nlohmann::json;
 
 const std::vector<std::string>& metric_names() {
   static const std::vector<std::string> names = {"accuracy", "time", "error_cells", "found",
-                                                 "top1_correct", "top2_correct", "scenes",
+                                                 "claimed_present", "top1_correct", "top2_correct", "scenes",
                                                  "existence_error"};
   return names;
 }
@@ -41,9 +41,12 @@ double metric_value(const TrialRecord& record, const std::string& metric) {
   if (metric == "accuracy") return r.accuracy;
   if (metric == "time") return record.room_level_only ? std::nan("") : r.time;
   if (metric == "error_cells") return r.error_cells;
-  if (metric == "found") {
+  // found: the claimed cell is the target's; claimed_present: a cell was claimed while the
+  // target was there (right cell or not).
+  if (metric == "found" || metric == "claimed_present") {
     if (record.room_level_only) return std::nan("");
-    return r.terminated_by == Termination::claimed && r.target_present ? 1 : 0;
+    const bool claimed_present = r.terminated_by == Termination::claimed && r.target_present;
+    return (metric == "found" ? claimed_present && r.reported_cell == r.true_cell : claimed_present) ? 1 : 0;
   }
   if (metric == "top1_correct") return record.true_room < 0 ? std::nan("") : record.top1_correct;
   if (metric == "top2_correct") return record.true_room < 0 ? std::nan("") : record.top2_correct;

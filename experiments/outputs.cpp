@@ -134,6 +134,7 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
       {"events", [](const ExperimentRow& row) { return std::to_string(row.record.result.events); }},
       {"revisions", [](const ExperimentRow& row) { return std::to_string(row.record.result.revisions); }},
       metric_column("found"),
+      metric_column("claimed_present"),
       metric_column("top1_correct"),
       metric_column("top2_correct"),
       {"existence_error", [](const ExperimentRow& row) { return format_number(row.record.existence_error); }},

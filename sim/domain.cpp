@@ -24,9 +24,11 @@ bool camera_sees(double radius, int dx_cells, int dy_cells, const std::array<dou
   return dx * dx + dy * dy <= radius * radius;
 }
 
-const Confusion& OperatorSpec::confusion_for(int target_class) const {
-  for (const auto& [cls, confusion] : by_class) {
-    if (cls == target_class) return confusion;
+const Confusion& OperatorSpec::confusion_for(int target_class, const ClassTree& classes) const {
+  for (int c = target_class; c >= 0; c = classes.parent(c)) {
+    for (const auto& [cls, confusion] : by_class) {
+      if (cls == c) return confusion;
+    }
   }
   return default_confusion;
 }
@@ -35,7 +37,7 @@ LowLevelModel DomainConfig::low_level_for(int target_class) const {
   LowLevelModel model = robot.low_level;
   model.operators.clear();
   for (const OperatorSpec& op : world.operators) {
-    const Confusion& c = op.confusion_for(target_class);
+    const Confusion& c = op.confusion_for(target_class, kb.classes);
     model.operators.push_back({op.name, op.time, c[0][0], c[1][0]});
   }
   return model;
@@ -112,7 +114,17 @@ std::vector<RoomRect> parse_rooms(const JsonFields& map, const KbSpec& kb, const
     rects.push_back(rect);
   }
   if (rects.size() != kb.rooms.size()) {
-    map.fail("has " + std::to_string(rects.size()) + " rooms but the KB has " + std::to_string(kb.rooms.size()));
+    std::vector<std::string> map_only, kb_only;
+    for (const RoomRect& r : rects) {
+      if (kb.find_room(r.name) < 0) map_only.push_back(r.name);
+    }
+    for (const std::string& name : kb.rooms) {
+      if (std::none_of(rects.begin(), rects.end(), [&](const RoomRect& r) { return r.name == name; })) kb_only.push_back(name);
+    }
+    std::string which;
+    if (!kb_only.empty()) which += "; only the KB has " + join(kb_only);
+    if (!map_only.empty()) which += "; only the map has " + join(map_only);
+    map.fail("has " + std::to_string(rects.size()) + " rooms but the KB has " + std::to_string(kb.rooms.size()) + which);
   }
   for (size_t i = 0; i < rects.size(); ++i) {
     if (rects[i].name != kb.rooms[i]) {

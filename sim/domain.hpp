@@ -22,8 +22,10 @@ struct OperatorSpec {
   std::string name;
   double time = 1.0;
   Confusion default_confusion{};               // for target classes not listed
-  std::vector<std::pair<int, Confusion>> by_class;  // (target class index, confusion)
-  const Confusion& confusion_for(int target_class) const;
+  std::vector<std::pair<int, Confusion>> by_class;  // (class index, confusion)
+  // The matrix of the target's class or of its nearest ancestor that has one ("tool" covers
+  // hammers and screwdrivers), else the default.
+  const Confusion& confusion_for(int target_class, const ClassTree& classes) const;
 };
 
 // How the robot recognises the objects it sees (the dynamic KB's commitments): an object in a

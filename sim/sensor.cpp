@@ -24,7 +24,7 @@ SceneSimulator::SceneSimulator(const DomainConfig& domain, int target_class)
   policy_ = std::make_unique<ScenePolicy>(LowLevelPolicy(domain.low_level_for(target_class)),
                                           domain.robot.high_level);
   for (const OperatorSpec& op : domain.world.operators) {
-    const Confusion& c = op.confusion_for(target_class);
+    const Confusion& c = op.confusion_for(target_class, domain.kb.classes);
     p_match_.push_back({with_noise(c[0][0], domain.world.observation_noise_sigma),
                         with_noise(c[1][0], domain.world.observation_noise_sigma)});
   }

@@ -101,6 +101,7 @@ class TrialLoop {
     e.present = present;
     e.entropy = agent_.belief().entropy();
     e.top = top_cells(agent_.belief(), 3);
+    e.committed = committed_;
     (*trace_)(e);
   }
 
@@ -165,7 +166,9 @@ class TrialLoop {
   void revise() {
     ++result_.revisions;
     agent_.revise(result_.revisions);
+    committed_ = agent_.last_committed();
     emit("kb_revision", -1, now_);
+    committed_.clear();
     queue_.schedule(now_ + agent_.revision_period(), EventKind::kb_revision);
   }
 
@@ -181,6 +184,7 @@ class TrialLoop {
   double now_ = 0;
   std::vector<int> distances_;
   std::unordered_map<int, uint64_t> visits_;  // per viewpoint: keys the sensor's random streams
+  std::vector<std::pair<int, int>> committed_;  // the revision being traced
   SceneReport analysing_;  // the scene under analysis (one at a time: the robot plans after each)
 };
 

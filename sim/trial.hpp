@@ -58,6 +58,7 @@ struct TraceEvent {
   int present = -1;  // scene_analysed: 1 / 0
   double entropy = 0;
   std::vector<std::pair<int, double>> top;  // the three most probable cells
+  std::vector<std::pair<int, int>> committed;  // kb_revision: (object, room) the KB took in
 };
 using TraceSink = std::function<void(const TraceEvent&)>;
 

@@ -297,6 +297,47 @@ TEST(Cli, AnswerSetFilter) {
   EXPECT_EQ(std::count(run.out.begin(), run.out.end(), '\n'), 10);  // 5 rooms x 2 steps
 }
 
+// A trial that fails leaves no half-written trace behind (here: no world obeys the KB's rule).
+TEST(Cli, AFailedTrialLeavesNoTraceFile) {
+  const auto dir = testing::temp_dir("cli_failed_trace");
+  testing::write_file(dir / "rule.lp", "-holds(in(hammer1,R),1) :- obs(in(hammer1,R),1).\n");
+  testing::write_file(dir / "kb.json", R"({"rooms": ["a", "b"], "classes": {"object": null, "hammer": "object"},
+    "objects": [{"name": "hammer1", "class": "hammer"}], "programs": ["rule.lp"]})");
+  testing::write_file(dir / "domain.json", R"({"kb": "kb.json",
+    "map": {"rooms": [{"name": "a", "x": 0, "y": 0, "width": 2, "height": 2},
+                      {"name": "b", "x": 2, "y": 0, "width": 2, "height": 2}], "doors": [[1, 0, 2, 0]]},
+    "sensor": {"operators": [{"name": "o", "time": 0.1, "confusion": {"default": [[0.9, 0.1], [0.1, 0.9]]}}]},
+    "search": {"calibration_scenes": 50}})");
+  const auto trace = dir / "t.jsonl";
+  expect_input_error(run_cli("trial --config " + (dir / "domain.json").string() + " --strategy pomdp_only --trace " +
+                             trace.string()),
+                     "no placement obeys the KB's rules");
+  EXPECT_FALSE(std::filesystem::exists(trace));
+  EXPECT_FALSE(std::filesystem::exists(trace.string() + ".tmp"));
+}
+
+// Traces name the room of every cell, and a KB revision lists what the KB took in.
+TEST(Cli, TracesNameRoomsAndWhatARevisionCommitted) {
+  const auto trace = testing::temp_dir("cli_trace_rooms") / "t.jsonl";
+  ASSERT_EQ(run_cli("trial --config " + config("domain_paper.json") + " --strategy dynamic_kb --knowledge 0.2"
+                    " --set time_limit=60 --set revision_period=5 --set tau_plus=0.99 --trace " + trace.string()).status, 0);
+  std::ifstream in(trace);
+  std::string line;
+  int revisions = 0, committed = 0;
+  while (std::getline(in, line)) {
+    const auto event = nlohmann::json::parse(line);
+    if (event["cell"].get<int>() >= 0) EXPECT_TRUE(event["room"].is_string()) << line;
+    if (event["event"] != "kb_revision") continue;
+    ++revisions;
+    for (const auto& fact : event["committed"]) {
+      EXPECT_TRUE(fact[0].is_string() && fact[1].is_string()) << line;
+      ++committed;
+    }
+  }
+  EXPECT_GE(revisions, 5);
+  EXPECT_GE(committed, revisions);  // at least the informant's objects, most revisions
+}
+
 // A run refused after its output folder was checked leaves no empty folder behind.
 TEST(Cli, RefusedRunCreatesNoOutputFolder) {
   const auto dir = testing::temp_dir("cli_refused");

@@ -158,5 +158,22 @@ TEST(Experiment, UnwritableOutputDirectoryIsRefusedBeforeRunning) {
   EXPECT_THROW(check_output_directory(smoke(), dir / "a_file"), InputError);
 }
 
+// found means the claimed cell is the target's; claimed_present keeps the looser older meaning
+// (a cell was claimed while the target was there, whichever cell).
+TEST(Metrics, FoundMeansTheRightCell) {
+  TrialRecord record;
+  record.result.target_present = true;
+  record.result.true_cell = 7;
+  record.result.terminated_by = Termination::claimed;
+  record.result.reported_cell = 8;
+  EXPECT_EQ(metric_value(record, "found"), 0);
+  EXPECT_EQ(metric_value(record, "claimed_present"), 1);
+  record.result.reported_cell = 7;
+  EXPECT_EQ(metric_value(record, "found"), 1);
+  record.result.terminated_by = Termination::time_limit;
+  EXPECT_EQ(metric_value(record, "found"), 0);
+  EXPECT_EQ(metric_value(record, "claimed_present"), 0);
+}
+
 }  // namespace
 }  // namespace aspomdp

@@ -53,7 +53,7 @@ TEST(KbInput, UnknownRoom) {
   EXPECT_EQ(error_of(with(kGood, R"("room": "study"},)", R"("room": "studdy"},)")),
             "test.json: objects[0] \"prml\".room: unknown room \"studdy\" (did you mean \"study\"?)");
   EXPECT_EQ(error_of(with(kGood, R"("room": "study", "weak)", R"("room": "attic", "weak)")),
-            "test.json: defaults[0]: unknown room \"attic\"");
+            "test.json: defaults[0].room: unknown room \"attic\"; the KB's rooms: bedroom, study");
 }
 
 TEST(KbInput, CycleInTheClassTree) {
@@ -75,7 +75,8 @@ TEST(KbInput, MoreThanOneRoot) {
 
 TEST(KbInput, OtherMistakes) {
   EXPECT_EQ(error_of(with(kGood, R"("defaults")", R"("defualts")")),
-            "test.json: top level: unknown key \"defualts\" (did you mean \"defaults\"?)");
+            "test.json: top level: unknown key \"defualts\" (did you mean \"defaults\"?); valid keys: rooms, classes, "
+            "defaults, objects, steps, programs, description");
   EXPECT_EQ(error_of(with(kGood, R"(["cookbook"])", R"(["object"])")),
             "test.json: defaults[0]: weak_exceptions: \"object\" is not a subclass of \"book\"");
   EXPECT_EQ(error_of(with(kGood, R"("name": "prml")", R"("name": "Prml")")),

@@ -345,6 +345,29 @@ TEST(Domain, BadDomainsNameFileAndField) {
   EXPECT_NE(room.find("map.rooms[2]: \"kichen\" but the KB's room 2 is \"kitchen\""), std::string::npos) << room;
   const std::string key = domain_error("\"move_time\"", "\"move_tme\"");
   EXPECT_NE(key.find("unknown key \"move_tme\" (did you mean \"move_time\"?)"), std::string::npos) << key;
+  const std::string extra = domain_error(R"({"name": "livingroom", "x": 15, "y": 0, "width": 5, "height": 5})",
+                                         R"({"name": "livingroom", "x": 15, "y": 0, "width": 5, "height": 5},
+                                            {"name": "attic", "x": 20, "y": 0, "width": 2, "height": 2})");
+  EXPECT_NE(extra.find("map: has 5 rooms but the KB has 4; only the map has attic"), std::string::npos) << extra;
+}
+
+// A confusion matrix given for a class above the primary ones ("book") is used for every
+// target class below it that has none of its own: cookbook keeps its own, textbook takes book's.
+TEST(Domain, AConfusionForAParentClassCoversItsSubclasses) {
+  const std::string text = [] {
+    std::ifstream in(testing::source_dir() / "configs/domain_paper.json");
+    std::string json((std::istreambuf_iterator<char>(in)), {});
+    const std::string from = R"("cookbook": [[0.65, 0.35], [0.3, 0.7]])";
+    json.replace(json.find(from), from.size(), from + R"(, "book": [[0.6, 0.4], [0.2, 0.8]])");
+    return json;
+  }();
+  const auto dir = testing::temp_dir("parent_confusion");
+  std::filesystem::copy_file(testing::source_dir() / "configs/kb_paper.json", dir / "kb_paper.json");
+  testing::write_file(dir / "domain.json", text);
+  const DomainConfig d = load_domain(dir / "domain.json");
+  EXPECT_DOUBLE_EQ(d.low_level_for(d.kb.classes.find("textbook")).operators[0].p_yes_target, 0.6);
+  EXPECT_DOUBLE_EQ(d.low_level_for(d.kb.classes.find("cookbook")).operators[0].p_yes_target, 0.65);
+  EXPECT_DOUBLE_EQ(d.low_level_for(d.kb.classes.find("cup")).operators[0].p_yes_target, 0.75);
 }
 
 }  // namespace

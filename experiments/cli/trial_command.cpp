@@ -130,11 +130,19 @@ TrialSettings cli_trial_settings(const TrialOptionsCli& o, DomainConfig& domain)
   return settings;
 }
 
-nlohmann::json trace_line(const TraceEvent& e) {
+nlohmann::json trace_line(const DomainConfig& d, const TraceEvent& e) {
   nlohmann::json top = nlohmann::json::array();
   for (const auto& [cell, p] : e.top) top.push_back({cell, p});
   nlohmann::json line = {{"t", e.time}, {"event", e.kind}, {"cell", e.cell}, {"entropy", e.entropy}, {"top", top}};
+  if (e.cell >= 0) line["room"] = d.kb.rooms[static_cast<size_t>(d.map.room_of(e.cell))];
   if (e.present >= 0) line["present"] = e.present == 1;
+  if (e.kind == "kb_revision") {
+    nlohmann::json committed = nlohmann::json::array();
+    for (const auto& [object, room] : e.committed) {
+      committed.push_back({d.kb.objects[static_cast<size_t>(object)].name, d.kb.rooms[static_cast<size_t>(room)]});
+    }
+    line["committed"] = committed;
+  }
   return line;
 }
 
@@ -154,7 +162,8 @@ nlohmann::json record_json(const TrialOptionsCli& o, const DomainConfig& domain,
           {"target", domain.kb.objects[static_cast<size_t>(target)].name},
           {"target_class", domain.kb.classes.name(w.target_class)},
           {"target_present", r.target_present},
-          {"found", !record.room_level_only && r.terminated_by == Termination::claimed && r.target_present},
+          {"found", metric_value(record, "found") == 1},
+          {"claimed_present", metric_value(record, "claimed_present") == 1},
           {"revisions", r.revisions},
           {"top1_correct", record.top1_correct},
           {"top2_correct", record.top2_correct},
@@ -191,7 +200,7 @@ int run_trial_command(const TrialOptionsCli& given) {
   if (!o.trace_path.empty()) {
     trace_file = std::make_unique<std::ofstream>(o.trace_path + ".tmp");
     if (!*trace_file) throw InputError(o.trace_path + ": cannot write the trace file");
-    sink = [&](const TraceEvent& e) { *trace_file << trace_line(e).dump() << '\n'; };
+    sink = [&](const TraceEvent& e) { *trace_file << trace_line(domain, e).dump() << '\n'; };
   }
   TrialContext context(domain, o.seed);
   TrialRecord record;
