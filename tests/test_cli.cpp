@@ -338,6 +338,18 @@ TEST(Cli, TracesNameRoomsAndWhatARevisionCommitted) {
   EXPECT_GE(committed, revisions);  // at least the informant's objects, most revisions
 }
 
+// --kb-view: the facts a trial gave clingo, which are the rooms of its known objects.
+TEST(Cli, TrialKbViewListsTheFactsGivenToClingo) {
+  const CliRun run = run_cli("trial --config " + config("domain_paper.json") + " --strategy asp_only --knowledge 0.4 --kb-view");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const auto view = nlohmann::json::parse(run.out)["kb_view"];
+  EXPECT_EQ(view["observations"].size(), 20u);  // round(0.4 * 49 other objects)
+  EXPECT_EQ(view["use_defaults"], true);
+  EXPECT_EQ(view["steps"], 1);
+  const std::string target = view["target_unknown"];
+  for (const auto& fact : view["observations"]) EXPECT_EQ(fact.get<std::string>().find("(" + target + ","), std::string::npos);
+}
+
 // A run refused after its output folder was checked leaves no empty folder behind.
 TEST(Cli, RefusedRunCreatesNoOutputFolder) {
   const auto dir = testing::temp_dir("cli_refused");

@@ -27,6 +27,7 @@ struct TrialOptionsCli {
   double knowledge = 0.4;
   bool no_defaults = false;
   bool exclusions = false;
+  bool kb_view = false;
   std::string trace_path;
   std::string start;  // "x,y"
   std::string metareasoning;      // empty: the strategy's default
@@ -188,6 +189,30 @@ nlohmann::json record_json(const TrialOptionsCli& o, const DomainConfig& domain,
                           : nlohmann::json{{"searches", w.history.searches}, {"found", w.history.found}, {"rate", w.history.rate}}}};
 }
 
+// What the trial gave clingo: the KB file's classes, defaults and rules, with the rooms the
+// simulated world told the robot in place of the file's own, and the target's room unknown.
+nlohmann::json kb_view(const DomainConfig& domain, const TrialRecord& record, const StrategyOptions& options) {
+  const KbSpec& kb = domain.kb;
+  nlohmann::json observations = nlohmann::json::array();
+  for (int o : record.world.known_objects) {
+    const int room = domain.map.room_of(record.world.object_cell[static_cast<size_t>(o)]);
+    observations.push_back("obs(in(" + kb.objects[static_cast<size_t>(o)].name + "," + kb.rooms[static_cast<size_t>(room)] + "),1)");
+  }
+  nlohmann::json dropped = nlohmann::json::array();
+  for (const KbObject& o : kb.objects) {
+    if (o.room) dropped.push_back(o.name + " in " + kb.rooms[static_cast<size_t>(*o.room)]);
+  }
+  nlohmann::json programs = nlohmann::json::array();
+  for (const auto& p : kb.programs) programs.push_back(p.string());
+  return {{"kb", kb.source},
+          {"programs", programs},
+          {"steps", 1},
+          {"use_defaults", options.has("defaults") && options.flag("defaults")},
+          {"observations", observations},
+          {"file_rooms_dropped", dropped},
+          {"target_unknown", kb.objects[static_cast<size_t>(record.world.searched_object)].name}};
+}
+
 int run_trial_command(const TrialOptionsCli& given) {
   const TrialOptionsCli o = route_sets(given);
   const Strategy& strategy = find_strategy(o.strategy);
@@ -217,7 +242,9 @@ int run_trial_command(const TrialOptionsCli& given) {
     trace_file->close();
     std::filesystem::rename(o.trace_path + ".tmp", o.trace_path);
   }
-  std::cout << record_json(o, domain, settings, options, record).dump() << '\n';
+  nlohmann::json out = record_json(o, domain, settings, options, record);
+  if (o.kb_view) out["kb_view"] = kb_view(domain, record, options);
+  std::cout << out.dump() << '\n';
   return 0;
 }
 
@@ -245,6 +272,7 @@ void add_trial_command(CLI::App& app, Runner& run) {
   trial->add_option("--knowledge", o->knowledge, "fraction of the other objects whose room is known")
       ->capture_default_str();
   trial->add_flag("--no-defaults", o->no_defaults, "reason without the KB's default rules");
+  trial->add_flag("--kb-view", o->kb_view, "add kb_view: the facts this trial gave clingo (see README)");
   trial->add_flag("--exclusions", o->exclusions, "negative knowledge: rooms the answer set rules out get no support");
   trial->add_option("--prior", o->prior,
                     "heuristic only: answer_set (default) | uniform (no KB, Table I's baseline)");
