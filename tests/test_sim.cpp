@@ -370,5 +370,29 @@ TEST(Domain, AConfusionForAParentClassCoversItsSubclasses) {
   EXPECT_DOUBLE_EQ(d.low_level_for(d.kb.classes.find("cup")).operators[0].p_yes_target, 0.75);
 }
 
+// "extends": a domain file in another folder starting from the paper domain. Its change (the
+// placement) is merged in, the base's relative "kb" still finds kb_paper.json, and a cycle of
+// files extending each other is refused.
+TEST(Domain, AFileExtendsAnotherAsAMergePatch) {
+  const auto dir = testing::temp_dir("extends") / "sub";
+  std::filesystem::create_directories(dir);
+  const auto base = std::filesystem::relative(testing::source_dir() / "configs/domain_paper.json", dir);
+  testing::write_file(dir / "d.json", R"({"extends": ")" + base.string() + R"(", "placement": "independent",
+                                          "search": {"time_limit": 77}})");
+  const DomainConfig d = load_domain(dir / "d.json");
+  EXPECT_EQ(d.world.placement, Placement::independent);
+  EXPECT_EQ(d.kb.objects.size(), 50u);
+  EXPECT_DOUBLE_EQ(d.robot.search.time_limit, 77);
+  EXPECT_DOUBLE_EQ(d.robot.search.tau_plus, 0.8);  // kept from the base's "search"
+  testing::write_file(dir / "a.json", R"({"extends": "b.json"})");
+  testing::write_file(dir / "b.json", R"({"extends": "a.json"})");
+  try {
+    load_domain(dir / "a.json");
+    FAIL() << "a cycle was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 8 files deep"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace aspomdp
