@@ -130,7 +130,42 @@ void require_identifier(const std::string& source, const std::string& where,
 
 }  // namespace
 
+namespace {
+
+// Deeper than this is refused before parsing: nlohmann's dump and destructor recurse, so
+// 100 000 nested brackets would overflow the stack. No file of ours nests beyond 6.
+constexpr int max_json_depth = 64;
+
+void check_nesting(std::string_view text, const std::string& source) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > max_json_depth) {
+        throw InputError(source + ":" + line_column(text, i) + ": JSON nested deeper than " +
+                         std::to_string(max_json_depth) + " levels");
+      }
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
+}  // namespace
+
 json parse_json_text(std::string_view text, const std::string& source) {
+  check_nesting(text, source);
   try {
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
@@ -144,6 +179,15 @@ json parse_json_text(std::string_view text, const std::string& source) {
 }
 
 json load_json_file(const std::filesystem::path& path) {
+  // A device or a FIFO ("kb": "/dev/zero") would be read forever.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(path.string() + (std::filesystem::exists(path, ec) ? ": not a regular file" : ": cannot open file"));
+  }
+  constexpr std::uintmax_t max_bytes = 64u << 20;
+  if (std::filesystem::file_size(path, ec) > max_bytes) {
+    throw InputError(path.string() + ": larger than 64 MiB, the limit for a configuration file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open file");
   std::ostringstream text;

@@ -1,6 +1,8 @@
 #include "experiments/experiment.hpp"
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -65,6 +67,14 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
   try {
     e.strategy = &find_strategy(f.string("strategy"));
     e.name = f.has("name") ? f.string("name") : e.strategy->name;
+    // Names become CSV cells and file-safe labels: plain characters only.
+    const bool plain = !e.name.empty() && e.name.size() <= 64 && std::all_of(e.name.begin(), e.name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '+';
+    });
+    if (!plain) {
+      throw InputError("\"name\": " + json(e.name.substr(0, 64)).dump() +
+                       " must be 1-64 letters, digits or _ - . + (it labels CSV rows)");
+    }
     json given = value;
     given.erase("name");
     given.erase("strategy");

@@ -317,7 +317,9 @@ DomainConfig parse_domain(const json& document, const std::string& source,
   d.map = parse_map(top, d.kb, parse_fov(top, d.robot.search.calibration_scenes, d.world), source);
   parse_placement(top, d.world);
   d.world.move_time = top.number("move_time", d.world.move_time, 0, 1e9);
-  d.world.scene_time = top.number("scene_time", d.world.scene_time, 0, 1e9);
+  // Every scene must take time, or a robot looking again from where it stands would never let
+  // the clock move (a trial that never ends).
+  d.world.scene_time = top.number("scene_time", d.world.scene_time, 1e-3, 1e9);
   JsonFields sensor(top.get("sensor"), "sensor", source,
                     {"observation_noise_sigma", "max_rois", "operators", "recognition", "low_level", "high_level"});
   parse_sensor_truth(sensor, d.kb.classes, source, d.world);

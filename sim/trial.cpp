@@ -85,7 +85,12 @@ class TrialLoop {
     while (!done && !queue_.empty()) {
       const Event event = queue_.pop();
       now_ = event.time;
-      ++result_.events;
+      // A backstop: no sensible trial comes near this (the paper's take tens to hundreds).
+      if (++result_.events > max_trial_events) {
+        throw InputError(domain_.source + ": trial " + std::to_string(trial_) + " (seed " + std::to_string(seed_) +
+                         "): more than " + std::to_string(max_trial_events) +
+                         " events without ending; its time limit is too long for its move and scene times");
+      }
       done = handle(event, options);
     }
     result_.time = std::min(now_, options.time_limit);

@@ -35,6 +35,7 @@
 namespace aspomdp {
 
 enum class Termination { claimed, time_limit, stopped };
+inline constexpr int max_trial_events = 10'000'000;
 const char* to_string(Termination t);
 
 struct TrialResult {

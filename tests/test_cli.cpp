@@ -350,6 +350,38 @@ TEST(Cli, TrialKbViewListsTheFactsGivenToClingo) {
   for (const auto& fact : view["observations"]) EXPECT_EQ(fact.get<std::string>().find("(" + target + ","), std::string::npos);
 }
 
+// Hostile inputs from issue 11 that crashed or hung: each is now one clear line, exit 2, and a
+// run refused this way writes nothing.
+TEST(Cli, HostileInputsAreRefusedNotCrashedOrHung) {
+  const auto dir = testing::temp_dir("cli_hostile");
+  const std::string domain = config("domain_paper.json");
+  // 100 000 nested brackets in a description: the JSON dump overflowed the stack.
+  testing::write_file(dir / "deep.json", R"({"experiment": "deep", "domain": ")" + domain + R"(", "trials": 1,
+    "strategies": [{"strategy": "pomdp_only"}], "description": )" + std::string(100000, '[') + std::string(100000, ']') + "}");
+  expect_input_error(run_cli("run " + (dir / "deep.json").string() + " --out " + (dir / "out").string()),
+                     "deep.json:2:127: JSON nested deeper than 64 levels");
+  // A revision period of 1e-300 never let time pass.
+  expect_input_error(run_cli("trial --config " + domain + " --strategy dynamic_kb --set revision_period=1e-300"),
+                     "revision_period = 1e-300: must be at least 0.01");
+  // A KB read from a device grew without end.
+  testing::write_file(dir / "zero.json", R"({"kb": "/dev/zero", "map": {"rooms": [{"name": "a"}]},
+    "sensor": {"operators": [{"name": "o", "confusion": {"default": [[0.9, 0.1], [0.1, 0.9]]}}]}})");
+  expect_input_error(run_cli("trial --config " + (dir / "zero.json").string()), "/dev/zero: not a regular file");
+  // Scenes that take no time: a robot looking again from where it stands stopped the clock.
+  testing::write_file(dir / "still.json", R"({"extends": ")" + domain + R"(", "scene_time": 0})");
+  expect_input_error(run_cli("trial --config " + (dir / "still.json").string()),
+                     "\"scene_time\" = 0 is outside [0.001, 1e+09]");
+  // A strategy name with a comma or a newline broke the CSV.
+  for (const char* name : {"a,b", "a\\nb", ""}) {
+    testing::write_file(dir / "names.json", std::string(R"({"experiment": "names", "domain": ")") + domain +
+                                                R"(", "trials": 1, "strategies": [{"strategy": "pomdp_only", "name": ")" +
+                                                name + R"("}]})");
+    expect_input_error(run_cli("run " + (dir / "names.json").string() + " --out " + (dir / "out").string()),
+                       "must be 1-64 letters, digits or _ - . +");
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
 // A run refused after its output folder was checked leaves no empty folder behind.
 TEST(Cli, RefusedRunCreatesNoOutputFolder) {
   const auto dir = testing::temp_dir("cli_refused");
