@@ -95,6 +95,21 @@ void write_outputs(const ExperimentConfig& config, const ExperimentResult& resul
 // One paired comparison as summary.json's "pairs" and `aspomdp stats` print it.
 nlohmann::json paired_test_json(const nlohmann::json& point, const std::string& a, const std::string& b,
                                 const std::string& metric, const PairedTest& test);
+// Keeps a second run out of DIRECTORY/<experiment> while this one lives (flock on a lock file
+// beside it); a second run is refused with an InputError.
+class OutputLock {
+ public:
+  OutputLock(const std::filesystem::path& directory, const std::string& experiment);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  std::filesystem::path path_;
+  std::filesystem::path created_;  // the output folder, when this lock created it
+  int fd_ = -1;
+};
+
 // Creates DIRECTORY/<experiment> and proves it writable, before a long run starts.
 void check_output_directory(const ExperimentConfig& config, const std::filesystem::path& directory);
 

@@ -1,7 +1,17 @@
 // What a run writes: trials.csv from the column table, summary.json with statistics and
-// paired tests, each file written whole and then renamed into place.
+// paired tests. The commit protocol: both files are written into a fresh folder beside the
+// target, every write, fsync and close checked; the folder is then swapped in with one atomic
+// rename (renameat2 RENAME_EXCHANGE), so a crash at any moment leaves either the complete old
+// result or the complete new one, never a new CSV beside an old summary.
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+
+#include <fcntl.h>
+#include <stdio.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "core/statistics.hpp"
 #include "experiments/experiment.hpp"
@@ -16,15 +26,60 @@ const char* git_revision() { return ASPOMDP_GIT_REVISION; }
 
 namespace {
 
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(temporary.string() + ": cannot write");
-    out << text;
-    if (!out) throw InputError(temporary.string() + ": write failed");
+[[noreturn]] void fail_io(const std::filesystem::path& path, const char* what) {
+  throw InputError(path.string() + ": " + what + ": " + std::strerror(errno));
+}
+
+// Writes the whole text and makes it durable, or says why not (a full disk, say).
+void write_durably(const std::filesystem::path& path, const std::string& text) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail_io(path, "cannot create");
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int saved = errno;
+      ::close(fd);
+      errno = saved;
+      fail_io(path, "write failed");
+    }
+    done += static_cast<size_t>(n);
   }
-  std::filesystem::rename(temporary, path);
+  if (::fsync(fd) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    errno = saved;
+    fail_io(path, "fsync failed");
+  }
+  if (::close(fd) != 0) fail_io(path, "close failed");
+}
+
+void sync_directory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) fail_io(dir, "cannot open the folder to sync it");
+  const int result = ::fsync(fd);
+  ::close(fd);
+  if (result != 0) fail_io(dir, "fsync of the folder failed");
+}
+
+// Puts the complete folder `fresh` where `target` is, in one step when the filesystem can
+// exchange two names atomically; the old result is then removed.
+void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& target) {
+  std::error_code ec;
+  if (!std::filesystem::exists(target, ec)) {
+    if (::rename(fresh.c_str(), target.c_str()) != 0) fail_io(target, "cannot move the new results into place");
+  } else if (::renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
+    // No atomic exchange here (an old kernel or filesystem): two renames, the old result kept
+    // beside until the new one is in place.
+    const std::filesystem::path old = fresh.string() + ".old";
+    if (::rename(target.c_str(), old.c_str()) != 0) fail_io(target, "cannot move the old results aside");
+    if (::rename(fresh.c_str(), target.c_str()) != 0) fail_io(target, "cannot move the new results into place");
+    std::filesystem::remove_all(old, ec);
+  } else {
+    std::filesystem::remove_all(fresh, ec);  // after the exchange, `fresh` holds the old result
+  }
+  sync_directory(target.parent_path().empty() ? "." : target.parent_path());
 }
 
 json summary_json(const Summary& s) {
@@ -162,18 +217,24 @@ void check_output_directory(const ExperimentConfig& config, const std::filesyste
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error) throw InputError(dir.string() + ": cannot create the output directory: " + error.message());
+  // The probe writes bytes and syncs them: a full disk fails here, before the run, not after it.
   const std::filesystem::path probe = dir / ".write_test";
-  const bool writable = static_cast<bool>(std::ofstream(probe));
+  std::string problem;
+  try {
+    write_durably(probe, std::string(4096, '\n'));
+  } catch (const InputError& e) {
+    problem = e.what();
+  }
   std::filesystem::remove(probe, error);
   for (auto p = created.rbegin(); p != created.rend(); ++p) std::filesystem::remove(*p, error);
-  if (!writable) throw InputError(dir.string() + ": the output directory is not writable");
+  if (!problem.empty()) throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
 }
 
 void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
                    const std::filesystem::path& directory) {
   check_output_directory(config, directory);
   const std::filesystem::path dir = directory / config.name;
-  std::filesystem::create_directories(dir);
+  std::filesystem::create_directories(directory);
   const std::string csv = csv_text(trial_columns(config, result), result.rows);
   json points = json::array(), pairs = json::array();
   for (size_t p = 0; p < result.points.size(); ++p) summarise_point(config, result, p, points, pairs);
@@ -185,8 +246,47 @@ void write_outputs(const ExperimentConfig& config, const ExperimentResult& resul
                   {"git_revision", git_revision()},
                   {"points", points},
                   {"pairs", pairs}};
-  write_atomically(dir / "trials.csv", csv);
-  write_atomically(dir / "summary.json", summary.dump(1) + "\n");
+  const std::filesystem::path fresh = directory / ("." + config.name + ".new-" + std::to_string(::getpid()));
+  std::error_code ec;
+  std::filesystem::remove_all(fresh, ec);
+  if (!std::filesystem::create_directory(fresh, ec)) {
+    throw InputError(fresh.string() + ": cannot create the folder for the new results: " + ec.message());
+  }
+  try {
+    write_durably(fresh / "trials.csv", csv);
+    write_durably(fresh / "summary.json", summary.dump(1) + "\n");
+    sync_directory(fresh);
+    swap_in(fresh, dir);
+  } catch (...) {
+    std::filesystem::remove_all(fresh, ec);  // the old result stays as it was
+    throw;
+  }
+}
+
+OutputLock::OutputLock(const std::filesystem::path& directory, const std::string& experiment) {
+  std::error_code ec;
+  if (!std::filesystem::exists(directory, ec)) {
+    std::filesystem::create_directories(directory, ec);
+    created_ = directory;
+  }
+  path_ = directory / ("." + experiment + ".lock");
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail_io(path_, "cannot create the lock file");
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError((directory / experiment).string() + ": another run is writing these results (" + path_.string() +
+                     " is locked); wait for it or choose another --out");
+  }
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ < 0) return;
+  std::error_code ec;
+  std::filesystem::remove(path_, ec);
+  ::close(fd_);
+  // A run refused after the lock was taken leaves no empty output folder behind.
+  if (!created_.empty()) std::filesystem::remove(created_, ec);  // only removes it if empty
 }
 
 }  // namespace aspomdp

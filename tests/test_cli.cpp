@@ -382,6 +382,49 @@ TEST(Cli, HostileInputsAreRefusedNotCrashedOrHung) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The commit protocol. A write that fails (here: a file-size limit, as a full disk would) is an
+// error naming the file and errno, and the earlier results stay complete and untouched, with
+// no half-written folder beside them; the output probe writes real bytes, so a limit below it
+// is refused before the run. A second run into a locked output folder is refused.
+TEST(Cli, ResultsAreCommittedWholeOrNotAtAll) {
+  const auto dir = testing::temp_dir("cli_commit");
+  const std::string out = (dir / "out").string();
+  ASSERT_EQ(run_cli("run " + config("smoke.json") + " --quiet --out " + out).status, 0);
+  const std::string csv = read_text(dir / "out/smoke/trials.csv"), summary = read_text(dir / "out/smoke/summary.json");
+  ASSERT_GT(summary.size(), 8u * 1024);
+  for (int kib : {2, 6}) {
+    // bash's ulimit -f counts KiB; SIGXFSZ ignored, so the write fails with EFBIG instead.
+    const std::string command = "bash -c \"trap '' XFSZ; ulimit -f " + std::to_string(kib) + "; " +
+                                std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --quiet --seed 9 --out " + out + "\"";
+    FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
+    std::string err;
+    std::array<char, 4096> buffer{};
+    size_t n = 0;
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) err.append(buffer.data(), n);
+    const int raw = ::pclose(pipe);
+    EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 2) << err;
+    EXPECT_NE(err.find("File too large"), std::string::npos) << err;
+    if (kib == 2) EXPECT_NE(err.find("the output directory is not writable"), std::string::npos) << err;
+    EXPECT_EQ(read_text(dir / "out/smoke/trials.csv"), csv);
+    EXPECT_EQ(read_text(dir / "out/smoke/summary.json"), summary);
+    for (const auto& entry : std::filesystem::directory_iterator(dir / "out")) {
+      EXPECT_EQ(entry.path().filename(), "smoke") << "left behind: " << entry.path();
+    }
+  }
+  {
+    const OutputLock held(dir / "out", "smoke");
+    expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --out " + out),
+                       "another run is writing these results");
+  }
+  ASSERT_EQ(run_cli("run " + config("smoke.json") + " --quiet --seed 9 --out " + out).status, 0);
+  EXPECT_NE(read_text(dir / "out/smoke/trials.csv"), csv);
+}
+
 // A run refused after its output folder was checked leaves no empty folder behind.
 TEST(Cli, RefusedRunCreatesNoOutputFolder) {
   const auto dir = testing::temp_dir("cli_refused");

@@ -36,6 +36,7 @@ int run_command(const RunCli& o) {
   for (const std::string& s : o.sets) apply_override(config, s);
   if (o.threads < 0) throw InputError("--threads " + std::to_string(o.threads) + ": must be >= 0");
   check_output_directory(config, o.out);  // fail before the run, not after it
+  const OutputLock lock(o.out, config.name);
   RunOptions options;
   options.threads = o.threads;
   options.progress = !o.quiet;
