@@ -1,6 +1,7 @@
 #include "experiments/experiment.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <charconv>
@@ -164,7 +165,7 @@ ExperimentConfig load_experiment(const std::filesystem::path& path) {
   c.domain_path = top.string("domain");
   if (c.domain_path.is_relative()) c.domain_path = path.parent_path() / c.domain_path;
   if (!std::filesystem::exists(c.domain_path)) top.fail("\"domain\": " + c.domain_path.string() + ": no such file");
-  c.trials = top.integer("trials", c.trials, 1, 100000000);
+  c.trials = top.integer("trials", c.trials, 1, max_trials);
   c.seed = static_cast<uint64_t>(top.integer("seed", 1, 0, 2147483647));
   parse_strategies(top, c);
   c.target_classes = top.strings("target_classes", false);
@@ -190,10 +191,17 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
     }
   }
   const auto [key, value] = parse_assignment(assignment);
+  // Checked before any conversion: a double outside an integer's range is undefined to cast.
   if (key == "trials") {
-    if (value < 1) throw InputError("--set trials: must be at least 1");
+    if (!(value >= 1 && value <= max_trials && value == std::floor(value))) {
+      throw InputError("--set trials=" + format_number(value) + ": must be an integer in [1, " +
+                       std::to_string(max_trials) + "]");
+    }
     config.trials = static_cast<int>(value);
   } else if (key == "seed") {
+    if (!(value >= 0 && value <= 9007199254740992.0 && value == std::floor(value))) {
+      throw InputError("--set seed=" + format_number(value) + ": must be an integer in [0, 2^53] (use --seed for larger)");
+    }
     config.seed = static_cast<uint64_t>(value);
   } else {
     std::vector<std::string> keys = parameter_names();
@@ -373,6 +381,20 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
 
   const size_t points = result.points.size(), trials = static_cast<size_t>(config.trials);
   const size_t strategies = config.strategies.size();
+  // Every row keeps its world until the end: refuse up front a run that cannot fit, rather
+  // than dying of bad_alloc after an hour.
+  const size_t objects = base_domain.kb.objects.size();
+  const double row_bytes = sizeof(ExperimentRow) + objects * (sizeof(int) * 2 + sizeof(std::array<double, 2>)) +
+                           sizeof(double) * base_domain.map.rooms() + 64;
+  const double need = row_bytes * static_cast<double>(points) * static_cast<double>(trials) * static_cast<double>(strategies);
+  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (memory > 0 && need > memory / 2) {
+    char text[512];
+    std::snprintf(text, sizeof text, ": %zu points x %zu trials x %zu strategies need about %.1f GiB for their rows, more "
+                  "than half this machine's memory (%.1f GiB); use fewer trials or points", points, trials, strategies,
+                  need / 1073741824.0, memory / 1073741824.0);
+    throw InputError(config.source + text);
+  }
   result.rows.resize(points * trials * strategies);
 
   std::unique_ptr<tbb::global_control> limit;

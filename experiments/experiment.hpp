@@ -110,6 +110,8 @@ class OutputLock {
   int fd_ = -1;
 };
 
+inline constexpr int max_trials = 10'000'000;  // per point
+
 // Creates DIRECTORY/<experiment> and proves it writable, before a long run starts.
 void check_output_directory(const ExperimentConfig& config, const std::filesystem::path& directory);
 

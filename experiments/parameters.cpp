@@ -33,6 +33,14 @@ Check positive(const char* rule = "must be positive") {
 Check non_negative() {
   return [](double v) { return v >= 0 && std::isfinite(v) ? "" : "must be >= 0"; };
 }
+// Beta counts: positive, and at most a million (Eq. 10's quadrature is checked up to there;
+// a million comparable domains is more history than any robot has).
+Check beta_count(bool zero_allowed) {
+  return [zero_allowed](double v) {
+    const bool low_ok = zero_allowed ? v >= 0 : v > 0;
+    return low_ok && v <= 1e6 ? "" : zero_allowed ? "must lie in [0, 1e6]" : "beta parameters must lie in (0, 1e6]";
+  };
+}
 Check integer_at_least(int low, const char* rule) {
   return [low, rule](double v) { return v >= low && v == std::floor(v) && v < 2e9 ? "" : rule; };
 }
@@ -70,12 +78,12 @@ const std::vector<Parameter>& parameters() {
       {"tau_minus", S::strategy, "0.7", "metareasoning gives up when p(¬E \\| o) exceeds it", unit_open(),
        field(&TrialSettings::tau_minus), nullptr},
       {"beta_alpha", S::strategy, "6", "the historical beta count α′ (before the KB)",
-       positive("beta parameters must be > 0"), field(&TrialSettings::beta_alpha), nullptr},
-      {"beta_beta", S::strategy, "2", "the historical beta count β′", positive("beta parameters must be > 0"),
+       beta_count(false), field(&TrialSettings::beta_alpha), nullptr},
+      {"beta_beta", S::strategy, "2", "the historical beta count β′", beta_count(false),
        field(&TrialSettings::beta_beta), nullptr},
       {"kb_evidence", S::strategy, "1",
        "added to α′ when the answer set places an instance of the target's class from what the robot was told",
-       non_negative(), field(&TrialSettings::kb_evidence), nullptr},
+       beta_count(true), field(&TrialSettings::kb_evidence), nullptr},
       {"value_ub", S::strategy, "0.9", "upper bound: the beta quantile taken as θ", unit_open(),
        field(&TrialSettings::value_ub), nullptr},
       {"samples", S::strategy, "100", "sampling: N₀", integer_at_least(1, "must be a positive integer"),

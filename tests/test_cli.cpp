@@ -425,6 +425,22 @@ TEST(Cli, ResultsAreCommittedWholeOrNotAtAll) {
   EXPECT_NE(read_text(dir / "out/smoke/trials.csv"), csv);
 }
 
+// Numbers are range-checked before any conversion (issue 11: 1e12 trials died in the
+// allocator, seed -1 became 2^64 - 1, 2.7 trials became 2, --seed -5 was ignored, a huge
+// kb_evidence broke the quadrature), and a run too big for memory is refused up front.
+TEST(Cli, NumbersAreCheckedBeforeTheyAreConverted) {
+  const std::string run = "run " + config("smoke.json") + " --quiet --out " + (testing::temp_dir("cli_numbers") / "o").string();
+  expect_input_error(run_cli(run + " --set trials=1e12"), "--set trials=1e+12: must be an integer in [1, 10000000]");
+  expect_input_error(run_cli(run + " --set trials=2.7"), "--set trials=2.7: must be an integer");
+  expect_input_error(run_cli(run + " --set seed=-1"), "--set seed=-1: must be an integer in [0, 2^53]");
+  expect_input_error(run_cli(run + " --seed -5"), "--seed: must be non-negative");
+  expect_input_error(run_cli(run + " --set kb_evidence=1e308"), "kb_evidence = 1e+308: must lie in [0, 1e6]");
+  expect_input_error(run_cli(run + " --set samples=1e308"), "samples = 1e+308: must be a positive integer");
+  expect_input_error(run_cli("run " + config("fig8.json") + " --trials 10000000 --quiet --out /tmp/never_written"),
+                     "need about");
+  EXPECT_FALSE(std::filesystem::exists("/tmp/never_written"));
+}
+
 // A run refused after its output folder was checked leaves no empty folder behind.
 TEST(Cli, RefusedRunCreatesNoOutputFolder) {
   const auto dir = testing::temp_dir("cli_refused");

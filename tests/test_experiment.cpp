@@ -95,7 +95,7 @@ TEST(Experiment, BadInputIsRefusedWithTheEntryNamed) {
   EXPECT_NE(load_error("[0.2, 0.8]", "[]").find("sweep.knowledge: an empty sweep"), std::string::npos);
   EXPECT_NE(load_error("\"tau_minus\": 0.7", "\"tau_minus\": 1.2").find("tau_minus = 1.2: must lie in (0, 1)"),
             std::string::npos);
-  EXPECT_NE(load_error("\"tau_minus\": 0.7", "\"beta_beta\": 0").find("beta_beta = 0: beta parameters must be > 0"),
+  EXPECT_NE(load_error("\"tau_minus\": 0.7", "\"beta_beta\": 0").find("beta_beta = 0: beta parameters must lie in (0, 1e6]"),
             std::string::npos);
   EXPECT_NE(load_error("\"revision_count\": 2", "\"revison_count\": 2")
                 .find("unknown parameter \"revison_count\" (did you mean \"revision_count\"?)"),

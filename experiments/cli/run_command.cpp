@@ -1,4 +1,5 @@
 // `aspomdp run` (a paired sweep in parallel) and `aspomdp stats` (a paired test from a CSV).
+#include <optional>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -23,7 +24,7 @@ struct RunCli {
   std::string config;
   int trials = 0;
   int threads = 0;
-  long long seed = -1;
+  std::optional<uint64_t> seed;
   std::string out = "results";
   std::vector<std::string> sets;
   bool quiet = false;
@@ -32,7 +33,7 @@ struct RunCli {
 int run_command(const RunCli& o) {
   ExperimentConfig config = load_experiment(o.config);
   if (o.trials > 0) config.trials = o.trials;
-  if (o.seed >= 0) config.seed = static_cast<uint64_t>(o.seed);
+  if (o.seed) config.seed = *o.seed;
   for (const std::string& s : o.sets) apply_override(config, s);
   if (o.threads < 0) throw InputError("--threads " + std::to_string(o.threads) + ": must be >= 0");
   check_output_directory(config, o.out);  // fail before the run, not after it
@@ -140,9 +141,12 @@ void add_run_commands(CLI::App& app, Runner& run) {
   auto o = std::make_shared<RunCli>();
   CLI::App* cmd = app.add_subcommand("run", "run a paired experiment (a sweep x strategies x trials) in parallel");
   cmd->add_option("config", o->config, "experiment file (e.g. configs/smoke.json)")->required();
-  cmd->add_option("--trials", o->trials, "trials per sweep point (overrides the file)")->check(CLI::Range(1, 100000000));
+  cmd->add_option("--trials", o->trials, "trials per sweep point (overrides the file)")->check(CLI::Range(1, max_trials));
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "master seed (overrides the file)");
+  // CLI11 would read "-5" into an unsigned as 2^64 - 5; refuse a sign instead.
+  cmd->add_option("--seed", o->seed, "master seed, 0 .. 2^64 - 1 (overrides the file)")
+      ->check(CLI::Validator([](std::string& t) { return !t.empty() && t[0] == '-' ? "must be non-negative" : ""; },
+                             "N >= 0"));
   cmd->add_option("--out", o->out, "output directory; files go to OUT/<experiment>/")->capture_default_str();
   cmd->add_option("--set", o->sets, "override a parameter: key=value (repeatable)");
   cmd->add_flag("--quiet", o->quiet, "print nothing but errors");
