@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "core/clingo_c_api.hpp"
+#include "core/kb_spec.hpp"
 
 namespace aspomdp::asp {
 
@@ -162,7 +163,26 @@ struct Control::Logger {
   }
 };
 
+namespace {
+
+// core/clingo_c_api.hpp declares the 5.4 series' C API by hand; another series may differ in
+// layout or meaning, so it is refused rather than called.
+void require_clingo_5_4() {
+  static const bool ok = [] {
+    int major = 0, minor = 0, revision = 0;
+    ::clingo_version(&major, &minor, &revision);
+    return major == 5 && minor == 4;
+  }();
+  if (!ok) {
+    throw InputError("the clingo library is version " + clingo_version() +
+                     "; aspomdp is built against the 5.4 series' C API (Debian's gringo package)");
+  }
+}
+
+}  // namespace
+
 Control::Control(const std::vector<std::string>& options) : logger_(std::make_unique<Logger>()) {
+  require_clingo_5_4();
   std::vector<const char*> arguments;
   arguments.reserve(options.size());
   for (const std::string& o : options) arguments.push_back(o.c_str());

@@ -364,7 +364,8 @@ void parse_steps_and_programs(const Fields& top, const std::string& source, cons
                               KbSpec& kb) {
   if (top.has("steps")) {
     const json& steps = top.get("steps");
-    if (!steps.is_number_integer() || steps.get<int>() < 1 || steps.get<int>() > 100) {
+    // Compared as a double: get<int>() of 4294967298 would wrap to 2.
+    if (!steps.is_number_integer() || !(steps.get<double>() >= 1 && steps.get<double>() <= 100)) {
       top.fail("\"steps\" must be an integer in 1..100");
     }
     kb.steps = steps.get<int>();
@@ -374,6 +375,9 @@ void parse_steps_and_programs(const Fields& top, const std::string& source, cons
     if (p.is_relative()) p = base_dir / p;
     if (!std::filesystem::exists(p)) {
       throw InputError(source + ": programs: \"" + program + "\": no such file (" + p.string() + ")");
+    }
+    if (!std::filesystem::is_regular_file(p)) {
+      throw InputError(source + ": programs: \"" + program + "\": not a regular file (" + p.string() + ")");
     }
     kb.programs.push_back(p);
   }

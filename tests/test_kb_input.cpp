@@ -1,6 +1,7 @@
 // Bad knowledge-base files: each is refused with one line naming the file and the entry.
 #include <gtest/gtest.h>
 
+#include "core/asp.hpp"
 #include "core/kb_spec.hpp"
 #include "core/text.hpp"
 #include "tests/test_support.hpp"
@@ -121,6 +122,25 @@ TEST(Text, EditDistanceAndSuggestions) {
   EXPECT_FALSE(is_asp_identifier("_x"));
   EXPECT_FALSE(is_asp_identifier("not"));
 }
+
+// Issue 11: "steps": 4294967298 wrapped to 2; a folder given as a program was accepted.
+TEST(KbInput, StepsAndProgramsAreCheckedNotCoerced) {
+  const auto dir = testing::temp_dir("kb_steps_programs");
+  std::filesystem::create_directories(dir / "folder.lp");
+  auto error = [&](const std::string& extra) {
+    try {
+      testing::kb_from_json(R"({"rooms": ["a"], "classes": {"object": null}, "objects": [], )" + extra + "}", dir);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_NE(error(R"("steps": 4294967298)").find("\"steps\" must be an integer in 1..100"), std::string::npos);
+  EXPECT_NE(error(R"("programs": ["folder.lp"])").find("not a regular file"), std::string::npos);
+}
+
+// The hand-written C API declarations describe clingo 5.4: the linked library is that series.
+TEST(Asp, TheLinkedClingoIsThe54Series) { EXPECT_EQ(asp::clingo_version().substr(0, 4), "5.4."); }
 
 }  // namespace
 }  // namespace aspomdp
