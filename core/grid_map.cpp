@@ -32,6 +32,12 @@ void GridMap::lay_out_cells() {
   }
   grid_width_ = max_x - min_x_;
   grid_height_ = max_y - min_y_;
+  // The lookup grid spans the rooms' bounding box: rooms far apart would make it huge.
+  constexpr double max_grid_cells = 1e7;
+  if (static_cast<double>(grid_width_) * grid_height_ > max_grid_cells) {
+    throw std::invalid_argument("map: the rooms span " + std::to_string(grid_width_) + " x " + std::to_string(grid_height_) +
+                                " cells, more than the 10^7 this map allows; place the rooms closer together");
+  }
   cell_index_.assign(static_cast<size_t>(grid_width_) * grid_height_, -1);
   room_cells_.assign(rooms_.size(), {});
   for (size_t r = 0; r < rooms_.size(); ++r) {
