@@ -161,7 +161,9 @@ ExperimentConfig load_experiment(const std::filesystem::path& path) {
                  {"experiment", "description", "domain", "trials", "seed", "strategies", "settings", "sweep",
                   "target_classes", "paper"});
   c.name = top.string("experiment");
-  if (!is_asp_identifier(c.name)) top.fail("\"experiment\" must be a plain name (lowercase letters, digits, _)");
+  if (!is_asp_identifier(c.name) || c.name.size() > 64) {
+    top.fail("\"experiment\" must be a plain name of at most 64 characters (lowercase letters, digits, _)");
+  }
   c.domain_path = top.string("domain");
   if (c.domain_path.is_relative()) c.domain_path = path.parent_path() / c.domain_path;
   if (!std::filesystem::exists(c.domain_path)) top.fail("\"domain\": " + c.domain_path.string() + ": no such file");

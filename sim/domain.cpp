@@ -296,7 +296,7 @@ SearchSettings parse_search(const JsonFields& top, const std::string& source) {
   JsonFields s(top.get("search"), "search", source,
                {"tau_plus", "time_limit", "prior_epsilon", "accuracy_sigma", "calibration_scenes"});
   search.tau_plus = s.open_probability("tau_plus", search.tau_plus);
-  search.time_limit = s.number("time_limit", search.time_limit, 0, 1e12);
+  search.time_limit = s.number("time_limit", search.time_limit, 1e-6, 1e12);  // as --set's: positive
   search.prior_epsilon = s.probability("prior_epsilon", search.prior_epsilon);
   search.accuracy_sigma = s.number("accuracy_sigma", search.accuracy_sigma, 1e-9, 1e9);
   search.calibration_scenes = s.integer("calibration_scenes", search.calibration_scenes, 10, 10000000);

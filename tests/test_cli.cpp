@@ -441,6 +441,32 @@ TEST(Cli, NumbersAreCheckedBeforeTheyAreConverted) {
   EXPECT_FALSE(std::filesystem::exists("/tmp/never_written"));
 }
 
+// More of issue 11: null is not "the default"; a domain's time limit of 0 is refused as --set
+// refuses it; a 300-character experiment name is refused before any folder is made; clingo's
+// multi-line report of an unsafe variable arrives as one line.
+TEST(Cli, NullsZeroLimitsLongNamesAndMultiLineErrors) {
+  const auto dir = testing::temp_dir("cli_more_hostile");
+  const std::string domain = config("domain_paper.json");
+  // (Not through "extends": in a merge patch null deletes a key.)
+  std::ifstream in(domain);
+  nlohmann::json with_null = nlohmann::json::parse(in);
+  with_null["kb"] = config("kb_paper.json");
+  with_null["scene_time"] = nullptr;
+  testing::write_file(dir / "null.json", with_null.dump());
+  expect_input_error(run_cli("trial --config " + (dir / "null.json").string()),
+                     "\"scene_time\" is null; leave it out to take its default");
+  testing::write_file(dir / "zero_limit.json", R"({"extends": ")" + domain + R"(", "search": {"time_limit": 0}})");
+  expect_input_error(run_cli("trial --config " + (dir / "zero_limit.json").string()), "\"time_limit\" = 0 is outside");
+  testing::write_file(dir / "long.json", R"({"experiment": ")" + std::string(300, 'a') + R"(", "domain": ")" + domain +
+                                             R"(", "trials": 1, "strategies": [{"strategy": "pomdp_only"}]})");
+  expect_input_error(run_cli("run " + (dir / "long.json").string() + " --out " + (dir / "out").string()),
+                     "at most 64 characters");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  testing::write_file(dir / "unsafe.lp", "p(X) :- q.\n");
+  testing::write_file(dir / "kb.json", R"({"rooms": ["a"], "classes": {"object": null}, "objects": [], "programs": ["unsafe.lp"]})");
+  expect_input_error(run_cli("answer-set --kb " + (dir / "kb.json").string()), "unsafe");
+}
+
 // A run refused after its output folder was checked leaves no empty folder behind.
 TEST(Cli, RefusedRunCreatesNoOutputFolder) {
   const auto dir = testing::temp_dir("cli_refused");

@@ -68,16 +68,24 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Every error is one line (scripts grep them): clingo's multi-line reports and names with
+  // line breaks are folded.
+  auto one_line = [](std::string text) {
+    std::replace(text.begin(), text.end(), '\n', ' ');
+    std::replace(text.begin(), text.end(), '\r', ' ');
+    while (!text.empty() && text.back() == ' ') text.pop_back();
+    return text;
+  };
   try {
     return run ? run() : 2;
   } catch (const aspomdp::InputError& e) {
-    std::cerr << "aspomdp: " << e.what() << '\n';
+    std::cerr << "aspomdp: " << one_line(e.what()) << '\n';
     return 2;
   } catch (const aspomdp::KbError& e) {
-    std::cerr << "aspomdp: " << e.what() << '\n';
+    std::cerr << "aspomdp: " << one_line(e.what()) << '\n';
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "aspomdp: internal error: " << e.what() << '\n';
+    std::cerr << "aspomdp: internal error: " << one_line(e.what()) << '\n';
     return 1;
   }
 }
