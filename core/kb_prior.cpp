@@ -142,7 +142,6 @@ std::optional<Eigen::VectorXd> KbReviser::revise(int revision) {
     }
     if (!kb) kb = prior_of(rooms_);
   }
-  last_committed_.clear();
   for (const auto& [object, room] : learnt_) {
     const auto kept = rooms_.find(object);
     if (kept != rooms_.end() && kept->second == room) last_committed_.emplace_back(object, room);

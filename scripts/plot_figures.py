@@ -311,6 +311,17 @@ def baseline_time_at(s, accuracy, where=None):
     return None
 
 
+def accuracy_panel(ax, ours, xlabel, title):
+    """A sensitivity panel's frame: accuracy in [0, 1], our chosen value dotted."""
+    ax.axvline(ours, color="grey", linestyle=":", linewidth=1)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("accuracy")
+    ax.set_ylim(0, 1.02)
+    ax.set_title(title)
+    ax.legend(fontsize=7, loc="lower right")
+    ax.grid(alpha=0.3)
+
+
 def sensitivity(results):
     """The headline numbers of Fig. 4, 5 and 7 against the values they depend on."""
     cluster, history, camera = (load(results, n) for n in ("sensitivity_cluster", "sensitivity_history",
@@ -326,13 +337,7 @@ def sensitivity(results):
             ("asp_pomdp", "accuracy", 1.0, "Fig. 5 accuracy at 100 units, all knowledge (paper 0.96)", "-D")]:
         x, y, err = series(cluster, strategy, metric, "p_cluster", {"knowledge": knowledge})
         ax.errorbar(x, y, yerr=err, fmt=style, capsize=3, markersize=4, label=label)
-    ax.axvline(0.95, color="grey", linestyle=":", linewidth=1)
-    ax.set_xlabel("p_cluster (ours: 0.95, dotted)")
-    ax.set_ylabel("accuracy")
-    ax.set_ylim(0, 1.02)
-    ax.set_title("Clustered world: Fig. 4 / 5 against p_cluster")
-    ax.legend(fontsize=7, loc="lower right")
-    ax.grid(alpha=0.3)
+    accuracy_panel(ax, 0.95, "p_cluster (ours: 0.95, dotted)", "Clustered world: Fig. 4 / 5 against p_cluster")
 
     ax = axes[1]
     largest = max(p["point"]["time_limit"] for p in history["points"])
@@ -358,7 +363,7 @@ def sensitivity(results):
     ax.set_title("Fig. 7: sampling against the baseline's curve")
     lines = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
     labels = ax.get_legend_handles_labels()[1] + twin.get_legend_handles_labels()[1]
-    ax.legend(lines, labels, fontsize=7, loc="upper right")
+    ax.legend(lines, labels, fontsize=7, loc="lower right")
     ax.grid(alpha=0.3)
 
     ax = axes[2]
@@ -368,13 +373,7 @@ def sensitivity(results):
         ax.errorbar(x, y, yerr=err, fmt=style, capsize=3, markersize=4,
                     label=f"Fig. 5 accuracy, all knowledge, limit {limit:g}")
     ax.axhline(0.96, color="grey", linestyle="--", linewidth=1, label="paper: 0.96 (limit 100)")
-    ax.axvline(1.0, color="grey", linestyle=":", linewidth=1)
-    ax.set_xlabel("camera radius, cells (ours: 1, dotted)")
-    ax.set_ylabel("accuracy")
-    ax.set_ylim(0, 1.02)
-    ax.set_title("Fig. 5 against the camera's reach")
-    ax.legend(fontsize=7, loc="lower right")
-    ax.grid(alpha=0.3)
+    accuracy_panel(ax, 1.0, "camera radius, cells (ours: 1, dotted)", "Fig. 5 against the camera's reach")
     save(fig, results, "sensitivity")
 
 

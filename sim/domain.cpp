@@ -172,21 +172,20 @@ FovWeights learn_fov_weights(double camera_radius, int scenes) {
 // "fov": {"camera_radius": r} (the geometric camera), or the older fixed visibilities
 // {"edge": e, "diagonal": d}.
 FovWeights parse_fov(const JsonFields& top, int calibration_scenes, WorldTruth& world) {
-  FovWeights fov;
-  if (!top.has("fov")) {
-    world.camera_radius = 1.0;
-    return learn_fov_weights(world.camera_radius, calibration_scenes);
+  if (top.has("fov")) {
+    JsonFields f(top.get("fov"), "fov", top.source(), {"camera_radius", "edge", "diagonal"});
+    const bool fixed = f.has("edge") || f.has("diagonal");
+    if (fixed && f.has("camera_radius")) f.fail("give either \"camera_radius\" or \"edge\" and \"diagonal\", not both");
+    if (fixed) {
+      world.camera_radius = 0;
+      FovWeights fov;
+      fov.edge = f.probability("edge", fov.edge);
+      fov.diagonal = f.probability("diagonal", fov.diagonal);
+      return fov;
+    }
+    world.camera_radius = f.number("camera_radius", world.camera_radius, 0.5, 1.5);
   }
-  JsonFields f(top.get("fov"), "fov", top.source(), {"camera_radius", "edge", "diagonal"});
-  if (f.has("camera_radius")) {
-    if (f.has("edge") || f.has("diagonal")) f.fail("give either \"camera_radius\" or \"edge\" and \"diagonal\", not both");
-    world.camera_radius = f.number("camera_radius", 1.0, 0.5, 1.5);
-    return learn_fov_weights(world.camera_radius, calibration_scenes);
-  }
-  world.camera_radius = 0;
-  fov.edge = f.probability("edge", fov.edge);
-  fov.diagonal = f.probability("diagonal", fov.diagonal);
-  return fov;
+  return learn_fov_weights(world.camera_radius, calibration_scenes);
 }
 
 GridMap parse_map(const JsonFields& top, const KbSpec& kb, const FovWeights& fov, const std::string& source) {

@@ -171,7 +171,7 @@ class TrialLoop {
   void revise() {
     ++result_.revisions;
     agent_.revise(result_.revisions);
-    committed_ = agent_.last_committed();
+    if (trace_ != nullptr) committed_ = agent_.last_committed();  // for the trace only
     emit("kb_revision", -1, now_);
     committed_.clear();
     queue_.schedule(now_ + agent_.revision_period(), EventKind::kb_revision);
