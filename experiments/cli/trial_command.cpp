@@ -257,7 +257,7 @@ void add_trial_command(CLI::App& app, Runner& run) {
   trial->add_option("--strategy", o->strategy, join(strategy_names(), " | ") + " ('aspomdp strategies' lists their options)")
       ->capture_default_str();
   trial->add_option("--metareasoning", o->metareasoning, join(existence_approaches(), " | ") + " (default baseline)");
-  trial->add_option("--p-absent", o->p_absent, "probability that the target is not in the world")
+  trial->add_option("--p-absent", o->p_absent, "probability that the target's class is not in the world")
       ->capture_default_str();
   // Unsigned options would take "-1" as 2^64 - 1.
   const CLI::Validator non_negative(
