@@ -65,8 +65,8 @@ class JsonFields {
     if (!v.is_number()) fail(std::string("\"") + key + "\" must be a number");
     const double x = v.get<double>();
     if (!(x >= lo && x <= hi)) {
-      fail(std::string("\"") + key + "\" = " + v.dump() + " is outside [" + format(lo) + ", " +
-           format(hi) + "]");
+      fail(std::string("\"") + key + "\" = " + v.dump() + " is outside [" + readable_number(lo) + ", " +
+           readable_number(hi) + "]");
     }
     return x;
   }
@@ -90,11 +90,6 @@ class JsonFields {
   }
 
  private:
-  static std::string format(double x) {
-    std::ostringstream out;
-    out << x;
-    return out.str();
-  }
   const nlohmann::json& object_;
   std::string where_;
   std::string source_;

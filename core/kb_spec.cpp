@@ -175,6 +175,12 @@ json parse_json_text(std::string_view text, const std::string& source) {
     std::string detail = colon == std::string::npos ? what : what.substr(colon + 2);
     throw InputError(source + ":" + line_column(text, e.byte == 0 ? 0 : e.byte - 1) +
                      ": malformed JSON: " + detail);
+  } catch (const json::out_of_range& e) {
+    // A literal beyond a double's range ("1e999") is refused by nlohmann after the parse error
+    // path, without a position.
+    std::string what = e.what();
+    auto bracket = what.find("] ");
+    throw InputError(source + ": malformed JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
 }
 
@@ -206,8 +212,10 @@ nlohmann::json load_extending(const std::filesystem::path& path, const std::vect
   if (depth >= 8) throw InputError(path.string() + ": \"extends\" goes more than 8 files deep (a cycle?)");
   std::filesystem::path base_path = extends.get<std::string>();
   if (base_path.is_relative()) base_path = path.parent_path() / base_path;
-  if (!std::filesystem::exists(base_path)) {
-    throw InputError(path.string() + ": \"extends\": " + base_path.string() + ": no such file");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(base_path, ec)) {
+    throw InputError(path.string() + ": \"extends\": " + base_path.string() +
+                     (std::filesystem::exists(base_path, ec) ? ": not a regular file" : ": no such file"));
   }
   json base = load_extending(base_path, path_keys, depth + 1);
   if (!base.is_object()) throw InputError(base_path.string() + ": expected a JSON object (extended by " + path.string() + ")");
@@ -234,6 +242,10 @@ namespace {
 void parse_rooms(const Fields& top, const std::string& source, KbSpec& kb) {
   kb.rooms = top.strings("rooms", true);
   if (kb.rooms.empty()) top.fail("\"rooms\" is empty");
+  if (kb.rooms.size() > max_kb_rooms) {
+    top.fail("\"rooms\" lists " + std::to_string(kb.rooms.size()) + ", more than the limit of " +
+             std::to_string(max_kb_rooms));
+  }
   for (size_t i = 0; i < kb.rooms.size(); ++i) {
     const std::string where = "rooms[" + std::to_string(i) + "]";
     require_identifier(source, where, kb.rooms[i]);
@@ -249,6 +261,10 @@ void parse_classes(const Fields& top, const std::string& source, KbSpec& kb) {
   const json& classes = top.get("classes");
   if (!classes.is_object() || classes.empty()) {
     top.fail("\"classes\" must be an object {\"class\": \"parent\" or null}");
+  }
+  if (classes.size() > max_kb_classes) {
+    top.fail("\"classes\" lists " + std::to_string(classes.size()) + ", more than the limit of " +
+             std::to_string(max_kb_classes));
   }
   std::vector<std::string> class_names;
   for (const auto& [name, parent] : classes.items()) {
@@ -316,6 +332,10 @@ void parse_defaults(const Fields& top, const std::string& source, KbSpec& kb) {
 std::vector<std::pair<size_t, std::string>> parse_objects(const Fields& top, const std::string& source, KbSpec& kb) {
   const json& objects = top.get("objects");
   if (!objects.is_array()) top.fail("\"objects\" must be a list");
+  if (objects.size() > max_kb_objects) {
+    top.fail("\"objects\" lists " + std::to_string(objects.size()) + ", more than the limit of " +
+             std::to_string(max_kb_objects));
+  }
   std::map<std::string, size_t> first_seen;
   std::vector<std::pair<size_t, std::string>> on_names;
   for (size_t i = 0; i < objects.size(); ++i) {

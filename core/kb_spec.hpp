@@ -85,6 +85,12 @@ struct KbSpec {
 };
 
 // `source` labels error messages; `base_dir` resolves relative program paths.
+// Limits on a KB's size: far above any real household (the paper's has 50 objects), low enough
+// that grounding stays within seconds and a mistyped generator cannot ask for gigabytes.
+inline constexpr size_t max_kb_objects = 10000;
+inline constexpr size_t max_kb_classes = 10000;
+inline constexpr size_t max_kb_rooms = 1000;
+
 KbSpec parse_kb(const nlohmann::json& document, const std::string& source,
                 const std::filesystem::path& base_dir);
 KbSpec parse_kb_text(std::string_view text, const std::string& source,

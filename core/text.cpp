@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <numeric>
+#include <sstream>
 
 namespace aspomdp {
 
@@ -32,10 +33,16 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
     }
   }
   // More than about a third of the letters changed is not a typo any more.
-  if (best == nullptr || best_distance == 0 || best_distance > std::max<size_t>(2, name.size() / 3)) {
+  if (best == nullptr || best_distance == 0 || best_distance > std::max<size_t>(1, name.size() / 3)) {
     return {};
   }
   return " (did you mean \"" + *best + "\"?)";
+}
+
+std::string readable_number(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
 }
 
 bool is_asp_identifier(std::string_view name) {

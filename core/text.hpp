@@ -22,4 +22,7 @@ std::vector<std::string> split(std::string_view text, std::string_view separator
 // A name usable as an ASP constant: starts with a lowercase letter, then letters, digits, '_'.
 bool is_asp_identifier(std::string_view name);
 
+// A number as a person would write it in a message: 6 significant digits (1e+05, 0.25).
+std::string readable_number(double x);
+
 }  // namespace aspomdp

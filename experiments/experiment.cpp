@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <unistd.h>
 
@@ -65,9 +66,11 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
   for (const std::string& o : option_names()) keys.push_back(o);
   JsonFields f(value, "strategies[" + std::to_string(index) + "]", source, keys);
   StrategyEntry e;
+  const std::string strategy_name = f.string("strategy");  // these two throw with their own place
+  const std::optional<std::string> name = f.has("name") ? std::optional(f.string("name")) : std::nullopt;
   try {
-    e.strategy = &find_strategy(f.string("strategy"));
-    e.name = f.has("name") ? f.string("name") : e.strategy->name;
+    e.strategy = &find_strategy(strategy_name);
+    e.name = name.value_or(e.strategy->name);
     // Names become CSV cells and file-safe labels: plain characters only.
     const bool plain = !e.name.empty() && e.name.size() <= 64 && std::all_of(e.name.begin(), e.name.end(), [](char c) {
       return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '+';
@@ -154,9 +157,14 @@ void parse_sweep(const JsonFields& top, ExperimentConfig& c) {
 }  // namespace
 
 ExperimentConfig load_experiment(const std::filesystem::path& path) {
+  return parse_experiment(load_json_extending(path, {"domain"}), path.string(), path.parent_path());
+}
+
+ExperimentConfig parse_experiment(nlohmann::json document, const std::string& source,
+                                  const std::filesystem::path& base_dir) {
   ExperimentConfig c;
-  c.source = path.string();
-  c.document = load_json_extending(path, {"domain"});
+  c.source = source;
+  c.document = std::move(document);
   JsonFields top(c.document, "top level", c.source,
                  {"experiment", "description", "domain", "trials", "seed", "strategies", "settings", "sweep",
                   "target_classes", "paper"});
@@ -165,7 +173,7 @@ ExperimentConfig load_experiment(const std::filesystem::path& path) {
     top.fail("\"experiment\" must be a plain name of at most 64 characters (lowercase letters, digits, _)");
   }
   c.domain_path = top.string("domain");
-  if (c.domain_path.is_relative()) c.domain_path = path.parent_path() / c.domain_path;
+  if (c.domain_path.is_relative()) c.domain_path = base_dir / c.domain_path;
   if (!std::filesystem::exists(c.domain_path)) top.fail("\"domain\": " + c.domain_path.string() + ": no such file");
   c.trials = top.integer("trials", c.trials, 1, max_trials);
   c.seed = static_cast<uint64_t>(top.integer("seed", 1, 0, 2147483647));
@@ -216,7 +224,7 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
     set_parameter(check, key, value, "--set");  // blames the command line, not the file
     config.settings[key] = value;
     // A parameter set on the command line replaces its sweep axis.
-    std::erase_if(config.sweep, [&](const SweepAxis& a) { return a.parameter == key; });
+    std::erase_if(config.sweep, [&key = key](const SweepAxis& a) { return a.parameter == key; });
   }
   expand_sweep(config);
 }

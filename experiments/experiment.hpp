@@ -54,6 +54,10 @@ struct ExperimentConfig {
 };
 
 ExperimentConfig load_experiment(const std::filesystem::path& path);
+// The same from a document already read (its "extends" resolved); `source` labels errors and
+// `base_dir` resolves the domain's file name.
+ExperimentConfig parse_experiment(nlohmann::json document, const std::string& source,
+                                  const std::filesystem::path& base_dir);
 // --set key=value (a parameter, or trials / seed). Throws InputError with a suggestion.
 void apply_override(ExperimentConfig& config, const std::string& assignment);
 

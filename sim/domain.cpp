@@ -271,8 +271,10 @@ void parse_scene_models(const JsonFields& sensor, const std::string& source, int
     m.reward_correct = ll.number("reward_correct", m.reward_correct, -1e6, 1e6);
     m.reward_wrong = ll.number("reward_wrong", m.reward_wrong, -1e6, 1e6);
     m.time_cost = ll.number("time_cost", m.time_cost, 0, 1e6);
-    m.horizon = ll.integer("horizon", m.horizon, 0, 50);
-    m.grid_points = ll.integer("grid_points", m.grid_points, 3, 1000001);
+    // The policy tree has 2^horizon leaves: 20 takes 0.06 s, 30 takes 12 s.
+    m.horizon = ll.integer("horizon", m.horizon, 0, 20);
+    // Memory grows as horizon x grid points: 10^5 + 1 points take 25 MB, 10^6 + 1 take 280 MB.
+    m.grid_points = ll.integer("grid_points", m.grid_points, 3, 100001);
     if (m.reward_correct <= m.reward_wrong) ll.fail("\"reward_correct\" must exceed \"reward_wrong\"");
   }
   robot.high_level.max_rois = max_rois;
@@ -298,7 +300,9 @@ SearchSettings parse_search(const JsonFields& top, const std::string& source) {
   search.time_limit = s.number("time_limit", search.time_limit, 1e-6, 1e12);  // as --set's: positive
   search.prior_epsilon = s.probability("prior_epsilon", search.prior_epsilon);
   search.accuracy_sigma = s.number("accuracy_sigma", search.accuracy_sigma, 1e-9, 1e9);
-  search.calibration_scenes = s.integer("calibration_scenes", search.calibration_scenes, 10, 10000000);
+  // 10^6 scenes take 2.5 s per target class, once per run; the default 4000 estimates the
+  // rates to about 0.005.
+  search.calibration_scenes = s.integer("calibration_scenes", search.calibration_scenes, 10, 1000000);
   return search;
 }
 

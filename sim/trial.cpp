@@ -6,6 +6,8 @@
 #include <queue>
 #include <unordered_map>
 
+#include "core/text.hpp"
+
 namespace aspomdp {
 
 const char* to_string(Termination t) {
@@ -76,6 +78,7 @@ class TrialLoop {
         trace_(trace), robot_cell_(world.start_cell) {}
 
   TrialResult run(const TrialOptions& options) {
+    refuse_endless(options.time_limit);
     result_.target_present = world_.target_present();
     result_.true_cell = world_.target_cell();
     queue_.schedule(options.time_limit, EventKind::time_limit);
@@ -95,6 +98,24 @@ class TrialLoop {
     }
     result_.time = std::min(now_, options.time_limit);
     return result_;
+  }
+
+  // Every scene takes at least scene_time and every revision revision_period, so these ratios
+  // bound a trial's work before it starts: past them a trial would run for minutes (the
+  // paper's allows 5000 scenes, its trials take tens).
+  void refuse_endless(double time_limit) const {
+    constexpr double max_scenes = 1e5;
+    const double scenes = time_limit / domain_.world.scene_time;
+    if (scenes > max_scenes) {
+      throw InputError(domain_.source + ": time_limit " + readable_number(time_limit) + " / scene_time " +
+                       readable_number(domain_.world.scene_time) + " allows " + readable_number(scenes) +
+                       " scenes a trial, more than the limit of 1e5");
+    }
+    const double period = agent_.revision_period();
+    if (period > 0 && time_limit / period > max_scenes) {
+      throw InputError(domain_.source + ": time_limit " + readable_number(time_limit) + " / revision_period " +
+                       readable_number(period) + " allows more than 1e5 KB revisions a trial");
+    }
   }
 
   void emit(const char* kind, int present, double time) const {

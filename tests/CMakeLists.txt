@@ -30,3 +30,14 @@ gtest_discover_tests(aspomdp_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME core_does_not_include_sim
   COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${PROJECT_SOURCE_DIR}/core
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_layering.cmake)
+
+# The seeded mutation fuzzer over the shipped configurations (tests/fuzz/mutate_configs.py):
+# a few hundred mutated files through prior, answer-set, trial and run; every command must end
+# in exit 0 or in one clear line and exit 2, with nothing left behind.
+add_test(NAME mutation_fuzzer_over_shipped_configs
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/mutate_configs.py
+          --cli $<TARGET_FILE:aspomdp> --configs ${PROJECT_SOURCE_DIR}/configs --seed 1 --cases 400
+          --timeout 120 --keep ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(mutation_fuzzer_over_shipped_configs PROPERTIES TIMEOUT 900)
+add_test(NAME fuzzer_checker_catches_misbehaviour
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/test_mutate_configs.py)

@@ -326,7 +326,9 @@ TEST(Cli, TracesNameRoomsAndWhatARevisionCommitted) {
   int revisions = 0, committed = 0;
   while (std::getline(in, line)) {
     const auto event = nlohmann::json::parse(line);
-    if (event["cell"].get<int>() >= 0) EXPECT_TRUE(event["room"].is_string()) << line;
+    if (event["cell"].get<int>() >= 0) {
+      EXPECT_TRUE(event["room"].is_string()) << line;
+    }
     if (event["event"] != "kb_revision") continue;
     ++revisions;
     for (const auto& fact : event["committed"]) {
@@ -409,7 +411,9 @@ TEST(Cli, ResultsAreCommittedWholeOrNotAtAll) {
     const int raw = ::pclose(pipe);
     EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 2) << err;
     EXPECT_NE(err.find("File too large"), std::string::npos) << err;
-    if (kib == 2) EXPECT_NE(err.find("the output directory is not writable"), std::string::npos) << err;
+    if (kib == 2) {
+      EXPECT_NE(err.find("the output directory is not writable"), std::string::npos) << err;
+    }
     EXPECT_EQ(read_text(dir / "out/smoke/trials.csv"), csv);
     EXPECT_EQ(read_text(dir / "out/smoke/summary.json"), summary);
     for (const auto& entry : std::filesystem::directory_iterator(dir / "out")) {
@@ -465,6 +469,56 @@ TEST(Cli, NullsZeroLimitsLongNamesAndMultiLineErrors) {
   testing::write_file(dir / "unsafe.lp", "p(X) :- q.\n");
   testing::write_file(dir / "kb.json", R"({"rooms": ["a"], "classes": {"object": null}, "objects": [], "programs": ["unsafe.lp"]})");
   expect_input_error(run_cli("answer-set --kb " + (dir / "kb.json").string()), "unsafe");
+}
+
+// Found by the mutation fuzzer (tests/fuzz/mutate_configs.py): each of these was an internal
+// error, a message naming the wrong file, a doubled prefix, a run of hours or a silly hint.
+TEST(Cli, DefectsTheMutationFuzzerFound) {
+  const auto dir = testing::temp_dir("cli_fuzz_found");
+  const std::string domain = config("domain_paper.json");
+  testing::write_file(dir / "overflow.json", R"({"extends": ")" + domain + R"(", "move_time": -1e999})");
+  expect_input_error(run_cli("trial --config " + (dir / "overflow.json").string()),
+                     "overflow.json: malformed JSON: number overflow parsing '-1e999'");
+  testing::write_file(dir / "device.json", R"({"extends": "/dev/zero"})");
+  expect_input_error(run_cli("trial --config " + (dir / "device.json").string()),
+                     "device.json: \"extends\": /dev/zero: not a regular file");
+  testing::write_file(dir / "x.json", R"({"experiment": "x", "domain": ")" + domain + R"(", "trials": 1,
+    "strategies": [{"strategy": 7}]})");
+  const CliRun typed = run_cli("run " + (dir / "x.json").string() + " --out " + (dir / "out").string());
+  expect_input_error(typed, "x.json: strategies[0]: \"strategy\" must be a string");
+  EXPECT_EQ(typed.err.find("strategies[0]", typed.err.find("strategies[0]") + 1), std::string::npos) << typed.err;
+  // Would have simulated 2e10 scenes a trial (hours, not an error).
+  expect_input_error(run_cli("trial --config " + domain + " --set time_limit=4294967298"),
+                     "time_limit 4.29497e+09 / scene_time 0.2 allows 2.14748e+10 scenes a trial, more than the limit of 1e5");
+  expect_input_error(run_cli("trial --config " + domain + " --strategy dynamic_kb --set revision_period=0.01 --set time_limit=1001"),
+                     "revision_period 0.01 allows more than 1e5 KB revisions a trial");
+  // A low-level horizon of 50 would enumerate a policy tree of 2^50 leaves.
+  testing::write_file(dir / "horizon.json", R"({"extends": ")" + domain + R"(", "sensor": {"low_level": {"horizon": 21}}})");
+  expect_input_error(run_cli("trial --config " + (dir / "horizon.json").string()), "\"horizon\" = 21 is outside [0, 20]");
+  testing::write_file(dir / "grid.json", R"({"extends": ")" + domain + R"(", "sensor": {"low_level": {"grid_points": 1000001}}})");
+  expect_input_error(run_cli("trial --config " + (dir / "grid.json").string()), "\"grid_points\" = 1000001 is outside");
+  testing::write_file(dir / "calibration.json", R"({"extends": ")" + domain + R"(", "search": {"calibration_scenes": 10000000}})");
+  expect_input_error(run_cli("trial --config " + (dir / "calibration.json").string()),
+                     "\"calibration_scenes\" = 10000000 is outside [10, 1000000]");
+  // "kb" is two edits from "w": no hint; a control character from a damaged file never reaches the terminal.
+  testing::write_file(dir / "hint.json", R"({"experiment": "x", "domain": ")" + domain + R"(", "trials": 1,
+    "strategies": [{"strategy": "asp_pomdp", "kb": 1}]})");
+  const CliRun hint = run_cli("run " + (dir / "hint.json").string() + " --out " + (dir / "out").string());
+  expect_input_error(hint, "unknown key \"kb\"; valid keys");
+  testing::write_file(dir / "bell.json", "{\"experiment\": \"a\u0007b\"}");
+  const CliRun bell = run_cli("run " + (dir / "bell.json").string() + " --out " + (dir / "out").string());
+  expect_input_error(bell, "bell.json");
+  EXPECT_EQ(bell.err.find('\a'), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+TEST(Cli, KbSizeIsCapped) {
+  const auto dir = testing::temp_dir("cli_kb_caps");
+  nlohmann::json kb = {{"rooms", {"a"}}, {"classes", {{"object", nullptr}}}, {"objects", nlohmann::json::array()}};
+  for (int i = 0; i <= 10000; ++i) kb["objects"].push_back({{"name", "o" + std::to_string(i)}, {"class", "object"}});
+  testing::write_file(dir / "big.json", kb.dump());
+  expect_input_error(run_cli("answer-set --kb " + (dir / "big.json").string()),
+                     "big.json: top level: \"objects\" lists 10001, more than the limit of 10000");
 }
 
 // A run refused after its output folder was checked leaves no empty folder behind.

@@ -69,10 +69,12 @@ int main(int argc, char** argv) {
   }
 
   // Every error is one line (scripts grep them): clingo's multi-line reports and names with
-  // line breaks are folded.
+  // line breaks are folded, and control characters echoed from a damaged file cannot reach
+  // the terminal. A message stays readable however long the name it quotes.
   auto one_line = [](std::string text) {
-    std::replace(text.begin(), text.end(), '\n', ' ');
-    std::replace(text.begin(), text.end(), '\r', ' ');
+    std::replace_if(text.begin(), text.end(), [](char c) { return (c >= 0 && c < ' ') || c == 0x7f; }, ' ');
+    constexpr size_t max_length = 2000;
+    if (text.size() > max_length) text = text.substr(0, max_length) + " ...";
     while (!text.empty() && text.back() == ' ') text.pop_back();
     return text;
   };
