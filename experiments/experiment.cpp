@@ -20,6 +20,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/json_fields.hpp"
+#include "experiments/progress.hpp"
 #include "core/text.hpp"
 
 namespace aspomdp {
@@ -259,67 +260,13 @@ std::vector<PointSettings> expand_sweep(const ExperimentConfig& config) {
   return points;
 }
 
-namespace {
-
-// Progress on stderr: a bar with rate and ETA on a terminal, a plain line every ~10 %
-// otherwise (logs stay readable).
-class Progress {
- public:
-  Progress(size_t total, bool enabled, std::string label)
-      : total_(total), enabled_(enabled), label_(std::move(label)), tty_(::isatty(2) != 0),
-        start_(std::chrono::steady_clock::now()) {
-    if (enabled_) thread_ = std::thread([this] { loop(); });
-  }
-  ~Progress() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    if (thread_.joinable()) thread_.join();
-    if (enabled_) print(true);
-  }
-  void add(size_t n) { done_.fetch_add(n, std::memory_order_relaxed); }
-
- private:
-  void loop() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (!wake_.wait_for(lock, std::chrono::milliseconds(tty_ ? 200 : 1000), [this] { return stop_; })) {
-      print(false);
-    }
-  }
-  void print(bool final) {
-    const size_t done = done_.load();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double rate = seconds > 0 ? done / seconds : 0;
-    const double eta = rate > 0 ? (total_ - done) / rate : 0;
-    const int percent = total_ ? static_cast<int>(100.0 * done / total_) : 100;
-    if (tty_) {
-      const int width = 30, filled = width * percent / 100;
-      std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% %zu/%zu trials %.0f/s ETA %.0fs%s", label_.c_str(), filled,
-                   "##############################", width - filled, "", percent, done, total_, rate, eta,
-                   final ? "\n" : "");
-    } else if (final || percent >= last_percent_ + 10) {
-      last_percent_ = percent;
-      std::fprintf(stderr, "%s: %d%% (%zu/%zu trials, %.0f/s, ETA %.0fs)\n", label_.c_str(), percent, done,
-                   total_, rate, eta);
-    }
-    std::fflush(stderr);
-  }
-  size_t total_;
-  bool enabled_;
-  std::string label_;
-  bool tty_;
-  std::chrono::steady_clock::time_point start_;
-  std::atomic<size_t> done_{0};
-  int last_percent_ = -10;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool stop_ = false;
-  std::thread thread_;
+// The domain each point runs on, and its scene models: points whose domain-level parameters
+// agree share one set (they do not depend on anything else).
+struct PointDomains {
+  std::vector<DomainConfig> domains;                   // per point
+  std::vector<std::unique_ptr<DomainModels>> models;   // per distinct domain
+  std::vector<size_t> model_of;                        // per point
 };
-
-}  // namespace
 
 namespace {
 
@@ -347,14 +294,6 @@ void resolve_target_classes(const ExperimentConfig& config, const DomainConfig& 
   }
 }
 
-// The domain each point runs on, and its scene models: points whose domain-level parameters
-// agree share one set (they do not depend on anything else).
-struct PointDomains {
-  std::vector<DomainConfig> domains;                   // per point
-  std::vector<std::unique_ptr<DomainModels>> models;   // per distinct domain
-  std::vector<size_t> model_of;                        // per point
-};
-
 PointDomains point_domains(const DomainConfig& base, const std::vector<PointSettings>& points, uint64_t seed) {
   PointDomains out;
   std::map<std::map<std::string, double>, size_t> index;
@@ -381,66 +320,81 @@ std::string point_text(const ExperimentConfig& config, const PointSettings& poin
 
 }  // namespace
 
-ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions& options) {
-  ExperimentResult result;
-  result.points = expand_sweep(config);
-  const DomainConfig base_domain = load_domain(config.domain_path);
-  resolve_target_classes(config, base_domain, result.points);
-  result.class_names = base_domain.kb.classes.names();
-  result.room_names = base_domain.kb.rooms;
+struct ExperimentPlan::Threads {
+  // One context per thread and point: clingo controls are not shared between threads.
+  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TrialContext>>> contexts;
+};
 
-  const size_t points = result.points.size(), trials = static_cast<size_t>(config.trials);
-  const size_t strategies = config.strategies.size();
-  // Every row keeps its world until the end: refuse up front a run that cannot fit, rather
-  // than dying of bad_alloc after an hour.
-  const size_t objects = base_domain.kb.objects.size();
-  const double row_bytes = sizeof(ExperimentRow) + objects * (sizeof(int) * 2 + sizeof(std::array<double, 2>)) +
-                           sizeof(double) * base_domain.map.rooms() + 64;
-  const double need = row_bytes * static_cast<double>(points) * static_cast<double>(trials) * static_cast<double>(strategies);
-  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
-  if (memory > 0 && need > memory / 2) {
-    char text[512];
-    std::snprintf(text, sizeof text, ": %zu points x %zu trials x %zu strategies need about %.1f GiB for their rows, more "
-                  "than half this machine's memory (%.1f GiB); use fewer trials or points", points, trials, strategies,
-                  need / 1073741824.0, memory / 1073741824.0);
-    throw InputError(config.source + text);
+ExperimentPlan::ExperimentPlan(const ExperimentConfig& config) : config_(config), threads_(std::make_unique<Threads>()) {
+  layout_.points = expand_sweep(config);
+  base_domain_ = std::make_unique<DomainConfig>(load_domain(config.domain_path));
+  resolve_target_classes(config, *base_domain_, layout_.points);
+  layout_.class_names = base_domain_->kb.classes.names();
+  layout_.room_names = base_domain_->kb.rooms;
+  domains_ = std::make_unique<PointDomains>(point_domains(*base_domain_, layout_.points, config.seed));
+}
+
+ExperimentPlan::~ExperimentPlan() = default;
+
+size_t ExperimentPlan::jobs() const { return layout_.points.size() * static_cast<size_t>(config_.trials); }
+
+void ExperimentPlan::run_job(size_t job, ExperimentRow* rows) const {
+  const size_t trials = static_cast<size_t>(config_.trials);
+  run_trial(job / trials, job % trials, rows);
+}
+
+void ExperimentPlan::run_trial(size_t point, uint64_t trial, ExperimentRow* rows) const {
+  auto& mine = threads_->contexts.local();
+  if (mine.empty()) mine.resize(layout_.points.size());
+  if (!mine[point]) {
+    mine[point] = std::make_unique<TrialContext>(domains_->domains[point], config_.seed,
+                                                 domains_->models[domains_->model_of[point]].get());
   }
-  result.rows.resize(points * trials * strategies);
+  for (size_t s = 0; s < config_.strategies.size(); ++s) {
+    ExperimentRow& row = rows[s];
+    row.point = static_cast<int>(point);
+    row.trial = trial;
+    row.strategy = static_cast<int>(s);
+    const StrategyEntry& entry = config_.strategies[s];
+    try {
+      row.record = mine[point]->run(*entry.strategy, entry.options, trial, layout_.points[point].trial);
+    } catch (const InputError& e) {
+      throw InputError(config_.source + ": point " + std::to_string(point) + point_text(config_, layout_.points[point]) +
+                       ", strategy \"" + entry.name + "\": " + e.what());
+    }
+  }
+}
 
+ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions& options) {
   std::unique_ptr<tbb::global_control> limit;
   if (options.threads > 0) {
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                   static_cast<size_t>(options.threads));
   }
   const auto start = std::chrono::steady_clock::now();
-  const PointDomains domains = point_domains(base_domain, result.points, config.seed);
-  // One context per thread and point: clingo controls are not shared between threads.
-  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TrialContext>>> contexts;
+  const ExperimentPlan plan(config);
+  ExperimentResult result = plan.layout();
+  const size_t jobs = plan.jobs(), strategies = config.strategies.size();
+  // Every row keeps its world until the end: refuse up front a run that cannot fit, rather
+  // than dying of bad_alloc after an hour (`aspomdp run` streams its rows instead).
+  const size_t objects = plan.base_domain().kb.objects.size();
+  const double row_bytes = sizeof(ExperimentRow) + objects * (sizeof(int) * 2 + sizeof(std::array<double, 2>)) +
+                           sizeof(double) * plan.base_domain().map.rooms() + 64;
+  const double need = row_bytes * static_cast<double>(jobs) * static_cast<double>(strategies);
+  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (memory > 0 && need > memory / 2) {
+    char text[512];
+    std::snprintf(text, sizeof text, ": %zu jobs x %zu strategies need about %.1f GiB for their rows, more "
+                  "than half this machine's memory (%.1f GiB); use fewer trials or points", jobs, strategies,
+                  need / 1073741824.0, memory / 1073741824.0);
+    throw InputError(config.source + text);
+  }
+  result.rows.resize(jobs * strategies);
   {
-    Progress progress(points * trials, options.progress, config.name);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, points * trials, 4), [&](const tbb::blocked_range<size_t>& range) {
-      auto& mine = contexts.local();
-      if (mine.empty()) mine.resize(points);
+    Progress progress(jobs, options.progress, config.name);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, jobs, 4), [&](const tbb::blocked_range<size_t>& range) {
       for (size_t job = range.begin(); job != range.end(); ++job) {
-        const size_t point = job / trials;
-        const uint64_t trial = job % trials;
-        if (!mine[point]) {
-          mine[point] = std::make_unique<TrialContext>(domains.domains[point], config.seed,
-                                                       domains.models[domains.model_of[point]].get());
-        }
-        for (size_t s = 0; s < strategies; ++s) {
-          ExperimentRow& row = result.rows[job * strategies + s];
-          row.point = static_cast<int>(point);
-          row.trial = trial;
-          row.strategy = static_cast<int>(s);
-          const StrategyEntry& entry = config.strategies[s];
-          try {
-            row.record = mine[point]->run(*entry.strategy, entry.options, trial, result.points[point].trial);
-          } catch (const InputError& e) {
-            throw InputError(config.source + ": point " + std::to_string(point) + point_text(config, result.points[point]) +
-                             ", strategy \"" + entry.name + "\": " + e.what());
-          }
-        }
+        plan.run_job(job, &result.rows[job * strategies]);
         progress.add(1);
       }
     });

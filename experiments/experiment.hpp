@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -84,6 +85,36 @@ struct ExperimentResult {
 };
 
 ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions& options);
+
+struct PointDomains;
+
+// A run made ready: the sweep expanded, the domain loaded, the scene models built. Any job
+// (point, trial) can then be run on any thread, in any order, on any machine: its rows depend
+// only on (config, seed, point, trial). run_experiment, the streaming runs of `aspomdp run`,
+// shards and MPI ranks all go through run_job.
+class ExperimentPlan {
+ public:
+  explicit ExperimentPlan(const ExperimentConfig& config);  // `config` must outlive the plan
+  ~ExperimentPlan();
+  ExperimentPlan(const ExperimentPlan&) = delete;
+  ExperimentPlan& operator=(const ExperimentPlan&) = delete;
+
+  // Names and points for the output columns (rows empty).
+  const ExperimentResult& layout() const { return layout_; }
+  const DomainConfig& base_domain() const { return *base_domain_; }
+  size_t jobs() const;  // points x trials; job j is point j / trials, trial j % trials
+  // The rows of job `job`, one per strategy, into rows[0 .. strategies).
+  void run_job(size_t job, ExperimentRow* rows) const;
+  void run_trial(size_t point, uint64_t trial, ExperimentRow* rows) const;
+
+ private:
+  struct Threads;
+  const ExperimentConfig& config_;
+  ExperimentResult layout_;
+  std::unique_ptr<DomainConfig> base_domain_;
+  std::unique_ptr<PointDomains> domains_;
+  std::unique_ptr<Threads> threads_;
+};
 
 // One column of trials.csv (and of any table built from the rows): its name, and its text for
 // a row ("" where the row's strategy does not define it).

@@ -5,6 +5,7 @@
 // result or the complete new one, never a new CSV beside an old summary.
 #include <cerrno>
 #include <cmath>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 
@@ -15,6 +16,7 @@
 
 #include "core/statistics.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/run_files.hpp"
 
 #include "aspomdp_revision.hpp"
 
@@ -30,29 +32,46 @@ namespace {
   throw InputError(path.string() + ": " + what + ": " + std::strerror(errno));
 }
 
-// Writes the whole text and makes it durable, or says why not (a full disk, say).
-void write_durably(const std::filesystem::path& path, const std::string& text) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail_io(path, "cannot create");
+}  // namespace
+
+DurableFile::DurableFile(std::filesystem::path path) : path_(std::move(path)) {
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail_io(path_, "cannot create");
+}
+
+DurableFile::~DurableFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void DurableFile::write(std::string_view text) {
+  buffer_.append(text);
+  if (buffer_.size() >= (1u << 20)) flush();
+}
+
+void DurableFile::flush() {
   size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+  while (done < buffer_.size()) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int saved = errno;
-      ::close(fd);
-      errno = saved;
-      fail_io(path, "write failed");
-    }
+    if (n <= 0) fail_io(path_, "write failed");
     done += static_cast<size_t>(n);
   }
-  if (::fsync(fd) != 0) {
-    const int saved = errno;
-    ::close(fd);
-    errno = saved;
-    fail_io(path, "fsync failed");
-  }
-  if (::close(fd) != 0) fail_io(path, "close failed");
+  buffer_.clear();
+}
+
+// Makes the whole text durable, or says why not (a full disk, say).
+void DurableFile::close() {
+  flush();
+  if (::fsync(fd_) != 0) fail_io(path_, "fsync failed");
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) fail_io(path_, "close failed");
+}
+
+void write_durably(const std::filesystem::path& path, std::string_view text) {
+  DurableFile file(path);
+  file.write(text);
+  file.close();
 }
 
 void sync_directory(const std::filesystem::path& dir) {
@@ -82,6 +101,8 @@ void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& ta
   sync_directory(target.parent_path().empty() ? "." : target.parent_path());
 }
 
+namespace {
+
 json summary_json(const Summary& s) {
   return {{"n", s.n}, {"mean", s.mean}, {"std", s.std}, {"ci95", {s.ci_low, s.ci_high}}};
 }
@@ -89,17 +110,6 @@ json summary_json(const Summary& s) {
 // A column whose text is a metric (empty where the strategy does not define it).
 Column metric_column(const std::string& metric) {
   return {metric, [metric](const ExperimentRow& row) { return format_number(metric_value(row.record, metric)); }};
-}
-
-std::string csv_text(const std::vector<Column>& columns, const std::vector<ExperimentRow>& rows) {
-  std::string csv;
-  for (size_t c = 0; c < columns.size(); ++c) csv += (c ? "," : "") + columns[c].name;
-  csv += "\n";
-  for (const ExperimentRow& row : rows) {
-    for (size_t c = 0; c < columns.size(); ++c) csv += (c ? "," : "") + columns[c].text(row);
-    csv += "\n";
-  }
-  return csv;
 }
 
 json point_values_json(const ExperimentConfig& config, const PointSettings& point) {
@@ -115,46 +125,118 @@ json point_values_json(const ExperimentConfig& config, const PointSettings& poin
   return values;
 }
 
-// Per point and strategy every metric; paired tests for every two strategies.
-void summarise_point(const ExperimentConfig& config, const ExperimentResult& result, size_t p, json& points,
-                     json& pairs) {
-  const size_t strategies = config.strategies.size(), trials = static_cast<size_t>(config.trials);
-  const json point_values = point_values_json(config, result.points[p]);
-  auto values = [&](size_t s, const std::string& metric) {
-    std::vector<double> out;
-    for (size_t t = 0; t < trials; ++t) out.push_back(metric_value(result.rows[(p * trials + t) * strategies + s].record, metric));
-    return out;
+}  // namespace
+
+std::string csv_header(const std::vector<Column>& columns) {
+  std::string line;
+  for (size_t c = 0; c < columns.size(); ++c) line += (c ? "," : "") + columns[c].name;
+  return line;
+}
+
+std::string csv_line(const std::vector<Column>& columns, const ExperimentRow& row) {
+  std::string line;
+  for (size_t c = 0; c < columns.size(); ++c) line += (c ? "," : "") + columns[c].text(row);
+  return line;
+}
+
+SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const ExperimentResult& layout,
+                               const std::vector<Column>& columns)
+    : config_(config), layout_(layout), values_(config.strategies.size()) {
+  auto column = [&columns](const std::string& name) {
+    for (size_t c = 0; c < columns.size(); ++c) {
+      if (columns[c].name == name) return c;
+    }
+    throw std::logic_error("trials.csv has no column " + name);
   };
+  point_column_ = column("point");
+  strategy_column_ = column("strategy");
+  for (const std::string& metric : metric_names()) metric_columns_.push_back(column(metric));
+  for (size_t s = 0; s < config.strategies.size(); ++s) strategy_index_[config.strategies[s].name] = s;
+  for (auto& by_metric : values_) by_metric.resize(metric_names().size());
+}
+
+// The cells of a row are its text: metrics are written in shortest round-trip form, so the
+// numbers read back are the numbers the trial produced, and a summary built from shards or
+// chunks equals one built from the rows in memory.
+void SummaryBuilder::add_line(std::string_view line) {
+  cells_.clear();
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    cells_.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  long point = -1;
+  std::from_chars(cells_.at(point_column_).data(), cells_[point_column_].data() + cells_[point_column_].size(), point);
+  if (point != current_point_) {
+    if (current_point_ >= 0) flush_point();
+    if (point != current_point_ + 1) throw std::logic_error("trials rows out of point order");
+    current_point_ = point;
+  }
+  const auto strategy = strategy_index_.find(std::string(cells_.at(strategy_column_)));
+  if (strategy == strategy_index_.end()) throw std::logic_error("a row of an unknown strategy");
+  for (size_t m = 0; m < metric_columns_.size(); ++m) {
+    const std::string_view cell = cells_.at(metric_columns_[m]);
+    double value = std::nan("");
+    if (!cell.empty()) std::from_chars(cell.data(), cell.data() + cell.size(), value);
+    values_[strategy->second][m].push_back(value);
+  }
+}
+
+// Per point and strategy every metric; paired tests for every two strategies.
+void SummaryBuilder::flush_point() {
+  const size_t strategies = config_.strategies.size();
+  const json point_values = point_values_json(config_, layout_.points.at(static_cast<size_t>(current_point_)));
+  const std::vector<std::string>& metrics = metric_names();
   json by_strategy = json::object();
   for (size_t s = 0; s < strategies; ++s) {
-    json metrics = json::object();
-    for (const std::string& metric : metric_names()) {
-      std::vector<double> v = values(s, metric);
+    json summaries = json::object();
+    for (size_t m = 0; m < metrics.size(); ++m) {
+      std::vector<double> v = values_[s][m];
       std::erase_if(v, [](double x) { return std::isnan(x); });
-      metrics[metric] = summary_json(summarize(v));
+      summaries[metrics[m]] = summary_json(summarize(v));
     }
-    by_strategy[config.strategies[s].name] = metrics;
+    by_strategy[config_.strategies[s].name] = summaries;
   }
-  points.push_back({{"point", point_values}, {"strategies", by_strategy}});
+  points_.push_back({{"point", point_values}, {"strategies", by_strategy}});
   for (size_t a = 0; a < strategies; ++a) {
     for (size_t b = a + 1; b < strategies; ++b) {
       for (const std::string metric : {"time", "accuracy", "error_cells"}) {
-        std::vector<double> va = values(a, metric), vb = values(b, metric), x, y;
-        for (size_t t = 0; t < trials; ++t) {
+        const size_t m = static_cast<size_t>(std::find(metrics.begin(), metrics.end(), metric) - metrics.begin());
+        const std::vector<double>&va = values_[a][m], &vb = values_[b][m];
+        std::vector<double> x, y;
+        for (size_t t = 0; t < va.size() && t < vb.size(); ++t) {
           if (!std::isnan(va[t]) && !std::isnan(vb[t])) {
             x.push_back(va[t]);
             y.push_back(vb[t]);
           }
         }
         if (x.empty()) continue;
-        pairs.push_back(paired_test_json(point_values, config.strategies[a].name, config.strategies[b].name, metric,
-                                         paired_test(x, y)));
+        pairs_.push_back(paired_test_json(point_values, config_.strategies[a].name, config_.strategies[b].name, metric,
+                                          paired_test(x, y)));
       }
     }
   }
+  for (auto& by_metric : values_) {
+    for (auto& v : by_metric) v.clear();
+  }
 }
 
-}  // namespace
+json SummaryBuilder::finish() {
+  if (current_point_ >= 0) flush_point();
+  current_point_ = -1;
+  return {{"experiment", config_.name},
+          {"config", config_.document},
+          {"settings", config_.settings},
+          {"trials", config_.trials},
+          {"seed", config_.seed},
+          {"git_revision", git_revision()},
+          {"points", points_},
+          {"pairs", pairs_}};
+}
+
+const std::vector<std::vector<double>>& SummaryBuilder::point_values(size_t strategy) const { return values_.at(strategy); }
 
 std::vector<Column> trial_columns(const ExperimentConfig& config, const ExperimentResult& result) {
   const std::string seed = std::to_string(config.seed);
@@ -230,22 +312,11 @@ void check_output_directory(const ExperimentConfig& config, const std::filesyste
   if (!problem.empty()) throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
 }
 
-void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
-                   const std::filesystem::path& directory) {
+void commit_results(const ExperimentConfig& config, const ExperimentResult& layout, const LineSource& lines,
+                    const std::filesystem::path& directory, const nlohmann::json& run_info,
+                    const std::vector<std::string>& carried) {
   check_output_directory(config, directory);
   const std::filesystem::path dir = directory / config.name;
-  std::filesystem::create_directories(directory);
-  const std::string csv = csv_text(trial_columns(config, result), result.rows);
-  json points = json::array(), pairs = json::array();
-  for (size_t p = 0; p < result.points.size(); ++p) summarise_point(config, result, p, points, pairs);
-  json summary = {{"experiment", config.name},
-                  {"config", config.document},
-                  {"settings", config.settings},
-                  {"trials", config.trials},
-                  {"seed", config.seed},
-                  {"git_revision", git_revision()},
-                  {"points", points},
-                  {"pairs", pairs}};
   const std::filesystem::path fresh = directory / ("." + config.name + ".new-" + std::to_string(::getpid()));
   std::error_code ec;
   std::filesystem::remove_all(fresh, ec);
@@ -253,14 +324,41 @@ void write_outputs(const ExperimentConfig& config, const ExperimentResult& resul
     throw InputError(fresh.string() + ": cannot create the folder for the new results: " + ec.message());
   }
   try {
-    write_durably(fresh / "trials.csv", csv);
-    write_durably(fresh / "summary.json", summary.dump(1) + "\n");
+    const std::vector<Column> columns = trial_columns(config, layout);
+    SummaryBuilder summary(config, layout, columns);
+    DurableFile csv(fresh / "trials.csv");
+    csv.write(csv_header(columns) + "\n");
+    lines([&](std::string_view line) {
+      csv.write(line);
+      csv.write("\n");
+      summary.add_line(line);
+    });
+    csv.close();
+    write_durably(fresh / "summary.json", summary.finish().dump(1) + "\n");
+    if (!run_info.is_null()) write_durably(fresh / "run.json", run_info.dump(1) + "\n");
+    // Folders of the old result that belong to the new one too (the shards a merge read).
+    for (const std::string& name : carried) {
+      if (std::filesystem::exists(dir / name, ec) && ::rename((dir / name).c_str(), (fresh / name).c_str()) != 0) {
+        fail_io(dir / name, "cannot carry the folder over to the new results");
+      }
+    }
     sync_directory(fresh);
     swap_in(fresh, dir);
   } catch (...) {
+    for (const std::string& name : carried) {
+      if (std::filesystem::exists(fresh / name, ec)) ::rename((fresh / name).c_str(), (dir / name).c_str());
+    }
     std::filesystem::remove_all(fresh, ec);  // the old result stays as it was
     throw;
   }
+}
+
+void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
+                   const std::filesystem::path& directory) {
+  const std::vector<Column> columns = trial_columns(config, result);
+  commit_results(config, result, [&](const std::function<void(std::string_view)>& line) {
+    for (const ExperimentRow& row : result.rows) line(csv_line(columns, row));
+  }, directory, nullptr, {});
 }
 
 OutputLock::OutputLock(const std::filesystem::path& directory, const std::string& experiment) {

@@ -1,0 +1,78 @@
+// The files of a run, and how they reach the disk: trials.csv rows as text, summary.json built
+// from those rows (so a summary from chunks, shards or ranks equals one from memory), durable
+// writes, and the commit that swaps a complete result in.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/experiment.hpp"
+
+namespace aspomdp {
+
+std::string csv_header(const std::vector<Column>& columns);
+std::string csv_line(const std::vector<Column>& columns, const ExperimentRow& row);  // no newline
+
+// Builds summary.json from trials.csv rows given in order (point-major). Memory: one point's
+// metric values at a time.
+class SummaryBuilder {
+ public:
+  SummaryBuilder(const ExperimentConfig& config, const ExperimentResult& layout, const std::vector<Column>& columns);
+  void add_line(std::string_view line);
+  nlohmann::json finish();
+  // The current point's values so far, [metric][row] in metric_names() order.
+  const std::vector<std::vector<double>>& point_values(size_t strategy) const;
+
+ private:
+  void flush_point();
+  const ExperimentConfig& config_;
+  const ExperimentResult& layout_;
+  size_t point_column_ = 0, strategy_column_ = 0;
+  std::vector<size_t> metric_columns_;
+  std::map<std::string, size_t> strategy_index_;
+  std::vector<std::vector<std::vector<double>>> values_;  // [strategy][metric][row of the point]
+  std::vector<std::string_view> cells_;
+  long current_point_ = -1;
+  nlohmann::json points_ = nlohmann::json::array(), pairs_ = nlohmann::json::array();
+};
+
+// A file written in pieces and made durable by close(): every write, the fsync and the close
+// are checked and errno reported. Without close() nothing is promised.
+class DurableFile {
+ public:
+  explicit DurableFile(std::filesystem::path path);
+  ~DurableFile();
+  DurableFile(const DurableFile&) = delete;
+  DurableFile& operator=(const DurableFile&) = delete;
+  void write(std::string_view text);
+  void close();
+
+ private:
+  void flush();
+  std::filesystem::path path_;
+  std::string buffer_;
+  int fd_ = -1;
+};
+
+void write_durably(const std::filesystem::path& path, std::string_view text);
+void sync_directory(const std::filesystem::path& dir);
+// Puts the complete folder `fresh` where `target` is, atomically where the filesystem can.
+void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& target);
+
+// Calls its argument once per trials.csv row, in order.
+using LineSource = std::function<void(const std::function<void(std::string_view)>&)>;
+
+// Writes trials.csv (header + lines), summary.json and, unless null, run.json into a fresh
+// folder and swaps it in for directory/<experiment>; `carried` subfolders of the old result
+// (a merge's shards) move into the new one.
+void commit_results(const ExperimentConfig& config, const ExperimentResult& layout, const LineSource& lines,
+                    const std::filesystem::path& directory, const nlohmann::json& run_info,
+                    const std::vector<std::string>& carried);
+
+}  // namespace aspomdp
