@@ -12,7 +12,8 @@ add_library(aspomdp_experiments
   strategies/asp_pomdp.cpp
   strategies/dynamic_kb.cpp
   strategies/trust_factor.cpp
-  strategies/heuristic.cpp)
+  strategies/heuristic.cpp
+  pipeline.cpp)
 add_library(aspomdp::experiments ALIAS aspomdp_experiments)
 target_link_libraries(aspomdp_experiments PUBLIC aspomdp::sim TBB::tbb PRIVATE aspomdp_warnings aspomdp_revision)
 
@@ -20,8 +21,16 @@ add_executable(aspomdp
   cli/main.cpp
   cli/kb_commands.cpp
   cli/trial_command.cpp
-  cli/run_command.cpp)
+  cli/run_command.cpp
+  cli/mpi_cluster.cpp)
 target_link_libraries(aspomdp PRIVATE aspomdp::experiments CLI11::CLI11 aspomdp_warnings)
+# MPI builds in when found (Debian: libopenmpi-dev, installed by scripts/setup); without it
+# `run --mpi` is a clear error.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_link_libraries(aspomdp PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(aspomdp PRIVATE ASPOMDP_HAVE_MPI=1)
+endif()
 target_compile_definitions(aspomdp PRIVATE ASPOMDP_VERSION="${PROJECT_VERSION}")
 
 if(ASPOMDP_BUILD_BENCHMARKS)

@@ -325,12 +325,26 @@ struct ExperimentPlan::Threads {
   tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TrialContext>>> contexts;
 };
 
+namespace {
+
+ExperimentResult layout_of(const ExperimentConfig& config, const DomainConfig& domain) {
+  ExperimentResult layout;
+  layout.points = expand_sweep(config);
+  resolve_target_classes(config, domain, layout.points);
+  layout.class_names = domain.kb.classes.names();
+  layout.room_names = domain.kb.rooms;
+  return layout;
+}
+
+}  // namespace
+
+ExperimentResult experiment_layout(const ExperimentConfig& config) {
+  return layout_of(config, load_domain(config.domain_path));
+}
+
 ExperimentPlan::ExperimentPlan(const ExperimentConfig& config) : config_(config), threads_(std::make_unique<Threads>()) {
-  layout_.points = expand_sweep(config);
   base_domain_ = std::make_unique<DomainConfig>(load_domain(config.domain_path));
-  resolve_target_classes(config, *base_domain_, layout_.points);
-  layout_.class_names = base_domain_->kb.classes.names();
-  layout_.room_names = base_domain_->kb.rooms;
+  layout_ = layout_of(config, *base_domain_);
   domains_ = std::make_unique<PointDomains>(point_domains(*base_domain_, layout_.points, config.seed));
 }
 

@@ -88,6 +88,9 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
 
 struct PointDomains;
 
+// The points and the domain's names, for a run's columns, without building any model.
+ExperimentResult experiment_layout(const ExperimentConfig& config);
+
 // A run made ready: the sweep expanded, the domain loaded, the scene models built. Any job
 // (point, trial) can then be run on any thread, in any order, on any machine: its rows depend
 // only on (config, seed, point, trial). run_experiment, the streaming runs of `aspomdp run`,

@@ -440,8 +440,10 @@ TEST(Cli, NumbersAreCheckedBeforeTheyAreConverted) {
   expect_input_error(run_cli(run + " --seed -5"), "--seed: must be non-negative");
   expect_input_error(run_cli(run + " --set kb_evidence=1e308"), "kb_evidence = 1e+308: must lie in [0, 1e6]");
   expect_input_error(run_cli(run + " --set samples=1e308"), "samples = 1e+308: must be a positive integer");
-  expect_input_error(run_cli("run " + config("fig8.json") + " --trials 10000000 --quiet --out /tmp/never_written"),
-                     "need about");
+  // Rows stream to disk (a run that cannot fit there is refused up front); --until keeps them
+  // in memory, and is refused up front when they cannot fit.
+  expect_input_error(run_cli("run " + config("fig8.json") + " --until 'time:ci95<0.001' --max-trials 10000000 --quiet --out /tmp/never_written"),
+                     "more than half this machine's memory");
   EXPECT_FALSE(std::filesystem::exists("/tmp/never_written"));
 }
 

@@ -3,6 +3,9 @@
 #pragma once
 
 #include <functional>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -14,7 +17,25 @@ using Runner = std::function<int()>;
 void add_kb_commands(CLI::App& app, Runner& run);
 // Adds `trial`.
 void add_trial_command(CLI::App& app, Runner& run);
-// Adds `run` and `stats`.
+// Adds `run`, `merge`, `strategies`, `parameters` and `stats`.
 void add_run_commands(CLI::App& app, Runner& run);
+
+// The process's argv, for run.json.
+const std::vector<std::string>& command_line();
+void set_command_line(int argc, char** argv);
+
+}  // namespace aspomdp::cli
+
+namespace aspomdp {
+class Cluster;
+}
+
+namespace aspomdp::cli {
+
+// The MPI world this process belongs to (MPI initialised on first call, finalised at exit);
+// an InputError when aspomdp was built without MPI.
+std::unique_ptr<Cluster> connect_mpi();
+// After an error on one rank: ends every rank with `status` (nothing without MPI or alone).
+void abort_mpi_ranks(int status);
 
 }  // namespace aspomdp::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
                                         aspomdp::git_revision() + ", clingo " +
                                         aspomdp::asp::clingo_version() + ")");
   app.require_subcommand(1);
+  aspomdp::cli::set_command_line(argc, argv);
   aspomdp::cli::Runner run;
   aspomdp::cli::add_kb_commands(app, run);
   aspomdp::cli::add_trial_command(app, run);
@@ -82,12 +83,15 @@ int main(int argc, char** argv) {
     return run ? run() : 2;
   } catch (const aspomdp::InputError& e) {
     std::cerr << "aspomdp: " << one_line(e.what()) << '\n';
+    aspomdp::cli::abort_mpi_ranks(2);
     return 2;
   } catch (const aspomdp::KbError& e) {
     std::cerr << "aspomdp: " << one_line(e.what()) << '\n';
+    aspomdp::cli::abort_mpi_ranks(2);
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "aspomdp: internal error: " << one_line(e.what()) << '\n';
+    aspomdp::cli::abort_mpi_ranks(1);
     return 1;
   }
 }

@@ -1,4 +1,5 @@
 // `aspomdp run` (a paired sweep in parallel) and `aspomdp stats` (a paired test from a CSV).
+#include <csignal>
 #include <optional>
 #include <charconv>
 #include <cmath>
@@ -15,6 +16,7 @@
 #include "core/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/pipeline.hpp"
 
 namespace aspomdp::cli {
 
@@ -28,28 +30,77 @@ struct RunCli {
   std::string out = "results";
   std::vector<std::string> sets;
   bool quiet = false;
+  std::string shard;
+  bool resume = false, force = false, mpi = false;
+  std::string until;
+  int max_trials = 0;
+  int chunk_jobs = 64;
 };
 
-int run_command(const RunCli& o) {
+ShardSpec parse_shard(const std::string& text) {
+  const size_t slash = text.find('/');
+  int k = -1, n = 0;
+  const char* end = text.data() + text.size();
+  const bool parsed = slash != std::string::npos &&
+                      std::from_chars(text.data(), text.data() + slash, k).ptr == text.data() + slash &&
+                      std::from_chars(text.data() + slash + 1, end, n).ptr == end;
+  if (!parsed || n < 1 || n > 100000 || k < 0 || k >= n) {
+    throw InputError("--shard " + text + ": expected K/N with 0 <= K < N <= 100000 (e.g. 0/4)");
+  }
+  return {k, n};
+}
+
+// SIGINT and SIGTERM ask the run to stop after the jobs in flight; a second one kills at once.
+extern "C" void on_stop_signal(int signal) {
+  stop_signal.store(signal);
+  std::signal(signal, SIG_DFL);
+}
+
+int run_command(const RunCli& o, const std::vector<std::string>& argv) {
   ExperimentConfig config = load_experiment(o.config);
   if (o.trials > 0) config.trials = o.trials;
   if (o.seed) config.seed = *o.seed;
   for (const std::string& s : o.sets) apply_override(config, s);
   if (o.threads < 0) throw InputError("--threads " + std::to_string(o.threads) + ": must be >= 0");
-  check_output_directory(config, o.out);  // fail before the run, not after it
-  const OutputLock lock(o.out, config.name);
-  RunOptions options;
+  if (o.chunk_jobs < 1 || o.chunk_jobs > 1000000) throw InputError("--chunk-jobs " + std::to_string(o.chunk_jobs) + ": must be in [1, 1000000]");
+  if (o.resume && o.force) throw InputError("--resume and --force: choose one (continue the checkpoint, or discard it)");
+  if (o.max_trials != 0 && o.until.empty()) throw InputError("--max-trials: only with --until");
+  PipelineOptions options;
+  options.out = o.out;
   options.threads = o.threads;
   options.progress = !o.quiet;
-  const ExperimentResult result = run_experiment(config, options);
-  write_outputs(config, result, o.out);
-  const size_t trials = result.rows.size();
-  if (o.quiet) return 0;
-  std::fprintf(stderr, "%s: %zu trial rows (%zu point%s x %d trials x %zu strategies) in %.2f s -> %s/%s/\n",
-               config.name.c_str(), trials, result.points.size(), result.points.size() == 1 ? "" : "s",
-               config.trials, config.strategies.size(),
-               result.seconds, o.out.c_str(), config.name.c_str());
-  return 0;
+  options.resume = o.resume;
+  options.force = o.force;
+  if (!o.shard.empty()) options.shard = parse_shard(o.shard);
+  if (!o.until.empty()) options.until = parse_until(o.until, o.max_trials);
+  options.chunk_jobs = static_cast<size_t>(o.chunk_jobs);
+  options.argv = argv;
+  options.config_path = o.config;
+  options.overrides = o.sets;
+  std::unique_ptr<Cluster> cluster;
+  if (o.mpi) {
+    cluster = connect_mpi();
+    options.cluster = cluster.get();
+  }
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  try {
+    const PipelineOutcome outcome = run_pipeline(config, options);
+    if (o.quiet || !outcome.wrote) return 0;
+    const size_t points = outcome.rows / (static_cast<size_t>(outcome.trials) * config.strategies.size());
+    std::fprintf(stderr, "%s: %zu trial rows (%zu point%s x %d trials x %zu strategies%s) in %.2f s -> %s/\n",
+                 config.name.c_str(), outcome.rows, points, points == 1 ? "" : "s", outcome.trials,
+                 config.strategies.size(), options.shard ? ", this shard's part" : "", outcome.seconds,
+                 outcome.written.c_str());
+    if (outcome.jobs_reused > 0) {
+      std::fprintf(stderr, "%s: resumed: %zu jobs from the checkpoint, %zu run now\n", config.name.c_str(),
+                   outcome.jobs_reused, outcome.jobs_run);
+    }
+    return 0;
+  } catch (const Interrupted& stop) {
+    std::fprintf(stderr, "aspomdp: stopped by %s: %s\n", stop.signal() == SIGINT ? "SIGINT" : "SIGTERM", stop.what());
+    return 128 + stop.signal();
+  }
 }
 
 std::vector<std::string> split_csv_line(const std::string& line) {
@@ -137,6 +188,13 @@ int stats_command(const StatsCli& o) {
 
 }  // namespace
 
+namespace {
+std::vector<std::string> process_arguments;
+}
+
+const std::vector<std::string>& command_line() { return process_arguments; }
+void set_command_line(int argc, char** argv) { process_arguments.assign(argv, argv + argc); }
+
 void add_run_commands(CLI::App& app, Runner& run) {
   auto o = std::make_shared<RunCli>();
   CLI::App* cmd = app.add_subcommand("run", "run a paired experiment (a sweep x strategies x trials) in parallel");
@@ -150,7 +208,27 @@ void add_run_commands(CLI::App& app, Runner& run) {
   cmd->add_option("--out", o->out, "output directory; files go to OUT/<experiment>/")->capture_default_str();
   cmd->add_option("--set", o->sets, "override a parameter: key=value (repeatable)");
   cmd->add_flag("--quiet", o->quiet, "print nothing but errors");
-  cmd->callback([&run, o] { run = [o] { return run_command(*o); }; });
+  cmd->add_option("--shard", o->shard, "K/N: run the K-th of N contiguous parts of the jobs into OUT/<experiment>/shards/K-of-N/ ('aspomdp merge' joins them)");
+  cmd->add_flag("--resume", o->resume, "continue a killed or stopped run from its checkpoint (same config, seed and settings)");
+  cmd->add_flag("--force", o->force, "discard a partial run's checkpoint and start again");
+  cmd->add_option("--until", o->until, "METRIC:ci95<X: add batches of the file's trials until every point's 95% CI half-width of METRIC is below X");
+  cmd->add_option("--max-trials", o->max_trials, "with --until: stop at this many trials a point (default 100 batches)");
+  cmd->add_flag("--mpi", o->mpi, "spread the jobs over MPI ranks (start with mpirun); rank 0 writes");
+  cmd->add_option("--chunk-jobs", o->chunk_jobs, "(point, trial) jobs per checkpoint chunk")->capture_default_str();
+  cmd->callback([&run, o] { run = [o] { return run_command(*o, command_line()); }; });
+
+  auto m = std::make_shared<std::pair<std::string, std::string>>();
+  CLI::App* merge = app.add_subcommand("merge", "join the shards of a run (OUT/<experiment>/shards/*) into trials.csv and summary.json");
+  merge->add_option("dir", m->first, "the experiment's folder, e.g. results/fig4")->required();
+  merge->add_option("--config", m->second, "the experiment file, when it moved since the shards ran");
+  merge->callback([&run, m] {
+    run = [m] {
+      const PipelineOutcome outcome = merge_shards(m->first, m->second, command_line());
+      std::fprintf(stderr, "merged %zu trial rows (%d trials a point) -> %s/\n", outcome.rows, outcome.trials,
+                   outcome.written.c_str());
+      return 0;
+    };
+  });
 
   app.add_subcommand("strategies", "list the registered strategies and their options (a markdown table)")
       ->callback([&run] { run = [] { std::cout << strategy_table_markdown(); return 0; }; });

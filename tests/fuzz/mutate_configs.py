@@ -238,7 +238,7 @@ def leftovers(out_folder, exit_code):
     found = sorted(str(p.relative_to(out_folder)) for p in out_folder.rglob("*"))
     if exit_code != 0:
         return found
-    allowed = {"fuzz", "fuzz/trials.csv", "fuzz/summary.json"}
+    allowed = {"fuzz", "fuzz/trials.csv", "fuzz/summary.json", "fuzz/run.json"}
     return [f for f in found if f not in allowed]
 
 
