@@ -425,7 +425,10 @@ TEST(Cli, ResultsAreCommittedWholeOrNotAtAll) {
     expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --out " + out),
                        "another run is writing these results");
   }
-  ASSERT_EQ(run_cli("run " + config("smoke.json") + " --quiet --seed 9 --out " + out).status, 0);
+  // The failed run's finished chunks wait in its checkpoint: a plain run says so, --resume
+  // completes it once there is room.
+  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --seed 9 --out " + out), "holds a partial run");
+  ASSERT_EQ(run_cli("run " + config("smoke.json") + " --quiet --seed 9 --resume --out " + out).status, 0);
   EXPECT_NE(read_text(dir / "out/smoke/trials.csv"), csv);
 }
 
