@@ -263,7 +263,7 @@ void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config, cons
       cluster->send_chunk(c, rows);
     }
   }
-  if (rank != 0) return;
+  if (rank != 0) return cluster->finish_sending();
   while (std::count(done.begin(), done.end(), 0) > 0) {
     if (const int signal = stop_signal.load()) throw Interrupted(signal, "");
     store_arrivals(true);
@@ -507,16 +507,16 @@ json read_manifest(const fs::path& path) {
 
 }  // namespace
 
-PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& config_path,
-                             const std::vector<std::string>& argv) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::string started = utc_now();
-  const fs::path shards_dir = experiment_dir / "shards";
-  struct Shard {
-    fs::path dir;
-    json manifest;
-    size_t begin = 0, end = 0;
-  };
+namespace {
+
+struct Shard {
+  fs::path dir;
+  json manifest;
+  size_t begin = 0, end = 0;
+};
+
+// The finished shards under shards_dir, by first job, checked to be of one run.
+std::vector<Shard> collect_shards(const fs::path& shards_dir) {
   std::vector<Shard> shards;
   std::error_code ec;
   if (fs::is_directory(shards_dir, ec)) {
@@ -531,21 +531,28 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
   }
   if (shards.empty()) throw InputError(shards_dir.string() + ": no shards to merge (run with --shard K/N first)");
   std::sort(shards.begin(), shards.end(), [](const Shard& a, const Shard& b) { return a.begin < b.begin; });
-  const json& first = shards.front().manifest;
   for (const Shard& shard : shards) {
     for (const char* key : {"identity", "git_revision", "total_jobs", "experiment"}) {
-      if (shard.manifest.value(key, json()) != first.value(key, json())) {
+      if (shard.manifest.value(key, json()) != shards.front().manifest.value(key, json())) {
         throw InputError(shard.dir.string() + ": its " + key + " differs from " + shards.front().dir.string() +
                          "'s (shards of different runs)");
       }
     }
   }
-  const size_t total = first.at("total_jobs").get<size_t>();
+  return shards;
+}
+
+std::string job_span(size_t first, size_t last) {
+  return first == last ? "job " + std::to_string(first) : "jobs " + std::to_string(first) + ".." + std::to_string(last);
+}
+
+// Every job in exactly one shard.
+void check_coverage(const std::vector<Shard>& shards, const fs::path& shards_dir, size_t total) {
   size_t covered = 0;
   for (const Shard& shard : shards) {
     if (shard.begin > covered) {
-      throw InputError(shards_dir.string() + ": jobs " + std::to_string(covered) + ".." + std::to_string(shard.begin - 1) +
-                       " are in no shard (a shard is missing before " + shard.dir.filename().string() + ")");
+      throw InputError(shards_dir.string() + ": " + job_span(covered, shard.begin - 1) +
+                       " in no shard (a shard is missing before " + shard.dir.filename().string() + ")");
     }
     if (shard.begin < covered) {
       throw InputError(shard.dir.string() + ": overlaps the shard before it (jobs from " + std::to_string(shard.begin) +
@@ -554,9 +561,21 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
     covered = shard.end;
   }
   if (covered != total) {
-    throw InputError(shards_dir.string() + ": jobs " + std::to_string(covered) + ".." + std::to_string(total - 1) +
-                     " are in no shard (a shard is missing at the end)");
+    throw InputError(shards_dir.string() + ": " + job_span(covered, total - 1) + " in no shard (a shard is missing at the end)");
   }
+}
+
+}  // namespace
+
+PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& config_path,
+                             const std::vector<std::string>& argv) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string started = utc_now();
+  const fs::path shards_dir = experiment_dir / "shards";
+  const std::vector<Shard> shards = collect_shards(shards_dir);
+  const json& first = shards.front().manifest;
+  const size_t total = first.at("total_jobs").get<size_t>();
+  check_coverage(shards, shards_dir, total);
   // The configuration as the shards ran it: the file, their --set overrides, trials and seed.
   const fs::path source = config_path.empty() ? fs::path(first.at("config_path").get<std::string>()) : config_path;
   ExperimentConfig config = load_experiment(source);

@@ -27,8 +27,9 @@ class Cluster {
   virtual int size() const = 0;
   // Rank 0's list of chunks already done (a resumed checkpoint), given to every rank.
   virtual std::vector<uint8_t> share_done(std::vector<uint8_t> done) = 0;
-  // From a worker to rank 0: one chunk's rows.
+  // From a worker to rank 0: one chunk's rows; finish_sending waits until all have left.
   virtual void send_chunk(size_t chunk, const std::string& rows) = 0;
+  virtual void finish_sending() = 0;
   // Rank 0: the next chunk from any worker; false when none is waiting and `wait` is false.
   virtual bool receive_chunk(size_t& chunk, std::string& rows, bool wait) = 0;
 };

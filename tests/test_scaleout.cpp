@@ -113,7 +113,7 @@ TEST(ScaleOut, MissingMismatchedOrDamagedShardsAreRefused) {
                             (dir / "err").string();
   for (int k : {0, 2}) ASSERT_EQ(shell(cli + " --shard " + std::to_string(k) + "/3"), 0);
   EXPECT_EQ(shell(merge), 2);
-  EXPECT_NE(read_text(dir / "err").find("are in no shard (a shard is missing before 2-of-3)"), std::string::npos)
+  EXPECT_NE(read_text(dir / "err").find("jobs 2..4 in no shard (a shard is missing before 2-of-3)"), std::string::npos)
       << read_text(dir / "err");
   EXPECT_FALSE(fs::exists(dir / "out" / "smoke" / "trials.csv"));
   // A shard of another seed does not belong to this run.

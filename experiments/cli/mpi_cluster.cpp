@@ -11,6 +11,7 @@
 
 #ifdef ASPOMDP_HAVE_MPI
 #include <chrono>
+#include <deque>
 #include <thread>
 
 #include <mpi.h>
@@ -52,13 +53,22 @@ class MpiCluster final : public Cluster {
     return done;
   }
 
+  // Sent without waiting: rank 0 takes messages only between its own chunks, and a worker
+  // must not stand idle until then.
   void send_chunk(size_t chunk, const std::string& rows) override {
     // The chunk's index travels in front of its rows, in one message.
-    std::string message(sizeof(unsigned long long), '\0');
+    std::string& message = outgoing_.emplace_back(sizeof(unsigned long long), '\0');
     const unsigned long long index = chunk;
     message.replace(0, sizeof index, reinterpret_cast<const char*>(&index), sizeof index);
     message += rows;
-    MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, chunk_tag, MPI_COMM_WORLD);
+    MPI_Request& request = requests_.emplace_back();
+    MPI_Isend(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, chunk_tag, MPI_COMM_WORLD, &request);
+  }
+
+  void finish_sending() override {
+    MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+    requests_.clear();
+    outgoing_.clear();
   }
 
   bool receive_chunk(size_t& chunk, std::string& rows, bool wait) override {
@@ -84,6 +94,8 @@ class MpiCluster final : public Cluster {
 
  private:
   int rank_ = 0, size_ = 1;
+  std::deque<std::string> outgoing_;  // stable addresses while their sends are in flight
+  std::vector<MPI_Request> requests_;
 };
 
 }  // namespace
