@@ -135,8 +135,11 @@ TEST(ScaleOut, MpiRanksGiveThePlainRun) {
   const fs::path plain = plain_run(dir, 5);
   for (int ranks : {2, 3}) {
     const fs::path out = dir / ("ranks" + std::to_string(ranks));
-    // As root Open MPI wants both variables; --oversubscribe lets 3 ranks share 2 cores.
-    const std::string command = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+    // As root Open MPI wants both variables; --oversubscribe lets 3 ranks share 2 cores. Under
+    // the sanitizer suite the ranks skip leak detection only: Open MPI's plugins leak at exit
+    // from code it has already unloaded, which no suppression can name.
+    const std::string command = "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0 "
+                                "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
                                 "mpirun --oversubscribe -n " + std::to_string(ranks) + " " + ASPOMDP_CLI + " run " +
                                 config("smoke.json") + " --trials 5 --mpi --chunk-jobs 1 --quiet --out " + out.string();
     ASSERT_EQ(shell(command), 0) << command;
