@@ -299,17 +299,24 @@ void check_output_directory(const ExperimentConfig& config, const std::filesyste
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error) throw InputError(dir.string() + ": cannot create the output directory: " + error.message());
-  // The probe writes bytes and syncs them: a full disk fails here, before the run, not after it.
-  const std::filesystem::path probe = dir / ".write_test";
+  const std::string problem = write_problem(dir);
+  for (auto p = created.rbegin(); p != created.rend(); ++p) std::filesystem::remove(*p, error);
+  if (!problem.empty()) throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
+}
+
+std::string write_problem(const std::filesystem::path& dir) {
+  // The probe writes bytes and syncs them: a full disk fails here, before the run, not after
+  // it. Its name is the process's own, so shards starting together do not share one.
+  const std::filesystem::path probe = dir / (".write_test-" + std::to_string(::getpid()));
   std::string problem;
   try {
     write_durably(probe, std::string(4096, '\n'));
   } catch (const InputError& e) {
     problem = e.what();
   }
+  std::error_code error;
   std::filesystem::remove(probe, error);
-  for (auto p = created.rbegin(); p != created.rend(); ++p) std::filesystem::remove(*p, error);
-  if (!problem.empty()) throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
+  return problem;
 }
 
 void commit_results(const ExperimentConfig& config, const ExperimentResult& layout, const LineSource& lines,

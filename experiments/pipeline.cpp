@@ -354,12 +354,17 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   const fs::path shards_dir = experiment_dir / "shards";
   std::optional<OutputLock> lock;
   if (writer) {
-    check_output_directory(config, options.out);  // fail before the run, not after it
     if (options.shard) {
+      // Shards may start together: their common folders are made, never removed again.
       std::error_code ec;
       fs::create_directories(shards_dir, ec);
+      if (ec) throw InputError(shards_dir.string() + ": cannot create the shards' folder: " + ec.message());
+      if (const std::string problem = write_problem(shards_dir); !problem.empty()) {
+        throw InputError(shards_dir.string() + ": not writable (" + problem + ")");
+      }
       lock.emplace(shards_dir, shard_name(*options.shard));
     } else {
+      check_output_directory(config, options.out);  // fail before the run, not after it
       lock.emplace(options.out, config.name);
     }
   }

@@ -61,6 +61,8 @@ class DurableFile {
 };
 
 void write_durably(const std::filesystem::path& path, std::string_view text);
+// Why bytes cannot be written and synced in `dir` ("" when they can).
+std::string write_problem(const std::filesystem::path& dir);
 void sync_directory(const std::filesystem::path& dir);
 // Puts the complete folder `fresh` where `target` is, atomically where the filesystem can.
 void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& target);

@@ -89,10 +89,12 @@ TEST(ScaleOut, FourShardsOutOfOrderMergeToThePlainRunByteForByte) {
   const fs::path plain = plain_run(dir, 5);
   const std::string cli = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --trials 5 --quiet --out " +
                           (dir / "sharded").string();
-  // Any order, any thread count.
-  for (const auto& [k, threads] : std::vector<std::pair<int, int>>{{2, 1}, {0, 2}, {3, 0}, {1, 1}}) {
-    ASSERT_EQ(shell(cli + " --shard " + std::to_string(k) + "/4 --threads " + std::to_string(threads)), 0);
-  }
+  // Any order, any thread count, two at once into a folder that does not exist yet (they
+  // once removed each other's freshly made folders).
+  ASSERT_EQ(shell("(" + cli + " --shard 2/4 --threads 1 & " + cli + " --shard 0/4 --threads 1 & wait)"), 0);
+  ASSERT_EQ(shell(cli + " --shard 3/4 --threads 0"), 0);
+  ASSERT_EQ(shell(cli + " --shard 1/4 --threads 2"), 0);
+  for (const char* shard : {"0-of-4", "2-of-4"}) ASSERT_TRUE(fs::exists(dir / "sharded" / "smoke" / "shards" / shard / "rows.csv")) << shard;
   const fs::path merged = dir / "sharded" / "smoke";
   const auto manifest = nlohmann::json::parse(read_text(merged / "shards" / "1-of-4" / "manifest.json"));
   EXPECT_EQ(manifest["jobs"], (nlohmann::json{2, 5}));  // 10 jobs: [0,2) [2,5) [5,7) [7,10)
