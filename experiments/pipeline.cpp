@@ -445,6 +445,7 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
   const UntilRule& rule = *options.until;
   const int batch = config.trials;
   const int max = rule.max_trials > 0 ? rule.max_trials : std::min(max_trials, 100 * batch);
+  if (max > max_trials) throw InputError("--max-trials " + std::to_string(max) + ": more than " + std::to_string(max_trials));
   if (max < batch) throw InputError("--max-trials " + std::to_string(max) + ": below one batch (" + std::to_string(batch) + " trials)");
   const ExperimentPlan plan(config);
   const size_t points = plan.layout().points.size(), strategies = config.strategies.size();
