@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cstring>
 #include <fstream>
+#include <memory>
 
 #include <fcntl.h>
 #include <stdio.h>
@@ -139,9 +140,8 @@ std::string csv_line(const std::vector<Column>& columns, const ExperimentRow& ro
   return line;
 }
 
-SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const ExperimentResult& layout,
-                               const std::vector<Column>& columns)
-    : config_(config), layout_(layout), values_(config.strategies.size()) {
+SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const std::vector<Column>& columns, size_t metric)
+    : config_(config), metric_(metric), values_(config.strategies.size()) {
   auto column = [&columns](const std::string& name) {
     for (size_t c = 0; c < columns.size(); ++c) {
       if (columns[c].name == name) return c;
@@ -150,93 +150,117 @@ SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const ExperimentR
   };
   point_column_ = column("point");
   strategy_column_ = column("strategy");
-  for (const std::string& metric : metric_names()) metric_columns_.push_back(column(metric));
+  metric_column_ = column(metric_names().at(metric));
   for (size_t s = 0; s < config.strategies.size(); ++s) strategy_index_[config.strategies[s].name] = s;
-  for (auto& by_metric : values_) by_metric.resize(metric_names().size());
 }
 
 // The cells of a row are its text: metrics are written in shortest round-trip form, so the
 // numbers read back are the numbers the trial produced, and a summary built from shards or
 // chunks equals one built from the rows in memory.
 void SummaryBuilder::add_line(std::string_view line) {
-  cells_.clear();
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    cells_.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
+  auto cell = [&line](size_t index) {
+    size_t start = 0;
+    for (size_t i = 0; i < index; ++i) start = line.find(',', start) + 1;
+    return line.substr(start, line.find(',', start) - start);
+  };
+  const std::string_view point_cell = cell(point_column_);
   long point = -1;
-  std::from_chars(cells_.at(point_column_).data(), cells_[point_column_].data() + cells_[point_column_].size(), point);
+  std::from_chars(point_cell.data(), point_cell.data() + point_cell.size(), point);
   if (point != current_point_) {
     if (current_point_ >= 0) flush_point();
     if (point != current_point_ + 1) throw std::logic_error("trials rows out of point order");
     current_point_ = point;
   }
-  const auto strategy = strategy_index_.find(std::string(cells_.at(strategy_column_)));
+  const auto strategy = strategy_index_.find(std::string(cell(strategy_column_)));
   if (strategy == strategy_index_.end()) throw std::logic_error("a row of an unknown strategy");
-  for (size_t m = 0; m < metric_columns_.size(); ++m) {
-    const std::string_view cell = cells_.at(metric_columns_[m]);
-    double value = std::nan("");
-    if (!cell.empty()) std::from_chars(cell.data(), cell.data() + cell.size(), value);
-    values_[strategy->second][m].push_back(value);
-  }
+  const std::string_view value_cell = cell(metric_column_);
+  double value = std::nan("");
+  if (!value_cell.empty()) std::from_chars(value_cell.data(), value_cell.data() + value_cell.size(), value);
+  values_[strategy->second].push_back(value);
 }
 
-// Per point and strategy every metric; paired tests for every two strategies.
+// The point's summary of the metric per strategy, and its paired tests for every two
+// strategies when the metric is one that summary.json pairs.
 void SummaryBuilder::flush_point() {
   const size_t strategies = config_.strategies.size();
-  const json point_values = point_values_json(config_, layout_.points.at(static_cast<size_t>(current_point_)));
-  const std::vector<std::string>& metrics = metric_names();
-  json by_strategy = json::object();
+  std::vector<json>& summaries = summaries_.emplace_back();
   for (size_t s = 0; s < strategies; ++s) {
-    json summaries = json::object();
-    for (size_t m = 0; m < metrics.size(); ++m) {
-      std::vector<double> v = values_[s][m];
-      std::erase_if(v, [](double x) { return std::isnan(x); });
-      summaries[metrics[m]] = summary_json(summarize(v));
-    }
-    by_strategy[config_.strategies[s].name] = summaries;
+    std::vector<double> v = values_[s];
+    std::erase_if(v, [](double x) { return std::isnan(x); });
+    summaries.push_back(summary_json(summarize(v)));
   }
-  points_.push_back({{"point", point_values}, {"strategies", by_strategy}});
+  std::vector<json>& pairs = pairs_.emplace_back();
+  const auto& paired = paired_metrics();
+  const bool pairs_wanted = std::find(paired.begin(), paired.end(), metric_names()[metric_]) != paired.end();
+  const json point = point_values_json(config_, points_->at(static_cast<size_t>(current_point_)));
   for (size_t a = 0; a < strategies; ++a) {
     for (size_t b = a + 1; b < strategies; ++b) {
-      for (const std::string metric : {"time", "accuracy", "error_cells"}) {
-        const size_t m = static_cast<size_t>(std::find(metrics.begin(), metrics.end(), metric) - metrics.begin());
-        const std::vector<double>&va = values_[a][m], &vb = values_[b][m];
-        std::vector<double> x, y;
-        for (size_t t = 0; t < va.size() && t < vb.size(); ++t) {
-          if (!std::isnan(va[t]) && !std::isnan(vb[t])) {
-            x.push_back(va[t]);
-            y.push_back(vb[t]);
-          }
+      std::vector<double> x, y;
+      for (size_t t = 0; pairs_wanted && t < values_[a].size() && t < values_[b].size(); ++t) {
+        if (!std::isnan(values_[a][t]) && !std::isnan(values_[b][t])) {
+          x.push_back(values_[a][t]);
+          y.push_back(values_[b][t]);
         }
-        if (x.empty()) continue;
-        pairs_.push_back(paired_test_json(point_values, config_.strategies[a].name, config_.strategies[b].name, metric,
-                                          paired_test(x, y)));
+      }
+      pairs.push_back(x.empty() ? json() : paired_test_json(point, config_.strategies[a].name, config_.strategies[b].name,
+                                                            metric_names()[metric_], paired_test(x, y)));
+    }
+  }
+  for (auto& v : values_) v.clear();
+}
+
+void SummaryBuilder::finish(const std::vector<PointSettings>& points) {
+  points_ = &points;
+  if (current_point_ >= 0) flush_point();
+  current_point_ = -1;
+}
+
+const std::vector<std::string>& paired_metrics() {
+  static const std::vector<std::string> metrics = {"time", "accuracy", "error_cells"};
+  return metrics;
+}
+
+// summary.json from the rows, one pass a metric: memory holds one metric of one point.
+json build_summary(const ExperimentConfig& config, const ExperimentResult& layout, const std::vector<Column>& columns,
+                   const LineSource& lines, const std::function<void(std::string_view)>& first_pass_also) {
+  const std::vector<std::string>& metrics = metric_names();
+  std::vector<std::unique_ptr<SummaryBuilder>> builders;
+  for (size_t m = 0; m < metrics.size(); ++m) {
+    auto& builder = *builders.emplace_back(std::make_unique<SummaryBuilder>(config, columns, m));
+    builder.set_points(layout.points);
+    lines([&](std::string_view line) {
+      if (m == 0 && first_pass_also) first_pass_also(line);
+      builder.add_line(line);
+    });
+    builder.finish(layout.points);
+  }
+  json points = json::array(), pairs = json::array();
+  const size_t strategies = config.strategies.size();
+  for (size_t p = 0; p < layout.points.size(); ++p) {
+    json by_strategy = json::object();
+    for (size_t s = 0; s < strategies; ++s) {
+      json summaries = json::object();
+      for (size_t m = 0; m < metrics.size(); ++m) summaries[metrics[m]] = builders[m]->summaries().at(p).at(s);
+      by_strategy[config.strategies[s].name] = summaries;
+    }
+    points.push_back({{"point", point_values_json(config, layout.points[p])}, {"strategies", by_strategy}});
+    for (size_t k = 0; k < strategies * (strategies - 1) / 2; ++k) {
+      for (const std::string& metric : paired_metrics()) {
+        const size_t m = static_cast<size_t>(std::find(metrics.begin(), metrics.end(), metric) - metrics.begin());
+        const json& pair = builders[m]->pairs().at(p).at(k);
+        if (!pair.is_null()) pairs.push_back(pair);
       }
     }
   }
-  for (auto& by_metric : values_) {
-    for (auto& v : by_metric) v.clear();
-  }
-}
-
-json SummaryBuilder::finish() {
-  if (current_point_ >= 0) flush_point();
-  current_point_ = -1;
-  return {{"experiment", config_.name},
-          {"config", config_.document},
-          {"settings", config_.settings},
-          {"trials", config_.trials},
-          {"seed", config_.seed},
+  return {{"experiment", config.name},
+          {"config", config.document},
+          {"settings", config.settings},
+          {"trials", config.trials},
+          {"seed", config.seed},
           {"git_revision", git_revision()},
-          {"points", points_},
-          {"pairs", pairs_}};
+          {"points", points},
+          {"pairs", pairs}};
 }
-
-const std::vector<std::vector<double>>& SummaryBuilder::point_values(size_t strategy) const { return values_.at(strategy); }
 
 std::vector<Column> trial_columns(const ExperimentConfig& config, const ExperimentResult& result) {
   const std::string seed = std::to_string(config.seed);
@@ -332,16 +356,14 @@ void commit_results(const ExperimentConfig& config, const ExperimentResult& layo
   }
   try {
     const std::vector<Column> columns = trial_columns(config, layout);
-    SummaryBuilder summary(config, layout, columns);
     DurableFile csv(fresh / "trials.csv");
     csv.write(csv_header(columns) + "\n");
-    lines([&](std::string_view line) {
+    const json summary = build_summary(config, layout, columns, lines, [&csv](std::string_view line) {
       csv.write(line);
       csv.write("\n");
-      summary.add_line(line);
     });
     csv.close();
-    write_durably(fresh / "summary.json", summary.finish().dump(1) + "\n");
+    write_durably(fresh / "summary.json", summary.dump(1) + "\n");
     if (!run_info.is_null()) write_durably(fresh / "run.json", run_info.dump(1) + "\n");
     // Folders of the old result that belong to the new one too (the shards a merge read).
     for (const std::string& name : carried) {
