@@ -338,6 +338,24 @@ void commit_shard(const fs::path& shards_dir, const ShardSpec& shard, json manif
 
 PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& options);
 
+// The output checked writable and locked, before the run rather than after it.
+void take_output(const ExperimentConfig& config, const PipelineOptions& options, const fs::path& shards_dir,
+                 std::optional<OutputLock>& lock) {
+  if (!options.shard) {
+    check_output_directory(config, options.out);
+    lock.emplace(options.out, config.name);
+    return;
+  }
+  // Shards may start together: their common folders are made, never removed again.
+  std::error_code ec;
+  fs::create_directories(shards_dir, ec);
+  if (ec) throw InputError(shards_dir.string() + ": cannot create the shards' folder: " + ec.message());
+  if (const std::string problem = write_problem(shards_dir); !problem.empty()) {
+    throw InputError(shards_dir.string() + ": not writable (" + problem + ")");
+  }
+  lock.emplace(shards_dir, shard_name(*options.shard));
+}
+
 }  // namespace
 
 PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& options) {
@@ -353,21 +371,7 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   const fs::path experiment_dir = options.out / config.name;
   const fs::path shards_dir = experiment_dir / "shards";
   std::optional<OutputLock> lock;
-  if (writer) {
-    if (options.shard) {
-      // Shards may start together: their common folders are made, never removed again.
-      std::error_code ec;
-      fs::create_directories(shards_dir, ec);
-      if (ec) throw InputError(shards_dir.string() + ": cannot create the shards' folder: " + ec.message());
-      if (const std::string problem = write_problem(shards_dir); !problem.empty()) {
-        throw InputError(shards_dir.string() + ": not writable (" + problem + ")");
-      }
-      lock.emplace(shards_dir, shard_name(*options.shard));
-    } else {
-      check_output_directory(config, options.out);  // fail before the run, not after it
-      lock.emplace(options.out, config.name);
-    }
-  }
+  if (writer) take_output(config, options, shards_dir, lock);
   const ExperimentPlan plan(config);
   const JobRange range = options.shard ? shard_range(*options.shard, plan.jobs()) : JobRange{0, plan.jobs()};
   const std::vector<JobRange> chunks = chunks_of(range, options.chunk_jobs);
