@@ -213,6 +213,8 @@ void SummaryBuilder::finish(const std::vector<PointSettings>& points) {
   points_ = &points;
   if (current_point_ >= 0) flush_point();
   current_point_ = -1;
+  // The next metric's pass must not find this one's rows still held.
+  for (auto& v : values_) std::vector<double>().swap(v);
 }
 
 const std::vector<std::string>& paired_metrics() {
