@@ -379,12 +379,14 @@ void ExperimentPlan::run_trial(size_t point, uint64_t trial, ExperimentRow* rows
   }
 }
 
+std::unique_ptr<tbb::global_control> thread_limit(int threads) {
+  if (threads <= 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<size_t>(threads));
+}
+
 ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions& options) {
-  std::unique_ptr<tbb::global_control> limit;
-  if (options.threads > 0) {
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  static_cast<size_t>(options.threads));
-  }
+  const auto limit = thread_limit(options.threads);
   const auto start = std::chrono::steady_clock::now();
   const ExperimentPlan plan(config);
   ExperimentResult result = plan.layout();

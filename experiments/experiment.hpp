@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
 
 #include "core/statistics.hpp"
 #include "experiments/parameters.hpp"
@@ -85,6 +86,9 @@ struct ExperimentResult {
 };
 
 ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions& options);
+
+// oneTBB limited to `threads` workers while the result lives (0 or less: no limit).
+std::unique_ptr<tbb::global_control> thread_limit(int threads);
 
 struct PointDomains;
 

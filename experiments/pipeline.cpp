@@ -249,12 +249,12 @@ void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config, cons
     }
   };
   // Chunks still to do go round the ranks; fixed before any arrives, so every rank agrees.
-  std::vector<size_t> todo;
+  std::vector<size_t> pending;
   for (size_t c = 0; c < chunks.size(); ++c) {
-    if (!done[c]) todo.push_back(c);
+    if (!done[c]) pending.push_back(c);
   }
-  for (size_t i = static_cast<size_t>(rank); i < todo.size(); i += static_cast<size_t>(ranks)) {
-    const size_t c = todo[i];
+  for (size_t i = static_cast<size_t>(rank); i < pending.size(); i += static_cast<size_t>(ranks)) {
+    const size_t c = pending[i];
     const std::string rows = run_chunk(plan, config, columns, chunks[c], progress);
     if (rank == 0) {
       checkpoint->write(c, rows);
@@ -362,11 +362,7 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   if (options.until) return run_until(config, options);
   const auto start = std::chrono::steady_clock::now();
   const std::string started = utc_now();
-  std::unique_ptr<tbb::global_control> limit;
-  if (options.threads > 0) {
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  static_cast<size_t>(options.threads));
-  }
+  const auto limit = thread_limit(options.threads);
   const bool writer = !options.cluster || options.cluster->rank() == 0;
   const fs::path experiment_dir = options.out / config.name;
   const fs::path shards_dir = experiment_dir / "shards";
@@ -439,11 +435,7 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
   }
   const auto start = std::chrono::steady_clock::now();
   const std::string started = utc_now();
-  std::unique_ptr<tbb::global_control> limit;
-  if (options.threads > 0) {
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  static_cast<size_t>(options.threads));
-  }
+  const auto limit = thread_limit(options.threads);
   check_output_directory(config, options.out);
   const OutputLock lock(options.out, config.name);
   const UntilRule& rule = *options.until;

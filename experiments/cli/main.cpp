@@ -11,6 +11,45 @@
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
 
+namespace {
+
+// A command-line mistake as one line, with the nearest command or option suggested.
+void report_parse_error(CLI::App& app, int argc, char** argv, const CLI::ParseError& e) {
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    commands.push_back(sub->get_name());
+  }
+  const bool known_command =
+      argc > 1 && std::find(commands.begin(), commands.end(), argv[1]) != commands.end();
+  // CLI11 reports a misspelt option as an unexpected argument; name it and suggest the
+  // command's nearest option instead.
+  std::string unknown_option, suggestion;
+  if (known_command) {
+    std::vector<std::string> options;
+    for (const CLI::Option* option : app.get_subcommand(argv[1])->get_options()) {
+      for (const std::string& name : option->get_lnames()) options.push_back("--" + name);
+    }
+    for (int i = 2; i < argc && unknown_option.empty(); ++i) {
+      const std::string token = std::string(argv[i]).substr(0, std::string(argv[i]).find('='));
+      if (token.rfind("--", 0) == 0 && std::find(options.begin(), options.end(), token) == options.end()) {
+        unknown_option = token;
+        suggestion = aspomdp::did_you_mean(token, options);
+      }
+    }
+  }
+  if (argc > 1 && argv[1][0] != '-' && !known_command) {
+    std::cerr << "aspomdp: unknown command \"" << argv[1] << "\"" << aspomdp::did_you_mean(argv[1], commands)
+              << " (run 'aspomdp --help' for usage)\n";
+  } else if (!unknown_option.empty()) {
+    std::cerr << "aspomdp " << argv[1] << ": unknown option \"" << unknown_option << "\"" << suggestion
+              << " (run 'aspomdp " << argv[1] << " --help' for its options)\n";
+  } else {
+    std::cerr << "aspomdp: " << e.what() << " (run 'aspomdp --help' for usage)\n";
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "aspomdp: knowledge bases in Answer Set Prolog (clingo) turned into priors for a hierarchy "
@@ -35,37 +74,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::vector<std::string> commands;
-    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-      commands.push_back(sub->get_name());
-    }
-    const bool known_command =
-        argc > 1 && std::find(commands.begin(), commands.end(), argv[1]) != commands.end();
-    // CLI11 reports a misspelt option as an unexpected argument; name it and suggest the
-    // command's nearest option instead.
-    std::string unknown_option, suggestion;
-    if (known_command) {
-      std::vector<std::string> options;
-      for (const CLI::Option* option : app.get_subcommand(argv[1])->get_options()) {
-        for (const std::string& name : option->get_lnames()) options.push_back("--" + name);
-      }
-      for (int i = 2; i < argc && unknown_option.empty(); ++i) {
-        const std::string token = std::string(argv[i]).substr(0, std::string(argv[i]).find('='));
-        if (token.rfind("--", 0) == 0 && std::find(options.begin(), options.end(), token) == options.end()) {
-          unknown_option = token;
-          suggestion = aspomdp::did_you_mean(token, options);
-        }
-      }
-    }
-    if (argc > 1 && argv[1][0] != '-' && !known_command) {
-      std::cerr << "aspomdp: unknown command \"" << argv[1] << "\"" << aspomdp::did_you_mean(argv[1], commands)
-                << " (run 'aspomdp --help' for usage)\n";
-    } else if (!unknown_option.empty()) {
-      std::cerr << "aspomdp " << argv[1] << ": unknown option \"" << unknown_option << "\"" << suggestion
-                << " (run 'aspomdp " << argv[1] << " --help' for its options)\n";
-    } else {
-      std::cerr << "aspomdp: " << e.what() << " (run 'aspomdp --help' for usage)\n";
-    }
+    report_parse_error(app, argc, argv, e);
     return 2;
   }
 
