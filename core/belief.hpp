@@ -61,8 +61,14 @@ class CellBelief {
   void discard_observations();
 
   double probability(int cell) const { return cells_(1, cell) / total_; }
+  // The unnormalised posterior b^O_i b^KB_i and its sum: probability = weight / total_weight,
+  // for loops that would otherwise divide once per cell.
+  double weight(int cell) const { return cells_(1, cell); }
+  double total_weight() const { return total_; }
+  auto weights() const { return cells_.row(1); }
   Eigen::VectorXd posterior() const { return cells_.row(1).transpose().matrix() / total_; }
   double total_in(std::span<const FovCell> fov) const;  // posterior mass of the cells listed
+  double total_in(std::span<const int> cells) const;
   int mode() const;                                      // O(N); ties: lowest cell index
   double entropy() const;                                // nats, O(N)
   // Relative likelihood b^O_i / max_j b^O_j (the global scale is arbitrary).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -15,6 +16,7 @@ GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, Fo
   check_reachable();
   measure_diameter();
   build_fields_of_view();
+  build_door_distances();
 }
 
 // Cells numbered room by room, each room row by row from its corner.
@@ -126,6 +128,135 @@ void GridMap::build_fields_of_view() {
       }
     }
   }
+}
+
+// The door graph: its nodes are the door cells, joined through each door (one step) and,
+// within each room, to one another by their Manhattan distance; one Dijkstra per door cell
+// gives the table, at a cost that does not grow with the rooms' areas. The table has
+// (door cells)^2 entries: past 16 million (64 MB) the map goes without, and DistancesFrom
+// searches the cells instead.
+void GridMap::build_door_distances() {
+  const int n = cells();
+  std::vector<int> slot(static_cast<size_t>(n), -1);
+  room_doors_.assign(rooms_.size(), {});
+  std::vector<std::vector<std::pair<int, int>>> edges;  // per door cell: (door cell, length)
+  for (int c = 0; c < n; ++c) {
+    for (int next : neighbours_[c]) {
+      if (cell_room_[next] == cell_room_[c] || slot[c] >= 0) continue;
+      slot[c] = static_cast<int>(door_cells_.size());
+      room_doors_[cell_room_[c]].push_back(slot[c]);
+      door_cells_.push_back(c);
+    }
+  }
+  const size_t k = door_cells_.size();
+  if (static_cast<double>(k) * static_cast<double>(k) > 16e6) return;
+  edges.resize(k);
+  for (size_t a = 0; a < k; ++a) {
+    const int c = door_cells_[a];
+    for (int next : neighbours_[c]) {
+      if (cell_room_[next] != cell_room_[c]) edges[a].emplace_back(slot[next], 1);
+    }
+    for (int b : room_doors_[cell_room_[c]]) {
+      if (b != static_cast<int>(a)) edges[a].emplace_back(b, manhattan(c, door_cells_[b]));
+    }
+  }
+  door_distance_.assign(k * k, std::numeric_limits<int>::max());
+  using Entry = std::pair<int, int>;  // (distance, door cell)
+  std::vector<Entry> heap;
+  for (size_t source = 0; source < k; ++source) {
+    int* row = &door_distance_[source * k];
+    row[source] = 0;
+    heap.assign(1, {0, static_cast<int>(source)});
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+      const auto [d, a] = heap.back();
+      heap.pop_back();
+      if (d > row[a]) continue;
+      for (const auto& [b, length] : edges[static_cast<size_t>(a)]) {
+        if (d + length >= row[b]) continue;
+        row[b] = d + length;
+        heap.emplace_back(row[b], b);
+        std::push_heap(heap.begin(), heap.end(), std::greater<>());
+      }
+    }
+  }
+}
+
+int GridMap::distance(int from, int to) const {
+  const int a = cell_room_[from], b = cell_room_[to];
+  if (a == b) return manhattan(from, to);
+  if (!has_door_table()) {
+    std::vector<int> d;
+    distances_from(from, d);
+    return d[to];
+  }
+  int best = std::numeric_limits<int>::max();
+  for (int exit : room_doors_[a]) {
+    const int out = manhattan(from, door_cells_[exit]);
+    for (int entry : room_doors_[b]) {
+      best = std::min(best, out + between_doors(exit, entry) + manhattan(door_cells_[entry], to));
+    }
+  }
+  return best;
+}
+
+int GridMap::distance_to_room_at_least(int cell, int room) const {
+  const RoomRect& r = rooms_[room];
+  const int x = cell_x_[cell], y = cell_y_[cell];
+  const int dx = std::max({0, r.x - x, x - (r.x + r.width - 1)});
+  const int dy = std::max({0, r.y - y, y - (r.y + r.height - 1)});
+  return dx + dy;
+}
+
+void DistancesFrom::reset(const GridMap& map, int from) {
+  map_ = &map;
+  from_ = from;
+  if (!map.has_door_table()) {
+    map.distances_from(from, all_);
+    return;
+  }
+  const std::vector<int>& exits = map.room_doors_[map.cell_room_[from]];
+  to_door_.resize(map.door_cells_.size());
+  for (size_t e = 0; e < map.door_cells_.size(); ++e) {
+    int best = std::numeric_limits<int>::max();
+    for (int exit : exits) {
+      best = std::min(best, map.manhattan(from, map.door_cells_[exit]) + map.between_doors(exit, static_cast<int>(e)));
+    }
+    to_door_[e] = best;
+  }
+}
+
+int DistancesFrom::to_room(int room) const {
+  const GridMap& map = *map_;
+  if (!map.has_door_table() || room == map.cell_room_[from_]) return map.distance_to_room_at_least(from_, room);
+  int best = std::numeric_limits<int>::max();
+  for (int entry : map.room_doors_[room]) best = std::min(best, to_door_[entry]);
+  return best;
+}
+
+bool DistancesFrom::portals(int room, std::vector<Portal>& out) const {
+  const GridMap& map = *map_;
+  out.clear();
+  if (!map.has_door_table()) return false;
+  if (room == map.cell_room_[from_]) {
+    out.push_back({map.cell_x_[from_], map.cell_y_[from_], 0});
+    return true;
+  }
+  for (int entry : map.room_doors_[room]) {
+    const int cell = map.door_cells_[entry];
+    out.push_back({map.cell_x_[cell], map.cell_y_[cell], to_door_[entry]});
+  }
+  return true;
+}
+
+int DistancesFrom::to(int cell) const {
+  const GridMap& map = *map_;
+  if (!map.has_door_table()) return all_[static_cast<size_t>(cell)];
+  const int room = map.cell_room_[cell];
+  if (room == map.cell_room_[from_]) return map.manhattan(from_, cell);
+  int best = std::numeric_limits<int>::max();
+  for (int entry : map.room_doors_[room]) best = std::min(best, to_door_[entry] + map.manhattan(map.door_cells_[entry], cell));
+  return best;
 }
 
 int GridMap::cell_at(int x, int y) const {

@@ -3,6 +3,7 @@
 // objects, so it lives in core.
 #pragma once
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,7 @@ class GridMap {
   int rooms() const { return static_cast<int>(rooms_.size()); }
   const RoomRect& room(int r) const { return rooms_[r]; }
   int room_of(int cell) const { return cell_room_[cell]; }
-  const std::vector<int>& cells_of_room(int r) const { return room_cells_[r]; }
+  const std::vector<int>& cells_of_room(int r) const { return room_cells_[r]; }  // row by row from (x, y)
   int cell_x(int cell) const { return cell_x_[cell]; }
   int cell_y(int cell) const { return cell_y_[cell]; }
   int cell_at(int x, int y) const;  // -1 outside every room
@@ -50,6 +51,10 @@ class GridMap {
   // Walking distance in cells (4-connected moves inside rooms, plus doors), from `from` to
   // every cell: one breadth-first search, O(cells).
   void distances_from(int from, std::vector<int>& out) const;
+  // The walking distance between two cells, O(doors of their two rooms) (see DistancesFrom).
+  int distance(int from, int to) const;
+  // Manhattan distance from `cell` to the nearest cell of `room`: a lower bound on the walk.
+  int distance_to_room_at_least(int cell, int room) const;
   // Straight-line distance between cell centres, in cells: the localisation error.
   double euclidean(int a, int b) const;
   // The largest straight-line distance between two cells: the error of a missed target.
@@ -69,6 +74,11 @@ class GridMap {
   void check_reachable() const;
   void measure_diameter();
   void build_fields_of_view();
+  void build_door_distances();
+  int manhattan(int a, int b) const { return std::abs(cell_x_[a] - cell_x_[b]) + std::abs(cell_y_[a] - cell_y_[b]); }
+  bool has_door_table() const { return !door_distance_.empty() || door_cells_.empty(); }
+  int between_doors(int a, int b) const { return door_distance_[static_cast<size_t>(a) * door_cells_.size() + b]; }
+  friend class DistancesFrom;
 
   std::vector<RoomRect> rooms_;
   std::vector<int> cell_room_, cell_x_, cell_y_;
@@ -79,6 +89,40 @@ class GridMap {
   double diameter_ = 0;
   int min_x_ = 0, min_y_ = 0, grid_width_ = 0, grid_height_ = 0;
   std::vector<int> cell_index_;  // global grid -> cell, -1 outside rooms
+  // Door cells (a cell with a door to another room, listed once), the door cells of each room
+  // (as indices into door_cells_), and the walking distance between every two door cells
+  // (row-major; left empty on maps where the table would be too large to build).
+  std::vector<int> door_cells_;
+  std::vector<std::vector<int>> room_doors_;
+  std::vector<int> door_distance_;
+};
+
+// Walking distances from one cell, each O(doors of the target's room). Rooms are rectangles,
+// so inside one the walk is the Manhattan distance (a lower bound on any walk, hence the
+// shortest). A walk into another room enters it for the last time through one of its door
+// cells and goes straight from there, and the walk to that door cell leaves the start room
+// first through one of its own: the door-to-door table does the rest. reset() takes
+// O(door cells * doors of the start room); on maps without the table it falls back to one
+// breadth-first search.
+class DistancesFrom {
+ public:
+  void reset(const GridMap& map, int from);
+  int to(int cell) const;
+  // The walk to the nearest cell of `room` (a lower bound, its Manhattan distance, on maps
+  // without the door table).
+  int to_room(int room) const;
+  // Where walks into `room` come from: to(c) = min over portals of base + |x - c.x| + |y - c.y|
+  // for every cell c of the room. False (and none) on maps without the door table.
+  struct Portal {
+    int x, y, base;
+  };
+  bool portals(int room, std::vector<Portal>& out) const;
+
+ private:
+  const GridMap* map_ = nullptr;
+  int from_ = 0;
+  std::vector<int> to_door_;  // walk to each door cell
+  std::vector<int> all_;      // without the table: the walk to every cell
 };
 
 // A row of equal rooms joined by a door in the middle of each shared wall (the paper's

@@ -134,8 +134,7 @@ class TrialLoop {
  private:
   void plan() {
     const int viewpoint = agent_.next_viewpoint(robot_cell_);
-    domain_.map.distances_from(robot_cell_, distances_);
-    queue_.schedule(now_ + distances_[static_cast<size_t>(viewpoint)] * domain_.world.move_time,
+    queue_.schedule(now_ + domain_.map.distance(robot_cell_, viewpoint) * domain_.world.move_time,
                     EventKind::move_complete, viewpoint);
   }
 
@@ -208,7 +207,6 @@ class TrialLoop {
   TrialResult result_;
   int robot_cell_;
   double now_ = 0;
-  std::vector<int> distances_;
   std::unordered_map<int, uint64_t> visits_;  // per viewpoint: keys the sensor's random streams
   std::vector<std::pair<int, int>> committed_;  // the revision being traced
   SceneReport analysing_;  // the scene under analysis (one at a time: the robot plans after each)

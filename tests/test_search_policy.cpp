@@ -79,6 +79,121 @@ TEST(InformationGain, MatchesTheDirectComputation) {
   }
 }
 
+// A random floor: a grid of rooms with random column widths and row heights, joined by a
+// random spanning tree of doors plus a few extra doors (so some walks have a choice of route).
+GridMap random_floor(std::mt19937_64& rng, FovWeights fov = {}) {
+  std::uniform_int_distribution<int> size(1, 6), count(1, 4);
+  const int columns = count(rng), rows = count(rng);
+  std::vector<int> width(columns), height(rows), x0(columns + 1, 0), y0(rows + 1, 0);
+  for (int i = 0; i < columns; ++i) x0[i + 1] = x0[i] + (width[i] = size(rng));
+  for (int j = 0; j < rows; ++j) y0[j + 1] = y0[j] + (height[j] = size(rng));
+  std::vector<RoomRect> rooms;
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < columns; ++i) rooms.push_back({"r" + std::to_string(rooms.size()), x0[i], y0[j], width[i], height[j]});
+  auto door_between = [&](int i, int j, bool east) {
+    if (east) {
+      const int y = y0[j] + static_cast<int>(rng() % height[j]);
+      return Door{x0[i + 1] - 1, y, x0[i + 1], y};
+    }
+    const int x = x0[i] + static_cast<int>(rng() % width[i]);
+    return Door{x, y0[j + 1] - 1, x, y0[j + 1]};
+  };
+  std::vector<Door> doors;
+  // Spanning tree: every room after the first joins the one to its west or south.
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < columns; ++i) {
+      if (i == 0 && j == 0) continue;
+      const bool west = i > 0 && (j == 0 || rng() % 2 == 0);
+      doors.push_back(west ? door_between(i - 1, j, true) : door_between(i, j - 1, false));
+    }
+  }
+  for (int extra = 0; extra < 3; ++extra) {
+    const int i = static_cast<int>(rng() % columns), j = static_cast<int>(rng() % rows);
+    if (i + 1 < columns) doors.push_back(door_between(i, j, true));
+    if (j + 1 < rows) doors.push_back(door_between(i, j, false));
+  }
+  return GridMap(std::move(rooms), doors, fov);
+}
+
+// Walking distances from the door table (GridMap::distance, DistancesFrom) equal a
+// breadth-first search over the cells, on 200 random floors from every cell.
+TEST(GridMap, DoorTableDistancesEqualBreadthFirstSearch) {
+  std::mt19937_64 rng(11);
+  long checked = 0;
+  for (int floor = 0; floor < 200; ++floor) {
+    const GridMap map = random_floor(rng);
+    std::vector<int> bfs;
+    DistancesFrom from;
+    for (int a = 0; a < map.cells(); ++a) {
+      map.distances_from(a, bfs);
+      from.reset(map, a);
+      for (int b = 0; b < map.cells(); ++b) {
+        ASSERT_EQ(from.to(b), bfs[b]) << "floor " << floor << ", " << a << " to " << b;
+        ASSERT_EQ(map.distance(a, b), bfs[b]) << "floor " << floor << ", " << a << " to " << b;
+        ASSERT_LE(map.distance_to_room_at_least(a, map.room_of(b)), bfs[b]);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100000);
+}
+
+// The bound the pruning relies on: gain(M) <= bound(sum_k M_k v_k) for random ring masses,
+// sensor models and visibilities, including masses at the edges (0, all of it in one ring).
+TEST(InformationGain, BoundHoldsForEverySplitOfTheMass) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int tight = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const SceneSensorModel model{u(rng), u(rng) * (i % 3 == 0 ? 1e-3 : 1.0), 1.0};
+    const FovWeights fov{u(rng), u(rng)};
+    const SceneInformation info(model, fov);
+    double mass[3] = {u(rng), u(rng), u(rng)};
+    const double scale = (i % 4 == 0) ? 1e-6 : 1.0;
+    const double total = mass[0] + mass[1] + mass[2] + (i % 5 == 0 ? 0.0 : u(rng));
+    for (double& m : mass) m *= scale / total;
+    if (i % 7 == 0) mass[1] = mass[2] = 0;
+    const double effective = mass[0] + mass[1] * fov.edge + mass[2] * fov.diagonal;
+    const double gain = info.gain(mass), bound = info.bound(effective);
+    ASSERT_LE(gain, bound) << "model (" << model.true_positive << ", " << model.false_positive << ")";
+    ASSERT_GE(gain, -1e-15);
+    tight += bound - gain < 1e-3 * bound;
+  }
+  EXPECT_GT(tight, 100);  // and it is not vacuous: often within 0.1 %
+}
+
+// The pruned scan chooses exactly what the full scan does: 3000 random floors, beliefs
+// (smooth, sparse, concentrated, uniform with ties), sensor models and robot cells.
+TEST(InformationGain, PruningNeverChangesTheChoice) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long evaluated = 0, cells = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const GridMap map = random_floor(rng, FovWeights{u(rng), u(rng)});
+    Eigen::VectorXd prior(map.cells());
+    for (int c = 0; c < map.cells(); ++c) {
+      switch (i % 4) {
+        case 0: prior[c] = u(rng); break;
+        case 1: prior[c] = u(rng) < 0.1 ? u(rng) : 0.0; break;
+        case 2: prior[c] = std::exp(30 * u(rng)); break;
+        default: prior[c] = 1.0; break;
+      }
+    }
+    if (prior.sum() == 0) prior[0] = 1;
+    CellBelief belief(prior);
+    const SceneSensorModel model{0.5 + 0.5 * u(rng), 0.2 * u(rng) + 1e-4, 0.5 + u(rng)};
+    const int robot = static_cast<int>(rng() % map.cells());
+    const double move_time = i % 5 == 0 ? 0.0 : u(rng);
+    InformationGainPolicy pruned, full(false);
+    const SearchContext context{map, belief, model, robot, move_time};
+    ASSERT_EQ(pruned.next_scene(context), full.next_scene(context)) << "case " << i;
+    EXPECT_EQ(full.last_evaluated(), map.cells());
+    evaluated += pruned.last_evaluated();
+    cells += map.cells();
+  }
+  EXPECT_LT(evaluated, cells / 2);  // the pruning does prune
+}
+
 // Two equally likely hot spots: the policy looks where the mass is, and of the two it takes
 // the nearer (information per unit of travel and analysis time).
 TEST(InformationGain, LooksWhereTheMassIsAndNearerFirst) {

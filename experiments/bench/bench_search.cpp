@@ -65,6 +65,7 @@ void BM_ActionSelection(benchmark::State& state) {
   for (auto _ : state) {
     benchmark::DoNotOptimize(policy.next_scene({map, belief, model, 0, 1.0}));
   }
+  state.counters["evaluated"] = policy.last_evaluated();
 }
 BENCHMARK(BM_ActionSelection)->Arg(100)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
