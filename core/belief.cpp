@@ -103,12 +103,6 @@ double CellBelief::total_in(std::span<const FovCell> fov) const {
   return mass / total_;
 }
 
-double CellBelief::total_in(std::span<const int> cells) const {
-  double mass = 0;
-  for (int c : cells) mass += cells_(1, c);
-  return mass / total_;
-}
-
 int CellBelief::mode() const {
   Eigen::Index best = 0;
   cells_.row(1).maxCoeff(&best);

@@ -68,7 +68,6 @@ class CellBelief {
   auto weights() const { return cells_.row(1); }
   Eigen::VectorXd posterior() const { return cells_.row(1).transpose().matrix() / total_; }
   double total_in(std::span<const FovCell> fov) const;  // posterior mass of the cells listed
-  double total_in(std::span<const int> cells) const;
   int mode() const;                                      // O(N); ties: lowest cell index
   double entropy() const;                                // nats, O(N)
   // Relative likelihood b^O_i / max_j b^O_j (the global scale is arbitrary).

@@ -325,6 +325,34 @@ LowLevelPolicy::LowLevelPolicy(LowLevelModel model) : model_(std::move(model)) {
       actions_[static_cast<size_t>(h)][static_cast<size_t>(i)] = b.action;
     }
   }
+  build_run_tree();
+}
+
+void LowLevelPolicy::build_run_tree() {
+  std::map<std::pair<int, double>, int> index;  // (steps left, belief) -> node
+  std::vector<std::pair<int, double>> state;    // per node
+  auto node_for = [&](int steps_left, double p) {
+    const auto [it, inserted] = index.emplace(std::make_pair(steps_left, p), static_cast<int>(run_tree_.size()));
+    if (inserted) {
+      run_tree_.push_back({action(p, steps_left)});
+      state.emplace_back(steps_left, p);
+    }
+    return it->second;
+  };
+  node_for(model_.horizon, model_.prior_target);
+  for (size_t n = 0; n < run_tree_.size(); ++n) {
+    if (run_tree_.size() > kMaxRunTree) {
+      run_tree_.clear();
+      return;
+    }
+    const LowLevelAction a = run_tree_[n].action;
+    if (a.kind != LowLevelAction::Kind::apply_operator) continue;
+    const auto [steps_left, p] = state[n];
+    const int yes = node_for(steps_left - 1, update(p, a.operator_index, true));
+    const int no = node_for(steps_left - 1, update(p, a.operator_index, false));
+    run_tree_[n].child_yes = yes;
+    run_tree_[n].child_no = no;
+  }
 }
 
 LowLevelAction LowLevelPolicy::action(double belief_target, int steps_left) const {
@@ -372,6 +400,15 @@ LowLevelConfusion LowLevelPolicy::confusion() const {
 }
 
 bool LowLevelPolicy::run(const std::function<bool(int)>& observe, double* time) const {
+  if (!run_tree_.empty()) {
+    for (const RunNode* n = &run_tree_[0];;) {
+      const LowLevelAction& a = n->action;
+      if (a.kind != LowLevelAction::Kind::apply_operator) return a.kind == LowLevelAction::Kind::answer_target;
+      const bool said_yes = observe(a.operator_index);
+      if (time != nullptr) *time += model_.operators[static_cast<size_t>(a.operator_index)].time;
+      n = &run_tree_[static_cast<size_t>(said_yes ? n->child_yes : n->child_no)];
+    }
+  }
   double p = model_.prior_target;
   for (int steps_left = model_.horizon;; --steps_left) {
     const LowLevelAction a = action(p, steps_left);

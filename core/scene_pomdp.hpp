@@ -73,9 +73,20 @@ class LowLevelPolicy {
   bool run(const std::function<bool(int)>& observe, double* time) const;
 
  private:
+  void build_run_tree();
+
   LowLevelModel model_;
   std::vector<std::vector<double>> values_;  // [steps_left][grid point]
   std::vector<std::vector<LowLevelAction>> actions_;
+  // run()'s walk, precomputed: from the prior, the belief after each answer sequence is fixed,
+  // so the actions along every run form a tree (nodes of equal (steps left, belief) shared).
+  // Empty when it would pass kMaxRunTree nodes; run() then decides on line, as the tree does.
+  struct RunNode {
+    LowLevelAction action;
+    int child_yes = -1, child_no = -1;
+  };
+  static constexpr size_t kMaxRunTree = size_t{1} << 16;
+  std::vector<RunNode> run_tree_;
 };
 
 struct HighLevelModel {

@@ -167,9 +167,21 @@ int InformationGainPolicy::next_scene(const SearchContext& context) {
   const double scene_time = std::max(context.model.scene_time, 1e-9);
   room_bound_.resize(static_cast<size_t>(map.rooms()));
   int first = 0;
+  const auto weight = context.belief.weights();
+  const double scale = 1 / context.belief.total_weight();
+  // A viewpoint's effective mass is at most its room's mass, and at most the room's largest
+  // cell mass times the window's total visibility.
+  const double window = 1 + 4 * info.visibility(1) + 4 * info.visibility(2);
   for (int r = 0; r < map.rooms(); ++r) {
+    const int begin = map.cells_of_room(r).front();
+    const int end = begin + static_cast<int>(map.cells_of_room(r).size());
+    double sum = 0, max = 0;
+    for (int c = begin; c < end; ++c) {
+      sum += weight(c);
+      max = std::max(max, weight(c));
+    }
     const double time = distances_.to_room(r) * context.move_time + scene_time;
-    room_bound_[r] = info.bound(context.belief.total_in(map.cells_of_room(r))) / time;
+    room_bound_[r] = info.bound(std::min(sum, window * max) * scale) / time;
     if (room_bound_[r] > room_bound_[first]) first = r;
   }
   scan_room(context, first, best);

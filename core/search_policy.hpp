@@ -67,7 +67,9 @@ class SceneInformation {
 // robot stays put re-analysing an empty scene forever.) Ties go to the lowest cell index.
 //
 // The scan is pruned without changing the choice. Rooms are visited best bound first, where a
-// room's bound is SceneInformation::bound(room mass) over the time to its nearest cell; a room,
+// room's bound is SceneInformation::bound of the largest effective mass a viewpoint there can
+// have (at most the room's mass, and at most its largest cell mass times the window's total
+// visibility) over the time to its nearest cell; a room,
 // or a viewpoint within one (bounded by its own effective mass and exact time), whose bound
 // cannot beat the best value found so far is skipped. The bounds are upper bounds with a
 // margin for rounding, so exactly the viewpoints that could win are evaluated, with the same
