@@ -28,6 +28,9 @@ add_library(aspomdp_core
 add_library(aspomdp::core ALIAS aspomdp_core)
 target_compile_features(aspomdp_core PUBLIC cxx_std_20)
 target_include_directories(aspomdp_core PUBLIC ${PROJECT_SOURCE_DIR})
+# No fused multiply-adds, even where -march allows them: they round differently, and results
+# must be the same on every machine (metareasoning.cpp's vector clones rely on this too).
+target_compile_options(aspomdp_core PRIVATE -ffp-contract=off)
 target_link_libraries(aspomdp_core
   PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE clingo::clingo Boost::headers aspomdp_warnings)

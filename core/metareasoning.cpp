@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -176,6 +178,82 @@ class BetaQuadrature {
   double norm_ = 1;
 };
 
+// Eq. (10) for one prior on a fixed grid in the prior logit l, for the exact reasoner: with
+// t_k = e^(l_k), p(not E | o) = sum_k W_k / (1 + t_k e^D) -- one exp per observation, then a
+// multiply-add and a division per node. The weights W_k = K(l_k) / sum_j K(l_j) are the beta
+// density in l (BetaQuadrature's kernel) on an even grid, normalised on the grid, so no
+// evidence gives exactly sum W = 1. The trapezoid rule converges geometrically for functions
+// analytic in a strip: K and the evidence factor 1 / (1 + e^(l + D)) are analytic for
+// |Im l| < pi, so a step of 0.4 leaves ~e^(-2 pi 2.8 / 0.4) ~ 1e-19 of the evidence's front.
+// The grid spans K down to e^-46 of its peak either side. Its error is absolute (~1e-15,
+// tested against two independent quadratures): ExactReasoner keeps the adaptive quadrature
+// for posteriors within 1e-4 of 0 or 1, whose small side needs its relative digits, and for
+// priors whose tails are too wide for a grid (shapes below ~0.07 reach past |l| = 700).
+class LogitGridRule {
+ public:
+  explicit LogitGridRule(const BetaPrior& prior) {
+    const double a = prior.alpha, b = prior.beta;
+    auto log_kernel = [&](double l) { return -a * softplus(-l) - b * softplus(l); };
+    const double centre = std::log(a) - std::log(b);
+    const double top = log_kernel(centre);
+    // log K is concave: step out until it is 46 below its peak, then bisect.
+    auto edge = [&](double direction) {
+      double inside = centre, step = 1;
+      double outside = centre + direction * step;
+      while (log_kernel(outside) > top - kTailDrop) {
+        inside = outside;
+        step *= 2;
+        outside = centre + direction * step;
+        if (std::abs(outside) > kMaxLogit) return std::nan("");
+      }
+      for (int i = 0; i < 60; ++i) {
+        const double mid = 0.5 * (inside + outside);
+        (log_kernel(mid) > top - kTailDrop ? inside : outside) = mid;
+      }
+      return outside;
+    };
+    const double lo = edge(-1), hi = edge(1);
+    if (!std::isfinite(lo) || !std::isfinite(hi)) return;
+    // The step: 0.4 for the evidence factor's unit-width front; for a concentrated prior, half
+    // its width; and for a lopsided one, whose steep side falls at rate max(alpha, beta),
+    // 0.8 / sqrt(that) (measured: these keep the error below 3e-11 for shapes 0.3 to 2000).
+    const double h = std::min({0.4, 0.5 * std::sqrt(1 / a + 1 / b), 0.8 / std::sqrt(std::max(a, b))});
+    const auto nodes = static_cast<size_t>(std::ceil((hi - lo) / h)) + 1;
+    if (nodes > kMaxNodes) return;
+    weights_.resize(nodes);
+    odds_.resize(nodes);
+    double total = 0;
+    for (size_t k = 0; k < nodes; ++k) {
+      const double l = lo + static_cast<double>(k) * h;
+      weights_[k] = std::exp(log_kernel(l) - top);
+      odds_[k] = std::exp(l);
+      total += weights_[k];
+    }
+    for (double& w : weights_) w /= total;
+  }
+
+  bool usable() const { return !weights_.empty(); }
+
+  double absent(double d) const {
+    const double evidence = std::exp(d);
+    // Four partial sums: independent divisions overlap in the pipeline.
+    double sum[4] = {0, 0, 0, 0};
+    const size_t n = weights_.size();
+    size_t k = 0;
+    for (; k + 4 <= n; k += 4) {
+      for (size_t j = 0; j < 4; ++j) sum[j] += weights_[k + j] / (1 + odds_[k + j] * evidence);
+    }
+    for (; k < n; ++k) sum[0] += weights_[k] / (1 + odds_[k] * evidence);
+    return (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  }
+
+ private:
+  static constexpr double kTailDrop = 46;   // e^-46 ~ 1e-20 of the peak
+  static constexpr double kMaxLogit = 700;  // e^700 and e^-700 stay finite and nonzero
+  static constexpr size_t kMaxNodes = size_t{1} << 14;
+  std::vector<double> weights_, odds_;
+};
+
 struct Posterior {
   double exists, absent;
 };
@@ -191,6 +269,35 @@ Posterior exact_posterior(const BetaQuadrature& quadrature, double d) {
   if (exists <= 0.5) return {exists, 1.0 - exists};
   const double absent = quadrature.expectation(-1, d);
   return {1.0 - absent, absent};
+}
+
+// The sampling reasoner's inner loop: adds e_j = 1 / (1 + odds_j * evidence) - shift and e_j^2
+// for j in [from, n) to sum and sum_sq. Four lanes (j - from mod 4 in whole blocks of four,
+// the rest after them in order), combined as (l0 + l1) + (l2 + l3): the same operations in the
+// same order whichever clone runs, the AVX2 one (four divisions at once) or the baseline
+// one, so results do not depend on the machine.
+using Lanes = double __attribute__((vector_size(32)));
+__attribute__((target_clones("avx2", "default")))
+void sum_absent(const double* odds, size_t from, size_t n, double evidence, double shift, double& sum,
+                double& sum_sq) {
+  const Lanes one = {1, 1, 1, 1}, scale = {evidence, evidence, evidence, evidence}, base = {shift, shift, shift, shift};
+  Lanes lanes = {0, 0, 0, 0}, squares = {0, 0, 0, 0};
+  size_t j = from;
+  for (; j + 4 <= n; j += 4) {
+    Lanes o;
+    std::memcpy(&o, odds + j, sizeof o);
+    const Lanes e = one / (one + o * scale) - base;
+    lanes += e;
+    squares += e * e;
+  }
+  double rest = 0, rest_sq = 0;
+  for (; j < n; ++j) {
+    const double e = 1.0 / (1.0 + odds[j] * evidence) - shift;
+    rest += e;
+    rest_sq += e * e;
+  }
+  sum += ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + rest;
+  sum_sq += ((squares[0] + squares[1]) + (squares[2] + squares[3])) + rest_sq;
 }
 
 // ---- Reasoners -------------------------------------------------------------------------------
@@ -337,22 +444,19 @@ class SamplingReasoner final : public ExistenceReasoner {
   Moments accumulate(Moments m, double d, size_t from) const {
     const size_t n = logits_.size();
     double sum = m.sum, sum_sq = m.sum_sq;
-    auto add = [&](auto absent_of) {
+    if (!extreme_logits_ && std::abs(d) <= kOddsRange) {
+      const double evidence = std::exp(d);
+      if (from == 0) m.shift = 1.0 / (1.0 + odds_[0] * evidence);
+      sum_absent(odds_.data(), from, n, evidence, m.shift, sum, sum_sq);
+    } else {
+      const double* w = logits_.data();
+      auto absent_of = [&](size_t j) { return 1.0 / (1.0 + std::exp(w[j] + d)); };
       if (from == 0) m.shift = absent_of(0);
-      const double shift = m.shift;
       for (size_t j = from; j < n; ++j) {
-        const double e = absent_of(j) - shift;
+        const double e = absent_of(j) - m.shift;
         sum += e;
         sum_sq += e * e;
       }
-    };
-    if (!extreme_logits_ && std::abs(d) <= kOddsRange) {
-      const double* odds = odds_.data();
-      const double evidence = std::exp(d);
-      add([&](size_t j) { return 1.0 / (1.0 + odds[j] * evidence); });
-    } else {
-      const double* w = logits_.data();
-      add([&](size_t j) { return 1.0 / (1.0 + std::exp(w[j] + d)); });
     }
     m.sum = sum;
     m.sum_sq = sum_sq;
@@ -389,21 +493,33 @@ class SamplingReasoner final : public ExistenceReasoner {
   double mean_absent_ = 0;
 };
 
-// Eq. (10) by quadrature, recomputed after each observation (p_absent() is then a read, and
-// the trial loop asks after every observation anyway). The normaliser is computed once.
+// Eq. (10), recomputed after each observation (p_absent() is then a read, and the trial loop
+// asks after every observation anyway): on the prior's logit grid where that is exact to
+// ~1e-15, else by the adaptive quadrature (see LogitGridRule). The normaliser is computed once.
 class ExactReasoner final : public ExistenceReasoner {
  public:
-  explicit ExactReasoner(const BetaPrior& prior)
-      : quadrature_(prior), p_absent_(exact_posterior(quadrature_, 0).absent) {}
+  explicit ExactReasoner(const BetaPrior& prior) : prior_(prior), grid_(prior) { p_absent_ = absent(0); }
   void observe(const StepLikelihood& step) override {
     likelihood_.add(step);
-    p_absent_ = exact_posterior(quadrature_, likelihood_.log_ratio()).absent;
+    p_absent_ = absent(likelihood_.log_ratio());
   }
   double p_absent() const override { return p_absent_; }
   std::string name() const override { return "exact"; }
 
  private:
-  BetaQuadrature quadrature_;
+  double absent(double d) const {
+    if (grid_.usable() && std::isfinite(d)) {
+      const double p = grid_.absent(d);
+      if (p > kKeepDigits && p < 1 - kKeepDigits) return p;
+    }
+    if (!quadrature_) quadrature_.emplace(prior_);  // its normaliser alone costs tens of us
+    return exact_posterior(*quadrature_, d).absent;
+  }
+  static constexpr double kKeepDigits = 1e-4;
+
+  BetaPrior prior_;
+  mutable std::optional<BetaQuadrature> quadrature_;
+  LogitGridRule grid_;
   SequenceLikelihood likelihood_;
   double p_absent_;
 };
@@ -455,6 +571,12 @@ double posterior_exists_exact(const BetaPrior& prior, double log_likelihood_exis
   // +-inf when one hypothesis is ruled out; NaN (returned as such) when both are.
   const double d = log_likelihood_exists - log_likelihood_absent;
   return exact_posterior(BetaQuadrature(prior), d).exists;
+}
+
+double posterior_absent_on_grid(const BetaPrior& prior, double log_likelihood_ratio) {
+  check_prior(prior);
+  const LogitGridRule grid(prior);
+  return grid.usable() ? grid.absent(log_likelihood_ratio) : std::nan("");
 }
 
 double sample_beta(const BetaPrior& prior, Rng& rng) {

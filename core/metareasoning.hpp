@@ -84,6 +84,9 @@ double posterior_exists(double theta, double log_likelihood_exists, double log_l
 // Eq. (10): integral of p_theta(E | o) over the beta density, by numerical quadrature.
 double posterior_exists_exact(const BetaPrior& prior, double log_likelihood_exists,
                               double log_likelihood_absent);
+// Eq. (10)'s p(not E | o) on the prior's logit grid, what the exact reasoner uses away from 0
+// and 1 (absolute error ~1e-15); NaN for priors whose tails are too wide for the grid.
+double posterior_absent_on_grid(const BetaPrior& prior, double log_likelihood_ratio);
 // A beta(alpha, beta) draw from our own gamma sampler (Marsaglia-Tsang), deterministic per Rng.
 double sample_beta(const BetaPrior& prior, Rng& rng);
 

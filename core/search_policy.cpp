@@ -1,7 +1,10 @@
 #include "core/search_policy.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace aspomdp {
@@ -51,13 +54,40 @@ SceneInformation::SceneInformation(const SceneSensorModel& model, const FovWeigh
   }
   // f(q) = h(fp + (tp - fp) q) - q h(tp) - (1 - q) h(fp), the binary channel of the bound.
   const double tp = model.true_positive, fp = model.false_positive;
-  if (tp == fp) return;  // the scene says nothing: f = 0
+  if (tp == fp) return;  // the scene says nothing: f = 0, and so is every bound
   auto f = [&](double q) { return binary_entropy(fp + (tp - fp) * q) - q * entropy_[0] - (1 - q) * empty_entropy_; };
-  slope_ = (fp > 0 && fp < 1) ? (tp - fp) * std::log((1 - fp) / fp) - entropy_[0] + empty_entropy_
-                              : std::numeric_limits<double>::infinity();
-  // f'(q) = (tp - fp) log((1 - P) / P) - h(tp) + h(fp) vanishes at P* below.
+  auto slope = [&](double q) {
+    const double p = fp + (tp - fp) * q;
+    return (tp - fp) * std::log((1 - p) / p) - entropy_[0] + empty_entropy_;
+  };
+  // f'(q) vanishes at P* = fp + (tp - fp) q*.
   const double p_star = 1 / (1 + std::exp((entropy_[0] - empty_entropy_) / (tp - fp)));
-  peak_ = f(std::clamp((p_star - fp) / (tp - fp), 0.0, 1.0));
+  peak_point_ = std::clamp((p_star - fp) / (tp - fp), 0.0, 1.0);
+  peak_ = f(peak_point_);
+  // With fp of 0 or 1, f rises like q log(1/q): no finite slope at 0 (the largest double keeps 0 * it = 0).
+  origin_slope_ = (fp > 0 && fp < 1) ? slope(0) : std::numeric_limits<double>::max();
+  for (int j = 0; j < kTangents; ++j) {
+    const double q = std::ldexp(1.0, -j);
+    tangents_[j] = {q, f(q), slope(q)};
+  }
+}
+
+const SceneInformation& SceneInformation::cached(const SceneSensorModel& model, const FovWeights& weights) {
+  // A policy lives for one trial, a learned scene model for a whole run (one per target
+  // class), and building the tangents takes ~150 logarithms: a few are kept per thread.
+  thread_local std::array<std::optional<SceneInformation>, 16> recent;
+  thread_local size_t next = 0;
+  for (const auto& info : recent) {
+    if (info && info->same_inputs(model, weights)) return *info;
+  }
+  auto& slot = recent[next++ % recent.size()];
+  slot.emplace(model, weights);
+  return *slot;
+}
+
+double SceneInformation::tangent(int j, double q) const {
+  const Tangent& t = tangents_[std::clamp(j, 0, kTangents - 1)];
+  return std::isfinite(t.slope) ? t.value + t.slope * (q - t.point) : std::numeric_limits<double>::infinity();
 }
 
 double SceneInformation::gain(const double mass[3]) const {
@@ -68,11 +98,22 @@ double SceneInformation::gain(const double mass[3]) const {
   return binary_entropy(std::clamp(present, 0.0, 1.0)) - given_cell;
 }
 
+// f is concave, so every tangent lies above it: the bound is the lower of the tangents at the
+// ends of the octave [2^e, 2^(e+1)) holding q and the quick bound (the tangent at 0, capped
+// by max f). It is taken at min(q, q*), q* where f peaks, because callers pass an upper bound
+// on q and f falls beyond its peak: so the bound never decreases with q.
 double SceneInformation::bound(double effective_mass) const {
-  // The gains are differences of O(1) terms: 1e-12 nats covers their rounding many times over.
-  constexpr double rounding = 1e-12;
-  const double linear = std::isfinite(slope_) ? slope_ * effective_mass : peak_;
-  return std::min(linear, peak_) + rounding;
+  const double q = std::min(effective_mass, peak_point_);
+  if (!(q > 0)) return kRounding;
+  double lowest = quick_bound(effective_mass) - kRounding;
+  if (q < std::ldexp(1.0, -(kTangents - 1))) {
+    lowest = std::min(lowest, tangent(kTangents - 1, q));
+  } else {
+    // q in [2^e, 2^(e+1)), e from the exponent bits (q is normal here).
+    const int e = static_cast<int>((std::bit_cast<uint64_t>(q) >> 52) & 0x7ff) - 1023;
+    lowest = std::min({lowest, tangent(-e, q), tangent(-e - 1, q)});
+  }
+  return lowest + kRounding;
 }
 
 namespace {
@@ -122,6 +163,9 @@ void InformationGainPolicy::information_gains(const SearchContext& context, Eige
   }
 }
 
+// With pruning, a candidate is skipped when bound <= best value * time: compared as products,
+// which round differently from the quotient value = gain / time by an ulp, far inside the
+// bounds' 1e-12 margin.
 void InformationGainPolicy::scan_room(const SearchContext& context, int room, Best& best) {
   const SceneInformation& info = *info_;
   const RoomRect& rect = context.map.room(room);
@@ -130,7 +174,14 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
   const auto weight = context.belief.weights();
   const double scale = 1 / context.belief.total_weight();
   const double scene_time = std::max(context.model.scene_time, 1e-9);
+  const double room_bound = prune_ ? room_gain_bound_[static_cast<size_t>(room)] : 0.0;
+  auto beaten = [&](double bound, double time) { return prune_ && bound < best.value * time; };
   for (int y = 0; y < rect.height; ++y) {
+    if (by_portals) {
+      int row_walk = std::numeric_limits<int>::max();  // the nearest cell of the row
+      for (const auto& p : portals_) row_walk = std::min(row_walk, p.base + std::abs(rect.y + y - p.y));
+      if (beaten(room_bound, row_walk * context.move_time + scene_time)) continue;
+    }
     for (int x = 0; x < rect.width; ++x) {
       const int c = first + y * rect.width + x;
       int walk = std::numeric_limits<int>::max();
@@ -140,11 +191,13 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
         walk = distances_.to(c);
       }
       const double time = walk * context.move_time + scene_time;
+      if (beaten(room_bound, time)) continue;
       double mass[3];
       window_masses(weight, scale, first, rect.width, rect.height, x, y, mass);
+      ++scanned_;
       if (prune_) {
         const double effective = mass[0] + mass[1] * info.visibility(1) + mass[2] * info.visibility(2);
-        if (info.bound(effective) / time < best.value) continue;
+        if (beaten(info.quick_bound(effective), time) || beaten(info.bound(effective), time)) continue;
       }
       ++evaluated_;
       const double value = info.gain(mass) / time;
@@ -155,10 +208,12 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
 
 int InformationGainPolicy::next_scene(const SearchContext& context) {
   const GridMap& map = context.map;
-  if (!info_ || !info_->same_inputs(context.model, map.fov_weights())) info_.emplace(context.model, map.fov_weights());
+  if (info_ == nullptr || !info_->same_inputs(context.model, map.fov_weights())) {
+    info_ = &SceneInformation::cached(context.model, map.fov_weights());
+  }
   const SceneInformation& info = *info_;
   distances_.reset(map, context.robot_cell);
-  evaluated_ = 0;
+  scanned_ = evaluated_ = 0;
   Best best{-std::numeric_limits<double>::infinity(), -1};
   if (!prune_) {
     for (int r = 0; r < map.rooms(); ++r) scan_room(context, r, best);
@@ -166,6 +221,7 @@ int InformationGainPolicy::next_scene(const SearchContext& context) {
   }
   const double scene_time = std::max(context.model.scene_time, 1e-9);
   room_bound_.resize(static_cast<size_t>(map.rooms()));
+  room_gain_bound_.resize(static_cast<size_t>(map.rooms()));
   int first = 0;
   const auto weight = context.belief.weights();
   const double scale = 1 / context.belief.total_weight();
@@ -181,7 +237,8 @@ int InformationGainPolicy::next_scene(const SearchContext& context) {
       max = std::max(max, weight(c));
     }
     const double time = distances_.to_room(r) * context.move_time + scene_time;
-    room_bound_[r] = info.bound(std::min(sum, window * max) * scale) / time;
+    room_gain_bound_[r] = info.bound(std::min(sum, window * max) * scale);
+    room_bound_[r] = room_gain_bound_[r] / time;
     if (room_bound_[r] > room_bound_[first]) first = r;
   }
   scan_room(context, first, best);

@@ -1,6 +1,7 @@
 // Visual-search policies (VS-POMDP level, §III-B): which scene to analyse next.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -38,27 +39,43 @@ class SearchPolicy {
 // It also gives a bound. Ring k's answer is the centre's with probability v_k (its visibility)
 // and an empty scene's otherwise, so G reaches Z through a binary "seen as the centre" variable
 // of probability q = sum_k M_k v_k, and I <= f(q), the information of that binary channel
-// (data processing). f is concave with f(0) = 0, so f(q) <= min(f'(0) q, max f): a bound from
-// the mass alone, which ranks rooms (q <= the room's mass) and viewpoints before their
-// logarithms are taken.
+// (data processing). f is concave, so any of its tangents bounds it from above: a bound from the
+// mass alone, which ranks rooms and viewpoints before their logarithms are taken.
 class SceneInformation {
  public:
   SceneInformation(const SceneSensorModel& model, const FovWeights& weights);
+  // One built earlier on this thread for the same inputs, or a new one. The reference stays
+  // valid for the thread's life, but its slot is reused after 16 others: check same_inputs()
+  // before each use.
+  static const SceneInformation& cached(const SceneSensorModel& model, const FovWeights& weights);
   bool same_inputs(const SceneSensorModel& model, const FovWeights& weights) const {
     return model.true_positive == true_positive_ && model.false_positive == false_positive_ &&
            weights.edge == visibility_[1] && weights.diagonal == visibility_[2];
   }
   // mass[k] = M_k, the belief mass in ring k of the field of view.
   double gain(const double mass[3]) const;
-  // >= gain(mass) for every split of the effective mass q = sum_k M_k v_k over the rings,
-  // allowing for rounding; +inf when the model gives no finite bound (fp of 0 or 1).
+  // >= gain(mass) for every split over the rings of every effective mass sum_k M_k v_k up to
+  // `effective_mass`, allowing for rounding.
   double bound(double effective_mass) const;
+  // A looser bound of the same kind, at the cost of a multiplication.
+  double quick_bound(double effective_mass) const {
+    return std::min(origin_slope_ * std::max(effective_mass, 0.0), peak_) + kRounding;
+  }
   double visibility(int ring) const { return visibility_[ring]; }
 
  private:
   double visibility_[3], present_[3], entropy_[3];
   double true_positive_, false_positive_, empty_entropy_;
-  double slope_ = 0, peak_ = 0;  // f'(0) and max f
+  double tangent(int j, double q) const;  // f's tangent at 2^-j, evaluated at q
+
+  static constexpr int kTangents = 48;
+  // The gains are differences of O(1) terms: 1e-12 nats covers their rounding many times over.
+  static constexpr double kRounding = 1e-12;
+  struct Tangent {
+    double point = 1, value = 0, slope = 0;
+  };
+  Tangent tangents_[kTangents];  // at q = 2^-j: all zero (f = 0) when the scene says nothing
+  double origin_slope_ = 0, peak_point_ = 0, peak_ = 0;  // f'(0), argmax f and max f
 };
 
 // The information-gain policy: the viewpoint of the largest expected entropy reduction per
@@ -66,14 +83,14 @@ class SceneInformation {
 // I - c * distance needs c in nats per cell, which has no natural scale: too large and the
 // robot stays put re-analysing an empty scene forever.) Ties go to the lowest cell index.
 //
-// The scan is pruned without changing the choice. Rooms are visited best bound first, where a
-// room's bound is SceneInformation::bound of the largest effective mass a viewpoint there can
-// have (at most the room's mass, and at most its largest cell mass times the window's total
-// visibility) over the time to its nearest cell; a room,
-// or a viewpoint within one (bounded by its own effective mass and exact time), whose bound
-// cannot beat the best value found so far is skipped. The bounds are upper bounds with a
-// margin for rounding, so exactly the viewpoints that could win are evaluated, with the same
-// arithmetic as the full scan (tests compare the two on random maps and beliefs).
+// The scan is pruned without changing the choice. A room's bound is SceneInformation::bound of
+// the largest effective mass a viewpoint there can have (at most the room's mass, and at most
+// its largest cell mass times the window's total visibility); rooms are scanned best
+// bound-over-time-to-reach first. A room, a viewpoint (by its room's bound over its own time),
+// or a viewpoint with its ring masses summed (by its own bound), that cannot beat the best
+// value found so far is skipped. The bounds hold with a margin for rounding, so all viewpoints
+// that could win are evaluated, with the same arithmetic as the full scan: the choice is the
+// same (tests compare the two on random maps and beliefs).
 class InformationGainPolicy final : public SearchPolicy {
  public:
   explicit InformationGainPolicy(bool prune = true) : prune_(prune) {}
@@ -84,7 +101,9 @@ class InformationGainPolicy final : public SearchPolicy {
   // One viewpoint, computed from the posterior entropies (the reference the mutual-information
   // form is tested against).
   static double information_gain(const SearchContext& context, int cell, double sum_p_log_p);
-  // Viewpoints whose logarithms the last next_scene took (of map.cells()).
+  // Viewpoints whose ring masses the last next_scene summed, and whose logarithms it took
+  // (of map.cells()).
+  int last_scanned() const { return scanned_; }
   int last_evaluated() const { return evaluated_; }
 
  private:
@@ -95,10 +114,10 @@ class InformationGainPolicy final : public SearchPolicy {
   void scan_room(const SearchContext& context, int room, Best& best);
 
   bool prune_;
-  std::optional<SceneInformation> info_;  // for the last model seen (its logarithms are kept)
-  int evaluated_ = 0;
+  const SceneInformation* info_ = nullptr;  // for the last model seen
+  int scanned_ = 0, evaluated_ = 0;
   DistancesFrom distances_;
-  std::vector<double> room_bound_;
+  std::vector<double> room_gain_bound_, room_bound_;  // per room: I's bound, and over the time
   std::vector<DistancesFrom::Portal> portals_;
 };
 

@@ -18,7 +18,7 @@ add_executable(aspomdp_tests
   test_paper.cpp
   test_own_kb.cpp
   test_scaleout.cpp)
-target_link_libraries(aspomdp_tests PRIVATE aspomdp::experiments GTest::gtest_main aspomdp_warnings)
+target_link_libraries(aspomdp_tests PRIVATE aspomdp::experiments GTest::gtest_main Boost::headers aspomdp_warnings)
 # Tests build settings by naming only the leading fields ({0.4} = knowledge 0.4).
 target_compile_options(aspomdp_tests PRIVATE -Wno-missing-field-initializers)
 target_compile_definitions(aspomdp_tests PRIVATE

@@ -7,7 +7,11 @@
 
 #include <gtest/gtest.h>
 
+#include <boost/math/quadrature/tanh_sinh.hpp>
+#include <boost/math/special_functions/beta.hpp>
+
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -290,6 +294,41 @@ TEST(MetareasoningExact, KeepsTinyPosteriors) {
   EXPECT_NEAR(posterior_exists_exact({0.02, 0.05}, 0.0, 0.0), 0.02 / 0.07, 1e-12);
   // Large alpha + beta: B(800, 200) underflows in double, the prior mean must not.
   EXPECT_NEAR(posterior_exists_exact({800, 200}, 0.0, 0.0), 0.8, 1e-12);
+}
+
+// The exact reasoner's fast path, the prior's logit grid, against two independent
+// quadratures: the adaptive exp-sinh in the logit (posterior_exists_exact) everywhere, and
+// Boost's adaptive tanh-sinh directly in theta, (1 - theta) / (1 - theta + theta e^D) times
+// the beta density (boost::math::ibeta_derivative), for the evidence the theta form resolves.
+// Shapes from 0.3 to 2000, evidence from -200 to 200: absolute error <= 1e-10 (the issue asks
+// 1e-9; the largest seen is 2.5e-11, beta(0.3, 150), and most are near rounding).
+TEST(MetareasoningExact, LogitGridMatchesAdaptiveQuadratures) {
+  boost::math::quadrature::tanh_sinh<double> theta_rule;
+  int compared_in_theta = 0;
+  double worst = 0;
+  for (double a : {0.3, 0.5, 1.0, 2.0, 6.0, 20.0, 150.0, 2000.0}) {
+    for (double b : {0.3, 0.5, 1.0, 2.0, 6.0, 20.0, 150.0, 2000.0}) {
+      for (double d = -200; d <= 200; d += (std::abs(d) < 12 ? 0.37 : 7.3)) {
+        const double grid = posterior_absent_on_grid({a, b}, d);
+        ASSERT_TRUE(std::isfinite(grid)) << a << ", " << b;
+        const double logit_reference = 1 - posterior_exists_exact({a, b}, d, 0.0);
+        EXPECT_NEAR(grid, logit_reference, 1e-10) << "beta(" << a << ", " << b << "), D " << d;
+        worst = std::max(worst, std::abs(grid - logit_reference));
+        if (std::abs(d) > 25 || std::min(a, b) < 0.5) continue;
+        const double theta_reference = theta_rule.integrate(
+            [&](double t) {
+              return (1 - t) / (1 - t + t * std::exp(d)) * boost::math::ibeta_derivative(a, b, t);
+            },
+            0.0, 1.0);
+        EXPECT_NEAR(grid, theta_reference, 1e-10) << "beta(" << a << ", " << b << "), D " << d;
+        ++compared_in_theta;
+      }
+    }
+  }
+  EXPECT_GT(compared_in_theta, 1000);
+  std::printf("largest |grid - adaptive| = %.2e\n", worst);
+  // Shapes whose tails pass |logit| = 700 have no grid (the reasoner uses the adaptive rule).
+  EXPECT_TRUE(std::isnan(posterior_absent_on_grid({0.01, 1}, 0.0)));
 }
 
 TEST(MetareasoningExact, ReasonerFollowsTheSequence) {

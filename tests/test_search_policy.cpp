@@ -156,6 +156,9 @@ TEST(InformationGain, BoundHoldsForEverySplitOfTheMass) {
     const double effective = mass[0] + mass[1] * fov.edge + mass[2] * fov.diagonal;
     const double gain = info.gain(mass), bound = info.bound(effective);
     ASSERT_LE(gain, bound) << "model (" << model.true_positive << ", " << model.false_positive << ")";
+    // Callers pass an upper bound on the effective mass: the bound must not fall as it grows.
+    ASSERT_LE(gain, info.bound(effective * (1 + 10 * u(rng))));
+    ASSERT_LE(bound, info.quick_bound(effective));
     ASSERT_GE(gain, -1e-15);
     tight += bound - gain < 1e-3 * bound;
   }
