@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <optional>
 #include <vector>
 
 #include "core/asp.hpp"
@@ -27,6 +28,7 @@ struct Observation {
 struct KbQuery {
   std::vector<Observation> observations;
   bool use_defaults = true;
+  friend bool operator==(const KbQuery&, const KbQuery&) = default;
 };
 
 // The query a KB file states by itself: every object with a known room, observed at step 1.
@@ -87,6 +89,10 @@ class MultiShotKnowledgeBase final : public KnowledgeBase {
   std::vector<int32_t> observation_literals_;  // [object][room][step-1]
   std::vector<char> assigned_true_;            // current truth of each observation external
   bool defaults_true_ = false;
+  // The last query answered and its answer: the strategies of one trial all ask the same
+  // question first (the answer set is unique, so a repeat needs no solve).
+  std::optional<KbQuery> last_query_;
+  asp::AnswerSet last_answer_;
 };
 
 }  // namespace aspomdp

@@ -140,6 +140,55 @@ void BM_Query_MultiShotAnswerOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_Query_MultiShotAnswerOnly)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
+// ---- Scaling with the KB (results/figures/scaling.png) ----------------------------------------
+
+// The paper KB with its objects repeated to `objects` (copies keep their class, and stand on
+// the copy of what the original stands on), at one step, as a trial grounds it.
+KbSpec kb_with(int objects) {
+  KbSpec kb = trial_kb();
+  const std::vector<KbObject> originals = kb.objects;
+  const int n = static_cast<int>(originals.size());
+  kb.objects.clear();
+  for (int i = 0; i < objects; ++i) {
+    KbObject o = originals[static_cast<size_t>(i % n)];
+    o.name += "_" + std::to_string(i / n);
+    if (o.on) *o.on += (i / n) * n;
+    if (o.on && *o.on >= objects) o.on.reset();
+    kb.objects.push_back(o);
+  }
+  return kb;
+}
+
+KbQuery query_for(const KbSpec& kb, int variant) {  // 40 % known, as paper_query()
+  KbQuery query;
+  for (int i = 0; i < static_cast<int>(kb.objects.size()); ++i) {
+    if (i % 5 < 2) query.observations.push_back({i, (i / 5 + variant) % static_cast<int>(kb.rooms.size()), 1});
+  }
+  return query;
+}
+
+// Grounding: building the multi-shot control (parse, ground, prepare the externals).
+void BM_KbGround(benchmark::State& state) {
+  const KbSpec kb = kb_with(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    MultiShotKnowledgeBase ground(kb);
+    benchmark::DoNotOptimize(&ground);
+  }
+  state.counters["objects"] = static_cast<double>(kb.objects.size());
+}
+BENCHMARK(BM_KbGround)->Arg(50)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// A trial's query on the grounded KB, alternating two knowledge patterns.
+void BM_KbQuery(benchmark::State& state) {
+  const KbSpec kb = kb_with(static_cast<int>(state.range(0)));
+  MultiShotKnowledgeBase ground(kb);
+  const KbQuery queries[2] = {query_for(kb, 0), query_for(kb, 1)};
+  size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(ground.answer(queries[i++ & 1]).atoms.data());
+  state.counters["objects"] = static_cast<double>(kb.objects.size());
+}
+BENCHMARK(BM_KbQuery)->Arg(50)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <malloc.h>
 
 #include "core/belief.hpp"
 #include "core/search_policy.hpp"
@@ -68,6 +69,54 @@ void BM_ActionSelection(benchmark::State& state) {
   state.counters["evaluated"] = policy.last_evaluated();
 }
 BENCHMARK(BM_ActionSelection)->Arg(100)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+// ---- Scaling with the map (results/figures/scaling.png) -------------------------------------
+
+// A square block of k x k rooms of 5 x 5 cells (N = 25 k^2), each joined to its east and north
+// neighbours by a door in the middle of the shared wall.
+GridMap block_of_rooms(int cells) {
+  const int k = static_cast<int>(std::lround(std::sqrt(cells / 25.0)));
+  std::vector<RoomRect> rooms;
+  std::vector<Door> doors;
+  for (int j = 0; j < k; ++j) {
+    for (int i = 0; i < k; ++i) {
+      rooms.push_back({"r" + std::to_string(j * k + i), 5 * i, 5 * j, 5, 5});
+      if (i > 0) doors.push_back({5 * i - 1, 5 * j + 2, 5 * i, 5 * j + 2});
+      if (j > 0) doors.push_back({5 * i + 2, 5 * j - 1, 5 * i + 2, 5 * j});
+    }
+  }
+  return GridMap(std::move(rooms), doors, {});
+}
+
+// One scene of a search, as the agent does it: choose the viewpoint (information gain with
+// the room bound), take in the scene's answer (Eq. 6), check tau+ (the belief's mode). The
+// belief starts uniform and a new search starts every 64 scenes; the answers are "absent"
+// except every 17th. Counters: the map's and belief's heap bytes (glibc's allocated-bytes
+// count before and after building them) and the viewpoints evaluated per scene.
+void BM_ScenePerMapSize(benchmark::State& state) {
+  const size_t heap_before = mallinfo2().uordblks;
+  const GridMap map = block_of_rooms(static_cast<int>(state.range(0)));
+  const SceneSensorModel model{0.975, 0.009, 1.74};  // the paper domain's calibration
+  CellBelief belief(Eigen::VectorXd::Constant(map.cells(), 1.0));
+  const double bytes = static_cast<double>(mallinfo2().uordblks - heap_before);
+  InformationGainPolicy policy;
+  int robot = map.cells() / 2;
+  uint64_t i = 0;
+  double evaluated = 0;
+  for (auto _ : state) {
+    if (i % 64 == 0) belief.discard_observations();
+    const int viewpoint = policy.next_scene({map, belief, model, robot, 1.0});
+    evaluated += policy.last_evaluated();
+    belief.observe_scene(map.field_of_view(viewpoint), model, i % 17 == 16);
+    benchmark::DoNotOptimize(belief.probability(belief.mode()));
+    robot = viewpoint;
+    ++i;
+  }
+  state.counters["cells"] = map.cells();
+  state.counters["map_and_belief_bytes"] = bytes;
+  state.counters["evaluated_per_scene"] = evaluated / static_cast<double>(i);
+}
+BENCHMARK(BM_ScenePerMapSize)->Arg(100)->Arg(400)->Arg(2500)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
 const DomainConfig& paper_domain() {
   static const DomainConfig d =
