@@ -29,7 +29,10 @@ double ExistenceMonitor::mean_error() const {
 
 Agent::Agent(const GridMap& map, double move_time, CellBelief belief, std::unique_ptr<SearchPolicy> policy,
              SceneSensorModel model)
-    : map_(map), move_time_(move_time), belief_(std::move(belief)), policy_(std::move(policy)), model_(model) {}
+    : map_(map), move_time_(move_time), belief_(std::move(belief)), policy_(std::move(policy)), model_(model) {
+  // Room masses and the mode in O(rooms) a scene instead of O(cells) (the room bound, tau+).
+  if (belief_.size() == map_.cells()) belief_.track_regions(map_.room_first_cells());
+}
 
 // The merge is O(N) with a log and an exp per cell; it is taken once per belief change, not
 // once for the tau+ check and again for the next plan.

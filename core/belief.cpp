@@ -1,5 +1,6 @@
 #include "core/belief.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -36,14 +37,18 @@ void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> i
     cells_.row(1) = cells_.row(0) * prior_.array().transpose();
     total_ = cells_.row(1).sum();
     if (!(total_ > 0)) throw std::domain_error("belief: observation has probability 0 under the model");
+    refresh_regions();
     return;
   }
   // Eq. (6) with the outside factor folded into the global scale: cells outside keep their
   // relative weight, cells inside are multiplied by inside/outside.
   double before = 0, after = 0;
+  double old_weight[16];
+  const bool regions = tracks_regions() && fov.size() <= 16;
   for (size_t j = 0; j < fov.size(); ++j) {
     const int c = fov[j].cell;
     const double ratio = inside[j] / outside;
+    if (regions) old_weight[j] = cells_(1, c);
     before += cells_(1, c);
     cells_(0, c) *= ratio;
     cells_(1, c) *= ratio;
@@ -53,7 +58,77 @@ void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> i
   // Subtracting a mass that was nearly all of the total loses digits: then sum afresh.
   total_ = (updated < 1e-6 * total_) ? cells_.row(1).sum() : updated;
   if (!(total_ > 0)) throw std::domain_error("belief: observation has probability 0 under the model");
+  if (regions) {
+    update_regions(fov, std::span<const double>(old_weight, fov.size()));
+  } else if (tracks_regions()) {
+    refresh_regions();
+  }
   rescale_if_needed();
+}
+
+void CellBelief::track_regions(std::vector<int> region_begin) {
+  if (region_begin.empty() || region_begin.front() != 0 || !std::is_sorted(region_begin.begin(), region_begin.end()) ||
+      region_begin.back() >= size()) {
+    throw std::invalid_argument("belief: regions must start at cell 0 and ascend within the belief");
+  }
+  region_begin_ = std::move(region_begin);
+  region_of_.resize(static_cast<size_t>(size()));
+  for (size_t r = 0; r < region_begin_.size(); ++r) {
+    const int end = r + 1 < region_begin_.size() ? region_begin_[r + 1] : size();
+    for (int c = region_begin_[r]; c < end; ++c) region_of_[static_cast<size_t>(c)] = static_cast<int>(r);
+  }
+  refresh_regions();
+}
+
+void CellBelief::refresh_regions() {
+  if (!tracks_regions()) return;
+  region_sum_.resize(region_begin_.size());
+  region_max_.resize(region_begin_.size());
+  region_argmax_.resize(region_begin_.size());
+  for (size_t r = 0; r < region_begin_.size(); ++r) refresh_region(static_cast<int>(r));
+}
+
+// The region's sum afresh, and its largest weight at the lowest such cell.
+void CellBelief::refresh_region(int r) {
+  const auto ur = static_cast<size_t>(r);
+  const int end = ur + 1 < region_begin_.size() ? region_begin_[ur + 1] : size();
+  double sum = 0, max = -1;
+  int argmax = region_begin_[ur];
+  for (int c = region_begin_[ur]; c < end; ++c) {
+    const double w = cells_(1, c);
+    sum += w;
+    if (w > max) {
+      max = w;
+      argmax = c;
+    }
+  }
+  region_sum_[ur] = sum;
+  region_max_[ur] = max;
+  region_argmax_[ur] = argmax;
+}
+
+// After an update of the field of view: sums change by the cells' differences (summed afresh
+// when that cancels most of a region, as for total_); a maximum moves to a cell that passed it,
+// or is searched afresh when its own cell fell.
+void CellBelief::update_regions(std::span<const FovCell> fov, std::span<const double> before) {
+  for (size_t j = 0; j < fov.size(); ++j) {
+    const int c = fov[j].cell;
+    const auto r = static_cast<size_t>(region_of_[static_cast<size_t>(c)]);
+    const double w = cells_(1, c);
+    const double updated = region_sum_[r] - before[j] + w;
+    region_sum_[r] = updated;
+    if (w > region_max_[r] || (w == region_max_[r] && c < region_argmax_[r])) {
+      region_max_[r] = w;
+      region_argmax_[r] = c;
+    }
+  }
+  for (size_t j = 0; j < fov.size(); ++j) {
+    const int c = fov[j].cell;
+    const auto r = static_cast<size_t>(region_of_[static_cast<size_t>(c)]);
+    const bool max_fell = region_argmax_[r] == c && cells_(1, c) < before[j];
+    // Cancellation: the running sum kept less than a millionth of what it subtracted.
+    if (max_fell || region_sum_[r] < 1e-6 * before[j]) refresh_region(static_cast<int>(r));
+  }
 }
 
 void CellBelief::observe_scene(std::span<const FovCell> fov, const SceneSensorModel& model,
@@ -73,6 +148,7 @@ void CellBelief::rescale_if_needed() {
   cells_.row(0) /= max;
   cells_.row(1) = cells_.row(0) * prior_.array().transpose();
   total_ = cells_.row(1).sum();
+  refresh_regions();
 }
 
 void CellBelief::set_prior(const Eigen::VectorXd& prior) {
@@ -89,12 +165,14 @@ void CellBelief::set_prior(const Eigen::VectorXd& prior) {
     cells_.row(1) = cells_.row(0);
     total_ = cells_.row(1).sum();
   }
+  refresh_regions();
 }
 
 void CellBelief::discard_observations() {
   cells_.row(0).setOnes();
   cells_.row(1) = prior_.array().transpose();
   total_ = cells_.row(1).sum();
+  refresh_regions();
 }
 
 double CellBelief::total_in(std::span<const FovCell> fov) const {
@@ -104,6 +182,13 @@ double CellBelief::total_in(std::span<const FovCell> fov) const {
 }
 
 int CellBelief::mode() const {
+  if (tracks_regions()) {
+    size_t best = 0;  // regions ascend, so the first largest maximum is the lowest cell
+    for (size_t r = 1; r < region_max_.size(); ++r) {
+      if (region_max_[r] > region_max_[best]) best = r;
+    }
+    return region_argmax_[best];
+  }
   Eigen::Index best = 0;
   cells_.row(1).maxCoeff(&best);
   return static_cast<int>(best);

@@ -74,13 +74,27 @@ class CellBelief {
   Eigen::VectorXd relative_likelihood() const;
   const Eigen::VectorXd& prior() const { return prior_; }
 
+  // Optional bookkeeping by regions (contiguous cell ranges; the map's rooms): each region's
+  // weight sum and largest weight, kept up to date by every update in O(|field of view|), so
+  // that a room's mass, its largest cell and the mode cost O(regions), not O(N).
+  // `region_begin` lists each region's first cell, ascending from 0; the last runs to size().
+  void track_regions(std::vector<int> region_begin);
+  bool tracks_regions() const { return !region_begin_.empty(); }
+  double region_weight(int r) const { return region_sum_[static_cast<size_t>(r)]; }
+  double region_max_weight(int r) const { return region_max_[static_cast<size_t>(r)]; }
+
  private:
   void rescale_if_needed();
+  void refresh_regions();
+  void refresh_region(int r);
+  void update_regions(std::span<const FovCell> fov, std::span<const double> before);
   Eigen::VectorXd prior_;  // b^KB, sums to 1
   // Per cell, side by side so that an update touches one cache line per cell:
   // row 0 = b^O up to a global factor, row 1 = row 0 * b^KB, the unnormalised posterior.
   Eigen::Array2Xd cells_;
   double total_ = 1.0;  // sum of row 1, maintained incrementally
+  std::vector<int> region_begin_, region_of_, region_argmax_;
+  std::vector<double> region_sum_, region_max_;
 };
 
 // The field of view's share of a scene observation under a belief: Eq. (9)'s first sum,

@@ -215,22 +215,31 @@ void DistancesFrom::reset(const GridMap& map, int from) {
     map.distances_from(from, all_);
     return;
   }
-  const std::vector<int>& exits = map.room_doors_[map.cell_room_[from]];
-  to_door_.resize(map.door_cells_.size());
-  for (size_t e = 0; e < map.door_cells_.size(); ++e) {
-    int best = std::numeric_limits<int>::max();
-    for (int exit : exits) {
-      best = std::min(best, map.manhattan(from, map.door_cells_[exit]) + map.between_doors(exit, static_cast<int>(e)));
-    }
-    to_door_[e] = best;
+  // The walks to door cells are taken when first asked for: a pruned scan asks for few.
+  if (to_door_.size() != map.door_cells_.size() || ++stamp_ == 0) {
+    to_door_.assign(map.door_cells_.size(), 0);
+    stamp_of_.assign(map.door_cells_.size(), 0);
+    stamp_ = 1;
   }
+}
+
+int DistancesFrom::to_door(int door) const {
+  const auto d = static_cast<size_t>(door);
+  if (stamp_of_[d] == stamp_) return to_door_[d];
+  const GridMap& map = *map_;
+  int best = std::numeric_limits<int>::max();
+  for (int exit : map.room_doors_[map.cell_room_[from_]]) {
+    best = std::min(best, map.manhattan(from_, map.door_cells_[exit]) + map.between_doors(exit, door));
+  }
+  stamp_of_[d] = stamp_;
+  return to_door_[d] = best;
 }
 
 int DistancesFrom::to_room(int room) const {
   const GridMap& map = *map_;
   if (!map.has_door_table() || room == map.cell_room_[from_]) return map.distance_to_room_at_least(from_, room);
   int best = std::numeric_limits<int>::max();
-  for (int entry : map.room_doors_[room]) best = std::min(best, to_door_[entry]);
+  for (int entry : map.room_doors_[room]) best = std::min(best, to_door(entry));
   return best;
 }
 
@@ -244,7 +253,7 @@ bool DistancesFrom::portals(int room, std::vector<Portal>& out) const {
   }
   for (int entry : map.room_doors_[room]) {
     const int cell = map.door_cells_[entry];
-    out.push_back({map.cell_x_[cell], map.cell_y_[cell], to_door_[entry]});
+    out.push_back({map.cell_x_[cell], map.cell_y_[cell], to_door(entry)});
   }
   return true;
 }
@@ -255,8 +264,14 @@ int DistancesFrom::to(int cell) const {
   const int room = map.cell_room_[cell];
   if (room == map.cell_room_[from_]) return map.manhattan(from_, cell);
   int best = std::numeric_limits<int>::max();
-  for (int entry : map.room_doors_[room]) best = std::min(best, to_door_[entry] + map.manhattan(map.door_cells_[entry], cell));
+  for (int entry : map.room_doors_[room]) best = std::min(best, to_door(entry) + map.manhattan(map.door_cells_[entry], cell));
   return best;
+}
+
+std::vector<int> GridMap::room_first_cells() const {
+  std::vector<int> first;
+  for (const auto& cells : room_cells_) first.push_back(cells.front());
+  return first;
 }
 
 int GridMap::cell_at(int x, int y) const {

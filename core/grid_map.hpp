@@ -3,6 +3,7 @@
 // objects, so it lives in core.
 #pragma once
 
+#include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -44,6 +45,7 @@ class GridMap {
   const RoomRect& room(int r) const { return rooms_[r]; }
   int room_of(int cell) const { return cell_room_[cell]; }
   const std::vector<int>& cells_of_room(int r) const { return room_cells_[r]; }  // row by row from (x, y)
+  std::vector<int> room_first_cells() const;  // each room's first cell: rooms are contiguous ranges
   int cell_x(int cell) const { return cell_x_[cell]; }
   int cell_y(int cell) const { return cell_y_[cell]; }
   int cell_at(int x, int y) const;  // -1 outside every room
@@ -101,8 +103,8 @@ class GridMap {
 // so inside one the walk is the Manhattan distance (a lower bound on any walk, hence the
 // shortest). A walk into another room enters it for the last time through one of its door
 // cells and goes straight from there, and the walk to that door cell leaves the start room
-// first through one of its own: the door-to-door table does the rest. reset() takes
-// O(door cells * doors of the start room); on maps without the table it falls back to one
+// first through one of its own: the door-to-door table does the rest. reset() is O(1) (a walk
+// to a door cell is taken when first needed); on maps without the table it falls back to one
 // breadth-first search.
 class DistancesFrom {
  public:
@@ -119,10 +121,14 @@ class DistancesFrom {
   bool portals(int room, std::vector<Portal>& out) const;
 
  private:
+  int to_door(int door) const;  // the walk to door cell `door`, computed once per reset
+
   const GridMap* map_ = nullptr;
   int from_ = 0;
-  std::vector<int> to_door_;  // walk to each door cell
-  std::vector<int> all_;      // without the table: the walk to every cell
+  mutable std::vector<int> to_door_;         // walk to each door cell, valid where stamped
+  mutable std::vector<uint32_t> stamp_of_;
+  uint32_t stamp_ = 0;
+  std::vector<int> all_;  // without the table: the walk to every cell
 };
 
 // A row of equal rooms joined by a door in the middle of each shared wall (the paper's

@@ -220,30 +220,49 @@ int InformationGainPolicy::next_scene(const SearchContext& context) {
     return best.cell;
   }
   const double scene_time = std::max(context.model.scene_time, 1e-9);
-  room_bound_.resize(static_cast<size_t>(map.rooms()));
+  room_mass_.resize(static_cast<size_t>(map.rooms()));
+  room_quick_.resize(static_cast<size_t>(map.rooms()));
   room_gain_bound_.resize(static_cast<size_t>(map.rooms()));
-  int first = 0;
   const auto weight = context.belief.weights();
   const double scale = 1 / context.belief.total_weight();
   // A viewpoint's effective mass is at most its room's mass, and at most the room's largest
   // cell mass times the window's total visibility.
   const double window = 1 + 4 * info.visibility(1) + 4 * info.visibility(2);
+  // A belief that tracks the rooms has their sums and maxima at hand (kept incrementally: a
+  // relative 1e-9 covers their drift); others are summed here, O(N).
+  const bool tracked = context.belief.tracks_regions();
+  // First pass, O(1) a room: the quick bound over a lower bound on the time to get there
+  // (the Manhattan distance to its rectangle); the room where that is largest is scanned first.
+  int first = 0;
   for (int r = 0; r < map.rooms(); ++r) {
-    const int begin = map.cells_of_room(r).front();
-    const int end = begin + static_cast<int>(map.cells_of_room(r).size());
     double sum = 0, max = 0;
-    for (int c = begin; c < end; ++c) {
-      sum += weight(c);
-      max = std::max(max, weight(c));
+    if (tracked) {
+      sum = context.belief.region_weight(r) * (1 + 1e-9);
+      max = context.belief.region_max_weight(r);
+    } else {
+      const int begin = map.cells_of_room(r).front();
+      const int end = begin + static_cast<int>(map.cells_of_room(r).size());
+      for (int c = begin; c < end; ++c) {
+        sum += weight(c);
+        max = std::max(max, weight(c));
+      }
     }
-    const double time = distances_.to_room(r) * context.move_time + scene_time;
-    room_gain_bound_[r] = info.bound(std::min(sum, window * max) * scale);
-    room_bound_[r] = room_gain_bound_[r] / time;
-    if (room_bound_[r] > room_bound_[first]) first = r;
+    room_mass_[r] = std::min(sum, window * max) * scale;
+    const double time = map.distance_to_room_at_least(context.robot_cell, r) * context.move_time + scene_time;
+    room_quick_[r] = info.quick_bound(room_mass_[r]) / time;
+    if (room_quick_[r] > room_quick_[first]) first = r;
   }
-  scan_room(context, first, best);
+  // Then each room that might still win: the tight bound over the exact time to its nearest
+  // cell, and if that might too, its viewpoints.
+  auto consider = [&](int r) {
+    if (room_quick_[r] < best.value) return;
+    room_gain_bound_[r] = info.bound(room_mass_[r]);
+    if (room_gain_bound_[r] < best.value * (distances_.to_room(r) * context.move_time + scene_time)) return;
+    scan_room(context, r, best);
+  };
+  consider(first);
   for (int r = 0; r < map.rooms(); ++r) {
-    if (r != first && !(room_bound_[r] < best.value)) scan_room(context, r, best);
+    if (r != first) consider(r);
   }
   return best.cell;
 }

@@ -85,10 +85,11 @@ class SceneInformation {
 //
 // The scan is pruned without changing the choice. A room's bound is SceneInformation::bound of
 // the largest effective mass a viewpoint there can have (at most the room's mass, and at most
-// its largest cell mass times the window's total visibility); rooms are scanned best
-// bound-over-time-to-reach first. A room, a viewpoint (by its room's bound over its own time),
-// or a viewpoint with its ring masses summed (by its own bound), that cannot beat the best
-// value found so far is skipped. The bounds hold with a margin for rounding, so all viewpoints
+// its largest cell mass times the window's total visibility). A room (by its quick bound over
+// a lower bound on the time to reach it, then by the tight bound over the exact time), a
+// viewpoint (by its room's bound over its own time), or a viewpoint with its ring masses
+// summed (by its own bound), that cannot beat the best value found so far is skipped; the room
+// with the best quick value is scanned first. The bounds hold with a margin for rounding, so all viewpoints
 // that could win are evaluated, with the same arithmetic as the full scan: the choice is the
 // same (tests compare the two on random maps and beliefs).
 class InformationGainPolicy final : public SearchPolicy {
@@ -117,7 +118,9 @@ class InformationGainPolicy final : public SearchPolicy {
   const SceneInformation* info_ = nullptr;  // for the last model seen
   int scanned_ = 0, evaluated_ = 0;
   DistancesFrom distances_;
-  std::vector<double> room_gain_bound_, room_bound_;  // per room: I's bound, and over the time
+  // Per room: the largest effective mass a viewpoint there can have, the quick bound on its
+  // value, and the tight bound on I (set for the rooms that pass the quick one).
+  std::vector<double> room_mass_, room_quick_, room_gain_bound_;
   std::vector<DistancesFrom::Portal> portals_;
 };
 

@@ -197,6 +197,48 @@ TEST(InformationGain, PruningNeverChangesTheChoice) {
   EXPECT_LT(evaluated, cells / 2);  // the pruning does prune
 }
 
+// A belief that tracks the rooms keeps their sums and maxima, and so its mode, equal to a
+// fresh computation through observations (both answers, sharp and blunt sensors), new priors
+// and discards: 300 random floors, 60 updates each.
+TEST(CellBelief, TrackedRoomsMatchAFreshComputation) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int floor = 0; floor < 300; ++floor) {
+    const GridMap map = random_floor(rng);
+    Eigen::VectorXd prior(map.cells());
+    for (int c = 0; c < map.cells(); ++c) prior[c] = floor % 3 == 0 ? 1.0 : u(rng);
+    CellBelief tracked(prior), plain(prior);
+    tracked.track_regions(map.room_first_cells());
+    const SceneSensorModel model{0.6 + 0.4 * u(rng), 0.2 * u(rng), 1.0};
+    for (int step = 0; step < 60; ++step) {
+      const int roll = static_cast<int>(rng() % 20);
+      if (roll == 0) {
+        for (int c = 0; c < map.cells(); ++c) prior[c] = u(rng);
+        tracked.set_prior(prior);
+        plain.set_prior(prior);
+      } else if (roll == 1) {
+        tracked.discard_observations();
+        plain.discard_observations();
+      } else {
+        const auto& fov = map.field_of_view(static_cast<int>(rng() % map.cells()));
+        const bool present = u(rng) < 0.2;
+        tracked.observe_scene(fov, model, present);
+        plain.observe_scene(fov, model, present);
+      }
+      ASSERT_EQ(tracked.mode(), plain.mode()) << "floor " << floor << ", step " << step;
+      for (int r = 0; r < map.rooms(); ++r) {
+        double sum = 0, max = 0;
+        for (int c : map.cells_of_room(r)) {
+          sum += plain.weight(c);
+          max = std::max(max, plain.weight(c));
+        }
+        ASSERT_NEAR(tracked.region_weight(r), sum, 1e-12 * plain.total_weight()) << "floor " << floor << ", room " << r;
+        ASSERT_EQ(tracked.region_max_weight(r), max) << "floor " << floor << ", room " << r;
+      }
+    }
+  }
+}
+
 // Two equally likely hot spots: the policy looks where the mass is, and of the two it takes
 // the nearer (information per unit of travel and analysis time).
 TEST(InformationGain, LooksWhereTheMassIsAndNearerFirst) {

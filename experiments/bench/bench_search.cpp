@@ -98,6 +98,7 @@ void BM_ScenePerMapSize(benchmark::State& state) {
   const GridMap map = block_of_rooms(static_cast<int>(state.range(0)));
   const SceneSensorModel model{0.975, 0.009, 1.74};  // the paper domain's calibration
   CellBelief belief(Eigen::VectorXd::Constant(map.cells(), 1.0));
+  belief.track_regions(map.room_first_cells());  // as the agent's belief does
   const double bytes = static_cast<double>(mallinfo2().uordblks - heap_before);
   InformationGainPolicy policy;
   int robot = map.cells() / 2;
