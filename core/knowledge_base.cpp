@@ -259,14 +259,12 @@ asp::SolveResult MultiShotKnowledgeBase::solve(const KbQuery& query) {
 }
 
 asp::AnswerSet MultiShotKnowledgeBase::answer(const KbQuery& query) {
-  if (last_query_ && *last_query_ == query) return last_answer_;
-  last_query_.reset();
-  // unique_answer returns only when this query has one answer set (its diagnosis of an
-  // unsatisfiable query, which solves others, ends in an exception), so the externals are
-  // this query's when it is remembered.
+  for (const auto& r : recent_) {
+    if (r && r->query == query) return r->answer;
+  }
+  // solve() tracks the externals' truth itself, so answering from memory leaves it consistent.
   asp::AnswerSet answer = unique_answer(kb_, query, solve(query), [this](const KbQuery& q) { return solve(q).satisfiable; });
-  last_query_ = query;
-  last_answer_ = answer;
+  recent_[next_slot_++ % recent_.size()] = Remembered{query, answer};
   return answer;
 }
 

@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <string>
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -89,10 +90,15 @@ class MultiShotKnowledgeBase final : public KnowledgeBase {
   std::vector<int32_t> observation_literals_;  // [object][room][step-1]
   std::vector<char> assigned_true_;            // current truth of each observation external
   bool defaults_true_ = false;
-  // The last query answered and its answer: the strategies of one trial all ask the same
-  // question first (the answer set is unique, so a repeat needs no solve).
-  std::optional<KbQuery> last_query_;
-  asp::AnswerSet last_answer_;
+  // The last few queries answered and their answers: the strategies of one trial all ask the
+  // same questions (the room prior with defaults, the evidence without), and the answer set is
+  // unique, so a repeat needs no solve.
+  struct Remembered {
+    KbQuery query;
+    asp::AnswerSet answer;
+  };
+  std::array<std::optional<Remembered>, 4> recent_;
+  size_t next_slot_ = 0;
 };
 
 }  // namespace aspomdp
