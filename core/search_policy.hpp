@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,10 +63,10 @@ class SceneInformation {
   double visibility(int ring) const { return visibility_[ring]; }
 
  private:
-  double visibility_[3], present_[3], entropy_[3];
-  double true_positive_, false_positive_, empty_entropy_;
   double tangent(int j, double q) const;  // f's tangent at 2^-j, evaluated at q
 
+  double visibility_[3], present_[3], entropy_[3];
+  double true_positive_, false_positive_, empty_entropy_;
   static constexpr int kTangents = 48;
   // The gains are differences of O(1) terms: 1e-12 nats covers their rounding many times over.
   static constexpr double kRounding = 1e-12;
@@ -89,9 +88,9 @@ class SceneInformation {
 // a lower bound on the time to reach it, then by the tight bound over the exact time), a
 // viewpoint (by its room's bound over its own time), or a viewpoint with its ring masses
 // summed (by its own bound), that cannot beat the best value found so far is skipped; the room
-// with the best quick value is scanned first. The bounds hold with a margin for rounding, so all viewpoints
-// that could win are evaluated, with the same arithmetic as the full scan: the choice is the
-// same (tests compare the two on random maps and beliefs).
+// with the best quick value is scanned first. The bounds hold with a margin for rounding, so
+// every viewpoint that could win is evaluated, with the same arithmetic as the full scan: the
+// choice is the same (tests compare the two on random maps and beliefs).
 class InformationGainPolicy final : public SearchPolicy {
  public:
   explicit InformationGainPolicy(bool prune = true) : prune_(prune) {}
