@@ -38,7 +38,10 @@ Agent::Agent(const GridMap& map, double move_time, CellBelief belief, std::uniqu
 // once for the tau+ check and again for the next plan.
 const CellBelief& Agent::decision_belief() {
   if (!merge_) return belief_;
-  if (merged_stale_) merged_.emplace(merge_->merge(belief_));
+  if (merged_stale_) {
+    merged_.emplace(merge_->merge(belief_));
+    merged_->track_regions(map_.room_first_cells());  // as belief_, for the policy's room bound
+  }
   merged_stale_ = false;
   return *merged_;
 }

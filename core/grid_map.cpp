@@ -121,10 +121,9 @@ void GridMap::build_fields_of_view() {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         const int other = cell_at(cell_x_[c] + dx, cell_y_[c] + dy);
-        if (other < 0 || cell_room_[other] != cell_room_[c]) continue;
-        const int offset = std::abs(dx) + std::abs(dy);
-        const double visibility = offset == 0 ? 1.0 : offset == 1 ? fov_weights_.edge : fov_weights_.diagonal;
-        fov_[c].push_back({other, visibility, offset});
+        if (other < 0) continue;
+        const int ring = ring_in_view(c, other);
+        if (ring >= 0) fov_[c].push_back({other, fov_weights_.of_ring(ring), ring});
       }
     }
   }

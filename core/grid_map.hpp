@@ -31,6 +31,7 @@ struct FovCell {
 struct FovWeights {
   double edge = 0.6;      // a cell sharing an edge with the centre
   double diagonal = 0.35; // a cell sharing a corner
+  double of_ring(int ring) const { return ring == 0 ? 1.0 : ring == 1 ? edge : diagonal; }
 };
 
 class GridMap {
@@ -64,6 +65,13 @@ class GridMap {
 
   // The scene seen from viewpoint `centre`: the centre and its 8 neighbours in the same room.
   const std::vector<FovCell>& field_of_view(int centre) const { return fov_[centre]; }
+  // The ring of `cell` in that scene (0 centre, 1 edge, 2 corner), or -1 when out of view:
+  // the same test without walking the list.
+  int ring_in_view(int centre, int cell) const {
+    if (cell_room_[cell] != cell_room_[centre]) return -1;
+    const int dx = std::abs(cell_x_[cell] - cell_x_[centre]), dy = std::abs(cell_y_[cell] - cell_y_[centre]);
+    return dx > 1 || dy > 1 ? -1 : dx + dy;
+  }
   const FovWeights& fov_weights() const { return fov_weights_; }
   void set_fov_weights(const FovWeights& weights) {
     fov_weights_ = weights;

@@ -45,7 +45,7 @@ double InformationGainPolicy::information_gain(const SearchContext& context, int
 }
 
 SceneInformation::SceneInformation(const SceneSensorModel& model, const FovWeights& weights)
-    : visibility_{1.0, weights.edge, weights.diagonal},
+    : visibility_{weights.of_ring(0), weights.of_ring(1), weights.of_ring(2)},
       true_positive_(model.true_positive),
       false_positive_(model.false_positive),
       empty_entropy_(binary_entropy(model.false_positive)) {

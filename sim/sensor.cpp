@@ -1,7 +1,6 @@
 #include "sim/sensor.hpp"
 
 #include <cmath>
-#include <cstdlib>
 
 #include <boost/math/distributions/normal.hpp>
 
@@ -39,20 +38,17 @@ SceneOutcome SceneSimulator::analyse(const World& world, int viewpoint, Rng& rng
   int count = 0;
   const GridMap& map = domain_.map;
   const double radius = domain_.world.camera_radius;
-  const int room = map.room_of(viewpoint), vx = map.cell_x(viewpoint), vy = map.cell_y(viewpoint);
-  const double visibility[3] = {1.0, map.fov_weights().edge, map.fov_weights().diagonal};
-  // Objects are few (tens): scanning them beats keeping a per-cell index per world. An object
-  // is in the field of view when it stands in the viewpoint's room within one cell of it
-  // (GridMap::field_of_view).
+  const int vx = map.cell_x(viewpoint), vy = map.cell_y(viewpoint);
+  // Objects are few (tens): scanning them beats keeping a per-cell index per world.
   for (size_t o = 0; o < world.object_cell.size(); ++o) {
     const int cell = world.object_cell[o];
-    if (cell < 0 || map.room_of(cell) != room) continue;  // not in this world, or not in view
-    const int dx = map.cell_x(cell) - vx, dy = map.cell_y(cell) - vy;
-    if (std::abs(dx) > 1 || std::abs(dy) > 1) continue;
+    if (cell < 0) continue;  // not in this world
+    const int ring = map.ring_in_view(viewpoint, cell);
+    if (ring < 0) continue;
     // The geometric camera sees what lies within its radius; the older model draws each
     // look afresh with the cell's visibility.
-    const bool seen = radius > 0 ? camera_sees(radius, dx, dy, world.object_offset[o])
-                                 : rng.bernoulli(visibility[std::abs(dx) + std::abs(dy)]);
+    const bool seen = radius > 0 ? camera_sees(radius, map.cell_x(cell) - vx, map.cell_y(cell) - vy, world.object_offset[o])
+                                 : rng.bernoulli(map.fov_weights().of_ring(ring));
     if (seen && count < 64) rois[count++] = {static_cast<int>(o) == world.target};
   }
   // More candidates than the scene processing handles: a random subset (shuffle, then cut).
