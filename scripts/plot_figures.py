@@ -194,7 +194,9 @@ def fig8(results, name="fig8", world=""):
     ax.set_xlabel("beta prior (alpha', beta'), all with mean 0.75")
     ax.set_ylabel("localization time (simulation units)")
     ax.set_title("Fig. 8: time vs beta parameters, tau- = 0.85" + world)
-    ax.legend(fontsize=8)
+    # Headroom above the bars for a one-row legend, so it hides none of them.
+    ax.set_ylim(0, ax.get_ylim()[1] * 1.15)
+    ax.legend(fontsize=8, loc="upper center", ncol=len(strategies))
     ax.grid(alpha=0.3, axis="y")
     save(fig, results, name)
 
