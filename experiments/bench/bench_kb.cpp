@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -49,21 +50,32 @@ KbQuery paper_query() {
   return query;
 }
 
-// One more object known: alternating the two makes multi-shot change externals every
-// iteration, as consecutive trials do.
-KbQuery grown_query() {
-  KbQuery query = paper_query();
-  query.observations.push_back({2, 3, 1});
-  return query;
+// MultiShotKnowledgeBase remembers its last four answers, so a benchmark that cycled through
+// fewer distinct queries would time the memory, not clingo. These are `base` with one more
+// object known, a different one each (8 > 4): every answer is a real solve, and consecutive
+// queries change externals, as consecutive trials do.
+constexpr int kQueryVariants = 8;
+std::vector<KbQuery> variants_of(const KbQuery& base, int room, int step) {
+  std::vector<KbQuery> queries;
+  for (int i = 0; static_cast<int>(queries.size()) < kQueryVariants; ++i) {
+    if (i % 5 < 2) continue;  // already known in paper_query()
+    KbQuery query = base;
+    query.observations.push_back({i, room, step});
+    queries.push_back(std::move(query));
+  }
+  return queries;
 }
 
-// The same query plus a revision at step 2: object 2, unknown and so placed by its default at
-// step 1, is observed in room 3 at step 2.
+std::vector<KbQuery> grown_queries() { return variants_of(paper_query(), 3, 1); }
+
+// A revision at step 2: an object unknown, and so placed by its default at step 1, is
+// observed in room 3 at step 2.
 KbQuery revised_query() {
   KbQuery query = paper_query();
   query.observations.push_back({2, 3, 2});
   return query;
 }
+std::vector<KbQuery> revised_queries() { return variants_of(paper_query(), 3, 2); }
 
 void use(const KbSpec& kb, const asp::AnswerSet& answer, benchmark::State& state) {
   static const RoomCounter one_step_counter(trial_kb()), two_step_counter(paper_kb());
@@ -97,11 +109,10 @@ void query_by_fresh_control(benchmark::State& state, const KbSpec& spec, const K
   for (auto _ : state) use(kb.spec(), kb.answer(query), state);
 }
 
-void query_by_multishot(benchmark::State& state, const KbSpec& spec, const KbQuery& a, const KbQuery& b) {
+void query_by_multishot(benchmark::State& state, const KbSpec& spec, const std::vector<KbQuery>& queries) {
   MultiShotKnowledgeBase kb(spec);
-  const KbQuery queries[2] = {a, b};
   size_t i = 0;
-  for (auto _ : state) use(kb.spec(), kb.answer(queries[i++ & 1]), state);
+  for (auto _ : state) use(kb.spec(), kb.answer(queries[i++ % queries.size()]), state);
 }
 
 void BM_Query_ClingoSubprocess(benchmark::State& state) { query_by_subprocess(state, trial_kb(), paper_query()); }
@@ -111,7 +122,7 @@ void BM_Query_FreshControl(benchmark::State& state) { query_by_fresh_control(sta
 BENCHMARK(BM_Query_FreshControl)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 void BM_Query_MultiShot(benchmark::State& state) {
-  query_by_multishot(state, trial_kb(), paper_query(), grown_query());
+  query_by_multishot(state, trial_kb(), grown_queries());
 }
 BENCHMARK(BM_Query_MultiShot)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
@@ -125,18 +136,18 @@ void BM_Revision_FreshControl(benchmark::State& state) {
 }
 BENCHMARK(BM_Revision_FreshControl)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
-// Alternates the step-1 query with its step-2 revision on the two-step program.
+// Step-2 revisions of different objects, on the two-step program.
 void BM_Revision_MultiShot(benchmark::State& state) {
-  query_by_multishot(state, paper_kb(), paper_query(), revised_query());
+  query_by_multishot(state, paper_kb(), revised_queries());
 }
 BENCHMARK(BM_Revision_MultiShot)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 // Only solving and reading back, without the prior: the share of (c) spent in clingo.
 void BM_Query_MultiShotAnswerOnly(benchmark::State& state) {
   MultiShotKnowledgeBase kb(trial_kb());
-  const KbQuery queries[2] = {paper_query(), grown_query()};
+  const std::vector<KbQuery> queries = grown_queries();
   size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(kb.answer(queries[i++ & 1]).atoms.data());
+  for (auto _ : state) benchmark::DoNotOptimize(kb.answer(queries[i++ % queries.size()]).atoms.data());
 }
 BENCHMARK(BM_Query_MultiShotAnswerOnly)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
@@ -159,10 +170,10 @@ KbSpec kb_with(int objects) {
   return kb;
 }
 
-KbQuery query_for(const KbSpec& kb, int variant) {  // 40 % known, as paper_query()
+KbQuery query_for(const KbSpec& kb) {  // 40 % known, as paper_query()
   KbQuery query;
   for (int i = 0; i < static_cast<int>(kb.objects.size()); ++i) {
-    if (i % 5 < 2) query.observations.push_back({i, (i / 5 + variant) % static_cast<int>(kb.rooms.size()), 1});
+    if (i % 5 < 2) query.observations.push_back({i, (i / 5) % static_cast<int>(kb.rooms.size()), 1});
   }
   return query;
 }
@@ -178,13 +189,14 @@ void BM_KbGround(benchmark::State& state) {
 }
 BENCHMARK(BM_KbGround)->Arg(50)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
 
-// A trial's query on the grounded KB, alternating two knowledge patterns.
+// A trial's query on the grounded KB, cycling through more knowledge patterns than the KB
+// remembers.
 void BM_KbQuery(benchmark::State& state) {
   const KbSpec kb = kb_with(static_cast<int>(state.range(0)));
   MultiShotKnowledgeBase ground(kb);
-  const KbQuery queries[2] = {query_for(kb, 0), query_for(kb, 1)};
+  const std::vector<KbQuery> queries = variants_of(query_for(kb), 1, 1);
   size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(ground.answer(queries[i++ & 1]).atoms.data());
+  for (auto _ : state) benchmark::DoNotOptimize(ground.answer(queries[i++ % queries.size()]).atoms.data());
   state.counters["objects"] = static_cast<double>(kb.objects.size());
 }
 BENCHMARK(BM_KbQuery)->Arg(50)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);
