@@ -15,6 +15,7 @@ add_library(aspomdp_core
   asp.cpp
   belief.cpp
   grid_map.cpp
+  lookahead_policy.cpp
   search_policy.cpp
   statistics.cpp
   kb_spec.cpp

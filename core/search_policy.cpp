@@ -147,7 +147,7 @@ void window_masses(const Weights& weight, double scale, int first, int w, int h,
 }  // namespace
 
 void InformationGainPolicy::information_gains(const SearchContext& context, Eigen::VectorXd& gains) {
-  const SceneInformation info(context.model, context.map.fov_weights());
+  const SceneInformation& info = SceneInformation::cached(context.model, context.map.fov_weights());
   const auto weight = context.belief.weights();
   const double scale = 1 / context.belief.total_weight();
   gains.resize(context.map.cells());

@@ -1,0 +1,201 @@
+// The horizon planner (core/lookahead_policy.hpp): hand-computed two-cell cases, the one-step
+// policy at H = 1, and a brute force over every contingent plan on small floors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+#include "core/lookahead_policy.hpp"
+#include "tests/random_floor.hpp"
+
+namespace aspomdp {
+namespace {
+
+using testing::random_floor;
+
+double binary_entropy(double p) { return -(p > 0 ? p * std::log(p) : 0) - (p < 1 ? (1 - p) * std::log(1 - p) : 0); }
+
+// Two one-cell rooms side by side: each scene sees exactly its own cell, and walking to the
+// other costs one cell. Sensor tp = 0.8, fp = 0.05; scene time 1, move time 1; the robot in
+// cell 0; b = (0.3, 0.7). h is the binary entropy in nats.
+//
+// One scene at cell a: I = h(P(z+)) - b_a h(tp) - (1 - b_a) h(fp).
+//   a = 0: P(z+) = 0.3·0.8 + 0.7·0.05 = 0.275, I = 0.299087379950623, time 1 -> rate 0.29909;
+//   a = 1: P(z+) = 0.7·0.8 + 0.3·0.05 = 0.575, I = 0.272018339250290, time 2 -> rate 0.13601.
+// So at H = 1 the robot looks at its own cell, at rate 0.299087379950623.
+//
+// H = 2, first a = 0. After "present" b = (0.872727, 0.127273): a second look at cell 0 gains
+// 0.144983192721833 in time 1, at cell 1 0.177805580520096 in time 2. After "absent"
+// b = (0.082759, 0.917241): cell 0 gains 0.127320254963089 (time 1), cell 1 0.099791227884325
+// (time 2). Of the eight contingent plans the best ratio is "look at 0 twice":
+//   E[I] = 0.299087 + 0.275·0.144983 + 0.725·0.127320 = 0.431264942797368, E[time] = 2,
+//   rate 0.215632471398684.
+// First a = 1 (time 2): after "present" b = (0.026087, 0.973913) staying gains 0.033830014845058
+// in time 1, after "absent" b = (0.670588, 0.329412) staying gains 0.310391182222753 (walking
+// back is worse at that rate either way), so E[I] = 0.272018 + 0.575·0.033830 + 0.425·0.310391
+// = 0.423386850230868 and E[time] = 3.
+// These were computed by a separate brute force over all plans (Python, maximising the ratio
+// directly rather than by Dinkelbach's method).
+struct TwoCells {
+  GridMap map = row_of_rooms({"a", "b"}, 1, 1);
+  CellBelief belief{Eigen::Vector2d(0.3, 0.7)};
+  SceneSensorModel model{0.8, 0.05, 1.0};
+  SearchContext context{map, belief, model, 0, 1.0};
+};
+
+TEST(Lookahead, TwoCellsHorizonOne) {
+  TwoCells t;
+  LookaheadPolicy policy(1, 2);
+  EXPECT_EQ(policy.next_scene(t.context), 0);
+  EXPECT_NEAR(policy.last_rate(), 0.299087379950623, 1e-12);
+  ASSERT_EQ(policy.last_first_actions().size(), 2u);
+  const auto& stay = policy.last_first_actions()[0];
+  const auto& walk = policy.last_first_actions()[1];
+  EXPECT_EQ(stay.cell, 0);
+  EXPECT_NEAR(stay.information, 0.299087379950623, 1e-12);
+  EXPECT_DOUBLE_EQ(stay.time, 1.0);
+  EXPECT_EQ(walk.cell, 1);
+  EXPECT_NEAR(walk.information, 0.272018339250290, 1e-12);
+  EXPECT_DOUBLE_EQ(walk.time, 2.0);
+}
+
+TEST(Lookahead, TwoCellsHorizonTwo) {
+  TwoCells t;
+  LookaheadPolicy policy(2, 2);
+  EXPECT_EQ(policy.next_scene(t.context), 0);
+  EXPECT_NEAR(policy.last_rate(), 0.215632471398684, 1e-12);
+  const auto& stay = policy.last_first_actions()[0];
+  const auto& walk = policy.last_first_actions()[1];
+  EXPECT_NEAR(stay.information, 0.431264942797368, 1e-12);
+  EXPECT_NEAR(stay.time, 2.0, 1e-12);
+  EXPECT_NEAR(stay.value, 0.0, 1e-12);  // the chosen plan's E[I] - rate E[time]
+  EXPECT_NEAR(walk.information, 0.423386850230868, 1e-12);
+  EXPECT_NEAR(walk.time, 3.0, 1e-12);
+  EXPECT_DOUBLE_EQ(walk.first_time, 2.0);
+}
+
+struct RandomCase {
+  GridMap map;
+  CellBelief belief;
+  SceneSensorModel model;
+  int robot;
+  double move_time;
+  SearchContext context() const { return {map, belief, model, robot, move_time}; }
+};
+
+RandomCase random_case(std::mt19937_64& rng, int i) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  GridMap map = random_floor(rng, FovWeights{u(rng), u(rng)});
+  Eigen::VectorXd prior(map.cells());
+  for (int c = 0; c < map.cells(); ++c) prior[c] = i % 2 ? u(rng) : std::exp(8 * u(rng));
+  CellBelief belief(prior);
+  const SceneSensorModel model{0.5 + 0.5 * u(rng), 0.2 * u(rng) + 1e-3, 0.5 + u(rng)};
+  const int robot = static_cast<int>(rng() % map.cells());
+  return {std::move(map), std::move(belief), model, robot, u(rng)};
+}
+
+// At H = 1 the plan is one scene and its ratio is the one-step policy's value: the chosen
+// viewpoint's value equals the best one (to rounding; exact ties may fall either way).
+TEST(Lookahead, HorizonOneIsTheOneStepPolicy) {
+  std::mt19937_64 rng(21);
+  for (int i = 0; i < 300; ++i) {
+    const RandomCase c = random_case(rng, i);
+    InformationGainPolicy one_step(false);
+    LookaheadPolicy lookahead(1, i % 2 ? 3 : 1000);
+    const int a = one_step.next_scene(c.context()), b = lookahead.next_scene(c.context());
+    Eigen::VectorXd gains;
+    InformationGainPolicy::information_gains(c.context(), gains);
+    auto rate = [&](int cell) {
+      return gains[cell] / (c.map.distance(c.robot, cell) * c.move_time + c.model.scene_time);
+    };
+    EXPECT_NEAR(rate(b), rate(a), 1e-12 * rate(a)) << "case " << i;
+    EXPECT_NEAR(lookahead.last_rate(), rate(a), 1e-12 * rate(a)) << "case " << i;
+  }
+}
+
+// On floors of at most 8 cells with the full width, the planner's ratio equals the best
+// E[I] / E[time] over every contingent two-scene plan (N first scenes times N^2 replies),
+// enumerated here without Dinkelbach's method; the beliefs are formed explicitly.
+TEST(Lookahead, ExactOnSmallFloorsAgainstEveryPlan) {
+  std::mt19937_64 rng(5);
+  int checked = 0;
+  for (int i = 0; checked < 150; ++i) {
+    const RandomCase c = random_case(rng, i);
+    const int n = c.map.cells();
+    if (n > 8) continue;
+    ++checked;
+    auto likelihood = [&](int viewpoint, int cell, bool present) {
+      for (const FovCell& f : c.map.field_of_view(viewpoint)) {
+        if (f.cell == cell) return c.model.likelihood(f.visibility, present);
+      }
+      return c.model.outside_likelihood(present);
+    };
+    auto scene = [&](const std::vector<double>& b, int a, double& p_present) {  // information
+      p_present = 0;
+      double given = 0;
+      for (int x = 0; x < n; ++x) {
+        p_present += b[x] * likelihood(a, x, true);
+        given += b[x] * binary_entropy(likelihood(a, x, true));
+      }
+      return binary_entropy(p_present) - given;
+    };
+    auto time = [&](int from, int to) { return c.map.distance(from, to) * c.move_time + c.model.scene_time; };
+    std::vector<double> b(n);
+    for (int x = 0; x < n; ++x) b[x] = c.belief.probability(x);
+    double best = -1;
+    for (int a = 0; a < n; ++a) {
+      double p = 0;
+      const double first = scene(b, a, p);
+      // After each answer the reply is chosen from all n: enumerate both replies.
+      std::vector<double> info[2], times[2], weight(2);
+      for (int z = 0; z < 2; ++z) {
+        std::vector<double> post(n);
+        double sum = 0;
+        for (int x = 0; x < n; ++x) sum += post[x] = b[x] * likelihood(a, x, z == 1);
+        weight[z] = z == 1 ? p : 1 - p;
+        for (int r = 0; r < n; ++r) {
+          double unused = 0;
+          std::vector<double> normalised(n);
+          for (int x = 0; x < n; ++x) normalised[x] = sum > 0 ? post[x] / sum : 0;
+          info[z].push_back(sum > 0 ? scene(normalised, r, unused) : 0);
+          times[z].push_back(time(a, r));
+        }
+      }
+      for (int r1 = 0; r1 < n; ++r1) {
+        for (int r0 = 0; r0 < n; ++r0) {
+          const double ei = first + weight[1] * info[1][r1] + weight[0] * info[0][r0];
+          const double et = time(c.robot, a) + weight[1] * times[1][r1] + weight[0] * times[0][r0];
+          best = std::max(best, ei / et);
+        }
+      }
+    }
+    LookaheadPolicy policy(2, 1000);
+    policy.next_scene(c.context());
+    EXPECT_NEAR(policy.last_rate(), best, 1e-11 * best) << "case " << i;
+  }
+}
+
+// The beam's plans are a subset of the full width's, so it never finds a higher rate.
+TEST(Lookahead, ANarrowerBeamNeverPlansAHigherRate) {
+  std::mt19937_64 rng(8);
+  for (int i = 0; i < 100; ++i) {
+    const RandomCase c = random_case(rng, i);
+    if (c.map.cells() > 16) continue;  // the full width is (2N)^(H-1) nodes
+    for (int h = 1; h <= 3; ++h) {
+      LookaheadPolicy full(h, 1000), narrow(h, 3);
+      full.next_scene(c.context());
+      narrow.next_scene(c.context());
+      EXPECT_LE(narrow.last_rate(), full.last_rate() * (1 + 1e-12)) << "case " << i << " H " << h;
+    }
+  }
+}
+
+TEST(Lookahead, RejectsBadSettings) {
+  EXPECT_THROW(LookaheadPolicy(0, 4), std::invalid_argument);
+  EXPECT_THROW(LookaheadPolicy(5, 4), std::invalid_argument);
+  EXPECT_THROW(LookaheadPolicy(2, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace aspomdp
