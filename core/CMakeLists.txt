@@ -6,15 +6,17 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${kb_programs_cpp}
           -DRULES=${CMAKE_CURRENT_SOURCE_DIR}/kb/rules.lp
           -DMULTISHOT=${CMAKE_CURRENT_SOURCE_DIR}/kb/multishot.lp
+          -DKERNEL=${PROJECT_SOURCE_DIR}/configs/policy_kernel.json
           -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_lp.cmake
-  DEPENDS kb/rules.lp kb/multishot.lp embed_lp.cmake
-  COMMENT "Embedding the ASP knowledge-base programs")
+  DEPENDS kb/rules.lp kb/multishot.lp ${PROJECT_SOURCE_DIR}/configs/policy_kernel.json embed_lp.cmake
+  COMMENT "Embedding the ASP knowledge-base programs and the policy kernel")
 
 add_library(aspomdp_core
   agent.cpp
   asp.cpp
   belief.cpp
   grid_map.cpp
+  kernel_policy.cpp
   lookahead_policy.cpp
   search_policy.cpp
   statistics.cpp

@@ -24,6 +24,7 @@ enum class Stream : uint64_t {
   revision = 8,     // dynamic-KB revisions
   recognition = 9,  // which objects a scene recognises, keyed by (scene cell, visit)
   existence = 10,   // the target class's existence rate, the robot's history, its presence
+  kernel_training = 11,  // the beliefs the policy kernel is learned from
 };
 
 inline uint64_t splitmix64(uint64_t x) {

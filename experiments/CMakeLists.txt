@@ -20,6 +20,7 @@ target_link_libraries(aspomdp_experiments PUBLIC aspomdp::sim TBB::tbb PRIVATE a
 add_executable(aspomdp
   cli/main.cpp
   cli/kb_commands.cpp
+  cli/kernel_command.cpp
   cli/trial_command.cpp
   cli/run_command.cpp
   cli/mpi_cluster.cpp)

@@ -3,11 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <functional>
 #include <random>
 
+#include "core/kernel_policy.hpp"
 #include "core/lookahead_policy.hpp"
 #include "tests/random_floor.hpp"
+#include "tests/test_support.hpp"
 
 namespace aspomdp {
 namespace {
@@ -195,6 +199,112 @@ TEST(Lookahead, RejectsBadSettings) {
   EXPECT_THROW(LookaheadPolicy(0, 4), std::invalid_argument);
   EXPECT_THROW(LookaheadPolicy(5, 4), std::invalid_argument);
   EXPECT_THROW(LookaheadPolicy(2, 0), std::invalid_argument);
+}
+
+// The kernel's orbits: the eight symmetries of the square map an offset onto its own orbit,
+// and the orbits of radius 3 are the 10 pairs a >= b >= 0.
+TEST(PolicyKernel, OrbitsAreTheSquaresSymmetryClasses) {
+  EXPECT_EQ(PolicyKernel::orbits(3), 10);
+  for (int dx = -3; dx <= 3; ++dx) {
+    for (int dy = -3; dy <= 3; ++dy) {
+      const int o = PolicyKernel::orbit(dx, dy);
+      EXPECT_LT(o, 10);
+      for (auto [x, y] : {std::pair{-dx, dy}, {dx, -dy}, {dy, dx}, {-dy, -dx}}) EXPECT_EQ(PolicyKernel::orbit(x, y), o);
+    }
+  }
+  EXPECT_EQ(PolicyKernel::orbit(0, 0), 0);
+  EXPECT_EQ(PolicyKernel::orbit(1, 0), 1);
+  EXPECT_EQ(PolicyKernel::orbit(1, 1), 2);
+  EXPECT_EQ(PolicyKernel::orbit(-3, 2), 8);
+}
+
+// Scores are the kernel convolved with the posterior inside each room: checked by hand on a
+// 3 x 2 room, and rotating a square room's belief rotates its scores.
+TEST(PolicyKernel, ScoresConvolveTheBeliefWithinTheRoom) {
+  PolicyKernel kernel;
+  kernel.radius = 2;
+  kernel.weights = {1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125};
+  const GridMap map = row_of_rooms({"a", "b"}, 3, 2);  // cells 0-5 room a, 6-11 room b
+  Eigen::VectorXd prior = Eigen::VectorXd::Zero(map.cells());
+  prior[0] = 1;  // (0,0) of room a
+  prior[4] = 3;  // (1,1) of room a
+  prior[6] = 4;  // (0,0) of room b: no other room's viewpoint may count it
+  const CellBelief belief(prior);
+  const SceneSensorModel model;
+  Eigen::VectorXd scores;
+  KernelPolicy::scores({map, belief, model, 0, 1.0}, kernel, scores);
+  // Viewpoint (2,0) of room a: (0,0) is offset (-2,0), orbit 3; (1,1) is (-1,1), orbit 2.
+  EXPECT_NEAR(scores[2], (1 * 0.125 + 3 * 0.25) / 8, 1e-15);
+  // Viewpoint (0,0) of room b sees only its own cell: weight 1.
+  EXPECT_NEAR(scores[6], 4.0 / 8, 1e-15);
+  EXPECT_NEAR(scores[8], 4 * 0.125 / 8, 1e-15);  // (2,0) of room b: offset (-2,0)
+
+  const GridMap square = row_of_rooms({"s"}, 5, 5);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::VectorXd weights(25), rotated(25);
+  for (int c = 0; c < 25; ++c) weights[c] = u(rng);
+  for (int x = 0; x < 5; ++x) {
+    for (int y = 0; y < 5; ++y) rotated[square.cell_at(4 - y, x)] = weights[square.cell_at(x, y)];
+  }
+  const CellBelief a(weights), b(rotated);
+  Eigen::VectorXd sa, sb;
+  KernelPolicy::scores({square, a, model, 0, 1.0}, kernel, sa);
+  KernelPolicy::scores({square, b, model, 0, 1.0}, kernel, sb);
+  for (int x = 0; x < 5; ++x) {
+    for (int y = 0; y < 5; ++y) EXPECT_NEAR(sb[square.cell_at(4 - y, x)], sa[square.cell_at(x, y)], 1e-14);
+  }
+}
+
+TEST(PolicyKernel, FileErrorsNameTheProblem) {
+  auto problem = [](const std::string& text) {
+    try {
+      PolicyKernel::from_json(nlohmann::json::parse(text), "k.json");
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(problem(R"({"radius": 1, "weights": [1, 0.5, 0.2]})"), "(accepted)");
+  EXPECT_EQ(problem(R"({"radius": 1, "weights": [1, 0.5]})"), "k.json: radius 1 needs 3 weights, one per orbit; got 2");
+  EXPECT_EQ(problem(R"({"weights": [1]})"), "k.json: \"radius\" must be an integer");
+  EXPECT_EQ(problem(R"({"radius": 0, "weights": ["x"]})"), "k.json: \"weights\" must be finite numbers");
+  EXPECT_EQ(problem(R"([1])"), "k.json: a policy kernel must be a JSON object");
+}
+
+// The fit on a small sample: the kernel takes the planner's choice (or one of equal value) on
+// a stated share of held-out beliefs. The shipped kernel (4 000 beliefs) reaches 68 % there,
+// against the one-step policy's 84 %; with 400 beliefs the share is lower and noisier, so the
+// bound is 0.55, more than four standard errors (sqrt(0.68 0.32 / 400) = 0.023) below 0.68.
+// A kernel of zeros would take cell 0 every time (under 1 in 25 of the choices).
+TEST(PolicyKernel, TheFittedKernelTakesThePlannersChoiceOnHeldOutBeliefs) {
+  KernelTraining training;
+  training.model = {0.9, 0.02, 1.7};
+  training.fov = {0.46, 0.08};
+  training.beliefs = 400;
+  const KernelFit fit = fit_policy_kernel(training);
+  ASSERT_EQ(fit.kernel.weights.size(), 3u);
+  for (double w : fit.kernel.weights) EXPECT_GE(w, 0.0);
+  EXPECT_GT(fit.kernel.weights[0], fit.kernel.weights[1]);  // the centre is seen best
+  EXPECT_GT(fit.held_out_agreement, 0.55);
+  EXPECT_GT(fit.held_out_value_share, 0.9);
+  EXPECT_GT(fit.one_step_agreement, fit.held_out_agreement);  // measured: the kernel is the weaker
+}
+
+// The shipped kernel is what its recorded command produces: the command is run again (from
+// the source folder, into a temporary file) and gives the same weights, bit for bit.
+TEST(PolicyKernel, TheBuiltInKernelIsWhatItsRecordedCommandLearns) {
+  const PolicyKernel& shipped = default_policy_kernel();
+  std::string command = shipped.provenance.value("command", std::string());
+  ASSERT_EQ(command.rfind("aspomdp learn-kernel ", 0), 0u) << command;
+  const auto out = testing::temp_dir("kernel") / "kernel.json";
+  command = command.substr(0, command.find(" --out ")) + " --out " + out.string();
+  command = "cd " + testing::source_dir().string() + " && " + ASPOMDP_CLI + command.substr(std::string("aspomdp").size());
+  ASSERT_EQ(std::system((command + " > /dev/null").c_str()), 0) << command;
+  std::ifstream in(out);
+  const PolicyKernel learned = PolicyKernel::from_json(nlohmann::json::parse(in), out.string());
+  EXPECT_EQ(learned.radius, shipped.radius);
+  EXPECT_EQ(learned.weights, shipped.weights);
 }
 
 }  // namespace

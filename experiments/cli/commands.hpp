@@ -17,6 +17,8 @@ using Runner = std::function<int()>;
 void add_kb_commands(CLI::App& app, Runner& run);
 // Adds `trial`.
 void add_trial_command(CLI::App& app, Runner& run);
+// Adds `learn-kernel`.
+void add_kernel_command(CLI::App& app, Runner& run);
 // Adds `run`, `merge`, `strategies`, `parameters` and `stats`.
 void add_run_commands(CLI::App& app, Runner& run);
 

@@ -14,8 +14,9 @@ Strategy dynamic_kb_strategy() {
           "the new prior enters by Eq. 7, reusing the observation likelihood (`\"observation_reuse\": false` "
           "discards it)",
           true,
-          {defaults_option(), metareasoning_option(), exclusions_option(),
-           boolean_option("observation_reuse", true, "keep b^O on a revision (reuse) or reset it (discard)")},
+          with_search_policy_options({defaults_option(), metareasoning_option(), exclusions_option(),
+                                      boolean_option("observation_reuse", true,
+                                                     "keep b^O on a revision (reuse) or reset it (discard)")}),
           [static_kb = asp_pomdp_strategy()](const StrategyInputs& in) {
             // The static KB's robot, and a reviser on top.
             StrategyPlan plan = static_kb.compose(in);

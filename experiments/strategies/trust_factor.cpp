@@ -45,8 +45,8 @@ Strategy trust_factor_strategy() {
           "merged with the POMDP belief by the weighted power mean (w·b₁ʳ + (1−w)·b₂ʳ)^(1/r), renormalised (`w`, "
           "`r`; r = 0 is the geometric mean, the default)",
           true,
-          {no_defaults, metareasoning_option(), number_option("w", 0.5, 0, 1, "the weight of the ASP belief"),
-           number_option("r", 0.0, -100, 100, "the power of the mean (0: geometric)")},
+          with_search_policy_options({no_defaults, metareasoning_option(), number_option("w", 0.5, 0, 1, "the weight of the ASP belief"),
+                                      number_option("r", 0.0, -100, 100, "the power of the mean (0: geometric)")}),
           [](const StrategyInputs& in) {
             StrategyPlan plan;
             const KbPrior kb = in.answer_set_prior(false);
@@ -60,7 +60,7 @@ Strategy trust_factor_strategy() {
             for (double& p : plan.room_prior) p /= total;
             // The POMDP belief starts uniform; the ASP belief enters only through the merge.
             plan.agent = search_agent(in, Eigen::VectorXd::Constant(in.map.cells(), 1.0),
-                                      std::make_unique<InformationGainPolicy>(), true);
+                                      search_policy(in), true);
             plan.agent->merge_with(std::make_unique<PowerMeanMerge>(spread_over_cells(in.map, plan.room_prior),
                                                                     in.options.number("w"), in.options.number("r")));
             return plan;

@@ -1,0 +1,243 @@
+#include "core/kernel_policy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+
+#include "core/random.hpp"
+
+namespace aspomdp {
+
+// Generated at build time from configs/policy_kernel.json (see core/CMakeLists.txt).
+extern const char* const kPolicyKernelJson;
+
+int PolicyKernel::orbit(int dx, int dy) {
+  const int a = std::max(std::abs(dx), std::abs(dy)), b = std::min(std::abs(dx), std::abs(dy));
+  return a * (a + 1) / 2 + b;
+}
+
+nlohmann::json PolicyKernel::to_json() const {
+  nlohmann::json orbit_list = nlohmann::json::array();
+  for (int a = 0; a <= radius; ++a) {
+    for (int b = 0; b <= a; ++b) orbit_list.push_back({a, b});
+  }
+  return {{"radius", radius}, {"orbits", orbit_list}, {"weights", weights}, {"provenance", provenance}};
+}
+
+PolicyKernel PolicyKernel::from_json(const nlohmann::json& json, const std::string& source) {
+  auto fail = [&](const std::string& why) { throw std::invalid_argument(source + ": " + why); };
+  if (!json.is_object()) fail("a policy kernel must be a JSON object");
+  if (!json.contains("radius") || !json["radius"].is_number_integer()) fail("\"radius\" must be an integer");
+  PolicyKernel kernel;
+  kernel.radius = json["radius"].get<int>();
+  if (kernel.radius < 0 || kernel.radius > 10) fail("\"radius\" must lie in [0, 10]");
+  if (!json.contains("weights") || !json["weights"].is_array()) fail("\"weights\" must be an array of numbers");
+  for (const auto& w : json["weights"]) {
+    if (!w.is_number() || !std::isfinite(w.get<double>())) fail("\"weights\" must be finite numbers");
+    kernel.weights.push_back(w.get<double>());
+  }
+  if (static_cast<int>(kernel.weights.size()) != orbits(kernel.radius)) {
+    fail("radius " + std::to_string(kernel.radius) + " needs " + std::to_string(orbits(kernel.radius)) +
+         " weights, one per orbit; got " + std::to_string(kernel.weights.size()));
+  }
+  if (json.contains("provenance")) kernel.provenance = json["provenance"];
+  return kernel;
+}
+
+const PolicyKernel& default_policy_kernel() {
+  static const PolicyKernel kernel =
+      PolicyKernel::from_json(nlohmann::json::parse(kPolicyKernelJson), "configs/policy_kernel.json");
+  return kernel;
+}
+
+void KernelPolicy::features(const SearchContext& context, int radius, int viewpoint, std::vector<double>& out) {
+  const GridMap& map = context.map;
+  out.assign(static_cast<size_t>(PolicyKernel::orbits(radius)), 0.0);
+  const RoomRect& room = map.room(map.room_of(viewpoint));
+  const int first = map.cells_of_room(map.room_of(viewpoint)).front();
+  const int x = map.cell_x(viewpoint) - room.x, y = map.cell_y(viewpoint) - room.y;
+  const double scale = 1 / context.belief.total_weight();
+  for (int j = std::max(0, y - radius); j <= std::min(room.height - 1, y + radius); ++j) {
+    for (int i = std::max(0, x - radius); i <= std::min(room.width - 1, x + radius); ++i) {
+      out[static_cast<size_t>(PolicyKernel::orbit(i - x, j - y))] += context.belief.weight(first + j * room.width + i) * scale;
+    }
+  }
+}
+
+void KernelPolicy::scores(const SearchContext& context, const PolicyKernel& kernel, Eigen::VectorXd& out) {
+  const GridMap& map = context.map;
+  const int r = kernel.radius;
+  out.resize(map.cells());
+  const double scale = 1 / context.belief.total_weight();
+  for (int room = 0; room < map.rooms(); ++room) {
+    const RoomRect& rect = map.room(room);
+    const int first = map.cells_of_room(room).front();
+    for (int y = 0; y < rect.height; ++y) {
+      for (int x = 0; x < rect.width; ++x) {
+        double s = 0;
+        for (int j = std::max(0, y - r); j <= std::min(rect.height - 1, y + r); ++j) {
+          for (int i = std::max(0, x - r); i <= std::min(rect.width - 1, x + r); ++i) {
+            s += kernel.weight(i - x, j - y) * context.belief.weight(first + j * rect.width + i);
+          }
+        }
+        out[first + y * rect.width + x] = s * scale;
+      }
+    }
+  }
+}
+
+// A negative score (the fit can give one where there is almost no mass) is worth nothing:
+// divided by time it would favour the farthest viewpoint.
+int KernelPolicy::next_scene(const SearchContext& context) {
+  scores(context, kernel_, scores_);
+  distances_.reset(context.map, context.robot_cell);
+  const double scene_time = std::max(context.model.scene_time, 1e-9);
+  int best = -1;
+  double best_value = -1;
+  for (int c = 0; c < context.map.cells(); ++c) {
+    const double value = std::max(scores_[c], 0.0) / (distances_.to(c) * context.move_time + scene_time);
+    if (value > best_value) {
+      best_value = value;
+      best = c;
+    }
+  }
+  return best;
+}
+
+namespace {
+
+// A belief as a search produces them, where the robot stands then: a rough prior (log-normal
+// cell weights of a random spread), a target drawn from it, and up to `max_observations`
+// scenes chosen by the planner itself, answered by the robot's own model. Following the
+// planner matters: a kernel fitted on beliefs from random viewpoints never saw "just looked
+// here and saw nothing", and in trials it kept re-analysing the same scene.
+CellBelief training_belief(const GridMap& map, const KernelTraining& t, Rng& rng, int& robot) {
+  const double spread = 1.5 * rng.uniform();
+  Eigen::VectorXd prior(map.cells());
+  for (int c = 0; c < map.cells(); ++c) prior[c] = std::exp(spread * rng.normal());
+  CellBelief belief(prior);
+  double u = rng.uniform() * belief.total_weight();
+  int target = 0;
+  while (target + 1 < map.cells() && (u -= belief.weight(target)) > 0) ++target;
+  robot = static_cast<int>(rng.below(static_cast<uint64_t>(map.cells())));
+  const int scenes = static_cast<int>(rng.below(static_cast<uint64_t>(t.max_observations + 1)));
+  LookaheadPolicy planner(t.horizon, map.cells());
+  for (int s = 0; s < scenes; ++s) {
+    const int viewpoint = planner.next_scene({map, belief, t.model, robot, t.move_time});
+    const int ring = map.ring_in_view(viewpoint, target);
+    const double p_present =
+        ring < 0 ? t.model.false_positive : t.model.p_present(map.fov_weights().of_ring(ring));
+    belief.observe_scene(map.field_of_view(viewpoint), t.model, rng.bernoulli(p_present));
+    robot = viewpoint;
+  }
+  return belief;
+}
+
+struct Sample {
+  std::vector<std::vector<double>> features;  // per cell
+  std::vector<double> targets;                // y per cell
+  std::vector<double> plan_rate;              // the best plan's ratio starting at each cell
+  int planner_choice = 0;
+  CellBelief belief;
+  int robot = 0;
+};
+
+Sample planner_sample(const GridMap& map, const KernelTraining& t, uint64_t index) {
+  Rng rng(t.seed, index, Stream::kernel_training);
+  int robot = 0;
+  CellBelief belief = training_belief(map, t, rng, robot);
+  Sample s{{}, {}, {}, 0, std::move(belief), robot};
+  const SearchContext context{map, s.belief, t.model, s.robot, t.move_time};
+  LookaheadPolicy planner(t.horizon, map.cells());
+  s.planner_choice = planner.next_scene(context);
+  const double rate = planner.last_rate();
+  s.features.resize(static_cast<size_t>(map.cells()));
+  s.targets.resize(static_cast<size_t>(map.cells()));
+  s.plan_rate.resize(static_cast<size_t>(map.cells()));
+  for (const auto& f : planner.last_first_actions()) {
+    KernelPolicy::features(context, t.radius, f.cell, s.features[f.cell]);
+    s.targets[f.cell] = f.information - rate * (f.time - f.first_time);
+    s.plan_rate[f.cell] = f.information / f.time;
+  }
+  return s;
+}
+
+}  // namespace
+
+KernelFit fit_policy_kernel(const KernelTraining& t) {
+  const GridMap map = row_of_rooms({"region"}, t.room_width, t.room_height, t.fov);
+  const int orbits = PolicyKernel::orbits(t.radius);
+  std::vector<Sample> training, held_out;
+  for (int i = 0; i < t.beliefs; ++i) training.push_back(planner_sample(map, t, static_cast<uint64_t>(i)));
+  for (int i = 0; i < t.beliefs; ++i) held_out.push_back(planner_sample(map, t, static_cast<uint64_t>(t.beliefs + i)));
+  // Least squares by the normal equations (orbits x orbits, well conditioned here).
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(orbits, orbits);
+  Eigen::VectorXd moment = Eigen::VectorXd::Zero(orbits);
+  double sum_y = 0, sum_yy = 0, rows = 0;
+  for (const Sample& s : training) {
+    for (int c = 0; c < map.cells(); ++c) {
+      const Eigen::Map<const Eigen::VectorXd> f(s.features[c].data(), orbits);
+      gram.noalias() += f * f.transpose();
+      moment += f * s.targets[c];
+      sum_y += s.targets[c];
+      sum_yy += s.targets[c] * s.targets[c];
+      ++rows;
+    }
+  }
+  // Non-negative least squares by elimination: a negative weight would give viewpoints next to
+  // mass a negative score, and a kernel with negative scores everywhere leaves nothing to
+  // choose between (in trials such kernels stalled on one viewpoint). Orbits whose weight comes
+  // out negative are fixed at zero and the rest refitted, until none is.
+  std::vector<bool> free(static_cast<size_t>(orbits), true);
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(orbits);
+  for (bool changed = true; changed;) {
+    std::vector<int> index;
+    for (int o = 0; o < orbits; ++o) {
+      if (free[o]) index.push_back(o);
+    }
+    const int n = static_cast<int>(index.size());
+    Eigen::MatrixXd g(n, n);
+    Eigen::VectorXd m(n);
+    for (int i = 0; i < n; ++i) {
+      m[i] = moment[index[i]];
+      for (int j = 0; j < n; ++j) g(i, j) = gram(index[i], index[j]);
+    }
+    const Eigen::VectorXd x = g.ldlt().solve(m);
+    w.setZero();
+    changed = false;
+    for (int i = 0; i < n; ++i) {
+      w[index[i]] = x[i];
+      if (x[i] < 0) free[index[i]] = false, changed = true;
+    }
+    if (changed) w.setZero();
+  }
+  KernelFit fit;
+  fit.kernel.radius = t.radius;
+  fit.kernel.weights.assign(w.data(), w.data() + orbits);
+  // SSE = y'y - 2 w'X'y + w'X'Xw.
+  const double sse = sum_yy - 2 * w.dot(moment) + w.dot(gram * w);
+  fit.r_squared = 1 - sse / (sum_yy - sum_y * sum_y / rows);
+  auto agreement = [&](const std::vector<Sample>& samples, SearchPolicy& policy, double* value_share) {
+    double agree = 0, share = 0;
+    for (const Sample& s : samples) {
+      const int k = policy.next_scene({map, s.belief, t.model, s.robot, t.move_time});
+      const double best = s.plan_rate[s.planner_choice];
+      // A tie in the planner's values counts as agreement.
+      agree += k == s.planner_choice || s.plan_rate[k] >= best * (1 - 1e-9);
+      share += best > 0 ? s.plan_rate[k] / best : 1.0;
+    }
+    if (value_share) *value_share = share / static_cast<double>(samples.size());
+    return agree / static_cast<double>(samples.size());
+  };
+  KernelPolicy kernel(fit.kernel);
+  InformationGainPolicy one_step;
+  fit.training_agreement = agreement(training, kernel, nullptr);
+  fit.held_out_agreement = agreement(held_out, kernel, &fit.held_out_value_share);
+  fit.one_step_agreement = agreement(held_out, one_step, &fit.one_step_value_share);
+  return fit;
+}
+
+}  // namespace aspomdp
