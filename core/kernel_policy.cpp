@@ -137,9 +137,10 @@ CellBelief training_belief(const GridMap& map, const KernelTraining& t, Rng& rng
 }
 
 struct Sample {
-  std::vector<std::vector<double>> features;  // per cell
-  std::vector<double> targets;                // y per cell
-  std::vector<double> plan_rate;              // the best plan's ratio starting at each cell
+  // Per viewpoint: the kernel's features over the time to get there and analyse the scene,
+  // so that the policy's value is weights . inputs[a], linear in the weights.
+  std::vector<Eigen::VectorXd> inputs;
+  std::vector<double> plan_rate;  // the planner's best plan ratio starting at each viewpoint
   int planner_choice = 0;
   CellBelief belief;
   int robot = 0;
@@ -149,77 +150,92 @@ Sample planner_sample(const GridMap& map, const KernelTraining& t, uint64_t inde
   Rng rng(t.seed, index, Stream::kernel_training);
   int robot = 0;
   CellBelief belief = training_belief(map, t, rng, robot);
-  Sample s{{}, {}, {}, 0, std::move(belief), robot};
+  Sample s{{}, {}, 0, std::move(belief), robot};
   const SearchContext context{map, s.belief, t.model, s.robot, t.move_time};
   LookaheadPolicy planner(t.horizon, map.cells());
   s.planner_choice = planner.next_scene(context);
-  const double rate = planner.last_rate();
-  s.features.resize(static_cast<size_t>(map.cells()));
-  s.targets.resize(static_cast<size_t>(map.cells()));
+  s.inputs.resize(static_cast<size_t>(map.cells()));
   s.plan_rate.resize(static_cast<size_t>(map.cells()));
-  for (const auto& f : planner.last_first_actions()) {
-    KernelPolicy::features(context, t.radius, f.cell, s.features[f.cell]);
-    s.targets[f.cell] = f.information - rate * (f.time - f.first_time);
-    s.plan_rate[f.cell] = f.information / f.time;
+  std::vector<double> f;
+  for (const auto& a : planner.last_first_actions()) {
+    KernelPolicy::features(context, t.radius, a.cell, f);
+    s.inputs[a.cell] = Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<long>(f.size())) / a.first_time;
+    s.plan_rate[a.cell] = a.information / a.time;
   }
   return s;
 }
 
+// The log-likelihood of the planner's choices under P(a) ∝ exp(w . inputs[a]), less a small
+// ridge, its gradient and its (negative definite) Hessian.
+struct Likelihood {
+  double value = 0;
+  Eigen::VectorXd gradient;
+  Eigen::MatrixXd hessian;
+};
+
+Likelihood choice_likelihood(const std::vector<Sample>& samples, const Eigen::VectorXd& w, double ridge) {
+  const long n = w.size();
+  Likelihood l{-0.5 * ridge * w.squaredNorm(), -ridge * w, -ridge * Eigen::MatrixXd::Identity(n, n)};
+  Eigen::VectorXd mean(n);
+  Eigen::MatrixXd second(n, n);
+  std::vector<double> score;
+  for (const Sample& s : samples) {
+    score.resize(s.inputs.size());
+    double top = -std::numeric_limits<double>::infinity();
+    for (size_t a = 0; a < s.inputs.size(); ++a) top = std::max(top, score[a] = w.dot(s.inputs[a]));
+    double z = 0;
+    mean.setZero();
+    second.setZero();
+    for (size_t a = 0; a < s.inputs.size(); ++a) {
+      const double p = std::exp(score[a] - top);
+      z += p;
+      mean += p * s.inputs[a];
+      second.noalias() += p * s.inputs[a] * s.inputs[a].transpose();
+    }
+    mean /= z;
+    second /= z;
+    l.value += score[static_cast<size_t>(s.planner_choice)] - top - std::log(z);
+    l.gradient += s.inputs[static_cast<size_t>(s.planner_choice)] - mean;
+    l.hessian -= second - mean * mean.transpose();
+  }
+  return l;
+}
+
 }  // namespace
 
+// The weights are the maximum-likelihood multinomial logit of the planner's choices: the
+// policy takes argmax_a w . inputs[a], so the fit asks directly for the planner's choices
+// (a least-squares fit of the planner's action values, tried first, matched them on 68 % of
+// held-out beliefs and lingered in trials, 2.4 times the one-step policy's search time: a
+// linear kernel cannot follow the values' curvature, only their ranking). The likelihood is
+// concave, so Newton's method from w = 0 finds its maximum; the ridge (1e-6 of the
+// curvature's scale) only keeps the weights finite when the choices are separable.
 KernelFit fit_policy_kernel(const KernelTraining& t) {
   const GridMap map = row_of_rooms({"region"}, t.room_width, t.room_height, t.fov);
   const int orbits = PolicyKernel::orbits(t.radius);
   std::vector<Sample> training, held_out;
   for (int i = 0; i < t.beliefs; ++i) training.push_back(planner_sample(map, t, static_cast<uint64_t>(i)));
   for (int i = 0; i < t.beliefs; ++i) held_out.push_back(planner_sample(map, t, static_cast<uint64_t>(t.beliefs + i)));
-  // Least squares by the normal equations (orbits x orbits, well conditioned here).
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(orbits, orbits);
-  Eigen::VectorXd moment = Eigen::VectorXd::Zero(orbits);
-  double sum_y = 0, sum_yy = 0, rows = 0;
-  for (const Sample& s : training) {
-    for (int c = 0; c < map.cells(); ++c) {
-      const Eigen::Map<const Eigen::VectorXd> f(s.features[c].data(), orbits);
-      gram.noalias() += f * f.transpose();
-      moment += f * s.targets[c];
-      sum_y += s.targets[c];
-      sum_yy += s.targets[c] * s.targets[c];
-      ++rows;
-    }
-  }
-  // Non-negative least squares by elimination: a negative weight would give viewpoints next to
-  // mass a negative score, and a kernel with negative scores everywhere leaves nothing to
-  // choose between (in trials such kernels stalled on one viewpoint). Orbits whose weight comes
-  // out negative are fixed at zero and the rest refitted, until none is.
-  std::vector<bool> free(static_cast<size_t>(orbits), true);
   Eigen::VectorXd w = Eigen::VectorXd::Zero(orbits);
-  for (bool changed = true; changed;) {
-    std::vector<int> index;
-    for (int o = 0; o < orbits; ++o) {
-      if (free[o]) index.push_back(o);
+  const double ridge = 1e-6 * -choice_likelihood(training, w, 0).hessian.trace() / orbits;
+  double last = -std::numeric_limits<double>::infinity();
+  for (int step = 0; step < 100; ++step) {
+    const Likelihood l = choice_likelihood(training, w, ridge);
+    Eigen::VectorXd move = -l.hessian.ldlt().solve(l.gradient);
+    // A halved step when the full one lowers the likelihood (far from the maximum).
+    double value = choice_likelihood(training, w + move, ridge).value;
+    while (value < l.value && move.norm() > 1e-12 * (1 + w.norm())) {
+      move /= 2;
+      value = choice_likelihood(training, w + move, ridge).value;
     }
-    const int n = static_cast<int>(index.size());
-    Eigen::MatrixXd g(n, n);
-    Eigen::VectorXd m(n);
-    for (int i = 0; i < n; ++i) {
-      m[i] = moment[index[i]];
-      for (int j = 0; j < n; ++j) g(i, j) = gram(index[i], index[j]);
-    }
-    const Eigen::VectorXd x = g.ldlt().solve(m);
-    w.setZero();
-    changed = false;
-    for (int i = 0; i < n; ++i) {
-      w[index[i]] = x[i];
-      if (x[i] < 0) free[index[i]] = false, changed = true;
-    }
-    if (changed) w.setZero();
+    w += move;
+    if (value - last < 1e-10 * std::abs(value)) break;
+    last = value;
   }
   KernelFit fit;
   fit.kernel.radius = t.radius;
   fit.kernel.weights.assign(w.data(), w.data() + orbits);
-  // SSE = y'y - 2 w'X'y + w'X'Xw.
-  const double sse = sum_yy - 2 * w.dot(moment) + w.dot(gram * w);
-  fit.r_squared = 1 - sse / (sum_yy - sum_y * sum_y / rows);
+  fit.log_likelihood = choice_likelihood(training, w, 0).value / static_cast<double>(training.size());
   auto agreement = [&](const std::vector<Sample>& samples, SearchPolicy& policy, double* value_share) {
     double agree = 0, share = 0;
     for (const Sample& s : samples) {

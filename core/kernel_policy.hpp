@@ -10,12 +10,14 @@
 // largest score per unit of time, as the one-step policy takes the largest information:
 //   value(a) = sum_(dx,dy) w(|dx|,|dy|) b(a + (dx,dy)) / (travel time + scene time).
 //
-// What the kernel is fitted to (fit_policy_kernel): for every first viewpoint a of the
-// planner's tree, y(a) = E[I] - rate (E[time] - time(a)), the plan's information less the
-// rate-priced time of the scenes after the first. The planner's choice maximises
-// y(a) - rate time(a), and y(a) depends on the belief and a alone (not on where the robot
-// stands), which is what a convolution of the belief can learn. Least squares over the
-// samples' (features, y) pairs gives the weights.
+// How it is learned (fit_policy_kernel): the planner, exact on a 5 x 5 room, chooses a
+// viewpoint for beliefs taken from its own searches there; the weights are the
+// maximum-likelihood multinomial logit of those choices, P(a) ∝ exp(value(a)), which is
+// linear in the weights (value(a) = w . features(a) / time(a)). The radius is 1, the field of
+// view: radii 2 and 3 take the planner's choice slightly more often on the training room
+// (81.7 and 81.7 % of held-out beliefs against 79.8 %) but credit a viewpoint with mass it
+// cannot see, and in 300 paired paper-domain trials they lingered (mean time 154 and 178
+// against 128; the one-step policy 102).
 #pragma once
 
 #include <string>
@@ -81,7 +83,7 @@ struct KernelFit {
   // Over the held-out beliefs: the planner's plan rate at the kernel's choice, as a share of
   // its best (1 = no loss).
   double held_out_value_share = 0;
-  double r_squared = 0;  // of the least-squares fit of y on the training samples
+  double log_likelihood = 0;  // of the planner's training choices, per belief (log 1/25 is chance)
   // The one-step policy's agreement and value share on the same held-out beliefs: what the
   // kernel is to be compared with.
   double one_step_agreement = 0, one_step_value_share = 0;

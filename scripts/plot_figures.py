@@ -378,6 +378,102 @@ def sensitivity(results):
     accuracy_panel(ax, 1.0, "camera radius, cells (ours: 1, dotted)", "Fig. 5 against the camera's reach")
     save(fig, results, "sensitivity")
 
+POLICIES = [("one_step", "one-step (default)"), ("lookahead2", "lookahead H=2"), ("lookahead3", "lookahead H=3"),
+            ("kernel", "kernel")]
+
+
+def pair(summary, a, b, metric):
+    for p in summary["pairs"]:
+        if p["metric"] == metric and {p["a"], p["b"]} == {a, b}:
+            sign = 1 if p["a"] == a else -1  # mean_diff is a - b
+            return sign * p["mean_diff"], p["p_t"], p["p_wilcoxon"]
+    return None
+
+
+def policy_decision_costs(results):
+    """Median µs per decision of each policy from results/bench/bench_search.json, if run."""
+    path = os.path.join(results, "bench", "bench_search.json")
+    if not os.path.exists(path):
+        return {}
+    scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3}
+    names = {"BM_PolicyDecision/0/0": "one_step", "BM_PolicyDecision/1/0": "kernel",
+             "BM_PolicyDecision/2/0": "lookahead2", "BM_PolicyDecision/3/0": "lookahead3"}
+    costs = {}
+    for b in json.load(open(path))["benchmarks"]:
+        if b.get("aggregate_name") == "median" and b["run_name"] in names:
+            costs[names[b["run_name"]]] = b["real_time"] * scale[b["time_unit"]]
+    return costs
+
+
+def policy_ablation(results):
+    """Issue 14: the search policies under POMDP only and ASP+POMDP, paper domain and office."""
+    domains = [(name, label, load(results, name)) for name, label in
+               [("ablation_policy", "paper domain"), ("ablation_policy_office", "office floor")]]
+    domains = [d for d in domains if d[2]]
+    if not domains:
+        return
+    costs = policy_decision_costs(results)
+    fig, axes = plt.subplots(len(domains), 2, figsize=(11, 3.6 * len(domains)), squeeze=False)
+    lines = ["| domain | strategy | policy | time (95 % CI) | accuracy (95 % CI) | Δ time vs one-step (p t / p Wilcoxon) "
+             "| Δ accuracy vs one-step (p t) | µs per decision |", "|---|---|---|---|---|---|---|---|"]
+    for row, (name, label, summary) in enumerate(domains):
+        st = summary["points"][0]["strategies"]
+        n = st["pomdp_one_step"]["time"]["n"]
+        for col, metric in enumerate(("time", "accuracy")):
+            ax = axes[row][col]
+            for k, (policy, policy_label) in enumerate(POLICIES):
+                stats = [st[f"{base}_{policy}"][metric] for base in ("pomdp", "asp")]
+                xs = [b * (len(POLICIES) + 1) + k for b in range(2)]
+                ax.bar(xs, [x["mean"] for x in stats], yerr=error_bars(stats), capsize=3, label=policy_label,
+                       color=f"C{k}")
+            ax.set_xticks([1.5, 1.5 + len(POLICIES) + 1])
+            ax.set_xticklabels(["POMDP only", "ASP + POMDP"])
+            ax.set_ylabel("mean time (95 % CI)" if metric == "time" else "mean accuracy (95 % CI)")
+            ax.set_title(f"{label}: {metric}, {n} paired trials")
+            ax.grid(alpha=0.3, axis="y")
+            if metric == "accuracy":
+                ax.set_ylim(0, 1.15)
+                ax.legend(fontsize=8, ncol=2, loc="upper center")
+        for base, base_label in (("pomdp", "POMDP only"), ("asp", "ASP + POMDP")):
+            for policy, policy_label in POLICIES:
+                s = st[f"{base}_{policy}"]
+                t, a = s["time"], s["accuracy"]
+                cells = [label, base_label, policy_label, f"{t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}]",
+                         f"{a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}]"]
+                if policy == "one_step":
+                    cells += ["–", "–"]
+                else:
+                    dt = pair(summary, f"{base}_{policy}", f"{base}_one_step", "time")
+                    da = pair(summary, f"{base}_{policy}", f"{base}_one_step", "accuracy")
+                    cells += [f"{dt[0]:+.1f} ({dt[1]:.2g} / {dt[2]:.2g})" if dt else "?",
+                              f"{da[0]:+.3f} ({da[1]:.2g})" if da else "?"]
+                cells.append(f"{costs[policy]:.2f}" if policy in costs else "–")
+                lines.append("| " + " | ".join(cells) + " |")
+    fig.suptitle("Issue 14: the VS-POMDP's search policy (one-step information, horizon planner, learned kernel)")
+    save(fig, results, "ablation_policy")
+    table = load(results, "table1_policy")
+    if table:
+        lines += ["", "Table I with each policy as the POMDPs' (office floor; time as a factor of ASP + POMDP's with the "
+                  "same policy; the heuristic's against the one-step ASP + POMDP):", "",
+                  "| target | heuristic | " + " | ".join(f"POMDP only, {l}" for p, l in POLICIES if p != "lookahead3")
+                  + " | order heuristic > POMDP only > ASP + POMDP |", "|---|---|---|---|---|---|"]
+        for point in table["points"]:
+            st = point["strategies"]
+            target = point["point"]["target_classes"]
+            factors = [st["heuristic"]["time"]["mean"] / st["asp_pomdp_one_step"]["time"]["mean"]]
+            order = []
+            for policy, _ in POLICIES:
+                if policy == "lookahead3":
+                    continue
+                f = st[f"pomdp_only_{policy}"]["time"]["mean"] / st[f"asp_pomdp_{policy}"]["time"]["mean"]
+                factors.append(f)
+                order.append("yes" if factors[0] > f > 1 else "no")
+            lines.append(f"| {target} | " + " | ".join(f"{f:.2f}" for f in factors) + " | " + " / ".join(order) + " |")
+    path = os.path.join(results, "figures", "ablation_policy.md")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print(f"plot: wrote {path}")
+
 
 def independent_world(draw, name):
     return lambda results: draw(results, name + "_independent", INDEPENDENT)
@@ -390,7 +486,7 @@ def main():
                    [(fig4, "fig4"), (fig5, "fig5"), (fig6, "fig6"), (fig8, "fig8"), (ablation, "ablation_reuse"),
                     (table1, "table1")]]
     independent.append(lambda r: fig7(r, "fig7_independent", "Fig. 7: metareasoning, tau- = 0.7" + INDEPENDENT))
-    for draw in (*clustered, *independent, sensitivity):
+    for draw in (*clustered, *independent, sensitivity, policy_ablation):
         draw(results)
 
 

@@ -273,10 +273,11 @@ TEST(PolicyKernel, FileErrorsNameTheProblem) {
 }
 
 // The fit on a small sample: the kernel takes the planner's choice (or one of equal value) on
-// a stated share of held-out beliefs. The shipped kernel (4 000 beliefs) reaches 68 % there,
-// against the one-step policy's 84 %; with 400 beliefs the share is lower and noisier, so the
-// bound is 0.55, more than four standard errors (sqrt(0.68 0.32 / 400) = 0.023) below 0.68.
-// A kernel of zeros would take cell 0 every time (under 1 in 25 of the choices).
+// a stated share of held-out beliefs. The shipped kernel (4 000 beliefs) reaches 80 % there,
+// against the one-step policy's 84 %; with 400 beliefs the share is noisier, so the bound is
+// 0.7, more than four standard errors (sqrt(0.8 0.2 / 400) = 0.02) below 0.8. A kernel of
+// zeros would take cell 0 every time (under 1 in 25 of the choices); the least-squares fit of
+// the planner's values this replaced reached 0.68.
 TEST(PolicyKernel, TheFittedKernelTakesThePlannersChoiceOnHeldOutBeliefs) {
   KernelTraining training;
   training.model = {0.9, 0.02, 1.7};
@@ -284,11 +285,11 @@ TEST(PolicyKernel, TheFittedKernelTakesThePlannersChoiceOnHeldOutBeliefs) {
   training.beliefs = 400;
   const KernelFit fit = fit_policy_kernel(training);
   ASSERT_EQ(fit.kernel.weights.size(), 3u);
-  for (double w : fit.kernel.weights) EXPECT_GE(w, 0.0);
   EXPECT_GT(fit.kernel.weights[0], fit.kernel.weights[1]);  // the centre is seen best
-  EXPECT_GT(fit.held_out_agreement, 0.55);
-  EXPECT_GT(fit.held_out_value_share, 0.9);
-  EXPECT_GT(fit.one_step_agreement, fit.held_out_agreement);  // measured: the kernel is the weaker
+  EXPECT_GT(fit.kernel.weights[1], 0.0);
+  EXPECT_GT(fit.held_out_agreement, 0.7);
+  EXPECT_GT(fit.held_out_value_share, 0.95);
+  EXPECT_GT(fit.log_likelihood, std::log(1.0 / 25));  // better than chance
 }
 
 // The shipped kernel is what its recorded command produces: the command is run again (from

@@ -6,9 +6,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <malloc.h>
 
 #include "core/belief.hpp"
+#include "core/kernel_policy.hpp"
+#include "core/lookahead_policy.hpp"
 #include "core/search_policy.hpp"
 #include "experiments/trial_runner.hpp"
 
@@ -69,6 +72,35 @@ void BM_ActionSelection(benchmark::State& state) {
   state.counters["evaluated"] = policy.last_evaluated();
 }
 BENCHMARK(BM_ActionSelection)->Arg(100)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
+// ---- The search policies of issue 14, one decision each (the per-step planning cost) --------
+
+// A decision in the middle of a search on the paper's map (4 rooms of 5 x 5): the belief after
+// a run of scenes chosen by the one-step policy (absent, except every 7th), with the paper
+// domain's calibrated scene model. Arg: 0 one-step, 1 kernel, H >= 2 lookahead of horizon H
+// (beam width 8, the default); the second arg is the width when given.
+void BM_PolicyDecision(benchmark::State& state) {
+  const GridMap map = map_with(100);
+  const SceneSensorModel model{0.975, 0.009, 1.74};
+  CellBelief belief(Eigen::VectorXd::Constant(map.cells(), 1.0));
+  InformationGainPolicy walker;
+  int robot = 0;
+  for (int s = 0; s < 12; ++s) {
+    robot = walker.next_scene({map, belief, model, robot, 1.0});
+    belief.observe_scene(map.field_of_view(robot), model, s % 7 == 6);
+  }
+  const int kind = static_cast<int>(state.range(0));
+  const int width = state.range(1) > 0 ? static_cast<int>(state.range(1)) : 8;
+  std::unique_ptr<SearchPolicy> policy;
+  if (kind == 0) policy = std::make_unique<InformationGainPolicy>();
+  if (kind == 1) policy = std::make_unique<KernelPolicy>(default_policy_kernel());
+  if (kind >= 2) policy = std::make_unique<LookaheadPolicy>(kind, width);
+  for (auto _ : state) benchmark::DoNotOptimize(policy->next_scene({map, belief, model, robot, 1.0}));
+  state.SetLabel(policy->name());
+}
+BENCHMARK(BM_PolicyDecision)
+    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({2, 100})
+    ->Unit(benchmark::kMicrosecond);
 
 // ---- Scaling with the map (results/figures/scaling.png) -------------------------------------
 

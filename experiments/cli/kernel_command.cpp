@@ -69,7 +69,7 @@ int learn_kernel(LearnKernelCli& o) {
                        {"scene_time", t.model.scene_time}, {"move_time", t.move_time},
                        {"fov_edge", t.fov.edge}, {"fov_diagonal", t.fov.diagonal}}},
       {"beliefs", {{"training", t.beliefs}, {"held_out", t.beliefs}, {"max_observations", t.max_observations}}},
-      {"fit", {{"r_squared", fit.r_squared}, {"training_agreement", fit.training_agreement},
+      {"fit", {{"log_likelihood_per_belief", fit.log_likelihood}, {"training_agreement", fit.training_agreement},
                {"held_out_agreement", fit.held_out_agreement}, {"held_out_value_share", fit.held_out_value_share},
                {"one_step_held_out_agreement", fit.one_step_agreement},
                {"one_step_held_out_value_share", fit.one_step_value_share}}},
@@ -82,7 +82,7 @@ int learn_kernel(LearnKernelCli& o) {
   }
   std::filesystem::rename(tmp, o.out);
   std::cout << "learned a radius-" << t.radius << " kernel from the horizon-" << t.horizon << " planner on "
-            << t.beliefs << " beliefs: R^2 " << fit.r_squared << ", the planner's choice on "
+            << t.beliefs << " beliefs: log-likelihood " << fit.log_likelihood << " a belief; it takes" " the planner's choice on "
             << 100 * fit.training_agreement << " % of training and " << 100 * fit.held_out_agreement
             << " % of held-out beliefs, " << 100 * fit.held_out_value_share << " % of its plan rate (the one-step policy: "
             << 100 * fit.one_step_agreement << " %, " << 100 * fit.one_step_value_share << " %) -> " << o.out << "\n";
