@@ -106,6 +106,17 @@ TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
             "\"defaults\": trust_factor reasons without defaults, as ref. [2] did: must be false");
   EXPECT_NE(problem(find_strategy("asp_pomdp"), {{"metareasoning", "oracle"}}).find("unknown metareasoning \"oracle\""),
             std::string::npos);
+  // The search policy's options (issue 14).
+  EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"policy", "lookahed"}}),
+            "\"policy\": unknown policy \"lookahed\" (did you mean \"lookahead\"?); known: one_step, lookahead, kernel");
+  EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"horizon", 5}}), "\"horizon\": 5 is outside [1, 4]");
+  EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"horizon", 1.5}}), "\"horizon\": must be a whole number");
+  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"width", 0}}), "\"width\": 0 is outside [1, 1000000]");
+  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"kernel_file", "/nonexistent/k.json"}}),
+            "\"kernel_file\": /nonexistent/k.json: cannot read the policy kernel");
+  EXPECT_EQ(problem(find_strategy("heuristic"), {{"policy", "kernel"}}).find("\"policy\" applies to"), 0u);
+  EXPECT_EQ(strategy_options(find_strategy("dynamic_kb"), nlohmann::json::object(), quoted, false).text("policy"),
+            "one_step");
 }
 
 // The README's table between its header row and the first line that is not a table row.
