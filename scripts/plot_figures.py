@@ -453,22 +453,27 @@ def policy_ablation(results):
     save(fig, results, "ablation_policy")
     table = load(results, "table1_policy")
     if table:
-        lines += ["", "Table I with each policy as the POMDPs' (office floor; time as a factor of ASP + POMDP's with the "
-                  "same policy; the heuristic's against the one-step ASP + POMDP):", "",
-                  "| target | heuristic | " + " | ".join(f"POMDP only, {l}" for p, l in POLICIES if p != "lookahead3")
-                  + " | order heuristic > POMDP only > ASP + POMDP |", "|---|---|---|---|---|---|"]
-        for point in table["points"]:
-            st = point["strategies"]
-            target = point["point"]["target_classes"]
-            factors = [st["heuristic"]["time"]["mean"] / st["asp_pomdp_one_step"]["time"]["mean"]]
-            order = []
-            for policy, _ in POLICIES:
-                if policy == "lookahead3":
+        n = table["points"][0]["strategies"]["heuristic"]["time"]["n"]
+        lines += ["", f"Table I rerun with each policy in both POMDP strategies (office floor, {n} paired trials per "
+                  "target; times as factors of ASP + POMDP's with the same policy; the paper: microwave 2.96 / 1.96, "
+                  "humanoid 1.78 / 1.32):", "",
+                  "| policy | target | heuristic | POMDP only | heuristic − POMDP only, time (p t) "
+                  "| order heuristic > POMDP only > ASP + POMDP |", "|---|---|---|---|---|---|"]
+        for policy, policy_label in POLICIES:
+            for point in table["points"]:
+                st = point["strategies"]
+                if f"pomdp_only_{policy}" not in st:
                     continue
-                f = st[f"pomdp_only_{policy}"]["time"]["mean"] / st[f"asp_pomdp_{policy}"]["time"]["mean"]
-                factors.append(f)
-                order.append("yes" if factors[0] > f > 1 else "no")
-            lines.append(f"| {target} | " + " | ".join(f"{f:.2f}" for f in factors) + " | " + " / ".join(order) + " |")
+                base = st[f"asp_pomdp_{policy}"]["time"]["mean"]
+                heuristic = st["heuristic"]["time"]["mean"] / base
+                pomdp = st[f"pomdp_only_{policy}"]["time"]["mean"] / base
+                order = "yes" if heuristic > pomdp > 1 else "no"
+                diff = next((q for q in table["pairs"] if q["metric"] == "time" and q["point"] == point["point"]
+                             and {q["a"], q["b"]} == {"heuristic", f"pomdp_only_{policy}"}), None)
+                sign = 1 if diff and diff["a"] == "heuristic" else -1
+                gap = f"{sign * diff['mean_diff']:+.1f} ({diff['p_t']:.2g})" if diff else "?"
+                lines.append(f"| {policy_label} | {point['point']['target_classes']} | {heuristic:.3f} | {pomdp:.3f} | {gap} "
+                             f"| {order} |")
     path = os.path.join(results, "figures", "ablation_policy.md")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
