@@ -111,9 +111,8 @@ namespace {
 
 // A belief as a search produces them, where the robot stands then: a rough prior (log-normal
 // cell weights of a random spread), a target drawn from it, and up to `max_observations`
-// scenes chosen by the planner itself, answered by the robot's own model. Following the
-// planner matters: a kernel fitted on beliefs from random viewpoints never saw "just looked
-// here and saw nothing", and in trials it kept re-analysing the same scene.
+// scenes chosen by the planner itself, answered by the robot's own model: the beliefs a
+// search following the planner meets, after any number of "absent" answers.
 CellBelief training_belief(const GridMap& map, const KernelTraining& t, Rng& rng, int& robot) {
   const double spread = 1.5 * rng.uniform();
   Eigen::VectorXd prior(map.cells());

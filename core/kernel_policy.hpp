@@ -1,5 +1,5 @@
 // The convolutional policy kernel of §III-B and ref. [28]: the horizon planner is exact only on
-// small regions, so a kernel is learned from its action values on one small room and then
+// small regions, so a kernel is learned from its choices on one small room and then
 // convolved with the belief of any map.
 //
 // Visual search is invariant to shifts (a viewpoint's worth depends on the belief around it,

@@ -42,10 +42,10 @@ void LookaheadPolicy::choose_candidates(const SearchContext& context) {
 double LookaheadPolicy::posterior_weight(const SearchContext& context, const std::vector<Observed>& path,
                                          int cell) const {
   double w = context.belief.weight(cell);
-  const double visibility[3] = {1.0, context.map.fov_weights().edge, context.map.fov_weights().diagonal};
   for (const Observed& o : path) {
     const int ring = context.map.ring_in_view(o.viewpoint, cell);
-    w *= ring < 0 ? context.model.outside_likelihood(o.present) : context.model.likelihood(visibility[ring], o.present);
+    w *= ring < 0 ? context.model.outside_likelihood(o.present)
+                  : context.model.likelihood(context.map.fov_weights().of_ring(ring), o.present);  // Eq. (6)
   }
   return w;
 }
