@@ -9,6 +9,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ASPOMDP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ASPOMDP_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(ASPOMDP_FUZZ "Build the libFuzzer target for the parsers (clang; see scripts/fuzz)" OFF)
+option(ASPOMDP_BUILD_PYTHON "Build the Python module (pybind11) into build/python/" ON)
+# The libraries also go into the Python module, a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
@@ -43,6 +46,9 @@ target_include_directories(aspomdp_revision INTERFACE ${CMAKE_BINARY_DIR}/genera
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(experiments)
+if(ASPOMDP_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ASPOMDP_BUILD_TESTS)
   enable_testing()

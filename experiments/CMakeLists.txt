@@ -13,7 +13,9 @@ add_library(aspomdp_experiments
   strategies/dynamic_kb.cpp
   strategies/trust_factor.cpp
   strategies/heuristic.cpp
-  pipeline.cpp)
+  pipeline.cpp
+  kb_report.cpp
+  trial_request.cpp)
 add_library(aspomdp::experiments ALIAS aspomdp_experiments)
 target_link_libraries(aspomdp_experiments PUBLIC aspomdp::sim TBB::tbb PRIVATE aspomdp_warnings aspomdp_revision)
 

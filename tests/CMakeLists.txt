@@ -43,3 +43,16 @@ add_test(NAME mutation_fuzzer_over_shipped_configs
 set_tests_properties(mutation_fuzzer_over_shipped_configs PROPERTIES TIMEOUT 900)
 add_test(NAME fuzzer_checker_catches_misbehaviour
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/test_mutate_configs.py)
+
+# The Python module (python/) against the CLI, and the Fig. 5 example written with it.
+if(TARGET aspomdp_python)
+  set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>"
+                 "ASPOMDP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME python_module COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+  add_test(NAME python_fig5_example
+    COMMAND ${CMAKE_COMMAND} -E env ${python_env}
+            /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/examples/fig5.py 20 ${CMAKE_CURRENT_BINARY_DIR}/fig5_python.png)
+  set_tests_properties(python_module python_fig5_example PROPERTIES
+    ENVIRONMENT "${python_env}" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 300)
+  set_tests_properties(python_fig5_example PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*fig5_python.png")
+endif()

@@ -5,26 +5,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/kb_prior.hpp"
-#include "core/kb_spec.hpp"
-#include "core/knowledge_base.hpp"
-#include "core/prior.hpp"
 #include "core/text.hpp"
-#include "experiments/experiment.hpp"
 #include "experiments/cli/commands.hpp"
+#include "experiments/kb_report.hpp"
 
 namespace aspomdp::cli {
 
 namespace {
 
-struct KbOptions {
-  std::string kb_path;
-  std::vector<std::string> extra_programs;
-  bool no_defaults = false;
-  bool fresh = false;
+struct KbOptions : KbRequest {
   bool json = false;
-  bool exclusions = false;  // prior only
-  std::string filter;       // answer-set only: keep literals containing this text
 };
 
 void add_kb_options(CLI::App& command, KbOptions& options) {
@@ -38,81 +28,26 @@ void add_kb_options(CLI::App& command, KbOptions& options) {
   command.add_flag("--json", options.json, "print one JSON object instead of a table");
 }
 
-struct LoadedKb {
-  KbSpec spec;
-  asp::AnswerSet answer;
-};
-
-LoadedKb load_and_answer(const KbOptions& options) {
-  KbSpec spec = load_kb(options.kb_path);
-  for (const std::string& program : options.extra_programs) {
-    if (!std::filesystem::exists(program)) {
-      throw InputError(program + ": --lp: no such file");
-    }
-    spec.programs.emplace_back(program);
-  }
-  const KbQuery query = initial_query(spec, !options.no_defaults);
-  std::unique_ptr<KnowledgeBase> kb;
-  if (options.fresh) {
-    kb = std::make_unique<FreshKnowledgeBase>(spec);
-  } else {
-    kb = std::make_unique<MultiShotKnowledgeBase>(spec);
-  }
-  asp::AnswerSet answer = kb->answer(query);
-  return {std::move(spec), std::move(answer)};
-}
-
 int run_prior(const KbOptions& options, const std::string& target, double epsilon) {
-  if (!(epsilon >= 0.0 && epsilon <= 1.0)) {
-    throw InputError("--epsilon " + format_number(epsilon) + ": must lie in [0, 1]");
-  }
-  // Parse and check the target before any solving so a typo fails fast.
-  const KbSpec checked = load_kb(options.kb_path);
-  checked.require_class(target, "--target");
-  const LoadedKb loaded = load_and_answer(options);
-  const int target_class = loaded.spec.classes.find(target);
-  const RoomClassCounts counts = count_objects_by_room(loaded.spec, loaded.answer);
-  std::vector<bool> excluded;
-  if (options.exclusions) {
-    // The target is a hypothetical new instance of its class: what the KB's hard rules say of
-    // any such object (answered without defaults; strong exceptions when defaults are on).
-    KbSpec with_target = loaded.spec;
-    std::string name = "hypothetical_" + target;
-    while (with_target.find_object(name) >= 0) name += "_";
-    with_target.objects.push_back({name, target_class, std::nullopt, std::nullopt});
-    FreshKnowledgeBase hard(with_target);
-    excluded = excluded_rooms(with_target, hard.answer(initial_query(with_target, false)),
-                              static_cast<int>(with_target.objects.size()) - 1, !options.no_defaults);
-  }
-  const RoomPrior prior = room_prior(loaded.spec.classes, counts, target_class, epsilon, 1.0, excluded);
-
+  const nlohmann::json out = prior_report(options, target, epsilon);
   if (options.json) {
-    nlohmann::json out = {{"rooms", loaded.spec.rooms},
-                          {"alpha", prior.alpha},
-                          {"prior", prior.prior},
-                          {"prior_mixed", prior.prior_mixed},
-                          {"answer_set_size", loaded.answer.size()},
-                          {"target", target},
-                          {"epsilon", epsilon},
-                          {"defaults", !options.no_defaults},
-                          {"excluded", options.exclusions ? nlohmann::json(excluded) : nlohmann::json(nullptr)}};
     std::cout << out.dump() << '\n';
     return 0;
   }
   std::printf("knowledge base %s, target class %s, defaults %s, answer set of %zu literals\n",
               options.kb_path.c_str(), target.c_str(), options.no_defaults ? "off" : "on",
-              loaded.answer.size());
+              out["answer_set_size"].get<size_t>());
   std::printf("%-16s %10s %10s %12s\n", "room", "alpha", "prior", "prior_mixed");
-  for (size_t k = 0; k < loaded.spec.rooms.size(); ++k) {
-    std::printf("%-16s %10.3f %10.3f %12.3f\n", loaded.spec.rooms[k].c_str(), prior.alpha[k],
-                prior.prior[k], prior.prior_mixed[k]);
+  for (size_t k = 0; k < out["rooms"].size(); ++k) {
+    std::printf("%-16s %10.3f %10.3f %12.3f\n", out["rooms"][k].get<std::string>().c_str(), out["alpha"][k].get<double>(),
+                out["prior"][k].get<double>(), out["prior_mixed"][k].get<double>());
   }
   std::printf("alpha: Eq. (4); prior: Eq. (5); prior_mixed: (1 - %.3g) * prior + %.3g * uniform\n",
               epsilon, epsilon);
   if (options.exclusions) {
     std::vector<std::string> rooms;
-    for (size_t k = 0; k < excluded.size(); ++k) {
-      if (excluded[k]) rooms.push_back(loaded.spec.rooms[k]);
+    for (size_t k = 0; k < out["excluded"].size(); ++k) {
+      if (out["excluded"][k].get<bool>()) rooms.push_back(out["rooms"][k].get<std::string>());
     }
     std::printf("excluded (no support): %s\n", rooms.empty() ? "none" : join(rooms).c_str());
   }
@@ -120,16 +55,12 @@ int run_prior(const KbOptions& options, const std::string& target, double epsilo
 }
 
 int run_answer_set(const KbOptions& options) {
-  const LoadedKb loaded = load_and_answer(options);
-  std::vector<std::string> atoms = loaded.answer.to_strings();
-  if (!options.filter.empty()) {
-    std::erase_if(atoms, [&](const std::string& atom) { return atom.find(options.filter) == std::string::npos; });
-  }
+  const nlohmann::json out = answer_set_report(options);
   if (options.json) {
-    std::cout << nlohmann::json{{"answer_set", atoms}, {"size", atoms.size()}}.dump() << '\n';
+    std::cout << out.dump() << '\n';
     return 0;
   }
-  for (const std::string& atom : atoms) std::cout << atom << '\n';
+  for (const auto& atom : out["answer_set"]) std::cout << atom.get<std::string>() << '\n';
   return 0;
 }
 

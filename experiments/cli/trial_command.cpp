@@ -1,249 +1,49 @@
 // `aspomdp trial`: one discrete-event trial, printed as one JSON object.
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "core/metareasoning.hpp"
 #include "core/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
-#include "experiments/trial_runner.hpp"
+#include "experiments/strategy.hpp"
+#include "experiments/trial_request.hpp"
 
 namespace aspomdp::cli {
 
 namespace {
 
-struct TrialOptionsCli {
-  std::string config;
-  std::string strategy = "asp_pomdp";
-  uint64_t seed = 1;
-  uint64_t trial = 0;
-  double knowledge = 0.4;
-  bool no_defaults = false;
-  bool exclusions = false;
-  bool kb_view = false;
+struct TrialCli {
+  TrialRequest request;
   std::string trace_path;
-  std::string start;  // "x,y"
-  std::string metareasoning;      // empty: the strategy's default
-  std::string prior;              // empty: the strategy's default
-  std::vector<std::string> options;  // --option name=value: any option of the strategy
-  std::vector<std::string> sets;  // --set key=value: a parameter, a strategy option or target_classes
-  std::vector<std::string> target_classes;  // --target-class C
-  double p_absent = 0.0;
 };
 
-int parse_start(const DomainConfig& domain, const std::string& text) {
-  int x = 0, y = 0;
-  char comma = 0;
-  std::istringstream in(text);
-  if (!(in >> x >> comma >> y) || comma != ',' || !in.eof()) {
-    throw InputError("--start \"" + text + "\": expected x,y (cell coordinates)");
-  }
-  const int cell = domain.map.cell_at(x, y);
-  if (cell < 0) throw InputError("--start " + text + ": outside the map of " + domain.source);
-  return cell;
-}
-
-nlohmann::json cell_json(const DomainConfig& d, int cell) {
-  if (cell < 0) return nullptr;
-  return {{"index", cell}, {"x", d.map.cell_x(cell)}, {"y", d.map.cell_y(cell)},
-          {"room", d.kb.rooms[static_cast<size_t>(d.map.room_of(cell))]}};
-}
-
-// The strategy's options from the command line: the shorthand flags and --option name=value
-// (a value that reads as JSON -- true, 0.5 -- is taken as such, anything else as text).
-StrategyOptions cli_strategy_options(const TrialOptionsCli& o, const Strategy& strategy) {
-  nlohmann::json given = nlohmann::json::object();
-  std::map<std::string, std::string> flag_of = {{"defaults", "--no-defaults"}};
-  if (o.no_defaults) given["defaults"] = false;
-  if (o.exclusions) {
-    given["exclusions"] = true;
-    flag_of["exclusions"] = "--exclusions";
-  }
-  if (!o.metareasoning.empty()) given["metareasoning"] = o.metareasoning;
-  if (!o.prior.empty()) given["prior"] = o.prior;
-  for (const std::string& assignment : o.options) {
-    const size_t eq = assignment.find('=');
-    if (eq == std::string::npos) throw InputError("--option " + assignment + ": expected name=value");
-    const std::string name = assignment.substr(0, eq), text = assignment.substr(eq + 1);
-    const nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
-    given[name] = value.is_discarded() ? nlohmann::json(text) : value;
-    flag_of[name] = "--option " + name;
-  }
-  return strategy_options(strategy, given, [&](const std::string& name) {
-    return flag_of.count(name) ? flag_of[name] : "--" + name;
-  }, true);
-}
-
-// --set takes anything a row of an experiment has, so that any trial of a run can be rerun
-// alone: a strategy option (as --option), target_classes (names joined by | or ,), or an
-// experiment parameter. The name is checked before the value.
-TrialOptionsCli route_sets(TrialOptionsCli o) {
-  std::vector<std::string> parameters;
-  const std::vector<std::string> options = option_names();
-  for (const std::string& assignment : o.sets) {
-    const size_t eq = assignment.find('=');
-    if (eq == std::string::npos) throw InputError("--set " + assignment + ": expected key=value");
-    const std::string key = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-    if (std::find(options.begin(), options.end(), key) != options.end()) {
-      o.options.push_back(assignment);
-    } else if (key == "target_classes") {
-      for (const std::string& name : split(value, "|,")) o.target_classes.push_back(name);
-    } else {
-      std::vector<std::string> known = parameter_names();
-      known.insert(known.end(), options.begin(), options.end());
-      known.push_back("target_classes");
-      if (std::find(known.begin(), known.end(), key) == known.end()) {
-        throw InputError("--set: unknown parameter \"" + key + "\"" + did_you_mean(key, known) +
-                         " (--set takes parameters, strategy options and target_classes)");
-      }
-      parameters.push_back(assignment);
-    }
-  }
-  o.sets = parameters;
-  return o;
-}
-
-TrialSettings cli_trial_settings(const TrialOptionsCli& o, DomainConfig& domain) {
-  if (!(o.knowledge >= 0 && o.knowledge <= 1)) {
-    throw InputError("--knowledge " + format_number(o.knowledge) + ": must lie in [0, 1]");
-  }
-  if (!(o.p_absent >= 0 && o.p_absent <= 1)) {
-    throw InputError("--p-absent " + format_number(o.p_absent) + ": must lie in [0, 1]");
-  }
-  PointSettings point;
-  point.trial.knowledge = o.knowledge;
-  point.trial.p_target_absent = o.p_absent;
-  for (const std::string& assignment : o.sets) {
-    const auto [key, value] = parse_assignment(assignment);
-    set_parameter(point, key, value, "--set");  // refuses unknown names, with a suggestion
-  }
-  apply_domain_parameters(point, domain);
-  TrialSettings settings = point.trial;
-  for (const std::string& name : o.target_classes) settings.target_classes.push_back(domain.kb.require_class(name, "--target-class"));
-  if (!o.start.empty()) settings.start_cell = parse_start(domain, o.start);
-  return settings;
-}
-
-nlohmann::json trace_line(const DomainConfig& d, const TraceEvent& e) {
-  nlohmann::json top = nlohmann::json::array();
-  for (const auto& [cell, p] : e.top) top.push_back({cell, p});
-  nlohmann::json line = {{"t", e.time}, {"event", e.kind}, {"cell", e.cell}, {"entropy", e.entropy}, {"top", top}};
-  if (e.cell >= 0) line["room"] = d.kb.rooms[static_cast<size_t>(d.map.room_of(e.cell))];
-  if (e.present >= 0) line["present"] = e.present == 1;
-  if (e.kind == "kb_revision") {
-    nlohmann::json committed = nlohmann::json::array();
-    for (const auto& [object, room] : e.committed) {
-      committed.push_back({d.kb.objects[static_cast<size_t>(object)].name, d.kb.rooms[static_cast<size_t>(room)]});
-    }
-    line["committed"] = committed;
-  }
-  return line;
-}
-
-nlohmann::json record_json(const TrialOptionsCli& o, const DomainConfig& domain, const TrialSettings& settings,
-                           const StrategyOptions& options, const TrialRecord& record) {
-  const TrialResult& r = record.result;
-  const World& w = record.world;
-  const int target = w.searched_object;
-  const Calibration& c = record.calibration;
-  return {{"strategy", o.strategy},
-          {"options", options.values()},
-          {"metareasoning", options.has("metareasoning") ? options.values()["metareasoning"] : nlohmann::json()},
-          {"seed", o.seed},
-          {"trial", o.trial},
-          {"knowledge", settings.knowledge},
-          {"defaults", record.defaults_used},
-          {"target", domain.kb.objects[static_cast<size_t>(target)].name},
-          {"target_class", domain.kb.classes.name(w.target_class)},
-          {"target_present", r.target_present},
-          {"found", metric_value(record, "found") == 1},
-          {"claimed_present", metric_value(record, "claimed_present") == 1},
-          {"revisions", r.revisions},
-          {"top1_correct", record.top1_correct},
-          {"top2_correct", record.top2_correct},
-          {"start_cell", cell_json(domain, w.start_cell)},
-          {"true_cell", cell_json(domain, r.true_cell)},
-          {"reported_cell", cell_json(domain, r.reported_cell)},
-          {"error_cells", std::isnan(r.error_cells) ? nlohmann::json(nullptr) : nlohmann::json(r.error_cells)},
-          {"accuracy", r.accuracy},
-          {"time", r.time},
-          {"events", r.events},
-          {"scenes", r.scenes},
-          {"terminated_by", to_string(r.terminated_by)},
-          {"room_prior", record.room_prior},
-          {"calibration",
-           {{"true_positive", c.model.true_positive},
-            {"false_positive", c.model.false_positive},
-            {"scene_time", c.model.scene_time},
-            {"scenes", c.scenes}}},
-          // The history model's draws: the class's existence rate and the robot's record.
-          {"history", settings.history_domains < 0
-                          ? nlohmann::json(nullptr)
-                          : nlohmann::json{{"searches", w.history.searches}, {"found", w.history.found}, {"rate", w.history.rate}}}};
-}
-
-// What the trial gave clingo: the KB file's classes, defaults and rules, with the rooms the
-// simulated world told the robot in place of the file's own, and the target's room unknown.
-nlohmann::json kb_view(const DomainConfig& domain, const TrialRecord& record, const StrategyOptions& options) {
-  const KbSpec& kb = domain.kb;
-  nlohmann::json observations = nlohmann::json::array();
-  for (int o : record.world.known_objects) {
-    const int room = domain.map.room_of(record.world.object_cell[static_cast<size_t>(o)]);
-    observations.push_back("obs(in(" + kb.objects[static_cast<size_t>(o)].name + "," + kb.rooms[static_cast<size_t>(room)] + "),1)");
-  }
-  nlohmann::json dropped = nlohmann::json::array();
-  for (const KbObject& o : kb.objects) {
-    if (o.room) dropped.push_back(o.name + " in " + kb.rooms[static_cast<size_t>(*o.room)]);
-  }
-  nlohmann::json programs = nlohmann::json::array();
-  for (const auto& p : kb.programs) programs.push_back(p.string());
-  return {{"kb", kb.source},
-          {"programs", programs},
-          {"steps", 1},
-          {"use_defaults", options.has("defaults") && options.flag("defaults")},
-          {"observations", observations},
-          {"file_rooms_dropped", dropped},
-          {"target_unknown", kb.objects[static_cast<size_t>(record.world.searched_object)].name}};
-}
-
-int run_trial_command(const TrialOptionsCli& given) {
-  const TrialOptionsCli o = route_sets(given);
-  const Strategy& strategy = find_strategy(o.strategy);
-  const StrategyOptions options = cli_strategy_options(o, strategy);
-  DomainConfig domain = load_domain(o.config);
-  const TrialSettings settings = cli_trial_settings(o, domain);
-
+int run_trial_command(const TrialCli& cli) {
   std::unique_ptr<std::ofstream> trace_file;
-  TraceSink sink;
-  if (!o.trace_path.empty()) {
-    trace_file = std::make_unique<std::ofstream>(o.trace_path + ".tmp");
-    if (!*trace_file) throw InputError(o.trace_path + ": cannot write the trace file");
-    sink = [&](const TraceEvent& e) { *trace_file << trace_line(domain, e).dump() << '\n'; };
+  std::function<void(const nlohmann::json&)> trace;
+  if (!cli.trace_path.empty()) {
+    trace_file = std::make_unique<std::ofstream>(cli.trace_path + ".tmp");
+    if (!*trace_file) throw InputError(cli.trace_path + ": cannot write the trace file");
+    trace = [&](const nlohmann::json& line) { *trace_file << line.dump() << '\n'; };
   }
-  TrialContext context(domain, o.seed);
-  TrialRecord record;
+  nlohmann::json out;
   try {
-    record = context.run(strategy, options, o.trial, settings, sink ? &sink : nullptr);
+    out = run_trial_request(cli.request, trace);
   } catch (...) {
     if (trace_file) {
       trace_file.reset();
-      std::filesystem::remove(o.trace_path + ".tmp");  // no half-written trace left behind
+      std::filesystem::remove(cli.trace_path + ".tmp");  // no half-written trace left behind
     }
     throw;
   }
   if (trace_file) {
     trace_file->close();
-    std::filesystem::rename(o.trace_path + ".tmp", o.trace_path);
+    std::filesystem::rename(cli.trace_path + ".tmp", cli.trace_path);
   }
-  nlohmann::json out = record_json(o, domain, settings, options, record);
-  if (o.kb_view) out["kb_view"] = kb_view(domain, record, options);
   std::cout << out.dump() << '\n';
   return 0;
 }
@@ -251,7 +51,8 @@ int run_trial_command(const TrialOptionsCli& given) {
 }  // namespace
 
 void add_trial_command(CLI::App& app, Runner& run) {
-  auto o = std::make_shared<TrialOptionsCli>();
+  auto cli = std::make_shared<TrialCli>();
+  TrialRequest* o = &cli->request;
   CLI::App* trial = app.add_subcommand("trial", "run one discrete-event trial and print its result as JSON");
   trial->add_option("--config", o->config, "domain file (e.g. configs/domain_paper.json)")->required();
   trial->add_option("--strategy", o->strategy, join(strategy_names(), " | ") + " ('aspomdp strategies' lists their options)")
@@ -277,13 +78,13 @@ void add_trial_command(CLI::App& app, Runner& run) {
   trial->add_option("--prior", o->prior,
                     "heuristic only: answer_set (default) | uniform (no KB, Table I's baseline)");
   trial->add_option("--start", o->start, "robot start cell x,y (default: drawn)");
-  trial->add_option("--trace", o->trace_path, "write one JSON line per event to this file");
+  trial->add_option("--trace", cli->trace_path, "write one JSON line per event to this file");
   trial->add_option("--option", o->options, "name=value, any option of the strategy (e.g. w=0.7 for trust_factor)");
   trial->add_option("--set", o->sets,
                     "key=value: any experiment parameter (time_limit, tau_minus, ...; see README), any strategy "
                     "option (w=0.7, observation_reuse=false) or target_classes=a|b: what a row of a run has");
   trial->add_option("--target-class", o->target_classes, "draw the target among objects of this class (repeatable)");
-  trial->callback([&run, o] { run = [o] { return run_trial_command(*o); }; });
+  trial->callback([&run, cli] { run = [cli] { return run_trial_command(*cli); }; });
 }
 
 }  // namespace aspomdp::cli
