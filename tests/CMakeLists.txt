@@ -56,3 +56,9 @@ if(TARGET aspomdp_python)
     ENVIRONMENT "${python_env}" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 300)
   set_tests_properties(python_fig5_example PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*fig5_python.png")
 endif()
+
+# The installed library from another CMake project: find_package(aspomdp), aspomdp::core.
+add_test(NAME installed_library_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
+set_tests_properties(installed_library_consumer PROPERTIES TIMEOUT 600)
