@@ -23,6 +23,8 @@ bool ExistenceMonitor::observe(const CellBelief& before, std::span<const FovCell
   return reasoner_->stop(tau_minus_);
 }
 
+double ExistenceMonitor::p_absent() const { return reasoner_->p_absent(); }
+
 double ExistenceMonitor::mean_error() const {
   return error_steps_ > 0 ? error_sum_ / error_steps_ : std::nan("");
 }
@@ -75,6 +77,8 @@ bool Agent::revise(int revision) {
 }
 
 int Agent::best_guess() { return decision_belief().mode(); }
+
+double Agent::p_absent() const { return existence_ ? existence_->p_absent() : std::nan(""); }
 
 double Agent::existence_error() const { return existence_ ? existence_->mean_error() : std::nan(""); }
 

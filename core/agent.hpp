@@ -65,6 +65,7 @@ class ExistenceMonitor {
                bool present);
   // Mean |p(not E | o) - reference| over the observations; NaN without a reference.
   double mean_error() const;
+  double p_absent() const;  // p(not E | o) so far (Eq. 10), the prior's before any scene
 
  private:
   std::unique_ptr<ExistenceReasoner> reasoner_, reference_;
@@ -97,6 +98,8 @@ class Agent {
   int best_guess();
 
   const CellBelief& belief() const { return belief_; }
+  // p(not E | o) of the existence monitor; NaN for a robot that never gives up.
+  double p_absent() const;
   const SceneSensorModel& model() const { return model_; }
   double revision_period() const { return reviser_ ? reviser_->period() : 0.0; }
   std::vector<std::pair<int, int>> last_committed() const {

@@ -113,7 +113,7 @@ TrialSettings cli_trial_settings(const TrialRequest& o, DomainConfig& domain) {
   return settings;
 }
 
-nlohmann::json trace_line(const DomainConfig& d, const TraceEvent& e) {
+nlohmann::json trace_line(const DomainConfig& d, const TraceEvent& e, bool with_belief) {
   nlohmann::json top = nlohmann::json::array();
   for (const auto& [cell, p] : e.top) top.push_back({cell, p});
   nlohmann::json line = {{"t", e.time}, {"event", e.kind}, {"cell", e.cell}, {"entropy", e.entropy}, {"top", top}};
@@ -125,6 +125,17 @@ nlohmann::json trace_line(const DomainConfig& d, const TraceEvent& e) {
       committed.push_back({d.kb.objects[static_cast<size_t>(object)].name, d.kb.rooms[static_cast<size_t>(room)]});
     }
     line["committed"] = committed;
+  }
+  if (with_belief) {
+    std::vector<double> belief(static_cast<size_t>(e.belief->size()));
+    for (int c = 0; c < e.belief->size(); ++c) belief[static_cast<size_t>(c)] = e.belief->probability(c);
+    line["belief"] = belief;
+    line["p_absent"] = std::isnan(e.p_absent) ? nlohmann::json(nullptr) : nlohmann::json(e.p_absent);
+    if (e.result) {  // what a drawing of the search marks: the truth and the claim
+      line["true_cell"] = e.result->true_cell >= 0 ? nlohmann::json(e.result->true_cell) : nlohmann::json(nullptr);
+      line["reported_cell"] = e.result->reported_cell >= 0 ? nlohmann::json(e.result->reported_cell) : nlohmann::json(nullptr);
+      line["terminated_by"] = to_string(e.result->terminated_by);
+    }
   }
   return line;
 }
@@ -204,7 +215,13 @@ nlohmann::json run_trial_request(const TrialRequest& given, const std::function<
   DomainConfig domain = load_domain(o.config);
   const TrialSettings settings = cli_trial_settings(o, domain);
   TraceSink sink;
-  if (trace) sink = [&](const TraceEvent& e) { trace(trace_line(domain, e)); };
+  if (o.trace_belief && !trace) throw InputError("--trace-belief needs --trace FILE");
+  // The start line is for drawings: a plain trace stays as it was.
+  if (trace) {
+    sink = [&](const TraceEvent& e) {
+      if (e.kind != "start" || o.trace_belief) trace(trace_line(domain, e, o.trace_belief));
+    };
+  }
   TrialContext context(domain, o.seed);
   const TrialRecord record = context.run(strategy, options, o.trial, settings, sink ? &sink : nullptr);
   nlohmann::json out = record_json(o, domain, settings, options, record);

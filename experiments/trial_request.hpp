@@ -20,6 +20,7 @@ struct TrialRequest {
   bool no_defaults = false;
   bool exclusions = false;
   bool kb_view = false;
+  bool trace_belief = false;  // trace lines carry the whole cell belief and p(not E | o)
   std::string start;  // "x,y"
   std::string metareasoning;      // empty: the strategy's default
   std::string prior;              // empty: the strategy's default

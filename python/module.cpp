@@ -155,6 +155,7 @@ py::tuple trial(py::dict fields, bool trace) {
     else if (name == "no_defaults") r.no_defaults = value.cast<bool>();
     else if (name == "exclusions") r.exclusions = value.cast<bool>();
     else if (name == "kb_view") r.kb_view = value.cast<bool>();
+    else if (name == "trace_belief") r.trace_belief = value.cast<bool>();
     else if (name == "start") r.start = value.cast<std::string>();
     else if (name == "metareasoning") r.metareasoning = value.cast<std::string>();
     else if (name == "prior") r.prior = value.cast<std::string>();

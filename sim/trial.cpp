@@ -118,7 +118,7 @@ class TrialLoop {
     }
   }
 
-  void emit(const char* kind, int present, double time) const {
+  void emit(const char* kind, int present, double time, const TrialResult* result = nullptr) const {
     if (trace_ == nullptr) return;
     TraceEvent e;
     e.time = time;
@@ -128,6 +128,9 @@ class TrialLoop {
     e.entropy = agent_.belief().entropy();
     e.top = top_cells(agent_.belief(), 3);
     e.committed = committed_;
+    e.belief = &agent_.belief();
+    e.p_absent = agent_.p_absent();
+    e.result = result;
     (*trace_)(e);
   }
 
@@ -218,9 +221,10 @@ TrialResult run_trial(const DomainConfig& domain, const World& world, const Scen
                       Agent& agent, const TrialOptions& options, uint64_t seed, uint64_t trial,
                       const TraceSink* trace) {
   TrialLoop loop(domain, world, simulator, agent, seed, trial, trace);
+  loop.emit("start", -1, 0.0);  // where the robot stands and what it believes before it moves
   TrialResult result = loop.run(options);
   score(domain.map, world, options.accuracy_sigma, result);
-  loop.emit("end", -1, result.time);
+  loop.emit("end", -1, result.time, &result);
   return result;
 }
 

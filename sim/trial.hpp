@@ -54,12 +54,17 @@ struct TrialResult {
 
 struct TraceEvent {
   double time = 0;
-  std::string kind;  // move_complete, scene_analysed, kb_revision, time_limit, end
+  std::string kind;  // start, move_complete, scene_analysed, kb_revision, time_limit, end
   int cell = -1;     // where the robot is
   int present = -1;  // scene_analysed: 1 / 0
   double entropy = 0;
   std::vector<std::pair<int, double>> top;  // the three most probable cells
   std::vector<std::pair<int, int>> committed;  // kb_revision: (object, room) the KB took in
+  // The robot's belief at the event (valid during the sink's call only) and p(not E | o)
+  // (NaN without metareasoning): for traces that draw the search.
+  const CellBelief* belief = nullptr;
+  double p_absent = 0;
+  const TrialResult* result = nullptr;  // the `end` event only
 };
 using TraceSink = std::function<void(const TraceEvent&)>;
 

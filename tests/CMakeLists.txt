@@ -57,6 +57,11 @@ if(TARGET aspomdp_python)
   set_tests_properties(python_fig5_example PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*fig5_python.png")
 endif()
 
+# Traces with --trace-belief and scripts/plot-trace (matplotlib and Pillow, /usr/bin/python3).
+add_test(NAME plot_trace COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_trace.py)
+set_tests_properties(plot_trace PROPERTIES TIMEOUT 300
+  ENVIRONMENT "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>;ASPOMDP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
 # The installed library from another CMake project: find_package(aspomdp), aspomdp::core.
 add_test(NAME installed_library_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

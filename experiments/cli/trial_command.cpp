@@ -79,6 +79,8 @@ void add_trial_command(CLI::App& app, Runner& run) {
                     "heuristic only: answer_set (default) | uniform (no KB, Table I's baseline)");
   trial->add_option("--start", o->start, "robot start cell x,y (default: drawn)");
   trial->add_option("--trace", cli->trace_path, "write one JSON line per event to this file");
+  trial->add_flag("--trace-belief", o->trace_belief,
+                  "trace lines also carry the whole cell belief and p(not E | o) (scripts/plot-trace draws them)");
   trial->add_option("--option", o->options, "name=value, any option of the strategy (e.g. w=0.7 for trust_factor)");
   trial->add_option("--set", o->sets,
                     "key=value: any experiment parameter (time_limit, tau_minus, ...; see README), any strategy "

@@ -87,7 +87,8 @@ def answer_set(kb, defaults=True):
     return _aspomdp.answer_set(os.fspath(kb), defaults)
 
 
-_TRIAL_FIELDS = {"knowledge", "p_absent", "metareasoning", "prior", "exclusions", "kb_view", "target_classes"}
+_TRIAL_FIELDS = {"knowledge", "p_absent", "metareasoning", "prior", "exclusions", "kb_view", "target_classes",
+                 "trace_belief"}
 
 
 def trial(domain, strategy, seed, trial=0, trace=False, **settings):
@@ -95,7 +96,8 @@ def trial(domain, strategy, seed, trial=0, trace=False, **settings):
 
     domain, strategy, seed, trial -- as --config, --strategy, --seed, --trial
     trace    -- also return the trace: (result, [one dict per event])
-    settings -- knowledge, p_absent, metareasoning, prior, exclusions, kb_view,
+    settings -- knowledge, p_absent, metareasoning, prior, exclusions, kb_view, trace_belief
+                (trace events carry the whole belief and p(not E | o)),
                 target_classes (a list), start ((x, y) or "x,y"), defaults (False: --no-defaults),
                 options ({name: value}, as --option); anything else is a --set key=value: an
                 experiment parameter (time_limit=200) or a strategy option (w=0.7).
