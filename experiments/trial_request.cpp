@@ -1,9 +1,6 @@
 // One trial as `aspomdp trial` runs it (experiments/trial_request.hpp).
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <iostream>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -18,7 +15,6 @@
 namespace aspomdp {
 
 namespace {
-
 
 int parse_start(const DomainConfig& domain, const std::string& text) {
   int x = 0, y = 0;
