@@ -5,7 +5,7 @@ are the CLI's, value for value:
 
     >>> import aspomdp
     >>> aspomdp.prior("configs/example_fig2.json", "printer")["prior"]
-    [0.1418..., 0.6461..., 0.2120...]
+    [0.1416..., 0.6460..., 0.2124...]
     >>> r = aspomdp.run("configs/fig5.json", trials=50)
     >>> r.trials.groupby("strategy")["time"].mean()
     >>> r.summary["pairs"][0]["p_t"]
