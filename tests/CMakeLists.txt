@@ -65,5 +65,6 @@ set_tests_properties(plot_trace PROPERTIES TIMEOUT 300
 # The installed library from another CMake project: find_package(aspomdp), aspomdp::core.
 add_test(NAME installed_library_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
+          "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
 set_tests_properties(installed_library_consumer PROPERTIES TIMEOUT 600)
