@@ -113,7 +113,9 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
   options.push_back(integer_option("horizon", 2, 1, LookaheadPolicy::kMaxHorizon, "lookahead: scenes planned ahead"));
   options.push_back(integer_option("width", 8, 1, 1000000,
                                    "lookahead: the viewpoints each node chooses among (the root's best one-step ones)"));
-  options.push_back({"kernel_file", "kernel: a kernel from `aspomdp learn-kernel` (\"\": the built-in configs/policy_kernel.json)",
+  options.push_back({"kernel_file",
+                     "kernel: a file from `aspomdp learn-kernel`, from the current directory (\"\": the built-in "
+                     "configs/policy_kernel.json)",
                      "", [](const nlohmann::json& v) -> std::string {
                        if (!v.is_string()) return "must be a file name";
                        try {
