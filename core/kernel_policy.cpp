@@ -53,23 +53,34 @@ const PolicyKernel& default_policy_kernel() {
   return kernel;
 }
 
-void KernelPolicy::features(const SearchContext& context, int radius, int viewpoint, std::vector<double>& out) {
-  const GridMap& map = context.map;
-  out.assign(static_cast<size_t>(PolicyKernel::orbits(radius)), 0.0);
-  const RoomRect& room = map.room(map.room_of(viewpoint));
-  const int first = map.cells_of_room(map.room_of(viewpoint)).front();
-  const int x = map.cell_x(viewpoint) - room.x, y = map.cell_y(viewpoint) - room.y;
-  const double scale = 1 / context.belief.total_weight();
-  for (int j = std::max(0, y - radius); j <= std::min(room.height - 1, y + radius); ++j) {
-    for (int i = std::max(0, x - radius); i <= std::min(room.width - 1, x + radius); ++i) {
-      out[static_cast<size_t>(PolicyKernel::orbit(i - x, j - y))] += context.belief.weight(first + j * room.width + i) * scale;
+namespace {
+
+// Calls visit(orbit, cell) for every cell within `radius` of (x, y) in a room of `rect`'s size
+// whose cells start at `first`, row by row: the window the kernel covers (walls bound it, as
+// they bound the field of view).
+template <class Visit>
+void for_each_in_window(const RoomRect& rect, int first, int x, int y, int radius, Visit visit) {
+  for (int j = std::max(0, y - radius); j <= std::min(rect.height - 1, y + radius); ++j) {
+    for (int i = std::max(0, x - radius); i <= std::min(rect.width - 1, x + radius); ++i) {
+      visit(PolicyKernel::orbit(i - x, j - y), first + j * rect.width + i);
     }
   }
 }
 
+}  // namespace
+
+void KernelPolicy::features(const SearchContext& context, int radius, int viewpoint, std::vector<double>& out) {
+  const GridMap& map = context.map;
+  out.assign(static_cast<size_t>(PolicyKernel::orbits(radius)), 0.0);
+  const RoomRect& rect = map.room(map.room_of(viewpoint));
+  const int first = map.cells_of_room(map.room_of(viewpoint)).front();
+  const double scale = 1 / context.belief.total_weight();
+  for_each_in_window(rect, first, map.cell_x(viewpoint) - rect.x, map.cell_y(viewpoint) - rect.y, radius,
+                     [&](int orbit, int cell) { out[static_cast<size_t>(orbit)] += context.belief.weight(cell) * scale; });
+}
+
 void KernelPolicy::scores(const SearchContext& context, const PolicyKernel& kernel, Eigen::VectorXd& out) {
   const GridMap& map = context.map;
-  const int r = kernel.radius;
   out.resize(map.cells());
   const double scale = 1 / context.belief.total_weight();
   for (int room = 0; room < map.rooms(); ++room) {
@@ -78,11 +89,9 @@ void KernelPolicy::scores(const SearchContext& context, const PolicyKernel& kern
     for (int y = 0; y < rect.height; ++y) {
       for (int x = 0; x < rect.width; ++x) {
         double s = 0;
-        for (int j = std::max(0, y - r); j <= std::min(rect.height - 1, y + r); ++j) {
-          for (int i = std::max(0, x - r); i <= std::min(rect.width - 1, x + r); ++i) {
-            s += kernel.weight(i - x, j - y) * context.belief.weight(first + j * rect.width + i);
-          }
-        }
+        for_each_in_window(rect, first, x, y, kernel.radius, [&](int orbit, int cell) {
+          s += kernel.weights[static_cast<size_t>(orbit)] * context.belief.weight(cell);
+        });
         out[first + y * rect.width + x] = s * scale;
       }
     }

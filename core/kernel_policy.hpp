@@ -37,7 +37,6 @@ struct PolicyKernel {
   // Orbits of the offsets with |dx|, |dy| <= radius: pairs a >= b >= 0, numbered a(a+1)/2 + b.
   static int orbits(int radius) { return (radius + 1) * (radius + 2) / 2; }
   static int orbit(int dx, int dy);
-  double weight(int dx, int dy) const { return weights[static_cast<size_t>(orbit(dx, dy))]; }
 
   nlohmann::json to_json() const;
   // Throws std::invalid_argument naming `source` and the problem.

@@ -18,11 +18,11 @@ LookaheadPolicy::LookaheadPolicy(int horizon, int width) : horizon_(horizon), wi
 void LookaheadPolicy::choose_candidates(const SearchContext& context) {
   const GridMap& map = context.map;
   const double scene_time = std::max(context.model.scene_time, 1e-9);
-  Eigen::VectorXd gains;
-  InformationGainPolicy::information_gains(context, gains);
+  InformationGainPolicy::information_gains(context, gains_);
   distances_.reset(map, context.robot_cell);
-  std::vector<double> rate(static_cast<size_t>(map.cells()));
-  for (int c = 0; c < map.cells(); ++c) rate[c] = gains[c] / (distances_.to(c) * context.move_time + scene_time);
+  std::vector<double>& rate = one_step_rate_;
+  rate.resize(static_cast<size_t>(map.cells()));
+  for (int c = 0; c < map.cells(); ++c) rate[c] = gains_[c] / (distances_.to(c) * context.move_time + scene_time);
   candidates_.resize(static_cast<size_t>(map.cells()));
   std::iota(candidates_.begin(), candidates_.end(), 0);
   const size_t k = std::min(candidates_.size(), static_cast<size_t>(width_));
@@ -55,7 +55,7 @@ double LookaheadPolicy::posterior_weight(const SearchContext& context, const std
 // answers.
 void LookaheadPolicy::expand(const SearchContext& context, int node, int depth, std::vector<Observed>& path,
                              double normaliser) {
-  const SceneInformation& info = SceneInformation::cached(context.model, context.map.fov_weights());
+  const SceneInformation& info = *info_;
   const int k = static_cast<int>(candidates_.size());
   const int first = static_cast<int>(choices_.size());
   nodes_[node].first_choice = first;
@@ -67,10 +67,7 @@ void LookaheadPolicy::expand(const SearchContext& context, int node, int depth, 
       mass[f.ring] += posterior_weight(context, path, f.cell);
     }
     for (double& m : mass) m /= normaliser;
-    const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
-    double present = rest * context.model.false_positive;
-    for (int ring = 0; ring < 3; ++ring) present += mass[ring] * context.model.p_present(info.visibility(ring));
-    choices_[first + a] = {info.gain(mass), travel_[static_cast<size_t>(from * k + a)], std::clamp(present, 0.0, 1.0), -1};
+    choices_[first + a] = {info.gain(mass), travel_[static_cast<size_t>(from * k + a)], info.p_present(mass), -1};
   }
   if (depth + 1 == horizon_) return;
   for (int a = 0; a < k; ++a) {
@@ -128,6 +125,7 @@ LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(int node, double rate, int*
 }
 
 int LookaheadPolicy::next_scene(const SearchContext& context) {
+  info_ = &SceneInformation::cached(context.model, context.map.fov_weights());
   choose_candidates(context);
   nodes_.assign(1, {-1, -1});
   choices_.clear();
@@ -137,18 +135,21 @@ int LookaheadPolicy::next_scene(const SearchContext& context) {
   // least the last one's, so rho rises to the best E[I] / E[time] in a few steps. (The
   // one-step ratio is no start: a plan of H scenes usually has a lower one.)
   rate_ = 0;
-  int best = 0;
   for (int step = 0; step < 50; ++step) {
-    const PlanValue plan = evaluate(0, rate_, &best);
+    const PlanValue plan = evaluate(0, rate_, nullptr);
     const double next = plan.time > 0 ? plan.information / plan.time : 0.0;
     if (!(next > rate_ * (1 + 1e-13))) break;
     rate_ = next;
   }
-  evaluate(0, rate_, &best);
+  // The root's plans at the final rate, once: what last_first_actions() reports, and the
+  // choice, by evaluate()'s rule (the largest value; ties to the lower cell).
   first_actions_.clear();
-  for (int a = 0; a < static_cast<int>(candidates_.size()); ++a) {
+  size_t best = 0;
+  for (size_t a = 0; a < candidates_.size(); ++a) {
     const PlanValue plan = plan_after(choices_[a], rate_);
     first_actions_.push_back({candidates_[a], plan.information, plan.time, choices_[a].time, plan.value});
+    const FirstAction& chosen = first_actions_[best];
+    if (plan.value > chosen.value || (plan.value == chosen.value && candidates_[a] < chosen.cell)) best = a;
   }
   return candidates_[best];
 }

@@ -69,7 +69,10 @@ class LookaheadPolicy final : public SearchPolicy {
   double posterior_weight(const SearchContext& context, const std::vector<Observed>& path, int cell) const;
 
   int horizon_, width_;
+  const SceneInformation* info_ = nullptr;  // this decision's (SceneInformation::cached)
   std::vector<int> candidates_;
+  Eigen::VectorXd gains_;               // one-step information of every viewpoint
+  std::vector<double> one_step_rate_;   // and per unit of time
   std::vector<double> travel_;  // [from + 1][to] over candidates; row 0 from the robot
   std::vector<Node> nodes_;
   std::vector<Choice> choices_;

@@ -91,12 +91,17 @@ double SceneInformation::tangent(int j, double q) const {
   return std::isfinite(t.slope) ? t.value + t.slope * (q - t.point) : std::numeric_limits<double>::infinity();
 }
 
-double SceneInformation::gain(const double mass[3]) const {
+double SceneInformation::p_present(const double mass[3]) const {
   const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
   const double present = mass[0] * present_[0] + mass[1] * present_[1] + mass[2] * present_[2] + rest * false_positive_;
+  return std::clamp(present, 0.0, 1.0);
+}
+
+double SceneInformation::gain(const double mass[3]) const {
+  const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
   const double given_cell =
       mass[0] * entropy_[0] + mass[1] * entropy_[1] + mass[2] * entropy_[2] + rest * empty_entropy_;
-  return binary_entropy(std::clamp(present, 0.0, 1.0)) - given_cell;
+  return binary_entropy(p_present(mass)) - given_cell;
 }
 
 // f is concave, so every tangent lies above it: the bound is the lower of the tangents at the

@@ -53,6 +53,8 @@ class SceneInformation {
   }
   // mass[k] = M_k, the belief mass in ring k of the field of view.
   double gain(const double mass[3]) const;
+  // P(z+), the scene's probability of answering "present" (clamped to [0, 1]).
+  double p_present(const double mass[3]) const;
   // >= gain(mass) for every split over the rings of every effective mass sum_k M_k v_k up to
   // `effective_mass`, allowing for rounding.
   double bound(double effective_mass) const;
