@@ -17,9 +17,11 @@ add_library(aspomdp_core
   agent.cpp
   asp.cpp
   belief.cpp
+  camera.cpp
   grid_map.cpp
   kernel_policy.cpp
   lookahead_policy.cpp
+  looks.cpp
   search_policy.cpp
   statistics.cpp
   kb_spec.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace aspomdp {
 
@@ -10,10 +11,15 @@ ExistenceMonitor::ExistenceMonitor(std::unique_ptr<ExistenceReasoner> reasoner,
     : reasoner_(std::move(reasoner)), reference_(std::move(reference)), tau_minus_(tau_minus) {}
 
 bool ExistenceMonitor::observe(const CellBelief& before, std::span<const FovCell> fov,
-                               const SceneSensorModel& model, bool present) {
-  const FovLikelihood in_view = fov_likelihood(before, fov, model, present);
-  const StepLikelihood step = step_likelihood(present, in_view.likelihood, std::max(0.0, 1 - in_view.mass),
-                                              model.false_positive, 1 - model.false_positive);  // Eq. (9)
+                               std::span<const double> inside, double outside) {
+  double in_view = 0, mass = 0;  // Eq. (9)'s first sum, and the field of view's mass
+  for (size_t j = 0; j < fov.size(); ++j) {
+    const double p = before.probability(fov[j].cell);
+    in_view += inside[j] * p;
+    mass += p;
+  }
+  // Under "not E" every scene is an empty one: O(o | not E) = O(o | target outside the view).
+  const StepLikelihood step = step_likelihood(true, in_view, std::max(0.0, 1 - mass), outside, outside);  // Eq. (9)
   reasoner_->observe(step);
   if (reference_) {
     reference_->observe(step);
@@ -30,8 +36,13 @@ double ExistenceMonitor::mean_error() const {
 }
 
 Agent::Agent(const GridMap& map, double move_time, CellBelief belief, std::unique_ptr<SearchPolicy> policy,
-             SceneSensorModel model)
-    : map_(map), move_time_(move_time), belief_(std::move(belief)), policy_(std::move(policy)), model_(model) {
+             SceneSensorModel model, std::unique_ptr<LookModel> looks)
+    : map_(map),
+      move_time_(move_time),
+      belief_(std::move(belief)),
+      policy_(std::move(policy)),
+      model_(model),
+      looks_(looks ? std::move(looks) : std::make_unique<IndependentLooks>(model.visibility)) {
   // Room masses and the mode in O(rooms) a scene instead of O(cells) (the room bound, tau+).
   if (belief_.size() == map_.cells()) belief_.track_regions(map_.room_first_cells());
 }
@@ -49,13 +60,20 @@ const CellBelief& Agent::decision_belief() {
 }
 
 int Agent::next_viewpoint(int robot_cell) {
-  return policy_->next_scene({map_, decision_belief(), model_, robot_cell, move_time_});
+  return policy_->next_scene({map_, decision_belief(), model_, robot_cell, move_time_, looks_.get()});
 }
 
 Agent::Verdict Agent::observe(const SceneReport& report, double tau_plus) {
   const auto& fov = map_.field_of_view(report.viewpoint);
-  const bool give_up = existence_ && existence_->observe(belief_, fov, model_, report.present);
-  belief_.observe_scene(fov, model_, report.present);  // Eq. (6)
+  if (fov.size() > 16) throw std::invalid_argument("agent: field of view larger than 16 cells");
+  double visibility[16], inside[16];
+  looks_->visibilities(report.viewpoint, fov, std::span<double>(visibility, fov.size()));
+  for (size_t j = 0; j < fov.size(); ++j) inside[j] = model_.likelihood(visibility[j], report.present);
+  const std::span<const double> likelihoods(inside, fov.size());
+  const double outside = model_.outside_likelihood(report.present);
+  const bool give_up = existence_ && existence_->observe(belief_, fov, likelihoods, outside);
+  belief_.observe(fov, likelihoods, outside);  // Eq. (6)
+  looks_->observe(report.viewpoint, fov, report.present);
   merged_stale_ = true;
   if (reviser_) reviser_->sensed(report);
   const CellBelief& deciding = decision_belief();

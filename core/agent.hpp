@@ -19,6 +19,7 @@
 
 #include "core/belief.hpp"
 #include "core/grid_map.hpp"
+#include "core/looks.hpp"
 #include "core/metareasoning.hpp"
 #include "core/search_policy.hpp"
 
@@ -60,9 +61,10 @@ class ExistenceMonitor {
  public:
   ExistenceMonitor(std::unique_ptr<ExistenceReasoner> reasoner, std::unique_ptr<ExistenceReasoner> reference,
                    double tau_minus);
-  // `before` is the belief before this scene's update: Eq. (9) needs b_t. True: give up.
-  bool observe(const CellBelief& before, std::span<const FovCell> fov, const SceneSensorModel& model,
-               bool present);
+  // `before` is the belief before this scene's update: Eq. (9) needs b_t; `inside[j]` is
+  // O(o | target in fov[j].cell) and `outside` the same for every other cell. True: give up.
+  bool observe(const CellBelief& before, std::span<const FovCell> fov, std::span<const double> inside,
+               double outside);
   // Mean |p(not E | o) - reference| over the observations; NaN without a reference.
   double mean_error() const;
   double p_absent() const;  // p(not E | o) so far (Eq. 10), the prior's before any scene
@@ -78,8 +80,9 @@ class Agent {
  public:
   enum class Verdict { search_on, claim, give_up };
 
+  // `looks` null: independent looks with the model's learned visibilities (the paper's model).
   Agent(const GridMap& map, double move_time, CellBelief belief, std::unique_ptr<SearchPolicy> policy,
-        SceneSensorModel model);
+        SceneSensorModel model, std::unique_ptr<LookModel> looks = nullptr);
 
   void merge_with(std::unique_ptr<BeliefMerge> merge) { merge_ = std::move(merge); }
   void revise_with(std::unique_ptr<PriorReviser> reviser) { reviser_ = std::move(reviser); }
@@ -88,7 +91,8 @@ class Agent {
   // The viewpoint of the next scene, from where the robot stands.
   int next_viewpoint(int robot_cell);
   // The scene's observation: the existence monitor sees it with the belief before the update,
-  // then Eq. (6), then the reviser is told. A cell above tau+ is claimed (the claim wins over
+  // then Eq. (6) with the look model's visibilities, then the look model and the reviser are
+  // told. A cell above tau+ is claimed (the claim wins over
   // giving up); otherwise the monitor's verdict.
   Verdict observe(const SceneReport& report, double tau_plus);
   int claimed_cell() const { return claimed_; }
@@ -101,6 +105,7 @@ class Agent {
   // p(not E | o) of the existence monitor; NaN for a robot that never gives up.
   double p_absent() const;
   const SceneSensorModel& model() const { return model_; }
+  const LookModel& looks() const { return *looks_; }
   double revision_period() const { return reviser_ ? reviser_->period() : 0.0; }
   std::vector<std::pair<int, int>> last_committed() const {
     return reviser_ ? reviser_->last_committed() : std::vector<std::pair<int, int>>{};
@@ -118,6 +123,7 @@ class Agent {
   CellBelief belief_;
   std::unique_ptr<SearchPolicy> policy_;
   SceneSensorModel model_;
+  std::unique_ptr<LookModel> looks_;
   std::unique_ptr<BeliefMerge> merge_;
   std::unique_ptr<PriorReviser> reviser_;
   std::unique_ptr<ExistenceMonitor> existence_;

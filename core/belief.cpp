@@ -135,7 +135,7 @@ void CellBelief::observe_scene(std::span<const FovCell> fov, const SceneSensorMo
                                bool present) {
   double inside[16];
   if (fov.size() > 16) throw std::invalid_argument("belief: field of view larger than 16 cells");
-  for (size_t j = 0; j < fov.size(); ++j) inside[j] = model.likelihood(fov[j].visibility, present);
+  for (size_t j = 0; j < fov.size(); ++j) inside[j] = model.likelihood_in_ring(fov[j].ring, present);
   observe(fov, std::span<const double>(inside, fov.size()), model.outside_likelihood(present));
 }
 
@@ -214,7 +214,7 @@ FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> 
   FovLikelihood out;
   for (const FovCell& f : fov) {
     const double p = belief.probability(f.cell);
-    out.likelihood += model.likelihood(f.visibility, present) * p;
+    out.likelihood += model.likelihood_in_ring(f.ring, present) * p;
     out.mass += p;
   }
   return out;

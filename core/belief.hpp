@@ -21,13 +21,25 @@
 
 namespace aspomdp {
 
+// How well a scene shows a target in each ring of its field of view, relative to the centre
+// cell: the share of looks on which it is seen at all.
+struct FovWeights {
+  double edge = 0.6;      // a cell sharing an edge with the centre
+  double diagonal = 0.35; // a cell sharing a corner
+  double of_ring(int ring) const { return ring == 0 ? 1.0 : ring == 1 ? edge : diagonal; }
+};
+
 // The robot's (learned) model of what a scene reports: the scene says "present" with
 // probability fp + (tp - fp) * visibility when the target is in a field-of-view cell, and
-// with probability fp when it is elsewhere.
+// with probability fp when it is elsewhere. Every field is learned by calibration.
 struct SceneSensorModel {
   double true_positive = 0.9;   // target at the scene's centre
   double false_positive = 0.05; // target not in the field of view
-  double scene_time = 1.0;      // expected time to analyse one scene (learned too)
+  double scene_time = 1.0;      // expected time to analyse one scene
+  FovWeights visibility;        // each ring's share of looks that see the target
+  // The disc camera whose geometry gives `visibility.edge` (core/camera.hpp): what the
+  // correlated-look model (core/looks.hpp) assumes about where within a cell it sees.
+  double camera_radius = 1.0;
 
   double p_present(double visibility) const {
     return false_positive + (true_positive - false_positive) * visibility;
@@ -38,6 +50,8 @@ struct SceneSensorModel {
     const double p = p_present(visibility);
     return present ? p : 1.0 - p;
   }
+  // The same for a cell in ring `ring` of the field of view.
+  double likelihood_in_ring(int ring, bool present) const { return likelihood(visibility.of_ring(ring), present); }
   // O(o | target outside the field of view).
   double outside_likelihood(bool present) const { return present ? false_positive : 1.0 - false_positive; }
 };

@@ -8,8 +8,7 @@
 
 namespace aspomdp {
 
-GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, FovWeights fov)
-    : rooms_(std::move(rooms)), fov_weights_(fov) {
+GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors) : rooms_(std::move(rooms)) {
   if (rooms_.empty()) throw std::invalid_argument("map: no rooms");
   lay_out_cells();
   connect_cells(doors);
@@ -123,7 +122,7 @@ void GridMap::build_fields_of_view() {
         const int other = cell_at(cell_x_[c] + dx, cell_y_[c] + dy);
         if (other < 0) continue;
         const int ring = ring_in_view(c, other);
-        if (ring >= 0) fov_[c].push_back({other, fov_weights_.of_ring(ring), ring});
+        if (ring >= 0) fov_[c].push_back({other, ring});
       }
     }
   }
@@ -300,7 +299,7 @@ double GridMap::euclidean(int a, int b) const {
   return std::sqrt(dx * dx + dy * dy);
 }
 
-GridMap row_of_rooms(const std::vector<std::string>& names, int width, int height, FovWeights fov) {
+GridMap row_of_rooms(const std::vector<std::string>& names, int width, int height) {
   std::vector<RoomRect> rooms;
   std::vector<Door> doors;
   for (size_t i = 0; i < names.size(); ++i) {
@@ -310,7 +309,7 @@ GridMap row_of_rooms(const std::vector<std::string>& names, int width, int heigh
       doors.push_back({x - 1, height / 2, x, height / 2});
     }
   }
-  return GridMap(std::move(rooms), doors, fov);
+  return GridMap(std::move(rooms), doors);
 }
 
 }  // namespace aspomdp

@@ -21,17 +21,12 @@ struct Door {
   int ax = 0, ay = 0, bx = 0, by = 0;
 };
 
-// One cell of the field of view of a scene and how well the target would be seen there.
+// One cell of the field of view of a scene. How well the target would be seen there is not the
+// map's business: the world's perception (sim/perception.hpp) decides it, and the robot's
+// sensor model (core/belief.hpp) holds what it learned about it, by ring.
 struct FovCell {
   int cell = 0;
-  double visibility = 1.0;  // 1 at the scene's centre, decaying with the offset
-  int ring = 0;             // 0 centre, 1 edge neighbour, 2 corner neighbour
-};
-
-struct FovWeights {
-  double edge = 0.6;      // a cell sharing an edge with the centre
-  double diagonal = 0.35; // a cell sharing a corner
-  double of_ring(int ring) const { return ring == 0 ? 1.0 : ring == 1 ? edge : diagonal; }
+  int ring = 0;  // 0 centre, 1 edge neighbour, 2 corner neighbour
 };
 
 class GridMap {
@@ -39,7 +34,7 @@ class GridMap {
   GridMap() = default;
   // Throws std::invalid_argument when rooms overlap, a door joins cells that are not
   // neighbours in different rooms, or some room cannot be reached from another.
-  GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors, FovWeights fov);
+  GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors);
 
   int cells() const { return static_cast<int>(cell_room_.size()); }
   int rooms() const { return static_cast<int>(rooms_.size()); }
@@ -72,11 +67,6 @@ class GridMap {
     const int dx = std::abs(cell_x_[cell] - cell_x_[centre]), dy = std::abs(cell_y_[cell] - cell_y_[centre]);
     return dx > 1 || dy > 1 ? -1 : dx + dy;
   }
-  const FovWeights& fov_weights() const { return fov_weights_; }
-  void set_fov_weights(const FovWeights& weights) {
-    fov_weights_ = weights;
-    build_fields_of_view();
-  }
 
  private:
   void lay_out_cells();
@@ -95,7 +85,6 @@ class GridMap {
   std::vector<std::vector<int>> room_cells_;
   std::vector<std::vector<int>> neighbours_;  // walking graph
   std::vector<std::vector<FovCell>> fov_;
-  FovWeights fov_weights_;
   double diameter_ = 0;
   int min_x_ = 0, min_y_ = 0, grid_width_ = 0, grid_height_ = 0;
   std::vector<int> cell_index_;  // global grid -> cell, -1 outside rooms
@@ -141,6 +130,6 @@ class DistancesFrom {
 
 // A row of equal rooms joined by a door in the middle of each shared wall (the paper's
 // simulated domain, §IV-A); used by tests and benchmarks to build maps of any size.
-GridMap row_of_rooms(const std::vector<std::string>& names, int width, int height, FovWeights fov = {});
+GridMap row_of_rooms(const std::vector<std::string>& names, int width, int height);
 
 }  // namespace aspomdp

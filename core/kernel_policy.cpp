@@ -137,7 +137,7 @@ CellBelief training_belief(const GridMap& map, const KernelTraining& t, Rng& rng
     const int viewpoint = planner.next_scene({map, belief, t.model, robot, t.move_time});
     const int ring = map.ring_in_view(viewpoint, target);
     const double p_present =
-        ring < 0 ? t.model.false_positive : t.model.p_present(map.fov_weights().of_ring(ring));
+        ring < 0 ? t.model.false_positive : t.model.p_present(t.model.visibility.of_ring(ring));
     belief.observe_scene(map.field_of_view(viewpoint), t.model, rng.bernoulli(p_present));
     robot = viewpoint;
   }
@@ -219,7 +219,7 @@ Likelihood choice_likelihood(const std::vector<Sample>& samples, const Eigen::Ve
 // concave, so Newton's method from w = 0 finds its maximum; the ridge (1e-6 of the
 // curvature's scale) only keeps the weights finite when the choices are separable.
 KernelFit fit_policy_kernel(const KernelTraining& t) {
-  const GridMap map = row_of_rooms({"region"}, t.room_width, t.room_height, t.fov);
+  const GridMap map = row_of_rooms({"region"}, t.room_width, t.room_height);
   const int orbits = PolicyKernel::orbits(t.radius);
   std::vector<Sample> training, held_out;
   for (int i = 0; i < t.beliefs; ++i) training.push_back(planner_sample(map, t, static_cast<uint64_t>(i)));

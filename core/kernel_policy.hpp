@@ -66,8 +66,7 @@ class KernelPolicy final : public SearchPolicy {
 // Learning the kernel on one small room.
 struct KernelTraining {
   int room_width = 5, room_height = 5;
-  FovWeights fov;
-  SceneSensorModel model;
+  SceneSensorModel model;  // its field-of-view weights included
   double move_time = 1;
   int horizon = 2;
   int radius = 1;

@@ -45,7 +45,7 @@ double LookaheadPolicy::posterior_weight(const SearchContext& context, const std
   for (const Observed& o : path) {
     const int ring = context.map.ring_in_view(o.viewpoint, cell);
     w *= ring < 0 ? context.model.outside_likelihood(o.present)
-                  : context.model.likelihood(context.map.fov_weights().of_ring(ring), o.present);  // Eq. (6)
+                  : context.model.likelihood_in_ring(ring, o.present);  // Eq. (6)
   }
   return w;
 }
@@ -125,7 +125,7 @@ LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(int node, double rate, int*
 }
 
 int LookaheadPolicy::next_scene(const SearchContext& context) {
-  info_ = &SceneInformation::cached(context.model, context.map.fov_weights());
+  info_ = &SceneInformation::cached(context.model);
   choose_candidates(context);
   nodes_.assign(1, {-1, -1});
   choices_.clear();

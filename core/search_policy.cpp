@@ -35,7 +35,7 @@ double InformationGainPolicy::information_gain(const SearchContext& context, int
     if (p_z <= 0) continue;
     double inside_terms = 0;
     for (const FovCell& f : fov) {
-      inside_terms += x_log_x(context.belief.probability(f.cell) * model.likelihood(f.visibility, z == 1) / p_z);
+      inside_terms += x_log_x(context.belief.probability(f.cell) * model.likelihood_in_ring(f.ring, z == 1) / p_z);
     }
     const double scale = outside / p_z;
     const double outside_terms = scale > 0 ? scale * (sum_p_log_p - a_fov + rest * std::log(scale)) : 0.0;
@@ -44,8 +44,8 @@ double InformationGainPolicy::information_gain(const SearchContext& context, int
   return -sum_p_log_p - expected_entropy;
 }
 
-SceneInformation::SceneInformation(const SceneSensorModel& model, const FovWeights& weights)
-    : visibility_{weights.of_ring(0), weights.of_ring(1), weights.of_ring(2)},
+SceneInformation::SceneInformation(const SceneSensorModel& model)
+    : visibility_{model.visibility.of_ring(0), model.visibility.of_ring(1), model.visibility.of_ring(2)},
       true_positive_(model.true_positive),
       false_positive_(model.false_positive),
       empty_entropy_(binary_entropy(model.false_positive)) {
@@ -73,16 +73,16 @@ SceneInformation::SceneInformation(const SceneSensorModel& model, const FovWeigh
   }
 }
 
-const SceneInformation& SceneInformation::cached(const SceneSensorModel& model, const FovWeights& weights) {
+const SceneInformation& SceneInformation::cached(const SceneSensorModel& model) {
   // A policy lives for one trial, a learned scene model for a whole run (one per target
   // class), and building the tangents takes ~150 logarithms: a few are kept per thread.
   thread_local std::array<std::optional<SceneInformation>, 16> recent;
   thread_local size_t next = 0;
   for (const auto& info : recent) {
-    if (info && info->same_inputs(model, weights)) return *info;
+    if (info && info->same_inputs(model)) return *info;
   }
   auto& slot = recent[next++ % recent.size()];
-  slot.emplace(model, weights);
+  slot.emplace(model);
   return *slot;
 }
 
@@ -152,7 +152,7 @@ void window_masses(const Weights& weight, double scale, int first, int w, int h,
 }  // namespace
 
 void InformationGainPolicy::information_gains(const SearchContext& context, Eigen::VectorXd& gains) {
-  const SceneInformation& info = SceneInformation::cached(context.model, context.map.fov_weights());
+  const SceneInformation& info = SceneInformation::cached(context.model);
   const auto weight = context.belief.weights();
   const double scale = 1 / context.belief.total_weight();
   gains.resize(context.map.cells());
@@ -212,10 +212,44 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
   }
 }
 
+int InformationGainPolicy::scan_with_looks(const SearchContext& context) {
+  const GridMap& map = context.map;
+  const SceneSensorModel& model = context.model;
+  const double scene_time = std::max(model.scene_time, 1e-9);
+  const double empty_entropy = binary_entropy(model.false_positive);
+  Best best{-std::numeric_limits<double>::infinity(), -1};
+  double visibility[16];
+  for (int c = 0; c < map.cells(); ++c) {
+    const auto& fov = map.field_of_view(c);
+    context.looks->visibilities(c, fov, std::span<double>(visibility, fov.size()));
+    double mass = 0, present = 0, given_cell = 0;
+    for (size_t j = 0; j < fov.size(); ++j) {
+      const double p = context.belief.probability(fov[j].cell);
+      const double l = std::clamp(model.p_present(visibility[j]), 0.0, 1.0);
+      mass += p;
+      present += p * l;
+      given_cell += p * binary_entropy(l);
+    }
+    const double rest = std::max(0.0, 1.0 - mass);
+    present = std::clamp(present + rest * model.false_positive, 0.0, 1.0);
+    const double gain = binary_entropy(present) - given_cell - rest * empty_entropy;
+    const double value = gain / (distances_.to(c) * context.move_time + scene_time);
+    ++scanned_;
+    ++evaluated_;
+    if (value > best.value || (value == best.value && c < best.cell)) best = {value, c};
+  }
+  return best.cell;
+}
+
 int InformationGainPolicy::next_scene(const SearchContext& context) {
   const GridMap& map = context.map;
-  if (info_ == nullptr || !info_->same_inputs(context.model, map.fov_weights())) {
-    info_ = &SceneInformation::cached(context.model, map.fov_weights());
+  if (!context.independent_looks()) {
+    distances_.reset(map, context.robot_cell);
+    scanned_ = evaluated_ = 0;
+    return scan_with_looks(context);
+  }
+  if (info_ == nullptr || !info_->same_inputs(context.model)) {
+    info_ = &SceneInformation::cached(context.model);
   }
   const SceneInformation& info = *info_;
   distances_.reset(map, context.robot_cell);

@@ -8,6 +8,7 @@
 
 #include "core/belief.hpp"
 #include "core/grid_map.hpp"
+#include "core/looks.hpp"
 
 namespace aspomdp {
 
@@ -17,6 +18,9 @@ struct SearchContext {
   const SceneSensorModel& model;  // the robot's learned scene model
   int robot_cell = 0;
   double move_time = 1.0;  // per cell walked
+  // How the robot weighs a look; null: independent looks with the model's visibilities.
+  const LookModel* looks = nullptr;
+  bool independent_looks() const { return looks == nullptr || looks->independent(); }
 };
 
 // One verb: pick the viewpoint (the centre cell of the next scene to analyse).
@@ -42,14 +46,14 @@ class SearchPolicy {
 // mass alone, which ranks rooms and viewpoints before their logarithms are taken.
 class SceneInformation {
  public:
-  SceneInformation(const SceneSensorModel& model, const FovWeights& weights);
+  explicit SceneInformation(const SceneSensorModel& model);
   // One built earlier on this thread for the same inputs, or a new one. The reference stays
   // valid for the thread's life, but its slot is reused after 16 others: check same_inputs()
   // before each use.
-  static const SceneInformation& cached(const SceneSensorModel& model, const FovWeights& weights);
-  bool same_inputs(const SceneSensorModel& model, const FovWeights& weights) const {
+  static const SceneInformation& cached(const SceneSensorModel& model);
+  bool same_inputs(const SceneSensorModel& model) const {
     return model.true_positive == true_positive_ && model.false_positive == false_positive_ &&
-           weights.edge == visibility_[1] && weights.diagonal == visibility_[2];
+           model.visibility.edge == visibility_[1] && model.visibility.diagonal == visibility_[2];
   }
   // mass[k] = M_k, the belief mass in ring k of the field of view.
   double gain(const double mass[3]) const;
@@ -93,6 +97,11 @@ class SceneInformation {
 // with the best quick value is scanned first. The bounds hold with a margin for rounding, so
 // every viewpoint that could win is evaluated, with the same arithmetic as the full scan: the
 // choice is the same (tests compare the two on random maps and beliefs).
+//
+// With a look model whose visibilities change look by look (correlated looks), each cell of a
+// field of view has its own likelihood L_j, and I = h(P(z+)) - sum_j M_j h(L_j) - (1 - m) h(fp)
+// is evaluated for every viewpoint: a look that cannot tell the cells of its view apart (after
+// the same look was taken before) gains nothing.
 class InformationGainPolicy final : public SearchPolicy {
  public:
   explicit InformationGainPolicy(bool prune = true) : prune_(prune) {}
@@ -114,6 +123,8 @@ class InformationGainPolicy final : public SearchPolicy {
     int cell;
   };
   void scan_room(const SearchContext& context, int room, Best& best);
+  // Correlated looks: every viewpoint with the look model's visibilities, no pruning.
+  int scan_with_looks(const SearchContext& context);
 
   bool prune_;
   const SceneInformation* info_ = nullptr;  // for the last model seen

@@ -97,6 +97,10 @@ StrategyOptions strategy_options(const Strategy& strategy, const nlohmann::json&
     if (!problem.empty()) throw InputError(label(o.name) + ": " + problem);
     values[o.name] = value;
   }
+  for (const OptionSpec& o : strategy.options) {
+    const std::string problem = o.check_together ? o.check_together(values[o.name], values) : "";
+    if (!problem.empty()) throw InputError(label(o.name) + ": " + problem);
+  }
   return StrategyOptions(std::move(values));
 }
 

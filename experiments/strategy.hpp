@@ -30,6 +30,8 @@ struct OptionSpec {
   nlohmann::json fallback;  // the value when the option is not given
   // "" when the value is fine, else the problem ("must be true or false").
   std::function<std::string(const nlohmann::json&)> check;
+  // Optional: "" when the value fits the strategy's other options (every option filled in).
+  std::function<std::string(const nlohmann::json& value, const nlohmann::json& all)> check_together = nullptr;
 };
 
 // A strategy's options, every accepted one present (given or defaulted).

@@ -171,6 +171,8 @@ nlohmann::json record_json(const TrialRequest& o, const DomainConfig& domain, co
            {{"true_positive", c.model.true_positive},
             {"false_positive", c.model.false_positive},
             {"scene_time", c.model.scene_time},
+            {"visibility", {{"edge", c.model.visibility.edge}, {"diagonal", c.model.visibility.diagonal}}},
+            {"camera_radius", c.model.camera_radius},
             {"scenes", c.scenes}}},
           // The history model's draws: the class's existence rate and the robot's record.
           {"history", settings.history_domains < 0

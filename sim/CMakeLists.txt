@@ -1,6 +1,7 @@
 # aspomdp_sim: the simulated world (truth, noise, the discrete-event trial). Depends on core.
 add_library(aspomdp_sim
   domain.cpp
+  perception.cpp
   sensor.cpp
   trial.cpp
   world.cpp)

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/camera.hpp"
 #include "core/json_fields.hpp"
 #include "core/knowledge_base.hpp"
 #include "core/prior.hpp"
 #include "core/random.hpp"
 #include "core/text.hpp"
+#include "sim/perception.hpp"
 
 namespace aspomdp {
 
@@ -16,12 +18,6 @@ using nlohmann::json;
 
 const char* to_string(Placement placement) {
   return placement == Placement::clustered ? "clustered" : "independent";
-}
-
-bool camera_sees(double radius, int dx_cells, int dy_cells, const std::array<double, 2>& offset) {
-  const double dx = dx_cells + offset[0] - 0.5;
-  const double dy = dy_cells + offset[1] - 0.5;
-  return dx * dx + dy * dy <= radius * radius;
 }
 
 const Confusion& OperatorSpec::confusion_for(int target_class, const ClassTree& classes) const {
@@ -152,48 +148,45 @@ std::vector<Door> parse_doors(const JsonFields& map, const std::string& source) 
   return doors;
 }
 
-// What the robot learns about its camera (calibration scenes): how often an object in an
-// edge or corner neighbour of the viewpoint's cell lies within the camera's radius, for
-// positions uniform in the cell. These are the robot's field-of-view weights (Eq. 6, 9).
-FovWeights learn_fov_weights(double camera_radius, int scenes) {
-  FovWeights learned;
-  for (int ring = 1; ring <= 2; ++ring) {
-    Rng rng(0, 0, Stream::calibration, {0xF0, static_cast<uint64_t>(ring)});
-    int seen = 0;
-    for (int i = 0; i < scenes; ++i) {
-      const std::array<double, 2> offset{rng.uniform(), rng.uniform()};
-      seen += camera_sees(camera_radius, 1, ring == 2 ? 1 : 0, offset);
-    }
-    (ring == 1 ? learned.edge : learned.diagonal) = (seen + 0.5) / (scenes + 1.0);
-  }
-  return learned;
+std::array<double, 3> camera_coverages(double radius) {
+  return {camera_coverage(radius, 0, 0), camera_coverage(radius, 1, 0), camera_coverage(radius, 1, 1)};
 }
 
-// "fov": {"camera_radius": r} (the geometric camera), or the older fixed visibilities
-// {"edge": e, "diagonal": d}.
-FovWeights parse_fov(const JsonFields& top, int calibration_scenes, WorldTruth& world) {
+// "perception": which world's looks (sim/perception.hpp); "camera": {"radius": r}, or for the
+// learned world the visibilities themselves, {"edge": e, "diagonal": d} (the centre's is 1).
+void parse_perception(const JsonFields& top, WorldTruth& world) {
   if (top.has("fov")) {
-    JsonFields f(top.get("fov"), "fov", top.source(), {"camera_radius", "edge", "diagonal"});
-    const bool fixed = f.has("edge") || f.has("diagonal");
-    if (fixed && f.has("camera_radius")) f.fail("give either \"camera_radius\" or \"edge\" and \"diagonal\", not both");
-    if (fixed) {
-      world.camera_radius = 0;
-      FovWeights fov;
-      fov.edge = f.probability("edge", fov.edge);
-      fov.diagonal = f.probability("diagonal", fov.diagonal);
-      return fov;
-    }
-    world.camera_radius = f.number("camera_radius", world.camera_radius, 0.5, 1.5);
+    top.fail("\"fov\" is now \"camera\" ({\"radius\": r}), and \"perception\" chooses the world's looks (" +
+             join(perception_names()) + ")");
   }
-  return learn_fov_weights(world.camera_radius, calibration_scenes);
+  if (top.has("perception")) {
+    const std::string name = top.string("perception");
+    const std::vector<std::string> names = perception_names();
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      top.fail("\"perception\": unknown perception \"" + name + "\"" + did_you_mean(name, names) + "; known: " + join(names));
+    }
+    world.perception = name;
+  }
+  bool given = false;
+  if (top.has("camera")) {
+    JsonFields c(top.get("camera"), "camera", top.source(), {"radius", "edge", "diagonal"});
+    given = c.has("edge") || c.has("diagonal");
+    if (given && c.has("radius")) c.fail("give either \"radius\" or \"edge\" and \"diagonal\", not both");
+    if (given && world.perception != "learned") {
+      c.fail("a " + world.perception + " world needs the camera's \"radius\", not visibilities");
+    }
+    world.camera_radius = c.number("radius", world.camera_radius, 0.5, 1.5);
+    if (given) world.look_visibility = {1.0, c.probability("edge", 0.6), c.probability("diagonal", 0.35)};
+  }
+  if (!given) world.look_visibility = camera_coverages(world.camera_radius);
 }
 
-GridMap parse_map(const JsonFields& top, const KbSpec& kb, const FovWeights& fov, const std::string& source) {
+GridMap parse_map(const JsonFields& top, const KbSpec& kb, const std::string& source) {
   JsonFields map(top.get("map"), "map", source, {"rooms", "doors"});
   const std::vector<RoomRect> rooms = parse_rooms(map, kb, source);
   const std::vector<Door> doors = parse_doors(map, source);
   try {
-    return GridMap(rooms, doors, fov);
+    return GridMap(rooms, doors);
   } catch (const std::invalid_argument& e) {
     throw InputError(source + ": " + e.what());
   }
@@ -314,10 +307,11 @@ DomainConfig parse_domain(const json& document, const std::string& source,
   d.source = source;
   JsonFields top(document, "top level", source,
                  {"description", "kb", "map", "placement", "p_default", "p_cluster", "existence", "move_time",
-                  "scene_time", "fov", "sensor", "search"});
+                  "scene_time", "perception", "camera", "fov", "sensor", "search"});
   d.kb = parse_kb_field(top, source, base_dir);
   d.robot.search = parse_search(top, source);
-  d.map = parse_map(top, d.kb, parse_fov(top, d.robot.search.calibration_scenes, d.world), source);
+  d.map = parse_map(top, d.kb, source);
+  parse_perception(top, d.world);
   parse_placement(top, d.world);
   d.world.move_time = top.number("move_time", d.world.move_time, 0, 1e9);
   // Every scene must take time, or a robot looking again from where it stands would never let
@@ -337,7 +331,7 @@ DomainConfig parse_domain(const json& document, const std::string& source,
 
 void set_camera_radius(DomainConfig& domain, double radius) {
   domain.world.camera_radius = radius;
-  if (radius > 0) domain.map.set_fov_weights(learn_fov_weights(radius, domain.robot.search.calibration_scenes));
+  domain.world.look_visibility = camera_coverages(radius);
 }
 
 DomainConfig load_domain(const std::filesystem::path& path) {

@@ -45,10 +45,14 @@ struct WorldTruth {
   Placement placement = Placement::clustered;  // sim/world.hpp says how each places objects
   double p_default = 0.8;  // a class (clustered) or object (independent) is in its default room
   double p_cluster = 0.95; // clustered: an instance stands in its class's room
-  // The camera sees an object when its position lies within this many cells of the viewpoint
-  // cell's centre (and in the same room); 0: the older fixed visibilities of the map's
-  // field of view (edge, diagonal), drawn afresh at every look.
+  // What a look truly yields (sim/perception.hpp): "learned" (the paper's simulation, each look
+  // drawn afresh) or "camera" (positions fixed for the trial, correlated looks).
+  std::string perception = "learned";
+  // The camera sees points of its room within this many cells of the viewpoint cell's centre.
   double camera_radius = 1.0;
+  // The learned perception's visibilities by ring (centre, edge, corner): the share of a cell
+  // the camera covers (core/camera.hpp), unless the domain gives them.
+  std::array<double, 3> look_visibility{1, 0, 0};
   // Each class's long-run existence rate in comparable domains is drawn from this beta (the
   // history model of metareasoning trials).
   BetaPrior existence_hyper_prior{1, 1};
@@ -90,12 +94,8 @@ struct DomainConfig {
   LowLevelModel low_level_for(int target_class) const;
 };
 
-// Whether a camera at the centre of a viewpoint cell sees a point `offset` ([0, 1)^2 from the
-// lower-left corner) inside the cell `dx_cells`, `dy_cells` away (same room assumed).
-bool camera_sees(double radius, int dx_cells, int dy_cells, const std::array<double, 2>& offset);
-
-// A new camera radius (0: the map's fixed visibilities), with the robot's field-of-view weights
-// learned again for it.
+// A new camera radius: the camera world's and the learned world's looks follow it (the robot
+// learns its model again by calibration).
 void set_camera_radius(DomainConfig& domain, double radius);
 
 // Reads and validates; throws InputError naming the file and the field.

@@ -1,8 +1,11 @@
 #include "sim/sensor.hpp"
 
 #include <cmath>
+#include <cstdlib>
 
 #include <boost/math/distributions/normal.hpp>
+
+#include "core/camera.hpp"
 
 namespace aspomdp {
 
@@ -20,7 +23,7 @@ double with_noise(double p, double sigma) {
 }  // namespace
 
 SceneSimulator::SceneSimulator(const DomainConfig& domain, int target_class)
-    : domain_(domain), target_class_(target_class) {
+    : domain_(domain), target_class_(target_class), perception_(make_perception(domain.world)) {
   policy_ = std::make_unique<ScenePolicy>(LowLevelPolicy(domain.low_level_for(target_class)),
                                           domain.robot.high_level);
   for (const OperatorSpec& op : domain.world.operators) {
@@ -37,18 +40,13 @@ SceneOutcome SceneSimulator::analyse(const World& world, int viewpoint, Rng& rng
   Roi rois[64];
   int count = 0;
   const GridMap& map = domain_.map;
-  const double radius = domain_.world.camera_radius;
-  const int vx = map.cell_x(viewpoint), vy = map.cell_y(viewpoint);
   // Objects are few (tens): scanning them beats keeping a per-cell index per world.
   for (size_t o = 0; o < world.object_cell.size(); ++o) {
     const int cell = world.object_cell[o];
     if (cell < 0) continue;  // not in this world
     const int ring = map.ring_in_view(viewpoint, cell);
     if (ring < 0) continue;
-    // The geometric camera sees what lies within its radius; the older model draws each
-    // look afresh with the cell's visibility.
-    const bool seen = radius > 0 ? camera_sees(radius, map.cell_x(cell) - vx, map.cell_y(cell) - vy, world.object_offset[o])
-                                 : rng.bernoulli(map.fov_weights().of_ring(ring));
+    const bool seen = perception_->sees(world, map, viewpoint, static_cast<int>(o), ring, rng);
     if (seen && count < 64) rois[count++] = {static_cast<int>(o) == world.target};
   }
   // More candidates than the scene processing handles: a random subset (shuffle, then cut).
@@ -84,10 +82,38 @@ std::vector<int> SceneSimulator::recognise(const World& world, int viewpoint, Rn
   return recognised;
 }
 
+namespace {
+
+// One look at the target from a viewpoint in each ring around its cell (a random one of the
+// ring's cells in its room): what the world's perception shows of an object there.
+void look_in_each_ring(const GridMap& map, const Perception& perception, const World& world, Rng rng,
+                       std::array<int, 3>& seen, std::array<int, 3>& looks) {
+  const int cell = world.target_cell();
+  if (cell < 0) return;
+  for (int ring = 0; ring < 3; ++ring) {
+    int candidates[4];
+    int count = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (std::abs(dx) + std::abs(dy) != ring) continue;
+        const int viewpoint = map.cell_at(map.cell_x(cell) + dx, map.cell_y(cell) + dy);
+        if (viewpoint >= 0 && map.ring_in_view(viewpoint, cell) == ring) candidates[count++] = viewpoint;
+      }
+    }
+    if (count == 0) continue;
+    const int viewpoint = candidates[rng.below(static_cast<uint64_t>(count))];
+    ++looks[static_cast<size_t>(ring)];
+    seen[static_cast<size_t>(ring)] += perception.sees(world, map, viewpoint, world.target, ring, rng);
+  }
+}
+
+}  // namespace
+
 Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed) {
   // Calibration worlds are ordinary random worlds (the robot has seen such rooms before); the
   // scene is taken centred on the target (true positives) or away from it (false positives).
   const int n = domain.robot.search.calibration_scenes;
+  std::array<int, 3> seen{}, looks{};
   int hits = 0, false_alarms = 0;
   double time = 0;
   for (int i = 0; i < n; ++i) {
@@ -116,6 +142,7 @@ Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulato
     const SceneOutcome off = simulator.analyse(world, away, rng);
     false_alarms += off.present;
     time += off.time;
+    look_in_each_ring(domain.map, simulator.perception(), world, Rng(seed, static_cast<uint64_t>(i), Stream::calibration, {static_cast<uint64_t>(simulator.target_class()), 0xF0}), seen, looks);
   }
   Calibration c;
   c.scenes = n;
@@ -126,6 +153,16 @@ Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulato
   c.model.false_positive = (false_alarms + 1.0) / (n + 2.0);
   c.tp_stderr = std::sqrt(c.model.true_positive * (1 - c.model.true_positive) / n);
   c.fp_stderr = std::sqrt(c.model.false_positive * (1 - c.model.false_positive) / n);
+  for (size_t k = 0; k < 3; ++k) {
+    c.looks[k] = looks[k];
+    c.seen_rate[k] = looks[k] > 0 ? static_cast<double>(seen[k]) / looks[k] : 0.0;
+  }
+  // Relative to the centre's, as the true-positive rate is measured there; a ring never looked
+  // at (rooms one cell wide) keeps 0.
+  const double centre = c.seen_rate[0] > 0 ? c.seen_rate[0] : 1.0;
+  c.model.visibility.edge = std::min(1.0, c.seen_rate[1] / centre);
+  c.model.visibility.diagonal = std::min(1.0, c.seen_rate[2] / centre);
+  c.model.camera_radius = camera_radius_for_edge_weight(c.model.visibility.edge);
   return c;
 }
 

@@ -10,6 +10,7 @@
 #include "core/random.hpp"
 #include "core/scene_pomdp.hpp"
 #include "sim/domain.hpp"
+#include "sim/perception.hpp"
 #include "sim/world.hpp"
 
 namespace aspomdp {
@@ -26,9 +27,9 @@ class SceneSimulator {
   // Solves the robot's SP-POMDPs for `target_class` (LL and HL) once.
   SceneSimulator(const DomainConfig& domain, int target_class);
 
-  // Analyses the scene seen from `viewpoint`: objects in its field of view become ROIs when
-  // seen (probability = their cell's visibility), at most max_rois of them; the HL/LL
-  // policies run on them and the world answers each operator from its true confusion.
+  // Analyses the scene seen from `viewpoint`: objects in its field of view become ROIs when the
+  // world's perception sees them, at most max_rois of them; the HL/LL policies run on them and
+  // the world answers each operator from its true confusion.
   SceneOutcome analyse(const World& world, int viewpoint, Rng& rng) const;
 
   // The objects the robot recognises in the scene's centre cell (what a dynamic KB commits):
@@ -38,23 +39,30 @@ class SceneSimulator {
   std::vector<int> recognise(const World& world, int viewpoint, Rng& rng) const;
 
   const ScenePolicy& policy() const { return *policy_; }
+  const Perception& perception() const { return *perception_; }
   int target_class() const { return target_class_; }
 
  private:
   const DomainConfig& domain_;
   int target_class_;
   std::unique_ptr<ScenePolicy> policy_;
+  std::unique_ptr<Perception> perception_;
   // P(match) per operator for an ROI holding the target [0] or something else [1], after the
   // extra observation noise.
   std::vector<std::array<double, 2>> p_match_;
 };
 
-// The robot's learned scene model: true/false positive rates and mean scene time, estimated by
-// Monte-Carlo calibration runs on random worlds (stream `calibration`, independent of trials).
+// The robot's learned scene model, estimated by Monte-Carlo calibration runs on random worlds
+// (stream `calibration`, independent of trials): true/false positive rates and the mean scene
+// time from whole scenes; the field-of-view weights from how often the world's perception sees
+// an object placed in each ring of a view (relative to the centre), and from them the radius
+// of the disc camera that shows those weights.
 struct Calibration {
   SceneSensorModel model;
   int scenes = 0;
   double tp_stderr = 0, fp_stderr = 0;
+  std::array<double, 3> seen_rate{};  // the share of looks that saw the object, by ring
+  std::array<int, 3> looks{};         // looks per ring
 };
 Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed);
 

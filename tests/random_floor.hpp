@@ -11,7 +11,7 @@ namespace aspomdp::testing {
 
 // A random floor: a grid of rooms with random column widths and row heights, joined by a
 // random spanning tree of doors plus a few extra doors (so some walks have a choice of route).
-inline GridMap random_floor(std::mt19937_64& rng, FovWeights fov = {}) {
+inline GridMap random_floor(std::mt19937_64& rng) {
   std::uniform_int_distribution<int> size(1, 6), count(1, 4);
   const int columns = count(rng), rows = count(rng);
   std::vector<int> width(columns), height(rows), x0(columns + 1, 0), y0(rows + 1, 0);
@@ -42,7 +42,7 @@ inline GridMap random_floor(std::mt19937_64& rng, FovWeights fov = {}) {
     if (i + 1 < columns) doors.push_back(door_between(i, j, true));
     if (j + 1 < rows) doors.push_back(door_between(i, j, false));
   }
-  return GridMap(std::move(rooms), doors, fov);
+  return GridMap(std::move(rooms), doors);
 }
 
 }  // namespace aspomdp::testing

@@ -11,7 +11,7 @@ namespace {
 
 std::vector<FovCell> cells(std::initializer_list<int> list) {
   std::vector<FovCell> out;
-  for (int c : list) out.push_back({c, 1.0});
+  for (int c : list) out.push_back({c, 0});
   return out;
 }
 
@@ -107,10 +107,11 @@ TEST(Belief, LongRandomSequencesMatchTheDirectProduct) {
 
 TEST(Belief, SceneObservationUsesTheSensorModel) {
   // P(present | visibility v) = fp + (tp - fp) v: with tp 0.9, fp 0.1, v = 0.5 gives 0.5.
-  SceneSensorModel model{0.9, 0.1, 1.0};
+  // Cell 1 is an edge neighbour (ring 1) of visibility 0.5.
+  SceneSensorModel model{0.9, 0.1, 1.0, {0.5, 0.25}};
   EXPECT_DOUBLE_EQ(model.p_present(0.5), 0.5);
   CellBelief b(Eigen::Vector3d::Constant(1.0 / 3));
-  const std::vector<FovCell> fov = {{0, 1.0}, {1, 0.5}};
+  const std::vector<FovCell> fov = {{0, 0}, {1, 1}};
   b.observe_scene(fov, model, /*present=*/false);
   // Absent: likelihoods 0.1, 0.5, 0.9 -> posterior (0.1, 0.5, 0.9) / 1.5.
   EXPECT_NEAR(b.probability(0), 0.1 / 1.5, 1e-15);

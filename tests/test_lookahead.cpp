@@ -90,11 +90,12 @@ struct RandomCase {
 
 RandomCase random_case(std::mt19937_64& rng, int i) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  GridMap map = random_floor(rng, FovWeights{u(rng), u(rng)});
+  const FovWeights fov{u(rng), u(rng)};
+  GridMap map = random_floor(rng);
   Eigen::VectorXd prior(map.cells());
   for (int c = 0; c < map.cells(); ++c) prior[c] = i % 2 ? u(rng) : std::exp(8 * u(rng));
   CellBelief belief(prior);
-  const SceneSensorModel model{0.5 + 0.5 * u(rng), 0.2 * u(rng) + 1e-3, 0.5 + u(rng)};
+  const SceneSensorModel model{0.5 + 0.5 * u(rng), 0.2 * u(rng) + 1e-3, 0.5 + u(rng), fov};
   const int robot = static_cast<int>(rng() % map.cells());
   return {std::move(map), std::move(belief), model, robot, u(rng)};
 }
@@ -131,7 +132,7 @@ TEST(Lookahead, ExactOnSmallFloorsAgainstEveryPlan) {
     ++checked;
     auto likelihood = [&](int viewpoint, int cell, bool present) {
       for (const FovCell& f : c.map.field_of_view(viewpoint)) {
-        if (f.cell == cell) return c.model.likelihood(f.visibility, present);
+        if (f.cell == cell) return c.model.likelihood_in_ring(f.ring, present);
       }
       return c.model.outside_likelihood(present);
     };
@@ -280,8 +281,7 @@ TEST(PolicyKernel, FileErrorsNameTheProblem) {
 // the planner's values this replaced reached 0.68.
 TEST(PolicyKernel, TheFittedKernelTakesThePlannersChoiceOnHeldOutBeliefs) {
   KernelTraining training;
-  training.model = {0.9, 0.02, 1.7};
-  training.fov = {0.46, 0.08};
+  training.model = {0.9, 0.02, 1.7, {0.46, 0.08}};
   training.beliefs = 400;
   const KernelFit fit = fit_policy_kernel(training);
   ASSERT_EQ(fit.kernel.weights.size(), 3u);

@@ -35,10 +35,10 @@ TEST(GridMap, PaperDomainGeometry) {
 
 TEST(GridMap, BadMapsAreRejected) {
   std::vector<RoomRect> rooms = {{"a", 0, 0, 3, 3}, {"b", 3, 0, 3, 3}};
-  EXPECT_THROW(GridMap(rooms, {}, {}), std::invalid_argument);  // no door: b unreachable
-  EXPECT_NO_THROW(GridMap(rooms, {{2, 1, 3, 1}}, {}));
-  EXPECT_THROW(GridMap(rooms, {{2, 1, 4, 1}}, {}), std::invalid_argument);  // not adjacent
-  EXPECT_THROW(GridMap({{"a", 0, 0, 3, 3}, {"b", 2, 0, 3, 3}}, {}, {}), std::invalid_argument);
+  EXPECT_THROW(GridMap(rooms, {}), std::invalid_argument);  // no door: b unreachable
+  EXPECT_NO_THROW(GridMap(rooms, {{2, 1, 3, 1}}));
+  EXPECT_THROW(GridMap(rooms, {{2, 1, 4, 1}}), std::invalid_argument);  // not adjacent
+  EXPECT_THROW(GridMap({{"a", 0, 0, 3, 3}, {"b", 2, 0, 3, 3}}, {}), std::invalid_argument);
 }
 
 // The O(|fov|) information gain must equal the entropy drop computed the slow way: form both
@@ -63,7 +63,7 @@ TEST(InformationGain, MatchesTheDirectComputation) {
       for (int i = 0; i < map.cells(); ++i) {
         double l = present ? model.false_positive : 1 - model.false_positive;
         for (const FovCell& f : fov) {
-          if (f.cell == i) l = present ? model.p_present(f.visibility) : 1 - model.p_present(f.visibility);
+          if (f.cell == i) l = present ? model.likelihood_in_ring(f.ring, true) : model.likelihood_in_ring(f.ring, false);
         }
         p_z += l * belief.probability(i);
       }
@@ -113,9 +113,10 @@ TEST(InformationGain, BoundHoldsForEverySplitOfTheMass) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int tight = 0;
   for (int i = 0; i < 200000; ++i) {
-    const SceneSensorModel model{u(rng), u(rng) * (i % 3 == 0 ? 1e-3 : 1.0), 1.0};
+    SceneSensorModel model{u(rng), u(rng) * (i % 3 == 0 ? 1e-3 : 1.0), 1.0};
     const FovWeights fov{u(rng), u(rng)};
-    const SceneInformation info(model, fov);
+    model.visibility = fov;
+    const SceneInformation info(model);
     double mass[3] = {u(rng), u(rng), u(rng)};
     const double scale = (i % 4 == 0) ? 1e-6 : 1.0;
     const double total = mass[0] + mass[1] + mass[2] + (i % 5 == 0 ? 0.0 : u(rng));
@@ -140,7 +141,8 @@ TEST(InformationGain, PruningNeverChangesTheChoice) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   long evaluated = 0, cells = 0;
   for (int i = 0; i < 3000; ++i) {
-    const GridMap map = random_floor(rng, FovWeights{u(rng), u(rng)});
+    const FovWeights fov{u(rng), u(rng)};
+    const GridMap map = random_floor(rng);
     Eigen::VectorXd prior(map.cells());
     for (int c = 0; c < map.cells(); ++c) {
       switch (i % 4) {
@@ -152,7 +154,7 @@ TEST(InformationGain, PruningNeverChangesTheChoice) {
     }
     if (prior.sum() == 0) prior[0] = 1;
     CellBelief belief(prior);
-    const SceneSensorModel model{0.5 + 0.5 * u(rng), 0.2 * u(rng) + 1e-4, 0.5 + u(rng)};
+    const SceneSensorModel model{0.5 + 0.5 * u(rng), 0.2 * u(rng) + 1e-4, 0.5 + u(rng), fov};
     const int robot = static_cast<int>(rng() % map.cells());
     const double move_time = i % 5 == 0 ? 0.0 : u(rng);
     InformationGainPolicy pruned, full(false);

@@ -111,18 +111,6 @@ TEST(World, ClusteredInstancesShareTheirClassRoom) {
   EXPECT_NEAR(static_cast<double>(shared) / pairs, p_pair, 4 * std::sqrt(p_pair * (1 - p_pair) / 10000));
 }
 
-// The camera's learned field-of-view weights are the geometry's closed forms: the share of a
-// neighbour cell within one cell of the viewpoint's centre, sqrt(3)/4 + pi/6 - 1/2 for an
-// edge neighbour and pi/12 - sqrt(3)/4 + 1/4 for a corner, learned from 4000 positions each.
-TEST(Domain, TheRobotLearnsTheCamerasFieldOfView) {
-  const DomainConfig& d = paper_domain();
-  ASSERT_DOUBLE_EQ(d.world.camera_radius, 1.0);
-  const double edge = std::sqrt(3.0) / 4 + M_PI / 6 - 0.5, corner = M_PI / 12 - std::sqrt(3.0) / 4 + 0.25;
-  const double n = d.robot.search.calibration_scenes;
-  EXPECT_NEAR(d.map.fov_weights().edge, edge, 4 * std::sqrt(edge * (1 - edge) / n));
-  EXPECT_NEAR(d.map.fov_weights().diagonal, corner, 4 * std::sqrt(corner * (1 - corner) / n));
-}
-
 TEST(World, AbsentTargetsAtTheRequestedRate) {
   const DomainConfig& d = paper_domain();
   int absent = 0;
@@ -225,7 +213,7 @@ std::filesystem::path perfect_domain() {
     "map": {"rooms": [{"name": "a", "x": 0, "y": 0, "width": 4, "height": 4},
                       {"name": "b", "x": 4, "y": 0, "width": 4, "height": 4}],
             "doors": [[3, 1, 4, 1]]},
-    "fov": {"edge": 1.0, "diagonal": 1.0},
+    "camera": {"edge": 1.0, "diagonal": 1.0},
     "sensor": {"operators": [{"name": "oracle", "time": 0.1,
                               "confusion": {"default": [[1.0, 0.0], [0.0, 1.0]]}}]},
     "search": {"calibration_scenes": 200, "time_limit": 500}

@@ -185,7 +185,7 @@ KbSpec three_rooms() {
 
 GridMap three_by_three() {
   return GridMap({{"bedroom", 0, 0, 3, 3}, {"study", 3, 0, 3, 3}, {"kitchen", 6, 0, 3, 3}},
-                 {{2, 1, 3, 1}, {5, 1, 6, 1}}, {});
+                 {{2, 1, 3, 1}, {5, 1, 6, 1}});
 }
 
 // A recognised object's room is the scene's room; the target is never committed; nothing

@@ -22,7 +22,7 @@ using namespace aspomdp;
 // A square-ish row of 5x5-cell... rooms: N cells as rooms of 25 cells in a row (N = 100 is the
 // paper's map), except 10^6, which is one 1000x1000 room.
 GridMap map_with(int cells) {
-  if (cells >= 1000000) return GridMap({{"hall", 0, 0, 1000, 1000}}, {}, {});
+  if (cells >= 1000000) return GridMap({{"hall", 0, 0, 1000, 1000}}, {});
   std::vector<std::string> names;
   for (int r = 0; r < cells / 25; ++r) names.push_back("r" + std::to_string(r));
   return row_of_rooms(names, 5, 5);
@@ -117,7 +117,7 @@ GridMap block_of_rooms(int cells) {
       if (j > 0) doors.push_back({5 * i + 2, 5 * j - 1, 5 * i + 2, 5 * j});
     }
   }
-  return GridMap(std::move(rooms), doors, {});
+  return GridMap(std::move(rooms), doors);
 }
 
 // One scene of a search, as the agent does it: choose the viewpoint (information gain with

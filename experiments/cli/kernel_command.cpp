@@ -25,7 +25,7 @@ struct LearnKernelCli {
 // objects use of what calibration learns for each (a trial uses its class's own).
 SceneSensorModel mean_learned_model(const DomainConfig& domain, uint64_t seed) {
   TrialContext context(domain, seed);
-  SceneSensorModel mean{0, 0, 0};
+  SceneSensorModel mean{0, 0, 0, {0, 0}};
   int classes = 0;
   for (int c = 0; c < static_cast<int>(domain.kb.classes.size()); ++c) {
     bool used = false;
@@ -35,11 +35,15 @@ SceneSensorModel mean_learned_model(const DomainConfig& domain, uint64_t seed) {
     mean.true_positive += m.true_positive;
     mean.false_positive += m.false_positive;
     mean.scene_time += m.scene_time;
+    mean.visibility.edge += m.visibility.edge;
+    mean.visibility.diagonal += m.visibility.diagonal;
     ++classes;
   }
   mean.true_positive /= classes;
   mean.false_positive /= classes;
   mean.scene_time /= classes;
+  mean.visibility.edge /= classes;
+  mean.visibility.diagonal /= classes;
   return mean;
 }
 
@@ -55,7 +59,6 @@ int learn_kernel(LearnKernelCli& o) {
   const DomainConfig domain = load_domain(o.domain);
   KernelTraining& t = o.training;
   t.model = mean_learned_model(domain, t.seed);
-  t.fov = domain.map.fov_weights();
   t.move_time = domain.world.move_time;
   const KernelFit fit = fit_policy_kernel(t);
   PolicyKernel kernel = fit.kernel;
@@ -67,7 +70,7 @@ int learn_kernel(LearnKernelCli& o) {
       {"region", {{"width", t.room_width}, {"height", t.room_height}}},
       {"scene_model", {{"true_positive", t.model.true_positive}, {"false_positive", t.model.false_positive},
                        {"scene_time", t.model.scene_time}, {"move_time", t.move_time},
-                       {"fov_edge", t.fov.edge}, {"fov_diagonal", t.fov.diagonal}}},
+                       {"fov_edge", t.model.visibility.edge}, {"fov_diagonal", t.model.visibility.diagonal}}},
       {"beliefs", {{"training", t.beliefs}, {"held_out", t.beliefs}, {"max_observations", t.max_observations}}},
       {"fit", {{"log_likelihood_per_belief", fit.log_likelihood}, {"training_agreement", fit.training_agreement},
                {"held_out_agreement", fit.held_out_agreement}, {"held_out_value_share", fit.held_out_value_share},

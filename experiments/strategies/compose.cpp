@@ -125,6 +125,18 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
                        }
                        return "";
                      }});
+  OptionSpec looks = choice_option(
+      "looks", "independent", {"independent", "correlated"}, "looks",
+      "how the robot weighs successive looks: independent draws (the paper's model), or a camera that sees a "
+      "fixed disc, with a belief over where in its cell the target stands (core/looks.hpp)");
+  looks.check_together = [](const nlohmann::json& value, const nlohmann::json& all) -> std::string {
+    if (value == "correlated" && all.value("policy", "one_step") != "one_step") {
+      return "\"correlated\" works with policy one_step only (the horizon planner and the kernel weigh looks as "
+             "independent)";
+    }
+    return "";
+  };
+  options.push_back(std::move(looks));
   return options;
 }
 
@@ -140,7 +152,12 @@ std::vector<double> uniform_rooms(int rooms) { return std::vector<double>(static
 
 std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::VectorXd& cell_prior,
                                     std::unique_ptr<SearchPolicy> policy, bool uses_kb) {
-  auto agent = std::make_unique<Agent>(in.map, in.move_time, CellBelief(cell_prior), std::move(policy), in.model);
+  std::unique_ptr<LookModel> looks;
+  if (in.options.has("looks") && in.options.text("looks") == "correlated") {
+    looks = std::make_unique<CorrelatedLooks>(in.map, in.model);
+  }
+  auto agent = std::make_unique<Agent>(in.map, in.move_time, CellBelief(cell_prior), std::move(policy), in.model,
+                                       std::move(looks));
   const ExistenceApproach& approach = find_existence_approach(in.options.text("metareasoning"));
   if (!approach.can_give_up) return agent;
   const TrialSettings& t = in.settings;

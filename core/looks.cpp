@@ -1,0 +1,93 @@
+#include "core/looks.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/camera.hpp"
+
+namespace aspomdp {
+
+CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& model, int subdivisions)
+    : map_(map),
+      model_(model),
+      s_(subdivisions),
+      slot_(static_cast<size_t>(map.cells()), -1) {
+  const double camera_radius = model.camera_radius;
+  if (s_ < 1 || s_ > 64) throw std::invalid_argument("correlated looks: subdivisions must lie in [1, 64]");
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const size_t k = static_cast<size_t>((dx + 1) + 3 * (dy + 1));
+      masks_[k].resize(static_cast<size_t>(s_ * s_));
+      int seen = 0;
+      for (int j = 0; j < s_; ++j) {
+        for (int i = 0; i < s_; ++i) {
+          const bool in = camera_sees(camera_radius, dx, dy, {(i + 0.5) / s_, (j + 0.5) / s_});
+          masks_[k][static_cast<size_t>(i + s_ * j)] = in;
+          seen += in;
+        }
+      }
+      coverage_[k] = static_cast<double>(seen) / (s_ * s_);
+    }
+  }
+  if (!(coverage_[4] > 0)) throw std::invalid_argument("correlated looks: the camera sees none of its own cell");
+  // The model's true-positive rate is the centre cell's, which the camera covers only in part
+  // when its radius is below sqrt(2)/2: a seen target answers fp + (tp - fp) / coverage.
+  p_present_seen_ = std::clamp(model.p_present(1.0 / coverage_[4]), 0.0, 1.0);
+}
+
+const std::vector<uint8_t>& CorrelatedLooks::mask(int viewpoint, int cell) const {
+  const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint), dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
+  return masks_[static_cast<size_t>((dx + 1) + 3 * (dy + 1))];
+}
+
+double CorrelatedLooks::p_seen(int viewpoint, int cell) const {
+  const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint), dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
+  const int slot = slot_[static_cast<size_t>(cell)];
+  const std::array<double, 9>& share = slot < 0 ? coverage_ : seen_share_[static_cast<size_t>(slot)];
+  return share[static_cast<size_t>((dx + 1) + 3 * (dy + 1))];
+}
+
+// The visibility v with fp + (tp - fp) v = P(seen) P(present | seen) + (1 - P(seen)) fp.
+void CorrelatedLooks::visibilities(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const {
+  const double span = model_.true_positive - model_.false_positive;
+  const double scale = span != 0 ? (p_present_seen_ - model_.false_positive) / span : 1.0;
+  for (size_t j = 0; j < fov.size(); ++j) out[j] = p_seen(viewpoint, fov[j].cell) * scale;
+}
+
+// Bayes over each covered cell's points: a seen point explains the answer as the centre cell
+// does, an unseen one as an empty scene does.
+void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool present) {
+  const double seen_likelihood = present ? p_present_seen_ : 1.0 - p_present_seen_;
+  const double unseen = model_.outside_likelihood(present);
+  for (const FovCell& f : fov) {
+    int& slot = slot_[static_cast<size_t>(f.cell)];
+    if (slot < 0) {
+      slot = static_cast<int>(position_.size());
+      position_.emplace_back(static_cast<size_t>(s_ * s_), 1.0 / (s_ * s_));
+      seen_share_.push_back(coverage_);
+    }
+    std::vector<double>& p = position_[static_cast<size_t>(slot)];
+    std::array<double, 9>& shares = seen_share_[static_cast<size_t>(slot)];
+    const std::vector<uint8_t>& m = mask(viewpoint, f.cell);
+    double total = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      p[i] *= m[i] ? seen_likelihood : unseen;
+      total += p[i];
+    }
+    // Both likelihoods 0 cannot happen for a sensor model with fp in (0, 1); start again from
+    // uniform positions rather than divide by 0 if it does.
+    if (!(total > 0)) {
+      p.assign(p.size(), 1.0 / static_cast<double>(p.size()));
+      shares = coverage_;
+      continue;
+    }
+    for (double& x : p) x /= total;
+    for (size_t k = 0; k < masks_.size(); ++k) {
+      double share = 0;
+      for (size_t i = 0; i < p.size(); ++i) share += masks_[k][i] ? p[i] : 0.0;
+      shares[k] = share;
+    }
+  }
+}
+
+}  // namespace aspomdp

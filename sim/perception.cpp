@@ -1,0 +1,60 @@
+#include "sim/perception.hpp"
+
+#include "core/camera.hpp"
+#include "core/json_fields.hpp"
+#include "sim/domain.hpp"
+
+namespace aspomdp {
+
+namespace {
+
+class LearnedPerception final : public Perception {
+ public:
+  explicit LearnedPerception(const std::array<double, 3>& visibility) : visibility_(visibility) {}
+  bool sees(const World&, const GridMap&, int, int, int ring, Rng& rng) const override {
+    return rng.bernoulli(visibility_[static_cast<size_t>(ring)]);
+  }
+
+ private:
+  std::array<double, 3> visibility_;
+};
+
+class CameraPerception final : public Perception {
+ public:
+  explicit CameraPerception(double radius) : radius_(radius) {}
+  bool sees(const World& world, const GridMap& map, int viewpoint, int object, int, Rng&) const override {
+    const int cell = world.object_cell[static_cast<size_t>(object)];
+    return camera_sees(radius_, map.cell_x(cell) - map.cell_x(viewpoint), map.cell_y(cell) - map.cell_y(viewpoint),
+                       world.object_offset[static_cast<size_t>(object)]);
+  }
+
+ private:
+  double radius_;
+};
+
+}  // namespace
+
+const std::vector<PerceptionKind>& perception_kinds() {
+  static const std::vector<PerceptionKind> kinds = {
+      {"learned", "each look drawn afresh from the learned models (the paper's simulation)",
+       [](const WorldTruth& w) { return std::make_unique<LearnedPerception>(w.look_visibility); }},
+      {"camera", "a geometric camera over object positions fixed for the trial (correlated looks)",
+       [](const WorldTruth& w) { return std::make_unique<CameraPerception>(w.camera_radius); }},
+  };
+  return kinds;
+}
+
+std::vector<std::string> perception_names() {
+  std::vector<std::string> names;
+  for (const PerceptionKind& k : perception_kinds()) names.push_back(k.name);
+  return names;
+}
+
+std::unique_ptr<Perception> make_perception(const WorldTruth& world) {
+  for (const PerceptionKind& k : perception_kinds()) {
+    if (k.name == world.perception) return k.make(world);
+  }
+  throw InputError("unknown perception \"" + world.perception + "\"");  // parse_domain rules this out
+}
+
+}  // namespace aspomdp

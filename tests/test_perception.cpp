@@ -1,0 +1,228 @@
+// The world's perception (learned and camera), the camera's geometry, what calibration learns
+// from each, and the robot's correlated-look model.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/agent.hpp"
+#include "core/camera.hpp"
+#include "core/looks.hpp"
+#include "sim/domain.hpp"
+#include "sim/perception.hpp"
+#include "sim/sensor.hpp"
+#include "sim/world.hpp"
+#include "tests/test_support.hpp"
+
+namespace aspomdp {
+namespace {
+
+DomainConfig paper_domain(const std::string& perception) {
+  DomainConfig d = load_domain(testing::source_dir() / "configs/domain_paper.json");
+  d.world.perception = perception;
+  return d;
+}
+
+// Closed forms for a radius of one cell: the part of an edge neighbour within one cell of the
+// viewpoint's centre is sqrt(3)/4 + pi/6 - 1/2, of a corner neighbour pi/12 - sqrt(3)/4 + 1/4
+// (the disc's segment beyond x = 1/2, integrated by hand); the centre is covered whole.
+TEST(Camera, CoverageMatchesTheClosedForms) {
+  EXPECT_NEAR(camera_coverage(1.0, 0, 0), 1.0, 1e-12);
+  EXPECT_NEAR(camera_coverage(1.0, 1, 0), std::sqrt(3.0) / 4 + M_PI / 6 - 0.5, 1e-12);
+  EXPECT_NEAR(camera_coverage(1.0, 0, -1), std::sqrt(3.0) / 4 + M_PI / 6 - 0.5, 1e-12);
+  EXPECT_NEAR(camera_coverage(1.0, 1, 1), M_PI / 12 - std::sqrt(3.0) / 4 + 0.25, 1e-12);
+  // Radius 1/2: the inscribed disc, pi/4 of the centre, nothing of the neighbours.
+  EXPECT_NEAR(camera_coverage(0.5, 0, 0), M_PI / 4, 1e-12);
+  EXPECT_NEAR(camera_coverage(0.5, 1, 0), 0.0, 1e-12);
+  // Radius 3/2 covers the edge neighbour to x = 3/2 except two corners: 1 - 2 * the part of
+  // [1/2, 3/2] x [1/2, 1/2 + ...] outside; checked against a fine midpoint sum instead.
+  double sum = 0;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) sum += camera_sees(1.5, 1, 0, {(i + 0.5) / n, (j + 0.5) / n});
+  EXPECT_NEAR(camera_coverage(1.5, 1, 0), sum / (double(n) * n), 1e-5);
+}
+
+TEST(Camera, TheRadiusIsRecoveredFromTheEdgeWeight) {
+  for (double r : {0.55, 0.7, 0.8, 1.0, 1.2, 1.45}) {
+    EXPECT_NEAR(camera_radius_for_edge_weight(camera_field_of_view(r).edge), r, 1e-9) << r;
+  }
+}
+
+// The paper domain's learned world draws each look with the camera's coverage.
+TEST(Perception, LearnedWorldsVisibilitiesAreTheCamerasCoverage) {
+  const DomainConfig d = paper_domain("learned");
+  EXPECT_EQ(d.world.perception, "learned");
+  EXPECT_NEAR(d.world.look_visibility[1], std::sqrt(3.0) / 4 + M_PI / 6 - 0.5, 1e-12);
+  EXPECT_NEAR(d.world.look_visibility[2], M_PI / 12 - std::sqrt(3.0) / 4 + 0.25, 1e-12);
+}
+
+// Learned perception: over 20 000 looks per ring from fixed viewpoints, the share that sees an
+// object is its ring's visibility, within 4 standard errors (binomial: sqrt(v (1 - v) / n)).
+TEST(Perception, LearnedLooksSeeWithTheRingsVisibility) {
+  const DomainConfig d = paper_domain("learned");
+  const auto perception = make_perception(d.world);
+  World w = generate_world(d, 3, 0, {});
+  const int object = w.target, cell = w.target_cell();
+  const int n = 20000;
+  for (int ring = 0; ring < 3; ++ring) {
+    int viewpoint = -1;
+    for (int c = 0; c < d.map.cells() && viewpoint < 0; ++c) {
+      if (d.map.ring_in_view(c, cell) == ring) viewpoint = c;
+    }
+    ASSERT_GE(viewpoint, 0);
+    int seen = 0;
+    for (int i = 0; i < n; ++i) {
+      Rng rng(1, static_cast<uint64_t>(i), Stream::sensor, {static_cast<uint64_t>(ring)});
+      seen += perception->sees(w, d.map, viewpoint, object, ring, rng);
+    }
+    const double v = d.world.look_visibility[static_cast<size_t>(ring)];
+    EXPECT_NEAR(static_cast<double>(seen) / n, v, 4 * std::sqrt(v * (1 - v) / n) + 1e-12) << "ring " << ring;
+  }
+}
+
+// Camera perception: two looks from one viewpoint see exactly the same objects, and an object
+// is seen exactly when its position lies within the radius.
+TEST(Perception, CameraLooksFromOneViewpointAgree) {
+  const DomainConfig d = paper_domain("camera");
+  const auto perception = make_perception(d.world);
+  int seen_total = 0, unseen_total = 0;
+  for (uint64_t t = 0; t < 50; ++t) {
+    const World w = generate_world(d, 9, t, {});
+    for (int viewpoint = 0; viewpoint < d.map.cells(); ++viewpoint) {
+      for (int o = 0; o < static_cast<int>(w.object_cell.size()); ++o) {
+        const int cell = w.object_cell[static_cast<size_t>(o)];
+        if (cell < 0) continue;
+        const int ring = d.map.ring_in_view(viewpoint, cell);
+        if (ring < 0) continue;
+        Rng first(1, t, Stream::sensor, {static_cast<uint64_t>(viewpoint), 0});
+        Rng second(1, t, Stream::sensor, {static_cast<uint64_t>(viewpoint), 1});
+        const bool a = perception->sees(w, d.map, viewpoint, o, ring, first);
+        ASSERT_EQ(a, perception->sees(w, d.map, viewpoint, o, ring, second));
+        const double dx = d.map.cell_x(cell) - d.map.cell_x(viewpoint) + w.object_offset[static_cast<size_t>(o)][0] - 0.5;
+        const double dy = d.map.cell_y(cell) - d.map.cell_y(viewpoint) + w.object_offset[static_cast<size_t>(o)][1] - 0.5;
+        ASSERT_EQ(a, dx * dx + dy * dy <= 1.0);
+        (a ? seen_total : unseen_total)++;
+      }
+    }
+  }
+  EXPECT_GT(seen_total, 1000);
+  EXPECT_GT(unseen_total, 1000);
+}
+
+// Calibration learns the field of view from whichever perception the world has: in the learned
+// world the given visibilities, in the camera world the coverage (positions are uniform in a
+// cell), both within 4 standard errors of the looks it took; and the radius near 1.
+TEST(Calibration, LearnsTheFieldOfViewFromEitherPerception) {
+  for (const std::string kind : {"learned", "camera"}) {
+    const DomainConfig d = paper_domain(kind);
+    const SceneSimulator simulator(d, d.kb.classes.find("textbook"));
+    const Calibration c = calibrate(d, simulator, 17);
+    ASSERT_GT(c.looks[1], 3000) << kind;
+    for (size_t ring = 1; ring < 3; ++ring) {
+      const double v = d.world.look_visibility[ring];
+      EXPECT_NEAR(c.seen_rate[ring], v, 4 * std::sqrt(v * (1 - v) / c.looks[ring])) << kind << " ring " << ring;
+    }
+    EXPECT_DOUBLE_EQ(c.seen_rate[0], 1.0) << kind;
+    EXPECT_DOUBLE_EQ(c.model.visibility.edge, c.seen_rate[1]);
+    // d r / d edge is about 1.3 near r = 1 and the edge's standard error about 0.008.
+    EXPECT_NEAR(c.model.camera_radius, 1.0, 4 * 1.3 * 0.008) << kind;
+  }
+}
+
+// A one-room 3 x 1 map, the robot's camera of radius 1: cells 0, 1, 2 in a row.
+struct Row {
+  GridMap map = row_of_rooms({"r"}, 3, 1);
+};
+
+// Deterministic seeing: a scene says "present" exactly when the camera sees the target (tp 1,
+// fp 0). Two identical looks from one viewpoint then tell no more than one: the posterior after
+// the second equals the posterior after the first. The independent-look model, which would
+// count the second look again, moves.
+TEST(CorrelatedLooks, ASecondIdenticalLookUnderDeterministicSeeingChangesNothing) {
+  const Row row;
+  SceneSensorModel model{1.0, 0.0, 1.0, camera_field_of_view(1.0), 1.0};
+  CorrelatedLooks looks(row.map, model);
+  CellBelief belief(Eigen::Vector3d::Constant(1.0 / 3));
+  const auto& fov = row.map.field_of_view(0);  // cells 0 and 1
+  // The 16 x 16 grid's coverage of cell 1 before any look.
+  const double e = looks.p_seen(0, 1) / looks.p_seen(0, 0);
+  auto look = [&](bool present) {
+    double v[16], inside[16];
+    looks.visibilities(0, fov, std::span<double>(v, fov.size()));
+    for (size_t j = 0; j < fov.size(); ++j) inside[j] = model.likelihood(v[j], present);
+    belief.observe(fov, std::span<const double>(inside, fov.size()), model.outside_likelihood(present));
+    looks.observe(0, fov, present);
+  };
+  look(true);
+  const Eigen::VectorXd once = belief.posterior();
+  // By hand: posterior (1, e, 0) / (1 + e).
+  EXPECT_NEAR(once[0], 1 / (1 + e), 1e-15);
+  EXPECT_NEAR(once[1], e / (1 + e), 1e-15);
+  EXPECT_EQ(once[2], 0.0);
+  EXPECT_NEAR(e, camera_coverage(1.0, 1, 0), 0.02);  // the grid's resolution
+  look(true);
+  const Eigen::VectorXd twice = belief.posterior();
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(twice[c], once[c], 1e-15) << c;
+  // Cell 1's target is now known to stand within the radius: it is seen for sure from 0.
+  EXPECT_NEAR(looks.p_seen(0, 1), 1.0, 1e-15);
+}
+
+// With a noisy sensor (tp 0.9, fp 0.1) the second look is still evidence about whether the
+// scene's answer was noise, but not about where in the view the target is: by hand, the
+// correlated posterior after two "present" looks from cell 0 is, per cell,
+//   cell 0: 0.9^2,  cell 1: e 0.9^2 + (1 - e) 0.1^2,  cell 2: 0.1^2   (then normalised),
+// where the independent model would give cell 1 (e 0.9 + (1 - e) 0.1)^2.
+TEST(CorrelatedLooks, TwoNoisyLooksByHand) {
+  const Row row;
+  SceneSensorModel model{0.9, 0.1, 1.0, camera_field_of_view(1.0), 1.0};
+  CorrelatedLooks looks(row.map, model);
+  Agent agent(row.map, 1.0, CellBelief(Eigen::Vector3d::Constant(1.0 / 3)), std::make_unique<InformationGainPolicy>(),
+              model, std::make_unique<CorrelatedLooks>(row.map, model));
+  const double e = looks.p_seen(0, 1);
+  agent.observe({0, true, {}}, 0.999);
+  agent.observe({0, true, {}}, 0.999);
+  const double w0 = 0.81, w1 = e * 0.81 + (1 - e) * 0.01, w2 = 0.01, total = w0 + w1 + w2;
+  EXPECT_NEAR(agent.belief().probability(0), w0 / total, 1e-14);
+  EXPECT_NEAR(agent.belief().probability(1), w1 / total, 1e-14);
+  EXPECT_NEAR(agent.belief().probability(2), w2 / total, 1e-14);
+}
+
+// The policy weighs looks with the same model: after many "present" looks from cell 0, one
+// more from there gains (almost) nothing, so the correlated robot looks from elsewhere, while
+// the independent one keeps looking from where it stands.
+TEST(CorrelatedLooks, ThePolicyStopsRepeatingALookThatCannotTellCellsApart) {
+  const GridMap map = row_of_rooms({"r"}, 4, 1);
+  SceneSensorModel model{0.9, 0.05, 1.0, camera_field_of_view(1.0), 1.0};
+  Eigen::VectorXd prior(4);
+  prior << 0.45, 0.45, 0.05, 0.05;
+  Agent correlated(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model,
+                   std::make_unique<CorrelatedLooks>(map, model));
+  Agent independent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model);
+  for (int i = 0; i < 6; ++i) {
+    correlated.observe({0, true, {}}, 0.999);
+    independent.observe({0, true, {}}, 0.999);
+  }
+  EXPECT_NE(correlated.next_viewpoint(0), 0);
+  // The independent robot believes cell 0 ever more (each look is new evidence for it).
+  EXPECT_GT(independent.belief().probability(0), correlated.belief().probability(0));
+}
+
+// The independent-look model is the paper's Eq. (6): an agent without a look model updates
+// exactly as CellBelief::observe_scene with the model's ring visibilities.
+TEST(IndependentLooks, AreTheRingVisibilitiesOfEq6) {
+  const GridMap map = row_of_rooms({"a", "b"}, 5, 5);
+  const SceneSensorModel model{0.85, 0.04, 0.7, {0.456, 0.079}};
+  Eigen::VectorXd prior = Eigen::VectorXd::LinSpaced(map.cells(), 1, 2);
+  Agent agent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model);
+  CellBelief reference(prior);
+  const int viewpoints[] = {12, 12, 7, 30, 44, 12};
+  for (int i = 0; i < 6; ++i) {
+    const bool present = i % 3 == 0;
+    agent.observe({viewpoints[i], present, {}}, 0.999);
+    reference.observe_scene(map.field_of_view(viewpoints[i]), model, present);
+  }
+  for (int c = 0; c < map.cells(); ++c) EXPECT_EQ(agent.belief().probability(c), reference.probability(c)) << c;
+}
+
+}  // namespace
+}  // namespace aspomdp
