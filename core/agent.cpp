@@ -42,7 +42,7 @@ Agent::Agent(const GridMap& map, double move_time, CellBelief belief, std::uniqu
       belief_(std::move(belief)),
       policy_(std::move(policy)),
       model_(model),
-      looks_(looks ? std::move(looks) : std::make_unique<IndependentLooks>(model.visibility)) {
+      looks_(looks ? std::move(looks) : std::make_unique<IndependentLooks>(model)) {
   // Room masses and the mode in O(rooms) a scene instead of O(cells) (the room bound, tau+).
   if (belief_.size() == map_.cells()) belief_.track_regions(map_.room_first_cells());
 }

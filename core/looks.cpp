@@ -1,11 +1,23 @@
 #include "core/looks.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "core/camera.hpp"
 
 namespace aspomdp {
+
+double binary_entropy(double p) {
+  auto x_log_x = [](double x) { return x > 0 ? x * std::log(x) : 0.0; };
+  return -x_log_x(p) - x_log_x(1 - p);
+}
+
+IndependentLooks::IndependentLooks(const SceneSensorModel& model) : visibility_(model.visibility) {
+  for (int ring = 0; ring < 3; ++ring) {
+    entropy_[static_cast<size_t>(ring)] = binary_entropy(std::clamp(model.p_present(visibility_.of_ring(ring)), 0.0, 1.0));
+  }
+}
 
 CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& model, int subdivisions)
     : map_(map),
@@ -33,6 +45,13 @@ CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& mod
   // The model's true-positive rate is the centre cell's, which the camera covers only in part
   // when its radius is below sqrt(2)/2: a seen target answers fp + (tp - fp) / coverage.
   p_present_seen_ = std::clamp(model.p_present(1.0 / coverage_[4]), 0.0, 1.0);
+  const double span = model_.true_positive - model_.false_positive;
+  visibility_scale_ = span != 0 ? (p_present_seen_ - model_.false_positive) / span : 1.0;
+  for (size_t k = 0; k < coverage_.size(); ++k) coverage_entropy_[k] = answer_entropy(coverage_[k]);
+}
+
+double CorrelatedLooks::answer_entropy(double p_seen) const {
+  return binary_entropy(std::clamp(model_.p_present(p_seen * visibility_scale_), 0.0, 1.0));
 }
 
 const std::vector<uint8_t>& CorrelatedLooks::mask(int viewpoint, int cell) const {
@@ -49,9 +68,17 @@ double CorrelatedLooks::p_seen(int viewpoint, int cell) const {
 
 // The visibility v with fp + (tp - fp) v = P(seen) P(present | seen) + (1 - P(seen)) fp.
 void CorrelatedLooks::visibilities(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const {
-  const double span = model_.true_positive - model_.false_positive;
-  const double scale = span != 0 ? (p_present_seen_ - model_.false_positive) / span : 1.0;
-  for (size_t j = 0; j < fov.size(); ++j) out[j] = p_seen(viewpoint, fov[j].cell) * scale;
+  for (size_t j = 0; j < fov.size(); ++j) out[j] = p_seen(viewpoint, fov[j].cell) * visibility_scale_;
+}
+
+void CorrelatedLooks::answer_entropies(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const {
+  for (size_t j = 0; j < fov.size(); ++j) {
+    const int cell = fov[j].cell;
+    const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint), dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
+    const int slot = slot_[static_cast<size_t>(cell)];
+    const auto k = static_cast<size_t>((dx + 1) + 3 * (dy + 1));
+    out[j] = slot < 0 ? coverage_entropy_[k] : entropy_[static_cast<size_t>(slot)][k];
+  }
 }
 
 // Bayes over each covered cell's points: a seen point explains the answer as the centre cell
@@ -65,9 +92,11 @@ void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool 
       slot = static_cast<int>(position_.size());
       position_.emplace_back(static_cast<size_t>(s_ * s_), 1.0 / (s_ * s_));
       seen_share_.push_back(coverage_);
+      entropy_.push_back(coverage_entropy_);
     }
     std::vector<double>& p = position_[static_cast<size_t>(slot)];
     std::array<double, 9>& shares = seen_share_[static_cast<size_t>(slot)];
+    std::array<double, 9>& entropies = entropy_[static_cast<size_t>(slot)];
     const std::vector<uint8_t>& m = mask(viewpoint, f.cell);
     double total = 0;
     for (size_t i = 0; i < p.size(); ++i) {
@@ -79,6 +108,7 @@ void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool 
     if (!(total > 0)) {
       p.assign(p.size(), 1.0 / static_cast<double>(p.size()));
       shares = coverage_;
+      entropies = coverage_entropy_;
       continue;
     }
     for (double& x : p) x /= total;
@@ -86,6 +116,7 @@ void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool 
       double share = 0;
       for (size_t i = 0; i < p.size(); ++i) share += masks_[k][i] ? p[i] : 0.0;
       shares[k] = share;
+      entropies[k] = answer_entropy(share);
     }
   }
 }

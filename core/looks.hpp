@@ -27,6 +27,9 @@ class LookModel {
   // out[j] = the scene's visibility of a target in fov[j].cell (the `visibility` of
   // SceneSensorModel::likelihood), given the looks so far.
   virtual void visibilities(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const = 0;
+  // out[j] = h(P(present | target in fov[j].cell)), the entropy (nats) of the scene's answer
+  // under `model` with those visibilities: what the one-step gain subtracts per cell.
+  virtual void answer_entropies(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const = 0;
   // Takes in a look's answer; called after the belief took it in with visibilities().
   virtual void observe(int viewpoint, std::span<const FovCell> fov, bool present) = 0;
   // True when visibilities() is the ring's fixed visibility, look after look: policies may then
@@ -36,16 +39,23 @@ class LookModel {
 
 class IndependentLooks final : public LookModel {
  public:
-  explicit IndependentLooks(const FovWeights& visibility) : visibility_(visibility) {}
+  explicit IndependentLooks(const SceneSensorModel& model);
   void visibilities(int, std::span<const FovCell> fov, std::span<double> out) const override {
     for (size_t j = 0; j < fov.size(); ++j) out[j] = visibility_.of_ring(fov[j].ring);
+  }
+  void answer_entropies(int, std::span<const FovCell> fov, std::span<double> out) const override {
+    for (size_t j = 0; j < fov.size(); ++j) out[j] = entropy_[static_cast<size_t>(fov[j].ring)];
   }
   void observe(int, std::span<const FovCell>, bool) override {}
   bool independent() const override { return true; }
 
  private:
   FovWeights visibility_;
+  std::array<double, 3> entropy_{};
 };
+
+// The binary entropy h(p) = -p ln p - (1 - p) ln(1 - p), in nats.
+double binary_entropy(double p);
 
 // Each cell's target position is uniform over s x s points at first; a look from a viewpoint
 // sees exactly the points within the camera's radius of the viewpoint cell's centre. The
@@ -57,6 +67,7 @@ class CorrelatedLooks final : public LookModel {
  public:
   CorrelatedLooks(const GridMap& map, const SceneSensorModel& model, int subdivisions = 16);
   void visibilities(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const override;
+  void answer_entropies(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const override;
   void observe(int viewpoint, std::span<const FovCell> fov, bool present) override;
   bool independent() const override { return false; }
   // P(the camera sees the target from `viewpoint` | the target in `cell`, the looks so far),
@@ -79,6 +90,10 @@ class CorrelatedLooks final : public LookModel {
   std::vector<int> slot_;
   std::vector<std::vector<double>> position_;
   std::vector<std::array<double, 9>> seen_share_;
+  std::vector<std::array<double, 9>> entropy_;  // the answer's entropy for each share
+  std::array<double, 9> coverage_entropy_{};
+  double visibility_scale_ = 1;  // P(seen) -> the visibility of SceneSensorModel::likelihood
+  double answer_entropy(double p_seen) const;
 };
 
 }  // namespace aspomdp

@@ -12,7 +12,6 @@ namespace aspomdp {
 
 namespace {
 double x_log_x(double x) { return x > 0 ? x * std::log(x) : 0.0; }
-double binary_entropy(double p) { return -x_log_x(p) - x_log_x(1 - p); }
 }  // namespace
 
 // For an outcome z with likelihood L_j in the field of view F and L_o elsewhere, the posterior
@@ -215,28 +214,48 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
 int InformationGainPolicy::scan_with_looks(const SearchContext& context) {
   const GridMap& map = context.map;
   const SceneSensorModel& model = context.model;
+  const SceneInformation& info = SceneInformation::cached(model);
   const double scene_time = std::max(model.scene_time, 1e-9);
   const double empty_entropy = binary_entropy(model.false_positive);
+  const double scale = 1 / context.belief.total_weight();
   Best best{-std::numeric_limits<double>::infinity(), -1};
-  double visibility[16];
-  for (int c = 0; c < map.cells(); ++c) {
+  double visibility[16], entropy[16];
+  auto consider = [&](int c) {
     const auto& fov = map.field_of_view(c);
+    const double time = distances_.to(c) * context.move_time + scene_time;
     context.looks->visibilities(c, fov, std::span<double>(visibility, fov.size()));
+    ++scanned_;
+    // The bound of SceneInformation holds for any visibilities in [0, 1]: a cell's answer is
+    // the centre's with its visibility and an empty scene's otherwise.
+    if (prune_) {
+      double effective = 0, largest = 0;
+      for (size_t j = 0; j < fov.size(); ++j) {
+        effective += context.belief.weight(fov[j].cell) * visibility[j];
+        largest = std::max(largest, visibility[j]);
+      }
+      if (largest <= 1 && info.bound(effective * scale) < best.value * time) return;
+    }
+    context.looks->answer_entropies(c, fov, std::span<double>(entropy, fov.size()));
     double mass = 0, present = 0, given_cell = 0;
     for (size_t j = 0; j < fov.size(); ++j) {
-      const double p = context.belief.probability(fov[j].cell);
-      const double l = std::clamp(model.p_present(visibility[j]), 0.0, 1.0);
+      const double p = context.belief.weight(fov[j].cell) * scale;
       mass += p;
-      present += p * l;
-      given_cell += p * binary_entropy(l);
+      present += p * std::clamp(model.p_present(visibility[j]), 0.0, 1.0);
+      given_cell += p * entropy[j];
     }
     const double rest = std::max(0.0, 1.0 - mass);
     present = std::clamp(present + rest * model.false_positive, 0.0, 1.0);
-    const double gain = binary_entropy(present) - given_cell - rest * empty_entropy;
-    const double value = gain / (distances_.to(c) * context.move_time + scene_time);
-    ++scanned_;
+    const double value = (binary_entropy(present) - given_cell - rest * empty_entropy) / time;
     ++evaluated_;
     if (value > best.value || (value == best.value && c < best.cell)) best = {value, c};
+  };
+  // Where the robot stands and where the mode is first: good values early let the bound skip
+  // more. The order cannot change the choice (ties go to the lowest cell whatever the order).
+  const int first = context.robot_cell, second = context.belief.mode();
+  consider(first);
+  if (second != first) consider(second);
+  for (int c = 0; c < map.cells(); ++c) {
+    if (c != first && c != second) consider(c);
   }
   return best.cell;
 }

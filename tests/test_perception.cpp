@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "core/agent.hpp"
 #include "core/camera.hpp"
@@ -205,6 +206,30 @@ TEST(CorrelatedLooks, ThePolicyStopsRepeatingALookThatCannotTellCellsApart) {
   EXPECT_NE(correlated.next_viewpoint(0), 0);
   // The independent robot believes cell 0 ever more (each look is new evidence for it).
   EXPECT_GT(independent.belief().probability(0), correlated.belief().probability(0));
+}
+
+// With correlated looks the pruned scan chooses what the full scan does: 300 random beliefs on
+// the paper's map after 0-40 random looks.
+TEST(CorrelatedLooks, PruningNeverChangesTheChoice) {
+  const GridMap map = row_of_rooms({"a", "b", "c", "d"}, 5, 5);
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int moved = 0;
+  for (int i = 0; i < 300; ++i) {
+    const SceneSensorModel model{0.6 + 0.4 * u(rng), 0.1 * u(rng) + 1e-3, 0.5 + u(rng), camera_field_of_view(1.0), 1.0};
+    Eigen::VectorXd prior(map.cells());
+    for (int c = 0; c < map.cells(); ++c) prior[c] = i % 2 ? u(rng) : std::exp(10 * u(rng));
+    Agent agent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model,
+                std::make_unique<CorrelatedLooks>(map, model));
+    const int looks = static_cast<int>(rng() % 41);
+    for (int k = 0; k < looks; ++k) agent.observe({static_cast<int>(rng() % 100), u(rng) < 0.3, {}}, 0.9999);
+    const int robot = static_cast<int>(rng() % 100);
+    InformationGainPolicy pruned, full(false);
+    const SearchContext context{map, agent.belief(), model, robot, 1.0, &agent.looks()};
+    ASSERT_EQ(pruned.next_scene(context), full.next_scene(context)) << "case " << i;
+    moved += pruned.last_evaluated() < full.last_evaluated();
+  }
+  EXPECT_GT(moved, 150);  // and the pruning does skip work
 }
 
 // The independent-look model is the paper's Eq. (6): an agent without a look model updates
