@@ -78,7 +78,9 @@ class ExistenceMonitor {
 
 class Agent {
  public:
-  enum class Verdict { search_on, claim, give_up };
+  // settle: no looks could ever make a cell pass tau+ (the look model says so with
+  // probability above tau+): stop, and report the best guess.
+  enum class Verdict { search_on, claim, give_up, settle };
 
   // `looks` null: independent looks with the model's learned visibilities (the paper's model).
   Agent(const GridMap& map, double move_time, CellBelief belief, std::unique_ptr<SearchPolicy> policy,
@@ -93,7 +95,8 @@ class Agent {
   // The scene's observation: the existence monitor sees it with the belief before the update,
   // then Eq. (6) with the look model's visibilities, then the look model and the reviser are
   // told. A cell above tau+ is claimed (the claim wins over
-  // giving up); otherwise the monitor's verdict.
+  // giving up); otherwise the monitor's verdict; otherwise settle when the look model is
+  // more than tau+ sure that no cell can ever pass tau+.
   Verdict observe(const SceneReport& report, double tau_plus);
   int claimed_cell() const { return claimed_; }
   // A revision (Eq. 7). False when the KB learnt nothing new.

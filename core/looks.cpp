@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "core/camera.hpp"
 
@@ -119,6 +121,73 @@ void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool 
       entropies[k] = answer_entropy(share);
     }
   }
+}
+
+// A point is seen from the viewpoints of its room within the radius, all inside the 3 x 3 block
+// around its cell. The key names that set: its first viewpoint in row order (a cell) and the
+// others' offsets from it (dx in [-2, 2], dy in [0, 2]: 15 bits).
+void CorrelatedLooks::group_points() const {
+  groups_.assign(static_cast<size_t>(map_.cells()), {});
+  for (int c = 0; c < map_.cells(); ++c) {
+    std::map<uint64_t, std::vector<int>> by_key;
+    const int x = map_.cell_x(c), y = map_.cell_y(c);
+    for (int i = 0; i < s_ * s_; ++i) {
+      int anchor = -1, anchor_x = 0, anchor_y = 0;
+      uint64_t bits = 0;
+      for (int dy = 1; dy >= -1; --dy) {  // viewpoint rows from the lowest y up
+        for (int dx = 1; dx >= -1; --dx) {
+          // The viewpoint at (x - dx, y - dy) sees this cell at offset (dx, dy).
+          const int vx = x - dx, vy = y - dy, viewpoint = map_.cell_at(vx, vy);
+          if (viewpoint < 0 || map_.ring_in_view(viewpoint, c) < 0) continue;
+          if (!masks_[static_cast<size_t>((dx + 1) + 3 * (dy + 1))][static_cast<size_t>(i)]) continue;
+          if (anchor < 0) {
+            anchor = viewpoint;
+            anchor_x = vx;
+            anchor_y = vy;
+          }
+          bits |= uint64_t{1} << ((vx - anchor_x + 2) + 5 * (vy - anchor_y));
+        }
+      }
+      // Unseen from everywhere (radius below 1/2): its own cell alone, never confused.
+      const uint64_t key = anchor < 0 ? (uint64_t{1} << 63) | static_cast<uint64_t>(c)
+                                      : (static_cast<uint64_t>(anchor) << 15) | bits;
+      by_key[key].push_back(i);
+    }
+    for (auto& [key, points] : by_key) groups_[static_cast<size_t>(c)].push_back({key, std::move(points)});
+  }
+}
+
+double CorrelatedLooks::claimable_mass(const CellBelief& belief, double tau_plus) const {
+  if (groups_.empty()) group_points();
+  // A set's points lie in at most a few cells; each cell adds its mass in the set once.
+  std::unordered_map<uint64_t, std::vector<std::pair<int, double>>> sets;
+  sets.reserve(groups_.size() * 4);
+  const double scale = 1 / belief.total_weight();
+  for (int c = 0; c < map_.cells(); ++c) {
+    const double weight = belief.weight(c) * scale;
+    if (!(weight > 0)) continue;
+    const int slot = slot_[static_cast<size_t>(c)];
+    for (const SeenFrom& g : groups_[static_cast<size_t>(c)]) {
+      double share = 0;
+      if (slot < 0) {
+        share = static_cast<double>(g.points.size()) / (s_ * s_);
+      } else {
+        const std::vector<double>& p = position_[static_cast<size_t>(slot)];
+        for (int i : g.points) share += p[static_cast<size_t>(i)];
+      }
+      sets[g.key].emplace_back(c, weight * share);
+    }
+  }
+  double claimable = 0;
+  for (const auto& entry : sets) {
+    double total = 0, best = 0;
+    for (const auto& [cell, mass] : entry.second) {
+      total += mass;
+      best = std::max(best, mass);
+    }
+    if (best > tau_plus * total) claimable += total;
+  }
+  return std::min(1.0, claimable);
 }
 
 }  // namespace aspomdp

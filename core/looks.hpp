@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -35,6 +36,14 @@ class LookModel {
   // True when visibilities() is the ring's fixed visibility, look after look: policies may then
   // use their ring tables.
   virtual bool independent() const = 0;
+  // An upper bound on the probability that looks could still make some cell's posterior pass
+  // tau_plus, were they free of noise and taken from every viewpoint. 1 when looks can always
+  // tell cells apart in the end (independent looks).
+  virtual double claimable_mass(const CellBelief& belief, double tau_plus) const {
+    (void)belief;
+    (void)tau_plus;
+    return 1.0;
+  }
 };
 
 class IndependentLooks final : public LookModel {
@@ -70,6 +79,11 @@ class CorrelatedLooks final : public LookModel {
   void answer_entropies(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const override;
   void observe(int viewpoint, std::span<const FovCell> fov, bool present) override;
   bool independent() const override { return false; }
+  // All that looks can reveal about a target at a point is the set of viewpoints whose disc
+  // covers it. Points that share that set cannot be told apart; where the set's most likely
+  // cell holds at most tau_plus of its mass, no looks can ever raise a cell past tau_plus. The
+  // mass of the other sets bounds the chance of a claim.
+  double claimable_mass(const CellBelief& belief, double tau_plus) const override;
   // P(the camera sees the target from `viewpoint` | the target in `cell`, the looks so far),
   // absolute (not relative to the centre).
   double p_seen(int viewpoint, int cell) const;
@@ -94,6 +108,14 @@ class CorrelatedLooks final : public LookModel {
   std::array<double, 9> coverage_entropy_{};
   double visibility_scale_ = 1;  // P(seen) -> the visibility of SceneSensorModel::likelihood
   double answer_entropy(double p_seen) const;
+  // Per cell, its points grouped by the set of viewpoints that see them (a key naming the
+  // set), built on first use.
+  struct SeenFrom {
+    uint64_t key;
+    std::vector<int> points;
+  };
+  void group_points() const;
+  mutable std::vector<std::vector<SeenFrom>> groups_;
 };
 
 }  // namespace aspomdp

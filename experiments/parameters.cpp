@@ -101,9 +101,21 @@ const std::vector<Parameter>& parameters() {
       {"p_cluster", S::domain, "the domain's (0.95)", "clustered world: an instance stands in its class's room",
        unit_closed(), domain_value("p_cluster"), [](DomainConfig& d, double v) { d.world.p_cluster = v; }},
       {"camera_radius", S::domain, "the domain's (1)",
-       "how far (cells) from the viewpoint's centre the camera sees; the robot learns its field of view again",
+       "how far (cells) from the viewpoint's centre the camera sees (the camera world's geometry, the learned "
+       "world's visibilities); the robot learns its field of view again",
        [](double v) { return v >= 0.5 && v <= 1.5 ? "" : "must lie in [0.5, 1.5]"; }, domain_value("camera_radius"),
        [](DomainConfig& d, double v) { set_camera_radius(d, v); }},
+      {"move_time", S::domain, "the domain's (1)", "time per cell walked", non_negative(), domain_value("move_time"),
+       [](DomainConfig& d, double v) { d.world.move_time = v; }},
+      {"scene_time", S::domain, "the domain's (0.2)",
+       "time to capture a scene and extract its regions of interest, before any operator (at least 0.001)",
+       [](double v) { return v >= 1e-3 && v <= 1e9 ? "" : "must lie in [0.001, 1e9]"; }, domain_value("scene_time"),
+       [](DomainConfig& d, double v) { d.world.scene_time = v; }},
+      {"operator_time_scale", S::domain, "1", "multiplies every visual operator's time (the robot plans with the scaled times)",
+       positive(), domain_value("operator_time_scale"),
+       [](DomainConfig& d, double v) {
+         for (OperatorSpec& op : d.world.operators) op.time *= v;
+       }},
       {"p_default", S::domain, "the domain's (0.8)", "a class (independent world: an object) is in its default room",
        unit_closed(), domain_value("p_default"), [](DomainConfig& d, double v) { d.world.p_default = v; }},
   };

@@ -1,5 +1,13 @@
 """Every quantitative and qualitative claim of the paper's §IV-A and §III-C2, measured on a
-results directory in both worlds, with a verdict each.
+results directory with a verdict each, in four columns:
+  clustered   -- the paper's simulation (learned perception: each look drawn afresh from the
+                 learned models) with class-clustered placement: configs/<experiment>.json
+  independent -- the same with independent placement: <experiment>_independent.json
+  camera      -- the camera world (a geometric camera over positions fixed for the trial:
+                 correlated looks), the paper's robot, which takes looks as independent:
+                 <experiment>_camera.json, where that configuration exists
+  camera, correlated -- the same runs' correlation-aware robot (strategies named *_correlated
+                 stand in for their namesakes)
 
 Usage: scripts/claims [RESULTS_DIR]   (default results; writes RESULTS_DIR/claims.md and prints it)
 
@@ -57,20 +65,41 @@ def reported_p(difference, p, wanted_sign=1):
     return HOLDS if p < 1e-3 else CLOSE if p < 0.05 else DIFFERS
 
 
+# The robot of the column being measured: "" for each strategy as named, "_correlated" to read
+# each strategy X from its correlation-aware twin X_correlated (set by measure()).
+ROBOT = ""
+
+
+def _as_robot(name):
+    """A strategy name as the measured robot sees it; None for strategies of the other robot."""
+    if not ROBOT:
+        return name
+    return name[:-len(ROBOT)] if name.endswith(ROBOT) else None
+
+
 class Run:
-    """One experiment's summary.json and trials.csv."""
+    """One experiment's summary.json and trials.csv, its strategies renamed for the column's robot."""
 
     def __init__(self, results, name):
         self.name = name
         self.dir = os.path.join(results, name)
         with open(os.path.join(self.dir, "summary.json")) as f:
             self.summary = json.load(f)
+        if ROBOT:
+            for p in self.summary["points"]:
+                p["strategies"] = {_as_robot(k): v for k, v in p["strategies"].items() if _as_robot(k)}
+            self.summary["pairs"] = [dict(q, a=_as_robot(q["a"]), b=_as_robot(q["b"])) for q in self.summary["pairs"]
+                                     if _as_robot(q["a"]) and _as_robot(q["b"])]
         self._rows = None
 
     @property
     def rows(self):
         if self._rows is None:
-            self._rows = pd.read_csv(os.path.join(self.dir, "trials.csv"))
+            rows = pd.read_csv(os.path.join(self.dir, "trials.csv"))
+            if ROBOT:
+                rows = rows[rows.strategy.str.endswith(ROBOT)].copy()
+                rows["strategy"] = rows.strategy.str[:-len(ROBOT)]
+            self._rows = rows
         return self._rows
 
     def point(self, **where):
@@ -133,8 +162,8 @@ def interpolate(curve, x):
 
 
 # ---- the claims --------------------------------------------------------------------------------
-# Each takes a results directory and a world suffix ("" or "_independent") and returns
-# (what we measured, verdict).
+# Each takes a results directory and a world suffix ("", "_independent" or "_camera") and
+# returns (what we measured, verdict).
 
 def fig4_all_knowledge(r, w):
     run = Run(r, "fig4" + w)
@@ -448,33 +477,50 @@ CLAIMS = [
 ]
 
 
-def measure(claim, results, world):
+# (column title, configuration suffix, robot): see the module's docstring.
+COLUMNS = [
+    ("clustered world (the paper's simulation)", "", ""),
+    ("independent world", "_independent", ""),
+    ("camera world, independent-look robot", "_camera", ""),
+    ("camera world, correlation-aware robot", "_camera", "_correlated"),
+]
+
+
+def measure(claim, results, world, robot):
+    global ROBOT
+    ROBOT = robot
     try:
         return claim(results, world)
     except (FileNotFoundError, KeyError, StopIteration) as e:
         return f"not run ({type(e).__name__}: {e})", None
+    finally:
+        ROBOT = ""
 
 
 def main():
     results = sys.argv[1] if len(sys.argv) > 1 else "results"
-    lines = ["| # | figure | claim | paper | ours, clustered world | ours, independent world | verdict (clustered / independent) |",
-             "|---|---|---|---|---|---|---|"]
-    counts = {"": {}, "_independent": {}}
+    lines = ["| # | figure | claim | paper | " + " | ".join(f"ours, {title}" for title, _, _ in COLUMNS) +
+             " | verdict (" + " / ".join(title.split(",")[0].split(" (")[0] + ("" if not robot else ", correlated")
+                                           for title, _, robot in COLUMNS) + ") |",
+             "|---|---|---|---|" + "---|" * len(COLUMNS) + "---|"]
+    counts = [{} for _ in COLUMNS]
     for i, (figure, claim, paper, measure_claim) in enumerate(CLAIMS, 1):
         cells, verdicts = [], []
-        for world in ("", "_independent"):
-            text, verdict = measure(measure_claim, results, world)
+        for c, (_, world, robot) in enumerate(COLUMNS):
+            text, verdict = measure(measure_claim, results, world, robot)
+            if verdict is None and world == "_camera":
+                text = "–"  # the camera world runs Fig. 5, Fig. 7 and Table I only
             cells.append(text)
             verdicts.append(verdict or "–")
             if verdict:
-                counts[world][verdict] = counts[world].get(verdict, 0) + 1
+                counts[c][verdict] = counts[c].get(verdict, 0) + 1
         verdict_text = " / ".join(f"**{v}**" if v == DIFFERS else v for v in verdicts)
-        lines.append(f"| {i} | {figure} | {claim} | {paper} | {cells[0]} | {cells[1]} | {verdict_text} |")
+        lines.append(f"| {i} | {figure} | {claim} | {paper} | " + " | ".join(cells) + f" | {verdict_text} |")
 
-    def tally(world):
-        return ", ".join(f"{counts[world].get(v, 0)} {v}" for v in (HOLDS, CLOSE, DIFFERS))
+    def tally(c):
+        return ", ".join(f"{counts[c].get(v, 0)} {v}" for v in (HOLDS, CLOSE, DIFFERS))
 
-    lines += ["", f"Clustered world: {tally('')}. Independent world: {tally('_independent')}."]
+    lines += [""] + [f"{title[0].upper() + title[1:]}: {tally(c)}." for c, (title, _, _) in enumerate(COLUMNS)]
     text = "\n".join(lines) + "\n"
     with open(os.path.join(results, "claims.md"), "w") as f:
         f.write(text)

@@ -480,6 +480,158 @@ def policy_ablation(results):
     print(f"plot: wrote {path}")
 
 
+# The world's perception x the robot's look model, each cell paired on the same trials:
+# (label, Fig. 5 run, Fig. 7 run, Table I run, strategy suffix).
+LOOKS_CELLS = [
+    ("learned world, independent looks", "fig5_correlated", "fig7_correlated", "table1_correlated", ""),
+    ("learned world, correlated looks", "fig5_correlated", "fig7_correlated", "table1_correlated", "_correlated"),
+    ("camera world, independent looks", "fig5_camera", "fig7_camera", "table1_camera", ""),
+    ("camera world, correlated looks", "fig5_camera", "fig7_camera", "table1_camera", "_correlated"),
+]
+
+
+def time_to_accuracy(s, strategy, accuracy):
+    """A strategy's mean time on its time-limit curve where its accuracy reaches `accuracy`
+    (linear interpolation), None where the curve never does."""
+    curve = sorted((p["strategies"][strategy]["accuracy"]["mean"], p["strategies"][strategy]["time"]["mean"])
+                   for p in s["points"])
+    for (a0, t0), (a1, t1) in zip(curve, curve[1:]):
+        if a0 <= accuracy <= a1 and a1 > a0:
+            return t0 + (t1 - t0) * (accuracy - a0) / (a1 - a0)
+    return None
+
+
+def fig5_cell(results, run, strategy):
+    """Fig. 5 at all knowledge for one robot: accuracy, exact-cell share and the share cut by the
+    limit at both limits (from trials.csv), and the mean time under the long limit."""
+    rows = [r for r in read_rows(results, run)
+            if r["strategy"] == strategy and abs(float(r["knowledge"]) - 1.0) < 1e-9]
+    out = {}
+    for limit in sorted({float(r["time_limit"]) for r in rows}):
+        at = [r for r in rows if float(r["time_limit"]) == limit]
+        n = len(at)
+        acc = [float(r["accuracy"]) for r in at]
+        mean = sum(acc) / n
+        sd = math.sqrt(sum((a - mean) ** 2 for a in acc) / (n - 1))
+        out[limit] = {"n": n, "accuracy": mean, "ci": 1.96 * sd / math.sqrt(n),
+                      "exact": sum(float(r["error_cells"]) == 0 for r in at) / n,
+                      "cut": sum(r["terminated_by"] == "time_limit" for r in at) / n,
+                      "time": sum(float(r["time"]) for r in at) / n}
+    return out
+
+
+def table1_cell(summary, suffix):
+    factors = {}
+    for p in summary["points"]:
+        st = p["strategies"]
+        base = st["asp_pomdp" + suffix]["time"]["mean"]
+        factors[p["point"]["target_classes"]] = {"heuristic": st["heuristic"]["time"]["mean"] / base,
+                                                 "pomdp_only": st["pomdp_only" + suffix]["time"]["mean"] / base}
+    return factors
+
+
+def looks_2x2(results):
+    """The world's perception x the robot's look model: Fig. 5 at all knowledge, Table I and
+    Fig. 7, each cell on the same paired trials; a figure and a markdown table."""
+    runs = {name: load(results, name) for cell in LOOKS_CELLS for name in cell[1:4]}
+    if any(v is None for v in runs.values()):
+        return
+    lines = ["| world / robot | Fig. 5 accuracy at 100 (95 % CI) | at 1000 | exact cell at 1000 | cut by the limit at 100 / 1000 "
+             "| time at 1000 | Table I microwave: heuristic / POMDP only | humanoid | order (heuristic > POMDP only > ASP+POMDP) "
+             "| Fig. 7 time to 0.85: baseline / sampling |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
+    colours = ["tab:blue", "tab:cyan", "tab:red", "tab:orange"]
+    for i, (label, f5, f7, t1, suffix) in enumerate(LOOKS_CELLS):
+        cell = fig5_cell(results, f5, "asp_pomdp" + suffix)
+        short, long_ = cell[min(cell)], cell[max(cell)]
+        factors = table1_cell(runs[t1], suffix)
+        order = all(f["heuristic"] > f["pomdp_only"] > 1 for f in factors.values())
+        t_base = time_to_accuracy(runs[f7], "baseline" + suffix, 0.85)
+        t_samp = time_to_accuracy(runs[f7], "sampling" + suffix, 0.85)
+        t_text = lambda t: "never" if t is None else f"{t:.0f}"
+        lines.append(f"| {label} | {short['accuracy']:.3f} ± {short['ci']:.3f} | {long_['accuracy']:.3f} ± {long_['ci']:.3f} "
+                     f"| {100 * long_['exact']:.0f} % | {100 * short['cut']:.0f} % / {100 * long_['cut']:.0f} % "
+                     f"| {long_['time']:.1f} | {factors['microwave']['heuristic']:.2f} / {factors['microwave']['pomdp_only']:.2f} "
+                     f"| {factors['humanoid']['heuristic']:.2f} / {factors['humanoid']['pomdp_only']:.2f} "
+                     f"| {'yes' if order else 'no'} | {t_text(t_base)} / {t_text(t_samp)} |")
+        # Panel 1: Fig. 5's accuracy at both limits.
+        axes[0].bar([i - 0.2, i + 0.2], [short["accuracy"], long_["accuracy"]], width=0.38, color=colours[i],
+                    yerr=[short["ci"], long_["ci"]], capsize=3, hatch=None)
+        axes[0].text(i + 0.2, 0.03, f"exact\n{100 * long_['exact']:.0f} %", ha="center", fontsize=7, color="white")
+        # Panel 2: Table I's factors.
+        for j, target in enumerate(("microwave", "humanoid")):
+            x = j * 5 + i
+            axes[1].bar([x - 0.2, x + 0.2], [factors[target]["heuristic"], factors[target]["pomdp_only"]], width=0.38,
+                        color=colours[i], edgecolor="black", hatch="", label=label if j == 0 else None)
+            axes[1].text(x - 0.2, 0.05, "H", ha="center", fontsize=7, color="white")
+            axes[1].text(x + 0.2, 0.05, "P", ha="center", fontsize=7, color="white")
+        # Panel 3: Fig. 7's curves.
+        for strategy, style in (("baseline", "-"), ("sampling", "--")):
+            pts = sorted((p["strategies"][strategy + suffix]["time"]["mean"], p["strategies"][strategy + suffix]["accuracy"]["mean"])
+                         for p in runs[f7]["points"])
+            axes[2].plot([t for t, _ in pts], [a for _, a in pts], linestyle=style, marker=".", color=colours[i],
+                         label=f"{strategy}, {label}")
+    axes[0].set_xticks(range(4))
+    axes[0].set_xticklabels([c[0].replace(", ", "\n") for c in LOOKS_CELLS], fontsize=7)
+    axes[0].set_ylim(0, 1.02)
+    axes[0].set_ylabel("ASP+POMDP accuracy, all knowledge")
+    axes[0].set_title("Fig. 5 at all knowledge: left bar 100 units, right 1000\n(95 % CI of the mean; exact-cell share at 1000)",
+                      fontsize=9)
+    axes[1].axhline(1, color="grey", linewidth=1)
+    axes[1].set_xticks([1.5, 6.5])
+    axes[1].set_xticklabels(["microwave", "humanoid"])
+    axes[1].set_ylabel("time as a factor of ASP+POMDP's (same robot)")
+    axes[1].set_title("Table I: H = heuristic, P = POMDP only\n(paper: microwave 2.96 / 1.96, humanoid 1.78 / 1.32)", fontsize=9)
+    axes[1].legend(fontsize=7, loc="upper right")
+    axes[2].axhline(0.85, color="grey", linestyle=":", linewidth=1, label="accuracy 0.85 (paper: 85 / 67 units)")
+    axes[2].set_xlabel("mean time (simulation units), one point per time limit")
+    axes[2].set_ylabel("accuracy")
+    axes[2].set_title("Fig. 7: baseline (solid) and sampling (dashed)", fontsize=9)
+    axes[2].legend(fontsize=6, loc="lower right")
+    axes[2].grid(alpha=0.3)
+    n5 = short["n"]
+    n1 = runs[LOOKS_CELLS[0][3]]["points"][0]["strategies"]["asp_pomdp"]["time"]["n"]
+    n7 = runs[LOOKS_CELLS[0][2]]["points"][0]["strategies"]["baseline"]["time"]["n"]
+    fig.suptitle(f"World perception x robot look model (paired trials: Fig. 5 {n5}, Table I {n1} per target, Fig. 7 {n7})",
+                 fontsize=10)
+    save(fig, results, "looks_2x2")
+    out = os.path.join(results, "figures", "looks_2x2.md")
+    with open(out, "w") as f:
+        f.write("World perception x robot look model, paired on the same trials (learned: configs/*_correlated.json; "
+                f"camera: configs/*_camera.json). Fig. 5: ASP+POMDP, all knowledge, {n5} trials; Table I: {n1} trials per "
+                f"target, factors of the same robot's ASP+POMDP time (the heuristic has no look model); Fig. 7: {n7} trials "
+                "a time limit, interpolated on each strategy's time-limit curve.\n\n" + "\n".join(lines) + "\n")
+    print(f"plot: wrote {out}")
+
+
+def sensitivity_time(results):
+    """Fig. 5's all-knowledge accuracy at 100 units, and the share of trials the limit cuts,
+    against each time value we chose, the other two at the reproduction's values."""
+    s = load(results, "sensitivity_time")
+    if not s:
+        return
+    chosen = {"move_time": 1.0, "scene_time": 0.2, "operator_time_scale": 1.0}
+    rows = read_rows(results, "sensitivity_time")
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), sharey=True)
+    for ax, (axis, label) in zip(axes, [("move_time", "move time (per cell)"), ("scene_time", "scene time"),
+                                        ("operator_time_scale", "operator times (x the chosen ones)")]):
+        others = {k: v for k, v in chosen.items() if k != axis}
+        x, y, err = series(s, "asp_pomdp", "accuracy", axis, others)
+        ax.errorbar(x, y, yerr=err, marker="o", capsize=3, label="accuracy at 100 units (95 % CI)")
+        cut = []
+        for v in x:
+            at = [r for r in rows if abs(float(r[axis]) - v) < 1e-9 and
+                  all(abs(float(r[k]) - w) < 1e-9 for k, w in others.items())]
+            cut.append(sum(r["terminated_by"] == "time_limit" for r in at) / len(at))
+        ax.plot(x, cut, marker="s", linestyle="--", color="tab:red", label="share cut by the limit")
+        ax.axhline(0.96, color="grey", linestyle=":", linewidth=1, label="paper: 0.96")
+        accuracy_panel(ax, chosen[axis], label, f"{label}")
+    n = s["points"][0]["strategies"]["asp_pomdp"]["accuracy"]["n"]
+    fig.suptitle(f"Fig. 5 at all knowledge, 100 units, against the time values (n = {n} a point; dotted: ours)", fontsize=10)
+    save(fig, results, "sensitivity_time")
+
+
 def independent_world(draw, name):
     return lambda results: draw(results, name + "_independent", INDEPENDENT)
 
@@ -491,7 +643,9 @@ def main():
                    [(fig4, "fig4"), (fig5, "fig5"), (fig6, "fig6"), (fig8, "fig8"), (ablation, "ablation_reuse"),
                     (table1, "table1")]]
     independent.append(lambda r: fig7(r, "fig7_independent", "Fig. 7: metareasoning, tau- = 0.7" + INDEPENDENT))
-    for draw in (*clustered, *independent, sensitivity, policy_ablation):
+    camera = [lambda r: fig5(r, "fig5_camera", " (camera world)"), lambda r: table1(r, "table1_camera", " (camera world)"),
+              lambda r: fig7(r, "fig7_camera", "Fig. 7: metareasoning, tau- = 0.7 (camera world)")]
+    for draw in (*clustered, *independent, *camera, sensitivity, sensitivity_time, policy_ablation, looks_2x2):
         draw(results)
 
 

@@ -15,6 +15,7 @@ const char* to_string(Termination t) {
     case Termination::claimed: return "claimed";
     case Termination::stopped: return "stopped";
     case Termination::time_limit: return "time_limit";
+    case Termination::settled: return "settled";
   }
   return "?";
 }
@@ -185,6 +186,11 @@ class TrialLoop {
     if (verdict == Agent::Verdict::give_up) {
       result_.terminated_by = Termination::stopped;
       result_.reported_cell = -1;
+      return true;
+    }
+    if (verdict == Agent::Verdict::settle) {
+      result_.terminated_by = Termination::settled;
+      result_.reported_cell = agent_.best_guess();
       return true;
     }
     plan();

@@ -232,6 +232,31 @@ TEST(CorrelatedLooks, PruningNeverChangesTheChoice) {
   EXPECT_GT(moved, 150);  // and the pruning does skip work
 }
 
+// Two cells side by side (radius 1): a point of cell 0 seen from viewpoint 1 is seen from both
+// viewpoints, as is its mirror point in cell 1, so the set {0, 1} holds equal masses of both
+// cells and can never be claimed; the points seen from their own cell alone can. By hand, with
+// the grid's coverage e of the neighbour: claimable mass 1 - e under a uniform belief. After a
+// noise-free "present" from each viewpoint only the shared set is left: the robot settles, and
+// reports a cell of the pair.
+TEST(CorrelatedLooks, ARobotThatCannotTellTheCellsApartSettles) {
+  const GridMap map = row_of_rooms({"r"}, 2, 1);
+  const SceneSensorModel model{1.0, 0.0, 1.0, camera_field_of_view(1.0), 1.0};
+  const CorrelatedLooks looks(map, model);
+  const CellBelief uniform(Eigen::Vector2d::Constant(0.5));
+  const double e = looks.p_seen(1, 0);
+  EXPECT_NEAR(looks.claimable_mass(uniform, 0.8), 1 - e, 1e-12);
+  Agent agent(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)), std::make_unique<InformationGainPolicy>(), model,
+              std::make_unique<CorrelatedLooks>(map, model));
+  EXPECT_EQ(agent.observe({0, true, {}}, 0.8), Agent::Verdict::search_on);
+  EXPECT_EQ(agent.observe({1, true, {}}, 0.8), Agent::Verdict::settle);
+  EXPECT_NEAR(agent.belief().probability(0), 0.5, 1e-12);
+  EXPECT_NEAR(agent.looks().claimable_mass(agent.belief(), 0.8), 0.0, 1e-12);
+  // The independent-look robot claims cell 0 or 1 on the same looks' evidence, never settles.
+  Agent independent(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)), std::make_unique<InformationGainPolicy>(),
+                    model);
+  EXPECT_NE(independent.observe({0, true, {}}, 0.8), Agent::Verdict::settle);
+}
+
 // The independent-look model is the paper's Eq. (6): an agent without a look model updates
 // exactly as CellBelief::observe_scene with the model's ring visibilities.
 TEST(IndependentLooks, AreTheRingVisibilitiesOfEq6) {
