@@ -1,10 +1,9 @@
 #include "core/camera.hpp"
 
 #include <algorithm>
+#include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <cmath>
 #include <vector>
-
-#include <boost/math/quadrature/gauss_kronrod.hpp>
 
 namespace aspomdp {
 
@@ -32,7 +31,8 @@ double camera_coverage(double radius, int dx, int dy) {
   double area = 0;
   for (size_t i = 0; i + 1 < cuts.size(); ++i) {
     if (cuts[i + 1] - cuts[i] <= 0) continue;
-    area += boost::math::quadrature::gauss_kronrod<double, 31>::integrate(chord, cuts[i], cuts[i + 1], 15, 1e-14);
+    area += boost::math::quadrature::gauss_kronrod<double, 31>::integrate(chord, cuts[i],
+                                                                          cuts[i + 1], 15, 1e-14);
   }
   return std::clamp(area, 0.0, 1.0);
 }

@@ -17,17 +17,17 @@ double binary_entropy(double p) {
 
 IndependentLooks::IndependentLooks(const SceneSensorModel& model) : visibility_(model.visibility) {
   for (int ring = 0; ring < 3; ++ring) {
-    entropy_[static_cast<size_t>(ring)] = binary_entropy(std::clamp(model.p_present(visibility_.of_ring(ring)), 0.0, 1.0));
+    entropy_[static_cast<size_t>(ring)] =
+        binary_entropy(std::clamp(model.p_present(visibility_.of_ring(ring)), 0.0, 1.0));
   }
 }
 
-CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& model, int subdivisions)
-    : map_(map),
-      model_(model),
-      s_(subdivisions),
-      slot_(static_cast<size_t>(map.cells()), -1) {
+CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& model,
+                                 int subdivisions)
+    : map_(map), model_(model), s_(subdivisions), slot_(static_cast<size_t>(map.cells()), -1) {
   const double camera_radius = model.camera_radius;
-  if (s_ < 1 || s_ > 64) throw std::invalid_argument("correlated looks: subdivisions must lie in [1, 64]");
+  if (s_ < 1 || s_ > 64)
+    throw std::invalid_argument("correlated looks: subdivisions must lie in [1, 64]");
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
       const size_t k = static_cast<size_t>((dx + 1) + 3 * (dy + 1));
@@ -43,7 +43,8 @@ CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& mod
       coverage_[k] = static_cast<double>(seen) / (s_ * s_);
     }
   }
-  if (!(coverage_[4] > 0)) throw std::invalid_argument("correlated looks: the camera sees none of its own cell");
+  if (!(coverage_[4] > 0))
+    throw std::invalid_argument("correlated looks: the camera sees none of its own cell");
   // The model's true-positive rate is the centre cell's, which the camera covers only in part
   // when its radius is below sqrt(2)/2: a seen target answers fp + (tp - fp) / coverage.
   p_present_seen_ = std::clamp(model.p_present(1.0 / coverage_[4]), 0.0, 1.0);
@@ -57,26 +58,33 @@ double CorrelatedLooks::answer_entropy(double p_seen) const {
 }
 
 const std::vector<uint8_t>& CorrelatedLooks::mask(int viewpoint, int cell) const {
-  const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint), dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
+  const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint),
+            dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
   return masks_[static_cast<size_t>((dx + 1) + 3 * (dy + 1))];
 }
 
 double CorrelatedLooks::p_seen(int viewpoint, int cell) const {
-  const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint), dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
+  const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint),
+            dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
   const int slot = slot_[static_cast<size_t>(cell)];
-  const std::array<double, 9>& share = slot < 0 ? coverage_ : seen_share_[static_cast<size_t>(slot)];
+  const std::array<double, 9>& share =
+      slot < 0 ? coverage_ : seen_share_[static_cast<size_t>(slot)];
   return share[static_cast<size_t>((dx + 1) + 3 * (dy + 1))];
 }
 
 // The visibility v with fp + (tp - fp) v = P(seen) P(present | seen) + (1 - P(seen)) fp.
-void CorrelatedLooks::visibilities(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const {
-  for (size_t j = 0; j < fov.size(); ++j) out[j] = p_seen(viewpoint, fov[j].cell) * visibility_scale_;
+void CorrelatedLooks::visibilities(int viewpoint, std::span<const FovCell> fov,
+                                   std::span<double> out) const {
+  for (size_t j = 0; j < fov.size(); ++j)
+    out[j] = p_seen(viewpoint, fov[j].cell) * visibility_scale_;
 }
 
-void CorrelatedLooks::answer_entropies(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const {
+void CorrelatedLooks::answer_entropies(int viewpoint, std::span<const FovCell> fov,
+                                       std::span<double> out) const {
   for (size_t j = 0; j < fov.size(); ++j) {
     const int cell = fov[j].cell;
-    const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint), dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
+    const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint),
+              dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
     const int slot = slot_[static_cast<size_t>(cell)];
     const auto k = static_cast<size_t>((dx + 1) + 3 * (dy + 1));
     out[j] = slot < 0 ? coverage_entropy_[k] : entropy_[static_cast<size_t>(slot)][k];
@@ -139,7 +147,8 @@ void CorrelatedLooks::group_points() const {
           // The viewpoint at (x - dx, y - dy) sees this cell at offset (dx, dy).
           const int vx = x - dx, vy = y - dy, viewpoint = map_.cell_at(vx, vy);
           if (viewpoint < 0 || map_.ring_in_view(viewpoint, c) < 0) continue;
-          if (!masks_[static_cast<size_t>((dx + 1) + 3 * (dy + 1))][static_cast<size_t>(i)]) continue;
+          if (!masks_[static_cast<size_t>((dx + 1) + 3 * (dy + 1))][static_cast<size_t>(i)])
+            continue;
           if (anchor < 0) {
             anchor = viewpoint;
             anchor_x = vx;
@@ -153,7 +162,8 @@ void CorrelatedLooks::group_points() const {
                                       : (static_cast<uint64_t>(anchor) << 15) | bits;
       by_key[key].push_back(i);
     }
-    for (auto& [key, points] : by_key) groups_[static_cast<size_t>(c)].push_back({key, std::move(points)});
+    for (auto& [key, points] : by_key)
+      groups_[static_cast<size_t>(c)].push_back({key, std::move(points)});
   }
 }
 

@@ -27,10 +27,12 @@ class LookModel {
   virtual ~LookModel() = default;
   // out[j] = the scene's visibility of a target in fov[j].cell (the `visibility` of
   // SceneSensorModel::likelihood), given the looks so far.
-  virtual void visibilities(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const = 0;
+  virtual void visibilities(int viewpoint, std::span<const FovCell> fov,
+                            std::span<double> out) const = 0;
   // out[j] = h(P(present | target in fov[j].cell)), the entropy (nats) of the scene's answer
   // under `model` with those visibilities: what the one-step gain subtracts per cell.
-  virtual void answer_entropies(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const = 0;
+  virtual void answer_entropies(int viewpoint, std::span<const FovCell> fov,
+                                std::span<double> out) const = 0;
   // Takes in a look's answer; called after the belief took it in with visibilities().
   virtual void observe(int viewpoint, std::span<const FovCell> fov, bool present) = 0;
   // True when visibilities() is the ring's fixed visibility, look after look: policies may then
@@ -75,8 +77,10 @@ double binary_entropy(double p);
 class CorrelatedLooks final : public LookModel {
  public:
   CorrelatedLooks(const GridMap& map, const SceneSensorModel& model, int subdivisions = 16);
-  void visibilities(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const override;
-  void answer_entropies(int viewpoint, std::span<const FovCell> fov, std::span<double> out) const override;
+  void visibilities(int viewpoint, std::span<const FovCell> fov,
+                    std::span<double> out) const override;
+  void answer_entropies(int viewpoint, std::span<const FovCell> fov,
+                        std::span<double> out) const override;
   void observe(int viewpoint, std::span<const FovCell> fov, bool present) override;
   bool independent() const override { return false; }
   // All that looks can reveal about a target at a point is the set of viewpoints whose disc

@@ -66,15 +66,22 @@ def reported_p(difference, p, wanted_sign=1):
 
 
 # The robot of the column being measured: "" for each strategy as named, "_correlated" to read
-# each strategy X from its correlation-aware twin X_correlated (set by measure()).
+# each strategy X from its correlation-aware twin X_correlated where the run has one (a
+# strategy without a twin, the greedy heuristic, has no look model and stands for both).
 ROBOT = ""
 
 
-def _as_robot(name):
-    """A strategy name as the measured robot sees it; None for strategies of the other robot."""
+def _renaming(names):
+    """{name in the run: name the claims read} for the column's robot; twins replaced."""
     if not ROBOT:
-        return name
-    return name[:-len(ROBOT)] if name.endswith(ROBOT) else None
+        return {n: n for n in names}
+    out = {}
+    for n in names:
+        if n.endswith(ROBOT):
+            out[n] = n[:-len(ROBOT)]
+        elif n + ROBOT not in names:
+            out[n] = n
+    return out
 
 
 class Run:
@@ -85,20 +92,20 @@ class Run:
         self.dir = os.path.join(results, name)
         with open(os.path.join(self.dir, "summary.json")) as f:
             self.summary = json.load(f)
-        if ROBOT:
-            for p in self.summary["points"]:
-                p["strategies"] = {_as_robot(k): v for k, v in p["strategies"].items() if _as_robot(k)}
-            self.summary["pairs"] = [dict(q, a=_as_robot(q["a"]), b=_as_robot(q["b"])) for q in self.summary["pairs"]
-                                     if _as_robot(q["a"]) and _as_robot(q["b"])]
+        names = {k for p in self.summary["points"] for k in p["strategies"]}
+        self.renaming = _renaming(names)
+        for p in self.summary["points"]:
+            p["strategies"] = {self.renaming[k]: v for k, v in p["strategies"].items() if k in self.renaming}
+        self.summary["pairs"] = [dict(q, a=self.renaming[q["a"]], b=self.renaming[q["b"]]) for q in self.summary["pairs"]
+                                 if q["a"] in self.renaming and q["b"] in self.renaming]
         self._rows = None
 
     @property
     def rows(self):
         if self._rows is None:
             rows = pd.read_csv(os.path.join(self.dir, "trials.csv"))
-            if ROBOT:
-                rows = rows[rows.strategy.str.endswith(ROBOT)].copy()
-                rows["strategy"] = rows.strategy.str[:-len(ROBOT)]
+            rows = rows[rows.strategy.isin(list(self.renaming))].copy()
+            rows["strategy"] = rows.strategy.map(self.renaming)
             self._rows = rows
         return self._rows
 

@@ -84,20 +84,29 @@ def fig5(results, name="fig5", world=""):
     right = left.twinx()
     limits = sorted({p["point"]["time_limit"] for p in s["points"]})
     long_limit, short_limit = max(limits), min(limits)
-    for strategy, label in [("asp_pomdp", "ASP+POMDP"), ("pomdp_only", "POMDP only")]:
+    present = s["points"][0]["strategies"]
+    for strategy, label, style in [("asp_pomdp", "ASP+POMDP", "-"), ("pomdp_only", "POMDP only", ":"),
+                                   ("asp_pomdp_correlated", "ASP+POMDP, correlated looks", "--"),
+                                   ("pomdp_only_correlated", "POMDP only, correlated looks", "-.")]:
+        if strategy not in present:
+            continue
         x, y, err = series(s, strategy, "time", "knowledge", {"time_limit": long_limit})
         left.errorbar([100 * v for v in x], y, yerr=err, color="tab:blue", marker="^",
-                      linestyle="-" if strategy == "asp_pomdp" else ":", capsize=3, label=f"time, {label}")
+                      linestyle=style, capsize=3, label=f"time, {label}")
         x, y, err = series(s, strategy, "accuracy", "knowledge", {"time_limit": short_limit})
         right.errorbar([100 * v for v in x], y, yerr=err, color="tab:red", marker="*",
-                       linestyle="-" if strategy == "asp_pomdp" else ":", capsize=3, label=f"accuracy, {label}")
+                       linestyle=style, capsize=3, label=f"accuracy, {label}")
     left.set_xlabel("domain knowledge (%)")
     left.set_ylabel(f"localization time (simulation units, limit {long_limit:g})", color="tab:blue")
     right.set_ylabel(f"accuracy at {short_limit:g} time units", color="tab:red")
     right.set_ylim(0, 1.02)
     lines = left.get_legend_handles_labels()[0] + right.get_legend_handles_labels()[0]
     labels = left.get_legend_handles_labels()[1] + right.get_legend_handles_labels()[1]
-    left.legend(lines, labels, fontsize=8, loc="lower left")
+    if len(lines) > 4:  # both robots: the legend goes below the axes, clear of the data
+        fig.set_size_inches(6.5, 5.6)
+        left.legend(lines, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2)
+    else:
+        left.legend(lines, labels, fontsize=8, loc="lower left")
     left.set_title("Fig. 5: ASP+POMDP vs POMDP only" + world)
     left.grid(alpha=0.3)
     save(fig, results, name)
@@ -406,7 +415,7 @@ def policy_decision_costs(results):
 
 
 def policy_ablation(results):
-    """Issue 14: the search policies under POMDP only and ASP+POMDP, paper domain and office."""
+    """The search policies under POMDP only and ASP+POMDP, paper domain and office."""
     domains = [(name, label, load(results, name)) for name, label in
                [("ablation_policy", "paper domain"), ("ablation_policy_office", "office floor")]]
     domains = [d for d in domains if d[2]]
@@ -449,7 +458,7 @@ def policy_ablation(results):
                               f"{da[0]:+.3f} ({da[1]:.2g})" if da else "?"]
                 cells.append(f"{costs[policy]:.2f}" if policy in costs else "–")
                 lines.append("| " + " | ".join(cells) + " |")
-    fig.suptitle("Issue 14: the VS-POMDP's search policy (one-step information, horizon planner, learned kernel)")
+    fig.suptitle("The VS-POMDP's search policy (one-step information, horizon planner, learned kernel)")
     save(fig, results, "ablation_policy")
     table = load(results, "table1_policy")
     if table:
@@ -516,6 +525,7 @@ def fig5_cell(results, run, strategy):
         out[limit] = {"n": n, "accuracy": mean, "ci": 1.96 * sd / math.sqrt(n),
                       "exact": sum(float(r["error_cells"]) == 0 for r in at) / n,
                       "cut": sum(r["terminated_by"] == "time_limit" for r in at) / n,
+                      "settled": sum(r["terminated_by"] == "settled" for r in at) / n,
                       "time": sum(float(r["time"]) for r in at) / n}
     return out
 
@@ -537,9 +547,9 @@ def looks_2x2(results):
     if any(v is None for v in runs.values()):
         return
     lines = ["| world / robot | Fig. 5 accuracy at 100 (95 % CI) | at 1000 | exact cell at 1000 | cut by the limit at 100 / 1000 "
-             "| time at 1000 | Table I microwave: heuristic / POMDP only | humanoid | order (heuristic > POMDP only > ASP+POMDP) "
+             "| settled at 1000 | time at 1000 | Table I microwave: heuristic / POMDP only | humanoid | order (heuristic > POMDP only > ASP+POMDP) "
              "| Fig. 7 time to 0.85: baseline / sampling |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     colours = ["tab:blue", "tab:cyan", "tab:red", "tab:orange"]
     for i, (label, f5, f7, t1, suffix) in enumerate(LOOKS_CELLS):
@@ -552,7 +562,7 @@ def looks_2x2(results):
         t_text = lambda t: "never" if t is None else f"{t:.0f}"
         lines.append(f"| {label} | {short['accuracy']:.3f} ± {short['ci']:.3f} | {long_['accuracy']:.3f} ± {long_['ci']:.3f} "
                      f"| {100 * long_['exact']:.0f} % | {100 * short['cut']:.0f} % / {100 * long_['cut']:.0f} % "
-                     f"| {long_['time']:.1f} | {factors['microwave']['heuristic']:.2f} / {factors['microwave']['pomdp_only']:.2f} "
+                     f"| {100 * long_['settled']:.0f} % | {long_['time']:.1f} | {factors['microwave']['heuristic']:.2f} / {factors['microwave']['pomdp_only']:.2f} "
                      f"| {factors['humanoid']['heuristic']:.2f} / {factors['humanoid']['pomdp_only']:.2f} "
                      f"| {'yes' if order else 'no'} | {t_text(t_base)} / {t_text(t_samp)} |")
         # Panel 1: Fig. 5's accuracy at both limits.
@@ -627,6 +637,8 @@ def sensitivity_time(results):
         ax.plot(x, cut, marker="s", linestyle="--", color="tab:red", label="share cut by the limit")
         ax.axhline(0.96, color="grey", linestyle=":", linewidth=1, label="paper: 0.96")
         accuracy_panel(ax, chosen[axis], label, f"{label}")
+        ax.set_ylabel("accuracy, or share of trials")
+        ax.legend(fontsize=7, loc="center right")
     n = s["points"][0]["strategies"]["asp_pomdp"]["accuracy"]["n"]
     fig.suptitle(f"Fig. 5 at all knowledge, 100 units, against the time values (n = {n} a point; dotted: ours)", fontsize=10)
     save(fig, results, "sensitivity_time")

@@ -22,9 +22,11 @@ class LearnedPerception final : public Perception {
 class CameraPerception final : public Perception {
  public:
   explicit CameraPerception(double radius) : radius_(radius) {}
-  bool sees(const World& world, const GridMap& map, int viewpoint, int object, int, Rng&) const override {
+  bool sees(const World& world, const GridMap& map, int viewpoint, int object, int,
+            Rng&) const override {
     const int cell = world.object_cell[static_cast<size_t>(object)];
-    return camera_sees(radius_, map.cell_x(cell) - map.cell_x(viewpoint), map.cell_y(cell) - map.cell_y(viewpoint),
+    return camera_sees(radius_, map.cell_x(cell) - map.cell_x(viewpoint),
+                       map.cell_y(cell) - map.cell_y(viewpoint),
                        world.object_offset[static_cast<size_t>(object)]);
   }
 
@@ -54,7 +56,8 @@ std::unique_ptr<Perception> make_perception(const WorldTruth& world) {
   for (const PerceptionKind& k : perception_kinds()) {
     if (k.name == world.perception) return k.make(world);
   }
-  throw InputError("unknown perception \"" + world.perception + "\"");  // parse_domain rules this out
+  throw InputError("unknown perception \"" + world.perception +
+                   "\"");  // parse_domain rules this out
 }
 
 }  // namespace aspomdp

@@ -33,7 +33,8 @@ class Perception {
   virtual ~Perception() = default;
   // Whether this look from `viewpoint` sees `object`, which stands in ring `ring` of the
   // viewpoint's field of view. `rng` is the look's own stream.
-  virtual bool sees(const World& world, const GridMap& map, int viewpoint, int object, int ring, Rng& rng) const = 0;
+  virtual bool sees(const World& world, const GridMap& map, int viewpoint, int object, int ring,
+                    Rng& rng) const = 0;
 };
 
 struct PerceptionKind {

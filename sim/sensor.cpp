@@ -142,7 +142,10 @@ Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulato
     const SceneOutcome off = simulator.analyse(world, away, rng);
     false_alarms += off.present;
     time += off.time;
-    look_in_each_ring(domain.map, simulator.perception(), world, Rng(seed, static_cast<uint64_t>(i), Stream::calibration, {static_cast<uint64_t>(simulator.target_class()), 0xF0}), seen, looks);
+    // Its own stream, so that the scenes above draw what they drew before rings were calibrated.
+    const Rng ring_looks(seed, static_cast<uint64_t>(i), Stream::calibration,
+                         {static_cast<uint64_t>(simulator.target_class()), 0xF0});
+    look_in_each_ring(domain.map, simulator.perception(), world, ring_looks, seen, looks);
   }
   Calibration c;
   c.scenes = n;

@@ -77,7 +77,8 @@ TEST(Perception, LearnedLooksSeeWithTheRingsVisibility) {
       seen += perception->sees(w, d.map, viewpoint, object, ring, rng);
     }
     const double v = d.world.look_visibility[static_cast<size_t>(ring)];
-    EXPECT_NEAR(static_cast<double>(seen) / n, v, 4 * std::sqrt(v * (1 - v) / n) + 1e-12) << "ring " << ring;
+    EXPECT_NEAR(static_cast<double>(seen) / n, v, 4 * std::sqrt(v * (1 - v) / n) + 1e-12)
+        << "ring " << ring;
   }
 }
 
@@ -99,8 +100,10 @@ TEST(Perception, CameraLooksFromOneViewpointAgree) {
         Rng second(1, t, Stream::sensor, {static_cast<uint64_t>(viewpoint), 1});
         const bool a = perception->sees(w, d.map, viewpoint, o, ring, first);
         ASSERT_EQ(a, perception->sees(w, d.map, viewpoint, o, ring, second));
-        const double dx = d.map.cell_x(cell) - d.map.cell_x(viewpoint) + w.object_offset[static_cast<size_t>(o)][0] - 0.5;
-        const double dy = d.map.cell_y(cell) - d.map.cell_y(viewpoint) + w.object_offset[static_cast<size_t>(o)][1] - 0.5;
+        const double dx = d.map.cell_x(cell) - d.map.cell_x(viewpoint) +
+                          w.object_offset[static_cast<size_t>(o)][0] - 0.5;
+        const double dy = d.map.cell_y(cell) - d.map.cell_y(viewpoint) +
+                          w.object_offset[static_cast<size_t>(o)][1] - 0.5;
         ASSERT_EQ(a, dx * dx + dy * dy <= 1.0);
         (a ? seen_total : unseen_total)++;
       }
@@ -121,7 +124,8 @@ TEST(Calibration, LearnsTheFieldOfViewFromEitherPerception) {
     ASSERT_GT(c.looks[1], 3000) << kind;
     for (size_t ring = 1; ring < 3; ++ring) {
       const double v = d.world.look_visibility[ring];
-      EXPECT_NEAR(c.seen_rate[ring], v, 4 * std::sqrt(v * (1 - v) / c.looks[ring])) << kind << " ring " << ring;
+      EXPECT_NEAR(c.seen_rate[ring], v, 4 * std::sqrt(v * (1 - v) / c.looks[ring]))
+          << kind << " ring " << ring;
     }
     EXPECT_DOUBLE_EQ(c.seen_rate[0], 1.0) << kind;
     EXPECT_DOUBLE_EQ(c.model.visibility.edge, c.seen_rate[1]);
@@ -151,7 +155,8 @@ TEST(CorrelatedLooks, ASecondIdenticalLookUnderDeterministicSeeingChangesNothing
     double v[16], inside[16];
     looks.visibilities(0, fov, std::span<double>(v, fov.size()));
     for (size_t j = 0; j < fov.size(); ++j) inside[j] = model.likelihood(v[j], present);
-    belief.observe(fov, std::span<const double>(inside, fov.size()), model.outside_likelihood(present));
+    belief.observe(fov, std::span<const double>(inside, fov.size()),
+                   model.outside_likelihood(present));
     looks.observe(0, fov, present);
   };
   look(true);
@@ -177,8 +182,9 @@ TEST(CorrelatedLooks, TwoNoisyLooksByHand) {
   const Row row;
   SceneSensorModel model{0.9, 0.1, 1.0, camera_field_of_view(1.0), 1.0};
   CorrelatedLooks looks(row.map, model);
-  Agent agent(row.map, 1.0, CellBelief(Eigen::Vector3d::Constant(1.0 / 3)), std::make_unique<InformationGainPolicy>(),
-              model, std::make_unique<CorrelatedLooks>(row.map, model));
+  Agent agent(row.map, 1.0, CellBelief(Eigen::Vector3d::Constant(1.0 / 3)),
+              std::make_unique<InformationGainPolicy>(), model,
+              std::make_unique<CorrelatedLooks>(row.map, model));
   const double e = looks.p_seen(0, 1);
   agent.observe({0, true, {}}, 0.999);
   agent.observe({0, true, {}}, 0.999);
@@ -216,13 +222,15 @@ TEST(CorrelatedLooks, PruningNeverChangesTheChoice) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int moved = 0;
   for (int i = 0; i < 300; ++i) {
-    const SceneSensorModel model{0.6 + 0.4 * u(rng), 0.1 * u(rng) + 1e-3, 0.5 + u(rng), camera_field_of_view(1.0), 1.0};
+    const SceneSensorModel model{0.6 + 0.4 * u(rng), 0.1 * u(rng) + 1e-3, 0.5 + u(rng),
+                                 camera_field_of_view(1.0), 1.0};
     Eigen::VectorXd prior(map.cells());
     for (int c = 0; c < map.cells(); ++c) prior[c] = i % 2 ? u(rng) : std::exp(10 * u(rng));
     Agent agent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model,
                 std::make_unique<CorrelatedLooks>(map, model));
     const int looks = static_cast<int>(rng() % 41);
-    for (int k = 0; k < looks; ++k) agent.observe({static_cast<int>(rng() % 100), u(rng) < 0.3, {}}, 0.9999);
+    for (int k = 0; k < looks; ++k)
+      agent.observe({static_cast<int>(rng() % 100), u(rng) < 0.3, {}}, 0.9999);
     const int robot = static_cast<int>(rng() % 100);
     InformationGainPolicy pruned, full(false);
     const SearchContext context{map, agent.belief(), model, robot, 1.0, &agent.looks()};
@@ -245,15 +253,16 @@ TEST(CorrelatedLooks, ARobotThatCannotTellTheCellsApartSettles) {
   const CellBelief uniform(Eigen::Vector2d::Constant(0.5));
   const double e = looks.p_seen(1, 0);
   EXPECT_NEAR(looks.claimable_mass(uniform, 0.8), 1 - e, 1e-12);
-  Agent agent(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)), std::make_unique<InformationGainPolicy>(), model,
+  Agent agent(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)),
+              std::make_unique<InformationGainPolicy>(), model,
               std::make_unique<CorrelatedLooks>(map, model));
   EXPECT_EQ(agent.observe({0, true, {}}, 0.8), Agent::Verdict::search_on);
   EXPECT_EQ(agent.observe({1, true, {}}, 0.8), Agent::Verdict::settle);
   EXPECT_NEAR(agent.belief().probability(0), 0.5, 1e-12);
   EXPECT_NEAR(agent.looks().claimable_mass(agent.belief(), 0.8), 0.0, 1e-12);
   // The independent-look robot claims cell 0 or 1 on the same looks' evidence, never settles.
-  Agent independent(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)), std::make_unique<InformationGainPolicy>(),
-                    model);
+  Agent independent(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)),
+                    std::make_unique<InformationGainPolicy>(), model);
   EXPECT_NE(independent.observe({0, true, {}}, 0.8), Agent::Verdict::settle);
 }
 
@@ -271,7 +280,8 @@ TEST(IndependentLooks, AreTheRingVisibilitiesOfEq6) {
     agent.observe({viewpoints[i], present, {}}, 0.999);
     reference.observe_scene(map.field_of_view(viewpoints[i]), model, present);
   }
-  for (int c = 0; c < map.cells(); ++c) EXPECT_EQ(agent.belief().probability(c), reference.probability(c)) << c;
+  for (int c = 0; c < map.cells(); ++c)
+    EXPECT_EQ(agent.belief().probability(c), reference.probability(c)) << c;
 }
 
 }  // namespace
