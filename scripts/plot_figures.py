@@ -497,6 +497,8 @@ LOOKS_CELLS = [
     ("camera world, independent looks", "fig5_camera", "fig7_camera", "table1_camera", ""),
     ("camera world, correlated looks", "fig5_camera", "fig7_camera", "table1_camera", "_correlated"),
 ]
+# Table I over every target of the office KB, per Table I run above.
+ALL_TARGETS = {"table1_correlated": "table1_all_targets_correlated", "table1_camera": "table1_all_targets_camera"}
 
 
 def time_to_accuracy(s, strategy, accuracy):
@@ -543,13 +545,13 @@ def table1_cell(summary, suffix):
 def looks_2x2(results):
     """The world's perception x the robot's look model: Fig. 5 at all knowledge, Table I and
     Fig. 7, each cell on the same paired trials; a figure and a markdown table."""
-    runs = {name: load(results, name) for cell in LOOKS_CELLS for name in cell[1:4]}
+    runs = {name: load(results, name) for cell in LOOKS_CELLS for name in (*cell[1:4], ALL_TARGETS[cell[3]])}
     if any(v is None for v in runs.values()):
         return
     lines = ["| world / robot | Fig. 5 accuracy at 100 (95 % CI) | at 1000 | exact cell at 1000 | cut by the limit at 100 / 1000 "
              "| settled at 1000 | time at 1000 | Table I microwave: heuristic / POMDP only | humanoid | order (heuristic > POMDP only > ASP+POMDP) "
              "| Fig. 7 time to 0.85: baseline / sampling |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     colours = ["tab:blue", "tab:cyan", "tab:red", "tab:orange"]
     for i, (label, f5, f7, t1, suffix) in enumerate(LOOKS_CELLS):
@@ -557,6 +559,9 @@ def looks_2x2(results):
         short, long_ = cell[min(cell)], cell[max(cell)]
         factors = table1_cell(runs[t1], suffix)
         order = all(f["heuristic"] > f["pomdp_only"] > 1 for f in factors.values())
+        every = table1_cell(runs[ALL_TARGETS[t1]], suffix)
+        mean_h = sum(f["heuristic"] for f in every.values()) / len(every)
+        mean_p = sum(f["pomdp_only"] for f in every.values()) / len(every)
         t_base = time_to_accuracy(runs[f7], "baseline" + suffix, 0.85)
         t_samp = time_to_accuracy(runs[f7], "sampling" + suffix, 0.85)
         t_text = lambda t: "never" if t is None else f"{t:.0f}"
@@ -564,6 +569,7 @@ def looks_2x2(results):
                      f"| {100 * long_['exact']:.0f} % | {100 * short['cut']:.0f} % / {100 * long_['cut']:.0f} % "
                      f"| {100 * long_['settled']:.0f} % | {long_['time']:.1f} | {factors['microwave']['heuristic']:.2f} / {factors['microwave']['pomdp_only']:.2f} "
                      f"| {factors['humanoid']['heuristic']:.2f} / {factors['humanoid']['pomdp_only']:.2f} "
+                     f"| {mean_h:.2f} / {mean_p:.2f} "
                      f"| {'yes' if order else 'no'} | {t_text(t_base)} / {t_text(t_samp)} |")
         # Panel 1: Fig. 5's accuracy at both limits.
         axes[0].bar([i - 0.2, i + 0.2], [short["accuracy"], long_["accuracy"]], width=0.38, color=colours[i],
@@ -610,7 +616,7 @@ def looks_2x2(results):
     with open(out, "w") as f:
         f.write("World perception x robot look model, paired on the same trials (learned: configs/*_correlated.json; "
                 f"camera: configs/*_camera.json). Fig. 5: ASP+POMDP, all knowledge, {n5} trials; Table I: {n1} trials per "
-                f"target, factors of the same robot's ASP+POMDP time (the heuristic has no look model); Fig. 7: {n7} trials "
+                f"target (the mean over all targets: 100 per target), factors of the same robot's ASP+POMDP time (the heuristic has no look model); Fig. 7: {n7} trials "
                 "a time limit, interpolated on each strategy's time-limit curve.\n\n" + "\n".join(lines) + "\n")
     print(f"plot: wrote {out}")
 
