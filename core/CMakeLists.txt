@@ -22,6 +22,7 @@ add_library(aspomdp_core
   kernel_policy.cpp
   lookahead_policy.cpp
   looks.cpp
+  pouct_policy.cpp
   search_policy.cpp
   statistics.cpp
   kb_spec.cpp

@@ -59,8 +59,14 @@ const CellBelief& Agent::decision_belief() {
   return *merged_;
 }
 
-int Agent::next_viewpoint(int robot_cell) {
-  return policy_->next_scene({map_, decision_belief(), model_, robot_cell, move_time_, looks_.get()});
+int Agent::next_viewpoint(int robot_cell, double tau_plus) {
+  SearchContext context{map_, decision_belief(), model_, robot_cell, move_time_, looks_.get()};
+  context.tau_plus = tau_plus;
+  if (existence_) {
+    context.p_absent = existence_->p_absent();
+    context.tau_minus = existence_->tau_minus();
+  }
+  return policy_->next_scene(context);
 }
 
 Agent::Verdict Agent::observe(const SceneReport& report, double tau_plus) {

@@ -68,6 +68,7 @@ class ExistenceMonitor {
   // Mean |p(not E | o) - reference| over the observations; NaN without a reference.
   double mean_error() const;
   double p_absent() const;  // p(not E | o) so far (Eq. 10), the prior's before any scene
+  double tau_minus() const { return tau_minus_; }
 
  private:
   std::unique_ptr<ExistenceReasoner> reasoner_, reference_;
@@ -90,8 +91,9 @@ class Agent {
   void revise_with(std::unique_ptr<PriorReviser> reviser) { reviser_ = std::move(reviser); }
   void monitor_existence(std::unique_ptr<ExistenceMonitor> monitor) { existence_ = std::move(monitor); }
 
-  // The viewpoint of the next scene, from where the robot stands.
-  int next_viewpoint(int robot_cell);
+  // The viewpoint of the next scene, from where the robot stands; `tau_plus` is the trial's
+  // claim threshold (planners that simulate episodes end them there).
+  int next_viewpoint(int robot_cell, double tau_plus = 0.8);
   // The scene's observation: the existence monitor sees it with the belief before the update,
   // then Eq. (6) with the look model's visibilities, then the look model and the reviser are
   // told. A cell above tau+ is claimed (the claim wins over

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,11 @@ struct SearchContext {
   double move_time = 1.0;  // per cell walked
   // How the robot weighs a look; null: independent looks with the model's visibilities.
   const LookModel* looks = nullptr;
+  // The trial's stop rules, for planners that simulate episodes to their end: the claim
+  // threshold, and p(not E | o) with tau- (NaN: the robot never gives up).
+  double tau_plus = 0.8;
+  double p_absent = std::numeric_limits<double>::quiet_NaN();
+  double tau_minus = 1.0;
   bool independent_looks() const { return looks == nullptr || looks->independent(); }
 };
 

@@ -12,6 +12,7 @@ add_executable(aspomdp_tests
   test_search_policy.cpp
   test_lookahead.cpp
   test_perception.cpp
+  test_pouct.cpp
   test_sim.cpp
   test_statistics.cpp
   test_strategy.cpp

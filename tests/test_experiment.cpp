@@ -31,14 +31,17 @@ TEST(Experiment, ByteIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2 * 6 * 12 + 1);
 }
 
-// The search policies of issue 14 keep the run independent of the thread count too.
+// The search policies keep the run independent of the thread count too (POUCT draws from the
+// trial's own stream; the correlated looks keep their state per robot).
 TEST(Experiment, SearchPoliciesAreByteIdenticalForOneAndTwoThreads) {
   const std::string text = R"({
     "experiment": "policies", "domain": "domain_paper.json", "trials": 8, "seed": 5,
     "strategies": [
       {"name": "lookahead", "strategy": "pomdp_only", "policy": "lookahead", "horizon": 3, "width": 5},
       {"name": "kernel", "strategy": "asp_pomdp", "policy": "kernel"},
-      {"name": "one_step", "strategy": "asp_pomdp"}],
+      {"name": "one_step", "strategy": "asp_pomdp"},
+      {"name": "pouct", "strategy": "asp_pomdp", "policy": "pouct", "simulations": 40, "metareasoning": "sampling"},
+      {"name": "correlated", "strategy": "asp_pomdp", "looks": "correlated"}],
     "settings": {"knowledge": 0.4, "time_limit": 200}})";
   const ExperimentConfig config =
       parse_experiment(nlohmann::json::parse(text), "policies.json", testing::source_dir() / "configs");
@@ -47,7 +50,7 @@ TEST(Experiment, SearchPoliciesAreByteIdenticalForOneAndTwoThreads) {
   write_outputs(config, run_experiment(config, {2, false}), two);
   const std::string csv = read(one / "policies/trials.csv");
   EXPECT_EQ(csv, read(two / "policies/trials.csv"));
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8 * 3 + 1);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8 * 5 + 1);
 }
 
 // The summary's statistics against the committed expected file. Regenerate after a deliberate

@@ -108,7 +108,7 @@ TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
             std::string::npos);
   // The search policy's options (issue 14).
   EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"policy", "lookahed"}}),
-            "\"policy\": unknown policy \"lookahed\" (did you mean \"lookahead\"?); known: one_step, lookahead, kernel");
+            "\"policy\": unknown policy \"lookahed\" (did you mean \"lookahead\"?); known: one_step, lookahead, kernel, pouct");
   EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"horizon", 5}}), "\"horizon\": 5 is outside [1, 4]");
   EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"horizon", 1.5}}), "\"horizon\": must be a whole number");
   EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"width", 0}}), "\"width\": 0 is outside [1, 1000000]");

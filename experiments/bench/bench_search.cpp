@@ -9,9 +9,12 @@
 #include <memory>
 #include <malloc.h>
 
+#include "core/agent.hpp"
 #include "core/belief.hpp"
+#include "core/camera.hpp"
 #include "core/kernel_policy.hpp"
 #include "core/lookahead_policy.hpp"
+#include "core/pouct_policy.hpp"
 #include "core/search_policy.hpp"
 #include "experiments/trial_runner.hpp"
 
@@ -78,7 +81,9 @@ BENCHMARK(BM_ActionSelection)->Arg(100)->Arg(10000)->Unit(benchmark::kMicrosecon
 // A decision in the middle of a search on the paper's map (4 rooms of 5 x 5): the belief after
 // a run of scenes chosen by the one-step policy (absent, except every 7th), with the paper
 // domain's calibrated scene model. Arg: 0 one-step, 1 kernel, H >= 2 lookahead of horizon H
-// (beam width 8, the default); the second arg is the width when given.
+// (beam width 8, the default); the second arg is the width when given; -1 POUCT with COS-POMDP's
+// values and the second arg's simulations (greedy rollouts), -2 the same with GenMOS's depth 6
+// and exploration 1000 (the correlated-look scan is BM_CorrelatedDecision).
 void BM_PolicyDecision(benchmark::State& state) {
   const GridMap map = map_with(100);
   const SceneSensorModel model{0.975, 0.009, 1.74};
@@ -95,12 +100,32 @@ void BM_PolicyDecision(benchmark::State& state) {
   if (kind == 0) policy = std::make_unique<InformationGainPolicy>();
   if (kind == 1) policy = std::make_unique<KernelPolicy>(default_policy_kernel());
   if (kind >= 2) policy = std::make_unique<LookaheadPolicy>(kind, width);
+  if (kind == -1) policy = std::make_unique<PouctPolicy>(PouctSettings{width, 20, 100, 0.95}, Rng(1, 0, Stream::strategy));
+  if (kind == -2) policy = std::make_unique<PouctPolicy>(PouctSettings{width, 6, 1000, 0.95}, Rng(1, 0, Stream::strategy));
   for (auto _ : state) benchmark::DoNotOptimize(policy->next_scene({map, belief, model, robot, 1.0}));
   state.SetLabel(policy->name());
 }
 BENCHMARK(BM_PolicyDecision)
     ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({2, 100})
+    ->Args({-1, 150})->Args({-1, 1000})->Args({-2, 400})
     ->Unit(benchmark::kMicrosecond);
+
+// The correlated-look robot's decision on the paper's map after 24 looks (a third of them
+// "present"), its sub-cell positions covering the looked-at cells.
+void BM_CorrelatedDecision(benchmark::State& state) {
+  const GridMap map = map_with(100);
+  SceneSensorModel model{0.975, 0.009, 1.74};
+  model.visibility = camera_field_of_view(1.0);
+  Agent agent(map, 1.0, CellBelief(Eigen::VectorXd::Constant(map.cells(), 1.0)),
+              std::make_unique<InformationGainPolicy>(), model, std::make_unique<CorrelatedLooks>(map, model));
+  int robot = 0;
+  for (int s = 0; s < 24; ++s) {
+    robot = agent.next_viewpoint(robot);
+    agent.observe({robot, s % 3 == 0, {}}, 0.999);
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(agent.next_viewpoint(robot));
+}
+BENCHMARK(BM_CorrelatedDecision)->Unit(benchmark::kMicrosecond);
 
 // ---- Scaling with the map (results/figures/scaling.png) -------------------------------------
 

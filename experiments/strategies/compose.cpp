@@ -8,6 +8,7 @@
 
 #include "core/kernel_policy.hpp"
 #include "core/lookahead_policy.hpp"
+#include "core/pouct_policy.hpp"
 #include "core/metareasoning.hpp"
 #include "core/text.hpp"
 #include "experiments/experiment.hpp"
@@ -66,17 +67,33 @@ const PolicyKernel& policy_kernel(const std::string& path);
 
 struct SearchPolicyChoice {
   std::string name;
-  std::function<std::unique_ptr<SearchPolicy>(const StrategyOptions&)> make;
+  std::function<std::unique_ptr<SearchPolicy>(const StrategyInputs&)> make;
 };
+
+std::unique_ptr<SearchPolicy> pouct_policy(const StrategyInputs& in) {
+  PouctSettings s;
+  s.simulations = static_cast<int>(in.options.number("simulations"));
+  s.depth = static_cast<int>(in.options.number("depth"));
+  s.exploration = in.options.number("exploration");
+  s.discount = in.options.number("discount");
+  s.rollout = in.options.text("rollout") == "random" ? PouctSettings::Rollout::random : PouctSettings::Rollout::greedy;
+  // The strategy stream with a key of its own: the existence reasoner draws from the plain one.
+  return std::make_unique<PouctPolicy>(s, Rng(in.seed, in.trial, Stream::strategy, {0x70C7}));
+}
 
 const std::vector<SearchPolicyChoice>& search_policy_choices() {
   static const std::vector<SearchPolicyChoice> choices = {
-      {"one_step", [](const StrategyOptions&) { return std::make_unique<InformationGainPolicy>(); }},
+      {"one_step", [](const StrategyInputs&) { return std::make_unique<InformationGainPolicy>(); }},
       {"lookahead",
-       [](const StrategyOptions& o) {
-         return std::make_unique<LookaheadPolicy>(static_cast<int>(o.number("horizon")), static_cast<int>(o.number("width")));
+       [](const StrategyInputs& in) {
+         return std::make_unique<LookaheadPolicy>(static_cast<int>(in.options.number("horizon")),
+                                                  static_cast<int>(in.options.number("width")));
        }},
-      {"kernel", [](const StrategyOptions& o) { return std::make_unique<KernelPolicy>(policy_kernel(o.text("kernel_file"))); }},
+      {"kernel",
+       [](const StrategyInputs& in) {
+         return std::make_unique<KernelPolicy>(policy_kernel(in.options.text("kernel_file")));
+       }},
+      {"pouct", pouct_policy},
   };
   return choices;
 }
@@ -109,7 +126,8 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
   for (const auto& c : search_policy_choices()) names.push_back(c.name);
   options.push_back(choice_option("policy", names.front(), names, "policy",
                                   "how the VS-POMDP picks the next scene (§III-B): the largest one-step information "
-                                  "per unit of time, the horizon planner, or the convolutional kernel learned from it"));
+                                  "per unit of time, the horizon planner, the convolutional kernel learned from it, or "
+                                  "POUCT (Monte-Carlo tree search over the trial's own episodes)"));
   options.push_back(integer_option("horizon", 2, 1, LookaheadPolicy::kMaxHorizon, "lookahead: scenes planned ahead"));
   options.push_back(integer_option("width", 8, 1, 1000000,
                                    "lookahead: the viewpoints each node chooses among (the root's best one-step ones)"));
@@ -125,6 +143,15 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
                        }
                        return "";
                      }});
+  // POUCT's defaults are COS-POMDP's (Zheng et al., ICRA 2022); GenMOS (ICRA 2023) used depth 6,
+  // 400 simulations and exploration 1000.
+  options.push_back(integer_option("simulations", 150, 1, 1000000, "pouct: simulations a decision (COS-POMDP 150, GenMOS 400)"));
+  options.push_back(integer_option("depth", 20, 1, 1000, "pouct: scenes an episode plans ahead (COS-POMDP 20, GenMOS 6)"));
+  options.push_back(number_option("exploration", 100, 0, 1e9,
+                                  "pouct: UCB1's exploration constant, in time units (COS-POMDP 100, GenMOS 1000)"));
+  options.push_back(number_option("discount", 0.95, 1e-9, 1, "pouct: the discount of later scenes' time (COS-POMDP 0.95)"));
+  options.push_back(choice_option("rollout", "greedy", {"greedy", "random"}, "rollout",
+                                  "pouct: the rollout policy past the tree (the greedy heuristic, or a random viewpoint)"));
   OptionSpec looks = choice_option(
       "looks", "independent", {"independent", "correlated"}, "looks",
       "how the robot weighs successive looks: independent draws (the paper's model), or a camera that sees a "
@@ -143,7 +170,7 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
 std::unique_ptr<SearchPolicy> search_policy(const StrategyInputs& in) {
   const std::string name = in.options.text("policy");
   for (const auto& c : search_policy_choices()) {
-    if (c.name == name) return c.make(in.options);
+    if (c.name == name) return c.make(in);
   }
   throw InputError("unknown policy \"" + name + "\"");  // the option's check rules this out
 }
