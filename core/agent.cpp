@@ -59,9 +59,10 @@ const CellBelief& Agent::decision_belief() {
   return *merged_;
 }
 
-int Agent::next_viewpoint(int robot_cell, double tau_plus) {
+int Agent::next_viewpoint(int robot_cell, double tau_plus, double time_left) {
   SearchContext context{map_, decision_belief(), model_, robot_cell, move_time_, looks_.get()};
   context.tau_plus = tau_plus;
+  context.time_left = time_left;
   if (existence_) {
     context.p_absent = existence_->p_absent();
     context.tau_minus = existence_->tau_minus();

@@ -10,6 +10,7 @@
 // from this scene, revise now, what is the best guess.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -92,8 +93,10 @@ class Agent {
   void monitor_existence(std::unique_ptr<ExistenceMonitor> monitor) { existence_ = std::move(monitor); }
 
   // The viewpoint of the next scene, from where the robot stands; `tau_plus` is the trial's
-  // claim threshold (planners that simulate episodes end them there).
-  int next_viewpoint(int robot_cell, double tau_plus = 0.8);
+  // claim threshold and `time_left` the time before its limit (planners that simulate
+  // episodes end them there).
+  int next_viewpoint(int robot_cell, double tau_plus = 0.8,
+                     double time_left = std::numeric_limits<double>::infinity());
   // The scene's observation: the existence monitor sees it with the belief before the update,
   // then Eq. (6) with the look model's visibilities, then the look model and the reviser are
   // told. A cell above tau+ is claimed (the claim wins over

@@ -16,24 +16,24 @@ PouctPolicy::PouctPolicy(PouctSettings settings, Rng rng) : settings_(settings),
   }
 }
 
-int PouctPolicy::add_node(int cells) {
+int PouctPolicy::add_node(int actions) {
   nodes_.push_back({0, stats_.size()});
-  stats_.resize(stats_.size() + static_cast<size_t>(cells));
+  stats_.resize(stats_.size() + static_cast<size_t>(actions));
   return static_cast<int>(nodes_.size()) - 1;
 }
 
 // UCB1: every viewpoint once first (a uniformly drawn unvisited one), then the largest
 // mean + c sqrt(ln N / n); ties go to the lowest cell.
-int PouctPolicy::choose(const Node& node, int cells) {
+int PouctPolicy::choose(const Node& node, int actions) {
   unvisited_.clear();
-  for (int a = 0; a < cells; ++a) {
+  for (int a = 0; a < actions; ++a) {
     if (stats_[node.first + static_cast<size_t>(a)].visits == 0) unvisited_.push_back(a);
   }
   if (!unvisited_.empty()) return unvisited_[rng_.below(unvisited_.size())];
   const double log_visits = std::log(static_cast<double>(std::max(node.visits, 1)));
   int best = 0;
   double best_score = -std::numeric_limits<double>::infinity();
-  for (int a = 0; a < cells; ++a) {
+  for (int a = 0; a < actions; ++a) {
     const ActionStats& s = stats_[node.first + static_cast<size_t>(a)];
     const double score = s.value + settings_.exploration * std::sqrt(log_visits / s.visits);
     if (score > best_score) {
@@ -74,10 +74,16 @@ double PouctPolicy::step(const SearchContext& context, Episode& e, int viewpoint
   }
   e.belief.observe(fov, std::span<const double>(inside, std::min<size_t>(fov.size(), 16)), outside);
   e.robot = viewpoint;
+  e.elapsed += time;
   const bool claim = e.belief.probability(e.belief.mode()) > context.tau_plus;
   const bool give_up = e.monitors_existence && 1 / (1 + std::exp(-e.absent_log_odds)) > context.tau_minus;
-  terminal = claim || give_up;
+  terminal = claim || give_up || e.elapsed >= context.time_left;
   return -time;
+}
+
+// What an episode still going at the depth limit costs: the rest of the trial's time.
+double PouctPolicy::unfinished(const SearchContext& context, const Episode& e) const {
+  return std::isfinite(context.time_left) ? -std::max(0.0, context.time_left - e.elapsed) : 0.0;
 }
 
 int PouctPolicy::greedy(const SearchContext& context, const Episode& e) {
@@ -95,17 +101,18 @@ double PouctPolicy::rollout(const SearchContext& context, Episode& e, int depth)
     bool terminal = false, present = false;
     total += weight * step(context, e, viewpoint, terminal, present);
     weight *= settings_.discount;
-    if (terminal) break;
+    if (terminal) return total;
   }
-  return total;
+  return total + weight * unfinished(context, e);
 }
 
 double PouctPolicy::simulate(const SearchContext& context, Episode& e, int node, int depth) {
-  const int cells = context.map.cells();
+  const int cells = static_cast<int>(candidates_.size());
   const int a = choose(nodes_[static_cast<size_t>(node)], cells);
   bool terminal = false, present = false;
-  const double reward = step(context, e, a, terminal, present);
+  const double reward = step(context, e, candidates_[static_cast<size_t>(a)], terminal, present);
   double future = 0;
+  if (!terminal && depth + 1 >= settings_.depth) future = unfinished(context, e);
   if (!terminal && depth + 1 < settings_.depth) {
     const size_t slot = nodes_[static_cast<size_t>(node)].first + static_cast<size_t>(a);
     int child = stats_[slot].child[present];
@@ -127,11 +134,28 @@ double PouctPolicy::simulate(const SearchContext& context, Episode& e, int node,
   return total;
 }
 
+void PouctPolicy::choose_candidates(const SearchContext& context) {
+  const int cells = context.map.cells();
+  candidates_.resize(static_cast<size_t>(cells));
+  for (int c = 0; c < cells; ++c) candidates_[static_cast<size_t>(c)] = c;
+  if (settings_.width <= 0 || settings_.width >= cells) return;
+  InformationGainPolicy::information_gains(context, gains_);
+  distances_.reset(context.map, context.robot_cell);
+  const double scene_time = std::max(context.model.scene_time, 1e-9);
+  for (int c = 0; c < cells; ++c) gains_[c] /= distances_.to(c) * context.move_time + scene_time;
+  std::partial_sort(candidates_.begin(), candidates_.begin() + settings_.width, candidates_.end(), [&](int a, int b) {
+    return gains_[a] != gains_[b] ? gains_[a] > gains_[b] : a < b;
+  });
+  candidates_.resize(static_cast<size_t>(settings_.width));
+}
+
 int PouctPolicy::next_scene(const SearchContext& context) {
   const int cells = context.map.cells();
+  choose_candidates(context);
+  const int actions = static_cast<int>(candidates_.size());
   nodes_.clear();
   stats_.clear();
-  const int root = add_node(cells);
+  const int root = add_node(actions);
   const bool monitors = !std::isnan(context.p_absent);
   const double p_absent = monitors ? std::clamp(context.p_absent, 1e-12, 1 - 1e-12) : 0.0;
   for (int i = 0; i < settings_.simulations; ++i) {
@@ -148,15 +172,15 @@ int PouctPolicy::next_scene(const SearchContext& context) {
   root_visits_.assign(static_cast<size_t>(cells), 0);
   root_values_.assign(static_cast<size_t>(cells), 0.0);
   int best = -1;
-  for (int a = 0; a < cells; ++a) {
+  for (int a = 0; a < actions; ++a) {
     const ActionStats& s = stats_[static_cast<size_t>(a)];
-    root_visits_[static_cast<size_t>(a)] = s.visits;
-    root_values_[static_cast<size_t>(a)] = s.value;
+    root_visits_[static_cast<size_t>(candidates_[static_cast<size_t>(a)])] = s.visits;
+    root_values_[static_cast<size_t>(candidates_[static_cast<size_t>(a)])] = s.value;
     if (s.visits == 0) continue;
     const ActionStats* b = best < 0 ? nullptr : &stats_[static_cast<size_t>(best)];
     if (b == nullptr || s.visits > b->visits || (s.visits == b->visits && s.value > b->value)) best = a;
   }
-  return best < 0 ? context.robot_cell : best;
+  return best < 0 ? context.robot_cell : candidates_[static_cast<size_t>(best)];
 }
 
 }  // namespace aspomdp

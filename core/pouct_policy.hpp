@@ -8,7 +8,10 @@
 // state (its learned scene rates and field-of-view weights), and the simulated belief takes it
 // in by Eq. (6). The reward is minus the time the step takes (the walk at move_time a cell and
 // the scene's time), discounted, and an episode ends as a trial does: when a cell's posterior
-// passes tau+ (a claim) or p(not E | o) passes tau- (giving up), or at the depth limit. Past
+// passes tau+ (a claim), p(not E | o) passes tau- (giving up) or the trial's time runs out. An
+// episode still going at the depth limit is charged the rest of the trial's time, as a trial
+// that never ends is (without that charge, looking again from where the robot stands, the
+// cheapest scene, would look best whenever a claim lies beyond the depth). Past
 // the tree's frontier (one node is added per simulation) the rollout policy finishes the
 // episode: the greedy heuristic (the most probable cell of the simulated belief) or a uniformly
 // random viewpoint. The decision is the root's most visited viewpoint (ties: the better mean
@@ -33,6 +36,9 @@ struct PouctSettings {
   double exploration = 100;   // UCB1's constant c, in the return's units (time)
   double discount = 0.95;     // gamma
   enum class Rollout { greedy, random } rollout = Rollout::greedy;
+  // > 0: the tree's viewpoints are the root's `width` best by one-step information per unit of
+  // time (the horizon planner's beam) instead of every cell; 0: every cell (plain POUCT).
+  int width = 0;
 };
 
 class PouctPolicy final : public SearchPolicy {
@@ -64,13 +70,16 @@ class PouctPolicy final : public SearchPolicy {
     CellBelief belief;
     double absent_log_odds = 0;
     bool monitors_existence = false;
+    double elapsed = 0;
   };
 
-  int add_node(int cells);
-  int choose(const Node& node, int cells);
+  int add_node(int actions);
+  int choose(const Node& node, int actions);
+  void choose_candidates(const SearchContext& context);
   double step(const SearchContext& context, Episode& e, int viewpoint, bool& terminal, bool& present);
   double simulate(const SearchContext& context, Episode& e, int node, int depth);
   double rollout(const SearchContext& context, Episode& e, int depth);
+  double unfinished(const SearchContext& context, const Episode& e) const;
   int greedy(const SearchContext& context, const Episode& e);
 
   PouctSettings settings_;
@@ -78,6 +87,8 @@ class PouctPolicy final : public SearchPolicy {
   std::vector<Node> nodes_;
   std::vector<ActionStats> stats_;
   std::vector<int> unvisited_;
+  std::vector<int> candidates_;  // the tree's viewpoints (action a is candidates_[a])
+  Eigen::VectorXd gains_;
   std::vector<int> root_visits_;
   std::vector<double> root_values_;
   DistancesFrom distances_;

@@ -26,6 +26,8 @@ struct SearchContext {
   double tau_plus = 0.8;
   double p_absent = std::numeric_limits<double>::quiet_NaN();
   double tau_minus = 1.0;
+  // Time before the trial's limit (a search that does not end costs all of it).
+  double time_left = std::numeric_limits<double>::infinity();
   bool independent_looks() const { return looks == nullptr || looks->independent(); }
 };
 

@@ -406,7 +406,9 @@ def policy_decision_costs(results):
         return {}
     scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3}
     names = {"BM_PolicyDecision/0/0": "one_step", "BM_PolicyDecision/1/0": "kernel",
-             "BM_PolicyDecision/2/0": "lookahead2", "BM_PolicyDecision/3/0": "lookahead3"}
+             "BM_PolicyDecision/2/0": "lookahead2", "BM_PolicyDecision/3/0": "lookahead3",
+             "BM_PolicyDecision/-1/150": "pouct_150", "BM_PolicyDecision/-1/1000": "pouct_1000",
+             "BM_PolicyDecision/-2/400": "pouct_genmos", "BM_PolicyDecision/-3/1000": "pouct_1000_beam8"}
     costs = {}
     for b in json.load(open(path))["benchmarks"]:
         if b.get("aggregate_name") == "median" and b["run_name"] in names:
@@ -484,6 +486,66 @@ def policy_ablation(results):
                 lines.append(f"| {policy_label} | {point['point']['target_classes']} | {heuristic:.3f} | {pomdp:.3f} | {gap} "
                              f"| {order} |")
     path = os.path.join(results, "figures", "ablation_policy.md")
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    print(f"plot: wrote {path}")
+
+
+# The planners of the POUCT ablation: (strategy name, label, decision-cost key).
+PLANNERS = [("one_step", "one step (ours, default)", "one_step"), ("lookahead_h2", "horizon H = 2", "lookahead2"),
+            ("kernel", "learned kernel", "kernel"), ("pouct_150", "POUCT, 150 simulations", "pouct_150"),
+            ("pouct_1000", "POUCT, 1000 simulations", "pouct_1000"),
+            ("pouct_1000_beam8", "POUCT, 1000 simulations, 8 viewpoints", "pouct_1000_beam8"),
+            ("pouct_genmos", "POUCT, GenMOS's values", "pouct_genmos"), ("greedy", "greedy heuristic", None),
+            ("heuristic", "greedy heuristic (uniform)", None)]
+
+
+def pouct_ablation(results):
+    """Every planner on the same paired trials: the paper domain (ASP+POMDP) and Table I's office
+    floor (POMDP only against the heuristic); a figure and a markdown table."""
+    runs = [(name, label, load(results, name)) for name, label in
+            [("ablation_pouct", "paper domain, ASP+POMDP"), ("ablation_pouct_office", "office floor, POMDP only")]]
+    runs = [r for r in runs if r[2]]
+    if not runs:
+        return
+    costs = policy_decision_costs(results)
+    panels = [(label, summary, p) for _, label, summary in runs for p in summary["points"]]
+    fig, axes = plt.subplots(len(panels), 2, figsize=(12, 3.2 * len(panels)), squeeze=False)
+    lines = ["| floor | target | planner | time (95 % CI) | accuracy (95 % CI) | Δ time vs one step (p t) "
+             "| Δ accuracy vs one step (p t) | µs per decision (paper map) |", "|---|---|---|---|---|---|---|---|"]
+    for row, (label, summary, point) in enumerate(panels):
+        st = point["strategies"]
+        target = point["point"].get("target_classes", "any")
+        planners = [(k, l, c) for k, l, c in PLANNERS if k in st]
+        n = st["one_step"]["time"]["n"]
+        for col, metric in enumerate(("time", "accuracy")):
+            ax = axes[row][col]
+            stats = [st[k][metric] for k, _, _ in planners]
+            ax.bar(range(len(planners)), [x["mean"] for x in stats], yerr=error_bars(stats), capsize=3,
+                   color=[f"C{i}" for i in range(len(planners))])
+            ax.set_xticks(range(len(planners)))
+            ax.set_xticklabels([l.replace(", ", "\n").replace(" (", "\n(") for _, l, _ in planners], fontsize=7)
+            ax.set_ylabel(f"mean {metric} (95 % CI)")
+            ax.set_title(f"{label}, target {target}: {metric}, {n} paired trials", fontsize=9)
+            ax.grid(alpha=0.3, axis="y")
+            if metric == "accuracy":
+                ax.set_ylim(0, 1.05)
+        for k, l, c in planners:
+            t, a = st[k]["time"], st[k]["accuracy"]
+            cells = [label, str(target), l, f"{t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}]",
+                     f"{a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}]"]
+            if k == "one_step":
+                cells += ["–", "–"]
+            else:
+                at = [q for q in summary["pairs"] if q["point"] == point["point"]]
+                dt = pair({"pairs": at}, k, "one_step", "time")
+                da = pair({"pairs": at}, k, "one_step", "accuracy")
+                cells += [f"{dt[0]:+.1f} ({dt[1]:.2g})" if dt else "?", f"{da[0]:+.3f} ({da[1]:.2g})" if da else "?"]
+            cells.append(f"{costs[c]:.1f}" if c in costs else "–")
+            lines.append("| " + " | ".join(cells) + " |")
+    fig.suptitle("The field's planner (POUCT) beside ours, on the same paired trials (the paper's simulation)")
+    save(fig, results, "ablation_pouct")
+    path = os.path.join(results, "figures", "ablation_pouct.md")
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
     print(f"plot: wrote {path}")
@@ -663,7 +725,7 @@ def main():
     independent.append(lambda r: fig7(r, "fig7_independent", "Fig. 7: metareasoning, tau- = 0.7" + INDEPENDENT))
     camera = [lambda r: fig5(r, "fig5_camera", " (camera world)"), lambda r: table1(r, "table1_camera", " (camera world)"),
               lambda r: fig7(r, "fig7_camera", "Fig. 7: metareasoning, tau- = 0.7 (camera world)")]
-    for draw in (*clustered, *independent, *camera, sensitivity, sensitivity_time, policy_ablation, looks_2x2):
+    for draw in (*clustered, *independent, *camera, sensitivity, sensitivity_time, policy_ablation, pouct_ablation, looks_2x2):
         draw(results)
 
 

@@ -85,6 +85,7 @@ class TrialLoop {
     queue_.schedule(options.time_limit, EventKind::time_limit);
     if (agent_.revision_period() > 0) queue_.schedule(agent_.revision_period(), EventKind::kb_revision);
     tau_plus_ = options.tau_plus;
+    time_limit_ = options.time_limit;
     plan();
     bool done = false;
     while (!done && !queue_.empty()) {
@@ -138,7 +139,7 @@ class TrialLoop {
 
  private:
   void plan() {
-    const int viewpoint = agent_.next_viewpoint(robot_cell_, tau_plus_);
+    const int viewpoint = agent_.next_viewpoint(robot_cell_, tau_plus_, time_limit_ - now_);
     queue_.schedule(now_ + domain_.map.distance(robot_cell_, viewpoint) * domain_.world.move_time,
                     EventKind::move_complete, viewpoint);
   }
@@ -217,7 +218,7 @@ class TrialLoop {
   TrialResult result_;
   int robot_cell_;
   double now_ = 0;
-  double tau_plus_ = 0.8;
+  double tau_plus_ = 0.8, time_limit_ = 0;
   std::unordered_map<int, uint64_t> visits_;  // per viewpoint: keys the sensor's random streams
   std::vector<std::pair<int, int>> committed_;  // the revision being traced
   SceneReport analysing_;  // the scene under analysis (one at a time: the robot plans after each)

@@ -83,7 +83,8 @@ BENCHMARK(BM_ActionSelection)->Arg(100)->Arg(10000)->Unit(benchmark::kMicrosecon
 // domain's calibrated scene model. Arg: 0 one-step, 1 kernel, H >= 2 lookahead of horizon H
 // (beam width 8, the default); the second arg is the width when given; -1 POUCT with COS-POMDP's
 // values and the second arg's simulations (greedy rollouts), -2 the same with GenMOS's depth 6
-// and exploration 1000 (the correlated-look scan is BM_CorrelatedDecision).
+// and exploration 1000, -3 COS-POMDP's over the one-step policy's 8 best viewpoints (the
+// correlated-look scan is BM_CorrelatedDecision).
 void BM_PolicyDecision(benchmark::State& state) {
   const GridMap map = map_with(100);
   const SceneSensorModel model{0.975, 0.009, 1.74};
@@ -102,12 +103,17 @@ void BM_PolicyDecision(benchmark::State& state) {
   if (kind >= 2) policy = std::make_unique<LookaheadPolicy>(kind, width);
   if (kind == -1) policy = std::make_unique<PouctPolicy>(PouctSettings{width, 20, 100, 0.95}, Rng(1, 0, Stream::strategy));
   if (kind == -2) policy = std::make_unique<PouctPolicy>(PouctSettings{width, 6, 1000, 0.95}, Rng(1, 0, Stream::strategy));
+  if (kind == -3) {
+    PouctSettings beam{width, 20, 100, 0.95};
+    beam.width = 8;
+    policy = std::make_unique<PouctPolicy>(beam, Rng(1, 0, Stream::strategy));
+  }
   for (auto _ : state) benchmark::DoNotOptimize(policy->next_scene({map, belief, model, robot, 1.0}));
   state.SetLabel(policy->name());
 }
 BENCHMARK(BM_PolicyDecision)
     ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({2, 100})
-    ->Args({-1, 150})->Args({-1, 1000})->Args({-2, 400})
+    ->Args({-1, 150})->Args({-1, 1000})->Args({-2, 400})->Args({-3, 1000})
     ->Unit(benchmark::kMicrosecond);
 
 // The correlated-look robot's decision on the paper's map after 24 looks (a third of them

@@ -77,6 +77,7 @@ std::unique_ptr<SearchPolicy> pouct_policy(const StrategyInputs& in) {
   s.exploration = in.options.number("exploration");
   s.discount = in.options.number("discount");
   s.rollout = in.options.text("rollout") == "random" ? PouctSettings::Rollout::random : PouctSettings::Rollout::greedy;
+  s.width = static_cast<int>(in.options.number("pouct_width"));
   // The strategy stream with a key of its own: the existence reasoner draws from the plain one.
   return std::make_unique<PouctPolicy>(s, Rng(in.seed, in.trial, Stream::strategy, {0x70C7}));
 }
@@ -150,6 +151,9 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
   options.push_back(number_option("exploration", 100, 0, 1e9,
                                   "pouct: UCB1's exploration constant, in time units (COS-POMDP 100, GenMOS 1000)"));
   options.push_back(number_option("discount", 0.95, 1e-9, 1, "pouct: the discount of later scenes' time (COS-POMDP 0.95)"));
+  options.push_back(integer_option("pouct_width", 0, 0, 1000000,
+                                   "pouct: > 0, the tree chooses among the root's best one-step viewpoints (the "
+                                   "horizon planner's beam); 0, among every cell (plain POUCT)"));
   options.push_back(choice_option("rollout", "greedy", {"greedy", "random"}, "rollout",
                                   "pouct: the rollout policy past the tree (the greedy heuristic, or a random viewpoint)"));
   OptionSpec looks = choice_option(
