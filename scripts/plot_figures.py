@@ -524,7 +524,10 @@ def pouct_ablation(results):
             ax.bar(range(len(planners)), [x["mean"] for x in stats], yerr=error_bars(stats), capsize=3,
                    color=[f"C{i}" for i in range(len(planners))])
             ax.set_xticks(range(len(planners)))
-            ax.set_xticklabels([l.replace(", ", "\n").replace(" (", "\n(") for _, l, _ in planners], fontsize=7)
+            short = {"one_step": "one step", "lookahead_h2": "H = 2", "kernel": "kernel", "pouct_150": "POUCT\n150",
+                     "pouct_1000": "POUCT\n1000", "pouct_1000_beam8": "POUCT 1000\nbeam 8", "pouct_genmos": "POUCT\nGenMOS",
+                     "greedy": "greedy", "heuristic": "greedy\n(uniform)"}
+            ax.set_xticklabels([short[k] for k, _, _ in planners], fontsize=8)
             ax.set_ylabel(f"mean {metric} (95 % CI)")
             ax.set_title(f"{label}, target {target}: {metric}, {n} paired trials", fontsize=9)
             ax.grid(alpha=0.3, axis="y")
