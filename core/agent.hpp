@@ -80,8 +80,8 @@ class ExistenceMonitor {
 
 class Agent {
  public:
-  // settle: no looks could ever make a cell pass tau+ (the look model says so with
-  // probability above tau+): stop, and report the best guess.
+  // settle: the look model is more than tau+ sure that no looks could justify a claim (even
+  // noise-free ones would leave every cell at or below tau+): stop, and report the best guess.
   enum class Verdict { search_on, claim, give_up, settle };
 
   // `looks` null: independent looks with the model's learned visibilities (the paper's model).
@@ -101,7 +101,7 @@ class Agent {
   // then Eq. (6) with the look model's visibilities, then the look model and the reviser are
   // told. A cell above tau+ is claimed (the claim wins over
   // giving up); otherwise the monitor's verdict; otherwise settle when the look model is
-  // more than tau+ sure that no cell can ever pass tau+.
+  // more than tau+ sure that no looks could justify a claim.
   Verdict observe(const SceneReport& report, double tau_plus);
   int claimed_cell() const { return claimed_; }
   // A revision (Eq. 7). False when the KB learnt nothing new.

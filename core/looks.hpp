@@ -30,7 +30,8 @@ class LookModel {
   virtual void visibilities(int viewpoint, std::span<const FovCell> fov,
                             std::span<double> out) const = 0;
   // out[j] = h(P(present | target in fov[j].cell)), the entropy (nats) of the scene's answer
-  // under `model` with those visibilities: what the one-step gain subtracts per cell.
+  // under the sensor model the look model was built with: what the one-step gain subtracts
+  // per cell.
   virtual void answer_entropies(int viewpoint, std::span<const FovCell> fov,
                                 std::span<double> out) const = 0;
   // Takes in a look's answer; called after the belief took it in with visibilities().
@@ -38,8 +39,8 @@ class LookModel {
   // True when visibilities() is the ring's fixed visibility, look after look: policies may then
   // use their ring tables.
   virtual bool independent() const = 0;
-  // An upper bound on the probability that looks could still make some cell's posterior pass
-  // tau_plus, were they free of noise and taken from every viewpoint. 1 when looks can always
+  // The probability, under `belief`, that looks could justify a claim: that even noise-free
+  // looks from every viewpoint would leave some cell above tau_plus. 1 when looks can always
   // tell cells apart in the end (independent looks).
   virtual double claimable_mass(const CellBelief& belief, double tau_plus) const {
     (void)belief;
@@ -85,8 +86,8 @@ class CorrelatedLooks final : public LookModel {
   bool independent() const override { return false; }
   // All that looks can reveal about a target at a point is the set of viewpoints whose disc
   // covers it. Points that share that set cannot be told apart; where the set's most likely
-  // cell holds at most tau_plus of its mass, no looks can ever raise a cell past tau_plus. The
-  // mass of the other sets bounds the chance of a claim.
+  // cell holds at most tau_plus of its mass, no noise-free looks could raise a cell past
+  // tau_plus. The claimable mass is that of the other sets.
   double claimable_mass(const CellBelief& belief, double tau_plus) const override;
   // P(the camera sees the target from `viewpoint` | the target in `cell`, the looks so far),
   // absolute (not relative to the centre).

@@ -10,8 +10,8 @@
 //                       it (Eq. 9 needs b_t); then the belief takes the scene's present/absent
 //                       (Eq. 6) and a KB reviser is told what was recognised. Stop checks, in
 //                       order: a cell's posterior > tau+ (claim it: "claimed"); the monitor's
-//                       verdict ("stopped"); no look can ever make a cell pass tau+
-//                       ("settled", the mode reported: only a correlated-look robot says so).
+//                       verdict ("stopped"); no looks could justify a claim ("settled",
+//                       the mode reported: only a correlated-look robot says so).
 //                       Otherwise plan again.
 //   kb_revision      -- every revision period, if the robot has a KB reviser: the reviser
 //                       returns a new cell prior and the belief is recomputed by Eq. (7). A
@@ -36,8 +36,8 @@
 
 namespace aspomdp {
 
-// settled: the robot stopped because no look could make a cell pass tau+ (its look model
-// cannot tell the remaining cells apart); it reports the belief's mode, as at the time limit.
+// settled: the robot stopped because no looks could justify a claim (its look model cannot
+// tell the remaining cells apart); it reports the belief's mode, as at the time limit.
 enum class Termination { claimed, time_limit, stopped, settled };
 inline constexpr int max_trial_events = 10'000'000;
 const char* to_string(Termination t);
