@@ -106,7 +106,7 @@ TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
             "\"defaults\": trust_factor reasons without defaults, as ref. [2] did: must be false");
   EXPECT_NE(problem(find_strategy("asp_pomdp"), {{"metareasoning", "oracle"}}).find("unknown metareasoning \"oracle\""),
             std::string::npos);
-  // The search policy's options (issue 14).
+  // The search policy's options.
   EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"policy", "lookahed"}}),
             "\"policy\": unknown policy \"lookahed\" (did you mean \"lookahead\"?); known: one_step, lookahead, kernel, pouct");
   EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"horizon", 5}}), "\"horizon\": 5 is outside [1, 4]");
@@ -115,6 +115,15 @@ TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
   EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"kernel_file", "/nonexistent/k.json"}}),
             "\"kernel_file\": /nonexistent/k.json: cannot read the policy kernel");
   EXPECT_EQ(problem(find_strategy("heuristic"), {{"policy", "kernel"}}).find("\"policy\" applies to"), 0u);
+  // POUCT's options, and the correlated looks' one policy.
+  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"simulations", 0}}), "\"simulations\": 0 is outside [1, 1000000]");
+  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"discount", 0}}), "\"discount\": 0 is outside [1e-09, 1]");
+  EXPECT_NE(problem(find_strategy("asp_pomdp"), {{"rollout", "smart"}}).find("unknown rollout \"smart\""),
+            std::string::npos);
+  EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"looks", "correlated"}, {"policy", "pouct"}}),
+            "\"looks\": \"correlated\" works with policy one_step only (the horizon planner, the kernel and POUCT "
+            "weigh looks as independent)");
+  EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"looks", "correlated"}}), "(accepted)");
   EXPECT_EQ(strategy_options(find_strategy("dynamic_kb"), nlohmann::json::object(), quoted, false).text("policy"),
             "one_step");
 }

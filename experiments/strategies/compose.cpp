@@ -162,8 +162,8 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
       "fixed disc, with a belief over where in its cell the target stands (core/looks.hpp)");
   looks.check_together = [](const nlohmann::json& value, const nlohmann::json& all) -> std::string {
     if (value == "correlated" && all.value("policy", "one_step") != "one_step") {
-      return "\"correlated\" works with policy one_step only (the horizon planner and the kernel weigh looks as "
-             "independent)";
+      return "\"correlated\" works with policy one_step only (the horizon planner, the kernel and POUCT "
+             "weigh looks as independent)";
     }
     return "";
   };
