@@ -82,6 +82,39 @@ TEST(Perception, LearnedLooksSeeWithTheRingsVisibility) {
   }
 }
 
+// The visual operators answer from their learned confusions: with the target alone in view
+// (learned perception; centre visibility 1, so it is the scene's one ROI), the share of scenes
+// that say "present" is the SP-POMDP's exact emergent rate for one ROI, within 4 standard errors.
+TEST(Perception, OperatorsAnswerFromTheirConfusions) {
+  const auto dir = testing::temp_dir("operator_domain");
+  testing::write_file(dir / "domain.json", R"({
+    "kb": {"rooms": ["a", "b"], "classes": {"object": null, "mug": "object", "pen": "object"},
+           "objects": [{"name": "mug1", "class": "mug"}, {"name": "pen1", "class": "pen"}]},
+    "map": {"rooms": [{"name": "a", "x": 0, "y": 0, "width": 3, "height": 3},
+                      {"name": "b", "x": 3, "y": 0, "width": 3, "height": 3}],
+            "doors": [[2, 1, 3, 1]]},
+    "sensor": {"operators": [{"name": "colour", "time": 0.1, "confusion": {"default": [[0.7, 0.3], [0.2, 0.8]]}},
+                             {"name": "shape", "time": 0.2, "confusion": {"default": [[0.85, 0.15], [0.1, 0.9]]}}]},
+    "search": {"calibration_scenes": 200}
+  })");
+  const DomainConfig d = load_domain(dir / "domain.json");
+  const int mug = d.kb.classes.find("mug");
+  const SceneSimulator simulator(d, mug);
+  World w;
+  w.object_cell = {d.map.cell_at(1, 1), d.map.cell_at(4, 1)};
+  w.object_offset = {{0.5, 0.5}, {0.5, 0.5}};
+  w.target = w.searched_object = 0;
+  w.target_class = mug;
+  const int n = 40000;
+  int present = 0;
+  for (int i = 0; i < n; ++i) {
+    Rng rng(2, static_cast<uint64_t>(i), Stream::sensor);
+    present += simulator.analyse(w, w.object_cell[0], rng).present;
+  }
+  const double p = simulator.policy().confusion(1).p_present_given_target;
+  EXPECT_NEAR(static_cast<double>(present) / n, p, 4 * std::sqrt(p * (1 - p) / n));
+}
+
 // Camera perception: two looks from one viewpoint see exactly the same objects, and an object
 // is seen exactly when its position lies within the radius.
 TEST(Perception, CameraLooksFromOneViewpointAgree) {
