@@ -59,6 +59,9 @@ if(TARGET aspomdp_python)
   set_tests_properties(python_fig5_example PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*fig5_python.png")
 endif()
 
+# scripts/claims.py's verdict rules and columns on synthetic results (pandas, /usr/bin/python3).
+add_test(NAME claims_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
+
 # Traces with --trace-belief and scripts/plot-trace (matplotlib and Pillow, /usr/bin/python3).
 add_test(NAME plot_trace COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_trace.py)
 set_tests_properties(plot_trace PROPERTIES TIMEOUT 300

@@ -1,0 +1,87 @@
+"""scripts/claims.py on synthetic results directories: the verdict rules at their thresholds,
+a Table I row whose verdict flips as its factor crosses the tolerance, and the column that reads
+the correlation-aware robot's strategies in place of their namesakes."""
+import json
+import os
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"))
+import claims  # noqa: E402
+
+
+def write_table1(results, name, times):
+    """A table1-shaped summary: `times` = {strategy: mean time} for the microwave point, with a
+    paired test of every strategy against every ASP+POMDP robot in it."""
+    point = {"target_classes": "microwave"}
+    strategies = {s: {"time": {"mean": t, "n": 50}} for s, t in times.items()}
+    pairs = [{"point": point, "metric": "time", "a": s, "b": base, "p_t": 1e-5, "mean_diff": t - times[base]}
+             for base in times if base.startswith("asp_pomdp") for s, t in times.items() if s != base]
+    os.makedirs(os.path.join(results, name), exist_ok=True)
+    with open(os.path.join(results, name, "summary.json"), "w") as f:
+        json.dump({"points": [{"point": point, "strategies": strategies}], "pairs": pairs}, f)
+
+
+class VerdictRules(unittest.TestCase):
+    def test_near_at_its_tolerances(self):
+        self.assertEqual(claims.near(0.96, 0.96, 0.05), claims.HOLDS)
+        self.assertEqual(claims.near(0.91, 0.96, 0.05), claims.HOLDS)   # exactly the tolerance
+        self.assertEqual(claims.near(0.90, 0.96, 0.05), claims.CLOSE)   # within twice it
+        self.assertEqual(claims.near(0.85, 0.96, 0.05), claims.DIFFERS)
+        self.assertEqual(claims.near(float("nan"), 0.96, 0.05), claims.DIFFERS)
+
+    def test_direction_and_reported_p(self):
+        self.assertEqual(claims.direction(1.0, 0.01), claims.HOLDS)
+        self.assertEqual(claims.direction(1.0, 0.2), claims.CLOSE)
+        self.assertEqual(claims.direction(-1.0, 1e-9), claims.DIFFERS)
+        self.assertEqual(claims.reported_p(1.0, 1e-4), claims.HOLDS)
+        self.assertEqual(claims.reported_p(1.0, 0.01), claims.CLOSE)
+        self.assertEqual(claims.reported_p(1.0, 0.2), claims.DIFFERS)
+        self.assertEqual(claims.worst(claims.HOLDS, claims.CLOSE), claims.CLOSE)
+
+    def test_interpolate(self):
+        self.assertAlmostEqual(claims.interpolate([(0, 0), (10, 1)], 2.5), 0.25)
+        self.assertIsNone(claims.interpolate([(0, 0), (10, 1)], 11))
+
+
+class Table1Flips(unittest.TestCase):
+    def test_the_verdict_flips_as_the_factor_crosses_15_percent(self):
+        claim = claims.table1_factor("microwave", "pomdp_only", 1.96)
+        # 1.96 * 1.15 = 2.254 and 1.96 * 1.30 = 2.548: holds below the first, close below the second.
+        for factor, verdict in ((2.25, claims.HOLDS), (2.26, claims.CLOSE), (2.54, claims.CLOSE), (2.56, claims.DIFFERS)):
+            with tempfile.TemporaryDirectory() as results:
+                write_table1(results, "table1", {"asp_pomdp": 100.0, "pomdp_only": 100.0 * factor,
+                                                 "heuristic": 250.0, "heuristic_asp": 110.0})
+                text, got = claims.measure(claim, results, "", "")
+                self.assertEqual(got, verdict, f"factor {factor}: {text}")
+
+
+class CorrelatedColumn(unittest.TestCase):
+    def test_twins_stand_in_for_their_namesakes_and_the_heuristic_for_both(self):
+        claim = claims.table1_factor("microwave", "pomdp_only", 1.96)
+        with tempfile.TemporaryDirectory() as results:
+            write_table1(results, "table1_camera",
+                         {"asp_pomdp": 100.0, "pomdp_only": 300.0, "heuristic": 250.0, "heuristic_asp": 110.0,
+                          "asp_pomdp_correlated": 100.0, "pomdp_only_correlated": 196.0})
+            independent = claims.measure(claim, results, "_camera", "")
+            correlated = claims.measure(claim, results, "_camera", "_correlated")
+            self.assertTrue(independent[0].startswith("3.00"), independent[0])
+            self.assertEqual(independent[1], claims.DIFFERS)
+            self.assertTrue(correlated[0].startswith("1.96"), correlated[0])
+            self.assertEqual(correlated[1], claims.HOLDS)
+            # The heuristic has no twin: the correlated column reads it against its own ASP+POMDP.
+            heuristic = claims.measure(claims.table1_factor("microwave", "heuristic", 2.96), results, "_camera",
+                                       "_correlated")
+            self.assertTrue(heuristic[0].startswith("2.50"), heuristic[0])
+            self.assertEqual(claims.ROBOT, "")  # measure() puts the column back
+
+    def test_a_run_that_is_missing_is_not_run(self):
+        with tempfile.TemporaryDirectory() as results:
+            text, verdict = claims.measure(claims.table1_order, results, "_camera", "")
+            self.assertIsNone(verdict)
+            self.assertTrue(text.startswith("not run"), text)
+
+
+if __name__ == "__main__":
+    unittest.main()
