@@ -12,14 +12,10 @@ ExistenceMonitor::ExistenceMonitor(std::unique_ptr<ExistenceReasoner> reasoner,
 
 bool ExistenceMonitor::observe(const CellBelief& before, std::span<const FovCell> fov,
                                std::span<const double> inside, double outside) {
-  double in_view = 0, mass = 0;  // Eq. (9)'s first sum, and the field of view's mass
-  for (size_t j = 0; j < fov.size(); ++j) {
-    const double p = before.probability(fov[j].cell);
-    in_view += inside[j] * p;
-    mass += p;
-  }
+  const FovLikelihood in_view = fov_likelihood(before, fov, inside);
   // Under "not E" every scene is an empty one: O(o | not E) = O(o | target outside the view).
-  const StepLikelihood step = step_likelihood(true, in_view, std::max(0.0, 1 - mass), outside, outside);  // Eq. (9)
+  const StepLikelihood step =
+      step_likelihood(true, in_view.likelihood, std::max(0.0, 1 - in_view.mass), outside, outside);  // Eq. (9)
   reasoner_->observe(step);
   if (reference_) {
     reference_->observe(step);

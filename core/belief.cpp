@@ -209,15 +209,22 @@ Eigen::VectorXd CellBelief::relative_likelihood() const {
   return max > 0 ? Eigen::VectorXd(likelihood / max) : likelihood;
 }
 
-FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov,
-                             const SceneSensorModel& model, bool present) {
+FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov, std::span<const double> inside) {
   FovLikelihood out;
-  for (const FovCell& f : fov) {
-    const double p = belief.probability(f.cell);
-    out.likelihood += model.likelihood_in_ring(f.ring, present) * p;
+  for (size_t j = 0; j < fov.size(); ++j) {
+    const double p = belief.probability(fov[j].cell);
+    out.likelihood += inside[j] * p;
     out.mass += p;
   }
   return out;
+}
+
+FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov,
+                             const SceneSensorModel& model, bool present) {
+  if (fov.size() > 16) throw std::invalid_argument("belief: field of view larger than 16 cells");
+  double inside[16];
+  for (size_t j = 0; j < fov.size(); ++j) inside[j] = model.likelihood_in_ring(fov[j].ring, present);
+  return fov_likelihood(belief, fov, std::span<const double>(inside, fov.size()));
 }
 
 }  // namespace aspomdp

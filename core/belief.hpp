@@ -117,6 +117,9 @@ struct FovLikelihood {
   double likelihood = 0;
   double mass = 0;
 };
+// `inside[j]` is O(o | target in fov[j].cell), from whatever look model the robot uses.
+FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov, std::span<const double> inside);
+// The same with `model`'s ring visibilities (independent looks).
 FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov,
                              const SceneSensorModel& model, bool present);
 

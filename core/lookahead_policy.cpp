@@ -18,17 +18,8 @@ LookaheadPolicy::LookaheadPolicy(int horizon, int width) : horizon_(horizon), wi
 void LookaheadPolicy::choose_candidates(const SearchContext& context) {
   const GridMap& map = context.map;
   const double scene_time = std::max(context.model.scene_time, 1e-9);
-  InformationGainPolicy::information_gains(context, gains_);
-  distances_.reset(map, context.robot_cell);
-  std::vector<double>& rate = one_step_rate_;
-  rate.resize(static_cast<size_t>(map.cells()));
-  for (int c = 0; c < map.cells(); ++c) rate[c] = gains_[c] / (distances_.to(c) * context.move_time + scene_time);
-  candidates_.resize(static_cast<size_t>(map.cells()));
-  std::iota(candidates_.begin(), candidates_.end(), 0);
-  const size_t k = std::min(candidates_.size(), static_cast<size_t>(width_));
-  std::partial_sort(candidates_.begin(), candidates_.begin() + static_cast<long>(k), candidates_.end(),
-                    [&](int a, int b) { return rate[a] > rate[b] || (rate[a] == rate[b] && a < b); });
-  candidates_.resize(k);
+  InformationGainPolicy::best_viewpoints(context, width_, gains_, one_step_rate_, distances_, candidates_);
+  const size_t k = candidates_.size();
   travel_.assign((k + 1) * k, 0.0);
   for (size_t to = 0; to < k; ++to) travel_[to] = distances_.to(candidates_[to]) * context.move_time + scene_time;
   for (size_t from = 0; from < k; ++from) {

@@ -57,19 +57,17 @@ double CorrelatedLooks::answer_entropy(double p_seen) const {
   return binary_entropy(std::clamp(model_.p_present(p_seen * visibility_scale_), 0.0, 1.0));
 }
 
-const std::vector<uint8_t>& CorrelatedLooks::mask(int viewpoint, int cell) const {
+size_t CorrelatedLooks::offset(int viewpoint, int cell) const {
   const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint),
             dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
-  return masks_[static_cast<size_t>((dx + 1) + 3 * (dy + 1))];
+  return static_cast<size_t>((dx + 1) + 3 * (dy + 1));
 }
 
 double CorrelatedLooks::p_seen(int viewpoint, int cell) const {
-  const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint),
-            dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
   const int slot = slot_[static_cast<size_t>(cell)];
   const std::array<double, 9>& share =
       slot < 0 ? coverage_ : seen_share_[static_cast<size_t>(slot)];
-  return share[static_cast<size_t>((dx + 1) + 3 * (dy + 1))];
+  return share[offset(viewpoint, cell)];
 }
 
 // The visibility v with fp + (tp - fp) v = P(seen) P(present | seen) + (1 - P(seen)) fp.
@@ -82,11 +80,8 @@ void CorrelatedLooks::visibilities(int viewpoint, std::span<const FovCell> fov,
 void CorrelatedLooks::answer_entropies(int viewpoint, std::span<const FovCell> fov,
                                        std::span<double> out) const {
   for (size_t j = 0; j < fov.size(); ++j) {
-    const int cell = fov[j].cell;
-    const int dx = map_.cell_x(cell) - map_.cell_x(viewpoint),
-              dy = map_.cell_y(cell) - map_.cell_y(viewpoint);
-    const int slot = slot_[static_cast<size_t>(cell)];
-    const auto k = static_cast<size_t>((dx + 1) + 3 * (dy + 1));
+    const int slot = slot_[static_cast<size_t>(fov[j].cell)];
+    const size_t k = offset(viewpoint, fov[j].cell);
     out[j] = slot < 0 ? coverage_entropy_[k] : entropy_[static_cast<size_t>(slot)][k];
   }
 }
@@ -107,7 +102,7 @@ void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool 
     std::vector<double>& p = position_[static_cast<size_t>(slot)];
     std::array<double, 9>& shares = seen_share_[static_cast<size_t>(slot)];
     std::array<double, 9>& entropies = entropy_[static_cast<size_t>(slot)];
-    const std::vector<uint8_t>& m = mask(viewpoint, f.cell);
+    const std::vector<uint8_t>& m = masks_[offset(viewpoint, f.cell)];
     double total = 0;
     for (size_t i = 0; i < p.size(); ++i) {
       p[i] *= m[i] ? seen_likelihood : unseen;

@@ -95,7 +95,8 @@ class CorrelatedLooks final : public LookModel {
   int subdivisions() const { return s_; }
 
  private:
-  const std::vector<uint8_t>& mask(int viewpoint, int cell) const;
+  // The index of `cell`'s offset from `viewpoint` in the 3 x 3 block (masks_, shares).
+  size_t offset(int viewpoint, int cell) const;
 
   const GridMap& map_;
   SceneSensorModel model_;

@@ -3,14 +3,19 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
+
+#include "core/metareasoning.hpp"
 
 namespace aspomdp {
 
 PouctPolicy::PouctPolicy(PouctSettings settings, Rng rng) : settings_(settings), rng_(rng) {
-  if (settings_.simulations < 1) throw std::invalid_argument("pouct: simulations must be at least 1");
+  if (settings_.simulations < 1)
+    throw std::invalid_argument("pouct: simulations must be at least 1");
   if (settings_.depth < 1) throw std::invalid_argument("pouct: depth must be at least 1");
-  if (!(settings_.discount > 0 && settings_.discount <= 1)) throw std::invalid_argument("pouct: discount must lie in (0, 1]");
+  if (!(settings_.discount > 0 && settings_.discount <= 1))
+    throw std::invalid_argument("pouct: discount must lie in (0, 1]");
   if (!(settings_.exploration >= 0) || !std::isfinite(settings_.exploration)) {
     throw std::invalid_argument("pouct: the exploration constant must be finite and >= 0");
   }
@@ -47,36 +52,37 @@ int PouctPolicy::choose(const Node& node, int actions) {
 // One scene of a simulated episode: the walk and the scene's time (the reward is minus it),
 // the answer drawn from the robot's model for the sampled state, Eq. (6) on the simulated
 // belief, Eq. (11)'s odds of absence, and the trial's own stop rules.
-double PouctPolicy::step(const SearchContext& context, Episode& e, int viewpoint, bool& terminal, bool& present) {
+double PouctPolicy::step(const SearchContext& context, Episode& e, int viewpoint, bool& terminal,
+                         bool& present) {
   const GridMap& map = context.map;
   const SceneSensorModel& model = context.model;
   distances_.reset(map, e.robot);
-  const double time = distances_.to(viewpoint) * context.move_time + std::max(model.scene_time, 1e-9);
+  const double time =
+      distances_.to(viewpoint) * context.move_time + std::max(model.scene_time, 1e-9);
   double p = model.false_positive;
   if (e.target >= 0) {
     const int ring = map.ring_in_view(viewpoint, e.target);
     if (ring >= 0) p = model.p_present(model.visibility.of_ring(ring));
   }
   present = rng_.bernoulli(std::clamp(p, 0.0, 1.0));
-  const auto& fov = map.field_of_view(viewpoint);
+  const std::span<const FovCell> fov(map.field_of_view(viewpoint));
   double inside[16];
-  double in_view = 0, mass = 0;
-  for (size_t j = 0; j < fov.size() && j < 16; ++j) {
-    inside[j] = model.likelihood_in_ring(fov[j].ring, present);
-    const double b = e.belief.probability(fov[j].cell);
-    in_view += inside[j] * b;
-    mass += b;
-  }
+  const size_t n = std::min<size_t>(fov.size(), 16);
+  for (size_t j = 0; j < n; ++j) inside[j] = model.likelihood_in_ring(fov[j].ring, present);
+  const std::span<const double> likelihoods(inside, n);
   const double outside = model.outside_likelihood(present);
   if (e.monitors_existence) {
-    const double given_exists = in_view + std::max(0.0, 1 - mass) * outside;
-    e.absent_log_odds += std::log(outside) - std::log(given_exists);
+    const FovLikelihood in_view = fov_likelihood(e.belief, fov.first(n), likelihoods);
+    const StepLikelihood s = step_likelihood(
+        true, in_view.likelihood, std::max(0.0, 1 - in_view.mass), outside, outside);  // Eq. (9)
+    e.absent_log_odds += std::log(s.given_absent) - std::log(s.given_exists);
   }
-  e.belief.observe(fov, std::span<const double>(inside, std::min<size_t>(fov.size(), 16)), outside);
+  e.belief.observe(fov.first(n), likelihoods, outside);
   e.robot = viewpoint;
   e.elapsed += time;
   const bool claim = e.belief.probability(e.belief.mode()) > context.tau_plus;
-  const bool give_up = e.monitors_existence && 1 / (1 + std::exp(-e.absent_log_odds)) > context.tau_minus;
+  const bool give_up =
+      e.monitors_existence && 1 / (1 + std::exp(-e.absent_log_odds)) > context.tau_minus;
   terminal = claim || give_up || e.elapsed >= context.time_left;
   return -time;
 }
@@ -95,9 +101,10 @@ int PouctPolicy::greedy(const SearchContext& context, const Episode& e) {
 double PouctPolicy::rollout(const SearchContext& context, Episode& e, int depth) {
   double total = 0, weight = 1;
   for (int d = depth; d < settings_.depth; ++d) {
-    const int viewpoint = settings_.rollout == PouctSettings::Rollout::greedy
-                              ? greedy(context, e)
-                              : static_cast<int>(rng_.below(static_cast<uint64_t>(context.map.cells())));
+    const int viewpoint =
+        settings_.rollout == PouctSettings::Rollout::greedy
+            ? greedy(context, e)
+            : static_cast<int>(rng_.below(static_cast<uint64_t>(context.map.cells())));
     bool terminal = false, present = false;
     total += weight * step(context, e, viewpoint, terminal, present);
     weight *= settings_.discount;
@@ -136,51 +143,57 @@ double PouctPolicy::simulate(const SearchContext& context, Episode& e, int node,
 
 void PouctPolicy::choose_candidates(const SearchContext& context) {
   const int cells = context.map.cells();
+  if (settings_.width > 0 && settings_.width < cells) {
+    InformationGainPolicy::best_viewpoints(context, settings_.width, gains_, rate_, distances_,
+                                           candidates_);
+    return;
+  }
   candidates_.resize(static_cast<size_t>(cells));
-  for (int c = 0; c < cells; ++c) candidates_[static_cast<size_t>(c)] = c;
-  if (settings_.width <= 0 || settings_.width >= cells) return;
-  InformationGainPolicy::information_gains(context, gains_);
-  distances_.reset(context.map, context.robot_cell);
-  const double scene_time = std::max(context.model.scene_time, 1e-9);
-  for (int c = 0; c < cells; ++c) gains_[c] /= distances_.to(c) * context.move_time + scene_time;
-  std::partial_sort(candidates_.begin(), candidates_.begin() + settings_.width, candidates_.end(), [&](int a, int b) {
-    return gains_[a] != gains_[b] ? gains_[a] > gains_[b] : a < b;
-  });
-  candidates_.resize(static_cast<size_t>(settings_.width));
+  std::iota(candidates_.begin(), candidates_.end(), 0);
+}
+
+// The root state from the exact belief: absent with p(not E | o), else a cell by its mass.
+PouctPolicy::Episode PouctPolicy::sample_episode(const SearchContext& context) {
+  const bool monitors = !std::isnan(context.p_absent);
+  const double p_absent = monitors ? std::clamp(context.p_absent, 1e-12, 1 - 1e-12) : 0.0;
+  Episode e{-1, context.robot_cell, context.belief,
+            monitors ? std::log(p_absent / (1 - p_absent)) : 0.0, monitors};
+  if (!(monitors && rng_.uniform() < p_absent)) {
+    double u = rng_.uniform() * context.belief.total_weight();
+    int c = 0;
+    while (c + 1 < context.map.cells() && (u -= context.belief.weight(c)) > 0) ++c;
+    e.target = c;
+  }
+  return e;
+}
+
+// The root's most visited viewpoint (ties: the better mean return); its stats kept for tests.
+int PouctPolicy::root_choice(const SearchContext& context) {
+  root_visits_.assign(static_cast<size_t>(context.map.cells()), 0);
+  root_values_.assign(static_cast<size_t>(context.map.cells()), 0.0);
+  int best = -1;
+  for (size_t a = 0; a < candidates_.size(); ++a) {
+    const ActionStats& s = stats_[a];
+    root_visits_[static_cast<size_t>(candidates_[a])] = s.visits;
+    root_values_[static_cast<size_t>(candidates_[a])] = s.value;
+    if (s.visits == 0) continue;
+    const ActionStats* b = best < 0 ? nullptr : &stats_[static_cast<size_t>(best)];
+    if (b == nullptr || s.visits > b->visits || (s.visits == b->visits && s.value > b->value))
+      best = static_cast<int>(a);
+  }
+  return best < 0 ? context.robot_cell : candidates_[static_cast<size_t>(best)];
 }
 
 int PouctPolicy::next_scene(const SearchContext& context) {
-  const int cells = context.map.cells();
   choose_candidates(context);
-  const int actions = static_cast<int>(candidates_.size());
   nodes_.clear();
   stats_.clear();
-  const int root = add_node(actions);
-  const bool monitors = !std::isnan(context.p_absent);
-  const double p_absent = monitors ? std::clamp(context.p_absent, 1e-12, 1 - 1e-12) : 0.0;
+  const int root = add_node(static_cast<int>(candidates_.size()));
   for (int i = 0; i < settings_.simulations; ++i) {
-    Episode e{-1, context.robot_cell, context.belief, monitors ? std::log(p_absent / (1 - p_absent)) : 0.0, monitors};
-    // The root state from the exact belief: absent with p(not E | o), else a cell by its mass.
-    if (!(monitors && rng_.uniform() < p_absent)) {
-      double u = rng_.uniform() * context.belief.total_weight();
-      int c = 0;
-      while (c + 1 < cells && (u -= context.belief.weight(c)) > 0) ++c;
-      e.target = c;
-    }
+    Episode e = sample_episode(context);
     simulate(context, e, root, 0);
   }
-  root_visits_.assign(static_cast<size_t>(cells), 0);
-  root_values_.assign(static_cast<size_t>(cells), 0.0);
-  int best = -1;
-  for (int a = 0; a < actions; ++a) {
-    const ActionStats& s = stats_[static_cast<size_t>(a)];
-    root_visits_[static_cast<size_t>(candidates_[static_cast<size_t>(a)])] = s.visits;
-    root_values_[static_cast<size_t>(candidates_[static_cast<size_t>(a)])] = s.value;
-    if (s.visits == 0) continue;
-    const ActionStats* b = best < 0 ? nullptr : &stats_[static_cast<size_t>(best)];
-    if (b == nullptr || s.visits > b->visits || (s.visits == b->visits && s.value > b->value)) best = a;
-  }
-  return best < 0 ? context.robot_cell : candidates_[static_cast<size_t>(best)];
+  return root_choice(context);
 }
 
 }  // namespace aspomdp

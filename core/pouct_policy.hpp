@@ -31,10 +31,10 @@
 namespace aspomdp {
 
 struct PouctSettings {
-  int simulations = 150;      // COS-POMDP's budget
-  int depth = 20;             // COS-POMDP's planning depth
-  double exploration = 100;   // UCB1's constant c, in the return's units (time)
-  double discount = 0.95;     // gamma
+  int simulations = 150;     // COS-POMDP's budget
+  int depth = 20;            // COS-POMDP's planning depth
+  double exploration = 100;  // UCB1's constant c, in the return's units (time)
+  double discount = 0.95;    // gamma
   enum class Rollout { greedy, random } rollout = Rollout::greedy;
   // > 0: the tree's viewpoints are the root's `width` best by one-step information per unit of
   // time (the horizon planner's beam) instead of every cell; 0: every cell (plain POUCT).
@@ -55,7 +55,7 @@ class PouctPolicy final : public SearchPolicy {
  private:
   struct ActionStats {
     int visits = 0;
-    double value = 0;  // mean discounted return
+    double value = 0;         // mean discounted return
     int child[2] = {-1, -1};  // history node after answer absent [0] / present [1]
   };
   struct Node {
@@ -73,10 +73,13 @@ class PouctPolicy final : public SearchPolicy {
     double elapsed = 0;
   };
 
+  Episode sample_episode(const SearchContext& context);
+  int root_choice(const SearchContext& context);
   int add_node(int actions);
   int choose(const Node& node, int actions);
   void choose_candidates(const SearchContext& context);
-  double step(const SearchContext& context, Episode& e, int viewpoint, bool& terminal, bool& present);
+  double step(const SearchContext& context, Episode& e, int viewpoint, bool& terminal,
+              bool& present);
   double simulate(const SearchContext& context, Episode& e, int node, int depth);
   double rollout(const SearchContext& context, Episode& e, int depth);
   double unfinished(const SearchContext& context, const Episode& e) const;
@@ -88,7 +91,8 @@ class PouctPolicy final : public SearchPolicy {
   std::vector<ActionStats> stats_;
   std::vector<int> unvisited_;
   std::vector<int> candidates_;  // the tree's viewpoints (action a is candidates_[a])
-  Eigen::VectorXd gains_;
+  Eigen::VectorXd gains_;        // the beam's buffers (InformationGainPolicy::best_viewpoints)
+  std::vector<double> rate_;
   std::vector<int> root_visits_;
   std::vector<double> root_values_;
   DistancesFrom distances_;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <optional>
 
 namespace aspomdp {
@@ -166,6 +167,22 @@ void InformationGainPolicy::information_gains(const SearchContext& context, Eige
       }
     }
   }
+}
+
+void InformationGainPolicy::best_viewpoints(const SearchContext& context, int width, Eigen::VectorXd& gains,
+                                            std::vector<double>& rate, DistancesFrom& distances, std::vector<int>& out) {
+  const GridMap& map = context.map;
+  const double scene_time = std::max(context.model.scene_time, 1e-9);
+  information_gains(context, gains);
+  distances.reset(map, context.robot_cell);
+  rate.resize(static_cast<size_t>(map.cells()));
+  for (int c = 0; c < map.cells(); ++c) rate[c] = gains[c] / (distances.to(c) * context.move_time + scene_time);
+  out.resize(static_cast<size_t>(map.cells()));
+  std::iota(out.begin(), out.end(), 0);
+  const size_t k = std::min(out.size(), static_cast<size_t>(std::max(width, 0)));
+  std::partial_sort(out.begin(), out.begin() + static_cast<long>(k), out.end(),
+                    [&](int a, int b) { return rate[a] > rate[b] || (rate[a] == rate[b] && a < b); });
+  out.resize(k);
 }
 
 // With pruning, a candidate is skipped when bound <= best value * time: compared as products,
