@@ -171,7 +171,8 @@ void parse_perception(const JsonFields& top, WorldTruth& world) {
   if (top.has("camera")) {
     JsonFields c(top.get("camera"), "camera", top.source(), {"radius", "edge", "diagonal"});
     given = c.has("edge") || c.has("diagonal");
-    if (given && c.has("radius")) c.fail("give either \"radius\" or \"edge\" and \"diagonal\", not both");
+    if (given && c.has("radius")) c.fail("give either \"radius\" or \"edge\" and \"diagonal\", not both (extending a domain that gives "
+             "a radius, \"radius\": null removes it)");
     if (given && world.perception != "learned") {
       c.fail("a " + world.perception + " world needs the camera's \"radius\", not visibilities");
     }
