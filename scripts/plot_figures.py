@@ -252,7 +252,7 @@ def ablation_trust(results):
     ax.set_ylabel("% of trials with error ≤ 4 cells (95 % CI)")
     ax.set_ylim(0, 100)
     ax.set_title("Trust factor: the merge's weight w and power r (Fig. 6 settings)")
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="upper center", ncol=2)  # above the bars, which stay below 85 %
     ax.grid(alpha=0.3, axis="y")
     save(fig, results, "ablation_trust")
 
