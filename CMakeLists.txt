@@ -20,7 +20,7 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 
 # Debian's gringo package ships the clingo 5.4 C API library but no header; core/ declares
-# the functions it uses itself (see core/clingo_c_api.hpp).
+# the functions it uses itself (see core/kb/clingo_c_api.hpp).
 find_library(CLINGO_LIBRARY NAMES clingo libclingo.so.3 libclingo.so.3.0 REQUIRED)
 add_library(clingo::clingo UNKNOWN IMPORTED)
 set_target_properties(clingo::clingo PROPERTIES IMPORTED_LOCATION "${CLINGO_LIBRARY}")

@@ -1,7 +1,14 @@
 include(GNUInstallDirs)
 
 # aspomdp_core: the reasoning library. It knows nothing of the simulator (nothing here may
-# include sim/): a real robot links this alone.
+# include sim/): a real robot links this alone. Its folders are floors of their own:
+#   base/    errors, RNG streams, JSON fields, statistics, text -- needs nothing else
+#   kb/      the ASP knowledge base: KB files, clingo, the answer-set prior (Eq. 2-5)
+#   search/  the room-and-cell search: map, camera, belief (Eq. 6), looks, search policies
+#   scene/   the scene POMDP (Eq. 8-12) and metareasoning over it (Eq. 13-14)
+#   agent/   the robot composed from the above, and the KB as a trial uses it
+# kb/ and scene/ know only base/, search/ also scene/ (Eq. 9's existence step); agent/ joins
+# them all (tests/check_core_layering.cmake).
 set(kb_programs_cpp ${CMAKE_CURRENT_BINARY_DIR}/kb_programs.cpp)
 add_custom_command(
   OUTPUT ${kb_programs_cpp}
@@ -14,24 +21,24 @@ add_custom_command(
   COMMENT "Embedding the ASP knowledge-base programs and the policy kernel")
 
 add_library(aspomdp_core
-  agent.cpp
-  asp.cpp
-  belief.cpp
-  camera.cpp
-  grid_map.cpp
-  kernel_policy.cpp
-  lookahead_policy.cpp
-  looks.cpp
-  pouct_policy.cpp
-  search_policy.cpp
-  statistics.cpp
-  kb_spec.cpp
-  metareasoning.cpp
-  kb_prior.cpp
-  knowledge_base.cpp
-  prior.cpp
-  scene_pomdp.cpp
-  text.cpp
+  base/statistics.cpp
+  base/text.cpp
+  kb/asp.cpp
+  kb/kb_spec.cpp
+  kb/knowledge_base.cpp
+  kb/prior.cpp
+  search/belief.cpp
+  search/camera.cpp
+  search/grid_map.cpp
+  search/kernel_policy.cpp
+  search/lookahead_policy.cpp
+  search/looks.cpp
+  search/pouct_policy.cpp
+  search/search_policy.cpp
+  scene/metareasoning.cpp
+  scene/scene_pomdp.cpp
+  agent/agent.cpp
+  agent/kb_prior.cpp
   ${kb_programs_cpp})
 add_library(aspomdp::core ALIAS aspomdp_core)
 target_compile_features(aspomdp_core PUBLIC cxx_std_20)
@@ -45,11 +52,11 @@ target_link_libraries(aspomdp_core
   PRIVATE clingo::clingo Boost::headers $<BUILD_INTERFACE:aspomdp_warnings>)
 
 # `cmake --install build --prefix P`: the library, its headers (P/include/aspomdp/core/*.hpp,
-# included as "core/prior.hpp") and P/lib/cmake/aspomdp for find_package(aspomdp).
+# included as "core/kb/prior.hpp") and P/lib/cmake/aspomdp for find_package(aspomdp).
 set_target_properties(aspomdp_core PROPERTIES EXPORT_NAME core)
 install(TARGETS aspomdp_core EXPORT aspomdpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/aspomdp/core
-        FILES_MATCHING PATTERN "*.hpp" PATTERN "kb" EXCLUDE)
+        FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT aspomdpTargets NAMESPACE aspomdp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aspomdp)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/aspomdpConfig.cmake.in

@@ -19,9 +19,9 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
-#include "core/json_fields.hpp"
+#include "core/base/json_fields.hpp"
 #include "experiments/progress.hpp"
-#include "core/text.hpp"
+#include "core/base/text.hpp"
 
 namespace aspomdp {
 

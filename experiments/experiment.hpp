@@ -17,7 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
-#include "core/statistics.hpp"
+#include "core/base/statistics.hpp"
 #include "experiments/parameters.hpp"
 #include "experiments/strategy.hpp"
 #include "experiments/trial_runner.hpp"

@@ -3,11 +3,11 @@
 #include <filesystem>
 #include <memory>
 
-#include "core/kb_prior.hpp"
-#include "core/kb_spec.hpp"
-#include "core/knowledge_base.hpp"
-#include "core/prior.hpp"
-#include "core/text.hpp"
+#include "core/agent/kb_prior.hpp"
+#include "core/kb/kb_spec.hpp"
+#include "core/kb/knowledge_base.hpp"
+#include "core/kb/prior.hpp"
+#include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
 
 namespace aspomdp {

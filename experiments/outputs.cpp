@@ -15,7 +15,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
-#include "core/statistics.hpp"
+#include "core/base/statistics.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/run_files.hpp"
 

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "core/text.hpp"
+#include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
 
 namespace aspomdp {

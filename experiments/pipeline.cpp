@@ -17,8 +17,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/version.h>
 
-#include "core/asp.hpp"
-#include "core/text.hpp"
+#include "core/kb/asp.hpp"
+#include "core/base/text.hpp"
 #include "experiments/progress.hpp"
 #include "experiments/run_files.hpp"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "core/text.hpp"
+#include "core/base/text.hpp"
 #include "experiments/strategies/builtin.hpp"
 
 namespace aspomdp {

@@ -18,8 +18,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/agent.hpp"
-#include "core/kb_prior.hpp"
+#include "core/agent/agent.hpp"
+#include "core/agent/kb_prior.hpp"
 #include "experiments/parameters.hpp"
 
 namespace aspomdp {

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/text.hpp"
+#include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/trial_request.hpp"
 #include "experiments/trial_runner.hpp"

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/kb_prior.hpp"
+#include "core/agent/kb_prior.hpp"
 #include "experiments/parameters.hpp"
 #include "experiments/strategy.hpp"
 #include "sim/domain.hpp"

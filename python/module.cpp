@@ -17,8 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/kb_spec.hpp"
-#include "core/knowledge_base.hpp"
+#include "core/kb/kb_spec.hpp"
+#include "core/kb/knowledge_base.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/kb_report.hpp"
 #include "experiments/pipeline.hpp"

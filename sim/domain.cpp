@@ -4,12 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/camera.hpp"
-#include "core/json_fields.hpp"
-#include "core/knowledge_base.hpp"
-#include "core/prior.hpp"
-#include "core/random.hpp"
-#include "core/text.hpp"
+#include "core/search/camera.hpp"
+#include "core/base/json_fields.hpp"
+#include "core/kb/knowledge_base.hpp"
+#include "core/kb/prior.hpp"
+#include "core/base/random.hpp"
+#include "core/base/text.hpp"
 #include "sim/perception.hpp"
 
 namespace aspomdp {

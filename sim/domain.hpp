@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "core/grid_map.hpp"
-#include "core/kb_spec.hpp"
-#include "core/metareasoning.hpp"
-#include "core/scene_pomdp.hpp"
+#include "core/search/grid_map.hpp"
+#include "core/kb/kb_spec.hpp"
+#include "core/scene/metareasoning.hpp"
+#include "core/scene/scene_pomdp.hpp"
 
 namespace aspomdp {
 
@@ -51,7 +51,7 @@ struct WorldTruth {
   // The camera sees points of its room within this many cells of the viewpoint cell's centre.
   double camera_radius = 1.0;
   // The learned perception's visibilities by ring (centre, edge, corner): the share of a cell
-  // the camera covers (core/camera.hpp), unless the domain gives them.
+  // the camera covers (core/search/camera.hpp), unless the domain gives them.
   std::array<double, 3> look_visibility{1, 0, 0};
   // Each class's long-run existence rate in comparable domains is drawn from this beta (the
   // history model of metareasoning trials).

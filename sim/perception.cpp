@@ -1,7 +1,7 @@
 #include "sim/perception.hpp"
 
-#include "core/camera.hpp"
-#include "core/json_fields.hpp"
+#include "core/search/camera.hpp"
+#include "core/base/json_fields.hpp"
 #include "sim/domain.hpp"
 
 namespace aspomdp {

@@ -1,6 +1,6 @@
 // The world's perception: what a look truly yields. A scene taken from a viewpoint turns the
 // objects of its field of view that the camera sees into regions of interest (ROIs); this role
-// says which it sees. The robot never reads it: it learns its sensor model (core/belief.hpp)
+// says which it sees. The robot never reads it: it learns its sensor model (core/search/belief.hpp)
 // by calibration against whichever perception the world has (sim/sensor.hpp).
 //
 //   learned -- the paper's simulation (§IV: "learned object models and observation models to
@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "core/grid_map.hpp"
-#include "core/random.hpp"
+#include "core/search/grid_map.hpp"
+#include "core/base/random.hpp"
 #include "sim/world.hpp"
 
 namespace aspomdp {

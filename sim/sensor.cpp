@@ -5,7 +5,7 @@
 
 #include <boost/math/distributions/normal.hpp>
 
-#include "core/camera.hpp"
+#include "core/search/camera.hpp"
 
 namespace aspomdp {
 

@@ -1,14 +1,14 @@
 // The world's side of scene processing: which regions of interest a scene contains and what
 // each visual operator truly answers on them, with the world's noise. The robot's side -- the
-// SP-POMDP policies deciding which operator to run -- is core/scene_pomdp.hpp.
+// SP-POMDP policies deciding which operator to run -- is core/scene/scene_pomdp.hpp.
 #pragma once
 
 #include <memory>
 #include <vector>
 
-#include "core/belief.hpp"
-#include "core/random.hpp"
-#include "core/scene_pomdp.hpp"
+#include "core/search/belief.hpp"
+#include "core/base/random.hpp"
+#include "core/scene/scene_pomdp.hpp"
 #include "sim/domain.hpp"
 #include "sim/perception.hpp"
 #include "sim/world.hpp"

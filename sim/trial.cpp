@@ -6,7 +6,7 @@
 #include <queue>
 #include <unordered_map>
 
-#include "core/text.hpp"
+#include "core/base/text.hpp"
 
 namespace aspomdp {
 

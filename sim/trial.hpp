@@ -20,7 +20,7 @@
 //
 // Events at equal times run in the order they were scheduled. Time counts movement and scene
 // analysis; reasoning takes no simulated time. The world holds the truth and the noise; the
-// robot (core/agent.hpp) holds only its belief, its roles and its (learned) sensor model, and
+// robot (core/agent/agent.hpp) holds only its belief, its roles and its (learned) sensor model, and
 // learns about the world only through SceneReports and its informant.
 #pragma once
 
@@ -29,8 +29,8 @@
 #include <string>
 #include <vector>
 
-#include "core/agent.hpp"
-#include "core/kb_prior.hpp"
+#include "core/agent/agent.hpp"
+#include "core/agent/kb_prior.hpp"
 #include "sim/sensor.hpp"
 #include "sim/world.hpp"
 

@@ -5,8 +5,8 @@
 #include <numeric>
 #include <string>
 
-#include "core/metareasoning.hpp"
-#include "core/random.hpp"
+#include "core/scene/metareasoning.hpp"
+#include "core/base/random.hpp"
 
 namespace aspomdp {
 

@@ -30,10 +30,15 @@ target_compile_definitions(aspomdp_tests PRIVATE
 add_dependencies(aspomdp_tests aspomdp)
 gtest_discover_tests(aspomdp_tests DISCOVERY_TIMEOUT 60)
 
-# core must stay free of the simulator: no file under core/ may include anything from sim/.
-add_test(NAME core_does_not_include_sim
-  COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${PROJECT_SOURCE_DIR}/core
+# The floors (tests/check_core_layering.cmake): core free of the simulator, and within core
+# each folder using only those below it. The second test runs the check on a folder built to
+# break two floors: it must fail, or the check checks nothing.
+add_test(NAME layering
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_layering.cmake)
+add_test(NAME layering_catches_a_break
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layering_violation
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_core_layering.cmake)
+set_tests_properties(layering_catches_a_break PROPERTIES WILL_FAIL TRUE)
 
 # The seeded mutation fuzzer over the shipped configurations (tests/fuzz/mutate_configs.py):
 # a few hundred mutated files through prior, answer-set, trial and run; every command must end

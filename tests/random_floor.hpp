@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/grid_map.hpp"
+#include "core/search/grid_map.hpp"
 
 namespace aspomdp::testing {
 

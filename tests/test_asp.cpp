@@ -1,8 +1,8 @@
-// The clingo binding: every C API function declared in core/clingo_c_api.hpp is exercised
+// The clingo binding: every C API function declared in core/kb/clingo_c_api.hpp is exercised
 // here, because a wrong declaration links fine and fails only at run time.
 #include <gtest/gtest.h>
 
-#include "core/asp.hpp"
+#include "core/kb/asp.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp::asp {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/belief.hpp"
+#include "core/search/belief.hpp"
 
 namespace aspomdp {
 namespace {

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/text.hpp"
+#include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
 #include "tests/test_support.hpp"
 

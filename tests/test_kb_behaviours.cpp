@@ -5,7 +5,7 @@
 #include <functional>
 #include <memory>
 
-#include "core/knowledge_base.hpp"
+#include "core/kb/knowledge_base.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/knowledge_base.hpp"
+#include "core/kb/knowledge_base.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {

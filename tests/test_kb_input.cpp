@@ -1,9 +1,9 @@
 // Bad knowledge-base files: each is refused with one line naming the file and the entry.
 #include <gtest/gtest.h>
 
-#include "core/asp.hpp"
-#include "core/kb_spec.hpp"
-#include "core/text.hpp"
+#include "core/kb/asp.hpp"
+#include "core/kb/kb_spec.hpp"
+#include "core/base/text.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {

@@ -1,4 +1,4 @@
-// The horizon planner (core/lookahead_policy.hpp): hand-computed two-cell cases, the one-step
+// The horizon planner (core/search/lookahead_policy.hpp): hand-computed two-cell cases, the one-step
 // policy at H = 1, and a brute force over every contingent plan on small floors.
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <functional>
 #include <random>
 
-#include "core/kernel_policy.hpp"
-#include "core/lookahead_policy.hpp"
+#include "core/search/kernel_policy.hpp"
+#include "core/search/lookahead_policy.hpp"
 #include "tests/random_floor.hpp"
 #include "tests/test_support.hpp"
 

@@ -2,8 +2,8 @@
 // comment next to it: by hand, by an independent quadrature written here (composite Simpson,
 // linear-space formulas instead of the implementation's log odds), by a closed form, or by
 // scipy / mpmath with the command given.
-#include "core/metareasoning.hpp"
-#include "core/kb_spec.hpp"
+#include "core/scene/metareasoning.hpp"
+#include "core/kb/kb_spec.hpp"
 
 #include <gtest/gtest.h>
 

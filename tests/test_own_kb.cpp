@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <set>
 
-#include "core/knowledge_base.hpp"
+#include "core/kb/knowledge_base.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/trial_runner.hpp"
 #include "sim/world.hpp"

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
-#include "core/agent.hpp"
-#include "core/camera.hpp"
-#include "core/looks.hpp"
+#include "core/agent/agent.hpp"
+#include "core/search/camera.hpp"
+#include "core/search/looks.hpp"
 #include "sim/domain.hpp"
 #include "sim/perception.hpp"
 #include "sim/sensor.hpp"

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "core/pouct_policy.hpp"
+#include "core/search/pouct_policy.hpp"
 
 namespace aspomdp {
 namespace {

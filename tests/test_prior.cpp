@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "core/knowledge_base.hpp"
-#include "core/prior.hpp"
+#include "core/kb/knowledge_base.hpp"
+#include "core/kb/prior.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {

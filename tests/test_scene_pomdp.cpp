@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "core/scene_pomdp.hpp"
+#include "core/scene/scene_pomdp.hpp"
 
 namespace aspomdp {
 namespace {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include "core/grid_map.hpp"
-#include "core/search_policy.hpp"
+#include "core/search/grid_map.hpp"
+#include "core/search/search_policy.hpp"
 #include "tests/random_floor.hpp"
 
 namespace aspomdp {

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/statistics.hpp"
+#include "core/base/statistics.hpp"
 
 namespace aspomdp {
 namespace {

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/kb_prior.hpp"
+#include "core/agent/kb_prior.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/strategies/builtin.hpp"
 #include "experiments/strategies/compose.hpp"

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <string>
 
-#include "core/kb_spec.hpp"
+#include "core/kb/kb_spec.hpp"
 
 namespace aspomdp::testing {
 

@@ -1,6 +1,6 @@
 % aspomdp knowledge base: the domain-independent axioms of the paper's §III-A.
 %
-% The domain supplies facts (generated from the KB JSON by core/knowledge_base.cpp):
+% The domain supplies facts (generated from the KB JSON by core/kb/knowledge_base.cpp):
 %   room(R). class(C). subclass(C,P).   % C is a child of P in the class tree
 %   obj(O). is(O,C).                    % O is an instance of (primary) class C
 %   initially_on(O1,O2).                % O1 stands on O2 at step 1

@@ -19,8 +19,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/knowledge_base.hpp"
-#include "core/prior.hpp"
+#include "core/kb/knowledge_base.hpp"
+#include "core/kb/prior.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 // `sampling` its first draws, for `exact` the prior's grid) is timed on its own below.
 #include <benchmark/benchmark.h>
 
-#include "core/metareasoning.hpp"
+#include "core/scene/metareasoning.hpp"
 
 namespace {
 

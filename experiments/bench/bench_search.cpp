@@ -9,13 +9,13 @@
 #include <memory>
 #include <malloc.h>
 
-#include "core/agent.hpp"
-#include "core/belief.hpp"
-#include "core/camera.hpp"
-#include "core/kernel_policy.hpp"
-#include "core/lookahead_policy.hpp"
-#include "core/pouct_policy.hpp"
-#include "core/search_policy.hpp"
+#include "core/agent/agent.hpp"
+#include "core/search/belief.hpp"
+#include "core/search/camera.hpp"
+#include "core/search/kernel_policy.hpp"
+#include "core/search/lookahead_policy.hpp"
+#include "core/search/pouct_policy.hpp"
+#include "core/search/search_policy.hpp"
 #include "experiments/trial_runner.hpp"
 
 namespace {

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/text.hpp"
+#include "core/base/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/kb_report.hpp"
 

@@ -1,4 +1,4 @@
-// `aspomdp learn-kernel`: the convolutional policy kernel (core/kernel_policy.hpp) learned
+// `aspomdp learn-kernel`: the convolutional policy kernel (core/search/kernel_policy.hpp) learned
 // from the horizon planner on one small room, with the domain's learned scene model.
 #include <filesystem>
 #include <fstream>
@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/kernel_policy.hpp"
+#include "core/search/kernel_policy.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/trial_runner.hpp"

@@ -4,10 +4,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/asp.hpp"
-#include "core/kb_spec.hpp"
-#include "core/knowledge_base.hpp"
-#include "core/text.hpp"
+#include "core/kb/asp.hpp"
+#include "core/kb/kb_spec.hpp"
+#include "core/kb/knowledge_base.hpp"
+#include "core/base/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
 

@@ -12,8 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/statistics.hpp"
-#include "core/text.hpp"
+#include "core/base/statistics.hpp"
+#include "core/base/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/pipeline.hpp"

@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/metareasoning.hpp"
-#include "core/text.hpp"
+#include "core/scene/metareasoning.hpp"
+#include "core/base/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/strategy.hpp"

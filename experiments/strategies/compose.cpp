@@ -6,11 +6,11 @@
 #include <map>
 #include <mutex>
 
-#include "core/kernel_policy.hpp"
-#include "core/lookahead_policy.hpp"
-#include "core/pouct_policy.hpp"
-#include "core/metareasoning.hpp"
-#include "core/text.hpp"
+#include "core/search/kernel_policy.hpp"
+#include "core/search/lookahead_policy.hpp"
+#include "core/search/pouct_policy.hpp"
+#include "core/scene/metareasoning.hpp"
+#include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
 
 namespace aspomdp {
@@ -159,7 +159,7 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
   OptionSpec looks = choice_option(
       "looks", "independent", {"independent", "correlated"}, "looks",
       "how the robot weighs successive looks: independent draws (the paper's model), or a camera that sees a "
-      "fixed disc, with a belief over where in its cell the target stands (core/looks.hpp)");
+      "fixed disc, with a belief over where in its cell the target stands (core/search/looks.hpp)");
   looks.check_together = [](const nlohmann::json& value, const nlohmann::json& all) -> std::string {
     if (value == "correlated" && all.value("policy", "one_step") != "one_step") {
       return "\"correlated\" works with policy one_step only (the horizon planner, the kernel and POUCT "

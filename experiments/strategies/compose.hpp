@@ -16,7 +16,7 @@ OptionSpec number_option(const std::string& name, double fallback, double low, d
 OptionSpec choice_option(const std::string& name, const std::string& fallback, const std::vector<std::string>& choices,
                          const std::string& kind, const std::string& doc);
 OptionSpec defaults_option();       // "defaults": reason with the KB's default rules
-OptionSpec metareasoning_option();  // "metareasoning": an approach of core/metareasoning.hpp
+OptionSpec metareasoning_option();  // "metareasoning": an approach of core/scene/metareasoning.hpp
 OptionSpec exclusions_option();     // "exclusions": negative knowledge zeroes a room's support
 OptionSpec integer_option(const std::string& name, int fallback, int low, int high, const std::string& doc);
 // `options` followed by "policy" (one_step, lookahead, kernel), "horizon" and "width": how a

@@ -2,9 +2,9 @@
 // file given on the command line, and the printer's prior over rooms (Eq. 2-5).
 #include <cstdio>
 
-#include "core/kb_spec.hpp"
-#include "core/knowledge_base.hpp"
-#include "core/prior.hpp"
+#include "core/kb/kb_spec.hpp"
+#include "core/kb/knowledge_base.hpp"
+#include "core/kb/prior.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 2) {

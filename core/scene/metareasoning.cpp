@@ -1,0 +1,636 @@
+#include "core/scene/metareasoning.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+#include <boost/math/distributions/beta.hpp>
+#include <boost/math/quadrature/exp_sinh.hpp>
+
+#include "core/base/input_error.hpp"
+#include "core/base/text.hpp"
+
+namespace aspomdp {
+namespace {
+
+
+// 1 / (1 + e^-x): exact 0 and 1 at -inf and +inf, and full relative precision for the small
+// tail, which is what lets p(not E | o) keep its digits when it is tiny.
+double logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+
+void check_prior(const BetaPrior& prior) {
+  // `!(x > 0)` also rejects NaN; an infinite parameter has no density.
+  if (!(prior.alpha > 0) || !std::isfinite(prior.alpha))
+    throw std::invalid_argument("metareasoning: beta prior alpha must be finite and > 0, got " +
+                                std::to_string(prior.alpha));
+  if (!(prior.beta > 0) || !std::isfinite(prior.beta))
+    throw std::invalid_argument("metareasoning: beta prior beta must be finite and > 0, got " +
+                                std::to_string(prior.beta));
+}
+
+// ---- Beta draws -------------------------------------------------------------------------------
+
+// log of a Gamma(a, 1) draw. Marsaglia & Tsang (2000) for a >= 1; for a < 1 their shape
+// boost, Gamma(a) = Gamma(a + 1) * U^(1/a), kept in logs so that tiny shapes (whose draws underflow to
+// 0 in linear space) still give a usable beta draw and an exact logit. Draw order, fixed
+// because sample-for-sample reproducibility depends on it: the Gamma(a + 1) draw, then U.
+double log_gamma_draw(double a, Rng& rng) {
+  if (a < 1) {
+    const double log_g = log_gamma_draw(a + 1, rng);
+    const double u = 1.0 - rng.uniform();  // (0, 1]: log stays finite
+    return log_g + std::log(u) / a;
+  }
+  const double d = a - 1.0 / 3.0;
+  const double c = 1.0 / std::sqrt(9.0 * d);
+  for (;;) {
+    const double x = rng.normal();
+    double v = 1.0 + c * x;
+    if (v <= 0) continue;
+    v = v * v * v;
+    const double u = rng.uniform();
+    const double x2 = x * x;
+    // The squeeze accepts ~98 % of proposals without a log.
+    if (u < 1.0 - 0.0331 * x2 * x2) return std::log(d * v);
+    if (std::log(u) < 0.5 * x2 + d * (1.0 - v + std::log(v))) return std::log(d * v);
+  }
+}
+
+// A beta draw as logs of its two gamma draws, X ~ Gamma(alpha) first, then Y ~ Gamma(beta):
+// theta = X / (X + Y), logit(theta) = log X - log Y. The sampling reasoner and sample_beta share
+// this, so a test can replay the reasoner's samples through sample_beta.
+struct GammaPair {
+  double log_x, log_y;
+};
+GammaPair beta_draw(const BetaPrior& prior, Rng& rng) {
+  const double log_x = log_gamma_draw(prior.alpha, rng);
+  const double log_y = log_gamma_draw(prior.beta, rng);
+  return {log_x, log_y};
+}
+
+// ---- Eq. (10) by quadrature --------------------------------------------------------------------
+
+// softplus(x) = log(1 + e^x), without overflow for large x or loss for very negative x.
+double softplus(double x) { return std::max(x, 0.0) + std::log1p(std::exp(-std::abs(x))); }
+
+// Eq. (10) integrated over the prior logit l = log(theta / (1 - theta)) instead of theta.
+//
+// Why the logit: in theta, the beta density has endpoint singularities for alpha < 1 or
+// beta < 1, and strong evidence moves the features of p_theta(E | o) to within
+// ~L_E / L_A of an end -- 1 - theta ~ 1e-300 for D = log L_E - log L_A = -700, far below double
+// spacing near 1 and far below where any quadrature in theta puts nodes. In l, with
+// theta = logistic(l), the density is theta^alpha (1 - theta)^beta / B(alpha, beta) dl: smooth
+// for every alpha, beta > 0 and decaying like e^(alpha l) and e^(-beta l) in the tails, and
+// p_theta(E | o) = logistic(l + D) (Eq. 11 unrolled) is a unit-width front at l = -D, however
+// large |D|. log theta = -softplus(-l) and log(1 - theta) = -softplus(l) come out exactly.
+//
+// Each integrand f = kernel * g (g = logistic(+-(l + D)), or 1 for the normaliser) is
+// log-concave, so it has one peak: we find it by bisection on (log f)', split the real line
+// there, scale by f(peak) (nothing underflows, even for posteriors of e^-1000 or alpha + beta
+// in the thousands, whose B(alpha, beta) underflows), and integrate both halves outwards with
+// exp-sinh, in units of the peak's curvature width. Double-exponential nodes then cover the
+// near-Gaussian peak and tails of scale 1 / alpha or 1 / beta (hundreds for tiny shapes)
+// alike. Its error estimate is the difference of successive levels and the rule converges
+// quadratically, so a 1e-10 estimate means errors near rounding (~1e-16 against scipy, mpmath
+// and closed forms; the tests demand 1e-11 or better).
+class BetaQuadrature {
+ public:
+  explicit BetaQuadrature(const BetaPrior& prior) : a_(prior.alpha), b_(prior.beta) {
+    const Peak p = integrate(0, 0, /*with_evidence=*/false);
+    log_norm_peak_ = p.log_peak;
+    norm_ = p.integral;
+  }
+
+  // E[logistic(sign * (l + d))] over the prior: p(E | o) for sign = +1, p(not E | o) for -1.
+  double expectation(double sign, double d) const {
+    const Peak p = integrate(sign, d, /*with_evidence=*/true);
+    return std::exp(p.log_peak - log_norm_peak_) * (p.integral / norm_);
+  }
+
+ private:
+  struct Peak {
+    double log_peak, integral;  // log f at the peak; integral of f / f(peak)
+  };
+
+  double log_kernel(double l) const { return -a_ * softplus(-l) - b_ * softplus(l); }
+
+  Peak integrate(double sign, double d, bool with_evidence) const {
+    auto log_f = [&](double l) {
+      return log_kernel(l) - (with_evidence ? softplus(-sign * (l + d)) : 0.0);
+    };
+    // (log f)' = alpha - (alpha + beta) logistic(l) + sign * logistic(-sign (l + d)): strictly
+    // decreasing; the kernel's part vanishes at log(alpha / beta), the evidence's part has the
+    // sign of `sign`, so the peak lies on that side of it.
+    auto slope = [&](double l) {
+      double s = a_ - (a_ + b_) * logistic(l);
+      if (with_evidence) s += sign * logistic(-sign * (l + d));
+      return s;
+    };
+    double lo = std::log(a_) - std::log(b_), hi = lo;
+    if (with_evidence) {
+      double step = 1;
+      double& moving = sign > 0 ? hi : lo;
+      for (int i = 0; i < 64 && (slope(moving) > 0) == (sign > 0); ++i) {
+        (sign > 0 ? lo : hi) = moving;
+        moving += sign * step;
+        step *= 2;
+      }
+      for (int i = 0; i < 100 && hi - lo > 1e-9 * (1 + std::abs(lo)); ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (slope(mid) > 0 ? lo : hi) = mid;
+      }
+    }
+    const double peak = 0.5 * (lo + hi);
+    const double log_peak = log_f(peak);
+    // Curvature width: -(log f)'' = (alpha + beta) th (1 - th) + q (1 - q), q = g at the peak.
+    const double th = logistic(peak);
+    double curvature = (a_ + b_) * th * (1 - th);
+    if (with_evidence) {
+      const double q = logistic(sign * (peak + d));
+      curvature += q * (1 - q);
+    }
+    // Floor: where theta (1 - theta) and q (1 - q) both underflow (|peak| > 745), the tails'
+    // own scale 1 / min(alpha, beta, 1) is the width that matters.
+    const double shape = std::min({a_, b_, 1.0});
+    const double width = 1 / std::sqrt(std::max(curvature, 0.01 * shape * shape));
+    auto side = [&](double direction) {
+      return rule().integrate(
+          [&](double u) { return std::exp(log_f(peak + direction * width * u) - log_peak); },
+          kTolerance);
+    };
+    return {log_peak, width * (side(1) + side(-1))};
+  }
+
+  // Boost 1.74 declares integrate() const but defines it non-const, so the rule cannot be a
+  // shared const object; one per thread (its node tables are built once per thread and
+  // extended lazily) keeps trial threads from ever sharing mutable tables.
+  static boost::math::quadrature::exp_sinh<double>& rule() {
+    thread_local boost::math::quadrature::exp_sinh<double> instance;
+    return instance;
+  }
+  static constexpr double kTolerance = 1e-10;
+
+  double a_, b_;
+  double log_norm_peak_ = 0;
+  double norm_ = 1;
+};
+
+// Eq. (10) for one prior on a fixed grid in the prior logit l, for the exact reasoner: with
+// t_k = e^(l_k), p(not E | o) = sum_k W_k / (1 + t_k e^D) -- one exp per observation, then a
+// multiply-add and a division per node. The weights W_k = K(l_k) / sum_j K(l_j) are the beta
+// density in l (BetaQuadrature's kernel) on an even grid, normalised on the grid, so no
+// evidence gives exactly sum W = 1. The trapezoid rule converges geometrically for functions
+// analytic in a strip: K and the evidence factor 1 / (1 + e^(l + D)) are analytic for
+// |Im l| < pi, so a step of 0.4 leaves ~e^(-2 pi 2.8 / 0.4) ~ 1e-19 of the evidence's front.
+// The grid spans K down to e^-46 of its peak either side. Its error is absolute (~1e-15,
+// tested against two independent quadratures): ExactReasoner keeps the adaptive quadrature
+// for posteriors within 1e-4 of 0 or 1, whose small side needs its relative digits, and for
+// priors whose tails are too wide for a grid (shapes below ~0.07 reach past |l| = 700).
+class LogitGridRule {
+ public:
+  explicit LogitGridRule(const BetaPrior& prior) {
+    const double a = prior.alpha, b = prior.beta;
+    auto log_kernel = [&](double l) { return -a * softplus(-l) - b * softplus(l); };
+    const double centre = std::log(a) - std::log(b);
+    const double top = log_kernel(centre);
+    // log K is concave: step out until it is 46 below its peak, then bisect.
+    auto edge = [&](double direction) {
+      double inside = centre, step = 1;
+      double outside = centre + direction * step;
+      while (log_kernel(outside) > top - kTailDrop) {
+        inside = outside;
+        step *= 2;
+        outside = centre + direction * step;
+        if (std::abs(outside) > kMaxLogit) return std::nan("");
+      }
+      for (int i = 0; i < 60; ++i) {
+        const double mid = 0.5 * (inside + outside);
+        (log_kernel(mid) > top - kTailDrop ? inside : outside) = mid;
+      }
+      return outside;
+    };
+    const double lo = edge(-1), hi = edge(1);
+    if (!std::isfinite(lo) || !std::isfinite(hi)) return;
+    // The step: 0.4 for the evidence factor's unit-width front; for a concentrated prior, half
+    // its width; and for a lopsided one, whose steep side falls at rate max(alpha, beta),
+    // 0.8 / sqrt(that) (measured: these keep the error below 3e-11 for shapes 0.3 to 2000).
+    const double h = std::min({0.4, 0.5 * std::sqrt(1 / a + 1 / b), 0.8 / std::sqrt(std::max(a, b))});
+    const auto nodes = static_cast<size_t>(std::ceil((hi - lo) / h)) + 1;
+    if (nodes > kMaxNodes) return;
+    weights_.resize(nodes);
+    odds_.resize(nodes);
+    double total = 0;
+    for (size_t k = 0; k < nodes; ++k) {
+      const double l = lo + static_cast<double>(k) * h;
+      weights_[k] = std::exp(log_kernel(l) - top);
+      odds_[k] = std::exp(l);
+      total += weights_[k];
+    }
+    for (double& w : weights_) w /= total;
+  }
+
+  bool usable() const { return !weights_.empty(); }
+
+  double absent(double d) const {
+    const double evidence = std::exp(d);
+    // Four partial sums: independent divisions overlap in the pipeline.
+    double sum[4] = {0, 0, 0, 0};
+    const size_t n = weights_.size();
+    size_t k = 0;
+    for (; k + 4 <= n; k += 4) {
+      for (size_t j = 0; j < 4; ++j) sum[j] += weights_[k + j] / (1 + odds_[k + j] * evidence);
+    }
+    for (; k < n; ++k) sum[0] += weights_[k] / (1 + odds_[k] * evidence);
+    return (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  }
+
+ private:
+  static constexpr double kTailDrop = 46;   // e^-46 ~ 1e-20 of the peak
+  static constexpr double kMaxLogit = 700;  // e^700 and e^-700 stay finite and nonzero
+  static constexpr size_t kMaxNodes = size_t{1} << 14;
+  std::vector<double> weights_, odds_;
+};
+
+struct Posterior {
+  double exists, absent;
+};
+
+// Eq. (10) for the log-likelihood ratio d = log L_E - log L_A. The smaller of p(E | o) and
+// p(not E | o) is always the one integrated, so it keeps its relative precision however close
+// the other is to 1; the larger is its complement.
+Posterior exact_posterior(const BetaQuadrature& quadrature, double d) {
+  if (std::isnan(d)) return {d, d};
+  if (d == HUGE_VAL) return {1, 0};  // not-E ruled out
+  if (d == -HUGE_VAL) return {0, 1};
+  const double exists = quadrature.expectation(1, d);
+  if (exists <= 0.5) return {exists, 1.0 - exists};
+  const double absent = quadrature.expectation(-1, d);
+  return {1.0 - absent, absent};
+}
+
+// The sampling reasoner's inner loop: adds e_j = 1 / (1 + odds_j * evidence) - shift and e_j^2
+// for j in [from, n) to sum and sum_sq. Four lanes (j - from mod 4 in whole blocks of four,
+// the rest after them in order), combined as (l0 + l1) + (l2 + l3): the same operations in the
+// same order whichever clone runs, the AVX2 one (four divisions at once) or the baseline
+// one, so results do not depend on the machine.
+using Lanes = double __attribute__((vector_size(32)));
+__attribute__((target_clones("avx2", "default")))
+void sum_absent(const double* odds, size_t from, size_t n, double evidence, double shift, double& sum,
+                double& sum_sq) {
+  const Lanes one = {1, 1, 1, 1}, scale = {evidence, evidence, evidence, evidence}, base = {shift, shift, shift, shift};
+  Lanes lanes = {0, 0, 0, 0}, squares = {0, 0, 0, 0};
+  size_t j = from;
+  for (; j + 4 <= n; j += 4) {
+    Lanes o;
+    std::memcpy(&o, odds + j, sizeof o);
+    const Lanes e = one / (one + o * scale) - base;
+    lanes += e;
+    squares += e * e;
+  }
+  double rest = 0, rest_sq = 0;
+  for (; j < n; ++j) {
+    const double e = 1.0 / (1.0 + odds[j] * evidence) - shift;
+    rest += e;
+    rest_sq += e * e;
+  }
+  sum += ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3])) + rest;
+  sum_sq += ((squares[0] + squares[1]) + (squares[2] + squares[3])) + rest_sq;
+}
+
+// ---- Reasoners -------------------------------------------------------------------------------
+
+// Eq. (12) in logs: products of hundreds of step likelihoods underflow, their log sums do not.
+// Only the difference enters Eq. (11)/(13) (the theta-free factor cancels in eta), but both
+// sums are kept as the paper writes them.
+class SequenceLikelihood {
+ public:
+  void add(const StepLikelihood& step) {
+    for (double l : {step.given_exists, step.given_absent})
+      if (!(l >= 0) || !std::isfinite(l))
+        throw std::invalid_argument(
+            "metareasoning: step likelihoods must be finite and >= 0, got (" +
+            std::to_string(step.given_exists) + ", " + std::to_string(step.given_absent) + ")");
+    const double log_exists = log_exists_ + std::log(step.given_exists);
+    const double log_absent = log_absent_ + std::log(step.given_absent);
+    // A zero likelihood (a perfect sensor) is fine under one hypothesis: the posterior is then
+    // exactly 0 or 1. Under both, the sequence is impossible and Eq. (11) is 0 / 0.
+    if (log_exists == -HUGE_VAL && log_absent == -HUGE_VAL)
+      throw std::invalid_argument(
+          "metareasoning: the observation sequence has zero likelihood both if the target "
+          "exists and if it does not");
+    log_exists_ = log_exists;
+    log_absent_ = log_absent;
+  }
+  double log_exists() const { return log_exists_; }
+  double log_absent() const { return log_absent_; }
+  // log L_E - log L_A; +-inf when one hypothesis is ruled out.
+  double log_ratio() const {
+    if (log_absent_ == -HUGE_VAL) return HUGE_VAL;
+    if (log_exists_ == -HUGE_VAL) return -HUGE_VAL;
+    return log_exists_ - log_absent_;
+  }
+
+ private:
+  double log_exists_ = 0;
+  double log_absent_ = 0;
+};
+
+// Never gives up: the paper's baseline, which searches until it claims a cell or time runs out.
+class BaselineReasoner final : public ExistenceReasoner {
+ public:
+  void observe(const StepLikelihood& step) override { likelihood_.add(step); }
+  double p_absent() const override { return 0; }
+  std::string name() const override { return "baseline"; }
+
+ private:
+  SequenceLikelihood likelihood_;
+};
+
+// Expectation (theta = prior mean) and upper bound (theta = value_ub quantile): Eq. (11) with
+// one theta, unrolled over the sequence (Eq. 12) so it is one logistic of the log odds.
+class PointThetaReasoner final : public ExistenceReasoner {
+ public:
+  PointThetaReasoner(std::string name, double theta) : name_(std::move(name)), theta_(theta) {}
+  void observe(const StepLikelihood& step) override { likelihood_.add(step); }
+  double p_absent() const override {
+    // Eq. (11) for not-E is Eq. (11) for E with the roles swapped: computed directly rather
+    // than as 1 - p(E | o), so a tiny p(not E | o) keeps its digits.
+    return posterior_exists(1.0 - theta_, likelihood_.log_absent(), likelihood_.log_exists());
+  }
+  std::string name() const override { return name_; }
+
+ private:
+  std::string name_;
+  double theta_;
+  SequenceLikelihood likelihood_;
+};
+
+// Monte-Carlo estimate of Eq. (10) with the adaptive sample count of Eq. (14).
+//
+// Each sample is stored as its prior logit w_j = log(theta_j / (1 - theta_j)) and its prior
+// odds exp(w_j). The sequence likelihoods of Eq. (12) do not depend on theta, so Eq. (13)'s
+// normalised posterior is p_j(not E | o) = 1 / (1 + exp(w_j + D)), D = log L_E - log L_A:
+// one observation updates one scalar D and then costs O(samples), with no allocation. While
+// |w_j| and |D| stay within kOddsRange (e^350 ~ 1e152), exp(w_j + D) is formed as
+// odds_j * exp(D) -- one exp per observation instead of one per sample, and the product can
+// neither overflow nor go subnormal. Beyond that (strong evidence, or shapes so small that a
+// theta_j lies within 1e-152 of an end) the pass takes one exp per sample on the logits.
+//
+// Samples are drawn from the reasoner's own Rng in sequence (N_0 at construction, then every
+// addition), so sample j is always the j-th sample_beta draw on a copy of that Rng.
+class SamplingReasoner final : public ExistenceReasoner {
+ public:
+  SamplingReasoner(const MetareasoningSettings& settings, Rng rng)
+      : prior_(settings.prior),
+        rng_(rng),
+        cap_(static_cast<size_t>(settings.max_samples)),
+        z_(settings.z),
+        tau_minus_(settings.tau_minus) {
+    draw(static_cast<size_t>(settings.initial_samples));
+    // Before any observation the posterior is the prior: mean of 1 - theta_j. Eq. (14) is
+    // applied from the first observation on, as in the paper's loop (step 4 follows an update).
+    mean_absent_ = accumulate(Moments{}, 0, 0).mean;
+  }
+
+  void observe(const StepLikelihood& step) override {
+    likelihood_.add(step);
+    const double d = likelihood_.log_ratio();
+    // Steps 2-3: Eq. (13) for every sample; their mean is the estimate of Eq. (10).
+    Moments m = accumulate(Moments{}, d, 0);
+    // Step 4, Eq. (14).
+    const size_t wanted = required_samples(m);
+    if (wanted > logits_.size()) {
+      // Step 5: the new samples' posteriors join the same sums (steps 2-3 for them only).
+      // Samples are never discarded when Eq. (14) later asks for fewer: they are as good as
+      // new ones, and dropping them would make the estimate jump.
+      const size_t old = logits_.size();
+      draw(wanted - old);
+      m = accumulate(m, d, old);
+    }
+    mean_absent_ = m.mean;
+  }
+
+  double p_absent() const override { return mean_absent_; }
+  std::string name() const override { return "sampling"; }
+
+ private:
+  static constexpr double kOddsRange = 350;
+
+  // Sums of p_j - shift and of its square, shifted by the first sample's value so the variance
+  // does not cancel catastrophically when all p_j are close (e.g. all near 1).
+  struct Moments {
+    double shift = 0, sum = 0, sum_sq = 0;
+    double mean = 0, stdev = 0;
+  };
+
+  void draw(size_t count) {
+    for (size_t i = 0; i < count; ++i) {
+      const GammaPair g = beta_draw(prior_, rng_);
+      // A draw of exactly 0 or 1 (tiny shapes) would give +-inf, and inf - inf = NaN against a
+      // ruled-out hypothesis; the largest finite logit gives the same posterior otherwise.
+      const double w = std::clamp(g.log_x - g.log_y, -std::numeric_limits<double>::max(),
+                                  std::numeric_limits<double>::max());
+      if (std::abs(w) > kOddsRange) extreme_logits_ = true;
+      logits_.push_back(w);
+      odds_.push_back(std::exp(std::clamp(w, -kOddsRange, kOddsRange)));
+    }
+  }
+
+  // Adds samples [from, end) under evidence d to m; from == 0 starts afresh (and sets the
+  // shift).
+  Moments accumulate(Moments m, double d, size_t from) const {
+    const size_t n = logits_.size();
+    double sum = m.sum, sum_sq = m.sum_sq;
+    if (!extreme_logits_ && std::abs(d) <= kOddsRange) {
+      const double evidence = std::exp(d);
+      if (from == 0) m.shift = 1.0 / (1.0 + odds_[0] * evidence);
+      sum_absent(odds_.data(), from, n, evidence, m.shift, sum, sum_sq);
+    } else {
+      const double* w = logits_.data();
+      auto absent_of = [&](size_t j) { return 1.0 / (1.0 + std::exp(w[j] + d)); };
+      if (from == 0) m.shift = absent_of(0);
+      for (size_t j = from; j < n; ++j) {
+        const double e = absent_of(j) - m.shift;
+        sum += e;
+        sum_sq += e * e;
+      }
+    }
+    m.sum = sum;
+    m.sum_sq = sum_sq;
+    const double dn = static_cast<double>(n);
+    m.mean = m.shift + sum / dn;
+    // Sample standard deviation (n - 1), the estimate of the spread of p_theta(not E | o) over
+    // the beta that Eq. (14) needs; 0 for a single sample.
+    m.stdev = n > 1 ? std::sqrt(std::max(0.0, (sum_sq - sum * sum / dn) / (dn - 1))) : 0.0;
+    return m;
+  }
+
+  // Eq. (14): N_t = ceil((z * stdev / (mean - tau-))^2), the count whose standard error puts
+  // tau- z standard errors away from the mean, capped at max_samples. When mean == tau- exactly
+  // no count suffices (division by zero, or 0/0 if stdev is 0 too): the cap is taken, as is any
+  // non-finite or over-cap result.
+  size_t required_samples(const Moments& m) const {
+    const double gap = m.mean - tau_minus_;
+    if (gap == 0) return cap_;
+    const double ratio = z_ * m.stdev / gap;
+    const double needed = std::ceil(ratio * ratio);
+    if (!(needed < static_cast<double>(cap_))) return cap_;
+    return static_cast<size_t>(needed);
+  }
+
+  BetaPrior prior_;
+  Rng rng_;
+  size_t cap_;
+  double z_;
+  double tau_minus_;
+  std::vector<double> logits_;
+  std::vector<double> odds_;
+  bool extreme_logits_ = false;
+  SequenceLikelihood likelihood_;
+  double mean_absent_ = 0;
+};
+
+// Eq. (10), recomputed after each observation (p_absent() is then a read, and the trial loop
+// asks after every observation anyway): on the prior's logit grid where that is exact to
+// ~1e-15, else by the adaptive quadrature (see LogitGridRule). The normaliser is computed once.
+class ExactReasoner final : public ExistenceReasoner {
+ public:
+  explicit ExactReasoner(const BetaPrior& prior) : prior_(prior), grid_(prior) { p_absent_ = absent(0); }
+  void observe(const StepLikelihood& step) override {
+    likelihood_.add(step);
+    p_absent_ = absent(likelihood_.log_ratio());
+  }
+  double p_absent() const override { return p_absent_; }
+  std::string name() const override { return "exact"; }
+
+ private:
+  double absent(double d) const {
+    if (grid_.usable() && std::isfinite(d)) {
+      const double p = grid_.absent(d);
+      if (p > kKeepDigits && p < 1 - kKeepDigits) return p;
+    }
+    if (!quadrature_) quadrature_.emplace(prior_);  // its normaliser alone costs tens of us
+    return exact_posterior(*quadrature_, d).absent;
+  }
+  static constexpr double kKeepDigits = 1e-4;
+
+  BetaPrior prior_;
+  mutable std::optional<BetaQuadrature> quadrature_;
+  LogitGridRule grid_;
+  SequenceLikelihood likelihood_;
+  double p_absent_;
+};
+
+void check_settings(const MetareasoningSettings& s) {
+  // Every field is checked whatever the approach: a bad value in a config is an error even
+  // where the chosen approach would ignore it.
+  check_prior(s.prior);
+  auto unit = [](double x) { return x > 0 && x < 1; };
+  if (!unit(s.value_ub))
+    throw std::invalid_argument("metareasoning: value_ub must be in (0, 1), got " +
+                                std::to_string(s.value_ub));
+  if (!unit(s.tau_minus))
+    throw std::invalid_argument("metareasoning: tau_minus must be in (0, 1), got " +
+                                std::to_string(s.tau_minus));
+  if (s.initial_samples < 1)
+    throw std::invalid_argument("metareasoning: initial_samples must be >= 1, got " +
+                                std::to_string(s.initial_samples));
+  if (s.max_samples < s.initial_samples)
+    throw std::invalid_argument("metareasoning: max_samples (" + std::to_string(s.max_samples) +
+                                ") must be >= initial_samples (" +
+                                std::to_string(s.initial_samples) + ")");
+  if (!(s.z > 0) || !std::isfinite(s.z))
+    throw std::invalid_argument("metareasoning: z must be finite and > 0, got " +
+                                std::to_string(s.z));
+}
+
+}  // namespace
+
+// Eq. (9).
+StepLikelihood step_likelihood(bool present, double in_fov_likelihood, double outside_mass,
+                               double false_positive, double true_negative) {
+  // Outside the field of view the scene says nothing about the target, so an observation there
+  // is as likely as for an empty scene: FP for o+, TN for o-.
+  const double empty_scene = present ? false_positive : true_negative;
+  return {in_fov_likelihood + empty_scene * outside_mass, empty_scene};
+}
+
+// Eq. (11) unrolled: theta L_E / (theta L_E + (1 - theta) L_A) = logistic of the posterior log
+// odds. NaN only where the formula is 0 / 0 (e.g. theta = 0 and L_A = 0).
+double posterior_exists(double theta, double log_likelihood_exists, double log_likelihood_absent) {
+  return logistic((std::log(theta) + log_likelihood_exists) -
+                  (std::log1p(-theta) + log_likelihood_absent));
+}
+
+double posterior_exists_exact(const BetaPrior& prior, double log_likelihood_exists,
+                              double log_likelihood_absent) {
+  check_prior(prior);
+  // +-inf when one hypothesis is ruled out; NaN (returned as such) when both are.
+  const double d = log_likelihood_exists - log_likelihood_absent;
+  return exact_posterior(BetaQuadrature(prior), d).exists;
+}
+
+double posterior_absent_on_grid(const BetaPrior& prior, double log_likelihood_ratio) {
+  check_prior(prior);
+  const LogitGridRule grid(prior);
+  return grid.usable() ? grid.absent(log_likelihood_ratio) : std::nan("");
+}
+
+double sample_beta(const BetaPrior& prior, Rng& rng) {
+  check_prior(prior);
+  const GammaPair g = beta_draw(prior, rng);
+  // X / (X + Y) from the logs: X and Y may underflow for tiny shapes, their ratio need not.
+  return logistic(g.log_x - g.log_y);
+}
+
+const std::vector<ExistenceApproach>& existence_approach_table() {
+  using Make = ExistenceApproach::Make;
+  static const std::vector<ExistenceApproach> table = {
+      {"baseline", "never gives up (no existence reasoning)", false, false,
+       Make([](const MetareasoningSettings&, Rng) { return std::make_unique<BaselineReasoner>(); })},
+      {"expectation", "theta = alpha' / (alpha' + beta'), the beta's mean (§III-D1)", true, false,
+       Make([](const MetareasoningSettings& s, Rng) {
+         return std::make_unique<PointThetaReasoner>("expectation", s.prior.alpha / (s.prior.alpha + s.prior.beta));
+       })},
+      {"upper_bound", "theta = the value_ub quantile of the beta (§III-D2)", true, false,
+       Make([](const MetareasoningSettings& s, Rng) {
+         // theta with integral_0^theta f = value_ub.
+         const boost::math::beta_distribution<double> density(s.prior.alpha, s.prior.beta);
+         return std::make_unique<PointThetaReasoner>("upper_bound", boost::math::quantile(density, s.value_ub));
+       })},
+      {"sampling", "Monte-Carlo over theta, N_0 = samples grown by Eq. (14) up to max_samples (§III-D3)", true,
+       false, Make([](const MetareasoningSettings& s, Rng rng) { return std::make_unique<SamplingReasoner>(s, rng); })},
+      {"exact", "Eq. (10) by numerical quadrature (ours: the reference the others are measured against)", true,
+       true, Make([](const MetareasoningSettings& s, Rng) { return std::make_unique<ExactReasoner>(s.prior); })},
+  };
+  return table;
+}
+
+const std::vector<std::string>& existence_approaches() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const ExistenceApproach& a : existence_approach_table()) out.push_back(a.name);
+    return out;
+  }();
+  return names;
+}
+
+const ExistenceApproach& find_existence_approach(const std::string& name) {
+  for (const ExistenceApproach& a : existence_approach_table()) {
+    if (a.name == name) return a;
+  }
+  throw InputError("unknown approach \"" + name + "\"" + did_you_mean(name, existence_approaches()) +
+                   "; known: " + join(existence_approaches()));
+}
+
+std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSettings& settings,
+                                                           Rng rng) {
+  const ExistenceApproach& approach = find_existence_approach(settings.approach);
+  check_settings(settings);
+  return approach.make(settings, rng);
+}
+
+}  // namespace aspomdp

@@ -1,0 +1,148 @@
+#include "core/search/lookahead_policy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace aspomdp {
+
+LookaheadPolicy::LookaheadPolicy(int horizon, int width) : horizon_(horizon), width_(width) {
+  if (horizon < 1 || horizon > kMaxHorizon) throw std::invalid_argument("lookahead horizon must lie in [1, 4]");
+  if (width < 1) throw std::invalid_argument("lookahead width must be at least 1");
+}
+
+// The `width` viewpoints of the largest one-step value I / time from the robot (ties: the
+// lower cell), and the walking times between them.
+void LookaheadPolicy::choose_candidates(const SearchContext& context) {
+  const GridMap& map = context.map;
+  const double scene_time = std::max(context.model.scene_time, 1e-9);
+  InformationGainPolicy::best_viewpoints(context, width_, gains_, one_step_rate_, distances_, candidates_);
+  const size_t k = candidates_.size();
+  travel_.assign((k + 1) * k, 0.0);
+  for (size_t to = 0; to < k; ++to) travel_[to] = distances_.to(candidates_[to]) * context.move_time + scene_time;
+  for (size_t from = 0; from < k; ++from) {
+    distances_.reset(map, candidates_[from]);
+    for (size_t to = 0; to < k; ++to) {
+      travel_[(from + 1) * k + to] = distances_.to(candidates_[to]) * context.move_time + scene_time;
+    }
+  }
+}
+
+double LookaheadPolicy::posterior_weight(const SearchContext& context, const std::vector<Observed>& path,
+                                         int cell) const {
+  double w = context.belief.weight(cell);
+  for (const Observed& o : path) {
+    const int ring = context.map.ring_in_view(o.viewpoint, cell);
+    w *= ring < 0 ? context.model.outside_likelihood(o.present)
+                  : context.model.likelihood_in_ring(ring, o.present);  // Eq. (6)
+  }
+  return w;
+}
+
+// Builds the node's choices, and below the last depth its children. `normaliser` is the sum of
+// the node's posterior weights: the root's total weight times the probability of the path's
+// answers.
+void LookaheadPolicy::expand(const SearchContext& context, int node, int depth, std::vector<Observed>& path,
+                             double normaliser) {
+  const SceneInformation& info = *info_;
+  const int k = static_cast<int>(candidates_.size());
+  const int first = static_cast<int>(choices_.size());
+  nodes_[node].first_choice = first;
+  choices_.resize(choices_.size() + static_cast<size_t>(k));
+  const int from = nodes_[node].robot + 1;
+  for (int a = 0; a < k; ++a) {
+    double mass[3] = {0, 0, 0};
+    for (const FovCell& f : context.map.field_of_view(candidates_[a])) {
+      mass[f.ring] += posterior_weight(context, path, f.cell);
+    }
+    for (double& m : mass) m /= normaliser;
+    choices_[first + a] = {info.gain(mass), travel_[static_cast<size_t>(from * k + a)], info.p_present(mass), -1};
+  }
+  if (depth + 1 == horizon_) return;
+  for (int a = 0; a < k; ++a) {
+    const int children = static_cast<int>(nodes_.size());
+    choices_[first + a].children = children;
+    nodes_.push_back({a, -1});
+    nodes_.push_back({a, -1});
+    const double p_present = choices_[first + a].p_present;
+    for (int z = 0; z < 2; ++z) {
+      const double p = z == 1 ? p_present : 1 - p_present;
+      if (!(p > 0)) {  // an answer that cannot come: its subtree is never weighed
+        nodes_[children + z].first_choice = -1;
+        continue;
+      }
+      path.push_back({candidates_[a], z == 1});
+      expand(context, children + z, depth + 1, path, normaliser * p);
+      path.pop_back();
+    }
+  }
+}
+
+// The best plan that starts with choice `c`: its own scene, then the best plan below each
+// answer, weighed by the answer's probability.
+LookaheadPolicy::PlanValue LookaheadPolicy::plan_after(const Choice& c, double rate) const {
+  PlanValue plan{c.information - rate * c.time, c.information, c.time};
+  if (c.children < 0) return plan;
+  for (int z = 0; z < 2; ++z) {
+    if (nodes_[c.children + z].first_choice < 0) continue;
+    const double p = z == 1 ? c.p_present : 1 - c.p_present;
+    const PlanValue below = evaluate(c.children + z, rate, nullptr);
+    plan.value += p * below.value;
+    plan.information += p * below.information;
+    plan.time += p * below.time;
+  }
+  return plan;
+}
+
+// Expectimax of E[I] - rate E[time] below `node`; `best` (if given) receives the chosen
+// candidate's index.
+LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(int node, double rate, int* best) const {
+  const int first = nodes_[node].first_choice;
+  PlanValue result{-std::numeric_limits<double>::infinity(), 0, 0};
+  int chosen = -1;
+  for (int a = 0; a < static_cast<int>(candidates_.size()); ++a) {
+    const PlanValue plan = plan_after(choices_[first + a], rate);
+    // Ties go to the lower cell, as in the one-step policy.
+    if (chosen < 0 || plan.value > result.value ||
+        (plan.value == result.value && candidates_[a] < candidates_[chosen])) {
+      result = plan;
+      chosen = a;
+    }
+  }
+  if (best) *best = chosen;
+  return result;
+}
+
+int LookaheadPolicy::next_scene(const SearchContext& context) {
+  info_ = &SceneInformation::cached(context.model);
+  choose_candidates(context);
+  nodes_.assign(1, {-1, -1});
+  choices_.clear();
+  std::vector<Observed> path;
+  expand(context, 0, 0, path, context.belief.total_weight());
+  // Dinkelbach: from rate 0 (the plan of most information) each step's plan has a ratio at
+  // least the last one's, so rho rises to the best E[I] / E[time] in a few steps. (The
+  // one-step ratio is no start: a plan of H scenes usually has a lower one.)
+  rate_ = 0;
+  for (int step = 0; step < 50; ++step) {
+    const PlanValue plan = evaluate(0, rate_, nullptr);
+    const double next = plan.time > 0 ? plan.information / plan.time : 0.0;
+    if (!(next > rate_ * (1 + 1e-13))) break;
+    rate_ = next;
+  }
+  // The root's plans at the final rate, once: what last_first_actions() reports, and the
+  // choice, by evaluate()'s rule (the largest value; ties to the lower cell).
+  first_actions_.clear();
+  size_t best = 0;
+  for (size_t a = 0; a < candidates_.size(); ++a) {
+    const PlanValue plan = plan_after(choices_[a], rate_);
+    first_actions_.push_back({candidates_[a], plan.information, plan.time, choices_[a].time, plan.value});
+    const FirstAction& chosen = first_actions_[best];
+    if (plan.value > chosen.value || (plan.value == chosen.value && candidates_[a] < chosen.cell)) best = a;
+  }
+  return candidates_[best];
+}
+
+}  // namespace aspomdp

@@ -1,0 +1,199 @@
+#include "core/search/pouct_policy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "core/scene/metareasoning.hpp"
+
+namespace aspomdp {
+
+PouctPolicy::PouctPolicy(PouctSettings settings, Rng rng) : settings_(settings), rng_(rng) {
+  if (settings_.simulations < 1)
+    throw std::invalid_argument("pouct: simulations must be at least 1");
+  if (settings_.depth < 1) throw std::invalid_argument("pouct: depth must be at least 1");
+  if (!(settings_.discount > 0 && settings_.discount <= 1))
+    throw std::invalid_argument("pouct: discount must lie in (0, 1]");
+  if (!(settings_.exploration >= 0) || !std::isfinite(settings_.exploration)) {
+    throw std::invalid_argument("pouct: the exploration constant must be finite and >= 0");
+  }
+}
+
+int PouctPolicy::add_node(int actions) {
+  nodes_.push_back({0, stats_.size()});
+  stats_.resize(stats_.size() + static_cast<size_t>(actions));
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+// UCB1: every viewpoint once first (a uniformly drawn unvisited one), then the largest
+// mean + c sqrt(ln N / n); ties go to the lowest cell.
+int PouctPolicy::choose(const Node& node, int actions) {
+  unvisited_.clear();
+  for (int a = 0; a < actions; ++a) {
+    if (stats_[node.first + static_cast<size_t>(a)].visits == 0) unvisited_.push_back(a);
+  }
+  if (!unvisited_.empty()) return unvisited_[rng_.below(unvisited_.size())];
+  const double log_visits = std::log(static_cast<double>(std::max(node.visits, 1)));
+  int best = 0;
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (int a = 0; a < actions; ++a) {
+    const ActionStats& s = stats_[node.first + static_cast<size_t>(a)];
+    const double score = s.value + settings_.exploration * std::sqrt(log_visits / s.visits);
+    if (score > best_score) {
+      best_score = score;
+      best = a;
+    }
+  }
+  return best;
+}
+
+// One scene of a simulated episode: the walk and the scene's time (the reward is minus it),
+// the answer drawn from the robot's model for the sampled state, Eq. (6) on the simulated
+// belief, Eq. (11)'s odds of absence, and the trial's own stop rules.
+double PouctPolicy::step(const SearchContext& context, Episode& e, int viewpoint, bool& terminal,
+                         bool& present) {
+  const GridMap& map = context.map;
+  const SceneSensorModel& model = context.model;
+  distances_.reset(map, e.robot);
+  const double time =
+      distances_.to(viewpoint) * context.move_time + std::max(model.scene_time, 1e-9);
+  double p = model.false_positive;
+  if (e.target >= 0) {
+    const int ring = map.ring_in_view(viewpoint, e.target);
+    if (ring >= 0) p = model.p_present(model.visibility.of_ring(ring));
+  }
+  present = rng_.bernoulli(std::clamp(p, 0.0, 1.0));
+  const std::span<const FovCell> fov(map.field_of_view(viewpoint));
+  double inside[16];
+  const size_t n = std::min<size_t>(fov.size(), 16);
+  for (size_t j = 0; j < n; ++j) inside[j] = model.likelihood_in_ring(fov[j].ring, present);
+  const std::span<const double> likelihoods(inside, n);
+  const double outside = model.outside_likelihood(present);
+  if (e.monitors_existence) {
+    const FovLikelihood in_view = fov_likelihood(e.belief, fov.first(n), likelihoods);
+    const StepLikelihood s = step_likelihood(
+        true, in_view.likelihood, std::max(0.0, 1 - in_view.mass), outside, outside);  // Eq. (9)
+    e.absent_log_odds += std::log(s.given_absent) - std::log(s.given_exists);
+  }
+  e.belief.observe(fov.first(n), likelihoods, outside);
+  e.robot = viewpoint;
+  e.elapsed += time;
+  const bool claim = e.belief.probability(e.belief.mode()) > context.tau_plus;
+  const bool give_up =
+      e.monitors_existence && 1 / (1 + std::exp(-e.absent_log_odds)) > context.tau_minus;
+  terminal = claim || give_up || e.elapsed >= context.time_left;
+  return -time;
+}
+
+// What an episode still going at the depth limit costs: the rest of the trial's time.
+double PouctPolicy::unfinished(const SearchContext& context, const Episode& e) const {
+  return std::isfinite(context.time_left) ? -std::max(0.0, context.time_left - e.elapsed) : 0.0;
+}
+
+int PouctPolicy::greedy(const SearchContext& context, const Episode& e) {
+  // The heuristic of Table I on the simulated belief: the most probable cell, ties nearest.
+  const SearchContext here{context.map, e.belief, context.model, e.robot, context.move_time};
+  return greedy_.next_scene(here);
+}
+
+double PouctPolicy::rollout(const SearchContext& context, Episode& e, int depth) {
+  double total = 0, weight = 1;
+  for (int d = depth; d < settings_.depth; ++d) {
+    const int viewpoint =
+        settings_.rollout == PouctSettings::Rollout::greedy
+            ? greedy(context, e)
+            : static_cast<int>(rng_.below(static_cast<uint64_t>(context.map.cells())));
+    bool terminal = false, present = false;
+    total += weight * step(context, e, viewpoint, terminal, present);
+    weight *= settings_.discount;
+    if (terminal) return total;
+  }
+  return total + weight * unfinished(context, e);
+}
+
+double PouctPolicy::simulate(const SearchContext& context, Episode& e, int node, int depth) {
+  const int cells = static_cast<int>(candidates_.size());
+  const int a = choose(nodes_[static_cast<size_t>(node)], cells);
+  bool terminal = false, present = false;
+  const double reward = step(context, e, candidates_[static_cast<size_t>(a)], terminal, present);
+  double future = 0;
+  if (!terminal && depth + 1 >= settings_.depth) future = unfinished(context, e);
+  if (!terminal && depth + 1 < settings_.depth) {
+    const size_t slot = nodes_[static_cast<size_t>(node)].first + static_cast<size_t>(a);
+    int child = stats_[slot].child[present];
+    if (child < 0) {
+      child = add_node(cells);  // may move stats_: index again below
+      stats_[slot].child[present] = child;
+      nodes_[static_cast<size_t>(child)].visits = 1;
+      future = rollout(context, e, depth + 1);
+    } else {
+      future = simulate(context, e, child, depth + 1);
+    }
+  }
+  const double total = reward + settings_.discount * future;
+  Node& n = nodes_[static_cast<size_t>(node)];
+  ++n.visits;
+  ActionStats& s = stats_[n.first + static_cast<size_t>(a)];
+  ++s.visits;
+  s.value += (total - s.value) / s.visits;
+  return total;
+}
+
+void PouctPolicy::choose_candidates(const SearchContext& context) {
+  const int cells = context.map.cells();
+  if (settings_.width > 0 && settings_.width < cells) {
+    InformationGainPolicy::best_viewpoints(context, settings_.width, gains_, rate_, distances_,
+                                           candidates_);
+    return;
+  }
+  candidates_.resize(static_cast<size_t>(cells));
+  std::iota(candidates_.begin(), candidates_.end(), 0);
+}
+
+// The root state from the exact belief: absent with p(not E | o), else a cell by its mass.
+PouctPolicy::Episode PouctPolicy::sample_episode(const SearchContext& context) {
+  const bool monitors = !std::isnan(context.p_absent);
+  const double p_absent = monitors ? std::clamp(context.p_absent, 1e-12, 1 - 1e-12) : 0.0;
+  Episode e{-1, context.robot_cell, context.belief,
+            monitors ? std::log(p_absent / (1 - p_absent)) : 0.0, monitors};
+  if (!(monitors && rng_.uniform() < p_absent)) {
+    double u = rng_.uniform() * context.belief.total_weight();
+    int c = 0;
+    while (c + 1 < context.map.cells() && (u -= context.belief.weight(c)) > 0) ++c;
+    e.target = c;
+  }
+  return e;
+}
+
+// The root's most visited viewpoint (ties: the better mean return); its stats kept for tests.
+int PouctPolicy::root_choice(const SearchContext& context) {
+  root_visits_.assign(static_cast<size_t>(context.map.cells()), 0);
+  root_values_.assign(static_cast<size_t>(context.map.cells()), 0.0);
+  int best = -1;
+  for (size_t a = 0; a < candidates_.size(); ++a) {
+    const ActionStats& s = stats_[a];
+    root_visits_[static_cast<size_t>(candidates_[a])] = s.visits;
+    root_values_[static_cast<size_t>(candidates_[a])] = s.value;
+    if (s.visits == 0) continue;
+    const ActionStats* b = best < 0 ? nullptr : &stats_[static_cast<size_t>(best)];
+    if (b == nullptr || s.visits > b->visits || (s.visits == b->visits && s.value > b->value))
+      best = static_cast<int>(a);
+  }
+  return best < 0 ? context.robot_cell : candidates_[static_cast<size_t>(best)];
+}
+
+int PouctPolicy::next_scene(const SearchContext& context) {
+  choose_candidates(context);
+  nodes_.clear();
+  stats_.clear();
+  const int root = add_node(static_cast<int>(candidates_.size()));
+  for (int i = 0; i < settings_.simulations; ++i) {
+    Episode e = sample_episode(context);
+    simulate(context, e, root, 0);
+  }
+  return root_choice(context);
+}
+
+}  // namespace aspomdp

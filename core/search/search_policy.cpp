@@ -1,0 +1,370 @@
+#include "core/search/search_policy.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <optional>
+
+namespace aspomdp {
+
+namespace {
+double x_log_x(double x) { return x > 0 ? x * std::log(x) : 0.0; }
+}  // namespace
+
+// For an outcome z with likelihood L_j in the field of view F and L_o elsewhere, the posterior
+// is q_i = p_i L_i / P(z). Cells outside F all scale by L_o / P(z), so their share of the
+// posterior entropy follows from A = sum_i p_i log p_i and the sums over F alone:
+//   sum_{i not in F} q_i log q_i = (L_o/P) [ (A - A_F) + (1 - m_F) log(L_o/P) ].
+// That makes the expected entropy after one scene an O(|F|) computation.
+double InformationGainPolicy::information_gain(const SearchContext& context, int cell,
+                                               double sum_p_log_p) {
+  const auto& fov = context.map.field_of_view(cell);
+  const SceneSensorModel& model = context.model;
+  double a_fov = 0;
+  for (const FovCell& f : fov) a_fov += x_log_x(context.belief.probability(f.cell));
+  double expected_entropy = 0;
+  for (int z = 0; z < 2; ++z) {
+    const FovLikelihood in_view = fov_likelihood(context.belief, fov, model, z == 1);
+    const double rest = std::max(0.0, 1.0 - in_view.mass);
+    const double outside = model.outside_likelihood(z == 1);
+    const double p_z = rest * outside + in_view.likelihood;
+    if (p_z <= 0) continue;
+    double inside_terms = 0;
+    for (const FovCell& f : fov) {
+      inside_terms += x_log_x(context.belief.probability(f.cell) * model.likelihood_in_ring(f.ring, z == 1) / p_z);
+    }
+    const double scale = outside / p_z;
+    const double outside_terms = scale > 0 ? scale * (sum_p_log_p - a_fov + rest * std::log(scale)) : 0.0;
+    expected_entropy += p_z * -(inside_terms + outside_terms);
+  }
+  return -sum_p_log_p - expected_entropy;
+}
+
+SceneInformation::SceneInformation(const SceneSensorModel& model)
+    : visibility_{model.visibility.of_ring(0), model.visibility.of_ring(1), model.visibility.of_ring(2)},
+      true_positive_(model.true_positive),
+      false_positive_(model.false_positive),
+      empty_entropy_(binary_entropy(model.false_positive)) {
+  for (int k = 0; k < 3; ++k) {
+    present_[k] = model.p_present(visibility_[k]);
+    entropy_[k] = binary_entropy(present_[k]);
+  }
+  // f(q) = h(fp + (tp - fp) q) - q h(tp) - (1 - q) h(fp), the binary channel of the bound.
+  const double tp = model.true_positive, fp = model.false_positive;
+  if (tp == fp) return;  // the scene says nothing: f = 0, and so is every bound
+  auto f = [&](double q) { return binary_entropy(fp + (tp - fp) * q) - q * entropy_[0] - (1 - q) * empty_entropy_; };
+  auto slope = [&](double q) {
+    const double p = fp + (tp - fp) * q;
+    return (tp - fp) * std::log((1 - p) / p) - entropy_[0] + empty_entropy_;
+  };
+  // f'(q) vanishes at P* = fp + (tp - fp) q*.
+  const double p_star = 1 / (1 + std::exp((entropy_[0] - empty_entropy_) / (tp - fp)));
+  peak_point_ = std::clamp((p_star - fp) / (tp - fp), 0.0, 1.0);
+  peak_ = f(peak_point_);
+  // With fp of 0 or 1, f rises like q log(1/q): no finite slope at 0 (the largest double keeps 0 * it = 0).
+  origin_slope_ = (fp > 0 && fp < 1) ? slope(0) : std::numeric_limits<double>::max();
+  for (int j = 0; j < kTangents; ++j) {
+    const double q = std::ldexp(1.0, -j);
+    tangents_[j] = {q, f(q), slope(q)};
+  }
+}
+
+const SceneInformation& SceneInformation::cached(const SceneSensorModel& model) {
+  // A policy lives for one trial, a learned scene model for a whole run (one per target
+  // class), and building the tangents takes ~150 logarithms: a few are kept per thread.
+  thread_local std::array<std::optional<SceneInformation>, 16> recent;
+  thread_local size_t next = 0;
+  for (const auto& info : recent) {
+    if (info && info->same_inputs(model)) return *info;
+  }
+  auto& slot = recent[next++ % recent.size()];
+  slot.emplace(model);
+  return *slot;
+}
+
+double SceneInformation::tangent(int j, double q) const {
+  const Tangent& t = tangents_[std::clamp(j, 0, kTangents - 1)];
+  return std::isfinite(t.slope) ? t.value + t.slope * (q - t.point) : std::numeric_limits<double>::infinity();
+}
+
+double SceneInformation::p_present(const double mass[3]) const {
+  const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
+  const double present = mass[0] * present_[0] + mass[1] * present_[1] + mass[2] * present_[2] + rest * false_positive_;
+  return std::clamp(present, 0.0, 1.0);
+}
+
+double SceneInformation::gain(const double mass[3]) const {
+  const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
+  const double given_cell =
+      mass[0] * entropy_[0] + mass[1] * entropy_[1] + mass[2] * entropy_[2] + rest * empty_entropy_;
+  return binary_entropy(p_present(mass)) - given_cell;
+}
+
+// f is concave, so every tangent lies above it: the bound is the lower of the tangents at the
+// ends of the octave [2^e, 2^(e+1)) holding q and the quick bound (the tangent at 0, capped
+// by max f). It is taken at min(q, q*), q* where f peaks, because callers pass an upper bound
+// on q and f falls beyond its peak: so the bound never decreases with q.
+double SceneInformation::bound(double effective_mass) const {
+  const double q = std::min(effective_mass, peak_point_);
+  if (!(q > 0)) return kRounding;
+  double lowest = quick_bound(effective_mass) - kRounding;
+  if (q < std::ldexp(1.0, -(kTangents - 1))) {
+    lowest = std::min(lowest, tangent(kTangents - 1, q));
+  } else {
+    // q in [2^e, 2^(e+1)), e from the exponent bits (q is normal here).
+    const int e = static_cast<int>((std::bit_cast<uint64_t>(q) >> 52) & 0x7ff) - 1023;
+    lowest = std::min({lowest, tangent(-e, q), tangent(-e - 1, q)});
+  }
+  return lowest + kRounding;
+}
+
+namespace {
+
+// The ring masses of the scene centred at (x, y) of a w x h room whose cells start at `first`
+// (row by row, GridMap's numbering): the 3 x 3 window clipped to the room, which is
+// GridMap::field_of_view, summed by index arithmetic instead of through the cell lists.
+template <class Weights>
+void window_masses(const Weights& weight, double scale, int first, int w, int h, int x, int y, double mass[3]) {
+  const int c = first + y * w + x;
+  const bool left = x > 0, right = x + 1 < w, down = y > 0, up = y + 1 < h;
+  double edge = 0, corner = 0;
+  if (left) edge += weight(c - 1);
+  if (right) edge += weight(c + 1);
+  if (down) {
+    edge += weight(c - w);
+    if (left) corner += weight(c - w - 1);
+    if (right) corner += weight(c - w + 1);
+  }
+  if (up) {
+    edge += weight(c + w);
+    if (left) corner += weight(c + w - 1);
+    if (right) corner += weight(c + w + 1);
+  }
+  mass[0] = weight(c) * scale;
+  mass[1] = edge * scale;
+  mass[2] = corner * scale;
+}
+
+}  // namespace
+
+void InformationGainPolicy::information_gains(const SearchContext& context, Eigen::VectorXd& gains) {
+  const SceneInformation& info = SceneInformation::cached(context.model);
+  const auto weight = context.belief.weights();
+  const double scale = 1 / context.belief.total_weight();
+  gains.resize(context.map.cells());
+  for (int r = 0; r < context.map.rooms(); ++r) {
+    const RoomRect& rect = context.map.room(r);
+    const int first = context.map.cells_of_room(r).front();
+    for (int y = 0; y < rect.height; ++y) {
+      for (int x = 0; x < rect.width; ++x) {
+        double mass[3];
+        window_masses(weight, scale, first, rect.width, rect.height, x, y, mass);
+        gains[first + y * rect.width + x] = info.gain(mass);
+      }
+    }
+  }
+}
+
+void InformationGainPolicy::best_viewpoints(const SearchContext& context, int width, Eigen::VectorXd& gains,
+                                            std::vector<double>& rate, DistancesFrom& distances, std::vector<int>& out) {
+  const GridMap& map = context.map;
+  const double scene_time = std::max(context.model.scene_time, 1e-9);
+  information_gains(context, gains);
+  distances.reset(map, context.robot_cell);
+  rate.resize(static_cast<size_t>(map.cells()));
+  for (int c = 0; c < map.cells(); ++c) rate[c] = gains[c] / (distances.to(c) * context.move_time + scene_time);
+  out.resize(static_cast<size_t>(map.cells()));
+  std::iota(out.begin(), out.end(), 0);
+  const size_t k = std::min(out.size(), static_cast<size_t>(std::max(width, 0)));
+  std::partial_sort(out.begin(), out.begin() + static_cast<long>(k), out.end(),
+                    [&](int a, int b) { return rate[a] > rate[b] || (rate[a] == rate[b] && a < b); });
+  out.resize(k);
+}
+
+// With pruning, a candidate is skipped when bound <= best value * time: compared as products,
+// which round differently from the quotient value = gain / time by an ulp, far inside the
+// bounds' 1e-12 margin.
+void InformationGainPolicy::scan_room(const SearchContext& context, int room, Best& best) {
+  const SceneInformation& info = *info_;
+  const RoomRect& rect = context.map.room(room);
+  const int first = context.map.cells_of_room(room).front();
+  const bool by_portals = distances_.portals(room, portals_);
+  const auto weight = context.belief.weights();
+  const double scale = 1 / context.belief.total_weight();
+  const double scene_time = std::max(context.model.scene_time, 1e-9);
+  const double room_bound = prune_ ? room_gain_bound_[static_cast<size_t>(room)] : 0.0;
+  auto beaten = [&](double bound, double time) { return prune_ && bound < best.value * time; };
+  for (int y = 0; y < rect.height; ++y) {
+    if (by_portals) {
+      int row_walk = std::numeric_limits<int>::max();  // the nearest cell of the row
+      for (const auto& p : portals_) row_walk = std::min(row_walk, p.base + std::abs(rect.y + y - p.y));
+      if (beaten(room_bound, row_walk * context.move_time + scene_time)) continue;
+    }
+    for (int x = 0; x < rect.width; ++x) {
+      const int c = first + y * rect.width + x;
+      int walk = std::numeric_limits<int>::max();
+      if (by_portals) {
+        for (const auto& p : portals_) walk = std::min(walk, p.base + std::abs(rect.x + x - p.x) + std::abs(rect.y + y - p.y));
+      } else {
+        walk = distances_.to(c);
+      }
+      const double time = walk * context.move_time + scene_time;
+      if (beaten(room_bound, time)) continue;
+      double mass[3];
+      window_masses(weight, scale, first, rect.width, rect.height, x, y, mass);
+      ++scanned_;
+      if (prune_) {
+        const double effective = mass[0] + mass[1] * info.visibility(1) + mass[2] * info.visibility(2);
+        if (beaten(info.quick_bound(effective), time) || beaten(info.bound(effective), time)) continue;
+      }
+      ++evaluated_;
+      const double value = info.gain(mass) / time;
+      if (value > best.value || (value == best.value && c < best.cell)) best = {value, c};
+    }
+  }
+}
+
+int InformationGainPolicy::scan_with_looks(const SearchContext& context) {
+  const GridMap& map = context.map;
+  const SceneSensorModel& model = context.model;
+  const SceneInformation& info = SceneInformation::cached(model);
+  const double scene_time = std::max(model.scene_time, 1e-9);
+  const double empty_entropy = binary_entropy(model.false_positive);
+  const double scale = 1 / context.belief.total_weight();
+  Best best{-std::numeric_limits<double>::infinity(), -1};
+  double visibility[16], entropy[16];
+  auto consider = [&](int c) {
+    const auto& fov = map.field_of_view(c);
+    const double time = distances_.to(c) * context.move_time + scene_time;
+    context.looks->visibilities(c, fov, std::span<double>(visibility, fov.size()));
+    ++scanned_;
+    // The bound of SceneInformation holds for any visibilities in [0, 1]: a cell's answer is
+    // the centre's with its visibility and an empty scene's otherwise.
+    if (prune_) {
+      double effective = 0, largest = 0;
+      for (size_t j = 0; j < fov.size(); ++j) {
+        effective += context.belief.weight(fov[j].cell) * visibility[j];
+        largest = std::max(largest, visibility[j]);
+      }
+      if (largest <= 1 && info.bound(effective * scale) < best.value * time) return;
+    }
+    context.looks->answer_entropies(c, fov, std::span<double>(entropy, fov.size()));
+    double mass = 0, present = 0, given_cell = 0;
+    for (size_t j = 0; j < fov.size(); ++j) {
+      const double p = context.belief.weight(fov[j].cell) * scale;
+      mass += p;
+      present += p * std::clamp(model.p_present(visibility[j]), 0.0, 1.0);
+      given_cell += p * entropy[j];
+    }
+    const double rest = std::max(0.0, 1.0 - mass);
+    present = std::clamp(present + rest * model.false_positive, 0.0, 1.0);
+    const double value = (binary_entropy(present) - given_cell - rest * empty_entropy) / time;
+    ++evaluated_;
+    if (value > best.value || (value == best.value && c < best.cell)) best = {value, c};
+  };
+  // Where the robot stands and where the mode is first: good values early let the bound skip
+  // more. The order cannot change the choice (ties go to the lowest cell whatever the order).
+  const int first = context.robot_cell, second = context.belief.mode();
+  consider(first);
+  if (second != first) consider(second);
+  for (int c = 0; c < map.cells(); ++c) {
+    if (c != first && c != second) consider(c);
+  }
+  return best.cell;
+}
+
+int InformationGainPolicy::next_scene(const SearchContext& context) {
+  const GridMap& map = context.map;
+  if (!context.independent_looks()) {
+    distances_.reset(map, context.robot_cell);
+    scanned_ = evaluated_ = 0;
+    return scan_with_looks(context);
+  }
+  if (info_ == nullptr || !info_->same_inputs(context.model)) {
+    info_ = &SceneInformation::cached(context.model);
+  }
+  const SceneInformation& info = *info_;
+  distances_.reset(map, context.robot_cell);
+  scanned_ = evaluated_ = 0;
+  Best best{-std::numeric_limits<double>::infinity(), -1};
+  if (!prune_) {
+    for (int r = 0; r < map.rooms(); ++r) scan_room(context, r, best);
+    return best.cell;
+  }
+  const double scene_time = std::max(context.model.scene_time, 1e-9);
+  room_mass_.resize(static_cast<size_t>(map.rooms()));
+  room_quick_.resize(static_cast<size_t>(map.rooms()));
+  room_gain_bound_.resize(static_cast<size_t>(map.rooms()));
+  const auto weight = context.belief.weights();
+  const double scale = 1 / context.belief.total_weight();
+  // A viewpoint's effective mass is at most its room's mass, and at most the room's largest
+  // cell mass times the window's total visibility.
+  const double window = 1 + 4 * info.visibility(1) + 4 * info.visibility(2);
+  // A belief that tracks the rooms has their sums and maxima at hand (kept incrementally: a
+  // relative 1e-9 covers their drift); others are summed here, O(N).
+  const bool tracked = context.belief.tracks_regions();
+  // First pass, O(1) a room: the quick bound over a lower bound on the time to get there
+  // (the Manhattan distance to its rectangle); the room where that is largest is scanned first.
+  int first = 0;
+  for (int r = 0; r < map.rooms(); ++r) {
+    double sum = 0, max = 0;
+    if (tracked) {
+      sum = context.belief.region_weight(r) * (1 + 1e-9);
+      max = context.belief.region_max_weight(r);
+    } else {
+      const int begin = map.cells_of_room(r).front();
+      const int end = begin + static_cast<int>(map.cells_of_room(r).size());
+      for (int c = begin; c < end; ++c) {
+        sum += weight(c);
+        max = std::max(max, weight(c));
+      }
+    }
+    room_mass_[r] = std::min(sum, window * max) * scale;
+    const double time = map.distance_to_room_at_least(context.robot_cell, r) * context.move_time + scene_time;
+    room_quick_[r] = info.quick_bound(room_mass_[r]) / time;
+    if (room_quick_[r] > room_quick_[first]) first = r;
+  }
+  // Then each room that might still win: the tight bound over the exact time to its nearest
+  // cell, and if that might too, its viewpoints.
+  auto consider = [&](int r) {
+    if (room_quick_[r] < best.value) return;
+    room_gain_bound_[r] = info.bound(room_mass_[r]);
+    if (room_gain_bound_[r] < best.value * (distances_.to_room(r) * context.move_time + scene_time)) return;
+    scan_room(context, r, best);
+  };
+  consider(first);
+  for (int r = 0; r < map.rooms(); ++r) {
+    if (r != first) consider(r);
+  }
+  return best.cell;
+}
+
+int GreedyPolicy::next_scene(const SearchContext& context) {
+  const int n = context.map.cells();
+  distances_.reset(context.map, context.robot_cell);
+  int best = 0, best_distance = -1;  // the walk to `best`, taken when a tie needs it
+  double best_p = -1;
+  for (int c = 0; c < n; ++c) {
+    const double p = context.belief.probability(c);
+    // Equal within rounding counts as a tie, broken by distance (then by index).
+    bool take = p > best_p * (1 + 1e-12);
+    int distance = -1;
+    if (!take && p >= best_p * (1 - 1e-12)) {
+      if (best_distance < 0) best_distance = distances_.to(best);
+      distance = distances_.to(c);
+      take = distance < best_distance;
+    }
+    if (take) {
+      best_p = std::max(p, best_p);
+      best = c;
+      best_distance = distance;
+    }
+  }
+  return best;
+}
+
+}  // namespace aspomdp

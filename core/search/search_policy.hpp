@@ -1,0 +1,163 @@
+// Visual-search policies (VS-POMDP level, §III-B): which scene to analyse next.
+#pragma once
+
+#include <algorithm>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/search/belief.hpp"
+#include "core/search/grid_map.hpp"
+#include "core/search/looks.hpp"
+
+namespace aspomdp {
+
+struct SearchContext {
+  const GridMap& map;
+  const CellBelief& belief;
+  const SceneSensorModel& model;  // the robot's learned scene model
+  int robot_cell = 0;
+  double move_time = 1.0;  // per cell walked
+  // How the robot weighs a look; null: independent looks with the model's visibilities.
+  const LookModel* looks = nullptr;
+  // The trial's stop rules, for planners that simulate episodes to their end: the claim
+  // threshold, and p(not E | o) with tau- (NaN: the robot never gives up).
+  double tau_plus = 0.8;
+  double p_absent = std::numeric_limits<double>::quiet_NaN();
+  double tau_minus = 1.0;
+  // Time before the trial's limit (a search that does not end costs all of it).
+  double time_left = std::numeric_limits<double>::infinity();
+  bool independent_looks() const { return looks == nullptr || looks->independent(); }
+};
+
+// One verb: pick the viewpoint (the centre cell of the next scene to analyse).
+class SearchPolicy {
+ public:
+  virtual ~SearchPolicy() = default;
+  virtual int next_scene(const SearchContext& context) = 0;
+  virtual std::string name() const = 0;
+};
+
+// The expected entropy reduction of one scene is the mutual information between the target's
+// cell X and the scene's answer Z. The answer depends on X only through the ring of the field
+// of view X lies in (centre, edge, corner) or "outside", so I(X; Z) = I(G; Z) for G with the
+// distribution of the ring masses (M_0, M_1, M_2, 1 - m):
+//   I = h(P(z+)) - sum_k M_k h(L_k) - (1 - m) h(fp),   P(z+) = sum_k M_k L_k + (1 - m) fp,
+// h the binary entropy and L_k = P(z+ | ring k): two logarithms a viewpoint, whatever the
+// belief holds elsewhere.
+//
+// It also gives a bound. Ring k's answer is the centre's with probability v_k (its visibility)
+// and an empty scene's otherwise, so G reaches Z through a binary "seen as the centre" variable
+// of probability q = sum_k M_k v_k, and I <= f(q), the information of that binary channel
+// (data processing). f is concave, so any of its tangents bounds it from above: a bound from the
+// mass alone, which ranks rooms and viewpoints before their logarithms are taken.
+class SceneInformation {
+ public:
+  explicit SceneInformation(const SceneSensorModel& model);
+  // One built earlier on this thread for the same inputs, or a new one. The reference stays
+  // valid for the thread's life, but its slot is reused after 16 others: check same_inputs()
+  // before each use.
+  static const SceneInformation& cached(const SceneSensorModel& model);
+  bool same_inputs(const SceneSensorModel& model) const {
+    return model.true_positive == true_positive_ && model.false_positive == false_positive_ &&
+           model.visibility.edge == visibility_[1] && model.visibility.diagonal == visibility_[2];
+  }
+  // mass[k] = M_k, the belief mass in ring k of the field of view.
+  double gain(const double mass[3]) const;
+  // P(z+), the scene's probability of answering "present" (clamped to [0, 1]).
+  double p_present(const double mass[3]) const;
+  // >= gain(mass) for every split over the rings of every effective mass sum_k M_k v_k up to
+  // `effective_mass`, allowing for rounding.
+  double bound(double effective_mass) const;
+  // A looser bound of the same kind, at the cost of a multiplication.
+  double quick_bound(double effective_mass) const {
+    return std::min(origin_slope_ * std::max(effective_mass, 0.0), peak_) + kRounding;
+  }
+  double visibility(int ring) const { return visibility_[ring]; }
+
+ private:
+  double tangent(int j, double q) const;  // f's tangent at 2^-j, evaluated at q
+
+  double visibility_[3], present_[3], entropy_[3];
+  double true_positive_, false_positive_, empty_entropy_;
+  static constexpr int kTangents = 48;
+  // The gains are differences of O(1) terms: 1e-12 nats covers their rounding many times over.
+  static constexpr double kRounding = 1e-12;
+  struct Tangent {
+    double point = 1, value = 0, slope = 0;
+  };
+  Tangent tangents_[kTangents];  // at q = 2^-j: all zero (f = 0) when the scene says nothing
+  double origin_slope_ = 0, peak_point_ = 0, peak_ = 0;  // f'(0), argmax f and max f
+};
+
+// The information-gain policy: the viewpoint of the largest expected entropy reduction per
+// unit of time, value = I / (travel time + scene time), nats per time unit. (A difference
+// I - c * distance needs c in nats per cell, which has no natural scale: too large and the
+// robot stays put re-analysing an empty scene forever.) Ties go to the lowest cell index.
+//
+// The scan is pruned without changing the choice. A room's bound is SceneInformation::bound of
+// the largest effective mass a viewpoint there can have (at most the room's mass, and at most
+// its largest cell mass times the window's total visibility). A room (by its quick bound over
+// a lower bound on the time to reach it, then by the tight bound over the exact time), a
+// viewpoint (by its room's bound over its own time), or a viewpoint with its ring masses
+// summed (by its own bound), that cannot beat the best value found so far is skipped; the room
+// with the best quick value is scanned first. The bounds hold with a margin for rounding, so
+// every viewpoint that could win is evaluated, with the same arithmetic as the full scan: the
+// choice is the same (tests compare the two on random maps and beliefs).
+//
+// With a look model whose visibilities change look by look (correlated looks), each cell of a
+// field of view has its own likelihood L_j, and I = h(P(z+)) - sum_j M_j h(L_j) - (1 - m) h(fp)
+// is evaluated for every viewpoint: a look that cannot tell the cells of its view apart (after
+// the same look was taken before) gains nothing.
+class InformationGainPolicy final : public SearchPolicy {
+ public:
+  explicit InformationGainPolicy(bool prune = true) : prune_(prune) {}
+  int next_scene(const SearchContext& context) override;
+  std::string name() const override { return "information_gain"; }
+  // The expected information gain of every viewpoint (what next_scene ranks).
+  static void information_gains(const SearchContext& context, Eigen::VectorXd& gains);
+  // The `width` viewpoints of the largest one-step information per unit of time from the
+  // robot's cell, best first (ties: the lower cell), into `out`: the beam the horizon planner
+  // and POUCT search within. `gains`, `rate` and `distances` are the caller's buffers;
+  // `distances` is left reset at the robot's cell.
+  static void best_viewpoints(const SearchContext& context, int width, Eigen::VectorXd& gains, std::vector<double>& rate,
+                              DistancesFrom& distances, std::vector<int>& out);
+  // One viewpoint, computed from the posterior entropies (the reference the mutual-information
+  // form is tested against).
+  static double information_gain(const SearchContext& context, int cell, double sum_p_log_p);
+  // Viewpoints whose ring masses the last next_scene summed, and whose logarithms it took
+  // (of map.cells()).
+  int last_scanned() const { return scanned_; }
+  int last_evaluated() const { return evaluated_; }
+
+ private:
+  struct Best {
+    double value;
+    int cell;
+  };
+  void scan_room(const SearchContext& context, int room, Best& best);
+  // Correlated looks: every viewpoint with the look model's visibilities, no pruning.
+  int scan_with_looks(const SearchContext& context);
+
+  bool prune_;
+  const SceneInformation* info_ = nullptr;  // for the last model seen
+  int scanned_ = 0, evaluated_ = 0;
+  DistancesFrom distances_;
+  // Per room: the largest effective mass a viewpoint there can have, the quick bound on its
+  // value, and the tight bound on I (set for the rooms that pass the quick one).
+  std::vector<double> room_mass_, room_quick_, room_gain_bound_;
+  std::vector<DistancesFrom::Portal> portals_;
+};
+
+// Greedy heuristic (Table I): head for the most probable cell; ties go to the nearest.
+class GreedyPolicy final : public SearchPolicy {
+ public:
+  int next_scene(const SearchContext& context) override;
+  std::string name() const override { return "greedy"; }
+
+ private:
+  DistancesFrom distances_;
+};
+
+}  // namespace aspomdp
