@@ -67,6 +67,10 @@ endif()
 # scripts/claims.py's verdict rules and columns on synthetic results (pandas, /usr/bin/python3).
 add_test(NAME claims_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
 
+# scripts/plot_figures.py on synthetic results: every figure written, missing inputs skipped
+# (matplotlib and Pillow, /usr/bin/python3).
+add_test(NAME plot_figures_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_figures.py)
+
 # Traces with --trace-belief and scripts/plot-trace (matplotlib and Pillow, /usr/bin/python3).
 add_test(NAME plot_trace COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_trace.py)
 set_tests_properties(plot_trace PROPERTIES TIMEOUT 300

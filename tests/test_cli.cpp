@@ -352,7 +352,7 @@ TEST(Cli, TrialKbViewListsTheFactsGivenToClingo) {
   for (const auto& fact : view["observations"]) EXPECT_EQ(fact.get<std::string>().find("(" + target + ","), std::string::npos);
 }
 
-// Hostile inputs from issue 11 that crashed or hung: each is now one clear line, exit 2, and a
+// Hostile inputs that once crashed or hung: each is now one clear line, exit 2, and a
 // run refused this way writes nothing.
 TEST(Cli, HostileInputsAreRefusedNotCrashedOrHung) {
   const auto dir = testing::temp_dir("cli_hostile");
@@ -432,7 +432,7 @@ TEST(Cli, ResultsAreCommittedWholeOrNotAtAll) {
   EXPECT_NE(read_text(dir / "out/smoke/trials.csv"), csv);
 }
 
-// Numbers are range-checked before any conversion (issue 11: 1e12 trials died in the
+// Numbers are range-checked before any conversion (1e12 trials once died in the
 // allocator, seed -1 became 2^64 - 1, 2.7 trials became 2, --seed -5 was ignored, a huge
 // kb_evidence broke the quadrature), and a run too big for memory is refused up front.
 TEST(Cli, NumbersAreCheckedBeforeTheyAreConverted) {
@@ -450,7 +450,7 @@ TEST(Cli, NumbersAreCheckedBeforeTheyAreConverted) {
   EXPECT_FALSE(std::filesystem::exists("/tmp/never_written"));
 }
 
-// More of issue 11: null is not "the default"; a domain's time limit of 0 is refused as --set
+// More hostile inputs: null is not "the default"; a domain's time limit of 0 is refused as --set
 // refuses it; a 300-character experiment name is refused before any folder is made; clingo's
 // multi-line report of an unsafe variable arrives as one line.
 TEST(Cli, NullsZeroLimitsLongNamesAndMultiLineErrors) {

@@ -123,7 +123,7 @@ TEST(Text, EditDistanceAndSuggestions) {
   EXPECT_FALSE(is_asp_identifier("not"));
 }
 
-// Issue 11: "steps": 4294967298 wrapped to 2; a folder given as a program was accepted.
+// "steps": 4294967298 once wrapped to 2; a folder given as a program was accepted.
 TEST(KbInput, StepsAndProgramsAreCheckedNotCoerced) {
   const auto dir = testing::temp_dir("kb_steps_programs");
   std::filesystem::create_directories(dir / "folder.lp");

@@ -300,8 +300,8 @@ TEST(MetareasoningExact, KeepsTinyPosteriors) {
 // quadratures: the adaptive exp-sinh in the logit (posterior_exists_exact) everywhere, and
 // Boost's adaptive tanh-sinh directly in theta, (1 - theta) / (1 - theta + theta e^D) times
 // the beta density (boost::math::ibeta_derivative), for the evidence the theta form resolves.
-// Shapes from 0.3 to 2000, evidence from -200 to 200: absolute error <= 1e-10 (the issue asks
-// 1e-9; the largest seen is 2.5e-11, beta(0.3, 150), and most are near rounding).
+// Shapes from 0.3 to 2000, evidence from -200 to 200: absolute error <= 1e-10 (a tenth of the
+// 1e-9 asked; the largest seen is 2.5e-11, beta(0.3, 150), and most are near rounding).
 TEST(MetareasoningExact, LogitGridMatchesAdaptiveQuadratures) {
   boost::math::quadrature::tanh_sinh<double> theta_rule;
   int compared_in_theta = 0;

@@ -1,4 +1,4 @@
-// A KB of one's own (issue 16): worlds that obey the KB's rules, `on` stacks, clear errors
+// A KB of one's own: worlds that obey the KB's rules, `on` stacks, clear errors
 // when a trial's facts contradict the KB. configs/examples/flat is the worked example.
 #include <gtest/gtest.h>
 

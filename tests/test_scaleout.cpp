@@ -1,4 +1,4 @@
-// Issue 12 through the CLI, as a user runs it: shards merged, MPI ranks, kill -9 then
+// Beyond one process through the CLI, as a user runs it: shards merged, MPI ranks, kill -9 then
 // --resume, SIGINT and SIGTERM, --until, run.json. Every comparison is byte for byte against
 // a plain run of the same configuration.
 #include <gtest/gtest.h>

@@ -337,7 +337,7 @@ TEST(Domain, BadDomainsNameFileAndField) {
                                          R"({"name": "livingroom", "x": 15, "y": 0, "width": 5, "height": 5},
                                             {"name": "attic", "x": 20, "y": 0, "width": 2, "height": 2})");
   EXPECT_NE(extra.find("map: has 5 rooms but the KB has 4; only the map has attic"), std::string::npos) << extra;
-  // Two small rooms 200 000 cells apart asked for a 160 GB lookup grid (issue 11).
+  // Two small rooms 200 000 cells apart asked for a 160 GB lookup grid.
   const std::string far = domain_error(R"("x": 15, "y": 0)", R"("x": 100000, "y": 100000)");
   EXPECT_NE(far.find("more than the 10^7 this map allows"), std::string::npos) << far;
 }

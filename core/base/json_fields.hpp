@@ -26,7 +26,7 @@ class JsonFields {
         throw InputError(source_ + ": " + where_ + ": unknown key \"" + key + "\"" +
                          did_you_mean(key, known) + "; valid keys: " + join(known));
       }
-      // null is not "the default": a value left out is (issue 11: width null became 5).
+      // null is not "the default": a value left out is (width null once became 5).
       if (value.is_null()) fail("\"" + key + "\" is null; leave it out to take its default");
     }
   }

@@ -76,7 +76,7 @@ void BM_ActionSelection(benchmark::State& state) {
 }
 BENCHMARK(BM_ActionSelection)->Arg(100)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
-// ---- The search policies of issue 14, one decision each (the per-step planning cost) --------
+// ---- The search policies, one decision each (the per-step planning cost) --------
 
 // A decision in the middle of a search on the paper's map (4 rooms of 5 x 5): the belief after
 // a run of scenes chosen by the one-step policy (absent, except every 7th), with the paper

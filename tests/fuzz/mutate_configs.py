@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""A seeded mutation fuzzer over the shipped configurations (issue 11).
+"""A seeded mutation fuzzer over the shipped configurations.
 
 Every case copies a small, self-contained set of shipped files (the paper KB, domain and a
 small experiment, the flat example with its ASP program) into a fresh folder, mutates one of

@@ -1,4 +1,4 @@
-// A libFuzzer target for the three input parsers (issue 11): the first byte picks the parser,
+// A libFuzzer target for the three input parsers: the first byte picks the parser,
 // the rest is the file's text.
 //   0: a KB file, then its unique answer set through clingo (multi-shot), as `answer-set` does;
 //   1: a domain file (its "kb" resolved in the configs folder, as the shipped domains do);
@@ -10,9 +10,9 @@
 #include <cstdio>
 #include <string_view>
 
-#include "core/kb_prior.hpp"
-#include "core/kb_spec.hpp"
-#include "core/knowledge_base.hpp"
+#include "core/agent/kb_prior.hpp"
+#include "core/kb/kb_spec.hpp"
+#include "core/kb/knowledge_base.hpp"
 #include "experiments/experiment.hpp"
 #include "sim/domain.hpp"
 

@@ -1,0 +1,263 @@
+"""scripts/plot_figures.py on synthetic results directories: every figure it draws is written
+(a PNG that Pillow opens and that is not one flat colour) with its markdown tables, and a figure
+whose inputs are missing is skipped with a note while the others are still drawn."""
+import csv
+import itertools
+import json
+import os
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+from PIL import Image
+
+SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "plot_figures.py")
+
+# The metrics of every strategy in a summary.json, as aspomdp writes them.
+METRICS = ("accuracy", "claimed_present", "error_cells", "existence_error", "found", "scenes", "time",
+           "top1_correct", "top2_correct")
+TRIAL_COLUMNS = ("target_class", "target_present", "true_room", "true_cell", "reported_cell", "error_cells",
+                 "accuracy", "time", "terminated_by", "scenes", "events", "revisions", "found", "claimed_present",
+                 "top1_correct", "top2_correct", "existence_error")
+TRIALS = 4  # trials a point a strategy in trials.csv
+
+
+def statistic(rng, metric, n):
+    if metric == "time":
+        mean = rng.uniform(20, 200)
+    elif metric in ("error_cells", "scenes"):
+        mean = rng.uniform(0.5, 8)
+    else:
+        mean = rng.uniform(0.3, 0.95)
+    half = 0.05 * mean
+    return {"ci95": [mean - half, mean + half], "mean": mean, "n": n, "std": 2 * half}
+
+
+def write_run(results, name, strategies, sweep=None, bench=False):
+    """RESULTS/name/summary.json and trials.csv shaped like aspomdp's: the cartesian product of
+    `sweep` ({axis: values}; none: one point, {}), every strategy at every point with every
+    metric, a paired test of each two strategies in time and accuracy, and TRIALS trials each."""
+    rng = random.Random(name)
+    sweep = sweep or {}
+    axes = sorted(sweep)
+    points = [dict(zip(axes, values)) for values in itertools.product(*(sweep[a] for a in axes))]
+    summary = {"config": {"description": f"A synthetic {name}.", "domain": "domain_paper.json", "experiment": name,
+                          "seed": 1, "strategies": [{"name": s, "strategy": s} for s in strategies],
+                          "sweep": sweep, "trials": TRIALS},
+               "experiment": name, "git_revision": "0123456789ab", "pairs": [], "points": [], "seed": 1,
+               "settings": {}, "trials": TRIALS}
+    rows = []
+    for index, point in enumerate(points):
+        summary["points"].append({"point": point, "strategies": {
+            s: {m: statistic(rng, m, TRIALS) for m in METRICS} for s in strategies}})
+        for a, b in itertools.combinations(strategies, 2):
+            for metric in ("accuracy", "time"):
+                diff = rng.uniform(-5, 5)
+                summary["pairs"].append({"a": a, "b": b, "ci95": [diff - 1, diff + 1], "mean_diff": diff,
+                                         "metric": metric, "n": TRIALS, "p_t": rng.uniform(1e-6, 0.5),
+                                         "p_wilcoxon": rng.uniform(1e-6, 0.5), "point": point, "t": 1.0,
+                                         "wilcoxon_w": 3.0})
+        for trial, strategy in itertools.product(range(TRIALS), strategies):
+            error = rng.randint(0, 8)
+            rows.append({"experiment": name, "point": index, "trial": trial, "strategy": strategy, "seed": 1,
+                         **point, "target_class": "printer", "target_present": 1, "true_room": "study",
+                         "true_cell": 31, "reported_cell": 31 + error, "error_cells": error,
+                         "accuracy": rng.choice((0, 0.5, 1)), "time": round(rng.uniform(10, 300), 2),
+                         "terminated_by": rng.choice(("claimed", "time_limit", "settled")), "scenes": 20,
+                         "events": 40, "revisions": 0, "found": 1, "claimed_present": 1, "top1_correct": 1,
+                         "top2_correct": 1, "existence_error": ""})
+    os.makedirs(os.path.join(results, name), exist_ok=True)
+    with open(os.path.join(results, name, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=2, sort_keys=True)
+    with open(os.path.join(results, name, "trials.csv"), "w", newline="") as f:
+        writer = csv.DictWriter(f, ["experiment", "point", "trial", "strategy", "seed", *axes, *TRIAL_COLUMNS])
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def write_bench(results):
+    """results/bench/bench_search.json with the policies' decision costs (medians)."""
+    runs = ["BM_PolicyDecision/0/0", "BM_PolicyDecision/1/0", "BM_PolicyDecision/2/0", "BM_PolicyDecision/3/0",
+            "BM_PolicyDecision/-1/150", "BM_PolicyDecision/-1/1000"]
+    benchmarks = [{"name": f"{r}_{agg}", "run_name": r, "aggregate_name": agg, "real_time": 1500.0 + i,
+                   "time_unit": "ns"} for i, r in enumerate(runs) for agg in ("mean", "median")]
+    os.makedirs(os.path.join(results, "bench"), exist_ok=True)
+    with open(os.path.join(results, "bench", "bench_search.json"), "w") as f:
+        json.dump({"benchmarks": benchmarks}, f)
+
+
+KNOWLEDGE = [0.0, 0.5, 1.0]
+TARGETS = ["microwave", "humanoid"]
+LIMITS7 = [25, 50, 100]
+TABLE1 = ["asp_pomdp", "heuristic", "heuristic_asp", "pomdp_only"]
+CORRELATED = ["asp_pomdp_correlated", "pomdp_only_correlated"]
+POLICIES = [f"{base}_{p}" for base in ("pomdp", "asp") for p in ("one_step", "lookahead2", "lookahead3", "kernel")]
+
+# Every run plot_figures.py reads: name -> (strategies, sweep).
+RUNS = {
+    "fig4": (["asp_defaults", "asp_no_defaults"], {"knowledge": KNOWLEDGE}),
+    "fig5": (["asp_pomdp", "pomdp_only"], {"knowledge": KNOWLEDGE, "time_limit": [100, 1000]}),
+    "fig5_camera": (["asp_pomdp", "pomdp_only", *CORRELATED], {"knowledge": KNOWLEDGE, "time_limit": [100, 1000]}),
+    "fig5_correlated": (["asp_pomdp", "pomdp_only", *CORRELATED], {"knowledge": KNOWLEDGE, "time_limit": [100, 1000]}),
+    "fig6": (["dynamic_kb", "static_kb", "trust_factor"], None),
+    "fig7": (["baseline", "exact", "expectation", "sampling", "upper_bound"], {"time_limit": LIMITS7}),
+    "fig7_office": (["baseline", "exact", "expectation", "sampling", "upper_bound"], {"time_limit": LIMITS7}),
+    "fig7_camera": (["baseline", "baseline_correlated", "sampling", "sampling_correlated"], {"time_limit": LIMITS7}),
+    "fig7_correlated": (["baseline", "baseline_correlated", "sampling", "sampling_correlated"],
+                        {"time_limit": LIMITS7}),
+    "fig8": (["expectation", "sampling", "upper_bound"], {"beta_alpha": [3, 6], "beta_beta": [1, 2]}),
+    "ablation_reuse": (["discard", "reuse"], None),
+    "ablation_trust": (["static_kb", "trust_w0.5_r0", "trust_w0.7_r0"], None),
+    "table1": (TABLE1, {"target_classes": TARGETS}),
+    "table1_camera": (TABLE1 + CORRELATED, {"target_classes": TARGETS}),
+    "table1_correlated": (TABLE1 + CORRELATED, {"target_classes": TARGETS}),
+    "table1_all_targets_camera": (TABLE1 + CORRELATED, {"target_classes": ["chair", *TARGETS]}),
+    "table1_all_targets_correlated": (TABLE1 + CORRELATED, {"target_classes": ["chair", *TARGETS]}),
+    "sensitivity_cluster": (["asp_defaults", "asp_no_defaults", "asp_pomdp"],
+                            {"knowledge": [0.4, 1.0], "p_cluster": [0.5, 0.95]}),
+    "sensitivity_history": (["baseline", "sampling"], {"history_domains": [0, 6], "time_limit": [25, 100]}),
+    "sensitivity_camera": (["asp_pomdp"], {"camera_radius": [0.5, 1.0], "time_limit": [100, 1000]}),
+    "sensitivity_time": (["asp_pomdp"], {"move_time": [0.5, 1.0], "operator_time_scale": [0.5, 1.0],
+                                         "scene_time": [0.2, 0.4]}),
+    "ablation_policy": (POLICIES, None),
+    "ablation_policy_office": (POLICIES, None),
+    "table1_policy": (["heuristic"] + [f"{base}_{p}" for base in ("asp_pomdp", "pomdp_only")
+                                       for p in ("one_step", "lookahead2", "kernel")], {"target_classes": TARGETS}),
+    "ablation_pouct": (["one_step", "lookahead_h2", "kernel", "pouct_150", "pouct_1000", "pouct_1000_beam8",
+                        "pouct_genmos", "greedy"], None),
+    "ablation_pouct_office": (["asp_pomdp", "heuristic", "one_step", "kernel", "pouct_150"],
+                              {"target_classes": TARGETS}),
+}
+for _name in ("fig4", "fig5", "fig6", "fig7", "fig8", "ablation_reuse", "table1"):
+    RUNS[_name + "_independent"] = RUNS[_name]
+
+# What plot_figures.py writes to RESULTS/figures/ from all of RUNS.
+FIGURES = {"fig4", "fig5", "fig6", "fig7", "fig7_office", "fig8", "ablation_reuse", "ablation_trust", "table1",
+           "fig4_independent", "fig5_independent", "fig6_independent", "fig7_independent", "fig8_independent",
+           "ablation_reuse_independent", "table1_independent", "fig5_camera", "fig7_camera", "table1_camera",
+           "sensitivity", "sensitivity_time", "ablation_policy", "ablation_pouct", "looks_2x2"}
+TABLES = {"table1", "table1_independent", "table1_camera", "ablation_policy", "ablation_pouct", "looks_2x2"}
+
+
+def write_results(results, leave_out=(), bench=True):
+    for name, (strategies, sweep) in RUNS.items():
+        if name not in leave_out:
+            write_run(results, name, strategies, sweep)
+    if bench:
+        write_bench(results)
+
+
+def plot(results):
+    done = subprocess.run([sys.executable, SCRIPT, results], capture_output=True, text=True,
+                          env={**os.environ, "MPLBACKEND": "Agg"})
+    assert done.returncode == 0, done.stdout + done.stderr
+    return done.stdout
+
+
+def written(results):
+    out = os.path.join(results, "figures")
+    return set(os.listdir(out)) if os.path.isdir(out) else set()
+
+
+def expected(figures, tables):
+    return {f + ".png" for f in figures} | {t + ".md" for t in tables}
+
+
+class Drawing(unittest.TestCase):
+    """A case that checks what plot_figures.py wrote."""
+
+    def assert_picture(self, path):
+        self.assertGreater(os.path.getsize(path), 0, path)
+        with Image.open(path) as image:
+            image.verify()
+        with Image.open(path) as image:
+            self.assertEqual(image.format, "PNG", path)
+            self.assertGreater(image.width * image.height, 0, path)
+            extrema = image.convert("RGB").getextrema()
+            self.assertTrue(any(low < high for low, high in extrema), f"{path} is one flat colour")
+
+    def assert_table(self, path):
+        with open(path) as f:
+            text = f.read()
+        self.assertIn("|---|", text, path)
+
+
+class EveryFigure(Drawing):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="plot_figures_")
+        write_results(cls.tmp)
+        cls.stdout = plot(cls.tmp)
+        cls.figures = os.path.join(cls.tmp, "figures")
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp)
+
+    def test_every_figure_and_table_is_written_and_nothing_else(self):
+        self.assertEqual(written(self.tmp), expected(FIGURES, TABLES))
+        self.assertNotIn("skipping", self.stdout)
+
+    def test_every_figure_is_a_png_with_something_drawn(self):
+        for name in sorted(FIGURES):
+            with self.subTest(figure=name):
+                self.assert_picture(os.path.join(self.figures, name + ".png"))
+
+    def test_every_table_is_a_markdown_table(self):
+        for name in sorted(TABLES):
+            with self.subTest(table=name):
+                self.assert_table(os.path.join(self.figures, name + ".md"))
+
+    def test_the_tables_read_their_inputs(self):
+        with open(os.path.join(self.figures, "table1.md")) as f:
+            table1 = f.read()
+        self.assertIn("microwave (ours) | microwave (paper)", table1)
+        self.assertIn("| POMDP only |", table1)
+        self.assertIn(f"{TRIALS} paired trials per target", table1)
+        with open(os.path.join(self.figures, "ablation_policy.md")) as f:
+            policy = f.read()
+        self.assertIn("office floor", policy)
+        self.assertIn("Table I rerun with each policy", policy)
+        self.assertIn("| 1.50 |", policy)  # the one-step policy's cost from bench_search.json, in µs
+        with open(os.path.join(self.figures, "ablation_pouct.md")) as f:
+            self.assertIn("POUCT, GenMOS's values", f.read())
+
+
+class MissingInputs(Drawing):
+    def test_an_empty_directory_draws_nothing_and_says_so(self):
+        with tempfile.TemporaryDirectory() as results:
+            stdout = plot(results)
+            self.assertEqual(written(results), set())
+            for name in ("fig4", "fig5_independent", "fig7_camera", "sensitivity_time",
+                         "ablation_pouct_office", "table1_all_targets_camera"):
+                self.assertIn(f"missing, skipping {name}", stdout)
+
+    def test_a_figure_without_its_inputs_is_skipped_and_the_others_drawn(self):
+        with tempfile.TemporaryDirectory() as results:
+            # fig8 and one of the three sensitivity runs: their figures are skipped; one of the
+            # eight runs of the 2x2: the figure and its table are; the paper domain's policy and
+            # POUCT ablations, Table I with each policy and the benchmark: those figures are
+            # drawn from what remains.
+            write_results(results, leave_out=("fig8", "sensitivity_camera", "table1_all_targets_camera",
+                                              "ablation_policy", "table1_policy", "ablation_pouct_office"),
+                          bench=False)
+            stdout = plot(results)
+            self.assertIn("missing, skipping fig8", stdout)
+            self.assertIn("missing, skipping sensitivity_camera", stdout)
+            self.assertEqual(written(results), expected(FIGURES - {"fig8", "sensitivity", "looks_2x2"},
+                                                        TABLES - {"looks_2x2"}))
+            for name in ("fig8_independent", "sensitivity_time", "ablation_policy", "ablation_pouct"):
+                self.assert_picture(os.path.join(results, "figures", name + ".png"))
+            with open(os.path.join(results, "figures", "ablation_policy.md")) as f:
+                policy = f.read()
+            self.assertIn("office floor", policy)
+            self.assertNotIn("paper domain", policy)
+            self.assertNotIn("Table I rerun", policy)
+            self.assertNotIn("| 1.50 |", policy)  # no benchmark: no cost
+
+
+if __name__ == "__main__":
+    unittest.main()
