@@ -1,6 +1,9 @@
 # experiments: strategies wired into trials, the CLI and the micro-benchmarks.
 add_library(aspomdp_experiments
+  config.cpp
   experiment.cpp
+  files.cpp
+  metrics.cpp
   outputs.cpp
   parameters.cpp
   strategy.cpp
@@ -13,7 +16,12 @@ add_library(aspomdp_experiments
   strategies/dynamic_kb.cpp
   strategies/trust_factor.cpp
   strategies/heuristic.cpp
-  pipeline.cpp
+  pipeline/checkpoint.cpp
+  pipeline/cluster.cpp
+  pipeline/pipeline.cpp
+  pipeline/run_identity.cpp
+  pipeline/shards.cpp
+  pipeline/until.cpp
   kb_report.cpp
   trial_request.cpp)
 add_library(aspomdp::experiments ALIAS aspomdp_experiments)

@@ -1,264 +1,20 @@
 #include "experiments/experiment.hpp"
 
-#include <algorithm>
 #include <array>
-#include <atomic>
-#include <cctype>
-#include <charconv>
 #include <chrono>
-#include <cmath>
-#include <condition_variable>
-#include <cstdio>
 #include <map>
-#include <mutex>
-#include <optional>
-#include <thread>
-#include <unistd.h>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
-#include "core/base/json_fields.hpp"
-#include "experiments/progress.hpp"
 #include "core/base/text.hpp"
+#include "experiments/files.hpp"
+#include "experiments/progress.hpp"
 
 namespace aspomdp {
 
 using nlohmann::json;
-
-const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> names = {"accuracy", "time", "error_cells", "found",
-                                                 "claimed_present", "top1_correct", "top2_correct", "scenes",
-                                                 "existence_error"};
-  return names;
-}
-
-std::string format_number(double x) {
-  if (std::isnan(x)) return "";
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
-}
-
-double metric_value(const TrialRecord& record, const std::string& metric) {
-  const TrialResult& r = record.result;
-  if (metric == "accuracy") return r.accuracy;
-  if (metric == "time") return record.room_level_only ? std::nan("") : r.time;
-  if (metric == "error_cells") return r.error_cells;
-  // found: the claimed cell is the target's; claimed_present: a cell was claimed while the
-  // target was there (right cell or not).
-  if (metric == "found" || metric == "claimed_present") {
-    if (record.room_level_only) return std::nan("");
-    const bool claimed_present = r.terminated_by == Termination::claimed && r.target_present;
-    return (metric == "found" ? claimed_present && r.reported_cell == r.true_cell : claimed_present) ? 1 : 0;
-  }
-  if (metric == "top1_correct") return record.true_room < 0 ? std::nan("") : record.top1_correct;
-  if (metric == "top2_correct") return record.true_room < 0 ? std::nan("") : record.top2_correct;
-  if (metric == "scenes") return record.room_level_only ? std::nan("") : r.scenes;
-  if (metric == "existence_error") return record.existence_error;
-  throw InputError("unknown metric \"" + metric + "\"" + did_you_mean(metric, metric_names()));
-}
-
-namespace {
-
-StrategyEntry parse_strategy(const json& value, const std::string& source, size_t index) {
-  std::vector<std::string> keys = {"name", "strategy"};
-  for (const std::string& o : option_names()) keys.push_back(o);
-  JsonFields f(value, "strategies[" + std::to_string(index) + "]", source, keys);
-  StrategyEntry e;
-  const std::string strategy_name = f.string("strategy");  // these two throw with their own place
-  const std::optional<std::string> name = f.has("name") ? std::optional(f.string("name")) : std::nullopt;
-  try {
-    e.strategy = &find_strategy(strategy_name);
-    e.name = name.value_or(e.strategy->name);
-    // Names become CSV cells and file-safe labels: plain characters only.
-    const bool plain = !e.name.empty() && e.name.size() <= 64 && std::all_of(e.name.begin(), e.name.end(), [](char c) {
-      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '+';
-    });
-    if (!plain) {
-      throw InputError("\"name\": " + json(e.name.substr(0, 64)).dump() +
-                       " must be 1-64 letters, digits or _ - . + (it labels CSV rows)");
-    }
-    json given = value;
-    given.erase("name");
-    given.erase("strategy");
-    e.options = strategy_options(*e.strategy, given, [](const std::string& o) { return "\"" + o + "\""; }, false);
-  } catch (const InputError& error) {
-    f.fail(error.what());
-  }
-  return e;
-}
-
-void parse_strategies(const JsonFields& top, ExperimentConfig& c) {
-  const json& strategies = top.get("strategies");
-  if (!strategies.is_array() || strategies.empty()) top.fail("\"strategies\" must be a non-empty list");
-  for (size_t i = 0; i < strategies.size(); ++i) c.strategies.push_back(parse_strategy(strategies[i], c.source, i));
-  for (size_t i = 0; i < c.strategies.size(); ++i) {
-    for (size_t j = 0; j < i; ++j) {
-      if (c.strategies[i].name == c.strategies[j].name) {
-        throw InputError(c.source + ": strategies[" + std::to_string(i) + "]: duplicate name \"" +
-                         c.strategies[i].name + "\" (give each entry a distinct \"name\")");
-      }
-    }
-  }
-}
-
-void parse_settings(const JsonFields& top, ExperimentConfig& c) {
-  if (!top.has("settings")) return;
-  const json& settings = top.get("settings");
-  if (!settings.is_object()) top.fail("\"settings\" must be an object {parameter: value}");
-  for (const auto& [key, value] : settings.items()) {
-    find_parameter(key, c.source + ": settings");
-    if (!value.is_number()) throw InputError(c.source + ": settings." + key + ": must be a number");
-    c.settings[key] = value;
-  }
-}
-
-// A "target_classes" value: a class name, or a list of them to draw the target among.
-std::vector<std::string> class_set(const json& v, const std::string& source) {
-  std::vector<std::string> set;
-  if (v.is_string()) set.push_back(v.get<std::string>());
-  if (v.is_array()) {
-    for (const json& name : v) {
-      if (name.is_string()) set.push_back(name.get<std::string>());
-    }
-  }
-  if (set.empty() || (v.is_array() && set.size() != v.size())) {
-    throw InputError(source + ": sweep.target_classes: each value must be a class name or a "
-                     "non-empty list of class names");
-  }
-  return set;
-}
-
-SweepAxis parse_axis(const std::string& key, const json& values, const std::string& source) {
-  if (key != "target_classes") find_parameter(key, source + ": sweep");
-  if (!values.is_array()) throw InputError(source + ": sweep." + key + ": must be a list of values, as [" + values.dump() + "]");
-  if (values.empty()) throw InputError(source + ": sweep." + key + ": an empty sweep (give at least one value)");
-  SweepAxis axis{key, {}, {}};
-  for (const json& v : values) {
-    if (key == "target_classes") {
-      axis.values.push_back(static_cast<double>(axis.class_sets.size()));
-      axis.class_sets.push_back(class_set(v, source));
-      continue;
-    }
-    if (!v.is_number()) throw InputError(source + ": sweep." + key + ": values must be numbers");
-    axis.values.push_back(v.get<double>());
-  }
-  return axis;
-}
-
-void parse_sweep(const JsonFields& top, ExperimentConfig& c) {
-  if (!top.has("sweep")) return;
-  const json& sweep = top.get("sweep");
-  if (!sweep.is_object()) top.fail("\"sweep\" must be an object {parameter: [values]}");
-  for (const auto& [key, values] : sweep.items()) c.sweep.push_back(parse_axis(key, values, c.source));
-}
-
-}  // namespace
-
-ExperimentConfig load_experiment(const std::filesystem::path& path) {
-  return parse_experiment(load_json_extending(path, {"domain"}), path.string(), path.parent_path());
-}
-
-ExperimentConfig parse_experiment(nlohmann::json document, const std::string& source,
-                                  const std::filesystem::path& base_dir) {
-  ExperimentConfig c;
-  c.source = source;
-  c.document = std::move(document);
-  JsonFields top(c.document, "top level", c.source,
-                 {"experiment", "description", "domain", "trials", "seed", "strategies", "settings", "sweep",
-                  "target_classes", "paper"});
-  c.name = top.string("experiment");
-  if (!is_asp_identifier(c.name) || c.name.size() > 64) {
-    top.fail("\"experiment\" must be a plain name of at most 64 characters (lowercase letters, digits, _)");
-  }
-  c.domain_path = top.string("domain");
-  if (c.domain_path.is_relative()) c.domain_path = base_dir / c.domain_path;
-  if (!std::filesystem::exists(c.domain_path)) top.fail("\"domain\": " + c.domain_path.string() + ": no such file");
-  c.trials = top.integer("trials", c.trials, 1, max_trials);
-  c.seed = static_cast<uint64_t>(top.integer("seed", 1, 0, 2147483647));
-  parse_strategies(top, c);
-  c.target_classes = top.strings("target_classes", false);
-  parse_settings(top, c);
-  parse_sweep(top, c);
-  expand_sweep(c);  // validates every value now, before anything runs
-  return c;
-}
-
-void apply_override(ExperimentConfig& config, const std::string& assignment) {
-  if (assignment.substr(0, assignment.find('=')) == "target_classes") {
-    throw InputError("--set target_classes: a list of class names; set it (or its sweep) in " + config.source);
-  }
-  {
-    // The name first: "--set observation_reuse=false" is an unknown parameter, not a bad number.
-    const std::string name = assignment.substr(0, assignment.find('='));
-    std::vector<std::string> keys = parameter_names();
-    keys.push_back("trials");
-    keys.push_back("seed");
-    if (assignment.find('=') != std::string::npos && std::find(keys.begin(), keys.end(), name) == keys.end()) {
-      throw InputError("--set: unknown parameter \"" + name + "\"" + did_you_mean(name, keys) +
-                       " (strategy options are set per strategy in " + config.source + ")");
-    }
-  }
-  const auto [key, value] = parse_assignment(assignment);
-  // Checked before any conversion: a double outside an integer's range is undefined to cast.
-  if (key == "trials") {
-    if (!(value >= 1 && value <= max_trials && value == std::floor(value))) {
-      throw InputError("--set trials=" + format_number(value) + ": must be an integer in [1, " +
-                       std::to_string(max_trials) + "]");
-    }
-    config.trials = static_cast<int>(value);
-  } else if (key == "seed") {
-    if (!(value >= 0 && value <= 9007199254740992.0 && value == std::floor(value))) {
-      throw InputError("--set seed=" + format_number(value) + ": must be an integer in [0, 2^53] (use --seed for larger)");
-    }
-    config.seed = static_cast<uint64_t>(value);
-  } else {
-    std::vector<std::string> keys = parameter_names();
-    keys.push_back("trials");
-    keys.push_back("seed");
-    if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
-      throw InputError("--set: unknown parameter \"" + key + "\"" + did_you_mean(key, keys));
-    }
-    PointSettings check;
-    set_parameter(check, key, value, "--set");  // blames the command line, not the file
-    config.settings[key] = value;
-    // A parameter set on the command line replaces its sweep axis.
-    std::erase_if(config.sweep, [&key = key](const SweepAxis& a) { return a.parameter == key; });
-  }
-  expand_sweep(config);
-}
-
-std::string axis_value_text(const SweepAxis& axis, double value) {
-  if (axis.class_sets.empty()) return format_number(value);
-  return join(axis.class_sets.at(static_cast<size_t>(value)), "|");
-}
-
-std::vector<PointSettings> expand_sweep(const ExperimentConfig& config) {
-  PointSettings base;
-  for (const auto& [key, value] : config.settings.items()) {
-    set_parameter(base, key, value.get<double>(), config.source + ": settings");
-  }
-  std::vector<PointSettings> points = {base};
-  for (const SweepAxis& axis : config.sweep) {
-    std::vector<PointSettings> next;
-    for (const PointSettings& p : points) {
-      for (double v : axis.values) {
-        PointSettings q = p;
-        q.values.push_back(v);
-        if (axis.class_sets.empty()) {
-          set_parameter(q, axis.parameter, v, config.source + ": sweep");
-        } else {
-          q.target_classes = axis.class_sets[static_cast<size_t>(v)];
-        }
-        next.push_back(std::move(q));
-      }
-    }
-    points = std::move(next);
-  }
-  return points;
-}
 
 // The domain each point runs on, and its scene models: points whose domain-level parameters
 // agree share one set (they do not depend on anything else).
@@ -397,14 +153,8 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
   const double row_bytes = sizeof(ExperimentRow) + objects * (sizeof(int) * 2 + sizeof(std::array<double, 2>)) +
                            sizeof(double) * plan.base_domain().map.rooms() + 64;
   const double need = row_bytes * static_cast<double>(jobs) * static_cast<double>(strategies);
-  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
-  if (memory > 0 && need > memory / 2) {
-    char text[512];
-    std::snprintf(text, sizeof text, ": %zu jobs x %zu strategies need about %.1f GiB for their rows, more "
-                  "than half this machine's memory (%.1f GiB); use fewer trials or points", jobs, strategies,
-                  need / 1073741824.0, memory / 1073741824.0);
-    throw InputError(config.source + text);
-  }
+  refuse_beyond_memory(need, config.source + ": " + std::to_string(jobs) + " jobs x " + std::to_string(strategies) +
+                                 " strategies' rows need", "use fewer trials or points");
   result.rows.resize(jobs * strategies);
   {
     Progress progress(jobs, options.progress, config.name);

@@ -1,23 +1,16 @@
-// What a run writes: trials.csv from the column table, summary.json with statistics and
-// paired tests. The commit protocol: both files are written into a fresh folder beside the
-// target, every write, fsync and close checked; the folder is then swapped in with one atomic
-// rename (renameat2 RENAME_EXCHANGE), so a crash at any moment leaves either the complete old
-// result or the complete new one, never a new CSV beside an old summary.
-#include <cerrno>
-#include <cmath>
+#include "experiments/outputs.hpp"
+
+#include <algorithm>
 #include <charconv>
-#include <cstring>
-#include <fstream>
+#include <cmath>
+#include <cstdio>
 #include <memory>
 
-#include <fcntl.h>
-#include <stdio.h>
-#include <sys/file.h>
 #include <unistd.h>
 
-#include "core/base/statistics.hpp"
-#include "experiments/experiment.hpp"
-#include "experiments/run_files.hpp"
+#include "core/base/text.hpp"
+#include "experiments/files.hpp"
+#include "experiments/metrics.hpp"
 
 #include "aspomdp_revision.hpp"
 
@@ -29,88 +22,13 @@ const char* git_revision() { return ASPOMDP_GIT_REVISION; }
 
 namespace {
 
-[[noreturn]] void fail_io(const std::filesystem::path& path, const char* what) {
-  throw InputError(path.string() + ": " + what + ": " + std::strerror(errno));
-}
-
-}  // namespace
-
-DurableFile::DurableFile(std::filesystem::path path) : path_(std::move(path)) {
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) fail_io(path_, "cannot create");
-}
-
-DurableFile::~DurableFile() {
-  if (fd_ >= 0) ::close(fd_);
-}
-
-void DurableFile::write(std::string_view text) {
-  buffer_.append(text);
-  if (buffer_.size() >= (1u << 20)) flush();
-}
-
-void DurableFile::flush() {
-  size_t done = 0;
-  while (done < buffer_.size()) {
-    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) fail_io(path_, "write failed");
-    done += static_cast<size_t>(n);
-  }
-  buffer_.clear();
-}
-
-// Makes the whole text durable, or says why not (a full disk, say).
-void DurableFile::close() {
-  flush();
-  if (::fsync(fd_) != 0) fail_io(path_, "fsync failed");
-  const int fd = fd_;
-  fd_ = -1;
-  if (::close(fd) != 0) fail_io(path_, "close failed");
-}
-
-void write_durably(const std::filesystem::path& path, std::string_view text) {
-  DurableFile file(path);
-  file.write(text);
-  file.close();
-}
-
-void sync_directory(const std::filesystem::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) fail_io(dir, "cannot open the folder to sync it");
-  const int result = ::fsync(fd);
-  ::close(fd);
-  if (result != 0) fail_io(dir, "fsync of the folder failed");
-}
-
-// Puts the complete folder `fresh` where `target` is, in one step when the filesystem can
-// exchange two names atomically; the old result is then removed.
-void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& target) {
-  std::error_code ec;
-  if (!std::filesystem::exists(target, ec)) {
-    if (::rename(fresh.c_str(), target.c_str()) != 0) fail_io(target, "cannot move the new results into place");
-  } else if (::renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
-    // No atomic exchange here (an old kernel or filesystem): two renames, the old result kept
-    // beside until the new one is in place.
-    const std::filesystem::path old = fresh.string() + ".old";
-    if (::rename(target.c_str(), old.c_str()) != 0) fail_io(target, "cannot move the old results aside");
-    if (::rename(fresh.c_str(), target.c_str()) != 0) fail_io(target, "cannot move the new results into place");
-    std::filesystem::remove_all(old, ec);
-  } else {
-    std::filesystem::remove_all(fresh, ec);  // after the exchange, `fresh` holds the old result
-  }
-  sync_directory(target.parent_path().empty() ? "." : target.parent_path());
-}
-
-namespace {
-
 json summary_json(const Summary& s) {
   return {{"n", s.n}, {"mean", s.mean}, {"std", s.std}, {"ci95", {s.ci_low, s.ci_high}}};
 }
 
-// A column whose text is a metric (empty where the strategy does not define it).
-Column metric_column(const std::string& metric) {
-  return {metric, [metric](const ExperimentRow& row) { return format_number(metric_value(row.record, metric)); }};
+// A metric's column: its value in shortest round-trip form, empty where it is not defined.
+Column metric_column(const Metric& metric) {
+  return {metric.name, [&metric](const ExperimentRow& row) { return format_number(metric.value(row.record)); }};
 }
 
 json point_values_json(const ExperimentConfig& config, const PointSettings& point) {
@@ -140,7 +58,7 @@ std::string csv_line(const std::vector<Column>& columns, const ExperimentRow& ro
   return line;
 }
 
-SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const std::vector<Column>& columns, size_t metric)
+SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const std::vector<Column>& columns, const Metric& metric)
     : config_(config), metric_(metric), values_(config.strategies.size()) {
   auto column = [&columns](const std::string& name) {
     for (size_t c = 0; c < columns.size(); ++c) {
@@ -150,7 +68,7 @@ SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const std::vector
   };
   point_column_ = column("point");
   strategy_column_ = column("strategy");
-  metric_column_ = column(metric_names().at(metric));
+  metric_column_ = column(metric.name);
   for (size_t s = 0; s < config.strategies.size(); ++s) strategy_index_[config.strategies[s].name] = s;
 }
 
@@ -190,8 +108,7 @@ void SummaryBuilder::flush_point() {
     summaries.push_back(summary_json(summarize(v)));
   }
   std::vector<json>& pairs = pairs_.emplace_back();
-  const auto& paired = paired_metrics();
-  const bool pairs_wanted = std::find(paired.begin(), paired.end(), metric_names()[metric_]) != paired.end();
+  const bool pairs_wanted = metric_.paired;
   const json point = point_values_json(config_, points_->at(static_cast<size_t>(current_point_)));
   for (size_t a = 0; a < strategies; ++a) {
     for (size_t b = a + 1; b < strategies; ++b) {
@@ -203,7 +120,7 @@ void SummaryBuilder::flush_point() {
         }
       }
       pairs.push_back(x.empty() ? json() : paired_test_json(point, config_.strategies[a].name, config_.strategies[b].name,
-                                                            metric_names()[metric_], paired_test(x, y)));
+                                                            metric_.name, paired_test(x, y)));
     }
   }
   for (auto& v : values_) v.clear();
@@ -217,18 +134,13 @@ void SummaryBuilder::finish(const std::vector<PointSettings>& points) {
   for (auto& v : values_) std::vector<double>().swap(v);
 }
 
-const std::vector<std::string>& paired_metrics() {
-  static const std::vector<std::string> metrics = {"time", "accuracy", "error_cells"};
-  return metrics;
-}
-
 // summary.json from the rows, one pass a metric: memory holds one metric of one point.
 json build_summary(const ExperimentConfig& config, const ExperimentResult& layout, const std::vector<Column>& columns,
                    const LineSource& lines, const std::function<void(std::string_view)>& first_pass_also) {
-  const std::vector<std::string>& metrics = metric_names();
+  const std::vector<Metric>& metrics = metric_table();
   std::vector<std::unique_ptr<SummaryBuilder>> builders;
   for (size_t m = 0; m < metrics.size(); ++m) {
-    auto& builder = *builders.emplace_back(std::make_unique<SummaryBuilder>(config, columns, m));
+    auto& builder = *builders.emplace_back(std::make_unique<SummaryBuilder>(config, columns, metrics[m]));
     builder.set_points(layout.points);
     lines([&](std::string_view line) {
       if (m == 0 && first_pass_also) first_pass_also(line);
@@ -242,13 +154,12 @@ json build_summary(const ExperimentConfig& config, const ExperimentResult& layou
     json by_strategy = json::object();
     for (size_t s = 0; s < strategies; ++s) {
       json summaries = json::object();
-      for (size_t m = 0; m < metrics.size(); ++m) summaries[metrics[m]] = builders[m]->summaries().at(p).at(s);
+      for (size_t m = 0; m < metrics.size(); ++m) summaries[metrics[m].name] = builders[m]->summaries().at(p).at(s);
       by_strategy[config.strategies[s].name] = summaries;
     }
     points.push_back({{"point", point_values_json(config, layout.points[p])}, {"strategies", by_strategy}});
     for (size_t k = 0; k < strategies * (strategies - 1) / 2; ++k) {
-      for (const std::string& metric : paired_metrics()) {
-        const size_t m = static_cast<size_t>(std::find(metrics.begin(), metrics.end(), metric) - metrics.begin());
+      for (size_t m = 0; m < metrics.size(); ++m) {
         const json& pair = builders[m]->pairs().at(p).at(k);
         if (!pair.is_null()) pairs.push_back(pair);
       }
@@ -278,6 +189,8 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
                          return axis_value_text(config.sweep[a], result.points[static_cast<size_t>(row.point)].values[a]);
                        }});
   }
+  // The outcome; a name of the metric table is that metric's column.
+  const auto metric = [](const char* name) { return metric_column(find_metric(name)); };
   const std::vector<Column> outcome = {
       {"target_class",
        [&result](const ExperimentRow& row) { return result.class_names[static_cast<size_t>(row.record.world.target_class)]; }},
@@ -289,20 +202,25 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
        }},
       {"true_cell", [](const ExperimentRow& row) { return std::to_string(row.record.result.true_cell); }},
       {"reported_cell", [](const ExperimentRow& row) { return std::to_string(row.record.result.reported_cell); }},
-      {"error_cells", [](const ExperimentRow& row) { return format_number(row.record.result.error_cells); }},
-      {"accuracy", [](const ExperimentRow& row) { return format_number(row.record.result.accuracy); }},
-      metric_column("time"),
+      metric("error_cells"),
+      metric("accuracy"),
+      metric("time"),
       {"terminated_by", [](const ExperimentRow& row) { return std::string(to_string(row.record.result.terminated_by)); }},
-      metric_column("scenes"),
+      metric("scenes"),
       {"events", [](const ExperimentRow& row) { return std::to_string(row.record.result.events); }},
       {"revisions", [](const ExperimentRow& row) { return std::to_string(row.record.result.revisions); }},
-      metric_column("found"),
-      metric_column("claimed_present"),
-      metric_column("top1_correct"),
-      metric_column("top2_correct"),
-      {"existence_error", [](const ExperimentRow& row) { return format_number(row.record.existence_error); }},
+      metric("found"),
+      metric("claimed_present"),
+      metric("top1_correct"),
+      metric("top2_correct"),
+      metric("existence_error"),
   };
   columns.insert(columns.end(), outcome.begin(), outcome.end());
+  for (const Metric& m : metric_table()) {
+    if (std::none_of(outcome.begin(), outcome.end(), [&m](const Column& c) { return c.name == m.name; })) {
+      columns.push_back(metric_column(m));
+    }
+  }
   return columns;
 }
 
@@ -330,25 +248,11 @@ void check_output_directory(const ExperimentConfig& config, const std::filesyste
   if (!problem.empty()) throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
 }
 
-std::string write_problem(const std::filesystem::path& dir) {
-  // The probe writes bytes and syncs them: a full disk fails here, before the run, not after
-  // it. Its name is the process's own, so shards starting together do not share one.
-  const std::filesystem::path probe = dir / (".write_test-" + std::to_string(::getpid()));
-  std::string problem;
-  try {
-    write_durably(probe, std::string(4096, '\n'));
-  } catch (const InputError& e) {
-    problem = e.what();
-  }
-  std::error_code error;
-  std::filesystem::remove(probe, error);
-  return problem;
-}
 
 void commit_results(const ExperimentConfig& config, const ExperimentResult& layout, const LineSource& lines,
                     const std::filesystem::path& directory, const nlohmann::json& run_info,
                     const std::vector<std::string>& carried) {
-  check_output_directory(config, directory);
+  check_output_directory(directory, config.name);
   const std::filesystem::path dir = directory / config.name;
   const std::filesystem::path fresh = directory / ("." + config.name + ".new-" + std::to_string(::getpid()));
   std::error_code ec;
@@ -392,30 +296,5 @@ void write_outputs(const ExperimentConfig& config, const ExperimentResult& resul
   }, directory, nullptr, {});
 }
 
-OutputLock::OutputLock(const std::filesystem::path& directory, const std::string& experiment) {
-  std::error_code ec;
-  if (!std::filesystem::exists(directory, ec)) {
-    std::filesystem::create_directories(directory, ec);
-    created_ = directory;
-  }
-  path_ = directory / ("." + experiment + ".lock");
-  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) fail_io(path_, "cannot create the lock file");
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd_);
-    fd_ = -1;
-    throw InputError((directory / experiment).string() + ": another run is writing these results (" + path_.string() +
-                     " is locked); wait for it or choose another --out");
-  }
-}
-
-OutputLock::~OutputLock() {
-  if (fd_ < 0) return;
-  std::error_code ec;
-  std::filesystem::remove(path_, ec);
-  ::close(fd_);
-  // A run refused after the lock was taken leaves no empty output folder behind.
-  if (!created_.empty()) std::filesystem::remove(created_, ec);  // only removes it if empty
-}
 
 }  // namespace aspomdp

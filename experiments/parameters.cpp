@@ -129,10 +129,11 @@ std::vector<std::string> parameter_names() {
 }
 
 const Parameter& find_parameter(const std::string& name, const std::string& where) {
-  for (const Parameter& p : parameters()) {
-    if (p.name == name) return p;
+  try {
+    return find_named(parameters(), name, "parameter");
+  } catch (const InputError& e) {
+    throw InputError(where + ": " + e.what());
   }
-  throw InputError(where + ": unknown parameter \"" + name + "\"" + did_you_mean(name, parameter_names()));
 }
 
 void set_parameter(PointSettings& point, const std::string& name, double value, const std::string& where) {

@@ -56,13 +56,7 @@ std::vector<std::string> strategy_names() {
   return names;
 }
 
-const Strategy& find_strategy(const std::string& name) {
-  for (const Strategy& s : strategies()) {
-    if (s.name == name) return s;
-  }
-  throw InputError("unknown strategy \"" + name + "\"" + did_you_mean(name, strategy_names()) +
-                   "; known: " + join(strategy_names()));
-}
+const Strategy& find_strategy(const std::string& name) { return find_named(strategies(), name, "strategy"); }
 
 std::vector<std::string> option_names() {
   std::vector<std::string> names;

@@ -20,8 +20,10 @@
 #include "core/kb/kb_spec.hpp"
 #include "core/kb/knowledge_base.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/files.hpp"
+#include "experiments/outputs.hpp"
 #include "experiments/kb_report.hpp"
-#include "experiments/pipeline.hpp"
+#include "experiments/pipeline/pipeline.hpp"
 #include "experiments/trial_request.hpp"
 
 namespace py = pybind11;
@@ -33,11 +35,6 @@ py::object to_python(const nlohmann::json& value) { return py::module_::import("
 
 nlohmann::json from_python(py::handle value) {
   return nlohmann::json::parse(py::module_::import("json").attr("dumps")(value).cast<std::string>());
-}
-
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 // A folder of our own under the system temp dir, removed when this goes.
@@ -194,4 +191,5 @@ PYBIND11_MODULE(_aspomdp, m) {
   m.def("answer_set", &aspomdp::answer_set, py::arg("kb"), py::arg("defaults"));
   m.def("trial", &aspomdp::trial, py::arg("fields"), py::arg("trace"));
   m.def("version", [] { return std::string(aspomdp::git_revision()); });
+  m.def("metrics", [] { return aspomdp::metric_table_json(); });
 }

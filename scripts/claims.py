@@ -33,7 +33,26 @@ import pandas as pd
 
 HOLDS, CLOSE, DIFFERS = "holds", "close", "differs"
 RANK = {HOLDS: 0, CLOSE: 1, DIFFERS: 2}
-CLI = os.path.join(os.path.dirname(__file__), "..", "build", "experiments", "aspomdp")
+CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(os.path.dirname(__file__), "..", "build", "experiments", "aspomdp")
+_METRICS = None
+
+
+def metric_table():
+    """The metrics as the program defines them (`aspomdp metrics --json`): {name: its row}."""
+    global _METRICS
+    if _METRICS is None:
+        out = subprocess.run([CLI, "metrics", "--json"], capture_output=True, text=True, check=True)
+        _METRICS = {m["name"]: m for m in json.loads(out.stdout)}
+    return _METRICS
+
+
+def check_metric(metric, paired=False):
+    """A claim reads only what summary.json holds: a metric of the table, paired where it pairs."""
+    table = metric_table()
+    if metric not in table:
+        raise KeyError(f"{metric!r} is not a metric of summary.json (aspomdp metrics: {', '.join(table)})")
+    if paired and not table[metric]["paired"]:
+        raise KeyError(f"{metric!r} has no paired tests in summary.json (aspomdp metrics)")
 
 
 def worst(*verdicts):
@@ -116,12 +135,15 @@ class Run:
         raise KeyError(f"{self.name}: no point {where}")
 
     def mean(self, strategy, metric, **where):
+        check_metric(metric)
         return self.point(**where)[1]["strategies"][strategy][metric]["mean"]
 
     def stat(self, strategy, metric, **where):
+        check_metric(metric)
         return self.point(**where)[1]["strategies"][strategy][metric]
 
     def pair(self, a, b, metric, **where):
+        check_metric(metric, paired=True)
         point = self.point(**where)[1]["point"]
         for p in self.summary["pairs"]:
             if p["point"] == point and p["metric"] == metric and {p["a"], p["b"]} == {a, b}:

@@ -65,7 +65,8 @@ if(TARGET aspomdp_python)
 endif()
 
 # scripts/claims.py's verdict rules and columns on synthetic results (pandas, /usr/bin/python3).
-add_test(NAME claims_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
+add_test(NAME claims_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>"
+         /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
 
 # scripts/plot_figures.py on synthetic results: every figure written, missing inputs skipped
 # (matplotlib and Pillow, /usr/bin/python3).

@@ -12,6 +12,8 @@
 
 #include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/files.hpp"
+#include "experiments/outputs.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {

@@ -7,6 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "experiments/experiment.hpp"
+#include "experiments/files.hpp"
+#include "experiments/outputs.hpp"
+#include "experiments/pipeline/until.hpp"
+#include "core/base/text.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {
@@ -177,7 +181,7 @@ TEST(Experiment, TargetClassSweepDrawsEachPointsTargetsFromItsClasses) {
 TEST(Experiment, UnwritableOutputDirectoryIsRefusedBeforeRunning) {
   const auto dir = testing::temp_dir("unwritable");
   testing::write_file(dir / "a_file", "x");
-  EXPECT_THROW(check_output_directory(smoke(), dir / "a_file"), InputError);
+  EXPECT_THROW(check_output_directory(dir / "a_file", smoke().name), InputError);
 }
 
 // found means the claimed cell is the target's; claimed_present keeps the looser older meaning
@@ -195,6 +199,42 @@ TEST(Metrics, FoundMeansTheRightCell) {
   record.result.terminated_by = Termination::time_limit;
   EXPECT_EQ(metric_value(record, "found"), 0);
   EXPECT_EQ(metric_value(record, "claimed_present"), 0);
+}
+
+// Nothing here names a metric: every row of the metric table must be a trials.csv column whose
+// cells are its value of the row's record, a summary entry of every strategy, a paired test
+// exactly when the table says so, and a rule `--until` accepts.
+TEST(Metrics, EveryMetricOfTheTableReachesTheCsvTheSummaryAndUntil) {
+  const ExperimentConfig config = smoke();
+  const ExperimentResult result = run_experiment(config, {2, false});
+  const auto dir = testing::temp_dir("metric_table");
+  write_outputs(config, result, dir);
+  const std::string csv = read(dir / "smoke/trials.csv");
+  const std::vector<std::string> header = split(csv.substr(0, csv.find('\n')), ",");
+  const auto summary = nlohmann::json::parse(read(dir / "smoke/summary.json"));
+  const std::vector<Column> columns = trial_columns(config, result);
+  ASSERT_GE(metric_table().size(), 9u);
+  for (const Metric& metric : metric_table()) {
+    SCOPED_TRACE(metric.name);
+    EXPECT_FALSE(metric.meaning.empty() || metric.unit.empty());
+    const auto column = std::find(header.begin(), header.end(), metric.name);
+    ASSERT_NE(column, header.end());
+    const Column& c = columns[static_cast<size_t>(column - header.begin())];
+    for (const ExperimentRow& row : result.rows) EXPECT_EQ(c.text(row), format_number(metric.value(row.record)));
+    for (const auto& point : summary["points"]) {
+      for (const auto& [strategy, metrics] : point["strategies"].items()) EXPECT_TRUE(metrics.contains(metric.name)) << strategy;
+    }
+    size_t pairs = 0;
+    for (const auto& pair : summary["pairs"]) pairs += pair["metric"] == metric.name;
+    if (metric.paired) {
+      EXPECT_GT(pairs, 0u);
+    } else {
+      EXPECT_EQ(pairs, 0u);
+    }
+    EXPECT_EQ(parse_until(metric.name + ":ci95<0.5", 0).metric, metric.name);
+  }
+  EXPECT_THROW(parse_until("tme:ci95<5", 0), InputError);
+  EXPECT_THROW(find_metric("events"), InputError);  // a column, not a metric
 }
 
 }  // namespace

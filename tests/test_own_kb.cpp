@@ -7,6 +7,8 @@
 
 #include "core/kb/knowledge_base.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/files.hpp"
+#include "experiments/outputs.hpp"
 #include "experiments/trial_runner.hpp"
 #include "sim/world.hpp"
 #include "tests/test_support.hpp"

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "experiments/experiment.hpp"
+#include "experiments/files.hpp"
+#include "experiments/outputs.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {

@@ -10,6 +10,8 @@
 
 #include "core/agent/kb_prior.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/files.hpp"
+#include "experiments/outputs.hpp"
 #include "experiments/strategies/builtin.hpp"
 #include "experiments/strategies/compose.hpp"
 #include "tests/test_support.hpp"
@@ -152,6 +154,12 @@ TEST(ParameterTable, TheReadmeListsExactlyTheTable) {
   EXPECT_EQ(readme_table("| parameter | applies to | default | meaning |"), parameter_table_markdown())
       << "README.md's parameter table differs from experiments/parameters.cpp; paste:\n"
       << parameter_table_markdown();
+}
+
+TEST(MetricTable, TheReadmeListsExactlyTheTable) {
+  EXPECT_EQ(readme_table("| metric | meaning | unit | paired |"), metric_table_markdown())
+      << "README.md's metric table differs from experiments/metrics.cpp; paste:\n"
+      << metric_table_markdown();
 }
 
 // No parameter is accepted and ignored: setting each to a valid value other than its default

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <cmath>
 #include <numeric>
 #include <sstream>
 
@@ -75,6 +77,18 @@ std::vector<std::string> split(std::string_view text, std::string_view separator
   }
   if (!piece.empty()) pieces.push_back(piece);
   return pieces;
+}
+
+InputError unknown_name(std::string_view kind, std::string_view name, const std::vector<std::string>& known) {
+  return InputError("unknown " + std::string(kind) + " \"" + std::string(name) + "\"" + did_you_mean(name, known) +
+                    "; known: " + join(known));
+}
+
+std::string format_number(double x) {
+  if (std::isnan(x)) return "";
+  char buffer[64];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
 }
 
 }  // namespace aspomdp

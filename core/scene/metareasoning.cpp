@@ -76,6 +76,10 @@ GammaPair beta_draw(const BetaPrior& prior, Rng& rng) {
 // softplus(x) = log(1 + e^x), without overflow for large x or loss for very negative x.
 double softplus(double x) { return std::max(x, 0.0) + std::log1p(std::exp(-std::abs(x))); }
 
+// The Beta(a, b) prior of theta = logistic(l) as a density over the logit l, up to a constant:
+// theta^a (1 - theta)^b, the Jacobian included.
+double beta_log_kernel(double a, double b, double l) { return -a * softplus(-l) - b * softplus(l); }
+
 // Eq. (10) integrated over the prior logit l = log(theta / (1 - theta)) instead of theta.
 //
 // Why the logit: in theta, the beta density has endpoint singularities for alpha < 1 or
@@ -115,7 +119,7 @@ class BetaQuadrature {
     double log_peak, integral;  // log f at the peak; integral of f / f(peak)
   };
 
-  double log_kernel(double l) const { return -a_ * softplus(-l) - b_ * softplus(l); }
+  double log_kernel(double l) const { return beta_log_kernel(a_, b_, l); }
 
   Peak integrate(double sign, double d, bool with_evidence) const {
     auto log_f = [&](double l) {
@@ -193,7 +197,7 @@ class LogitGridRule {
  public:
   explicit LogitGridRule(const BetaPrior& prior) {
     const double a = prior.alpha, b = prior.beta;
-    auto log_kernel = [&](double l) { return -a * softplus(-l) - b * softplus(l); };
+    auto log_kernel = [&](double l) { return beta_log_kernel(a, b, l); };
     const double centre = std::log(a) - std::log(b);
     const double top = log_kernel(centre);
     // log K is concave: step out until it is 46 below its peak, then bisect.
@@ -619,11 +623,7 @@ const std::vector<std::string>& existence_approaches() {
 }
 
 const ExistenceApproach& find_existence_approach(const std::string& name) {
-  for (const ExistenceApproach& a : existence_approach_table()) {
-    if (a.name == name) return a;
-  }
-  throw InputError("unknown approach \"" + name + "\"" + did_you_mean(name, existence_approaches()) +
-                   "; known: " + join(existence_approaches()));
+  return find_named(existence_approach_table(), name, "approach");
 }
 
 std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSettings& settings,

@@ -19,7 +19,7 @@ void add_kb_commands(CLI::App& app, Runner& run);
 void add_trial_command(CLI::App& app, Runner& run);
 // Adds `learn-kernel`.
 void add_kernel_command(CLI::App& app, Runner& run);
-// Adds `run`, `merge`, `strategies`, `parameters` and `stats`.
+// Adds `run`, `merge`, `strategies`, `parameters`, `metrics` and `stats`.
 void add_run_commands(CLI::App& app, Runner& run);
 
 // The process's argv, for run.json.

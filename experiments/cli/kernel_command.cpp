@@ -9,6 +9,7 @@
 #include "core/search/kernel_policy.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/outputs.hpp"
 #include "experiments/trial_runner.hpp"
 
 namespace aspomdp::cli {

@@ -10,6 +10,7 @@
 #include "core/base/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/outputs.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "experiments/cli/commands.hpp"
-#include "experiments/pipeline.hpp"
+#include "experiments/pipeline/pipeline.hpp"
 
 #ifdef ASPOMDP_HAVE_MPI
 #include <chrono>

@@ -16,7 +16,8 @@
 #include "core/base/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
-#include "experiments/pipeline.hpp"
+#include "experiments/outputs.hpp"
+#include "experiments/pipeline/pipeline.hpp"
 
 namespace aspomdp::cli {
 
@@ -234,6 +235,15 @@ void add_run_commands(CLI::App& app, Runner& run) {
       ->callback([&run] { run = [] { std::cout << strategy_table_markdown(); return 0; }; });
   app.add_subcommand("parameters", "list the experiment parameters, where they apply and their defaults")
       ->callback([&run] { run = [] { std::cout << parameter_table_markdown(); return 0; }; });
+  auto as_json = std::make_shared<bool>(false);
+  CLI::App* metrics = app.add_subcommand("metrics", "list the metrics of trials.csv and summary.json (a markdown table)");
+  metrics->add_flag("--json", *as_json, "as a JSON list of {name, meaning, unit, paired}");
+  metrics->callback([&run, as_json] {
+    run = [as_json] {
+      std::cout << (*as_json ? metric_table_json() : metric_table_markdown());
+      return 0;
+    };
+  });
 
   auto s = std::make_shared<StatsCli>();
   CLI::App* stats = app.add_subcommand("stats", "paired t-test and Wilcoxon signed-rank test from a trials.csv");

@@ -10,7 +10,7 @@ are the CLI's, value for value:
     >>> r.trials.groupby("strategy")["time"].mean()
     >>> r.summary["pairs"][0]["p_t"]
 
-Functions: run, prior, answer_set, trial. Bad input raises aspomdp.InputError (a ValueError)
+Functions: run, prior, answer_set, trial, metrics. Bad input raises aspomdp.InputError (a ValueError)
 with the message the CLI prints. Paths are taken relative to the current directory.
 """
 
@@ -21,7 +21,7 @@ import os
 from ._aspomdp import InputError
 from . import _aspomdp
 
-__all__ = ["run", "prior", "answer_set", "trial", "Run", "InputError"]
+__all__ = ["run", "prior", "answer_set", "trial", "metrics", "Run", "InputError"]
 
 InputError.__doc__ = """Bad input: a file, a field, a value or a name the CLI would refuse with exit status 2.
 A ValueError; its message is the one line the CLI prints (without the "aspomdp: " prefix)."""
@@ -72,6 +72,13 @@ def run(config, trials=None, threads=0, seed=None, set=None, progress=False):
     csv_text, summary_text = _aspomdp.run(config, trials, threads, seed, _assignments(set), progress)
     frame = pd.read_csv(io.StringIO(csv_text))
     return Run(frame, json.loads(summary_text))
+
+
+def metrics():
+    """The metrics of trials.csv and summary.json, as `aspomdp metrics --json` lists them: one
+    dict per metric with its "name" (column and summary key), "meaning", "unit" and whether
+    summary.json's paired tests cover it ("paired")."""
+    return json.loads(_aspomdp.metrics())
 
 
 def prior(kb, target, defaults=True, epsilon=0.05, exclusions=False):

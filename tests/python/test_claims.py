@@ -45,6 +45,22 @@ class VerdictRules(unittest.TestCase):
         self.assertIsNone(claims.interpolate([(0, 0), (10, 1)], 11))
 
 
+class MetricTable(unittest.TestCase):
+    def test_claims_read_only_the_programs_metrics(self):
+        table = claims.metric_table()
+        self.assertIn("time", table)
+        self.assertTrue(table["time"]["paired"])
+        with tempfile.TemporaryDirectory() as results:
+            write_table1(results, "table1", {"asp_pomdp": 10.0, "pomdp_only": 20.0})
+            run = claims.Run(results, "table1")
+            self.assertEqual(run.mean("pomdp_only", "time"), 20.0)
+            self.assertEqual(run.pair("pomdp_only", "asp_pomdp", "time")[0], 10.0)
+            with self.assertRaises(KeyError):
+                run.mean("pomdp_only", "tme")
+            with self.assertRaises(KeyError):
+                run.pair("pomdp_only", "asp_pomdp", "found")  # in the table, but not paired
+
+
 class Table1Flips(unittest.TestCase):
     def test_the_verdict_flips_as_the_factor_crosses_15_percent(self):
         claim = claims.table1_factor("microwave", "pomdp_only", 1.96)

@@ -50,6 +50,19 @@ class PythonModule(unittest.TestCase):
         b = aspomdp.run("configs/smoke.json", trials=2, seed=9, threads=2)
         pandas.testing.assert_frame_equal(a.trials, b.trials)
 
+    def test_metrics_are_the_clis_table_and_the_runs_columns(self):
+        table = aspomdp.metrics()
+        self.assertEqual(table, json.loads(cli("metrics", "--json").stdout))
+        names = [m["name"] for m in table]
+        self.assertEqual(len(names), len(set(names)))
+        result = aspomdp.run("configs/smoke.json", trials=2)
+        self.assertTrue(set(names) <= set(result.trials.columns))
+        point = result.summary["points"][0]["strategies"]
+        for strategy in point.values():
+            self.assertEqual(set(strategy), set(names))
+        paired = {m["name"] for m in table if m["paired"]}
+        self.assertEqual({p["metric"] for p in result.summary["pairs"]}, paired)
+
     def test_prior_gives_the_papers_figure_2(self):
         p = aspomdp.prior("configs/example_fig2.json", "printer")
         self.assertEqual(p["rooms"], ["bedroom", "study", "kitchen"])

@@ -1,6 +1,7 @@
-// The files of a run, and how they reach the disk: trials.csv rows as text, summary.json built
-// from those rows (so a summary from chunks, shards or ranks equals one from memory), durable
-// writes, and the commit that swaps a complete result in.
+// What a run writes: trials.csv, one row per point x trial x strategy, from a table of columns;
+// summary.json built from those rows (so a summary from chunks, shards or ranks equals one from
+// memory), with per-strategy statistics and paired tests of every metric the metric table
+// pairs; and the commit that swaps a complete result folder in (experiments/files.hpp).
 #pragma once
 
 #include <filesystem>
@@ -12,9 +13,20 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/base/statistics.hpp"
 #include "experiments/experiment.hpp"
 
 namespace aspomdp {
+
+// One column of trials.csv (and of any table built from the rows): its name, and its text for
+// a row ("" where the row's strategy does not define it).
+struct Column {
+  std::string name;
+  std::function<std::string(const ExperimentRow& row)> text;
+};
+// The columns in order: identity, one per sweep axis, the truth, the outcome; every metric of
+// the metric table is a column (one not placed among the outcome's comes last).
+std::vector<Column> trial_columns(const ExperimentConfig& config, const ExperimentResult& result);
 
 std::string csv_header(const std::vector<Column>& columns);
 std::string csv_line(const std::vector<Column>& columns, const ExperimentRow& row);  // no newline
@@ -26,7 +38,7 @@ using LineSource = std::function<void(const std::function<void(std::string_view)
 // point, its summary per strategy and its paired tests. Memory: that metric of one point.
 class SummaryBuilder {
  public:
-  SummaryBuilder(const ExperimentConfig& config, const std::vector<Column>& columns, size_t metric);
+  SummaryBuilder(const ExperimentConfig& config, const std::vector<Column>& columns, const Metric& metric);
   void set_points(const std::vector<PointSettings>& points) { points_ = &points; }
   void add_line(std::string_view line);
   void finish(const std::vector<PointSettings>& points);
@@ -36,7 +48,7 @@ class SummaryBuilder {
  private:
   void flush_point();
   const ExperimentConfig& config_;
-  size_t metric_;
+  const Metric& metric_;
   const std::vector<PointSettings>* points_ = nullptr;
   size_t point_column_ = 0, strategy_column_ = 0, metric_column_ = 0;
   std::map<std::string, size_t> strategy_index_;
@@ -45,39 +57,15 @@ class SummaryBuilder {
   std::vector<std::vector<nlohmann::json>> summaries_, pairs_;
 };
 
-// The metrics summary.json pairs between strategies.
-const std::vector<std::string>& paired_metrics();
-
 // summary.json from the rows: one pass over them a metric (`first_pass_also` sees every line
 // of the first pass, so the CSV is written in the same read).
 nlohmann::json build_summary(const ExperimentConfig& config, const ExperimentResult& layout,
                              const std::vector<Column>& columns, const LineSource& lines,
                              const std::function<void(std::string_view)>& first_pass_also);
 
-// A file written in pieces and made durable by close(): every write, the fsync and the close
-// are checked and errno reported. Without close() nothing is promised.
-class DurableFile {
- public:
-  explicit DurableFile(std::filesystem::path path);
-  ~DurableFile();
-  DurableFile(const DurableFile&) = delete;
-  DurableFile& operator=(const DurableFile&) = delete;
-  void write(std::string_view text);
-  void close();
-
- private:
-  void flush();
-  std::filesystem::path path_;
-  std::string buffer_;
-  int fd_ = -1;
-};
-
-void write_durably(const std::filesystem::path& path, std::string_view text);
-// Why bytes cannot be written and synced in `dir` ("" when they can).
-std::string write_problem(const std::filesystem::path& dir);
-void sync_directory(const std::filesystem::path& dir);
-// Puts the complete folder `fresh` where `target` is, atomically where the filesystem can.
-void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& target);
+// One paired comparison as summary.json's "pairs" and `aspomdp stats` print it.
+nlohmann::json paired_test_json(const nlohmann::json& point, const std::string& a, const std::string& b,
+                                const std::string& metric, const PairedTest& test);
 
 // Writes trials.csv (header + lines), summary.json and, unless null, run.json into a fresh
 // folder and swaps it in for directory/<experiment>; `carried` subfolders of the old result
@@ -85,5 +73,11 @@ void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& ta
 void commit_results(const ExperimentConfig& config, const ExperimentResult& layout, const LineSource& lines,
                     const std::filesystem::path& directory, const nlohmann::json& run_info,
                     const std::vector<std::string>& carried);
+// The rows of a run held in memory (run_experiment), committed as above without run.json.
+void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
+                   const std::filesystem::path& directory);
+
+// The git revision this binary was built from; "-dirty" marks uncommitted changes.
+const char* git_revision();
 
 }  // namespace aspomdp

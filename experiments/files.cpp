@@ -1,0 +1,185 @@
+// Durable writes: every write, fsync and close checked; a result folder swapped in with one
+// atomic rename (renameat2 RENAME_EXCHANGE), so a crash at any moment leaves either the complete
+// old result or the complete new one, never a new CSV beside an old summary.
+#include "experiments/files.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include <fcntl.h>
+#include <stdio.h>
+#include <sys/file.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
+#include "core/base/input_error.hpp"
+
+namespace aspomdp {
+
+[[noreturn]] void fail_io(const std::filesystem::path& path, const char* what) {
+  throw InputError(path.string() + ": " + what + ": " + std::strerror(errno));
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+DurableFile::DurableFile(std::filesystem::path path) : path_(std::move(path)) {
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail_io(path_, "cannot create");
+}
+
+DurableFile::~DurableFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void DurableFile::write(std::string_view text) {
+  buffer_.append(text);
+  if (buffer_.size() >= (1u << 20)) flush();
+}
+
+void DurableFile::flush() {
+  size_t done = 0;
+  while (done < buffer_.size()) {
+    const ssize_t n = ::write(fd_, buffer_.data() + done, buffer_.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail_io(path_, "write failed");
+    done += static_cast<size_t>(n);
+  }
+  buffer_.clear();
+}
+
+// Makes the whole text durable, or says why not (a full disk, say).
+void DurableFile::close() {
+  flush();
+  if (::fsync(fd_) != 0) fail_io(path_, "fsync failed");
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) fail_io(path_, "close failed");
+}
+
+void write_durably(const std::filesystem::path& path, std::string_view text) {
+  DurableFile file(path);
+  file.write(text);
+  file.close();
+}
+
+void sync_directory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) fail_io(dir, "cannot open the folder to sync it");
+  const int result = ::fsync(fd);
+  ::close(fd);
+  if (result != 0) fail_io(dir, "fsync of the folder failed");
+}
+
+// Puts the complete folder `fresh` where `target` is, in one step when the filesystem can
+// exchange two names atomically; the old result is then removed.
+void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& target) {
+  std::error_code ec;
+  if (!std::filesystem::exists(target, ec)) {
+    if (::rename(fresh.c_str(), target.c_str()) != 0) fail_io(target, "cannot move the new results into place");
+  } else if (::renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
+    // No atomic exchange here (an old kernel or filesystem): two renames, the old result kept
+    // beside until the new one is in place.
+    const std::filesystem::path old = fresh.string() + ".old";
+    if (::rename(target.c_str(), old.c_str()) != 0) fail_io(target, "cannot move the old results aside");
+    if (::rename(fresh.c_str(), target.c_str()) != 0) fail_io(target, "cannot move the new results into place");
+    std::filesystem::remove_all(old, ec);
+  } else {
+    std::filesystem::remove_all(fresh, ec);  // after the exchange, `fresh` holds the old result
+  }
+  sync_directory(target.parent_path().empty() ? "." : target.parent_path());
+}
+
+void check_output_directory(const std::filesystem::path& directory, const std::string& experiment) {
+  const std::filesystem::path dir = directory / experiment;
+  // The folders this check creates, deepest last: it removes them again, so that a run refused
+  // later (a missing domain file, say) leaves no empty output folder behind.
+  std::vector<std::filesystem::path> created;
+  for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p); p = p.parent_path()) {
+    created.insert(created.begin(), p);
+    if (p == p.parent_path()) break;
+  }
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw InputError(dir.string() + ": cannot create the output directory: " + error.message());
+  const std::string problem = write_problem(dir);
+  for (auto p = created.rbegin(); p != created.rend(); ++p) std::filesystem::remove(*p, error);
+  if (!problem.empty()) throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
+}
+
+std::string write_problem(const std::filesystem::path& dir) {
+  // The probe writes bytes and syncs them: a full disk fails here, before the run, not after
+  // it. Its name is the process's own, so shards starting together do not share one.
+  const std::filesystem::path probe = dir / (".write_test-" + std::to_string(::getpid()));
+  std::string problem;
+  try {
+    write_durably(probe, std::string(4096, '\n'));
+  } catch (const InputError& e) {
+    problem = e.what();
+  }
+  std::error_code error;
+  std::filesystem::remove(probe, error);
+  return problem;
+}
+
+OutputLock::OutputLock(const std::filesystem::path& directory, const std::string& experiment) {
+  std::error_code ec;
+  if (!std::filesystem::exists(directory, ec)) {
+    std::filesystem::create_directories(directory, ec);
+    created_ = directory;
+  }
+  path_ = directory / ("." + experiment + ".lock");
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail_io(path_, "cannot create the lock file");
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError((directory / experiment).string() + ": another run is writing these results (" + path_.string() +
+                     " is locked); wait for it or choose another --out");
+  }
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ < 0) return;
+  std::error_code ec;
+  std::filesystem::remove(path_, ec);
+  ::close(fd_);
+  // A run refused after the lock was taken leaves no empty output folder behind.
+  if (!created_.empty()) std::filesystem::remove(created_, ec);  // only removes it if empty
+}
+
+void refuse_beyond_memory(double bytes, const std::string& what, const std::string& advice) {
+  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  if (memory > 0 && bytes > memory / 2) {
+    char text[160];
+    std::snprintf(text, sizeof text, " about %.1f GiB, more than half this machine's memory (%.1f GiB); ",
+                  bytes / 1073741824.0, memory / 1073741824.0);
+    throw InputError(what + text + advice);
+  }
+}
+
+// Rows stream to disk, so memory no longer bounds a run; the disk does. A row takes at least
+// 100 bytes of trials.csv (the smoke run's take 102) and is written twice (checkpoint, result).
+void refuse_beyond_disk(const std::string& source, const std::filesystem::path& out, size_t rows) {
+  struct statvfs disk {};
+  if (::statvfs(out.c_str(), &disk) != 0) return;
+  const double free = static_cast<double>(disk.f_bavail) * static_cast<double>(disk.f_frsize);
+  const double need = 2.0 * 100.0 * static_cast<double>(rows);
+  if (need > free) {
+    char text[400];
+    std::snprintf(text, sizeof text, ": %zu trial rows need at least %.1f GiB of disk (trials.csv and its checkpoint), more "
+                  "than the %.1f GiB free under ", rows, need / 1073741824.0, free / 1073741824.0);
+    throw InputError(source + text + out.string() + "; use fewer trials or points, or shards on several disks");
+  }
+}
+
+}  // namespace aspomdp

@@ -1,0 +1,69 @@
+// How a run's files reach the disk: whole files read with one clear error, durable writes
+// (every write, fsync and close checked), a complete folder swapped in atomically, a lock that
+// keeps a second run out of an output folder, and the checks that refuse a run the machine
+// cannot hold before it starts.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace aspomdp {
+
+// Throws InputError "PATH: WHAT: <strerror(errno)>".
+[[noreturn]] void fail_io(const std::filesystem::path& path, const char* what);
+
+// The whole file; InputError "PATH: cannot open file".
+std::string read_file(const std::filesystem::path& path);
+
+// A file written in pieces and made durable by close(): every write, the fsync and the close
+// are checked and errno reported. Without close() nothing is promised.
+class DurableFile {
+ public:
+  explicit DurableFile(std::filesystem::path path);
+  ~DurableFile();
+  DurableFile(const DurableFile&) = delete;
+  DurableFile& operator=(const DurableFile&) = delete;
+  void write(std::string_view text);
+  void close();
+
+ private:
+  void flush();
+  std::filesystem::path path_;
+  std::string buffer_;
+  int fd_ = -1;
+};
+
+void write_durably(const std::filesystem::path& path, std::string_view text);
+// Why bytes cannot be written and synced in `dir` ("" when they can).
+std::string write_problem(const std::filesystem::path& dir);
+void sync_directory(const std::filesystem::path& dir);
+// Puts the complete folder `fresh` where `target` is, atomically where the filesystem can.
+void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& target);
+
+// Creates DIRECTORY/<experiment> and proves it writable, before a long run starts.
+void check_output_directory(const std::filesystem::path& directory, const std::string& experiment);
+
+// Keeps a second run out of DIRECTORY/<experiment> while this one lives (flock on a lock file
+// beside it); a second run is refused with an InputError.
+class OutputLock {
+ public:
+  OutputLock(const std::filesystem::path& directory, const std::string& experiment);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  std::filesystem::path path_;
+  std::filesystem::path created_;  // the output folder, when this lock created it
+  int fd_ = -1;
+};
+
+// Refuses, before it starts, a run whose rows would need more than half this machine's memory:
+// InputError "`what` need about X GiB, more than half this machine's memory (Y GiB); `advice`".
+void refuse_beyond_memory(double bytes, const std::string& what, const std::string& advice);
+// Refuses a run whose `rows` trial rows would not fit on the disk under `out` (at least 100
+// bytes a row of trials.csv, written twice: checkpoint and result). `source` labels the error.
+void refuse_beyond_disk(const std::string& source, const std::filesystem::path& out, size_t rows);
+
+}  // namespace aspomdp

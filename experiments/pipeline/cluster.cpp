@@ -1,0 +1,80 @@
+#include "experiments/pipeline/cluster.hpp"
+
+#include <algorithm>
+
+#include <tbb/parallel_for.h>
+
+#include "experiments/outputs.hpp"
+#include "experiments/pipeline/checkpoint.hpp"
+#include "experiments/progress.hpp"
+
+namespace aspomdp {
+
+std::atomic<int> stop_signal{0};
+
+std::vector<JobRange> chunks_of(JobRange range, size_t chunk_jobs) {
+  std::vector<JobRange> chunks;
+  for (size_t b = range.begin; b < range.end; b += chunk_jobs) chunks.push_back({b, std::min(range.end, b + chunk_jobs)});
+  return chunks;
+}
+
+namespace {
+
+// Runs jobs [range) with every thread and returns their trials.csv lines, in job order.
+std::string run_chunk(const ExperimentPlan& plan, const ExperimentConfig& config, const std::vector<Column>& columns,
+                      JobRange range, Progress& progress) {
+  const size_t strategies = config.strategies.size();
+  std::vector<ExperimentRow> rows(range.size() * strategies);
+  tbb::parallel_for(tbb::blocked_range<size_t>(range.begin, range.end, 1), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t job = r.begin(); job != r.end(); ++job) {
+      if (const int signal = stop_signal.load()) throw Interrupted(signal, "");
+      plan.run_job(job, &rows[(job - range.begin) * strategies]);
+      progress.add(1);
+    }
+  });
+  std::string text;
+  for (const ExperimentRow& row : rows) {
+    text += csv_line(columns, row);
+    text += '\n';
+  }
+  return text;
+}
+
+}  // namespace
+
+void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config, const std::vector<JobRange>& chunks,
+                Checkpoint* checkpoint, std::vector<uint8_t>& done, Cluster* cluster, Progress& progress) {
+  const std::vector<Column> columns = trial_columns(config, plan.layout());
+  const int rank = cluster ? cluster->rank() : 0, ranks = cluster ? cluster->size() : 1;
+  auto store_arrivals = [&](bool wait) {
+    size_t chunk = 0;
+    std::string rows;
+    while (cluster && cluster->receive_chunk(chunk, rows, wait)) {
+      checkpoint->write(chunk, rows);
+      progress.add(chunks[chunk].size());
+      wait = false;
+    }
+  };
+  // Chunks still to do go round the ranks; fixed before any arrives, so every rank agrees.
+  std::vector<size_t> pending;
+  for (size_t c = 0; c < chunks.size(); ++c) {
+    if (!done[c]) pending.push_back(c);
+  }
+  for (size_t i = static_cast<size_t>(rank); i < pending.size(); i += static_cast<size_t>(ranks)) {
+    const size_t c = pending[i];
+    const std::string rows = run_chunk(plan, config, columns, chunks[c], progress);
+    if (rank == 0) {
+      checkpoint->write(c, rows);
+      store_arrivals(false);
+    } else {
+      cluster->send_chunk(c, rows);
+    }
+  }
+  if (rank != 0) return cluster->finish_sending();
+  while (std::count(done.begin(), done.end(), 0) > 0) {
+    if (const int signal = stop_signal.load()) throw Interrupted(signal, "");
+    store_arrivals(true);
+  }
+}
+
+}  // namespace aspomdp

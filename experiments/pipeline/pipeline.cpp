@@ -1,0 +1,132 @@
+#include "experiments/pipeline/pipeline.hpp"
+
+#include <memory>
+
+#include "core/base/input_error.hpp"
+#include "core/base/text.hpp"
+#include "experiments/files.hpp"
+#include "experiments/outputs.hpp"
+#include "experiments/pipeline/checkpoint.hpp"
+#include "experiments/pipeline/run_identity.hpp"
+#include "experiments/progress.hpp"
+
+namespace aspomdp {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Where a run's files go: its result folder, the shards' folder and its checkpoint.
+struct RunPaths {
+  RunPaths(const PipelineOptions& options, const std::string& experiment)
+      : experiment(options.out / experiment),
+        shards(this->experiment / "shards"),
+        checkpoint(options.shard ? shards / (shard_name(*options.shard) + ".checkpoint") : this->experiment / "checkpoint") {}
+  fs::path experiment, shards, checkpoint;
+};
+
+// Step 1: the output checked writable and locked, before the run rather than after it.
+std::unique_ptr<OutputLock> take_output(const ExperimentConfig& config, const PipelineOptions& options,
+                                        const RunPaths& paths) {
+  if (!options.shard) {
+    check_output_directory(options.out, config.name);
+    return std::make_unique<OutputLock>(options.out, config.name);
+  }
+  // Shards may start together: their common folders are made, never removed again.
+  std::error_code ec;
+  fs::create_directories(paths.shards, ec);
+  if (ec) throw InputError(paths.shards.string() + ": cannot create the shards' folder: " + ec.message());
+  if (const std::string problem = write_problem(paths.shards); !problem.empty()) {
+    throw InputError(paths.shards.string() + ": not writable (" + problem + ")");
+  }
+  return std::make_unique<OutputLock>(paths.shards, shard_name(*options.shard));
+}
+
+// Step 3's manifest: what the run is, for a resume and a merge to check.
+json checkpoint_manifest(const ExperimentConfig& config, const PipelineOptions& options, JobRange range,
+                         size_t total_jobs) {
+  json manifest = {{"experiment", config.name},
+                   {"identity", run_identity(config, options.overrides)},
+                   {"git_revision", git_revision()},
+                   {"jobs", {range.begin, range.end}},
+                   {"total_jobs", total_jobs},
+                   {"chunk_jobs", options.chunk_jobs},
+                   {"config_path", fs::absolute(options.config_path).lexically_normal().string()},
+                   {"overrides", options.overrides},
+                   {"settings", config.settings},
+                   {"trials", config.trials},
+                   {"seed", config.seed}};
+  if (options.shard) manifest["shard"] = std::to_string(options.shard->index) + "/" + std::to_string(options.shard->count);
+  return manifest;
+}
+
+// Step 4: the chunks not done, on every rank; an interruption says how much was saved.
+PipelineOutcome run_missing_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
+                                   const PipelineOptions& options, const std::vector<JobRange>& chunks,
+                                   Checkpoint& checkpoint, bool writer) {
+  std::vector<uint8_t> done = options.cluster ? options.cluster->share_done(checkpoint.done()) : checkpoint.done();
+  PipelineOutcome outcome;
+  for (size_t c = 0; c < chunks.size(); ++c) (done[c] ? outcome.jobs_reused : outcome.jobs_run) += chunks[c].size();
+  try {
+    Progress progress(outcome.jobs_run, options.progress && writer, config.name);
+    run_chunks(plan, config, chunks, writer ? &checkpoint : nullptr, writer ? checkpoint.done() : done, options.cluster,
+               progress);
+  } catch (const Interrupted& stop) {
+    const size_t saved = writer ? checkpoint.chunks_done() : 0;
+    throw Interrupted(stop.signal(), checkpoint.dir().string() + ": " + std::to_string(saved) + " of " +
+                                         std::to_string(chunks.size()) +
+                                         " chunks saved; run the same command with --resume to continue");
+  }
+  outcome.wrote = writer;
+  return outcome;
+}
+
+// Step 5 for a whole run: trials.csv from the chunks in order, then summary.json and run.json.
+void commit_run(const ExperimentConfig& config, const ExperimentPlan& plan, const PipelineOptions& options,
+                const Checkpoint& checkpoint, size_t chunks, const json& run) {
+  commit_results(config, plan.layout(), [&](const std::function<void(std::string_view)>& line) {
+    for (size_t c = 0; c < chunks; ++c) for_each_line(read_file(checkpoint.chunk_path(c)), line);
+  }, options.out, run, {});
+}
+
+}  // namespace
+
+PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& options) {
+  if (options.until) return run_until(config, options);
+  const RunClock clock;
+  const auto limit = thread_limit(options.threads);
+  const bool writer = !options.cluster || options.cluster->rank() == 0;
+  const RunPaths paths(options, config.name);
+  const std::unique_ptr<OutputLock> lock = writer ? take_output(config, options, paths) : nullptr;
+  // Step 2: this run's jobs, in chunks.
+  const ExperimentPlan plan(config);
+  const JobRange range = options.shard ? shard_range(*options.shard, plan.jobs()) : JobRange{0, plan.jobs()};
+  const std::vector<JobRange> chunks = chunks_of(range, options.chunk_jobs);
+  if (writer) refuse_beyond_disk(config.source, options.out, range.size() * config.strategies.size());
+  // Step 3.
+  const json manifest = checkpoint_manifest(config, options, range, plan.jobs());
+  Checkpoint checkpoint(paths.checkpoint, manifest, chunks.size());
+  if (writer) checkpoint.open(options.resume, options.force, options.shard ? "shard " + shard_name(*options.shard) : "the run");
+  // Step 4.
+  PipelineOutcome outcome = run_missing_chunks(plan, config, options, chunks, checkpoint, writer);
+  outcome.trials = config.trials;
+  outcome.rows = range.size() * config.strategies.size();
+  if (!writer) return outcome;
+  // Step 5.
+  outcome.seconds = clock.seconds();
+  json run = provenance(options, clock);
+  run["jobs_run"] = outcome.jobs_run;
+  run["jobs_resumed"] = outcome.jobs_reused;
+  if (options.shard) {
+    commit_shard(paths.shards, *options.shard, manifest, checkpoint, chunks.size());
+    checkpoint.remove();
+    outcome.written = paths.shards / shard_name(*options.shard);
+    return outcome;
+  }
+  commit_run(config, plan, options, checkpoint, chunks.size(), run);
+  outcome.written = paths.experiment;  // the checkpoint went with the old folder
+  return outcome;
+}
+
+}  // namespace aspomdp

@@ -1,0 +1,48 @@
+// What makes two pieces of output one result, and how a result was made: the identity hash
+// that chunks, shards and a resumed run must share, and run.json's provenance.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/config.hpp"
+
+namespace aspomdp {
+
+struct PipelineOptions;
+
+// 64-bit FNV-1a, as 16 hex digits: manifests' checksums and config identities.
+class Fnv1a {
+ public:
+  void update(std::string_view text);
+  std::string hex() const;
+
+ private:
+  uint64_t hash_ = 14695981039346656037ull;
+};
+std::string fnv1a_hex(std::string_view text);
+
+// The hash of what must agree for chunks, shards and a resumed run to belong to one result:
+// the experiment document, its settings, the --set overrides, trials and seed.
+std::string run_identity(const ExperimentConfig& config, const std::vector<std::string>& overrides);
+
+// The wall clock of a run: when it started (UTC, for run.json) and how long it has taken.
+class RunClock {
+ public:
+  RunClock();
+  const std::string& started() const { return started_; }
+  double seconds() const;
+
+ private:
+  std::string started_;
+  double start_ = 0;
+};
+
+// run.json: how this result was made (summary.json stays free of machine and time).
+nlohmann::json provenance(const PipelineOptions& options, const RunClock& clock);
+
+}  // namespace aspomdp

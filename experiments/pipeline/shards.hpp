@@ -1,0 +1,38 @@
+// A run split into shards: shard K of N takes the K-th of N contiguous parts of the jobs, runs
+// them with its own checkpoint and commits OUT/<experiment>/shards/K-of-N/ (rows.csv and a
+// manifest with the rows' checksum); `aspomdp merge` checks the shards are of one run and
+// cover every job exactly once, then commits them as a plain run's files.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/pipeline/cluster.hpp"
+
+namespace aspomdp {
+
+class Checkpoint;
+struct PipelineOutcome;
+
+struct ShardSpec {
+  int index = 0;  // K in K/N
+  int count = 1;  // N
+};
+
+std::string shard_name(const ShardSpec& shard);  // "K-of-N"
+JobRange shard_range(const ShardSpec& shard, size_t jobs);
+
+// A finished shard: rows.csv (its rows, in job order) and manifest.json, swapped in whole.
+void commit_shard(const std::filesystem::path& shards_dir, const ShardSpec& shard, nlohmann::json manifest,
+                  const Checkpoint& checkpoint, size_t chunks);
+
+// `aspomdp merge DIR/<experiment>`: the shards under DIR/<experiment>/shards/ checked for one
+// configuration and every job exactly once, then committed as a plain run's files.
+// `config_path`: where the experiment file is now, when not where the shards recorded it.
+PipelineOutcome merge_shards(const std::filesystem::path& experiment_dir, const std::filesystem::path& config_path,
+                             const std::vector<std::string>& argv);
+
+}  // namespace aspomdp
