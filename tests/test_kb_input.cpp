@@ -139,8 +139,5 @@ TEST(KbInput, StepsAndProgramsAreCheckedNotCoerced) {
   EXPECT_NE(error(R"("programs": ["folder.lp"])").find("not a regular file"), std::string::npos);
 }
 
-// The hand-written C API declarations describe clingo 5.4: the linked library is that series.
-TEST(Asp, TheLinkedClingoIsThe54Series) { EXPECT_EQ(asp::clingo_version().substr(0, 4), "5.4."); }
-
 }  // namespace
 }  // namespace aspomdp

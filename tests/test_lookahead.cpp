@@ -181,19 +181,26 @@ TEST(Lookahead, ExactOnSmallFloorsAgainstEveryPlan) {
   }
 }
 
-// The beam's plans are a subset of the full width's, so it never finds a higher rate.
+// The beam's plans are a subset of the full width's, so it never finds a higher rate. Cases are
+// drawn until 40 small enough for the full width qualify, and the beam must cut some plan that
+// mattered: were it as wide as the full search, the bound would hold trivially.
 TEST(Lookahead, ANarrowerBeamNeverPlansAHigherRate) {
   std::mt19937_64 rng(8);
-  for (int i = 0; i < 100; ++i) {
+  int checked = 0, cut = 0;
+  for (int i = 0; checked < 40; ++i) {
+    ASSERT_LT(i, 2000) << "too few small cases";
     const RandomCase c = random_case(rng, i);
     if (c.map.cells() > 16) continue;  // the full width is (2N)^(H-1) nodes
+    ++checked;
     for (int h = 1; h <= 3; ++h) {
       LookaheadPolicy full(h, 1000), narrow(h, 3);
       full.next_scene(c.context());
       narrow.next_scene(c.context());
       EXPECT_LE(narrow.last_rate(), full.last_rate() * (1 + 1e-12)) << "case " << i << " H " << h;
+      cut += narrow.last_rate() < full.last_rate() * (1 - 1e-9);
     }
   }
+  EXPECT_GT(cut, 0);
 }
 
 TEST(Lookahead, RejectsBadSettings) {

@@ -81,8 +81,26 @@ TEST(Paper, Fig4AspOnlyAccuracyRisesWithKnowledgeAndDefaultsHelpWhenItIsLow) {
   const double defaults_low = mean(config, r, "asp_defaults", "top1_correct", knowledge(0.0));
   EXPECT_GT(none_high, none_low + 0.3);      // ~0.25 (a guess among 4 rooms) -> ~0.75
   EXPECT_GT(defaults_low, none_low + 0.3);   // defaults: ~0.8 with no knowledge at all
-  EXPECT_GE(mean(config, r, "asp_no_defaults", "top2_correct", knowledge(0.4)),
-            mean(config, r, "asp_no_defaults", "top1_correct", knowledge(0.4)));
+  // top1/top2 against an independent count: the true room's rank in the row's own prior (rooms
+  // of higher prior, and of equal prior with a lower index, come first). The second room must
+  // also catch trials the first misses, or top-2 is only top-1 again.
+  size_t top1 = 0, top2 = 0, ranked = 0;
+  for (const ExperimentRow& row : r.rows) {
+    const TrialRecord& t = row.record;
+    if (t.true_room < 0 || !t.room_level_only) continue;
+    const auto truth = static_cast<size_t>(t.true_room);
+    size_t rank = 0;
+    for (size_t room = 0; room < t.room_prior.size(); ++room) {
+      rank += t.room_prior[room] > t.room_prior[truth] || (t.room_prior[room] == t.room_prior[truth] && room < truth);
+    }
+    EXPECT_EQ(t.top1_correct, rank == 0);
+    EXPECT_EQ(t.top2_correct, rank <= 1);
+    top1 += rank == 0;
+    top2 += rank <= 1;
+    ++ranked;
+  }
+  EXPECT_GT(ranked, 1000u);
+  EXPECT_GT(top2, top1 + ranked / 20);  // the second room adds more than 5 % of the trials
 }
 
 // Postulate 1's clusters are what lets the answer set name the target's room: with all other
