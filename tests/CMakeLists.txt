@@ -64,6 +64,17 @@ if(TARGET aspomdp_python)
   set_tests_properties(python_fig5_example PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*fig5_python.png")
 endif()
 
+# README.md's C++ snippets compiled with the build's flags and its Python snippets run, so a
+# recipe cannot call what does not exist (tests/readme_snippets.py).
+if(TARGET aspomdp_python)
+  set(readme_python "")
+else()
+  set(readme_python --no-python)
+endif()
+add_test(NAME readme_snippets
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_snippets.py ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+          ${readme_python})
+
 # scripts/claims.py's verdict rules and columns on synthetic results (pandas, /usr/bin/python3).
 add_test(NAME claims_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>"
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)

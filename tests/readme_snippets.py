@@ -1,0 +1,88 @@
+"""Every C++ and Python snippet of README.md, extracted and compiled or run, so a recipe a
+newcomer copies can never call a function that does not exist.
+
+  C++     a block that opens a namespace is a file of its own; any other block is statements,
+          wrapped in main() below its #include lines. Each compiles (-fsyntax-only) with the
+          flags the build uses for experiments/strategies/heuristic.cpp, warnings as errors
+          except an unused variable (a fragment computes what the reader would go on to use).
+  Python  each block runs with PYTHONPATH=BUILD/python from the repository's root (skipped with
+          --no-python, for builds without the module).
+
+Usage: readme_snippets.py SOURCE_DIR BUILD_DIR [--no-python]
+"""
+import json
+import os
+import re
+import shlex
+import subprocess
+import sys
+import tempfile
+
+BLOCK = re.compile(r"^```(\w+)\n(.*?)^```$", re.M | re.S)
+
+
+def snippets(readme):
+    with open(readme) as f:
+        text = f.read()
+    for match in BLOCK.finditer(text):
+        line = text.count("\n", 0, match.start()) + 1
+        yield match.group(1), match.group(2), line
+
+
+def as_translation_unit(code):
+    if re.search(r"^namespace \w+", code, re.M):
+        return code
+    includes = [l for l in code.splitlines() if l.startswith("#include")]
+    body = [l for l in code.splitlines() if not l.startswith("#include")]
+    return "\n".join(includes) + "\nint main() {\n" + "\n".join(body) + "\n}\n"
+
+
+def compile_flags(build):
+    with open(os.path.join(build, "compile_commands.json")) as f:
+        for entry in json.load(f):
+            if entry["file"].endswith("experiments/strategies/heuristic.cpp"):
+                words = shlex.split(entry["command"])
+                out, skip = [], False
+                for w in words[1:]:
+                    if skip:
+                        skip = False
+                    elif w in ("-o", "-c"):
+                        skip = True
+                    else:
+                        out.append(w)
+                return words[0], out
+    raise SystemExit("readme_snippets: no compile command for heuristic.cpp in " + build)
+
+
+def main():
+    source, build = sys.argv[1], sys.argv[2]
+    python = "--no-python" not in sys.argv
+    compiler, flags = compile_flags(build)
+    failures, counts = [], {"cpp": 0, "python": 0}
+    with tempfile.TemporaryDirectory() as tmp:
+        for language, code, line in snippets(os.path.join(source, "README.md")):
+            if language == "cpp":
+                path = os.path.join(tmp, f"readme_line_{line}.cpp")
+                with open(path, "w") as f:
+                    f.write(as_translation_unit(code))
+                done = subprocess.run([compiler, *flags, "-Werror", "-Wno-unused-variable", "-fsyntax-only", path],
+                                      capture_output=True, text=True)
+            elif language == "python" and python:
+                env = dict(os.environ, PYTHONPATH=os.path.join(build, "python"))
+                done = subprocess.run(["/usr/bin/python3", "-c", code], cwd=source, env=env,
+                                      capture_output=True, text=True)
+            else:
+                continue
+            counts[language] += 1
+            if done.returncode != 0:
+                failures.append(f"README.md:{line} ({language}):\n{done.stderr[-3000:]}")
+    print(f"readme_snippets: {counts['cpp']} C++ compiled, {counts['python']} Python run")
+    if failures:
+        print("\n".join(failures), file=sys.stderr)
+        sys.exit(1)
+    if counts["cpp"] < 4 or (python and counts["python"] < 1):
+        sys.exit("readme_snippets: fewer snippets than the README's recipes; did the block syntax change?")
+
+
+if __name__ == "__main__":
+    main()
