@@ -20,14 +20,17 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
   JsonFields f(value, "strategies[" + std::to_string(index) + "]", source, keys);
   StrategyEntry e;
   const std::string strategy_name = f.string("strategy");  // these two throw with their own place
-  const std::optional<std::string> name = f.has("name") ? std::optional(f.string("name")) : std::nullopt;
+  const std::optional<std::string> name =
+      f.has("name") ? std::optional(f.string("name")) : std::nullopt;
   try {
     e.strategy = &find_strategy(strategy_name);
     e.name = name.value_or(e.strategy->name);
     // Names become CSV cells and file-safe labels: plain characters only.
-    const bool plain = !e.name.empty() && e.name.size() <= 64 && std::all_of(e.name.begin(), e.name.end(), [](char c) {
-      return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '+';
-    });
+    const bool plain = !e.name.empty() && e.name.size() <= 64 &&
+                       std::all_of(e.name.begin(), e.name.end(), [](char c) {
+                         return std::isalnum(static_cast<unsigned char>(c)) || c == '_' ||
+                                c == '-' || c == '.' || c == '+';
+                       });
     if (!plain) {
       throw InputError("\"name\": " + json(e.name.substr(0, 64)).dump() +
                        " must be 1-64 letters, digits or _ - . + (it labels CSV rows)");
@@ -35,7 +38,8 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
     json given = value;
     given.erase("name");
     given.erase("strategy");
-    e.options = strategy_options(*e.strategy, given, [](const std::string& o) { return "\"" + o + "\""; }, false);
+    e.options = strategy_options(
+        *e.strategy, given, [](const std::string& o) { return "\"" + o + "\""; }, false);
   } catch (const InputError& error) {
     f.fail(error.what());
   }
@@ -44,8 +48,10 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
 
 void parse_strategies(const JsonFields& top, ExperimentConfig& c) {
   const json& strategies = top.get("strategies");
-  if (!strategies.is_array() || strategies.empty()) top.fail("\"strategies\" must be a non-empty list");
-  for (size_t i = 0; i < strategies.size(); ++i) c.strategies.push_back(parse_strategy(strategies[i], c.source, i));
+  if (!strategies.is_array() || strategies.empty())
+    top.fail("\"strategies\" must be a non-empty list");
+  for (size_t i = 0; i < strategies.size(); ++i)
+    c.strategies.push_back(parse_strategy(strategies[i], c.source, i));
   for (size_t i = 0; i < c.strategies.size(); ++i) {
     for (size_t j = 0; j < i; ++j) {
       if (c.strategies[i].name == c.strategies[j].name) {
@@ -77,7 +83,8 @@ std::vector<std::string> class_set(const json& v, const std::string& source) {
     }
   }
   if (set.empty() || (v.is_array() && set.size() != v.size())) {
-    throw InputError(source + ": sweep.target_classes: each value must be a class name or a "
+    throw InputError(source +
+                     ": sweep.target_classes: each value must be a class name or a "
                      "non-empty list of class names");
   }
   return set;
@@ -85,8 +92,11 @@ std::vector<std::string> class_set(const json& v, const std::string& source) {
 
 SweepAxis parse_axis(const std::string& key, const json& values, const std::string& source) {
   if (key != "target_classes") find_parameter(key, source + ": sweep");
-  if (!values.is_array()) throw InputError(source + ": sweep." + key + ": must be a list of values, as [" + values.dump() + "]");
-  if (values.empty()) throw InputError(source + ": sweep." + key + ": an empty sweep (give at least one value)");
+  if (!values.is_array())
+    throw InputError(source + ": sweep." + key + ": must be a list of values, as [" +
+                     values.dump() + "]");
+  if (values.empty())
+    throw InputError(source + ": sweep." + key + ": an empty sweep (give at least one value)");
   SweepAxis axis{key, {}, {}};
   for (const json& v : values) {
     if (key == "target_classes") {
@@ -104,7 +114,8 @@ void parse_sweep(const JsonFields& top, ExperimentConfig& c) {
   if (!top.has("sweep")) return;
   const json& sweep = top.get("sweep");
   if (!sweep.is_object()) top.fail("\"sweep\" must be an object {parameter: [values]}");
-  for (const auto& [key, values] : sweep.items()) c.sweep.push_back(parse_axis(key, values, c.source));
+  for (const auto& [key, values] : sweep.items())
+    c.sweep.push_back(parse_axis(key, values, c.source));
 }
 
 }  // namespace
@@ -119,15 +130,18 @@ ExperimentConfig parse_experiment(nlohmann::json document, const std::string& so
   c.source = source;
   c.document = std::move(document);
   JsonFields top(c.document, "top level", c.source,
-                 {"experiment", "description", "domain", "trials", "seed", "strategies", "settings", "sweep",
-                  "target_classes", "paper"});
+                 {"experiment", "description", "domain", "trials", "seed", "strategies", "settings",
+                  "sweep", "target_classes", "paper"});
   c.name = top.string("experiment");
   if (!is_asp_identifier(c.name) || c.name.size() > 64) {
-    top.fail("\"experiment\" must be a plain name of at most 64 characters (lowercase letters, digits, _)");
+    top.fail(
+        "\"experiment\" must be a plain name of at most 64 characters (lowercase letters, digits, "
+        "_)");
   }
   c.domain_path = top.string("domain");
   if (c.domain_path.is_relative()) c.domain_path = base_dir / c.domain_path;
-  if (!std::filesystem::exists(c.domain_path)) top.fail("\"domain\": " + c.domain_path.string() + ": no such file");
+  if (!std::filesystem::exists(c.domain_path))
+    top.fail("\"domain\": " + c.domain_path.string() + ": no such file");
   c.trials = top.integer("trials", c.trials, 1, max_trials);
   c.seed = static_cast<uint64_t>(top.integer("seed", 1, 0, 2147483647));
   parse_strategies(top, c);
@@ -140,7 +154,8 @@ ExperimentConfig parse_experiment(nlohmann::json document, const std::string& so
 
 void apply_override(ExperimentConfig& config, const std::string& assignment) {
   if (assignment.substr(0, assignment.find('=')) == "target_classes") {
-    throw InputError("--set target_classes: a list of class names; set it (or its sweep) in " + config.source);
+    throw InputError("--set target_classes: a list of class names; set it (or its sweep) in " +
+                     config.source);
   }
   {
     // The name first: "--set observation_reuse=false" is an unknown parameter, not a bad number.
@@ -148,7 +163,8 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
     std::vector<std::string> keys = parameter_names();
     keys.push_back("trials");
     keys.push_back("seed");
-    if (assignment.find('=') != std::string::npos && std::find(keys.begin(), keys.end(), name) == keys.end()) {
+    if (assignment.find('=') != std::string::npos &&
+        std::find(keys.begin(), keys.end(), name) == keys.end()) {
       throw InputError("--set: unknown parameter \"" + name + "\"" + did_you_mean(name, keys) +
                        " (strategy options are set per strategy in " + config.source + ")");
     }
@@ -163,7 +179,8 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
     config.trials = static_cast<int>(value);
   } else if (key == "seed") {
     if (!(value >= 0 && value <= 9007199254740992.0 && value == std::floor(value))) {
-      throw InputError("--set seed=" + format_number(value) + ": must be an integer in [0, 2^53] (use --seed for larger)");
+      throw InputError("--set seed=" + format_number(value) +
+                       ": must be an integer in [0, 2^53] (use --seed for larger)");
     }
     config.seed = static_cast<uint64_t>(value);
   } else {

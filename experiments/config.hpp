@@ -5,10 +5,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "experiments/parameters.hpp"
 #include "experiments/strategy.hpp"
@@ -18,7 +17,7 @@ namespace aspomdp {
 inline constexpr int max_trials = 10'000'000;  // per point
 
 struct StrategyEntry {
-  std::string name;                  // label in the outputs
+  std::string name;                    // label in the outputs
   const Strategy* strategy = nullptr;  // in the registry
   StrategyOptions options;
 };
@@ -43,9 +42,9 @@ struct ExperimentConfig {
   uint64_t seed = 1;
   std::vector<StrategyEntry> strategies;
   nlohmann::json settings = nlohmann::json::object();  // parameter -> value, before the sweep
-  std::vector<SweepAxis> sweep;                         // cartesian product, in order
-  std::vector<std::string> target_classes;              // the target is drawn among these
-                                                        // (a sweep may vary them per point)
+  std::vector<SweepAxis> sweep;                        // cartesian product, in order
+  std::vector<std::string> target_classes;             // the target is drawn among these
+                                                       // (a sweep may vary them per point)
 };
 
 ExperimentConfig load_experiment(const std::filesystem::path& path);

@@ -1,12 +1,12 @@
 #include "experiments/experiment.hpp"
 
-#include <array>
-#include <chrono>
-#include <map>
-
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+
+#include <array>
+#include <chrono>
+#include <map>
 
 #include "core/base/text.hpp"
 #include "experiments/files.hpp"
@@ -19,9 +19,9 @@ using nlohmann::json;
 // The domain each point runs on, and its scene models: points whose domain-level parameters
 // agree share one set (they do not depend on anything else).
 struct PointDomains {
-  std::vector<DomainConfig> domains;                   // per point
-  std::vector<std::unique_ptr<DomainModels>> models;   // per distinct domain
-  std::vector<size_t> model_of;                        // per point
+  std::vector<DomainConfig> domains;                  // per point
+  std::vector<std::unique_ptr<DomainModels>> models;  // per distinct domain
+  std::vector<size_t> model_of;                       // per point
 };
 
 namespace {
@@ -31,26 +31,32 @@ void resolve_target_classes(const ExperimentConfig& config, const DomainConfig& 
                             std::vector<PointSettings>& points) {
   for (PointSettings& p : points) {
     const bool swept = !p.target_classes.empty();
-    const std::string where = config.source + (swept ? ": sweep.target_classes" : ": target_classes");
+    const std::string where =
+        config.source + (swept ? ": sweep.target_classes" : ": target_classes");
     const std::vector<std::string>& names = swept ? p.target_classes : config.target_classes;
     for (const std::string& name : names) {
       const int c = domain.kb.classes.find(name);
       if (c == ClassTree::kNone) {
-        throw InputError(where + ": unknown class \"" + name + "\"" + did_you_mean(name, domain.kb.classes.names()) +
-                         " (classes of " + domain.kb.source + ")");
+        throw InputError(where + ": unknown class \"" + name + "\"" +
+                         did_you_mean(name, domain.kb.classes.names()) + " (classes of " +
+                         domain.kb.source + ")");
       }
       p.trial.target_classes.push_back(c);
     }
     if (p.trial.target_classes.empty()) continue;
     bool any = false;
     for (const KbObject& object : domain.kb.objects) {
-      for (int c : p.trial.target_classes) any |= domain.kb.classes.is_ancestor_or_self(c, object.cls);
+      for (int c : p.trial.target_classes)
+        any |= domain.kb.classes.is_ancestor_or_self(c, object.cls);
     }
-    if (!any) throw InputError(where + ": no object of " + join(names) + " (or a subclass) in " + domain.kb.source);
+    if (!any)
+      throw InputError(where + ": no object of " + join(names) + " (or a subclass) in " +
+                       domain.kb.source);
   }
 }
 
-PointDomains point_domains(const DomainConfig& base, const std::vector<PointSettings>& points, uint64_t seed) {
+PointDomains point_domains(const DomainConfig& base, const std::vector<PointSettings>& points,
+                           uint64_t seed) {
   PointDomains out;
   std::map<std::map<std::string, double>, size_t> index;
   for (const PointSettings& p : points) {
@@ -69,7 +75,8 @@ PointDomains point_domains(const DomainConfig& base, const std::vector<PointSett
 std::string point_text(const ExperimentConfig& config, const PointSettings& point) {
   std::vector<std::string> parts;
   for (size_t a = 0; a < config.sweep.size() && a < point.values.size(); ++a) {
-    parts.push_back(config.sweep[a].parameter + " = " + axis_value_text(config.sweep[a], point.values[a]));
+    parts.push_back(config.sweep[a].parameter + " = " +
+                    axis_value_text(config.sweep[a], point.values[a]));
   }
   return parts.empty() ? "" : " (" + join(parts) + ")";
 }
@@ -98,15 +105,19 @@ ExperimentResult experiment_layout(const ExperimentConfig& config) {
   return layout_of(config, load_domain(config.domain_path));
 }
 
-ExperimentPlan::ExperimentPlan(const ExperimentConfig& config) : config_(config), threads_(std::make_unique<Threads>()) {
+ExperimentPlan::ExperimentPlan(const ExperimentConfig& config)
+    : config_(config), threads_(std::make_unique<Threads>()) {
   base_domain_ = std::make_unique<DomainConfig>(load_domain(config.domain_path));
   layout_ = layout_of(config, *base_domain_);
-  domains_ = std::make_unique<PointDomains>(point_domains(*base_domain_, layout_.points, config.seed));
+  domains_ =
+      std::make_unique<PointDomains>(point_domains(*base_domain_, layout_.points, config.seed));
 }
 
 ExperimentPlan::~ExperimentPlan() = default;
 
-size_t ExperimentPlan::jobs() const { return layout_.points.size() * static_cast<size_t>(config_.trials); }
+size_t ExperimentPlan::jobs() const {
+  return layout_.points.size() * static_cast<size_t>(config_.trials);
+}
 
 void ExperimentPlan::run_job(size_t job, ExperimentRow* rows) const {
   const size_t trials = static_cast<size_t>(config_.trials);
@@ -127,10 +138,12 @@ void ExperimentPlan::run_trial(size_t point, uint64_t trial, ExperimentRow* rows
     row.strategy = static_cast<int>(s);
     const StrategyEntry& entry = config_.strategies[s];
     try {
-      row.record = mine[point]->run(*entry.strategy, entry.options, trial, layout_.points[point].trial);
+      row.record =
+          mine[point]->run(*entry.strategy, entry.options, trial, layout_.points[point].trial);
     } catch (const InputError& e) {
-      throw InputError(config_.source + ": point " + std::to_string(point) + point_text(config_, layout_.points[point]) +
-                       ", strategy \"" + entry.name + "\": " + e.what());
+      throw InputError(config_.source + ": point " + std::to_string(point) +
+                       point_text(config_, layout_.points[point]) + ", strategy \"" + entry.name +
+                       "\": " + e.what());
     }
   }
 }
@@ -150,20 +163,24 @@ ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions
   // Every row keeps its world until the end: refuse up front a run that cannot fit, rather
   // than dying of bad_alloc after an hour (`aspomdp run` streams its rows instead).
   const size_t objects = plan.base_domain().kb.objects.size();
-  const double row_bytes = sizeof(ExperimentRow) + objects * (sizeof(int) * 2 + sizeof(std::array<double, 2>)) +
+  const double row_bytes = sizeof(ExperimentRow) +
+                           objects * (sizeof(int) * 2 + sizeof(std::array<double, 2>)) +
                            sizeof(double) * plan.base_domain().map.rooms() + 64;
   const double need = row_bytes * static_cast<double>(jobs) * static_cast<double>(strategies);
-  refuse_beyond_memory(need, config.source + ": " + std::to_string(jobs) + " jobs x " + std::to_string(strategies) +
-                                 " strategies' rows need", "use fewer trials or points");
+  refuse_beyond_memory(need,
+                       config.source + ": " + std::to_string(jobs) + " jobs x " +
+                           std::to_string(strategies) + " strategies' rows need",
+                       "use fewer trials or points");
   result.rows.resize(jobs * strategies);
   {
     Progress progress(jobs, options.progress, config.name);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, jobs, 4), [&](const tbb::blocked_range<size_t>& range) {
-      for (size_t job = range.begin(); job != range.end(); ++job) {
-        plan.run_job(job, &result.rows[job * strategies]);
-        progress.add(1);
-      }
-    });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, jobs, 4),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        for (size_t job = range.begin(); job != range.end(); ++job) {
+                          plan.run_job(job, &result.rows[job * strategies]);
+                          progress.add(1);
+                        }
+                      });
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -6,15 +6,15 @@
 // and files are written in index order -- byte-identical for any thread count.
 #pragma once
 
+#include <tbb/global_control.h>
+
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <tbb/global_control.h>
 
 #include "experiments/config.hpp"
 #include "experiments/metrics.hpp"

@@ -3,18 +3,18 @@
 // old result or the complete new one, never a new CSV beside an old summary.
 #include "experiments/files.hpp"
 
+#include <fcntl.h>
+#include <stdio.h>
+#include <sys/file.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <vector>
-
-#include <fcntl.h>
-#include <stdio.h>
-#include <sys/file.h>
-#include <sys/statvfs.h>
-#include <unistd.h>
 
 #include "core/base/input_error.hpp"
 
@@ -85,13 +85,16 @@ void sync_directory(const std::filesystem::path& dir) {
 void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& target) {
   std::error_code ec;
   if (!std::filesystem::exists(target, ec)) {
-    if (::rename(fresh.c_str(), target.c_str()) != 0) fail_io(target, "cannot move the new results into place");
+    if (::rename(fresh.c_str(), target.c_str()) != 0)
+      fail_io(target, "cannot move the new results into place");
   } else if (::renameat2(AT_FDCWD, fresh.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
     // No atomic exchange here (an old kernel or filesystem): two renames, the old result kept
     // beside until the new one is in place.
     const std::filesystem::path old = fresh.string() + ".old";
-    if (::rename(target.c_str(), old.c_str()) != 0) fail_io(target, "cannot move the old results aside");
-    if (::rename(fresh.c_str(), target.c_str()) != 0) fail_io(target, "cannot move the new results into place");
+    if (::rename(target.c_str(), old.c_str()) != 0)
+      fail_io(target, "cannot move the old results aside");
+    if (::rename(fresh.c_str(), target.c_str()) != 0)
+      fail_io(target, "cannot move the new results into place");
     std::filesystem::remove_all(old, ec);
   } else {
     std::filesystem::remove_all(fresh, ec);  // after the exchange, `fresh` holds the old result
@@ -104,16 +107,19 @@ void check_output_directory(const std::filesystem::path& directory, const std::s
   // The folders this check creates, deepest last: it removes them again, so that a run refused
   // later (a missing domain file, say) leaves no empty output folder behind.
   std::vector<std::filesystem::path> created;
-  for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p); p = p.parent_path()) {
+  for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p);
+       p = p.parent_path()) {
     created.insert(created.begin(), p);
     if (p == p.parent_path()) break;
   }
   std::error_code error;
   std::filesystem::create_directories(dir, error);
-  if (error) throw InputError(dir.string() + ": cannot create the output directory: " + error.message());
+  if (error)
+    throw InputError(dir.string() + ": cannot create the output directory: " + error.message());
   const std::string problem = write_problem(dir);
   for (auto p = created.rbegin(); p != created.rend(); ++p) std::filesystem::remove(*p, error);
-  if (!problem.empty()) throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
+  if (!problem.empty())
+    throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
 }
 
 std::string write_problem(const std::filesystem::path& dir) {
@@ -143,7 +149,8 @@ OutputLock::OutputLock(const std::filesystem::path& directory, const std::string
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);
     fd_ = -1;
-    throw InputError((directory / experiment).string() + ": another run is writing these results (" + path_.string() +
+    throw InputError((directory / experiment).string() +
+                     ": another run is writing these results (" + path_.string() +
                      " is locked); wait for it or choose another --out");
   }
 }
@@ -158,10 +165,12 @@ OutputLock::~OutputLock() {
 }
 
 void refuse_beyond_memory(double bytes, const std::string& what, const std::string& advice) {
-  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGE_SIZE));
+  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
+                        static_cast<double>(::sysconf(_SC_PAGE_SIZE));
   if (memory > 0 && bytes > memory / 2) {
     char text[160];
-    std::snprintf(text, sizeof text, " about %.1f GiB, more than half this machine's memory (%.1f GiB); ",
+    std::snprintf(text, sizeof text,
+                  " about %.1f GiB, more than half this machine's memory (%.1f GiB); ",
                   bytes / 1073741824.0, memory / 1073741824.0);
     throw InputError(what + text + advice);
   }
@@ -176,9 +185,13 @@ void refuse_beyond_disk(const std::string& source, const std::filesystem::path& 
   const double need = 2.0 * 100.0 * static_cast<double>(rows);
   if (need > free) {
     char text[400];
-    std::snprintf(text, sizeof text, ": %zu trial rows need at least %.1f GiB of disk (trials.csv and its checkpoint), more "
-                  "than the %.1f GiB free under ", rows, need / 1073741824.0, free / 1073741824.0);
-    throw InputError(source + text + out.string() + "; use fewer trials or points, or shards on several disks");
+    std::snprintf(
+        text, sizeof text,
+        ": %zu trial rows need at least %.1f GiB of disk (trials.csv and its checkpoint), more "
+        "than the %.1f GiB free under ",
+        rows, need / 1073741824.0, free / 1073741824.0);
+    throw InputError(source + text + out.string() +
+                     "; use fewer trials or points, or shards on several disks");
   }
 }
 

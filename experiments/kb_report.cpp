@@ -4,10 +4,10 @@
 #include <memory>
 
 #include "core/agent/kb_prior.hpp"
+#include "core/base/text.hpp"
 #include "core/kb/kb_spec.hpp"
 #include "core/kb/knowledge_base.hpp"
 #include "core/kb/prior.hpp"
-#include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
 
 namespace aspomdp {
@@ -59,10 +59,12 @@ nlohmann::json prior_report(const KbRequest& options, const std::string& target,
     while (with_target.find_object(name) >= 0) name += "_";
     with_target.objects.push_back({name, target_class, std::nullopt, std::nullopt});
     FreshKnowledgeBase hard(with_target);
-    excluded = excluded_rooms(with_target, hard.answer(initial_query(with_target, false)),
-                              static_cast<int>(with_target.objects.size()) - 1, !options.no_defaults);
+    excluded =
+        excluded_rooms(with_target, hard.answer(initial_query(with_target, false)),
+                       static_cast<int>(with_target.objects.size()) - 1, !options.no_defaults);
   }
-  const RoomPrior prior = room_prior(loaded.spec.classes, counts, target_class, epsilon, 1.0, excluded);
+  const RoomPrior prior =
+      room_prior(loaded.spec.classes, counts, target_class, epsilon, 1.0, excluded);
 
   return {{"rooms", loaded.spec.rooms},
           {"alpha", prior.alpha},
@@ -79,7 +81,9 @@ nlohmann::json answer_set_report(const KbRequest& options) {
   const LoadedKb loaded = load_and_answer(options);
   std::vector<std::string> atoms = loaded.answer.to_strings();
   if (!options.filter.empty()) {
-    std::erase_if(atoms, [&](const std::string& atom) { return atom.find(options.filter) == std::string::npos; });
+    std::erase_if(atoms, [&](const std::string& atom) {
+      return atom.find(options.filter) == std::string::npos;
+    });
   }
   return {{"answer_set", atoms}, {"size", atoms.size()}};
 }

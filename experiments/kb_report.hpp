@@ -2,10 +2,9 @@
 // alike: a knowledge base file queried through clingo, as the JSON `--json` prints.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace aspomdp {
 

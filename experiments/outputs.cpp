@@ -1,18 +1,17 @@
 #include "experiments/outputs.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 
-#include <unistd.h>
-
+#include "aspomdp_revision.hpp"
 #include "core/base/text.hpp"
 #include "experiments/files.hpp"
 #include "experiments/metrics.hpp"
-
-#include "aspomdp_revision.hpp"
 
 namespace aspomdp {
 
@@ -28,7 +27,8 @@ json summary_json(const Summary& s) {
 
 // A metric's column: its value in shortest round-trip form, empty where it is not defined.
 Column metric_column(const Metric& metric) {
-  return {metric.name, [&metric](const ExperimentRow& row) { return format_number(metric.value(row.record)); }};
+  return {metric.name,
+          [&metric](const ExperimentRow& row) { return format_number(metric.value(row.record)); }};
 }
 
 json point_values_json(const ExperimentConfig& config, const PointSettings& point) {
@@ -58,7 +58,8 @@ std::string csv_line(const std::vector<Column>& columns, const ExperimentRow& ro
   return line;
 }
 
-SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const std::vector<Column>& columns, const Metric& metric)
+SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const std::vector<Column>& columns,
+                               const Metric& metric)
     : config_(config), metric_(metric), values_(config.strategies.size()) {
   auto column = [&columns](const std::string& name) {
     for (size_t c = 0; c < columns.size(); ++c) {
@@ -69,7 +70,8 @@ SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const std::vector
   point_column_ = column("point");
   strategy_column_ = column("strategy");
   metric_column_ = column(metric.name);
-  for (size_t s = 0; s < config.strategies.size(); ++s) strategy_index_[config.strategies[s].name] = s;
+  for (size_t s = 0; s < config.strategies.size(); ++s)
+    strategy_index_[config.strategies[s].name] = s;
 }
 
 // The cells of a row are its text: metrics are written in shortest round-trip form, so the
@@ -93,7 +95,8 @@ void SummaryBuilder::add_line(std::string_view line) {
   if (strategy == strategy_index_.end()) throw std::logic_error("a row of an unknown strategy");
   const std::string_view value_cell = cell(metric_column_);
   double value = std::nan("");
-  if (!value_cell.empty()) std::from_chars(value_cell.data(), value_cell.data() + value_cell.size(), value);
+  if (!value_cell.empty())
+    std::from_chars(value_cell.data(), value_cell.data() + value_cell.size(), value);
   values_[strategy->second].push_back(value);
 }
 
@@ -119,8 +122,10 @@ void SummaryBuilder::flush_point() {
           y.push_back(values_[b][t]);
         }
       }
-      pairs.push_back(x.empty() ? json() : paired_test_json(point, config_.strategies[a].name, config_.strategies[b].name,
-                                                            metric_.name, paired_test(x, y)));
+      pairs.push_back(x.empty() ? json()
+                                : paired_test_json(point, config_.strategies[a].name,
+                                                   config_.strategies[b].name, metric_.name,
+                                                   paired_test(x, y)));
     }
   }
   for (auto& v : values_) v.clear();
@@ -135,12 +140,14 @@ void SummaryBuilder::finish(const std::vector<PointSettings>& points) {
 }
 
 // summary.json from the rows, one pass a metric: memory holds one metric of one point.
-json build_summary(const ExperimentConfig& config, const ExperimentResult& layout, const std::vector<Column>& columns,
-                   const LineSource& lines, const std::function<void(std::string_view)>& first_pass_also) {
+json build_summary(const ExperimentConfig& config, const ExperimentResult& layout,
+                   const std::vector<Column>& columns, const LineSource& lines,
+                   const std::function<void(std::string_view)>& first_pass_also) {
   const std::vector<Metric>& metrics = metric_table();
   std::vector<std::unique_ptr<SummaryBuilder>> builders;
   for (size_t m = 0; m < metrics.size(); ++m) {
-    auto& builder = *builders.emplace_back(std::make_unique<SummaryBuilder>(config, columns, metrics[m]));
+    auto& builder =
+        *builders.emplace_back(std::make_unique<SummaryBuilder>(config, columns, metrics[m]));
     builder.set_points(layout.points);
     lines([&](std::string_view line) {
       if (m == 0 && first_pass_also) first_pass_also(line);
@@ -154,10 +161,12 @@ json build_summary(const ExperimentConfig& config, const ExperimentResult& layou
     json by_strategy = json::object();
     for (size_t s = 0; s < strategies; ++s) {
       json summaries = json::object();
-      for (size_t m = 0; m < metrics.size(); ++m) summaries[metrics[m].name] = builders[m]->summaries().at(p).at(s);
+      for (size_t m = 0; m < metrics.size(); ++m)
+        summaries[metrics[m].name] = builders[m]->summaries().at(p).at(s);
       by_strategy[config.strategies[s].name] = summaries;
     }
-    points.push_back({{"point", point_values_json(config, layout.points[p])}, {"strategies", by_strategy}});
+    points.push_back(
+        {{"point", point_values_json(config, layout.points[p])}, {"strategies", by_strategy}});
     for (size_t k = 0; k < strategies * (strategies - 1) / 2; ++k) {
       for (size_t m = 0; m < metrics.size(); ++m) {
         const json& pair = builders[m]->pairs().at(p).at(k);
@@ -181,34 +190,50 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
       {"experiment", [&config](const ExperimentRow&) { return config.name; }},
       {"point", [](const ExperimentRow& row) { return std::to_string(row.point); }},
       {"trial", [](const ExperimentRow& row) { return std::to_string(row.trial); }},
-      {"strategy", [&config](const ExperimentRow& row) { return config.strategies[static_cast<size_t>(row.strategy)].name; }},
+      {"strategy",
+       [&config](const ExperimentRow& row) {
+         return config.strategies[static_cast<size_t>(row.strategy)].name;
+       }},
       {"seed", [seed](const ExperimentRow&) { return seed; }},
   };
   for (size_t a = 0; a < config.sweep.size(); ++a) {
     columns.push_back({config.sweep[a].parameter, [&config, &result, a](const ExperimentRow& row) {
-                         return axis_value_text(config.sweep[a], result.points[static_cast<size_t>(row.point)].values[a]);
+                         return axis_value_text(
+                             config.sweep[a],
+                             result.points[static_cast<size_t>(row.point)].values[a]);
                        }});
   }
   // The outcome; a name of the metric table is that metric's column.
   const auto metric = [](const char* name) { return metric_column(find_metric(name)); };
   const std::vector<Column> outcome = {
       {"target_class",
-       [&result](const ExperimentRow& row) { return result.class_names[static_cast<size_t>(row.record.world.target_class)]; }},
-      {"target_present", [](const ExperimentRow& row) { return std::string(row.record.result.target_present ? "1" : "0"); }},
+       [&result](const ExperimentRow& row) {
+         return result.class_names[static_cast<size_t>(row.record.world.target_class)];
+       }},
+      {"target_present",
+       [](const ExperimentRow& row) {
+         return std::string(row.record.result.target_present ? "1" : "0");
+       }},
       {"true_room",
        [&result](const ExperimentRow& row) {
          const int room = row.record.true_room;
          return room >= 0 ? result.room_names[static_cast<size_t>(room)] : std::string();
        }},
-      {"true_cell", [](const ExperimentRow& row) { return std::to_string(row.record.result.true_cell); }},
-      {"reported_cell", [](const ExperimentRow& row) { return std::to_string(row.record.result.reported_cell); }},
+      {"true_cell",
+       [](const ExperimentRow& row) { return std::to_string(row.record.result.true_cell); }},
+      {"reported_cell",
+       [](const ExperimentRow& row) { return std::to_string(row.record.result.reported_cell); }},
       metric("error_cells"),
       metric("accuracy"),
       metric("time"),
-      {"terminated_by", [](const ExperimentRow& row) { return std::string(to_string(row.record.result.terminated_by)); }},
+      {"terminated_by",
+       [](const ExperimentRow& row) {
+         return std::string(to_string(row.record.result.terminated_by));
+       }},
       metric("scenes"),
       {"events", [](const ExperimentRow& row) { return std::to_string(row.record.result.events); }},
-      {"revisions", [](const ExperimentRow& row) { return std::to_string(row.record.result.revisions); }},
+      {"revisions",
+       [](const ExperimentRow& row) { return std::to_string(row.record.result.revisions); }},
       metric("found"),
       metric("claimed_present"),
       metric("top1_correct"),
@@ -217,7 +242,8 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
   };
   columns.insert(columns.end(), outcome.begin(), outcome.end());
   for (const Metric& m : metric_table()) {
-    if (std::none_of(outcome.begin(), outcome.end(), [&m](const Column& c) { return c.name == m.name; })) {
+    if (std::none_of(outcome.begin(), outcome.end(),
+                     [&m](const Column& c) { return c.name == m.name; })) {
       columns.push_back(metric_column(m));
     }
   }
@@ -226,54 +252,69 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
 
 json paired_test_json(const json& point, const std::string& a, const std::string& b,
                       const std::string& metric, const PairedTest& test) {
-  return {{"point", point}, {"a", a}, {"b", b}, {"metric", metric}, {"n", test.n},
-          {"mean_diff", test.mean_diff}, {"ci95", {test.ci_low, test.ci_high}}, {"t", test.t},
-          {"p_t", test.p_t}, {"wilcoxon_w", test.wilcoxon_w}, {"p_wilcoxon", test.p_wilcoxon}};
+  return {{"point", point},
+          {"a", a},
+          {"b", b},
+          {"metric", metric},
+          {"n", test.n},
+          {"mean_diff", test.mean_diff},
+          {"ci95", {test.ci_low, test.ci_high}},
+          {"t", test.t},
+          {"p_t", test.p_t},
+          {"wilcoxon_w", test.wilcoxon_w},
+          {"p_wilcoxon", test.p_wilcoxon}};
 }
 
-void check_output_directory(const ExperimentConfig& config, const std::filesystem::path& directory) {
+void check_output_directory(const ExperimentConfig& config,
+                            const std::filesystem::path& directory) {
   const std::filesystem::path dir = directory / config.name;
   // The folders this check creates, deepest last: it removes them again, so that a run refused
   // later (a missing domain file, say) leaves no empty output folder behind.
   std::vector<std::filesystem::path> created;
-  for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p); p = p.parent_path()) {
+  for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p);
+       p = p.parent_path()) {
     created.insert(created.begin(), p);
     if (p == p.parent_path()) break;
   }
   std::error_code error;
   std::filesystem::create_directories(dir, error);
-  if (error) throw InputError(dir.string() + ": cannot create the output directory: " + error.message());
+  if (error)
+    throw InputError(dir.string() + ": cannot create the output directory: " + error.message());
   const std::string problem = write_problem(dir);
   for (auto p = created.rbegin(); p != created.rend(); ++p) std::filesystem::remove(*p, error);
-  if (!problem.empty()) throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
+  if (!problem.empty())
+    throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
 }
 
-
-void commit_results(const ExperimentConfig& config, const ExperimentResult& layout, const LineSource& lines,
-                    const std::filesystem::path& directory, const nlohmann::json& run_info,
-                    const std::vector<std::string>& carried) {
+void commit_results(const ExperimentConfig& config, const ExperimentResult& layout,
+                    const LineSource& lines, const std::filesystem::path& directory,
+                    const nlohmann::json& run_info, const std::vector<std::string>& carried) {
   check_output_directory(directory, config.name);
   const std::filesystem::path dir = directory / config.name;
-  const std::filesystem::path fresh = directory / ("." + config.name + ".new-" + std::to_string(::getpid()));
+  const std::filesystem::path fresh =
+      directory / ("." + config.name + ".new-" + std::to_string(::getpid()));
   std::error_code ec;
   std::filesystem::remove_all(fresh, ec);
   if (!std::filesystem::create_directory(fresh, ec)) {
-    throw InputError(fresh.string() + ": cannot create the folder for the new results: " + ec.message());
+    throw InputError(fresh.string() +
+                     ": cannot create the folder for the new results: " + ec.message());
   }
   try {
     const std::vector<Column> columns = trial_columns(config, layout);
     DurableFile csv(fresh / "trials.csv");
     csv.write(csv_header(columns) + "\n");
-    const json summary = build_summary(config, layout, columns, lines, [&csv](std::string_view line) {
-      csv.write(line);
-      csv.write("\n");
-    });
+    const json summary =
+        build_summary(config, layout, columns, lines, [&csv](std::string_view line) {
+          csv.write(line);
+          csv.write("\n");
+        });
     csv.close();
     write_durably(fresh / "summary.json", summary.dump(1) + "\n");
     if (!run_info.is_null()) write_durably(fresh / "run.json", run_info.dump(1) + "\n");
     // Folders of the old result that belong to the new one too (the shards a merge read).
     for (const std::string& name : carried) {
-      if (std::filesystem::exists(dir / name, ec) && ::rename((dir / name).c_str(), (fresh / name).c_str()) != 0) {
+      if (std::filesystem::exists(dir / name, ec) &&
+          ::rename((dir / name).c_str(), (fresh / name).c_str()) != 0) {
         fail_io(dir / name, "cannot carry the folder over to the new results");
       }
     }
@@ -281,7 +322,8 @@ void commit_results(const ExperimentConfig& config, const ExperimentResult& layo
     swap_in(fresh, dir);
   } catch (...) {
     for (const std::string& name : carried) {
-      if (std::filesystem::exists(fresh / name, ec)) ::rename((fresh / name).c_str(), (dir / name).c_str());
+      if (std::filesystem::exists(fresh / name, ec))
+        ::rename((fresh / name).c_str(), (dir / name).c_str());
     }
     std::filesystem::remove_all(fresh, ec);  // the old result stays as it was
     throw;
@@ -291,10 +333,11 @@ void commit_results(const ExperimentConfig& config, const ExperimentResult& layo
 void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
                    const std::filesystem::path& directory) {
   const std::vector<Column> columns = trial_columns(config, result);
-  commit_results(config, result, [&](const std::function<void(std::string_view)>& line) {
-    for (const ExperimentRow& row : result.rows) line(csv_line(columns, row));
-  }, directory, nullptr, {});
+  commit_results(config, result,
+                 [&](const std::function<void(std::string_view)>& line) {
+                   for (const ExperimentRow& row : result.rows) line(csv_line(columns, row));
+                 },
+                 directory, nullptr, {});
 }
-
 
 }  // namespace aspomdp

@@ -7,11 +7,10 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/base/statistics.hpp"
 #include "experiments/experiment.hpp"
@@ -38,12 +37,17 @@ using LineSource = std::function<void(const std::function<void(std::string_view)
 // point, its summary per strategy and its paired tests. Memory: that metric of one point.
 class SummaryBuilder {
  public:
-  SummaryBuilder(const ExperimentConfig& config, const std::vector<Column>& columns, const Metric& metric);
+  SummaryBuilder(const ExperimentConfig& config, const std::vector<Column>& columns,
+                 const Metric& metric);
   void set_points(const std::vector<PointSettings>& points) { points_ = &points; }
   void add_line(std::string_view line);
   void finish(const std::vector<PointSettings>& points);
-  const std::vector<std::vector<nlohmann::json>>& summaries() const { return summaries_; }  // [point][strategy]
-  const std::vector<std::vector<nlohmann::json>>& pairs() const { return pairs_; }  // [point][a<b], null: none
+  const std::vector<std::vector<nlohmann::json>>& summaries() const {
+    return summaries_;
+  }  // [point][strategy]
+  const std::vector<std::vector<nlohmann::json>>& pairs() const {
+    return pairs_;
+  }  // [point][a<b], null: none
 
  private:
   void flush_point();
@@ -64,15 +68,16 @@ nlohmann::json build_summary(const ExperimentConfig& config, const ExperimentRes
                              const std::function<void(std::string_view)>& first_pass_also);
 
 // One paired comparison as summary.json's "pairs" and `aspomdp stats` print it.
-nlohmann::json paired_test_json(const nlohmann::json& point, const std::string& a, const std::string& b,
-                                const std::string& metric, const PairedTest& test);
+nlohmann::json paired_test_json(const nlohmann::json& point, const std::string& a,
+                                const std::string& b, const std::string& metric,
+                                const PairedTest& test);
 
 // Writes trials.csv (header + lines), summary.json and, unless null, run.json into a fresh
 // folder and swaps it in for directory/<experiment>; `carried` subfolders of the old result
 // (a merge's shards) move into the new one.
-void commit_results(const ExperimentConfig& config, const ExperimentResult& layout, const LineSource& lines,
-                    const std::filesystem::path& directory, const nlohmann::json& run_info,
-                    const std::vector<std::string>& carried);
+void commit_results(const ExperimentConfig& config, const ExperimentResult& layout,
+                    const LineSource& lines, const std::filesystem::path& directory,
+                    const nlohmann::json& run_info, const std::vector<std::string>& carried);
 // The rows of a run held in memory (run_experiment), committed as above without run.json.
 void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
                    const std::filesystem::path& directory);

@@ -19,14 +19,14 @@ struct TrialSettings {
   double p_target_absent = 0.0;
   int start_cell = -1;
   std::vector<int> target_classes;  // empty: any object may be the target
-  double time_limit = -1;   // < 0: the domain's
-  double tau_plus = -1;     // < 0: the domain's
+  double time_limit = -1;           // < 0: the domain's
+  double tau_plus = -1;             // < 0: the domain's
   double tau_minus = 0.7;
   double beta_alpha = 6, beta_beta = 2;  // historical counts (alpha', beta' before the KB)
-  double kb_evidence = 1;   // added to alpha' when the answer set places an instance of the class
-  int history_domains = -1; // >= 0: the history model of existence (sim/world.hpp)
+  double kb_evidence = 1;    // added to alpha' when the answer set places an instance of the class
+  int history_domains = -1;  // >= 0: the history model of existence (sim/world.hpp)
   double value_ub = 0.9;
-  int samples = 100;        // sampling: N_0
+  int samples = 100;  // sampling: N_0
   int max_samples = 10000;
   double revision_period = 20;  // dynamic_kb
   int revision_count = 2;
@@ -62,7 +62,8 @@ std::vector<std::string> parameter_names();
 // Throws InputError "<where>: unknown parameter "x" (did you mean ...)".
 const Parameter& find_parameter(const std::string& name, const std::string& where);
 // Checks the range and sets; errors start with `where` and name the value.
-void set_parameter(PointSettings& point, const std::string& name, double value, const std::string& where);
+void set_parameter(PointSettings& point, const std::string& name, double value,
+                   const std::string& where);
 // The point's domain-level parameters applied to (a copy of) the domain.
 void apply_domain_parameters(const PointSettings& point, DomainConfig& domain);
 // The README's parameter table, from this one.

@@ -1,6 +1,8 @@
 // Progress on stderr for long runs.
 #pragma once
 
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -9,8 +11,6 @@
 #include <string>
 #include <thread>
 
-#include <unistd.h>
-
 namespace aspomdp {
 
 // Progress on stderr: a bar with rate and ETA on a terminal, a plain line every ~10 %
@@ -18,7 +18,10 @@ namespace aspomdp {
 class Progress {
  public:
   Progress(size_t total, bool enabled, std::string label)
-      : total_(total), enabled_(enabled), label_(std::move(label)), tty_(::isatty(2) != 0),
+      : total_(total),
+        enabled_(enabled),
+        label_(std::move(label)),
+        tty_(::isatty(2) != 0),
         start_(std::chrono::steady_clock::now()) {
     if (enabled_) thread_ = std::thread([this] { loop(); });
   }
@@ -36,25 +39,27 @@ class Progress {
  private:
   void loop() {
     std::unique_lock<std::mutex> lock(mutex_);
-    while (!wake_.wait_for(lock, std::chrono::milliseconds(tty_ ? 200 : 1000), [this] { return stop_; })) {
+    while (!wake_.wait_for(lock, std::chrono::milliseconds(tty_ ? 200 : 1000),
+                           [this] { return stop_; })) {
       print(false);
     }
   }
   void print(bool final) {
     const size_t done = done_.load();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double rate = seconds > 0 ? done / seconds : 0;
     const double eta = rate > 0 ? (total_ - done) / rate : 0;
     const int percent = total_ ? static_cast<int>(100.0 * done / total_) : 100;
     if (tty_) {
       const int width = 30, filled = width * percent / 100;
-      std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% %zu/%zu trials %.0f/s ETA %.0fs%s", label_.c_str(), filled,
-                   "##############################", width - filled, "", percent, done, total_, rate, eta,
-                   final ? "\n" : "");
+      std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% %zu/%zu trials %.0f/s ETA %.0fs%s", label_.c_str(),
+                   filled, "##############################", width - filled, "", percent, done,
+                   total_, rate, eta, final ? "\n" : "");
     } else if (final || percent >= last_percent_ + 10) {
       last_percent_ = percent;
-      std::fprintf(stderr, "%s: %d%% (%zu/%zu trials, %.0f/s, ETA %.0fs)\n", label_.c_str(), percent, done,
-                   total_, rate, eta);
+      std::fprintf(stderr, "%s: %d%% (%zu/%zu trials, %.0f/s, ETA %.0fs)\n", label_.c_str(),
+                   percent, done, total_, rate, eta);
     }
     std::fflush(stderr);
   }
@@ -70,6 +75,5 @@ class Progress {
   bool stop_ = false;
   std::thread thread_;
 };
-
 
 }  // namespace aspomdp

@@ -9,7 +9,8 @@
 namespace aspomdp {
 
 const nlohmann::json& StrategyOptions::value(const std::string& name) const {
-  if (!values_.contains(name)) throw std::logic_error("strategy option \"" + name + "\" was not declared");
+  if (!values_.contains(name))
+    throw std::logic_error("strategy option \"" + name + "\" was not declared");
   return values_[name];
 }
 
@@ -21,7 +22,8 @@ std::vector<Strategy>& registry() {
 }
 
 bool accepts(const Strategy& s, const std::string& option) {
-  return std::any_of(s.options.begin(), s.options.end(), [&](const OptionSpec& o) { return o.name == option; });
+  return std::any_of(s.options.begin(), s.options.end(),
+                     [&](const OptionSpec& o) { return o.name == option; });
 }
 
 // Why `strategy` refuses `option`, worded from the strategies that do take it.
@@ -35,7 +37,9 @@ std::string scope_problem(const Strategy& strategy, const std::string& option, b
   if (!strategy.searches && every_search_strategy) {
     return "applies to the search strategies; " + strategy.name + " does not search";
   }
-  if (takers.size() == 1) return cli ? "applies to --strategy " + takers[0] + " only" : "applies to the " + takers[0] + " strategy only";
+  if (takers.size() == 1)
+    return cli ? "applies to --strategy " + takers[0] + " only"
+               : "applies to the " + takers[0] + " strategy only";
   return (cli ? "applies to --strategy " : "applies to the strategies ") + join(takers);
 }
 
@@ -45,7 +49,8 @@ const std::vector<Strategy>& strategies() { return registry(); }
 
 void register_strategy(Strategy strategy) {
   for (const Strategy& s : registry()) {
-    if (s.name == strategy.name) throw std::logic_error("strategy \"" + s.name + "\" is registered twice");
+    if (s.name == strategy.name)
+      throw std::logic_error("strategy \"" + s.name + "\" is registered twice");
   }
   registry().push_back(std::move(strategy));
 }
@@ -56,7 +61,9 @@ std::vector<std::string> strategy_names() {
   return names;
 }
 
-const Strategy& find_strategy(const std::string& name) { return find_named(strategies(), name, "strategy"); }
+const Strategy& find_strategy(const std::string& name) {
+  return find_named(strategies(), name, "strategy");
+}
 
 std::vector<std::string> option_names() {
   std::vector<std::string> names;
@@ -69,14 +76,15 @@ std::vector<std::string> option_names() {
 }
 
 StrategyOptions strategy_options(const Strategy& strategy, const nlohmann::json& given,
-                                 const std::function<std::string(const std::string&)>& label, bool cli) {
+                                 const std::function<std::string(const std::string&)>& label,
+                                 bool cli) {
   nlohmann::json values = nlohmann::json::object();
   for (const auto& [name, value] : given.items()) {
     if (!accepts(strategy, name)) {
       const std::vector<std::string> known = option_names();
       if (std::find(known.begin(), known.end(), name) == known.end()) {
-        throw InputError(label(name) + ": not an option of any strategy" + did_you_mean(name, known) +
-                         "; " + strategy.name + " takes: " + [&] {
+        throw InputError(label(name) + ": not an option of any strategy" +
+                         did_you_mean(name, known) + "; " + strategy.name + " takes: " + [&] {
                            std::vector<std::string> own;
                            for (const OptionSpec& o : strategy.options) own.push_back(o.name);
                            return own.empty() ? std::string("none") : join(own);
@@ -103,7 +111,8 @@ std::string strategy_table_markdown(const std::vector<Strategy>& list) {
   for (const Strategy& s : list) {
     std::vector<std::string> options;
     for (const OptionSpec& o : s.options) options.push_back("`" + o.name + "`");
-    out += "| `" + s.name + "` | " + (options.empty() ? "" : join(options)) + " | " + s.description + " |\n";
+    out += "| `" + s.name + "` | " + (options.empty() ? "" : join(options)) + " | " +
+           s.description + " |\n";
   }
   return out;
 }

@@ -13,10 +13,9 @@
 
 #include <functional>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/agent/agent.hpp"
 #include "core/agent/kb_prior.hpp"
@@ -31,7 +30,8 @@ struct OptionSpec {
   // "" when the value is fine, else the problem ("must be true or false").
   std::function<std::string(const nlohmann::json&)> check;
   // Optional: "" when the value fits the strategy's other options (every option filled in).
-  std::function<std::string(const nlohmann::json& value, const nlohmann::json& all)> check_together = nullptr;
+  std::function<std::string(const nlohmann::json& value, const nlohmann::json& all)>
+      check_together = nullptr;
 };
 
 // A strategy's options, every accepted one present (given or defaulted).
@@ -62,7 +62,7 @@ struct StrategyInputs {
   const SceneSensorModel& model;  // learned by calibration
   AnswerSetPriors& kb;
   const Informant& informant;
-  BetaPrior history;  // alpha', beta' from the robot's history, before the answer set (Eq. 8)
+  BetaPrior history;     // alpha', beta' from the robot's history, before the answer set (Eq. 8)
   uint64_t seed, trial;  // for the roles' own random streams
 
   KbPrior answer_set_prior(bool defaults, bool exclusions = false) const {
@@ -96,7 +96,8 @@ const Strategy& find_strategy(const std::string& name);
 // reported as `label(option) + ": " + problem`; an option the strategy does not take, by
 // which strategies do take it. `cli` words that as "--x applies to --strategy y only".
 StrategyOptions strategy_options(const Strategy& strategy, const nlohmann::json& given,
-                                 const std::function<std::string(const std::string&)>& label, bool cli);
+                                 const std::function<std::string(const std::string&)>& label,
+                                 bool cli);
 // Every option name any strategy accepts.
 std::vector<std::string> option_names();
 // The README's strategy table, from a list of strategies (the registry's, by default).

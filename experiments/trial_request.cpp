@@ -1,15 +1,15 @@
 // One trial as `aspomdp trial` runs it (experiments/trial_request.hpp).
+#include "experiments/trial_request.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
-#include "experiments/trial_request.hpp"
 #include "experiments/trial_runner.hpp"
 
 namespace aspomdp {
@@ -30,7 +30,9 @@ int parse_start(const DomainConfig& domain, const std::string& text) {
 
 nlohmann::json cell_json(const DomainConfig& d, int cell) {
   if (cell < 0) return nullptr;
-  return {{"index", cell}, {"x", d.map.cell_x(cell)}, {"y", d.map.cell_y(cell)},
+  return {{"index", cell},
+          {"x", d.map.cell_x(cell)},
+          {"y", d.map.cell_y(cell)},
           {"room", d.kb.rooms[static_cast<size_t>(d.map.room_of(cell))]}};
 }
 
@@ -48,15 +50,17 @@ StrategyOptions cli_strategy_options(const TrialRequest& o, const Strategy& stra
   if (!o.prior.empty()) given["prior"] = o.prior;
   for (const std::string& assignment : o.options) {
     const size_t eq = assignment.find('=');
-    if (eq == std::string::npos) throw InputError("--option " + assignment + ": expected name=value");
+    if (eq == std::string::npos)
+      throw InputError("--option " + assignment + ": expected name=value");
     const std::string name = assignment.substr(0, eq), text = assignment.substr(eq + 1);
     const nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
     given[name] = value.is_discarded() ? nlohmann::json(text) : value;
     flag_of[name] = "--option " + name;
   }
-  return strategy_options(strategy, given, [&](const std::string& name) {
-    return flag_of.count(name) ? flag_of[name] : "--" + name;
-  }, true);
+  return strategy_options(
+      strategy, given,
+      [&](const std::string& name) { return flag_of.count(name) ? flag_of[name] : "--" + name; },
+      true);
 }
 
 // --set takes anything a row of an experiment has, so that any trial of a run can be rerun
@@ -104,7 +108,8 @@ TrialSettings cli_trial_settings(const TrialRequest& o, DomainConfig& domain) {
   }
   apply_domain_parameters(point, domain);
   TrialSettings settings = point.trial;
-  for (const std::string& name : o.target_classes) settings.target_classes.push_back(domain.kb.require_class(name, "--target-class"));
+  for (const std::string& name : o.target_classes)
+    settings.target_classes.push_back(domain.kb.require_class(name, "--target-class"));
   if (!o.start.empty()) settings.start_cell = parse_start(domain, o.start);
   return settings;
 }
@@ -112,82 +117,96 @@ TrialSettings cli_trial_settings(const TrialRequest& o, DomainConfig& domain) {
 nlohmann::json trace_line(const DomainConfig& d, const TraceEvent& e, bool with_belief) {
   nlohmann::json top = nlohmann::json::array();
   for (const auto& [cell, p] : e.top) top.push_back({cell, p});
-  nlohmann::json line = {{"t", e.time}, {"event", e.kind}, {"cell", e.cell}, {"entropy", e.entropy}, {"top", top}};
+  nlohmann::json line = {
+      {"t", e.time}, {"event", e.kind}, {"cell", e.cell}, {"entropy", e.entropy}, {"top", top}};
   if (e.cell >= 0) line["room"] = d.kb.rooms[static_cast<size_t>(d.map.room_of(e.cell))];
   if (e.present >= 0) line["present"] = e.present == 1;
   if (e.kind == "kb_revision") {
     nlohmann::json committed = nlohmann::json::array();
     for (const auto& [object, room] : e.committed) {
-      committed.push_back({d.kb.objects[static_cast<size_t>(object)].name, d.kb.rooms[static_cast<size_t>(room)]});
+      committed.push_back(
+          {d.kb.objects[static_cast<size_t>(object)].name, d.kb.rooms[static_cast<size_t>(room)]});
     }
     line["committed"] = committed;
   }
   if (with_belief) {
     std::vector<double> belief(static_cast<size_t>(e.belief->size()));
-    for (int c = 0; c < e.belief->size(); ++c) belief[static_cast<size_t>(c)] = e.belief->probability(c);
+    for (int c = 0; c < e.belief->size(); ++c)
+      belief[static_cast<size_t>(c)] = e.belief->probability(c);
     line["belief"] = belief;
-    line["p_absent"] = std::isnan(e.p_absent) ? nlohmann::json(nullptr) : nlohmann::json(e.p_absent);
+    line["p_absent"] =
+        std::isnan(e.p_absent) ? nlohmann::json(nullptr) : nlohmann::json(e.p_absent);
     if (e.result) {  // what a drawing of the search marks: the truth and the claim
-      line["true_cell"] = e.result->true_cell >= 0 ? nlohmann::json(e.result->true_cell) : nlohmann::json(nullptr);
-      line["reported_cell"] = e.result->reported_cell >= 0 ? nlohmann::json(e.result->reported_cell) : nlohmann::json(nullptr);
+      line["true_cell"] =
+          e.result->true_cell >= 0 ? nlohmann::json(e.result->true_cell) : nlohmann::json(nullptr);
+      line["reported_cell"] = e.result->reported_cell >= 0 ? nlohmann::json(e.result->reported_cell)
+                                                           : nlohmann::json(nullptr);
       line["terminated_by"] = to_string(e.result->terminated_by);
     }
   }
   return line;
 }
 
-nlohmann::json record_json(const TrialRequest& o, const DomainConfig& domain, const TrialSettings& settings,
-                           const StrategyOptions& options, const TrialRecord& record) {
+nlohmann::json record_json(const TrialRequest& o, const DomainConfig& domain,
+                           const TrialSettings& settings, const StrategyOptions& options,
+                           const TrialRecord& record) {
   const TrialResult& r = record.result;
   const World& w = record.world;
   const int target = w.searched_object;
   const Calibration& c = record.calibration;
-  return {{"strategy", o.strategy},
-          {"options", options.values()},
-          {"metareasoning", options.has("metareasoning") ? options.values()["metareasoning"] : nlohmann::json()},
-          {"seed", o.seed},
-          {"trial", o.trial},
-          {"knowledge", settings.knowledge},
-          {"defaults", record.defaults_used},
-          {"target", domain.kb.objects[static_cast<size_t>(target)].name},
-          {"target_class", domain.kb.classes.name(w.target_class)},
-          {"target_present", r.target_present},
-          {"found", metric_value(record, "found") == 1},
-          {"claimed_present", metric_value(record, "claimed_present") == 1},
-          {"revisions", r.revisions},
-          {"top1_correct", record.top1_correct},
-          {"top2_correct", record.top2_correct},
-          {"start_cell", cell_json(domain, w.start_cell)},
-          {"true_cell", cell_json(domain, r.true_cell)},
-          {"reported_cell", cell_json(domain, r.reported_cell)},
-          {"error_cells", std::isnan(r.error_cells) ? nlohmann::json(nullptr) : nlohmann::json(r.error_cells)},
-          {"accuracy", r.accuracy},
-          {"time", r.time},
-          {"events", r.events},
-          {"scenes", r.scenes},
-          {"terminated_by", to_string(r.terminated_by)},
-          {"room_prior", record.room_prior},
-          {"calibration",
-           {{"true_positive", c.model.true_positive},
-            {"false_positive", c.model.false_positive},
-            {"scene_time", c.model.scene_time},
-            {"visibility", {{"edge", c.model.visibility.edge}, {"diagonal", c.model.visibility.diagonal}}},
-            {"camera_radius", c.model.camera_radius},
-            {"scenes", c.scenes}}},
-          // The history model's draws: the class's existence rate and the robot's record.
-          {"history", settings.history_domains < 0
-                          ? nlohmann::json(nullptr)
-                          : nlohmann::json{{"searches", w.history.searches}, {"found", w.history.found}, {"rate", w.history.rate}}}};
+  return {
+      {"strategy", o.strategy},
+      {"options", options.values()},
+      {"metareasoning",
+       options.has("metareasoning") ? options.values()["metareasoning"] : nlohmann::json()},
+      {"seed", o.seed},
+      {"trial", o.trial},
+      {"knowledge", settings.knowledge},
+      {"defaults", record.defaults_used},
+      {"target", domain.kb.objects[static_cast<size_t>(target)].name},
+      {"target_class", domain.kb.classes.name(w.target_class)},
+      {"target_present", r.target_present},
+      {"found", metric_value(record, "found") == 1},
+      {"claimed_present", metric_value(record, "claimed_present") == 1},
+      {"revisions", r.revisions},
+      {"top1_correct", record.top1_correct},
+      {"top2_correct", record.top2_correct},
+      {"start_cell", cell_json(domain, w.start_cell)},
+      {"true_cell", cell_json(domain, r.true_cell)},
+      {"reported_cell", cell_json(domain, r.reported_cell)},
+      {"error_cells",
+       std::isnan(r.error_cells) ? nlohmann::json(nullptr) : nlohmann::json(r.error_cells)},
+      {"accuracy", r.accuracy},
+      {"time", r.time},
+      {"events", r.events},
+      {"scenes", r.scenes},
+      {"terminated_by", to_string(r.terminated_by)},
+      {"room_prior", record.room_prior},
+      {"calibration",
+       {{"true_positive", c.model.true_positive},
+        {"false_positive", c.model.false_positive},
+        {"scene_time", c.model.scene_time},
+        {"visibility",
+         {{"edge", c.model.visibility.edge}, {"diagonal", c.model.visibility.diagonal}}},
+        {"camera_radius", c.model.camera_radius},
+        {"scenes", c.scenes}}},
+      // The history model's draws: the class's existence rate and the robot's record.
+      {"history", settings.history_domains < 0 ? nlohmann::json(nullptr)
+                                               : nlohmann::json{{"searches", w.history.searches},
+                                                                {"found", w.history.found},
+                                                                {"rate", w.history.rate}}}};
 }
 
 // What the trial gave clingo: the KB file's classes, defaults and rules, with the rooms the
 // simulated world told the robot in place of the file's own, and the target's room unknown.
-nlohmann::json kb_view(const DomainConfig& domain, const TrialRecord& record, const StrategyOptions& options) {
+nlohmann::json kb_view(const DomainConfig& domain, const TrialRecord& record,
+                       const StrategyOptions& options) {
   const KbSpec& kb = domain.kb;
   nlohmann::json observations = nlohmann::json::array();
   for (int o : record.world.known_objects) {
     const int room = domain.map.room_of(record.world.object_cell[static_cast<size_t>(o)]);
-    observations.push_back("obs(in(" + kb.objects[static_cast<size_t>(o)].name + "," + kb.rooms[static_cast<size_t>(room)] + "),1)");
+    observations.push_back("obs(in(" + kb.objects[static_cast<size_t>(o)].name + "," +
+                           kb.rooms[static_cast<size_t>(room)] + "),1)");
   }
   nlohmann::json dropped = nlohmann::json::array();
   for (const KbObject& o : kb.objects) {
@@ -206,7 +225,8 @@ nlohmann::json kb_view(const DomainConfig& domain, const TrialRecord& record, co
 
 }  // namespace
 
-nlohmann::json run_trial_request(const TrialRequest& given, const std::function<void(const nlohmann::json&)>& trace) {
+nlohmann::json run_trial_request(const TrialRequest& given,
+                                 const std::function<void(const nlohmann::json&)>& trace) {
   const TrialRequest o = route_sets(given);
   const Strategy& strategy = find_strategy(o.strategy);
   const StrategyOptions options = cli_strategy_options(o, strategy);
@@ -221,7 +241,8 @@ nlohmann::json run_trial_request(const TrialRequest& given, const std::function<
     };
   }
   TrialContext context(domain, o.seed);
-  const TrialRecord record = context.run(strategy, options, o.trial, settings, sink ? &sink : nullptr);
+  const TrialRecord record =
+      context.run(strategy, options, o.trial, settings, sink ? &sink : nullptr);
   nlohmann::json out = record_json(o, domain, settings, options, record);
   if (o.kb_view) out["kb_view"] = kb_view(domain, record, options);
   return out;

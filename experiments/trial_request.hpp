@@ -4,10 +4,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace aspomdp {
 
@@ -20,12 +19,12 @@ struct TrialRequest {
   bool no_defaults = false;
   bool exclusions = false;
   bool kb_view = false;
-  bool trace_belief = false;  // trace lines carry the whole cell belief and p(not E | o)
-  std::string start;  // "x,y"
-  std::string metareasoning;      // empty: the strategy's default
-  std::string prior;              // empty: the strategy's default
+  bool trace_belief = false;         // trace lines carry the whole cell belief and p(not E | o)
+  std::string start;                 // "x,y"
+  std::string metareasoning;         // empty: the strategy's default
+  std::string prior;                 // empty: the strategy's default
   std::vector<std::string> options;  // name=value: any option of the strategy
-  std::vector<std::string> sets;  // key=value: a parameter, a strategy option or target_classes
+  std::vector<std::string> sets;     // key=value: a parameter, a strategy option or target_classes
   std::vector<std::string> target_classes;
   double p_absent = 0.0;
 };

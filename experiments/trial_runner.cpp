@@ -1,9 +1,9 @@
 #include "experiments/trial_runner.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <tbb/parallel_for.h>
 
 namespace aspomdp {
 
@@ -47,7 +47,8 @@ const Calibration& TrialContext::calibration(int target_class) {
   if (shared_ != nullptr) return shared_->calibration(target_class);
   auto it = calibrations_.find(target_class);
   if (it == calibrations_.end()) {
-    it = calibrations_.emplace(target_class, calibrate(domain_, simulator(target_class), seed_)).first;
+    it = calibrations_.emplace(target_class, calibrate(domain_, simulator(target_class), seed_))
+             .first;
   }
   return it->second;
 }
@@ -56,7 +57,8 @@ const Calibration& TrialContext::calibration(int target_class) {
 std::vector<Observation> TrialContext::world_facts(const World& world) const {
   std::vector<Observation> facts;
   for (int o = 0; o < static_cast<int>(world.object_cell.size()); ++o) {
-    if (world.in_world(o)) facts.push_back({o, domain_.map.room_of(world.object_cell[static_cast<size_t>(o)]), 1});
+    if (world.in_world(o))
+      facts.push_back({o, domain_.map.room_of(world.object_cell[static_cast<size_t>(o)]), 1});
   }
   return facts;
 }
@@ -90,7 +92,8 @@ void score_room_ranking(TrialRecord& record) {
 // What the robot is told at the start: the rooms of the known objects.
 std::vector<Observation> briefing(const GridMap& map, const World& world) {
   std::vector<Observation> known;
-  for (int o : world.known_objects) known.push_back({o, map.room_of(world.object_cell[static_cast<size_t>(o)]), 1});
+  for (int o : world.known_objects)
+    known.push_back({o, map.room_of(world.object_cell[static_cast<size_t>(o)]), 1});
   return known;
 }
 
@@ -98,7 +101,8 @@ std::vector<Observation> briefing(const GridMap& map, const World& world) {
 // evidence (alpha', beta' of Eq. 8): the experiment's fixed counts, or under the history
 // model the domain's hyper-prior updated with the found / not-found counts of the comparable
 // domains -- the exact posterior of the class's existence rate.
-BetaPrior existence_prior(const DomainConfig& domain, const TrialSettings& settings, const World& world) {
+BetaPrior existence_prior(const DomainConfig& domain, const TrialSettings& settings,
+                          const World& world) {
   if (settings.history_domains < 0) return {settings.beta_alpha, settings.beta_beta};
   const BetaPrior& hyper = domain.world.existence_hyper_prior;
   const ExistenceHistory& h = world.history;
@@ -107,8 +111,9 @@ BetaPrior existence_prior(const DomainConfig& domain, const TrialSettings& setti
 
 }  // namespace
 
-TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
-                              const TrialSettings& settings, const TraceSink* trace) {
+TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& options,
+                              uint64_t trial, const TrialSettings& settings,
+                              const TraceSink* trace) {
   try {
     return run_unchecked(strategy, options, trial, settings, trace);
   } catch (const KbError& e) {
@@ -116,21 +121,26 @@ TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& o
     // rules, with the rooms the simulated world told it (the file's own rooms are dropped).
     std::string rules = domain_.kb.source;
     for (const auto& program : domain_.kb.programs) rules += ", " + program.string();
-    throw InputError(domain_.kb.source + ": trial " + std::to_string(trial) + " (seed " + std::to_string(seed_) +
-                     ", strategy " + strategy.name + "): the KB has no single answer set for this trial: " + e.what() +
-                     ". The holds(in(...),1) facts come from the simulated world (the rooms the robot was told, "
-                     "and what it learnt during the search); the rules from " + rules);
+    throw InputError(
+        domain_.kb.source + ": trial " + std::to_string(trial) + " (seed " + std::to_string(seed_) +
+        ", strategy " + strategy.name +
+        "): the KB has no single answer set for this trial: " + e.what() +
+        ". The holds(in(...),1) facts come from the simulated world (the rooms the robot was told, "
+        "and what it learnt during the search); the rules from " +
+        rules);
   }
 }
 
-TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
-                                        const TrialSettings& settings, const TraceSink* trace) {
+TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const StrategyOptions& options,
+                                        uint64_t trial, const TrialSettings& settings,
+                                        const TraceSink* trace) {
   TrialRecord record;
-  WorldOptions world_options{settings.knowledge, settings.p_target_absent, settings.start_cell,
+  WorldOptions world_options{settings.knowledge,      settings.p_target_absent, settings.start_cell,
                              settings.target_classes, settings.history_domains, nullptr};
   // The built-in axioms hold by construction (one room each, `on` shares it); rules of the
   // user's own .lp files are checked with clingo, and a world breaking one is drawn again.
-  if (!domain_.kb.programs.empty()) world_options.obeys_kb = [this](const World& w) { return kb_.conflict(world_facts(w)); };
+  if (!domain_.kb.programs.empty())
+    world_options.obeys_kb = [this](const World& w) { return kb_.conflict(world_facts(w)); };
   record.world = generate_world(domain_, seed_, trial, world_options);
   const World& world = record.world;
   record.true_room = world.target_present() ? domain_.map.room_of(world.target_cell()) : -1;
@@ -141,9 +151,19 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
   const SearchTask task{world.searched_object, world.target_class};
   const std::vector<Observation> known = briefing(domain_.map, world);
   const WorldInformant informant(domain_, world, seed_, trial);
-  const StrategyInputs inputs{domain_.map, domain_.world.move_time, domain_.robot.search.prior_epsilon,
-                              task, known, settings, options, record.calibration.model, kb_, informant,
-                              existence_prior(domain_, settings, world), seed_, trial};
+  const StrategyInputs inputs{domain_.map,
+                              domain_.world.move_time,
+                              domain_.robot.search.prior_epsilon,
+                              task,
+                              known,
+                              settings,
+                              options,
+                              record.calibration.model,
+                              kb_,
+                              informant,
+                              existence_prior(domain_, settings, world),
+                              seed_,
+                              trial};
   StrategyPlan plan = strategy.compose(inputs);
   record.room_prior = plan.room_prior;
   record.defaults_used = plan.defaults_used;
@@ -153,20 +173,21 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
     return record;
   }
   const SearchSettings& search = domain_.robot.search;
-  const TrialOptions trial_options{settings.time_limit >= 0 ? settings.time_limit : search.time_limit,
-                                   settings.tau_plus > 0 ? settings.tau_plus : search.tau_plus,
-                                   search.accuracy_sigma};
+  const TrialOptions trial_options{
+      settings.time_limit >= 0 ? settings.time_limit : search.time_limit,
+      settings.tau_plus > 0 ? settings.tau_plus : search.tau_plus, search.accuracy_sigma};
   record.result = run_trial(domain_, world, sim, *plan.agent, trial_options, seed_, trial, trace);
   record.existence_error = plan.agent->existence_error();
   return record;
 }
 
-TrialRecord TrialContext::run(const std::string& strategy, const nlohmann::json& options, uint64_t trial,
-                              const TrialSettings& settings, const TraceSink* trace) {
+TrialRecord TrialContext::run(const std::string& strategy, const nlohmann::json& options,
+                              uint64_t trial, const TrialSettings& settings,
+                              const TraceSink* trace) {
   const Strategy& s = find_strategy(strategy);
   const StrategyOptions parsed = strategy_options(
-      s, options.is_null() ? nlohmann::json::object() : options, [](const std::string& o) { return "\"" + o + "\""; },
-      false);
+      s, options.is_null() ? nlohmann::json::object() : options,
+      [](const std::string& o) { return "\"" + o + "\""; }, false);
   return run(s, parsed, trial, settings, trace);
 }
 

@@ -24,10 +24,10 @@ struct TrialRecord {
   Calibration calibration;
   std::vector<double> room_prior;  // the planning prior over rooms the robot started with
   int true_room = -1;
-  bool top1_correct = false;       // the true room is the prior's most likely room
-  bool top2_correct = false;       // ... or its second
-  bool room_level_only = false;    // a room ranking, no search (no cell, no time)
-  bool defaults_used = false;      // the KB's defaults took part
+  bool top1_correct = false;     // the true room is the prior's most likely room
+  bool top2_correct = false;     // ... or its second
+  bool room_level_only = false;  // a room ranking, no search (no cell, no time)
+  bool defaults_used = false;    // the KB's defaults took part
   // Metareasoning approximations: mean |p(not E | o) - exact Eq. (10)| over the trial's
   // observations -- the error of the approximation; NaN for baseline and exact.
   double existence_error = std::nan("");
@@ -68,8 +68,8 @@ class TrialContext {
   const DomainConfig& domain_;
   uint64_t seed_;
   std::vector<Observation> world_facts(const World& world) const;
-  TrialRecord run_unchecked(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
-                            const TrialSettings& settings, const TraceSink* trace);
+  TrialRecord run_unchecked(const Strategy& strategy, const StrategyOptions& options,
+                            uint64_t trial, const TrialSettings& settings, const TraceSink* trace);
   const DomainModels* shared_;
   AnswerSetPriors kb_;
   std::map<int, std::unique_ptr<SceneSimulator>> simulators_;

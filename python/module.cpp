@@ -10,19 +10,18 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
 
-#include <nlohmann/json.hpp>
-
 #include "core/kb/kb_spec.hpp"
 #include "core/kb/knowledge_base.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/files.hpp"
-#include "experiments/outputs.hpp"
 #include "experiments/kb_report.hpp"
+#include "experiments/outputs.hpp"
 #include "experiments/pipeline/pipeline.hpp"
 #include "experiments/trial_request.hpp"
 
@@ -31,10 +30,13 @@ namespace py = pybind11;
 namespace aspomdp {
 namespace {
 
-py::object to_python(const nlohmann::json& value) { return py::module_::import("json").attr("loads")(value.dump()); }
+py::object to_python(const nlohmann::json& value) {
+  return py::module_::import("json").attr("loads")(value.dump());
+}
 
 nlohmann::json from_python(py::handle value) {
-  return nlohmann::json::parse(py::module_::import("json").attr("dumps")(value).cast<std::string>());
+  return nlohmann::json::parse(
+      py::module_::import("json").attr("dumps")(value).cast<std::string>());
 }
 
 // A folder of our own under the system temp dir, removed when this goes.
@@ -42,8 +44,8 @@ struct TemporaryFolder {
   std::filesystem::path path;
   TemporaryFolder() {
     std::random_device entropy;
-    path = std::filesystem::temp_directory_path() / ("aspomdp_python_" + std::to_string(entropy()) + "_" +
-                                                     std::to_string(entropy()));
+    path = std::filesystem::temp_directory_path() /
+           ("aspomdp_python_" + std::to_string(entropy()) + "_" + std::to_string(entropy()));
     std::filesystem::create_directories(path);
   }
   ~TemporaryFolder() {
@@ -88,8 +90,8 @@ void run_interruptibly(Work&& work) {
 
 // Runs an experiment exactly as `aspomdp run CONFIG --out TMP` would and returns the text of
 // its trials.csv and summary.json.
-py::tuple run(py::object config, std::optional<long long> trials, int threads, std::optional<long long> seed,
-              const std::vector<std::string>& sets, bool progress) {
+py::tuple run(py::object config, std::optional<long long> trials, int threads,
+              std::optional<long long> seed, const std::vector<std::string>& sets, bool progress) {
   const TemporaryFolder folder;
   std::filesystem::path config_path;
   if (py::isinstance<py::dict>(config)) {
@@ -99,7 +101,8 @@ py::tuple run(py::object config, std::optional<long long> trials, int threads, s
     for (const char* key : {"domain", "extends"}) {
       if (document.is_object() && document.contains(key) && document[key].is_string() &&
           std::filesystem::path(document[key].get<std::string>()).is_relative()) {
-        document[key] = (std::filesystem::current_path() / document[key].get<std::string>()).string();
+        document[key] =
+            (std::filesystem::current_path() / document[key].get<std::string>()).string();
       }
     }
     config_path = folder.path / "config.json";
@@ -124,7 +127,8 @@ py::tuple run(py::object config, std::optional<long long> trials, int threads, s
   return py::make_tuple(read_file(dir / "trials.csv"), read_file(dir / "summary.json"));
 }
 
-py::object prior(const std::string& kb, const std::string& target, bool defaults, double epsilon, bool exclusions) {
+py::object prior(const std::string& kb, const std::string& target, bool defaults, double epsilon,
+                 bool exclusions) {
   KbRequest request;
   request.kb_path = kb;
   request.no_defaults = !defaults;
@@ -143,23 +147,40 @@ py::tuple trial(py::dict fields, bool trace) {
   TrialRequest r;
   for (auto [key, value] : fields) {
     const std::string name = py::str(key);
-    if (name == "config") r.config = value.cast<std::string>();
-    else if (name == "strategy") r.strategy = value.cast<std::string>();
-    else if (name == "seed") r.seed = value.cast<uint64_t>();
-    else if (name == "trial") r.trial = value.cast<uint64_t>();
-    else if (name == "knowledge") r.knowledge = value.cast<double>();
-    else if (name == "p_absent") r.p_absent = value.cast<double>();
-    else if (name == "no_defaults") r.no_defaults = value.cast<bool>();
-    else if (name == "exclusions") r.exclusions = value.cast<bool>();
-    else if (name == "kb_view") r.kb_view = value.cast<bool>();
-    else if (name == "trace_belief") r.trace_belief = value.cast<bool>();
-    else if (name == "start") r.start = value.cast<std::string>();
-    else if (name == "metareasoning") r.metareasoning = value.cast<std::string>();
-    else if (name == "prior") r.prior = value.cast<std::string>();
-    else if (name == "options") r.options = value.cast<std::vector<std::string>>();
-    else if (name == "sets") r.sets = value.cast<std::vector<std::string>>();
-    else if (name == "target_classes") r.target_classes = value.cast<std::vector<std::string>>();
-    else throw std::invalid_argument("trial: unknown request field " + name);
+    if (name == "config")
+      r.config = value.cast<std::string>();
+    else if (name == "strategy")
+      r.strategy = value.cast<std::string>();
+    else if (name == "seed")
+      r.seed = value.cast<uint64_t>();
+    else if (name == "trial")
+      r.trial = value.cast<uint64_t>();
+    else if (name == "knowledge")
+      r.knowledge = value.cast<double>();
+    else if (name == "p_absent")
+      r.p_absent = value.cast<double>();
+    else if (name == "no_defaults")
+      r.no_defaults = value.cast<bool>();
+    else if (name == "exclusions")
+      r.exclusions = value.cast<bool>();
+    else if (name == "kb_view")
+      r.kb_view = value.cast<bool>();
+    else if (name == "trace_belief")
+      r.trace_belief = value.cast<bool>();
+    else if (name == "start")
+      r.start = value.cast<std::string>();
+    else if (name == "metareasoning")
+      r.metareasoning = value.cast<std::string>();
+    else if (name == "prior")
+      r.prior = value.cast<std::string>();
+    else if (name == "options")
+      r.options = value.cast<std::vector<std::string>>();
+    else if (name == "sets")
+      r.sets = value.cast<std::vector<std::string>>();
+    else if (name == "target_classes")
+      r.target_classes = value.cast<std::vector<std::string>>();
+    else
+      throw std::invalid_argument("trial: unknown request field " + name);
   }
   nlohmann::json lines = nlohmann::json::array();
   std::function<void(const nlohmann::json&)> sink;
@@ -184,10 +205,10 @@ PYBIND11_MODULE(_aspomdp, m) {
       input_error(e.what());
     }
   });
-  m.def("run", &aspomdp::run, py::arg("config"), py::arg("trials"), py::arg("threads"), py::arg("seed"),
-        py::arg("sets"), py::arg("progress"));
-  m.def("prior", &aspomdp::prior, py::arg("kb"), py::arg("target"), py::arg("defaults"), py::arg("epsilon"),
-        py::arg("exclusions"));
+  m.def("run", &aspomdp::run, py::arg("config"), py::arg("trials"), py::arg("threads"),
+        py::arg("seed"), py::arg("sets"), py::arg("progress"));
+  m.def("prior", &aspomdp::prior, py::arg("kb"), py::arg("target"), py::arg("defaults"),
+        py::arg("epsilon"), py::arg("exclusions"));
   m.def("answer_set", &aspomdp::answer_set, py::arg("kb"), py::arg("defaults"));
   m.def("trial", &aspomdp::trial, py::arg("fields"), py::arg("trace"));
   m.def("version", [] { return std::string(aspomdp::git_revision()); });

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "core/search/grid_map.hpp"
 #include "core/kb/kb_spec.hpp"
 #include "core/scene/metareasoning.hpp"
 #include "core/scene/scene_pomdp.hpp"
+#include "core/search/grid_map.hpp"
 
 namespace aspomdp {
 
@@ -21,7 +21,7 @@ using Confusion = std::array<std::array<double, 2>, 2>;
 struct OperatorSpec {
   std::string name;
   double time = 1.0;
-  Confusion default_confusion{};               // for target classes not listed
+  Confusion default_confusion{};                    // for target classes not listed
   std::vector<std::pair<int, Confusion>> by_class;  // (class index, confusion)
   // The matrix of the target's class or of its nearest ancestor that has one ("tool" covers
   // hammers and screwdrivers), else the default.
@@ -43,8 +43,8 @@ const char* to_string(Placement placement);
 
 struct WorldTruth {
   Placement placement = Placement::clustered;  // sim/world.hpp says how each places objects
-  double p_default = 0.8;  // a class (clustered) or object (independent) is in its default room
-  double p_cluster = 0.95; // clustered: an instance stands in its class's room
+  double p_default = 0.8;   // a class (clustered) or object (independent) is in its default room
+  double p_cluster = 0.95;  // clustered: an instance stands in its class's room
   // What a look truly yields (sim/perception.hpp): "learned" (the paper's simulation, each look
   // drawn afresh) or "camera" (positions fixed for the trial, correlated looks).
   std::string perception = "learned";
@@ -56,8 +56,8 @@ struct WorldTruth {
   // Each class's long-run existence rate in comparable domains is drawn from this beta (the
   // history model of metareasoning trials).
   BetaPrior existence_hyper_prior{1, 1};
-  double move_time = 1.0;  // per cell walked
-  double scene_time = 0.5; // capturing a scene and extracting its ROIs, before any operator
+  double move_time = 1.0;   // per cell walked
+  double scene_time = 0.5;  // capturing a scene and extracting its ROIs, before any operator
   double observation_noise_sigma = 0.0;  // extra Gaussian noise on detector scores (Fig. 6)
   int max_rois = 4;
   std::vector<OperatorSpec> operators;
@@ -77,14 +77,14 @@ struct SearchSettings {
 
 // The robot's side: its SP-POMDP models' rewards and horizons, and how it searches.
 struct RobotSettings {
-  LowLevelModel low_level;    // operators filled in per target class
+  LowLevelModel low_level;  // operators filled in per target class
   HighLevelModel high_level;
   SearchSettings search;
 };
 
 struct DomainConfig {
   std::string source;
-  KbSpec kb;     // classes, defaults, objects; its rooms are the map's rooms, in order
+  KbSpec kb;  // classes, defaults, objects; its rooms are the map's rooms, in order
   GridMap map;
   WorldTruth world;
   RobotSettings robot;

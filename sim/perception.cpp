@@ -1,7 +1,7 @@
 #include "sim/perception.hpp"
 
-#include "core/search/camera.hpp"
 #include "core/base/json_fields.hpp"
+#include "core/search/camera.hpp"
 #include "sim/domain.hpp"
 
 namespace aspomdp {
@@ -53,11 +53,7 @@ std::vector<std::string> perception_names() {
 }
 
 std::unique_ptr<Perception> make_perception(const WorldTruth& world) {
-  for (const PerceptionKind& k : perception_kinds()) {
-    if (k.name == world.perception) return k.make(world);
-  }
-  throw InputError("unknown perception \"" + world.perception +
-                   "\"");  // parse_domain rules this out
+  return find_named(perception_kinds(), world.perception, "perception").make(world);
 }
 
 }  // namespace aspomdp

@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "core/search/grid_map.hpp"
 #include "core/base/random.hpp"
+#include "core/search/grid_map.hpp"
 #include "sim/world.hpp"
 
 namespace aspomdp {

@@ -1,9 +1,8 @@
 #include "sim/sensor.hpp"
 
+#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <cstdlib>
-
-#include <boost/math/distributions/normal.hpp>
 
 #include "core/search/camera.hpp"
 
@@ -17,7 +16,8 @@ namespace {
 double with_noise(double p, double sigma) {
   if (sigma <= 0 || p <= 0 || p >= 1) return p;
   const boost::math::normal standard;
-  return boost::math::cdf(standard, boost::math::quantile(standard, p) / std::sqrt(1 + sigma * sigma));
+  return boost::math::cdf(standard,
+                          boost::math::quantile(standard, p) / std::sqrt(1 + sigma * sigma));
 }
 
 }  // namespace
@@ -69,7 +69,8 @@ std::vector<int> SceneSimulator::recognise(const World& world, int viewpoint, Rn
   std::vector<int> recognised;
   const int objects = static_cast<int>(world.object_cell.size());
   for (int o = 0; o < objects; ++o) {
-    if (world.object_cell[static_cast<size_t>(o)] != viewpoint || o == world.searched_object) continue;
+    if (world.object_cell[static_cast<size_t>(o)] != viewpoint || o == world.searched_object)
+      continue;
     if (!rng.bernoulli(r.true_positive)) continue;
     int named = o;
     if (objects > 1 && rng.bernoulli(r.false_identity)) {
@@ -86,8 +87,8 @@ namespace {
 
 // One look at the target from a viewpoint in each ring around its cell (a random one of the
 // ring's cells in its room): what the world's perception shows of an object there.
-void look_in_each_ring(const GridMap& map, const Perception& perception, const World& world, Rng rng,
-                       std::array<int, 3>& seen, std::array<int, 3>& looks) {
+void look_in_each_ring(const GridMap& map, const Perception& perception, const World& world,
+                       Rng rng, std::array<int, 3>& seen, std::array<int, 3>& looks) {
   const int cell = world.target_cell();
   if (cell < 0) return;
   for (int ring = 0; ring < 3; ++ring) {
@@ -97,13 +98,15 @@ void look_in_each_ring(const GridMap& map, const Perception& perception, const W
       for (int dx = -1; dx <= 1; ++dx) {
         if (std::abs(dx) + std::abs(dy) != ring) continue;
         const int viewpoint = map.cell_at(map.cell_x(cell) + dx, map.cell_y(cell) + dy);
-        if (viewpoint >= 0 && map.ring_in_view(viewpoint, cell) == ring) candidates[count++] = viewpoint;
+        if (viewpoint >= 0 && map.ring_in_view(viewpoint, cell) == ring)
+          candidates[count++] = viewpoint;
       }
     }
     if (count == 0) continue;
     const int viewpoint = candidates[rng.below(static_cast<uint64_t>(count))];
     ++looks[static_cast<size_t>(ring)];
-    seen[static_cast<size_t>(ring)] += perception.sees(world, map, viewpoint, world.target, ring, rng);
+    seen[static_cast<size_t>(ring)] +=
+        perception.sees(world, map, viewpoint, world.target, ring, rng);
   }
 }
 
@@ -119,12 +122,17 @@ Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulato
   for (int i = 0; i < n; ++i) {
     World world = generate_world(domain, seed ^ 0x5ca1ab1eULL, static_cast<uint64_t>(i), {});
     // Calibrate for the simulator's class: make an object of that class the target.
-    Rng rng(seed, static_cast<uint64_t>(i), Stream::calibration, {static_cast<uint64_t>(simulator.target_class())});
+    Rng rng(seed, static_cast<uint64_t>(i), Stream::calibration,
+            {static_cast<uint64_t>(simulator.target_class())});
     std::vector<int> candidates;
     for (size_t o = 0; o < domain.kb.objects.size(); ++o) {
-      if (domain.primary_class_of(static_cast<int>(o)) == simulator.target_class()) candidates.push_back(static_cast<int>(o));
+      if (domain.primary_class_of(static_cast<int>(o)) == simulator.target_class())
+        candidates.push_back(static_cast<int>(o));
     }
-    if (candidates.empty()) throw InputError(domain.source + ": no object of class \"" + domain.kb.classes.name(simulator.target_class()) + "\" to calibrate the scene model on");
+    if (candidates.empty())
+      throw InputError(domain.source + ": no object of class \"" +
+                       domain.kb.classes.name(simulator.target_class()) +
+                       "\" to calibrate the scene model on");
     world.target = world.searched_object = candidates[rng.below(candidates.size())];
     world.target_class = simulator.target_class();
     const int target_cell = world.target_cell();

@@ -6,9 +6,9 @@
 #include <memory>
 #include <vector>
 
-#include "core/search/belief.hpp"
 #include "core/base/random.hpp"
 #include "core/scene/scene_pomdp.hpp"
+#include "core/search/belief.hpp"
 #include "sim/domain.hpp"
 #include "sim/perception.hpp"
 #include "sim/world.hpp"

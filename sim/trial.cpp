@@ -12,10 +12,14 @@ namespace aspomdp {
 
 const char* to_string(Termination t) {
   switch (t) {
-    case Termination::claimed: return "claimed";
-    case Termination::stopped: return "stopped";
-    case Termination::time_limit: return "time_limit";
-    case Termination::settled: return "settled";
+    case Termination::claimed:
+      return "claimed";
+    case Termination::stopped:
+      return "stopped";
+    case Termination::time_limit:
+      return "time_limit";
+    case Termination::settled:
+      return "settled";
   }
   return "?";
 }
@@ -73,17 +77,24 @@ namespace {
 // One trial's event loop: the world (truth, simulator) on one side, the agent on the other.
 class TrialLoop {
  public:
-  TrialLoop(const DomainConfig& domain, const World& world, const SceneSimulator& simulator, Agent& agent,
-            uint64_t seed, uint64_t trial, const TraceSink* trace)
-      : domain_(domain), world_(world), simulator_(simulator), agent_(agent), seed_(seed), trial_(trial),
-        trace_(trace), robot_cell_(world.start_cell) {}
+  TrialLoop(const DomainConfig& domain, const World& world, const SceneSimulator& simulator,
+            Agent& agent, uint64_t seed, uint64_t trial, const TraceSink* trace)
+      : domain_(domain),
+        world_(world),
+        simulator_(simulator),
+        agent_(agent),
+        seed_(seed),
+        trial_(trial),
+        trace_(trace),
+        robot_cell_(world.start_cell) {}
 
   TrialResult run(const TrialOptions& options) {
     refuse_endless(options.time_limit);
     result_.target_present = world_.target_present();
     result_.true_cell = world_.target_cell();
     queue_.schedule(options.time_limit, EventKind::time_limit);
-    if (agent_.revision_period() > 0) queue_.schedule(agent_.revision_period(), EventKind::kb_revision);
+    if (agent_.revision_period() > 0)
+      queue_.schedule(agent_.revision_period(), EventKind::kb_revision);
     tau_plus_ = options.tau_plus;
     time_limit_ = options.time_limit;
     plan();
@@ -93,9 +104,10 @@ class TrialLoop {
       now_ = event.time;
       // A backstop: no sensible trial comes near this (the paper's take tens to hundreds).
       if (++result_.events > max_trial_events) {
-        throw InputError(domain_.source + ": trial " + std::to_string(trial_) + " (seed " + std::to_string(seed_) +
-                         "): more than " + std::to_string(max_trial_events) +
-                         " events without ending; its time limit is too long for its move and scene times");
+        throw InputError(
+            domain_.source + ": trial " + std::to_string(trial_) + " (seed " +
+            std::to_string(seed_) + "): more than " + std::to_string(max_trial_events) +
+            " events without ending; its time limit is too long for its move and scene times");
       }
       done = handle(event, options);
     }
@@ -110,14 +122,15 @@ class TrialLoop {
     constexpr double max_scenes = 1e5;
     const double scenes = time_limit / domain_.world.scene_time;
     if (scenes > max_scenes) {
-      throw InputError(domain_.source + ": time_limit " + readable_number(time_limit) + " / scene_time " +
-                       readable_number(domain_.world.scene_time) + " allows " + readable_number(scenes) +
-                       " scenes a trial, more than the limit of 1e5");
+      throw InputError(domain_.source + ": time_limit " + readable_number(time_limit) +
+                       " / scene_time " + readable_number(domain_.world.scene_time) + " allows " +
+                       readable_number(scenes) + " scenes a trial, more than the limit of 1e5");
     }
     const double period = agent_.revision_period();
     if (period > 0 && time_limit / period > max_scenes) {
-      throw InputError(domain_.source + ": time_limit " + readable_number(time_limit) + " / revision_period " +
-                       readable_number(period) + " allows more than 1e5 KB revisions a trial");
+      throw InputError(domain_.source + ": time_limit " + readable_number(time_limit) +
+                       " / revision_period " + readable_number(period) +
+                       " allows more than 1e5 KB revisions a trial");
     }
   }
 
@@ -147,9 +160,14 @@ class TrialLoop {
   // True when the trial ends.
   bool handle(const Event& event, const TrialOptions& options) {
     switch (event.kind) {
-      case EventKind::move_complete: arrive(event.cell); return false;
-      case EventKind::scene_analysed: return analysed(options);
-      case EventKind::kb_revision: revise(); return false;
+      case EventKind::move_complete:
+        arrive(event.cell);
+        return false;
+      case EventKind::scene_analysed:
+        return analysed(options);
+      case EventKind::kb_revision:
+        revise();
+        return false;
       case EventKind::time_limit:
         result_.terminated_by = Termination::time_limit;
         result_.reported_cell = agent_.best_guess();
@@ -219,16 +237,16 @@ class TrialLoop {
   int robot_cell_;
   double now_ = 0;
   double tau_plus_ = 0.8, time_limit_ = 0;
-  std::unordered_map<int, uint64_t> visits_;  // per viewpoint: keys the sensor's random streams
+  std::unordered_map<int, uint64_t> visits_;    // per viewpoint: keys the sensor's random streams
   std::vector<std::pair<int, int>> committed_;  // the revision being traced
   SceneReport analysing_;  // the scene under analysis (one at a time: the robot plans after each)
 };
 
 }  // namespace
 
-TrialResult run_trial(const DomainConfig& domain, const World& world, const SceneSimulator& simulator,
-                      Agent& agent, const TrialOptions& options, uint64_t seed, uint64_t trial,
-                      const TraceSink* trace) {
+TrialResult run_trial(const DomainConfig& domain, const World& world,
+                      const SceneSimulator& simulator, Agent& agent, const TrialOptions& options,
+                      uint64_t seed, uint64_t trial, const TraceSink* trace) {
   TrialLoop loop(domain, world, simulator, agent, seed, trial, trace);
   loop.emit("start", -1, 0.0);  // where the robot stands and what it believes before it moves
   TrialResult result = loop.run(options);
@@ -241,7 +259,8 @@ std::optional<int> WorldInformant::room_of(int object, int revision) const {
   if (!world_.in_world(object)) return std::nullopt;
   const GridMap& map = domain_.map;
   const int room = map.room_of(world_.object_cell[static_cast<size_t>(object)]);
-  Rng noise(seed_, trial_, Stream::revision, {static_cast<uint64_t>(revision), static_cast<uint64_t>(object), 1});
+  Rng noise(seed_, trial_, Stream::revision,
+            {static_cast<uint64_t>(revision), static_cast<uint64_t>(object), 1});
   if (map.rooms() < 2 || !noise.bernoulli(domain_.world.recognition.false_identity)) return room;
   const int other = static_cast<int>(noise.below(static_cast<uint64_t>(map.rooms() - 1)));
   return other >= room ? other + 1 : other;

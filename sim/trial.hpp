@@ -62,7 +62,7 @@ struct TraceEvent {
   int cell = -1;     // where the robot is
   int present = -1;  // scene_analysed: 1 / 0
   double entropy = 0;
-  std::vector<std::pair<int, double>> top;  // the three most probable cells
+  std::vector<std::pair<int, double>> top;     // the three most probable cells
   std::vector<std::pair<int, int>> committed;  // kb_revision: (object, room) the KB took in
   // The robot's belief at the event (valid during the sink's call only) and p(not E | o)
   // (NaN without metareasoning): for traces that draw the search.
@@ -79,9 +79,9 @@ struct TrialOptions {
 };
 
 // The loop above, for one agent in one world; then score() judges where it ended.
-TrialResult run_trial(const DomainConfig& domain, const World& world, const SceneSimulator& simulator,
-                      Agent& agent, const TrialOptions& options, uint64_t seed, uint64_t trial,
-                      const TraceSink* trace = nullptr);
+TrialResult run_trial(const DomainConfig& domain, const World& world,
+                      const SceneSimulator& simulator, Agent& agent, const TrialOptions& options,
+                      uint64_t seed, uint64_t trial, const TraceSink* trace = nullptr);
 // Error and accuracy of a finished trial (`result` holds how it ended and the reported cell).
 void score(const GridMap& map, const World& world, double accuracy_sigma, TrialResult& result);
 

@@ -5,8 +5,8 @@
 #include <numeric>
 #include <string>
 
-#include "core/scene/metareasoning.hpp"
 #include "core/base/random.hpp"
+#include "core/scene/metareasoning.hpp"
 
 namespace aspomdp {
 
@@ -32,7 +32,8 @@ std::vector<int> draw_rooms(const DomainConfig& domain, Rng& place) {
   const size_t objects = domain.kb.objects.size();
   std::vector<int> room(objects, -1);
   if (truth.placement == Placement::independent) {
-    for (size_t o = 0; o < objects; ++o) room[o] = usually_in(rooms, truth.default_room[o], truth.p_default, place);
+    for (size_t o = 0; o < objects; ++o)
+      room[o] = usually_in(rooms, truth.default_room[o], truth.p_default, place);
     return room;
   }
   // Each primary class with objects draws its room once, in class order; its instances follow.
@@ -43,7 +44,8 @@ std::vector<int> draw_rooms(const DomainConfig& domain, Rng& place) {
     if (cluster == -2) cluster = usually_in(rooms, truth.default_room[o], truth.p_default, place);
   }
   for (size_t o = 0; o < objects; ++o) {
-    const int cluster = class_room[static_cast<size_t>(domain.primary_class_of(static_cast<int>(o)))];
+    const int cluster =
+        class_room[static_cast<size_t>(domain.primary_class_of(static_cast<int>(o)))];
     room[o] = usually_in(rooms, cluster, truth.p_cluster, place);
   }
   return room;
@@ -58,7 +60,8 @@ int support_of(const KbSpec& kb, int object) {
 
 // Draw `attempt` of the placement; attempt 0 is the stream's first (worlds whose KB has no
 // rules of its own are always drawn once).
-void place_objects(const DomainConfig& domain, uint64_t seed, uint64_t trial, int attempt, World& world) {
+void place_objects(const DomainConfig& domain, uint64_t seed, uint64_t trial, int attempt,
+                   World& world) {
   const GridMap& map = domain.map;
   const size_t objects = domain.kb.objects.size();
   Rng place = attempt == 0 ? Rng(seed, trial, Stream::world)
@@ -72,29 +75,32 @@ void place_objects(const DomainConfig& domain, uint64_t seed, uint64_t trial, in
     world.object_cell[o] = cells[place.below(cells.size())];
   }
   for (size_t o = 0; o < objects; ++o) {
-    world.object_cell[o] = world.object_cell[static_cast<size_t>(support_of(domain.kb, static_cast<int>(o)))];
+    world.object_cell[o] =
+        world.object_cell[static_cast<size_t>(support_of(domain.kb, static_cast<int>(o)))];
     world.object_offset[o] = {place.uniform(), place.uniform()};
   }
 }
 
-void choose_target(const DomainConfig& domain, uint64_t seed, uint64_t trial, const WorldOptions& options,
-                   World& world) {
+void choose_target(const DomainConfig& domain, uint64_t seed, uint64_t trial,
+                   const WorldOptions& options, World& world) {
   Rng pick(seed, trial, Stream::target);
   std::vector<int> candidates;
   for (int o = 0; o < static_cast<int>(domain.kb.objects.size()); ++o) {
     // A class stands for its subclasses too: target "book" draws among textbooks and cookbooks.
     bool wanted = options.target_classes.empty();
-    for (int c : options.target_classes) wanted |= domain.kb.classes.is_ancestor_or_self(c, domain.primary_class_of(o));
+    for (int c : options.target_classes)
+      wanted |= domain.kb.classes.is_ancestor_or_self(c, domain.primary_class_of(o));
     if (wanted) candidates.push_back(o);
   }
-  if (candidates.empty()) throw InputError(domain.source + ": no object of the requested target classes");
+  if (candidates.empty())
+    throw InputError(domain.source + ": no object of the requested target classes");
   world.searched_object = candidates[pick.below(candidates.size())];
   world.target_class = domain.primary_class_of(world.searched_object);
 }
 
 // Whether the target's class exists here: a fixed rate, or the history model (§III-D).
-bool class_exists(const DomainConfig& domain, uint64_t seed, uint64_t trial, const WorldOptions& options,
-                  World& world) {
+bool class_exists(const DomainConfig& domain, uint64_t seed, uint64_t trial,
+                  const WorldOptions& options, World& world) {
   if (options.history_domains < 0) {
     Rng presence(seed, trial, Stream::target, {1});
     return !presence.bernoulli(options.p_target_absent);
@@ -118,11 +124,13 @@ void remove_class(const DomainConfig& domain, int target_class, World& world) {
   }
 }
 
-void choose_start(const DomainConfig& domain, uint64_t seed, uint64_t trial, const WorldOptions& options,
-                  World& world) {
+void choose_start(const DomainConfig& domain, uint64_t seed, uint64_t trial,
+                  const WorldOptions& options, World& world) {
   const GridMap& map = domain.map;
   if (options.start_cell >= 0) {
-    if (options.start_cell >= map.cells()) throw InputError(domain.source + ": start cell " + std::to_string(options.start_cell) + " is outside the map");
+    if (options.start_cell >= map.cells())
+      throw InputError(domain.source + ": start cell " + std::to_string(options.start_cell) +
+                       " is outside the map");
     world.start_cell = options.start_cell;
     return;
   }
@@ -132,7 +140,8 @@ void choose_start(const DomainConfig& domain, uint64_t seed, uint64_t trial, con
 
 // Known objects: a random order of all the others, of which those in this world, the first
 // round(k * their number). The order does not depend on k, so levels are nested.
-void choose_known(const DomainConfig& domain, uint64_t seed, uint64_t trial, double knowledge, World& world) {
+void choose_known(const DomainConfig& domain, uint64_t seed, uint64_t trial, double knowledge,
+                  World& world) {
   if (!(knowledge >= 0 && knowledge <= 1)) throw InputError("knowledge must lie in [0, 1]");
   std::vector<int> others;
   for (int o = 0; o < static_cast<int>(domain.kb.objects.size()); ++o) {
@@ -141,7 +150,8 @@ void choose_known(const DomainConfig& domain, uint64_t seed, uint64_t trial, dou
   Rng order(seed, trial, Stream::knowledge);
   for (size_t i = others.size(); i > 1; --i) std::swap(others[i - 1], others[order.below(i)]);
   std::erase_if(others, [&](int o) { return !world.in_world(o); });
-  const size_t known = static_cast<size_t>(std::lround(knowledge * static_cast<double>(others.size())));
+  const size_t known =
+      static_cast<size_t>(std::lround(knowledge * static_cast<double>(others.size())));
   world.known_objects.assign(others.begin(), others.begin() + static_cast<long>(known));
 }
 
@@ -164,8 +174,9 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
     const std::string conflict = options.obeys_kb(world);
     if (conflict.empty()) break;
     if (attempt + 1 == max_world_draws) {
-      throw InputError(domain.source + ": trial " + std::to_string(trial) + " (seed " + std::to_string(seed) +
-                       "): no placement obeys the KB's rules in " + std::to_string(max_world_draws) +
+      throw InputError(domain.source + ": trial " + std::to_string(trial) + " (seed " +
+                       std::to_string(seed) + "): no placement obeys the KB's rules in " +
+                       std::to_string(max_world_draws) +
                        " draws; the last one broke them: " + conflict);
     }
   }

@@ -40,9 +40,9 @@ struct World {
 };
 
 struct WorldOptions {
-  double knowledge = 0.0;       // fraction of the other objects here whose room the robot is told
-  double p_target_absent = 0.0; // the target's class is left out of the world (fixed rate)
-  int start_cell = -1;          // -1: drawn uniformly
+  double knowledge = 0.0;        // fraction of the other objects here whose room the robot is told
+  double p_target_absent = 0.0;  // the target's class is left out of the world (fixed rate)
+  int start_cell = -1;           // -1: drawn uniformly
   std::vector<int> target_classes;  // draw the target among objects of these classes; empty: any
   // >= 0: the history model (§III-D, README "Existence"): the class's existence rate is drawn
   // from the domain's hyper-prior, the robot's history is this many comparable domains drawn

@@ -19,7 +19,8 @@ inline GridMap random_floor(std::mt19937_64& rng) {
   for (int j = 0; j < rows; ++j) y0[j + 1] = y0[j] + (height[j] = size(rng));
   std::vector<RoomRect> rooms;
   for (int j = 0; j < rows; ++j)
-    for (int i = 0; i < columns; ++i) rooms.push_back({"r" + std::to_string(rooms.size()), x0[i], y0[j], width[i], height[j]});
+    for (int i = 0; i < columns; ++i)
+      rooms.push_back({"r" + std::to_string(rooms.size()), x0[i], y0[j], width[i], height[j]});
   auto door_between = [&](int i, int j, bool east) {
     if (east) {
       const int y = y0[j] + static_cast<int>(rng() % height[j]);

@@ -49,7 +49,8 @@ TEST(Belief, NineCellsTwoObservationsAndANewPrior) {
   likelihood[4] = 0.16;
   double sum = 0;
   for (int i = 0; i < 9; ++i) sum += likelihood[i] * prior[i];
-  for (int i = 0; i < 9; ++i) EXPECT_NEAR(b.probability(i), likelihood[i] * prior[i] / sum, 1e-14) << i;
+  for (int i = 0; i < 9; ++i)
+    EXPECT_NEAR(b.probability(i), likelihood[i] * prior[i] / sum, 1e-14) << i;
   // The relative likelihood is b^O up to the global scale.
   const Eigen::VectorXd relative = b.relative_likelihood();
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(relative[i], likelihood[i] / 0.76, 1e-14) << i;

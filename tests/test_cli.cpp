@@ -1,13 +1,12 @@
 // The aspomdp binary as a user runs it: exit status, stdout, stderr.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <fstream>
 #include <map>
-#include <cstdio>
-#include <sys/wait.h>
-
 #include <nlohmann/json.hpp>
 
 #include "core/base/text.hpp"
@@ -27,12 +26,14 @@ struct CliRun {
 CliRun run_cli(const std::string& arguments) {
   const auto dir = std::filesystem::temp_directory_path();
   const auto err_file = dir / ("aspomdp_cli_stderr_" + std::to_string(::getpid()));
-  const std::string command = std::string(ASPOMDP_CLI) + " " + arguments + " 2>" + err_file.string();
+  const std::string command =
+      std::string(ASPOMDP_CLI) + " " + arguments + " 2>" + err_file.string();
   CliRun run;
   FILE* pipe = ::popen(command.c_str(), "r");
   std::array<char, 4096> buffer{};
   size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) run.out.append(buffer.data(), n);
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    run.out.append(buffer.data(), n);
   const int raw = ::pclose(pipe);
   run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   std::ifstream in(err_file);
@@ -41,10 +42,13 @@ CliRun run_cli(const std::string& arguments) {
   return run;
 }
 
-std::string config(const std::string& name) { return (testing::source_dir() / "configs" / name).string(); }
+std::string config(const std::string& name) {
+  return (testing::source_dir() / "configs" / name).string();
+}
 
 TEST(Cli, PriorJsonIsThePapersExample) {
-  const CliRun run = run_cli("prior --kb " + config("example_fig2.json") + " --target printer --json");
+  const CliRun run =
+      run_cli("prior --kb " + config("example_fig2.json") + " --target printer --json");
   ASSERT_EQ(run.status, 0) << run.err;
   const auto out = nlohmann::json::parse(run.out);
   EXPECT_EQ(out["rooms"], (nlohmann::json{"bedroom", "study", "kitchen"}));
@@ -52,18 +56,22 @@ TEST(Cli, PriorJsonIsThePapersExample) {
   for (size_t k = 0; k < 3; ++k) {
     EXPECT_NEAR(out["alpha"][k].get<double>(), alpha[k], 5e-4);
     EXPECT_NEAR(out["prior"][k].get<double>(), prior[k], 5e-4);
-    EXPECT_NEAR(out["prior_mixed"][k].get<double>(), 0.95 * out["prior"][k].get<double>() + 0.05 / 3, 1e-12);
+    EXPECT_NEAR(out["prior_mixed"][k].get<double>(),
+                0.95 * out["prior"][k].get<double>() + 0.05 / 3, 1e-12);
   }
   EXPECT_GT(out["answer_set_size"].get<int>(), 0);
   // The reference path prints the same object.
-  const CliRun fresh = run_cli("prior --kb " + config("example_fig2.json") + " --target printer --json --fresh");
+  const CliRun fresh =
+      run_cli("prior --kb " + config("example_fig2.json") + " --target printer --json --fresh");
   EXPECT_EQ(fresh.out, run.out);
 }
 
 TEST(Cli, PriorTableAndEpsilon) {
-  const CliRun run = run_cli("prior --kb " + config("example_fig2.json") + " --target printer --epsilon 0");
+  const CliRun run =
+      run_cli("prior --kb " + config("example_fig2.json") + " --target printer --epsilon 0");
   ASSERT_EQ(run.status, 0) << run.err;
-  EXPECT_NE(run.out.find("study                 1.141      0.646        0.646"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("study                 1.141      0.646        0.646"), std::string::npos)
+      << run.out;
 }
 
 TEST(Cli, AnswerSetListsLiterals) {
@@ -96,8 +104,9 @@ TEST(Cli, BadInputExitsWithStatus2) {
   const auto broken = testing::write_file(dir / "broken.json", "{\"rooms\": [\"a\",]}");
   expect_input_error(run_cli("prior --kb " + broken.string() + " --target x"),
                      broken.string() + ":1:");
-  expect_input_error(run_cli("prior --kb " + config("example_fig2.json") + " --target printr"),
-                     "example_fig2.json: --target: unknown class \"printr\" (did you mean \"printer\"?)");
+  expect_input_error(
+      run_cli("prior --kb " + config("example_fig2.json") + " --target printr"),
+      "example_fig2.json: --target: unknown class \"printr\" (did you mean \"printer\"?)");
   const auto cycle = testing::write_file(
       dir / "cycle.json",
       R"({"rooms": ["a"], "classes": {"object": null, "x": "y", "y": "x"}, "objects": []})");
@@ -115,8 +124,9 @@ TEST(Cli, BadInputExitsWithStatus2) {
                      "room.json: objects[0] \"o\".room: unknown room \"b\"");
   expect_input_error(run_cli("prior --kb " + (dir / "missing.json").string() + " --target x"),
                      "missing.json: cannot open file");
-  expect_input_error(run_cli("prior --kb " + config("example_fig2.json") + " --target printer --epsilon 2"),
-                     "--epsilon");
+  expect_input_error(
+      run_cli("prior --kb " + config("example_fig2.json") + " --target printer --epsilon 2"),
+      "--epsilon");
 }
 
 TEST(Cli, UsageErrorsExitWithStatus2) {
@@ -131,25 +141,29 @@ TEST(Cli, KbWithoutAUniqueAnswerSetExitsWithStatus2) {
     "classes": {"object": null, "x": "object"},
     "defaults": [{"class": "object", "room": "a"}, {"class": "x", "room": "b"}],
     "objects": [{"name": "o", "class": "x"}]})");
-  expect_input_error(run_cli("prior --kb " + two.string() + " --target x"), "more than one answer set");
+  expect_input_error(run_cli("prior --kb " + two.string() + " --target x"),
+                     "more than one answer set");
   // A choice over atoms of the user's own: the answer sets differ in nothing shown.
   const auto choice = testing::write_file(dir / "choice.lp", "{ extra }.\n");
-  expect_input_error(run_cli("answer-set --kb " + config("example_fig2.json") + " --lp " + choice.string()),
-                     "they differ only in atoms other than holds/2 and -holds/2");
+  expect_input_error(
+      run_cli("answer-set --kb " + config("example_fig2.json") + " --lp " + choice.string()),
+      "they differ only in atoms other than holds/2 and -holds/2");
   const auto lp = testing::write_file(dir / "bad.lp", "a :- b\n");
-  expect_input_error(run_cli("answer-set --kb " + config("example_fig2.json") + " --lp " + lp.string()),
-                     lp.string() + ":2:");
+  expect_input_error(
+      run_cli("answer-set --kb " + config("example_fig2.json") + " --lp " + lp.string()),
+      lp.string() + ":2:");
 }
 
 TEST(Cli, TrialIsOneJsonObjectAndRepeatable) {
   const auto dir = testing::temp_dir("cli_trial");
   const std::string args = "trial --config " + config("domain_paper.json") +
-                           " --strategy asp_pomdp --seed 7 --knowledge 0.6 --trace " + (dir / "t.jsonl").string();
+                           " --strategy asp_pomdp --seed 7 --knowledge 0.6 --trace " +
+                           (dir / "t.jsonl").string();
   const CliRun first = run_cli(args);
   ASSERT_EQ(first.status, 0) << first.err;
   const auto out = nlohmann::json::parse(first.out);
-  for (const char* key : {"found", "reported_cell", "true_cell", "error_cells", "accuracy", "time", "events",
-                          "terminated_by", "calibration", "room_prior"}) {
+  for (const char* key : {"found", "reported_cell", "true_cell", "error_cells", "accuracy", "time",
+                          "events", "terminated_by", "calibration", "room_prior"}) {
     EXPECT_TRUE(out.contains(key)) << key;
   }
   EXPECT_EQ(out["strategy"], "asp_pomdp");
@@ -174,13 +188,16 @@ TEST(Cli, TrialIsOneJsonObjectAndRepeatable) {
 
 TEST(Cli, TrialBadInput) {
   const auto dir = testing::temp_dir("cli_trial_bad");
-  const auto missing_kb = testing::write_file(dir / "d.json", R"({"kb": "missing.json", "map": {"rooms": []}, "sensor": {}})");
+  const auto missing_kb = testing::write_file(
+      dir / "d.json", R"({"kb": "missing.json", "map": {"rooms": []}, "sensor": {}})");
   const std::string paper = "trial --config " + config("domain_paper.json");
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {paper + " --strategy asp_pomdpp", "unknown strategy \"asp_pomdpp\" (did you mean \"asp_pomdp\"?)"},
+      {paper + " --strategy asp_pomdpp",
+       "unknown strategy \"asp_pomdpp\" (did you mean \"asp_pomdp\"?)"},
       {paper + " --start 30,2", "--start 30,2: outside the map"},
       {paper + " --knowledge 1.5", "--knowledge"},
-      {paper + " --strategy heuristic --prior unifrom", "--prior: unknown prior \"unifrom\" (did you mean \"uniform\"?)"},
+      {paper + " --strategy heuristic --prior unifrom",
+       "--prior: unknown prior \"unifrom\" (did you mean \"uniform\"?)"},
       {paper + " --prior uniform", "--prior applies to --strategy heuristic only"},
       {"trial --config " + missing_kb.string(), "\"kb\": "},
       {"trial --config " + missing_kb.string(), "missing.json: no such file"},
@@ -188,9 +205,11 @@ TEST(Cli, TrialBadInput) {
       {paper + " --seed -1", "\"-1\" must be a non-negative integer"},
       {paper + " --strategy asp_only --metareasoning exact", "asp_only does not search"},
       {paper + " --strategy trust_factor --option w=2", "--option w: 2 is outside [0, 1]"},
-      {paper + " --strategy asp_pomdp --option w=0.5", "--option w applies to --strategy trust_factor only"},
+      {paper + " --strategy asp_pomdp --option w=0.5",
+       "--option w applies to --strategy trust_factor only"},
       {paper + " --option observaton_reuse=false",
-       "--option observaton_reuse: not an option of any strategy (did you mean \"observation_reuse\"?)"},
+       "--option observaton_reuse: not an option of any strategy (did you mean "
+       "\"observation_reuse\"?)"},
   };
   for (const auto& [arguments, message] : cases) {
     SCOPED_TRACE(arguments);
@@ -212,14 +231,16 @@ TEST(Cli, TrialTakesTheStrategysOptions) {
 }
 
 TEST(Cli, TrialSetsExperimentParameters) {
-  const CliRun run = run_cli("trial --config " + config("domain_paper.json") + " --set time_limit=5 --set knowledge=0.8");
+  const CliRun run = run_cli("trial --config " + config("domain_paper.json") +
+                             " --set time_limit=5 --set knowledge=0.8");
   ASSERT_EQ(run.status, 0) << run.err;
   const auto out = nlohmann::json::parse(run.out);
   EXPECT_EQ(out["terminated_by"], "time_limit");
   EXPECT_DOUBLE_EQ(out["time"].get<double>(), 5.0);
   EXPECT_DOUBLE_EQ(out["knowledge"].get<double>(), 0.8);
-  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --set tau_minu=0.5"),
-                     "unknown parameter \"tau_minu\" (did you mean \"tau_minus\"?)");
+  expect_input_error(
+      run_cli("trial --config " + config("domain_paper.json") + " --set tau_minu=0.5"),
+      "unknown parameter \"tau_minu\" (did you mean \"tau_minus\"?)");
 }
 
 // Any row of a run can be rerun alone: `trial` with the row's seed, trial index, strategy, its
@@ -227,7 +248,9 @@ TEST(Cli, TrialSetsExperimentParameters) {
 // (dynamic KB, trust factor with its w and r, extra noise, a domain parameter) at 4 trials.
 TEST(Cli, TrialRerunsAnyRowOfARun) {
   const auto dir = testing::temp_dir("cli_rerun");
-  ASSERT_EQ(run_cli("run " + config("fig6.json") + " --trials 4 --quiet --out " + dir.string()).status, 0);
+  ASSERT_EQ(
+      run_cli("run " + config("fig6.json") + " --trials 4 --quiet --out " + dir.string()).status,
+      0);
   std::ifstream csv(dir / "fig6" / "trials.csv");
   std::string line;
   std::getline(csv, line);
@@ -243,24 +266,29 @@ TEST(Cli, TrialRerunsAnyRowOfARun) {
   while (std::getline(csv, line)) {
     const std::vector<std::string> row = split(line, ",");
     const std::string strategy = row[column("strategy")];
-    const CliRun rerun = run_cli("trial --config " + config("domain_paper.json") + " " + options.at(strategy) +
-                                 " --seed 6 --trial " + row[column("trial")] +
-                                 " --set knowledge=0.2 --set time_limit=100 --set observation_noise_sigma=0.5"
-                                 " --set revision_period=10 --set revision_count=3");
+    const CliRun rerun =
+        run_cli("trial --config " + config("domain_paper.json") + " " + options.at(strategy) +
+                " --seed 6 --trial " + row[column("trial")] +
+                " --set knowledge=0.2 --set time_limit=100 --set observation_noise_sigma=0.5"
+                " --set revision_period=10 --set revision_count=3");
     ASSERT_EQ(rerun.status, 0) << rerun.err;
     const auto out = nlohmann::json::parse(rerun.out);
     EXPECT_EQ(format_number(out["time"].get<double>()), row[column("time")]) << line;
     EXPECT_EQ(format_number(out["accuracy"].get<double>()), row[column("accuracy")]) << line;
     EXPECT_EQ(std::to_string(out["scenes"].get<int>()), row[column("scenes")]) << line;
-    EXPECT_EQ(std::to_string(out["reported_cell"]["index"].get<int>()), row[column("reported_cell")]) << line;
+    EXPECT_EQ(std::to_string(out["reported_cell"]["index"].get<int>()),
+              row[column("reported_cell")])
+        << line;
     EXPECT_EQ(out["terminated_by"].get<std::string>(), row[column("terminated_by")]) << line;
     ++rows;
   }
   EXPECT_EQ(rows, 12);
   // A name is checked before its value.
-  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --set observation_reuse=maybe"),
-                     "observation_reuse");
-  expect_input_error(run_cli("run " + config("smoke.json") + " --set observation_reuse=false --out " + dir.string()),
+  expect_input_error(
+      run_cli("trial --config " + config("domain_paper.json") + " --set observation_reuse=maybe"),
+      "observation_reuse");
+  expect_input_error(run_cli("run " + config("smoke.json") +
+                             " --set observation_reuse=false --out " + dir.string()),
                      "unknown parameter \"observation_reuse\"");
 }
 
@@ -276,7 +304,8 @@ TEST(Cli, PriorExclusionsZeroTheRoomsTheAnswerSetRulesOut) {
     return nlohmann::json::parse(run.out);
   };
   const auto plain = prior("--target hammer"), excluded = prior("--target hammer --exclusions");
-  EXPECT_GT(plain["prior"][1].get<double>(), 0.05);  // rooms: bedroom, bathroom, hall, kitchen, office
+  EXPECT_GT(plain["prior"][1].get<double>(),
+            0.05);  // rooms: bedroom, bathroom, hall, kitchen, office
   EXPECT_EQ(excluded["excluded"], (nlohmann::json{false, true, false, false, false}));
   EXPECT_DOUBLE_EQ(excluded["alpha"][1].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(excluded["prior"][1].get<double>(), 0.0);
@@ -292,8 +321,9 @@ TEST(Cli, PriorExclusionsZeroTheRoomsTheAnswerSetRulesOut) {
 }
 
 TEST(Cli, AnswerSetFilter) {
-  const CliRun run = run_cli("answer-set --kb " + (testing::source_dir() / "configs/examples/flat/kb_flat.json").string() +
-                             " --filter 'in(hammer1,'");
+  const CliRun run = run_cli(
+      "answer-set --kb " + (testing::source_dir() / "configs/examples/flat/kb_flat.json").string() +
+      " --filter 'in(hammer1,'");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_EQ(run.out.find("holds(in(hammer1,hall),1)\n") != std::string::npos, true) << run.out;
   EXPECT_EQ(std::count(run.out.begin(), run.out.end(), '\n'), 10);  // 5 rooms x 2 steps
@@ -303,7 +333,8 @@ TEST(Cli, AnswerSetFilter) {
 TEST(Cli, AFailedTrialLeavesNoTraceFile) {
   const auto dir = testing::temp_dir("cli_failed_trace");
   testing::write_file(dir / "rule.lp", "-holds(in(hammer1,R),1) :- obs(in(hammer1,R),1).\n");
-  testing::write_file(dir / "kb.json", R"({"rooms": ["a", "b"], "classes": {"object": null, "hammer": "object"},
+  testing::write_file(dir / "kb.json",
+                      R"({"rooms": ["a", "b"], "classes": {"object": null, "hammer": "object"},
     "objects": [{"name": "hammer1", "class": "hammer"}], "programs": ["rule.lp"]})");
   testing::write_file(dir / "domain.json", R"({"kb": "kb.json",
     "map": {"rooms": [{"name": "a", "x": 0, "y": 0, "width": 2, "height": 2},
@@ -311,8 +342,8 @@ TEST(Cli, AFailedTrialLeavesNoTraceFile) {
     "sensor": {"operators": [{"name": "o", "time": 0.1, "confusion": {"default": [[0.9, 0.1], [0.1, 0.9]]}}]},
     "search": {"calibration_scenes": 50}})");
   const auto trace = dir / "t.jsonl";
-  expect_input_error(run_cli("trial --config " + (dir / "domain.json").string() + " --strategy pomdp_only --trace " +
-                             trace.string()),
+  expect_input_error(run_cli("trial --config " + (dir / "domain.json").string() +
+                             " --strategy pomdp_only --trace " + trace.string()),
                      "no placement obeys the KB's rules");
   EXPECT_FALSE(std::filesystem::exists(trace));
   EXPECT_FALSE(std::filesystem::exists(trace.string() + ".tmp"));
@@ -321,8 +352,12 @@ TEST(Cli, AFailedTrialLeavesNoTraceFile) {
 // Traces name the room of every cell, and a KB revision lists what the KB took in.
 TEST(Cli, TracesNameRoomsAndWhatARevisionCommitted) {
   const auto trace = testing::temp_dir("cli_trace_rooms") / "t.jsonl";
-  ASSERT_EQ(run_cli("trial --config " + config("domain_paper.json") + " --strategy dynamic_kb --knowledge 0.2"
-                    " --set time_limit=60 --set revision_period=5 --set tau_plus=0.99 --trace " + trace.string()).status, 0);
+  ASSERT_EQ(run_cli("trial --config " + config("domain_paper.json") +
+                    " --strategy dynamic_kb --knowledge 0.2"
+                    " --set time_limit=60 --set revision_period=5 --set tau_plus=0.99 --trace " +
+                    trace.string())
+                .status,
+            0);
   std::ifstream in(trace);
   std::string line;
   int revisions = 0, committed = 0;
@@ -344,14 +379,16 @@ TEST(Cli, TracesNameRoomsAndWhatARevisionCommitted) {
 
 // --kb-view: the facts a trial gave clingo, which are the rooms of its known objects.
 TEST(Cli, TrialKbViewListsTheFactsGivenToClingo) {
-  const CliRun run = run_cli("trial --config " + config("domain_paper.json") + " --strategy asp_only --knowledge 0.4 --kb-view");
+  const CliRun run = run_cli("trial --config " + config("domain_paper.json") +
+                             " --strategy asp_only --knowledge 0.4 --kb-view");
   ASSERT_EQ(run.status, 0) << run.err;
   const auto view = nlohmann::json::parse(run.out)["kb_view"];
   EXPECT_EQ(view["observations"].size(), 20u);  // round(0.4 * 49 other objects)
   EXPECT_EQ(view["use_defaults"], true);
   EXPECT_EQ(view["steps"], 1);
   const std::string target = view["target_unknown"];
-  for (const auto& fact : view["observations"]) EXPECT_EQ(fact.get<std::string>().find("(" + target + ","), std::string::npos);
+  for (const auto& fact : view["observations"])
+    EXPECT_EQ(fact.get<std::string>().find("(" + target + ","), std::string::npos);
 }
 
 // Hostile inputs that once crashed or hung: each is now one clear line, exit 2, and a
@@ -360,28 +397,36 @@ TEST(Cli, HostileInputsAreRefusedNotCrashedOrHung) {
   const auto dir = testing::temp_dir("cli_hostile");
   const std::string domain = config("domain_paper.json");
   // 100 000 nested brackets in a description: the JSON dump overflowed the stack.
-  testing::write_file(dir / "deep.json", R"({"experiment": "deep", "domain": ")" + domain + R"(", "trials": 1,
-    "strategies": [{"strategy": "pomdp_only"}], "description": )" + std::string(100000, '[') + std::string(100000, ']') + "}");
-  expect_input_error(run_cli("run " + (dir / "deep.json").string() + " --out " + (dir / "out").string()),
-                     "deep.json:2:127: JSON nested deeper than 64 levels");
+  testing::write_file(dir / "deep.json",
+                      R"({"experiment": "deep", "domain": ")" + domain + R"(", "trials": 1,
+    "strategies": [{"strategy": "pomdp_only"}], "description": )" +
+                          std::string(100000, '[') + std::string(100000, ']') + "}");
+  expect_input_error(
+      run_cli("run " + (dir / "deep.json").string() + " --out " + (dir / "out").string()),
+      "deep.json:2:127: JSON nested deeper than 64 levels");
   // A revision period of 1e-300 never let time pass.
-  expect_input_error(run_cli("trial --config " + domain + " --strategy dynamic_kb --set revision_period=1e-300"),
-                     "revision_period = 1e-300: must be at least 0.01");
+  expect_input_error(
+      run_cli("trial --config " + domain + " --strategy dynamic_kb --set revision_period=1e-300"),
+      "revision_period = 1e-300: must be at least 0.01");
   // A KB read from a device grew without end.
   testing::write_file(dir / "zero.json", R"({"kb": "/dev/zero", "map": {"rooms": [{"name": "a"}]},
     "sensor": {"operators": [{"name": "o", "confusion": {"default": [[0.9, 0.1], [0.1, 0.9]]}}]}})");
-  expect_input_error(run_cli("trial --config " + (dir / "zero.json").string()), "/dev/zero: not a regular file");
+  expect_input_error(run_cli("trial --config " + (dir / "zero.json").string()),
+                     "/dev/zero: not a regular file");
   // Scenes that take no time: a robot looking again from where it stands stopped the clock.
   testing::write_file(dir / "still.json", R"({"extends": ")" + domain + R"(", "scene_time": 0})");
   expect_input_error(run_cli("trial --config " + (dir / "still.json").string()),
                      "\"scene_time\" = 0 is outside [0.001, 1e+09]");
   // A strategy name with a comma or a newline broke the CSV.
   for (const char* name : {"a,b", "a\\nb", ""}) {
-    testing::write_file(dir / "names.json", std::string(R"({"experiment": "names", "domain": ")") + domain +
-                                                R"(", "trials": 1, "strategies": [{"strategy": "pomdp_only", "name": ")" +
-                                                name + R"("}]})");
-    expect_input_error(run_cli("run " + (dir / "names.json").string() + " --out " + (dir / "out").string()),
-                       "must be 1-64 letters, digits or _ - . +");
+    testing::write_file(
+        dir / "names.json",
+        std::string(R"({"experiment": "names", "domain": ")") + domain +
+            R"(", "trials": 1, "strategies": [{"strategy": "pomdp_only", "name": ")" + name +
+            R"("}]})");
+    expect_input_error(
+        run_cli("run " + (dir / "names.json").string() + " --out " + (dir / "out").string()),
+        "must be 1-64 letters, digits or _ - . +");
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
@@ -399,17 +444,20 @@ TEST(Cli, ResultsAreCommittedWholeOrNotAtAll) {
   const auto dir = testing::temp_dir("cli_commit");
   const std::string out = (dir / "out").string();
   ASSERT_EQ(run_cli("run " + config("smoke.json") + " --quiet --out " + out).status, 0);
-  const std::string csv = read_text(dir / "out/smoke/trials.csv"), summary = read_text(dir / "out/smoke/summary.json");
+  const std::string csv = read_text(dir / "out/smoke/trials.csv"),
+                    summary = read_text(dir / "out/smoke/summary.json");
   ASSERT_GT(summary.size(), 8u * 1024);
   for (int kib : {2, 6}) {
     // bash's ulimit -f counts KiB; SIGXFSZ ignored, so the write fails with EFBIG instead.
     const std::string command = "bash -c \"trap '' XFSZ; ulimit -f " + std::to_string(kib) + "; " +
-                                std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --quiet --seed 9 --out " + out + "\"";
+                                std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                                " --quiet --seed 9 --out " + out + "\"";
     FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
     std::string err;
     std::array<char, 4096> buffer{};
     size_t n = 0;
-    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) err.append(buffer.data(), n);
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+      err.append(buffer.data(), n);
     const int raw = ::pclose(pipe);
     EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 2) << err;
     EXPECT_NE(err.find("File too large"), std::string::npos) << err;
@@ -429,8 +477,10 @@ TEST(Cli, ResultsAreCommittedWholeOrNotAtAll) {
   }
   // The failed run's finished chunks wait in its checkpoint: a plain run says so, --resume
   // completes it once there is room.
-  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --seed 9 --out " + out), "holds a partial run");
-  ASSERT_EQ(run_cli("run " + config("smoke.json") + " --quiet --seed 9 --resume --out " + out).status, 0);
+  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --seed 9 --out " + out),
+                     "holds a partial run");
+  ASSERT_EQ(
+      run_cli("run " + config("smoke.json") + " --quiet --seed 9 --resume --out " + out).status, 0);
   EXPECT_NE(read_text(dir / "out/smoke/trials.csv"), csv);
 }
 
@@ -438,17 +488,24 @@ TEST(Cli, ResultsAreCommittedWholeOrNotAtAll) {
 // allocator, seed -1 became 2^64 - 1, 2.7 trials became 2, --seed -5 was ignored, a huge
 // kb_evidence broke the quadrature), and a run too big for memory is refused up front.
 TEST(Cli, NumbersAreCheckedBeforeTheyAreConverted) {
-  const std::string run = "run " + config("smoke.json") + " --quiet --out " + (testing::temp_dir("cli_numbers") / "o").string();
-  expect_input_error(run_cli(run + " --set trials=1e12"), "--set trials=1e+12: must be an integer in [1, 10000000]");
+  const std::string run = "run " + config("smoke.json") + " --quiet --out " +
+                          (testing::temp_dir("cli_numbers") / "o").string();
+  expect_input_error(run_cli(run + " --set trials=1e12"),
+                     "--set trials=1e+12: must be an integer in [1, 10000000]");
   expect_input_error(run_cli(run + " --set trials=2.7"), "--set trials=2.7: must be an integer");
-  expect_input_error(run_cli(run + " --set seed=-1"), "--set seed=-1: must be an integer in [0, 2^53]");
+  expect_input_error(run_cli(run + " --set seed=-1"),
+                     "--set seed=-1: must be an integer in [0, 2^53]");
   expect_input_error(run_cli(run + " --seed -5"), "--seed: must be non-negative");
-  expect_input_error(run_cli(run + " --set kb_evidence=1e308"), "kb_evidence = 1e+308: must lie in [0, 1e6]");
-  expect_input_error(run_cli(run + " --set samples=1e308"), "samples = 1e+308: must be a positive integer");
+  expect_input_error(run_cli(run + " --set kb_evidence=1e308"),
+                     "kb_evidence = 1e+308: must lie in [0, 1e6]");
+  expect_input_error(run_cli(run + " --set samples=1e308"),
+                     "samples = 1e+308: must be a positive integer");
   // Rows stream to disk (a run that cannot fit there is refused up front); --until keeps them
   // in memory, and is refused up front when they cannot fit.
-  expect_input_error(run_cli("run " + config("fig8.json") + " --until 'time:ci95<0.001' --max-trials 10000000 --quiet --out /tmp/never_written"),
-                     "more than half this machine's memory");
+  expect_input_error(
+      run_cli("run " + config("fig8.json") +
+              " --until 'time:ci95<0.001' --max-trials 10000000 --quiet --out /tmp/never_written"),
+      "more than half this machine's memory");
   EXPECT_FALSE(std::filesystem::exists("/tmp/never_written"));
 }
 
@@ -466,15 +523,21 @@ TEST(Cli, NullsZeroLimitsLongNamesAndMultiLineErrors) {
   testing::write_file(dir / "null.json", with_null.dump());
   expect_input_error(run_cli("trial --config " + (dir / "null.json").string()),
                      "\"scene_time\" is null; leave it out to take its default");
-  testing::write_file(dir / "zero_limit.json", R"({"extends": ")" + domain + R"(", "search": {"time_limit": 0}})");
-  expect_input_error(run_cli("trial --config " + (dir / "zero_limit.json").string()), "\"time_limit\" = 0 is outside");
-  testing::write_file(dir / "long.json", R"({"experiment": ")" + std::string(300, 'a') + R"(", "domain": ")" + domain +
-                                             R"(", "trials": 1, "strategies": [{"strategy": "pomdp_only"}]})");
-  expect_input_error(run_cli("run " + (dir / "long.json").string() + " --out " + (dir / "out").string()),
-                     "at most 64 characters");
+  testing::write_file(dir / "zero_limit.json",
+                      R"({"extends": ")" + domain + R"(", "search": {"time_limit": 0}})");
+  expect_input_error(run_cli("trial --config " + (dir / "zero_limit.json").string()),
+                     "\"time_limit\" = 0 is outside");
+  testing::write_file(dir / "long.json",
+                      R"({"experiment": ")" + std::string(300, 'a') + R"(", "domain": ")" + domain +
+                          R"(", "trials": 1, "strategies": [{"strategy": "pomdp_only"}]})");
+  expect_input_error(
+      run_cli("run " + (dir / "long.json").string() + " --out " + (dir / "out").string()),
+      "at most 64 characters");
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
   testing::write_file(dir / "unsafe.lp", "p(X) :- q.\n");
-  testing::write_file(dir / "kb.json", R"({"rooms": ["a"], "classes": {"object": null}, "objects": [], "programs": ["unsafe.lp"]})");
+  testing::write_file(
+      dir / "kb.json",
+      R"({"rooms": ["a"], "classes": {"object": null}, "objects": [], "programs": ["unsafe.lp"]})");
   expect_input_error(run_cli("answer-set --kb " + (dir / "kb.json").string()), "unsafe");
 }
 
@@ -483,37 +546,55 @@ TEST(Cli, NullsZeroLimitsLongNamesAndMultiLineErrors) {
 TEST(Cli, DefectsTheMutationFuzzerFound) {
   const auto dir = testing::temp_dir("cli_fuzz_found");
   const std::string domain = config("domain_paper.json");
-  testing::write_file(dir / "overflow.json", R"({"extends": ")" + domain + R"(", "move_time": -1e999})");
+  testing::write_file(dir / "overflow.json",
+                      R"({"extends": ")" + domain + R"(", "move_time": -1e999})");
   expect_input_error(run_cli("trial --config " + (dir / "overflow.json").string()),
                      "overflow.json: malformed JSON: number overflow parsing '-1e999'");
   testing::write_file(dir / "device.json", R"({"extends": "/dev/zero"})");
   expect_input_error(run_cli("trial --config " + (dir / "device.json").string()),
                      "device.json: \"extends\": /dev/zero: not a regular file");
-  testing::write_file(dir / "x.json", R"({"experiment": "x", "domain": ")" + domain + R"(", "trials": 1,
+  testing::write_file(dir / "x.json",
+                      R"({"experiment": "x", "domain": ")" + domain + R"(", "trials": 1,
     "strategies": [{"strategy": 7}]})");
-  const CliRun typed = run_cli("run " + (dir / "x.json").string() + " --out " + (dir / "out").string());
+  const CliRun typed =
+      run_cli("run " + (dir / "x.json").string() + " --out " + (dir / "out").string());
   expect_input_error(typed, "x.json: strategies[0]: \"strategy\" must be a string");
-  EXPECT_EQ(typed.err.find("strategies[0]", typed.err.find("strategies[0]") + 1), std::string::npos) << typed.err;
+  EXPECT_EQ(typed.err.find("strategies[0]", typed.err.find("strategies[0]") + 1), std::string::npos)
+      << typed.err;
   // Would have simulated 2e10 scenes a trial (hours, not an error).
   expect_input_error(run_cli("trial --config " + domain + " --set time_limit=4294967298"),
-                     "time_limit 4.29497e+09 / scene_time 0.2 allows 2.14748e+10 scenes a trial, more than the limit of 1e5");
-  expect_input_error(run_cli("trial --config " + domain + " --strategy dynamic_kb --set revision_period=0.01 --set time_limit=1001"),
-                     "revision_period 0.01 allows more than 1e5 KB revisions a trial");
+                     "time_limit 4.29497e+09 / scene_time 0.2 allows 2.14748e+10 scenes a trial, "
+                     "more than the limit of 1e5");
+  expect_input_error(
+      run_cli("trial --config " + domain +
+              " --strategy dynamic_kb --set revision_period=0.01 --set time_limit=1001"),
+      "revision_period 0.01 allows more than 1e5 KB revisions a trial");
   // A low-level horizon of 50 would enumerate a policy tree of 2^50 leaves.
-  testing::write_file(dir / "horizon.json", R"({"extends": ")" + domain + R"(", "sensor": {"low_level": {"horizon": 21}}})");
-  expect_input_error(run_cli("trial --config " + (dir / "horizon.json").string()), "\"horizon\" = 21 is outside [0, 20]");
-  testing::write_file(dir / "grid.json", R"({"extends": ")" + domain + R"(", "sensor": {"low_level": {"grid_points": 1000001}}})");
-  expect_input_error(run_cli("trial --config " + (dir / "grid.json").string()), "\"grid_points\" = 1000001 is outside");
-  testing::write_file(dir / "calibration.json", R"({"extends": ")" + domain + R"(", "search": {"calibration_scenes": 10000000}})");
+  testing::write_file(dir / "horizon.json", R"({"extends": ")" + domain +
+                                                R"(", "sensor": {"low_level": {"horizon": 21}}})");
+  expect_input_error(run_cli("trial --config " + (dir / "horizon.json").string()),
+                     "\"horizon\" = 21 is outside [0, 20]");
+  testing::write_file(
+      dir / "grid.json",
+      R"({"extends": ")" + domain + R"(", "sensor": {"low_level": {"grid_points": 1000001}}})");
+  expect_input_error(run_cli("trial --config " + (dir / "grid.json").string()),
+                     "\"grid_points\" = 1000001 is outside");
+  testing::write_file(
+      dir / "calibration.json",
+      R"({"extends": ")" + domain + R"(", "search": {"calibration_scenes": 10000000}})");
   expect_input_error(run_cli("trial --config " + (dir / "calibration.json").string()),
                      "\"calibration_scenes\" = 10000000 is outside [10, 1000000]");
-  // "kb" is two edits from "w": no hint; a control character from a damaged file never reaches the terminal.
-  testing::write_file(dir / "hint.json", R"({"experiment": "x", "domain": ")" + domain + R"(", "trials": 1,
+  // "kb" is two edits from "w": no hint; a control character from a damaged file never reaches the
+  // terminal.
+  testing::write_file(dir / "hint.json",
+                      R"({"experiment": "x", "domain": ")" + domain + R"(", "trials": 1,
     "strategies": [{"strategy": "asp_pomdp", "kb": 1}]})");
-  const CliRun hint = run_cli("run " + (dir / "hint.json").string() + " --out " + (dir / "out").string());
+  const CliRun hint =
+      run_cli("run " + (dir / "hint.json").string() + " --out " + (dir / "out").string());
   expect_input_error(hint, "unknown key \"kb\"; valid keys");
   testing::write_file(dir / "bell.json", "{\"experiment\": \"a\u0007b\"}");
-  const CliRun bell = run_cli("run " + (dir / "bell.json").string() + " --out " + (dir / "out").string());
+  const CliRun bell =
+      run_cli("run " + (dir / "bell.json").string() + " --out " + (dir / "out").string());
   expect_input_error(bell, "bell.json");
   EXPECT_EQ(bell.err.find('\a'), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
@@ -521,8 +602,10 @@ TEST(Cli, DefectsTheMutationFuzzerFound) {
 
 TEST(Cli, KbSizeIsCapped) {
   const auto dir = testing::temp_dir("cli_kb_caps");
-  nlohmann::json kb = {{"rooms", {"a"}}, {"classes", {{"object", nullptr}}}, {"objects", nlohmann::json::array()}};
-  for (int i = 0; i <= 10000; ++i) kb["objects"].push_back({{"name", "o" + std::to_string(i)}, {"class", "object"}});
+  nlohmann::json kb = {
+      {"rooms", {"a"}}, {"classes", {{"object", nullptr}}}, {"objects", nlohmann::json::array()}};
+  for (int i = 0; i <= 10000; ++i)
+    kb["objects"].push_back({{"name", "o" + std::to_string(i)}, {"class", "object"}});
   testing::write_file(dir / "big.json", kb.dump());
   expect_input_error(run_cli("answer-set --kb " + (dir / "big.json").string()),
                      "big.json: top level: \"objects\" lists 10001, more than the limit of 10000");
@@ -532,26 +615,31 @@ TEST(Cli, KbSizeIsCapped) {
 TEST(Cli, RefusedRunCreatesNoOutputFolder) {
   const auto dir = testing::temp_dir("cli_refused");
   const auto domain = config("domain_office.json");
-  testing::write_file(dir / "x.json", R"({"experiment": "x", "domain": ")" + domain + R"(", "trials": 2,
+  testing::write_file(dir / "x.json",
+                      R"({"experiment": "x", "domain": ")" + domain + R"(", "trials": 2,
     "strategies": [{"strategy": "asp_pomdp"}], "sweep": {"target_classes": ["humanoidd"]}})");
-  expect_input_error(run_cli("run " + (dir / "x.json").string() + " --out " + (dir / "out").string()),
-                     "unknown class \"humanoidd\" (did you mean \"humanoid\"?)");
+  expect_input_error(
+      run_cli("run " + (dir / "x.json").string() + " --out " + (dir / "out").string()),
+      "unknown class \"humanoidd\" (did you mean \"humanoid\"?)");
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
   testing::write_file(dir / "y.json", R"({"experiment": "y", "domain": "nowhere.json", "trials": 2,
     "strategies": [{"strategy": "asp_pomdp"}]})");
-  expect_input_error(run_cli("run " + (dir / "y.json").string() + " --out " + (dir / "out").string()),
-                     "\"domain\": ");
+  expect_input_error(
+      run_cli("run " + (dir / "y.json").string() + " --out " + (dir / "out").string()),
+      "\"domain\": ");
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 TEST(Cli, RunThenStatsReproducesTheSummaryPairs) {
   const auto dir = testing::temp_dir("cli_run");
-  const CliRun run = run_cli("run " + config("smoke.json") + " --trials 4 --threads 2 --quiet --out " + dir.string());
+  const CliRun run = run_cli("run " + config("smoke.json") +
+                             " --trials 4 --threads 2 --quiet --out " + dir.string());
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_TRUE(run.out.empty());
   const auto summary = nlohmann::json::parse(std::ifstream(dir / "smoke/summary.json"));
   EXPECT_EQ(summary["trials"], 4);
-  const CliRun stats = run_cli("stats " + (dir / "smoke/trials.csv").string() + " --metric time --pair pomdp_only,asp_pomdp");
+  const CliRun stats = run_cli("stats " + (dir / "smoke/trials.csv").string() +
+                               " --metric time --pair pomdp_only,asp_pomdp");
   ASSERT_EQ(stats.status, 0) << stats.err;
   const auto tests = nlohmann::json::parse(stats.out);
   ASSERT_EQ(tests.size(), 2u);  // one per sweep point
@@ -564,30 +652,38 @@ TEST(Cli, RunThenStatsReproducesTheSummaryPairs) {
     EXPECT_DOUBLE_EQ(mine["p_t"].get<double>(), pair["p_t"].get<double>());
     EXPECT_DOUBLE_EQ(mine["p_wilcoxon"].get<double>(), pair["p_wilcoxon"].get<double>());
   }
-  expect_input_error(run_cli("stats " + (dir / "smoke/trials.csv").string() + " --metric time --pair pomdp_only,asp_pomdq"),
+  expect_input_error(run_cli("stats " + (dir / "smoke/trials.csv").string() +
+                             " --metric time --pair pomdp_only,asp_pomdq"),
                      "no strategy \"asp_pomdq\" (did you mean \"asp_pomdp\"?)");
-  expect_input_error(run_cli("stats " + (dir / "smoke/trials.csv").string() + " --metric target_class --pair pomdp_only,asp_pomdp"),
+  expect_input_error(run_cli("stats " + (dir / "smoke/trials.csv").string() +
+                             " --metric target_class --pair pomdp_only,asp_pomdp"),
                      "column \"target_class\" holds");
   // asp_only has no time: its cells are empty, so stats finds no pairs, as summary.json has none.
-  const CliRun none = run_cli("stats " + (dir / "smoke/trials.csv").string() + " --metric time --pair asp_only,asp_pomdp");
+  const CliRun none = run_cli("stats " + (dir / "smoke/trials.csv").string() +
+                              " --metric time --pair asp_only,asp_pomdp");
   ASSERT_EQ(none.status, 0) << none.err;
   EXPECT_EQ(nlohmann::json::parse(none.out).size(), 0u);
 }
 
 TEST(Cli, BadRunLeavesEarlierResultsUntouched) {
   const auto dir = testing::temp_dir("cli_run_bad");
-  ASSERT_EQ(run_cli("run " + config("smoke.json") + " --trials 2 --quiet --out " + dir.string()).status, 0);
+  ASSERT_EQ(
+      run_cli("run " + config("smoke.json") + " --trials 2 --quiet --out " + dir.string()).status,
+      0);
   const auto csv = dir / "smoke/trials.csv";
   const auto before = std::filesystem::last_write_time(csv);
   std::ifstream in(csv);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
-  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --out " + dir.string() + " --set tau_minus=1.5"),
+  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --out " + dir.string() +
+                             " --set tau_minus=1.5"),
                      "tau_minus = 1.5: must lie in (0, 1)");
-  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --out " + dir.string() + " --set knowlege=0.5"),
+  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --out " + dir.string() +
+                             " --set knowlege=0.5"),
                      "unknown parameter \"knowlege\" (did you mean \"knowledge\"?)");
   testing::write_file(dir / "a_file", "x");
-  expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --out " + (dir / "a_file").string()),
-                     "cannot create the output directory");
+  expect_input_error(
+      run_cli("run " + config("smoke.json") + " --quiet --out " + (dir / "a_file").string()),
+      "cannot create the output directory");
   EXPECT_EQ(std::filesystem::last_write_time(csv), before);
   std::ifstream again(csv);
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), {}), text);

@@ -3,14 +3,13 @@
 
 #include <cstdlib>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
+#include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/until.hpp"
-#include "core/base/text.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {
@@ -47,8 +46,8 @@ TEST(Experiment, SearchPoliciesAreByteIdenticalForOneAndTwoThreads) {
       {"name": "pouct", "strategy": "asp_pomdp", "policy": "pouct", "simulations": 40, "metareasoning": "sampling"},
       {"name": "correlated", "strategy": "asp_pomdp", "looks": "correlated"}],
     "settings": {"knowledge": 0.4, "time_limit": 200}})";
-  const ExperimentConfig config =
-      parse_experiment(nlohmann::json::parse(text), "policies.json", testing::source_dir() / "configs");
+  const ExperimentConfig config = parse_experiment(nlohmann::json::parse(text), "policies.json",
+                                                   testing::source_dir() / "configs");
   const auto one = testing::temp_dir("policies_1"), two = testing::temp_dir("policies_2");
   write_outputs(config, run_experiment(config, {1, false}), one);
   write_outputs(config, run_experiment(config, {2, false}), two);
@@ -71,10 +70,12 @@ TEST(Experiment, SmokeSummaryMatchesTheGoldenFile) {
     std::ofstream(golden_path) << actual.dump(1) << '\n';
     GTEST_SKIP() << "golden file rewritten: " << golden_path;
   }
-  ASSERT_TRUE(std::filesystem::exists(golden_path)) << "missing " << golden_path << " (run with ASPOMDP_UPDATE_GOLDEN=1)";
+  ASSERT_TRUE(std::filesystem::exists(golden_path))
+      << "missing " << golden_path << " (run with ASPOMDP_UPDATE_GOLDEN=1)";
   const nlohmann::json expected = nlohmann::json::parse(read(golden_path));
   const nlohmann::json patch = nlohmann::json::diff(expected, actual);
-  EXPECT_TRUE(patch.empty()) << "summary differs from " << golden_path << ":\n" << patch.dump(1).substr(0, 3000);
+  EXPECT_TRUE(patch.empty()) << "summary differs from " << golden_path << ":\n"
+                             << patch.dump(1).substr(0, 3000);
 }
 
 TEST(Experiment, SummaryHasThePairsOfEveryTwoStrategies) {
@@ -104,8 +105,10 @@ std::string load_error(const std::string& from, const std::string& to) {
   text.replace(at, from.size(), to);
   const auto dir = testing::temp_dir("bad_experiment");
   testing::write_file(dir / "x.json", text);
-  std::filesystem::copy_file(testing::source_dir() / "configs/domain_paper.json", dir / "domain_paper.json");
-  std::filesystem::copy_file(testing::source_dir() / "configs/kb_paper.json", dir / "kb_paper.json");
+  std::filesystem::copy_file(testing::source_dir() / "configs/domain_paper.json",
+                             dir / "domain_paper.json");
+  std::filesystem::copy_file(testing::source_dir() / "configs/kb_paper.json",
+                             dir / "kb_paper.json");
   try {
     load_experiment(dir / "x.json");
   } catch (const InputError& e) {
@@ -115,13 +118,17 @@ std::string load_error(const std::string& from, const std::string& to) {
 }
 
 TEST(Experiment, BadInputIsRefusedWithTheEntryNamed) {
-  EXPECT_NE(load_error("\"strategy\": \"heuristic\"", "\"strategy\": \"heuristik\"")
-                .find("strategies[7]: unknown strategy \"heuristik\" (did you mean \"heuristic\"?)"),
+  EXPECT_NE(
+      load_error("\"strategy\": \"heuristic\"", "\"strategy\": \"heuristik\"")
+          .find("strategies[7]: unknown strategy \"heuristik\" (did you mean \"heuristic\"?)"),
+      std::string::npos);
+  EXPECT_NE(load_error("[0.2, 0.8]", "[]").find("sweep.knowledge: an empty sweep"),
             std::string::npos);
-  EXPECT_NE(load_error("[0.2, 0.8]", "[]").find("sweep.knowledge: an empty sweep"), std::string::npos);
-  EXPECT_NE(load_error("\"tau_minus\": 0.7", "\"tau_minus\": 1.2").find("tau_minus = 1.2: must lie in (0, 1)"),
+  EXPECT_NE(load_error("\"tau_minus\": 0.7", "\"tau_minus\": 1.2")
+                .find("tau_minus = 1.2: must lie in (0, 1)"),
             std::string::npos);
-  EXPECT_NE(load_error("\"tau_minus\": 0.7", "\"beta_beta\": 0").find("beta_beta = 0: beta parameters must lie in (0, 1e6]"),
+  EXPECT_NE(load_error("\"tau_minus\": 0.7", "\"beta_beta\": 0")
+                .find("beta_beta = 0: beta parameters must lie in (0, 1e6]"),
             std::string::npos);
   EXPECT_NE(load_error("\"revision_count\": 2", "\"revison_count\": 2")
                 .find("unknown parameter \"revison_count\" (did you mean \"revision_count\"?)"),
@@ -132,10 +139,12 @@ TEST(Experiment, BadInputIsRefusedWithTheEntryNamed) {
   EXPECT_NE(load_error("\"knowledge\": [0.2, 0.8]", "\"target_classes\": [\"cup\", 3]")
                 .find("sweep.target_classes: each value must be a class name or a non-empty list"),
             std::string::npos);
-  EXPECT_NE(load_error("{\"strategy\": \"pomdp_only\"}", "{\"strategy\": \"pomdp_only\", \"prior\": \"uniform\"}")
+  EXPECT_NE(load_error("{\"strategy\": \"pomdp_only\"}",
+                       "{\"strategy\": \"pomdp_only\", \"prior\": \"uniform\"}")
                 .find("strategies[1]: \"prior\" applies to the heuristic strategy only"),
             std::string::npos);
-  EXPECT_NE(load_error("{\"strategy\": \"heuristic\"}", "{\"strategy\": \"heuristic\", \"prior\": \"unifrom\"}")
+  EXPECT_NE(load_error("{\"strategy\": \"heuristic\"}",
+                       "{\"strategy\": \"heuristic\", \"prior\": \"unifrom\"}")
                 .find("unknown prior \"unifrom\" (did you mean \"uniform\"?)"),
             std::string::npos);
   ExperimentConfig config = smoke();
@@ -220,9 +229,11 @@ TEST(Metrics, EveryMetricOfTheTableReachesTheCsvTheSummaryAndUntil) {
     const auto column = std::find(header.begin(), header.end(), metric.name);
     ASSERT_NE(column, header.end());
     const Column& c = columns[static_cast<size_t>(column - header.begin())];
-    for (const ExperimentRow& row : result.rows) EXPECT_EQ(c.text(row), format_number(metric.value(row.record)));
+    for (const ExperimentRow& row : result.rows)
+      EXPECT_EQ(c.text(row), format_number(metric.value(row.record)));
     for (const auto& point : summary["points"]) {
-      for (const auto& [strategy, metrics] : point["strategies"].items()) EXPECT_TRUE(metrics.contains(metric.name)) << strategy;
+      for (const auto& [strategy, metrics] : point["strategies"].items())
+        EXPECT_TRUE(metrics.contains(metric.name)) << strategy;
     }
     size_t pairs = 0;
     for (const auto& pair : summary["pairs"]) pairs += pair["metric"] == metric.name;

@@ -79,7 +79,8 @@ TEST_P(KbBehaviour, WeakExceptionMakesNoClaim) {
   const asp::AnswerSet answer = kb->answer(initial_query(kb->spec()));
   EXPECT_TRUE(answer.contains("holds(in(prml,study),1)"));
   EXPECT_TRUE(answer.contains("holds(in(prml,study),2)"));
-  EXPECT_TRUE(makes_no_claim_about(answer, "spices")) << ::testing::PrintToString(answer.to_strings());
+  EXPECT_TRUE(makes_no_claim_about(answer, "spices"))
+      << ::testing::PrintToString(answer.to_strings());
 }
 
 // The second form of the weak exception: a book not known to be a non-cookbook (its class is
@@ -159,7 +160,8 @@ TEST_P(KbBehaviour, ObjectOnAnotherSharesItsRoom) {
 
 // Two defaults that disagree about cookbooks, with no exception to decide: two answer sets.
 TEST_P(KbBehaviour, TwoAnswerSetsAreAnError) {
-  auto kb = make(books(R"({"class": "book", "room": "study"}, {"class": "cookbook", "room": "kitchen"})"));
+  auto kb = make(
+      books(R"({"class": "book", "room": "study"}, {"class": "cookbook", "room": "kitchen"})"));
   try {
     kb->answer(initial_query(kb->spec()));
     FAIL() << "expected KbError";
@@ -184,18 +186,21 @@ TEST_P(KbBehaviour, UnsatisfiableNamesTheConflictingFacts) {
   } catch (const KbError& e) {
     EXPECT_EQ(e.kind(), KbError::Kind::unsatisfiable);
     const std::string message = e.what();
-    EXPECT_NE(message.find("conflicting facts: holds(in(prml,bedroom),1), holds(in(prml,kitchen),1)"),
-              std::string::npos)
+    EXPECT_NE(
+        message.find("conflicting facts: holds(in(prml,bedroom),1), holds(in(prml,kitchen),1)"),
+        std::string::npos)
         << message;
     EXPECT_EQ(message.find("spices"), std::string::npos) << message;
   }
   // The control is still usable after the error.
-  EXPECT_TRUE(kb->answer({{obs(*kb, "prml", "bedroom", 1)}, true}).contains("holds(in(prml,bedroom),2)"));
+  EXPECT_TRUE(
+      kb->answer({{obs(*kb, "prml", "bedroom", 1)}, true}).contains("holds(in(prml,bedroom),2)"));
 }
 
 TEST_P(KbBehaviour, SyntaxErrorInAUserProgramNamesItsLine) {
   const auto dir = testing::temp_dir("kb_syntax_" + GetParam());
-  testing::write_file(dir / "extra.lp", "% my rules\nnear(X,Y) :- holds(in(X,R),1), holds(in(Y,R),1)\nbad(.\n");
+  testing::write_file(dir / "extra.lp",
+                      "% my rules\nnear(X,Y) :- holds(in(X,R),1), holds(in(Y,R),1)\nbad(.\n");
   try {
     auto kb = make(R"({"rooms": ["study"], "classes": {"object": null},
                        "objects": [{"name": "a", "class": "object"}], "programs": ["extra.lp"]})",

@@ -4,9 +4,8 @@
 // queries, so that assigning and un-assigning externals is exercised in every order.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "core/kb/knowledge_base.hpp"
 #include "tests/test_support.hpp"
@@ -127,7 +126,8 @@ std::string at_step(const std::string& outcome_text, int step) {
   while (begin < outcome_text.size()) {
     const size_t end = outcome_text.find(' ', begin);
     const std::string atom = outcome_text.substr(begin, end - begin);
-    if (atom.size() > suffix.size() && atom.compare(atom.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    if (atom.size() > suffix.size() &&
+        atom.compare(atom.size() - suffix.size(), suffix.size(), suffix) == 0) {
       kept += atom.substr(0, atom.size() - suffix.size()) + ",*) ";
     }
     begin = end + 1;
@@ -149,7 +149,8 @@ TEST(KbEquivalence, OneStepSnapshotEqualsTheLastStepWhenNothingIsObservedLater) 
     for (int q = 0; q < 10; ++q) {
       const KbQuery query = random_query(snapshot, rng);  // every observation at step 1
       const std::string expected = at_step(outcome(reference, query), full.steps);
-      ASSERT_EQ(at_step(outcome(one_step, query), 1), expected) << "KB " << document.dump() << " query " << q;
+      ASSERT_EQ(at_step(outcome(one_step, query), 1), expected)
+          << "KB " << document.dump() << " query " << q;
       (expected.rfind("ok:", 0) == 0 ? answered : errors) += 1;
     }
   }

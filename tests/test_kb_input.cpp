@@ -1,9 +1,9 @@
 // Bad knowledge-base files: each is refused with one line naming the file and the entry.
 #include <gtest/gtest.h>
 
+#include "core/base/text.hpp"
 #include "core/kb/asp.hpp"
 #include "core/kb/kb_spec.hpp"
-#include "core/base/text.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {
@@ -47,19 +47,22 @@ TEST(KbInput, MalformedJsonNamesLineAndColumn) {
 
 TEST(KbInput, UnknownClassSuggestsTheNearest) {
   EXPECT_EQ(error_of(with(kGood, R"("class": "cookbook"})", R"("class": "cokbook"})")),
-            "test.json: objects[1] \"spices\".class: unknown class \"cokbook\" (did you mean \"cookbook\"?)");
+            "test.json: objects[1] \"spices\".class: unknown class \"cokbook\" (did you mean "
+            "\"cookbook\"?)");
 }
 
 TEST(KbInput, UnknownRoom) {
-  EXPECT_EQ(error_of(with(kGood, R"("room": "study"},)", R"("room": "studdy"},)")),
-            "test.json: objects[0] \"prml\".room: unknown room \"studdy\" (did you mean \"study\"?)");
+  EXPECT_EQ(
+      error_of(with(kGood, R"("room": "study"},)", R"("room": "studdy"},)")),
+      "test.json: objects[0] \"prml\".room: unknown room \"studdy\" (did you mean \"study\"?)");
   EXPECT_EQ(error_of(with(kGood, R"("room": "study", "weak)", R"("room": "attic", "weak)")),
             "test.json: defaults[0].room: unknown room \"attic\"; the KB's rooms: bedroom, study");
 }
 
 TEST(KbInput, CycleInTheClassTree) {
   const std::string message = error_of(with(kGood, R"("book": "object")", R"("book": "cookbook")"));
-  EXPECT_NE(message.find("test.json: classes: cycle in the class tree: "), std::string::npos) << message;
+  EXPECT_NE(message.find("test.json: classes: cycle in the class tree: "), std::string::npos)
+      << message;
   EXPECT_NE(message.find("book -> cookbook -> book"), std::string::npos) << message;
 }
 
@@ -76,7 +79,8 @@ TEST(KbInput, MoreThanOneRoot) {
 
 TEST(KbInput, OtherMistakes) {
   EXPECT_EQ(error_of(with(kGood, R"("defaults")", R"("defualts")")),
-            "test.json: top level: unknown key \"defualts\" (did you mean \"defaults\"?); valid keys: rooms, classes, "
+            "test.json: top level: unknown key \"defualts\" (did you mean \"defaults\"?); valid "
+            "keys: rooms, classes, "
             "defaults, objects, steps, programs, description");
   EXPECT_EQ(error_of(with(kGood, R"(["cookbook"])", R"(["object"])")),
             "test.json: defaults[0]: weak_exceptions: \"object\" is not a subclass of \"book\"");
@@ -108,7 +112,8 @@ TEST(KbInput, RequireClassForATarget) {
     kb.require_class("cookbok", "--target");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "test.json: --target: unknown class \"cookbok\" (did you mean \"cookbook\"?)");
+    EXPECT_STREQ(e.what(),
+                 "test.json: --target: unknown class \"cookbok\" (did you mean \"cookbook\"?)");
   }
 }
 
@@ -129,13 +134,15 @@ TEST(KbInput, StepsAndProgramsAreCheckedNotCoerced) {
   std::filesystem::create_directories(dir / "folder.lp");
   auto error = [&](const std::string& extra) {
     try {
-      testing::kb_from_json(R"({"rooms": ["a"], "classes": {"object": null}, "objects": [], )" + extra + "}", dir);
+      testing::kb_from_json(
+          R"({"rooms": ["a"], "classes": {"object": null}, "objects": [], )" + extra + "}", dir);
     } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string("(accepted)");
   };
-  EXPECT_NE(error(R"("steps": 4294967298)").find("\"steps\" must be an integer in 1..100"), std::string::npos);
+  EXPECT_NE(error(R"("steps": 4294967298)").find("\"steps\" must be an integer in 1..100"),
+            std::string::npos);
   EXPECT_NE(error(R"("programs": ["folder.lp"])").find("not a regular file"), std::string::npos);
 }
 

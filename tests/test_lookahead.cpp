@@ -1,5 +1,5 @@
-// The horizon planner (core/search/lookahead_policy.hpp): hand-computed two-cell cases, the one-step
-// policy at H = 1, and a brute force over every contingent plan on small floors.
+// The horizon planner (core/search/lookahead_policy.hpp): hand-computed two-cell cases, the
+// one-step policy at H = 1, and a brute force over every contingent plan on small floors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,7 +18,9 @@ namespace {
 
 using testing::random_floor;
 
-double binary_entropy(double p) { return -(p > 0 ? p * std::log(p) : 0) - (p < 1 ? (1 - p) * std::log(1 - p) : 0); }
+double binary_entropy(double p) {
+  return -(p > 0 ? p * std::log(p) : 0) - (p < 1 ? (1 - p) * std::log(1 - p) : 0);
+}
 
 // Two one-cell rooms side by side: each scene sees exactly its own cell, and walking to the
 // other costs one cell. Sensor tp = 0.8, fp = 0.05; scene time 1, move time 1; the robot in
@@ -145,7 +147,9 @@ TEST(Lookahead, ExactOnSmallFloorsAgainstEveryPlan) {
       }
       return binary_entropy(p_present) - given;
     };
-    auto time = [&](int from, int to) { return c.map.distance(from, to) * c.move_time + c.model.scene_time; };
+    auto time = [&](int from, int to) {
+      return c.map.distance(from, to) * c.move_time + c.model.scene_time;
+    };
     std::vector<double> b(n);
     for (int x = 0; x < n; ++x) b[x] = c.belief.probability(x);
     double best = -1;
@@ -217,7 +221,8 @@ TEST(PolicyKernel, OrbitsAreTheSquaresSymmetryClasses) {
     for (int dy = -3; dy <= 3; ++dy) {
       const int o = PolicyKernel::orbit(dx, dy);
       EXPECT_LT(o, 10);
-      for (auto [x, y] : {std::pair{-dx, dy}, {dx, -dy}, {dy, dx}, {-dy, -dx}}) EXPECT_EQ(PolicyKernel::orbit(x, y), o);
+      for (auto [x, y] : {std::pair{-dx, dy}, {dx, -dy}, {dy, dx}, {-dy, -dx}})
+        EXPECT_EQ(PolicyKernel::orbit(x, y), o);
     }
   }
   EXPECT_EQ(PolicyKernel::orbit(0, 0), 0);
@@ -260,7 +265,8 @@ TEST(PolicyKernel, ScoresConvolveTheBeliefWithinTheRoom) {
   KernelPolicy::scores({square, a, model, 0, 1.0}, kernel, sa);
   KernelPolicy::scores({square, b, model, 0, 1.0}, kernel, sb);
   for (int x = 0; x < 5; ++x) {
-    for (int y = 0; y < 5; ++y) EXPECT_NEAR(sb[square.cell_at(4 - y, x)], sa[square.cell_at(x, y)], 1e-14);
+    for (int y = 0; y < 5; ++y)
+      EXPECT_NEAR(sb[square.cell_at(4 - y, x)], sa[square.cell_at(x, y)], 1e-14);
   }
 }
 
@@ -274,9 +280,11 @@ TEST(PolicyKernel, FileErrorsNameTheProblem) {
     return std::string("(accepted)");
   };
   EXPECT_EQ(problem(R"({"radius": 1, "weights": [1, 0.5, 0.2]})"), "(accepted)");
-  EXPECT_EQ(problem(R"({"radius": 1, "weights": [1, 0.5]})"), "k.json: radius 1 needs 3 weights, one per orbit; got 2");
+  EXPECT_EQ(problem(R"({"radius": 1, "weights": [1, 0.5]})"),
+            "k.json: radius 1 needs 3 weights, one per orbit; got 2");
   EXPECT_EQ(problem(R"({"weights": [1]})"), "k.json: \"radius\" must be an integer");
-  EXPECT_EQ(problem(R"({"radius": 0, "weights": ["x"]})"), "k.json: \"weights\" must be finite numbers");
+  EXPECT_EQ(problem(R"({"radius": 0, "weights": ["x"]})"),
+            "k.json: \"weights\" must be finite numbers");
   EXPECT_EQ(problem(R"([1])"), "k.json: a policy kernel must be a JSON object");
 }
 
@@ -307,7 +315,8 @@ TEST(PolicyKernel, TheBuiltInKernelIsWhatItsRecordedCommandLearns) {
   ASSERT_EQ(command.rfind("aspomdp learn-kernel ", 0), 0u) << command;
   const auto out = testing::temp_dir("kernel") / "kernel.json";
   command = command.substr(0, command.find(" --out ")) + " --out " + out.string();
-  command = "cd " + testing::source_dir().string() + " && " + ASPOMDP_CLI + command.substr(std::string("aspomdp").size());
+  command = "cd " + testing::source_dir().string() + " && " + ASPOMDP_CLI +
+            command.substr(std::string("aspomdp").size());
   ASSERT_EQ(std::system((command + " > /dev/null").c_str()), 0) << command;
   std::ifstream in(out);
   const PolicyKernel learned = PolicyKernel::from_json(nlohmann::json::parse(in), out.string());

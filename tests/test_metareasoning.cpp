@@ -2,14 +2,10 @@
 // comment next to it: by hand, by an independent quadrature written here (composite Simpson,
 // linear-space formulas instead of the implementation's log odds), by a closed form, or by
 // scipy / mpmath with the command given.
-#include "core/scene/metareasoning.hpp"
-#include "core/kb/kb_spec.hpp"
-
 #include <gtest/gtest.h>
 
 #include <boost/math/quadrature/tanh_sinh.hpp>
 #include <boost/math/special_functions/beta.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -17,6 +13,9 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "core/kb/kb_spec.hpp"
+#include "core/scene/metareasoning.hpp"
 
 namespace aspomdp {
 namespace {
@@ -74,9 +73,7 @@ double simpson_beta(double a, double b, G g) {
 }
 
 // p_theta(E | o) by Bayes' rule in linear space, with D = log L_E - log L_A.
-double exists_given(double theta, double d) {
-  return theta / (theta + (1 - theta) * std::exp(-d));
-}
+double exists_given(double theta, double d) { return theta / (theta + (1 - theta) * std::exp(-d)); }
 
 // ---- (a) Eq. (9) --------------------------------------------------------------------------------
 
@@ -162,8 +159,8 @@ TEST(MetareasoningPointTheta, ThreeStepExpectation) {
   // After scene 3: 0.25 * 0.081 / (0.75 * 0.0216825 + 0.25 * 0.081)
   //              = 0.02025 / (0.016261875 + 0.02025) = 0.02025 / 0.036511875 = 0.554614.
   r->observe(steps[2]);
-  const double expected = (1 - theta) * seq.l_absent /
-                          ((1 - theta) * seq.l_absent + theta * seq.l_exists);
+  const double expected =
+      (1 - theta) * seq.l_absent / ((1 - theta) * seq.l_absent + theta * seq.l_exists);
   EXPECT_NEAR(expected, 0.554614, 1e-6);  // the hand arithmetic above
   EXPECT_NEAR(r->p_absent(), expected, 1e-12);
   EXPECT_TRUE(r->stop(0.5));  // 0.5546 > 0.5
@@ -189,8 +186,8 @@ TEST(MetareasoningPointTheta, ThreeStepUpperBound) {
   r->observe(steps[2]);
   // After scene 3: 0.0788234 * 0.081 / (0.9211766 * 0.0216825 + 0.0788234 * 0.081)
   //              = 0.00638470 / (0.01997338 + 0.00638470) = 0.242229.
-  const double expected = (1 - theta) * seq.l_absent /
-                          ((1 - theta) * seq.l_absent + theta * seq.l_exists);
+  const double expected =
+      (1 - theta) * seq.l_absent / ((1 - theta) * seq.l_absent + theta * seq.l_exists);
   EXPECT_NEAR(expected, 0.242229, 1e-6);
   EXPECT_NEAR(r->p_absent(), expected, 1e-12);
   // The higher prior of the upper bound keeps it searching where the expectation gives up.
@@ -206,10 +203,9 @@ TEST(MetareasoningExact, MatchesSimpsonForSmoothPriors) {
   // D = log L_E - log L_A; -1.3179 is the three scenes above (log(0.0216825 / 0.081)), -7 puts
   // the posterior's logistic front at theta ~ 1e-3, near the edge.
   const double d3 = std::log(ThreeSteps::l_exists / ThreeSteps::l_absent);
-  for (const Case& c : {Case{6, 2, d3}, Case{2, 5, 3.0}, Case{1, 1, -7.0}, Case{3, 3, 0.5},
-                        Case{20, 3, -4.0}}) {
-    const double expected =
-        simpson_beta(c.a, c.b, [&](double t) { return exists_given(t, c.d); });
+  for (const Case& c :
+       {Case{6, 2, d3}, Case{2, 5, 3.0}, Case{1, 1, -7.0}, Case{3, 3, 0.5}, Case{20, 3, -4.0}}) {
+    const double expected = simpson_beta(c.a, c.b, [&](double t) { return exists_given(t, c.d); });
     EXPECT_NEAR(posterior_exists_exact({c.a, c.b}, c.d, 0.0), expected, 1e-11)
         << "alpha " << c.a << " beta " << c.b << " D " << c.d;
     // Only the difference of the logs matters (the theta-free factor cancels in Eq. 11).
@@ -228,10 +224,9 @@ TEST(MetareasoningExact, MatchesScipyForSingularPriors) {
   struct Case {
     double a, b, d, expected;
   };
-  for (const Case& c : {Case{0.5, 0.5, -3.0, 0.1824255238063563},
-                        Case{0.3, 2.0, 2.0, 0.34036017790990875},
-                        Case{4.0, 0.7, -8.0, 0.024017735477649467},
-                        Case{0.2, 0.6, 5.0, 0.6684320449068466}}) {
+  for (const Case& c :
+       {Case{0.5, 0.5, -3.0, 0.1824255238063563}, Case{0.3, 2.0, 2.0, 0.34036017790990875},
+        Case{4.0, 0.7, -8.0, 0.024017735477649467}, Case{0.2, 0.6, 5.0, 0.6684320449068466}}) {
     EXPECT_NEAR(posterior_exists_exact({c.a, c.b}, c.d, 0.0), c.expected, 1e-11)
         << "alpha " << c.a << " beta " << c.b << " D " << c.d;
   }
@@ -337,8 +332,7 @@ TEST(MetareasoningExact, ReasonerFollowsTheSequence) {
   EXPECT_EQ(r->name(), "exact");
   for (const StepLikelihood& s : seq.steps()) r->observe(s);
   const double d3 = std::log(seq.l_exists / seq.l_absent);
-  const double expected =
-      1 - simpson_beta(6, 2, [&](double t) { return exists_given(t, d3); });
+  const double expected = 1 - simpson_beta(6, 2, [&](double t) { return exists_given(t, d3); });
   EXPECT_NEAR(r->p_absent(), expected, 1e-11);
   // The beta's spread matters: the exact 0.5113 (Simpson above) is not the expectation
   // approach's 0.5546 -- p_theta(not E | o) is not linear in theta, so averaging over theta
@@ -509,8 +503,8 @@ TEST(ExistencePrior, InitialPAbsentIsOneMinusThePriorTheta) {
   // beta(0.5, 2): 2 / 2.5 = 0.8.
   EXPECT_NEAR(make_existence_reasoner(settings_for("exact", 6, 2), test_rng(1))->p_absent(), 0.25,
               1e-12);
-  EXPECT_NEAR(make_existence_reasoner(settings_for("exact", 0.5, 2), test_rng(1))->p_absent(),
-              0.8, 1e-12);
+  EXPECT_NEAR(make_existence_reasoner(settings_for("exact", 0.5, 2), test_rng(1))->p_absent(), 0.8,
+              1e-12);
   // Upper bound: 1 - 0.9211765538398587 (the scipy quantile quoted above).
   EXPECT_NEAR(make_existence_reasoner(settings_for("upper_bound", 6, 2), test_rng(1))->p_absent(),
               1 - 0.9211765538398587, 1e-12);
@@ -657,8 +651,9 @@ TEST(MetareasoningSettingsValidation, InvalidSettingsThrow) {
     make_existence_reasoner(with([](auto& s) { s.approach = "exakt"; }), test_rng(1));
     ADD_FAILURE() << "an unknown approach was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("unknown approach \"exakt\" (did you mean \"exact\"?); known: baseline, "
-                                         "expectation, upper_bound, sampling, exact"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "unknown approach \"exakt\" (did you mean \"exact\"?); known: baseline, "
+                  "expectation, upper_bound, sampling, exact"),
               std::string::npos)
         << e.what();
   }

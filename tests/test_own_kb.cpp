@@ -39,7 +39,8 @@ TEST(OwnKb, EveryStrategyRunsAndNoWorldBreaksTheRule) {
       if (!w.in_world(o)) continue;
       const int room = domain.map.room_of(w.object_cell[static_cast<size_t>(o)]);
       if (domain.kb.classes.is_ancestor_or_self(tool, domain.primary_class_of(o))) {
-        EXPECT_NE(room, bathroom) << domain.kb.objects[static_cast<size_t>(o)].name << " in trial " << row.trial;
+        EXPECT_NE(room, bathroom) << domain.kb.objects[static_cast<size_t>(o)].name << " in trial "
+                                  << row.trial;
       }
       if (const auto& on = domain.kb.objects[static_cast<size_t>(o)].on) {
         EXPECT_EQ(w.object_cell[static_cast<size_t>(o)], w.object_cell[static_cast<size_t>(*on)]);
@@ -70,8 +71,8 @@ TEST(OwnKb, StacksFollowTheirSupport) {
   EXPECT_FALSE(holds(seen, "holds(in(shelf1,office),1)"));
   const asp::AnswerSet defaults = reasoner.answer({{}, true});
   EXPECT_TRUE(holds(defaults, "holds(in(sofa1,hall),1)"));
-  EXPECT_TRUE(holds(defaults, "holds(in(pillow2,hall),1)"));      // on pillow1, on sofa1
-  EXPECT_TRUE(holds(defaults, "holds(in(pillow3,bedroom),1)"));   // on nothing: its default
+  EXPECT_TRUE(holds(defaults, "holds(in(pillow2,hall),1)"));     // on pillow1, on sofa1
+  EXPECT_TRUE(holds(defaults, "holds(in(pillow3,bedroom),1)"));  // on nothing: its default
 }
 
 // The trial's prior with "exclusions": the user rule rules the bathroom out for a tool target,
@@ -94,7 +95,8 @@ std::filesystem::path domain_with_rule(const std::string& name, const std::strin
   const auto dir = testing::temp_dir(name);
   const auto kb = dir / "kb.json", domain = dir / "domain.json";
   testing::write_file(dir / "rule.lp", rule);
-  testing::write_file(kb, R"({"rooms": ["a", "b"], "classes": {"object": null, "hammer": "object", "cup": "object"},
+  testing::write_file(
+      kb, R"({"rooms": ["a", "b"], "classes": {"object": null, "hammer": "object", "cup": "object"},
     "defaults": [{"class": "hammer", "room": "a"}],
     "objects": [{"name": "hammer1", "class": "hammer"}, {"name": "cup1", "class": "cup"},
                 {"name": "cup2", "class": "cup"}], "programs": ["rule.lp"]})");
@@ -108,14 +110,17 @@ std::filesystem::path domain_with_rule(const std::string& name, const std::strin
 
 // A rule no placement can satisfy: a clear error naming the trial, the seed and the conflict.
 TEST(OwnKb, NoWorldObeysTheRuleIsAClearError) {
-  const DomainConfig d = load_domain(domain_with_rule("no_world", "-holds(in(hammer1,R),1) :- obs(in(hammer1,R),1).\n"));
+  const DomainConfig d = load_domain(
+      domain_with_rule("no_world", "-holds(in(hammer1,R),1) :- obs(in(hammer1,R),1).\n"));
   TrialContext context(d, 5);
   try {
     context.run("pomdp_only", {}, 3, {});
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     const std::string message = e.what();
-    EXPECT_NE(message.find("trial 3 (seed 5): no placement obeys the KB's rules in 1000 draws"), std::string::npos) << message;
+    EXPECT_NE(message.find("trial 3 (seed 5): no placement obeys the KB's rules in 1000 draws"),
+              std::string::npos)
+        << message;
     EXPECT_NE(message.find("hammer1"), std::string::npos) << message;
   }
 }
@@ -123,17 +128,20 @@ TEST(OwnKb, NoWorldObeysTheRuleIsAClearError) {
 // Facts of the simulated world that contradict the KB only with its defaults: the error names
 // the point, the trial, the seed, the strategy, and where the facts came from.
 TEST(OwnKb, ATrialWithoutAnAnswerSetSaysWhoseFactsConflict) {
-  const auto domain = domain_with_rule("conflict", ":- use_defaults, obs(in(cup1,R),1), room(R).\n");
+  const auto domain =
+      domain_with_rule("conflict", ":- use_defaults, obs(in(cup1,R),1), room(R).\n");
   const auto dir = domain.parent_path();
-  testing::write_file(dir / "experiment.json", R"({"experiment": "conflict", "domain": "domain.json", "trials": 4,
+  testing::write_file(dir / "experiment.json",
+                      R"({"experiment": "conflict", "domain": "domain.json", "trials": 4,
     "target_classes": ["hammer"], "strategies": [{"strategy": "asp_only"}], "settings": {"knowledge": 1.0}})");
   try {
     run_experiment(load_experiment(dir / "experiment.json"), {1, false});
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     const std::string message = e.what();
-    for (const char* part : {"experiment.json: point 0, strategy \"asp_only\"", "trial 0 (seed 1, strategy asp_only)",
-                             "come from the simulated world", "rule.lp"}) {
+    for (const char* part :
+         {"experiment.json: point 0, strategy \"asp_only\"", "trial 0 (seed 1, strategy asp_only)",
+          "come from the simulated world", "rule.lp"}) {
       EXPECT_NE(message.find(part), std::string::npos) << part << " in: " << message;
     }
   }

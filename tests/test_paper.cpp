@@ -5,9 +5,8 @@
 
 #include <cmath>
 #include <fstream>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "experiments/experiment.hpp"
 #include "experiments/files.hpp"
@@ -27,8 +26,8 @@ ExperimentResult run(const std::string& name, int trials, ExperimentConfig* out_
 
 // Mean of a metric for one strategy over the rows of the points accepted by `at`.
 template <typename Filter>
-double mean(const ExperimentConfig& config, const ExperimentResult& result, const std::string& strategy,
-            const std::string& metric, Filter at) {
+double mean(const ExperimentConfig& config, const ExperimentResult& result,
+            const std::string& strategy, const std::string& metric, Filter at) {
   double sum = 0;
   int n = 0;
   for (const ExperimentRow& row : result.rows) {
@@ -47,7 +46,9 @@ TEST(Paper, EveryExperimentOfPaperJsonLoads) {
   std::ifstream in(testing::source_dir() / "configs/paper.json");
   const auto paper = nlohmann::json::parse(in);
   for (const auto& name : paper["experiments"]) {
-    EXPECT_NO_THROW(load_experiment(testing::source_dir() / "configs" / (name.get<std::string>() + ".json"))) << name;
+    EXPECT_NO_THROW(
+        load_experiment(testing::source_dir() / "configs" / (name.get<std::string>() + ".json")))
+        << name;
     EXPECT_TRUE(paper["quick_trials"].contains(name.get<std::string>())) << name;
   }
 }
@@ -75,12 +76,14 @@ TEST(Paper, EveryExperimentRunsEndToEndAtTinyScale) {
 TEST(Paper, Fig4AspOnlyAccuracyRisesWithKnowledgeAndDefaultsHelpWhenItIsLow) {
   ExperimentConfig config;
   const ExperimentResult r = run("fig4", 300, &config);
-  auto knowledge = [](double k) { return [k](const PointSettings& p, const TrialRecord&) { return p.trial.knowledge == k; }; };
+  auto knowledge = [](double k) {
+    return [k](const PointSettings& p, const TrialRecord&) { return p.trial.knowledge == k; };
+  };
   const double none_low = mean(config, r, "asp_no_defaults", "top1_correct", knowledge(0.0));
   const double none_high = mean(config, r, "asp_no_defaults", "top1_correct", knowledge(1.0));
   const double defaults_low = mean(config, r, "asp_defaults", "top1_correct", knowledge(0.0));
-  EXPECT_GT(none_high, none_low + 0.3);      // ~0.25 (a guess among 4 rooms) -> ~0.75
-  EXPECT_GT(defaults_low, none_low + 0.3);   // defaults: ~0.8 with no knowledge at all
+  EXPECT_GT(none_high, none_low + 0.3);     // ~0.25 (a guess among 4 rooms) -> ~0.75
+  EXPECT_GT(defaults_low, none_low + 0.3);  // defaults: ~0.8 with no knowledge at all
   // top1/top2 against an independent count: the true room's rank in the row's own prior (rooms
   // of higher prior, and of equal prior with a lower index, come first). The second room must
   // also catch trials the first misses, or top-2 is only top-1 again.
@@ -91,7 +94,8 @@ TEST(Paper, Fig4AspOnlyAccuracyRisesWithKnowledgeAndDefaultsHelpWhenItIsLow) {
     const auto truth = static_cast<size_t>(t.true_room);
     size_t rank = 0;
     for (size_t room = 0; room < t.room_prior.size(); ++room) {
-      rank += t.room_prior[room] > t.room_prior[truth] || (t.room_prior[room] == t.room_prior[truth] && room < truth);
+      rank += t.room_prior[room] > t.room_prior[truth] ||
+              (t.room_prior[room] == t.room_prior[truth] && room < truth);
     }
     EXPECT_EQ(t.top1_correct, rank == 0);
     EXPECT_EQ(t.top2_correct, rank <= 1);
@@ -113,11 +117,16 @@ TEST(Paper, Fig4ClustersLetTheAnswerSetNameTheRoom) {
   ExperimentConfig clustered_config, independent_config;
   const ExperimentResult clustered = run("fig4", 300, &clustered_config);
   const ExperimentResult independent = run("fig4_independent", 300, &independent_config);
-  auto knowledge = [](double k) { return [k](const PointSettings& p, const TrialRecord&) { return p.trial.knowledge == k; }; };
-  EXPECT_GT(mean(clustered_config, clustered, "asp_no_defaults", "top1_correct", knowledge(1.0)),
-            mean(independent_config, independent, "asp_no_defaults", "top1_correct", knowledge(1.0)) + 0.08);
-  EXPECT_GT(mean(clustered_config, clustered, "asp_defaults", "top1_correct", knowledge(1.0)),
-            mean(clustered_config, clustered, "asp_defaults", "top1_correct", knowledge(0.0)) + 0.06);
+  auto knowledge = [](double k) {
+    return [k](const PointSettings& p, const TrialRecord&) { return p.trial.knowledge == k; };
+  };
+  EXPECT_GT(
+      mean(clustered_config, clustered, "asp_no_defaults", "top1_correct", knowledge(1.0)),
+      mean(independent_config, independent, "asp_no_defaults", "top1_correct", knowledge(1.0)) +
+          0.08);
+  EXPECT_GT(
+      mean(clustered_config, clustered, "asp_defaults", "top1_correct", knowledge(1.0)),
+      mean(clustered_config, clustered, "asp_defaults", "top1_correct", knowledge(0.0)) + 0.06);
 }
 
 TEST(Paper, Fig5MoreKnowledgeShortensTheSearch) {
@@ -131,8 +140,10 @@ TEST(Paper, Fig5MoreKnowledgeShortensTheSearch) {
   const double none = mean(config, r, "asp_pomdp", "time", at(0.0, 1000));
   const double full = mean(config, r, "asp_pomdp", "time", at(1.0, 1000));
   EXPECT_LT(full, 0.85 * none) << none << " -> " << full;
-  EXPECT_LT(mean(config, r, "asp_pomdp", "time", at(1.0, 1000)), mean(config, r, "pomdp_only", "time", at(1.0, 1000)));
-  EXPECT_GT(mean(config, r, "asp_pomdp", "accuracy", at(1.0, 100)), mean(config, r, "pomdp_only", "accuracy", at(1.0, 100)));
+  EXPECT_LT(mean(config, r, "asp_pomdp", "time", at(1.0, 1000)),
+            mean(config, r, "pomdp_only", "time", at(1.0, 1000)));
+  EXPECT_GT(mean(config, r, "asp_pomdp", "accuracy", at(1.0, 100)),
+            mean(config, r, "pomdp_only", "accuracy", at(1.0, 100)));
 }
 
 TEST(Paper, Fig7MetareasoningStopsAbsentTargetTrialsEarlier) {
@@ -158,15 +169,19 @@ TEST(Paper, Fig7MetareasoningStopsAbsentTargetTrialsEarlier) {
   // time reports "not found", right for the absent half, so the baseline's accuracy climbs
   // with its limit (0.69 at 25 units to 0.94 at 200 at full scale; the standard error of
   // each mean is below 0.06 at 60 trials).
-  auto limit = [](double t) { return [t](const PointSettings& p, const TrialRecord&) { return p.trial.time_limit == t; }; };
-  EXPECT_GT(mean(config, r, "baseline", "accuracy", limit(200)), mean(config, r, "baseline", "accuracy", limit(25)) + 0.1);
+  auto limit = [](double t) {
+    return [t](const PointSettings& p, const TrialRecord&) { return p.trial.time_limit == t; };
+  };
+  EXPECT_GT(mean(config, r, "baseline", "accuracy", limit(200)),
+            mean(config, r, "baseline", "accuracy", limit(25)) + 0.1);
 }
 
 TEST(Paper, ReuseBeatsDiscard) {
   ExperimentConfig config;
   const ExperimentResult r = run("ablation_reuse", 80, &config);
   auto all = [](const PointSettings&, const TrialRecord&) { return true; };
-  EXPECT_GT(mean(config, r, "reuse", "accuracy", all), mean(config, r, "discard", "accuracy", all) + 0.1);
+  EXPECT_GT(mean(config, r, "reuse", "accuracy", all),
+            mean(config, r, "discard", "accuracy", all) + 0.1);
 }
 
 }  // namespace

@@ -85,7 +85,8 @@ TEST(Pouct, TheRolloutPolicyIsRespected) {
         EXPECT_NEAR(value, via_cell1, 1e-12) << "seed " << seed;
       } else {
         random_to_cell1 += std::abs(value - via_cell1) < 1e-12;
-        random_to_cell0 += std::abs(value - via_cell0) < 1e-12 && std::abs(via_cell0 - via_cell1) > 1e-9;
+        random_to_cell0 +=
+            std::abs(value - via_cell0) < 1e-12 && std::abs(via_cell0 - via_cell1) > 1e-9;
       }
     }
   }
@@ -116,8 +117,10 @@ TEST(Pouct, GoldenTree) {
   EXPECT_EQ(choice, 4);  // where the robot stands
   EXPECT_EQ(visits, "12 32 11 32 66 4 14 6 20 7 14 4 10 35 4 17 7 5 ");
   EXPECT_EQ(values,
-            "-17.349009 -14.258528 -17.269886 -14.146598 -12.618832 -24.807859 -16.297719 -19.664304 -15.751671 "
-            "-19.433215 -16.589497 -23.348080 -17.533966 -14.013279 -21.697578 -15.610871 -19.354363 -20.526705 ");
+            "-17.349009 -14.258528 -17.269886 -14.146598 -12.618832 -24.807859 -16.297719 "
+            "-19.664304 -15.751671 "
+            "-19.433215 -16.589497 -23.348080 -17.533966 -14.013279 -21.697578 -15.610871 "
+            "-19.354363 -20.526705 ");
   EXPECT_EQ(policy.last_nodes(), 301);  // the root and one node a simulation
 }
 

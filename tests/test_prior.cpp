@@ -94,9 +94,9 @@ TEST(Prior, DefaultForTheTargetClass) {
   // The trial's target must not vouch for itself: excluding x3 removes exactly that term.
   MultiShotKnowledgeBase kb(spec);
   const asp::AnswerSet answer = kb.answer(initial_query(spec));
-  const RoomPrior excluded = room_prior(spec.classes,
-                                        count_objects_by_room(spec, answer, 0, spec.find_object("x3")),
-                                        spec.classes.find("x"));
+  const RoomPrior excluded =
+      room_prior(spec.classes, count_objects_by_room(spec, answer, 0, spec.find_object("x3")),
+                 spec.classes.find("x"));
   EXPECT_NEAR(excluded.alpha[2], (std::log(2.0) + 1) / 2, 1e-12);
 }
 
@@ -116,7 +116,7 @@ TEST(Prior, NoKnowledgeGivesTheUniformPrior) {
 TEST(Prior, ClassSupportEquation3) {
   const KbSpec spec = testing::kb_from_json(deep(""));
   const ClassTree& t = spec.classes;
-  EXPECT_EQ(class_support(t, t.find("x"), t.find("x"), 0), 0.0);                      // Eq. (2)
+  EXPECT_EQ(class_support(t, t.find("x"), t.find("x"), 0), 0.0);  // Eq. (2)
   EXPECT_NEAR(class_support(t, t.find("x"), t.find("x"), 3), std::log(3.0) + 1, 1e-12);
   EXPECT_NEAR(class_support(t, t.find("y"), t.find("x"), 1), 1.0 / 2, 1e-12);
   EXPECT_NEAR(class_support(t, t.find("z"), t.find("x"), 1), 1.0 / (1 * 2), 1e-12);

@@ -1,20 +1,18 @@
 // Beyond one process through the CLI, as a user runs it: shards merged, MPI ranks, kill -9 then
 // --resume, SIGINT and SIGTERM, --until, run.json. Every comparison is byte for byte against
 // a plain run of the same configuration.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
-#include <thread>
-
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "tests/test_support.hpp"
 
@@ -25,7 +23,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string config(const std::string& name) { return (testing::source_dir() / "configs" / name).string(); }
+std::string config(const std::string& name) {
+  return (testing::source_dir() / "configs" / name).string();
+}
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -78,8 +78,8 @@ void expect_same_result(const fs::path& a, const fs::path& b) {
 
 // A plain run of smoke.json with `trials` trials into dir/plain.
 fs::path plain_run(const fs::path& dir, int trials) {
-  EXPECT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --trials " + std::to_string(trials) +
-                  " --quiet --out " + (dir / "plain").string()),
+  EXPECT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --trials " +
+                  std::to_string(trials) + " --quiet --out " + (dir / "plain").string()),
             0);
   return dir / "plain" / "smoke";
 }
@@ -87,16 +87,20 @@ fs::path plain_run(const fs::path& dir, int trials) {
 TEST(ScaleOut, FourShardsOutOfOrderMergeToThePlainRunByteForByte) {
   const fs::path dir = testing::temp_dir("scaleout_shards");
   const fs::path plain = plain_run(dir, 5);
-  const std::string cli = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --trials 5 --quiet --out " +
-                          (dir / "sharded").string();
+  const std::string cli = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                          " --trials 5 --quiet --out " + (dir / "sharded").string();
   // Any order, any thread count, two at once into a folder that does not exist yet (they
   // once removed each other's freshly made folders).
-  ASSERT_EQ(shell("(" + cli + " --shard 2/4 --threads 1 & " + cli + " --shard 0/4 --threads 1 & wait)"), 0);
+  ASSERT_EQ(
+      shell("(" + cli + " --shard 2/4 --threads 1 & " + cli + " --shard 0/4 --threads 1 & wait)"),
+      0);
   ASSERT_EQ(shell(cli + " --shard 3/4 --threads 0"), 0);
   ASSERT_EQ(shell(cli + " --shard 1/4 --threads 2"), 0);
-  for (const char* shard : {"0-of-4", "2-of-4"}) ASSERT_TRUE(fs::exists(dir / "sharded" / "smoke" / "shards" / shard / "rows.csv")) << shard;
+  for (const char* shard : {"0-of-4", "2-of-4"})
+    ASSERT_TRUE(fs::exists(dir / "sharded" / "smoke" / "shards" / shard / "rows.csv")) << shard;
   const fs::path merged = dir / "sharded" / "smoke";
-  const auto manifest = nlohmann::json::parse(read_text(merged / "shards" / "1-of-4" / "manifest.json"));
+  const auto manifest =
+      nlohmann::json::parse(read_text(merged / "shards" / "1-of-4" / "manifest.json"));
   EXPECT_EQ(manifest["jobs"], (nlohmann::json{2, 5}));  // 10 jobs: [0,2) [2,5) [5,7) [7,10)
   EXPECT_EQ(manifest["rows"], 36);                      // 3 jobs x 12 strategies
   EXPECT_EQ(manifest["seed"], 3);
@@ -109,30 +113,36 @@ TEST(ScaleOut, FourShardsOutOfOrderMergeToThePlainRunByteForByte) {
 
 TEST(ScaleOut, MissingMismatchedOrDamagedShardsAreRefused) {
   const fs::path dir = testing::temp_dir("scaleout_bad_shards");
-  const std::string cli = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --trials 4 --quiet --out " +
-                          (dir / "out").string();
-  const std::string merge = std::string(ASPOMDP_CLI) + " merge " + (dir / "out" / "smoke").string() + " 2>" +
-                            (dir / "err").string();
+  const std::string cli = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                          " --trials 4 --quiet --out " + (dir / "out").string();
+  const std::string merge = std::string(ASPOMDP_CLI) + " merge " +
+                            (dir / "out" / "smoke").string() + " 2>" + (dir / "err").string();
   for (int k : {0, 2}) ASSERT_EQ(shell(cli + " --shard " + std::to_string(k) + "/3"), 0);
   EXPECT_EQ(shell(merge), 2);
-  EXPECT_NE(read_text(dir / "err").find("jobs 2..4 in no shard (a shard is missing before 2-of-3)"), std::string::npos)
+  EXPECT_NE(read_text(dir / "err").find("jobs 2..4 in no shard (a shard is missing before 2-of-3)"),
+            std::string::npos)
       << read_text(dir / "err");
   EXPECT_FALSE(fs::exists(dir / "out" / "smoke" / "trials.csv"));
   // A shard of another seed does not belong to this run.
   ASSERT_EQ(shell(cli + " --shard 1/3 --seed 4"), 0);
   EXPECT_EQ(shell(merge), 2);
-  EXPECT_NE(read_text(dir / "err").find("its identity differs"), std::string::npos) << read_text(dir / "err");
+  EXPECT_NE(read_text(dir / "err").find("its identity differs"), std::string::npos)
+      << read_text(dir / "err");
   ASSERT_EQ(shell(cli + " --shard 1/3"), 0);
   std::ofstream(dir / "out" / "smoke" / "shards" / "1-of-3" / "rows.csv", std::ios::app) << "x\n";
   EXPECT_EQ(shell(merge), 2);
-  EXPECT_NE(read_text(dir / "err").find("checksum or row count differs from its manifest"), std::string::npos);
+  EXPECT_NE(read_text(dir / "err").find("checksum or row count differs from its manifest"),
+            std::string::npos);
   ASSERT_EQ(shell(cli + " --shard 1/3"), 0);
   EXPECT_EQ(shell(merge), 0);
-  EXPECT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --shard 3/3 2>/dev/null"), 2);
+  EXPECT_EQ(
+      shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --shard 3/3 2>/dev/null"),
+      2);
 }
 
 TEST(ScaleOut, MpiRanksGiveThePlainRun) {
-  if (shell("command -v mpirun >/dev/null") != 0) GTEST_SKIP() << "mpirun not installed (scripts/setup installs it)";
+  if (shell("command -v mpirun >/dev/null") != 0)
+    GTEST_SKIP() << "mpirun not installed (scripts/setup installs it)";
   const fs::path dir = testing::temp_dir("scaleout_mpi");
   const fs::path plain = plain_run(dir, 5);
   for (int ranks : {2, 3}) {
@@ -140,10 +150,13 @@ TEST(ScaleOut, MpiRanksGiveThePlainRun) {
     // As root Open MPI wants both variables; --oversubscribe lets 3 ranks share 2 cores. Under
     // the sanitizer suite the ranks skip leak detection only: Open MPI's plugins leak at exit
     // from code it has already unloaded, which no suppression can name.
-    const std::string command = "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0 "
-                                "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
-                                "mpirun --oversubscribe -n " + std::to_string(ranks) + " " + ASPOMDP_CLI + " run " +
-                                config("smoke.json") + " --trials 5 --mpi --chunk-jobs 1 --quiet --out " + out.string();
+    const std::string command =
+        "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0 "
+        "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+        "OMPI_MCA_rmaps_base_oversubscribe=1 "
+        "mpirun --oversubscribe -n " +
+        std::to_string(ranks) + " " + ASPOMDP_CLI + " run " + config("smoke.json") +
+        " --trials 5 --mpi --chunk-jobs 1 --quiet --out " + out.string();
     ASSERT_EQ(shell(command), 0) << command;
     expect_same_result(plain, out / "smoke");
     EXPECT_EQ(nlohmann::json::parse(read_text(out / "smoke" / "run.json"))["ranks"], ranks);
@@ -153,8 +166,17 @@ TEST(ScaleOut, MpiRanksGiveThePlainRun) {
 TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
   const fs::path dir = testing::temp_dir("scaleout_resume");
   const fs::path plain = plain_run(dir, 40);  // 80 jobs, 40 chunks of 2
-  const std::vector<std::string> run = {"run", config("smoke.json"), "--trials", "40", "--quiet", "--chunk-jobs", "2",
-                                        "--threads", "1", "--out", (dir / "out").string()};
+  const std::vector<std::string> run = {"run",
+                                        config("smoke.json"),
+                                        "--trials",
+                                        "40",
+                                        "--quiet",
+                                        "--chunk-jobs",
+                                        "2",
+                                        "--threads",
+                                        "1",
+                                        "--out",
+                                        (dir / "out").string()};
   const pid_t pid = start_cli(run, dir / "err");
   const fs::path checkpoint = dir / "out" / "smoke" / "checkpoint";
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -169,12 +191,14 @@ TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
   ASSERT_GE(saved, 20u);
   ASSERT_LT(saved, 40u);
   // A plain run into it says there is a partial run and refuses; --resume continues it.
-  const std::string cli = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --trials 40 --quiet --chunk-jobs 2 --out " +
-                          (dir / "out").string();
+  const std::string cli = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                          " --trials 40 --quiet --chunk-jobs 2 --out " + (dir / "out").string();
   EXPECT_EQ(shell(cli + " 2>" + (dir / "err").string()), 2);
-  EXPECT_NE(read_text(dir / "err").find("holds a partial run"), std::string::npos) << read_text(dir / "err");
+  EXPECT_NE(read_text(dir / "err").find("holds a partial run"), std::string::npos)
+      << read_text(dir / "err");
   EXPECT_EQ(shell(cli + " --resume --set tau_minus=0.6 2>" + (dir / "err").string()), 2);
-  EXPECT_NE(read_text(dir / "err").find("differ from the checkpoint's"), std::string::npos) << read_text(dir / "err");
+  EXPECT_NE(read_text(dir / "err").find("differ from the checkpoint's"), std::string::npos)
+      << read_text(dir / "err");
   ASSERT_EQ(shell(cli + " --resume"), 0);
   expect_same_result(plain, dir / "out" / "smoke");
   // Only the unfinished work was redone.
@@ -187,9 +211,11 @@ TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
 TEST(ScaleOut, SigintAndSigtermStopWithinASecondAndLeaveAResumableCheckpoint) {
   const fs::path dir = testing::temp_dir("scaleout_signals");
   const fs::path plain = plain_run(dir, 30);
-  const std::vector<std::string> run = {"run", config("smoke.json"), "--trials", "30", "--quiet", "--chunk-jobs", "2",
-                                        "--out", (dir / "out").string()};
-  for (const auto& [signal, status] : std::vector<std::pair<int, int>>{{SIGINT, 130}, {SIGTERM, 143}}) {
+  const std::vector<std::string> run = {
+      "run",   config("smoke.json"),  "--trials", "30", "--quiet", "--chunk-jobs", "2",
+      "--out", (dir / "out").string()};
+  for (const auto& [signal, status] :
+       std::vector<std::pair<int, int>>{{SIGINT, 130}, {SIGTERM, 143}}) {
     const pid_t pid = start_cli(signal == SIGINT ? run : [&] {
       std::vector<std::string> resume = run;
       resume.push_back("--resume");
@@ -197,7 +223,8 @@ TEST(ScaleOut, SigintAndSigtermStopWithinASecondAndLeaveAResumableCheckpoint) {
     }(), dir / "err");
     const fs::path checkpoint = dir / "out" / "smoke" / "checkpoint";
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (chunk_files(checkpoint) < (signal == SIGINT ? 3u : 8u) && std::chrono::steady_clock::now() < deadline) {
+    while (chunk_files(checkpoint) < (signal == SIGINT ? 3u : 8u) &&
+           std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     const auto sent = std::chrono::steady_clock::now();
@@ -205,20 +232,24 @@ TEST(ScaleOut, SigintAndSigtermStopWithinASecondAndLeaveAResumableCheckpoint) {
     EXPECT_EQ(wait_status(pid), status);
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(), 1.0);
     const std::string err = read_text(dir / "err");
-    EXPECT_NE(err.find(signal == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM"), std::string::npos) << err;
-    EXPECT_NE(err.find("chunks saved; run the same command with --resume"), std::string::npos) << err;
+    EXPECT_NE(err.find(signal == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM"),
+              std::string::npos)
+        << err;
+    EXPECT_NE(err.find("chunks saved; run the same command with --resume"), std::string::npos)
+        << err;
   }
-  ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --trials 30 --quiet --chunk-jobs 2 --resume --out " +
-                  (dir / "out").string()),
+  ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                  " --trials 30 --quiet --chunk-jobs 2 --resume --out " + (dir / "out").string()),
             0);
   expect_same_result(plain, dir / "out" / "smoke");
 }
 
 TEST(ScaleOut, UntilEqualsThePlainRunAtItsFinalTrialCount) {
   const fs::path dir = testing::temp_dir("scaleout_until");
-  ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") + " --quiet --until 'time:ci95<40' --max-trials 60 --out " +
-                  (dir / "until").string()),
-            0);
+  ASSERT_EQ(
+      shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+            " --quiet --until 'time:ci95<40' --max-trials 60 --out " + (dir / "until").string()),
+      0);
   const auto provenance = nlohmann::json::parse(read_text(dir / "until" / "smoke" / "run.json"));
   const int final_trials = provenance["until"]["final_trials"].get<int>();
   EXPECT_EQ(final_trials % 6, 0);  // batches of the file's 6 trials
@@ -231,7 +262,11 @@ TEST(ScaleOut, UntilEqualsThePlainRunAtItsFinalTrialCount) {
     for (const auto& point : summary["points"]) {
       for (const auto& [name, metrics] : point["strategies"].items()) {
         if (metrics["time"]["n"].get<int>() == 0) continue;
-        EXPECT_LT((metrics["time"]["ci95"][1].get<double>() - metrics["time"]["ci95"][0].get<double>()) / 2, 40) << name;
+        EXPECT_LT(
+            (metrics["time"]["ci95"][1].get<double>() - metrics["time"]["ci95"][0].get<double>()) /
+                2,
+            40)
+            << name;
       }
     }
   }
@@ -243,11 +278,13 @@ TEST(ScaleOut, RunJsonRecordsProvenanceAndSummaryStaysFreeOfIt) {
   const fs::path dir = testing::temp_dir("scaleout_provenance");
   const fs::path plain = plain_run(dir, 2);
   const auto run = nlohmann::json::parse(read_text(plain / "run.json"));
-  for (const char* key : {"argv", "threads", "ranks", "started", "wall_seconds", "host", "git_revision", "versions"}) {
+  for (const char* key : {"argv", "threads", "ranks", "started", "wall_seconds", "host",
+                          "git_revision", "versions"}) {
     EXPECT_TRUE(run.contains(key)) << key;
   }
   EXPECT_EQ(run["versions"]["clingo"].get<std::string>().rfind("5.4", 0), 0u);
-  for (const char* key : {"onetbb", "boost", "compiler"}) EXPECT_FALSE(run["versions"][key].get<std::string>().empty());
+  for (const char* key : {"onetbb", "boost", "compiler"})
+    EXPECT_FALSE(run["versions"][key].get<std::string>().empty());
   EXPECT_EQ(run["argv"][1], "run");
   const std::string summary = read_text(plain / "summary.json");
   EXPECT_EQ(summary.find("\"host\""), std::string::npos);
@@ -261,16 +298,23 @@ TEST(ScaleOut, TheSlurmRecipeRunsLocally) {
   const fs::path plain = plain_run(dir, 3);
   const std::string script = (testing::source_dir() / "scripts" / "slurm-array.sh").string();
   const std::string env = std::string("ASPOMDP=") + ASPOMDP_CLI + " ";
-  const std::string args = " " + config("smoke.json") + " 3 " + (dir / "out").string() + " --trials 3";
-  for (int k : {2, 0, 1}) ASSERT_EQ(shell(env + "SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " " + script + " shard" + args), 0);
+  const std::string args =
+      " " + config("smoke.json") + " 3 " + (dir / "out").string() + " --trials 3";
+  for (int k : {2, 0, 1})
+    ASSERT_EQ(
+        shell(env + "SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " " + script + " shard" + args),
+        0);
   ASSERT_EQ(shell(env + script + " merge" + args + " 2>/dev/null"), 0);
   expect_same_result(plain, dir / "out" / "smoke");
   // Submission: an array of 3 shard tasks, then a merge that waits for all of them.
   const fs::path bin = dir / "bin";
   fs::create_directories(bin);
-  testing::write_file(bin / "sbatch", "#!/bin/sh\necho \"$*\" >> " + (dir / "sbatch.log").string() + "\necho 4242\n");
+  testing::write_file(bin / "sbatch", "#!/bin/sh\necho \"$*\" >> " + (dir / "sbatch.log").string() +
+                                          "\necho 4242\n");
   fs::permissions(bin / "sbatch", fs::perms::owner_all);
-  ASSERT_EQ(shell("PATH=" + bin.string() + ":$PATH " + env + script + " submit" + args + " >/dev/null"), 0);
+  ASSERT_EQ(
+      shell("PATH=" + bin.string() + ":$PATH " + env + script + " submit" + args + " >/dev/null"),
+      0);
   const std::string log = read_text(dir / "sbatch.log");
   EXPECT_NE(log.find("--array=0-2"), std::string::npos) << log;
   EXPECT_NE(log.find("--dependency=afterok:4242"), std::string::npos) << log;

@@ -53,7 +53,8 @@ TEST(InformationGain, MatchesTheDirectComputation) {
   const SceneSensorModel model{0.85, 0.07, 1.0};
   const SearchContext context{map, belief, model, 0, 1.0};
   double a = 0;
-  for (int i = 0; i < map.cells(); ++i) a += belief.probability(i) * std::log(belief.probability(i));
+  for (int i = 0; i < map.cells(); ++i)
+    a += belief.probability(i) * std::log(belief.probability(i));
   for (int c = 0; c < map.cells(); ++c) {
     double expected_after = 0;
     for (bool present : {false, true}) {
@@ -63,14 +64,17 @@ TEST(InformationGain, MatchesTheDirectComputation) {
       for (int i = 0; i < map.cells(); ++i) {
         double l = present ? model.false_positive : 1 - model.false_positive;
         for (const FovCell& f : fov) {
-          if (f.cell == i) l = present ? model.likelihood_in_ring(f.ring, true) : model.likelihood_in_ring(f.ring, false);
+          if (f.cell == i)
+            l = present ? model.likelihood_in_ring(f.ring, true)
+                        : model.likelihood_in_ring(f.ring, false);
         }
         p_z += l * belief.probability(i);
       }
       after.observe_scene(fov, model, present);
       expected_after += p_z * after.entropy();
     }
-    EXPECT_NEAR(InformationGainPolicy::information_gain(context, c, a), belief.entropy() - expected_after, 1e-12)
+    EXPECT_NEAR(InformationGainPolicy::information_gain(context, c, a),
+                belief.entropy() - expected_after, 1e-12)
         << "cell " << c;
   }
   // The all-viewpoints-at-once computation that the policy ranks agrees with the direct one.
@@ -78,10 +82,10 @@ TEST(InformationGain, MatchesTheDirectComputation) {
   Eigen::VectorXd gains;
   policy.information_gains(context, gains);
   for (int c = 0; c < map.cells(); ++c) {
-    EXPECT_NEAR(gains[c], InformationGainPolicy::information_gain(context, c, a), 1e-12) << "cell " << c;
+    EXPECT_NEAR(gains[c], InformationGainPolicy::information_gain(context, c, a), 1e-12)
+        << "cell " << c;
   }
 }
-
 
 // Walking distances from the door table (GridMap::distance, DistancesFrom) equal a
 // breadth-first search over the cells, on 200 random floors from every cell.
@@ -124,7 +128,8 @@ TEST(InformationGain, BoundHoldsForEverySplitOfTheMass) {
     if (i % 7 == 0) mass[1] = mass[2] = 0;
     const double effective = mass[0] + mass[1] * fov.edge + mass[2] * fov.diagonal;
     const double gain = info.gain(mass), bound = info.bound(effective);
-    ASSERT_LE(gain, bound) << "model (" << model.true_positive << ", " << model.false_positive << ")";
+    ASSERT_LE(gain, bound) << "model (" << model.true_positive << ", " << model.false_positive
+                           << ")";
     // Callers pass an upper bound on the effective mass: the bound must not fall as it grows.
     ASSERT_LE(gain, info.bound(effective * (1 + 10 * u(rng))));
     ASSERT_LE(bound, info.quick_bound(effective));
@@ -146,10 +151,18 @@ TEST(InformationGain, PruningNeverChangesTheChoice) {
     Eigen::VectorXd prior(map.cells());
     for (int c = 0; c < map.cells(); ++c) {
       switch (i % 4) {
-        case 0: prior[c] = u(rng); break;
-        case 1: prior[c] = u(rng) < 0.1 ? u(rng) : 0.0; break;
-        case 2: prior[c] = std::exp(30 * u(rng)); break;
-        default: prior[c] = 1.0; break;
+        case 0:
+          prior[c] = u(rng);
+          break;
+        case 1:
+          prior[c] = u(rng) < 0.1 ? u(rng) : 0.0;
+          break;
+        case 2:
+          prior[c] = std::exp(30 * u(rng));
+          break;
+        default:
+          prior[c] = 1.0;
+          break;
       }
     }
     if (prior.sum() == 0) prior[0] = 1;
@@ -202,7 +215,8 @@ TEST(CellBelief, TrackedRoomsMatchAFreshComputation) {
           sum += plain.weight(c);
           max = std::max(max, plain.weight(c));
         }
-        ASSERT_NEAR(tracked.region_weight(r), sum, 1e-12 * plain.total_weight()) << "floor " << floor << ", room " << r;
+        ASSERT_NEAR(tracked.region_weight(r), sum, 1e-12 * plain.total_weight())
+            << "floor " << floor << ", room " << r;
         ASSERT_EQ(tracked.region_max_weight(r), max) << "floor " << floor << ", room " << r;
       }
     }

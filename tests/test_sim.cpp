@@ -2,9 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <set>
-
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "experiments/trial_runner.hpp"
 #include "sim/domain.hpp"
@@ -27,8 +26,10 @@ TEST(Domain, PaperDomainLoads) {
   // The world's default rooms come from the KB's defaults: cookbooks are the exception to
   // "books are in the study" and have their own default, the kitchen.
   const int cookbook = d.kb.find_object("cookbook1"), textbook = d.kb.find_object("textbook1");
-  EXPECT_EQ(d.kb.rooms[static_cast<size_t>(d.world.default_room[static_cast<size_t>(cookbook)])], "kitchen");
-  EXPECT_EQ(d.kb.rooms[static_cast<size_t>(d.world.default_room[static_cast<size_t>(textbook)])], "study");
+  EXPECT_EQ(d.kb.rooms[static_cast<size_t>(d.world.default_room[static_cast<size_t>(cookbook)])],
+            "kitchen");
+  EXPECT_EQ(d.kb.rooms[static_cast<size_t>(d.world.default_room[static_cast<size_t>(textbook)])],
+            "study");
 }
 
 TEST(World, SameSeedSameWorldAndNestedKnowledge) {
@@ -42,7 +43,8 @@ TEST(World, SameSeedSameWorldAndNestedKnowledge) {
   EXPECT_EQ(a.known_objects.size(), 20u);  // round(0.4 * 49)
   const World more = generate_world(d, 42, 7, {0.8, 0, -1});
   EXPECT_EQ(more.object_cell, a.object_cell);  // knowledge does not change the world
-  for (size_t i = 0; i < a.known_objects.size(); ++i) EXPECT_EQ(more.known_objects[i], a.known_objects[i]);
+  for (size_t i = 0; i < a.known_objects.size(); ++i)
+    EXPECT_EQ(more.known_objects[i], a.known_objects[i]);
   for (int o : a.known_objects) EXPECT_NE(o, a.target);
   EXPECT_NE(generate_world(d, 43, 7, {}).object_cell, a.object_cell);
 }
@@ -99,7 +101,8 @@ TEST(World, ClusteredInstancesShareTheirClassRoom) {
         home += room == d.world.default_room[o];
       }
       for (size_t p = o + 1; p < w.object_cell.size(); ++p) {
-        if (d.primary_class_of(static_cast<int>(p)) != d.primary_class_of(static_cast<int>(o))) continue;
+        if (d.primary_class_of(static_cast<int>(p)) != d.primary_class_of(static_cast<int>(o)))
+          continue;
         ++pairs;
         shared += d.map.room_of(w.object_cell[p]) == room;
       }
@@ -108,14 +111,16 @@ TEST(World, ClusteredInstancesShareTheirClassRoom) {
   const double p_home = pd * pc + (1 - pd) * (1 - pc) / (rooms - 1);
   EXPECT_NEAR(static_cast<double>(home) / n, p_home, 4 * std::sqrt(p_home * (1 - p_home) / n));
   const double p_pair = pc * pc + (1 - pc) * (1 - pc) / (rooms - 1);
-  EXPECT_NEAR(static_cast<double>(shared) / pairs, p_pair, 4 * std::sqrt(p_pair * (1 - p_pair) / 10000));
+  EXPECT_NEAR(static_cast<double>(shared) / pairs, p_pair,
+              4 * std::sqrt(p_pair * (1 - p_pair) / 10000));
 }
 
 TEST(World, AbsentTargetsAtTheRequestedRate) {
   const DomainConfig& d = paper_domain();
   int absent = 0;
   const int n = 2000;
-  for (int t = 0; t < n; ++t) absent += !generate_world(d, 5, static_cast<uint64_t>(t), {0, 0.5, -1}).target_present();
+  for (int t = 0; t < n; ++t)
+    absent += !generate_world(d, 5, static_cast<uint64_t>(t), {0, 0.5, -1}).target_present();
   EXPECT_NEAR(static_cast<double>(absent) / n, 0.5, 4 * std::sqrt(0.25 / n));
 }
 
@@ -128,14 +133,16 @@ TEST(World, AnAbsentTargetTakesItsWholeClassAway) {
     const World w = generate_world(d, 6, t, {1.0, 0.5, -1});
     int siblings_here = 0;
     for (size_t o = 0; o < w.object_cell.size(); ++o) {
-      if (static_cast<int>(o) != w.searched_object && d.primary_class_of(static_cast<int>(o)) == w.target_class) {
+      if (static_cast<int>(o) != w.searched_object &&
+          d.primary_class_of(static_cast<int>(o)) == w.target_class) {
         siblings_here += w.in_world(static_cast<int>(o));
       }
     }
     for (int o : w.known_objects) EXPECT_TRUE(w.in_world(o));
     if (w.target_present()) {
       EXPECT_GT(siblings_here, 0);
-      EXPECT_EQ(w.known_objects.size(), w.object_cell.size() - 1);  // all knowledge: every other object
+      EXPECT_EQ(w.known_objects.size(),
+                w.object_cell.size() - 1);  // all knowledge: every other object
       continue;
     }
     ++absent;
@@ -171,9 +178,12 @@ TEST(World, TheHistoryBetaIsThePosteriorOfTheWorldsExistence) {
     const double expected = (hyper.alpha + k) / (hyper.alpha + hyper.beta + n);
     const auto m = static_cast<double>(count[static_cast<size_t>(k)]);
     ASSERT_GT(m, 1000) << "found = " << k;
-    EXPECT_NEAR(present[static_cast<size_t>(k)] / m, expected, 4 * std::sqrt(expected * (1 - expected) / m)) << "found = " << k;
+    EXPECT_NEAR(present[static_cast<size_t>(k)] / m, expected,
+                4 * std::sqrt(expected * (1 - expected) / m))
+        << "found = " << k;
   }
-  EXPECT_NEAR(mean_posterior / trials, static_cast<double>(total_present) / trials, 4 * std::sqrt(0.25 / trials));
+  EXPECT_NEAR(mean_posterior / trials, static_cast<double>(total_present) / trials,
+              4 * std::sqrt(0.25 / trials));
 }
 
 // An object standing on another shares its cell in every world, both placements.
@@ -310,7 +320,8 @@ std::string domain_error(const std::string& from, const std::string& to) {
   EXPECT_NE(at, std::string::npos) << from;
   json.replace(at, from.size(), to);
   const auto dir = testing::temp_dir("bad_domain");
-  std::filesystem::copy_file(testing::source_dir() / "configs/kb_paper.json", dir / "kb_paper.json");
+  std::filesystem::copy_file(testing::source_dir() / "configs/kb_paper.json",
+                             dir / "kb_paper.json");
   testing::write_file(dir / "domain.json", json);
   try {
     load_domain(dir / "domain.json");
@@ -322,21 +333,39 @@ std::string domain_error(const std::string& from, const std::string& to) {
 
 TEST(Domain, BadDomainsNameFileAndField) {
   const std::string disconnected = domain_error("[9, 2, 10, 2],", "");
-  EXPECT_NE(disconnected.find("domain.json: map: room \"kitchen\" cannot be reached"), std::string::npos) << disconnected;
+  EXPECT_NE(disconnected.find("domain.json: map: room \"kitchen\" cannot be reached"),
+            std::string::npos)
+      << disconnected;
   const std::string probability = domain_error("\"p_default\": 0.8", "\"p_default\": 1.3");
-  EXPECT_NE(probability.find("domain.json: top level: \"p_default\" = 1.3 is outside [0, 1]"), std::string::npos) << probability;
-  const std::string rows = domain_error("[[0.75, 0.25], [0.25, 0.75]]", "[[0.75, 0.3], [0.25, 0.75]]");
-  EXPECT_NE(rows.find("domain.json: sensor.operators[0].confusion.default: row 0 sums to 1.05, not 1"), std::string::npos) << rows;
-  const std::string entry = domain_error("[[0.8, 0.2], [0.15, 0.85]]", "[[1.2, -0.2], [0.15, 0.85]]");
-  EXPECT_NE(entry.find("confusion.default: entry [0][0] = 1.2 is not a probability"), std::string::npos) << entry;
-  const std::string room = domain_error("\"name\": \"kitchen\", \"x\": 10", "\"name\": \"kichen\", \"x\": 10");
-  EXPECT_NE(room.find("map.rooms[2]: \"kichen\" but the KB's room 2 is \"kitchen\""), std::string::npos) << room;
+  EXPECT_NE(probability.find("domain.json: top level: \"p_default\" = 1.3 is outside [0, 1]"),
+            std::string::npos)
+      << probability;
+  const std::string rows =
+      domain_error("[[0.75, 0.25], [0.25, 0.75]]", "[[0.75, 0.3], [0.25, 0.75]]");
+  EXPECT_NE(
+      rows.find("domain.json: sensor.operators[0].confusion.default: row 0 sums to 1.05, not 1"),
+      std::string::npos)
+      << rows;
+  const std::string entry =
+      domain_error("[[0.8, 0.2], [0.15, 0.85]]", "[[1.2, -0.2], [0.15, 0.85]]");
+  EXPECT_NE(entry.find("confusion.default: entry [0][0] = 1.2 is not a probability"),
+            std::string::npos)
+      << entry;
+  const std::string room =
+      domain_error("\"name\": \"kitchen\", \"x\": 10", "\"name\": \"kichen\", \"x\": 10");
+  EXPECT_NE(room.find("map.rooms[2]: \"kichen\" but the KB's room 2 is \"kitchen\""),
+            std::string::npos)
+      << room;
   const std::string key = domain_error("\"move_time\"", "\"move_tme\"");
-  EXPECT_NE(key.find("unknown key \"move_tme\" (did you mean \"move_time\"?)"), std::string::npos) << key;
-  const std::string extra = domain_error(R"({"name": "livingroom", "x": 15, "y": 0, "width": 5, "height": 5})",
-                                         R"({"name": "livingroom", "x": 15, "y": 0, "width": 5, "height": 5},
+  EXPECT_NE(key.find("unknown key \"move_tme\" (did you mean \"move_time\"?)"), std::string::npos)
+      << key;
+  const std::string extra =
+      domain_error(R"({"name": "livingroom", "x": 15, "y": 0, "width": 5, "height": 5})",
+                   R"({"name": "livingroom", "x": 15, "y": 0, "width": 5, "height": 5},
                                             {"name": "attic", "x": 20, "y": 0, "width": 2, "height": 2})");
-  EXPECT_NE(extra.find("map: has 5 rooms but the KB has 4; only the map has attic"), std::string::npos) << extra;
+  EXPECT_NE(extra.find("map: has 5 rooms but the KB has 4; only the map has attic"),
+            std::string::npos)
+      << extra;
   // Two small rooms 200 000 cells apart asked for a 160 GB lookup grid.
   const std::string far = domain_error(R"("x": 15, "y": 0)", R"("x": 100000, "y": 100000)");
   EXPECT_NE(far.find("more than the 10^7 this map allows"), std::string::npos) << far;
@@ -353,7 +382,8 @@ TEST(Domain, AConfusionForAParentClassCoversItsSubclasses) {
     return json;
   }();
   const auto dir = testing::temp_dir("parent_confusion");
-  std::filesystem::copy_file(testing::source_dir() / "configs/kb_paper.json", dir / "kb_paper.json");
+  std::filesystem::copy_file(testing::source_dir() / "configs/kb_paper.json",
+                             dir / "kb_paper.json");
   testing::write_file(dir / "domain.json", text);
   const DomainConfig d = load_domain(dir / "domain.json");
   EXPECT_DOUBLE_EQ(d.low_level_for(d.kb.classes.find("textbook")).operators[0].p_yes_target, 0.6);
@@ -367,8 +397,10 @@ TEST(Domain, AConfusionForAParentClassCoversItsSubclasses) {
 TEST(Domain, AFileExtendsAnotherAsAMergePatch) {
   const auto dir = testing::temp_dir("extends") / "sub";
   std::filesystem::create_directories(dir);
-  const auto base = std::filesystem::relative(testing::source_dir() / "configs/domain_paper.json", dir);
-  testing::write_file(dir / "d.json", R"({"extends": ")" + base.string() + R"(", "placement": "independent",
+  const auto base =
+      std::filesystem::relative(testing::source_dir() / "configs/domain_paper.json", dir);
+  testing::write_file(dir / "d.json",
+                      R"({"extends": ")" + base.string() + R"(", "placement": "independent",
                                           "search": {"time_limit": 77}})");
   const DomainConfig d = load_domain(dir / "d.json");
   EXPECT_EQ(d.world.placement, Placement::independent);

@@ -45,9 +45,9 @@ Strategy sweep_strategy() {
             const KbPrior kb = in.answer_set_prior(true);
             plan.room_prior = kb.prior.prior_mixed;
             plan.defaults_used = true;
-            plan.agent = search_agent(in, spread_over_cells(in.map, plan.room_prior),
-                                      std::make_unique<SweepPolicy>(static_cast<int>(in.options.number("stride"))),
-                                      true);
+            plan.agent = search_agent(
+                in, spread_over_cells(in.map, plan.room_prior),
+                std::make_unique<SweepPolicy>(static_cast<int>(in.options.number("stride"))), true);
             return plan;
           }};
 }
@@ -64,8 +64,9 @@ const Strategy& registered_sweep() {
 TEST(StrategyRegistry, AStrategyDefinedInThisFileRunsThroughRunExperiment) {
   registered_sweep();
   const auto dir = testing::temp_dir("test_sweep");
-  testing::write_file(dir / "x.json", R"({"experiment": "sweep", "domain": ")" +
-                                          (testing::source_dir() / "configs/domain_paper.json").string() + R"(",
+  testing::write_file(dir / "x.json",
+                      R"({"experiment": "sweep", "domain": ")" +
+                          (testing::source_dir() / "configs/domain_paper.json").string() + R"(",
     "trials": 4, "seed": 2, "settings": {"knowledge": 0.5, "time_limit": 400},
     "strategies": [{"strategy": "test_sweep", "stride": 7}, {"strategy": "asp_pomdp"}]})");
   const ExperimentConfig config = load_experiment(dir / "x.json");
@@ -79,7 +80,9 @@ TEST(StrategyRegistry, AStrategyDefinedInThisFileRunsThroughRunExperiment) {
     EXPECT_LE(r.accuracy, 1.0);
   }
   // Paired: both strategies met the same target in trial t.
-  for (size_t t = 0; t < 4; ++t) EXPECT_EQ(result.rows[2 * t].record.result.true_cell, result.rows[2 * t + 1].record.result.true_cell);
+  for (size_t t = 0; t < 4; ++t)
+    EXPECT_EQ(result.rows[2 * t].record.result.true_cell,
+              result.rows[2 * t + 1].record.result.true_cell);
   write_outputs(config, result, dir);
   std::ifstream csv(dir / "sweep/trials.csv");
   const std::string text((std::istreambuf_iterator<char>(csv)), {});
@@ -100,33 +103,47 @@ TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
   EXPECT_EQ(strategy_options(sweep, nlohmann::json::object(), quoted, false).number("stride"), 3);
   EXPECT_EQ(problem(sweep, {{"stride", 0}}), "\"stride\": 0 is outside [1, 1000]");
   EXPECT_EQ(problem(sweep, {{"strid", 2}}),
-            "\"strid\": not an option of any strategy (did you mean \"stride\"?); test_sweep takes: metareasoning, stride");
-  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"stride", 2}}), "\"stride\" applies to the test_sweep strategy only");
+            "\"strid\": not an option of any strategy (did you mean \"stride\"?); test_sweep "
+            "takes: metareasoning, stride");
+  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"stride", 2}}),
+            "\"stride\" applies to the test_sweep strategy only");
   EXPECT_EQ(problem(find_strategy("asp_only"), {{"metareasoning", "exact"}}),
             "\"metareasoning\" applies to the search strategies; asp_only does not search");
   EXPECT_EQ(problem(find_strategy("trust_factor"), {{"defaults", true}}),
             "\"defaults\": trust_factor reasons without defaults, as ref. [2] did: must be false");
-  EXPECT_NE(problem(find_strategy("asp_pomdp"), {{"metareasoning", "oracle"}}).find("unknown metareasoning \"oracle\""),
+  EXPECT_NE(problem(find_strategy("asp_pomdp"), {{"metareasoning", "oracle"}})
+                .find("unknown metareasoning \"oracle\""),
             std::string::npos);
   // The search policy's options.
   EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"policy", "lookahed"}}),
-            "\"policy\": unknown policy \"lookahed\" (did you mean \"lookahead\"?); known: one_step, lookahead, kernel, pouct");
-  EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"horizon", 5}}), "\"horizon\": 5 is outside [1, 4]");
-  EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"horizon", 1.5}}), "\"horizon\": must be a whole number");
-  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"width", 0}}), "\"width\": 0 is outside [1, 1000000]");
+            "\"policy\": unknown policy \"lookahed\" (did you mean \"lookahead\"?); known: "
+            "one_step, lookahead, kernel, pouct");
+  EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"horizon", 5}}),
+            "\"horizon\": 5 is outside [1, 4]");
+  EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"horizon", 1.5}}),
+            "\"horizon\": must be a whole number");
+  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"width", 0}}),
+            "\"width\": 0 is outside [1, 1000000]");
   EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"kernel_file", "/nonexistent/k.json"}}),
             "\"kernel_file\": /nonexistent/k.json: cannot read the policy kernel");
-  EXPECT_EQ(problem(find_strategy("heuristic"), {{"policy", "kernel"}}).find("\"policy\" applies to"), 0u);
+  EXPECT_EQ(
+      problem(find_strategy("heuristic"), {{"policy", "kernel"}}).find("\"policy\" applies to"),
+      0u);
   // POUCT's options, and the correlated looks' one policy.
-  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"simulations", 0}}), "\"simulations\": 0 is outside [1, 1000000]");
-  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"discount", 0}}), "\"discount\": 0 is outside [1e-09, 1]");
-  EXPECT_NE(problem(find_strategy("asp_pomdp"), {{"rollout", "smart"}}).find("unknown rollout \"smart\""),
-            std::string::npos);
+  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"simulations", 0}}),
+            "\"simulations\": 0 is outside [1, 1000000]");
+  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"discount", 0}}),
+            "\"discount\": 0 is outside [1e-09, 1]");
+  EXPECT_NE(
+      problem(find_strategy("asp_pomdp"), {{"rollout", "smart"}}).find("unknown rollout \"smart\""),
+      std::string::npos);
   EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"looks", "correlated"}, {"policy", "pouct"}}),
-            "\"looks\": \"correlated\" works with policy one_step only (the horizon planner, the kernel and POUCT "
+            "\"looks\": \"correlated\" works with policy one_step only (the horizon planner, the "
+            "kernel and POUCT "
             "weigh looks as independent)");
   EXPECT_EQ(problem(find_strategy("pomdp_only"), {{"looks", "correlated"}}), "(accepted)");
-  EXPECT_EQ(strategy_options(find_strategy("dynamic_kb"), nlohmann::json::object(), quoted, false).text("policy"),
+  EXPECT_EQ(strategy_options(find_strategy("dynamic_kb"), nlohmann::json::object(), quoted, false)
+                .text("policy"),
             "one_step");
 }
 
@@ -145,13 +162,15 @@ std::string readme_table(const std::string& header) {
 }
 
 TEST(StrategyRegistry, TheReadmeListsExactlyTheBuiltInStrategies) {
-  EXPECT_EQ(readme_table("| name | options | what |"), strategy_table_markdown(builtin_strategies()))
+  EXPECT_EQ(readme_table("| name | options | what |"),
+            strategy_table_markdown(builtin_strategies()))
       << "README.md's strategy table differs from the registry; paste:\n"
       << strategy_table_markdown(builtin_strategies());
 }
 
 TEST(ParameterTable, TheReadmeListsExactlyTheTable) {
-  EXPECT_EQ(readme_table("| parameter | applies to | default | meaning |"), parameter_table_markdown())
+  EXPECT_EQ(readme_table("| parameter | applies to | default | meaning |"),
+            parameter_table_markdown())
       << "README.md's parameter table differs from experiments/parameters.cpp; paste:\n"
       << parameter_table_markdown();
 }
@@ -243,7 +262,8 @@ TEST(Recognition, RatesFollowTheDomainsRecognitionModel) {
   for (size_t o = 0; o < world.object_cell.size() && object < 0; ++o) {
     if (static_cast<int>(o) == world.target) continue;
     const int cell = world.object_cell[o];
-    if (std::count(world.object_cell.begin(), world.object_cell.end(), cell) == 1) object = static_cast<int>(o);
+    if (std::count(world.object_cell.begin(), world.object_cell.end(), cell) == 1)
+      object = static_cast<int>(o);
   }
   ASSERT_GE(object, 0);
   const SceneSimulator simulator(domain, world.target_class);
@@ -251,12 +271,14 @@ TEST(Recognition, RatesFollowTheDomainsRecognitionModel) {
   int right = 0, wrong = 0;
   for (int i = 0; i < n; ++i) {
     Rng rng(1, static_cast<uint64_t>(i), Stream::recognition);
-    for (int named : simulator.recognise(world, world.object_cell[static_cast<size_t>(object)], rng)) {
+    for (int named :
+         simulator.recognise(world, world.object_cell[static_cast<size_t>(object)], rng)) {
       (named == object ? right : wrong) += 1;
     }
   }
   const Recognition& r = domain.world.recognition;
-  const double p_right = r.true_positive * (1 - r.false_identity), p_wrong = r.true_positive * r.false_identity;
+  const double p_right = r.true_positive * (1 - r.false_identity),
+               p_wrong = r.true_positive * r.false_identity;
   EXPECT_NEAR(right / double(n), p_right, 4 * std::sqrt(p_right * (1 - p_right) / n));
   EXPECT_NEAR(wrong / double(n), p_wrong, 4 * std::sqrt(p_wrong * (1 - p_wrong) / n));
 }

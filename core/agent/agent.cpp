@@ -14,8 +14,8 @@ bool ExistenceMonitor::observe(const CellBelief& before, std::span<const FovCell
                                std::span<const double> inside, double outside) {
   const FovLikelihood in_view = fov_likelihood(before, fov, inside);
   // Under "not E" every scene is an empty one: O(o | not E) = O(o | target outside the view).
-  const StepLikelihood step =
-      step_likelihood(true, in_view.likelihood, std::max(0.0, 1 - in_view.mass), outside, outside);  // Eq. (9)
+  const StepLikelihood step = step_likelihood(
+      true, in_view.likelihood, std::max(0.0, 1 - in_view.mass), outside, outside);  // Eq. (9)
   reasoner_->observe(step);
   if (reference_) {
     reference_->observe(step);
@@ -31,8 +31,9 @@ double ExistenceMonitor::mean_error() const {
   return error_steps_ > 0 ? error_sum_ / error_steps_ : std::nan("");
 }
 
-Agent::Agent(const GridMap& map, double move_time, CellBelief belief, std::unique_ptr<SearchPolicy> policy,
-             SceneSensorModel model, std::unique_ptr<LookModel> looks)
+Agent::Agent(const GridMap& map, double move_time, CellBelief belief,
+             std::unique_ptr<SearchPolicy> policy, SceneSensorModel model,
+             std::unique_ptr<LookModel> looks)
     : map_(map),
       move_time_(move_time),
       belief_(std::move(belief)),
@@ -71,7 +72,8 @@ Agent::Verdict Agent::observe(const SceneReport& report, double tau_plus) {
   if (fov.size() > 16) throw std::invalid_argument("agent: field of view larger than 16 cells");
   double visibility[16], inside[16];
   looks_->visibilities(report.viewpoint, fov, std::span<double>(visibility, fov.size()));
-  for (size_t j = 0; j < fov.size(); ++j) inside[j] = model_.likelihood(visibility[j], report.present);
+  for (size_t j = 0; j < fov.size(); ++j)
+    inside[j] = model_.likelihood(visibility[j], report.present);
   const std::span<const double> likelihoods(inside, fov.size());
   const double outside = model_.outside_likelihood(report.present);
   const bool give_up = existence_ && existence_->observe(belief_, fov, likelihoods, outside);
@@ -106,6 +108,8 @@ int Agent::best_guess() { return decision_belief().mode(); }
 
 double Agent::p_absent() const { return existence_ ? existence_->p_absent() : std::nan(""); }
 
-double Agent::existence_error() const { return existence_ ? existence_->mean_error() : std::nan(""); }
+double Agent::existence_error() const {
+  return existence_ ? existence_->mean_error() : std::nan("");
+}
 
 }  // namespace aspomdp

@@ -1,27 +1,26 @@
 // The robot as the trial loop sees it: a cell belief (Eq. 6-7), a search policy and a learned
 // scene model, plus the optional roles a strategy composes into it:
 //
-//   BeliefMerge       -- decisions use a belief merged from the POMDP belief (trust factor, ref. [2])
-//   PriorReviser      -- the KB is revised now and then, giving a new cell prior (dynamic KB, Eq. 7)
-//   ExistenceMonitor  -- is the target in the domain at all? (metareasoning, §III-D)
+//   BeliefMerge       -- decisions use a belief merged from the POMDP belief (trust factor, ref.
+//   [2]) PriorReviser      -- the KB is revised now and then, giving a new cell prior (dynamic KB,
+//   Eq. 7) ExistenceMonitor  -- is the target in the domain at all? (metareasoning, §III-D)
 //
 // The agent sees only what its sensors report (SceneReport) and what it is told; the world's
 // truth stays in sim/. One verb per question the trial loop asks: where next, what follows
 // from this scene, revise now, what is the best guess.
 #pragma once
 
+#include <Eigen/Core>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <span>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "core/scene/metareasoning.hpp"
 #include "core/search/belief.hpp"
 #include "core/search/grid_map.hpp"
 #include "core/search/looks.hpp"
-#include "core/scene/metareasoning.hpp"
 #include "core/search/search_policy.hpp"
 
 namespace aspomdp {
@@ -60,12 +59,12 @@ class PriorReviser {
 // measures the approximation's mean error over the trial.
 class ExistenceMonitor {
  public:
-  ExistenceMonitor(std::unique_ptr<ExistenceReasoner> reasoner, std::unique_ptr<ExistenceReasoner> reference,
-                   double tau_minus);
+  ExistenceMonitor(std::unique_ptr<ExistenceReasoner> reasoner,
+                   std::unique_ptr<ExistenceReasoner> reference, double tau_minus);
   // `before` is the belief before this scene's update: Eq. (9) needs b_t; `inside[j]` is
   // O(o | target in fov[j].cell) and `outside` the same for every other cell. True: give up.
-  bool observe(const CellBelief& before, std::span<const FovCell> fov, std::span<const double> inside,
-               double outside);
+  bool observe(const CellBelief& before, std::span<const FovCell> fov,
+               std::span<const double> inside, double outside);
   // Mean |p(not E | o) - reference| over the observations; NaN without a reference.
   double mean_error() const;
   double p_absent() const;  // p(not E | o) so far (Eq. 10), the prior's before any scene
@@ -85,12 +84,15 @@ class Agent {
   enum class Verdict { search_on, claim, give_up, settle };
 
   // `looks` null: independent looks with the model's learned visibilities (the paper's model).
-  Agent(const GridMap& map, double move_time, CellBelief belief, std::unique_ptr<SearchPolicy> policy,
-        SceneSensorModel model, std::unique_ptr<LookModel> looks = nullptr);
+  Agent(const GridMap& map, double move_time, CellBelief belief,
+        std::unique_ptr<SearchPolicy> policy, SceneSensorModel model,
+        std::unique_ptr<LookModel> looks = nullptr);
 
   void merge_with(std::unique_ptr<BeliefMerge> merge) { merge_ = std::move(merge); }
   void revise_with(std::unique_ptr<PriorReviser> reviser) { reviser_ = std::move(reviser); }
-  void monitor_existence(std::unique_ptr<ExistenceMonitor> monitor) { existence_ = std::move(monitor); }
+  void monitor_existence(std::unique_ptr<ExistenceMonitor> monitor) {
+    existence_ = std::move(monitor);
+  }
 
   // The viewpoint of the next scene, from where the robot stands; `tau_plus` is the trial's
   // claim threshold and `time_left` the time before its limit (planners that simulate

@@ -13,7 +13,8 @@ KbSpec one_step(KbSpec kb) {
 
 AnswerSetPriors::AnswerSetPriors(const KbSpec& kb) : kb_(one_step(kb)), counter_(kb_.spec()) {}
 
-std::vector<bool> excluded_rooms(const KbSpec& kb, const asp::AnswerSet& hard, int object, bool defaults) {
+std::vector<bool> excluded_rooms(const KbSpec& kb, const asp::AnswerSet& hard, int object,
+                                 bool defaults) {
   const KbObject& o = kb.objects[static_cast<size_t>(object)];
   std::vector<bool> excluded(kb.rooms.size(), false);
   for (size_t r = 0; r < kb.rooms.size(); ++r) {
@@ -29,8 +30,8 @@ std::vector<bool> excluded_rooms(const KbSpec& kb, const asp::AnswerSet& hard, i
   return excluded;
 }
 
-KbPrior AnswerSetPriors::prior(const std::vector<Observation>& known, bool defaults, const SearchTask& task,
-                               double epsilon, bool exclusions) {
+KbPrior AnswerSetPriors::prior(const std::vector<Observation>& known, bool defaults,
+                               const SearchTask& task, double epsilon, bool exclusions) {
   KbQuery query;
   query.use_defaults = defaults;
   query.observations = known;
@@ -42,7 +43,8 @@ KbPrior AnswerSetPriors::prior(const std::vector<Observation>& known, bool defau
     query.use_defaults = false;
     excluded = excluded_rooms(spec(), kb_.answer(query), task.object, defaults);
   }
-  out.prior = room_prior(spec().classes, counts, task.target_class, epsilon, 1.0, excluded);  // Eq. (2)-(5)
+  out.prior =
+      room_prior(spec().classes, counts, task.target_class, epsilon, 1.0, excluded);  // Eq. (2)-(5)
   for (size_t r = 0; r < counts.rooms(); ++r) {
     const int n = counts.at(r, static_cast<size_t>(task.target_class));
     out.counts_of_target_class.push_back(n);
@@ -50,7 +52,8 @@ KbPrior AnswerSetPriors::prior(const std::vector<Observation>& known, bool defau
   return out;
 }
 
-bool AnswerSetPriors::places_observed_instance(const std::vector<Observation>& known, const SearchTask& task) {
+bool AnswerSetPriors::places_observed_instance(const std::vector<Observation>& known,
+                                               const SearchTask& task) {
   KbQuery query;
   query.use_defaults = false;
   query.observations = known;
@@ -74,15 +77,22 @@ Eigen::VectorXd spread_over_cells(const GridMap& map, const std::vector<double>&
   Eigen::VectorXd prior(map.cells());
   for (int c = 0; c < map.cells(); ++c) {
     const int room = map.room_of(c);
-    prior[c] = room_prior[static_cast<size_t>(room)] / static_cast<double>(map.cells_of_room(room).size());
+    prior[c] =
+        room_prior[static_cast<size_t>(room)] / static_cast<double>(map.cells_of_room(room).size());
   }
   return prior;
 }
 
-KbReviser::KbReviser(AnswerSetPriors& kb, const GridMap& map, const Informant& informant, SearchTask task,
-                     const std::vector<Observation>& known, KbRevisionSettings settings, uint64_t seed,
-                     uint64_t trial)
-    : kb_(kb), map_(map), informant_(informant), task_(task), settings_(settings), seed_(seed), trial_(trial) {
+KbReviser::KbReviser(AnswerSetPriors& kb, const GridMap& map, const Informant& informant,
+                     SearchTask task, const std::vector<Observation>& known,
+                     KbRevisionSettings settings, uint64_t seed, uint64_t trial)
+    : kb_(kb),
+      map_(map),
+      informant_(informant),
+      task_(task),
+      settings_(settings),
+      seed_(seed),
+      trial_(trial) {
   for (const Observation& o : known) rooms_[o.object] = o.room;
   committed_ = rooms_;
 }
@@ -107,7 +117,8 @@ std::vector<Observation> KbReviser::facts(const std::map<int, int>& rooms) const
 }
 
 KbPrior KbReviser::prior_of(const std::map<int, int>& rooms) {
-  return kb_.prior(facts(rooms), settings_.defaults, task_, settings_.epsilon, settings_.exclusions);
+  return kb_.prior(facts(rooms), settings_.defaults, task_, settings_.epsilon,
+                   settings_.exclusions);
 }
 
 std::optional<Eigen::VectorXd> KbReviser::revise(int revision) {
@@ -119,7 +130,8 @@ std::optional<Eigen::VectorXd> KbReviser::revise(int revision) {
   Rng pick(seed_, trial_, Stream::revision, {static_cast<uint64_t>(revision)});
   for (int i = 0; i < settings_.count && !unknown.empty(); ++i) {
     const size_t j = pick.below(unknown.size());
-    if (const std::optional<int> room = informant_.room_of(unknown[j], revision)) learn(unknown[j], *room);
+    if (const std::optional<int> room = informant_.room_of(unknown[j], revision))
+      learn(unknown[j], *room);
     unknown.erase(unknown.begin() + static_cast<long>(j));
   }
   last_committed_.clear();

@@ -3,24 +3,23 @@
 // KB's reviser that adds what it learns during the search (§III-C2, Eq. 7).
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <optional>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "core/agent/agent.hpp"
-#include "core/search/grid_map.hpp"
+#include "core/base/random.hpp"
 #include "core/kb/kb_spec.hpp"
 #include "core/kb/knowledge_base.hpp"
 #include "core/kb/prior.hpp"
-#include "core/base/random.hpp"
+#include "core/search/grid_map.hpp"
 
 namespace aspomdp {
 
 struct KbPrior {
   RoomPrior prior;
-  std::vector<int> counts_of_target_class;    // per room
+  std::vector<int> counts_of_target_class;  // per room
 };
 
 // What the robot searches for: one object of the KB, and its primary class.
@@ -41,8 +40,8 @@ class AnswerSetPriors {
   // The target never vouches for itself: its own object is left out of the counts.
   // `exclusions`: rooms where the answer set says the target cannot be get no support
   // (excluded_rooms below); off, the paper's Eq. 2-5.
-  KbPrior prior(const std::vector<Observation>& known, bool defaults, const SearchTask& task, double epsilon,
-                bool exclusions = false);
+  KbPrior prior(const std::vector<Observation>& known, bool defaults, const SearchTask& task,
+                double epsilon, bool exclusions = false);
   // Eq. 8's answer-set evidence for existence: whether the answer set places an instance of
   // the target's class (other than the target) from what the robot was told, defaults left
   // out -- a default places every class somewhere, whether it exists here or not.
@@ -62,7 +61,8 @@ class AnswerSetPriors {
 // be "not" in all other rooms); and, when `defaults` is on, the room of each default whose
 // strong exception covers the object's class ("cookbooks are not in the study"), unless the
 // object stands on another (then its support decides).
-std::vector<bool> excluded_rooms(const KbSpec& kb, const asp::AnswerSet& hard, int object, bool defaults);
+std::vector<bool> excluded_rooms(const KbSpec& kb, const asp::AnswerSet& hard, int object,
+                                 bool defaults);
 
 // A room prior spread uniformly over each room's cells.
 Eigen::VectorXd spread_over_cells(const GridMap& map, const std::vector<double>& room_prior);
@@ -95,7 +95,8 @@ struct KbRevisionSettings {
 class KbReviser final : public PriorReviser {
  public:
   KbReviser(AnswerSetPriors& kb, const GridMap& map, const Informant& informant, SearchTask task,
-            const std::vector<Observation>& known, KbRevisionSettings settings, uint64_t seed, uint64_t trial);
+            const std::vector<Observation>& known, KbRevisionSettings settings, uint64_t seed,
+            uint64_t trial);
   void sensed(const SceneReport& report) override;
   std::optional<Eigen::VectorXd> revise(int revision) override;
   double period() const override { return settings_.period; }
@@ -113,8 +114,8 @@ class KbReviser final : public PriorReviser {
   SearchTask task_;
   KbRevisionSettings settings_;
   uint64_t seed_, trial_;
-  std::map<int, int> rooms_;      // object -> the room the robot believes
-  std::map<int, int> committed_;  // rooms_ as of the last revision the KB accepted
+  std::map<int, int> rooms_;                 // object -> the room the robot believes
+  std::map<int, int> committed_;             // rooms_ as of the last revision the KB accepted
   std::vector<std::pair<int, int>> learnt_;  // (object, room) since then, in order
   std::vector<std::pair<int, int>> last_committed_;  // what the last revision kept of learnt_
   bool changed_ = false;

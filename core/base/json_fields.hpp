@@ -2,11 +2,10 @@
 #pragma once
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/base/input_error.hpp"
 #include "core/base/text.hpp"
@@ -65,8 +64,8 @@ class JsonFields {
     if (!v.is_number()) fail(std::string("\"") + key + "\" must be a number");
     const double x = v.get<double>();
     if (!(x >= lo && x <= hi)) {
-      fail(std::string("\"") + key + "\" = " + v.dump() + " is outside [" + readable_number(lo) + ", " +
-           readable_number(hi) + "]");
+      fail(std::string("\"") + key + "\" = " + v.dump() + " is outside [" + readable_number(lo) +
+           ", " + readable_number(hi) + "]");
     }
     return x;
   }
@@ -74,7 +73,8 @@ class JsonFields {
   // A threshold strictly between 0 and 1 (tau+, say).
   double open_probability(const char* key, double fallback) const {
     const double x = number(key, fallback, 0, 1);
-    if (!(x > 0 && x < 1)) fail(std::string("\"") + key + "\" = " + get(key).dump() + ": must lie in (0, 1)");
+    if (!(x > 0 && x < 1))
+      fail(std::string("\"") + key + "\" = " + get(key).dump() + ": must lie in (0, 1)");
     return x;
   }
   int integer(const char* key, int fallback, int lo, int hi) const {

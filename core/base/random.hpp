@@ -14,16 +14,16 @@ namespace aspomdp {
 // Named streams: each consumer of randomness has its own, so adding draws to one never shifts
 // another's (common random numbers across strategies).
 enum class Stream : uint64_t {
-  world = 1,        // object placements
-  target = 2,       // which object is the target, and whether it exists
-  start = 3,        // robot start cell
-  knowledge = 4,    // which objects' rooms the robot is told
-  sensor = 5,       // scene processing noise, keyed by (scene cell, visit)
-  strategy = 6,     // a strategy's own draws (e.g. metareasoning samples)
-  calibration = 7,  // the robot's calibration runs
-  revision = 8,     // dynamic-KB revisions
-  recognition = 9,  // which objects a scene recognises, keyed by (scene cell, visit)
-  existence = 10,   // the target class's existence rate, the robot's history, its presence
+  world = 1,             // object placements
+  target = 2,            // which object is the target, and whether it exists
+  start = 3,             // robot start cell
+  knowledge = 4,         // which objects' rooms the robot is told
+  sensor = 5,            // scene processing noise, keyed by (scene cell, visit)
+  strategy = 6,          // a strategy's own draws (e.g. metareasoning samples)
+  calibration = 7,       // the robot's calibration runs
+  revision = 8,          // dynamic-KB revisions
+  recognition = 9,       // which objects a scene recognises, keyed by (scene cell, visit)
+  existence = 10,        // the target class's existence rate, the robot's history, its presence
   kernel_training = 11,  // the beliefs the policy kernel is learned from
 };
 

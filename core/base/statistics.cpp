@@ -1,15 +1,14 @@
 #include "core/base/statistics.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <boost/math/distributions/normal.hpp>
-#include <boost/math/distributions/students_t.hpp>
 
 // The reference for every choice below is SciPy 1.10 (Debian 12's python3-scipy):
 // scipy.stats.ttest_rel and scipy.stats.wilcoxon with their defaults. Golden values from it

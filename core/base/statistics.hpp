@@ -10,23 +10,23 @@ namespace aspomdp {
 struct Summary {
   size_t n = 0;
   double mean = 0;
-  double std = 0;       // sample standard deviation (n - 1); 0 when n < 2
-  double ci_low = 0;    // 95 % CI of the mean: mean -/+ t_{0.975, n-1} * std / sqrt(n)
-  double ci_high = 0;   // (both equal to the mean when n < 2)
+  double std = 0;      // sample standard deviation (n - 1); 0 when n < 2
+  double ci_low = 0;   // 95 % CI of the mean: mean -/+ t_{0.975, n-1} * std / sqrt(n)
+  double ci_high = 0;  // (both equal to the mean when n < 2)
 };
 
 Summary summarize(std::span<const double> values);
 
 struct PairedTest {
-  size_t n = 0;            // pairs
-  double mean_diff = 0;    // mean of a - b
-  double ci_low = 0;       // 95 % CI of the mean difference (t-based)
+  size_t n = 0;          // pairs
+  double mean_diff = 0;  // mean of a - b
+  double ci_low = 0;     // 95 % CI of the mean difference (t-based)
   double ci_high = 0;
-  double t = 0;            // paired t statistic; 0 when n < 2 or all differences are zero,
-                           // +/-inf when all equal the same non-zero value (as scipy)
-  double p_t = 1;          // two-sided p of the paired t-test; 1 and 0 in those cases
-  double wilcoxon_w = 0;   // min(W+, W-), zero differences dropped (scipy's "wilcox")
-  double p_wilcoxon = 1;   // two-sided p of the Wilcoxon signed-rank test
+  double t = 0;           // paired t statistic; 0 when n < 2 or all differences are zero,
+                          // +/-inf when all equal the same non-zero value (as scipy)
+  double p_t = 1;         // two-sided p of the paired t-test; 1 and 0 in those cases
+  double wilcoxon_w = 0;  // min(W+, W-), zero differences dropped (scipy's "wilcox")
+  double p_wilcoxon = 1;  // two-sided p of the Wilcoxon signed-rank test
 };
 
 // a[i] and b[i] are one pair (the same trial under two strategies). Throws

@@ -35,7 +35,8 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
     }
   }
   // More than about a third of the letters changed is not a typo any more.
-  if (best == nullptr || best_distance == 0 || best_distance > std::max<size_t>(1, name.size() / 3)) {
+  if (best == nullptr || best_distance == 0 ||
+      best_distance > std::max<size_t>(1, name.size() / 3)) {
     return {};
   }
   return " (did you mean \"" + *best + "\"?)";
@@ -79,9 +80,10 @@ std::vector<std::string> split(std::string_view text, std::string_view separator
   return pieces;
 }
 
-InputError unknown_name(std::string_view kind, std::string_view name, const std::vector<std::string>& known) {
-  return InputError("unknown " + std::string(kind) + " \"" + std::string(name) + "\"" + did_you_mean(name, known) +
-                    "; known: " + join(known));
+InputError unknown_name(std::string_view kind, std::string_view name,
+                        const std::vector<std::string>& known) {
+  return InputError("unknown " + std::string(kind) + " \"" + std::string(name) + "\"" +
+                    did_you_mean(name, known) + "; known: " + join(known));
 }
 
 std::string format_number(double x) {

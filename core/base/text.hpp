@@ -17,7 +17,8 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
 
 // The error for a name that is not in a table: "unknown KIND "NAME" (did you mean "X"?);
 // known: a, b, c".
-InputError unknown_name(std::string_view kind, std::string_view name, const std::vector<std::string>& known);
+InputError unknown_name(std::string_view kind, std::string_view name,
+                        const std::vector<std::string>& known);
 
 // The entry of `table` whose `.name` is `name`; throws unknown_name otherwise. Every table of
 // named things (strategies, parameters, metrics, perceptions, approaches) is searched this way.

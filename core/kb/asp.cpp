@@ -60,11 +60,16 @@ Symbol Symbol::function(std::string_view name, const std::vector<Symbol>& argume
 
 Symbol::Type Symbol::type() const {
   switch (clingo_symbol_type(raw_)) {
-    case clingo_symbol_type_infimum: return Type::infimum;
-    case clingo_symbol_type_number: return Type::number;
-    case clingo_symbol_type_string: return Type::string;
-    case clingo_symbol_type_function: return Type::function;
-    default: return Type::supremum;
+    case clingo_symbol_type_infimum:
+      return Type::infimum;
+    case clingo_symbol_type_number:
+      return Type::number;
+    case clingo_symbol_type_string:
+      return Type::string;
+    case clingo_symbol_type_function:
+      return Type::function;
+    default:
+      return Type::supremum;
   }
 }
 
@@ -92,8 +97,8 @@ Symbol Symbol::argument(size_t index) const {
   const clingo_symbol_t* arguments = nullptr;
   size_t size = 0;
   check(clingo_symbol_arguments(raw_, &arguments, &size), "reading symbol arguments");
-  if (index >= size) throw Error("symbol " + to_string() + " has no argument " +
-                                 std::to_string(index));
+  if (index >= size)
+    throw Error("symbol " + to_string() + " has no argument " + std::to_string(index));
   return Symbol(arguments[index]);
 }
 
@@ -148,8 +153,8 @@ std::vector<std::string> AnswerSet::to_strings() const {
 // ---- Control ----
 
 struct Control::Logger {
-  std::string all;       // everything logged since construction
-  std::string since;     // logged since the last call into the control: what an error shows
+  std::string all;    // everything logged since construction
+  std::string since;  // logged since the last call into the control: what an error shows
   static constexpr size_t kKeep = 1 << 16;
   static void log(clingo_warning_t, const char* message, void* data) {
     auto* self = static_cast<Logger*>(data);

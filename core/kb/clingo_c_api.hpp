@@ -54,7 +54,11 @@ enum : int {
   clingo_error_bad_alloc = 3,
   clingo_error_unknown = 4
 };
-enum : int { clingo_truth_value_free = 0, clingo_truth_value_true = 1, clingo_truth_value_false = 2 };
+enum : int {
+  clingo_truth_value_free = 0,
+  clingo_truth_value_true = 1,
+  clingo_truth_value_false = 2
+};
 enum : int {
   clingo_symbol_type_infimum = 0,
   clingo_symbol_type_number = 1,
@@ -75,17 +79,14 @@ void clingo_version(int* major, int* minor, int* revision);
 clingo_error_t clingo_error_code();
 const char* clingo_error_message();
 
-bool clingo_control_new(const char* const* arguments, size_t arguments_size,
-                        clingo_logger_t logger, void* logger_data, unsigned message_limit,
-                        clingo_control_t** control);
+bool clingo_control_new(const char* const* arguments, size_t arguments_size, clingo_logger_t logger,
+                        void* logger_data, unsigned message_limit, clingo_control_t** control);
 void clingo_control_free(clingo_control_t* control);
 bool clingo_control_load(clingo_control_t* control, const char* file);
-bool clingo_control_add(clingo_control_t* control, const char* name,
-                        const char* const* parameters, size_t parameters_size,
-                        const char* program);
-bool clingo_control_ground(clingo_control_t* control, const clingo_part_t* parts,
-                           size_t parts_size, clingo_ground_callback_t ground_callback,
-                           void* ground_callback_data);
+bool clingo_control_add(clingo_control_t* control, const char* name, const char* const* parameters,
+                        size_t parameters_size, const char* program);
+bool clingo_control_ground(clingo_control_t* control, const clingo_part_t* parts, size_t parts_size,
+                           clingo_ground_callback_t ground_callback, void* ground_callback_data);
 bool clingo_control_solve(clingo_control_t* control, clingo_solve_mode_bitset_t mode,
                           const clingo_literal_t* assumptions, size_t assumptions_size,
                           clingo_solve_event_callback_t notify, void* data,
@@ -103,8 +104,7 @@ bool clingo_symbolic_atoms_literal(const clingo_symbolic_atoms_t* atoms,
                                    clingo_symbolic_atom_iterator_t iterator,
                                    clingo_literal_t* literal);
 
-bool clingo_solve_handle_get(clingo_solve_handle_t* handle,
-                             clingo_solve_result_bitset_t* result);
+bool clingo_solve_handle_get(clingo_solve_handle_t* handle, clingo_solve_result_bitset_t* result);
 bool clingo_solve_handle_model(clingo_solve_handle_t* handle, const clingo_model_t** model);
 bool clingo_solve_handle_resume(clingo_solve_handle_t* handle);
 bool clingo_solve_handle_close(clingo_solve_handle_t* handle);
@@ -128,6 +128,5 @@ bool clingo_symbol_is_less_than(clingo_symbol_t a, clingo_symbol_t b);
 void clingo_symbol_create_number(int number, clingo_symbol_t* symbol);
 bool clingo_symbol_create_id(const char* name, bool positive, clingo_symbol_t* symbol);
 bool clingo_symbol_create_function(const char* name, const clingo_symbol_t* arguments,
-                                   size_t arguments_size, bool positive,
-                                   clingo_symbol_t* symbol);
+                                   size_t arguments_size, bool positive, clingo_symbol_t* symbol);
 }

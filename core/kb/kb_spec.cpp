@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "core/base/json_fields.hpp"
 #include "core/base/text.hpp"
@@ -46,7 +45,8 @@ ClassTree::ClassTree(std::vector<std::string> names, std::vector<int> parents,
   if (roots.size() != 1) {
     std::string list;
     for (int r : roots) list += (list.empty() ? "" : ", ") + names_[r];
-    throw InputError(where + ": the class tree needs exactly one root (a class with parent null), found " +
+    throw InputError(where +
+                     ": the class tree needs exactly one root (a class with parent null), found " +
                      std::to_string(roots.size()) + (list.empty() ? "" : ": " + list));
   }
   root_ = roots.front();
@@ -180,7 +180,8 @@ json parse_json_text(std::string_view text, const std::string& source) {
     // path, without a position.
     std::string what = e.what();
     auto bracket = what.find("] ");
-    throw InputError(source + ": malformed JSON: " + (bracket == std::string::npos ? what : what.substr(bracket + 2)));
+    throw InputError(source + ": malformed JSON: " +
+                     (bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
 }
 
@@ -188,7 +189,8 @@ json load_json_file(const std::filesystem::path& path) {
   // A device or a FIFO ("kb": "/dev/zero") would be read forever.
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(path.string() + (std::filesystem::exists(path, ec) ? ": not a regular file" : ": cannot open file"));
+    throw InputError(path.string() + (std::filesystem::exists(path, ec) ? ": not a regular file"
+                                                                        : ": cannot open file"));
   }
   constexpr std::uintmax_t max_bytes = 64u << 20;
   if (std::filesystem::file_size(path, ec) > max_bytes) {
@@ -203,27 +205,33 @@ json load_json_file(const std::filesystem::path& path) {
 
 namespace {
 
-nlohmann::json load_extending(const std::filesystem::path& path, const std::vector<std::string>& path_keys,
-                              int depth) {
+nlohmann::json load_extending(const std::filesystem::path& path,
+                              const std::vector<std::string>& path_keys, int depth) {
   json document = load_json_file(path);
   if (!document.is_object() || !document.contains("extends")) return document;
   const json& extends = document["extends"];
   if (!extends.is_string()) throw InputError(path.string() + ": \"extends\" must be a file name");
-  if (depth >= 8) throw InputError(path.string() + ": \"extends\" goes more than 8 files deep (a cycle?)");
+  if (depth >= 8)
+    throw InputError(path.string() + ": \"extends\" goes more than 8 files deep (a cycle?)");
   std::filesystem::path base_path = extends.get<std::string>();
   if (base_path.is_relative()) base_path = path.parent_path() / base_path;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(base_path, ec)) {
-    throw InputError(path.string() + ": \"extends\": " + base_path.string() +
-                     (std::filesystem::exists(base_path, ec) ? ": not a regular file" : ": no such file"));
+    throw InputError(
+        path.string() + ": \"extends\": " + base_path.string() +
+        (std::filesystem::exists(base_path, ec) ? ": not a regular file" : ": no such file"));
   }
   json base = load_extending(base_path, path_keys, depth + 1);
-  if (!base.is_object()) throw InputError(base_path.string() + ": expected a JSON object (extended by " + path.string() + ")");
+  if (!base.is_object())
+    throw InputError(base_path.string() + ": expected a JSON object (extended by " + path.string() +
+                     ")");
   for (const std::string& key : path_keys) {
     if (!base.contains(key) || !base[key].is_string()) continue;
     const std::filesystem::path file = base[key].get<std::string>();
     if (file.is_relative()) {
-      base[key] = std::filesystem::relative(base_path.parent_path() / file, path.parent_path().empty() ? "." : path.parent_path()).string();
+      base[key] = std::filesystem::relative(base_path.parent_path() / file,
+                                            path.parent_path().empty() ? "." : path.parent_path())
+                      .string();
     }
   }
   document.erase("extends");
@@ -233,7 +241,8 @@ nlohmann::json load_extending(const std::filesystem::path& path, const std::vect
 
 }  // namespace
 
-json load_json_extending(const std::filesystem::path& path, const std::vector<std::string>& path_keys) {
+json load_json_extending(const std::filesystem::path& path,
+                         const std::vector<std::string>& path_keys) {
   return load_extending(path, path_keys, 0);
 }
 
@@ -292,17 +301,17 @@ void parse_classes(const Fields& top, const std::string& source, KbSpec& kb) {
   kb.classes = ClassTree(class_names, parents, source + ": classes");
 }
 
-DefaultRule parse_default(const json& value, size_t i, const std::string& source, const KbSpec& kb) {
+DefaultRule parse_default(const json& value, size_t i, const std::string& source,
+                          const KbSpec& kb) {
   const std::string where = "defaults[" + std::to_string(i) + "]";
-  Fields f(value, where, source,
-           {"class", "room", "weak_exceptions", "strong_exceptions", "note"});
+  Fields f(value, where, source, {"class", "room", "weak_exceptions", "strong_exceptions", "note"});
   DefaultRule rule;
   rule.cls = kb.require_class(f.string("class"), where + ".class");
   const std::string room = f.string("room");
   rule.room = kb.find_room(room);
   if (rule.room < 0) {
-    throw InputError(source + ": " + f.at("room") + ": unknown room \"" + room + "\"" + did_you_mean(room, kb.rooms) +
-                     "; the KB's rooms: " + join(kb.rooms));
+    throw InputError(source + ": " + f.at("room") + ": unknown room \"" + room + "\"" +
+                     did_you_mean(room, kb.rooms) + "; the KB's rooms: " + join(kb.rooms));
   }
   auto exceptions = [&](const char* key) {
     std::vector<int> out;
@@ -325,11 +334,13 @@ void parse_defaults(const Fields& top, const std::string& source, KbSpec& kb) {
   if (!top.has("defaults")) return;
   const json& defaults = top.get("defaults");
   if (!defaults.is_array()) top.fail("\"defaults\" must be a list");
-  for (size_t i = 0; i < defaults.size(); ++i) kb.defaults.push_back(parse_default(defaults[i], i, source, kb));
+  for (size_t i = 0; i < defaults.size(); ++i)
+    kb.defaults.push_back(parse_default(defaults[i], i, source, kb));
 }
 
 // Objects; returns the "on" names to resolve once every object is known.
-std::vector<std::pair<size_t, std::string>> parse_objects(const Fields& top, const std::string& source, KbSpec& kb) {
+std::vector<std::pair<size_t, std::string>> parse_objects(const Fields& top,
+                                                          const std::string& source, KbSpec& kb) {
   const json& objects = top.get("objects");
   if (!objects.is_array()) top.fail("\"objects\" must be a list");
   if (objects.size() > max_kb_objects) {
@@ -365,23 +376,26 @@ std::vector<std::pair<size_t, std::string>> parse_objects(const Fields& top, con
   return on_names;
 }
 
-void resolve_on(const std::vector<std::pair<size_t, std::string>>& on_names, const std::string& source, KbSpec& kb) {
+void resolve_on(const std::vector<std::pair<size_t, std::string>>& on_names,
+                const std::string& source, KbSpec& kb) {
   for (const auto& [i, name] : on_names) {
     const int o = kb.find_object(name);
-    const std::string where = "objects[" + std::to_string(i) + "] \"" + kb.objects[i].name + "\".on";
+    const std::string where =
+        "objects[" + std::to_string(i) + "] \"" + kb.objects[i].name + "\".on";
     if (o < 0) {
       std::vector<std::string> names;
       for (const KbObject& x : kb.objects) names.push_back(x.name);
       throw InputError(source + ": " + where + ": unknown object \"" + name + "\"" +
                        did_you_mean(name, names));
     }
-    if (o == static_cast<int>(i)) throw InputError(source + ": " + where + ": an object cannot be on itself");
+    if (o == static_cast<int>(i))
+      throw InputError(source + ": " + where + ": an object cannot be on itself");
     kb.objects[i].on = o;
   }
 }
 
-void parse_steps_and_programs(const Fields& top, const std::string& source, const std::filesystem::path& base_dir,
-                              KbSpec& kb) {
+void parse_steps_and_programs(const Fields& top, const std::string& source,
+                              const std::filesystem::path& base_dir, KbSpec& kb) {
   if (top.has("steps")) {
     const json& steps = top.get("steps");
     // Compared as a double: get<int>() of 4294967298 would wrap to 2.
@@ -394,10 +408,12 @@ void parse_steps_and_programs(const Fields& top, const std::string& source, cons
     std::filesystem::path p(program);
     if (p.is_relative()) p = base_dir / p;
     if (!std::filesystem::exists(p)) {
-      throw InputError(source + ": programs: \"" + program + "\": no such file (" + p.string() + ")");
+      throw InputError(source + ": programs: \"" + program + "\": no such file (" + p.string() +
+                       ")");
     }
     if (!std::filesystem::is_regular_file(p)) {
-      throw InputError(source + ": programs: \"" + program + "\": not a regular file (" + p.string() + ")");
+      throw InputError(source + ": programs: \"" + program + "\": not a regular file (" +
+                       p.string() + ")");
     }
     kb.programs.push_back(p);
   }

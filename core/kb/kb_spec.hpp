@@ -10,12 +10,11 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "core/base/input_error.hpp"
 
@@ -51,7 +50,7 @@ class ClassTree {
 };
 
 struct DefaultRule {
-  int cls = 0;   // "members of class cls are usually in room"
+  int cls = 0;  // "members of class cls are usually in room"
   int room = 0;
   std::vector<int> weak_exceptions;    // subclasses to which the default does not apply
   std::vector<int> strong_exceptions;  // subclasses known NOT to be in `room`
@@ -100,6 +99,7 @@ nlohmann::json load_json_file(const std::filesystem::path& path);
 // else replaces, null deletes). The base's relative file names under `path_keys` (top-level
 // string fields such as "kb" or "domain") are resolved against the base's folder, so the
 // result reads as if written beside `path`. Bases may extend bases, up to 8 deep.
-nlohmann::json load_json_extending(const std::filesystem::path& path, const std::vector<std::string>& path_keys);
+nlohmann::json load_json_extending(const std::filesystem::path& path,
+                                   const std::vector<std::string>& path_keys);
 
 }  // namespace aspomdp

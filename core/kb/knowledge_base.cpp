@@ -54,8 +54,9 @@ std::vector<Observation> minimal_conflict(const KbQuery& query,
   bare.observations.clear();
   if (!satisfiable(bare)) {
     throw KbError(KbError::Kind::unsatisfiable,
-                  kb.source + ": the knowledge base has no answer set even without observations "
-                              "(check its defaults" +
+                  kb.source +
+                      ": the knowledge base has no answer set even without observations "
+                      "(check its defaults" +
                       std::string(kb.programs.empty() ? "" : " and programs") + ")");
   }
   std::string facts;
@@ -129,7 +130,8 @@ KbQuery initial_query(const KbSpec& kb, bool use_defaults) {
   KbQuery query;
   query.use_defaults = use_defaults;
   for (size_t i = 0; i < kb.objects.size(); ++i) {
-    if (kb.objects[i].room) query.observations.push_back({static_cast<int>(i), *kb.objects[i].room, 1});
+    if (kb.objects[i].room)
+      query.observations.push_back({static_cast<int>(i), *kb.objects[i].room, 1});
   }
   return query;
 }
@@ -153,7 +155,8 @@ std::string domain_facts(const KbSpec& kb) {
     const std::string id = "d" + std::to_string(d + 1);
     out += "default_class(" + id + "," + kb.classes.name(rule.cls) + "). default_room(" + id + "," +
            kb.rooms[rule.room] + ").\n";
-    for (int e : rule.weak_exceptions) out += "weak_exception(" + id + "," + kb.classes.name(e) + ").\n";
+    for (int e : rule.weak_exceptions)
+      out += "weak_exception(" + id + "," + kb.classes.name(e) + ").\n";
     for (int e : rule.strong_exceptions) {
       out += "strong_exception(" + id + "," + kb.classes.name(e) + ").\n";
     }
@@ -178,7 +181,8 @@ std::string full_program_text(const KbSpec& kb, const KbQuery& query) {
 
 // ---- Reference path: a fresh control per query ----
 
-FreshKnowledgeBase::FreshKnowledgeBase(KbSpec kb) : kb_(std::move(kb)), domain_(domain_facts(kb_)) {}
+FreshKnowledgeBase::FreshKnowledgeBase(KbSpec kb)
+    : kb_(std::move(kb)), domain_(domain_facts(kb_)) {}
 
 asp::SolveResult FreshKnowledgeBase::solve(const KbQuery& query) {
   validate(kb_, query);
@@ -263,7 +267,8 @@ asp::AnswerSet MultiShotKnowledgeBase::answer(const KbQuery& query) {
     if (r && r->query == query) return r->answer;
   }
   // solve() tracks the externals' truth itself, so answering from memory leaves it consistent.
-  asp::AnswerSet answer = unique_answer(kb_, query, solve(query), [this](const KbQuery& q) { return solve(q).satisfiable; });
+  asp::AnswerSet answer = unique_answer(kb_, query, solve(query),
+                                        [this](const KbQuery& q) { return solve(q).satisfiable; });
   recent_[next_slot_++ % recent_.size()] = Remembered{query, answer};
   return answer;
 }

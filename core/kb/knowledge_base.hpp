@@ -7,10 +7,10 @@
 // The ASP axioms live in core/kb/rules.lp; the domain's facts are generated from a KbSpec.
 #pragma once
 
-#include <memory>
-#include <string>
 #include <array>
+#include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/kb/asp.hpp"

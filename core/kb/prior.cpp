@@ -15,8 +15,8 @@ RoomCounter::RoomCounter(const KbSpec& kb, int step)
     for (size_t r = 0; r < kb.rooms.size(); ++r) {
       const asp::Symbol in = asp::Symbol::function("in", {object, asp::Symbol::id(kb.rooms[r])});
       const asp::Symbol holds = asp::Symbol::function("holds", {in, step_symbol});
-      placements_.emplace(holds.raw(), Placement{static_cast<int>(o), static_cast<int>(r),
-                                                 kb.objects[o].cls});
+      placements_.emplace(holds.raw(),
+                          Placement{static_cast<int>(o), static_cast<int>(r), kb.objects[o].cls});
     }
   }
 }
@@ -57,7 +57,8 @@ RoomPrior room_prior(const ClassTree& classes, const RoomClassCounts& counts, in
   out.alpha.assign(rooms, 0.0);
   for (size_t k = 0; k < rooms; ++k) {
     for (size_t c = 0; c < counts.classes(); ++c) {
-      out.alpha[k] += class_support(classes, static_cast<int>(c), target, counts.at(k, c), xi);  // Eq. (4)
+      out.alpha[k] +=
+          class_support(classes, static_cast<int>(c), target, counts.at(k, c), xi);  // Eq. (4)
     }
   }
   auto is_excluded = [&](size_t k) { return k < excluded.size() && excluded[k]; };
@@ -74,7 +75,9 @@ RoomPrior room_prior(const ClassTree& classes, const RoomClassCounts& counts, in
   for (size_t k = 0; k < rooms; ++k) {
     // Eq. (5); with no support anywhere the KB says nothing, which is the uniform prior (over
     // the rooms not excluded; over all if every room is).
-    const double nothing_known = open_rooms == 0 ? uniform : is_excluded(k) ? 0.0 : 1.0 / static_cast<double>(open_rooms);
+    const double nothing_known = open_rooms == 0  ? uniform
+                                 : is_excluded(k) ? 0.0
+                                                  : 1.0 / static_cast<double>(open_rooms);
     out.prior[k] = total > 0.0 ? out.alpha[k] / total : nothing_known;
     out.prior_mixed[k] = (1.0 - epsilon) * out.prior[k] + epsilon * uniform;
   }

@@ -44,8 +44,8 @@ class RoomCounter {
 // "cardinality of the set of relevant answer set statements" of Eq. (4). `step` 0 means the
 // KB's last step. `exclude_object` (an object index, or -1) is left out: a trial's target must
 // not count as evidence for itself.
-RoomClassCounts count_objects_by_room(const KbSpec& kb, const asp::AnswerSet& answer,
-                                      int step = 0, int exclude_object = -1);
+RoomClassCounts count_objects_by_room(const KbSpec& kb, const asp::AnswerSet& answer, int step = 0,
+                                      int exclude_object = -1);
 
 struct RoomPrior {
   std::vector<double> alpha;        // Eq. (4): support per room
@@ -65,6 +65,7 @@ double class_support(const ClassTree& classes, int cls, int target, int count, d
 // be. They get no support before the epsilon mixture (README, "Negative knowledge"); the
 // paper's Eq. 2-5 have no such step, so it is off unless asked for.
 RoomPrior room_prior(const ClassTree& classes, const RoomClassCounts& counts, int target,
-                     double epsilon = 0.05, double xi = 1.0, const std::vector<bool>& excluded = {});
+                     double epsilon = 0.05, double xi = 1.0,
+                     const std::vector<bool>& excluded = {});
 
 }  // namespace aspomdp

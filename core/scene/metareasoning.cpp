@@ -1,6 +1,8 @@
 #include "core/scene/metareasoning.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/beta.hpp>
+#include <boost/math/quadrature/exp_sinh.hpp>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -8,15 +10,11 @@
 #include <stdexcept>
 #include <utility>
 
-#include <boost/math/distributions/beta.hpp>
-#include <boost/math/quadrature/exp_sinh.hpp>
-
 #include "core/base/input_error.hpp"
 #include "core/base/text.hpp"
 
 namespace aspomdp {
 namespace {
-
 
 // 1 / (1 + e^-x): exact 0 and 1 at -inf and +inf, and full relative precision for the small
 // tail, which is what lets p(not E | o) keep its digits when it is tiny.
@@ -35,9 +33,9 @@ void check_prior(const BetaPrior& prior) {
 // ---- Beta draws -------------------------------------------------------------------------------
 
 // log of a Gamma(a, 1) draw. Marsaglia & Tsang (2000) for a >= 1; for a < 1 their shape
-// boost, Gamma(a) = Gamma(a + 1) * U^(1/a), kept in logs so that tiny shapes (whose draws underflow to
-// 0 in linear space) still give a usable beta draw and an exact logit. Draw order, fixed
-// because sample-for-sample reproducibility depends on it: the Gamma(a + 1) draw, then U.
+// boost, Gamma(a) = Gamma(a + 1) * U^(1/a), kept in logs so that tiny shapes (whose draws underflow
+// to 0 in linear space) still give a usable beta draw and an exact logit. Draw order, fixed because
+// sample-for-sample reproducibility depends on it: the Gamma(a + 1) draw, then U.
 double log_gamma_draw(double a, Rng& rng) {
   if (a < 1) {
     const double log_g = log_gamma_draw(a + 1, rng);
@@ -221,7 +219,8 @@ class LogitGridRule {
     // The step: 0.4 for the evidence factor's unit-width front; for a concentrated prior, half
     // its width; and for a lopsided one, whose steep side falls at rate max(alpha, beta),
     // 0.8 / sqrt(that) (measured: these keep the error below 3e-11 for shapes 0.3 to 2000).
-    const double h = std::min({0.4, 0.5 * std::sqrt(1 / a + 1 / b), 0.8 / std::sqrt(std::max(a, b))});
+    const double h =
+        std::min({0.4, 0.5 * std::sqrt(1 / a + 1 / b), 0.8 / std::sqrt(std::max(a, b))});
     const auto nodes = static_cast<size_t>(std::ceil((hi - lo) / h)) + 1;
     if (nodes > kMaxNodes) return;
     weights_.resize(nodes);
@@ -281,10 +280,12 @@ Posterior exact_posterior(const BetaQuadrature& quadrature, double d) {
 // same order whichever clone runs, the AVX2 one (four divisions at once) or the baseline
 // one, so results do not depend on the machine.
 using Lanes = double __attribute__((vector_size(32)));
-__attribute__((target_clones("avx2", "default")))
-void sum_absent(const double* odds, size_t from, size_t n, double evidence, double shift, double& sum,
-                double& sum_sq) {
-  const Lanes one = {1, 1, 1, 1}, scale = {evidence, evidence, evidence, evidence}, base = {shift, shift, shift, shift};
+__attribute__((target_clones("avx2", "default"))) void sum_absent(const double* odds, size_t from,
+                                                                  size_t n, double evidence,
+                                                                  double shift, double& sum,
+                                                                  double& sum_sq) {
+  const Lanes one = {1, 1, 1, 1}, scale = {evidence, evidence, evidence, evidence},
+              base = {shift, shift, shift, shift};
   Lanes lanes = {0, 0, 0, 0}, squares = {0, 0, 0, 0};
   size_t j = from;
   for (; j + 4 <= n; j += 4) {
@@ -502,7 +503,9 @@ class SamplingReasoner final : public ExistenceReasoner {
 // ~1e-15, else by the adaptive quadrature (see LogitGridRule). The normaliser is computed once.
 class ExactReasoner final : public ExistenceReasoner {
  public:
-  explicit ExactReasoner(const BetaPrior& prior) : prior_(prior), grid_(prior) { p_absent_ = absent(0); }
+  explicit ExactReasoner(const BetaPrior& prior) : prior_(prior), grid_(prior) {
+    p_absent_ = absent(0);
+  }
   void observe(const StepLikelihood& step) override {
     likelihood_.add(step);
     p_absent_ = absent(likelihood_.log_ratio());
@@ -594,21 +597,30 @@ const std::vector<ExistenceApproach>& existence_approach_table() {
   using Make = ExistenceApproach::Make;
   static const std::vector<ExistenceApproach> table = {
       {"baseline", "never gives up (no existence reasoning)", false, false,
-       Make([](const MetareasoningSettings&, Rng) { return std::make_unique<BaselineReasoner>(); })},
+       Make(
+           [](const MetareasoningSettings&, Rng) { return std::make_unique<BaselineReasoner>(); })},
       {"expectation", "theta = alpha' / (alpha' + beta'), the beta's mean (§III-D1)", true, false,
        Make([](const MetareasoningSettings& s, Rng) {
-         return std::make_unique<PointThetaReasoner>("expectation", s.prior.alpha / (s.prior.alpha + s.prior.beta));
+         return std::make_unique<PointThetaReasoner>(
+             "expectation", s.prior.alpha / (s.prior.alpha + s.prior.beta));
        })},
       {"upper_bound", "theta = the value_ub quantile of the beta (§III-D2)", true, false,
        Make([](const MetareasoningSettings& s, Rng) {
          // theta with integral_0^theta f = value_ub.
          const boost::math::beta_distribution<double> density(s.prior.alpha, s.prior.beta);
-         return std::make_unique<PointThetaReasoner>("upper_bound", boost::math::quantile(density, s.value_ub));
+         return std::make_unique<PointThetaReasoner>("upper_bound",
+                                                     boost::math::quantile(density, s.value_ub));
        })},
-      {"sampling", "Monte-Carlo over theta, N_0 = samples grown by Eq. (14) up to max_samples (§III-D3)", true,
-       false, Make([](const MetareasoningSettings& s, Rng rng) { return std::make_unique<SamplingReasoner>(s, rng); })},
-      {"exact", "Eq. (10) by numerical quadrature (ours: the reference the others are measured against)", true,
-       true, Make([](const MetareasoningSettings& s, Rng) { return std::make_unique<ExactReasoner>(s.prior); })},
+      {"sampling",
+       "Monte-Carlo over theta, N_0 = samples grown by Eq. (14) up to max_samples (§III-D3)", true,
+       false, Make([](const MetareasoningSettings& s, Rng rng) {
+         return std::make_unique<SamplingReasoner>(s, rng);
+       })},
+      {"exact",
+       "Eq. (10) by numerical quadrature (ours: the reference the others are measured against)",
+       true, true, Make([](const MetareasoningSettings& s, Rng) {
+         return std::make_unique<ExactReasoner>(s.prior);
+       })},
   };
   return table;
 }

@@ -47,13 +47,13 @@ class ExistenceReasoner {
 struct MetareasoningSettings {
   std::string approach = "baseline";  // baseline | expectation | upper_bound | sampling | exact
   BetaPrior prior;
-  double value_ub = 0.9;           // upper_bound: theta is the value_ub quantile of the beta
+  double value_ub = 0.9;  // upper_bound: theta is the value_ub quantile of the beta
   // sampling: after each observation Eq. (14) gives N_t; samples are added (never removed) up
   // to min(N_t, max_samples); mean == tau_minus (Eq. 14 divides by zero) takes max_samples.
-  int initial_samples = 100;       // sampling: N_0
-  int max_samples = 10000;         // sampling: cap on the adaptive count of Eq. (14)
-  double z = 1.645;                // sampling: z_sigma of Eq. (14) (90 % confidence)
-  double tau_minus = 0.7;          // Eq. (14) uses it; stop when p(not E | o) > tau_minus
+  int initial_samples = 100;  // sampling: N_0
+  int max_samples = 10000;    // sampling: cap on the adaptive count of Eq. (14)
+  double z = 1.645;           // sampling: z_sigma of Eq. (14) (90 % confidence)
+  double tau_minus = 0.7;     // Eq. (14) uses it; stop when p(not E | o) > tau_minus
 };
 
 // The approaches, registered once by name: what each is, and a factory. `rng` feeds the

@@ -54,10 +54,12 @@ void require(bool ok, const std::string& message) {
 // The reward structure both levels share.
 void validate_rewards(const std::string& model, double reward_correct, double reward_wrong,
                       double time_cost, int horizon) {
-  require(std::isfinite(reward_correct) && std::isfinite(reward_wrong) && reward_correct > reward_wrong,
-          model + ": reward_correct must exceed reward_wrong, got " + std::to_string(reward_correct) +
-              " <= " + std::to_string(reward_wrong));
-  require(is_nonnegative(time_cost), model + ": time_cost must be >= 0, got " + std::to_string(time_cost));
+  require(
+      std::isfinite(reward_correct) && std::isfinite(reward_wrong) && reward_correct > reward_wrong,
+      model + ": reward_correct must exceed reward_wrong, got " + std::to_string(reward_correct) +
+          " <= " + std::to_string(reward_wrong));
+  require(is_nonnegative(time_cost),
+          model + ": time_cost must be >= 0, got " + std::to_string(time_cost));
   require(horizon >= 0, model + ": horizon must be >= 0, got " + std::to_string(horizon));
 }
 
@@ -332,7 +334,8 @@ void LowLevelPolicy::build_run_tree() {
   std::map<std::pair<int, double>, int> index;  // (steps left, belief) -> node
   std::vector<std::pair<int, double>> state;    // per node
   auto node_for = [&](int steps_left, double p) {
-    const auto [it, inserted] = index.emplace(std::make_pair(steps_left, p), static_cast<int>(run_tree_.size()));
+    const auto [it, inserted] =
+        index.emplace(std::make_pair(steps_left, p), static_cast<int>(run_tree_.size()));
     if (inserted) {
       run_tree_.push_back({action(p, steps_left)});
       state.emplace_back(steps_left, p);
@@ -403,7 +406,8 @@ bool LowLevelPolicy::run(const std::function<bool(int)>& observe, double* time) 
   if (!run_tree_.empty()) {
     for (const RunNode* n = &run_tree_[0];;) {
       const LowLevelAction& a = n->action;
-      if (a.kind != LowLevelAction::Kind::apply_operator) return a.kind == LowLevelAction::Kind::answer_target;
+      if (a.kind != LowLevelAction::Kind::apply_operator)
+        return a.kind == LowLevelAction::Kind::answer_target;
       const bool said_yes = observe(a.operator_index);
       if (time != nullptr) *time += model_.operators[static_cast<size_t>(a.operator_index)].time;
       n = &run_tree_[static_cast<size_t>(said_yes ? n->child_yes : n->child_no)];

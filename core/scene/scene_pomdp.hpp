@@ -49,15 +49,16 @@ struct LowLevelAction {
 
 // The LL policy's emergent behaviour from its prior: exact, by enumerating the policy tree.
 struct LowLevelConfusion {
-  double p_yes_given_target = 0;     // P(answer "target" | ROI holds target)
-  double p_yes_given_other = 0;      // P(answer "target" | ROI holds something else)
-  double expected_time_target = 0;   // E[operator time | target]
-  double expected_time_other = 0;    // E[operator time | other]
+  double p_yes_given_target = 0;    // P(answer "target" | ROI holds target)
+  double p_yes_given_other = 0;     // P(answer "target" | ROI holds something else)
+  double expected_time_target = 0;  // E[operator time | target]
+  double expected_time_other = 0;   // E[operator time | other]
 };
 
 class LowLevelPolicy {
  public:
-  explicit LowLevelPolicy(LowLevelModel model);  // solves; throws std::invalid_argument on a bad model
+  explicit LowLevelPolicy(
+      LowLevelModel model);  // solves; throws std::invalid_argument on a bad model
 
   // Best action with `steps_left` operator applications still allowed (0 forces an answer).
   LowLevelAction action(double belief_target, int steps_left) const;
@@ -90,12 +91,12 @@ class LowLevelPolicy {
 };
 
 struct HighLevelModel {
-  int max_rois = 4;               // scenes with more ROIs are not expected; policies up to this
-  double prior_none = 0.5;        // P(target in none of the ROIs) when HL starts
-  double reward_correct = 10.0;   // declare the right ROI (or "none" correctly)
-  double reward_wrong = -20.0;    // declare a wrong ROI, or "none" when the target is there
-  double time_cost = 1.0;         // per expected LL time unit
-  int horizon = 6;                // at most this many ROI examinations, then declare
+  int max_rois = 4;              // scenes with more ROIs are not expected; policies up to this
+  double prior_none = 0.5;       // P(target in none of the ROIs) when HL starts
+  double reward_correct = 10.0;  // declare the right ROI (or "none" correctly)
+  double reward_wrong = -20.0;   // declare a wrong ROI, or "none" when the target is there
+  double time_cost = 1.0;        // per expected LL time unit
+  int horizon = 6;               // at most this many ROI examinations, then declare
 };
 
 // What the scene reports to the visual-search level.
@@ -131,9 +132,9 @@ class ScenePolicy {
   // with the same answer counts per ROI have the same belief and share a node, so a "tree" is
   // a DAG in breadth-first order (children have larger indices than their parents).
   struct TreeNode {
-    int action = -1;         // ROI to examine, or -1 for "declare"
-    int declare = -1;        // when declaring: ROI index, or -1 for "none"
-    int child_yes = -1;      // node index after the examined ROI answered "target"
+    int action = -1;     // ROI to examine, or -1 for "declare"
+    int declare = -1;    // when declaring: ROI index, or -1 for "none"
+    int child_yes = -1;  // node index after the examined ROI answered "target"
     int child_no = -1;
   };
   LowLevelPolicy low_level_;

@@ -28,7 +28,8 @@ CellBelief::CellBelief(const Eigen::VectorXd& prior) : prior_(normalised(prior))
 
 void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> inside,
                          double outside) {
-  if (fov.size() != inside.size()) throw std::invalid_argument("belief: fov/likelihood size mismatch");
+  if (fov.size() != inside.size())
+    throw std::invalid_argument("belief: fov/likelihood size mismatch");
   if (!(outside > 1e-300)) {
     // Nothing outside the field of view can explain this observation: zero it all, O(N).
     Eigen::ArrayXd keep = Eigen::ArrayXd::Zero(size());
@@ -36,7 +37,8 @@ void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> i
     cells_.row(0) = keep.transpose();
     cells_.row(1) = cells_.row(0) * prior_.array().transpose();
     total_ = cells_.row(1).sum();
-    if (!(total_ > 0)) throw std::domain_error("belief: observation has probability 0 under the model");
+    if (!(total_ > 0))
+      throw std::domain_error("belief: observation has probability 0 under the model");
     refresh_regions();
     return;
   }
@@ -57,7 +59,8 @@ void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> i
   const double updated = total_ - before + after;
   // Subtracting a mass that was nearly all of the total loses digits: then sum afresh.
   total_ = (updated < 1e-6 * total_) ? cells_.row(1).sum() : updated;
-  if (!(total_ > 0)) throw std::domain_error("belief: observation has probability 0 under the model");
+  if (!(total_ > 0))
+    throw std::domain_error("belief: observation has probability 0 under the model");
   if (regions) {
     update_regions(fov, std::span<const double>(old_weight, fov.size()));
   } else if (tracks_regions()) {
@@ -67,15 +70,17 @@ void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> i
 }
 
 void CellBelief::track_regions(std::vector<int> region_begin) {
-  if (region_begin.empty() || region_begin.front() != 0 || !std::is_sorted(region_begin.begin(), region_begin.end()) ||
-      region_begin.back() >= size()) {
-    throw std::invalid_argument("belief: regions must start at cell 0 and ascend within the belief");
+  if (region_begin.empty() || region_begin.front() != 0 ||
+      !std::is_sorted(region_begin.begin(), region_begin.end()) || region_begin.back() >= size()) {
+    throw std::invalid_argument(
+        "belief: regions must start at cell 0 and ascend within the belief");
   }
   region_begin_ = std::move(region_begin);
   region_of_.resize(static_cast<size_t>(size()));
   for (size_t r = 0; r < region_begin_.size(); ++r) {
     const int end = r + 1 < region_begin_.size() ? region_begin_[r + 1] : size();
-    for (int c = region_begin_[r]; c < end; ++c) region_of_[static_cast<size_t>(c)] = static_cast<int>(r);
+    for (int c = region_begin_[r]; c < end; ++c)
+      region_of_[static_cast<size_t>(c)] = static_cast<int>(r);
   }
   refresh_regions();
 }
@@ -135,7 +140,8 @@ void CellBelief::observe_scene(std::span<const FovCell> fov, const SceneSensorMo
                                bool present) {
   double inside[16];
   if (fov.size() > 16) throw std::invalid_argument("belief: field of view larger than 16 cells");
-  for (size_t j = 0; j < fov.size(); ++j) inside[j] = model.likelihood_in_ring(fov[j].ring, present);
+  for (size_t j = 0; j < fov.size(); ++j)
+    inside[j] = model.likelihood_in_ring(fov[j].ring, present);
   observe(fov, std::span<const double>(inside, fov.size()), model.outside_likelihood(present));
 }
 
@@ -209,7 +215,8 @@ Eigen::VectorXd CellBelief::relative_likelihood() const {
   return max > 0 ? Eigen::VectorXd(likelihood / max) : likelihood;
 }
 
-FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov, std::span<const double> inside) {
+FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov,
+                             std::span<const double> inside) {
   FovLikelihood out;
   for (size_t j = 0; j < fov.size(); ++j) {
     const double p = belief.probability(fov[j].cell);
@@ -223,7 +230,8 @@ FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> 
                              const SceneSensorModel& model, bool present) {
   if (fov.size() > 16) throw std::invalid_argument("belief: field of view larger than 16 cells");
   double inside[16];
-  for (size_t j = 0; j < fov.size(); ++j) inside[j] = model.likelihood_in_ring(fov[j].ring, present);
+  for (size_t j = 0; j < fov.size(); ++j)
+    inside[j] = model.likelihood_in_ring(fov[j].ring, present);
   return fov_likelihood(belief, fov, std::span<const double>(inside, fov.size()));
 }
 

@@ -12,10 +12,9 @@
 // O(|field of view|), whatever N is.
 #pragma once
 
+#include <Eigen/Core>
 #include <span>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/search/grid_map.hpp"
 
@@ -24,8 +23,8 @@ namespace aspomdp {
 // How well a scene shows a target in each ring of its field of view, relative to the centre
 // cell: the share of looks on which it is seen at all.
 struct FovWeights {
-  double edge = 0.6;      // a cell sharing an edge with the centre
-  double diagonal = 0.35; // a cell sharing a corner
+  double edge = 0.6;       // a cell sharing an edge with the centre
+  double diagonal = 0.35;  // a cell sharing a corner
   double of_ring(int ring) const { return ring == 0 ? 1.0 : ring == 1 ? edge : diagonal; }
 };
 
@@ -33,10 +32,10 @@ struct FovWeights {
 // probability fp + (tp - fp) * visibility when the target is in a field-of-view cell, and
 // with probability fp when it is elsewhere. Every field is learned by calibration.
 struct SceneSensorModel {
-  double true_positive = 0.9;   // target at the scene's centre
-  double false_positive = 0.05; // target not in the field of view
-  double scene_time = 1.0;      // expected time to analyse one scene
-  FovWeights visibility;        // each ring's share of looks that see the target
+  double true_positive = 0.9;    // target at the scene's centre
+  double false_positive = 0.05;  // target not in the field of view
+  double scene_time = 1.0;       // expected time to analyse one scene
+  FovWeights visibility;         // each ring's share of looks that see the target
   // The disc camera whose geometry gives `visibility.edge` (core/search/camera.hpp): what the
   // correlated-look model (core/search/looks.hpp) assumes about where within a cell it sees.
   double camera_radius = 1.0;
@@ -51,9 +50,13 @@ struct SceneSensorModel {
     return present ? p : 1.0 - p;
   }
   // The same for a cell in ring `ring` of the field of view.
-  double likelihood_in_ring(int ring, bool present) const { return likelihood(visibility.of_ring(ring), present); }
+  double likelihood_in_ring(int ring, bool present) const {
+    return likelihood(visibility.of_ring(ring), present);
+  }
   // O(o | target outside the field of view).
-  double outside_likelihood(bool present) const { return present ? false_positive : 1.0 - false_positive; }
+  double outside_likelihood(bool present) const {
+    return present ? false_positive : 1.0 - false_positive;
+  }
 };
 
 class CellBelief {
@@ -82,8 +85,8 @@ class CellBelief {
   auto weights() const { return cells_.row(1); }
   Eigen::VectorXd posterior() const { return cells_.row(1).transpose().matrix() / total_; }
   double total_in(std::span<const FovCell> fov) const;  // posterior mass of the cells listed
-  int mode() const;                                      // O(N); ties: lowest cell index
-  double entropy() const;                                // nats, O(N)
+  int mode() const;                                     // O(N); ties: lowest cell index
+  double entropy() const;                               // nats, O(N)
   // Relative likelihood b^O_i / max_j b^O_j (the global scale is arbitrary).
   Eigen::VectorXd relative_likelihood() const;
   const Eigen::VectorXd& prior() const { return prior_; }
@@ -118,7 +121,8 @@ struct FovLikelihood {
   double mass = 0;
 };
 // `inside[j]` is O(o | target in fov[j].cell), from whatever look model the robot uses.
-FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov, std::span<const double> inside);
+FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov,
+                             std::span<const double> inside);
 // The same with `model`'s ring visibilities (independent looks).
 FovLikelihood fov_likelihood(const CellBelief& belief, std::span<const FovCell> fov,
                              const SceneSensorModel& model, bool present);

@@ -8,7 +8,8 @@
 
 namespace aspomdp {
 
-GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors) : rooms_(std::move(rooms)) {
+GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors)
+    : rooms_(std::move(rooms)) {
   if (rooms_.empty()) throw std::invalid_argument("map: no rooms");
   lay_out_cells();
   connect_cells(doors);
@@ -36,8 +37,10 @@ void GridMap::lay_out_cells() {
   // The lookup grid spans the rooms' bounding box: rooms far apart would make it huge.
   constexpr double max_grid_cells = 1e7;
   if (static_cast<double>(grid_width_) * grid_height_ > max_grid_cells) {
-    throw std::invalid_argument("map: the rooms span " + std::to_string(grid_width_) + " x " + std::to_string(grid_height_) +
-                                " cells, more than the 10^7 this map allows; place the rooms closer together");
+    throw std::invalid_argument(
+        "map: the rooms span " + std::to_string(grid_width_) + " x " +
+        std::to_string(grid_height_) +
+        " cells, more than the 10^7 this map allows; place the rooms closer together");
   }
   cell_index_.assign(static_cast<size_t>(grid_width_) * grid_height_, -1);
   room_cells_.assign(rooms_.size(), {});
@@ -47,9 +50,9 @@ void GridMap::lay_out_cells() {
       for (int x = room.x; x < room.x + room.width; ++x) {
         int& slot = cell_index_[static_cast<size_t>(y - min_y_) * grid_width_ + (x - min_x_)];
         if (slot >= 0) {
-          throw std::invalid_argument("map: rooms \"" + rooms_[cell_room_[slot]].name + "\" and \"" +
-                                      room.name + "\" overlap at cell (" + std::to_string(x) + ", " +
-                                      std::to_string(y) + ")");
+          throw std::invalid_argument("map: rooms \"" + rooms_[cell_room_[slot]].name +
+                                      "\" and \"" + room.name + "\" overlap at cell (" +
+                                      std::to_string(x) + ", " + std::to_string(y) + ")");
         }
         slot = static_cast<int>(cell_room_.size());
         room_cells_[r].push_back(slot);
@@ -74,13 +77,16 @@ void GridMap::connect_cells(const std::vector<Door>& doors) {
   }
   for (const Door& door : doors) {
     const int a = cell_at(door.ax, door.ay), b = cell_at(door.bx, door.by);
-    const std::string where = "map: door (" + std::to_string(door.ax) + "," + std::to_string(door.ay) +
-                              ")-(" + std::to_string(door.bx) + "," + std::to_string(door.by) + ")";
-    if (a < 0 || b < 0) throw std::invalid_argument(where + ": a door cell lies outside every room");
+    const std::string where = "map: door (" + std::to_string(door.ax) + "," +
+                              std::to_string(door.ay) + ")-(" + std::to_string(door.bx) + "," +
+                              std::to_string(door.by) + ")";
+    if (a < 0 || b < 0)
+      throw std::invalid_argument(where + ": a door cell lies outside every room");
     if (std::abs(door.ax - door.bx) + std::abs(door.ay - door.by) != 1) {
       throw std::invalid_argument(where + ": door cells must share an edge");
     }
-    if (cell_room_[a] == cell_room_[b]) throw std::invalid_argument(where + ": both cells are in one room");
+    if (cell_room_[a] == cell_room_[b])
+      throw std::invalid_argument(where + ": both cells are in one room");
     neighbours_[a].push_back(b);
     neighbours_[b].push_back(a);
   }
@@ -227,7 +233,8 @@ int DistancesFrom::to_door(int door) const {
   const GridMap& map = *map_;
   int best = std::numeric_limits<int>::max();
   for (int exit : map.room_doors_[map.cell_room_[from_]]) {
-    best = std::min(best, map.manhattan(from_, map.door_cells_[exit]) + map.between_doors(exit, door));
+    best =
+        std::min(best, map.manhattan(from_, map.door_cells_[exit]) + map.between_doors(exit, door));
   }
   stamp_of_[d] = stamp_;
   return to_door_[d] = best;
@@ -235,7 +242,8 @@ int DistancesFrom::to_door(int door) const {
 
 int DistancesFrom::to_room(int room) const {
   const GridMap& map = *map_;
-  if (!map.has_door_table() || room == map.cell_room_[from_]) return map.distance_to_room_at_least(from_, room);
+  if (!map.has_door_table() || room == map.cell_room_[from_])
+    return map.distance_to_room_at_least(from_, room);
   int best = std::numeric_limits<int>::max();
   for (int entry : map.room_doors_[room]) best = std::min(best, to_door(entry));
   return best;
@@ -262,7 +270,8 @@ int DistancesFrom::to(int cell) const {
   const int room = map.cell_room_[cell];
   if (room == map.cell_room_[from_]) return map.manhattan(from_, cell);
   int best = std::numeric_limits<int>::max();
-  for (int entry : map.room_doors_[room]) best = std::min(best, to_door(entry) + map.manhattan(map.door_cells_[entry], cell));
+  for (int entry : map.room_doors_[room])
+    best = std::min(best, to_door(entry) + map.manhattan(map.door_cells_[entry], cell));
   return best;
 }
 
@@ -273,7 +282,8 @@ std::vector<int> GridMap::room_first_cells() const {
 }
 
 int GridMap::cell_at(int x, int y) const {
-  if (x < min_x_ || y < min_y_ || x >= min_x_ + grid_width_ || y >= min_y_ + grid_height_) return -1;
+  if (x < min_x_ || y < min_y_ || x >= min_x_ + grid_width_ || y >= min_y_ + grid_height_)
+    return -1;
   return cell_index_[static_cast<size_t>(y - min_y_) * grid_width_ + (x - min_x_)];
 }
 

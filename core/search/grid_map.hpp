@@ -40,7 +40,9 @@ class GridMap {
   int rooms() const { return static_cast<int>(rooms_.size()); }
   const RoomRect& room(int r) const { return rooms_[r]; }
   int room_of(int cell) const { return cell_room_[cell]; }
-  const std::vector<int>& cells_of_room(int r) const { return room_cells_[r]; }  // row by row from (x, y)
+  const std::vector<int>& cells_of_room(int r) const {
+    return room_cells_[r];
+  }                                           // row by row from (x, y)
   std::vector<int> room_first_cells() const;  // each room's first cell: rooms are contiguous ranges
   int cell_x(int cell) const { return cell_x_[cell]; }
   int cell_y(int cell) const { return cell_y_[cell]; }
@@ -64,7 +66,8 @@ class GridMap {
   // the same test without walking the list.
   int ring_in_view(int centre, int cell) const {
     if (cell_room_[cell] != cell_room_[centre]) return -1;
-    const int dx = std::abs(cell_x_[cell] - cell_x_[centre]), dy = std::abs(cell_y_[cell] - cell_y_[centre]);
+    const int dx = std::abs(cell_x_[cell] - cell_x_[centre]),
+              dy = std::abs(cell_y_[cell] - cell_y_[centre]);
     return dx > 1 || dy > 1 ? -1 : dx + dy;
   }
 
@@ -75,9 +78,13 @@ class GridMap {
   void measure_diameter();
   void build_fields_of_view();
   void build_door_distances();
-  int manhattan(int a, int b) const { return std::abs(cell_x_[a] - cell_x_[b]) + std::abs(cell_y_[a] - cell_y_[b]); }
+  int manhattan(int a, int b) const {
+    return std::abs(cell_x_[a] - cell_x_[b]) + std::abs(cell_y_[a] - cell_y_[b]);
+  }
   bool has_door_table() const { return !door_distance_.empty() || door_cells_.empty(); }
-  int between_doors(int a, int b) const { return door_distance_[static_cast<size_t>(a) * door_cells_.size() + b]; }
+  int between_doors(int a, int b) const {
+    return door_distance_[static_cast<size_t>(a) * door_cells_.size() + b];
+  }
   friend class DistancesFrom;
 
   std::vector<RoomRect> rooms_;
@@ -122,7 +129,7 @@ class DistancesFrom {
 
   const GridMap* map_ = nullptr;
   int from_ = 0;
-  mutable std::vector<int> to_door_;         // walk to each door cell, valid where stamped
+  mutable std::vector<int> to_door_;  // walk to each door cell, valid where stamped
   mutable std::vector<uint32_t> stamp_of_;
   uint32_t stamp_ = 0;
   std::vector<int> all_;  // without the table: the walk to every cell

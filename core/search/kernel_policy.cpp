@@ -1,11 +1,10 @@
 #include "core/search/kernel_policy.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 
 #include "core/base/random.hpp"
 
@@ -24,32 +23,37 @@ nlohmann::json PolicyKernel::to_json() const {
   for (int a = 0; a <= radius; ++a) {
     for (int b = 0; b <= a; ++b) orbit_list.push_back({a, b});
   }
-  return {{"radius", radius}, {"orbits", orbit_list}, {"weights", weights}, {"provenance", provenance}};
+  return {
+      {"radius", radius}, {"orbits", orbit_list}, {"weights", weights}, {"provenance", provenance}};
 }
 
 PolicyKernel PolicyKernel::from_json(const nlohmann::json& json, const std::string& source) {
   auto fail = [&](const std::string& why) { throw std::invalid_argument(source + ": " + why); };
   if (!json.is_object()) fail("a policy kernel must be a JSON object");
-  if (!json.contains("radius") || !json["radius"].is_number_integer()) fail("\"radius\" must be an integer");
+  if (!json.contains("radius") || !json["radius"].is_number_integer())
+    fail("\"radius\" must be an integer");
   PolicyKernel kernel;
   kernel.radius = json["radius"].get<int>();
   if (kernel.radius < 0 || kernel.radius > 10) fail("\"radius\" must lie in [0, 10]");
-  if (!json.contains("weights") || !json["weights"].is_array()) fail("\"weights\" must be an array of numbers");
+  if (!json.contains("weights") || !json["weights"].is_array())
+    fail("\"weights\" must be an array of numbers");
   for (const auto& w : json["weights"]) {
-    if (!w.is_number() || !std::isfinite(w.get<double>())) fail("\"weights\" must be finite numbers");
+    if (!w.is_number() || !std::isfinite(w.get<double>()))
+      fail("\"weights\" must be finite numbers");
     kernel.weights.push_back(w.get<double>());
   }
   if (static_cast<int>(kernel.weights.size()) != orbits(kernel.radius)) {
-    fail("radius " + std::to_string(kernel.radius) + " needs " + std::to_string(orbits(kernel.radius)) +
-         " weights, one per orbit; got " + std::to_string(kernel.weights.size()));
+    fail("radius " + std::to_string(kernel.radius) + " needs " +
+         std::to_string(orbits(kernel.radius)) + " weights, one per orbit; got " +
+         std::to_string(kernel.weights.size()));
   }
   if (json.contains("provenance")) kernel.provenance = json["provenance"];
   return kernel;
 }
 
 const PolicyKernel& default_policy_kernel() {
-  static const PolicyKernel kernel =
-      PolicyKernel::from_json(nlohmann::json::parse(kPolicyKernelJson), "configs/policy_kernel.json");
+  static const PolicyKernel kernel = PolicyKernel::from_json(
+      nlohmann::json::parse(kPolicyKernelJson), "configs/policy_kernel.json");
   return kernel;
 }
 
@@ -69,17 +73,21 @@ void for_each_in_window(const RoomRect& rect, int first, int x, int y, int radiu
 
 }  // namespace
 
-void KernelPolicy::features(const SearchContext& context, int radius, int viewpoint, std::vector<double>& out) {
+void KernelPolicy::features(const SearchContext& context, int radius, int viewpoint,
+                            std::vector<double>& out) {
   const GridMap& map = context.map;
   out.assign(static_cast<size_t>(PolicyKernel::orbits(radius)), 0.0);
   const RoomRect& rect = map.room(map.room_of(viewpoint));
   const int first = map.cells_of_room(map.room_of(viewpoint)).front();
   const double scale = 1 / context.belief.total_weight();
-  for_each_in_window(rect, first, map.cell_x(viewpoint) - rect.x, map.cell_y(viewpoint) - rect.y, radius,
-                     [&](int orbit, int cell) { out[static_cast<size_t>(orbit)] += context.belief.weight(cell) * scale; });
+  for_each_in_window(rect, first, map.cell_x(viewpoint) - rect.x, map.cell_y(viewpoint) - rect.y,
+                     radius, [&](int orbit, int cell) {
+                       out[static_cast<size_t>(orbit)] += context.belief.weight(cell) * scale;
+                     });
 }
 
-void KernelPolicy::scores(const SearchContext& context, const PolicyKernel& kernel, Eigen::VectorXd& out) {
+void KernelPolicy::scores(const SearchContext& context, const PolicyKernel& kernel,
+                          Eigen::VectorXd& out) {
   const GridMap& map = context.map;
   out.resize(map.cells());
   const double scale = 1 / context.belief.total_weight();
@@ -107,7 +115,8 @@ int KernelPolicy::next_scene(const SearchContext& context) {
   int best = -1;
   double best_value = -1;
   for (int c = 0; c < context.map.cells(); ++c) {
-    const double value = std::max(scores_[c], 0.0) / (distances_.to(c) * context.move_time + scene_time);
+    const double value =
+        std::max(scores_[c], 0.0) / (distances_.to(c) * context.move_time + scene_time);
     if (value > best_value) {
       best_value = value;
       best = c;
@@ -167,7 +176,8 @@ Sample planner_sample(const GridMap& map, const KernelTraining& t, uint64_t inde
   std::vector<double> f;
   for (const auto& a : planner.last_first_actions()) {
     KernelPolicy::features(context, t.radius, a.cell, f);
-    s.inputs[a.cell] = Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<long>(f.size())) / a.first_time;
+    s.inputs[a.cell] =
+        Eigen::Map<const Eigen::VectorXd>(f.data(), static_cast<long>(f.size())) / a.first_time;
     s.plan_rate[a.cell] = a.information / a.time;
   }
   return s;
@@ -181,9 +191,11 @@ struct Likelihood {
   Eigen::MatrixXd hessian;
 };
 
-Likelihood choice_likelihood(const std::vector<Sample>& samples, const Eigen::VectorXd& w, double ridge) {
+Likelihood choice_likelihood(const std::vector<Sample>& samples, const Eigen::VectorXd& w,
+                             double ridge) {
   const long n = w.size();
-  Likelihood l{-0.5 * ridge * w.squaredNorm(), -ridge * w, -ridge * Eigen::MatrixXd::Identity(n, n)};
+  Likelihood l{-0.5 * ridge * w.squaredNorm(), -ridge * w,
+               -ridge * Eigen::MatrixXd::Identity(n, n)};
   Eigen::VectorXd mean(n);
   Eigen::MatrixXd second(n, n);
   std::vector<double> score;
@@ -222,8 +234,10 @@ KernelFit fit_policy_kernel(const KernelTraining& t) {
   const GridMap map = row_of_rooms({"region"}, t.room_width, t.room_height);
   const int orbits = PolicyKernel::orbits(t.radius);
   std::vector<Sample> training, held_out;
-  for (int i = 0; i < t.beliefs; ++i) training.push_back(planner_sample(map, t, static_cast<uint64_t>(i)));
-  for (int i = 0; i < t.beliefs; ++i) held_out.push_back(planner_sample(map, t, static_cast<uint64_t>(t.beliefs + i)));
+  for (int i = 0; i < t.beliefs; ++i)
+    training.push_back(planner_sample(map, t, static_cast<uint64_t>(i)));
+  for (int i = 0; i < t.beliefs; ++i)
+    held_out.push_back(planner_sample(map, t, static_cast<uint64_t>(t.beliefs + i)));
   Eigen::VectorXd w = Eigen::VectorXd::Zero(orbits);
   const double ridge = 1e-6 * -choice_likelihood(training, w, 0).hessian.trace() / orbits;
   double last = -std::numeric_limits<double>::infinity();
@@ -243,8 +257,10 @@ KernelFit fit_policy_kernel(const KernelTraining& t) {
   KernelFit fit;
   fit.kernel.radius = t.radius;
   fit.kernel.weights.assign(w.data(), w.data() + orbits);
-  fit.log_likelihood = choice_likelihood(training, w, 0).value / static_cast<double>(training.size());
-  auto agreement = [&](const std::vector<Sample>& samples, SearchPolicy& policy, double* value_share) {
+  fit.log_likelihood =
+      choice_likelihood(training, w, 0).value / static_cast<double>(training.size());
+  auto agreement = [&](const std::vector<Sample>& samples, SearchPolicy& policy,
+                       double* value_share) {
     double agree = 0, share = 0;
     for (const Sample& s : samples) {
       const int k = policy.next_scene({map, s.belief, t.model, s.robot, t.move_time});

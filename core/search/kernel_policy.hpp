@@ -20,10 +20,9 @@
 // against 128; the one-step policy 102).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "core/search/lookahead_policy.hpp"
 
@@ -31,7 +30,7 @@ namespace aspomdp {
 
 struct PolicyKernel {
   int radius = 0;
-  std::vector<double> weights;  // one per orbit, in orbit() order
+  std::vector<double> weights;                           // one per orbit, in orbit() order
   nlohmann::json provenance = nlohmann::json::object();  // how it was learned (for the file)
 
   // Orbits of the offsets with |dx|, |dy| <= radius: pairs a >= b >= 0, numbered a(a+1)/2 + b.
@@ -53,9 +52,11 @@ class KernelPolicy final : public SearchPolicy {
   int next_scene(const SearchContext& context) override;
   std::string name() const override { return "kernel"; }
   // The orbit sums of the posterior around `viewpoint` (the features the weights multiply).
-  static void features(const SearchContext& context, int radius, int viewpoint, std::vector<double>& out);
+  static void features(const SearchContext& context, int radius, int viewpoint,
+                       std::vector<double>& out);
   // The score of every viewpoint: the kernel convolved with the posterior.
-  static void scores(const SearchContext& context, const PolicyKernel& kernel, Eigen::VectorXd& out);
+  static void scores(const SearchContext& context, const PolicyKernel& kernel,
+                     Eigen::VectorXd& out);
 
  private:
   const PolicyKernel& kernel_;
@@ -70,7 +71,7 @@ struct KernelTraining {
   double move_time = 1;
   int horizon = 2;
   int radius = 1;
-  int beliefs = 4000;  // training beliefs; as many again are held out
+  int beliefs = 4000;         // training beliefs; as many again are held out
   int max_observations = 12;  // scenes of the planner's own search before a belief is taken
   uint64_t seed = 1;
 };

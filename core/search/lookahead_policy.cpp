@@ -9,7 +9,8 @@
 namespace aspomdp {
 
 LookaheadPolicy::LookaheadPolicy(int horizon, int width) : horizon_(horizon), width_(width) {
-  if (horizon < 1 || horizon > kMaxHorizon) throw std::invalid_argument("lookahead horizon must lie in [1, 4]");
+  if (horizon < 1 || horizon > kMaxHorizon)
+    throw std::invalid_argument("lookahead horizon must lie in [1, 4]");
   if (width < 1) throw std::invalid_argument("lookahead width must be at least 1");
 }
 
@@ -18,20 +19,23 @@ LookaheadPolicy::LookaheadPolicy(int horizon, int width) : horizon_(horizon), wi
 void LookaheadPolicy::choose_candidates(const SearchContext& context) {
   const GridMap& map = context.map;
   const double scene_time = std::max(context.model.scene_time, 1e-9);
-  InformationGainPolicy::best_viewpoints(context, width_, gains_, one_step_rate_, distances_, candidates_);
+  InformationGainPolicy::best_viewpoints(context, width_, gains_, one_step_rate_, distances_,
+                                         candidates_);
   const size_t k = candidates_.size();
   travel_.assign((k + 1) * k, 0.0);
-  for (size_t to = 0; to < k; ++to) travel_[to] = distances_.to(candidates_[to]) * context.move_time + scene_time;
+  for (size_t to = 0; to < k; ++to)
+    travel_[to] = distances_.to(candidates_[to]) * context.move_time + scene_time;
   for (size_t from = 0; from < k; ++from) {
     distances_.reset(map, candidates_[from]);
     for (size_t to = 0; to < k; ++to) {
-      travel_[(from + 1) * k + to] = distances_.to(candidates_[to]) * context.move_time + scene_time;
+      travel_[(from + 1) * k + to] =
+          distances_.to(candidates_[to]) * context.move_time + scene_time;
     }
   }
 }
 
-double LookaheadPolicy::posterior_weight(const SearchContext& context, const std::vector<Observed>& path,
-                                         int cell) const {
+double LookaheadPolicy::posterior_weight(const SearchContext& context,
+                                         const std::vector<Observed>& path, int cell) const {
   double w = context.belief.weight(cell);
   for (const Observed& o : path) {
     const int ring = context.map.ring_in_view(o.viewpoint, cell);
@@ -44,8 +48,8 @@ double LookaheadPolicy::posterior_weight(const SearchContext& context, const std
 // Builds the node's choices, and below the last depth its children. `normaliser` is the sum of
 // the node's posterior weights: the root's total weight times the probability of the path's
 // answers.
-void LookaheadPolicy::expand(const SearchContext& context, int node, int depth, std::vector<Observed>& path,
-                             double normaliser) {
+void LookaheadPolicy::expand(const SearchContext& context, int node, int depth,
+                             std::vector<Observed>& path, double normaliser) {
   const SceneInformation& info = *info_;
   const int k = static_cast<int>(candidates_.size());
   const int first = static_cast<int>(choices_.size());
@@ -58,7 +62,8 @@ void LookaheadPolicy::expand(const SearchContext& context, int node, int depth, 
       mass[f.ring] += posterior_weight(context, path, f.cell);
     }
     for (double& m : mass) m /= normaliser;
-    choices_[first + a] = {info.gain(mass), travel_[static_cast<size_t>(from * k + a)], info.p_present(mass), -1};
+    choices_[first + a] = {info.gain(mass), travel_[static_cast<size_t>(from * k + a)],
+                           info.p_present(mass), -1};
   }
   if (depth + 1 == horizon_) return;
   for (int a = 0; a < k; ++a) {
@@ -138,9 +143,11 @@ int LookaheadPolicy::next_scene(const SearchContext& context) {
   size_t best = 0;
   for (size_t a = 0; a < candidates_.size(); ++a) {
     const PlanValue plan = plan_after(choices_[a], rate_);
-    first_actions_.push_back({candidates_[a], plan.information, plan.time, choices_[a].time, plan.value});
+    first_actions_.push_back(
+        {candidates_[a], plan.information, plan.time, choices_[a].time, plan.value});
     const FirstAction& chosen = first_actions_[best];
-    if (plan.value > chosen.value || (plan.value == chosen.value && candidates_[a] < chosen.cell)) best = a;
+    if (plan.value > chosen.value || (plan.value == chosen.value && candidates_[a] < chosen.cell))
+      best = a;
   }
   return candidates_[best];
 }

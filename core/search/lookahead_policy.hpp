@@ -54,7 +54,7 @@ class LookaheadPolicy final : public SearchPolicy {
     int children;  // index of the absent child; present is next (or -1 at the last depth)
   };
   struct Node {
-    int robot;        // index into candidates_, or -1 for the root's own position
+    int robot;         // index into candidates_, or -1 for the root's own position
     int first_choice;  // choices_[first_choice + k] for candidate k
   };
   struct PlanValue {
@@ -62,18 +62,20 @@ class LookaheadPolicy final : public SearchPolicy {
   };
 
   void choose_candidates(const SearchContext& context);
-  void expand(const SearchContext& context, int node, int depth, std::vector<Observed>& path, double normaliser);
+  void expand(const SearchContext& context, int node, int depth, std::vector<Observed>& path,
+              double normaliser);
   PlanValue evaluate(int node, double rate, int* best) const;
   PlanValue plan_after(const Choice& c, double rate) const;
   // The node's posterior weight of `cell`, before dividing by its normaliser.
-  double posterior_weight(const SearchContext& context, const std::vector<Observed>& path, int cell) const;
+  double posterior_weight(const SearchContext& context, const std::vector<Observed>& path,
+                          int cell) const;
 
   int horizon_, width_;
   const SceneInformation* info_ = nullptr;  // this decision's (SceneInformation::cached)
   std::vector<int> candidates_;
-  Eigen::VectorXd gains_;               // one-step information of every viewpoint
-  std::vector<double> one_step_rate_;   // and per unit of time
-  std::vector<double> travel_;  // [from + 1][to] over candidates; row 0 from the robot
+  Eigen::VectorXd gains_;              // one-step information of every viewpoint
+  std::vector<double> one_step_rate_;  // and per unit of time
+  std::vector<double> travel_;         // [from + 1][to] over candidates; row 0 from the robot
   std::vector<Node> nodes_;
   std::vector<Choice> choices_;
   std::vector<FirstAction> first_actions_;

@@ -35,17 +35,20 @@ double InformationGainPolicy::information_gain(const SearchContext& context, int
     if (p_z <= 0) continue;
     double inside_terms = 0;
     for (const FovCell& f : fov) {
-      inside_terms += x_log_x(context.belief.probability(f.cell) * model.likelihood_in_ring(f.ring, z == 1) / p_z);
+      inside_terms += x_log_x(context.belief.probability(f.cell) *
+                              model.likelihood_in_ring(f.ring, z == 1) / p_z);
     }
     const double scale = outside / p_z;
-    const double outside_terms = scale > 0 ? scale * (sum_p_log_p - a_fov + rest * std::log(scale)) : 0.0;
+    const double outside_terms =
+        scale > 0 ? scale * (sum_p_log_p - a_fov + rest * std::log(scale)) : 0.0;
     expected_entropy += p_z * -(inside_terms + outside_terms);
   }
   return -sum_p_log_p - expected_entropy;
 }
 
 SceneInformation::SceneInformation(const SceneSensorModel& model)
-    : visibility_{model.visibility.of_ring(0), model.visibility.of_ring(1), model.visibility.of_ring(2)},
+    : visibility_{model.visibility.of_ring(0), model.visibility.of_ring(1),
+                  model.visibility.of_ring(2)},
       true_positive_(model.true_positive),
       false_positive_(model.false_positive),
       empty_entropy_(binary_entropy(model.false_positive)) {
@@ -56,7 +59,9 @@ SceneInformation::SceneInformation(const SceneSensorModel& model)
   // f(q) = h(fp + (tp - fp) q) - q h(tp) - (1 - q) h(fp), the binary channel of the bound.
   const double tp = model.true_positive, fp = model.false_positive;
   if (tp == fp) return;  // the scene says nothing: f = 0, and so is every bound
-  auto f = [&](double q) { return binary_entropy(fp + (tp - fp) * q) - q * entropy_[0] - (1 - q) * empty_entropy_; };
+  auto f = [&](double q) {
+    return binary_entropy(fp + (tp - fp) * q) - q * entropy_[0] - (1 - q) * empty_entropy_;
+  };
   auto slope = [&](double q) {
     const double p = fp + (tp - fp) * q;
     return (tp - fp) * std::log((1 - p) / p) - entropy_[0] + empty_entropy_;
@@ -65,7 +70,8 @@ SceneInformation::SceneInformation(const SceneSensorModel& model)
   const double p_star = 1 / (1 + std::exp((entropy_[0] - empty_entropy_) / (tp - fp)));
   peak_point_ = std::clamp((p_star - fp) / (tp - fp), 0.0, 1.0);
   peak_ = f(peak_point_);
-  // With fp of 0 or 1, f rises like q log(1/q): no finite slope at 0 (the largest double keeps 0 * it = 0).
+  // With fp of 0 or 1, f rises like q log(1/q): no finite slope at 0 (the largest double keeps 0 *
+  // it = 0).
   origin_slope_ = (fp > 0 && fp < 1) ? slope(0) : std::numeric_limits<double>::max();
   for (int j = 0; j < kTangents; ++j) {
     const double q = std::ldexp(1.0, -j);
@@ -88,12 +94,14 @@ const SceneInformation& SceneInformation::cached(const SceneSensorModel& model) 
 
 double SceneInformation::tangent(int j, double q) const {
   const Tangent& t = tangents_[std::clamp(j, 0, kTangents - 1)];
-  return std::isfinite(t.slope) ? t.value + t.slope * (q - t.point) : std::numeric_limits<double>::infinity();
+  return std::isfinite(t.slope) ? t.value + t.slope * (q - t.point)
+                                : std::numeric_limits<double>::infinity();
 }
 
 double SceneInformation::p_present(const double mass[3]) const {
   const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
-  const double present = mass[0] * present_[0] + mass[1] * present_[1] + mass[2] * present_[2] + rest * false_positive_;
+  const double present = mass[0] * present_[0] + mass[1] * present_[1] + mass[2] * present_[2] +
+                         rest * false_positive_;
   return std::clamp(present, 0.0, 1.0);
 }
 
@@ -128,7 +136,8 @@ namespace {
 // (row by row, GridMap's numbering): the 3 x 3 window clipped to the room, which is
 // GridMap::field_of_view, summed by index arithmetic instead of through the cell lists.
 template <class Weights>
-void window_masses(const Weights& weight, double scale, int first, int w, int h, int x, int y, double mass[3]) {
+void window_masses(const Weights& weight, double scale, int first, int w, int h, int x, int y,
+                   double mass[3]) {
   const int c = first + y * w + x;
   const bool left = x > 0, right = x + 1 < w, down = y > 0, up = y + 1 < h;
   double edge = 0, corner = 0;
@@ -151,7 +160,8 @@ void window_masses(const Weights& weight, double scale, int first, int w, int h,
 
 }  // namespace
 
-void InformationGainPolicy::information_gains(const SearchContext& context, Eigen::VectorXd& gains) {
+void InformationGainPolicy::information_gains(const SearchContext& context,
+                                              Eigen::VectorXd& gains) {
   const SceneInformation& info = SceneInformation::cached(context.model);
   const auto weight = context.belief.weights();
   const double scale = 1 / context.belief.total_weight();
@@ -169,19 +179,22 @@ void InformationGainPolicy::information_gains(const SearchContext& context, Eige
   }
 }
 
-void InformationGainPolicy::best_viewpoints(const SearchContext& context, int width, Eigen::VectorXd& gains,
-                                            std::vector<double>& rate, DistancesFrom& distances, std::vector<int>& out) {
+void InformationGainPolicy::best_viewpoints(const SearchContext& context, int width,
+                                            Eigen::VectorXd& gains, std::vector<double>& rate,
+                                            DistancesFrom& distances, std::vector<int>& out) {
   const GridMap& map = context.map;
   const double scene_time = std::max(context.model.scene_time, 1e-9);
   information_gains(context, gains);
   distances.reset(map, context.robot_cell);
   rate.resize(static_cast<size_t>(map.cells()));
-  for (int c = 0; c < map.cells(); ++c) rate[c] = gains[c] / (distances.to(c) * context.move_time + scene_time);
+  for (int c = 0; c < map.cells(); ++c)
+    rate[c] = gains[c] / (distances.to(c) * context.move_time + scene_time);
   out.resize(static_cast<size_t>(map.cells()));
   std::iota(out.begin(), out.end(), 0);
   const size_t k = std::min(out.size(), static_cast<size_t>(std::max(width, 0)));
-  std::partial_sort(out.begin(), out.begin() + static_cast<long>(k), out.end(),
-                    [&](int a, int b) { return rate[a] > rate[b] || (rate[a] == rate[b] && a < b); });
+  std::partial_sort(out.begin(), out.begin() + static_cast<long>(k), out.end(), [&](int a, int b) {
+    return rate[a] > rate[b] || (rate[a] == rate[b] && a < b);
+  });
   out.resize(k);
 }
 
@@ -201,14 +214,16 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
   for (int y = 0; y < rect.height; ++y) {
     if (by_portals) {
       int row_walk = std::numeric_limits<int>::max();  // the nearest cell of the row
-      for (const auto& p : portals_) row_walk = std::min(row_walk, p.base + std::abs(rect.y + y - p.y));
+      for (const auto& p : portals_)
+        row_walk = std::min(row_walk, p.base + std::abs(rect.y + y - p.y));
       if (beaten(room_bound, row_walk * context.move_time + scene_time)) continue;
     }
     for (int x = 0; x < rect.width; ++x) {
       const int c = first + y * rect.width + x;
       int walk = std::numeric_limits<int>::max();
       if (by_portals) {
-        for (const auto& p : portals_) walk = std::min(walk, p.base + std::abs(rect.x + x - p.x) + std::abs(rect.y + y - p.y));
+        for (const auto& p : portals_)
+          walk = std::min(walk, p.base + std::abs(rect.x + x - p.x) + std::abs(rect.y + y - p.y));
       } else {
         walk = distances_.to(c);
       }
@@ -218,8 +233,10 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
       window_masses(weight, scale, first, rect.width, rect.height, x, y, mass);
       ++scanned_;
       if (prune_) {
-        const double effective = mass[0] + mass[1] * info.visibility(1) + mass[2] * info.visibility(2);
-        if (beaten(info.quick_bound(effective), time) || beaten(info.bound(effective), time)) continue;
+        const double effective =
+            mass[0] + mass[1] * info.visibility(1) + mass[2] * info.visibility(2);
+        if (beaten(info.quick_bound(effective), time) || beaten(info.bound(effective), time))
+          continue;
       }
       ++evaluated_;
       const double value = info.gain(mass) / time;
@@ -324,7 +341,8 @@ int InformationGainPolicy::next_scene(const SearchContext& context) {
       }
     }
     room_mass_[r] = std::min(sum, window * max) * scale;
-    const double time = map.distance_to_room_at_least(context.robot_cell, r) * context.move_time + scene_time;
+    const double time =
+        map.distance_to_room_at_least(context.robot_cell, r) * context.move_time + scene_time;
     room_quick_[r] = info.quick_bound(room_mass_[r]) / time;
     if (room_quick_[r] > room_quick_[first]) first = r;
   }
@@ -333,7 +351,8 @@ int InformationGainPolicy::next_scene(const SearchContext& context) {
   auto consider = [&](int r) {
     if (room_quick_[r] < best.value) return;
     room_gain_bound_[r] = info.bound(room_mass_[r]);
-    if (room_gain_bound_[r] < best.value * (distances_.to_room(r) * context.move_time + scene_time)) return;
+    if (room_gain_bound_[r] < best.value * (distances_.to_room(r) * context.move_time + scene_time))
+      return;
     scan_room(context, r, best);
   };
   consider(first);

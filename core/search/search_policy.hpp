@@ -121,8 +121,9 @@ class InformationGainPolicy final : public SearchPolicy {
   // robot's cell, best first (ties: the lower cell), into `out`: the beam the horizon planner
   // and POUCT search within. `gains`, `rate` and `distances` are the caller's buffers;
   // `distances` is left reset at the robot's cell.
-  static void best_viewpoints(const SearchContext& context, int width, Eigen::VectorXd& gains, std::vector<double>& rate,
-                              DistancesFrom& distances, std::vector<int>& out);
+  static void best_viewpoints(const SearchContext& context, int width, Eigen::VectorXd& gains,
+                              std::vector<double>& rate, DistancesFrom& distances,
+                              std::vector<int>& out);
   // One viewpoint, computed from the posterior entropies (the reference the mutual-information
   // form is tested against).
   static double information_gain(const SearchContext& context, int cell, double sum_p_log_p);

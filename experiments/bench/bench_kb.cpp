@@ -15,9 +15,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "core/kb/knowledge_base.hpp"
 #include "core/kb/prior.hpp"
@@ -27,7 +26,8 @@ namespace {
 using namespace aspomdp;
 
 const KbSpec& paper_kb() {  // two steps, as configs/kb_paper.json leaves the default
-  static const KbSpec kb = load_kb(std::filesystem::path(ASPOMDP_SOURCE_DIR) / "configs/kb_paper.json");
+  static const KbSpec kb =
+      load_kb(std::filesystem::path(ASPOMDP_SOURCE_DIR) / "configs/kb_paper.json");
   return kb;
 }
 
@@ -45,7 +45,8 @@ KbQuery paper_query() {
   const KbSpec& kb = paper_kb();
   KbQuery query;
   for (int i = 0; i < static_cast<int>(kb.objects.size()); ++i) {
-    if (i % 5 < 2) query.observations.push_back({i, (i / 5) % static_cast<int>(kb.rooms.size()), 1});
+    if (i % 5 < 2)
+      query.observations.push_back({i, (i / 5) % static_cast<int>(kb.rooms.size()), 1});
   }
   return query;
 }
@@ -80,7 +81,8 @@ std::vector<KbQuery> revised_queries() { return variants_of(paper_query(), 3, 2)
 void use(const KbSpec& kb, const asp::AnswerSet& answer, benchmark::State& state) {
   static const RoomCounter one_step_counter(trial_kb()), two_step_counter(paper_kb());
   const RoomCounter& counter = kb.steps == 1 ? one_step_counter : two_step_counter;
-  const RoomPrior prior = room_prior(kb.classes, counter.count(answer), kb.classes.find("cookbook"));
+  const RoomPrior prior =
+      room_prior(kb.classes, counter.count(answer), kb.classes.find("cookbook"));
   benchmark::DoNotOptimize(prior.prior.data());
   state.counters["answer_set_size"] = static_cast<double>(answer.size());
 }
@@ -88,14 +90,16 @@ void use(const KbSpec& kb, const asp::AnswerSet& answer, benchmark::State& state
 void query_by_subprocess(benchmark::State& state, const KbSpec& kb, const KbQuery& query) {
   const auto file = std::filesystem::temp_directory_path() / "aspomdp_bench_kb.lp";
   std::ofstream(file) << full_program_text(kb, query);
-  const std::string command = std::string(CLINGO_EXECUTABLE) + " --outf=2 --models=2 " + file.string() + " 2>/dev/null";
+  const std::string command =
+      std::string(CLINGO_EXECUTABLE) + " --outf=2 --models=2 " + file.string() + " 2>/dev/null";
   size_t atoms = 0;
   for (auto _ : state) {
     FILE* pipe = ::popen(command.c_str(), "r");
     std::string out;
     std::array<char, 65536> buffer{};
     size_t n = 0;
-    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+      out.append(buffer.data(), n);
     ::pclose(pipe);
     const auto json = nlohmann::json::parse(out);
     atoms = json["Call"][0]["Witnesses"][0]["Value"].size();
@@ -109,16 +113,21 @@ void query_by_fresh_control(benchmark::State& state, const KbSpec& spec, const K
   for (auto _ : state) use(kb.spec(), kb.answer(query), state);
 }
 
-void query_by_multishot(benchmark::State& state, const KbSpec& spec, const std::vector<KbQuery>& queries) {
+void query_by_multishot(benchmark::State& state, const KbSpec& spec,
+                        const std::vector<KbQuery>& queries) {
   MultiShotKnowledgeBase kb(spec);
   size_t i = 0;
   for (auto _ : state) use(kb.spec(), kb.answer(queries[i++ % queries.size()]), state);
 }
 
-void BM_Query_ClingoSubprocess(benchmark::State& state) { query_by_subprocess(state, trial_kb(), paper_query()); }
+void BM_Query_ClingoSubprocess(benchmark::State& state) {
+  query_by_subprocess(state, trial_kb(), paper_query());
+}
 BENCHMARK(BM_Query_ClingoSubprocess)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
-void BM_Query_FreshControl(benchmark::State& state) { query_by_fresh_control(state, trial_kb(), paper_query()); }
+void BM_Query_FreshControl(benchmark::State& state) {
+  query_by_fresh_control(state, trial_kb(), paper_query());
+}
 BENCHMARK(BM_Query_FreshControl)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
 void BM_Query_MultiShot(benchmark::State& state) {
@@ -147,7 +156,8 @@ void BM_Query_MultiShotAnswerOnly(benchmark::State& state) {
   MultiShotKnowledgeBase kb(trial_kb());
   const std::vector<KbQuery> queries = grown_queries();
   size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(kb.answer(queries[i++ % queries.size()]).atoms.data());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(kb.answer(queries[i++ % queries.size()]).atoms.data());
 }
 BENCHMARK(BM_Query_MultiShotAnswerOnly)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 
@@ -173,7 +183,8 @@ KbSpec kb_with(int objects) {
 KbQuery query_for(const KbSpec& kb) {  // 40 % known, as paper_query()
   KbQuery query;
   for (int i = 0; i < static_cast<int>(kb.objects.size()); ++i) {
-    if (i % 5 < 2) query.observations.push_back({i, (i / 5) % static_cast<int>(kb.rooms.size()), 1});
+    if (i % 5 < 2)
+      query.observations.push_back({i, (i / 5) % static_cast<int>(kb.rooms.size()), 1});
   }
   return query;
 }
@@ -196,7 +207,8 @@ void BM_KbQuery(benchmark::State& state) {
   MultiShotKnowledgeBase ground(kb);
   const std::vector<KbQuery> queries = variants_of(query_for(kb), 1, 1);
   size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(ground.answer(queries[i++ % queries.size()]).atoms.data());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(ground.answer(queries[i++ % queries.size()]).atoms.data());
   state.counters["objects"] = static_cast<double>(kb.objects.size());
 }
 BENCHMARK(BM_KbQuery)->Arg(50)->Arg(200)->Arg(1000)->Unit(benchmark::kMillisecond);

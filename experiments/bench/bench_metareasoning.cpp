@@ -51,7 +51,8 @@ void build(benchmark::State& state, const char* approach, int samples) {
   settings.initial_samples = samples;
   settings.max_samples = samples;
   uint64_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(make_existence_reasoner(settings, Rng(1, i++, Stream::strategy)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(make_existence_reasoner(settings, Rng(1, i++, Stream::strategy)));
 }
 void BM_New_Sampling1000(benchmark::State& s) { build(s, "sampling", 1000); }
 void BM_New_Exact(benchmark::State& s) { build(s, "exact", 1); }

@@ -3,11 +3,11 @@
 //   action selection (information gain for every viewpoint) for N = 100 and 10^4;
 //   one whole pomdp_only / asp_pomdp trial on the paper domain (configs/domain_paper.json).
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <malloc.h>
 
 #include "core/agent/agent.hpp"
 #include "core/search/belief.hpp"
@@ -101,19 +101,31 @@ void BM_PolicyDecision(benchmark::State& state) {
   if (kind == 0) policy = std::make_unique<InformationGainPolicy>();
   if (kind == 1) policy = std::make_unique<KernelPolicy>(default_policy_kernel());
   if (kind >= 2) policy = std::make_unique<LookaheadPolicy>(kind, width);
-  if (kind == -1) policy = std::make_unique<PouctPolicy>(PouctSettings{width, 20, 100, 0.95}, Rng(1, 0, Stream::strategy));
-  if (kind == -2) policy = std::make_unique<PouctPolicy>(PouctSettings{width, 6, 1000, 0.95}, Rng(1, 0, Stream::strategy));
+  if (kind == -1)
+    policy = std::make_unique<PouctPolicy>(PouctSettings{width, 20, 100, 0.95},
+                                           Rng(1, 0, Stream::strategy));
+  if (kind == -2)
+    policy = std::make_unique<PouctPolicy>(PouctSettings{width, 6, 1000, 0.95},
+                                           Rng(1, 0, Stream::strategy));
   if (kind == -3) {
     PouctSettings beam{width, 20, 100, 0.95};
     beam.width = 8;
     policy = std::make_unique<PouctPolicy>(beam, Rng(1, 0, Stream::strategy));
   }
-  for (auto _ : state) benchmark::DoNotOptimize(policy->next_scene({map, belief, model, robot, 1.0}));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(policy->next_scene({map, belief, model, robot, 1.0}));
   state.SetLabel(policy->name());
 }
 BENCHMARK(BM_PolicyDecision)
-    ->Args({0, 0})->Args({1, 0})->Args({2, 0})->Args({3, 0})->Args({2, 100})
-    ->Args({-1, 150})->Args({-1, 1000})->Args({-2, 400})->Args({-3, 1000})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({3, 0})
+    ->Args({2, 100})
+    ->Args({-1, 150})
+    ->Args({-1, 1000})
+    ->Args({-2, 400})
+    ->Args({-3, 1000})
     ->Unit(benchmark::kMicrosecond);
 
 // The correlated-look robot's decision on the paper's map after 24 looks (a third of them
@@ -123,7 +135,8 @@ void BM_CorrelatedDecision(benchmark::State& state) {
   SceneSensorModel model{0.975, 0.009, 1.74};
   model.visibility = camera_field_of_view(1.0);
   Agent agent(map, 1.0, CellBelief(Eigen::VectorXd::Constant(map.cells(), 1.0)),
-              std::make_unique<InformationGainPolicy>(), model, std::make_unique<CorrelatedLooks>(map, model));
+              std::make_unique<InformationGainPolicy>(), model,
+              std::make_unique<CorrelatedLooks>(map, model));
   int robot = 0;
   for (int s = 0; s < 24; ++s) {
     robot = agent.next_viewpoint(robot);
@@ -180,7 +193,12 @@ void BM_ScenePerMapSize(benchmark::State& state) {
   state.counters["map_and_belief_bytes"] = bytes;
   state.counters["evaluated_per_scene"] = evaluated / static_cast<double>(i);
 }
-BENCHMARK(BM_ScenePerMapSize)->Arg(100)->Arg(400)->Arg(2500)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ScenePerMapSize)
+    ->Arg(100)
+    ->Arg(400)
+    ->Arg(2500)
+    ->Arg(10000)
+    ->Unit(benchmark::kMicrosecond);
 
 const DomainConfig& paper_domain() {
   static const DomainConfig d =

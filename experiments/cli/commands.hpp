@@ -2,12 +2,11 @@
 // returns the process exit status. Bad input is reported as aspomdp::InputError (exit 2).
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 namespace aspomdp::cli {
 

@@ -2,7 +2,6 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-
 #include <nlohmann/json.hpp>
 
 #include "core/base/text.hpp"
@@ -21,8 +20,7 @@ void add_kb_options(CLI::App& command, KbOptions& options) {
   command.add_option("--kb", options.kb_path, "knowledge base (JSON; see README)")->required();
   command.add_option("--lp", options.extra_programs,
                      "extra ASP program (.lp) added to the KB's own; repeatable");
-  command.add_flag("--no-defaults", options.no_defaults,
-                   "answer without the KB's default rules");
+  command.add_flag("--no-defaults", options.no_defaults, "answer without the KB's default rules");
   command.add_flag("--fresh", options.fresh,
                    "use the reference path (a new clingo control per query) instead of multi-shot");
   command.add_flag("--json", options.json, "print one JSON object instead of a table");
@@ -39,8 +37,9 @@ int run_prior(const KbOptions& options, const std::string& target, double epsilo
               out["answer_set_size"].get<size_t>());
   std::printf("%-16s %10s %10s %12s\n", "room", "alpha", "prior", "prior_mixed");
   for (size_t k = 0; k < out["rooms"].size(); ++k) {
-    std::printf("%-16s %10.3f %10.3f %12.3f\n", out["rooms"][k].get<std::string>().c_str(), out["alpha"][k].get<double>(),
-                out["prior"][k].get<double>(), out["prior_mixed"][k].get<double>());
+    std::printf("%-16s %10.3f %10.3f %12.3f\n", out["rooms"][k].get<std::string>().c_str(),
+                out["alpha"][k].get<double>(), out["prior"][k].get<double>(),
+                out["prior_mixed"][k].get<double>());
   }
   std::printf("alpha: Eq. (4); prior: Eq. (5); prior_mixed: (1 - %.3g) * prior + %.3g * uniform\n",
               epsilon, epsilon);
@@ -75,12 +74,14 @@ void add_kb_commands(CLI::App& app, Runner& run) {
       "prior", "the multinomial prior over rooms for a target class (paper Eq. 2-5)");
   add_kb_options(*prior, *options);
   prior->add_option("--target", *target, "target class")->required();
-  prior->add_option("--epsilon", *epsilon,
-                    "weight of the uniform distribution mixed into the prior for planning")
+  prior
+      ->add_option("--epsilon", *epsilon,
+                   "weight of the uniform distribution mixed into the prior for planning")
       ->capture_default_str();
-  prior->add_flag("--exclusions", options->exclusions,
-                  "rooms where the answer set says a new instance of the target class cannot be get no support "
-                  "(README, \"Negative knowledge\")");
+  prior->add_flag(
+      "--exclusions", options->exclusions,
+      "rooms where the answer set says a new instance of the target class cannot be get no support "
+      "(README, \"Negative knowledge\")");
   prior->callback([&run, options, target, epsilon] {
     run = [options, target, epsilon] { return run_prior(*options, *target, *epsilon); };
   });
@@ -89,8 +90,9 @@ void add_kb_commands(CLI::App& app, Runner& run) {
   CLI::App* answer = app.add_subcommand(
       "answer-set", "the knowledge base's unique answer set (holds/2 and -holds/2 literals)");
   add_kb_options(*answer, *answer_options);
-  answer->add_option("--filter", answer_options->filter,
-                     "print only the literals containing this text (e.g. \"in(hammer1,\" or \"bathroom\")");
+  answer->add_option(
+      "--filter", answer_options->filter,
+      "print only the literals containing this text (e.g. \"in(hammer1,\" or \"bathroom\")");
   answer->callback([&run, answer_options] {
     run = [answer_options] { return run_answer_set(*answer_options); };
   });

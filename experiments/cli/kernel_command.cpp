@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "core/search/kernel_policy.hpp"
@@ -52,10 +51,13 @@ int learn_kernel(LearnKernelCli& o) {
   if (o.training.horizon < 1 || o.training.horizon > LookaheadPolicy::kMaxHorizon) {
     throw InputError("--horizon must lie in [1, 4]");
   }
-  if (o.training.radius < 0 || o.training.radius > 10) throw InputError("--radius must lie in [0, 10]");
+  if (o.training.radius < 0 || o.training.radius > 10)
+    throw InputError("--radius must lie in [0, 10]");
   if (o.training.beliefs < 10) throw InputError("--beliefs must be at least 10");
-  if (o.training.room_width < 1 || o.training.room_height < 1 || o.training.room_width * o.training.room_height > 64) {
-    throw InputError("--room-width times --room-height must lie in [1, 64] (the planner is exact there)");
+  if (o.training.room_width < 1 || o.training.room_height < 1 ||
+      o.training.room_width * o.training.room_height > 64) {
+    throw InputError(
+        "--room-width times --room-height must lie in [1, 64] (the planner is exact there)");
   }
   const DomainConfig domain = load_domain(o.domain);
   KernelTraining& t = o.training;
@@ -64,19 +66,31 @@ int learn_kernel(LearnKernelCli& o) {
   const KernelFit fit = fit_policy_kernel(t);
   PolicyKernel kernel = fit.kernel;
   kernel.provenance = {
-      {"command", "aspomdp learn-kernel --domain " + o.domain + " --horizon " + std::to_string(t.horizon) +
-                      " --radius " + std::to_string(t.radius) + " --beliefs " + std::to_string(t.beliefs) +
-                      " --seed " + std::to_string(t.seed) + " --out " + o.out},
-      {"planner", {{"policy", "lookahead"}, {"horizon", t.horizon}, {"width", "every cell (exact)"}}},
+      {"command", "aspomdp learn-kernel --domain " + o.domain + " --horizon " +
+                      std::to_string(t.horizon) + " --radius " + std::to_string(t.radius) +
+                      " --beliefs " + std::to_string(t.beliefs) + " --seed " +
+                      std::to_string(t.seed) + " --out " + o.out},
+      {"planner",
+       {{"policy", "lookahead"}, {"horizon", t.horizon}, {"width", "every cell (exact)"}}},
       {"region", {{"width", t.room_width}, {"height", t.room_height}}},
-      {"scene_model", {{"true_positive", t.model.true_positive}, {"false_positive", t.model.false_positive},
-                       {"scene_time", t.model.scene_time}, {"move_time", t.move_time},
-                       {"fov_edge", t.model.visibility.edge}, {"fov_diagonal", t.model.visibility.diagonal}}},
-      {"beliefs", {{"training", t.beliefs}, {"held_out", t.beliefs}, {"max_observations", t.max_observations}}},
-      {"fit", {{"log_likelihood_per_belief", fit.log_likelihood}, {"training_agreement", fit.training_agreement},
-               {"held_out_agreement", fit.held_out_agreement}, {"held_out_value_share", fit.held_out_value_share},
-               {"one_step_held_out_agreement", fit.one_step_agreement},
-               {"one_step_held_out_value_share", fit.one_step_value_share}}},
+      {"scene_model",
+       {{"true_positive", t.model.true_positive},
+        {"false_positive", t.model.false_positive},
+        {"scene_time", t.model.scene_time},
+        {"move_time", t.move_time},
+        {"fov_edge", t.model.visibility.edge},
+        {"fov_diagonal", t.model.visibility.diagonal}}},
+      {"beliefs",
+       {{"training", t.beliefs},
+        {"held_out", t.beliefs},
+        {"max_observations", t.max_observations}}},
+      {"fit",
+       {{"log_likelihood_per_belief", fit.log_likelihood},
+        {"training_agreement", fit.training_agreement},
+        {"held_out_agreement", fit.held_out_agreement},
+        {"held_out_value_share", fit.held_out_value_share},
+        {"one_step_held_out_agreement", fit.one_step_agreement},
+        {"one_step_held_out_value_share", fit.one_step_value_share}}},
       {"revision", git_revision()}};
   const std::string text = kernel.to_json().dump(2) + "\n";
   const std::filesystem::path tmp = o.out + ".tmp";
@@ -85,11 +99,14 @@ int learn_kernel(LearnKernelCli& o) {
     if (!(file << text)) throw InputError(o.out + ": cannot write");
   }
   std::filesystem::rename(tmp, o.out);
-  std::cout << "learned a radius-" << t.radius << " kernel from the horizon-" << t.horizon << " planner on "
-            << t.beliefs << " beliefs: log-likelihood " << fit.log_likelihood << " a belief; it takes" " the planner's choice on "
+  std::cout << "learned a radius-" << t.radius << " kernel from the horizon-" << t.horizon
+            << " planner on " << t.beliefs << " beliefs: log-likelihood " << fit.log_likelihood
+            << " a belief; it takes"
+               " the planner's choice on "
             << 100 * fit.training_agreement << " % of training and " << 100 * fit.held_out_agreement
-            << " % of held-out beliefs, " << 100 * fit.held_out_value_share << " % of its plan rate (the one-step policy: "
-            << 100 * fit.one_step_agreement << " %, " << 100 * fit.one_step_value_share << " %) -> " << o.out << "\n";
+            << " % of held-out beliefs, " << 100 * fit.held_out_value_share
+            << " % of its plan rate (the one-step policy: " << 100 * fit.one_step_agreement
+            << " %, " << 100 * fit.one_step_value_share << " %) -> " << o.out << "\n";
   return 0;
 }
 
@@ -97,19 +114,31 @@ int learn_kernel(LearnKernelCli& o) {
 
 void add_kernel_command(CLI::App& app, Runner& run) {
   auto options = std::make_shared<LearnKernelCli>();
-  CLI::App* command = app.add_subcommand(
-      "learn-kernel", "learn the convolutional policy kernel from the horizon planner on a small room (§III-B, ref. [28])");
-  command->add_option("--domain", options->domain, "domain whose learned scene model, speed and field of view to use")
+  CLI::App* command = app.add_subcommand("learn-kernel",
+                                         "learn the convolutional policy kernel from the horizon "
+                                         "planner on a small room (§III-B, ref. [28])");
+  command
+      ->add_option("--domain", options->domain,
+                   "domain whose learned scene model, speed and field of view to use")
       ->capture_default_str();
-  command->add_option("--out", options->out, "kernel file to write (configs/policy_kernel.json is the built-in one)")
+  command
+      ->add_option("--out", options->out,
+                   "kernel file to write (configs/policy_kernel.json is the built-in one)")
       ->required();
-  command->add_option("--horizon", options->training.horizon, "the planner's horizon")->capture_default_str();
-  command->add_option("--radius", options->training.radius, "kernel radius in cells")->capture_default_str();
-  command->add_option("--beliefs", options->training.beliefs, "training beliefs (as many again are held out)")
+  command->add_option("--horizon", options->training.horizon, "the planner's horizon")
       ->capture_default_str();
-  command->add_option("--seed", options->training.seed, "seed of the beliefs and the calibration")->capture_default_str();
-  command->add_option("--room-width", options->training.room_width, "training room width")->capture_default_str();
-  command->add_option("--room-height", options->training.room_height, "training room height")->capture_default_str();
+  command->add_option("--radius", options->training.radius, "kernel radius in cells")
+      ->capture_default_str();
+  command
+      ->add_option("--beliefs", options->training.beliefs,
+                   "training beliefs (as many again are held out)")
+      ->capture_default_str();
+  command->add_option("--seed", options->training.seed, "seed of the beliefs and the calibration")
+      ->capture_default_str();
+  command->add_option("--room-width", options->training.room_width, "training room width")
+      ->capture_default_str();
+  command->add_option("--room-height", options->training.room_height, "training room height")
+      ->capture_default_str();
   command->callback([&run, options] { run = [options] { return learn_kernel(*options); }; });
 }
 

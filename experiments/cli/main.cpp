@@ -1,13 +1,12 @@
 // aspomdp: mixed logical inference (ASP) and probabilistic planning (POMDPs) for robot search.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
 
-#include <CLI/CLI.hpp>
-
+#include "core/base/text.hpp"
 #include "core/kb/asp.hpp"
 #include "core/kb/kb_spec.hpp"
 #include "core/kb/knowledge_base.hpp"
-#include "core/base/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/outputs.hpp"
@@ -32,18 +31,19 @@ void report_parse_error(CLI::App& app, int argc, char** argv, const CLI::ParseEr
     }
     for (int i = 2; i < argc && unknown_option.empty(); ++i) {
       const std::string token = std::string(argv[i]).substr(0, std::string(argv[i]).find('='));
-      if (token.rfind("--", 0) == 0 && std::find(options.begin(), options.end(), token) == options.end()) {
+      if (token.rfind("--", 0) == 0 &&
+          std::find(options.begin(), options.end(), token) == options.end()) {
         unknown_option = token;
         suggestion = aspomdp::did_you_mean(token, options);
       }
     }
   }
   if (argc > 1 && argv[1][0] != '-' && !known_command) {
-    std::cerr << "aspomdp: unknown command \"" << argv[1] << "\"" << aspomdp::did_you_mean(argv[1], commands)
-              << " (run 'aspomdp --help' for usage)\n";
+    std::cerr << "aspomdp: unknown command \"" << argv[1] << "\""
+              << aspomdp::did_you_mean(argv[1], commands) << " (run 'aspomdp --help' for usage)\n";
   } else if (!unknown_option.empty()) {
-    std::cerr << "aspomdp " << argv[1] << ": unknown option \"" << unknown_option << "\"" << suggestion
-              << " (run 'aspomdp " << argv[1] << " --help' for its options)\n";
+    std::cerr << "aspomdp " << argv[1] << ": unknown option \"" << unknown_option << "\""
+              << suggestion << " (run 'aspomdp " << argv[1] << " --help' for its options)\n";
   } else {
     std::cerr << "aspomdp: " << e.what() << " (run 'aspomdp --help' for usage)\n";
   }
@@ -84,7 +84,8 @@ int main(int argc, char** argv) {
   // line breaks are folded, and control characters echoed from a damaged file cannot reach
   // the terminal. A message stays readable however long the name it quotes.
   auto one_line = [](std::string text) {
-    std::replace_if(text.begin(), text.end(), [](char c) { return (c >= 0 && c < ' ') || c == 0x7f; }, ' ');
+    std::replace_if(
+        text.begin(), text.end(), [](char c) { return (c >= 0 && c < ' ') || c == 0x7f; }, ' ');
     constexpr size_t max_length = 2000;
     if (text.size() > max_length) text = text.substr(0, max_length) + " ...";
     while (!text.empty() && text.back() == ' ') text.pop_back();

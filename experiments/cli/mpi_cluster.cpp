@@ -10,11 +10,11 @@
 #include "experiments/pipeline/pipeline.hpp"
 
 #ifdef ASPOMDP_HAVE_MPI
+#include <mpi.h>
+
 #include <chrono>
 #include <deque>
 #include <thread>
-
-#include <mpi.h>
 
 namespace aspomdp::cli {
 
@@ -62,7 +62,8 @@ class MpiCluster final : public Cluster {
     message.replace(0, sizeof index, reinterpret_cast<const char*>(&index), sizeof index);
     message += rows;
     MPI_Request& request = requests_.emplace_back();
-    MPI_Isend(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, chunk_tag, MPI_COMM_WORLD, &request);
+    MPI_Isend(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, chunk_tag,
+              MPI_COMM_WORLD, &request);
   }
 
   void finish_sending() override {
@@ -84,7 +85,8 @@ class MpiCluster final : public Cluster {
     int bytes = 0;
     MPI_Get_count(&status, MPI_CHAR, &bytes);
     std::string message(static_cast<size_t>(bytes), '\0');
-    MPI_Recv(message.data(), bytes, MPI_CHAR, status.MPI_SOURCE, chunk_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    MPI_Recv(message.data(), bytes, MPI_CHAR, status.MPI_SOURCE, chunk_tag, MPI_COMM_WORLD,
+             MPI_STATUS_IGNORE);
     unsigned long long index = 0;
     message.copy(reinterpret_cast<char*>(&index), sizeof index);
     chunk = index;
@@ -118,7 +120,9 @@ void abort_mpi_ranks(int status) {
 namespace aspomdp::cli {
 
 std::unique_ptr<Cluster> connect_mpi() {
-  throw InputError("--mpi: this aspomdp was built without MPI (install libopenmpi-dev, e.g. with scripts/setup, and rebuild)");
+  throw InputError(
+      "--mpi: this aspomdp was built without MPI (install libopenmpi-dev, e.g. with scripts/setup, "
+      "and rebuild)");
 }
 
 void abort_mpi_ranks(int) {}

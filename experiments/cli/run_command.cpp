@@ -1,16 +1,15 @@
 // `aspomdp run` (a paired sweep in parallel) and `aspomdp stats` (a paired test from a CSV).
-#include <csignal>
-#include <optional>
 #include <charconv>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
 #include "core/base/statistics.hpp"
 #include "core/base/text.hpp"
@@ -42,9 +41,10 @@ ShardSpec parse_shard(const std::string& text) {
   const size_t slash = text.find('/');
   int k = -1, n = 0;
   const char* end = text.data() + text.size();
-  const bool parsed = slash != std::string::npos &&
-                      std::from_chars(text.data(), text.data() + slash, k).ptr == text.data() + slash &&
-                      std::from_chars(text.data() + slash + 1, end, n).ptr == end;
+  const bool parsed =
+      slash != std::string::npos &&
+      std::from_chars(text.data(), text.data() + slash, k).ptr == text.data() + slash &&
+      std::from_chars(text.data() + slash + 1, end, n).ptr == end;
   if (!parsed || n < 1 || n > 100000 || k < 0 || k >= n) {
     throw InputError("--shard " + text + ": expected K/N with 0 <= K < N <= 100000 (e.g. 0/4)");
   }
@@ -63,8 +63,10 @@ int run_command(const RunCli& o, const std::vector<std::string>& argv) {
   if (o.seed) config.seed = *o.seed;
   for (const std::string& s : o.sets) apply_override(config, s);
   if (o.threads < 0) throw InputError("--threads " + std::to_string(o.threads) + ": must be >= 0");
-  if (o.chunk_jobs < 1 || o.chunk_jobs > 1000000) throw InputError("--chunk-jobs " + std::to_string(o.chunk_jobs) + ": must be in [1, 1000000]");
-  if (o.resume && o.force) throw InputError("--resume and --force: choose one (continue the checkpoint, or discard it)");
+  if (o.chunk_jobs < 1 || o.chunk_jobs > 1000000)
+    throw InputError("--chunk-jobs " + std::to_string(o.chunk_jobs) + ": must be in [1, 1000000]");
+  if (o.resume && o.force)
+    throw InputError("--resume and --force: choose one (continue the checkpoint, or discard it)");
   if (o.max_trials != 0 && o.until.empty()) throw InputError("--max-trials: only with --until");
   PipelineOptions options;
   options.out = o.out;
@@ -88,18 +90,22 @@ int run_command(const RunCli& o, const std::vector<std::string>& argv) {
   try {
     const PipelineOutcome outcome = run_pipeline(config, options);
     if (o.quiet || !outcome.wrote) return 0;
-    const size_t points = outcome.rows / (static_cast<size_t>(outcome.trials) * config.strategies.size());
-    std::fprintf(stderr, "%s: %zu trial rows (%zu point%s x %d trials x %zu strategies%s) in %.2f s -> %s/\n",
-                 config.name.c_str(), outcome.rows, points, points == 1 ? "" : "s", outcome.trials,
-                 config.strategies.size(), options.shard ? ", this shard's part" : "", outcome.seconds,
-                 outcome.written.c_str());
+    const size_t points =
+        outcome.rows / (static_cast<size_t>(outcome.trials) * config.strategies.size());
+    std::fprintf(
+        stderr,
+        "%s: %zu trial rows (%zu point%s x %d trials x %zu strategies%s) in %.2f s -> %s/\n",
+        config.name.c_str(), outcome.rows, points, points == 1 ? "" : "s", outcome.trials,
+        config.strategies.size(), options.shard ? ", this shard's part" : "", outcome.seconds,
+        outcome.written.c_str());
     if (outcome.jobs_reused > 0) {
-      std::fprintf(stderr, "%s: resumed: %zu jobs from the checkpoint, %zu run now\n", config.name.c_str(),
-                   outcome.jobs_reused, outcome.jobs_run);
+      std::fprintf(stderr, "%s: resumed: %zu jobs from the checkpoint, %zu run now\n",
+                   config.name.c_str(), outcome.jobs_reused, outcome.jobs_run);
     }
     return 0;
   } catch (const Interrupted& stop) {
-    std::fprintf(stderr, "aspomdp: stopped by %s: %s\n", stop.signal() == SIGINT ? "SIGINT" : "SIGTERM", stop.what());
+    std::fprintf(stderr, "aspomdp: stopped by %s: %s\n",
+                 stop.signal() == SIGINT ? "SIGINT" : "SIGTERM", stop.what());
     return 128 + stop.signal();
   }
 }
@@ -131,10 +137,12 @@ int stats_command(const StatsCli& o) {
     }
     throw InputError(o.csv + ": no column \"" + name + "\"" + did_you_mean(name, header));
   };
-  const size_t point_col = column("point"), trial_col = column("trial"), strategy_col = column("strategy");
+  const size_t point_col = column("point"), trial_col = column("trial"),
+               strategy_col = column("strategy");
   const size_t metric_col = column(o.metric);
   const size_t comma = o.pair.find(',');
-  if (comma == std::string::npos) throw InputError("--pair " + o.pair + ": expected A,B (two strategy names)");
+  if (comma == std::string::npos)
+    throw InputError("--pair " + o.pair + ": expected A,B (two strategy names)");
   const std::string a = o.pair.substr(0, comma), b = o.pair.substr(comma + 1);
   if (a == b) throw InputError("--pair " + o.pair + ": name two different strategies");
   // An empty cell is a value the metric does not define (NaN); anything else must be a number.
@@ -143,8 +151,9 @@ int stats_command(const StatsCli& o) {
     double value = 0;
     const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
     if (ec != std::errc() || end != cell.data() + cell.size()) {
-      throw InputError(o.csv + ":" + std::to_string(row) + ": column \"" + name + "\" holds \"" + cell +
-                       "\", not a number (compare numeric columns: " + join(metric_names(), ", ") + ")");
+      throw InputError(
+          o.csv + ":" + std::to_string(row) + ": column \"" + name + "\" holds \"" + cell +
+          "\", not a number (compare numeric columns: " + join(metric_names(), ", ") + ")");
     }
     return value;
   };
@@ -163,9 +172,11 @@ int stats_command(const StatsCli& o) {
     if (std::find(names.begin(), names.end(), s) == names.end()) names.push_back(s);
     if (s != a && s != b) continue;
     const double v = number(cells[metric_col], o.metric, row);
-    auto& slot = values.try_emplace({static_cast<long>(number(cells[point_col], "point", row)),
-                                     static_cast<long>(number(cells[trial_col], "trial", row))},
-                                    std::nan(""), std::nan("")).first->second;
+    auto& slot = values
+                     .try_emplace({static_cast<long>(number(cells[point_col], "point", row)),
+                                   static_cast<long>(number(cells[trial_col], "trial", row))},
+                                  std::nan(""), std::nan(""))
+                     .first->second;
     (s == a ? slot.first : slot.second) = v;
   }
   for (const std::string& name : {a, b}) {
@@ -198,45 +209,74 @@ void set_command_line(int argc, char** argv) { process_arguments.assign(argv, ar
 
 void add_run_commands(CLI::App& app, Runner& run) {
   auto o = std::make_shared<RunCli>();
-  CLI::App* cmd = app.add_subcommand("run", "run a paired experiment (a sweep x strategies x trials) in parallel");
+  CLI::App* cmd = app.add_subcommand(
+      "run", "run a paired experiment (a sweep x strategies x trials) in parallel");
   cmd->add_option("config", o->config, "experiment file (e.g. configs/smoke.json)")->required();
-  cmd->add_option("--trials", o->trials, "trials per sweep point (overrides the file)")->check(CLI::Range(1, max_trials));
+  cmd->add_option("--trials", o->trials, "trials per sweep point (overrides the file)")
+      ->check(CLI::Range(1, max_trials));
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
   // CLI11 would read "-5" into an unsigned as 2^64 - 5; refuse a sign instead.
   cmd->add_option("--seed", o->seed, "master seed, 0 .. 2^64 - 1 (overrides the file)")
-      ->check(CLI::Validator([](std::string& t) { return !t.empty() && t[0] == '-' ? "must be non-negative" : ""; },
-                             "N >= 0"));
-  cmd->add_option("--out", o->out, "output directory; files go to OUT/<experiment>/")->capture_default_str();
+      ->check(CLI::Validator(
+          [](std::string& t) { return !t.empty() && t[0] == '-' ? "must be non-negative" : ""; },
+          "N >= 0"));
+  cmd->add_option("--out", o->out, "output directory; files go to OUT/<experiment>/")
+      ->capture_default_str();
   cmd->add_option("--set", o->sets, "override a parameter: key=value (repeatable)");
   cmd->add_flag("--quiet", o->quiet, "print nothing but errors");
-  cmd->add_option("--shard", o->shard, "K/N: run the K-th of N contiguous parts of the jobs into OUT/<experiment>/shards/K-of-N/ ('aspomdp merge' joins them)");
-  cmd->add_flag("--resume", o->resume, "continue a killed or stopped run from its checkpoint (same config, seed and settings)");
+  cmd->add_option("--shard", o->shard,
+                  "K/N: run the K-th of N contiguous parts of the jobs into "
+                  "OUT/<experiment>/shards/K-of-N/ ('aspomdp merge' joins them)");
+  cmd->add_flag(
+      "--resume", o->resume,
+      "continue a killed or stopped run from its checkpoint (same config, seed and settings)");
   cmd->add_flag("--force", o->force, "discard a partial run's checkpoint and start again");
-  cmd->add_option("--until", o->until, "METRIC:ci95<X: add batches of the file's trials until every point's 95% CI half-width of METRIC is below X");
-  cmd->add_option("--max-trials", o->max_trials, "with --until: stop at this many trials a point (default 100 batches)");
-  cmd->add_flag("--mpi", o->mpi, "spread the jobs over MPI ranks (start with mpirun); rank 0 writes");
-  cmd->add_option("--chunk-jobs", o->chunk_jobs, "(point, trial) jobs per checkpoint chunk")->capture_default_str();
+  cmd->add_option("--until", o->until,
+                  "METRIC:ci95<X: add batches of the file's trials until every point's 95% CI "
+                  "half-width of METRIC is below X");
+  cmd->add_option("--max-trials", o->max_trials,
+                  "with --until: stop at this many trials a point (default 100 batches)");
+  cmd->add_flag("--mpi", o->mpi,
+                "spread the jobs over MPI ranks (start with mpirun); rank 0 writes");
+  cmd->add_option("--chunk-jobs", o->chunk_jobs, "(point, trial) jobs per checkpoint chunk")
+      ->capture_default_str();
   cmd->callback([&run, o] { run = [o] { return run_command(*o, command_line()); }; });
 
   auto m = std::make_shared<std::pair<std::string, std::string>>();
-  CLI::App* merge = app.add_subcommand("merge", "join the shards of a run (OUT/<experiment>/shards/*) into trials.csv and summary.json");
+  CLI::App* merge = app.add_subcommand(
+      "merge",
+      "join the shards of a run (OUT/<experiment>/shards/*) into trials.csv and summary.json");
   merge->add_option("dir", m->first, "the experiment's folder, e.g. results/fig4")->required();
-  merge->add_option("--config", m->second, "the experiment file, when it moved since the shards ran");
+  merge->add_option("--config", m->second,
+                    "the experiment file, when it moved since the shards ran");
   merge->callback([&run, m] {
     run = [m] {
       const PipelineOutcome outcome = merge_shards(m->first, m->second, command_line());
-      std::fprintf(stderr, "merged %zu trial rows (%d trials a point) -> %s/\n", outcome.rows, outcome.trials,
-                   outcome.written.c_str());
+      std::fprintf(stderr, "merged %zu trial rows (%d trials a point) -> %s/\n", outcome.rows,
+                   outcome.trials, outcome.written.c_str());
       return 0;
     };
   });
 
-  app.add_subcommand("strategies", "list the registered strategies and their options (a markdown table)")
-      ->callback([&run] { run = [] { std::cout << strategy_table_markdown(); return 0; }; });
-  app.add_subcommand("parameters", "list the experiment parameters, where they apply and their defaults")
-      ->callback([&run] { run = [] { std::cout << parameter_table_markdown(); return 0; }; });
+  app.add_subcommand("strategies",
+                     "list the registered strategies and their options (a markdown table)")
+      ->callback([&run] {
+        run = [] {
+          std::cout << strategy_table_markdown();
+          return 0;
+        };
+      });
+  app.add_subcommand("parameters",
+                     "list the experiment parameters, where they apply and their defaults")
+      ->callback([&run] {
+        run = [] {
+          std::cout << parameter_table_markdown();
+          return 0;
+        };
+      });
   auto as_json = std::make_shared<bool>(false);
-  CLI::App* metrics = app.add_subcommand("metrics", "list the metrics of trials.csv and summary.json (a markdown table)");
+  CLI::App* metrics = app.add_subcommand(
+      "metrics", "list the metrics of trials.csv and summary.json (a markdown table)");
   metrics->add_flag("--json", *as_json, "as a JSON list of {name, meaning, unit, paired}");
   metrics->callback([&run, as_json] {
     run = [as_json] {
@@ -246,10 +286,12 @@ void add_run_commands(CLI::App& app, Runner& run) {
   });
 
   auto s = std::make_shared<StatsCli>();
-  CLI::App* stats = app.add_subcommand("stats", "paired t-test and Wilcoxon signed-rank test from a trials.csv");
+  CLI::App* stats =
+      app.add_subcommand("stats", "paired t-test and Wilcoxon signed-rank test from a trials.csv");
   stats->add_option("csv", s->csv, "trials.csv written by `aspomdp run`")->required();
   stats->add_option("--metric", s->metric, "column to compare")->capture_default_str();
-  stats->add_option("--pair", s->pair, "A,B: the two strategies (differences are A - B)")->required();
+  stats->add_option("--pair", s->pair, "A,B: the two strategies (differences are A - B)")
+      ->required();
   stats->callback([&run, s] { run = [s] { return stats_command(*s); }; });
 }
 

@@ -3,11 +3,10 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
-
 #include <nlohmann/json.hpp>
 
-#include "core/scene/metareasoning.hpp"
 #include "core/base/text.hpp"
+#include "core/scene/metareasoning.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/strategy.hpp"
@@ -53,39 +52,54 @@ int run_trial_command(const TrialCli& cli) {
 void add_trial_command(CLI::App& app, Runner& run) {
   auto cli = std::make_shared<TrialCli>();
   TrialRequest* o = &cli->request;
-  CLI::App* trial = app.add_subcommand("trial", "run one discrete-event trial and print its result as JSON");
-  trial->add_option("--config", o->config, "domain file (e.g. configs/domain_paper.json)")->required();
-  trial->add_option("--strategy", o->strategy, join(strategy_names(), " | ") + " ('aspomdp strategies' lists their options)")
+  CLI::App* trial =
+      app.add_subcommand("trial", "run one discrete-event trial and print its result as JSON");
+  trial->add_option("--config", o->config, "domain file (e.g. configs/domain_paper.json)")
+      ->required();
+  trial
+      ->add_option("--strategy", o->strategy,
+                   join(strategy_names(), " | ") + " ('aspomdp strategies' lists their options)")
       ->capture_default_str();
-  trial->add_option("--metareasoning", o->metareasoning, join(existence_approaches(), " | ") + " (default baseline)");
-  trial->add_option("--p-absent", o->p_absent, "probability that the target's class is not in the world")
+  trial->add_option("--metareasoning", o->metareasoning,
+                    join(existence_approaches(), " | ") + " (default baseline)");
+  trial
+      ->add_option("--p-absent", o->p_absent,
+                   "probability that the target's class is not in the world")
       ->capture_default_str();
   // Unsigned options would take "-1" as 2^64 - 1.
   const CLI::Validator non_negative(
       [](std::string& text) {
-        return !text.empty() && text[0] == '-' ? "\"" + text + "\" must be a non-negative integer" : std::string();
+        return !text.empty() && text[0] == '-' ? "\"" + text + "\" must be a non-negative integer"
+                                               : std::string();
       },
       "N >= 0");
   trial->add_option("--seed", o->seed, "master seed")->capture_default_str()->check(non_negative);
   trial->add_option("--trial", o->trial, "trial index (worlds are keyed by seed and index)")
       ->capture_default_str()
       ->check(non_negative);
-  trial->add_option("--knowledge", o->knowledge, "fraction of the other objects whose room is known")
+  trial
+      ->add_option("--knowledge", o->knowledge, "fraction of the other objects whose room is known")
       ->capture_default_str();
   trial->add_flag("--no-defaults", o->no_defaults, "reason without the KB's default rules");
-  trial->add_flag("--kb-view", o->kb_view, "add kb_view: the facts this trial gave clingo (see README)");
-  trial->add_flag("--exclusions", o->exclusions, "negative knowledge: rooms the answer set rules out get no support");
+  trial->add_flag("--kb-view", o->kb_view,
+                  "add kb_view: the facts this trial gave clingo (see README)");
+  trial->add_flag("--exclusions", o->exclusions,
+                  "negative knowledge: rooms the answer set rules out get no support");
   trial->add_option("--prior", o->prior,
                     "heuristic only: answer_set (default) | uniform (no KB, Table I's baseline)");
   trial->add_option("--start", o->start, "robot start cell x,y (default: drawn)");
   trial->add_option("--trace", cli->trace_path, "write one JSON line per event to this file");
   trial->add_flag("--trace-belief", o->trace_belief,
-                  "trace lines also carry the whole cell belief and p(not E | o) (scripts/plot-trace draws them)");
-  trial->add_option("--option", o->options, "name=value, any option of the strategy (e.g. w=0.7 for trust_factor)");
-  trial->add_option("--set", o->sets,
-                    "key=value: any experiment parameter (time_limit, tau_minus, ...; see README), any strategy "
-                    "option (w=0.7, observation_reuse=false) or target_classes=a|b: what a row of a run has");
-  trial->add_option("--target-class", o->target_classes, "draw the target among objects of this class (repeatable)");
+                  "trace lines also carry the whole cell belief and p(not E | o) "
+                  "(scripts/plot-trace draws them)");
+  trial->add_option("--option", o->options,
+                    "name=value, any option of the strategy (e.g. w=0.7 for trust_factor)");
+  trial->add_option(
+      "--set", o->sets,
+      "key=value: any experiment parameter (time_limit, tau_minus, ...; see README), any strategy "
+      "option (w=0.7, observation_reuse=false) or target_classes=a|b: what a row of a run has");
+  trial->add_option("--target-class", o->target_classes,
+                    "draw the target among objects of this class (repeatable)");
   trial->callback([&run, cli] { run = [cli] { return run_trial_command(*cli); }; });
 }
 

@@ -29,13 +29,16 @@ void Checkpoint::open(bool resume, bool force, const std::string& what) {
     const size_t done = count_done();
     if (!resume) {
       throw InputError(dir_.string() + ": holds a partial run (" + std::to_string(done) + " of " +
-                       std::to_string(done_.size()) + " chunks done); continue it with --resume or discard it with --force");
+                       std::to_string(done_.size()) +
+                       " chunks done); continue it with --resume or discard it with --force");
     }
-    check_matches(read_manifest(dir_ / "manifest.json", "discard the checkpoint with --force"), what);
+    check_matches(read_manifest(dir_ / "manifest.json", "discard the checkpoint with --force"),
+                  what);
     return;
   }
   fs::create_directories(dir_, ec);
-  if (ec) throw InputError(dir_.string() + ": cannot create the checkpoint folder: " + ec.message());
+  if (ec)
+    throw InputError(dir_.string() + ": cannot create the checkpoint folder: " + ec.message());
   write_durably(dir_ / "manifest.json", manifest_.dump(1) + "\n");
   sync_directory(dir_);
 }
@@ -46,7 +49,9 @@ size_t Checkpoint::chunks_done() const {
   return n;
 }
 
-fs::path Checkpoint::chunk_path(size_t chunk) const { return dir_ / ("chunk-" + std::to_string(chunk) + ".csv"); }
+fs::path Checkpoint::chunk_path(size_t chunk) const {
+  return dir_ / ("chunk-" + std::to_string(chunk) + ".csv");
+}
 
 void Checkpoint::write(size_t chunk, const std::string& rows) {
   const fs::path temporary = chunk_path(chunk).string() + ".tmp";
@@ -68,7 +73,8 @@ void Checkpoint::check_matches(const json& found, const std::string& what) const
     std::string differs = key;
     if (differs == "identity") differs = "the configuration, seed or settings";
     if (differs == "git_revision") {
-      differs = "the program's revision (" + found.value(key, json()).dump() + " then, " + manifest_[key].dump() + " now)";
+      differs = "the program's revision (" + found.value(key, json()).dump() + " then, " +
+                manifest_[key].dump() + " now)";
     }
     throw InputError(dir_.string() + ": cannot resume " + what + ": " + differs +
                      " differ from the checkpoint's; run with --force to start again");

@@ -1,8 +1,8 @@
 #include "experiments/pipeline/cluster.hpp"
 
-#include <algorithm>
-
 #include <tbb/parallel_for.h>
+
+#include <algorithm>
 
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/checkpoint.hpp"
@@ -14,24 +14,26 @@ std::atomic<int> stop_signal{0};
 
 std::vector<JobRange> chunks_of(JobRange range, size_t chunk_jobs) {
   std::vector<JobRange> chunks;
-  for (size_t b = range.begin; b < range.end; b += chunk_jobs) chunks.push_back({b, std::min(range.end, b + chunk_jobs)});
+  for (size_t b = range.begin; b < range.end; b += chunk_jobs)
+    chunks.push_back({b, std::min(range.end, b + chunk_jobs)});
   return chunks;
 }
 
 namespace {
 
 // Runs jobs [range) with every thread and returns their trials.csv lines, in job order.
-std::string run_chunk(const ExperimentPlan& plan, const ExperimentConfig& config, const std::vector<Column>& columns,
-                      JobRange range, Progress& progress) {
+std::string run_chunk(const ExperimentPlan& plan, const ExperimentConfig& config,
+                      const std::vector<Column>& columns, JobRange range, Progress& progress) {
   const size_t strategies = config.strategies.size();
   std::vector<ExperimentRow> rows(range.size() * strategies);
-  tbb::parallel_for(tbb::blocked_range<size_t>(range.begin, range.end, 1), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t job = r.begin(); job != r.end(); ++job) {
-      if (const int signal = stop_signal.load()) throw Interrupted(signal, "");
-      plan.run_job(job, &rows[(job - range.begin) * strategies]);
-      progress.add(1);
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(range.begin, range.end, 1),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      for (size_t job = r.begin(); job != r.end(); ++job) {
+                        if (const int signal = stop_signal.load()) throw Interrupted(signal, "");
+                        plan.run_job(job, &rows[(job - range.begin) * strategies]);
+                        progress.add(1);
+                      }
+                    });
   std::string text;
   for (const ExperimentRow& row : rows) {
     text += csv_line(columns, row);
@@ -42,8 +44,9 @@ std::string run_chunk(const ExperimentPlan& plan, const ExperimentConfig& config
 
 }  // namespace
 
-void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config, const std::vector<JobRange>& chunks,
-                Checkpoint* checkpoint, std::vector<uint8_t>& done, Cluster* cluster, Progress& progress) {
+void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
+                const std::vector<JobRange>& chunks, Checkpoint* checkpoint,
+                std::vector<uint8_t>& done, Cluster* cluster, Progress& progress) {
   const std::vector<Column> columns = trial_columns(config, plan.layout());
   const int rank = cluster ? cluster->rank() : 0, ranks = cluster ? cluster->size() : 1;
   auto store_arrivals = [&](bool wait) {

@@ -40,13 +40,15 @@ std::vector<JobRange> chunks_of(JobRange range, size_t chunk_jobs);
 
 // Computes the chunks not yet `done`: on rank 0 (or alone) into `checkpoint` as each finishes
 // (and the workers' as they arrive), on the other ranks sent to rank 0. `cluster` null: alone.
-void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config, const std::vector<JobRange>& chunks,
-                Checkpoint* checkpoint, std::vector<uint8_t>& done, Cluster* cluster, Progress& progress);
+void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
+                const std::vector<JobRange>& chunks, Checkpoint* checkpoint,
+                std::vector<uint8_t>& done, Cluster* cluster, Progress& progress);
 
 // A run stopped by SIGINT or SIGTERM: its finished chunks are on disk.
 class Interrupted : public std::runtime_error {
  public:
-  Interrupted(int signal, const std::string& message) : std::runtime_error(message), signal_(signal) {}
+  Interrupted(int signal, const std::string& message)
+      : std::runtime_error(message), signal_(signal) {}
   int signal() const { return signal_; }
 
  private:

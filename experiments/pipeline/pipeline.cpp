@@ -22,13 +22,14 @@ struct RunPaths {
   RunPaths(const PipelineOptions& options, const std::string& experiment)
       : experiment(options.out / experiment),
         shards(this->experiment / "shards"),
-        checkpoint(options.shard ? shards / (shard_name(*options.shard) + ".checkpoint") : this->experiment / "checkpoint") {}
+        checkpoint(options.shard ? shards / (shard_name(*options.shard) + ".checkpoint")
+                                 : this->experiment / "checkpoint") {}
   fs::path experiment, shards, checkpoint;
 };
 
 // Step 1: the output checked writable and locked, before the run rather than after it.
-std::unique_ptr<OutputLock> take_output(const ExperimentConfig& config, const PipelineOptions& options,
-                                        const RunPaths& paths) {
+std::unique_ptr<OutputLock> take_output(const ExperimentConfig& config,
+                                        const PipelineOptions& options, const RunPaths& paths) {
   if (!options.shard) {
     check_output_directory(options.out, config.name);
     return std::make_unique<OutputLock>(options.out, config.name);
@@ -36,7 +37,8 @@ std::unique_ptr<OutputLock> take_output(const ExperimentConfig& config, const Pi
   // Shards may start together: their common folders are made, never removed again.
   std::error_code ec;
   fs::create_directories(paths.shards, ec);
-  if (ec) throw InputError(paths.shards.string() + ": cannot create the shards' folder: " + ec.message());
+  if (ec)
+    throw InputError(paths.shards.string() + ": cannot create the shards' folder: " + ec.message());
   if (const std::string problem = write_problem(paths.shards); !problem.empty()) {
     throw InputError(paths.shards.string() + ": not writable (" + problem + ")");
   }
@@ -44,8 +46,8 @@ std::unique_ptr<OutputLock> take_output(const ExperimentConfig& config, const Pi
 }
 
 // Step 3's manifest: what the run is, for a resume and a merge to check.
-json checkpoint_manifest(const ExperimentConfig& config, const PipelineOptions& options, JobRange range,
-                         size_t total_jobs) {
+json checkpoint_manifest(const ExperimentConfig& config, const PipelineOptions& options,
+                         JobRange range, size_t total_jobs) {
   json manifest = {{"experiment", config.name},
                    {"identity", run_identity(config, options.overrides)},
                    {"git_revision", git_revision()},
@@ -57,37 +59,47 @@ json checkpoint_manifest(const ExperimentConfig& config, const PipelineOptions& 
                    {"settings", config.settings},
                    {"trials", config.trials},
                    {"seed", config.seed}};
-  if (options.shard) manifest["shard"] = std::to_string(options.shard->index) + "/" + std::to_string(options.shard->count);
+  if (options.shard)
+    manifest["shard"] =
+        std::to_string(options.shard->index) + "/" + std::to_string(options.shard->count);
   return manifest;
 }
 
 // Step 4: the chunks not done, on every rank; an interruption says how much was saved.
 PipelineOutcome run_missing_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
-                                   const PipelineOptions& options, const std::vector<JobRange>& chunks,
-                                   Checkpoint& checkpoint, bool writer) {
-  std::vector<uint8_t> done = options.cluster ? options.cluster->share_done(checkpoint.done()) : checkpoint.done();
+                                   const PipelineOptions& options,
+                                   const std::vector<JobRange>& chunks, Checkpoint& checkpoint,
+                                   bool writer) {
+  std::vector<uint8_t> done =
+      options.cluster ? options.cluster->share_done(checkpoint.done()) : checkpoint.done();
   PipelineOutcome outcome;
-  for (size_t c = 0; c < chunks.size(); ++c) (done[c] ? outcome.jobs_reused : outcome.jobs_run) += chunks[c].size();
+  for (size_t c = 0; c < chunks.size(); ++c)
+    (done[c] ? outcome.jobs_reused : outcome.jobs_run) += chunks[c].size();
   try {
     Progress progress(outcome.jobs_run, options.progress && writer, config.name);
-    run_chunks(plan, config, chunks, writer ? &checkpoint : nullptr, writer ? checkpoint.done() : done, options.cluster,
-               progress);
+    run_chunks(plan, config, chunks, writer ? &checkpoint : nullptr,
+               writer ? checkpoint.done() : done, options.cluster, progress);
   } catch (const Interrupted& stop) {
     const size_t saved = writer ? checkpoint.chunks_done() : 0;
-    throw Interrupted(stop.signal(), checkpoint.dir().string() + ": " + std::to_string(saved) + " of " +
-                                         std::to_string(chunks.size()) +
-                                         " chunks saved; run the same command with --resume to continue");
+    throw Interrupted(stop.signal(),
+                      checkpoint.dir().string() + ": " + std::to_string(saved) + " of " +
+                          std::to_string(chunks.size()) +
+                          " chunks saved; run the same command with --resume to continue");
   }
   outcome.wrote = writer;
   return outcome;
 }
 
 // Step 5 for a whole run: trials.csv from the chunks in order, then summary.json and run.json.
-void commit_run(const ExperimentConfig& config, const ExperimentPlan& plan, const PipelineOptions& options,
-                const Checkpoint& checkpoint, size_t chunks, const json& run) {
-  commit_results(config, plan.layout(), [&](const std::function<void(std::string_view)>& line) {
-    for (size_t c = 0; c < chunks; ++c) for_each_line(read_file(checkpoint.chunk_path(c)), line);
-  }, options.out, run, {});
+void commit_run(const ExperimentConfig& config, const ExperimentPlan& plan,
+                const PipelineOptions& options, const Checkpoint& checkpoint, size_t chunks,
+                const json& run) {
+  commit_results(config, plan.layout(),
+                 [&](const std::function<void(std::string_view)>& line) {
+                   for (size_t c = 0; c < chunks; ++c)
+                     for_each_line(read_file(checkpoint.chunk_path(c)), line);
+                 },
+                 options.out, run, {});
 }
 
 }  // namespace
@@ -101,13 +113,17 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   const std::unique_ptr<OutputLock> lock = writer ? take_output(config, options, paths) : nullptr;
   // Step 2: this run's jobs, in chunks.
   const ExperimentPlan plan(config);
-  const JobRange range = options.shard ? shard_range(*options.shard, plan.jobs()) : JobRange{0, plan.jobs()};
+  const JobRange range =
+      options.shard ? shard_range(*options.shard, plan.jobs()) : JobRange{0, plan.jobs()};
   const std::vector<JobRange> chunks = chunks_of(range, options.chunk_jobs);
-  if (writer) refuse_beyond_disk(config.source, options.out, range.size() * config.strategies.size());
+  if (writer)
+    refuse_beyond_disk(config.source, options.out, range.size() * config.strategies.size());
   // Step 3.
   const json manifest = checkpoint_manifest(config, options, range, plan.jobs());
   Checkpoint checkpoint(paths.checkpoint, manifest, chunks.size());
-  if (writer) checkpoint.open(options.resume, options.force, options.shard ? "shard " + shard_name(*options.shard) : "the run");
+  if (writer)
+    checkpoint.open(options.resume, options.force,
+                    options.shard ? "shard " + shard_name(*options.shard) : "the run");
   // Step 4.
   PipelineOutcome outcome = run_missing_chunks(plan, config, options, chunks, checkpoint, writer);
   outcome.trials = config.trials;

@@ -32,11 +32,11 @@ struct PipelineOptions {
   bool force = false;   // discard a checkpoint
   std::optional<ShardSpec> shard;
   std::optional<UntilRule> until;
-  size_t chunk_jobs = 64;  // (point, trial) jobs per checkpoint chunk
-  std::vector<std::string> argv;           // for run.json
-  std::filesystem::path config_path;       // for a shard's manifest: merge reloads the file
-  std::vector<std::string> overrides;      // --set, in order
-  Cluster* cluster = nullptr;              // null: one process
+  size_t chunk_jobs = 64;              // (point, trial) jobs per checkpoint chunk
+  std::vector<std::string> argv;       // for run.json
+  std::filesystem::path config_path;   // for a shard's manifest: merge reloads the file
+  std::vector<std::string> overrides;  // --set, in order
+  Cluster* cluster = nullptr;          // null: one process
 };
 
 struct PipelineOutcome {

@@ -1,14 +1,13 @@
 #include "experiments/pipeline/run_identity.hpp"
 
-#include <chrono>
-#include <cstdio>
-#include <ctime>
-
+#include <tbb/info.h>
+#include <tbb/version.h>
 #include <unistd.h>
 
 #include <boost/version.hpp>
-#include <tbb/info.h>
-#include <tbb/version.h>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
 
 #include "core/kb/asp.hpp"
 #include "experiments/outputs.hpp"
@@ -37,9 +36,11 @@ std::string fnv1a_hex(std::string_view text) {
   return hash.hex();
 }
 
-std::string run_identity(const ExperimentConfig& config, const std::vector<std::string>& overrides) {
-  const json identity = {{"experiment", config.name}, {"document", config.document}, {"settings", config.settings},
-                         {"overrides", overrides},    {"trials", config.trials},     {"seed", config.seed}};
+std::string run_identity(const ExperimentConfig& config,
+                         const std::vector<std::string>& overrides) {
+  const json identity = {{"experiment", config.name},   {"document", config.document},
+                         {"settings", config.settings}, {"overrides", overrides},
+                         {"trials", config.trials},     {"seed", config.seed}};
   return fnv1a_hex(identity.dump());
 }
 
@@ -73,11 +74,14 @@ json provenance(const PipelineOptions& options, const RunClock& clock) {
               {"wall_seconds", clock.seconds()},
               {"host", host},
               {"git_revision", git_revision()},
-              {"versions", {{"clingo", asp::clingo_version()},
-                            {"onetbb", TBB_VERSION_STRING},
-                            {"boost", BOOST_LIB_VERSION},
-                            {"compiler", __VERSION__}}}};
-  if (options.shard) run["shard"] = std::to_string(options.shard->index) + "/" + std::to_string(options.shard->count);
+              {"versions",
+               {{"clingo", asp::clingo_version()},
+                {"onetbb", TBB_VERSION_STRING},
+                {"boost", BOOST_LIB_VERSION},
+                {"compiler", __VERSION__}}}};
+  if (options.shard)
+    run["shard"] =
+        std::to_string(options.shard->index) + "/" + std::to_string(options.shard->count);
   return run;
 }
 

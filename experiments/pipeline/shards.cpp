@@ -1,8 +1,8 @@
 #include "experiments/pipeline/shards.hpp"
 
-#include <algorithm>
-
 #include <unistd.h>
+
+#include <algorithm>
 
 #include "core/base/input_error.hpp"
 #include "core/base/text.hpp"
@@ -27,9 +27,10 @@ JobRange shard_range(const ShardSpec& shard, size_t jobs) {
 }
 
 // A finished shard: rows.csv (its rows, in job order) and manifest.json, swapped in whole.
-void commit_shard(const fs::path& shards_dir, const ShardSpec& shard, json manifest, const Checkpoint& checkpoint,
-                  size_t chunks) {
-  const fs::path fresh = shards_dir / ("." + shard_name(shard) + ".new-" + std::to_string(::getpid()));
+void commit_shard(const fs::path& shards_dir, const ShardSpec& shard, json manifest,
+                  const Checkpoint& checkpoint, size_t chunks) {
+  const fs::path fresh =
+      shards_dir / ("." + shard_name(shard) + ".new-" + std::to_string(::getpid()));
   std::error_code ec;
   fs::remove_all(fresh, ec);
   fs::create_directories(fresh, ec);
@@ -71,20 +72,25 @@ std::vector<Shard> collect_shards(const fs::path& shards_dir) {
   if (fs::is_directory(shards_dir, ec)) {
     for (const auto& entry : fs::directory_iterator(shards_dir)) {
       const std::string name = entry.path().filename().string();
-      if (!entry.is_directory() || name.front() == '.' || name.find(".checkpoint") != std::string::npos) continue;
-      Shard shard{entry.path(), read_manifest(entry.path() / "manifest.json", "run that shard again")};
+      if (!entry.is_directory() || name.front() == '.' ||
+          name.find(".checkpoint") != std::string::npos)
+        continue;
+      Shard shard{entry.path(),
+                  read_manifest(entry.path() / "manifest.json", "run that shard again")};
       shard.begin = shard.manifest.at("jobs").at(0).get<size_t>();
       shard.end = shard.manifest.at("jobs").at(1).get<size_t>();
       shards.push_back(std::move(shard));
     }
   }
-  if (shards.empty()) throw InputError(shards_dir.string() + ": no shards to merge (run with --shard K/N first)");
-  std::sort(shards.begin(), shards.end(), [](const Shard& a, const Shard& b) { return a.begin < b.begin; });
+  if (shards.empty())
+    throw InputError(shards_dir.string() + ": no shards to merge (run with --shard K/N first)");
+  std::sort(shards.begin(), shards.end(),
+            [](const Shard& a, const Shard& b) { return a.begin < b.begin; });
   for (const Shard& shard : shards) {
     for (const char* key : {"identity", "git_revision", "total_jobs", "experiment"}) {
       if (shard.manifest.value(key, json()) != shards.front().manifest.value(key, json())) {
-        throw InputError(shard.dir.string() + ": its " + key + " differs from " + shards.front().dir.string() +
-                         "'s (shards of different runs)");
+        throw InputError(shard.dir.string() + ": its " + key + " differs from " +
+                         shards.front().dir.string() + "'s (shards of different runs)");
       }
     }
   }
@@ -92,7 +98,8 @@ std::vector<Shard> collect_shards(const fs::path& shards_dir) {
 }
 
 std::string job_span(size_t first, size_t last) {
-  return first == last ? "job " + std::to_string(first) : "jobs " + std::to_string(first) + ".." + std::to_string(last);
+  return first == last ? "job " + std::to_string(first)
+                       : "jobs " + std::to_string(first) + ".." + std::to_string(last);
 }
 
 // Every job in exactly one shard.
@@ -101,16 +108,18 @@ void check_coverage(const std::vector<Shard>& shards, const fs::path& shards_dir
   for (const Shard& shard : shards) {
     if (shard.begin > covered) {
       throw InputError(shards_dir.string() + ": " + job_span(covered, shard.begin - 1) +
-                       " in no shard (a shard is missing before " + shard.dir.filename().string() + ")");
+                       " in no shard (a shard is missing before " + shard.dir.filename().string() +
+                       ")");
     }
     if (shard.begin < covered) {
-      throw InputError(shard.dir.string() + ": overlaps the shard before it (jobs from " + std::to_string(shard.begin) +
-                       "); keep shards of one split");
+      throw InputError(shard.dir.string() + ": overlaps the shard before it (jobs from " +
+                       std::to_string(shard.begin) + "); keep shards of one split");
     }
     covered = shard.end;
   }
   if (covered != total) {
-    throw InputError(shards_dir.string() + ": " + job_span(covered, total - 1) + " in no shard (a shard is missing at the end)");
+    throw InputError(shards_dir.string() + ": " + job_span(covered, total - 1) +
+                     " in no shard (a shard is missing at the end)");
   }
 }
 
@@ -125,27 +134,33 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
   const size_t total = first.at("total_jobs").get<size_t>();
   check_coverage(shards, shards_dir, total);
   // The configuration as the shards ran it: the file, their --set overrides, trials and seed.
-  const fs::path source = config_path.empty() ? fs::path(first.at("config_path").get<std::string>()) : config_path;
+  const fs::path source =
+      config_path.empty() ? fs::path(first.at("config_path").get<std::string>()) : config_path;
   ExperimentConfig config = load_experiment(source);
   std::vector<std::string> overrides = first.at("overrides").get<std::vector<std::string>>();
   config.trials = first.at("trials").get<int>();
   config.seed = first.at("seed").get<uint64_t>();
   for (const std::string& s : overrides) apply_override(config, s);
   if (run_identity(config, overrides) != first.at("identity").get<std::string>()) {
-    throw InputError(source.string() + ": differs from the configuration the shards ran (edited since?)");
+    throw InputError(source.string() +
+                     ": differs from the configuration the shards ran (edited since?)");
   }
   std::vector<std::string> texts;
   for (const Shard& shard : shards) {
     std::string text = read_file(shard.dir / "rows.csv");
     if (fnv1a_hex(text) != shard.manifest.at("checksum").get<std::string>() ||
-        static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) != shard.manifest.at("rows").get<size_t>()) {
-      throw InputError((shard.dir / "rows.csv").string() + ": its checksum or row count differs from its manifest (damaged)");
+        static_cast<size_t>(std::count(text.begin(), text.end(), '\n')) !=
+            shard.manifest.at("rows").get<size_t>()) {
+      throw InputError((shard.dir / "rows.csv").string() +
+                       ": its checksum or row count differs from its manifest (damaged)");
     }
     texts.push_back(std::move(text));
   }
-  const fs::path out = experiment_dir.parent_path().empty() ? fs::path(".") : experiment_dir.parent_path();
+  const fs::path out =
+      experiment_dir.parent_path().empty() ? fs::path(".") : experiment_dir.parent_path();
   if (experiment_dir.filename() != config.name) {
-    throw InputError(experiment_dir.string() + ": holds shards of experiment \"" + config.name + "\"; name its folder " + config.name);
+    throw InputError(experiment_dir.string() + ": holds shards of experiment \"" + config.name +
+                     "\"; name its folder " + config.name);
   }
   const OutputLock lock(out, config.name);
   const ExperimentResult layout = experiment_layout(config);
@@ -158,9 +173,11 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
   json run = provenance(options, clock);
   run["merged_shards"] = json::array();
   for (const Shard& shard : shards) run["merged_shards"].push_back(shard.dir.filename().string());
-  commit_results(config, layout, [&](const std::function<void(std::string_view)>& line) {
-    for (const std::string& text : texts) for_each_line(text, line);
-  }, out, run, {"shards"});
+  commit_results(config, layout,
+                 [&](const std::function<void(std::string_view)>& line) {
+                   for (const std::string& text : texts) for_each_line(text, line);
+                 },
+                 out, run, {"shards"});
   outcome.written = experiment_dir;
   return outcome;
 }

@@ -5,10 +5,9 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "experiments/pipeline/cluster.hpp"
 
@@ -26,13 +25,14 @@ std::string shard_name(const ShardSpec& shard);  // "K-of-N"
 JobRange shard_range(const ShardSpec& shard, size_t jobs);
 
 // A finished shard: rows.csv (its rows, in job order) and manifest.json, swapped in whole.
-void commit_shard(const std::filesystem::path& shards_dir, const ShardSpec& shard, nlohmann::json manifest,
-                  const Checkpoint& checkpoint, size_t chunks);
+void commit_shard(const std::filesystem::path& shards_dir, const ShardSpec& shard,
+                  nlohmann::json manifest, const Checkpoint& checkpoint, size_t chunks);
 
 // `aspomdp merge DIR/<experiment>`: the shards under DIR/<experiment>/shards/ checked for one
 // configuration and every job exactly once, then committed as a plain run's files.
 // `config_path`: where the experiment file is now, when not where the shards recorded it.
-PipelineOutcome merge_shards(const std::filesystem::path& experiment_dir, const std::filesystem::path& config_path,
+PipelineOutcome merge_shards(const std::filesystem::path& experiment_dir,
+                             const std::filesystem::path& config_path,
                              const std::vector<std::string>& argv);
 
 }  // namespace aspomdp

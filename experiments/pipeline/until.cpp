@@ -1,10 +1,10 @@
 #include "experiments/pipeline/until.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-
-#include <tbb/parallel_for.h>
 
 #include "core/base/statistics.hpp"
 #include "core/base/text.hpp"
@@ -30,8 +30,10 @@ UntilRule parse_until(const std::string& text, int max_trials) {
     throw InputError(std::string("--until: ") + e.what());
   }
   const std::string number = text.substr(colon + 6);
-  const auto [end, ec] = std::from_chars(number.data(), number.data() + number.size(), rule.half_width);
-  if (ec != std::errc() || end != number.data() + number.size() || !(rule.half_width > 0) || !std::isfinite(rule.half_width)) {
+  const auto [end, ec] =
+      std::from_chars(number.data(), number.data() + number.size(), rule.half_width);
+  if (ec != std::errc() || end != number.data() + number.size() || !(rule.half_width > 0) ||
+      !std::isfinite(rule.half_width)) {
     throw InputError(form + "; X must be a positive number");
   }
   rule.max_trials = max_trials;
@@ -81,26 +83,32 @@ class UntilRows {
  private:
   std::vector<Column> columns_;
   const Metric& metric_;
-  std::vector<std::vector<std::string>> lines_;               // [point][trial * strategies + s]
-  std::vector<std::vector<std::vector<double>>> values_;      // [point][strategy][trial]
+  std::vector<std::vector<std::string>> lines_;           // [point][trial * strategies + s]
+  std::vector<std::vector<std::vector<double>>> values_;  // [point][strategy][trial]
 };
 
 // The most trials a point may take: --max-trials, or 100 batches.
 int trial_cap(const UntilRule& rule, int batch) {
   const int max = rule.max_trials > 0 ? rule.max_trials : std::min(max_trials, 100 * batch);
-  if (max > max_trials) throw InputError("--max-trials " + std::to_string(max) + ": more than " + std::to_string(max_trials));
-  if (max < batch) throw InputError("--max-trials " + std::to_string(max) + ": below one batch (" + std::to_string(batch) + " trials)");
+  if (max > max_trials)
+    throw InputError("--max-trials " + std::to_string(max) + ": more than " +
+                     std::to_string(max_trials));
+  if (max < batch)
+    throw InputError("--max-trials " + std::to_string(max) + ": below one batch (" +
+                     std::to_string(batch) + " trials)");
   return max;
 }
 
 // Trials [first, last) of every point, in parallel.
-std::vector<ExperimentRow> run_batch(const ExperimentPlan& plan, size_t strategies, int first, int last,
-                                     Progress& progress) {
+std::vector<ExperimentRow> run_batch(const ExperimentPlan& plan, size_t strategies, int first,
+                                     int last, Progress& progress) {
   const size_t points = plan.layout().points.size(), width = static_cast<size_t>(last - first);
   std::vector<ExperimentRow> rows(points * width * strategies);
   tbb::parallel_for(size_t{0}, points * width, [&](size_t job) {
-    if (const int signal = stop_signal.load()) throw Interrupted(signal, "--until runs keep no checkpoint; nothing was written");
-    plan.run_trial(job / width, static_cast<uint64_t>(first) + job % width, &rows[job * strategies]);
+    if (const int signal = stop_signal.load())
+      throw Interrupted(signal, "--until runs keep no checkpoint; nothing was written");
+    plan.run_trial(job / width, static_cast<uint64_t>(first) + job % width,
+                   &rows[job * strategies]);
     progress.add(1);
   });
   return rows;
@@ -110,7 +118,8 @@ std::vector<ExperimentRow> run_batch(const ExperimentPlan& plan, size_t strategi
 
 PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& options) {
   if (options.shard || options.cluster || options.resume) {
-    throw InputError("--until runs in one process: it cannot be combined with --shard, --mpi or --resume");
+    throw InputError(
+        "--until runs in one process: it cannot be combined with --shard, --mpi or --resume");
   }
   const RunClock clock;
   const auto limit = thread_limit(options.threads);
@@ -122,9 +131,10 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
   const size_t points = plan.layout().points.size(), strategies = config.strategies.size();
   const size_t most_rows = static_cast<size_t>(max) * points * strategies;
   // --until keeps its rows in memory until the final count is known (about 250 bytes a row).
-  refuse_beyond_memory(250.0 * static_cast<double>(most_rows),
-                       config.source + ": --until up to " + std::to_string(most_rows) + " trial rows needs",
-                       "lower --max-trials");
+  refuse_beyond_memory(
+      250.0 * static_cast<double>(most_rows),
+      config.source + ": --until up to " + std::to_string(most_rows) + " trial rows needs",
+      "lower --max-trials");
   refuse_beyond_disk(config.source, options.out, most_rows / 2);
   UntilRows rows(config, plan, find_metric(rule.metric));
   Progress progress(static_cast<size_t>(max) * points, options.progress, config.name);
@@ -142,8 +152,9 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
   outcome.jobs_run = points * static_cast<size_t>(trials);
   outcome.seconds = clock.seconds();
   json run = provenance(options, clock);
-  run["until"] = {{"metric", rule.metric}, {"ci95_half_width_below", rule.half_width}, {"batch", batch},
-                  {"max_trials", max}, {"batches", history}, {"final_trials", trials}};
+  run["until"] = {{"metric", rule.metric}, {"ci95_half_width_below", rule.half_width},
+                  {"batch", batch},        {"max_trials", max},
+                  {"batches", history},    {"final_trials", trials}};
   commit_results(config, plan.layout(), rows.lines(), options.out, run, {});
   outcome.written = options.out / config.name;
   return outcome;

@@ -6,35 +6,40 @@
 #include <map>
 #include <mutex>
 
+#include "core/base/text.hpp"
+#include "core/scene/metareasoning.hpp"
 #include "core/search/kernel_policy.hpp"
 #include "core/search/lookahead_policy.hpp"
 #include "core/search/pouct_policy.hpp"
-#include "core/scene/metareasoning.hpp"
-#include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
 
 namespace aspomdp {
 
 OptionSpec boolean_option(const std::string& name, bool fallback, const std::string& doc) {
-  return {name, doc, fallback, [](const nlohmann::json& v) { return v.is_boolean() ? "" : "must be true or false"; }};
+  return {name, doc, fallback,
+          [](const nlohmann::json& v) { return v.is_boolean() ? "" : "must be true or false"; }};
 }
 
-OptionSpec number_option(const std::string& name, double fallback, double low, double high, const std::string& doc) {
+OptionSpec number_option(const std::string& name, double fallback, double low, double high,
+                         const std::string& doc) {
   return {name, doc, fallback, [low, high](const nlohmann::json& v) -> std::string {
             if (!v.is_number()) return "must be a number";
             const double x = v.get<double>();
             if (x >= low && x <= high) return "";
-            return format_number(x) + " is outside [" + format_number(low) + ", " + format_number(high) + "]";
+            return format_number(x) + " is outside [" + format_number(low) + ", " +
+                   format_number(high) + "]";
           }};
 }
 
-OptionSpec choice_option(const std::string& name, const std::string& fallback, const std::vector<std::string>& choices,
-                         const std::string& kind, const std::string& doc) {
+OptionSpec choice_option(const std::string& name, const std::string& fallback,
+                         const std::vector<std::string>& choices, const std::string& kind,
+                         const std::string& doc) {
   return {name, doc, fallback, [choices, kind](const nlohmann::json& v) -> std::string {
             if (!v.is_string()) return "must be one of " + join(choices);
             const std::string x = v.get<std::string>();
             if (std::find(choices.begin(), choices.end(), x) != choices.end()) return "";
-            return "unknown " + kind + " \"" + x + "\"" + did_you_mean(x, choices) + "; known: " + join(choices);
+            return "unknown " + kind + " \"" + x + "\"" + did_you_mean(x, choices) +
+                   "; known: " + join(choices);
           }};
 }
 
@@ -49,15 +54,19 @@ OptionSpec metareasoning_option() {
 
 OptionSpec exclusions_option() {
   return boolean_option("exclusions", false,
-                        "rooms where the answer set says the target cannot be get no support (off: the paper's Eq. 2–5)");
+                        "rooms where the answer set says the target cannot be get no support (off: "
+                        "the paper's Eq. 2–5)");
 }
 
-OptionSpec integer_option(const std::string& name, int fallback, int low, int high, const std::string& doc) {
+OptionSpec integer_option(const std::string& name, int fallback, int low, int high,
+                          const std::string& doc) {
   return {name, doc, fallback, [low, high](const nlohmann::json& v) -> std::string {
-            if (!v.is_number() || v.get<double>() != std::floor(v.get<double>())) return "must be a whole number";
+            if (!v.is_number() || v.get<double>() != std::floor(v.get<double>()))
+              return "must be a whole number";
             const double x = v.get<double>();
             if (x >= low && x <= high) return "";
-            return format_number(x) + " is outside [" + std::to_string(low) + ", " + std::to_string(high) + "]";
+            return format_number(x) + " is outside [" + std::to_string(low) + ", " +
+                   std::to_string(high) + "]";
           }};
 }
 
@@ -76,7 +85,8 @@ std::unique_ptr<SearchPolicy> pouct_policy(const StrategyInputs& in) {
   s.depth = static_cast<int>(in.options.number("depth"));
   s.exploration = in.options.number("exploration");
   s.discount = in.options.number("discount");
-  s.rollout = in.options.text("rollout") == "random" ? PouctSettings::Rollout::random : PouctSettings::Rollout::greedy;
+  s.rollout = in.options.text("rollout") == "random" ? PouctSettings::Rollout::random
+                                                     : PouctSettings::Rollout::greedy;
   s.width = static_cast<int>(in.options.number("pouct_width"));
   // The strategy stream with a key of its own: the existence reasoner draws from the plain one.
   return std::make_unique<PouctPolicy>(s, Rng(in.seed, in.trial, Stream::strategy, {0x70C7}));
@@ -125,44 +135,56 @@ const PolicyKernel& policy_kernel(const std::string& path) {
 std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> options) {
   std::vector<std::string> names;
   for (const auto& c : search_policy_choices()) names.push_back(c.name);
-  options.push_back(choice_option("policy", names.front(), names, "policy",
-                                  "how the VS-POMDP picks the next scene (§III-B): the largest one-step information "
-                                  "per unit of time, the horizon planner, the convolutional kernel learned from it, or "
-                                  "POUCT (Monte-Carlo tree search over the trial's own episodes)"));
-  options.push_back(integer_option("horizon", 2, 1, LookaheadPolicy::kMaxHorizon, "lookahead: scenes planned ahead"));
-  options.push_back(integer_option("width", 8, 1, 1000000,
-                                   "lookahead: the viewpoints each node chooses among (the root's best one-step ones)"));
-  options.push_back({"kernel_file",
-                     "kernel: a file from `aspomdp learn-kernel`, from the current directory (\"\": the built-in "
-                     "configs/policy_kernel.json)",
-                     "", [](const nlohmann::json& v) -> std::string {
-                       if (!v.is_string()) return "must be a file name";
-                       try {
-                         policy_kernel(v.get<std::string>());
-                       } catch (const InputError& e) {
-                         return e.what();
-                       }
-                       return "";
-                     }});
+  options.push_back(choice_option(
+      "policy", names.front(), names, "policy",
+      "how the VS-POMDP picks the next scene (§III-B): the largest one-step information "
+      "per unit of time, the horizon planner, the convolutional kernel learned from it, or "
+      "POUCT (Monte-Carlo tree search over the trial's own episodes)"));
+  options.push_back(integer_option("horizon", 2, 1, LookaheadPolicy::kMaxHorizon,
+                                   "lookahead: scenes planned ahead"));
+  options.push_back(integer_option(
+      "width", 8, 1, 1000000,
+      "lookahead: the viewpoints each node chooses among (the root's best one-step ones)"));
+  options.push_back(
+      {"kernel_file",
+       "kernel: a file from `aspomdp learn-kernel`, from the current directory (\"\": the built-in "
+       "configs/policy_kernel.json)",
+       "", [](const nlohmann::json& v) -> std::string {
+         if (!v.is_string()) return "must be a file name";
+         try {
+           policy_kernel(v.get<std::string>());
+         } catch (const InputError& e) {
+           return e.what();
+         }
+         return "";
+       }});
   // POUCT's defaults are COS-POMDP's (Zheng et al., ICRA 2022); GenMOS (ICRA 2023) used depth 6,
   // 400 simulations and exploration 1000.
-  options.push_back(integer_option("simulations", 150, 1, 1000000, "pouct: simulations a decision (COS-POMDP 150, GenMOS 400)"));
-  options.push_back(integer_option("depth", 20, 1, 1000, "pouct: scenes an episode plans ahead (COS-POMDP 20, GenMOS 6)"));
-  options.push_back(number_option("exploration", 100, 0, 1e9,
-                                  "pouct: UCB1's exploration constant, in time units (COS-POMDP 100, GenMOS 1000)"));
-  options.push_back(number_option("discount", 0.95, 1e-9, 1, "pouct: the discount of later scenes' time (COS-POMDP 0.95)"));
-  options.push_back(integer_option("pouct_width", 0, 0, 1000000,
-                                   "pouct: > 0, the tree chooses among the root's best one-step viewpoints (the "
-                                   "horizon planner's beam); 0, among every cell (plain POUCT)"));
-  options.push_back(choice_option("rollout", "greedy", {"greedy", "random"}, "rollout",
-                                  "pouct: the rollout policy past the tree (the greedy heuristic, or a random viewpoint)"));
+  options.push_back(integer_option("simulations", 150, 1, 1000000,
+                                   "pouct: simulations a decision (COS-POMDP 150, GenMOS 400)"));
+  options.push_back(integer_option(
+      "depth", 20, 1, 1000, "pouct: scenes an episode plans ahead (COS-POMDP 20, GenMOS 6)"));
+  options.push_back(number_option(
+      "exploration", 100, 0, 1e9,
+      "pouct: UCB1's exploration constant, in time units (COS-POMDP 100, GenMOS 1000)"));
+  options.push_back(number_option("discount", 0.95, 1e-9, 1,
+                                  "pouct: the discount of later scenes' time (COS-POMDP 0.95)"));
+  options.push_back(
+      integer_option("pouct_width", 0, 0, 1000000,
+                     "pouct: > 0, the tree chooses among the root's best one-step viewpoints (the "
+                     "horizon planner's beam); 0, among every cell (plain POUCT)"));
+  options.push_back(choice_option(
+      "rollout", "greedy", {"greedy", "random"}, "rollout",
+      "pouct: the rollout policy past the tree (the greedy heuristic, or a random viewpoint)"));
   OptionSpec looks = choice_option(
       "looks", "independent", {"independent", "correlated"}, "looks",
-      "how the robot weighs successive looks: independent draws (the paper's model), or a camera that sees a "
+      "how the robot weighs successive looks: independent draws (the paper's model), or a camera "
+      "that sees a "
       "fixed disc, with a belief over where in its cell the target stands (core/search/looks.hpp)");
   looks.check_together = [](const nlohmann::json& value, const nlohmann::json& all) -> std::string {
     if (value == "correlated" && all.value("policy", "one_step") != "one_step") {
-      return "\"correlated\" works with policy one_step only (the horizon planner, the kernel and POUCT "
+      return "\"correlated\" works with policy one_step only (the horizon planner, the kernel and "
+             "POUCT "
              "weigh looks as independent)";
     }
     return "";
@@ -179,7 +201,9 @@ std::unique_ptr<SearchPolicy> search_policy(const StrategyInputs& in) {
   throw InputError("unknown policy \"" + name + "\"");  // the option's check rules this out
 }
 
-std::vector<double> uniform_rooms(int rooms) { return std::vector<double>(static_cast<size_t>(rooms), 1.0 / rooms); }
+std::vector<double> uniform_rooms(int rooms) {
+  return std::vector<double>(static_cast<size_t>(rooms), 1.0 / rooms);
+}
 
 std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::VectorXd& cell_prior,
                                     std::unique_ptr<SearchPolicy> policy, bool uses_kb) {
@@ -187,8 +211,8 @@ std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::Vecto
   if (in.options.has("looks") && in.options.text("looks") == "correlated") {
     looks = std::make_unique<CorrelatedLooks>(in.map, in.model);
   }
-  auto agent = std::make_unique<Agent>(in.map, in.move_time, CellBelief(cell_prior), std::move(policy), in.model,
-                                       std::move(looks));
+  auto agent = std::make_unique<Agent>(in.map, in.move_time, CellBelief(cell_prior),
+                                       std::move(policy), in.model, std::move(looks));
   const ExistenceApproach& approach = find_existence_approach(in.options.text("metareasoning"));
   if (!approach.can_give_up) return agent;
   const TrialSettings& t = in.settings;
@@ -209,7 +233,8 @@ std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::Vecto
     }
     reference = make_existence_reasoner(exact, Rng(in.seed, in.trial, Stream::strategy));
   }
-  agent->monitor_existence(std::make_unique<ExistenceMonitor>(std::move(reasoner), std::move(reference), t.tau_minus));
+  agent->monitor_existence(
+      std::make_unique<ExistenceMonitor>(std::move(reasoner), std::move(reference), t.tau_minus));
   return agent;
 }
 

@@ -11,14 +11,17 @@
 namespace aspomdp {
 
 OptionSpec boolean_option(const std::string& name, bool fallback, const std::string& doc);
-OptionSpec number_option(const std::string& name, double fallback, double low, double high, const std::string& doc);
+OptionSpec number_option(const std::string& name, double fallback, double low, double high,
+                         const std::string& doc);
 // One of `choices`; `kind` names them in errors ("unknown prior \"x\"").
-OptionSpec choice_option(const std::string& name, const std::string& fallback, const std::vector<std::string>& choices,
-                         const std::string& kind, const std::string& doc);
+OptionSpec choice_option(const std::string& name, const std::string& fallback,
+                         const std::vector<std::string>& choices, const std::string& kind,
+                         const std::string& doc);
 OptionSpec defaults_option();       // "defaults": reason with the KB's default rules
 OptionSpec metareasoning_option();  // "metareasoning": an approach of core/scene/metareasoning.hpp
 OptionSpec exclusions_option();     // "exclusions": negative knowledge zeroes a room's support
-OptionSpec integer_option(const std::string& name, int fallback, int low, int high, const std::string& doc);
+OptionSpec integer_option(const std::string& name, int fallback, int low, int high,
+                          const std::string& doc);
 // `options` followed by "policy" (one_step, lookahead, kernel), "horizon" and "width": how a
 // searching strategy's VS-POMDP picks scenes (§III-B).
 std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> options);

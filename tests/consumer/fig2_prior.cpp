@@ -14,8 +14,8 @@ int main(int argc, char** argv) {
   const aspomdp::KbSpec kb = aspomdp::load_kb(argv[1]);
   aspomdp::MultiShotKnowledgeBase solver(kb);
   const aspomdp::asp::AnswerSet answer = solver.answer(aspomdp::initial_query(kb));
-  const aspomdp::RoomPrior prior =
-      aspomdp::room_prior(kb.classes, aspomdp::count_objects_by_room(kb, answer), kb.classes.find("printer"));
+  const aspomdp::RoomPrior prior = aspomdp::room_prior(
+      kb.classes, aspomdp::count_objects_by_room(kb, answer), kb.classes.find("printer"));
   std::printf("alpha");
   for (double a : prior.alpha) std::printf(" %.3f", a);
   std::printf("\nprior");

@@ -6,8 +6,8 @@
 // A refusal (InputError, KbError) is the expected way out for bad input; any other exception,
 // a crash, a sanitizer report, a leak or a hang is a finding. scripts/fuzz builds and runs it.
 #include <cstdint>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <string_view>
 
 #include "core/agent/kb_prior.hpp"
@@ -33,7 +33,8 @@ void parse_one(uint8_t which, std::string_view text) {
       parse_domain(parse_json_text(text, "fuzz_domain.json"), "fuzz_domain.json", configs_dir);
       break;
     default:
-      parse_experiment(parse_json_text(text, "fuzz_experiment.json"), "fuzz_experiment.json", configs_dir);
+      parse_experiment(parse_json_text(text, "fuzz_experiment.json"), "fuzz_experiment.json",
+                       configs_dir);
       break;
   }
 }
