@@ -184,9 +184,12 @@ json build_summary(const ExperimentConfig& config, const ExperimentResult& layou
           {"pairs", pairs}};
 }
 
-std::vector<Column> trial_columns(const ExperimentConfig& config, const ExperimentResult& result) {
+namespace {
+
+// Which row it is: the run, the sweep point, the trial, the strategy, the seed.
+std::vector<Column> identity_columns(const ExperimentConfig& config) {
   const std::string seed = std::to_string(config.seed);
-  std::vector<Column> columns = {
+  return {
       {"experiment", [&config](const ExperimentRow&) { return config.name; }},
       {"point", [](const ExperimentRow& row) { return std::to_string(row.point); }},
       {"trial", [](const ExperimentRow& row) { return std::to_string(row.trial); }},
@@ -196,16 +199,13 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
        }},
       {"seed", [seed](const ExperimentRow&) { return seed; }},
   };
-  for (size_t a = 0; a < config.sweep.size(); ++a) {
-    columns.push_back({config.sweep[a].parameter, [&config, &result, a](const ExperimentRow& row) {
-                         return axis_value_text(
-                             config.sweep[a],
-                             result.points[static_cast<size_t>(row.point)].values[a]);
-                       }});
-  }
-  // The outcome; a name of the metric table is that metric's column.
+}
+
+// The truth of the trial and what the search made of it; a name of the metric table is that
+// metric's column.
+std::vector<Column> outcome_columns(const ExperimentResult& result) {
   const auto metric = [](const char* name) { return metric_column(find_metric(name)); };
-  const std::vector<Column> outcome = {
+  return {
       {"target_class",
        [&result](const ExperimentRow& row) {
          return result.class_names[static_cast<size_t>(row.record.world.target_class)];
@@ -240,6 +240,20 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
       metric("top2_correct"),
       metric("existence_error"),
   };
+}
+
+}  // namespace
+
+std::vector<Column> trial_columns(const ExperimentConfig& config, const ExperimentResult& result) {
+  std::vector<Column> columns = identity_columns(config);
+  for (size_t a = 0; a < config.sweep.size(); ++a) {
+    columns.push_back({config.sweep[a].parameter, [&config, &result, a](const ExperimentRow& row) {
+                         return axis_value_text(
+                             config.sweep[a],
+                             result.points[static_cast<size_t>(row.point)].values[a]);
+                       }});
+  }
+  const std::vector<Column> outcome = outcome_columns(result);
   columns.insert(columns.end(), outcome.begin(), outcome.end());
   for (const Metric& m : metric_table()) {
     if (std::none_of(outcome.begin(), outcome.end(),

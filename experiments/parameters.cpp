@@ -63,9 +63,12 @@ std::function<void(PointSettings&, double)> domain_value(const std::string& name
 
 }  // namespace
 
-const std::vector<Parameter>& parameters() {
+namespace {
+
+// What a trial is: the robot's knowledge, the target's presence, the limits.
+std::vector<Parameter> trial_parameters() {
   using S = ParameterScope;
-  static const std::vector<Parameter> table = {
+  return {
       {"knowledge", S::trial, "0", "fraction of the other objects whose room the KB knows",
        unit_closed(), field(&TrialSettings::knowledge), nullptr},
       {"p_target_absent", S::trial, "0",
@@ -73,16 +76,21 @@ const std::vector<Parameter>& parameters() {
        field(&TrialSettings::p_target_absent), nullptr},
       {"history_domains", S::trial, "−1 (off)",
        "≥ 0: the history model — comparable domains the robot has searched; the class's presence "
-       "and "
-       "α′, β′ follow from the domain's `existence.hyper_prior` (replaces `p_target_absent`, "
-       "`beta_alpha`, "
-       "`beta_beta`)",
+       "and α′, β′ follow from the domain's `existence.hyper_prior` (replaces `p_target_absent`, "
+       "`beta_alpha`, `beta_beta`)",
        integer_at_least(-1, "must be -1 (off) or a non-negative integer"),
        field(&TrialSettings::history_domains), nullptr},
       {"time_limit", S::trial, "the domain's (1000)", "the search's time limit", positive(),
        field(&TrialSettings::time_limit), nullptr},
       {"tau_plus", S::trial, "the domain's (0.8)", "the posterior a cell needs to be claimed",
        unit_open(), field(&TrialSettings::tau_plus), nullptr},
+  };
+}
+
+// How the robot reasons: metareasoning about existence (Eq. 8-14) and the dynamic KB.
+std::vector<Parameter> strategy_parameters() {
+  using S = ParameterScope;
+  return {
       {"tau_minus", S::strategy, "0.7", "metareasoning gives up when p(¬E \\| o) exceeds it",
        unit_open(), field(&TrialSettings::tau_minus), nullptr},
       {"beta_alpha", S::strategy, "6", "the historical beta count α′ (before the KB)",
@@ -112,6 +120,13 @@ const std::vector<Parameter>& parameters() {
        "dynamic KB: objects whose rooms the robot is told at each revision",
        integer_at_least(0, "must be a non-negative integer"), field(&TrialSettings::revision_count),
        nullptr},
+  };
+}
+
+// What the world is: its noise, clustering, camera and times (each point may change them).
+std::vector<Parameter> domain_parameters() {
+  using S = ParameterScope;
+  return {
       {"observation_noise_sigma", S::domain, "the domain's (0)",
        "extra sensor noise on detector scores (Fig. 6)", non_negative(),
        domain_value("observation_noise_sigma"),
@@ -121,15 +136,14 @@ const std::vector<Parameter>& parameters() {
        domain_value("p_cluster"), [](DomainConfig& d, double v) { d.world.p_cluster = v; }},
       {"camera_radius", S::domain, "the domain's (1)",
        "how far (cells) from the viewpoint's centre the camera sees (the camera world's geometry, "
-       "the learned "
-       "world's visibilities); the robot learns its field of view again",
+       "the learned world's visibilities); the robot learns its field of view again",
        [](double v) { return v >= 0.5 && v <= 1.5 ? "" : "must lie in [0.5, 1.5]"; },
        domain_value("camera_radius"), [](DomainConfig& d, double v) { set_camera_radius(d, v); }},
       {"move_time", S::domain, "the domain's (1)", "time per cell walked", non_negative(),
        domain_value("move_time"), [](DomainConfig& d, double v) { d.world.move_time = v; }},
       {"scene_time", S::domain, "the domain's (0.2)",
-       "time to capture a scene and extract its regions of interest, before any operator (at least "
-       "0.001)",
+       "time to capture a scene and extract its regions of interest, before any operator "
+       "(at least 0.001)",
        [](double v) { return v >= 1e-3 && v <= 1e9 ? "" : "must lie in [0.001, 1e9]"; },
        domain_value("scene_time"), [](DomainConfig& d, double v) { d.world.scene_time = v; }},
       {"operator_time_scale", S::domain, "1",
@@ -142,6 +156,18 @@ const std::vector<Parameter>& parameters() {
        "a class (independent world: an object) is in its default room", unit_closed(),
        domain_value("p_default"), [](DomainConfig& d, double v) { d.world.p_default = v; }},
   };
+}
+
+}  // namespace
+
+// The table in README.md's order: trial, then strategy, then domain parameters.
+const std::vector<Parameter>& parameters() {
+  static const std::vector<Parameter> table = [] {
+    std::vector<Parameter> all = trial_parameters();
+    for (auto more : {strategy_parameters(), domain_parameters()})
+      all.insert(all.end(), more.begin(), more.end());
+    return all;
+  }();
   return table;
 }
 

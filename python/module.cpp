@@ -10,6 +10,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
@@ -143,44 +144,44 @@ py::object answer_set(const std::string& kb, bool defaults) {
   return to_python(answer_set_report(request));
 }
 
+// The request's fields by name, as the package's trial() passes them.
+using FieldSetter = std::function<void(TrialRequest&, py::handle)>;
+
+template <class T>
+FieldSetter setter(T TrialRequest::*member) {
+  return [member](TrialRequest& r, py::handle value) { r.*member = value.cast<T>(); };
+}
+
+const std::map<std::string, FieldSetter>& request_fields() {
+  static const std::map<std::string, FieldSetter> fields = {
+      {"config", setter(&TrialRequest::config)},
+      {"strategy", setter(&TrialRequest::strategy)},
+      {"seed", setter(&TrialRequest::seed)},
+      {"trial", setter(&TrialRequest::trial)},
+      {"knowledge", setter(&TrialRequest::knowledge)},
+      {"p_absent", setter(&TrialRequest::p_absent)},
+      {"no_defaults", setter(&TrialRequest::no_defaults)},
+      {"exclusions", setter(&TrialRequest::exclusions)},
+      {"kb_view", setter(&TrialRequest::kb_view)},
+      {"trace_belief", setter(&TrialRequest::trace_belief)},
+      {"start", setter(&TrialRequest::start)},
+      {"metareasoning", setter(&TrialRequest::metareasoning)},
+      {"prior", setter(&TrialRequest::prior)},
+      {"options", setter(&TrialRequest::options)},
+      {"sets", setter(&TrialRequest::sets)},
+      {"target_classes", setter(&TrialRequest::target_classes)},
+  };
+  return fields;
+}
+
 py::tuple trial(py::dict fields, bool trace) {
   TrialRequest r;
   for (auto [key, value] : fields) {
     const std::string name = py::str(key);
-    if (name == "config")
-      r.config = value.cast<std::string>();
-    else if (name == "strategy")
-      r.strategy = value.cast<std::string>();
-    else if (name == "seed")
-      r.seed = value.cast<uint64_t>();
-    else if (name == "trial")
-      r.trial = value.cast<uint64_t>();
-    else if (name == "knowledge")
-      r.knowledge = value.cast<double>();
-    else if (name == "p_absent")
-      r.p_absent = value.cast<double>();
-    else if (name == "no_defaults")
-      r.no_defaults = value.cast<bool>();
-    else if (name == "exclusions")
-      r.exclusions = value.cast<bool>();
-    else if (name == "kb_view")
-      r.kb_view = value.cast<bool>();
-    else if (name == "trace_belief")
-      r.trace_belief = value.cast<bool>();
-    else if (name == "start")
-      r.start = value.cast<std::string>();
-    else if (name == "metareasoning")
-      r.metareasoning = value.cast<std::string>();
-    else if (name == "prior")
-      r.prior = value.cast<std::string>();
-    else if (name == "options")
-      r.options = value.cast<std::vector<std::string>>();
-    else if (name == "sets")
-      r.sets = value.cast<std::vector<std::string>>();
-    else if (name == "target_classes")
-      r.target_classes = value.cast<std::vector<std::string>>();
-    else
+    const auto field = request_fields().find(name);
+    if (field == request_fields().end())
       throw std::invalid_argument("trial: unknown request field " + name);
+    field->second(r, value);
   }
   nlohmann::json lines = nlohmann::json::array();
   std::function<void(const nlohmann::json&)> sink;

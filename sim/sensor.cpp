@@ -112,61 +112,56 @@ void look_in_each_ring(const GridMap& map, const Perception& perception, const W
 
 }  // namespace
 
-Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed) {
-  // Calibration worlds are ordinary random worlds (the robot has seen such rooms before); the
-  // scene is taken centred on the target (true positives) or away from it (false positives).
-  const int n = domain.robot.search.calibration_scenes;
-  std::array<int, 3> seen{}, looks{};
-  int hits = 0, false_alarms = 0;
-  double time = 0;
-  for (int i = 0; i < n; ++i) {
-    World world = generate_world(domain, seed ^ 0x5ca1ab1eULL, static_cast<uint64_t>(i), {});
-    // Calibrate for the simulator's class: make an object of that class the target.
-    Rng rng(seed, static_cast<uint64_t>(i), Stream::calibration,
-            {static_cast<uint64_t>(simulator.target_class())});
-    std::vector<int> candidates;
-    for (size_t o = 0; o < domain.kb.objects.size(); ++o) {
-      if (domain.primary_class_of(static_cast<int>(o)) == simulator.target_class())
-        candidates.push_back(static_cast<int>(o));
-    }
-    if (candidates.empty())
-      throw InputError(domain.source + ": no object of class \"" +
-                       domain.kb.classes.name(simulator.target_class()) +
-                       "\" to calibrate the scene model on");
-    world.target = world.searched_object = candidates[rng.below(candidates.size())];
-    world.target_class = simulator.target_class();
-    const int target_cell = world.target_cell();
-    const SceneOutcome on = simulator.analyse(world, target_cell, rng);
-    hits += on.present;
-    time += on.time;
-    // A viewpoint whose field of view misses the target.
-    int away = target_cell;
-    for (int tries = 0; tries < 1000; ++tries) {
-      away = static_cast<int>(rng.below(static_cast<uint64_t>(domain.map.cells())));
-      bool sees = false;
-      for (const FovCell& f : domain.map.field_of_view(away)) sees |= f.cell == target_cell;
-      if (!sees) break;
-    }
-    const SceneOutcome off = simulator.analyse(world, away, rng);
-    false_alarms += off.present;
-    time += off.time;
-    // Its own stream, so that the scenes above draw what they drew before rings were calibrated.
-    const Rng ring_looks(seed, static_cast<uint64_t>(i), Stream::calibration,
-                         {static_cast<uint64_t>(simulator.target_class()), 0xF0});
-    look_in_each_ring(domain.map, simulator.perception(), world, ring_looks, seen, looks);
+namespace {
+
+// An object of the simulator's class, drawn to be the calibration scene's target.
+int calibration_target(const DomainConfig& domain, const SceneSimulator& simulator, Rng& rng) {
+  std::vector<int> candidates;
+  for (size_t o = 0; o < domain.kb.objects.size(); ++o) {
+    if (domain.primary_class_of(static_cast<int>(o)) == simulator.target_class())
+      candidates.push_back(static_cast<int>(o));
   }
+  if (candidates.empty())
+    throw InputError(domain.source + ": no object of class \"" +
+                     domain.kb.classes.name(simulator.target_class()) +
+                     "\" to calibrate the scene model on");
+  return candidates[rng.below(candidates.size())];
+}
+
+// A viewpoint whose field of view misses the target (the false-positive scene).
+int viewpoint_missing(const GridMap& map, int target_cell, Rng& rng) {
+  int away = target_cell;
+  for (int tries = 0; tries < 1000; ++tries) {
+    away = static_cast<int>(rng.below(static_cast<uint64_t>(map.cells())));
+    bool sees = false;
+    for (const FovCell& f : map.field_of_view(away)) sees |= f.cell == target_cell;
+    if (!sees) break;
+  }
+  return away;
+}
+
+// What the calibration scenes counted.
+struct Counts {
+  int scenes = 0, hits = 0, false_alarms = 0;
+  double time = 0;
+  std::array<int, 3> seen{}, looks{};
+};
+
+// The learned model from the counts.
+Calibration learned_model(const Counts& k) {
   Calibration c;
+  const int n = k.scenes;
   c.scenes = n;
-  c.model.scene_time = time / (2.0 * n);
+  c.model.scene_time = k.time / (2.0 * n);
   // Keep the learned rates off 0 and 1: a rate of exactly 0 would make one contrary
   // observation impossible under the robot's model (add-one smoothing).
-  c.model.true_positive = (hits + 1.0) / (n + 2.0);
-  c.model.false_positive = (false_alarms + 1.0) / (n + 2.0);
+  c.model.true_positive = (k.hits + 1.0) / (n + 2.0);
+  c.model.false_positive = (k.false_alarms + 1.0) / (n + 2.0);
   c.tp_stderr = std::sqrt(c.model.true_positive * (1 - c.model.true_positive) / n);
   c.fp_stderr = std::sqrt(c.model.false_positive * (1 - c.model.false_positive) / n);
-  for (size_t k = 0; k < 3; ++k) {
-    c.looks[k] = looks[k];
-    c.seen_rate[k] = looks[k] > 0 ? static_cast<double>(seen[k]) / looks[k] : 0.0;
+  for (size_t r = 0; r < 3; ++r) {
+    c.looks[r] = k.looks[r];
+    c.seen_rate[r] = k.looks[r] > 0 ? static_cast<double>(k.seen[r]) / k.looks[r] : 0.0;
   }
   // Relative to the centre's, as the true-positive rate is measured there; a ring never looked
   // at (rooms one cell wide) keeps 0.
@@ -175,6 +170,36 @@ Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulato
   c.model.visibility.diagonal = std::min(1.0, c.seen_rate[2] / centre);
   c.model.camera_radius = camera_radius_for_edge_weight(c.model.visibility.edge);
   return c;
+}
+
+}  // namespace
+
+Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed) {
+  // Calibration worlds are ordinary random worlds (the robot has seen such rooms before); the
+  // scene is taken centred on the target (true positives) or away from it (false positives).
+  Counts counts;
+  counts.scenes = domain.robot.search.calibration_scenes;
+  const auto target_class = static_cast<uint64_t>(simulator.target_class());
+  for (int i = 0; i < counts.scenes; ++i) {
+    World world = generate_world(domain, seed ^ 0x5ca1ab1eULL, static_cast<uint64_t>(i), {});
+    // Calibrate for the simulator's class: make an object of that class the target.
+    Rng rng(seed, static_cast<uint64_t>(i), Stream::calibration, {target_class});
+    world.target = world.searched_object = calibration_target(domain, simulator, rng);
+    world.target_class = simulator.target_class();
+    const int target_cell = world.target_cell();
+    const SceneOutcome on = simulator.analyse(world, target_cell, rng);
+    counts.hits += on.present;
+    counts.time += on.time;
+    const SceneOutcome off =
+        simulator.analyse(world, viewpoint_missing(domain.map, target_cell, rng), rng);
+    counts.false_alarms += off.present;
+    counts.time += off.time;
+    // Its own stream, so that the scenes above draw what they drew before rings were calibrated.
+    const Rng ring_looks(seed, static_cast<uint64_t>(i), Stream::calibration, {target_class, 0xF0});
+    look_in_each_ring(domain.map, simulator.perception(), world, ring_looks, counts.seen,
+                      counts.looks);
+  }
+  return learned_model(counts);
 }
 
 }  // namespace aspomdp

@@ -64,6 +64,10 @@ if(TARGET aspomdp_python)
   set_tests_properties(python_fig5_example PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*fig5_python.png")
 endif()
 
+# The style CI keeps: clang-format's layout, and no function over 60 lines or complexity 15
+# (scripts/check-style; clang-format-14 and pmccabe come from scripts/setup).
+add_test(NAME style COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-style)
+
 # README.md's C++ snippets compiled with the build's flags and its Python snippets run, so a
 # recipe cannot call what does not exist (tests/readme_snippets.py).
 if(TARGET aspomdp_python)

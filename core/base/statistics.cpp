@@ -128,6 +128,35 @@ PairedTest paired_test(std::span<const double> a, std::span<const double> b) {
   return r;
 }
 
+namespace {
+
+// The signed-rank sums of the non-zero differences `d`: average ranks of |d|, ties by exact
+// equality like scipy.stats.rankdata, and the ties' sum of t (t^2 - 1) for the variance.
+struct RankSums {
+  double plus = 0, minus = 0, tie_term = 0;
+};
+
+RankSums signed_rank_sums(const std::vector<double>& d) {
+  const size_t n = d.size();
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](size_t i, size_t j) { return std::abs(d[i]) < std::abs(d[j]); });
+  RankSums sums;
+  for (size_t lo = 0; lo < n;) {
+    size_t hi = lo + 1;
+    while (hi < n && std::abs(d[order[hi]]) == std::abs(d[order[lo]])) ++hi;
+    const double rank = 0.5 * static_cast<double>(lo + 1 + hi);  // mean of ranks lo+1 .. hi
+    for (size_t k = lo; k < hi; ++k) (d[order[k]] > 0 ? sums.plus : sums.minus) += rank;
+    const double t = static_cast<double>(hi - lo);
+    sums.tie_term += t * (t * t - 1);
+    lo = hi;
+  }
+  return sums;
+}
+
+}  // namespace
+
 double wilcoxon_signed_rank_p(std::span<const double> differences, double* statistic) {
   // A nan has no rank (and would break std::sort's ordering); propagate it as scipy does.
   if (std::any_of(differences.begin(), differences.end(), [](double v) { return std::isnan(v); })) {
@@ -149,21 +178,8 @@ double wilcoxon_signed_rank_p(std::span<const double> differences, double* stati
   // non-zero difference is no evidence against the null, so p 1.
   if (n == 0) return 1.0;
 
-  // Average ranks of |d|, ties by exact equality like scipy.stats.rankdata.
-  std::vector<size_t> order(n);
-  for (size_t i = 0; i < n; ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](size_t i, size_t j) { return std::abs(d[i]) < std::abs(d[j]); });
-  double r_plus = 0, r_minus = 0, tie_term = 0;
-  for (size_t lo = 0; lo < n;) {
-    size_t hi = lo + 1;
-    while (hi < n && std::abs(d[order[hi]]) == std::abs(d[order[lo]])) ++hi;
-    const double rank = 0.5 * static_cast<double>(lo + 1 + hi);  // mean of ranks lo+1 .. hi
-    for (size_t k = lo; k < hi; ++k) (d[order[k]] > 0 ? r_plus : r_minus) += rank;
-    const double t = static_cast<double>(hi - lo);
-    tie_term += t * (t * t - 1);
-    lo = hi;
-  }
+  const RankSums sums = signed_rank_sums(d);
+  const double r_plus = sums.plus, r_minus = sums.minus, tie_term = sums.tie_term;
   const double w = std::min(r_plus, r_minus);
   if (statistic) *statistic = w;
 

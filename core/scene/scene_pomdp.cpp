@@ -248,18 +248,7 @@ class HighLevelSearch {
     const std::vector<double> b = belief(counts);
     int used = 0;
     for (const int c : counts) used += c;
-
-    Decision d;
-    // "none" first so that it wins ties (see the file comment).
-    d.value = model_.reward_correct * b.back() + model_.reward_wrong * (1 - b.back());
-    for (int j = 0; j < rois_; ++j) {
-      const double here = b[static_cast<size_t>(j)];
-      const double declare = model_.reward_correct * here + model_.reward_wrong * (1 - here);
-      if (clearly_greater(declare, d.value)) {
-        d.value = declare;
-        d.best_declare = j;
-      }
-    }
+    Decision d = best_declaration(b);
     if (used >= model_.horizon) return d;
     const auto same_counts = [&](int i, int j) {
       return counts[2 * static_cast<size_t>(i)] == counts[2 * static_cast<size_t>(j)] &&
@@ -271,22 +260,7 @@ class HighLevelSearch {
       // and the lowest index wins.
       int twin = 0;
       while (twin < j && !same_counts(twin, j)) ++twin;
-      double q = -std::numeric_limits<double>::infinity();
-      const double here = b[static_cast<size_t>(j)];
-      const double yes = p_yes(b, j);
-      if (twin < j) {
-        q = examine[static_cast<size_t>(twin)];
-      } else if (ll_.p_yes_given_target != ll_.p_yes_given_other && here > 0 && here < 1 &&
-                 yes > 0 && yes < 1) {
-        // Otherwise the answer cannot move the belief (an uninformative LL, or an ROI whose
-        // content is already certain): examining could only burn a step, never strictly gain,
-        // and with free LL runs the ROI tie rule could pick it over a useful ROI. Skipping it
-        // also means both answers are possible at every examine node of the tree.
-        const double expected_time =
-            here * ll_.expected_time_target + (1 - here) * ll_.expected_time_other;
-        q = -model_.time_cost * expected_time + yes * value(child(counts, j, true)) +
-            (1 - yes) * value(child(counts, j, false));
-      }
+      const double q = twin < j ? examine[static_cast<size_t>(twin)] : examine_value(counts, b, j);
       examine[static_cast<size_t>(j)] = q;
       if (clearly_greater(q, d.value)) {
         d.value = q;
@@ -294,6 +268,38 @@ class HighLevelSearch {
       }
     }
     return d;
+  }
+
+  // Declaring now: "none" first so that it wins ties (see the file comment), then each ROI.
+  Decision best_declaration(const std::vector<double>& b) const {
+    Decision d;
+    d.value = model_.reward_correct * b.back() + model_.reward_wrong * (1 - b.back());
+    for (int j = 0; j < rois_; ++j) {
+      const double here = b[static_cast<size_t>(j)];
+      const double declare = model_.reward_correct * here + model_.reward_wrong * (1 - here);
+      if (clearly_greater(declare, d.value)) {
+        d.value = declare;
+        d.best_declare = j;
+      }
+    }
+    return d;
+  }
+
+  // The value of examining ROI j next; -infinity where the answer cannot move the belief (an
+  // uninformative LL, or an ROI whose content is already certain): examining could only burn a
+  // step, never strictly gain, and with free LL runs the ROI tie rule could pick it over a
+  // useful ROI. Skipping it also means both answers are possible at every examine node.
+  double examine_value(const Counts& counts, const std::vector<double>& b, int j) {
+    const double here = b[static_cast<size_t>(j)];
+    const double yes = p_yes(b, j);
+    if (ll_.p_yes_given_target == ll_.p_yes_given_other || !(here > 0 && here < 1) ||
+        !(yes > 0 && yes < 1)) {
+      return -std::numeric_limits<double>::infinity();
+    }
+    const double expected_time =
+        here * ll_.expected_time_target + (1 - here) * ll_.expected_time_other;
+    return -model_.time_cost * expected_time + yes * value(child(counts, j, true)) +
+           (1 - yes) * value(child(counts, j, false));
   }
 
   static Counts child(Counts counts, int roi, bool said_yes) {

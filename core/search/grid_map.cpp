@@ -134,6 +134,37 @@ void GridMap::build_fields_of_view() {
   }
 }
 
+namespace {
+
+// Every node's distance to every other over `edges` (per node: (node, length)), one Dijkstra a
+// source, row-major; unreachable pairs keep INT_MAX.
+std::vector<int> all_shortest_paths(const std::vector<std::vector<std::pair<int, int>>>& edges) {
+  const size_t k = edges.size();
+  std::vector<int> table(k * k, std::numeric_limits<int>::max());
+  using Entry = std::pair<int, int>;  // (distance, node)
+  std::vector<Entry> heap;
+  for (size_t source = 0; source < k; ++source) {
+    int* row = &table[source * k];
+    row[source] = 0;
+    heap.assign(1, {0, static_cast<int>(source)});
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+      const auto [d, a] = heap.back();
+      heap.pop_back();
+      if (d > row[a]) continue;
+      for (const auto& [b, length] : edges[static_cast<size_t>(a)]) {
+        if (d + length >= row[b]) continue;
+        row[b] = d + length;
+        heap.emplace_back(row[b], b);
+        std::push_heap(heap.begin(), heap.end(), std::greater<>());
+      }
+    }
+  }
+  return table;
+}
+
+}  // namespace
+
 // The door graph: its nodes are the door cells, joined through each door (one step) and,
 // within each room, to one another by their Manhattan distance; one Dijkstra per door cell
 // gives the table, at a cost that does not grow with the rooms' areas. The table has
@@ -164,26 +195,7 @@ void GridMap::build_door_distances() {
       if (b != static_cast<int>(a)) edges[a].emplace_back(b, manhattan(c, door_cells_[b]));
     }
   }
-  door_distance_.assign(k * k, std::numeric_limits<int>::max());
-  using Entry = std::pair<int, int>;  // (distance, door cell)
-  std::vector<Entry> heap;
-  for (size_t source = 0; source < k; ++source) {
-    int* row = &door_distance_[source * k];
-    row[source] = 0;
-    heap.assign(1, {0, static_cast<int>(source)});
-    while (!heap.empty()) {
-      std::pop_heap(heap.begin(), heap.end(), std::greater<>());
-      const auto [d, a] = heap.back();
-      heap.pop_back();
-      if (d > row[a]) continue;
-      for (const auto& [b, length] : edges[static_cast<size_t>(a)]) {
-        if (d + length >= row[b]) continue;
-        row[b] = d + length;
-        heap.emplace_back(row[b], b);
-        std::push_heap(heap.begin(), heap.end(), std::greater<>());
-      }
-    }
-  }
+  door_distance_ = all_shortest_paths(edges);
 }
 
 int GridMap::distance(int from, int to) const {

@@ -198,6 +198,19 @@ void InformationGainPolicy::best_viewpoints(const SearchContext& context, int wi
   out.resize(k);
 }
 
+namespace {
+
+// The walk to (x, y) through the nearest of a room's portals; without x, to the row's nearest
+// cell.
+int portal_walk(const std::vector<DistancesFrom::Portal>& portals, std::optional<int> x, int y) {
+  int walk = std::numeric_limits<int>::max();
+  for (const auto& p : portals)
+    walk = std::min(walk, p.base + (x ? std::abs(*x - p.x) : 0) + std::abs(y - p.y));
+  return walk;
+}
+
+}  // namespace
+
 // With pruning, a candidate is skipped when bound <= best value * time: compared as products,
 // which round differently from the quotient value = gain / time by an ulp, far inside the
 // bounds' 1e-12 margin.
@@ -212,21 +225,15 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
   const double room_bound = prune_ ? room_gain_bound_[static_cast<size_t>(room)] : 0.0;
   auto beaten = [&](double bound, double time) { return prune_ && bound < best.value * time; };
   for (int y = 0; y < rect.height; ++y) {
-    if (by_portals) {
-      int row_walk = std::numeric_limits<int>::max();  // the nearest cell of the row
-      for (const auto& p : portals_)
-        row_walk = std::min(row_walk, p.base + std::abs(rect.y + y - p.y));
-      if (beaten(room_bound, row_walk * context.move_time + scene_time)) continue;
-    }
+    // The row's nearest cell first: a row too far to win is skipped whole.
+    if (by_portals &&
+        beaten(room_bound,
+               portal_walk(portals_, std::nullopt, rect.y + y) * context.move_time + scene_time))
+      continue;
     for (int x = 0; x < rect.width; ++x) {
       const int c = first + y * rect.width + x;
-      int walk = std::numeric_limits<int>::max();
-      if (by_portals) {
-        for (const auto& p : portals_)
-          walk = std::min(walk, p.base + std::abs(rect.x + x - p.x) + std::abs(rect.y + y - p.y));
-      } else {
-        walk = distances_.to(c);
-      }
+      const int walk =
+          by_portals ? portal_walk(portals_, rect.x + x, rect.y + y) : distances_.to(c);
       const double time = walk * context.move_time + scene_time;
       if (beaten(room_bound, time)) continue;
       double mass[3];
@@ -294,25 +301,11 @@ int InformationGainPolicy::scan_with_looks(const SearchContext& context) {
   return best.cell;
 }
 
-int InformationGainPolicy::next_scene(const SearchContext& context) {
+// First pass, O(1) a room: the quick bound over a lower bound on the time to get there (the
+// Manhattan distance to its rectangle). Returns the room where that is largest, to scan first.
+int InformationGainPolicy::bound_rooms(const SearchContext& context, const SceneInformation& info,
+                                       double scene_time) {
   const GridMap& map = context.map;
-  if (!context.independent_looks()) {
-    distances_.reset(map, context.robot_cell);
-    scanned_ = evaluated_ = 0;
-    return scan_with_looks(context);
-  }
-  if (info_ == nullptr || !info_->same_inputs(context.model)) {
-    info_ = &SceneInformation::cached(context.model);
-  }
-  const SceneInformation& info = *info_;
-  distances_.reset(map, context.robot_cell);
-  scanned_ = evaluated_ = 0;
-  Best best{-std::numeric_limits<double>::infinity(), -1};
-  if (!prune_) {
-    for (int r = 0; r < map.rooms(); ++r) scan_room(context, r, best);
-    return best.cell;
-  }
-  const double scene_time = std::max(context.model.scene_time, 1e-9);
   room_mass_.resize(static_cast<size_t>(map.rooms()));
   room_quick_.resize(static_cast<size_t>(map.rooms()));
   room_gain_bound_.resize(static_cast<size_t>(map.rooms()));
@@ -324,8 +317,6 @@ int InformationGainPolicy::next_scene(const SearchContext& context) {
   // A belief that tracks the rooms has their sums and maxima at hand (kept incrementally: a
   // relative 1e-9 covers their drift); others are summed here, O(N).
   const bool tracked = context.belief.tracks_regions();
-  // First pass, O(1) a room: the quick bound over a lower bound on the time to get there
-  // (the Manhattan distance to its rectangle); the room where that is largest is scanned first.
   int first = 0;
   for (int r = 0; r < map.rooms(); ++r) {
     double sum = 0, max = 0;
@@ -346,6 +337,29 @@ int InformationGainPolicy::next_scene(const SearchContext& context) {
     room_quick_[r] = info.quick_bound(room_mass_[r]) / time;
     if (room_quick_[r] > room_quick_[first]) first = r;
   }
+  return first;
+}
+
+int InformationGainPolicy::next_scene(const SearchContext& context) {
+  const GridMap& map = context.map;
+  if (!context.independent_looks()) {
+    distances_.reset(map, context.robot_cell);
+    scanned_ = evaluated_ = 0;
+    return scan_with_looks(context);
+  }
+  if (info_ == nullptr || !info_->same_inputs(context.model)) {
+    info_ = &SceneInformation::cached(context.model);
+  }
+  const SceneInformation& info = *info_;
+  distances_.reset(map, context.robot_cell);
+  scanned_ = evaluated_ = 0;
+  Best best{-std::numeric_limits<double>::infinity(), -1};
+  if (!prune_) {
+    for (int r = 0; r < map.rooms(); ++r) scan_room(context, r, best);
+    return best.cell;
+  }
+  const double scene_time = std::max(context.model.scene_time, 1e-9);
+  const int first = bound_rooms(context, info, scene_time);
   // Then each room that might still win: the tight bound over the exact time to its nearest
   // cell, and if that might too, its viewpoints.
   auto consider = [&](int r) {

@@ -137,6 +137,7 @@ class InformationGainPolicy final : public SearchPolicy {
     double value;
     int cell;
   };
+  int bound_rooms(const SearchContext& context, const SceneInformation& info, double scene_time);
   void scan_room(const SearchContext& context, int room, Best& best);
   // Correlated looks: every viewpoint with the look model's visibilities, no pruning.
   int scan_with_looks(const SearchContext& context);
