@@ -67,11 +67,7 @@ const std::vector<Metric>& metric_table() {
 }
 
 const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> out;
-    for (const Metric& m : metric_table()) out.push_back(m.name);
-    return out;
-  }();
+  static const std::vector<std::string> names = names_of(metric_table());
   return names;
 }
 

@@ -279,27 +279,6 @@ json paired_test_json(const json& point, const std::string& a, const std::string
           {"p_wilcoxon", test.p_wilcoxon}};
 }
 
-void check_output_directory(const ExperimentConfig& config,
-                            const std::filesystem::path& directory) {
-  const std::filesystem::path dir = directory / config.name;
-  // The folders this check creates, deepest last: it removes them again, so that a run refused
-  // later (a missing domain file, say) leaves no empty output folder behind.
-  std::vector<std::filesystem::path> created;
-  for (std::filesystem::path p = dir; !p.empty() && !std::filesystem::exists(p);
-       p = p.parent_path()) {
-    created.insert(created.begin(), p);
-    if (p == p.parent_path()) break;
-  }
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error)
-    throw InputError(dir.string() + ": cannot create the output directory: " + error.message());
-  const std::string problem = write_problem(dir);
-  for (auto p = created.rbegin(); p != created.rend(); ++p) std::filesystem::remove(*p, error);
-  if (!problem.empty())
-    throw InputError(dir.string() + ": the output directory is not writable (" + problem + ")");
-}
-
 void commit_results(const ExperimentConfig& config, const ExperimentResult& layout,
                     const LineSource& lines, const std::filesystem::path& directory,
                     const nlohmann::json& run_info, const std::vector<std::string>& carried) {

@@ -171,11 +171,7 @@ const std::vector<Parameter>& parameters() {
   return table;
 }
 
-std::vector<std::string> parameter_names() {
-  std::vector<std::string> names;
-  for (const Parameter& p : parameters()) names.push_back(p.name);
-  return names;
-}
+std::vector<std::string> parameter_names() { return names_of(parameters()); }
 
 const Parameter& find_parameter(const std::string& name, const std::string& where) {
   try {

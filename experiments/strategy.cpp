@@ -55,11 +55,7 @@ void register_strategy(Strategy strategy) {
   registry().push_back(std::move(strategy));
 }
 
-std::vector<std::string> strategy_names() {
-  std::vector<std::string> names;
-  for (const Strategy& s : strategies()) names.push_back(s.name);
-  return names;
-}
+std::vector<std::string> strategy_names() { return names_of(strategies()); }
 
 const Strategy& find_strategy(const std::string& name) {
   return find_named(strategies(), name, "strategy");

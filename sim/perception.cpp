@@ -46,11 +46,7 @@ const std::vector<PerceptionKind>& perception_kinds() {
   return kinds;
 }
 
-std::vector<std::string> perception_names() {
-  std::vector<std::string> names;
-  for (const PerceptionKind& k : perception_kinds()) names.push_back(k.name);
-  return names;
-}
+std::vector<std::string> perception_names() { return names_of(perception_kinds()); }
 
 std::unique_ptr<Perception> make_perception(const WorldTruth& world) {
   return find_named(perception_kinds(), world.perception, "perception").make(world);

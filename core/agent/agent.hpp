@@ -1,9 +1,11 @@
 // The robot as the trial loop sees it: a cell belief (Eq. 6-7), a search policy and a learned
 // scene model, plus the optional roles a strategy composes into it:
 //
-//   BeliefMerge       -- decisions use a belief merged from the POMDP belief (trust factor, ref.
-//   [2]) PriorReviser      -- the KB is revised now and then, giving a new cell prior (dynamic KB,
-//   Eq. 7) ExistenceMonitor  -- is the target in the domain at all? (metareasoning, §III-D)
+//   BeliefMerge       -- decisions use a belief merged from the POMDP belief
+//                        (trust factor, ref. [2])
+//   PriorReviser      -- the KB is revised now and then, giving a new cell prior
+//                        (dynamic KB, Eq. 7)
+//   ExistenceMonitor  -- is the target in the domain at all? (metareasoning, §III-D)
 //
 // The agent sees only what its sensors report (SceneReport) and what it is told; the world's
 // truth stays in sim/. One verb per question the trial loop asks: where next, what follows

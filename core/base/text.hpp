@@ -20,6 +20,14 @@ std::string did_you_mean(std::string_view name, const std::vector<std::string>& 
 InputError unknown_name(std::string_view kind, std::string_view name,
                         const std::vector<std::string>& known);
 
+// The `.name` of every entry of `table`, in order.
+template <class Table>
+std::vector<std::string> names_of(const Table& table) {
+  std::vector<std::string> names;
+  for (const auto& entry : table) names.emplace_back(entry.name);
+  return names;
+}
+
 // The entry of `table` whose `.name` is `name`; throws unknown_name otherwise. Every table of
 // named things (strategies, parameters, metrics, perceptions, approaches) is searched this way.
 template <class Table>
@@ -27,9 +35,7 @@ const auto& find_named(const Table& table, std::string_view name, std::string_vi
   for (const auto& entry : table) {
     if (entry.name == name) return entry;
   }
-  std::vector<std::string> known;
-  for (const auto& entry : table) known.emplace_back(entry.name);
-  throw unknown_name(kind, name, known);
+  throw unknown_name(kind, name, names_of(table));
 }
 
 // The items separated by `separator`: "a, b, c".

@@ -626,11 +626,7 @@ const std::vector<ExistenceApproach>& existence_approach_table() {
 }
 
 const std::vector<std::string>& existence_approaches() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> out;
-    for (const ExistenceApproach& a : existence_approach_table()) out.push_back(a.name);
-    return out;
-  }();
+  static const std::vector<std::string> names = names_of(existence_approach_table());
   return names;
 }
 
