@@ -34,33 +34,58 @@ void LookaheadPolicy::choose_candidates(const SearchContext& context) {
   }
 }
 
-double LookaheadPolicy::posterior_weight(const SearchContext& context,
-                                         const std::vector<Observed>& path, int cell) const {
-  double w = context.belief.weight(cell);
-  for (const Observed& o : path) {
-    const int ring = context.map.ring_in_view(o.viewpoint, cell);
-    w *= ring < 0 ? context.model.outside_likelihood(o.present)
-                  : context.model.likelihood_in_ring(ring, o.present);  // Eq. (6)
+// The cells any candidate sees, once: each candidate's field of view as indices into them, and
+// the likelihood of each answer of each candidate's scene for each of them (Eq. 6's factors).
+void LookaheadPolicy::index_seen_cells(const SearchContext& context) {
+  const GridMap& map = context.map;
+  seen_cells_.clear();
+  std::vector<int> index(static_cast<size_t>(map.cells()), -1);
+  const size_t k = candidates_.size();
+  views_.assign(k, {});
+  for (size_t a = 0; a < k; ++a) {
+    for (const FovCell& f : map.field_of_view(candidates_[a])) {
+      int& i = index[static_cast<size_t>(f.cell)];
+      if (i < 0) {
+        i = static_cast<int>(seen_cells_.size());
+        seen_cells_.push_back(f.cell);
+      }
+      views_[a].push_back({i, f.ring});
+    }
   }
-  return w;
+  const size_t n = seen_cells_.size();
+  answer_likelihood_.resize(2 * k * n);
+  for (size_t a = 0; a < k; ++a) {
+    for (size_t i = 0; i < n; ++i) {
+      const int ring = map.ring_in_view(candidates_[a], seen_cells_[i]);
+      for (int z = 0; z < 2; ++z) {
+        answer_likelihood_[(2 * a + static_cast<size_t>(z)) * n + i] =
+            ring < 0 ? context.model.outside_likelihood(z == 1)
+                     : context.model.likelihood_in_ring(ring, z == 1);
+      }
+    }
+  }
+  // Level 0 holds the belief's weights; level d those after the path's first d answers.
+  level_weights_.assign(static_cast<size_t>(horizon_) * n, 0.0);
+  for (size_t i = 0; i < n; ++i) level_weights_[i] = context.belief.weight(seen_cells_[i]);
 }
 
 // Builds the node's choices, and below the last depth its children. `normaliser` is the sum of
 // the node's posterior weights: the root's total weight times the probability of the path's
-// answers.
-void LookaheadPolicy::expand(const SearchContext& context, int node, int depth,
-                             std::vector<Observed>& path, double normaliser) {
+// answers. The posterior weights of the seen cells are carried down the path, one level a
+// depth: each child multiplies its parent's by its answer's likelihoods (Eq. 6), in the order
+// the answers came, so they equal the product over the path recomputed at every node.
+void LookaheadPolicy::expand(int node, int depth, double normaliser) {
   const SceneInformation& info = *info_;
   const int k = static_cast<int>(candidates_.size());
   const int first = static_cast<int>(choices_.size());
   nodes_[node].first_choice = first;
   choices_.resize(choices_.size() + static_cast<size_t>(k));
   const int from = nodes_[node].robot + 1;
+  const size_t n = seen_cells_.size();
+  const double* weights = &level_weights_[static_cast<size_t>(depth) * n];
   for (int a = 0; a < k; ++a) {
     double mass[3] = {0, 0, 0};
-    for (const FovCell& f : context.map.field_of_view(candidates_[a])) {
-      mass[f.ring] += posterior_weight(context, path, f.cell);
-    }
+    for (const SeenCell& v : views_[static_cast<size_t>(a)]) mass[v.ring] += weights[v.index];
     for (double& m : mass) m /= normaliser;
     choices_[first + a] = {info.gain(mass), travel_[static_cast<size_t>(from * k + a)],
                            info.p_present(mass), -1};
@@ -78,9 +103,10 @@ void LookaheadPolicy::expand(const SearchContext& context, int node, int depth,
         nodes_[children + z].first_choice = -1;
         continue;
       }
-      path.push_back({candidates_[a], z == 1});
-      expand(context, children + z, depth + 1, path, normaliser * p);
-      path.pop_back();
+      const double* likelihood = &answer_likelihood_[(2 * static_cast<size_t>(a) + z) * n];
+      double* next = &level_weights_[static_cast<size_t>(depth + 1) * n];
+      for (size_t i = 0; i < n; ++i) next[i] = weights[i] * likelihood[i];
+      expand(children + z, depth + 1, normaliser * p);
     }
   }
 }
@@ -125,8 +151,8 @@ int LookaheadPolicy::next_scene(const SearchContext& context) {
   choose_candidates(context);
   nodes_.assign(1, {-1, -1});
   choices_.clear();
-  std::vector<Observed> path;
-  expand(context, 0, 0, path, context.belief.total_weight());
+  index_seen_cells(context);
+  expand(0, 0, context.belief.total_weight());
   // Dinkelbach: from rate 0 (the plan of most information) each step's plan has a ratio at
   // least the last one's, so rho rises to the best E[I] / E[time] in a few steps. (The
   // one-step ratio is no start: a plan of H scenes usually has a lower one.)

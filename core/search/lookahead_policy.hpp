@@ -45,9 +45,9 @@ class LookaheadPolicy final : public SearchPolicy {
   int width() const { return width_; }
 
  private:
-  struct Observed {
-    int viewpoint;
-    bool present;
+  struct SeenCell {  // a cell of a candidate's field of view
+    int index;       // into seen_cells_
+    int ring;
   };
   struct Choice {  // one action at one node
     double information, time, p_present;
@@ -62,13 +62,10 @@ class LookaheadPolicy final : public SearchPolicy {
   };
 
   void choose_candidates(const SearchContext& context);
-  void expand(const SearchContext& context, int node, int depth, std::vector<Observed>& path,
-              double normaliser);
+  void index_seen_cells(const SearchContext& context);
+  void expand(int node, int depth, double normaliser);
   PlanValue evaluate(int node, double rate, int* best) const;
   PlanValue plan_after(const Choice& c, double rate) const;
-  // The node's posterior weight of `cell`, before dividing by its normaliser.
-  double posterior_weight(const SearchContext& context, const std::vector<Observed>& path,
-                          int cell) const;
 
   int horizon_, width_;
   const SceneInformation* info_ = nullptr;  // this decision's (SceneInformation::cached)
@@ -78,6 +75,10 @@ class LookaheadPolicy final : public SearchPolicy {
   std::vector<double> travel_;         // [from + 1][to] over candidates; row 0 from the robot
   std::vector<Node> nodes_;
   std::vector<Choice> choices_;
+  std::vector<int> seen_cells_;               // every cell some candidate sees
+  std::vector<std::vector<SeenCell>> views_;  // per candidate, its field of view in order
+  std::vector<double> answer_likelihood_;     // [candidate][absent, present][seen cell]
+  std::vector<double> level_weights_;         // [depth][seen cell]: posterior weights
   std::vector<FirstAction> first_actions_;
   double rate_ = 0;
   DistancesFrom distances_;
