@@ -84,8 +84,13 @@ std::string point_text(const ExperimentConfig& config, const PointSettings& poin
 }  // namespace
 
 struct ExperimentPlan::Threads {
-  // One context per thread and point: clingo controls are not shared between threads.
-  tbb::enumerable_thread_specific<std::vector<std::unique_ptr<TrialContext>>> contexts;
+  // One context per thread and point: clingo controls are not shared between threads. A
+  // thread's contexts share its answers: trial i asks the same questions at every point.
+  struct Mine {
+    AnswerCache answers;
+    std::vector<std::unique_ptr<TrialContext>> contexts;
+  };
+  tbb::enumerable_thread_specific<Mine> mine;
 };
 
 namespace {
@@ -105,8 +110,8 @@ ExperimentResult experiment_layout(const ExperimentConfig& config) {
   return layout_of(config, load_domain(config.domain_path));
 }
 
-ExperimentPlan::ExperimentPlan(const ExperimentConfig& config)
-    : config_(config), threads_(std::make_unique<Threads>()) {
+ExperimentPlan::ExperimentPlan(const ExperimentConfig& config, bool share_answers)
+    : config_(config), share_answers_(share_answers), threads_(std::make_unique<Threads>()) {
   base_domain_ = std::make_unique<DomainConfig>(load_domain(config.domain_path));
   layout_ = layout_of(config, *base_domain_);
   domains_ =
@@ -114,6 +119,15 @@ ExperimentPlan::ExperimentPlan(const ExperimentConfig& config)
 }
 
 ExperimentPlan::~ExperimentPlan() = default;
+
+AnswerCacheStats ExperimentPlan::answer_cache_stats() const {
+  AnswerCacheStats stats;
+  for (const Threads::Mine& thread : threads_->mine) {
+    stats.lookups += thread.answers.lookups();
+    stats.hits += thread.answers.hits();
+  }
+  return stats;
+}
 
 size_t ExperimentPlan::jobs() const {
   return layout_.points.size() * static_cast<size_t>(config_.trials);
@@ -125,11 +139,13 @@ void ExperimentPlan::run_job(size_t job, ExperimentRow* rows) const {
 }
 
 void ExperimentPlan::run_trial(size_t point, uint64_t trial, ExperimentRow* rows) const {
-  auto& mine = threads_->contexts.local();
+  Threads::Mine& thread = threads_->mine.local();
+  auto& mine = thread.contexts;
   if (mine.empty()) mine.resize(layout_.points.size());
   if (!mine[point]) {
     mine[point] = std::make_unique<TrialContext>(domains_->domains[point], config_.seed,
-                                                 domains_->models[domains_->model_of[point]].get());
+                                                 domains_->models[domains_->model_of[point]].get(),
+                                                 share_answers_ ? &thread.answers : nullptr);
   }
   for (size_t s = 0; s < config_.strategies.size(); ++s) {
     ExperimentRow& row = rows[s];
@@ -157,7 +173,7 @@ std::unique_ptr<tbb::global_control> thread_limit(int threads) {
 ExperimentResult run_experiment(const ExperimentConfig& config, const RunOptions& options) {
   const auto limit = thread_limit(options.threads);
   const auto start = std::chrono::steady_clock::now();
-  const ExperimentPlan plan(config);
+  const ExperimentPlan plan(config, options.share_answers);
   ExperimentResult result = plan.layout();
   const size_t jobs = plan.jobs(), strategies = config.strategies.size();
   // Every row keeps its world until the end: refuse up front a run that cannot fit, rather

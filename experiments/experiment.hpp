@@ -25,6 +25,11 @@ namespace aspomdp {
 struct RunOptions {
   int threads = 0;  // 0: oneTBB's default
   bool progress = true;
+  bool share_answers = true;  // ExperimentPlan's answer cache
+};
+
+struct AnswerCacheStats {
+  uint64_t lookups = 0, hits = 0;  // questions the caches were asked; answered from memory
 };
 
 struct ExperimentRow {
@@ -57,7 +62,9 @@ ExperimentResult experiment_layout(const ExperimentConfig& config);
 // shards and MPI ranks all go through run_job.
 class ExperimentPlan {
  public:
-  explicit ExperimentPlan(const ExperimentConfig& config);  // `config` must outlive the plan
+  // `config` must outlive the plan. `share_answers`: each thread's knowledge bases share their
+  // answers across the points (AnswerCache); the rows are the same either way.
+  explicit ExperimentPlan(const ExperimentConfig& config, bool share_answers = true);
   ~ExperimentPlan();
   ExperimentPlan(const ExperimentPlan&) = delete;
   ExperimentPlan& operator=(const ExperimentPlan&) = delete;
@@ -69,10 +76,13 @@ class ExperimentPlan {
   // The rows of job `job`, one per strategy, into rows[0 .. strategies).
   void run_job(size_t job, ExperimentRow* rows) const;
   void run_trial(size_t point, uint64_t trial, ExperimentRow* rows) const;
+  // The answer caches' questions and answers from memory so far, over all threads.
+  AnswerCacheStats answer_cache_stats() const;
 
  private:
   struct Threads;
   const ExperimentConfig& config_;
+  bool share_answers_;
   ExperimentResult layout_;
   std::unique_ptr<DomainConfig> base_domain_;
   std::unique_ptr<PointDomains> domains_;

@@ -33,8 +33,11 @@ const Calibration& DomainModels::calibration(int target_class) const {
   return calibrations_.at(static_cast<size_t>(target_class));
 }
 
-TrialContext::TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared)
-    : domain_(domain), seed_(seed), shared_(shared), kb_(domain.kb) {}
+TrialContext::TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared,
+                           AnswerCache* answers)
+    : domain_(domain), seed_(seed), shared_(shared), kb_(domain.kb) {
+  kb_.share_answers(answers);
+}
 
 const SceneSimulator& TrialContext::simulator(int target_class) {
   if (shared_ != nullptr) return shared_->simulator(target_class);

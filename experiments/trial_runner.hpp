@@ -51,7 +51,9 @@ class DomainModels {
 class TrialContext {
  public:
   // `shared`: models built beforehand (a sweep); without, they are built on first use.
-  TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared = nullptr);
+  // `answers`: the thread's answer cache, shared with its other contexts (null: none).
+  TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared = nullptr,
+               AnswerCache* answers = nullptr);
 
   TrialRecord run(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
                   const TrialSettings& settings, const TraceSink* trace = nullptr);

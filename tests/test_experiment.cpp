@@ -210,6 +210,32 @@ TEST(Metrics, FoundMeansTheRightCell) {
   EXPECT_EQ(metric_value(record, "claimed_present"), 0);
 }
 
+// Each thread's knowledge bases share their answers across the points: with two time limits
+// every question of the second point was asked at the first. The rows are the same with the
+// cache or without, for one thread or two.
+TEST(AnswerCache, SharedAnswersLeaveEveryRowAsItWas) {
+  ExperimentConfig config = smoke();
+  config.sweep = {SweepAxis{"time_limit", {100, 300}, {}}};
+  config.settings["knowledge"] = 0.4;
+  auto csv = [&config](const ExperimentResult& result) {
+    std::string text;
+    const std::vector<Column> columns = trial_columns(config, result);
+    for (const ExperimentRow& row : result.rows) text += csv_line(columns, row) + "\n";
+    return text;
+  };
+  const std::string without = csv(run_experiment(config, {1, false, false}));
+  EXPECT_EQ(csv(run_experiment(config, {1, false, true})), without);
+  EXPECT_EQ(csv(run_experiment(config, {2, false, true})), without);
+  const ExperimentPlan plan(config);
+  std::vector<ExperimentRow> rows(config.strategies.size());
+  for (size_t job = 0; job < plan.jobs(); ++job) plan.run_job(job, rows.data());
+  const AnswerCacheStats stats = plan.answer_cache_stats();
+  EXPECT_GT(stats.lookups, 0u);
+  // Point 1 (run after point 0, on the same thread) finds every question of point 0's again;
+  // only its dynamic KB's revisions past t = 100 are new (68 of 147 lookups hit today).
+  EXPECT_GT(3 * stats.hits, stats.lookups);
+}
+
 // Nothing here names a metric: every row of the metric table must be a trials.csv column whose
 // cells are its value of the row's record, a summary entry of every strategy, a paired test
 // exactly when the table says so, and a rule `--until` accepts.

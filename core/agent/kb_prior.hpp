@@ -50,6 +50,8 @@ class AnswerSetPriors {
   // do, else clingo's account of the conflict. Defaults are left out: they give way to facts.
   std::string conflict(const std::vector<Observation>& facts);
   const KbSpec& spec() const { return kb_.spec(); }
+  // Answers shared with the other knowledge bases of this thread (null: none).
+  void share_answers(AnswerCache* cache) { kb_.share_answers(cache); }
 
  private:
   MultiShotKnowledgeBase kb_;

@@ -1,7 +1,10 @@
 #include "core/kb/knowledge_base.hpp"
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iterator>
 
 namespace aspomdp {
 
@@ -266,11 +269,68 @@ asp::AnswerSet MultiShotKnowledgeBase::answer(const KbQuery& query) {
   for (const auto& r : recent_) {
     if (r && r->query == query) return r->answer;
   }
+  if (cache_ != nullptr) {
+    if (const asp::AnswerSet* known = cache_->find(program_, query)) {
+      recent_[next_slot_++ % recent_.size()] = Remembered{query, *known};
+      return *known;
+    }
+  }
   // solve() tracks the externals' truth itself, so answering from memory leaves it consistent.
   asp::AnswerSet answer = unique_answer(kb_, query, solve(query),
                                         [this](const KbQuery& q) { return solve(q).satisfiable; });
   recent_[next_slot_++ % recent_.size()] = Remembered{query, answer};
+  if (cache_ != nullptr) cache_->store(program_, query, answer);
   return answer;
+}
+
+void MultiShotKnowledgeBase::share_answers(AnswerCache* cache) {
+  cache_ = cache;
+  if (cache_ == nullptr) return;
+  // The program as the control holds it: the domain's facts and each user program's text.
+  std::string text = domain_facts(kb_);
+  for (const std::filesystem::path& p : kb_.programs) {
+    std::ifstream in(p, std::ios::binary);
+    text += "\n%% " + p.string() + "\n" + std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  program_ = cache_->program(text);
+}
+
+// ---- Answers shared across the knowledge bases of a thread ----
+
+int AnswerCache::program(const std::string& text) {
+  for (size_t i = 0; i < programs_.size(); ++i) {
+    if (programs_[i] == text) return static_cast<int>(i);
+  }
+  programs_.push_back(text);
+  return static_cast<int>(programs_.size() - 1);
+}
+
+size_t AnswerCache::KeyHash::operator()(const Key& key) const {
+  uint64_t h = 1469598103934665603ull ^ static_cast<uint64_t>(key.program) ^
+               (key.query.use_defaults ? 0x9e3779b97f4a7c15ull : 0);
+  for (const Observation& o : key.query.observations) {
+    for (const int v : {o.object, o.room, o.step})
+      h = (h ^ static_cast<uint64_t>(v)) * 1099511628211ull;
+  }
+  return static_cast<size_t>(h);
+}
+
+const asp::AnswerSet* AnswerCache::find(int program, const KbQuery& query) {
+  ++lookups_;
+  const auto it = answers_.find(Key{program, query});
+  if (it == answers_.end()) return nullptr;
+  ++hits_;
+  return &it->second;
+}
+
+void AnswerCache::store(int program, const KbQuery& query, const asp::AnswerSet& answer) {
+  if (capacity_ == 0) return;
+  if (answers_.size() >= capacity_) {
+    answers_.erase(order_.front());
+    order_.pop_front();
+  }
+  Key key{program, query};
+  if (answers_.emplace(key, answer).second) order_.push_back(std::move(key));
 }
 
 }  // namespace aspomdp

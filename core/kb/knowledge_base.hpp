@@ -8,9 +8,12 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/kb/asp.hpp"
@@ -74,11 +77,45 @@ class FreshKnowledgeBase final : public KnowledgeBase {
   std::string domain_;
 };
 
+// Answers kept for the knowledge bases of one thread: a question asked again -- the same
+// program (the domain's facts and the user's programs) and the same query -- is answered from
+// memory, whichever knowledge base solved it first (the sweep points of a run each have their
+// own, and ask the same questions of trial i). An answer set is unique (otherwise KbError,
+// which is never kept), so it cannot depend on who solved it: outputs are the same with the
+// cache as without. The oldest answers go first past `capacity`. Not thread-safe.
+class AnswerCache {
+ public:
+  explicit AnswerCache(size_t capacity = 8192) : capacity_(capacity) {}
+  // The program's number: knowledge bases of one program share their answers.
+  int program(const std::string& text);
+  const asp::AnswerSet* find(int program, const KbQuery& query);
+  void store(int program, const KbQuery& query, const asp::AnswerSet& answer);
+  uint64_t lookups() const { return lookups_; }
+  uint64_t hits() const { return hits_; }
+
+ private:
+  struct Key {
+    int program;
+    KbQuery query;
+    friend bool operator==(const Key&, const Key&) = default;
+  };
+  struct KeyHash {
+    size_t operator()(const Key& key) const;
+  };
+  size_t capacity_;
+  std::vector<std::string> programs_;
+  std::unordered_map<Key, asp::AnswerSet, KeyHash> answers_;
+  std::deque<Key> order_;  // oldest first
+  uint64_t lookups_ = 0, hits_ = 0;
+};
+
 class MultiShotKnowledgeBase final : public KnowledgeBase {
  public:
   explicit MultiShotKnowledgeBase(KbSpec kb);
   asp::AnswerSet answer(const KbQuery& query) override;
   const KbSpec& spec() const override { return kb_; }
+  // From now on, answers come from `cache` when it has them, and go into it (null: none).
+  void share_answers(AnswerCache* cache);
 
  private:
   asp::SolveResult solve(const KbQuery& query);
@@ -99,6 +136,8 @@ class MultiShotKnowledgeBase final : public KnowledgeBase {
   };
   std::array<std::optional<Remembered>, 4> recent_;
   size_t next_slot_ = 0;
+  AnswerCache* cache_ = nullptr;
+  int program_ = -1;  // in cache_
 };
 
 }  // namespace aspomdp

@@ -134,6 +134,7 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   json run = provenance(options, clock);
   run["jobs_run"] = outcome.jobs_run;
   run["jobs_resumed"] = outcome.jobs_reused;
+  run["answer_cache"] = answer_cache_json(plan.answer_cache_stats());
   if (options.shard) {
     commit_shard(paths.shards, *options.shard, manifest, checkpoint, chunks.size());
     checkpoint.remove();

@@ -85,4 +85,11 @@ json provenance(const PipelineOptions& options, const RunClock& clock) {
   return run;
 }
 
+json answer_cache_json(const AnswerCacheStats& stats) {
+  const double rate = stats.lookups > 0
+                          ? static_cast<double>(stats.hits) / static_cast<double>(stats.lookups)
+                          : 0.0;
+  return {{"lookups", stats.lookups}, {"hits", stats.hits}, {"hit_rate", rate}};
+}
+
 }  // namespace aspomdp

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "experiments/config.hpp"
+#include "experiments/experiment.hpp"
 
 namespace aspomdp {
 
@@ -43,5 +44,8 @@ class RunClock {
 
 // run.json: how this result was made (summary.json stays free of machine and time).
 nlohmann::json provenance(const PipelineOptions& options, const RunClock& clock);
+// run.json's "answer_cache": the KB questions of this process and the share answered from
+// memory (hits depend on which thread ran which job; the rows do not).
+nlohmann::json answer_cache_json(const AnswerCacheStats& stats);
 
 }  // namespace aspomdp

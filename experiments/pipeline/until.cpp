@@ -152,6 +152,7 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
   outcome.jobs_run = points * static_cast<size_t>(trials);
   outcome.seconds = clock.seconds();
   json run = provenance(options, clock);
+  run["answer_cache"] = answer_cache_json(plan.answer_cache_stats());
   run["until"] = {{"metric", rule.metric}, {"ci95_half_width_below", rule.half_width},
                   {"batch", batch},        {"max_trials", max},
                   {"batches", history},    {"final_trials", trials}};
