@@ -18,10 +18,15 @@ DomainModels::DomainModels(const DomainConfig& domain, uint64_t seed)
       }
     }
   }
+  // The calibration worlds are the same for every class: drawn once, in parallel.
+  std::vector<World> worlds(static_cast<size_t>(domain.robot.search.calibration_scenes));
+  tbb::parallel_for(size_t{0}, worlds.size(), [&](size_t i) {
+    worlds[i] = calibration_world(domain, seed, static_cast<int>(i));
+  });
   tbb::parallel_for(size_t{0}, used.size(), [&](size_t i) {
     const auto c = static_cast<size_t>(used[i]);
     simulators_[c] = std::make_unique<SceneSimulator>(domain, used[i]);
-    calibrations_[c] = calibrate(domain, *simulators_[c], seed);
+    calibrations_[c] = calibrate(domain, *simulators_[c], seed, &worlds);
   });
 }
 

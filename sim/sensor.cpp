@@ -174,14 +174,19 @@ Calibration learned_model(const Counts& k) {
 
 }  // namespace
 
-Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed) {
-  // Calibration worlds are ordinary random worlds (the robot has seen such rooms before); the
-  // scene is taken centred on the target (true positives) or away from it (false positives).
+World calibration_world(const DomainConfig& domain, uint64_t seed, int scene) {
+  return generate_world(domain, seed ^ 0x5ca1ab1eULL, static_cast<uint64_t>(scene), {});
+}
+
+Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed,
+                      const std::vector<World>* worlds) {
+  // In each calibration world the scene is taken centred on the target (true positives) or
+  // away from it (false positives).
   Counts counts;
   counts.scenes = domain.robot.search.calibration_scenes;
   const auto target_class = static_cast<uint64_t>(simulator.target_class());
   for (int i = 0; i < counts.scenes; ++i) {
-    World world = generate_world(domain, seed ^ 0x5ca1ab1eULL, static_cast<uint64_t>(i), {});
+    World world = worlds ? (*worlds)[static_cast<size_t>(i)] : calibration_world(domain, seed, i);
     // Calibrate for the simulator's class: make an object of that class the target.
     Rng rng(seed, static_cast<uint64_t>(i), Stream::calibration, {target_class});
     world.target = world.searched_object = calibration_target(domain, simulator, rng);

@@ -64,6 +64,12 @@ struct Calibration {
   std::array<double, 3> seen_rate{};  // the share of looks that saw the object, by ring
   std::array<int, 3> looks{};         // looks per ring
 };
-Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed);
+// The worlds calibration looks at: ordinary random worlds of the domain (the robot has seen such
+// rooms before), one per calibration scene, the same for every class.
+World calibration_world(const DomainConfig& domain, uint64_t seed, int scene);
+// `worlds`: calibration_world(domain, seed, i) for every scene i, drawn once for all classes;
+// null: drawn here.
+Calibration calibrate(const DomainConfig& domain, const SceneSimulator& simulator, uint64_t seed,
+                      const std::vector<World>* worlds = nullptr);
 
 }  // namespace aspomdp
