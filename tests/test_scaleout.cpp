@@ -60,12 +60,11 @@ int wait_status(pid_t pid, bool* signalled = nullptr) {
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -WTERMSIG(raw);
 }
 
+// The chunk records a checkpoint's chunks.csv holds so far (a torn last one counts too).
 size_t chunk_files(const fs::path& checkpoint) {
+  std::ifstream in(checkpoint / "chunks.csv", std::ios::binary);
   size_t n = 0;
-  std::error_code ec;
-  for (fs::directory_iterator it(checkpoint, ec), end; !ec && it != end; it.increment(ec)) {
-    n += it->path().extension() == ".csv";
-  }
+  for (std::string line; std::getline(in, line);) n += line.rfind("#chunk ", 0) == 0;
   return n;
 }
 
@@ -206,6 +205,57 @@ TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
   EXPECT_EQ(provenance["jobs_resumed"].get<size_t>(), 2 * saved);
   EXPECT_EQ(provenance["jobs_run"].get<size_t>(), 80 - 2 * saved);
   EXPECT_FALSE(fs::exists(checkpoint));
+}
+
+// kill -9 at three points, each time resuming the same checkpoint; then a record torn in the
+// middle (the file cut short) and one whose rows were changed on disk (its checksum no longer
+// holds). Each resume keeps the records before the first bad one, runs the rest, and ends in
+// the bytes of the uninterrupted run.
+TEST(ScaleOut, KillsAndDamagedRecordsResumeToTheUninterruptedRun) {
+  const fs::path dir = testing::temp_dir("scaleout_damage");
+  const fs::path plain = plain_run(dir, 40);
+  const std::vector<std::string> run = {"run",
+                                        config("smoke.json"),
+                                        "--trials",
+                                        "40",
+                                        "--quiet",
+                                        "--chunk-jobs",
+                                        "2",
+                                        "--threads",
+                                        "1",
+                                        "--out",
+                                        (dir / "out").string()};
+  std::vector<std::string> resume = run;
+  resume.push_back("--resume");
+  const fs::path checkpoint = dir / "out" / "smoke" / "checkpoint";
+  for (const size_t at : {6u, 14u, 24u}) {
+    const pid_t pid = start_cli(at == 6 ? run : resume, dir / "err");
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (chunk_files(checkpoint) < at && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ::kill(pid, SIGKILL);
+    bool signalled = false;
+    wait_status(pid, &signalled);
+    ASSERT_TRUE(signalled) << "the run ended before it was killed at " << at;
+  }
+  std::string records = read_text(checkpoint / "chunks.csv");
+  const size_t kept = chunk_files(checkpoint);
+  ASSERT_GE(kept, 24u);
+  // Change a row of the fifth record, and cut the file inside the last one.
+  size_t fifth = 0;
+  for (int i = 0; i < 4; ++i) fifth = records.find("#chunk ", fifth + 1);  // the first is at 0
+  const size_t row = records.find('\n', fifth) + 1;
+  records[row + 20] = records[row + 20] == '1' ? '2' : '1';
+  records.resize(records.rfind("#chunk ") + 30);
+  std::ofstream(checkpoint / "chunks.csv", std::ios::binary | std::ios::trunc) << records;
+  ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                  " --trials 40 --quiet --chunk-jobs 2 --resume --out " + (dir / "out").string()),
+            0);
+  expect_same_result(plain, dir / "out" / "smoke");
+  // The four records before the changed one were reused; everything from it on ran again.
+  const auto provenance = nlohmann::json::parse(read_text(dir / "out" / "smoke" / "run.json"));
+  EXPECT_EQ(provenance["jobs_resumed"].get<size_t>(), 2u * 4u);
 }
 
 TEST(ScaleOut, SigintAndSigtermStopWithinASecondAndLeaveAResumableCheckpoint) {

@@ -1,14 +1,33 @@
 #include "experiments/pipeline/checkpoint.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 
 #include "core/base/input_error.hpp"
 #include "experiments/files.hpp"
+#include "experiments/pipeline/run_identity.hpp"
 
 namespace aspomdp {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
+
+namespace {
+
+constexpr auto kSyncEvery = std::chrono::seconds(2);
+
+std::string record_header(size_t chunk, const std::string& rows) {
+  return "#chunk " + std::to_string(chunk) + " " + std::to_string(rows.size()) + " " +
+         fnv1a_hex(rows) + "\n";
+}
+
+}  // namespace
 
 json read_manifest(const fs::path& path, const std::string& advice) {
   try {
@@ -19,47 +38,180 @@ json read_manifest(const fs::path& path, const std::string& advice) {
 }
 
 Checkpoint::Checkpoint(fs::path dir, json manifest, size_t chunks)
-    : dir_(std::move(dir)), manifest_(std::move(manifest)), done_(chunks, 0) {}
+    : dir_(std::move(dir)), manifest_(std::move(manifest)), done_(chunks, 0), records_(chunks) {}
+
+Checkpoint::~Checkpoint() {
+  if (writer_.joinable()) {
+    {
+      const std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    writer_.join();
+  }
+  if (fd_ >= 0) ::close(fd_);
+}
 
 void Checkpoint::open(bool resume, bool force, const std::string& what) {
   std::error_code ec;
   const bool exists = fs::exists(dir_ / "manifest.json", ec);
   if (exists && force) fs::remove_all(dir_, ec);
   if (exists && !force) {
-    const size_t done = count_done();
+    read_records();
     if (!resume) {
-      throw InputError(dir_.string() + ": holds a partial run (" + std::to_string(done) + " of " +
-                       std::to_string(done_.size()) +
+      throw InputError(dir_.string() + ": holds a partial run (" +
+                       std::to_string(chunks_on_disk()) + " of " + std::to_string(done_.size()) +
                        " chunks done); continue it with --resume or discard it with --force");
     }
     check_matches(read_manifest(dir_ / "manifest.json", "discard the checkpoint with --force"),
                   what);
-    return;
+  } else {
+    fs::create_directories(dir_, ec);
+    if (ec)
+      throw InputError(dir_.string() + ": cannot create the checkpoint folder: " + ec.message());
+    write_durably(dir_ / "manifest.json", manifest_.dump(1) + "\n");
   }
-  fs::create_directories(dir_, ec);
-  if (ec)
-    throw InputError(dir_.string() + ": cannot create the checkpoint folder: " + ec.message());
-  write_durably(dir_ / "manifest.json", manifest_.dump(1) + "\n");
+  const fs::path file = dir_ / "chunks.csv";
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail_io(file, "cannot open the checkpoint");
+  if (::ftruncate(fd_, static_cast<off_t>(end_)) != 0) fail_io(file, "cannot cut the checkpoint");
   sync_directory(dir_);
+  start_writer();
 }
 
-size_t Checkpoint::chunks_done() const {
+// The records that hold, in file order; reading stops at the first that does not (a run killed
+// mid-append, or a power cut), and open() cuts the file there.
+void Checkpoint::read_records() {
+  std::ifstream in(dir_ / "chunks.csv", std::ios::binary);
+  std::string header;
+  uint64_t at = 0;
+  while (std::getline(in, header)) {
+    size_t chunk = 0, bytes = 0;
+    char sum[17] = {};
+    if (std::sscanf(header.c_str(), "#chunk %zu %zu %16s", &chunk, &bytes, sum) != 3 ||
+        chunk >= done_.size() || bytes > (1ull << 34))
+      break;
+    std::string rows(bytes, '\0');
+    if (!in.read(rows.data(), static_cast<std::streamsize>(bytes)) || fnv1a_hex(rows) != sum) break;
+    const uint64_t offset = at + header.size() + 1;
+    records_[chunk] = Record{offset, bytes};
+    done_[chunk] = 1;
+    at = offset + bytes;
+  }
+  end_ = at;
+}
+
+size_t Checkpoint::chunks_on_disk() {
+  const std::lock_guard lock(mutex_);
   size_t n = 0;
-  for (uint8_t d : done_) n += d;
+  for (const auto& r : records_) n += r.has_value();
   return n;
 }
 
-fs::path Checkpoint::chunk_path(size_t chunk) const {
-  return dir_ / ("chunk-" + std::to_string(chunk) + ".csv");
+void Checkpoint::start_writer() {
+  writer_ = std::thread([this] { writer_loop(); });
 }
 
-void Checkpoint::write(size_t chunk, const std::string& rows) {
-  const fs::path temporary = chunk_path(chunk).string() + ".tmp";
-  write_durably(temporary, rows);
-  if (::rename(temporary.c_str(), chunk_path(chunk).c_str()) != 0) {
-    throw InputError(chunk_path(chunk).string() + ": cannot finish the checkpoint chunk");
+void Checkpoint::write(size_t chunk, std::string rows) {
+  {
+    const std::lock_guard lock(mutex_);
+    if (error_) std::rethrow_exception(error_);
+    queue_.emplace_back(chunk, std::move(rows));
   }
   done_[chunk] = 1;
+  wake_.notify_one();
+}
+
+void Checkpoint::flush() {
+  {
+    std::unique_lock lock(mutex_);
+    drained_.wait(lock, [this] { return (queue_.empty() && !busy_) || error_; });
+    if (error_) std::rethrow_exception(error_);
+  }
+  sync();
+}
+
+// Appends what is queued; syncs when the last sync is two seconds old (after an append, or
+// when idle with unsynced records). An error stops the writing and reaches the next write() or
+// flush().
+void Checkpoint::writer_loop() {
+  auto last_sync = std::chrono::steady_clock::now();
+  bool unsynced = false;
+  std::unique_lock lock(mutex_);
+  auto outside_lock = [&](auto&& action) {
+    lock.unlock();
+    std::exception_ptr failed;
+    try {
+      action();
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    lock.lock();
+    if (failed) {
+      error_ = failed;
+      queue_.clear();
+    }
+  };
+  auto sync_if_due = [&] {
+    if (!unsynced || std::chrono::steady_clock::now() - last_sync < kSyncEvery) return;
+    sync();
+    unsynced = false;
+    last_sync = std::chrono::steady_clock::now();
+  };
+  while (!(stopping_ && queue_.empty())) {
+    wake_.wait_for(lock, kSyncEvery, [this] { return stopping_ || !queue_.empty(); });
+    while (!queue_.empty() && !error_) {
+      auto [chunk, rows] = std::move(queue_.front());
+      queue_.pop_front();
+      busy_ = true;
+      outside_lock([&] {
+        append(chunk, rows);
+        unsynced = true;
+        sync_if_due();
+      });
+      busy_ = false;
+    }
+    if (!error_) outside_lock(sync_if_due);
+    drained_.notify_all();
+  }
+}
+
+// Writer thread only: the record at the file's end.
+void Checkpoint::append(size_t chunk, const std::string& rows) {
+  const std::string text = record_header(chunk, rows) + rows;
+  const fs::path file = dir_ / "chunks.csv";
+  size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n =
+        ::pwrite(fd_, text.data() + done, text.size() - done, static_cast<off_t>(end_ + done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail_io(file, "cannot append to the checkpoint");
+    done += static_cast<size_t>(n);
+  }
+  const Record record{end_ + (text.size() - rows.size()), rows.size()};
+  end_ += text.size();
+  const std::lock_guard lock(mutex_);
+  records_[chunk] = record;
+}
+
+void Checkpoint::sync() {
+  if (fd_ >= 0 && ::fdatasync(fd_) != 0)
+    fail_io(dir_ / "chunks.csv", "fsync of the checkpoint failed");
+}
+
+std::string Checkpoint::chunk_rows(size_t chunk) const {
+  const std::optional<Record>& r = records_.at(chunk);
+  if (!r) throw std::logic_error("checkpoint chunk " + std::to_string(chunk) + " is missing");
+  std::string rows(r->bytes, '\0');
+  size_t done = 0;
+  while (done < rows.size()) {
+    const ssize_t n =
+        ::pread(fd_, rows.data() + done, rows.size() - done, static_cast<off_t>(r->offset + done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail_io(dir_ / "chunks.csv", "cannot read the checkpoint");
+    done += static_cast<size_t>(n);
+  }
+  return rows;
 }
 
 void Checkpoint::remove() {
@@ -79,12 +231,6 @@ void Checkpoint::check_matches(const json& found, const std::string& what) const
     throw InputError(dir_.string() + ": cannot resume " + what + ": " + differs +
                      " differ from the checkpoint's; run with --force to start again");
   }
-}
-
-size_t Checkpoint::count_done() {
-  std::error_code ec;
-  for (size_t c = 0; c < done_.size(); ++c) done_[c] = fs::exists(chunk_path(c), ec) ? 1 : 0;
-  return chunks_done();
 }
 
 }  // namespace aspomdp

@@ -53,7 +53,7 @@ void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
     size_t chunk = 0;
     std::string rows;
     while (cluster && cluster->receive_chunk(chunk, rows, wait)) {
-      checkpoint->write(chunk, rows);
+      checkpoint->write(chunk, std::move(rows));
       progress.add(chunks[chunk].size());
       wait = false;
     }
@@ -65,9 +65,9 @@ void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
   }
   for (size_t i = static_cast<size_t>(rank); i < pending.size(); i += static_cast<size_t>(ranks)) {
     const size_t c = pending[i];
-    const std::string rows = run_chunk(plan, config, columns, chunks[c], progress);
+    std::string rows = run_chunk(plan, config, columns, chunks[c], progress);
     if (rank == 0) {
-      checkpoint->write(c, rows);
+      checkpoint->write(c, std::move(rows));
       store_arrivals(false);
     } else {
       cluster->send_chunk(c, rows);

@@ -79,8 +79,10 @@ PipelineOutcome run_missing_chunks(const ExperimentPlan& plan, const ExperimentC
     Progress progress(outcome.jobs_run, options.progress && writer, config.name);
     run_chunks(plan, config, chunks, writer ? &checkpoint : nullptr,
                writer ? checkpoint.done() : done, options.cluster, progress);
+    if (writer) checkpoint.flush();
   } catch (const Interrupted& stop) {
-    const size_t saved = writer ? checkpoint.chunks_done() : 0;
+    if (writer) checkpoint.flush();  // the chunks finished before the signal are kept
+    const size_t saved = writer ? checkpoint.chunks_on_disk() : 0;
     throw Interrupted(stop.signal(),
                       checkpoint.dir().string() + ": " + std::to_string(saved) + " of " +
                           std::to_string(chunks.size()) +
@@ -97,7 +99,7 @@ void commit_run(const ExperimentConfig& config, const ExperimentPlan& plan,
   commit_results(config, plan.layout(),
                  [&](const std::function<void(std::string_view)>& line) {
                    for (size_t c = 0; c < chunks; ++c)
-                     for_each_line(read_file(checkpoint.chunk_path(c)), line);
+                     for_each_line(checkpoint.chunk_rows(c), line);
                  },
                  options.out, run, {});
 }

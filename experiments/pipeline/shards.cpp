@@ -40,7 +40,7 @@ void commit_shard(const fs::path& shards_dir, const ShardSpec& shard, json manif
     Fnv1a checksum;
     size_t count = 0;
     for (size_t c = 0; c < chunks; ++c) {
-      const std::string text = read_file(checkpoint.chunk_path(c));
+      const std::string text = checkpoint.chunk_rows(c);
       count += static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
       checksum.update(text);
       rows.write(text);
