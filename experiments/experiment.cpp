@@ -89,6 +89,7 @@ struct ExperimentPlan::Threads {
   struct Mine {
     AnswerCache answers;
     std::vector<std::unique_ptr<TrialContext>> contexts;
+    double trial_seconds = 0;
   };
   tbb::enumerable_thread_specific<Mine> mine;
 };
@@ -129,6 +130,17 @@ AnswerCacheStats ExperimentPlan::answer_cache_stats() const {
   return stats;
 }
 
+PlanTimes ExperimentPlan::times() const {
+  PlanTimes times;
+  for (const Threads::Mine& thread : threads_->mine) {
+    times.trials += thread.trial_seconds;
+    for (const auto& context : thread.contexts) {
+      if (context) times.clingo += context->kb_seconds();
+    }
+  }
+  return times;
+}
+
 size_t ExperimentPlan::jobs() const {
   return layout_.points.size() * static_cast<size_t>(config_.trials);
 }
@@ -147,6 +159,7 @@ void ExperimentPlan::run_trial(size_t point, uint64_t trial, ExperimentRow* rows
                                                  domains_->models[domains_->model_of[point]].get(),
                                                  share_answers_ ? &thread.answers : nullptr);
   }
+  const auto start = std::chrono::steady_clock::now();
   for (size_t s = 0; s < config_.strategies.size(); ++s) {
     ExperimentRow& row = rows[s];
     row.point = static_cast<int>(point);
@@ -162,6 +175,8 @@ void ExperimentPlan::run_trial(size_t point, uint64_t trial, ExperimentRow* rows
                        "\": " + e.what());
     }
   }
+  thread.trial_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 std::unique_ptr<tbb::global_control> thread_limit(int threads) {

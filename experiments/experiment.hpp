@@ -32,6 +32,12 @@ struct AnswerCacheStats {
   uint64_t lookups = 0, hits = 0;  // questions the caches were asked; answered from memory
 };
 
+// Thread-seconds so far, summed over the threads: in trials (all strategies of a job), and the
+// part of that in clingo.
+struct PlanTimes {
+  double trials = 0, clingo = 0;
+};
+
 struct ExperimentRow {
   int point = 0;
   uint64_t trial = 0;
@@ -77,7 +83,9 @@ class ExperimentPlan {
   void run_job(size_t job, ExperimentRow* rows) const;
   void run_trial(size_t point, uint64_t trial, ExperimentRow* rows) const;
   // The answer caches' questions and answers from memory so far, over all threads.
+  // Both read every thread's counters: call them when no job is running.
   AnswerCacheStats answer_cache_stats() const;
+  PlanTimes times() const;
 
  private:
   struct Threads;

@@ -281,7 +281,7 @@ json paired_test_json(const json& point, const std::string& a, const std::string
 
 void commit_results(const ExperimentConfig& config, const ExperimentResult& layout,
                     const LineSource& lines, const std::filesystem::path& directory,
-                    const nlohmann::json& run_info, const std::vector<std::string>& carried) {
+                    const RunInfo& run_info, const std::vector<std::string>& carried) {
   check_output_directory(directory, config.name);
   const std::filesystem::path dir = directory / config.name;
   const std::filesystem::path fresh =
@@ -303,7 +303,7 @@ void commit_results(const ExperimentConfig& config, const ExperimentResult& layo
         });
     csv.close();
     write_durably(fresh / "summary.json", summary.dump(1) + "\n");
-    if (!run_info.is_null()) write_durably(fresh / "run.json", run_info.dump(1) + "\n");
+    if (run_info) write_durably(fresh / "run.json", run_info().dump(1) + "\n");
     // Folders of the old result that belong to the new one too (the shards a merge read).
     for (const std::string& name : carried) {
       if (std::filesystem::exists(dir / name, ec) &&

@@ -72,12 +72,14 @@ nlohmann::json paired_test_json(const nlohmann::json& point, const std::string& 
                                 const std::string& b, const std::string& metric,
                                 const PairedTest& test);
 
-// Writes trials.csv (header + lines), summary.json and, unless null, run.json into a fresh
+// Writes trials.csv (header + lines), summary.json and, unless `run_info` is empty, run.json
+// (made when the other two are written, so it can say what writing them cost) into a fresh
 // folder and swaps it in for directory/<experiment>; `carried` subfolders of the old result
 // (a merge's shards) move into the new one.
+using RunInfo = std::function<nlohmann::json()>;
 void commit_results(const ExperimentConfig& config, const ExperimentResult& layout,
                     const LineSource& lines, const std::filesystem::path& directory,
-                    const nlohmann::json& run_info, const std::vector<std::string>& carried);
+                    const RunInfo& run_info, const std::vector<std::string>& carried);
 // The rows of a run held in memory (run_experiment), committed as above without run.json.
 void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
                    const std::filesystem::path& directory);

@@ -64,6 +64,7 @@ class TrialContext {
   const SceneSimulator& simulator(int target_class);
   const Calibration& calibration(int target_class);
   const DomainConfig& domain() const { return domain_; }
+  double kb_seconds() const { return kb_.solve_seconds(); }  // in clingo so far
   uint64_t seed() const { return seed_; }
 
  private:

@@ -256,6 +256,18 @@ TEST(ScaleOut, KillsAndDamagedRecordsResumeToTheUninterruptedRun) {
   // The four records before the changed one were reused; everything from it on ran again.
   const auto provenance = nlohmann::json::parse(read_text(dir / "out" / "smoke" / "run.json"));
   EXPECT_EQ(provenance["jobs_resumed"].get<size_t>(), 2u * 4u);
+  // Where the time went: the main thread's phases add up to no more than the run's wall time,
+  // and clingo's share lies within the trials' thread time.
+  const auto& phases = provenance["phases"];
+  ASSERT_EQ(phases.size(), 6u) << phases.dump();
+  for (const auto& [name, seconds] : phases.items()) EXPECT_GE(seconds.get<double>(), 0) << name;
+  EXPECT_LE(phases["start_up_seconds"].get<double>() + phases["trials_seconds"].get<double>() +
+                phases["checkpoint_wait_seconds"].get<double>(),
+            provenance["wall_seconds"].get<double>());
+  EXPECT_GT(phases["clingo_thread_seconds"].get<double>(), 0);
+  EXPECT_LE(phases["clingo_thread_seconds"].get<double>(),
+            phases["trial_thread_seconds"].get<double>());
+  EXPECT_GT(provenance["answer_cache"]["lookups"].get<double>(), 0);
 }
 
 TEST(ScaleOut, SigintAndSigtermStopWithinASecondAndLeaveAResumableCheckpoint) {

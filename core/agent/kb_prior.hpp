@@ -52,6 +52,7 @@ class AnswerSetPriors {
   const KbSpec& spec() const { return kb_.spec(); }
   // Answers shared with the other knowledge bases of this thread (null: none).
   void share_answers(AnswerCache* cache) { kb_.share_answers(cache); }
+  double solve_seconds() const { return kb_.solve_seconds(); }  // in clingo so far
 
  private:
   MultiShotKnowledgeBase kb_;

@@ -1,6 +1,7 @@
 #include "core/kb/knowledge_base.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -262,7 +263,10 @@ asp::SolveResult MultiShotKnowledgeBase::solve(const KbQuery& query) {
                              query.use_defaults ? asp::Truth::true_value : asp::Truth::false_value);
     defaults_true_ = query.use_defaults;
   }
-  return as_program_error(kb_, [&] { return control_.solve(); });
+  const auto start = std::chrono::steady_clock::now();
+  asp::SolveResult result = as_program_error(kb_, [&] { return control_.solve(); });
+  solve_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
 }
 
 asp::AnswerSet MultiShotKnowledgeBase::answer(const KbQuery& query) {

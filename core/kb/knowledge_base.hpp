@@ -116,6 +116,7 @@ class MultiShotKnowledgeBase final : public KnowledgeBase {
   const KbSpec& spec() const override { return kb_; }
   // From now on, answers come from `cache` when it has them, and go into it (null: none).
   void share_answers(AnswerCache* cache);
+  double solve_seconds() const { return solve_seconds_; }  // spent in clingo so far
 
  private:
   asp::SolveResult solve(const KbQuery& query);
@@ -138,6 +139,7 @@ class MultiShotKnowledgeBase final : public KnowledgeBase {
   size_t next_slot_ = 0;
   AnswerCache* cache_ = nullptr;
   int program_ = -1;  // in cache_
+  double solve_seconds_ = 0;
 };
 
 }  // namespace aspomdp

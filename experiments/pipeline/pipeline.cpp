@@ -65,11 +65,28 @@ json checkpoint_manifest(const ExperimentConfig& config, const PipelineOptions& 
   return manifest;
 }
 
+// Where a run's wall time went, for run.json: anyone can see it without a profiler.
+struct RunPhases {
+  double start_up = 0;         // output checks, the domain, its scene models and calibration
+  double trials = 0;           // the chunks computed (and stored as they finished)
+  double checkpoint_wait = 0;  // the checkpoint's writer catching up at the end
+  double output = 0;           // trials.csv and summary.json
+};
+
+json phases_json(const RunPhases& phases, const PlanTimes& times) {
+  return {{"start_up_seconds", phases.start_up},
+          {"trials_seconds", phases.trials},
+          {"checkpoint_wait_seconds", phases.checkpoint_wait},
+          {"output_seconds", phases.output},
+          {"trial_thread_seconds", times.trials},
+          {"clingo_thread_seconds", times.clingo}};
+}
+
 // Step 4: the chunks not done, on every rank; an interruption says how much was saved.
 PipelineOutcome run_missing_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
                                    const PipelineOptions& options,
                                    const std::vector<JobRange>& chunks, Checkpoint& checkpoint,
-                                   bool writer) {
+                                   bool writer, RunPhases& phases) {
   std::vector<uint8_t> done =
       options.cluster ? options.cluster->share_done(checkpoint.done()) : checkpoint.done();
   PipelineOutcome outcome;
@@ -77,9 +94,13 @@ PipelineOutcome run_missing_chunks(const ExperimentPlan& plan, const ExperimentC
     (done[c] ? outcome.jobs_reused : outcome.jobs_run) += chunks[c].size();
   try {
     Progress progress(outcome.jobs_run, options.progress && writer, config.name);
+    const RunClock running;
     run_chunks(plan, config, chunks, writer ? &checkpoint : nullptr,
                writer ? checkpoint.done() : done, options.cluster, progress);
+    phases.trials = running.seconds();
+    const RunClock waiting;
     if (writer) checkpoint.flush();
+    phases.checkpoint_wait = waiting.seconds();
   } catch (const Interrupted& stop) {
     if (writer) checkpoint.flush();  // the chunks finished before the signal are kept
     const size_t saved = writer ? checkpoint.chunks_on_disk() : 0;
@@ -95,13 +116,20 @@ PipelineOutcome run_missing_chunks(const ExperimentPlan& plan, const ExperimentC
 // Step 5 for a whole run: trials.csv from the chunks in order, then summary.json and run.json.
 void commit_run(const ExperimentConfig& config, const ExperimentPlan& plan,
                 const PipelineOptions& options, const Checkpoint& checkpoint, size_t chunks,
-                const json& run) {
-  commit_results(config, plan.layout(),
-                 [&](const std::function<void(std::string_view)>& line) {
-                   for (size_t c = 0; c < chunks; ++c)
-                     for_each_line(checkpoint.chunk_rows(c), line);
-                 },
-                 options.out, run, {});
+                json run, RunPhases phases) {
+  const RunClock writing;
+  commit_results(
+      config, plan.layout(),
+      [&](const std::function<void(std::string_view)>& line) {
+        for (size_t c = 0; c < chunks; ++c) for_each_line(checkpoint.chunk_rows(c), line);
+      },
+      options.out,
+      [&] {
+        phases.output = writing.seconds();
+        run["phases"] = phases_json(phases, plan.times());
+        return run;
+      },
+      {});
 }
 
 }  // namespace
@@ -115,6 +143,8 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   const std::unique_ptr<OutputLock> lock = writer ? take_output(config, options, paths) : nullptr;
   // Step 2: this run's jobs, in chunks.
   const ExperimentPlan plan(config);
+  RunPhases phases;
+  phases.start_up = clock.seconds();
   const JobRange range =
       options.shard ? shard_range(*options.shard, plan.jobs()) : JobRange{0, plan.jobs()};
   const std::vector<JobRange> chunks = chunks_of(range, options.chunk_jobs);
@@ -127,7 +157,8 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
     checkpoint.open(options.resume, options.force,
                     options.shard ? "shard " + shard_name(*options.shard) : "the run");
   // Step 4.
-  PipelineOutcome outcome = run_missing_chunks(plan, config, options, chunks, checkpoint, writer);
+  PipelineOutcome outcome =
+      run_missing_chunks(plan, config, options, chunks, checkpoint, writer, phases);
   outcome.trials = config.trials;
   outcome.rows = range.size() * config.strategies.size();
   if (!writer) return outcome;
@@ -143,7 +174,7 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
     outcome.written = paths.shards / shard_name(*options.shard);
     return outcome;
   }
-  commit_run(config, plan, options, checkpoint, chunks.size(), run);
+  commit_run(config, plan, options, checkpoint, chunks.size(), std::move(run), phases);
   outcome.written = paths.experiment;  // the checkpoint went with the old folder
   return outcome;
 }

@@ -173,11 +173,12 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
   json run = provenance(options, clock);
   run["merged_shards"] = json::array();
   for (const Shard& shard : shards) run["merged_shards"].push_back(shard.dir.filename().string());
-  commit_results(config, layout,
-                 [&](const std::function<void(std::string_view)>& line) {
-                   for (const std::string& text : texts) for_each_line(text, line);
-                 },
-                 out, run, {"shards"});
+  commit_results(
+      config, layout,
+      [&](const std::function<void(std::string_view)>& line) {
+        for (const std::string& text : texts) for_each_line(text, line);
+      },
+      out, [&run] { return run; }, {"shards"});
   outcome.written = experiment_dir;
   return outcome;
 }

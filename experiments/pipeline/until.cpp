@@ -156,7 +156,7 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
   run["until"] = {{"metric", rule.metric}, {"ci95_half_width_below", rule.half_width},
                   {"batch", batch},        {"max_trials", max},
                   {"batches", history},    {"final_trials", trials}};
-  commit_results(config, plan.layout(), rows.lines(), options.out, run, {});
+  commit_results(config, plan.layout(), rows.lines(), options.out, [&run] { return run; }, {});
   outcome.written = options.out / config.name;
   return outcome;
 }
