@@ -139,22 +139,21 @@ void SummaryBuilder::finish(const std::vector<PointSettings>& points) {
   for (auto& v : values_) std::vector<double>().swap(v);
 }
 
-// summary.json from the rows, one pass a metric: memory holds one metric of one point.
+// summary.json from the rows in one pass: memory holds the metrics of one point.
 json build_summary(const ExperimentConfig& config, const ExperimentResult& layout,
                    const std::vector<Column>& columns, const LineSource& lines,
-                   const std::function<void(std::string_view)>& first_pass_also) {
+                   const std::function<void(std::string_view)>& also) {
   const std::vector<Metric>& metrics = metric_table();
   std::vector<std::unique_ptr<SummaryBuilder>> builders;
-  for (size_t m = 0; m < metrics.size(); ++m) {
-    auto& builder =
-        *builders.emplace_back(std::make_unique<SummaryBuilder>(config, columns, metrics[m]));
-    builder.set_points(layout.points);
-    lines([&](std::string_view line) {
-      if (m == 0 && first_pass_also) first_pass_also(line);
-      builder.add_line(line);
-    });
-    builder.finish(layout.points);
+  for (const Metric& metric : metrics) {
+    builders.emplace_back(std::make_unique<SummaryBuilder>(config, columns, metric));
+    builders.back()->set_points(layout.points);
   }
+  lines([&](std::string_view line) {
+    if (also) also(line);
+    for (auto& builder : builders) builder->add_line(line);
+  });
+  for (auto& builder : builders) builder->finish(layout.points);
   json points = json::array(), pairs = json::array();
   const size_t strategies = config.strategies.size();
   for (size_t p = 0; p < layout.points.size(); ++p) {

@@ -30,7 +30,7 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
 std::string csv_header(const std::vector<Column>& columns);
 std::string csv_line(const std::vector<Column>& columns, const ExperimentRow& row);  // no newline
 
-// Calls its argument once per trials.csv row, in order; may be called again for another pass.
+// Calls its argument once per trials.csv row, in order.
 using LineSource = std::function<void(const std::function<void(std::string_view)>&)>;
 
 // One metric's part of summary.json from trials.csv rows given in order (point-major): per
@@ -61,11 +61,11 @@ class SummaryBuilder {
   std::vector<std::vector<nlohmann::json>> summaries_, pairs_;
 };
 
-// summary.json from the rows: one pass over them a metric (`first_pass_also` sees every line
-// of the first pass, so the CSV is written in the same read).
+// summary.json from the rows, in one pass over them (`also` sees every line of it, so the CSV
+// is written in the same read).
 nlohmann::json build_summary(const ExperimentConfig& config, const ExperimentResult& layout,
                              const std::vector<Column>& columns, const LineSource& lines,
-                             const std::function<void(std::string_view)>& first_pass_also);
+                             const std::function<void(std::string_view)>& also);
 
 // One paired comparison as summary.json's "pairs" and `aspomdp stats` print it.
 nlohmann::json paired_test_json(const nlohmann::json& point, const std::string& a,

@@ -139,6 +139,20 @@ TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& o
   }
 }
 
+// The strategies of a job run on one world: drawn once, then copied.
+const World& TrialContext::world_of(uint64_t trial, const WorldOptions& options) {
+  const WorldKey key{trial,
+                     options.knowledge,
+                     options.p_target_absent,
+                     options.start_cell,
+                     options.target_classes,
+                     options.history_domains};
+  if (!last_world_ || last_world_->first != key) {
+    last_world_.emplace(key, generate_world(domain_, seed_, trial, options));
+  }
+  return last_world_->second;
+}
+
 TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const StrategyOptions& options,
                                         uint64_t trial, const TrialSettings& settings,
                                         const TraceSink* trace) {
@@ -149,7 +163,7 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
   // user's own .lp files are checked with clingo, and a world breaking one is drawn again.
   if (!domain_.kb.programs.empty())
     world_options.obeys_kb = [this](const World& w) { return kb_.conflict(world_facts(w)); };
-  record.world = generate_world(domain_, seed_, trial, world_options);
+  record.world = world_of(trial, world_options);
   const World& world = record.world;
   record.true_room = world.target_present() ? domain_.map.room_of(world.target_cell()) : -1;
   const SceneSimulator& sim = simulator(world.target_class);

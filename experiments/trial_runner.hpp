@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,8 +74,20 @@ class TrialContext {
   std::vector<Observation> world_facts(const World& world) const;
   TrialRecord run_unchecked(const Strategy& strategy, const StrategyOptions& options,
                             uint64_t trial, const TrialSettings& settings, const TraceSink* trace);
+  // What a world depends on besides the domain and seed (the KB's rules are the context's own).
+  struct WorldKey {
+    uint64_t trial;
+    double knowledge, p_target_absent;
+    int start_cell;
+    std::vector<int> target_classes;
+    int history_domains;
+    friend bool operator==(const WorldKey&, const WorldKey&) = default;
+  };
+  const World& world_of(uint64_t trial, const WorldOptions& options);
+
   const DomainModels* shared_;
   AnswerSetPriors kb_;
+  std::optional<std::pair<WorldKey, World>> last_world_;
   std::map<int, std::unique_ptr<SceneSimulator>> simulators_;
   std::map<int, Calibration> calibrations_;
 };
