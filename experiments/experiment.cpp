@@ -115,6 +115,9 @@ ExperimentPlan::ExperimentPlan(const ExperimentConfig& config, bool share_answer
     : config_(config), share_answers_(share_answers), threads_(std::make_unique<Threads>()) {
   base_domain_ = std::make_unique<DomainConfig>(load_domain(config.domain_path));
   layout_ = layout_of(config, *base_domain_);
+  // One point asks each question once (a job's strategies share the KB's recent answers):
+  // a cache would only copy answers it never gives back.
+  share_answers_ = share_answers_ && layout_.points.size() > 1;
   domains_ =
       std::make_unique<PointDomains>(point_domains(*base_domain_, layout_.points, config.seed));
 }
