@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <map>
+#include <tuple>
 
 #include "core/base/text.hpp"
 #include "experiments/files.hpp"
@@ -107,6 +108,28 @@ ExperimentResult layout_of(const ExperimentConfig& config, const DomainConfig& d
 
 }  // namespace
 
+namespace {
+
+// Whether two points draw the same world for a trial (they differ only in what the world does
+// not depend on, such as the time limit or the metareasoning): only then do their knowledge
+// bases ask the same questions, and an answer cache can give any back. Otherwise it would
+// only copy answers (fig4's knowledge sweep: no question asked twice).
+bool points_share_worlds(const std::vector<PointSettings>& points) {
+  auto world_of = [](const PointSettings& p) {
+    const TrialSettings& t = p.trial;
+    return std::tuple(t.knowledge, t.p_target_absent, t.start_cell, t.target_classes,
+                      t.history_domains, p.domain);
+  };
+  for (size_t a = 0; a < points.size(); ++a) {
+    for (size_t b = a + 1; b < points.size(); ++b) {
+      if (world_of(points[a]) == world_of(points[b])) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 ExperimentResult experiment_layout(const ExperimentConfig& config) {
   return layout_of(config, load_domain(config.domain_path));
 }
@@ -115,9 +138,7 @@ ExperimentPlan::ExperimentPlan(const ExperimentConfig& config, bool share_answer
     : config_(config), share_answers_(share_answers), threads_(std::make_unique<Threads>()) {
   base_domain_ = std::make_unique<DomainConfig>(load_domain(config.domain_path));
   layout_ = layout_of(config, *base_domain_);
-  // One point asks each question once (a job's strategies share the KB's recent answers):
-  // a cache would only copy answers it never gives back.
-  share_answers_ = share_answers_ && layout_.points.size() > 1;
+  share_answers_ = share_answers_ && points_share_worlds(layout_.points);
   domains_ =
       std::make_unique<PointDomains>(point_domains(*base_domain_, layout_.points, config.seed));
 }

@@ -69,7 +69,8 @@ ExperimentResult experiment_layout(const ExperimentConfig& config);
 class ExperimentPlan {
  public:
   // `config` must outlive the plan. `share_answers`: each thread's knowledge bases share their
-  // answers across the points (AnswerCache); the rows are the same either way.
+  // answers across the points (AnswerCache), when two points draw the same worlds; the rows
+  // are the same either way.
   explicit ExperimentPlan(const ExperimentConfig& config, bool share_answers = true);
   ~ExperimentPlan();
   ExperimentPlan(const ExperimentPlan&) = delete;

@@ -164,11 +164,12 @@ TEST(ScaleOut, MpiRanksGiveThePlainRun) {
 
 TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
   const fs::path dir = testing::temp_dir("scaleout_resume");
-  const fs::path plain = plain_run(dir, 40);  // 80 jobs, 40 chunks of 2
+  const fs::path plain =
+      plain_run(dir, 100);  // 200 jobs, 100 chunks of 2: far from done when killed
   const std::vector<std::string> run = {"run",
                                         config("smoke.json"),
                                         "--trials",
-                                        "40",
+                                        "100",
                                         "--quiet",
                                         "--chunk-jobs",
                                         "2",
@@ -188,10 +189,10 @@ TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
   ASSERT_TRUE(signalled) << "the run ended before it was killed";
   const size_t saved = chunk_files(checkpoint);
   ASSERT_GE(saved, 20u);
-  ASSERT_LT(saved, 40u);
+  ASSERT_LT(saved, 100u);
   // A plain run into it says there is a partial run and refuses; --resume continues it.
   const std::string cli = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
-                          " --trials 40 --quiet --chunk-jobs 2 --out " + (dir / "out").string();
+                          " --trials 100 --quiet --chunk-jobs 2 --out " + (dir / "out").string();
   EXPECT_EQ(shell(cli + " 2>" + (dir / "err").string()), 2);
   EXPECT_NE(read_text(dir / "err").find("holds a partial run"), std::string::npos)
       << read_text(dir / "err");
@@ -203,7 +204,7 @@ TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
   // Only the unfinished work was redone.
   const auto provenance = nlohmann::json::parse(read_text(dir / "out" / "smoke" / "run.json"));
   EXPECT_EQ(provenance["jobs_resumed"].get<size_t>(), 2 * saved);
-  EXPECT_EQ(provenance["jobs_run"].get<size_t>(), 80 - 2 * saved);
+  EXPECT_EQ(provenance["jobs_run"].get<size_t>(), 200 - 2 * saved);
   EXPECT_FALSE(fs::exists(checkpoint));
 }
 
@@ -213,11 +214,11 @@ TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
 // the bytes of the uninterrupted run.
 TEST(ScaleOut, KillsAndDamagedRecordsResumeToTheUninterruptedRun) {
   const fs::path dir = testing::temp_dir("scaleout_damage");
-  const fs::path plain = plain_run(dir, 40);
+  const fs::path plain = plain_run(dir, 100);
   const std::vector<std::string> run = {"run",
                                         config("smoke.json"),
                                         "--trials",
-                                        "40",
+                                        "100",
                                         "--quiet",
                                         "--chunk-jobs",
                                         "2",
@@ -250,7 +251,7 @@ TEST(ScaleOut, KillsAndDamagedRecordsResumeToTheUninterruptedRun) {
   records.resize(records.rfind("#chunk ") + 30);
   std::ofstream(checkpoint / "chunks.csv", std::ios::binary | std::ios::trunc) << records;
   ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
-                  " --trials 40 --quiet --chunk-jobs 2 --resume --out " + (dir / "out").string()),
+                  " --trials 100 --quiet --chunk-jobs 2 --resume --out " + (dir / "out").string()),
             0);
   expect_same_result(plain, dir / "out" / "smoke");
   // The four records before the changed one were reused; everything from it on ran again.
@@ -267,7 +268,8 @@ TEST(ScaleOut, KillsAndDamagedRecordsResumeToTheUninterruptedRun) {
   EXPECT_GT(phases["clingo_thread_seconds"].get<double>(), 0);
   EXPECT_LE(phases["clingo_thread_seconds"].get<double>(),
             phases["trial_thread_seconds"].get<double>());
-  EXPECT_GT(provenance["answer_cache"]["lookups"].get<double>(), 0);
+  // smoke's points differ in knowledge: no two draw the same world, so no cache is kept.
+  EXPECT_EQ(provenance["answer_cache"]["lookups"].get<double>(), 0);
 }
 
 TEST(ScaleOut, SigintAndSigtermStopWithinASecondAndLeaveAResumableCheckpoint) {
