@@ -7,7 +7,6 @@
 #include <array>
 #include <chrono>
 #include <map>
-#include <tuple>
 
 #include "core/base/text.hpp"
 #include "experiments/files.hpp"
@@ -115,14 +114,11 @@ namespace {
 // bases ask the same questions, and an answer cache can give any back. Otherwise it would
 // only copy answers (fig4's knowledge sweep: no question asked twice).
 bool points_share_worlds(const std::vector<PointSettings>& points) {
-  auto world_of = [](const PointSettings& p) {
-    const TrialSettings& t = p.trial;
-    return std::tuple(t.knowledge, t.p_target_absent, t.start_cell, t.target_classes,
-                      t.history_domains, p.domain);
-  };
   for (size_t a = 0; a < points.size(); ++a) {
     for (size_t b = a + 1; b < points.size(); ++b) {
-      if (world_of(points[a]) == world_of(points[b])) return true;
+      if (points[a].domain == points[b].domain &&
+          same_draws(world_options(points[a].trial), world_options(points[b].trial)))
+        return true;
     }
   }
   return false;

@@ -139,26 +139,24 @@ TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& o
   }
 }
 
+WorldOptions world_options(const TrialSettings& settings) {
+  return {settings.knowledge,      settings.p_target_absent, settings.start_cell,
+          settings.target_classes, settings.history_domains, nullptr};
+}
+
 // The strategies of a job run on one world: drawn once, then copied.
 const World& TrialContext::world_of(uint64_t trial, const WorldOptions& options) {
-  const WorldKey key{trial,
-                     options.knowledge,
-                     options.p_target_absent,
-                     options.start_cell,
-                     options.target_classes,
-                     options.history_domains};
-  if (!last_world_ || last_world_->first != key) {
-    last_world_.emplace(key, generate_world(domain_, seed_, trial, options));
+  if (!last_world_ || last_world_->trial != trial || !same_draws(last_world_->options, options)) {
+    last_world_.emplace(DrawnWorld{trial, options, generate_world(domain_, seed_, trial, options)});
   }
-  return last_world_->second;
+  return last_world_->world;
 }
 
 TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const StrategyOptions& options,
                                         uint64_t trial, const TrialSettings& settings,
                                         const TraceSink* trace) {
   TrialRecord record;
-  WorldOptions world_options{settings.knowledge,      settings.p_target_absent, settings.start_cell,
-                             settings.target_classes, settings.history_domains, nullptr};
+  WorldOptions world_options = aspomdp::world_options(settings);
   // The built-in axioms hold by construction (one room each, `on` shares it); rules of the
   // user's own .lp files are checked with clingo, and a world breaking one is drawn again.
   if (!domain_.kb.programs.empty())

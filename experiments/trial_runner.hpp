@@ -49,6 +49,9 @@ class DomainModels {
 
 // Everything a thread needs to run trials on one domain: its own clingo control (controls are
 // not shared between threads), and the scene policies and calibrations per target class.
+// The world options a trial's settings give (without the KB check, which the context adds).
+WorldOptions world_options(const TrialSettings& settings);
+
 class TrialContext {
  public:
   // `shared`: models built beforehand (a sweep); without, they are built on first use.
@@ -74,20 +77,16 @@ class TrialContext {
   std::vector<Observation> world_facts(const World& world) const;
   TrialRecord run_unchecked(const Strategy& strategy, const StrategyOptions& options,
                             uint64_t trial, const TrialSettings& settings, const TraceSink* trace);
-  // What a world depends on besides the domain and seed (the KB's rules are the context's own).
-  struct WorldKey {
-    uint64_t trial;
-    double knowledge, p_target_absent;
-    int start_cell;
-    std::vector<int> target_classes;
-    int history_domains;
-    friend bool operator==(const WorldKey&, const WorldKey&) = default;
-  };
   const World& world_of(uint64_t trial, const WorldOptions& options);
 
   const DomainModels* shared_;
   AnswerSetPriors kb_;
-  std::optional<std::pair<WorldKey, World>> last_world_;
+  struct DrawnWorld {
+    uint64_t trial;
+    WorldOptions options;
+    World world;
+  };
+  std::optional<DrawnWorld> last_world_;
   std::map<int, std::unique_ptr<SceneSimulator>> simulators_;
   std::map<int, Calibration> calibrations_;
 };

@@ -53,6 +53,13 @@ struct WorldOptions {
   std::function<std::string(const World&)> obeys_kb;
 };
 inline constexpr int max_world_draws = 1000;
+// Whether two sets of options draw the same world for a trial of one domain and seed
+// (`obeys_kb` aside: it belongs to the KB, which the domain fixes).
+inline bool same_draws(const WorldOptions& a, const WorldOptions& b) {
+  return a.knowledge == b.knowledge && a.p_target_absent == b.p_target_absent &&
+         a.start_cell == b.start_cell && a.target_classes == b.target_classes &&
+         a.history_domains == b.history_domains;
+}
 
 // Placement (§IV-A, Postulate 1), per domain.world.placement:
 //   clustered   -- each primary class draws its room (its default room with p_default, else

@@ -162,31 +162,43 @@ TEST(ScaleOut, MpiRanksGiveThePlainRun) {
   }
 }
 
-TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
-  const fs::path dir = testing::temp_dir("scaleout_resume");
-  const fs::path plain =
-      plain_run(dir, 100);  // 200 jobs, 100 chunks of 2: far from done when killed
-  const std::vector<std::string> run = {"run",
-                                        config("smoke.json"),
-                                        "--trials",
-                                        "100",
-                                        "--quiet",
-                                        "--chunk-jobs",
-                                        "2",
-                                        "--threads",
-                                        "1",
-                                        "--out",
-                                        (dir / "out").string()};
-  const pid_t pid = start_cli(run, dir / "err");
-  const fs::path checkpoint = dir / "out" / "smoke" / "checkpoint";
+// smoke.json at 100 trials (200 jobs, 100 chunks of 2) on one thread into DIR/out: far from
+// done when a test kills it.
+std::vector<std::string> chunked_run(const fs::path& dir) {
+  return {"run",
+          config("smoke.json"),
+          "--trials",
+          "100",
+          "--quiet",
+          "--chunk-jobs",
+          "2",
+          "--threads",
+          "1",
+          "--out",
+          (dir / "out").string()};
+}
+
+// Starts `args` and kills it with SIGKILL once `checkpoint` holds `records` chunk records;
+// false when the run ended before it was killed.
+bool killed_at(const std::vector<std::string>& args, const fs::path& checkpoint, size_t records,
+               const fs::path& err) {
+  const pid_t pid = start_cli(args, err);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (chunk_files(checkpoint) < 20 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  while (chunk_files(checkpoint) < records && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   ::kill(pid, SIGKILL);
   bool signalled = false;
   wait_status(pid, &signalled);
-  ASSERT_TRUE(signalled) << "the run ended before it was killed";
+  return signalled;
+}
+
+TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
+  const fs::path dir = testing::temp_dir("scaleout_resume");
+  const fs::path plain = plain_run(dir, 100);
+  const fs::path checkpoint = dir / "out" / "smoke" / "checkpoint";
+  ASSERT_TRUE(killed_at(chunked_run(dir), checkpoint, 20, dir / "err"))
+      << "the run ended before it was killed";
   const size_t saved = chunk_files(checkpoint);
   ASSERT_GE(saved, 20u);
   ASSERT_LT(saved, 100u);
@@ -215,30 +227,13 @@ TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
 TEST(ScaleOut, KillsAndDamagedRecordsResumeToTheUninterruptedRun) {
   const fs::path dir = testing::temp_dir("scaleout_damage");
   const fs::path plain = plain_run(dir, 100);
-  const std::vector<std::string> run = {"run",
-                                        config("smoke.json"),
-                                        "--trials",
-                                        "100",
-                                        "--quiet",
-                                        "--chunk-jobs",
-                                        "2",
-                                        "--threads",
-                                        "1",
-                                        "--out",
-                                        (dir / "out").string()};
+  const std::vector<std::string> run = chunked_run(dir);
   std::vector<std::string> resume = run;
   resume.push_back("--resume");
   const fs::path checkpoint = dir / "out" / "smoke" / "checkpoint";
   for (const size_t at : {6u, 14u, 24u}) {
-    const pid_t pid = start_cli(at == 6 ? run : resume, dir / "err");
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (chunk_files(checkpoint) < at && std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-    ::kill(pid, SIGKILL);
-    bool signalled = false;
-    wait_status(pid, &signalled);
-    ASSERT_TRUE(signalled) << "the run ended before it was killed at " << at;
+    ASSERT_TRUE(killed_at(at == 6 ? run : resume, checkpoint, at, dir / "err"))
+        << "the run ended before it was killed at " << at;
   }
   std::string records = read_text(checkpoint / "chunks.csv");
   const size_t kept = chunk_files(checkpoint);
