@@ -249,5 +249,61 @@ TEST(Greedy, HeadsForTheMostProbableCellAndBreaksTiesByDistance) {
   EXPECT_EQ(greedy.next_scene({map, belief, model, map.cell_at(9, 3), 1.0}), map.cell_at(9, 4));
 }
 
+// The rule the greedy heuristic states, cell by cell with the map's own distances: the most
+// probable cell, near ties (1e-12 relative) to the nearer, then to the lower index.
+int greedy_by_rule(const GridMap& map, const CellBelief& belief, int robot) {
+  int best = 0;
+  double best_p = -1;
+  for (int c = 0; c < map.cells(); ++c) {
+    const double p = belief.probability(c);
+    const bool more = p > best_p * (1 + 1e-12);
+    const bool tie_nearer =
+        !more && p >= best_p * (1 - 1e-12) && map.distance(robot, c) < map.distance(robot, best);
+    if (more || tie_nearer) {
+      best_p = std::max(p, best_p);
+      best = c;
+    }
+  }
+  return best;
+}
+
+// The scan skips whole rooms by their largest cell and their distance: on random floors,
+// beliefs flat, with exact and near ties, and after scenes (which the rooms' maxima follow),
+// it must choose as the rule does from every start.
+TEST(Greedy, SkippingRoomsChoosesAsTheCellByCellRule) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const SceneSensorModel model;
+  int checked = 0, ties = 0;
+  for (int floor = 0; floor < 150; ++floor) {
+    const GridMap map = random_floor(rng);
+    Eigen::VectorXd prior = Eigen::VectorXd::Constant(map.cells(), 1.0);
+    const int kind = floor % 3;  // flat; a few equal peaks; peaks a rounding apart
+    for (int c = 0; c < map.cells() && kind > 0; ++c) {
+      if (u(rng) < 0.2) prior[c] = kind == 1 ? 3.0 : 3.0 * (1 + (u(rng) - 0.5) * 4e-12);
+    }
+    CellBelief tracked(prior), plain(prior);
+    tracked.track_regions(map.room_first_cells());
+    GreedyPolicy greedy;
+    for (int scene = 0; scene < 6; ++scene) {
+      for (int robot = 0; robot < map.cells(); ++robot) {
+        const int rule = greedy_by_rule(map, plain, robot);
+        ASSERT_EQ(greedy.next_scene({map, tracked, model, robot, 1.0}), rule)
+            << "floor " << floor << ", scene " << scene << ", robot " << robot;
+        ASSERT_EQ(greedy.next_scene({map, plain, model, robot, 1.0}), rule);
+        ties += map.distance(robot, rule) > 0 &&
+                plain.probability(rule) == plain.probability(plain.mode());
+        ++checked;
+      }
+      const int viewpoint = static_cast<int>(u(rng) * map.cells());
+      const bool present = u(rng) < 0.3;
+      tracked.observe_scene(map.field_of_view(viewpoint), model, present);
+      plain.observe_scene(map.field_of_view(viewpoint), model, present);
+    }
+  }
+  EXPECT_GT(checked, 10000);
+  EXPECT_GT(ties, 1000);  // decisions that a tie broken by distance settled
+}
+
 }  // namespace
 }  // namespace aspomdp

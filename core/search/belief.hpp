@@ -97,6 +97,7 @@ class CellBelief {
   // `region_begin` lists each region's first cell, ascending from 0; the last runs to size().
   void track_regions(std::vector<int> region_begin);
   bool tracks_regions() const { return !region_begin_.empty(); }
+  std::span<const int> region_begins() const { return region_begin_; }
   double region_weight(int r) const { return region_sum_[static_cast<size_t>(r)]; }
   double region_max_weight(int r) const { return region_max_[static_cast<size_t>(r)]; }
 

@@ -112,14 +112,14 @@ void LookaheadPolicy::expand(int node, int depth, double normaliser) {
 }
 
 // The best plan that starts with choice `c`: its own scene, then the best plan below each
-// answer, weighed by the answer's probability.
+// answer (node_value_, filled by evaluate), weighed by the answer's probability.
 LookaheadPolicy::PlanValue LookaheadPolicy::plan_after(const Choice& c, double rate) const {
   PlanValue plan{c.information - rate * c.time, c.information, c.time};
   if (c.children < 0) return plan;
   for (int z = 0; z < 2; ++z) {
     if (nodes_[c.children + z].first_choice < 0) continue;
     const double p = z == 1 ? c.p_present : 1 - c.p_present;
-    const PlanValue below = evaluate(c.children + z, rate, nullptr);
+    const PlanValue& below = node_value_[static_cast<size_t>(c.children + z)];
     plan.value += p * below.value;
     plan.information += p * below.information;
     plan.time += p * below.time;
@@ -127,23 +127,29 @@ LookaheadPolicy::PlanValue LookaheadPolicy::plan_after(const Choice& c, double r
   return plan;
 }
 
-// Expectimax of E[I] - rate E[time] below `node`; `best` (if given) receives the chosen
-// candidate's index.
-LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(int node, double rate, int* best) const {
-  const int first = nodes_[node].first_choice;
-  PlanValue result{-std::numeric_limits<double>::infinity(), 0, 0};
-  int chosen = -1;
-  for (int a = 0; a < static_cast<int>(candidates_.size()); ++a) {
-    const PlanValue plan = plan_after(choices_[first + a], rate);
-    // Ties go to the lower cell, as in the one-step policy.
-    if (chosen < 0 || plan.value > result.value ||
-        (plan.value == result.value && candidates_[a] < candidates_[chosen])) {
-      result = plan;
-      chosen = a;
+// Expectimax of E[I] - rate E[time] at every node, the root's last. A node's children come
+// after it (expand numbers them so), so one pass from the last node back has each child's
+// value ready when its parent needs it.
+LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(double rate) {
+  node_value_.resize(nodes_.size());
+  const int k = static_cast<int>(candidates_.size());
+  for (size_t node = nodes_.size(); node-- > 0;) {
+    const int first = nodes_[node].first_choice;
+    if (first < 0) continue;  // an answer that cannot come
+    PlanValue result{-std::numeric_limits<double>::infinity(), 0, 0};
+    int chosen = -1;
+    for (int a = 0; a < k; ++a) {
+      const PlanValue plan = plan_after(choices_[first + a], rate);
+      // Ties go to the lower cell, as in the one-step policy.
+      if (chosen < 0 || plan.value > result.value ||
+          (plan.value == result.value && candidates_[a] < candidates_[chosen])) {
+        result = plan;
+        chosen = a;
+      }
     }
+    node_value_[node] = result;
   }
-  if (best) *best = chosen;
-  return result;
+  return node_value_[0];
 }
 
 int LookaheadPolicy::next_scene(const SearchContext& context) {
@@ -157,12 +163,15 @@ int LookaheadPolicy::next_scene(const SearchContext& context) {
   // least the last one's, so rho rises to the best E[I] / E[time] in a few steps. (The
   // one-step ratio is no start: a plan of H scenes usually has a lower one.)
   rate_ = 0;
+  double evaluated_at = std::numeric_limits<double>::quiet_NaN();
   for (int step = 0; step < 50; ++step) {
-    const PlanValue plan = evaluate(0, rate_, nullptr);
+    const PlanValue plan = evaluate(rate_);
+    evaluated_at = rate_;
     const double next = plan.time > 0 ? plan.information / plan.time : 0.0;
     if (!(next > rate_ * (1 + 1e-13))) break;
     rate_ = next;
   }
+  if (!(evaluated_at == rate_)) evaluate(rate_);
   // The root's plans at the final rate, once: what last_first_actions() reports, and the
   // choice, by evaluate()'s rule (the largest value; ties to the lower cell).
   first_actions_.clear();

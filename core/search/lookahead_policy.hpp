@@ -64,7 +64,7 @@ class LookaheadPolicy final : public SearchPolicy {
   void choose_candidates(const SearchContext& context);
   void index_seen_cells(const SearchContext& context);
   void expand(int node, int depth, double normaliser);
-  PlanValue evaluate(int node, double rate, int* best) const;
+  PlanValue evaluate(double rate);
   PlanValue plan_after(const Choice& c, double rate) const;
 
   int horizon_, width_;
@@ -75,6 +75,7 @@ class LookaheadPolicy final : public SearchPolicy {
   std::vector<double> travel_;         // [from + 1][to] over candidates; row 0 from the robot
   std::vector<Node> nodes_;
   std::vector<Choice> choices_;
+  std::vector<PlanValue> node_value_;         // each node's best plan at the rate last evaluated
   std::vector<int> seen_cells_;               // every cell some candidate sees
   std::vector<std::vector<SeenCell>> views_;  // per candidate, its field of view in order
   std::vector<double> answer_likelihood_;     // [candidate][absent, present][seen cell]

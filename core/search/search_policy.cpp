@@ -376,28 +376,57 @@ int InformationGainPolicy::next_scene(const SearchContext& context) {
   return best.cell;
 }
 
-int GreedyPolicy::next_scene(const SearchContext& context) {
-  const int n = context.map.cells();
-  distances_.reset(context.map, context.robot_cell);
-  int best = 0, best_distance = -1;  // the walk to `best`, taken when a tie needs it
-  double best_p = -1;
-  for (int c = 0; c < n; ++c) {
+int GreedyPolicy::room_floor(const GridMap& map, int cell) {
+  const int room = map.room_of(cell);
+  int& floor = room_floor_[static_cast<size_t>(room)];
+  if (floor < 0) floor = distances_.to_room(room);
+  return floor;
+}
+
+void GreedyPolicy::scan(const SearchContext& context, int begin, int end, Choice& choice) {
+  for (int c = begin; c < end; ++c) {
     const double p = context.belief.probability(c);
     // Equal within rounding counts as a tie, broken by distance (then by index).
-    bool take = p > best_p * (1 + 1e-12);
+    bool take = p > choice.p * (1 + 1e-12);
     int distance = -1;
-    if (!take && p >= best_p * (1 - 1e-12)) {
-      if (best_distance < 0) best_distance = distances_.to(best);
-      distance = distances_.to(c);
-      take = distance < best_distance;
+    if (!take && p >= choice.p * (1 - 1e-12)) {
+      if (choice.distance < 0) choice.distance = distances_.to(choice.cell);
+      // The walk to c's room bounds the walk to c from below: a room no nearer than the best
+      // cell holds no nearer cell. (On a flat belief nearly every cell ties.)
+      if (room_floor(context.map, c) < choice.distance) {
+        distance = distances_.to(c);
+        take = distance < choice.distance;
+      }
     }
-    if (take) {
-      best_p = std::max(p, best_p);
-      best = c;
-      best_distance = distance;
-    }
+    if (take) choice = {std::max(p, choice.p), c, distance};
   }
-  return best;
+}
+
+int GreedyPolicy::next_scene(const SearchContext& context) {
+  const CellBelief& belief = context.belief;
+  distances_.reset(context.map, context.robot_cell);
+  room_floor_.assign(static_cast<size_t>(context.map.rooms()), -1);
+  Choice choice;
+  if (!belief.tracks_regions()) {
+    scan(context, 0, belief.size(), choice);
+    return choice.cell;
+  }
+  // The scan would take no cell of a region (a room) whose largest cell is below the best so
+  // far within rounding (p of any cell <= p of the largest, rounding included), nor of one
+  // whose largest is no more than a tie and which is no nearer than the best: skipped whole.
+  const std::span<const int> begins = belief.region_begins();
+  for (size_t r = 0; r < begins.size(); ++r) {
+    const int end = r + 1 < begins.size() ? begins[r + 1] : belief.size();
+    const double largest = belief.region_max_weight(static_cast<int>(r)) / belief.total_weight();
+    if (largest < choice.p * (1 - 1e-12)) continue;
+    const bool one_room = context.map.room_of(begins[r]) == context.map.room_of(end - 1);
+    if (one_room && choice.p >= 0 && largest <= choice.p * (1 + 1e-12)) {
+      if (choice.distance < 0) choice.distance = distances_.to(choice.cell);
+      if (room_floor(context.map, begins[r]) >= choice.distance) continue;
+    }
+    scan(context, begins[r], end, choice);
+  }
+  return choice.cell;
 }
 
 }  // namespace aspomdp

@@ -159,7 +159,18 @@ class GreedyPolicy final : public SearchPolicy {
   std::string name() const override { return "greedy"; }
 
  private:
+  struct Choice {
+    double p = -1;      // the best cell's probability
+    int cell = 0;       // the best cell
+    int distance = -1;  // the walk to it, taken when a tie needs it
+  };
+  // The cells begin .. end - 1 in order, each taken when more probable (or as probable and
+  // nearer) than the choice so far.
+  void scan(const SearchContext& context, int begin, int end, Choice& choice);
+  int room_floor(const GridMap& map, int cell);  // the walk to cell's room, once per decision
+
   DistancesFrom distances_;
+  std::vector<int> room_floor_;  // -1: not yet taken
 };
 
 }  // namespace aspomdp
