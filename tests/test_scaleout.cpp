@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
@@ -132,6 +133,24 @@ TEST(ScaleOut, MissingMismatchedOrDamagedShardsAreRefused) {
   EXPECT_EQ(shell(merge), 2);
   EXPECT_NE(read_text(dir / "err").find("checksum or row count differs from its manifest"),
             std::string::npos);
+  // A manifest without a field merge reads, or with one of the wrong type.
+  const fs::path manifest = dir / "out" / "smoke" / "shards" / "2-of-3" / "manifest.json";
+  const std::string good = read_text(manifest);
+  for (const auto& [key, value] : std::vector<std::pair<std::string, nlohmann::json>>{
+           {"jobs", nullptr}, {"checksum", 7}, {"jobs", {3}}}) {
+    nlohmann::json damaged = nlohmann::json::parse(good);
+    if (value.is_null()) {
+      damaged.erase(key);
+    } else {
+      damaged[key] = value;
+    }
+    std::ofstream(manifest, std::ios::trunc) << damaged.dump();
+    EXPECT_EQ(shell(merge), 2) << key;
+    EXPECT_NE(read_text(dir / "err").find("manifest.json: \"" + key + "\" is missing or malformed"),
+              std::string::npos)
+        << read_text(dir / "err");
+  }
+  std::ofstream(manifest, std::ios::trunc) << good;
   ASSERT_EQ(shell(cli + " --shard 1/3"), 0);
   EXPECT_EQ(shell(merge), 0);
   EXPECT_EQ(
@@ -246,9 +265,16 @@ TEST(ScaleOut, KillsAndDamagedRecordsResumeToTheUninterruptedRun) {
   records.resize(records.rfind("#chunk ") + 30);
   std::ofstream(checkpoint / "chunks.csv", std::ios::binary | std::ios::trunc) << records;
   ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
-                  " --trials 100 --quiet --chunk-jobs 2 --resume --out " + (dir / "out").string()),
+                  " --trials 100 --quiet --chunk-jobs 2 --resume --out " + (dir / "out").string() +
+                  " 2>" + (dir / "err").string()),
             0);
   expect_same_result(plain, dir / "out" / "smoke");
+  // The damage is reported by record, once, on one line.
+  const std::string err = read_text(dir / "err");
+  EXPECT_NE(err.find("chunks.csv: record 5 (chunk 4) fails its checksum (damaged on disk)"),
+            std::string::npos)
+      << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   // The four records before the changed one were reused; everything from it on ran again.
   const auto provenance = nlohmann::json::parse(read_text(dir / "out" / "smoke" / "run.json"));
   EXPECT_EQ(provenance["jobs_resumed"].get<size_t>(), 2u * 4u);
@@ -265,6 +291,49 @@ TEST(ScaleOut, KillsAndDamagedRecordsResumeToTheUninterruptedRun) {
             phases["trial_thread_seconds"].get<double>());
   // smoke's points differ in knowledge: no two draw the same world, so no cache is kept.
   EXPECT_EQ(provenance["answer_cache"]["lookups"].get<double>(), 0);
+}
+
+// The domain and KB files are part of a run as much as the experiment file: a resume or a merge
+// after either changed is refused, naming the file; put back, the run goes on to the
+// uninterrupted run's bytes.
+TEST(ScaleOut, AChangedDomainOrKbFileIsRefusedOnResumeAndMerge) {
+  const fs::path dir = testing::temp_dir("scaleout_inputs");
+  const fs::path cfg = dir / "cfg";
+  fs::create_directories(cfg);
+  for (const char* name : {"smoke.json", "domain_paper.json", "kb_paper.json"})
+    fs::copy_file(testing::source_dir() / "configs" / name, cfg / name);
+  const fs::path plain = plain_run(dir, 100);
+  std::vector<std::string> run = chunked_run(dir);
+  run[1] = (cfg / "smoke.json").string();
+  ASSERT_TRUE(killed_at(run, dir / "out" / "smoke" / "checkpoint", 4, dir / "err"));
+  const std::string domain = read_text(cfg / "domain_paper.json");
+  std::string edited = domain;
+  const size_t at = edited.find("\"p_default\": 0.8");
+  ASSERT_NE(at, std::string::npos);
+  edited.replace(at, 16, "\"p_default\": 0.3");
+  std::ofstream(cfg / "domain_paper.json", std::ios::trunc) << edited;
+  std::string resume;
+  for (const std::string& a : run) resume += " " + a;
+  resume = std::string(ASPOMDP_CLI) + resume + " --resume 2>" + (dir / "err").string();
+  EXPECT_EQ(shell(resume), 2);
+  EXPECT_NE(read_text(dir / "err").find("domain_paper.json has changed since the checkpoint"),
+            std::string::npos)
+      << read_text(dir / "err");
+  std::ofstream(cfg / "domain_paper.json", std::ios::trunc) << domain;
+  ASSERT_EQ(shell(resume), 0) << read_text(dir / "err");
+  expect_same_result(plain, dir / "out" / "smoke");
+  // Shards, then the KB edited before the merge.
+  const std::string shard = std::string(ASPOMDP_CLI) + " run " + (cfg / "smoke.json").string() +
+                            " --trials 4 --quiet --out " + (dir / "sharded").string();
+  for (int k : {0, 1}) ASSERT_EQ(shell(shard + " --shard " + std::to_string(k) + "/2"), 0);
+  std::ofstream(cfg / "kb_paper.json", std::ios::app) << "\n";
+  EXPECT_EQ(shell(std::string(ASPOMDP_CLI) + " merge " + (dir / "sharded" / "smoke").string() +
+                  " 2>" + (dir / "err").string()),
+            2);
+  EXPECT_NE(read_text(dir / "err").find("kb_paper.json has changed since the shards ran"),
+            std::string::npos)
+      << read_text(dir / "err");
+  EXPECT_FALSE(fs::exists(dir / "sharded" / "smoke" / "trials.csv"));
 }
 
 TEST(ScaleOut, SigintAndSigtermStopWithinASecondAndLeaveAResumableCheckpoint) {

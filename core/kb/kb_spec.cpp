@@ -185,7 +185,15 @@ json parse_json_text(std::string_view text, const std::string& source) {
   }
 }
 
+namespace {
+thread_local FilesRead* files_read = nullptr;
+}  // namespace
+
+FilesRead::FilesRead() : outer_(files_read) { files_read = this; }
+FilesRead::~FilesRead() { files_read = outer_; }
+
 json load_json_file(const std::filesystem::path& path) {
+  for (FilesRead* r = files_read; r != nullptr; r = r->outer_) r->files_.push_back(path);
   // A device or a FIFO ("kb": "/dev/zero") would be read forever.
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {

@@ -94,6 +94,22 @@ KbSpec load_kb(const std::filesystem::path& path);
 // Parses JSON text; a syntax error names source, line and column.
 nlohmann::json parse_json_text(std::string_view text, const std::string& source);
 nlohmann::json load_json_file(const std::filesystem::path& path);
+
+// While one lives, every JSON file load_json_file reads on this thread is listed in it (and in
+// every recorder it is nested in): the files a run was built from, which its identity hashes.
+class FilesRead {
+ public:
+  FilesRead();
+  ~FilesRead();
+  FilesRead(const FilesRead&) = delete;
+  FilesRead& operator=(const FilesRead&) = delete;
+  const std::vector<std::filesystem::path>& files() const { return files_; }
+
+ private:
+  friend nlohmann::json load_json_file(const std::filesystem::path& path);
+  FilesRead* outer_;
+  std::vector<std::filesystem::path> files_;
+};
 // A file that may start from another: {"extends": "base.json", ...changes}. The changes are
 // merged into the base as a JSON merge patch (RFC 7386: objects merge key by key, anything
 // else replaces, null deletes). The base's relative file names under `path_keys` (top-level

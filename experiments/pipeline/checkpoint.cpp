@@ -22,9 +22,8 @@ namespace {
 
 constexpr auto kSyncEvery = std::chrono::seconds(2);
 
-std::string record_header(size_t chunk, const std::string& rows) {
-  return "#chunk " + std::to_string(chunk) + " " + std::to_string(rows.size()) + " " +
-         fnv1a_hex(rows) + "\n";
+std::string record_header(size_t chunk, size_t bytes, const std::string& checksum) {
+  return "#chunk " + std::to_string(chunk) + " " + std::to_string(bytes) + " " + checksum + "\n";
 }
 
 }  // namespace
@@ -82,23 +81,38 @@ void Checkpoint::open(bool resume, bool force, const std::string& what) {
 // The records that hold, in file order; reading stops at the first that does not (a run killed
 // mid-append, or a power cut), and open() cuts the file there.
 void Checkpoint::read_records() {
-  std::ifstream in(dir_ / "chunks.csv", std::ios::binary);
+  const fs::path file = dir_ / "chunks.csv";
+  std::ifstream in(file, std::ios::binary);
   std::string header;
   uint64_t at = 0;
+  size_t good = 0;
   while (std::getline(in, header)) {
     size_t chunk = 0, bytes = 0;
     char sum[17] = {};
+    const bool torn = in.eof();  // the header's line never ended: a kill mid-append
     if (std::sscanf(header.c_str(), "#chunk %zu %zu %16s", &chunk, &bytes, sum) != 3 ||
-        chunk >= done_.size() || bytes > (1ull << 34))
+        chunk >= done_.size() || bytes > (1ull << 34)) {
+      if (!torn) damage_ = "record " + std::to_string(good + 1) + " is not a chunk record";
       break;
+    }
     std::string rows(bytes, '\0');
-    if (!in.read(rows.data(), static_cast<std::streamsize>(bytes)) || fnv1a_hex(rows) != sum) break;
+    if (!in.read(rows.data(), static_cast<std::streamsize>(bytes))) break;  // torn
+    if (fnv1a_hex(rows) != sum) {
+      damage_ = "record " + std::to_string(good + 1) + " (chunk " + std::to_string(chunk) +
+                ") fails its checksum";
+      break;
+    }
     const uint64_t offset = at + header.size() + 1;
-    records_[chunk] = Record{offset, bytes};
+    records_[chunk] = Record{offset, bytes, sum};
     done_[chunk] = 1;
     at = offset + bytes;
+    ++good;
   }
   end_ = at;
+  if (!damage_.empty()) {
+    damage_ = file.string() + ": " + damage_ + " (damaged on disk); its chunk and those of the " +
+              "records after it run again";
+  }
 }
 
 size_t Checkpoint::chunks_on_disk() {
@@ -178,7 +192,8 @@ void Checkpoint::writer_loop() {
 
 // Writer thread only: the record at the file's end.
 void Checkpoint::append(size_t chunk, const std::string& rows) {
-  const std::string text = record_header(chunk, rows) + rows;
+  std::string checksum = fnv1a_hex(rows);
+  const std::string text = record_header(chunk, rows.size(), checksum) + rows;
   const fs::path file = dir_ / "chunks.csv";
   size_t done = 0;
   while (done < text.size()) {
@@ -188,10 +203,10 @@ void Checkpoint::append(size_t chunk, const std::string& rows) {
     if (n <= 0) fail_io(file, "cannot append to the checkpoint");
     done += static_cast<size_t>(n);
   }
-  const Record record{end_ + (text.size() - rows.size()), rows.size()};
+  Record record{end_ + (text.size() - rows.size()), rows.size(), std::move(checksum)};
   end_ += text.size();
   const std::lock_guard lock(mutex_);
-  records_[chunk] = record;
+  records_[chunk] = std::move(record);
 }
 
 void Checkpoint::sync() {
@@ -211,6 +226,10 @@ std::string Checkpoint::chunk_rows(size_t chunk) const {
     if (n <= 0) fail_io(dir_ / "chunks.csv", "cannot read the checkpoint");
     done += static_cast<size_t>(n);
   }
+  if (fnv1a_hex(rows) != r->checksum) {
+    throw InputError((dir_ / "chunks.csv").string() + ": chunk " + std::to_string(chunk) +
+                     " changed on disk since it was written; run again with --resume");
+  }
   return rows;
 }
 
@@ -220,16 +239,23 @@ void Checkpoint::remove() {
 }
 
 void Checkpoint::check_matches(const json& found, const std::string& what) const {
-  for (const char* key : {"identity", "git_revision", "jobs", "chunk_jobs"}) {
+  auto refuse = [&](const std::string& why) {
+    throw InputError(dir_.string() + ": cannot resume " + what + ": " + why +
+                     "; run with --force to start again");
+  };
+  // Most telling first: the program, then an input file by name, then the rest.
+  if (found.value("git_revision", json()) != manifest_["git_revision"]) {
+    refuse("the program's revision (" + found.value("git_revision", json()).dump() + " then, " +
+           manifest_["git_revision"].dump() + " now) differs from the checkpoint's");
+  }
+  if (const std::string changed = changed_input(found.value("inputs", json()), manifest_["inputs"]);
+      !changed.empty())
+    refuse(changed + " since the checkpoint was written");
+  for (const char* key : {"identity", "jobs", "chunk_jobs"}) {
     if (found.value(key, json()) == manifest_[key]) continue;
-    std::string differs = key;
-    if (differs == "identity") differs = "the configuration, seed or settings";
-    if (differs == "git_revision") {
-      differs = "the program's revision (" + found.value(key, json()).dump() + " then, " +
-                manifest_[key].dump() + " now)";
-    }
-    throw InputError(dir_.string() + ": cannot resume " + what + ": " + differs +
-                     " differ from the checkpoint's; run with --force to start again");
+    const std::string differs =
+        std::string(key) == "identity" ? "the configuration, seed or settings" : key;
+    refuse(differs + " differ from the checkpoint's");
   }
 }
 

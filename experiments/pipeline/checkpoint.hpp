@@ -41,14 +41,19 @@ class Checkpoint {
   // Waits until every queued chunk is written and synced; rethrows a writer's error.
   void flush();
   size_t chunks_on_disk();
-  // A chunk's rows as written (after flush()).
+  // A chunk's rows as written (after flush()), checked against the record's checksum again:
+  // a record changed on disk since is an InputError, never a result.
   std::string chunk_rows(size_t chunk) const;
+  // After a resuming open(): the first record found damaged (complete but failing its
+  // checksum, or not a record), which with every record after it is run again; "" if none.
+  const std::string& damage() const { return damage_; }
   void remove();
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
   struct Record {
     uint64_t offset = 0, bytes = 0;  // of the rows, in chunks.csv
+    std::string checksum;            // FNV-1a of the rows, as in the header
   };
   void check_matches(const nlohmann::json& found, const std::string& what) const;
   void read_records();  // resume: the good records; the file is cut after the last
@@ -69,6 +74,7 @@ class Checkpoint {
   std::exception_ptr error_;
   std::vector<std::optional<Record>> records_;  // per chunk, on disk (under mutex_)
   std::thread writer_;
+  std::string damage_;
 };
 
 // A manifest.json (a checkpoint's or a shard's); InputError "PATH: damaged; `advice`".

@@ -1,5 +1,6 @@
 #include "experiments/pipeline/pipeline.hpp"
 
+#include <iostream>
 #include <memory>
 
 #include "core/base/input_error.hpp"
@@ -48,9 +49,11 @@ std::unique_ptr<OutputLock> take_output(const ExperimentConfig& config,
 // Step 3's manifest: what the run is, for a resume and a merge to check.
 json checkpoint_manifest(const ExperimentConfig& config, const PipelineOptions& options,
                          JobRange range, size_t total_jobs) {
+  const json inputs = input_files(config);
   json manifest = {{"experiment", config.name},
-                   {"identity", run_identity(config, options.overrides)},
+                   {"identity", run_identity(config, options.overrides, inputs)},
                    {"git_revision", git_revision()},
+                   {"inputs", inputs},
                    {"jobs", {range.begin, range.end}},
                    {"total_jobs", total_jobs},
                    {"chunk_jobs", options.chunk_jobs},
@@ -153,9 +156,11 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   // Step 3.
   const json manifest = checkpoint_manifest(config, options, range, plan.jobs());
   Checkpoint checkpoint(paths.checkpoint, manifest, chunks.size());
-  if (writer)
+  if (writer) {
     checkpoint.open(options.resume, options.force,
                     options.shard ? "shard " + shard_name(*options.shard) : "the run");
+    if (!checkpoint.damage().empty()) std::cerr << "aspomdp: " << checkpoint.damage() << '\n';
+  }
   // Step 4.
   PipelineOutcome outcome =
       run_missing_chunks(plan, config, options, chunks, checkpoint, writer, phases);

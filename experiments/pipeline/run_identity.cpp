@@ -8,14 +8,19 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <set>
 
 #include "core/kb/asp.hpp"
+#include "core/kb/kb_spec.hpp"
+#include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/pipeline.hpp"
+#include "sim/domain.hpp"
 
 namespace aspomdp {
 
 using nlohmann::json;
+namespace fs = std::filesystem;
 
 void Fnv1a::update(std::string_view text) {
   for (unsigned char c : text) {
@@ -36,11 +41,52 @@ std::string fnv1a_hex(std::string_view text) {
   return hash.hex();
 }
 
-std::string run_identity(const ExperimentConfig& config,
-                         const std::vector<std::string>& overrides) {
+json input_files(const ExperimentConfig& config) {
+  std::vector<fs::path> paths;
+  {
+    const FilesRead read;
+    const DomainConfig domain = load_domain(config.domain_path);
+    paths = read.files();
+    paths.insert(paths.end(), domain.kb.programs.begin(), domain.kb.programs.end());
+  }
+  for (const StrategyEntry& s : config.strategies) {
+    if (s.options.has("kernel_file") && !s.options.text("kernel_file").empty())
+      paths.emplace_back(s.options.text("kernel_file"));
+  }
+  json files = json::array();
+  std::set<std::string> listed;
+  for (const fs::path& p : paths) {
+    const std::string name = p.lexically_normal().string();
+    if (!listed.insert(name).second) continue;
+    files.push_back({{"file", name}, {"fnv1a", fnv1a_hex(read_file(p))}});
+  }
+  return files;
+}
+
+std::string changed_input(const json& then, const json& now) {
+  if (then == now) return "";
+  if (!then.is_array()) return "the input files are not recorded (an older checkpoint?)";
+  for (size_t i = 0; i < then.size() && i < now.size(); ++i) {
+    const std::string file = then[i].value("file", std::string("?"));
+    if (then[i].value("file", json()) != now[i].value("file", json())) {
+      return file + " was read then, " + now[i].value("file", std::string("?")) +
+             " is read now (the domain or KB names other files)";
+    }
+    if (then[i] != now[i]) return file + " has changed";
+  }
+  const json& longer = then.size() > now.size() ? then : now;
+  return longer[std::min(then.size(), now.size())].value("file", std::string("?")) +
+         (then.size() > now.size() ? " is no longer read" : " is read now but was not then");
+}
+
+std::string run_identity(const ExperimentConfig& config, const std::vector<std::string>& overrides,
+                         const json& inputs) {
+  json contents = json::array();
+  for (const json& file : inputs) contents.push_back(file.value("fnv1a", ""));
   const json identity = {{"experiment", config.name},   {"document", config.document},
                          {"settings", config.settings}, {"overrides", overrides},
-                         {"trials", config.trials},     {"seed", config.seed}};
+                         {"trials", config.trials},     {"seed", config.seed},
+                         {"inputs", contents}};
   return fnv1a_hex(identity.dump());
 }
 

@@ -26,9 +26,19 @@ class Fnv1a {
 };
 std::string fnv1a_hex(std::string_view text);
 
+// The files a run is built from beyond the experiment document, each with its FNV-1a: the
+// domain and every file it extends, its KB (and what that extends), the KB's programs and the
+// strategies' kernel files, in the order they are read. A JSON array of {"file", "fnv1a"}.
+nlohmann::json input_files(const ExperimentConfig& config);
+// "" when `now` lists the same files with the same contents as `then`; else what changed, naming
+// the file ("configs/domain_paper.json has changed").
+std::string changed_input(const nlohmann::json& then, const nlohmann::json& now);
+
 // The hash of what must agree for chunks, shards and a resumed run to belong to one result:
-// the experiment document, its settings, the --set overrides, trials and seed.
-std::string run_identity(const ExperimentConfig& config, const std::vector<std::string>& overrides);
+// the experiment document, its settings, the --set overrides, trials, seed and the contents of
+// the input files.
+std::string run_identity(const ExperimentConfig& config, const std::vector<std::string>& overrides,
+                         const nlohmann::json& inputs);
 
 // The wall clock of a run: when it started (UTC, for run.json) and how long it has taken.
 class RunClock {

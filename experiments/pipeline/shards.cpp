@@ -65,6 +65,29 @@ struct Shard {
   size_t begin = 0, end = 0;
 };
 
+// Every field merge reads, of the type it reads: else the manifest is damaged.
+void check_shard_manifest(const json& m, const fs::path& path) {
+  auto fail = [&](const char* key) {
+    throw InputError(path.string() + ": \"" + key +
+                     "\" is missing or malformed (damaged); run that shard again");
+  };
+  if (!m.is_object()) fail("jobs");
+  for (const char* key : {"total_jobs", "rows", "trials", "seed"}) {
+    if (!m.contains(key) || !m[key].is_number_unsigned()) fail(key);
+  }
+  for (const char* key : {"identity", "checksum", "config_path", "experiment"}) {
+    if (!m.contains(key) || !m[key].is_string()) fail(key);
+  }
+  const json& jobs = m.value("jobs", json());
+  if (!jobs.is_array() || jobs.size() != 2 || !jobs[0].is_number_unsigned() ||
+      !jobs[1].is_number_unsigned() || jobs[0].get<size_t>() > jobs[1].get<size_t>())
+    fail("jobs");
+  const json& overrides = m.value("overrides", json());
+  if (!overrides.is_array() ||
+      !std::all_of(overrides.begin(), overrides.end(), [](const json& o) { return o.is_string(); }))
+    fail("overrides");
+}
+
 // The finished shards under shards_dir, by first job, checked to be of one run.
 std::vector<Shard> collect_shards(const fs::path& shards_dir) {
   std::vector<Shard> shards;
@@ -77,6 +100,7 @@ std::vector<Shard> collect_shards(const fs::path& shards_dir) {
         continue;
       Shard shard{entry.path(),
                   read_manifest(entry.path() / "manifest.json", "run that shard again")};
+      check_shard_manifest(shard.manifest, entry.path() / "manifest.json");
       shard.begin = shard.manifest.at("jobs").at(0).get<size_t>();
       shard.end = shard.manifest.at("jobs").at(1).get<size_t>();
       shards.push_back(std::move(shard));
@@ -123,6 +147,21 @@ void check_coverage(const std::vector<Shard>& shards, const fs::path& shards_dir
   }
 }
 
+// The configuration and its input files as the shards ran them.
+void check_inputs_unchanged(const ExperimentConfig& config,
+                            const std::vector<std::string>& overrides, const Shard& first,
+                            const fs::path& source) {
+  const json inputs = input_files(config);
+  if (const std::string changed = changed_input(first.manifest.value("inputs", json()), inputs);
+      !changed.empty()) {
+    throw InputError(first.dir.string() + ": " + changed + " since the shards ran; run them again");
+  }
+  if (run_identity(config, overrides, inputs) != first.manifest.value("identity", json())) {
+    throw InputError(source.string() +
+                     ": differs from the configuration the shards ran (edited since?)");
+  }
+}
+
 }  // namespace
 
 PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& config_path,
@@ -141,10 +180,7 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
   config.trials = first.at("trials").get<int>();
   config.seed = first.at("seed").get<uint64_t>();
   for (const std::string& s : overrides) apply_override(config, s);
-  if (run_identity(config, overrides) != first.at("identity").get<std::string>()) {
-    throw InputError(source.string() +
-                     ": differs from the configuration the shards ran (edited since?)");
-  }
+  check_inputs_unchanged(config, overrides, shards.front(), source);
   std::vector<std::string> texts;
   for (const Shard& shard : shards) {
     std::string text = read_file(shard.dir / "rows.csv");
