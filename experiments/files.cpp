@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <stdio.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
 
@@ -137,28 +138,40 @@ std::string write_problem(const std::filesystem::path& dir) {
   return problem;
 }
 
-OutputLock::OutputLock(const std::filesystem::path& directory, const std::string& experiment) {
+OutputLock::OutputLock(const std::filesystem::path& directory, const std::string& experiment,
+                       Mode mode) {
   std::error_code ec;
   if (!std::filesystem::exists(directory, ec)) {
     std::filesystem::create_directories(directory, ec);
     created_ = directory;
   }
   path_ = directory / ("." + experiment + ".lock");
-  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) fail_io(path_, "cannot create the lock file");
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  // The last holder removes the file, so a lock taken on a file just removed is no lock: take
+  // it again until the file locked is the one at the path.
+  for (;;) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) fail_io(path_, "cannot create the lock file");
+    if (::flock(fd_, (mode == Mode::shared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError((directory / experiment).string() +
+                       ": another run is writing these results (" + path_.string() +
+                       " is locked); wait for it or choose another --out");
+    }
+    struct stat held {
+    }, named{};
+    if (::fstat(fd_, &held) == 0 && ::stat(path_.c_str(), &named) == 0 &&
+        held.st_ino == named.st_ino && held.st_dev == named.st_dev)
+      return;
     ::close(fd_);
-    fd_ = -1;
-    throw InputError((directory / experiment).string() +
-                     ": another run is writing these results (" + path_.string() +
-                     " is locked); wait for it or choose another --out");
   }
 }
 
 OutputLock::~OutputLock() {
   if (fd_ < 0) return;
   std::error_code ec;
-  std::filesystem::remove(path_, ec);
+  // Only the last holder (the one that can have it exclusively) removes the file.
+  if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) std::filesystem::remove(path_, ec);
   ::close(fd_);
   // A run refused after the lock was taken leaves no empty output folder behind.
   if (!created_.empty()) std::filesystem::remove(created_, ec);  // only removes it if empty

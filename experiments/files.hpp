@@ -44,11 +44,16 @@ void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& ta
 // Creates DIRECTORY/<experiment> and proves it writable, before a long run starts.
 void check_output_directory(const std::filesystem::path& directory, const std::string& experiment);
 
-// Keeps a second run out of DIRECTORY/<experiment> while this one lives (flock on a lock file
-// beside it); a second run is refused with an InputError.
+// Keeps other runs out of DIRECTORY/<experiment> while this one lives: flock on one lock file
+// beside it, DIRECTORY/.<experiment>.lock, which every kind of run takes. A plain run, a merge
+// and --until take it exclusively; the shards of a split run share it (each also holding its
+// own shard's lock), so shards run side by side but never beside a run that would replace
+// the folder they write into. A run that cannot have the lock is refused with an InputError.
 class OutputLock {
  public:
-  OutputLock(const std::filesystem::path& directory, const std::string& experiment);
+  enum class Mode { exclusive, shared };
+  OutputLock(const std::filesystem::path& directory, const std::string& experiment,
+             Mode mode = Mode::exclusive);
   ~OutputLock();
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;

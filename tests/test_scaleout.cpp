@@ -336,6 +336,57 @@ TEST(ScaleOut, AChangedDomainOrKbFileIsRefusedOnResumeAndMerge) {
   EXPECT_FALSE(fs::exists(dir / "sharded" / "smoke" / "trials.csv"));
 }
 
+// Plain runs, shards and merges share one lock per experiment folder: a plain run never
+// replaces a folder with shards in it, running or finished, and a shard never starts beside a
+// plain run.
+TEST(ScaleOut, PlainRunsAndShardsNeverClobberEachOther) {
+  const fs::path dir = testing::temp_dir("scaleout_locks");
+  const std::string out = (dir / "out").string();
+  const std::string cli = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                          " --trials 4 --quiet --out " + out;
+  // A shard still running: a plain run (and a merge) into the same folder is refused.
+  std::vector<std::string> running = chunked_run(dir);
+  running.insert(running.end(), {"--shard", "0/2"});
+  const fs::path shard_checkpoint = dir / "out" / "smoke" / "shards" / "0-of-2.checkpoint";
+  const pid_t pid = start_cli(running, dir / "shard_err");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (chunk_files(shard_checkpoint) < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_EQ(shell(cli + " 2>" + (dir / "err").string()), 2);
+  EXPECT_NE(read_text(dir / "err").find("another run is writing these results"), std::string::npos)
+      << read_text(dir / "err");
+  ::kill(pid, SIGKILL);
+  wait_status(pid);
+  EXPECT_GE(chunk_files(shard_checkpoint), 2u);  // the running shard's work is still there
+  // Finished shards: a plain run refuses to replace them.
+  fs::remove_all(dir / "out");
+  ASSERT_EQ(shell(cli + " --shard 0/2"), 0);
+  EXPECT_EQ(shell(cli + " 2>" + (dir / "err").string()), 2);
+  EXPECT_NE(read_text(dir / "err").find("holds 1 shard folder(s) of a split run"),
+            std::string::npos)
+      << read_text(dir / "err");
+  EXPECT_EQ(shell(cli + " --until \"time:ci95<5\" 2>" + (dir / "err").string()), 2);
+  EXPECT_NE(read_text(dir / "err").find("holds 1 shard folder(s)"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "out" / "smoke" / "shards" / "0-of-2" / "rows.csv"));
+  ASSERT_EQ(shell(cli + " --shard 1/2"), 0);
+  ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " merge " + out + "/smoke 2>/dev/null"), 0);
+  // A plain run while one holds the folder: a shard is refused too.
+  const pid_t plain = start_cli({"run", config("smoke.json"), "--trials", "100", "--quiet",
+                                 "--threads", "1", "--out", (dir / "other").string()},
+                                dir / "plain_err");
+  const fs::path lock = dir / "other" / ".smoke.lock";
+  while (!fs::exists(lock) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                  " --trials 100 --quiet --shard 0/2 --out " + (dir / "other").string() + " 2>" +
+                  (dir / "err").string()),
+            2);
+  EXPECT_NE(read_text(dir / "err").find("another run is writing these results"), std::string::npos)
+      << read_text(dir / "err");
+  ::kill(plain, SIGKILL);
+  wait_status(plain);
+}
+
 TEST(ScaleOut, SigintAndSigtermStopWithinASecondAndLeaveAResumableCheckpoint) {
   const fs::path dir = testing::temp_dir("scaleout_signals");
   const fs::path plain = plain_run(dir, 30);

@@ -28,12 +28,20 @@ struct RunPaths {
   fs::path experiment, shards, checkpoint;
 };
 
-// Step 1: the output checked writable and locked, before the run rather than after it.
-std::unique_ptr<OutputLock> take_output(const ExperimentConfig& config,
-                                        const PipelineOptions& options, const RunPaths& paths) {
+// Step 1: the output checked writable and locked, before the run rather than after it. Every
+// run takes the experiment's lock: a plain run alone, shards together (and each its own).
+struct OutputLocks {
+  std::unique_ptr<OutputLock> experiment, shard;
+};
+
+OutputLocks take_output(const ExperimentConfig& config, const PipelineOptions& options,
+                        const RunPaths& paths) {
+  OutputLocks locks;
   if (!options.shard) {
     check_output_directory(options.out, config.name);
-    return std::make_unique<OutputLock>(options.out, config.name);
+    locks.experiment = std::make_unique<OutputLock>(options.out, config.name);
+    refuse_beside_shards(paths.experiment);
+    return locks;
   }
   // Shards may start together: their common folders are made, never removed again.
   std::error_code ec;
@@ -43,7 +51,10 @@ std::unique_ptr<OutputLock> take_output(const ExperimentConfig& config,
   if (const std::string problem = write_problem(paths.shards); !problem.empty()) {
     throw InputError(paths.shards.string() + ": not writable (" + problem + ")");
   }
-  return std::make_unique<OutputLock>(paths.shards, shard_name(*options.shard));
+  locks.experiment =
+      std::make_unique<OutputLock>(options.out, config.name, OutputLock::Mode::shared);
+  locks.shard = std::make_unique<OutputLock>(paths.shards, shard_name(*options.shard));
+  return locks;
 }
 
 // Step 3's manifest: what the run is, for a resume and a merge to check.
@@ -143,7 +154,7 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   const auto limit = thread_limit(options.threads);
   const bool writer = !options.cluster || options.cluster->rank() == 0;
   const RunPaths paths(options, config.name);
-  const std::unique_ptr<OutputLock> lock = writer ? take_output(config, options, paths) : nullptr;
+  const OutputLocks locks = writer ? take_output(config, options, paths) : OutputLocks{};
   // Step 2: this run's jobs, in chunks.
   const ExperimentPlan plan(config);
   RunPhases phases;

@@ -26,6 +26,22 @@ JobRange shard_range(const ShardSpec& shard, size_t jobs) {
   return {jobs * k / n, jobs * (k + 1) / n};
 }
 
+void refuse_beside_shards(const fs::path& experiment_dir) {
+  const fs::path shards_dir = experiment_dir / "shards";
+  std::error_code ec;
+  if (!fs::is_directory(shards_dir, ec)) return;
+  size_t shards = 0;
+  for (const auto& entry : fs::directory_iterator(shards_dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    shards += !name.empty() && name.front() != '.';
+  }
+  if (shards == 0) return;
+  throw InputError(experiment_dir.string() + ": holds " + std::to_string(shards) +
+                   " shard folder(s) of a split run, which this run's result would replace; "
+                   "merge them (aspomdp merge " +
+                   experiment_dir.string() + "), move them away, or choose another --out");
+}
+
 // A finished shard: rows.csv (its rows, in job order) and manifest.json, swapped in whole.
 void commit_shard(const fs::path& shards_dir, const ShardSpec& shard, json manifest,
                   const Checkpoint& checkpoint, size_t chunks) {

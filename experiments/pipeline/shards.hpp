@@ -28,6 +28,10 @@ JobRange shard_range(const ShardSpec& shard, size_t jobs);
 void commit_shard(const std::filesystem::path& shards_dir, const ShardSpec& shard,
                   nlohmann::json manifest, const Checkpoint& checkpoint, size_t chunks);
 
+// A plain or --until run replaces its experiment's folder: refused while the folder holds
+// the shards of a split run (InputError naming them and how to merge).
+void refuse_beside_shards(const std::filesystem::path& experiment_dir);
+
 // `aspomdp merge DIR/<experiment>`: the shards under DIR/<experiment>/shards/ checked for one
 // configuration and every job exactly once, then committed as a plain run's files.
 // `config_path`: where the experiment file is now, when not where the shards recorded it.

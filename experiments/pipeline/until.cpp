@@ -12,6 +12,7 @@
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/pipeline.hpp"
 #include "experiments/pipeline/run_identity.hpp"
+#include "experiments/pipeline/shards.hpp"
 #include "experiments/progress.hpp"
 
 namespace aspomdp {
@@ -125,6 +126,7 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
   const auto limit = thread_limit(options.threads);
   check_output_directory(options.out, config.name);
   const OutputLock lock(options.out, config.name);
+  refuse_beside_shards(options.out / config.name);
   const UntilRule& rule = *options.until;
   const int batch = config.trials, max = trial_cap(rule, batch);
   const ExperimentPlan plan(config);
