@@ -73,6 +73,53 @@ void write_durably(const std::filesystem::path& path, std::string_view text) {
   file.close();
 }
 
+namespace {
+
+const char* kind_of(const struct stat& s) {
+  if (S_ISLNK(s.st_mode)) return "a symbolic link";
+  if (S_ISDIR(s.st_mode)) return "a folder";
+  if (S_ISFIFO(s.st_mode)) return "a FIFO";
+  if (S_ISCHR(s.st_mode) || S_ISBLK(s.st_mode)) return "a device";
+  if (S_ISSOCK(s.st_mode)) return "a socket";
+  return nullptr;
+}
+
+}  // namespace
+
+OutputFile::OutputFile(std::filesystem::path path, const std::vector<std::filesystem::path>& inputs)
+    : path_(std::move(path)) {
+  struct stat target {};
+  if (::lstat(path_.c_str(), &target) == 0) {
+    if (const char* kind = kind_of(target)) {
+      throw InputError(path_.string() + ": is " + kind +
+                       ", not a regular file; name a file to write");
+    }
+    for (const std::filesystem::path& input : inputs) {
+      struct stat read {};
+      if (::stat(input.c_str(), &read) == 0 && read.st_dev == target.st_dev &&
+          read.st_ino == target.st_ino)
+        throw InputError(path_.string() + ": is an input of this command; name another file");
+    }
+  }
+  const std::filesystem::path dir = path_.parent_path().empty() ? "." : path_.parent_path();
+  temporary_ = dir / ("." + path_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  file_ = std::make_unique<DurableFile>(temporary_);
+}
+
+OutputFile::~OutputFile() {
+  if (committed_) return;
+  file_.reset();
+  std::error_code ec;
+  std::filesystem::remove(temporary_, ec);
+}
+
+void OutputFile::commit() {
+  file_->close();
+  if (::rename(temporary_.c_str(), path_.c_str()) != 0) fail_io(path_, "cannot replace");
+  committed_ = true;
+  sync_directory(path_.parent_path().empty() ? "." : path_.parent_path());
+}
+
 void sync_directory(const std::filesystem::path& dir) {
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) fail_io(dir, "cannot open the folder to sync it");

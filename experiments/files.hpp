@@ -5,8 +5,10 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace aspomdp {
 
@@ -35,6 +37,26 @@ class DurableFile {
 };
 
 void write_durably(const std::filesystem::path& path, std::string_view text);
+// A file a command writes where the user said (a trace, a kernel): the text goes to a
+// temporary file beside `path`, which replaces it only once complete and durable, so a failed
+// write leaves `path` as it was. Refused with an InputError before anything is written: a
+// `path` that exists but is not a regular file (a device, FIFO, folder or symlink, which a
+// rename would replace), or that is one of the command's `inputs`.
+class OutputFile {
+ public:
+  OutputFile(std::filesystem::path path, const std::vector<std::filesystem::path>& inputs);
+  ~OutputFile();  // removes the temporary file unless committed
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  void write(std::string_view text) { file_->write(text); }
+  void commit();
+
+ private:
+  std::filesystem::path path_, temporary_;
+  std::unique_ptr<DurableFile> file_;
+  bool committed_ = false;
+};
+
 // Why bytes cannot be written and synced in `dir` ("" when they can).
 std::string write_problem(const std::filesystem::path& dir);
 void sync_directory(const std::filesystem::path& dir);

@@ -1,5 +1,6 @@
 // The aspomdp binary as a user runs it: exit status, stdout, stderr.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -346,7 +347,8 @@ TEST(Cli, AFailedTrialLeavesNoTraceFile) {
                              " --strategy pomdp_only --trace " + trace.string()),
                      "no placement obeys the KB's rules");
   EXPECT_FALSE(std::filesystem::exists(trace));
-  EXPECT_FALSE(std::filesystem::exists(trace.string() + ".tmp"));
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 }
 
 // Traces name the room of every cell, and a KB revision lists what the KB took in.
@@ -687,6 +689,52 @@ TEST(Cli, BadRunLeavesEarlierResultsUntouched) {
   EXPECT_EQ(std::filesystem::last_write_time(csv), before);
   std::ifstream again(csv);
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), {}), text);
+}
+
+// Files a command writes where the user says: never over a folder, FIFO, symlink or one of
+// the command's own inputs; on a failed write the old file stays and no temporary file is left;
+// and output that cannot be written to stdout is an error, not a silent exit 0.
+TEST(Cli, OutputPathsAreNeverClobberedAndWriteErrorsAreErrors) {
+  namespace fs = std::filesystem;
+  const auto dir = testing::temp_dir("cli_output_paths");
+  for (const char* name : {"domain_paper.json", "kb_paper.json"})
+    fs::copy_file(testing::source_dir() / "configs" / name, dir / name);
+  const std::string trial = "trial --config " + (dir / "domain_paper.json").string() + " --trace ";
+  const std::string kb = read_text(dir / "kb_paper.json");
+  expect_input_error(run_cli(trial + (dir / "kb_paper.json").string()),
+                     "is an input of this command");
+  EXPECT_EQ(read_text(dir / "kb_paper.json"), kb);
+  fs::create_directory(dir / "folder");
+  expect_input_error(run_cli(trial + (dir / "folder").string()), "is a folder");
+  fs::create_symlink(dir / "kb_paper.json", dir / "link");
+  expect_input_error(run_cli(trial + (dir / "link").string()), "is a symbolic link");
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
+  expect_input_error(run_cli(trial + (dir / "fifo").string()), "is a FIFO");
+  expect_input_error(run_cli("learn-kernel --domain " + (dir / "domain_paper.json").string() +
+                             " --out " + (dir / "kb_paper.json").string()),
+                     "is an input of this command");
+  EXPECT_EQ(read_text(dir / "kb_paper.json"), kb);
+  // A write that fails part way (files limited to 1 KiB; the trace is longer): the old trace
+  // stays whole and nothing else is left in the folder.
+  testing::write_file(dir / "t.jsonl", "old\n");
+  const std::string limited = "sh -c 'trap \"\" XFSZ; ulimit -f 1; exec " +
+                              std::string(ASPOMDP_CLI) + " " + trial + (dir / "t.jsonl").string() +
+                              "' >/dev/null 2>" + (dir / "err").string();
+  const int raw = std::system(limited.c_str());
+  EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 2);
+  EXPECT_NE(read_text(dir / "err").find("t.jsonl.tmp-"), std::string::npos)
+      << read_text(dir / "err");
+  EXPECT_EQ(read_text(dir / "t.jsonl"), "old\n");
+  fs::remove(dir / "err");
+  const CliRun full = run_cli(trial + (dir / "t.jsonl").string() + " > /dev/full");
+  expect_input_error(full, "standard output: cannot write");
+  const CliRun written = run_cli(trial + (dir / "t.jsonl").string());
+  EXPECT_EQ(written.status, 0) << written.err;
+  EXPECT_GT(read_text(dir / "t.jsonl").size(), 1000u);
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  for (const char* command : {"strategies", "metrics"})
+    expect_input_error(run_cli(std::string(command) + " > /dev/full"), "cannot write");
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include "core/search/kernel_policy.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
+#include "experiments/pipeline/run_identity.hpp"
 #include "experiments/trial_runner.hpp"
 
 namespace aspomdp::cli {
@@ -60,6 +62,7 @@ int learn_kernel(LearnKernelCli& o) {
         "--room-width times --room-height must lie in [1, 64] (the planner is exact there)");
   }
   const DomainConfig domain = load_domain(o.domain);
+  OutputFile file(o.out, domain_files(o.domain));  // refused before the training, not after
   KernelTraining& t = o.training;
   t.model = mean_learned_model(domain, t.seed);
   t.move_time = domain.world.move_time;
@@ -93,12 +96,8 @@ int learn_kernel(LearnKernelCli& o) {
         {"one_step_held_out_value_share", fit.one_step_value_share}}},
       {"revision", git_revision()}};
   const std::string text = kernel.to_json().dump(2) + "\n";
-  const std::filesystem::path tmp = o.out + ".tmp";
-  {
-    std::ofstream file(tmp, std::ios::binary);
-    if (!(file << text)) throw InputError(o.out + ": cannot write");
-  }
-  std::filesystem::rename(tmp, o.out);
+  file.write(text);
+  file.commit();
   std::cout << "learned a radius-" << t.radius << " kernel from the horizon-" << t.horizon
             << " planner on " << t.beliefs << " beliefs: log-likelihood " << fit.log_likelihood
             << " a belief; it takes"

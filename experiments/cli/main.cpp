@@ -1,6 +1,8 @@
 // aspomdp: mixed logical inference (ASP) and probabilistic planning (POMDPs) for robot search.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "core/base/text.hpp"
@@ -92,7 +94,14 @@ int main(int argc, char** argv) {
     return text;
   };
   try {
-    return run ? run() : 2;
+    const int status = run ? run() : 2;
+    // What a command printed counts as its output: a full disk or a closed pipe is an error.
+    std::cout.flush();
+    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      throw aspomdp::InputError(std::string("standard output: cannot write (") +
+                                std::strerror(errno) + ")");
+    }
+    return status;
   } catch (const aspomdp::InputError& e) {
     std::cerr << "aspomdp: " << one_line(e.what()) << '\n';
     aspomdp::cli::abort_mpi_ranks(2);

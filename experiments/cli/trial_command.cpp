@@ -9,6 +9,8 @@
 #include "core/scene/metareasoning.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/files.hpp"
+#include "experiments/pipeline/run_identity.hpp"
 #include "experiments/strategy.hpp"
 #include "experiments/trial_request.hpp"
 
@@ -22,27 +24,15 @@ struct TrialCli {
 };
 
 int run_trial_command(const TrialCli& cli) {
-  std::unique_ptr<std::ofstream> trace_file;
+  // A failed trial leaves no half-written trace: the file is replaced only when complete.
+  std::unique_ptr<OutputFile> trace_file;
   std::function<void(const nlohmann::json&)> trace;
   if (!cli.trace_path.empty()) {
-    trace_file = std::make_unique<std::ofstream>(cli.trace_path + ".tmp");
-    if (!*trace_file) throw InputError(cli.trace_path + ": cannot write the trace file");
-    trace = [&](const nlohmann::json& line) { *trace_file << line.dump() << '\n'; };
+    trace_file = std::make_unique<OutputFile>(cli.trace_path, domain_files(cli.request.config));
+    trace = [&](const nlohmann::json& line) { trace_file->write(line.dump() + "\n"); };
   }
-  nlohmann::json out;
-  try {
-    out = run_trial_request(cli.request, trace);
-  } catch (...) {
-    if (trace_file) {
-      trace_file.reset();
-      std::filesystem::remove(cli.trace_path + ".tmp");  // no half-written trace left behind
-    }
-    throw;
-  }
-  if (trace_file) {
-    trace_file->close();
-    std::filesystem::rename(cli.trace_path + ".tmp", cli.trace_path);
-  }
+  const nlohmann::json out = run_trial_request(cli.request, trace);
+  if (trace_file) trace_file->commit();
   std::cout << out.dump() << '\n';
   return 0;
 }

@@ -41,14 +41,16 @@ std::string fnv1a_hex(std::string_view text) {
   return hash.hex();
 }
 
+std::vector<fs::path> domain_files(const fs::path& domain_path) {
+  const FilesRead read;
+  const DomainConfig domain = load_domain(domain_path);
+  std::vector<fs::path> paths = read.files();
+  paths.insert(paths.end(), domain.kb.programs.begin(), domain.kb.programs.end());
+  return paths;
+}
+
 json input_files(const ExperimentConfig& config) {
-  std::vector<fs::path> paths;
-  {
-    const FilesRead read;
-    const DomainConfig domain = load_domain(config.domain_path);
-    paths = read.files();
-    paths.insert(paths.end(), domain.kb.programs.begin(), domain.kb.programs.end());
-  }
+  std::vector<fs::path> paths = domain_files(config.domain_path);
   for (const StrategyEntry& s : config.strategies) {
     if (s.options.has("kernel_file") && !s.options.text("kernel_file").empty())
       paths.emplace_back(s.options.text("kernel_file"));
