@@ -53,6 +53,15 @@ void report_parse_error(CLI::App& app, int argc, char** argv, const CLI::ParseEr
 
 }  // namespace
 
+// What a command printed counts as its output: a full disk or a closed pipe is an error.
+void check_stdout_written() {
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    throw aspomdp::InputError(std::string("standard output: cannot write (") +
+                              std::strerror(errno) + ")");
+  }
+}
+
 int main(int argc, char** argv) {
   CLI::App app{
       "aspomdp: knowledge bases in Answer Set Prolog (clingo) turned into priors for a hierarchy "
@@ -95,12 +104,7 @@ int main(int argc, char** argv) {
   };
   try {
     const int status = run ? run() : 2;
-    // What a command printed counts as its output: a full disk or a closed pipe is an error.
-    std::cout.flush();
-    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
-      throw aspomdp::InputError(std::string("standard output: cannot write (") +
-                                std::strerror(errno) + ")");
-    }
+    check_stdout_written();
     return status;
   } catch (const aspomdp::InputError& e) {
     std::cerr << "aspomdp: " << one_line(e.what()) << '\n';
