@@ -6,6 +6,7 @@
 #include <queue>
 #include <unordered_map>
 
+#include "core/base/stop.hpp"
 #include "core/base/text.hpp"
 
 namespace aspomdp {
@@ -100,6 +101,7 @@ class TrialLoop {
     plan();
     bool done = false;
     while (!done && !queue_.empty()) {
+      stop_if_asked();  // a long trial (a large map, a slow policy) still stops on a signal
       const Event event = queue_.pop();
       now_ = event.time;
       // A backstop: no sensible trial comes near this (the paper's take tens to hundreds).

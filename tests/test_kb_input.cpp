@@ -96,6 +96,29 @@ TEST(KbInput, OtherMistakes) {
             "test.json: objects[1] \"spices\".on: unknown object \"shelf\"");
 }
 
+// "on" chains must end: a cycle of any length is refused when the KB is read, so that
+// `prior`, `answer-set`, `trial` and `run` all refuse it alike, and nothing loops on it.
+TEST(KbInput, ObjectsStandingOnEachOtherInACycle) {
+  const std::string three = R"({"rooms": ["a"], "classes": {"object": null},
+    "objects": [{"name": "x", "class": "object", "on": "y"}, {"name": "y", "class": "object", "on": "z"},
+                {"name": "z", "class": "object", "on": "x"}, {"name": "w", "class": "object", "on": "x"}]})";
+  EXPECT_EQ(error_of(three),
+            "test.json: objects stand on each other in a cycle (x on y on z on x): an \"on\" "
+            "chain must end on an object that stands on nothing");
+  const auto kb = [](const std::string& x_on, const std::string& y_on) {
+    return R"({"rooms": ["a"], "classes": {"object": null}, "objects": [)"
+           R"({"name": "x", "class": "object")" +
+           x_on + R"(}, {"name": "y", "class": "object")" + y_on +
+           R"(}, {"name": "z", "class": "object", "on": "y"}]})";
+  };
+  EXPECT_NE(error_of(kb(R"(, "on": "y")", R"(, "on": "z")")).find("(y on z on y)"),
+            std::string::npos)
+      << error_of(kb(R"(, "on": "y")", R"(, "on": "z")"));
+  const std::string chain = kb(R"(, "on": "y")", "");  // x on y, z on y: no cycle
+  EXPECT_EQ(error_of(chain), "(accepted)");
+  EXPECT_EQ(testing::kb_from_json(chain).objects[0].on, 1);
+}
+
 TEST(KbInput, MissingFile) {
   try {
     load_kb("/nonexistent/kb.json");

@@ -423,6 +423,38 @@ TEST(ScaleOut, SigintAndSigtermStopWithinASecondAndLeaveAResumableCheckpoint) {
   expect_same_result(plain, dir / "out" / "smoke");
 }
 
+// One trial that runs for seconds (four 400 x 400 rooms, the horizon planner): SIGTERM stops
+// it within a second, in the middle of the trial, not after it.
+TEST(ScaleOut, ASignalStopsALongTrialInTheMiddle) {
+  const fs::path dir = testing::temp_dir("scaleout_long_trial");
+  nlohmann::json domain = nlohmann::json::parse(read_text(config("domain_paper.json")));
+  domain["kb"] = config("kb_paper.json");
+  for (size_t r = 0; r < 4; ++r) {
+    domain["map"]["rooms"][r]["x"] = 400 * r;
+    domain["map"]["rooms"][r]["width"] = domain["map"]["rooms"][r]["height"] = 400;
+  }
+  domain["map"]["doors"] = {{399, 2, 400, 2}, {799, 2, 800, 2}, {1199, 2, 1200, 2}};
+  domain["search"]["calibration_scenes"] = 200;
+  std::ofstream(dir / "domain.json") << domain.dump();
+  std::ofstream(dir / "long.json") << R"({"experiment": "long", "domain": "domain.json",
+    "trials": 1, "strategies": [{"strategy": "pomdp_only", "policy": "lookahead", "horizon": 3}]})";
+  const pid_t pid = start_cli({"run", (dir / "long.json").string(), "--quiet", "--threads", "1",
+                               "--out", (dir / "out").string()},
+                              dir / "err");
+  // The checkpoint's manifest is written once start-up is over: then the trial is under way.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(dir / "out" / "long" / "checkpoint" / "manifest.json") &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const auto sent = std::chrono::steady_clock::now();
+  ::kill(pid, SIGTERM);
+  EXPECT_EQ(wait_status(pid), 143) << read_text(dir / "err");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(), 1.0);
+  EXPECT_NE(read_text(dir / "err").find("0 of 1 chunks saved"), std::string::npos)
+      << read_text(dir / "err");
+}
+
 TEST(ScaleOut, UntilEqualsThePlainRunAtItsFinalTrialCount) {
   const fs::path dir = testing::temp_dir("scaleout_until");
   ASSERT_EQ(

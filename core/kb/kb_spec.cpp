@@ -400,6 +400,27 @@ void resolve_on(const std::vector<std::pair<size_t, std::string>>& on_names,
       throw InputError(source + ": " + where + ": an object cannot be on itself");
     kb.objects[i].on = o;
   }
+  // A chain of "on" must end on an object that stands on nothing: a cycle (a on b, b on a) has
+  // no room to take, and following it would never end. Each object is walked once: a walk
+  // meeting an object of an earlier, finished walk stops there.
+  std::vector<int> walk_of(kb.objects.size(), -1);
+  for (size_t start = 0; start < kb.objects.size(); ++start) {
+    std::vector<int> path;
+    for (int o = static_cast<int>(start); o >= 0 && walk_of[static_cast<size_t>(o)] < 0;
+         o = kb.objects[static_cast<size_t>(o)].on.value_or(-1)) {
+      walk_of[static_cast<size_t>(o)] = static_cast<int>(start);
+      path.push_back(o);
+      const int next = kb.objects[static_cast<size_t>(o)].on.value_or(-1);
+      if (next >= 0 && walk_of[static_cast<size_t>(next)] == static_cast<int>(start)) {
+        std::string cycle;
+        const auto first = std::find(path.begin(), path.end(), next);
+        for (auto it = first; it != path.end(); ++it) cycle += kb.objects[*it].name + " on ";
+        throw InputError(source + ": objects stand on each other in a cycle (" + cycle +
+                         kb.objects[static_cast<size_t>(next)].name +
+                         "): an \"on\" chain must end on an object that stands on nothing");
+      }
+    }
+  }
 }
 
 void parse_steps_and_programs(const Fields& top, const std::string& source,

@@ -10,8 +10,6 @@
 
 namespace aspomdp {
 
-std::atomic<int> stop_signal{0};
-
 std::vector<JobRange> chunks_of(JobRange range, size_t chunk_jobs) {
   std::vector<JobRange> chunks;
   for (size_t b = range.begin; b < range.end; b += chunk_jobs)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/stop.hpp"
 #include "experiments/experiment.hpp"
 
 namespace aspomdp {
@@ -43,18 +44,5 @@ std::vector<JobRange> chunks_of(JobRange range, size_t chunk_jobs);
 void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
                 const std::vector<JobRange>& chunks, Checkpoint* checkpoint,
                 std::vector<uint8_t>& done, Cluster* cluster, Progress& progress);
-
-// A run stopped by SIGINT or SIGTERM: its finished chunks are on disk.
-class Interrupted : public std::runtime_error {
- public:
-  Interrupted(int signal, const std::string& message)
-      : std::runtime_error(message), signal_(signal) {}
-  int signal() const { return signal_; }
-
- private:
-  int signal_;
-};
-// Set from a signal handler; every job checks it before it starts.
-extern std::atomic<int> stop_signal;
 
 }  // namespace aspomdp
