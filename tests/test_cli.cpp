@@ -630,6 +630,14 @@ TEST(Cli, RefusedRunCreatesNoOutputFolder) {
       run_cli("run " + (dir / "y.json").string() + " --out " + (dir / "out").string()),
       "\"domain\": ");
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  // Refused by the first trial (a time limit no trial could reach): no checkpoint is left to
+  // block the next run, and no folder.
+  const std::string smoke =
+      "run " + config("smoke.json") + " --trials 2 --out " + (dir / "out").string();
+  expect_input_error(run_cli(smoke + " --quiet --set time_limit=1e308"),
+                     "more than the limit of 1e5");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  EXPECT_EQ(run_cli(smoke + " --quiet").status, 0);
 }
 
 TEST(Cli, RunThenStatsReproducesTheSummaryPairs) {

@@ -69,6 +69,7 @@ void Checkpoint::open(bool resume, bool force, const std::string& what) {
     if (ec)
       throw InputError(dir_.string() + ": cannot create the checkpoint folder: " + ec.message());
     write_durably(dir_ / "manifest.json", manifest_.dump(1) + "\n");
+    started_here_ = true;
   }
   const fs::path file = dir_ / "chunks.csv";
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);

@@ -48,6 +48,8 @@ class Checkpoint {
   // checksum, or not a record), which with every record after it is run again; "" if none.
   const std::string& damage() const { return damage_; }
   void remove();
+  // Whether open() started this checkpoint (rather than finding one to resume).
+  bool started_here() const { return started_here_; }
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
@@ -75,6 +77,7 @@ class Checkpoint {
   std::vector<std::optional<Record>> records_;  // per chunk, on disk (under mutex_)
   std::thread writer_;
   std::string damage_;
+  bool started_here_ = false;
 };
 
 // A manifest.json (a checkpoint's or a shard's); InputError "PATH: damaged; `advice`".

@@ -127,6 +127,15 @@ PipelineOutcome run_missing_chunks(const ExperimentPlan& plan, const ExperimentC
   return outcome;
 }
 
+// A run that failed before any chunk was saved leaves neither its checkpoint nor the empty
+// folders made for it; one that saved some keeps them for --resume.
+void forget_if_empty(Checkpoint& checkpoint, const RunPaths& paths) {
+  if (!checkpoint.started_here() || checkpoint.chunks_on_disk() > 0) return;
+  checkpoint.remove();
+  std::error_code ec;
+  for (const fs::path& dir : {paths.shards, paths.experiment}) fs::remove(dir, ec);  // if empty
+}
+
 // Step 5 for a whole run: trials.csv from the chunks in order, then summary.json and run.json.
 void commit_run(const ExperimentConfig& config, const ExperimentPlan& plan,
                 const PipelineOptions& options, const Checkpoint& checkpoint, size_t chunks,
@@ -173,8 +182,15 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
     if (!checkpoint.damage().empty()) std::cerr << "aspomdp: " << checkpoint.damage() << '\n';
   }
   // Step 4.
-  PipelineOutcome outcome =
-      run_missing_chunks(plan, config, options, chunks, checkpoint, writer, phases);
+  PipelineOutcome outcome;
+  try {
+    outcome = run_missing_chunks(plan, config, options, chunks, checkpoint, writer, phases);
+  } catch (const Interrupted&) {
+    throw;
+  } catch (...) {
+    forget_if_empty(checkpoint, paths);  // refused before a result: nothing left behind
+    throw;
+  }
   outcome.trials = config.trials;
   outcome.rows = range.size() * config.strategies.size();
   if (!writer) return outcome;
