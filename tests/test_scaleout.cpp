@@ -375,7 +375,8 @@ TEST(ScaleOut, PlainRunsAndShardsNeverClobberEachOther) {
                                  "--threads", "1", "--out", (dir / "other").string()},
                                 dir / "plain_err");
   const fs::path lock = dir / "other" / ".smoke.lock";
-  while (!fs::exists(lock) && std::chrono::steady_clock::now() < deadline)
+  const auto started = std::chrono::steady_clock::now();
+  while (!fs::exists(lock) && std::chrono::steady_clock::now() < started + std::chrono::seconds(60))
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   EXPECT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
                   " --trials 100 --quiet --shard 0/2 --out " + (dir / "other").string() + " 2>" +
