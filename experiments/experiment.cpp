@@ -130,6 +130,10 @@ ExperimentResult experiment_layout(const ExperimentConfig& config) {
   return layout_of(config, load_domain(config.domain_path));
 }
 
+ExperimentResult experiment_layout(const ExperimentConfig& config, const DomainConfig& domain) {
+  return layout_of(config, domain);
+}
+
 ExperimentPlan::ExperimentPlan(const ExperimentConfig& config, bool share_answers)
     : config_(config), share_answers_(share_answers), threads_(std::make_unique<Threads>()) {
   base_domain_ = std::make_unique<DomainConfig>(load_domain(config.domain_path));

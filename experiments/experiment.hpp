@@ -61,6 +61,8 @@ struct PointDomains;
 
 // The points and the domain's names, for a run's columns, without building any model.
 ExperimentResult experiment_layout(const ExperimentConfig& config);
+// The same for the config's domain, loaded already.
+ExperimentResult experiment_layout(const ExperimentConfig& config, const DomainConfig& domain);
 
 // A run made ready: the sweep expanded, the domain loaded, the scene models built. Any job
 // (point, trial) can then be run on any thread, in any order, on any machine: its rows depend

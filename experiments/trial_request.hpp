@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/domain.hpp"
+
 namespace aspomdp {
 
 struct TrialRequest {
@@ -30,8 +32,11 @@ struct TrialRequest {
 };
 
 // Runs the trial and returns what `aspomdp trial` prints; `trace`, when given, receives each
-// event's JSON line as it happens. Bad input throws InputError with the CLI's message.
+// event's JSON line as it happens, and `loaded` (when given) the domain once it is read, before
+// the trial starts (where the trace is going can be checked against the files it came from).
+// Bad input throws InputError with the CLI's message.
 nlohmann::json run_trial_request(const TrialRequest& request,
-                                 const std::function<void(const nlohmann::json&)>& trace = {});
+                                 const std::function<void(const nlohmann::json&)>& trace = {},
+                                 const std::function<void(const DomainConfig&)>& loaded = {});
 
 }  // namespace aspomdp

@@ -374,7 +374,12 @@ void set_camera_radius(DomainConfig& domain, double radius) {
 }
 
 DomainConfig load_domain(const std::filesystem::path& path) {
-  return parse_domain(load_json_extending(path, {"kb"}), path.string(), path.parent_path());
+  const FilesRead read;
+  DomainConfig domain =
+      parse_domain(load_json_extending(path, {"kb"}), path.string(), path.parent_path());
+  domain.files = read.files();
+  domain.files.insert(domain.files.end(), domain.kb.programs.begin(), domain.kb.programs.end());
+  return domain;
 }
 
 }  // namespace aspomdp

@@ -84,6 +84,9 @@ struct RobotSettings {
 
 struct DomainConfig {
   std::string source;
+  // The files load_domain read it from, in order: the domain file and every file it extends,
+  // its KB file (and what that extends) and the KB's programs. What a run's identity hashes.
+  std::vector<std::filesystem::path> files;
   KbSpec kb;  // classes, defaults, objects; its rooms are the map's rooms, in order
   GridMap map;
   WorldTruth world;

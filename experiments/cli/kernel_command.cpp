@@ -10,7 +10,6 @@
 #include "experiments/experiment.hpp"
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
-#include "experiments/pipeline/run_identity.hpp"
 #include "experiments/trial_runner.hpp"
 
 namespace aspomdp::cli {
@@ -62,7 +61,7 @@ int learn_kernel(LearnKernelCli& o) {
         "--room-width times --room-height must lie in [1, 64] (the planner is exact there)");
   }
   const DomainConfig domain = load_domain(o.domain);
-  OutputFile file(o.out, domain_files(o.domain));  // refused before the training, not after
+  OutputFile file(o.out, domain.files);  // refused before the training, not after
   KernelTraining& t = o.training;
   t.model = mean_learned_model(domain, t.seed);
   t.move_time = domain.world.move_time;

@@ -10,7 +10,6 @@
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/files.hpp"
-#include "experiments/pipeline/run_identity.hpp"
 #include "experiments/strategy.hpp"
 #include "experiments/trial_request.hpp"
 
@@ -27,11 +26,14 @@ int run_trial_command(const TrialCli& cli) {
   // A failed trial leaves no half-written trace: the file is replaced only when complete.
   std::unique_ptr<OutputFile> trace_file;
   std::function<void(const nlohmann::json&)> trace;
+  std::function<void(const DomainConfig&)> open_trace;
   if (!cli.trace_path.empty()) {
-    trace_file = std::make_unique<OutputFile>(cli.trace_path, domain_files(cli.request.config));
+    open_trace = [&](const DomainConfig& domain) {
+      trace_file = std::make_unique<OutputFile>(cli.trace_path, domain.files);
+    };
     trace = [&](const nlohmann::json& line) { trace_file->write(line.dump() + "\n"); };
   }
-  const nlohmann::json out = run_trial_request(cli.request, trace);
+  const nlohmann::json out = run_trial_request(cli.request, trace, open_trace);
   if (trace_file) trace_file->commit();
   std::cout << out.dump() << '\n';
   return 0;

@@ -59,8 +59,9 @@ OutputLocks take_output(const ExperimentConfig& config, const PipelineOptions& o
 
 // Step 3's manifest: what the run is, for a resume and a merge to check.
 json checkpoint_manifest(const ExperimentConfig& config, const PipelineOptions& options,
-                         JobRange range, size_t total_jobs) {
-  const json inputs = input_files(config);
+                         const ExperimentPlan& plan, JobRange range) {
+  const json inputs = input_files(config, plan.base_domain());
+  const size_t total_jobs = plan.jobs();
   json manifest = {{"experiment", config.name},
                    {"identity", run_identity(config, options.overrides, inputs)},
                    {"git_revision", git_revision()},
@@ -174,7 +175,7 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   if (writer)
     refuse_beyond_disk(config.source, options.out, range.size() * config.strategies.size());
   // Step 3.
-  const json manifest = checkpoint_manifest(config, options, range, plan.jobs());
+  const json manifest = checkpoint_manifest(config, options, plan, range);
   Checkpoint checkpoint(paths.checkpoint, manifest, chunks.size());
   if (writer) {
     checkpoint.open(options.resume, options.force,

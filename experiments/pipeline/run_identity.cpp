@@ -11,7 +11,6 @@
 #include <set>
 
 #include "core/kb/asp.hpp"
-#include "core/kb/kb_spec.hpp"
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/pipeline.hpp"
@@ -41,16 +40,8 @@ std::string fnv1a_hex(std::string_view text) {
   return hash.hex();
 }
 
-std::vector<fs::path> domain_files(const fs::path& domain_path) {
-  const FilesRead read;
-  const DomainConfig domain = load_domain(domain_path);
-  std::vector<fs::path> paths = read.files();
-  paths.insert(paths.end(), domain.kb.programs.begin(), domain.kb.programs.end());
-  return paths;
-}
-
-json input_files(const ExperimentConfig& config) {
-  std::vector<fs::path> paths = domain_files(config.domain_path);
+json input_files(const ExperimentConfig& config, const DomainConfig& domain) {
+  std::vector<fs::path> paths = domain.files;
   for (const StrategyEntry& s : config.strategies) {
     if (s.options.has("kernel_file") && !s.options.text("kernel_file").empty())
       paths.emplace_back(s.options.text("kernel_file"));

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
@@ -27,13 +26,11 @@ class Fnv1a {
 };
 std::string fnv1a_hex(std::string_view text);
 
-// The files the domain at `domain_path` is built from, in the order they are read: it and
-// every file it extends, its KB (and what that extends) and the KB's programs.
-std::vector<std::filesystem::path> domain_files(const std::filesystem::path& domain_path);
 // The files a run is built from beyond the experiment document, each with its FNV-1a: the
 // domain and every file it extends, its KB (and what that extends), the KB's programs and the
 // strategies' kernel files, in the order they are read. A JSON array of {"file", "fnv1a"}.
-nlohmann::json input_files(const ExperimentConfig& config);
+// `domain` is the config's, as loaded.
+nlohmann::json input_files(const ExperimentConfig& config, const DomainConfig& domain);
 // "" when `now` lists the same files with the same contents as `then`; else what changed, naming
 // the file ("configs/domain_paper.json has changed").
 std::string changed_input(const nlohmann::json& then, const nlohmann::json& now);

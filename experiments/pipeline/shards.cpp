@@ -164,10 +164,10 @@ void check_coverage(const std::vector<Shard>& shards, const fs::path& shards_dir
 }
 
 // The configuration and its input files as the shards ran them.
-void check_inputs_unchanged(const ExperimentConfig& config,
+void check_inputs_unchanged(const ExperimentConfig& config, const DomainConfig& domain,
                             const std::vector<std::string>& overrides, const Shard& first,
                             const fs::path& source) {
-  const json inputs = input_files(config);
+  const json inputs = input_files(config, domain);
   if (const std::string changed = changed_input(first.manifest.value("inputs", json()), inputs);
       !changed.empty()) {
     throw InputError(first.dir.string() + ": " + changed + " since the shards ran; run them again");
@@ -196,7 +196,8 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
   config.trials = first.at("trials").get<int>();
   config.seed = first.at("seed").get<uint64_t>();
   for (const std::string& s : overrides) apply_override(config, s);
-  check_inputs_unchanged(config, overrides, shards.front(), source);
+  const DomainConfig domain = load_domain(config.domain_path);
+  check_inputs_unchanged(config, domain, overrides, shards.front(), source);
   std::vector<std::string> texts;
   for (const Shard& shard : shards) {
     std::string text = read_file(shard.dir / "rows.csv");
@@ -215,7 +216,7 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
                      "\"; name its folder " + config.name);
   }
   const OutputLock lock(out, config.name);
-  const ExperimentResult layout = experiment_layout(config);
+  const ExperimentResult layout = experiment_layout(config, domain);
   PipelineOptions options;
   options.argv = argv;
   PipelineOutcome outcome;
