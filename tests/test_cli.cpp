@@ -675,6 +675,44 @@ TEST(Cli, RunThenStatsReproducesTheSummaryPairs) {
                               " --metric time --pair asp_only,asp_pomdp");
   ASSERT_EQ(none.status, 0) << none.err;
   EXPECT_EQ(nlohmann::json::parse(none.out).size(), 0u);
+  // A row twice (it would overwrite its pair), a trial that is not a whole number (it would be
+  // paired with another row) and a "nan" or "inf" the run never writes are refused by line.
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(dir / "smoke/trials.csv");
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  const auto split_csv = [](const std::string& line) {  // empty cells kept
+    std::vector<std::string> cells(1);
+    for (char c : line) {
+      if (c == ',') {
+        cells.emplace_back();
+      } else {
+        cells.back().push_back(c);
+      }
+    }
+    return cells;
+  };
+  const std::vector<std::string> header = split_csv(lines[0]);
+  const auto at = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const auto damaged = [&](size_t column, const std::string& value, bool duplicate) {
+    std::vector<std::string> cells = split_csv(lines[3]);
+    if (!duplicate) cells[column] = value;
+    std::string text = lines[0] + "\n" + join(cells, ",") + "\n";
+    if (duplicate) text += lines[3] + "\n";
+    testing::write_file(dir / "bad.csv", text);
+    return run_cli("stats " + (dir / "bad.csv").string() + " --pair asp_pomdp,pomdp_only");
+  };
+  expect_input_error(damaged(0, "", true), "bad.csv:3: point 0, trial 0, strategy " +
+                                               split_csv(lines[3])[at("strategy")] +
+                                               " again (first at line 2)");
+  expect_input_error(damaged(at("trial"), "1.7", false),
+                     "bad.csv:2: column \"trial\" holds \"1.7\"");
+  expect_input_error(damaged(at("point"), "-1", false), "column \"point\" holds \"-1\"");
+  for (const char* value : {"nan", "inf"})
+    expect_input_error(damaged(at("time"), value, false), "column \"time\" holds");
 }
 
 TEST(Cli, BadRunLeavesEarlierResultsUntouched) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -57,11 +58,8 @@ extern "C" void on_stop_signal(int signal) {
   std::signal(signal, SIG_DFL);
 }
 
-int run_command(const RunCli& o, const std::vector<std::string>& argv) {
-  ExperimentConfig config = load_experiment(o.config);
-  if (o.trials > 0) config.trials = o.trials;
-  if (o.seed) config.seed = *o.seed;
-  for (const std::string& s : o.sets) apply_override(config, s);
+// The command line's options for the pipeline, checked.
+PipelineOptions pipeline_options(const RunCli& o, const std::vector<std::string>& argv) {
   if (o.threads < 0) throw InputError("--threads " + std::to_string(o.threads) + ": must be >= 0");
   if (o.chunk_jobs < 1 || o.chunk_jobs > 1000000)
     throw InputError("--chunk-jobs " + std::to_string(o.chunk_jobs) + ": must be in [1, 1000000]");
@@ -80,6 +78,15 @@ int run_command(const RunCli& o, const std::vector<std::string>& argv) {
   options.argv = argv;
   options.config_path = o.config;
   options.overrides = o.sets;
+  return options;
+}
+
+int run_command(const RunCli& o, const std::vector<std::string>& argv) {
+  ExperimentConfig config = load_experiment(o.config);
+  if (o.trials > 0) config.trials = o.trials;
+  if (o.seed) config.seed = *o.seed;
+  for (const std::string& s : o.sets) apply_override(config, s);
+  PipelineOptions options = pipeline_options(o, argv);
   std::unique_ptr<Cluster> cluster;
   if (o.mpi) {
     cluster = connect_mpi();
@@ -119,6 +126,78 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return out;
 }
 
+struct PairedValues {
+  double a = std::nan(""), b = std::nan("");
+  size_t row_a = 0, row_b = 0;  // the lines they came from (0: not yet)
+};
+
+// A cell of `column` at `row`: a finite number, or NaN when empty (a metric a trial does not
+// define); the run writes no "nan" or "inf".
+double metric_cell(const std::string& csv, const std::string& cell, const std::string& column,
+                   size_t row) {
+  if (cell.empty()) return std::nan("");
+  double value = 0;
+  const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
+  if (ec != std::errc() || end != cell.data() + cell.size() || !std::isfinite(value)) {
+    throw InputError(
+        csv + ":" + std::to_string(row) + ": column \"" + column + "\" holds \"" + cell +
+        "\", not a number (compare numeric columns: " + join(metric_names(), ", ") + ")");
+  }
+  return value;
+}
+
+// Point and trial index the pairs: whole numbers.
+long index_cell(const std::string& csv, const std::string& cell, const std::string& column,
+                size_t row) {
+  unsigned long long value = 0;
+  const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
+  if (cell.empty() || ec != std::errc() || end != cell.data() + cell.size() ||
+      value > static_cast<unsigned long long>(std::numeric_limits<long>::max())) {
+    throw InputError(csv + ":" + std::to_string(row) + ": column \"" + column + "\" holds \"" +
+                     cell + "\", not a whole number");
+  }
+  return static_cast<long>(value);
+}
+
+struct StatsColumns {
+  size_t point, trial, strategy, metric, count;
+};
+
+// Every row's metric for strategies a and b by (point, trial); each strategy's row of a pair
+// once. `names` receives every strategy the file holds.
+std::map<std::pair<long, long>, PairedValues> read_pairs(std::istream& in, const std::string& csv,
+                                                         const StatsColumns& column,
+                                                         const std::string& metric,
+                                                         const std::string& a, const std::string& b,
+                                                         std::vector<std::string>& names) {
+  std::string line;
+  std::map<std::pair<long, long>, PairedValues> values;  // (point, trial) -> the pair
+  size_t row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    const std::vector<std::string> cells = split_csv_line(line);
+    if (cells.size() != column.count) {
+      throw InputError(csv + ":" + std::to_string(row) + ": " + std::to_string(cells.size()) +
+                       " cells, the header has " + std::to_string(column.count));
+    }
+    const std::string& s = cells[column.strategy];
+    if (std::find(names.begin(), names.end(), s) == names.end()) names.push_back(s);
+    if (s != a && s != b) continue;
+    const double v = metric_cell(csv, cells[column.metric], metric, row);
+    PairedValues& pair = values[{index_cell(csv, cells[column.point], "point", row),
+                                 index_cell(csv, cells[column.trial], "trial", row)}];
+    size_t& seen = s == a ? pair.row_a : pair.row_b;
+    if (seen != 0) {
+      throw InputError(csv + ":" + std::to_string(row) + ": point " + cells[column.point] +
+                       ", trial " + cells[column.trial] + ", strategy " + s +
+                       " again (first at line " + std::to_string(seen) + ")");
+    }
+    seen = row;
+    (s == a ? pair.a : pair.b) = v;
+  }
+  return values;
+}
+
 struct StatsCli {
   std::string csv;
   std::string metric = "time";
@@ -137,48 +216,15 @@ int stats_command(const StatsCli& o) {
     }
     throw InputError(o.csv + ": no column \"" + name + "\"" + did_you_mean(name, header));
   };
-  const size_t point_col = column("point"), trial_col = column("trial"),
-               strategy_col = column("strategy");
-  const size_t metric_col = column(o.metric);
+  const StatsColumns columns{column("point"), column("trial"), column("strategy"), column(o.metric),
+                             header.size()};
   const size_t comma = o.pair.find(',');
   if (comma == std::string::npos)
     throw InputError("--pair " + o.pair + ": expected A,B (two strategy names)");
   const std::string a = o.pair.substr(0, comma), b = o.pair.substr(comma + 1);
   if (a == b) throw InputError("--pair " + o.pair + ": name two different strategies");
-  // An empty cell is a value the metric does not define (NaN); anything else must be a number.
-  auto number = [&](const std::string& cell, const std::string& name, size_t row) {
-    if (cell.empty()) return std::nan("");
-    double value = 0;
-    const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-    if (ec != std::errc() || end != cell.data() + cell.size()) {
-      throw InputError(
-          o.csv + ":" + std::to_string(row) + ": column \"" + name + "\" holds \"" + cell +
-          "\", not a number (compare numeric columns: " + join(metric_names(), ", ") + ")");
-    }
-    return value;
-  };
-  // (point, trial) -> value for a and for b
-  std::map<std::pair<long, long>, std::pair<double, double>> values;
   std::vector<std::string> names;
-  size_t row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    const std::vector<std::string> cells = split_csv_line(line);
-    if (cells.size() != header.size()) {
-      throw InputError(o.csv + ":" + std::to_string(row) + ": " + std::to_string(cells.size()) +
-                       " cells, the header has " + std::to_string(header.size()));
-    }
-    const std::string& s = cells[strategy_col];
-    if (std::find(names.begin(), names.end(), s) == names.end()) names.push_back(s);
-    if (s != a && s != b) continue;
-    const double v = number(cells[metric_col], o.metric, row);
-    auto& slot = values
-                     .try_emplace({static_cast<long>(number(cells[point_col], "point", row)),
-                                   static_cast<long>(number(cells[trial_col], "trial", row))},
-                                  std::nan(""), std::nan(""))
-                     .first->second;
-    (s == a ? slot.first : slot.second) = v;
-  }
+  const auto values = read_pairs(in, o.csv, columns, o.metric, a, b, names);
   for (const std::string& name : {a, b}) {
     if (std::find(names.begin(), names.end(), name) == names.end()) {
       throw InputError(o.csv + ": no strategy \"" + name + "\"" + did_you_mean(name, names));
@@ -187,9 +233,9 @@ int stats_command(const StatsCli& o) {
   nlohmann::json out = nlohmann::json::array();
   std::map<long, std::pair<std::vector<double>, std::vector<double>>> by_point;
   for (const auto& [key, v] : values) {
-    if (std::isnan(v.first) || std::isnan(v.second)) continue;
-    by_point[key.first].first.push_back(v.first);
-    by_point[key.first].second.push_back(v.second);
+    if (std::isnan(v.a) || std::isnan(v.b)) continue;
+    by_point[key.first].first.push_back(v.a);
+    by_point[key.first].second.push_back(v.b);
   }
   for (const auto& [point, v] : by_point) {
     out.push_back(paired_test_json(point, a, b, o.metric, paired_test(v.first, v.second)));
@@ -207,7 +253,9 @@ std::vector<std::string> process_arguments;
 const std::vector<std::string>& command_line() { return process_arguments; }
 void set_command_line(int argc, char** argv) { process_arguments.assign(argv, argv + argc); }
 
-void add_run_commands(CLI::App& app, Runner& run) {
+namespace {
+
+void add_run_command(CLI::App& app, Runner& run) {
   auto o = std::make_shared<RunCli>();
   CLI::App* cmd = app.add_subcommand(
       "run", "run a paired experiment (a sweep x strategies x trials) in parallel");
@@ -241,7 +289,9 @@ void add_run_commands(CLI::App& app, Runner& run) {
   cmd->add_option("--chunk-jobs", o->chunk_jobs, "(point, trial) jobs per checkpoint chunk")
       ->capture_default_str();
   cmd->callback([&run, o] { run = [o] { return run_command(*o, command_line()); }; });
+}
 
+void add_merge_command(CLI::App& app, Runner& run) {
   auto m = std::make_shared<std::pair<std::string, std::string>>();
   CLI::App* merge = app.add_subcommand(
       "merge",
@@ -257,7 +307,10 @@ void add_run_commands(CLI::App& app, Runner& run) {
       return 0;
     };
   });
+}
 
+// The tables a user reads to write an experiment file: strategies, parameters, metrics.
+void add_table_commands(CLI::App& app, Runner& run) {
   app.add_subcommand("strategies",
                      "list the registered strategies and their options (a markdown table)")
       ->callback([&run] {
@@ -284,7 +337,9 @@ void add_run_commands(CLI::App& app, Runner& run) {
       return 0;
     };
   });
+}
 
+void add_stats_command(CLI::App& app, Runner& run) {
   auto s = std::make_shared<StatsCli>();
   CLI::App* stats =
       app.add_subcommand("stats", "paired t-test and Wilcoxon signed-rank test from a trials.csv");
@@ -293,6 +348,15 @@ void add_run_commands(CLI::App& app, Runner& run) {
   stats->add_option("--pair", s->pair, "A,B: the two strategies (differences are A - B)")
       ->required();
   stats->callback([&run, s] { run = [s] { return stats_command(*s); }; });
+}
+
+}  // namespace
+
+void add_run_commands(CLI::App& app, Runner& run) {
+  add_run_command(app, run);
+  add_merge_command(app, run);
+  add_table_commands(app, run);
+  add_stats_command(app, run);
 }
 
 }  // namespace aspomdp::cli
