@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -66,6 +67,21 @@ size_t chunk_files(const fs::path& checkpoint) {
   std::ifstream in(checkpoint / "chunks.csv", std::ios::binary);
   size_t n = 0;
   for (std::string line; std::getline(in, line);) n += line.rfind("#chunk ", 0) == 0;
+  return n;
+}
+
+// The records of chunks.csv whose rows are all there: a kill -9 may leave the last one torn,
+// and a resume runs that chunk again.
+size_t complete_records(const fs::path& checkpoint) {
+  std::ifstream in(checkpoint / "chunks.csv", std::ios::binary);
+  size_t n = 0;
+  for (std::string header; std::getline(in, header);) {
+    size_t chunk = 0, bytes = 0;
+    if (std::sscanf(header.c_str(), "#chunk %zu %zu", &chunk, &bytes) != 2) break;
+    std::string rows(bytes, '\0');
+    if (!in.read(rows.data(), static_cast<std::streamsize>(bytes))) break;
+    ++n;
+  }
   return n;
 }
 
@@ -218,7 +234,7 @@ TEST(ScaleOut, KillNineHalfWayThenResumeGivesTheUninterruptedRun) {
   const fs::path checkpoint = dir / "out" / "smoke" / "checkpoint";
   ASSERT_TRUE(killed_at(chunked_run(dir), checkpoint, 20, dir / "err"))
       << "the run ended before it was killed";
-  const size_t saved = chunk_files(checkpoint);
+  const size_t saved = complete_records(checkpoint);
   ASSERT_GE(saved, 20u);
   ASSERT_LT(saved, 100u);
   // A plain run into it says there is a partial run and refuses; --resume continues it.
