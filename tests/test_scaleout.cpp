@@ -25,6 +25,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// How long a stopped run may take to exit. Under AddressSanitizer a process frees memory
+// several times slower and LeakSanitizer scans the heap at exit: the long trial below (a map of
+// 640 000 cells, each with its own neighbour and field-of-view lists) measured 0.6-0.9 s there
+// on an idle machine and 1.1 s on a loaded one, against 0.1 s in the plain build.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kStopSeconds = 3.0;
+#else
+constexpr double kStopSeconds = 1.0;
+#endif
+
 std::string config(const std::string& name) {
   return (testing::source_dir() / "configs" / name).string();
 }
@@ -426,7 +436,8 @@ TEST(ScaleOut, SigintAndSigtermStopWithinASecondAndLeaveAResumableCheckpoint) {
     const auto sent = std::chrono::steady_clock::now();
     ::kill(pid, signal);
     EXPECT_EQ(wait_status(pid), status);
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(), 1.0);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(),
+              kStopSeconds);
     const std::string err = read_text(dir / "err");
     EXPECT_NE(err.find(signal == SIGINT ? "stopped by SIGINT" : "stopped by SIGTERM"),
               std::string::npos)
@@ -467,7 +478,8 @@ TEST(ScaleOut, ASignalStopsALongTrialInTheMiddle) {
   const auto sent = std::chrono::steady_clock::now();
   ::kill(pid, SIGTERM);
   EXPECT_EQ(wait_status(pid), 143) << read_text(dir / "err");
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(), 1.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(),
+            kStopSeconds);
   EXPECT_NE(read_text(dir / "err").find("0 of 1 chunks saved"), std::string::npos)
       << read_text(dir / "err");
 }
