@@ -207,6 +207,94 @@ TEST(ScaleOut, MpiRanksGiveThePlainRun) {
   }
 }
 
+// The process of MPI rank `rank` whose command line names `marker`; -1 when there is none.
+pid_t rank_pid(const std::string& marker, int rank) {
+  const std::string wanted = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string cmdline = read_text(entry.path() / "cmdline");
+    if (cmdline.rfind(ASPOMDP_CLI, 0) != 0 || cmdline.find(marker) == std::string::npos) continue;
+    std::string environment = read_text(entry.path() / "environ");
+    std::replace(environment.begin(), environment.end(), '\0', '\n');
+    if (("\n" + environment + "\n").find("\n" + wanted + "\n") != std::string::npos)
+      return static_cast<pid_t>(std::stol(name));
+  }
+  return -1;
+}
+
+// A signal to one rank, the first or a worker, stops every rank within seconds; rank 0's
+// checkpoint keeps what had arrived, and each rank says what it did.
+TEST(ScaleOut, ASignalToAnyMpiRankStopsThemAllAndResumes) {
+  if (shell("command -v mpirun >/dev/null") != 0)
+    GTEST_SKIP() << "mpirun not installed (scripts/setup installs it)";
+  const fs::path dir = testing::temp_dir("scaleout_mpi_signal");
+  const fs::path plain = plain_run(dir, 100);
+  for (int signalled : {1, 0}) {
+    const fs::path out = dir / ("to" + std::to_string(signalled));
+    std::vector<std::string> argv = {"env",
+                                     "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0",
+                                     "OMPI_ALLOW_RUN_AS_ROOT=1",
+                                     "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1",
+                                     "OMPI_MCA_rmaps_base_oversubscribe=1",
+                                     "mpirun",
+                                     "--oversubscribe",
+                                     "-n",
+                                     "3",
+                                     ASPOMDP_CLI,
+                                     "run",
+                                     config("smoke.json"),
+                                     "--trials",
+                                     "100",
+                                     "--mpi",
+                                     "--chunk-jobs",
+                                     "2",
+                                     "--threads",
+                                     "1",
+                                     "--quiet",
+                                     "--out",
+                                     out.string()};
+    std::vector<char*> raw;
+    for (std::string& a : argv) raw.push_back(a.data());
+    raw.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    const std::string err = (dir / "err").string();
+    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t mpirun = -1;
+    ASSERT_EQ(posix_spawnp(&mpirun, "env", &actions, nullptr, raw.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&actions);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (chunk_files(out / "smoke" / "checkpoint") < 3 &&
+           std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    const pid_t rank = rank_pid(out.string(), signalled);
+    ASSERT_GT(rank, 0) << "rank " << signalled << " not found";
+    const auto sent = std::chrono::steady_clock::now();
+    ::kill(rank, SIGTERM);
+    EXPECT_EQ(wait_status(mpirun), 143) << read_text(dir / "err");
+    // Each rank stops between two jobs (tens of milliseconds here) and then waits for the
+    // others: a few seconds at most, against the 10 s after which a rank gives up on the rest.
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(), 8.0);
+    const std::string text = read_text(dir / "err");
+    const std::string by = signalled == 0 ? "rank 0 stopped by SIGTERM: "
+                                          : "rank 0 stopped (SIGTERM sent to rank 1): ";
+    EXPECT_NE(text.find(by), std::string::npos) << text;
+    EXPECT_NE(text.find("chunks saved; run the same command with --resume"), std::string::npos)
+        << text;
+    for (int r : {1, 2}) {
+      EXPECT_NE(text.find("rank " + std::to_string(r) + " stopped"), std::string::npos) << text;
+    }
+    EXPECT_NE(text.find("chunks to rank 0, which keeps the checkpoint"), std::string::npos) << text;
+    EXPECT_EQ(text.find("did not stop in time"), std::string::npos) << text;
+    EXPECT_EQ(text.find("0 of 100 chunks saved"), std::string::npos) << text;
+    ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                    " --trials 100 --chunk-jobs 2 --quiet --resume --out " + out.string()),
+              0);
+    expect_same_result(plain, out / "smoke");
+  }
+}
+
 // smoke.json at 100 trials (200 jobs, 100 chunks of 2) on one thread into DIR/out: far from
 // done when a test kills it.
 std::vector<std::string> chunked_run(const fs::path& dir) {

@@ -81,6 +81,31 @@ PipelineOptions pipeline_options(const RunCli& o, const std::vector<std::string>
   return options;
 }
 
+// A run stopped by a signal: what was kept, and the exit status. Over MPI every rank reports
+// its part, and a rank that the others did not answer in time ends the job.
+int report_stop(const Interrupted& stop, Cluster* cluster) {
+  const char* name = stop.signal() == SIGINT ? "SIGINT" : "SIGTERM";
+  const int status = 128 + stop.signal();
+  if (!cluster) {
+    std::fprintf(stderr, "aspomdp: stopped by %s: %s\n", name, stop.what());
+    return status;
+  }
+  if (cluster->stopped_by() == cluster->rank()) {
+    std::fprintf(stderr, "aspomdp: rank %d stopped by %s: %s\n", cluster->rank(), name,
+                 stop.what());
+  } else {
+    std::fprintf(stderr, "aspomdp: rank %d stopped (%s sent to rank %d): %s\n", cluster->rank(),
+                 name, cluster->stopped_by(), stop.what());
+  }
+  if (cluster->abandoned()) {
+    std::fprintf(stderr, "aspomdp: rank %d: the other ranks did not stop in time; ending them\n",
+                 cluster->rank());
+    std::fflush(stderr);
+    cluster->end_all_ranks(status);
+  }
+  return status;
+}
+
 int run_command(const RunCli& o, const std::vector<std::string>& argv) {
   ExperimentConfig config = load_experiment(o.config);
   if (o.trials > 0) config.trials = o.trials;
@@ -111,9 +136,7 @@ int run_command(const RunCli& o, const std::vector<std::string>& argv) {
     }
     return 0;
   } catch (const Interrupted& stop) {
-    std::fprintf(stderr, "aspomdp: stopped by %s: %s\n",
-                 stop.signal() == SIGINT ? "SIGINT" : "SIGTERM", stop.what());
-    return 128 + stop.signal();
+    return report_stop(stop, cluster.get());
   }
 }
 

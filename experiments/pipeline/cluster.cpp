@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <thread>
 
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/checkpoint.hpp"
@@ -20,13 +21,18 @@ std::vector<JobRange> chunks_of(JobRange range, size_t chunk_jobs) {
 namespace {
 
 // Runs jobs [range) with every thread and returns their trials.csv lines, in job order.
+// A rank's main thread (the only one that may call MPI) looks for another's stop between jobs.
 std::string run_chunk(const ExperimentPlan& plan, const ExperimentConfig& config,
-                      const std::vector<Column>& columns, JobRange range, Progress& progress) {
+                      const std::vector<Column>& columns, JobRange range, Progress& progress,
+                      Cluster* cluster) {
   const size_t strategies = config.strategies.size();
   std::vector<ExperimentRow> rows(range.size() * strategies);
+  const std::thread::id main_thread = std::this_thread::get_id();
   tbb::parallel_for(tbb::blocked_range<size_t>(range.begin, range.end, 1),
                     [&](const tbb::blocked_range<size_t>& r) {
                       for (size_t job = r.begin(); job != r.end(); ++job) {
+                        if (cluster && std::this_thread::get_id() == main_thread)
+                          cluster->poll_stop();
                         if (const int signal = stop_signal.load()) throw Interrupted(signal, "");
                         plan.run_job(job, &rows[(job - range.begin) * strategies]);
                         progress.add(1);
@@ -63,7 +69,7 @@ void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
   }
   for (size_t i = static_cast<size_t>(rank); i < pending.size(); i += static_cast<size_t>(ranks)) {
     const size_t c = pending[i];
-    std::string rows = run_chunk(plan, config, columns, chunks[c], progress);
+    std::string rows = run_chunk(plan, config, columns, chunks[c], progress, cluster);
     if (rank == 0) {
       checkpoint->write(c, std::move(rows));
       store_arrivals(false);
@@ -71,11 +77,14 @@ void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
       cluster->send_chunk(c, rows);
     }
   }
-  if (rank != 0) return cluster->finish_sending();
-  while (std::count(done.begin(), done.end(), 0) > 0) {
+  while (rank == 0 && std::count(done.begin(), done.end(), 0) > 0) {
     if (const int signal = stop_signal.load()) throw Interrupted(signal, "");
     store_arrivals(true);
   }
+  if (!cluster) return;
+  cluster->finish();
+  // A worker signalled after its last chunk has asked rank 0 to stop; it stops too.
+  if (const int signal = stop_signal.load(); signal && rank != 0) throw Interrupted(signal, "");
 }
 
 }  // namespace aspomdp

@@ -117,10 +117,21 @@ PipelineOutcome run_missing_chunks(const ExperimentPlan& plan, const ExperimentC
     if (writer) checkpoint.flush();
     phases.checkpoint_wait = waiting.seconds();
   } catch (const Interrupted& stop) {
-    if (writer) checkpoint.flush();  // the chunks finished before the signal are kept
-    const size_t saved = writer ? checkpoint.chunks_on_disk() : 0;
+    if (options.cluster) {
+      options.cluster->stop_all(stop.signal(), [&](size_t chunk, std::string&& rows) {
+        if (writer) checkpoint.write(chunk, std::move(rows));
+      });
+    }
+    if (!writer) {
+      const Cluster& cluster = *options.cluster;
+      throw Interrupted(stop.signal(), "rank " + std::to_string(cluster.rank()) + " had sent " +
+                                           std::to_string(cluster.chunks_sent()) +
+                                           " chunks to rank 0, which keeps the checkpoint");
+    }
+    checkpoint.flush();  // the chunks finished before the signal are kept
     throw Interrupted(stop.signal(),
-                      checkpoint.dir().string() + ": " + std::to_string(saved) + " of " +
+                      checkpoint.dir().string() + ": " +
+                          std::to_string(checkpoint.chunks_on_disk()) + " of " +
                           std::to_string(chunks.size()) +
                           " chunks saved; run the same command with --resume to continue");
   }
