@@ -9,7 +9,9 @@ results directory with a verdict each, in four columns:
   camera, correlated -- the same runs' correlation-aware robot (strategies named *_correlated
                  stand in for their namesakes)
 
-Usage: scripts/claims [RESULTS_DIR]   (default results; writes RESULTS_DIR/claims.md and prints it)
+Usage: scripts/claims [RESULTS_DIR]   (default: the repository's results; writes RESULTS_DIR/claims.md
+       and prints it). A results directory none of whose claims could be measured, or with a
+       summary.json that cannot be read, is refused (one line on stderr, exit 2, nothing written).
 
 Verdicts (defined once, applied by the code below):
   holds   -- every part of the claim holds: a number the paper gives "≈ x" is within the
@@ -25,6 +27,7 @@ Verdicts (defined once, applied by the code below):
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -33,17 +36,81 @@ import pandas as pd
 
 HOLDS, CLOSE, DIFFERS = "holds", "close", "differs"
 RANK = {HOLDS: 0, CLOSE: 1, DIFFERS: 2}
-CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(os.path.dirname(__file__), "..", "build", "experiments", "aspomdp")
+REPOSITORY = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(REPOSITORY, "build", "experiments", "aspomdp")
 _METRICS = None
+
+
+class InputError(Exception):
+    """A results directory or tool that cannot be read: the whole table is refused, where a
+    missing run only leaves its claims "not run" (measure() does not catch this)."""
+
+
+def run_cli(*args):
+    """aspomdp's stdout; its refusal (its own one-line message) as an InputError."""
+    try:
+        done = subprocess.run([CLI, *args], capture_output=True, text=True)
+    except OSError as e:
+        raise InputError(f"{CLI}: cannot run it ({e.strerror}); build it with scripts/build or set ASPOMDP_CLI")
+    if done.returncode != 0:
+        lines = done.stderr.strip().splitlines() or [f"exit code {done.returncode}"]
+        raise InputError(f"aspomdp {args[0]} failed: {lines[-1]}")
+    return done.stdout
 
 
 def metric_table():
     """The metrics as the program defines them (`aspomdp metrics --json`): {name: its row}."""
     global _METRICS
     if _METRICS is None:
-        out = subprocess.run([CLI, "metrics", "--json"], capture_output=True, text=True, check=True)
-        _METRICS = {m["name"]: m for m in json.loads(out.stdout)}
+        try:
+            _METRICS = {m["name"]: m for m in json.loads(run_cli("metrics", "--json"))}
+        except (ValueError, TypeError, KeyError) as e:
+            raise InputError(f"{CLI} metrics --json: not the metric table ({e})")
     return _METRICS
+
+
+def read_summary(path):
+    """summary.json as aspomdp writes it. A missing file is FileNotFoundError (its claims are
+    "not run"); one that is there but unreadable, cut short or not a summary is an InputError,
+    since measuring around it would report a broken run as one never made."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            summary = json.load(f)
+    except FileNotFoundError:
+        raise
+    except json.JSONDecodeError as e:
+        raise InputError(f"{path}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg} (a truncated file?)")
+    except (OSError, ValueError) as e:
+        raise InputError(f"{path}: cannot read it ({getattr(e, 'strerror', None) or e})")
+    if not isinstance(summary, dict):
+        raise InputError(f"{path}: not an aspomdp summary (a JSON {type(summary).__name__}, not an object)")
+    for key in ("points", "pairs"):
+        if not isinstance(summary.get(key), list):
+            raise InputError(f"{path}: not an aspomdp summary (no \"{key}\" list)")
+    for p in summary["points"]:
+        if not (isinstance(p, dict) and isinstance(p.get("point"), dict) and isinstance(p.get("strategies"), dict)):
+            raise InputError(f"{path}: not an aspomdp summary (a point without \"point\" and \"strategies\")")
+    for q in summary["pairs"]:
+        if not (isinstance(q, dict) and isinstance(q.get("a"), str) and isinstance(q.get("b"), str)):
+            raise InputError(f"{path}: not an aspomdp summary (a pair without \"a\" and \"b\")")
+    return summary
+
+
+def read_trials(path):
+    """trials.csv; one cut short (its last line without a newline) is refused rather than read
+    with a half row."""
+    try:
+        with open(path, "rb") as f:
+            f.seek(0, os.SEEK_END)
+            if f.tell() > 0:
+                f.seek(-1, os.SEEK_END)
+                if f.read(1) != b"\n":
+                    raise InputError(f"{path}: its last line is cut short (no newline at its end): a truncated file?")
+        return pd.read_csv(path)
+    except FileNotFoundError:
+        raise
+    except (OSError, ValueError, pd.errors.ParserError) as e:
+        raise InputError(f"{path}: cannot read it ({getattr(e, 'strerror', None) or str(e).strip().splitlines()[0]})")
 
 
 def check_metric(metric, paired=False):
@@ -109,8 +176,7 @@ class Run:
     def __init__(self, results, name):
         self.name = name
         self.dir = os.path.join(results, name)
-        with open(os.path.join(self.dir, "summary.json")) as f:
-            self.summary = json.load(f)
+        self.summary = read_summary(os.path.join(self.dir, "summary.json"))
         names = {k for p in self.summary["points"] for k in p["strategies"]}
         self.renaming = _renaming(names)
         for p in self.summary["points"]:
@@ -122,7 +188,7 @@ class Run:
     @property
     def rows(self):
         if self._rows is None:
-            rows = pd.read_csv(os.path.join(self.dir, "trials.csv"))
+            rows = read_trials(os.path.join(self.dir, "trials.csv"))
             rows = rows[rows.strategy.isin(list(self.renaming))].copy()
             rows["strategy"] = rows.strategy.map(self.renaming)
             self._rows = rows
@@ -165,8 +231,7 @@ def first_pairs_p(run, a, b, metric, trials, **where):
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "trials.csv")
         rows.to_csv(path, index=False)
-        out = subprocess.run([CLI, "stats", path, "--metric", metric, "--pair", f"{a},{b}"],
-                             check=True, capture_output=True, text=True).stdout
+        out = run_cli("stats", path, "--metric", metric, "--pair", f"{a},{b}")
     result = json.loads(out)[0]
     return result["mean_diff"], result["p_t"]
 
@@ -526,17 +591,69 @@ def measure(claim, results, world, robot):
         ROBOT = ""
 
 
+def fail(message):
+    print(f"claims: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def write_replacing(path, text):
+    """`text` into `path` through a temporary file beside it, so a failed write leaves the old
+    file whole; like aspomdp's outputs, a `path` that is not a regular file is not replaced."""
+    if os.path.lexists(path) and (os.path.islink(path) or not os.path.isfile(path)):
+        raise InputError(f"{path}: exists and is not a regular file; not replacing it")
+    fd, temporary = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix="." + os.path.basename(path) + ".")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)  # mkstemp's 0600 would hide the table from the group
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+
+
+def not_run_reason(text):
+    """measure()'s "not run (...)" as a clause: a missing file by its path."""
+    reason = text[len("not run ("):-1] if text.startswith("not run (") else text
+    missing = re.fullmatch(r"FileNotFoundError: \[Errno \d+\] [^:]*: '(.*)'", reason)
+    return f"{missing.group(1)}: no such file" if missing else reason
+
+
 def main():
-    results = sys.argv[1] if len(sys.argv) > 1 else "results"
+    if len(sys.argv) > 2:
+        fail("give at most one RESULTS_DIR (usage: scripts/claims [RESULTS_DIR])")
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return
+    results = sys.argv[1] if len(sys.argv) > 1 else os.path.join(REPOSITORY, "results")
+    if not os.path.exists(results):
+        fail(f"{results}: no such folder")
+    if not os.path.isdir(results):
+        fail(f"{results}: not a folder")
+    try:
+        table(results)
+    except InputError as e:
+        fail(e)
+
+
+def table(results):
     lines = ["| # | figure | claim | paper | " + " | ".join(f"ours, {title}" for title, _, _ in COLUMNS) +
              " | verdict (" + " / ".join(title.split(",")[0].split(" (")[0] + ("" if not robot else ", correlated")
                                            for title, _, robot in COLUMNS) + ") |",
              "|---|---|---|---|" + "---|" * len(COLUMNS) + "---|"]
     counts = [{} for _ in COLUMNS]
+    first_missing = None
     for i, (figure, claim, paper, measure_claim) in enumerate(CLAIMS, 1):
         cells, verdicts = [], []
         for c, (_, world, robot) in enumerate(COLUMNS):
             text, verdict = measure(measure_claim, results, world, robot)
+            if verdict is None and first_missing is None:
+                first_missing = not_run_reason(text)
             if verdict is None and world == "_camera":
                 text = "–"  # the camera world runs Fig. 5, Fig. 7 and Table I only
             cells.append(text)
@@ -549,10 +666,13 @@ def main():
     def tally(c):
         return ", ".join(f"{counts[c].get(v, 0)} {v}" for v in (HOLDS, CLOSE, DIFFERS))
 
+    # A table of nothing but "not run" is almost always the wrong folder: refused, not written.
+    if not any(counts):
+        raise InputError(f"{results}: nothing measured: none of the {len(CLAIMS)} claims found its run "
+                         f"(the first: {first_missing}); nothing written")
     lines += [""] + [f"{title[0].upper() + title[1:]}: {tally(c)}." for c, (title, _, _) in enumerate(COLUMNS)]
     text = "\n".join(lines) + "\n"
-    with open(os.path.join(results, "claims.md"), "w") as f:
-        f.write(text)
+    write_replacing(os.path.join(results, "claims.md"), text)
     print(text)
 
 

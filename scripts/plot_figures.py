@@ -3,17 +3,42 @@
 Each figure reads RESULTS/<experiment>/ and writes RESULTS/figures/<experiment>.png. Error
 bars are the 95 % confidence intervals of summary.json. Experiments that were not run are
 skipped with a note.
+
+Usage: scripts/plot [RESULTS_DIR]   (default: the repository's results). A RESULTS_DIR that is
+not a folder, or an input that is there but cannot be read (a summary.json cut short), is
+refused with one line on stderr and exit 2. Each file is written whole or not at all.
 """
 import csv
+import io
 import json
 import math
 import os
 import sys
+import tempfile
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+REPOSITORY = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def fail(message):
+    print(f"plot: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def read_json(path):
+    """A JSON file that is there; one cut short or unreadable stops the whole run, since a
+    figure silently skipped for it would pass for an experiment never made."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except json.JSONDecodeError as e:
+        fail(f"{path}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg} (a truncated file?)")
+    except (OSError, ValueError) as e:
+        fail(f"{path}: cannot read it ({getattr(e, 'strerror', None) or e})")
 
 
 def load(results, name):
@@ -21,8 +46,50 @@ def load(results, name):
     if not os.path.exists(path):
         print(f"plot: {path} missing, skipping {name}")
         return None
-    with open(path) as f:
-        return json.load(f)
+    summary = read_json(path)
+    if not isinstance(summary, dict) or not isinstance(summary.get("points"), list) or not summary["points"]:
+        fail(f"{path}: not an aspomdp summary (no \"points\")")
+    return summary
+
+
+def figures_folder(results):
+    out = os.path.join(results, "figures")
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as e:
+        fail(f"{out}: cannot make the folder ({e.strerror})")
+    return out
+
+
+def write_replacing(path, write):
+    """write(temporary) fills a temporary file beside `path`, which then replaces it: an
+    interrupted or failed drawing leaves the previous file whole, never half a PNG."""
+    if os.path.lexists(path) and (os.path.islink(path) or not os.path.isfile(path)):
+        fail(f"{path}: exists and is not a regular file; not replacing it")
+    stem, extension = os.path.splitext(os.path.basename(path))
+    # The extension kept last: matplotlib and Pillow pick the format from it.
+    fd, temporary = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=f".{stem}.", suffix=extension)
+    os.close(fd)
+    try:
+        write(temporary)
+        with open(temporary, "rb") as f:
+            os.fsync(f.fileno())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)  # mkstemp's 0600 would hide the figure from the group
+        os.replace(temporary, path)
+    except OSError as e:
+        fail(f"{path}: cannot write it ({e.strerror or e})")
+    finally:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+
+
+def write_text(path, text):
+    def write(temporary):
+        with open(temporary, "w", encoding="utf-8") as f:
+            f.write(text)
+    write_replacing(path, write)
 
 
 def error_bars(stats):
@@ -45,11 +112,10 @@ def series(summary, strategy, metric, axis, where=None):
 
 
 def save(fig, results, name):
-    out = os.path.join(results, "figures")
-    os.makedirs(out, exist_ok=True)
+    out = figures_folder(results)
     path = os.path.join(out, name + ".png")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    write_replacing(path, lambda temporary: fig.savefig(temporary, dpi=120, format="png"))
     plt.close(fig)
     print(f"plot: wrote {path}")
 
@@ -114,8 +180,14 @@ def fig5(results, name="fig5", world=""):
 
 def read_rows(results, name):
     path = os.path.join(results, name, "trials.csv")
-    with open(path) as f:
-        return list(csv.DictReader(f))
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            text = f.read()
+    except OSError as e:
+        fail(f"{path}: cannot read it ({e.strerror})")
+    if text and not text.endswith("\n"):
+        fail(f"{path}: its last line is cut short (no newline at its end): a truncated file?")
+    return list(csv.DictReader(io.StringIO(text, newline="")))
 
 
 def fig6(results, name="fig6", world=""):
@@ -285,12 +357,11 @@ def table1(results, experiment="table1", world=""):
         for t in targets:
             cells += [f"{factors[t][name]:.2f}", paper_value(t, name)]
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
-    out = os.path.join(results, "figures")
-    os.makedirs(out, exist_ok=True)
+    out = figures_folder(results)
     n = summary["points"][0]["strategies"]["asp_pomdp"]["time"]["n"]
-    with open(os.path.join(out, experiment + ".md"), "w") as f:
-        f.write(f"Table I{world}: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
-                + "\n".join(lines) + "\n")
+    write_text(os.path.join(out, experiment + ".md"),
+               f"Table I{world}: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
+               + "\n".join(lines) + "\n")
     print(f"plot: wrote {os.path.join(out, experiment + '.md')}")
     fig, ax = plt.subplots(figsize=(7.5, 2.0))
     ax.axis("off")
@@ -410,7 +481,10 @@ def policy_decision_costs(results):
              "BM_PolicyDecision/-1/150": "pouct_150", "BM_PolicyDecision/-1/1000": "pouct_1000",
              "BM_PolicyDecision/-2/400": "pouct_genmos", "BM_PolicyDecision/-3/1000": "pouct_1000_beam8"}
     costs = {}
-    for b in json.load(open(path))["benchmarks"]:
+    bench = read_json(path)
+    if not isinstance(bench, dict) or not isinstance(bench.get("benchmarks"), list):
+        fail(f"{path}: not a Google Benchmark JSON report (no \"benchmarks\" list)")
+    for b in bench["benchmarks"]:
         if b.get("aggregate_name") == "median" and b["run_name"] in names:
             costs[names[b["run_name"]]] = b["real_time"] * scale[b["time_unit"]]
     return costs
@@ -486,8 +560,7 @@ def policy_ablation(results):
                 lines.append(f"| {policy_label} | {point['point']['target_classes']} | {heuristic:.3f} | {pomdp:.3f} | {gap} "
                              f"| {order} |")
     path = os.path.join(results, "figures", "ablation_policy.md")
-    with open(path, "w") as f:
-        f.write("\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")
     print(f"plot: wrote {path}")
 
 
@@ -549,8 +622,7 @@ def pouct_ablation(results):
     fig.suptitle("The field's planner (POUCT) beside ours, on the same paired trials (the paper's simulation)")
     save(fig, results, "ablation_pouct")
     path = os.path.join(results, "figures", "ablation_pouct.md")
-    with open(path, "w") as f:
-        f.write("\n".join(lines) + "\n")
+    write_text(path, "\n".join(lines) + "\n")
     print(f"plot: wrote {path}")
 
 
@@ -678,11 +750,10 @@ def looks_2x2(results):
                  fontsize=10)
     save(fig, results, "looks_2x2")
     out = os.path.join(results, "figures", "looks_2x2.md")
-    with open(out, "w") as f:
-        f.write("World perception x robot look model, paired on the same trials (learned: configs/*_correlated.json; "
-                f"camera: configs/*_camera.json). Fig. 5: ASP+POMDP, all knowledge, {n5} trials; Table I: {n1} trials per "
-                f"target (the mean over all targets: 100 per target), factors of the same robot's ASP+POMDP time (the heuristic has no look model); Fig. 7: {n7} trials "
-                "a time limit, interpolated on each strategy's time-limit curve.\n\n" + "\n".join(lines) + "\n")
+    write_text(out, "World perception x robot look model, paired on the same trials (learned: configs/*_correlated.json; "
+               f"camera: configs/*_camera.json). Fig. 5: ASP+POMDP, all knowledge, {n5} trials; Table I: {n1} trials per "
+               f"target (the mean over all targets: 100 per target), factors of the same robot's ASP+POMDP time (the heuristic has no look model); Fig. 7: {n7} trials "
+               "a time limit, interpolated on each strategy's time-limit curve.\n\n" + "\n".join(lines) + "\n")
     print(f"plot: wrote {out}")
 
 
@@ -720,7 +791,16 @@ def independent_world(draw, name):
 
 
 def main():
-    results = sys.argv[1] if len(sys.argv) > 1 else "results"
+    if len(sys.argv) > 2:
+        fail("give at most one RESULTS_DIR (usage: scripts/plot [RESULTS_DIR])")
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return
+    results = sys.argv[1] if len(sys.argv) > 1 else os.path.join(REPOSITORY, "results")
+    if not os.path.exists(results):
+        fail(f"{results}: no such folder")
+    if not os.path.isdir(results):
+        fail(f"{results}: not a folder")
     clustered = (fig4, fig5, fig6, fig7, fig7_office, fig8, ablation, ablation_trust, table1)
     independent = [independent_world(draw, name) for draw, name in
                    [(fig4, "fig4"), (fig5, "fig5"), (fig6, "fig6"), (fig8, "fig8"), (ablation, "ablation_reuse"),

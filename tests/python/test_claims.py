@@ -1,14 +1,19 @@
 """scripts/claims.py on synthetic results directories: the verdict rules at their thresholds,
-a Table I row whose verdict flips as its factor crosses the tolerance, and the column that reads
-the correlation-aware robot's strategies in place of their namesakes."""
+a Table I row whose verdict flips as its factor crosses the tolerance, the column that reads
+the correlation-aware robot's strategies in place of their namesakes, and scripts/claims's
+refusals (one line, exit 2, nothing written) and its reading of a relative RESULTS_DIR."""
 import json
 import os
+import subprocess
 import sys
 import tempfile
 import unittest
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "scripts"))
+REPOSITORY = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(REPOSITORY, "scripts"))
 import claims  # noqa: E402
+
+SCRIPT = os.path.join(REPOSITORY, "scripts", "claims")
 
 
 def write_table1(results, name, times):
@@ -97,6 +102,75 @@ class CorrelatedColumn(unittest.TestCase):
             text, verdict = claims.measure(claims.table1_order, results, "_camera", "")
             self.assertIsNone(verdict)
             self.assertTrue(text.startswith("not run"), text)
+
+
+def run_claims(*args, cwd=None):
+    return subprocess.run([SCRIPT, *args], capture_output=True, text=True, cwd=cwd)
+
+
+class Refusals(unittest.TestCase):
+    """A results directory the table cannot be made from: one line on stderr, exit 2, no claims.md."""
+
+    def assert_refused(self, done, line):
+        self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+        self.assertEqual(done.stderr.strip().splitlines(), [line])
+        self.assertEqual(done.stdout, "")
+
+    def test_an_empty_folder_measures_nothing(self):
+        with tempfile.TemporaryDirectory() as results:
+            done = run_claims(results)
+            self.assert_refused(done, f"claims: {results}: nothing measured: none of the 32 claims found its run "
+                                      f"(the first: {results}/fig4/summary.json: no such file); nothing written")
+            self.assertEqual(os.listdir(results), [])
+
+    def test_a_missing_folder(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            missing = os.path.join(tmp, "missing")
+            self.assert_refused(run_claims(missing), f"claims: {missing}: no such folder")
+            self.assertFalse(os.path.exists(missing))
+            with open(os.path.join(tmp, "file"), "w") as f:
+                f.write("x")
+            self.assert_refused(run_claims(os.path.join(tmp, "file")), f"claims: {tmp}/file: not a folder")
+
+    def test_a_truncated_or_invalid_summary(self):
+        for text, what in (('{"points": [{"point": {}', "malformed JSON at line 1, column 25: Expecting ',' delimiter "
+                                                           "(a truncated file?)"),
+                           ("", "malformed JSON at line 1, column 1: Expecting value (a truncated file?)"),
+                           ("[]", "not an aspomdp summary (a JSON list, not an object)"),
+                           ('{"points": []}', 'not an aspomdp summary (no "pairs" list)')):
+            with self.subTest(text=text), tempfile.TemporaryDirectory() as results:
+                # A good run beside it: the broken one is not measured around.
+                write_table1(results, "table1", {"asp_pomdp": 100.0, "pomdp_only": 196.0, "heuristic": 296.0,
+                                                 "heuristic_asp": 110.0})
+                os.makedirs(os.path.join(results, "table1_independent"))
+                path = os.path.join(results, "table1_independent", "summary.json")
+                with open(path, "w") as f:
+                    f.write(text)
+                self.assert_refused(run_claims(results), f"claims: {path}: {what}")
+                self.assertEqual(sorted(os.listdir(results)), ["table1", "table1_independent"])
+
+    def test_a_broken_summary_is_not_taken_for_a_missing_run(self):
+        with tempfile.TemporaryDirectory() as results:
+            os.makedirs(os.path.join(results, "table1"))
+            with open(os.path.join(results, "table1", "summary.json"), "w") as f:
+                f.write('{"points": [')
+            with self.assertRaises(claims.InputError):
+                claims.measure(claims.table1_order, results, "", "")
+
+    def test_a_relative_folder_is_the_callers(self):
+        with tempfile.TemporaryDirectory() as caller:
+            name = "claims_relative_results"  # a name the repository has no folder of
+            write_table1(os.path.join(caller, name), "table1", {"asp_pomdp": 100.0, "pomdp_only": 196.0,
+                                                                "heuristic": 296.0, "heuristic_asp": 110.0})
+            done = run_claims(name, cwd=caller)
+            self.assertEqual(done.returncode, 0, done.stderr)
+            with open(os.path.join(caller, name, "claims.md")) as f:
+                self.assertIn("| 27 | Table I | microwave: POMDP only | 1.96 | 1.96 (p_t 1.0e-05) |", f.read())
+            self.assertEqual(sorted(os.listdir(os.path.join(caller, name))), ["claims.md", "table1"])
+            self.assertFalse(os.path.exists(os.path.join(REPOSITORY, name)))
+            # And a missing one is reported as the caller gave it, not looked for in the repository.
+            done = run_claims("results_nowhere", cwd=caller)
+            self.assertEqual(done.stderr.strip(), "claims: results_nowhere: no such folder")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,8 @@
 """scripts/plot_figures.py on synthetic results directories: every figure it draws is written
 (a PNG that Pillow opens and that is not one flat colour) with its markdown tables, and a figure
-whose inputs are missing is skipped with a note while the others are still drawn."""
+whose inputs are missing is skipped with a note while the others are still drawn; scripts/plot
+refuses a missing folder or a summary.json cut short with one line and exit 2, and reads a
+relative RESULTS_DIR from the caller's folder."""
 import csv
 import itertools
 import json
@@ -14,7 +16,9 @@ import unittest
 
 from PIL import Image
 
-SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "plot_figures.py")
+REPOSITORY = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCRIPT = os.path.join(REPOSITORY, "scripts", "plot_figures.py")
+WRAPPER = os.path.join(REPOSITORY, "scripts", "plot")
 
 # The metrics of every strategy in a summary.json, as aspomdp writes them.
 METRICS = ("accuracy", "claimed_present", "error_cells", "existence_error", "found", "scenes", "time",
@@ -257,6 +261,54 @@ class MissingInputs(Drawing):
             self.assertNotIn("paper domain", policy)
             self.assertNotIn("Table I rerun", policy)
             self.assertNotIn("| 1.50 |", policy)  # no benchmark: no cost
+
+
+def run_wrapper(*args, cwd=None):
+    return subprocess.run([WRAPPER, *args], capture_output=True, text=True, cwd=cwd,
+                          env={**os.environ, "MPLBACKEND": "Agg"})
+
+
+class Refusals(Drawing):
+    def assert_refused(self, done, line):
+        self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+        self.assertEqual(done.stderr.strip().splitlines(), [line])
+
+    def test_a_missing_folder_is_refused(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            missing = os.path.join(tmp, "missing")
+            done = run_wrapper(missing)
+            self.assert_refused(done, f"plot: {missing}: no such folder")
+            self.assertEqual(done.stdout, "")
+            self.assertFalse(os.path.exists(missing))
+
+    def test_a_truncated_summary_is_refused_and_leaves_no_partial_file(self):
+        with tempfile.TemporaryDirectory() as results:
+            write_run(results, "fig4", *RUNS["fig4"])
+            write_run(results, "fig5", *RUNS["fig5"])
+            path = os.path.join(results, "fig5", "summary.json")
+            with open(path) as f:
+                text = f.read()
+            with open(path, "w") as f:
+                f.write(text[:len(text) // 2])
+            done = run_wrapper(results)
+            self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+            self.assertEqual(len(done.stderr.strip().splitlines()), 1, done.stderr)
+            self.assertRegex(done.stderr.strip(), rf"^plot: {path}: malformed JSON at line \d+, column \d+: .* "
+                                                  r"\(a truncated file\?\)$")
+            # Only the figure drawn before it, whole: no temporary file beside it.
+            self.assertEqual(written(results), {"fig4.png"})
+            self.assert_picture(os.path.join(results, "figures", "fig4.png"))
+
+    def test_a_relative_folder_is_the_callers(self):
+        with tempfile.TemporaryDirectory() as caller:
+            name = "plot_relative_results"  # a name the repository has no folder of
+            write_run(os.path.join(caller, name), "fig4", *RUNS["fig4"])
+            done = run_wrapper(name, cwd=caller)
+            self.assertEqual(done.returncode, 0, done.stdout + done.stderr)
+            self.assertIn(f"plot: wrote {name}/figures/fig4.png", done.stdout)
+            self.assertEqual(written(os.path.join(caller, name)), {"fig4.png"})
+            self.assertFalse(os.path.exists(os.path.join(REPOSITORY, name)))
+            self.assert_refused(run_wrapper("results_nowhere", cwd=caller), "plot: results_nowhere: no such folder")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,13 @@
 """Traces with --trace-belief, and scripts/plot-trace on them (run by ctest as plot_trace;
-needs ASPOMDP_CLI and ASPOMDP_SOURCE_DIR)."""
+needs ASPOMDP_CLI and ASPOMDP_SOURCE_DIR): its pictures; its refusals of a trace cut short or
+with a field it cannot draw (one line, exit 2, no picture); and a domain's "extends" read as
+aspomdp reads it (a JSON merge patch, relative to the file naming it, cycles and depth refused)."""
+import importlib.machinery
+import importlib.util
 import json
 import os
+import re
+import shutil
 import subprocess
 import tempfile
 import unittest
@@ -78,6 +84,150 @@ class Traces(unittest.TestCase):
             self.assertEqual(done.returncode, 2)
             self.assertIn("--trace-belief", done.stderr)
             self.assertEqual(len(done.stderr.strip().splitlines()), 1)
+
+
+def plot_trace_module():
+    """scripts/plot-trace imported (it has no .py), for its merge patch."""
+    loader = importlib.machinery.SourceFileLoader("plot_trace", PLOT)
+    spec = importlib.util.spec_from_loader("plot_trace", loader)
+    module = importlib.util.module_from_spec(spec)
+    loader.exec_module(module)
+    return module
+
+
+def run_plot(*args, cwd=None):
+    return subprocess.run([PLOT, *args], capture_output=True, text=True, cwd=cwd)
+
+
+def write_json(path, value):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        json.dump(value, f)
+
+
+class Refusals(unittest.TestCase):
+    """Inputs plot-trace cannot draw from: one line on stderr, exit 2, no picture written."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="plot_trace_")
+        _, cls.events, cls.trace = trial(cls.tmp, "whole.jsonl", "--strategy", "asp_pomdp", "--seed", "3",
+                                         "--trace-belief")
+        with open(cls.trace) as f:
+            cls.lines = f.read().splitlines(keepends=True)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp)
+
+    def write_trace(self, name, lines):
+        path = os.path.join(self.tmp, name)
+        with open(path, "w") as f:
+            f.write("".join(lines))
+        return path
+
+    def assert_refused(self, args, pattern):
+        out = tempfile.mkdtemp(dir=self.tmp)
+        done = run_plot(*args, "--out", out)
+        self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+        self.assertEqual(len(done.stderr.strip().splitlines()), 1, done.stderr)
+        self.assertRegex(done.stderr.strip(), "^plot-trace: " + pattern + "$")
+        self.assertEqual(os.listdir(out), [])  # nothing drawn, no temporary file left
+
+    def test_a_trace_cut_after_whole_lines_is_refused(self):
+        cut = self.write_trace("cut.jsonl", self.lines[:5])
+        self.assert_refused([cut, "--domain", DOMAIN],
+                            rf'{re.escape(cut)}: the last event \(line 5\) is "{self.events[4]["event"]}", not the trial\'s '
+                            r'"end": the trace is cut short')
+
+    def test_a_trace_cut_inside_a_line_is_refused(self):
+        cut = self.write_trace("mid.jsonl", self.lines[:3] + [self.lines[3][:40]])
+        self.assert_refused([cut, "--domain", DOMAIN], rf"{re.escape(cut)}: line 4, the last, is not complete JSON: "
+                                                       r"the trace is cut short")
+
+    def test_a_cell_that_is_not_the_maps_is_refused(self):
+        for key, value in (("cell", 100), ("cell", -7), ("true_cell", 100)):
+            with self.subTest(key=key, value=value):
+                events = [dict(e) for e in self.events]
+                events[-1 if key == "true_cell" else 3][key] = value
+                bad = self.write_trace("bad_cell.jsonl", [json.dumps(e) + "\n" for e in events])
+                line = len(events) if key == "true_cell" else 4
+                self.assert_refused([bad, "--domain", DOMAIN],
+                                    rf'{re.escape(bad)}: line {line}: "{key}" {value} is not a cell of the domain\'s map '
+                                    r'\(0 to 99\)')
+
+    def test_a_line_without_an_event_is_refused(self):
+        events = [dict(e) for e in self.events]
+        del events[2]["event"]
+        bad = self.write_trace("no_event.jsonl", [json.dumps(e) + "\n" for e in events])
+        self.assert_refused([bad, "--domain", DOMAIN],
+                            rf'{re.escape(bad)}: line 3: no "event" \(not a trace of aspomdp trial --trace\?\)')
+
+    def test_an_extends_cycle_is_refused_naming_the_files(self):
+        a, b = os.path.join(self.tmp, "cycle", "a.json"), os.path.join(self.tmp, "cycle", "b.json")
+        write_json(a, {"extends": "b.json"})
+        write_json(b, {"extends": "a.json"})
+        a_, b_ = re.escape(a), re.escape(b)
+        self.assert_refused([self.trace, "--domain", a], rf'{b_}: "extends": {a_}: a cycle \({a_} extends {b_} extends {a_}\)')
+
+    def test_extends_goes_8_files_deep_as_in_aspomdp(self):
+        # f1 ... f8 each extend the next, f8 the paper domain: 8 files above it, as deep as
+        # aspomdp goes; f0 one more.
+        folder = os.path.join(self.tmp, "deep")
+        write_json(os.path.join(folder, "f8.json"), {"extends": DOMAIN})
+        for k in range(8):
+            write_json(os.path.join(folder, f"f{k}.json"), {"extends": f"f{k + 1}.json"})
+        for k, rc in ((1, 0), (0, 2)):
+            path = os.path.join(folder, f"f{k}.json")
+            cli = subprocess.run([CLI, "trial", "--config", path, "--strategy", "pomdp_only"], capture_output=True,
+                                 text=True)
+            self.assertEqual(cli.returncode, rc, cli.stderr)
+            done = run_plot(self.trace, "--domain", path, "--out", tempfile.mkdtemp(dir=self.tmp))
+            self.assertEqual(done.returncode, rc, done.stderr)
+        self.assertEqual(done.stderr.strip(),
+                         f'plot-trace: {folder}/f8.json: "extends" goes more than 8 files deep')
+
+
+class Extends(unittest.TestCase):
+    def test_the_merge_patch_of_rfc_7386(self):
+        merge = plot_trace_module().merge_patch
+        # RFC 7386, Appendix A: (target, patch, result).
+        cases = [({"a": "b"}, {"a": "c"}, {"a": "c"}), ({"a": "b"}, {"b": "c"}, {"a": "b", "b": "c"}),
+                 ({"a": "b"}, {"a": None}, {}), ({"a": "b", "b": "c"}, {"a": None}, {"b": "c"}),
+                 ({"a": ["b"]}, {"a": "c"}, {"a": "c"}), ({"a": "c"}, {"a": ["b"]}, {"a": ["b"]}),
+                 ({"a": {"b": "c"}}, {"a": {"b": "d", "c": None}}, {"a": {"b": "d"}}),
+                 ({"a": [{"b": "c"}]}, {"a": [1]}, {"a": [1]}), (["a", "b"], ["c", "d"], ["c", "d"]),
+                 ({"a": "b"}, ["c"], ["c"]), ({"a": "foo"}, None, None), ({"a": "foo"}, "bar", "bar"),
+                 ({"e": None}, {"a": 1}, {"e": None, "a": 1}), ([1, 2], {"a": "b", "c": None}, {"a": "b"}),
+                 ({}, {"a": {"bb": {"ccc": None}}}, {"a": {"bb": {}}})]
+        for target, patch, result in cases:
+            self.assertEqual(merge(target, patch), result, (target, patch))
+
+    def test_a_domain_overriding_nested_keys_is_drawn_and_runs(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(DOMAIN) as f:
+                paper = json.load(f)
+            # Relative "extends" from the file naming it, not from the caller's folder: the
+            # middle file in another folder than the child, both away from the paper domain.
+            mid = os.path.join(tmp, "a", "base", "mid.json")
+            child = os.path.join(tmp, "a", "sub", "child.json")
+            write_json(mid, {"extends": os.path.relpath(DOMAIN, os.path.dirname(mid)), "search": {"time_limit": 300}})
+            write_json(child, {"extends": "../base/mid.json", "description": None, "search": {"tau_plus": 0.9},
+                               "map": {"doors": paper["map"]["doors"]}})
+            domain = plot_trace_module().load_domain(child)
+            self.assertEqual(domain["map"]["rooms"], paper["map"]["rooms"])  # kept: the patch named doors only
+            self.assertEqual(domain["search"], {**paper["search"], "time_limit": 300, "tau_plus": 0.9})
+            self.assertNotIn("description", domain)
+            self.assertNotIn("extends", domain)
+            _, _, trace = trial(tmp, "t.jsonl", "--strategy", "asp_pomdp", "--seed", "3", "--trace-belief")
+            done = subprocess.run([CLI, "trial", "--config", child, "--strategy", "asp_pomdp", "--seed", "3"],
+                                  capture_output=True, text=True)
+            self.assertEqual(done.returncode, 0, done.stderr)  # aspomdp reads it the same
+            done = run_plot(os.path.basename(trace), "--domain", os.path.relpath(child, tmp), "--out", "out",
+                            cwd=tmp)
+            self.assertEqual(done.returncode, 0, done.stderr)
+            with Image.open(os.path.join(tmp, "out", "trace.png")) as picture:
+                self.assertGreater(picture.size[0], 500)
 
 
 if __name__ == "__main__":
