@@ -25,6 +25,7 @@ add_library(aspomdp_core
   base/text.cpp
   kb/asp.cpp
   kb/kb_spec.cpp
+  kb/program_file.cpp
   kb/knowledge_base.cpp
   kb/prior.cpp
   search/belief.cpp

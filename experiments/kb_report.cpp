@@ -7,7 +7,9 @@
 #include "core/base/text.hpp"
 #include "core/kb/kb_spec.hpp"
 #include "core/kb/knowledge_base.hpp"
+#include "core/kb/program_file.hpp"
 #include "core/kb/prior.hpp"
+#include "core/kb/program_file.hpp"
 #include "experiments/experiment.hpp"
 
 namespace aspomdp {
@@ -25,6 +27,10 @@ LoadedKb load_and_answer(const KbRequest& options) {
     if (!std::filesystem::exists(program)) {
       throw InputError(program + ": --lp: no such file");
     }
+    // Its includes may reach the folder it is in: the user named it on the command line.
+    const std::filesystem::path folder = std::filesystem::absolute(program).parent_path();
+    for (auto& included : check_program(program, {folder, spec.include_outside, "--lp"}))
+      spec.included.push_back(std::move(included));
     spec.programs.emplace_back(program);
   }
   const KbQuery query = initial_query(spec, !options.no_defaults);

@@ -379,6 +379,7 @@ DomainConfig load_domain(const std::filesystem::path& path) {
       parse_domain(load_json_extending(path, {"kb"}), path.string(), path.parent_path());
   domain.files = read.files();
   domain.files.insert(domain.files.end(), domain.kb.programs.begin(), domain.kb.programs.end());
+  domain.files.insert(domain.files.end(), domain.kb.included.begin(), domain.kb.included.end());
   return domain;
 }
 

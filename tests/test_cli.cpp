@@ -433,6 +433,61 @@ TEST(Cli, HostileInputsAreRefusedNotCrashedOrHung) {
   EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
+// A KB's programs reach nothing but regular files inside the KB's folder, and run no code.
+TEST(Cli, ProgramsIncludeOnlyRegularFilesInTheKbsFolderAndNoScripts) {
+  const auto dir = testing::temp_dir("cli_programs");
+  nlohmann::json kb = nlohmann::json::parse(std::ifstream(config("kb_paper.json")));
+  kb["programs"] = {"main.lp"};
+  testing::write_file(dir / "kb.json", kb.dump());
+  const std::string answer = "answer-set --kb " + (dir / "kb.json").string();
+  auto with_main = [&](const std::string& text) {
+    testing::write_file(dir / "main.lp", text);
+    return run_cli(answer);
+  };
+  // Followed: an include beside the program, once however often named; a commented-out or
+  // quoted one is no include.
+  std::filesystem::create_directories(dir / "rules");
+  testing::write_file(dir / "rules" / "extra.lp", "holds(extra_fact, 1).\n");
+  testing::write_file(dir / "rules" / "more.lp", "#include \"extra.lp\".\n");
+  const CliRun followed = with_main(
+      "% #include \"/nonexistent\".\nnote(\"#include <x>\").\n#include \"rules/more.lp\".\n"
+      "#include \"rules/extra.lp\".\n");
+  EXPECT_EQ(followed.status, 0) << followed.err;
+  EXPECT_NE(followed.out.find("extra_fact"), std::string::npos) << followed.out;
+  expect_input_error(with_main("#include \"/etc/hostname\".\n"),
+                     "main.lp:1: #include \"/etc/hostname\": /etc/hostname is outside the KB's "
+                     "folder");
+  expect_input_error(with_main("a.\n#include \"../cli_programs/../x.lp\".\n"),
+                     "main.lp:2: #include \"../cli_programs/../x.lp\"");
+  expect_input_error(with_main("#include \"rules\".\n"), "rules: not a regular file");
+  ASSERT_EQ(::mkfifo((dir / "fifo.lp").c_str(), 0600), 0);
+  expect_input_error(with_main("#include \"fifo.lp\".\n"), "fifo.lp: not a regular file");
+  expect_input_error(with_main("#include <incmode>.\n"),
+                     "main.lp:1: #include <incmode>: only #include \"file\"");
+  expect_input_error(with_main("p.\n#script (python)\nimport os\n#end.\n"),
+                     "main.lp:2: #script is refused: a KB's programs may not run code");
+  testing::write_file(dir / "rules" / "script.lp", "#script (lua) #end.\n");
+  expect_input_error(with_main("#include \"rules/script.lp\".\n"),
+                     "script.lp:1: #script is refused");
+  // The same limits for --lp, and the KB may let includes leave its folder.
+  testing::write_file(dir / "main.lp", "p.\n");
+  expect_input_error(run_cli("prior --kb " + (dir / "kb.json").string() + " --target book --lp " +
+                             (dir / "fifo.lp").string()),
+                     "fifo.lp: not a regular file");
+  expect_input_error(
+      run_cli("prior --kb " + (dir / "kb.json").string() + " --target book --lp " + dir.string()),
+      "--lp: " + dir.string() + ": not a regular file");
+  testing::write_file(dir / ".." / "aspomdp_test_cli_programs_outside.lp",
+                      "holds(outside_fact, 1).\n");
+  testing::write_file(dir / "main.lp", "#include \"../aspomdp_test_cli_programs_outside.lp\".\n");
+  kb["include_outside"] = true;
+  testing::write_file(dir / "kb.json", kb.dump());
+  const CliRun outside = run_cli(answer);
+  EXPECT_EQ(outside.status, 0) << outside.err;
+  EXPECT_NE(outside.out.find("outside_fact"), std::string::npos) << outside.out;
+  std::filesystem::remove(dir / ".." / "aspomdp_test_cli_programs_outside.lp");
+}
+
 std::string read_text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});

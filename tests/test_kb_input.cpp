@@ -81,7 +81,7 @@ TEST(KbInput, OtherMistakes) {
   EXPECT_EQ(error_of(with(kGood, R"("defaults")", R"("defualts")")),
             "test.json: top level: unknown key \"defualts\" (did you mean \"defaults\"?); valid "
             "keys: rooms, classes, "
-            "defaults, objects, steps, programs, description");
+            "defaults, objects, steps, programs, include_outside, description");
   EXPECT_EQ(error_of(with(kGood, R"(["cookbook"])", R"(["object"])")),
             "test.json: defaults[0]: weak_exceptions: \"object\" is not a subclass of \"book\"");
   EXPECT_EQ(error_of(with(kGood, R"("name": "prml")", R"("name": "Prml")")),

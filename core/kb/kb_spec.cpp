@@ -9,6 +9,7 @@
 
 #include "core/base/json_fields.hpp"
 #include "core/base/text.hpp"
+#include "core/kb/program_file.hpp"
 
 namespace aspomdp {
 
@@ -446,6 +447,17 @@ void parse_steps_and_programs(const Fields& top, const std::string& source,
     }
     kb.programs.push_back(p);
   }
+  if (top.has("include_outside")) {
+    if (!top.get("include_outside").is_boolean())
+      top.fail("\"include_outside\" must be true or false");
+    kb.include_outside = top.get("include_outside").get<bool>();
+  }
+  namespace fs = std::filesystem;
+  const fs::path root = base_dir.empty() ? fs::current_path() : base_dir;
+  for (const fs::path& p : kb.programs) {
+    for (fs::path& included : check_program(p, {root, kb.include_outside, source + ": programs"}))
+      kb.included.push_back(std::move(included));
+  }
 }
 
 }  // namespace
@@ -455,7 +467,8 @@ KbSpec parse_kb(const json& document, const std::string& source,
   KbSpec kb;
   kb.source = source;
   Fields top(document, "top level", source,
-             {"rooms", "classes", "defaults", "objects", "steps", "programs", "description"});
+             {"rooms", "classes", "defaults", "objects", "steps", "programs", "include_outside",
+              "description"});
   parse_rooms(top, source, kb);
   parse_classes(top, source, kb);
   parse_defaults(top, source, kb);

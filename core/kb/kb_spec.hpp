@@ -6,7 +6,9 @@
 //    "objects": [{"name": N, "class": C, "room": R (omitted when unknown), "on": N2}],
 //    "steps": 2, "programs": ["extra.lp"]}
 //
-// "on", "steps" and "programs" are optional. Program paths are relative to the JSON file.
+// "on", "steps" and "programs" are optional. Program paths are relative to the JSON file; a
+// program and what it includes are checked as core/kb/program_file.hpp says
+// ("include_outside": true lets an #include leave the KB's folder).
 #pragma once
 
 #include <filesystem>
@@ -71,6 +73,8 @@ struct KbSpec {
   std::vector<KbObject> objects;
   int steps = 2;
   std::vector<std::filesystem::path> programs;  // user .lp files, absolute or cwd-relative
+  std::vector<std::filesystem::path> included;  // the files they #include (checked, see below)
+  bool include_outside = false;  // may an #include leave the KB's folder (program_file.hpp)
 
   int find_room(std::string_view name) const;    // -1 when absent
   int find_object(std::string_view name) const;  // -1 when absent

@@ -292,7 +292,9 @@ void MultiShotKnowledgeBase::share_answers(AnswerCache* cache) {
   if (cache_ == nullptr) return;
   // The program as the control holds it: the domain's facts and each user program's text.
   std::string text = domain_facts(kb_);
-  for (const std::filesystem::path& p : kb_.programs) {
+  std::vector<std::filesystem::path> files = kb_.programs;
+  files.insert(files.end(), kb_.included.begin(), kb_.included.end());
+  for (const std::filesystem::path& p : files) {
     std::ifstream in(p, std::ios::binary);
     text += "\n%% " + p.string() + "\n" + std::string(std::istreambuf_iterator<char>(in), {});
   }
