@@ -7,7 +7,6 @@
 #include "core/base/text.hpp"
 #include "core/kb/kb_spec.hpp"
 #include "core/kb/knowledge_base.hpp"
-#include "core/kb/program_file.hpp"
 #include "core/kb/prior.hpp"
 #include "core/kb/program_file.hpp"
 #include "experiments/experiment.hpp"
