@@ -151,10 +151,13 @@ std::vector<Door> parse_doors(const JsonFields& map, const std::string& source) 
   if (!list.is_array()) map.fail("\"doors\" must be a list of [x1, y1, x2, y2]");
   for (size_t i = 0; i < list.size(); ++i) {
     const json& door = list[i];
+    // Compared as doubles: get<int>() of 4294967300 would wrap to 4.
     if (!door.is_array() || door.size() != 4 ||
-        !std::all_of(door.begin(), door.end(),
-                     [](const json& v) { return v.is_number_integer(); })) {
-      throw InputError(source + ": map.doors[" + std::to_string(i) + "]: must be [x1, y1, x2, y2]");
+        !std::all_of(door.begin(), door.end(), [](const json& v) {
+          return v.is_number_integer() && std::abs(v.get<double>()) <= 1000000;
+        })) {
+      throw InputError(source + ": map.doors[" + std::to_string(i) +
+                       "]: must be [x1, y1, x2, y2], whole numbers in [-1000000, 1000000]");
     }
     doors.push_back(
         {door[0].get<int>(), door[1].get<int>(), door[2].get<int>(), door[3].get<int>()});

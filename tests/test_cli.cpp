@@ -554,7 +554,32 @@ TEST(Cli, NumbersAreCheckedBeforeTheyAreConverted) {
   expect_input_error(run_cli(run + " --set trials=2.7"), "--set trials=2.7: must be an integer");
   expect_input_error(run_cli(run + " --set seed=-1"),
                      "--set seed=-1: must be an integer in [0, 2^53]");
-  expect_input_error(run_cli(run + " --seed -5"), "--seed: must be non-negative");
+  // Unsigned options neither wrap a sign nor clamp a number too long for 64 bits.
+  const std::string unsigned_error = "must be a whole number in 0 .. 2^64 - 1";
+  expect_input_error(run_cli(run + " --seed -5"), "--seed: \"-5\" " + unsigned_error);
+  expect_input_error(run_cli(run + " --seed 18446744073709551616"), unsigned_error);
+  expect_input_error(run_cli(run + " --seed 99999999999999999999999"), unsigned_error);
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --trial 1e3"),
+                     "--trial: \"1e3\" " + unsigned_error);
+  expect_input_error(run_cli("learn-kernel --out /tmp/never_written --seed -1"),
+                     "--seed: \"-1\" " + unsigned_error);
+  EXPECT_EQ(
+      run_cli("trial --config " + config("domain_paper.json") + " --seed 18446744073709551615")
+          .status,
+      0);
+  // A door's coordinate of 2^32 + 4 became 4; a key given twice kept the last silently.
+  const auto dir = testing::temp_dir("cli_numbers");
+  nlohmann::json domain = nlohmann::json::parse(std::ifstream(config("domain_paper.json")));
+  domain["kb"] = config("kb_paper.json");
+  domain["map"]["doors"][0][0] = 4294967300LL;
+  testing::write_file(dir / "doors.json", domain.dump());
+  expect_input_error(run_cli("trial --config " + (dir / "doors.json").string()),
+                     "doors.json: map.doors[0]: must be [x1, y1, x2, y2], whole numbers in");
+  testing::write_file(dir / "twice.json", "{\"experiment\": \"x\",\n \"seed\": 3, \"seed\": 4}");
+  expect_input_error(
+      run_cli("run " + (dir / "twice.json").string() + " --out " + (dir / "o").string()),
+      "twice.json:2:13: key \"seed\" given twice in one object");
+  EXPECT_FALSE(std::filesystem::exists(dir / "o"));
   expect_input_error(run_cli(run + " --set kb_evidence=1e308"),
                      "kb_evidence = 1e+308: must lie in [0, 1e6]");
   expect_input_error(run_cli(run + " --set samples=1e308"),

@@ -137,8 +137,15 @@ namespace {
 // 100 000 nested brackets would overflow the stack. No file of ours nests beyond 6.
 constexpr int max_json_depth = 64;
 
-void check_nesting(std::string_view text, const std::string& source) {
-  int depth = 0;
+// Also refuses a key given twice in one object: nlohmann would keep the last silently, so
+// {"seed": 3, "seed": 4} would run with 4. Keys are compared as written (escapes not decoded).
+void check_structure(std::string_view text, const std::string& source) {
+  struct Level {
+    bool object = false;
+    std::set<std::string_view> keys;
+  };
+  std::vector<Level> levels;
+  size_t string_start = 0;
   bool in_string = false, escaped = false;
   for (size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
@@ -149,16 +156,26 @@ void check_nesting(std::string_view text, const std::string& source) {
         escaped = true;
       } else if (c == '"') {
         in_string = false;
+        if (levels.empty() || !levels.back().object) continue;
+        size_t next = text.find_first_not_of(" \t\r\n", i + 1);
+        if (next == std::string_view::npos || text[next] != ':') continue;
+        const std::string_view key = text.substr(string_start + 1, i - string_start - 1);
+        if (!levels.back().keys.insert(key).second) {
+          throw InputError(source + ":" + line_column(text, string_start) + ": key \"" +
+                           std::string(key) + "\" given twice in one object");
+        }
       }
     } else if (c == '"') {
       in_string = true;
+      string_start = i;
     } else if (c == '[' || c == '{') {
-      if (++depth > max_json_depth) {
+      levels.push_back({c == '{', {}});
+      if (levels.size() > static_cast<size_t>(max_json_depth)) {
         throw InputError(source + ":" + line_column(text, i) + ": JSON nested deeper than " +
                          std::to_string(max_json_depth) + " levels");
       }
-    } else if (c == ']' || c == '}') {
-      --depth;
+    } else if ((c == ']' || c == '}') && !levels.empty()) {
+      levels.pop_back();
     }
   }
 }
@@ -166,7 +183,7 @@ void check_nesting(std::string_view text, const std::string& source) {
 }  // namespace
 
 json parse_json_text(std::string_view text, const std::string& source) {
-  check_nesting(text, source);
+  check_structure(text, source);
   try {
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {

@@ -21,6 +21,10 @@ void add_kernel_command(CLI::App& app, Runner& run);
 // Adds `run`, `merge`, `strategies`, `parameters`, `metrics` and `stats`.
 void add_run_commands(CLI::App& app, Runner& run);
 
+// For an unsigned option (a seed, a trial index): a whole number as written, within 0 .. 2^64 - 1.
+// CLI11 alone would read "-1" as 2^64 - 1 and clamp a longer number to it.
+const CLI::Validator& unsigned_64();
+
 // The process's argv, for run.json.
 const std::vector<std::string>& command_line();
 void set_command_line(int argc, char** argv);

@@ -132,7 +132,8 @@ void add_kernel_command(CLI::App& app, Runner& run) {
                    "training beliefs (as many again are held out)")
       ->capture_default_str();
   command->add_option("--seed", options->training.seed, "seed of the beliefs and the calibration")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(unsigned_64());
   command->add_option("--room-width", options->training.room_width, "training room width")
       ->capture_default_str();
   command->add_option("--room-height", options->training.room_height, "training room height")

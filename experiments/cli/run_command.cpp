@@ -274,6 +274,20 @@ std::vector<std::string> process_arguments;
 }
 
 const std::vector<std::string>& command_line() { return process_arguments; }
+
+const CLI::Validator& unsigned_64() {
+  static const CLI::Validator validator(
+      [](std::string& text) -> std::string {
+        uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [stop, error] = std::from_chars(text.data(), end, value);
+        if (text.empty() || error != std::errc() || stop != end)
+          return "\"" + text + "\" must be a whole number in 0 .. 2^64 - 1";
+        return "";
+      },
+      "0 .. 2^64 - 1");
+  return validator;
+}
 void set_command_line(int argc, char** argv) { process_arguments.assign(argv, argv + argc); }
 
 namespace {
@@ -286,11 +300,8 @@ void add_run_command(CLI::App& app, Runner& run) {
   cmd->add_option("--trials", o->trials, "trials per sweep point (overrides the file)")
       ->check(CLI::Range(1, max_trials));
   cmd->add_option("--threads", o->threads, "worker threads (0: all cores)")->capture_default_str();
-  // CLI11 would read "-5" into an unsigned as 2^64 - 5; refuse a sign instead.
   cmd->add_option("--seed", o->seed, "master seed, 0 .. 2^64 - 1 (overrides the file)")
-      ->check(CLI::Validator(
-          [](std::string& t) { return !t.empty() && t[0] == '-' ? "must be non-negative" : ""; },
-          "N >= 0"));
+      ->check(unsigned_64());
   cmd->add_option("--out", o->out, "output directory; files go to OUT/<experiment>/")
       ->capture_default_str();
   cmd->add_option("--set", o->sets, "override a parameter: key=value (repeatable)");

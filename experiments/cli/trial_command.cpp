@@ -58,17 +58,10 @@ void add_trial_command(CLI::App& app, Runner& run) {
       ->add_option("--p-absent", o->p_absent,
                    "probability that the target's class is not in the world")
       ->capture_default_str();
-  // Unsigned options would take "-1" as 2^64 - 1.
-  const CLI::Validator non_negative(
-      [](std::string& text) {
-        return !text.empty() && text[0] == '-' ? "\"" + text + "\" must be a non-negative integer"
-                                               : std::string();
-      },
-      "N >= 0");
-  trial->add_option("--seed", o->seed, "master seed")->capture_default_str()->check(non_negative);
+  trial->add_option("--seed", o->seed, "master seed")->capture_default_str()->check(unsigned_64());
   trial->add_option("--trial", o->trial, "trial index (worlds are keyed by seed and index)")
       ->capture_default_str()
-      ->check(non_negative);
+      ->check(unsigned_64());
   trial
       ->add_option("--knowledge", o->knowledge, "fraction of the other objects whose room is known")
       ->capture_default_str();

@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include "core/base/text.hpp"
+#include "core/kb/kb_spec.hpp"
 #include "core/scene/metareasoning.hpp"
 #include "core/search/kernel_policy.hpp"
 #include "core/search/lookahead_policy.hpp"
@@ -117,10 +118,9 @@ const PolicyKernel& policy_kernel(const std::string& path) {
   const std::lock_guard<std::mutex> lock(mutex);
   auto& kernel = loaded[path];
   if (!kernel) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path + ": cannot read the policy kernel");
-    const nlohmann::json json = nlohmann::json::parse(in, nullptr, false);
-    if (json.is_discarded()) throw InputError(path + ": not valid JSON");
+    // Read as every configuration file is: a regular file, size and nesting limited, no key
+    // given twice.
+    const nlohmann::json json = load_json_file(path);
     try {
       kernel = std::make_unique<PolicyKernel>(PolicyKernel::from_json(json, path));
     } catch (const std::invalid_argument& e) {
