@@ -203,7 +203,7 @@ TEST(Cli, TrialBadInput) {
       {"trial --config " + missing_kb.string(), "\"kb\": "},
       {"trial --config " + missing_kb.string(), "missing.json: no such file"},
       {paper + " --knowlege 0.4", "unknown option \"--knowlege\" (did you mean \"--knowledge\"?)"},
-      {paper + " --seed -1", "\"-1\" must be a non-negative integer"},
+      {paper + " --seed -1", "\"-1\" must be a whole number in 0 .. 2^64 - 1"},
       {paper + " --strategy asp_only --metareasoning exact", "asp_only does not search"},
       {paper + " --strategy trust_factor --option w=2", "--option w: 2 is outside [0, 1]"},
       {paper + " --strategy asp_pomdp --option w=0.5",

@@ -137,37 +137,34 @@ namespace {
 // 100 000 nested brackets would overflow the stack. No file of ours nests beyond 6.
 constexpr int max_json_depth = 64;
 
+struct JsonLevel {
+  bool object = false;
+  std::set<std::string_view> keys;
+};
+
+// The string text[start..end] (quotes included) as a key of `level`'s object, if a ':' follows.
+void check_key(std::string_view text, size_t start, size_t end, JsonLevel& level,
+               const std::string& source) {
+  if (!level.object) return;
+  const size_t next = text.find_first_not_of(" \t\r\n", end + 1);
+  if (next == std::string_view::npos || text[next] != ':') return;
+  const std::string_view key = text.substr(start + 1, end - start - 1);
+  if (!level.keys.insert(key).second) {
+    throw InputError(source + ":" + line_column(text, start) + ": key \"" + std::string(key) +
+                     "\" given twice in one object");
+  }
+}
+
 // Also refuses a key given twice in one object: nlohmann would keep the last silently, so
 // {"seed": 3, "seed": 4} would run with 4. Keys are compared as written (escapes not decoded).
 void check_structure(std::string_view text, const std::string& source) {
-  struct Level {
-    bool object = false;
-    std::set<std::string_view> keys;
-  };
-  std::vector<Level> levels;
-  size_t string_start = 0;
-  bool in_string = false, escaped = false;
+  std::vector<JsonLevel> levels;
   for (size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
-    if (in_string) {
-      if (escaped) {
-        escaped = false;
-      } else if (c == '\\') {
-        escaped = true;
-      } else if (c == '"') {
-        in_string = false;
-        if (levels.empty() || !levels.back().object) continue;
-        size_t next = text.find_first_not_of(" \t\r\n", i + 1);
-        if (next == std::string_view::npos || text[next] != ':') continue;
-        const std::string_view key = text.substr(string_start + 1, i - string_start - 1);
-        if (!levels.back().keys.insert(key).second) {
-          throw InputError(source + ":" + line_column(text, string_start) + ": key \"" +
-                           std::string(key) + "\" given twice in one object");
-        }
-      }
-    } else if (c == '"') {
-      in_string = true;
-      string_start = i;
+    if (c == '"') {
+      const size_t start = i;
+      for (++i; i < text.size() && text[i] != '"'; ++i) i += text[i] == '\\';
+      if (i < text.size() && !levels.empty()) check_key(text, start, i, levels.back(), source);
     } else if (c == '[' || c == '{') {
       levels.push_back({c == '{', {}});
       if (levels.size() > static_cast<size_t>(max_json_depth)) {

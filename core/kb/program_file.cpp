@@ -1,5 +1,6 @@
 #include "core/kb/program_file.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <optional>
 #include <set>
@@ -47,29 +48,37 @@ std::optional<Directive> include_argument(const std::string& text, size_t i, int
 }
 
 // Clingo's lexical rules, as far as they matter here: % to the end of a line and %* ... *%
-// are comments, "..." a string with backslash escapes; a directive starts with '#'.
+// are comments, "..." a string with backslash escapes. Returns the index of the comment's or
+// string's last character, counting its line breaks into `line`; `i` itself when none starts.
+size_t skip_comment_or_string(const std::string& text, size_t i, int& line) {
+  size_t stop = i;
+  if (text.compare(i, 2, "%*") == 0) {
+    const size_t end = text.find("*%", i + 2);
+    stop = end == std::string::npos ? text.size() - 1 : end + 1;
+  } else if (text[i] == '%') {
+    const size_t end = text.find('\n', i);
+    stop = end == std::string::npos ? text.size() - 1 : end - 1;
+  } else if (text[i] == '"') {
+    for (stop = i + 1; stop < text.size() && text[stop] != '"'; ++stop) stop += text[stop] == '\\';
+    stop = std::min(stop, text.size() - 1);
+  }
+  line += static_cast<int>(std::count(text.begin() + static_cast<long>(i),
+                                      text.begin() + static_cast<long>(stop) + 1, '\n')) *
+          (stop > i);
+  return stop;
+}
+
 std::vector<Directive> directives(const std::string& text) {
   std::vector<Directive> found;
   int line = 1;
   for (size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++line;
-    } else if (c == '%' && i + 1 < text.size() && text[i + 1] == '*') {
-      const size_t end = text.find("*%", i + 2);
-      const size_t stop = end == std::string::npos ? text.size() : end + 1;
-      for (size_t j = i; j < stop; ++j) line += text[j] == '\n';
+    if (const size_t stop = skip_comment_or_string(text, i, line); stop != i) {
       i = stop;
-    } else if (c == '%') {
-      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
-    } else if (c == '"') {
-      for (++i; i < text.size() && text[i] != '"'; ++i) {
-        if (text[i] == '\\') ++i;
-        if (i < text.size() && text[i] == '\n') ++line;
-      }
-    } else if (c == '#' && word_at(text, i + 1, "script")) {
+    } else if (text[i] == '\n') {
+      ++line;
+    } else if (text[i] == '#' && word_at(text, i + 1, "script")) {
       found.push_back({Directive::Kind::script, "", line});
-    } else if (c == '#' && word_at(text, i + 1, "include")) {
+    } else if (text[i] == '#' && word_at(text, i + 1, "include")) {
       if (auto d = include_argument(text, i + 8, line)) found.push_back(*d);
     }
   }
