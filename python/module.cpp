@@ -35,9 +35,68 @@ py::object to_python(const nlohmann::json& value) {
   return py::module_::import("json").attr("loads")(value.dump());
 }
 
-nlohmann::json from_python(py::handle value) {
-  return nlohmann::json::parse(
-      py::module_::import("json").attr("dumps")(value).cast<std::string>());
+// Python values checked as the CLI checks its options: a wrong type is a TypeError, a wrong
+// value a ValueError, each naming the parameter (pybind11 alone would raise RuntimeError
+// "Unable to cast Python instance to C++ type").
+std::string type_name(py::handle value) {
+  return py::str(py::type::of(value).attr("__name__")).cast<std::string>();
+}
+
+uint64_t whole_number(py::handle value, const std::string& name) {
+  if (!PyLong_Check(value.ptr()) || PyBool_Check(value.ptr()))
+    throw py::type_error(name + " must be an int, not " + type_name(value));
+  const unsigned long long n = PyLong_AsUnsignedLongLong(value.ptr());
+  if (PyErr_Occurred()) {  // negative, or beyond 64 bits
+    PyErr_Clear();
+    throw py::value_error(name + " = " + py::str(value).cast<std::string>() +
+                          ": must be a whole number in 0 .. 2^64 - 1");
+  }
+  return n;
+}
+
+double real_number(py::handle value, const std::string& name) {
+  if (!(PyLong_Check(value.ptr()) || PyFloat_Check(value.ptr())) || PyBool_Check(value.ptr()))
+    throw py::type_error(name + " must be a number, not " + type_name(value));
+  return value.cast<double>();
+}
+
+bool truth_value(py::handle value, const std::string& name) {
+  if (!PyBool_Check(value.ptr()))
+    throw py::type_error(name + " must be True or False, not " + type_name(value));
+  return value.cast<bool>();
+}
+
+// A NUL would cut a path short where the operating system reads it.
+std::string text(py::handle value, const std::string& name) {
+  if (!PyUnicode_Check(value.ptr()))
+    throw py::type_error(name + " must be a str, not " + type_name(value));
+  std::string out = value.cast<std::string>();
+  if (out.find('\0') != std::string::npos)
+    throw py::value_error(name + " contains a NUL character");
+  return out;
+}
+
+std::vector<std::string> texts(py::handle value, const std::string& name) {
+  if (PyUnicode_Check(value.ptr()) || !(PyList_Check(value.ptr()) || PyTuple_Check(value.ptr())))
+    throw py::type_error(name + " must be a list of str, not " + type_name(value));
+  std::vector<std::string> out;
+  for (py::handle item : value) out.push_back(text(item, name + " item"));
+  return out;
+}
+
+// JSON as the CLI would read it from a file: NaN and infinity are not JSON, and Python's
+// json.dumps would write them anyway.
+nlohmann::json from_python(py::handle value, const std::string& name) {
+  std::string dumped;
+  try {
+    dumped = py::module_::import("json")
+                 .attr("dumps")(value, py::arg("allow_nan") = false)
+                 .cast<std::string>();
+  } catch (const py::error_already_set& e) {
+    if (!e.matches(PyExc_ValueError) && !e.matches(PyExc_TypeError)) throw;
+    throw py::value_error(name + ": not JSON (" + std::string(e.what()) + ")");
+  }
+  return nlohmann::json::parse(dumped);
 }
 
 // A folder of our own under the system temp dir, removed when this goes.
@@ -91,14 +150,19 @@ void run_interruptibly(Work&& work) {
 
 // Runs an experiment exactly as `aspomdp run CONFIG --out TMP` would and returns the text of
 // its trials.csv and summary.json.
-py::tuple run(py::object config, std::optional<long long> trials, int threads,
-              std::optional<long long> seed, const std::vector<std::string>& sets, bool progress) {
+py::tuple run(py::object config, py::object trials, py::object threads, py::object seed,
+              const std::vector<std::string>& sets, bool progress) {
+  const std::optional<uint64_t> trial_count =
+      trials.is_none() ? std::nullopt : std::optional(whole_number(trials, "trials"));
+  const std::optional<uint64_t> master_seed =
+      seed.is_none() ? std::nullopt : std::optional(whole_number(seed, "seed"));
+  const uint64_t thread_count = whole_number(threads, "threads");
   const TemporaryFolder folder;
   std::filesystem::path config_path;
   if (py::isinstance<py::dict>(config)) {
     // A dict becomes a file in our folder, as the pipeline records and rereads its config;
     // the files it names are taken from the current directory.
-    nlohmann::json document = from_python(config);
+    nlohmann::json document = from_python(config, "config");
     for (const char* key : {"domain", "extends"}) {
       if (document.is_object() && document.contains(key) && document[key].is_string() &&
           std::filesystem::path(document[key].get<std::string>()).is_relative()) {
@@ -109,17 +173,20 @@ py::tuple run(py::object config, std::optional<long long> trials, int threads,
     config_path = folder.path / "config.json";
     std::ofstream(config_path) << document.dump(1);
   } else {
-    config_path = py::str(py::module_::import("os").attr("fspath")(config)).cast<std::string>();
+    config_path = text(py::module_::import("os").attr("fspath")(config), "config");
   }
   ExperimentConfig experiment = load_experiment(config_path);
   PipelineOptions options;
-  if (trials) options.overrides.push_back("trials=" + std::to_string(*trials));
-  if (seed) options.overrides.push_back("seed=" + std::to_string(*seed));
+  if (trial_count) options.overrides.push_back("trials=" + std::to_string(*trial_count));
   for (const std::string& s : sets) options.overrides.push_back(s);
   for (const std::string& s : options.overrides) apply_override(experiment, s);
-  if (threads < 0) throw InputError("threads must be 0 (every core) or more");
+  // Set as --seed sets it: any 64-bit seed (a --set seed= override is limited to 2^53).
+  if (master_seed) experiment.seed = *master_seed;
+  if (thread_count > 4096)
+    throw py::value_error("threads = " + std::to_string(thread_count) +
+                          ": must be 0 (every core) .. 4096");
   options.out = folder.path / "out";
-  options.threads = threads;
+  options.threads = static_cast<int>(thread_count);
   options.progress = progress;
   options.config_path = config_path;
   options.argv = {"python", "aspomdp.run"};
@@ -128,48 +195,52 @@ py::tuple run(py::object config, std::optional<long long> trials, int threads,
   return py::make_tuple(read_file(dir / "trials.csv"), read_file(dir / "summary.json"));
 }
 
-py::object prior(const std::string& kb, const std::string& target, bool defaults, double epsilon,
-                 bool exclusions) {
+py::object prior(py::object kb, py::object target, py::object defaults, py::object epsilon,
+                 py::object exclusions) {
   KbRequest request;
-  request.kb_path = kb;
-  request.no_defaults = !defaults;
-  request.exclusions = exclusions;
-  return to_python(prior_report(request, target, epsilon));
+  request.kb_path = text(kb, "kb");
+  const std::string target_class = text(target, "target");
+  const bool use_defaults = truth_value(defaults, "defaults");
+  const double mixing = real_number(epsilon, "epsilon");
+  request.no_defaults = !use_defaults;
+  request.exclusions = truth_value(exclusions, "exclusions");
+  return to_python(prior_report(request, target_class, mixing));
 }
 
-py::object answer_set(const std::string& kb, bool defaults) {
+py::object answer_set(py::object kb, py::object defaults) {
   KbRequest request;
-  request.kb_path = kb;
-  request.no_defaults = !defaults;
+  request.kb_path = text(kb, "kb");
+  request.no_defaults = !truth_value(defaults, "defaults");
   return to_python(answer_set_report(request));
 }
 
-// The request's fields by name, as the package's trial() passes them.
+// The request's fields by name, as the package's trial() passes them, each checked under the
+// name the caller used.
 using FieldSetter = std::function<void(TrialRequest&, py::handle)>;
 
-template <class T>
-FieldSetter setter(T TrialRequest::*member) {
-  return [member](TrialRequest& r, py::handle value) { r.*member = value.cast<T>(); };
+template <class T, class Read>
+FieldSetter setter(T TrialRequest::*member, const char* name, Read read) {
+  return [member, name, read](TrialRequest& r, py::handle value) { r.*member = read(value, name); };
 }
 
 const std::map<std::string, FieldSetter>& request_fields() {
   static const std::map<std::string, FieldSetter> fields = {
-      {"config", setter(&TrialRequest::config)},
-      {"strategy", setter(&TrialRequest::strategy)},
-      {"seed", setter(&TrialRequest::seed)},
-      {"trial", setter(&TrialRequest::trial)},
-      {"knowledge", setter(&TrialRequest::knowledge)},
-      {"p_absent", setter(&TrialRequest::p_absent)},
-      {"no_defaults", setter(&TrialRequest::no_defaults)},
-      {"exclusions", setter(&TrialRequest::exclusions)},
-      {"kb_view", setter(&TrialRequest::kb_view)},
-      {"trace_belief", setter(&TrialRequest::trace_belief)},
-      {"start", setter(&TrialRequest::start)},
-      {"metareasoning", setter(&TrialRequest::metareasoning)},
-      {"prior", setter(&TrialRequest::prior)},
-      {"options", setter(&TrialRequest::options)},
-      {"sets", setter(&TrialRequest::sets)},
-      {"target_classes", setter(&TrialRequest::target_classes)},
+      {"config", setter(&TrialRequest::config, "domain", text)},
+      {"strategy", setter(&TrialRequest::strategy, "strategy", text)},
+      {"seed", setter(&TrialRequest::seed, "seed", whole_number)},
+      {"trial", setter(&TrialRequest::trial, "trial", whole_number)},
+      {"knowledge", setter(&TrialRequest::knowledge, "knowledge", real_number)},
+      {"p_absent", setter(&TrialRequest::p_absent, "p_absent", real_number)},
+      {"no_defaults", setter(&TrialRequest::no_defaults, "defaults", truth_value)},
+      {"exclusions", setter(&TrialRequest::exclusions, "exclusions", truth_value)},
+      {"kb_view", setter(&TrialRequest::kb_view, "kb_view", truth_value)},
+      {"trace_belief", setter(&TrialRequest::trace_belief, "trace_belief", truth_value)},
+      {"start", setter(&TrialRequest::start, "start", text)},
+      {"metareasoning", setter(&TrialRequest::metareasoning, "metareasoning", text)},
+      {"prior", setter(&TrialRequest::prior, "prior", text)},
+      {"options", setter(&TrialRequest::options, "options", texts)},
+      {"sets", setter(&TrialRequest::sets, "settings", texts)},
+      {"target_classes", setter(&TrialRequest::target_classes, "target_classes", texts)},
   };
   return fields;
 }

@@ -11,7 +11,9 @@ are the CLI's, value for value:
     >>> r.summary["pairs"][0]["p_t"]
 
 Functions: run, prior, answer_set, trial, metrics. Bad input raises aspomdp.InputError (a ValueError)
-with the message the CLI prints. Paths are taken relative to the current directory.
+with the message the CLI prints; a parameter of the wrong type raises TypeError, and a value no
+option could take (a negative seed, a path with a NUL, NaN in a config dict) ValueError, each
+naming the parameter. Paths are taken relative to the current directory.
 """
 
 import io
@@ -112,11 +114,16 @@ def trial(domain, strategy, seed, trial=0, trace=False, **settings):
     fields = {"config": os.fspath(domain), "strategy": strategy, "seed": seed, "trial": trial}
     sets = {}
     for key, value in settings.items():
+        if key == "target_classes" and isinstance(value, str):
+            # list("book") would be four one-letter classes
+            raise TypeError(f"target_classes must be a list of class names, not a str (say [{value!r}])")
         if key in _TRIAL_FIELDS:
-            fields[key] = list(value) if key == "target_classes" else value
+            fields[key] = list(value) if key == "target_classes" and isinstance(value, tuple) else value
         elif key == "start":
             fields["start"] = value if isinstance(value, str) else f"{value[0]},{value[1]}"
         elif key == "defaults":
+            if not isinstance(value, bool):
+                raise TypeError(f"defaults must be True or False, not {type(value).__name__}")
             fields["no_defaults"] = not value
         elif key == "options":
             fields["options"] = _assignments(value)

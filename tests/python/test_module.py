@@ -116,6 +116,45 @@ class PythonModule(unittest.TestCase):
             self.assertIsInstance(caught.exception, ValueError)
             self.assertEqual(str(caught.exception), line[len("aspomdp: "):])
 
+    def test_wrong_types_and_values_name_the_parameter(self):
+        domain = "configs/domain_paper.json"
+        type_errors = [
+            (lambda: aspomdp.trial(domain, None, 1), "strategy must be a str, not NoneType"),
+            (lambda: aspomdp.trial(domain, "pomdp_only", "1"), "seed must be an int, not str"),
+            (lambda: aspomdp.trial(domain, "pomdp_only", True), "seed must be an int, not bool"),
+            (lambda: aspomdp.trial(domain, "pomdp_only", 1, knowledge="a"),
+             "knowledge must be a number, not str"),
+            (lambda: aspomdp.trial(domain, "pomdp_only", 1, kb_view=1), "kb_view must be True or False, not int"),
+            (lambda: aspomdp.trial(domain, "asp_pomdp", 1, defaults="no"), "defaults must be True or False, not str"),
+            (lambda: aspomdp.trial(domain, "heuristic", 1, target_classes="book"),
+             "target_classes must be a list of class names, not a str (say ['book'])"),
+            (lambda: aspomdp.run("configs/smoke.json", trials="5"), "trials must be an int, not str"),
+            (lambda: aspomdp.prior("configs/example_fig2.json", 3), "target must be a str, not int"),
+            (lambda: aspomdp.prior("configs/example_fig2.json", "printer", epsilon=None),
+             "epsilon must be a number, not NoneType"),
+        ]
+        for call, message in type_errors:
+            with self.assertRaises(TypeError) as caught:
+                call()
+            self.assertEqual(str(caught.exception), message)
+        value_errors = [
+            (lambda: aspomdp.trial(domain, "pomdp_only", -1), "seed = -1: must be a whole number in 0 .. 2^64 - 1"),
+            (lambda: aspomdp.trial(domain, "pomdp_only", 2**64), "must be a whole number in 0 .. 2^64 - 1"),
+            (lambda: aspomdp.trial(domain + "\0.json", "pomdp_only", 1), "domain contains a NUL character"),
+            (lambda: aspomdp.answer_set("configs/kb_paper.json\0x"), "kb contains a NUL character"),
+            (lambda: aspomdp.run({"experiment": "x", "trials": float("nan")}), "config: not JSON"),
+        ]
+        for call, message in value_errors:
+            with self.assertRaises(ValueError) as caught:
+                call()
+            self.assertIn(message, str(caught.exception))
+        # Any 64-bit seed is a seed, as with --seed (a --set seed= override stops at 2^53).
+        big = aspomdp.run("configs/smoke.json", trials=2, seed=2**64 - 1)
+        done = cli("run", "configs/smoke.json", "--trials", "2", "--seed", str(2**64 - 1), "--quiet", "--out",
+                   tempfile.mkdtemp())
+        self.assertEqual(done.returncode, 0, done.stderr)
+        self.assertEqual(big.summary["seed"], 2**64 - 1)
+
     def test_the_gil_is_released_and_ctrl_c_stops_a_run(self):
         ticks = []
         stop = threading.Event()
