@@ -173,13 +173,13 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
   // Checked before any conversion: a double outside an integer's range is undefined to cast.
   if (key == "trials") {
     if (!(value >= 1 && value <= max_trials && value == std::floor(value))) {
-      throw InputError("--set trials=" + format_number(value) + ": must be an integer in [1, " +
+      throw InputError("--set trials=" + number_in_message(value) + ": must be an integer in [1, " +
                        std::to_string(max_trials) + "]");
     }
     config.trials = static_cast<int>(value);
   } else if (key == "seed") {
     if (!(value >= 0 && value <= 9007199254740992.0 && value == std::floor(value))) {
-      throw InputError("--set seed=" + format_number(value) +
+      throw InputError("--set seed=" + number_in_message(value) +
                        ": must be an integer in [0, 2^53] (use --seed for larger)");
     }
     config.seed = static_cast<uint64_t>(value);

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -130,6 +131,20 @@ void sync_directory(const std::filesystem::path& dir) {
 
 // Puts the complete folder `fresh` where `target` is, in one step when the filesystem can
 // exchange two names atomically; the old result is then removed.
+std::filesystem::path fresh_folder(const std::filesystem::path& directory,
+                                   const std::string& name) {
+  const std::string prefix = "." + name + ".new-";
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, ec)) {
+    const std::string leaf = entry.path().filename().string();
+    if (leaf.rfind(prefix, 0) == 0 && leaf.size() > prefix.size() &&
+        leaf.find_first_not_of("0123456789", prefix.size()) == std::string::npos) {
+      std::filesystem::remove_all(entry.path(), ec);
+    }
+  }
+  return directory / (prefix + std::to_string(::getpid()));
+}
+
 void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& target) {
   std::error_code ec;
   if (!std::filesystem::exists(target, ec)) {
@@ -224,15 +239,28 @@ OutputLock::~OutputLock() {
   if (!created_.empty()) std::filesystem::remove(created_, ec);  // only removes it if empty
 }
 
+namespace {
+// "3.2 GiB", "40 MiB", "12 KiB": a small amount is not "0.0 GiB".
+std::string size_text(double bytes) {
+  char text[48];
+  if (bytes >= 1073741824.0) {
+    std::snprintf(text, sizeof text, "%.1f GiB", bytes / 1073741824.0);
+  } else if (bytes >= 1048576.0) {
+    std::snprintf(text, sizeof text, "%.0f MiB", bytes / 1048576.0);
+  } else {
+    std::snprintf(text, sizeof text, "%.0f KiB", std::ceil(bytes / 1024.0));
+  }
+  return text;
+}
+}  // namespace
+
 void refuse_beyond_memory(double bytes, const std::string& what, const std::string& advice) {
   const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *
                         static_cast<double>(::sysconf(_SC_PAGE_SIZE));
   if (memory > 0 && bytes > memory / 2) {
-    char text[160];
-    std::snprintf(text, sizeof text,
-                  " about %.1f GiB, more than half this machine's memory (%.1f GiB); ",
-                  bytes / 1073741824.0, memory / 1073741824.0);
-    throw InputError(what + text + advice);
+    throw InputError(what + " about " + size_text(bytes) +
+                     ", more than half this machine's memory (" + size_text(memory) + "); " +
+                     advice);
   }
 }
 
@@ -244,13 +272,9 @@ void refuse_beyond_disk(const std::string& source, const std::filesystem::path& 
   const double free = static_cast<double>(disk.f_bavail) * static_cast<double>(disk.f_frsize);
   const double need = 2.0 * 100.0 * static_cast<double>(rows);
   if (need > free) {
-    char text[400];
-    std::snprintf(
-        text, sizeof text,
-        ": %zu trial rows need at least %.1f GiB of disk (trials.csv and its checkpoint), more "
-        "than the %.1f GiB free under ",
-        rows, need / 1073741824.0, free / 1073741824.0);
-    throw InputError(source + text + out.string() +
+    throw InputError(source + ": " + std::to_string(rows) + " trial rows need at least " +
+                     size_text(need) + " of disk (trials.csv and its checkpoint), more than the " +
+                     size_text(free) + " free under " + out.string() +
                      "; use fewer trials or points, or shards on several disks");
   }
 }

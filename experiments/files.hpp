@@ -57,6 +57,11 @@ class OutputFile {
   bool committed_ = false;
 };
 
+// The folder `.NAME.new-PID` in `directory` where a commit gathers the new `NAME` before it is
+// swapped in, after removing what a killed commit of NAME left there: the caller holds the lock
+// that makes it the only one committing NAME, so any other such folder is a dead one's.
+std::filesystem::path fresh_folder(const std::filesystem::path& directory, const std::string& name);
+
 // Why bytes cannot be written and synced in `dir` ("" when they can).
 std::string write_problem(const std::filesystem::path& dir);
 void sync_directory(const std::filesystem::path& dir);

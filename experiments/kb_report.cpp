@@ -47,7 +47,7 @@ LoadedKb load_and_answer(const KbRequest& options) {
 
 nlohmann::json prior_report(const KbRequest& options, const std::string& target, double epsilon) {
   if (!(epsilon >= 0.0 && epsilon <= 1.0)) {
-    throw InputError("--epsilon " + format_number(epsilon) + ": must lie in [0, 1]");
+    throw InputError("--epsilon " + number_in_message(epsilon) + ": must lie in [0, 1]");
   }
   // Parse and check the target before any solving so a typo fails fast.
   const KbSpec checked = load_kb(options.kb_path);

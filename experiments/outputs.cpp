@@ -283,10 +283,8 @@ void commit_results(const ExperimentConfig& config, const ExperimentResult& layo
                     const RunInfo& run_info, const std::vector<std::string>& carried) {
   check_output_directory(directory, config.name);
   const std::filesystem::path dir = directory / config.name;
-  const std::filesystem::path fresh =
-      directory / ("." + config.name + ".new-" + std::to_string(::getpid()));
+  const std::filesystem::path fresh = fresh_folder(directory, config.name);
   std::error_code ec;
-  std::filesystem::remove_all(fresh, ec);
   if (!std::filesystem::create_directory(fresh, ec)) {
     throw InputError(fresh.string() +
                      ": cannot create the folder for the new results: " + ec.message());

@@ -186,7 +186,7 @@ void set_parameter(PointSettings& point, const std::string& name, double value,
   const Parameter& p = find_parameter(name, where);
   const std::string problem = p.check(value);
   if (!problem.empty())
-    throw InputError(where + ": " + name + " = " + format_number(value) + ": " + problem);
+    throw InputError(where + ": " + name + " = " + number_in_message(value) + ": " + problem);
   p.set(point, value);
   TrialSettings& t = point.trial;
   if (t.max_samples < t.samples) t.max_samples = t.samples;

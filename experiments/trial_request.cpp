@@ -94,10 +94,10 @@ TrialRequest route_sets(TrialRequest o) {
 
 TrialSettings cli_trial_settings(const TrialRequest& o, DomainConfig& domain) {
   if (!(o.knowledge >= 0 && o.knowledge <= 1)) {
-    throw InputError("--knowledge " + format_number(o.knowledge) + ": must lie in [0, 1]");
+    throw InputError("--knowledge " + number_in_message(o.knowledge) + ": must lie in [0, 1]");
   }
   if (!(o.p_absent >= 0 && o.p_absent <= 1)) {
-    throw InputError("--p-absent " + format_number(o.p_absent) + ": must lie in [0, 1]");
+    throw InputError("--p-absent " + number_in_message(o.p_absent) + ": must lie in [0, 1]");
   }
   PointSettings point;
   point.trial.knowledge = o.knowledge;

@@ -287,7 +287,7 @@ TEST(ScaleOut, ASignalToAnyMpiRankStopsThemAllAndResumes) {
     }
     EXPECT_NE(text.find("chunks to rank 0, which keeps the checkpoint"), std::string::npos) << text;
     EXPECT_EQ(text.find("did not stop in time"), std::string::npos) << text;
-    EXPECT_EQ(text.find("0 of 100 chunks saved"), std::string::npos) << text;
+    EXPECT_EQ(text.find(": 0 of 100 chunks saved"), std::string::npos) << text;
     ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
                     " --trials 100 --chunk-jobs 2 --quiet --resume --out " + out.string()),
               0);

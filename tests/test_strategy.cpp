@@ -125,7 +125,7 @@ TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
   EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"width", 0}}),
             "\"width\": 0 is outside [1, 1000000]");
   EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"kernel_file", "/nonexistent/k.json"}}),
-            "\"kernel_file\": /nonexistent/k.json: cannot read the policy kernel");
+            "\"kernel_file\": /nonexistent/k.json: cannot open file");
   EXPECT_EQ(
       problem(find_strategy("heuristic"), {{"policy", "kernel"}}).find("\"policy\" applies to"),
       0u);

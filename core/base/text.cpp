@@ -93,4 +93,6 @@ std::string format_number(double x) {
   return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
 }
 
+std::string number_in_message(double x) { return std::isnan(x) ? "NaN" : format_number(x); }
+
 }  // namespace aspomdp

@@ -64,5 +64,7 @@ std::string readable_number(double x);
 
 // The shortest text that reads back as the same double; "" for NaN (an empty CSV cell).
 std::string format_number(double x);
+// The same for a message: NaN is "NaN" there, not nothing ("time_limit = NaN: ...").
+std::string number_in_message(double x);
 
 }  // namespace aspomdp

@@ -45,10 +45,9 @@ void refuse_beside_shards(const fs::path& experiment_dir) {
 // A finished shard: rows.csv (its rows, in job order) and manifest.json, swapped in whole.
 void commit_shard(const fs::path& shards_dir, const ShardSpec& shard, json manifest,
                   const Checkpoint& checkpoint, size_t chunks) {
-  const fs::path fresh =
-      shards_dir / ("." + shard_name(shard) + ".new-" + std::to_string(::getpid()));
   std::error_code ec;
-  fs::remove_all(fresh, ec);
+  fs::create_directories(shards_dir, ec);
+  const fs::path fresh = fresh_folder(shards_dir, shard_name(shard));
   fs::create_directories(fresh, ec);
   if (ec) throw InputError(fresh.string() + ": cannot create the shard's folder: " + ec.message());
   try {
