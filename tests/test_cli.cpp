@@ -500,7 +500,17 @@ std::string read_text(const std::filesystem::path& path) {
 TEST(Cli, ResultsAreCommittedWholeOrNotAtAll) {
   const auto dir = testing::temp_dir("cli_commit");
   const std::string out = (dir / "out").string();
+  // What a commit killed half-way left is removed by the next commit of the same experiment
+  // (it holds the experiment's lock); another experiment's, or a folder not named so, stays.
+  for (const char* leftover : {".smoke.new-99999", ".smoke.new-1", ".other.new-5", ".smoke.new-x"})
+    std::filesystem::create_directories(dir / "out" / leftover);
   ASSERT_EQ(run_cli("run " + config("smoke.json") + " --quiet --out " + out).status, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / ".smoke.new-99999"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / ".smoke.new-1"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / ".other.new-5"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / ".smoke.new-x"));
+  for (const char* leftover : {".other.new-5", ".smoke.new-x"})
+    std::filesystem::remove(dir / "out" / leftover);
   const std::string csv = read_text(dir / "out/smoke/trials.csv"),
                     summary = read_text(dir / "out/smoke/summary.json");
   ASSERT_GT(summary.size(), 8u * 1024);
@@ -567,6 +577,10 @@ TEST(Cli, NumbersAreCheckedBeforeTheyAreConverted) {
       run_cli("trial --config " + config("domain_paper.json") + " --seed 18446744073709551615")
           .status,
       0);
+  // NaN is named in a message, not left out.
+  expect_input_error(run_cli(run + " --set time_limit=nan"), "time_limit = NaN: must be positive");
+  expect_input_error(run_cli("trial --config " + config("domain_paper.json") + " --knowledge nan"),
+                     "--knowledge NaN: must lie in [0, 1]");
   // A door's coordinate of 2^32 + 4 became 4; a key given twice kept the last silently.
   const auto dir = testing::temp_dir("cli_numbers");
   nlohmann::json domain = nlohmann::json::parse(std::ifstream(config("domain_paper.json")));
