@@ -142,6 +142,8 @@ ExperimentConfig parse_experiment(nlohmann::json document, const std::string& so
   if (c.domain_path.is_relative()) c.domain_path = base_dir / c.domain_path;
   if (!std::filesystem::exists(c.domain_path))
     top.fail("\"domain\": " + c.domain_path.string() + ": no such file");
+  if (!std::filesystem::is_regular_file(c.domain_path))
+    top.fail("\"domain\": " + c.domain_path.string() + ": not a regular file");
   c.trials = top.integer("trials", c.trials, 1, max_trials);
   c.seed = static_cast<uint64_t>(top.integer("seed", 1, 0, 2147483647));
   parse_strategies(top, c);

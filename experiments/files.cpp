@@ -27,6 +27,10 @@ namespace aspomdp {
 }
 
 std::string read_file(const std::filesystem::path& path) {
+  // A FIFO put where a file of a run was expected would be read forever.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw InputError(path.string() + ": not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open file");
   std::ostringstream text;

@@ -99,6 +99,8 @@ KbSpec parse_kb_field(const JsonFields& top, const std::string& source,
   std::filesystem::path path = kb.get<std::string>();
   if (path.is_relative()) path = base_dir / path;
   if (!std::filesystem::exists(path)) top.fail("\"kb\": " + path.string() + ": no such file");
+  if (!std::filesystem::is_regular_file(path))
+    top.fail("\"kb\": " + path.string() + ": not a regular file");
   return load_kb(path);
 }
 

@@ -488,6 +488,34 @@ TEST(Cli, ProgramsIncludeOnlyRegularFilesInTheKbsFolderAndNoScripts) {
   std::filesystem::remove(dir / ".." / "aspomdp_test_cli_programs_outside.lp");
 }
 
+// Files a run names that are not files, a FIFO where a CSV should be, a folder name the system
+// refuses: one line each, exit 2, nothing written.
+TEST(Cli, WhatIsNotARegularFileIsNamedByTheFileThatNamesIt) {
+  const auto dir = testing::temp_dir("cli_not_files");
+  std::filesystem::create_directories(dir / "folder");
+  testing::write_file(dir / "kb_folder.json", R"({"extends": ")" + config("domain_paper.json") +
+                                                  R"(", "kb": ")" + (dir / "folder").string() +
+                                                  R"("})");
+  expect_input_error(
+      run_cli("trial --config " + (dir / "kb_folder.json").string()),
+      "kb_folder.json: top level: \"kb\": " + (dir / "folder").string() + ": not a regular file");
+  nlohmann::json experiment = nlohmann::json::parse(std::ifstream(config("smoke.json")));
+  experiment["domain"] = (dir / "folder").string();
+  testing::write_file(dir / "domain_folder.json", experiment.dump());
+  expect_input_error(
+      run_cli("run " + (dir / "domain_folder.json").string() + " --out " + (dir / "out").string()),
+      "domain_folder.json: top level: \"domain\": " + (dir / "folder").string() +
+          ": not a regular file");
+  ASSERT_EQ(::mkfifo((dir / "rows.csv").c_str(), 0600), 0);
+  expect_input_error(run_cli("stats " + (dir / "rows.csv").string() + " --pair a,b"),
+                     "rows.csv: not a regular file");
+  const std::string long_name(300, 'a');
+  expect_input_error(
+      run_cli("run " + config("smoke.json") + " --quiet --out " + (dir / long_name).string()),
+      long_name + "/smoke: File name too long");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
+
 std::string read_text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -177,6 +178,14 @@ TEST(ScaleOut, MissingMismatchedOrDamagedShardsAreRefused) {
         << read_text(dir / "err");
   }
   std::ofstream(manifest, std::ios::trunc) << good;
+  // A FIFO where a shard's rows should be was read for ever.
+  const fs::path rows = dir / "out" / "smoke" / "shards" / "1-of-3" / "rows.csv";
+  fs::remove(rows);
+  ASSERT_EQ(::mkfifo(rows.c_str(), 0600), 0);
+  EXPECT_EQ(shell(merge), 2);
+  EXPECT_NE(read_text(dir / "err").find("rows.csv: not a regular file"), std::string::npos)
+      << read_text(dir / "err");
+  fs::remove(rows);
   ASSERT_EQ(shell(cli + " --shard 1/3"), 0);
   EXPECT_EQ(shell(merge), 0);
   EXPECT_EQ(

@@ -413,7 +413,11 @@ TEST(Domain, AFileExtendsAnotherAsAMergePatch) {
     load_domain(dir / "a.json");
     FAIL() << "a cycle was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("more than 8 files deep"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("b.json: \"extends\": " + (dir / "a.json").string() +
+                                         ": a cycle (" + (dir / "a.json").string() + " extends " +
+                                         (dir / "b.json").string() + " extends "),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -228,14 +228,34 @@ json load_json_file(const std::filesystem::path& path) {
 
 namespace {
 
+constexpr size_t max_extends_depth = 8;
+
+// `chain` (the files read so far, the one the user named first) is to go on to `base`.
+void refuse_cycle_or_depth(const std::vector<std::filesystem::path>& chain,
+                           const std::filesystem::path& base) {
+  std::error_code ec;
+  for (size_t i = 0; i < chain.size(); ++i) {
+    if (!std::filesystem::equivalent(chain[i], base, ec)) continue;
+    std::string cycle;
+    for (size_t j = i; j < chain.size(); ++j) cycle += chain[j].string() + " extends ";
+    throw InputError(chain.back().string() + ": \"extends\": " + base.string() + ": a cycle (" +
+                     cycle + base.string() + ")");
+  }
+  if (chain.size() > max_extends_depth) {
+    throw InputError(chain.front().string() + ": \"extends\" goes more than " +
+                     std::to_string(max_extends_depth) + " files deep (at " +
+                     chain.back().string() + ")");
+  }
+}
+
+// `chain`: the files that led to `path`, the one the user named first.
 nlohmann::json load_extending(const std::filesystem::path& path,
-                              const std::vector<std::string>& path_keys, int depth) {
+                              const std::vector<std::string>& path_keys,
+                              std::vector<std::filesystem::path> chain) {
   json document = load_json_file(path);
   if (!document.is_object() || !document.contains("extends")) return document;
   const json& extends = document["extends"];
   if (!extends.is_string()) throw InputError(path.string() + ": \"extends\" must be a file name");
-  if (depth >= 8)
-    throw InputError(path.string() + ": \"extends\" goes more than 8 files deep (a cycle?)");
   std::filesystem::path base_path = extends.get<std::string>();
   if (base_path.is_relative()) base_path = path.parent_path() / base_path;
   std::error_code ec;
@@ -244,7 +264,9 @@ nlohmann::json load_extending(const std::filesystem::path& path,
         path.string() + ": \"extends\": " + base_path.string() +
         (std::filesystem::exists(base_path, ec) ? ": not a regular file" : ": no such file"));
   }
-  json base = load_extending(base_path, path_keys, depth + 1);
+  chain.push_back(path);
+  refuse_cycle_or_depth(chain, base_path);
+  json base = load_extending(base_path, path_keys, chain);
   if (!base.is_object())
     throw InputError(base_path.string() + ": expected a JSON object (extended by " + path.string() +
                      ")");
@@ -266,7 +288,7 @@ nlohmann::json load_extending(const std::filesystem::path& path,
 
 json load_json_extending(const std::filesystem::path& path,
                          const std::vector<std::string>& path_keys) {
-  return load_extending(path, path_keys, 0);
+  return load_extending(path, path_keys, {});
 }
 
 namespace {

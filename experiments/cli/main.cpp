@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 
 #include "core/base/text.hpp"
@@ -62,6 +63,47 @@ void check_stdout_written() {
   }
 }
 
+namespace {
+
+// Every error is one line (scripts grep them): clingo's multi-line reports and names with
+// line breaks are folded, and control characters echoed from a damaged file cannot reach
+// the terminal. A message stays readable however long the name it quotes.
+std::string one_line(std::string text) {
+  std::replace_if(
+      text.begin(), text.end(), [](char c) { return (c >= 0 && c < ' ') || c == 0x7f; }, ' ');
+  constexpr size_t max_length = 2000;
+  if (text.size() > max_length) text = text.substr(0, max_length) + " ...";
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+// The chosen command's exit status; bad input (exit 2) and internal errors (exit 1) reported.
+int run_reporting_errors(const aspomdp::cli::Runner& run) {
+  auto refuse = [](const std::string& message) {
+    std::cerr << "aspomdp: " << one_line(message) << '\n';
+    aspomdp::cli::abort_mpi_ranks(2);
+    return 2;
+  };
+  try {
+    const int status = run ? run() : 2;
+    check_stdout_written();
+    return status;
+  } catch (const aspomdp::InputError& e) {
+    return refuse(e.what());
+  } catch (const aspomdp::KbError& e) {
+    return refuse(e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the system refuses (a name too long, no permission): the user's to change.
+    return refuse(e.path1().string() + ": " + e.code().message());
+  } catch (const std::exception& e) {
+    std::cerr << "aspomdp: internal error: " << one_line(e.what()) << '\n';
+    aspomdp::cli::abort_mpi_ranks(1);
+    return 1;
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "aspomdp: knowledge bases in Answer Set Prolog (clingo) turned into priors for a hierarchy "
@@ -91,32 +133,5 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  // Every error is one line (scripts grep them): clingo's multi-line reports and names with
-  // line breaks are folded, and control characters echoed from a damaged file cannot reach
-  // the terminal. A message stays readable however long the name it quotes.
-  auto one_line = [](std::string text) {
-    std::replace_if(
-        text.begin(), text.end(), [](char c) { return (c >= 0 && c < ' ') || c == 0x7f; }, ' ');
-    constexpr size_t max_length = 2000;
-    if (text.size() > max_length) text = text.substr(0, max_length) + " ...";
-    while (!text.empty() && text.back() == ' ') text.pop_back();
-    return text;
-  };
-  try {
-    const int status = run ? run() : 2;
-    check_stdout_written();
-    return status;
-  } catch (const aspomdp::InputError& e) {
-    std::cerr << "aspomdp: " << one_line(e.what()) << '\n';
-    aspomdp::cli::abort_mpi_ranks(2);
-    return 2;
-  } catch (const aspomdp::KbError& e) {
-    std::cerr << "aspomdp: " << one_line(e.what()) << '\n';
-    aspomdp::cli::abort_mpi_ranks(2);
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "aspomdp: internal error: " << one_line(e.what()) << '\n';
-    aspomdp::cli::abort_mpi_ranks(1);
-    return 1;
-  }
+  return run_reporting_errors(run);
 }

@@ -228,6 +228,10 @@ struct StatsCli {
 };
 
 int stats_command(const StatsCli& o) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(o.csv, ec))
+    throw InputError(
+        o.csv + (std::filesystem::exists(o.csv, ec) ? ": not a regular file" : ": no such file"));
   std::ifstream in(o.csv);
   if (!in) throw InputError(o.csv + ": cannot open file");
   std::string line;

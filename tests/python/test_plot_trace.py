@@ -184,8 +184,9 @@ class Refusals(unittest.TestCase):
             self.assertEqual(cli.returncode, rc, cli.stderr)
             done = run_plot(self.trace, "--domain", path, "--out", tempfile.mkdtemp(dir=self.tmp))
             self.assertEqual(done.returncode, rc, done.stderr)
-        self.assertEqual(done.stderr.strip(),
-                         f'plot-trace: {folder}/f8.json: "extends" goes more than 8 files deep')
+        message = f'{folder}/f0.json: "extends" goes more than 8 files deep (at {folder}/f8.json)'
+        self.assertEqual(done.stderr.strip(), f"plot-trace: {message}")
+        self.assertEqual(cli.stderr.strip(), f"aspomdp: {message}")
 
 
 class Extends(unittest.TestCase):
