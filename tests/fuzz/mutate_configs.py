@@ -66,7 +66,12 @@ NAMES = ["", " ", "a b", "Cap", "_x", "x,y", "x\ny", "a).\n#false.", "in(a,b)", 
          "bedroom", "object", "cup", "kitchen.", "\ud83d\ude00"]
 LP_INJECTIONS = [":- .", "#false.", "a :- not a.", "holds(in(cup1,kitchen),0).", "#include \"rules.lp\".",
                  "#program base.", "p(X) :- q.", "{ a; b }.", "#const n=1000000000.", "x(1..1000000).",
-                 "holds(in(X,R),0) :- room(R), object(X).", "%*", "\x00", "#script (python) x #end."]
+                 "holds(in(X,R),0) :- room(R), object(X).", "%*", "\x00", "#script (python) x #end.",
+                 "#script (lua) x #end.", "#include \"fifo.lp\".", "#include \"../outside.lp\".",
+                 "#include \"/etc/hostname\".", "#include <incmode>.", "#include \".\".",
+                 "% #include \"fifo.lp\".", "p(\"#script\")."]
+# Command-line seeds beyond what an unsigned 64-bit number holds, or signed.
+BAD_SEEDS = ["-1", "18446744073709551616", "99999999999999999999999", "1e3", "0x10", ""]
 
 
 def nodes(document, path=()):
@@ -101,7 +106,7 @@ def mutate_tree(rng, document, name):
     every = list(nodes(document))
     path, value = rng.choice(every)
     kind = rng.choice(["type", "number", "number", "name", "nest", "empty", "remove", "add",
-                       "duplicate", "raw_number", "cycle", "zero_sizes"])
+                       "duplicate", "raw_number", "cycle", "zero_sizes", "on_cycle", "fifo_file"])
     where = "/".join(map(str, path))
     if kind == "number":
         numbers = [(p, v) for p, v in every if isinstance(v, (int, float)) and not isinstance(v, bool)]
@@ -154,6 +159,18 @@ def mutate_tree(rng, document, name):
         target = rng.choice([name, "cycle_b.json", "/", ".", "/dev/zero", "missing.json", ""])
         document["extends"] = target
         return json.dumps(document), f"extends {target!r}"
+    if kind == "on_cycle" and isinstance(document, dict) and isinstance(document.get("objects"), list):
+        # Objects standing on each other in a ring of 1 to 4: no room can be derived for them.
+        objects = [o for o in document["objects"] if isinstance(o, dict) and "name" in o]
+        ring = rng.sample(objects, min(len(objects), rng.randint(1, 4)))
+        for a, b in zip(ring, ring[1:] + ring[:1]):
+            a["on"] = b["name"]
+        return json.dumps(document), f"on cycle of {len(ring)}"
+    if kind == "fifo_file" and isinstance(document, dict):
+        # A file the document names is a FIFO (prepare_case makes fifo.json and fifo.lp).
+        key = rng.choice(["kb", "domain", "extends", "programs", "kernel_file"])
+        document[key] = ["fifo.lp"] if key == "programs" else "fifo.json"
+        return json.dumps(document), f"{key} names a FIFO"
     if kind == "zero_sizes":
         numbers = [(p, v) for p, v in every if isinstance(v, (int, float)) and not isinstance(v, bool)]
         for p, _ in rng.sample(numbers, min(len(numbers), rng.randint(1, 8))):
@@ -194,7 +211,7 @@ def mutate_program(rng, text):
 
 # Which commands read a mutated file (argv after the CLI; OUT is the case's output folder).
 def commands_for(target, rng):
-    seed = str(rng.randrange(1000))
+    seed = str(rng.randrange(1000)) if rng.random() < 0.9 else rng.choice(BAD_SEEDS)
     trial = lambda domain: ["trial", "--config", domain, "--seed", seed,
                             "--strategy", rng.choice(["asp_pomdp", "dynamic_kb", "heuristic", "pomdp_only"])]
     run = lambda config: ["run", config, "--trials", "1", "--threads", "1", "--out", "OUT", "--quiet"]
@@ -215,11 +232,19 @@ def prepare_case(configs, folder):
     flat["extends"] = "domain_paper.json"  # the shipped file reaches ../../ from its own folder
     (folder / "domain_flat.json").write_text(json.dumps(flat))
     (folder / "fuzz.json").write_text(json.dumps(SMALL_EXPERIMENT))
+    # What a mutation may point at: FIFOs (read for ever if opened) and a file outside the case.
+    for fifo in ("fifo.json", "fifo.lp"):
+        os.mkfifo(folder / fifo)
+    (folder.parent / "outside.lp").write_text("outside.\n")
 
 
 def mutate_case(rng, folder):
     target = rng.choice(list(SHIPPED) + ["fuzz.json"] * 3)
     text = (folder / target).read_text()
+    if rng.random() < 0.03:  # the file itself replaced by a FIFO
+        (folder / target).unlink()
+        os.mkfifo(folder / target)
+        return target, "the file is a FIFO"
     if target.endswith(".lp"):
         data, what = mutate_program(rng, text)
     elif rng.random() < 0.3:
@@ -259,7 +284,7 @@ def check(result, files, out_folder):
         return f"error not one line: {err[:300]!r}"
     if "internal error" in text:
         return f"internal error: {text[:300]}"
-    if not any(name in text for name in files):
+    if not any(name in text for name in files) and not text.startswith("aspomdp: --seed"):
         return f"error names no file: {text[:300]}"
     return "clear error"
 
@@ -269,7 +294,7 @@ def run_case(cli, configs, seed, index, timeout):
     folder = pathlib.Path(tempfile.mkdtemp(prefix=f"fuzz{index}-"))
     prepare_case(configs, folder)
     target, what = mutate_case(rng, folder)
-    files = sorted(SHIPPED) + ["fuzz.json"]
+    files = sorted(SHIPPED) + ["fuzz.json", "fifo.json", "fifo.lp"]
     outcomes = []
     for number, argv in enumerate(commands_for(target, rng)):
         out_folder = folder / f"out{number}"
