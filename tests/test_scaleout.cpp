@@ -630,31 +630,69 @@ TEST(ScaleOut, RunJsonRecordsProvenanceAndSummaryStaysFreeOfIt) {
 }
 
 // scripts/slurm-array.sh's shard and merge steps, run locally as an array job would run them.
-TEST(ScaleOut, TheSlurmRecipeRunsLocally) {
+// As sbatch runs it: a copy of the script in a spool folder of its own, the binary named only
+// by the ASPOMDP that submit exports, one task killed half-way and requeued, then the merge.
+TEST(ScaleOut, TheSlurmRecipeRunsAsSbatchRunsIt) {
   const fs::path dir = testing::temp_dir("scaleout_slurm");
-  const fs::path plain = plain_run(dir, 3);
-  const std::string script = (testing::source_dir() / "scripts" / "slurm-array.sh").string();
-  const std::string env = std::string("ASPOMDP=") + ASPOMDP_CLI + " ";
-  const std::string args =
-      " " + config("smoke.json") + " 3 " + (dir / "out").string() + " --trials 3";
-  for (int k : {2, 0, 1})
-    ASSERT_EQ(
-        shell(env + "SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " " + script + " shard" + args),
-        0);
-  ASSERT_EQ(shell(env + script + " merge" + args + " 2>/dev/null"), 0);
-  expect_same_result(plain, dir / "out" / "smoke");
-  // Submission: an array of 3 shard tasks, then a merge that waits for all of them.
+  const fs::path plain = plain_run(dir, 60);
+  const fs::path source = testing::source_dir() / "scripts" / "slurm-array.sh";
+  // Submission: an array of 3 shard tasks, then a merge that waits for all of them, each told
+  // where the binary is, with the config and the output folder made absolute.
   const fs::path bin = dir / "bin";
   fs::create_directories(bin);
   testing::write_file(bin / "sbatch", "#!/bin/sh\necho \"$*\" >> " + (dir / "sbatch.log").string() +
                                           "\necho 4242\n");
   fs::permissions(bin / "sbatch", fs::perms::owner_all);
-  ASSERT_EQ(
-      shell("PATH=" + bin.string() + ":$PATH " + env + script + " submit" + args + " >/dev/null"),
-      0);
+  fs::create_directories(dir / "work" / "configs");
+  for (const char* file : {"smoke.json", "domain_paper.json", "kb_paper.json"})
+    fs::copy_file(config(file), dir / "work" / "configs" / file);
+  ASSERT_EQ(shell("cd " + (dir / "work").string() + " && PATH=" + bin.string() +
+                  ":$PATH ASPOMDP=" + ASPOMDP_CLI + " " + source.string() +
+                  " submit configs/smoke.json 3 out --trials 60 >/dev/null"),
+            0);
   const std::string log = read_text(dir / "sbatch.log");
   EXPECT_NE(log.find("--array=0-2"), std::string::npos) << log;
   EXPECT_NE(log.find("--dependency=afterok:4242"), std::string::npos) << log;
+  EXPECT_NE(log.find(std::string("--export=ALL,ASPOMDP=") + ASPOMDP_CLI), std::string::npos) << log;
+  const std::string cfg = (dir / "work" / "configs" / "smoke.json").string();
+  const std::string out = (dir / "work" / "out").string();
+  EXPECT_NE(log.find("shard " + cfg + " 3 " + out + " --trials 60"), std::string::npos) << log;
+  // The spool copy, run from another folder with nothing of this tree near it.
+  const fs::path spool = dir / "spool" / "job4242";
+  fs::create_directories(spool);
+  fs::copy_file(source, spool / "slurm_script");
+  fs::permissions(spool / "slurm_script", fs::perms::owner_all);
+  const std::string task_args = " shard " + cfg + " 3 " + out + " --trials 60 --threads 1";
+  const std::string in_spool = "cd " + spool.string() + " && PATH=/usr/bin:/bin ";
+  EXPECT_EQ(shell(in_spool + "SLURM_ARRAY_TASK_ID=0 ./slurm_script" + task_args + " 2>" +
+                  (dir / "err").string()),
+            2);
+  EXPECT_NE(read_text(dir / "err").find("no aspomdp binary: set ASPOMDP"), std::string::npos)
+      << read_text(dir / "err");
+  const std::string task = in_spool + "ASPOMDP=" + ASPOMDP_CLI + " SLURM_ARRAY_TASK_ID=";
+  for (int k : {2, 0})
+    ASSERT_EQ(shell(task + std::to_string(k) + " ./slurm_script" + task_args), 0);
+  // Task 1 killed half-way (a time limit, a node lost), then requeued: it continues. The
+  // script ends in exec, so the process started is, in the end, the binary itself.
+  const fs::path checkpoint = dir / "work" / "out" / "smoke" / "shards" / "1-of-3.checkpoint";
+  std::string line = task + "1 exec ./slurm_script" + task_args + " --chunk-jobs 1";
+  std::vector<char*> argv = {const_cast<char*>("/bin/sh"), const_cast<char*>("-c"), line.data(),
+                             nullptr};
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, "/bin/sh", nullptr, nullptr, argv.data(), environ), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (chunk_files(checkpoint) < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(pid, SIGKILL);
+  wait_status(pid);
+  ASSERT_GE(chunk_files(checkpoint), 3u);
+  ASSERT_FALSE(fs::exists(checkpoint.parent_path() / "rows.csv"))
+      << "the task ended before it was killed";
+  ASSERT_EQ(shell(task + "1 ./slurm_script" + task_args + " --chunk-jobs 1"), 0);
+  ASSERT_EQ(shell(in_spool + "ASPOMDP=" + ASPOMDP_CLI + " ./slurm_script merge " + cfg + " 3 " +
+                  out + " --trials 60 2>/dev/null"),
+            0);
+  expect_same_result(plain, dir / "work" / "out" / "smoke");
 }
 
 }  // namespace
