@@ -488,6 +488,17 @@ TEST(Cli, ProgramsIncludeOnlyRegularFilesInTheKbsFolderAndNoScripts) {
   std::filesystem::remove(dir / ".." / "aspomdp_test_cli_programs_outside.lp");
 }
 
+// An ad-hoc run without --out writes under runs/ of where it is started, never into results/.
+TEST(Cli, RunsGoToRunsByDefault) {
+  const auto dir = testing::temp_dir("cli_default_out");
+  ASSERT_EQ(std::system(("cd " + dir.string() + " && " + ASPOMDP_CLI + " run " +
+                         config("smoke.json") + " --trials 1 --quiet")
+                            .c_str()),
+            0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "runs" / "smoke" / "summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "results"));
+}
+
 // Files a run names that are not files, a FIFO where a CSV should be, a folder name the system
 // refuses: one line each, exit 2, nothing written.
 TEST(Cli, WhatIsNotARegularFileIsNamedByTheFileThatNamesIt) {

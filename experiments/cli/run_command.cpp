@@ -28,7 +28,7 @@ struct RunCli {
   int trials = 0;
   int threads = 0;
   std::optional<uint64_t> seed;
-  std::string out = "results";
+  std::string out = "runs";
   std::vector<std::string> sets;
   bool quiet = false;
   std::string shard;
@@ -334,7 +334,7 @@ void add_merge_command(CLI::App& app, Runner& run) {
   CLI::App* merge = app.add_subcommand(
       "merge",
       "join the shards of a run (OUT/<experiment>/shards/*) into trials.csv and summary.json");
-  merge->add_option("dir", m->first, "the experiment's folder, e.g. results/fig4")->required();
+  merge->add_option("dir", m->first, "the experiment's folder, e.g. runs/fig4")->required();
   merge->add_option("--config", m->second,
                     "the experiment file, when it moved since the shards ran");
   merge->callback([&run, m] {

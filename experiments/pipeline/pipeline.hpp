@@ -25,7 +25,7 @@
 namespace aspomdp {
 
 struct PipelineOptions {
-  std::filesystem::path out = "results";
+  std::filesystem::path out = "runs";
   int threads = 0;
   bool progress = true;
   bool resume = false;  // continue the checkpoint of a killed run
