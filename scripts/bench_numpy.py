@@ -3,7 +3,11 @@
 
   eq6_update/N   the dense Eq. (6) update a vectorised implementation would do: multiply the
                  belief by the scene's likelihood for every cell, then normalise (O(N));
-                 ours touches only the field of view (BM_BeliefUpdate/N).
+                 ours touches only the field of view (BM_BeliefUpdate/N), so the two do
+                 different work: this is what vectorising the textbook update costs.
+  eq6_local/N    the like-for-like pair of BM_BeliefUpdate/N: the same local update in numpy,
+                 unnormalised weights with a running total, only the 9 cells of the field of
+                 view rescaled (Eq. 6's normalisation is the total, as in ours).
   gain_scan/N    the information gain of every viewpoint at once, vectorised: ring masses by
                  shifted slices of each 5 x 5 room (the field of view clipped to the room), the
                  mutual-information form of the gain, value = gain / (walk + scene time), argmax
@@ -50,6 +54,25 @@ def eq6_update(n):
     return median_seconds(update)
 
 
+def eq6_local(n):
+    weights = np.ones(n)
+    total = float(n)
+    side = 1000 if n >= 10**6 else 5
+    fov = np.array([0, 1, 2, side, side + 1, side + 2, 2 * side, 2 * side + 1, 2 * side + 2])
+    vis = np.array([0.35, 0.6, 0.35, 0.6, 1.0, 0.6, 0.35, 0.6, 0.35])
+    # A "not seen" outcome: each cell of the view scales by its likelihood over the outside's,
+    # the rest of the map (the common factor) is left alone.
+    ratio = (1 - (SENSOR["fp"] + (SENSOR["tp"] - SENSOR["fp"]) * vis)) / (1 - SENSOR["fp"])
+
+    def update():
+        nonlocal total
+        before = weights[fov]
+        after = before * ratio
+        weights[fov] = after
+        total += float(after.sum() - before.sum())
+    return median_seconds(update)
+
+
 def h(p):
     p = np.clip(p, 0.0, 1.0)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -90,6 +113,7 @@ def main():
     out = {"numpy": np.__version__, "python": sys.version.split()[0], "seconds": {}}
     for n in (100, 10**4, 10**6):
         out["seconds"][f"eq6_update/{n}"] = eq6_update(n)
+        out["seconds"][f"eq6_local/{n}"] = eq6_local(n)
     for n in (100, 10**4):
         out["seconds"][f"gain_scan/{n}"] = gain_scan(n)
     for name, s in out["seconds"].items():
