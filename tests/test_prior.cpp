@@ -129,8 +129,30 @@ TEST(Prior, ClassSupportEquation3) {
 TEST(Prior, EpsilonOutsideTheUnitIntervalIsRejected) {
   const KbSpec spec = testing::kb_from_json(deep(""));
   RoomClassCounts counts(3, spec.classes.size());
-  EXPECT_THROW(room_prior(spec.classes, counts, 0, 1.5), std::invalid_argument);
-  EXPECT_THROW(room_prior(spec.classes, counts, 0, -0.1), std::invalid_argument);
+  EXPECT_THROW(room_prior(spec.classes, counts, 0, 1.5), InputError);
+  EXPECT_THROW(room_prior(spec.classes, counts, 0, -0.1), InputError);
+}
+
+// A class name the KB lacks is kNone from find(): it walked up from index -1 for ever.
+TEST(Prior, AClassThatIsNotInTheKbIsRefusedNotAHang) {
+  const KbSpec spec = testing::kb_from_json(deep(""));
+  RoomClassCounts counts(3, spec.classes.size());
+  const int missing = spec.classes.find("nosuchclass");
+  ASSERT_EQ(missing, ClassTree::kNone);
+  try {
+    room_prior(spec.classes, counts, missing);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "room_prior: target: class index -1 is not a class of the KB (0.." +
+                  std::to_string(spec.classes.size()) +
+                  " - 1; find() returns kNone for a name the KB does not have)");
+  }
+  EXPECT_THROW(class_support(spec.classes, 0, missing, 1), InputError);
+  EXPECT_THROW(class_support(spec.classes, static_cast<int>(spec.classes.size()), 0, 1),
+               InputError);
+  EXPECT_THROW(room_prior(spec.classes, RoomClassCounts(3, 1), 0), InputError);
+  EXPECT_THROW(room_prior(spec.classes, counts, 0, 0.05, 1.0, {true}), InputError);
 }
 
 }  // namespace

@@ -62,7 +62,18 @@ int ClassTree::find(std::string_view name) const {
   return it == names_.end() ? kNone : static_cast<int>(it - names_.begin());
 }
 
+void ClassTree::check_class(int c, const char* what) const {
+  if (c < 0 || static_cast<size_t>(c) >= names_.size()) {
+    throw InputError(
+        std::string(what) + ": class index " + std::to_string(c) +
+        " is not a class of the KB (0.." + std::to_string(names_.size()) + " - 1" +
+        (c == kNone ? "; find() returns kNone for a name the KB does not have)" : ")"));
+  }
+}
+
 bool ClassTree::is_ancestor_or_self(int ancestor, int c) const {
+  check_class(ancestor, "is_ancestor_or_self");
+  check_class(c, "is_ancestor_or_self");
   for (int x = c; x != kNone; x = parents_[x]) {
     if (x == ancestor) return true;
   }
@@ -70,6 +81,8 @@ bool ClassTree::is_ancestor_or_self(int ancestor, int c) const {
 }
 
 int ClassTree::lowest_common_ancestor(int a, int b) const {
+  check_class(a, "lowest_common_ancestor");
+  check_class(b, "lowest_common_ancestor");
   while (depth_[a] > depth_[b]) a = parents_[a];
   while (depth_[b] > depth_[a]) b = parents_[b];
   while (a != b) {

@@ -40,8 +40,11 @@ class ClassTree {
   int root() const { return root_; }
   int children_count(int c) const { return static_cast<int>(children_[c].size()); }
   const std::vector<int>& children(int c) const { return children_[c]; }
+  // Both throw InputError for an index that is not a class (kNone included).
   bool is_ancestor_or_self(int ancestor, int c) const;
   int lowest_common_ancestor(int a, int b) const;
+  // InputError naming `what` unless 0 <= c < size().
+  void check_class(int c, const char* what) const;
 
  private:
   std::vector<std::string> names_;

@@ -4,6 +4,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/base/input_error.hpp"
+#include "core/base/text.hpp"
+
 namespace aspomdp {
 
 RoomCounter::RoomCounter(const KbSpec& kb, int step)
@@ -49,8 +52,19 @@ double class_support(const ClassTree& classes, int cls, int target, int count, d
 
 RoomPrior room_prior(const ClassTree& classes, const RoomClassCounts& counts, int target,
                      double epsilon, double xi, const std::vector<bool>& excluded) {
-  if (!(epsilon >= 0.0 && epsilon <= 1.0)) {
-    throw std::invalid_argument("prior epsilon must lie in [0, 1], got " + std::to_string(epsilon));
+  // A library caller's mistakes are refused as the CLI refuses them: a target looked up with
+  // ClassTree::find that the KB does not have is kNone, and would walk off the tree.
+  classes.check_class(target, "room_prior: target");
+  if (counts.classes() != classes.size()) {
+    throw InputError("room_prior: counts of " + std::to_string(counts.classes()) +
+                     " classes for a class tree of " + std::to_string(classes.size()));
+  }
+  if (!(epsilon >= 0.0 && epsilon <= 1.0))
+    throw InputError("room_prior: epsilon " + number_in_message(epsilon) + " must lie in [0, 1]");
+  if (!std::isfinite(xi)) throw InputError("room_prior: xi must be a finite number");
+  if (!excluded.empty() && excluded.size() != counts.rooms()) {
+    throw InputError("room_prior: " + std::to_string(excluded.size()) + " exclusion flags for " +
+                     std::to_string(counts.rooms()) + " rooms");
   }
   const size_t rooms = counts.rooms();
   RoomPrior out;
