@@ -50,8 +50,10 @@ double class_support(const ClassTree& classes, int cls, int target, int count, d
   return (std::log(static_cast<double>(count)) + xi) / dilution;  // Eq. (3)
 }
 
-RoomPrior room_prior(const ClassTree& classes, const RoomClassCounts& counts, int target,
-                     double epsilon, double xi, const std::vector<bool>& excluded) {
+namespace {
+
+void check_prior_arguments(const ClassTree& classes, const RoomClassCounts& counts, int target,
+                           double epsilon, double xi, const std::vector<bool>& excluded) {
   // A library caller's mistakes are refused as the CLI refuses them: a target looked up with
   // ClassTree::find that the KB does not have is kNone, and would walk off the tree.
   classes.check_class(target, "room_prior: target");
@@ -66,6 +68,13 @@ RoomPrior room_prior(const ClassTree& classes, const RoomClassCounts& counts, in
     throw InputError("room_prior: " + std::to_string(excluded.size()) + " exclusion flags for " +
                      std::to_string(counts.rooms()) + " rooms");
   }
+}
+
+}  // namespace
+
+RoomPrior room_prior(const ClassTree& classes, const RoomClassCounts& counts, int target,
+                     double epsilon, double xi, const std::vector<bool>& excluded) {
+  check_prior_arguments(classes, counts, target, epsilon, xi, excluded);
   const size_t rooms = counts.rooms();
   RoomPrior out;
   out.alpha.assign(rooms, 0.0);
