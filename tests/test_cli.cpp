@@ -488,6 +488,35 @@ TEST(Cli, ProgramsIncludeOnlyRegularFilesInTheKbsFolderAndNoScripts) {
   std::filesystem::remove(dir / ".." / "aspomdp_test_cli_programs_outside.lp");
 }
 
+// What a run would have done silently: stop at once on a metric no strategy gives, run every
+// rank of mpirun as a whole run, miscount a shard's rows.
+TEST(Cli, NoSilentNoOps) {
+  const auto dir = testing::temp_dir("cli_no_ops");
+  testing::write_file(dir / "asp_only.json", R"({"experiment": "asp_only", "domain": ")" +
+                                                 config("domain_paper.json") +
+                                                 R"(", "trials": 4, "seed": 1,
+    "strategies": [{"strategy": "asp_only"}]})");
+  expect_input_error(run_cli("run " + (dir / "asp_only.json").string() +
+                             " --until 'time:ci95<5' --quiet --out " + (dir / "out").string()),
+                     "--until time: no strategy of " + (dir / "asp_only.json").string() +
+                         " gave it a value in the first 4 trials");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  ::setenv("OMPI_COMM_WORLD_SIZE", "2", 1);  // as mpirun -n 2 sets it for each rank
+  const CliRun rank = run_cli("run " + config("smoke.json") + " --out " + (dir / "out2").string());
+  ::unsetenv("OMPI_COMM_WORLD_SIZE");
+  expect_input_error(rank,
+                     "started as one of 2 MPI ranks (OMPI_COMM_WORLD_SIZE) without --mpi: add "
+                     "--mpi");
+  EXPECT_FALSE(std::filesystem::exists(dir / "out2"));
+  const CliRun shard = run_cli("run " + config("smoke.json") + " --trials 4 --shard 0/2 --out " +
+                               (dir / "shards").string());
+  EXPECT_EQ(shard.status, 0) << shard.err;
+  EXPECT_NE(shard.err.find("smoke: 48 trial rows (this shard's part of 2 points x 4 trials x 12 "
+                           "strategies)"),
+            std::string::npos)
+      << shard.err;
+}
+
 // An ad-hoc run without --out writes under runs/ of where it is started, never into results/.
 TEST(Cli, RunsGoToRunsByDefault) {
   const auto dir = testing::temp_dir("cli_default_out");

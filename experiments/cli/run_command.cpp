@@ -3,6 +3,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -106,7 +107,22 @@ int report_stop(const Interrupted& stop, Cluster* cluster) {
   return status;
 }
 
+// Started by mpirun or srun with several ranks but without --mpi, every rank would run the
+// whole experiment into the same folder, and all but one would die on its lock.
+void refuse_ranks_without_mpi(bool mpi) {
+  if (mpi) return;
+  for (const char* variable :
+       {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "MPI_LOCALNRANKS"}) {
+    const char* value = std::getenv(variable);
+    if (value != nullptr && std::atoi(value) > 1) {
+      throw InputError(std::string("started as one of ") + value + " MPI ranks (" + variable +
+                       ") without --mpi: add --mpi to share the run among them");
+    }
+  }
+}
+
 int run_command(const RunCli& o, const std::vector<std::string>& argv) {
+  refuse_ranks_without_mpi(o.mpi);
   ExperimentConfig config = load_experiment(o.config);
   if (o.trials > 0) config.trials = o.trials;
   if (o.seed) config.seed = *o.seed;
@@ -122,13 +138,12 @@ int run_command(const RunCli& o, const std::vector<std::string>& argv) {
   try {
     const PipelineOutcome outcome = run_pipeline(config, options);
     if (o.quiet || !outcome.wrote) return 0;
-    const size_t points =
-        outcome.rows / (static_cast<size_t>(outcome.trials) * config.strategies.size());
+    const size_t points = outcome.points;
     std::fprintf(
         stderr,
-        "%s: %zu trial rows (%zu point%s x %d trials x %zu strategies%s) in %.2f s -> %s/\n",
-        config.name.c_str(), outcome.rows, points, points == 1 ? "" : "s", outcome.trials,
-        config.strategies.size(), options.shard ? ", this shard's part" : "", outcome.seconds,
+        "%s: %zu trial rows (%s%zu point%s x %d trials x %zu strategies) in %.2f s -> %s/\n",
+        config.name.c_str(), outcome.rows, options.shard ? "this shard's part of " : "", points,
+        points == 1 ? "" : "s", outcome.trials, config.strategies.size(), outcome.seconds,
         outcome.written.c_str());
     if (outcome.jobs_reused > 0) {
       std::fprintf(stderr, "%s: resumed: %zu jobs from the checkpoint, %zu run now\n",

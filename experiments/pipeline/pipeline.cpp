@@ -205,6 +205,7 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   }
   outcome.trials = config.trials;
   outcome.rows = range.size() * config.strategies.size();
+  outcome.points = plan.layout().points.size();
   if (!writer) return outcome;
   // Step 5.
   outcome.seconds = clock.seconds();

@@ -40,7 +40,8 @@ struct PipelineOptions {
 };
 
 struct PipelineOutcome {
-  size_t rows = 0;
+  size_t rows = 0;    // written by this run (a shard: its part)
+  size_t points = 0;  // of the whole experiment
   size_t jobs_run = 0, jobs_reused = 0;
   int trials = 0;
   double seconds = 0;

@@ -221,6 +221,7 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
   PipelineOutcome outcome;
   outcome.trials = config.trials;
   outcome.rows = total * config.strategies.size();
+  outcome.points = layout.points.size();
   outcome.seconds = clock.seconds();
   json run = provenance(options, clock);
   run["merged_shards"] = json::array();

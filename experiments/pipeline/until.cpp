@@ -73,6 +73,16 @@ class UntilRows {
     return true;
   }
 
+  // Whether any strategy at any point has given the metric a value.
+  bool defined() const {
+    for (const auto& point : values_) {
+      for (const std::vector<double>& v : point) {
+        if (std::any_of(v.begin(), v.end(), [](double x) { return !std::isnan(x); })) return true;
+      }
+    }
+    return false;
+  }
+
   LineSource lines() const {
     return [this](const std::function<void(std::string_view)>& line) {
       for (const auto& point : lines_) {
@@ -146,11 +156,18 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
     const int next = std::min(max, trials + batch);
     rows.add(run_batch(plan, strategies, trials, next, progress));
     history.push_back(trials = next);
+    // Otherwise the rule holds at once, vacuously, and the run stops after one batch unasked.
+    if (!rows.defined()) {
+      throw InputError("--until " + rule.metric + ": no strategy of " + config.source +
+                       " gave it a value in the first " + std::to_string(trials) +
+                       " trials (see aspomdp metrics); nothing written");
+    }
   } while (!rows.precise(rule.half_width) && trials < max);
   config.trials = trials;
   PipelineOutcome outcome;
   outcome.trials = trials;
   outcome.rows = points * static_cast<size_t>(trials) * strategies;
+  outcome.points = points;
   outcome.jobs_run = points * static_cast<size_t>(trials);
   outcome.seconds = clock.seconds();
   json run = provenance(options, clock);
