@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
@@ -515,6 +516,38 @@ TEST(Cli, NoSilentNoOps) {
                            "strategies)"),
             std::string::npos)
       << shard.err;
+}
+
+// Fig. 5's 0 % point: a KB that knows nothing and uses no defaults gives the uniform prior,
+// and asp_pomdp is then POMDP only trial for trial, in every column but the strategy's name
+// (the prior once differed from it by 1.7e-18, and 14 of 60 traces parted at the fifth event).
+TEST(Cli, NoKnowledgeAndNoDefaultsIsPomdpOnlyBitForBit) {
+  const auto dir = testing::temp_dir("cli_zero_knowledge");
+  ASSERT_EQ(
+      run_cli("run " + config("fig5.json") +
+              " --trials 40 --set knowledge=0 --set time_limit=1000 --quiet --out " + dir.string())
+          .status,
+      0);
+  std::ifstream in(dir / "fig5" / "trials.csv");
+  std::string header, line;
+  std::getline(in, header);
+  std::map<std::string, std::map<std::string, std::string>> by_trial;  // trial -> strategy -> row
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    ASSERT_GE(cells.size(), 4u) << line;
+    const std::string strategy = cells[3];
+    cells[3].clear();
+    std::string rest;
+    for (const std::string& c : cells) rest += c + ",";
+    by_trial[cells[1] + "/" + cells[2]][strategy] = rest;
+  }
+  ASSERT_EQ(by_trial.size(), 40u);
+  for (const auto& [trial, rows] : by_trial) {
+    ASSERT_EQ(rows.size(), 2u) << trial;
+    EXPECT_EQ(rows.at("pomdp_only"), rows.at("asp_pomdp")) << trial;
+  }
 }
 
 // An ad-hoc run without --out writes under runs/ of where it is started, never into results/.

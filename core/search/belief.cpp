@@ -16,6 +16,11 @@ Eigen::VectorXd normalised(const Eigen::VectorXd& prior) {
   }
   const double sum = prior.sum();
   if (!(sum > 0)) throw std::invalid_argument("belief: prior sums to 0");
+  // A prior the same in every cell is the uniform one whatever its scale: 1/N exactly, as POMDP
+  // only's ones give it. Divided by its rounded sum, a KB that knows nothing (0.25 a room over
+  // 25 cells) came out 1.7e-18 off, and its searches parted from POMDP only's by rounding.
+  if ((prior.array() == prior[0]).all())
+    return Eigen::VectorXd::Constant(prior.size(), 1.0 / static_cast<double>(prior.size()));
   return prior / sum;
 }
 
