@@ -380,8 +380,8 @@ void set_camera_radius(DomainConfig& domain, double radius) {
 
 DomainConfig load_domain(const std::filesystem::path& path) {
   const FilesRead read;
-  DomainConfig domain =
-      parse_domain(load_json_extending(path, {"kb"}), path.string(), path.parent_path());
+  DomainConfig domain = parse_domain(load_json_extending(path, {"kb"}, {"/sensor/operators"}),
+                                     path.string(), path.parent_path());
   domain.files = read.files();
   domain.files.insert(domain.files.end(), domain.kb.programs.begin(), domain.kb.programs.end());
   domain.files.insert(domain.files.end(), domain.kb.included.begin(), domain.kb.included.end());

@@ -394,6 +394,39 @@ TEST(Domain, AConfusionForAParentClassCoversItsSubclasses) {
 // "extends": a domain file in another folder starting from the paper domain. Its change (the
 // placement) is merged in, the base's relative "kb" still finds kb_paper.json, and a cycle of
 // files extending each other is refused.
+// A domain with a KB of its own extends the paper's in a few lines: its operators merge by name
+// (a class the KB lacks deleted with null, a new operator added), the rest kept.
+TEST(Domain, OperatorsMergeByName) {
+  const auto dir = testing::temp_dir("extends_operators");
+  const std::string paper = (testing::source_dir() / "configs" / "domain_paper.json").string();
+  testing::write_file(dir / "d.json", R"({"extends": ")" + paper + R"(",
+    "sensor": {"operators": [{"name": "shape", "time": 0.3, "confusion": {"cup": null}},
+                             {"name": "depth", "time": 0.4,
+                              "confusion": {"default": [[0.9, 0.1], [0.1, 0.9]]}}]}})");
+  const DomainConfig base = load_domain(paper);
+  const DomainConfig d = load_domain(dir / "d.json");
+  const auto& ops = d.world.operators;
+  ASSERT_EQ(ops.size(), 4u);
+  EXPECT_EQ(ops[0].name, "colour");
+  EXPECT_EQ(ops[1].name, "shape");
+  EXPECT_EQ(ops[2].name, "feature_matching");
+  EXPECT_EQ(ops[3].name, "depth");
+  EXPECT_DOUBLE_EQ(ops[1].time, 0.3);
+  EXPECT_TRUE(ops[1].by_class.empty());  // "cup" deleted
+  EXPECT_FALSE(base.world.operators[1].by_class.empty());
+  EXPECT_EQ(ops[0].by_class.size(), base.world.operators[0].by_class.size());
+  EXPECT_DOUBLE_EQ(ops[2].time, base.world.operators[2].time);
+  // The flat example says only what differs and reads as the full list it used to spell out.
+  const DomainConfig flat =
+      load_domain(testing::source_dir() / "configs" / "examples" / "flat" / "domain_flat.json");
+  ASSERT_EQ(flat.world.operators.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(flat.world.operators[i].name, base.world.operators[i].name);
+    EXPECT_DOUBLE_EQ(flat.world.operators[i].time, base.world.operators[i].time);
+    EXPECT_TRUE(flat.world.operators[i].by_class.empty()) << i;
+  }
+}
+
 TEST(Domain, AFileExtendsAnotherAsAMergePatch) {
   const auto dir = testing::temp_dir("extends") / "sub";
   std::filesystem::create_directories(dir);

@@ -261,9 +261,43 @@ void refuse_cycle_or_depth(const std::vector<std::filesystem::path>& chain,
   }
 }
 
+// The lists at `pointers` of a change merge into the base's by "name": an entry patches the
+// base's entry of the same name (RFC 7386 inside it, so null deletes a key), a new name is
+// appended, the base's order is kept. A list whose entries are not all named replaces whole.
+void merge_named_lists(const json& base, json& change, const std::vector<std::string>& pointers) {
+  for (const std::string& text : pointers) {
+    const json::json_pointer pointer(text);
+    bool both = false;
+    try {  // a "sensor" that is not an object is the parser's to report, later
+      both = change.contains(pointer) && base.contains(pointer);
+    } catch (const json::exception&) {
+    }
+    if (!both) continue;
+    json& entries = change[pointer];
+    if (!entries.is_array() || !base[pointer].is_array()) continue;
+    const bool named = std::all_of(entries.begin(), entries.end(), [](const json& e) {
+      return e.is_object() && e.contains("name") && e["name"].is_string();
+    });
+    if (!named) continue;
+    json merged = base[pointer];
+    for (const json& entry : entries) {
+      auto same = std::find_if(merged.begin(), merged.end(), [&](const json& m) {
+        return m.is_object() && m.contains("name") && m["name"] == entry["name"];
+      });
+      if (same == merged.end()) {
+        merged.push_back(entry);
+      } else {
+        same->merge_patch(entry);
+      }
+    }
+    entries = std::move(merged);
+  }
+}
+
 // `chain`: the files that led to `path`, the one the user named first.
 nlohmann::json load_extending(const std::filesystem::path& path,
                               const std::vector<std::string>& path_keys,
+                              const std::vector<std::string>& named_lists,
                               std::vector<std::filesystem::path> chain) {
   json document = load_json_file(path);
   if (!document.is_object() || !document.contains("extends")) return document;
@@ -279,7 +313,7 @@ nlohmann::json load_extending(const std::filesystem::path& path,
   }
   chain.push_back(path);
   refuse_cycle_or_depth(chain, base_path);
-  json base = load_extending(base_path, path_keys, chain);
+  json base = load_extending(base_path, path_keys, named_lists, chain);
   if (!base.is_object())
     throw InputError(base_path.string() + ": expected a JSON object (extended by " + path.string() +
                      ")");
@@ -293,6 +327,7 @@ nlohmann::json load_extending(const std::filesystem::path& path,
     }
   }
   document.erase("extends");
+  merge_named_lists(base, document, named_lists);
   base.merge_patch(document);
   return base;
 }
@@ -300,8 +335,9 @@ nlohmann::json load_extending(const std::filesystem::path& path,
 }  // namespace
 
 json load_json_extending(const std::filesystem::path& path,
-                         const std::vector<std::string>& path_keys) {
-  return load_extending(path, path_keys, {});
+                         const std::vector<std::string>& path_keys,
+                         const std::vector<std::string>& named_lists) {
+  return load_extending(path, path_keys, named_lists, {});
 }
 
 namespace {

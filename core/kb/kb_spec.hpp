@@ -121,8 +121,11 @@ class FilesRead {
 // merged into the base as a JSON merge patch (RFC 7386: objects merge key by key, anything
 // else replaces, null deletes). The base's relative file names under `path_keys` (top-level
 // string fields such as "kb" or "domain") are resolved against the base's folder, so the
-// result reads as if written beside `path`. Bases may extend bases, up to 8 deep.
+// result reads as if written beside `path`. Bases may extend bases, up to 8 deep. The lists
+// at the JSON pointers `named_lists` (a domain's "/sensor/operators") merge entry by entry,
+// matched by their "name", instead of being replaced whole.
 nlohmann::json load_json_extending(const std::filesystem::path& path,
-                                   const std::vector<std::string>& path_keys);
+                                   const std::vector<std::string>& path_keys,
+                                   const std::vector<std::string>& named_lists = {});
 
 }  // namespace aspomdp
