@@ -239,7 +239,14 @@ nlohmann::json run_trial_request(const TrialRequest& given,
   // The start line is for drawings: a plain trace stays as it was.
   if (trace) {
     sink = [&](const TraceEvent& e) {
-      if (e.kind != "start" || o.trace_belief) trace(trace_line(domain, e, o.trace_belief));
+      if (e.kind != "start") return trace(trace_line(domain, e, o.trace_belief));
+      if (!o.trace_belief) return;
+      // Which trial this is, so that two traces drawn as a pair can be checked to be one.
+      nlohmann::json line = trace_line(domain, e, true);
+      line["seed"] = o.seed;
+      line["trial"] = o.trial;
+      line["strategy"] = o.strategy;
+      trace(line);
     };
   }
   TrialContext context(domain, o.seed);

@@ -78,6 +78,15 @@ class Traces(unittest.TestCase):
                                   text=True)
             self.assertEqual(done.returncode, 0, done.stderr)
             self.assertTrue(os.path.exists(os.path.join(out, "pair.png")))
+            # The start line names the trial; two traces of different trials are no pair.
+            _, events, other = trial(out, "c.jsonl", "--strategy", "pomdp_only", "--seed", "9", "--trace-belief")
+            self.assertEqual((events[0]["seed"], events[0]["trial"], events[0]["strategy"]), (9, 0, "pomdp_only"))
+            done = subprocess.run([PLOT, "--pair", a, other, "--domain", DOMAIN, "--out", out], capture_output=True,
+                                  text=True)
+            self.assertEqual(done.returncode, 2, done.stderr)
+            self.assertEqual(done.stderr.strip(),
+                             f"plot-trace: {a} (seed 3, trial 0) and {other} (seed 9, trial 0) are not one paired "
+                             "trial; draw each alone")
             # A trace written without --trace-belief is refused with one line, exit 2.
             _, _, plain = trial(out, "plain.jsonl", "--strategy", "asp_pomdp", "--seed", "3")
             done = subprocess.run([PLOT, plain, "--domain", DOMAIN, "--out", out], capture_output=True, text=True)
