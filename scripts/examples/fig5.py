@@ -2,10 +2,12 @@
 """A small Fig. 5 from Python, the way a researcher would start: run the paired experiment,
 read the paired tests from its summary, and draw time and accuracy against knowledge.
 
-    PYTHONPATH=build/python /usr/bin/python3 scripts/examples/fig5.py [TRIALS] [OUT.png]
+    /usr/bin/python3 scripts/examples/fig5.py [TRIALS] [OUT.png]
 
-(from the repository's root, after scripts/build).
+after scripts/build. Without aspomdp on PYTHONPATH (an installed module), the one this tree
+built (build/python) is used.
 """
+import os
 import sys
 
 import matplotlib
@@ -13,7 +15,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-import aspomdp  # noqa: E402
+try:
+    import aspomdp  # noqa: E402
+except ImportError:
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "python"))
+    import aspomdp  # noqa: E402
 
 trials = int(sys.argv[1]) if len(sys.argv) > 1 else 200
 out = sys.argv[2] if len(sys.argv) > 2 else "fig5_python.png"
