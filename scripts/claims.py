@@ -34,9 +34,10 @@ import tempfile
 
 import pandas as pd
 
+from results_dir import REPOSITORY, results_dir
+
 HOLDS, CLOSE, DIFFERS = "holds", "close", "differs"
 RANK = {HOLDS: 0, CLOSE: 1, DIFFERS: 2}
-REPOSITORY = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(REPOSITORY, "build", "experiments", "aspomdp")
 _METRICS = None
 
@@ -625,16 +626,9 @@ def not_run_reason(text):
 
 
 def main():
-    if len(sys.argv) > 2:
-        fail("give at most one RESULTS_DIR (usage: scripts/claims [RESULTS_DIR])")
-    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
-        print(__doc__)
+    results = results_dir("claims", __doc__)
+    if results is None:
         return
-    results = sys.argv[1] if len(sys.argv) > 1 else os.path.join(REPOSITORY, "results")
-    if not os.path.exists(results):
-        fail(f"{results}: no such folder")
-    if not os.path.isdir(results):
-        fail(f"{results}: not a folder")
     try:
         table(results)
     except InputError as e:

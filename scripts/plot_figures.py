@@ -21,7 +21,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-REPOSITORY = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from results_dir import REPOSITORY, results_dir  # noqa: E402
 
 
 def fail(message):
@@ -791,16 +791,9 @@ def independent_world(draw, name):
 
 
 def main():
-    if len(sys.argv) > 2:
-        fail("give at most one RESULTS_DIR (usage: scripts/plot [RESULTS_DIR])")
-    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
-        print(__doc__)
+    results = results_dir("plot", __doc__)
+    if results is None:
         return
-    results = sys.argv[1] if len(sys.argv) > 1 else os.path.join(REPOSITORY, "results")
-    if not os.path.exists(results):
-        fail(f"{results}: no such folder")
-    if not os.path.isdir(results):
-        fail(f"{results}: not a folder")
     clustered = (fig4, fig5, fig6, fig7, fig7_office, fig8, ablation, ablation_trust, table1)
     independent = [independent_world(draw, name) for draw, name in
                    [(fig4, "fig4"), (fig5, "fig5"), (fig6, "fig6"), (fig8, "fig8"), (ablation, "ablation_reuse"),
