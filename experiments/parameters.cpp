@@ -173,6 +173,10 @@ const std::vector<Parameter>& parameters() {
 
 std::vector<std::string> parameter_names() { return names_of(parameters()); }
 
+double parameter_default(const std::string& name) {
+  return std::stod(find_parameter(name, "parameter_default").default_text);
+}
+
 const Parameter& find_parameter(const std::string& name, const std::string& where) {
   try {
     return find_named(parameters(), name, "parameter");

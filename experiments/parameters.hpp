@@ -61,6 +61,9 @@ const std::vector<Parameter>& parameters();
 std::vector<std::string> parameter_names();
 // Throws InputError "<where>: unknown parameter "x" (did you mean ...)".
 const Parameter& find_parameter(const std::string& name, const std::string& where);
+// A numeric parameter's default as the table states it, for commands that take it directly
+// (`trial --knowledge`): stated once, here.
+double parameter_default(const std::string& name);
 // Checks the range and sets; errors start with `where` and name the value.
 void set_parameter(PointSettings& point, const std::string& name, double value,
                    const std::string& where);

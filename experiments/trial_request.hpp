@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "experiments/parameters.hpp"
 #include "sim/domain.hpp"
 
 namespace aspomdp {
@@ -17,7 +18,7 @@ struct TrialRequest {
   std::string strategy = "asp_pomdp";
   uint64_t seed = 1;
   uint64_t trial = 0;
-  double knowledge = 0.4;
+  double knowledge = parameter_default("knowledge");
   bool no_defaults = false;
   bool exclusions = false;
   bool kb_view = false;
@@ -28,7 +29,7 @@ struct TrialRequest {
   std::vector<std::string> options;  // name=value: any option of the strategy
   std::vector<std::string> sets;     // key=value: a parameter, a strategy option or target_classes
   std::vector<std::string> target_classes;
-  double p_absent = 0.0;
+  double p_absent = parameter_default("p_target_absent");
 };
 
 // Runs the trial and returns what `aspomdp trial` prints; `trace`, when given, receives each

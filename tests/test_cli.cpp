@@ -169,6 +169,11 @@ TEST(Cli, TrialIsOneJsonObjectAndRepeatable) {
     EXPECT_TRUE(out.contains(key)) << key;
   }
   EXPECT_EQ(out["strategy"], "asp_pomdp");
+  EXPECT_EQ(out["knowledge"], 0.6);
+  // Left out, knowledge is the parameter table's default, as in a run whose file leaves it out.
+  const CliRun plain = run_cli("trial --config " + config("domain_paper.json") + " --seed 7");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(nlohmann::json::parse(plain.out)["knowledge"], 0.0);
   EXPECT_EQ(out["target_present"], true);
   // The trace: one JSON object per event, then the end; times never decrease.
   std::ifstream trace(dir / "t.jsonl");
