@@ -175,7 +175,17 @@ py::tuple run(py::object config, py::object trials, py::object threads, py::obje
   } else {
     config_path = text(py::module_::import("os").attr("fspath")(config), "config");
   }
-  ExperimentConfig experiment = load_experiment(config_path);
+  ExperimentConfig experiment;
+  try {
+    experiment = load_experiment(config_path);
+  } catch (const InputError& e) {
+    // A dict's file is ours, in a folder the caller never sees: its errors name the dict.
+    if (!py::isinstance<py::dict>(config)) throw;
+    std::string message = e.what();
+    for (size_t at; (at = message.find(config_path.string())) != std::string::npos;)
+      message.replace(at, config_path.string().size(), "the config dict");
+    throw InputError(message);
+  }
   PipelineOptions options;
   if (trial_count) options.overrides.push_back("trials=" + std::to_string(*trial_count));
   for (const std::string& s : sets) options.overrides.push_back(s);

@@ -148,6 +148,12 @@ class PythonModule(unittest.TestCase):
             with self.assertRaises(ValueError) as caught:
                 call()
             self.assertIn(message, str(caught.exception))
+        # A dict's errors name the dict, not the temporary file it was written to.
+        with self.assertRaises(aspomdp.InputError) as caught:
+            aspomdp.run({"experiment": "x", "domain": "configs/nonexistent.json", "trials": 1,
+                         "strategies": [{"strategy": "pomdp_only"}]})
+        self.assertTrue(str(caught.exception).startswith("the config dict: "), str(caught.exception))
+        self.assertNotIn("aspomdp_python_", str(caught.exception))
         # Any 64-bit seed is a seed, as with --seed (a --set seed= override stops at 2^53).
         big = aspomdp.run("configs/smoke.json", trials=2, seed=2**64 - 1)
         done = cli("run", "configs/smoke.json", "--trials", "2", "--seed", str(2**64 - 1), "--quiet", "--out",
