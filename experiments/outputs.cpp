@@ -21,7 +21,10 @@ const char* git_revision() { return ASPOMDP_GIT_REVISION; }
 
 namespace {
 
+// A metric no trial defined (existence_error of a strategy without metareasoning) has no
+// mean: null, not a 0 that reads as a measurement.
 json summary_json(const Summary& s) {
+  if (s.n == 0) return {{"n", 0}, {"mean", nullptr}, {"std", nullptr}, {"ci95", nullptr}};
   return {{"n", s.n}, {"mean", s.mean}, {"std", s.std}, {"ci95", {s.ci_low, s.ci_high}}};
 }
 
@@ -265,6 +268,19 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
 
 json paired_test_json(const json& point, const std::string& a, const std::string& b,
                       const std::string& metric, const PairedTest& test) {
+  if (test.n == 0) {
+    return {{"point", point},
+            {"a", a},
+            {"b", b},
+            {"metric", metric},
+            {"n", 0},
+            {"mean_diff", nullptr},
+            {"ci95", nullptr},
+            {"t", nullptr},
+            {"p_t", nullptr},
+            {"wilcoxon_w", nullptr},
+            {"p_wilcoxon", nullptr}};
+  }
   return {{"point", point},
           {"a", a},
           {"b", b},

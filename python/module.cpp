@@ -148,6 +148,35 @@ void run_interruptibly(Work&& work) {
   if (failure) std::rethrow_exception(failure);
 }
 
+// The experiment `config` names (a path) or holds (a dict, written into `folder` as the
+// pipeline records and rereads its config); `config_path` is set to its file.
+ExperimentConfig load_python_config(py::object config, const TemporaryFolder& folder,
+                                    std::filesystem::path& config_path) {
+  if (!py::isinstance<py::dict>(config)) {
+    config_path = text(py::module_::import("os").attr("fspath")(config), "config");
+    return load_experiment(config_path);
+  }
+  // The files a dict names are taken from the current directory.
+  nlohmann::json document = from_python(config, "config");
+  for (const char* key : {"domain", "extends"}) {
+    if (document.is_object() && document.contains(key) && document[key].is_string() &&
+        std::filesystem::path(document[key].get<std::string>()).is_relative()) {
+      document[key] = (std::filesystem::current_path() / document[key].get<std::string>()).string();
+    }
+  }
+  config_path = folder.path / "config.json";
+  std::ofstream(config_path) << document.dump(1);
+  try {
+    return load_experiment(config_path);
+  } catch (const InputError& e) {
+    // The dict's file is ours, in a folder the caller never sees: its errors name the dict.
+    std::string message = e.what();
+    for (size_t at; (at = message.find(config_path.string())) != std::string::npos;)
+      message.replace(at, config_path.string().size(), "the config dict");
+    throw InputError(message);
+  }
+}
+
 // Runs an experiment exactly as `aspomdp run CONFIG --out TMP` would and returns the text of
 // its trials.csv and summary.json.
 py::tuple run(py::object config, py::object trials, py::object threads, py::object seed,
@@ -159,33 +188,7 @@ py::tuple run(py::object config, py::object trials, py::object threads, py::obje
   const uint64_t thread_count = whole_number(threads, "threads");
   const TemporaryFolder folder;
   std::filesystem::path config_path;
-  if (py::isinstance<py::dict>(config)) {
-    // A dict becomes a file in our folder, as the pipeline records and rereads its config;
-    // the files it names are taken from the current directory.
-    nlohmann::json document = from_python(config, "config");
-    for (const char* key : {"domain", "extends"}) {
-      if (document.is_object() && document.contains(key) && document[key].is_string() &&
-          std::filesystem::path(document[key].get<std::string>()).is_relative()) {
-        document[key] =
-            (std::filesystem::current_path() / document[key].get<std::string>()).string();
-      }
-    }
-    config_path = folder.path / "config.json";
-    std::ofstream(config_path) << document.dump(1);
-  } else {
-    config_path = text(py::module_::import("os").attr("fspath")(config), "config");
-  }
-  ExperimentConfig experiment;
-  try {
-    experiment = load_experiment(config_path);
-  } catch (const InputError& e) {
-    // A dict's file is ours, in a folder the caller never sees: its errors name the dict.
-    if (!py::isinstance<py::dict>(config)) throw;
-    std::string message = e.what();
-    for (size_t at; (at = message.find(config_path.string())) != std::string::npos;)
-      message.replace(at, config_path.string().size(), "the config dict");
-    throw InputError(message);
-  }
+  ExperimentConfig experiment = load_python_config(config, folder, config_path);
   PipelineOptions options;
   if (trial_count) options.overrides.push_back("trials=" + std::to_string(*trial_count));
   for (const std::string& s : sets) options.overrides.push_back(s);
