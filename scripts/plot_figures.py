@@ -20,6 +20,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.legend_handler import HandlerTuple  # noqa: E402
 
 from results_dir import REPOSITORY, results_dir  # noqa: E402
 
@@ -97,6 +98,32 @@ def error_bars(stats):
     return [[s["mean"] - s["ci95"][0] for s in stats], [s["ci95"][1] - s["mean"] for s in stats]]
 
 
+def trials_text(counts):
+    """'n = 5000' for the trial counts of the points drawn, or 'n = 80–100' where they differ."""
+    counts = sorted({int(c) for c in counts if c})
+    if not counts:
+        return "n = ?"
+    return f"n = {counts[0]}" if len(counts) == 1 else f"n = {counts[0]}–{counts[-1]}"
+
+
+def summary_counts(summary, strategies=None, metrics=None):
+    """The per-metric "n" of summary.json over every point, for the strategies and metrics drawn."""
+    counts = []
+    for p in summary["points"]:
+        for name, metrics_of in p["strategies"].items():
+            if strategies is not None and name not in strategies:
+                continue
+            for metric, s in metrics_of.items():
+                if (metrics is None or metric in metrics) and isinstance(s, dict) and s.get("n"):
+                    counts.append(s["n"])
+    return counts
+
+
+def ci_note(counts, what="error bars"):
+    """The note that says what a figure's error bars are."""
+    return f"{what}: 95 % CI of the mean, {trials_text(counts)} trials a point"
+
+
 def series(summary, strategy, metric, axis, where=None):
     xs, stats = [], []
     for p in summary["points"]:
@@ -115,7 +142,13 @@ def save(fig, results, name):
     out = figures_folder(results)
     path = os.path.join(out, name + ".png")
     fig.tight_layout()
-    write_replacing(path, lambda temporary: fig.savefig(temporary, dpi=120, format="png"))
+    # bbox_inches="tight": a legend placed outside the axes is kept in the picture, not cut off,
+    # including those left out of tight_layout (legend_below's), named here since it skips them.
+    outside = [legend for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)]
+               if legend is not None and not legend.get_in_layout()]
+    extra = fig.get_default_bbox_extra_artists() + outside if outside else None
+    write_replacing(path, lambda temporary: fig.savefig(temporary, dpi=120, format="png", bbox_inches="tight",
+                                                        bbox_extra_artists=extra))
     plt.close(fig)
     print(f"plot: wrote {path}")
 
@@ -137,7 +170,8 @@ def fig4(results, name="fig4", world=""):
     ax.set_ylabel("room-level accuracy (ASP only)")
     ax.set_ylim(0, 1.02)
     ax.set_title("Fig. 4: ASP-only target room accuracy" + world)
-    ax.legend(fontsize=8)
+    counts = summary_counts(s, {"asp_defaults", "asp_no_defaults"}, {"top1_correct", "top2_correct"})
+    ax.legend(fontsize=8, title=ci_note(counts), title_fontsize=7)
     ax.grid(alpha=0.3)
     save(fig, results, name)
 
@@ -168,11 +202,12 @@ def fig5(results, name="fig5", world=""):
     right.set_ylim(0, 1.02)
     lines = left.get_legend_handles_labels()[0] + right.get_legend_handles_labels()[0]
     labels = left.get_legend_handles_labels()[1] + right.get_legend_handles_labels()[1]
-    if len(lines) > 4:  # both robots: the legend goes below the axes, clear of the data
-        fig.set_size_inches(6.5, 5.6)
-        left.legend(lines, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2)
-    else:
-        left.legend(lines, labels, fontsize=8, loc="lower left")
+    drawn = {"asp_pomdp", "pomdp_only", "asp_pomdp_correlated", "pomdp_only_correlated"} & set(present)
+    note = ci_note(summary_counts(s, drawn, {"time", "accuracy"}))
+    # The legend goes below the axes, clear of the data (and of the right axis' curves, drawn above it).
+    fig.set_size_inches(6.5, 5.6 if len(lines) > 4 else 5.0)
+    left.legend(lines, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2,
+                title=note, title_fontsize=7)
     left.set_title("Fig. 5: ASP+POMDP vs POMDP only" + world)
     left.grid(alpha=0.3)
     save(fig, results, name)
@@ -210,9 +245,9 @@ def fig6(results, name="fig6", world=""):
     ax.set_ylabel("% of trials with error at most x (95 % band)")
     ax.set_xlim(0, 12)
     ax.set_ylim(0, 100)
-    ax.axvline(4, color="grey", linewidth=0.8, linestyle=":")
+    ax.axvline(4, color="grey", linewidth=0.8, linestyle=":", label="4 cells: the paper's error threshold")
     ax.set_title("Fig. 6: error CDF, 20 % knowledge, extra noise" + world)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="lower right", title="shaded: 95 % confidence band of the curve (DKW)", title_fontsize=7)
     ax.grid(alpha=0.3)
     save(fig, results, name)
 
@@ -224,7 +259,8 @@ def fig7(results, name="fig7", title="Fig. 7: metareasoning, tau- = 0.7", paper_
     fig, ax = plt.subplots(figsize=(6, 4))
     x, y, yerr = series(s, "baseline", "accuracy", "time_limit")
     times = [p["strategies"]["baseline"]["time"]["mean"] for p in s["points"]]
-    ax.errorbar(times, y, yerr=yerr, color="black", marker="+", capsize=3, label="baseline (time limits)")
+    handles = [ax.errorbar(times, y, yerr=yerr, color="black", marker="+", capsize=3)]
+    labels = ["baseline, one point per time limit"]
     largest = max(p["point"]["time_limit"] for p in s["points"])
     for strategy, marker in [("expectation", "o"), ("upper_bound", "s"), ("sampling", "D"), ("exact", "x")]:
         points = [p for p in s["points"] if strategy in p["strategies"]]
@@ -234,20 +270,28 @@ def fig7(results, name="fig7", title="Fig. 7: metareasoning, tau- = 0.7", paper_
         curve = ax.plot([p["strategies"][strategy]["time"]["mean"] for p in points],
                         [p["strategies"][strategy]["accuracy"]["mean"] for p in points],
                         linestyle=":", alpha=0.5, marker=marker, markersize=3)[0]
+        marked = None
         for p in points:
             if p["point"]["time_limit"] != largest:
                 continue
             t, a = p["strategies"][strategy]["time"], p["strategies"][strategy]["accuracy"]
-            ax.errorbar([t["mean"]], [a["mean"]], xerr=error_bars([t]), yerr=error_bars([a]), marker=marker,
-                        color=curve.get_color(), linestyle="none", capsize=3, label=f"{strategy} (limit {largest:g})")
+            marked = ax.errorbar([t["mean"]], [a["mean"]], xerr=error_bars([t]), yerr=error_bars([a]), marker=marker,
+                                 color=curve.get_color(), linestyle="none", capsize=3)
+        # One legend entry for both: the faint dotted curve with the point at the largest limit on it.
+        handles.append((curve, marked) if marked else curve)
+        labels.append(f"{strategy}: faint dotted, every limit; bars, limit {largest:g}" if marked
+                      else f"{strategy}: faint dotted, every limit")
     if paper_points:
         # The paper's two readings of its Fig. 7 (text of §IV-A): accuracy 0.85 at these times.
-        ax.plot([85], [0.85], marker="P", color="grey", linestyle="none", markersize=9, label="paper: baseline, 0.85 at 85")
-        ax.plot([67], [0.85], marker="*", color="grey", linestyle="none", markersize=11, label="paper: sampling, 0.85 at 67")
+        handles.append(ax.plot([85], [0.85], marker="P", color="grey", linestyle="none", markersize=9)[0])
+        labels.append("paper: baseline, 0.85 at 85")
+        handles.append(ax.plot([67], [0.85], marker="*", color="grey", linestyle="none", markersize=11)[0])
+        labels.append("paper: sampling, 0.85 at 67")
     ax.set_xlabel("mean localization time (simulation units)")
     ax.set_ylabel("accuracy (absent target: 1 unless a cell is claimed)")
     ax.set_title(title)
-    ax.legend(fontsize=8)
+    ax.legend(handles, labels, handler_map={tuple: HandlerTuple(ndivide=1)}, fontsize=7, loc="lower right",
+              title=ci_note(summary_counts(s, None, {"time", "accuracy"})), title_fontsize=7)
     ax.grid(alpha=0.3)
     save(fig, results, name)
 
@@ -277,7 +321,8 @@ def fig8(results, name="fig8", world=""):
     ax.set_title("Fig. 8: time vs beta parameters, tau- = 0.85" + world)
     # Headroom above the bars for a one-row legend, so it hides none of them.
     ax.set_ylim(0, ax.get_ylim()[1] * 1.15)
-    ax.legend(fontsize=8, loc="upper center", ncol=len(strategies))
+    ax.legend(fontsize=8, loc="upper center", ncol=len(strategies), title_fontsize=7,
+              title=ci_note(summary_counts(s, set(strategies), {"time"})).replace("a point", "a bar"))
     ax.grid(alpha=0.3, axis="y")
     save(fig, results, name)
 
@@ -286,14 +331,15 @@ def ablation(results, name="ablation_reuse", world=""):
     s = load(results, name)
     if not s:
         return
-    fig, axes = plt.subplots(1, 2, figsize=(6.5, 3.5))
+    fig, axes = plt.subplots(1, 2, figsize=(6.5, 3.7))
     names = ["reuse", "discard"]
     for ax, metric, label in [(axes[0], "accuracy", "accuracy"), (axes[1], "time", "time (simulation units)")]:
         stats = [s["points"][0]["strategies"][n][metric] for n in names]
         ax.bar(names, [v["mean"] for v in stats], yerr=error_bars(stats), capsize=4, color=["tab:green", "tab:grey"])
         ax.set_ylabel(label)
         ax.grid(alpha=0.3, axis="y")
-    fig.suptitle("Observation reuse vs discard on KB revision" + world)
+    fig.suptitle("Observation reuse vs discard on KB revision" + world + "\n"
+                 + ci_note(summary_counts(s, set(names), {"accuracy", "time"})).replace("a point", "a bar"), fontsize=10)
     save(fig, results, name)
 
 
@@ -324,7 +370,10 @@ def ablation_trust(results):
     ax.set_ylabel("% of trials with error ≤ 4 cells (95 % CI)")
     ax.set_ylim(0, 100)
     ax.set_title("Trust factor: the merge's weight w and power r (Fig. 6 settings)")
-    ax.legend(fontsize=8, loc="upper center", ncol=2)  # above the bars, which stay below 85 %
+    counts = [sum(1 for r in rows if r["strategy"] == name and r["error_cells"]) for name in names]
+    # Above the bars, which stay below 85 %.
+    ax.legend(fontsize=8, loc="upper center", ncol=2, title_fontsize=7,
+              title=f"error bars: 95 % Wilson interval of the share, {trials_text(counts)} trials a bar")
     ax.grid(alpha=0.3, axis="y")
     save(fig, results, "ablation_trust")
 
@@ -394,14 +443,24 @@ def baseline_time_at(s, accuracy, where=None):
 
 
 def accuracy_panel(ax, ours, xlabel, title):
-    """A sensitivity panel's frame: accuracy in [0, 1], our chosen value dotted."""
-    ax.axvline(ours, color="grey", linestyle=":", linewidth=1)
+    """A sensitivity panel's frame: accuracy in [0, 1], our chosen value dotted (its legend is the caller's)."""
+    ax.axvline(ours, color="grey", linestyle=":", linewidth=1, label=f"our chosen value, {ours:g}")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("accuracy")
     ax.set_ylim(0, 1.02)
     ax.set_title(title)
-    ax.legend(fontsize=7, loc="lower right")
     ax.grid(alpha=0.3)
+
+
+def legend_below(ax, handles=None, labels=None, **options):
+    """A panel's legend under its x label, outside the axes: it covers none of the data. Left out
+    of tight_layout, which would shrink the panel to fit it; save()'s bbox_inches="tight" keeps
+    it in the picture."""
+    if handles is None:
+        handles, labels = ax.get_legend_handles_labels()
+    legend = ax.legend(handles, labels, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16),
+                       title_fontsize=7, **options)
+    legend.set_in_layout(False)
 
 
 def sensitivity(results):
@@ -420,6 +479,8 @@ def sensitivity(results):
         x, y, err = series(cluster, strategy, metric, "p_cluster", {"knowledge": knowledge})
         ax.errorbar(x, y, yerr=err, fmt=style, capsize=3, markersize=4, label=label)
     accuracy_panel(ax, 0.95, "p_cluster (ours: 0.95, dotted)", "Clustered world: Fig. 4 / 5 against p_cluster")
+    legend_below(ax, title=ci_note(summary_counts(cluster, {"asp_no_defaults", "asp_pomdp"},
+                                                  {"top1_correct", "top2_correct", "accuracy"})))
 
     ax = axes[1]
     largest = max(p["point"]["time_limit"] for p in history["points"])
@@ -434,8 +495,8 @@ def sensitivity(results):
         accuracies.append(st["accuracy"]["mean"])
     ax.plot(domains, ratios, "-o", label=f"baseline time at sampling's accuracy ÷ sampling's time (limit {largest:g})")
     ax.axhline(85 / 67, color="grey", linestyle="--", linewidth=1, label="paper: 85 / 67 = 1.27 (at accuracy 0.85)")
-    ax.axhline(1, color="black", linewidth=0.6)
-    ax.axvline(6, color="grey", linestyle=":", linewidth=1)
+    ax.axhline(1, color="black", linewidth=0.6, label="no time saved (ratio 1)")
+    ax.axvline(6, color="grey", linestyle=":", linewidth=1, label="our chosen value, 6")
     twin = ax.twinx()
     twin.plot(domains, accuracies, "--s", color="tab:red", markersize=4, label="sampling's accuracy")
     twin.set_ylabel("sampling's accuracy", color="tab:red")
@@ -445,7 +506,7 @@ def sensitivity(results):
     ax.set_title("Fig. 7: sampling against the baseline's curve")
     lines = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
     labels = ax.get_legend_handles_labels()[1] + twin.get_legend_handles_labels()[1]
-    ax.legend(lines, labels, fontsize=7, loc="lower right")
+    legend_below(ax, lines, labels, title="means only, no error bars")
     ax.grid(alpha=0.3)
 
     ax = axes[2]
@@ -456,6 +517,7 @@ def sensitivity(results):
                     label=f"Fig. 5 accuracy, all knowledge, limit {limit:g}")
     ax.axhline(0.96, color="grey", linestyle="--", linewidth=1, label="paper: 0.96 (limit 100)")
     accuracy_panel(ax, 1.0, "camera radius, cells (ours: 1, dotted)", "Fig. 5 against the camera's reach")
+    legend_below(ax, title=ci_note(summary_counts(camera, {"asp_pomdp"}, {"accuracy"})))
     save(fig, results, "sensitivity")
 
 POLICIES = [("one_step", "one-step (default)"), ("lookahead2", "lookahead H=2"), ("lookahead3", "lookahead H=3"),
@@ -534,7 +596,8 @@ def policy_ablation(results):
                               f"{da[0]:+.3f} ({da[1]:.2g})" if da else "?"]
                 cells.append(f"{costs[policy]:.2f}" if policy in costs else "–")
                 lines.append("| " + " | ".join(cells) + " |")
-    fig.suptitle("The VS-POMDP's search policy (one-step information, horizon planner, learned kernel)")
+    fig.suptitle("The VS-POMDP's search policy (one-step information, horizon planner, learned kernel)\n"
+                 "error bars: 95 % CI of the mean over the paired trials", fontsize=11)
     save(fig, results, "ablation_policy")
     table = load(results, "table1_policy")
     if table:
@@ -619,7 +682,8 @@ def pouct_ablation(results):
                 cells += [f"{dt[0]:+.1f} ({dt[1]:.2g})" if dt else "?", f"{da[0]:+.3f} ({da[1]:.2g})" if da else "?"]
             cells.append(f"{costs[c]:.1f}" if c in costs else "–")
             lines.append("| " + " | ".join(cells) + " |")
-    fig.suptitle("The field's planner (POUCT) beside ours, on the same paired trials (the paper's simulation)")
+    fig.suptitle("The field's planner (POUCT) beside ours, on the same paired trials (the paper's simulation)\n"
+                 "error bars: 95 % CI of the mean over the paired trials", fontsize=11)
     save(fig, results, "ablation_pouct")
     path = os.path.join(results, "figures", "ablation_pouct.md")
     write_text(path, "\n".join(lines) + "\n")
@@ -780,9 +844,13 @@ def sensitivity_time(results):
         ax.axhline(0.96, color="grey", linestyle=":", linewidth=1, label="paper: 0.96")
         accuracy_panel(ax, chosen[axis], label, f"{label}")
         ax.set_ylabel("accuracy, or share of trials")
-        ax.legend(fontsize=7, loc="center right")
+    # One legend for the three panels, whose series are the same, below them: it covers no data.
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.tight_layout()
+    fig.legend(handles, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=len(labels),
+               title=ci_note(summary_counts(s, {"asp_pomdp"}, {"accuracy"})), title_fontsize=8)
     n = s["points"][0]["strategies"]["asp_pomdp"]["accuracy"]["n"]
-    fig.suptitle(f"Fig. 5 at all knowledge, 100 units, against the time values (n = {n} a point; dotted: ours)", fontsize=10)
+    fig.suptitle(f"Fig. 5 at all knowledge, 100 units, against the time values (n = {n} a point)", fontsize=10)
     save(fig, results, "sensitivity_time")
 
 

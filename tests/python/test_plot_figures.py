@@ -263,6 +263,94 @@ class MissingInputs(Drawing):
             self.assertNotIn("| 1.50 |", policy)  # no benchmark: no cost
 
 
+def load_script():
+    """scripts/plot_figures.py as a module, its save() keeping each figure (by name) instead of writing it."""
+    import importlib.util
+    import matplotlib
+    matplotlib.use("Agg")
+    sys.path.insert(0, os.path.dirname(SCRIPT))
+    spec = importlib.util.spec_from_file_location("plot_figures_under_test", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    kept = {}
+
+    def keep(fig, results, name):
+        fig.tight_layout()
+        fig.canvas.draw()
+        kept[name] = fig
+    module.save = keep
+    return module, kept
+
+
+def legend_texts(fig):
+    legends = [*fig.legends, *(ax.get_legend() for ax in fig.axes)]
+    return [t.get_text() for legend in legends if legend is not None
+            for t in [legend.get_title(), *legend.get_texts()]]
+
+
+class FiguresExplainThemselves(unittest.TestCase):
+    """What a reader needs is on the figures: what the error bars are and their n, every drawn
+    series in a legend, and the sensitivity figures' legends clear of their panels."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="plot_figures_legends_")
+        write_results(cls.tmp)
+        cls.module, cls.kept = load_script()
+        for draw in ("fig4", "fig5", "fig6", "fig7", "fig8", "ablation", "ablation_trust", "sensitivity",
+                     "sensitivity_time"):
+            getattr(cls.module, draw)(cls.tmp)
+
+    @classmethod
+    def tearDownClass(cls):
+        import matplotlib.pyplot as plt
+        plt.close("all")
+        shutil.rmtree(cls.tmp)
+
+    def all_texts(self, name):
+        import matplotlib.text
+        return " ".join(t.get_text() for t in self.kept[name].findobj(matplotlib.text.Text))
+
+    def test_error_bars_are_explained_with_their_n(self):
+        for name in ("fig4", "fig5", "fig7", "fig8", "ablation_reuse", "sensitivity", "sensitivity_time"):
+            with self.subTest(figure=name):
+                text = self.all_texts(name)
+                self.assertIn("error bars: 95 % CI of the mean", text)
+                self.assertIn(f"n = {TRIALS} trials", text)
+        self.assertIn("95 % confidence band", self.all_texts("fig6"))
+        self.assertIn("Wilson interval", self.all_texts("ablation_trust"))
+
+    def test_fig6_threshold_line_is_in_the_legend(self):
+        self.assertTrue(any("4 cells" in t for t in legend_texts(self.kept["fig6"])))
+
+    def test_fig7_every_faint_dotted_curve_is_in_the_legend(self):
+        fig = self.kept["fig7"]
+        dotted = [line for line in fig.axes[0].get_lines() if line.get_linestyle() == ":"]
+        self.assertGreater(len(dotted), 0)
+        described = [t for t in legend_texts(fig) if "faint dotted" in t]
+        self.assertEqual(len(described), len(dotted))
+
+    def test_no_title_names_an_issue(self):
+        for name, fig in self.kept.items():
+            titles = [fig._suptitle.get_text() if fig._suptitle else ""] + [ax.get_title() for ax in fig.axes]
+            for title in titles:
+                with self.subTest(figure=name, title=title):
+                    self.assertNotIn("#", title)
+                    self.assertNotIn("issue", title.lower())
+
+    def test_sensitivity_legends_are_outside_the_panels(self):
+        for name in ("sensitivity", "sensitivity_time"):
+            fig = self.kept[name]
+            renderer = fig.canvas.get_renderer()
+            legends = [legend for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)] if legend]
+            self.assertGreater(len(legends), 0, name)
+            for legend in legends:
+                box = legend.get_window_extent(renderer)
+                for ax in fig.axes:
+                    with self.subTest(figure=name, legend=legend.get_title().get_text()):
+                        self.assertFalse(box.overlaps(ax.get_window_extent(renderer)))
+
+
 def run_wrapper(*args, cwd=None):
     return subprocess.run([WRAPPER, *args], capture_output=True, text=True, cwd=cwd,
                           env={**os.environ, "MPLBACKEND": "Agg"})
