@@ -26,11 +26,15 @@ namespace aspomdp {
   throw InputError(path.string() + ": " + what + ": " + std::strerror(errno));
 }
 
-std::string read_file(const std::filesystem::path& path) {
-  // A FIFO put where a file of a run was expected would be read forever.
+void require_regular_file(const std::filesystem::path& path) {
   std::error_code ec;
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-    throw InputError(path.string() + ": not a regular file");
+  if (std::filesystem::is_regular_file(path, ec)) return;
+  throw InputError(path.string() +
+                   (std::filesystem::exists(path, ec) ? ": not a regular file" : ": no such file"));
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open file");
   std::ostringstream text;

@@ -15,7 +15,10 @@ namespace aspomdp {
 // Throws InputError "PATH: WHAT: <strerror(errno)>".
 [[noreturn]] void fail_io(const std::filesystem::path& path, const char* what);
 
-// The whole file; InputError "PATH: cannot open file".
+// An input a command is about to read: InputError "PATH: no such file" or "PATH: not a regular
+// file" (a FIFO or device would be read for ever, a folder as nothing).
+void require_regular_file(const std::filesystem::path& path);
+// The whole file, after require_regular_file; InputError "PATH: cannot open file".
 std::string read_file(const std::filesystem::path& path);
 
 // A file written in pieces and made durable by close(): every write, the fsync and the close

@@ -17,6 +17,7 @@
 #include "core/base/text.hpp"
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/pipeline.hpp"
 
@@ -243,10 +244,7 @@ struct StatsCli {
 };
 
 int stats_command(const StatsCli& o) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(o.csv, ec))
-    throw InputError(
-        o.csv + (std::filesystem::exists(o.csv, ec) ? ": not a regular file" : ": no such file"));
+  require_regular_file(o.csv);
   std::ifstream in(o.csv);
   if (!in) throw InputError(o.csv + ": cannot open file");
   std::string line;
