@@ -198,7 +198,7 @@ nlohmann::json record_json(const TrialRequest& o, const DomainConfig& domain,
 }
 
 // What the trial gave clingo: the KB file's classes, defaults and rules, with the rooms the
-// simulated world told the robot in place of the file's own, and the target's room unknown.
+// simulated world told the robot (the file's own among them), and the target's room unknown.
 nlohmann::json kb_view(const DomainConfig& domain, const TrialRecord& record,
                        const StrategyOptions& options) {
   const KbSpec& kb = domain.kb;
@@ -208,9 +208,10 @@ nlohmann::json kb_view(const DomainConfig& domain, const TrialRecord& record,
     observations.push_back("obs(in(" + kb.objects[static_cast<size_t>(o)].name + "," +
                            kb.rooms[static_cast<size_t>(room)] + "),1)");
   }
-  nlohmann::json dropped = nlohmann::json::array();
-  for (const KbObject& o : kb.objects) {
-    if (o.room) dropped.push_back(o.name + " in " + kb.rooms[static_cast<size_t>(*o.room)]);
+  nlohmann::json from_file = nlohmann::json::array();
+  for (int o : record.world.known_objects) {
+    if (domain.world.kb_facts.given[static_cast<size_t>(o)])
+      from_file.push_back(kb.objects[static_cast<size_t>(o)].name);
   }
   nlohmann::json programs = nlohmann::json::array();
   for (const auto& p : kb.programs) programs.push_back(p.string());
@@ -219,7 +220,7 @@ nlohmann::json kb_view(const DomainConfig& domain, const TrialRecord& record,
           {"steps", 1},
           {"use_defaults", options.has("defaults") && options.flag("defaults")},
           {"observations", observations},
-          {"file_rooms_dropped", dropped},
+          {"rooms_given_by_kb", from_file},
           {"target_unknown", kb.objects[static_cast<size_t>(record.world.searched_object)].name}};
 }
 

@@ -126,7 +126,7 @@ TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& o
     return run_unchecked(strategy, options, trial, settings, trace);
   } catch (const KbError& e) {
     // Which facts were whose: the robot's KB in a trial is the file's classes, defaults and
-    // rules, with the rooms the simulated world told it (the file's own rooms are dropped).
+    // rules, with the rooms the simulated world told it (the file's own rooms among them).
     std::string rules = domain_.kb.source;
     for (const auto& program : domain_.kb.programs) rules += ", " + program.string();
     throw InputError(
@@ -157,8 +157,9 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
                                         const TraceSink* trace) {
   TrialRecord record;
   WorldOptions world_options = aspomdp::world_options(settings);
-  // The built-in axioms hold by construction (one room each, `on` shares it); rules of the
-  // user's own .lp files are checked with clingo, and a world breaking one is drawn again.
+  // The KB's facts hold by construction (sim/kb_facts.hpp: given rooms, stacks, strong
+  // exceptions; one room each); rules of the user's own .lp files are checked with clingo, and a
+  // world breaking one is drawn again.
   if (!domain_.kb.programs.empty())
     world_options.obeys_kb = [this](const World& w) { return kb_.conflict(world_facts(w)); };
   record.world = world_of(trial, world_options);

@@ -370,6 +370,13 @@ DomainConfig parse_domain(const json& document, const std::string& source,
   } catch (const KbError& e) {
     throw InputError(source + ": the KB's defaults do not give one answer set: " + e.what());
   }
+  d.world.kb_facts = kb_facts(d.kb);
+  try {
+    // The rooms the KB gives must agree with its rules, or no world could keep both.
+    FreshKnowledgeBase(d.kb).answer(initial_query(d.kb, false));
+  } catch (const KbError& e) {
+    throw InputError(source + ": the rooms the KB gives break its rules: " + e.what());
+  }
   return d;
 }
 

@@ -12,6 +12,7 @@
 #include "core/scene/metareasoning.hpp"
 #include "core/scene/scene_pomdp.hpp"
 #include "core/search/grid_map.hpp"
+#include "sim/kb_facts.hpp"
 
 namespace aspomdp {
 
@@ -65,6 +66,8 @@ struct WorldTruth {
   // Where the world puts each object "by default": the room the KB's defaults give it (no
   // observations), or -1 where the defaults make no claim (then any room is equally likely).
   std::vector<int> default_room;
+  // What the KB states as fact (given rooms, stacks, strong exceptions): every world keeps it.
+  KbFacts kb_facts;
 };
 
 struct SearchSettings {

@@ -7,55 +7,51 @@
 
 #include "core/base/random.hpp"
 #include "core/scene/metareasoning.hpp"
+#include "sim/kb_facts.hpp"
 
 namespace aspomdp {
 
 namespace {
 
-// A room other than `excluded`, uniformly (any room when `excluded` is -1).
-int other_room(int rooms, int excluded, Rng& rng) {
-  if (excluded < 0 || rooms == 1) return static_cast<int>(rng.below(static_cast<uint64_t>(rooms)));
-  int room = static_cast<int>(rng.below(static_cast<uint64_t>(rooms - 1)));
-  return room >= excluded ? room + 1 : room;
+// `home` with probability p, else another of `rooms` uniformly; any of `rooms` uniformly when
+// there is no home or the KB's facts rule it out here.
+int usually_in(const std::vector<int>& rooms, int home, double p, Rng& rng) {
+  const auto at = std::find(rooms.begin(), rooms.end(), home);
+  if (at == rooms.end()) return rooms[rng.below(rooms.size())];
+  if (rng.bernoulli(p) || rooms.size() == 1) return home;
+  size_t other = rng.below(rooms.size() - 1);
+  if (other >= static_cast<size_t>(at - rooms.begin())) ++other;
+  return rooms[other];
 }
 
-// `home` with probability p, else another room uniformly; no home: any room.
-int usually_in(int rooms, int home, double p, Rng& rng) {
-  if (home < 0) return other_room(rooms, -1, rng);
-  return rng.bernoulli(p) ? home : other_room(rooms, home, rng);
-}
-
-// The room of every object that stands on nothing (Postulate 1's clusters, or independent).
+// The room of every object (Postulate 1's clusters, or independent), within the rooms the KB's
+// facts leave it (sim/kb_facts.hpp). Only the rooms of objects on nothing are used.
 std::vector<int> draw_rooms(const DomainConfig& domain, Rng& place) {
   const WorldTruth& truth = domain.world;
-  const int rooms = domain.map.rooms();
+  const KbFacts& facts = truth.kb_facts;
   const size_t objects = domain.kb.objects.size();
   std::vector<int> room(objects, -1);
   if (truth.placement == Placement::independent) {
     for (size_t o = 0; o < objects; ++o)
-      room[o] = usually_in(rooms, truth.default_room[o], truth.p_default, place);
+      room[o] = usually_in(facts.rooms[o], truth.default_room[o], truth.p_default, place);
     return room;
   }
   // Each primary class with objects draws its room once, in class order; its instances follow.
   std::vector<int> class_room(domain.kb.classes.size(), -2);
   for (size_t o = 0; o < objects; ++o) {
-    int& cluster = class_room[static_cast<size_t>(domain.primary_class_of(static_cast<int>(o)))];
+    const auto cls = static_cast<size_t>(domain.primary_class_of(static_cast<int>(o)));
     // Objects of one primary class share their default room (defaults follow the class tree).
-    if (cluster == -2) cluster = usually_in(rooms, truth.default_room[o], truth.p_default, place);
+    if (class_room[cls] == -2) {
+      class_room[cls] =
+          usually_in(facts.class_rooms[cls], truth.default_room[o], truth.p_default, place);
+    }
   }
   for (size_t o = 0; o < objects; ++o) {
     const int cluster =
         class_room[static_cast<size_t>(domain.primary_class_of(static_cast<int>(o)))];
-    room[o] = usually_in(rooms, cluster, truth.p_cluster, place);
+    room[o] = usually_in(facts.rooms[o], cluster, truth.p_cluster, place);
   }
   return room;
-}
-
-// The object at the bottom of the stack `object` stands on (the KB refuses cycles).
-int support_of(const KbSpec& kb, int object) {
-  int at = object;
-  while (kb.objects[static_cast<size_t>(at)].on) at = *kb.objects[static_cast<size_t>(at)].on;
-  return at;
 }
 
 // Draw `attempt` of the placement; attempt 0 is the stream's first (worlds whose KB has no
@@ -90,10 +86,13 @@ void choose_target(const DomainConfig& domain, uint64_t seed, uint64_t trial,
     bool wanted = options.target_classes.empty();
     for (int c : options.target_classes)
       wanted |= domain.kb.classes.is_ancestor_or_self(c, domain.primary_class_of(o));
-    if (wanted) candidates.push_back(o);
+    // An object whose room the KB gives is not searched for: the robot knows where it is.
+    if (wanted && !domain.world.kb_facts.given[static_cast<size_t>(o)]) candidates.push_back(o);
   }
-  if (candidates.empty())
-    throw InputError(domain.source + ": no object of the requested target classes");
+  if (candidates.empty()) {
+    throw InputError(domain.source +
+                     ": no object of the requested target classes whose room the KB leaves open");
+  }
   world.searched_object = candidates[pick.below(candidates.size())];
   world.target_class = domain.primary_class_of(world.searched_object);
 }
@@ -113,14 +112,28 @@ bool class_exists(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   return existence.bernoulli(h.rate);
 }
 
+// Whether taking `target_class` out of the world takes `object` with it: the object is of the
+// class, or stands (through its stack) on one of its instances.
+bool leaves_with(const KbSpec& kb, int target_class, int object) {
+  for (int at = object;; at = *kb.objects[static_cast<size_t>(at)].on) {
+    if (kb.objects[static_cast<size_t>(at)].cls == target_class) return true;
+    if (!kb.objects[static_cast<size_t>(at)].on) return false;
+  }
+}
+
+// A class the KB places an object of (or one on it) is never absent: the world keeps the fact.
+bool may_be_absent(const DomainConfig& domain, int target_class) {
+  for (size_t o = 0; o < domain.kb.objects.size(); ++o) {
+    if (domain.world.kb_facts.given[o] && leaves_with(domain.kb, target_class, static_cast<int>(o)))
+      return false;
+  }
+  return true;
+}
+
 // Takes the target's class out of the world, and whatever stands on its instances.
 void remove_class(const DomainConfig& domain, int target_class, World& world) {
-  const KbSpec& kb = domain.kb;
-  for (size_t o = 0; o < kb.objects.size(); ++o) {
-    for (int at = static_cast<int>(o);; at = *kb.objects[static_cast<size_t>(at)].on) {
-      if (kb.objects[static_cast<size_t>(at)].cls == target_class) world.object_cell[o] = -1;
-      if (!kb.objects[static_cast<size_t>(at)].on) break;
-    }
+  for (size_t o = 0; o < domain.kb.objects.size(); ++o) {
+    if (leaves_with(domain.kb, target_class, static_cast<int>(o))) world.object_cell[o] = -1;
   }
 }
 
@@ -138,8 +151,9 @@ void choose_start(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   world.start_cell = static_cast<int>(start.below(static_cast<uint64_t>(map.cells())));
 }
 
-// Known objects: a random order of all the others, of which those in this world, the first
-// round(k * their number). The order does not depend on k, so levels are nested.
+// Known objects: those whose room the KB gives, then of a random order of all the others, those
+// in this world, the first round(k * their number). The order does not depend on k, so levels
+// are nested.
 void choose_known(const DomainConfig& domain, uint64_t seed, uint64_t trial, double knowledge,
                   World& world) {
   if (!(knowledge >= 0 && knowledge <= 1)) throw InputError("knowledge must lie in [0, 1]");
@@ -150,9 +164,16 @@ void choose_known(const DomainConfig& domain, uint64_t seed, uint64_t trial, dou
   Rng order(seed, trial, Stream::knowledge);
   for (size_t i = others.size(); i > 1; --i) std::swap(others[i - 1], others[order.below(i)]);
   std::erase_if(others, [&](int o) { return !world.in_world(o); });
+  const std::vector<bool>& given = domain.world.kb_facts.given;
+  world.known_objects.clear();
+  for (int o : others) {
+    if (given[static_cast<size_t>(o)]) world.known_objects.push_back(o);
+  }
+  std::erase_if(others, [&](int o) { return given[static_cast<size_t>(o)]; });
   const size_t known =
       static_cast<size_t>(std::lround(knowledge * static_cast<double>(others.size())));
-  world.known_objects.assign(others.begin(), others.begin() + static_cast<long>(known));
+  world.known_objects.insert(world.known_objects.end(), others.begin(),
+                             others.begin() + static_cast<long>(known));
 }
 
 }  // namespace
@@ -162,7 +183,8 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   if (domain.kb.objects.empty()) throw InputError(domain.source + ": the domain has no objects");
   World world;
   choose_target(domain, seed, trial, options, world);
-  const bool exists = class_exists(domain, seed, trial, options, world);
+  const bool exists = class_exists(domain, seed, trial, options, world) ||
+                      !may_be_absent(domain, world.target_class);
   for (int attempt = 0;; ++attempt) {
     place_objects(domain, seed, trial, attempt, world);
     if (exists) {

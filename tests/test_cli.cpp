@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "core/base/text.hpp"
@@ -397,6 +398,18 @@ TEST(Cli, TrialKbViewListsTheFactsGivenToClingo) {
   const std::string target = view["target_unknown"];
   for (const auto& fact : view["observations"])
     EXPECT_EQ(fact.get<std::string>().find("(" + target + ","), std::string::npos);
+  EXPECT_EQ(view["rooms_given_by_kb"], nlohmann::json::array());  // the paper KB gives none
+  // The flat example gives the sofa's room: it and the pillows on it are known at knowledge 0.
+  const CliRun flat = run_cli("trial --config " + config("examples/flat/domain_flat.json") +
+                              " --strategy asp_only --kb-view");
+  ASSERT_EQ(flat.status, 0) << flat.err;
+  const auto flat_view = nlohmann::json::parse(flat.out)["kb_view"];
+  std::set<std::string> given, observed;
+  for (const auto& name : flat_view["rooms_given_by_kb"]) given.insert(name.get<std::string>());
+  for (const auto& fact : flat_view["observations"]) observed.insert(fact.get<std::string>());
+  EXPECT_EQ(given, (std::set<std::string>{"sofa1", "pillow1", "pillow2"}));
+  EXPECT_EQ(observed, (std::set<std::string>{"obs(in(sofa1,hall),1)", "obs(in(pillow1,hall),1)",
+                                             "obs(in(pillow2,hall),1)"}));
 }
 
 // Hostile inputs that once crashed or hung: each is now one clear line, exit 2, and a

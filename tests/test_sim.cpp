@@ -416,15 +416,50 @@ TEST(Domain, OperatorsMergeByName) {
   EXPECT_FALSE(base.world.operators[1].by_class.empty());
   EXPECT_EQ(ops[0].by_class.size(), base.world.operators[0].by_class.size());
   EXPECT_DOUBLE_EQ(ops[2].time, base.world.operators[2].time);
-  // The flat example says only what differs and reads as the full list it used to spell out.
+}
+
+// The flat example writes the paper domain's values out (so its folder runs wherever it is
+// copied): they must stay the paper's, less the class-specific confusions.
+TEST(Domain, TheFlatExampleKeepsThePaperDomainsValues) {
+  const DomainConfig base = load_domain(testing::source_dir() / "configs" / "domain_paper.json");
   const DomainConfig flat =
       load_domain(testing::source_dir() / "configs" / "examples" / "flat" / "domain_flat.json");
-  ASSERT_EQ(flat.world.operators.size(), 3u);
-  for (size_t i = 0; i < 3; ++i) {
-    EXPECT_EQ(flat.world.operators[i].name, base.world.operators[i].name);
-    EXPECT_DOUBLE_EQ(flat.world.operators[i].time, base.world.operators[i].time);
-    EXPECT_TRUE(flat.world.operators[i].by_class.empty()) << i;
+  ASSERT_EQ(flat.world.operators.size(), base.world.operators.size());
+  for (size_t i = 0; i < base.world.operators.size(); ++i) {
+    const OperatorSpec &f = flat.world.operators[i], &b = base.world.operators[i];
+    EXPECT_EQ(f.name, b.name);
+    EXPECT_DOUBLE_EQ(f.time, b.time);
+    EXPECT_EQ(f.default_confusion, b.default_confusion) << f.name;
+    EXPECT_TRUE(f.by_class.empty()) << f.name;
   }
+  const WorldTruth &f = flat.world, &b = base.world;
+  EXPECT_EQ(f.placement, b.placement);
+  EXPECT_EQ(f.perception, b.perception);
+  for (const auto& [x, y] : {std::pair{f.p_default, b.p_default},
+                             {f.p_cluster, b.p_cluster},
+                             {f.move_time, b.move_time},
+                             {f.scene_time, b.scene_time},
+                             {f.camera_radius, b.camera_radius},
+                             {f.observation_noise_sigma, b.observation_noise_sigma},
+                             {f.recognition.true_positive, b.recognition.true_positive},
+                             {f.recognition.false_identity, b.recognition.false_identity}})
+    EXPECT_DOUBLE_EQ(x, y);
+  EXPECT_EQ(f.max_rois, b.max_rois);
+  const LowLevelModel &fl = flat.robot.low_level, &bl = base.robot.low_level;
+  EXPECT_EQ(nlohmann::json({fl.prior_target, fl.reward_correct, fl.reward_wrong, fl.time_cost,
+                            fl.horizon, fl.grid_points}),
+            nlohmann::json({bl.prior_target, bl.reward_correct, bl.reward_wrong, bl.time_cost,
+                            bl.horizon, bl.grid_points}));
+  const HighLevelModel &fh = flat.robot.high_level, &bh = base.robot.high_level;
+  EXPECT_EQ(nlohmann::json({fh.max_rois, fh.prior_none, fh.reward_correct, fh.reward_wrong,
+                            fh.time_cost, fh.horizon}),
+            nlohmann::json({bh.max_rois, bh.prior_none, bh.reward_correct, bh.reward_wrong,
+                            bh.time_cost, bh.horizon}));
+  const SearchSettings &fs = flat.robot.search, &bs = base.robot.search;
+  EXPECT_EQ(nlohmann::json({fs.tau_plus, fs.time_limit, fs.prior_epsilon, fs.accuracy_sigma,
+                            fs.calibration_scenes}),
+            nlohmann::json({bs.tau_plus, bs.time_limit, bs.prior_epsilon, bs.accuracy_sigma,
+                            bs.calibration_scenes}));
 }
 
 TEST(Domain, AFileExtendsAnotherAsAMergePatch) {
