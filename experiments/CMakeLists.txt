@@ -25,7 +25,14 @@ add_library(aspomdp_experiments
   kb_report.cpp
   trial_request.cpp)
 add_library(aspomdp::experiments ALIAS aspomdp_experiments)
-target_link_libraries(aspomdp_experiments PUBLIC aspomdp::sim TBB::tbb PRIVATE aspomdp_warnings aspomdp_revision)
+target_link_libraries(aspomdp_experiments PUBLIC aspomdp::sim TBB::tbb
+  PRIVATE $<BUILD_INTERFACE:aspomdp_warnings> $<BUILD_INTERFACE:aspomdp_revision>)
+# Installed beside core and sim: the trial runner, the strategies and the experiment pipeline
+# (a C++ program runs a trial or a sweep as the CLI does), as aspomdp::experiments.
+set_target_properties(aspomdp_experiments PROPERTIES EXPORT_NAME experiments)
+install(TARGETS aspomdp_experiments EXPORT aspomdpTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/aspomdp/experiments
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "cli" EXCLUDE PATTERN "bench" EXCLUDE)
 
 add_executable(aspomdp
   cli/main.cpp

@@ -100,9 +100,11 @@ add_test(NAME plot_trace COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/py
 set_tests_properties(plot_trace PROPERTIES TIMEOUT 300
   ENVIRONMENT "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>;ASPOMDP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
-# The installed library from another CMake project: find_package(aspomdp), aspomdp::core.
+# The installed libraries from another CMake project: find_package(aspomdp), aspomdp::core and
+# aspomdp::experiments.
 add_test(NAME installed_library_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DCLI=$<TARGET_FILE:aspomdp>
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
           "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
 set_tests_properties(installed_library_consumer PROPERTIES TIMEOUT 600)

@@ -3,8 +3,10 @@
 
 #include <cmath>
 
+#include "core/agent/kb_prior.hpp"
 #include "core/kb/knowledge_base.hpp"
 #include "core/kb/prior.hpp"
+#include "core/search/grid_map.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {
@@ -153,6 +155,32 @@ TEST(Prior, AClassThatIsNotInTheKbIsRefusedNotAHang) {
                InputError);
   EXPECT_THROW(room_prior(spec.classes, RoomClassCounts(3, 1), 0), InputError);
   EXPECT_THROW(room_prior(spec.classes, counts, 0, 0.05, 1.0, {true}), InputError);
+}
+
+// The library's other entry points taking a class, room or object index refuse a bad one
+// (operator[] on a vector read past its end before).
+TEST(Prior, EveryIndexTakingFunctionRefusesABadIndex) {
+  const KbSpec spec = testing::kb_from_json(deep(""));
+  const ClassTree& classes = spec.classes;
+  const int n = static_cast<int>(classes.size());
+  for (int bad : {ClassTree::kNone, n, n + 1000}) {
+    EXPECT_THROW(classes.name(bad), InputError) << bad;
+    EXPECT_THROW(classes.parent(bad), InputError) << bad;
+    EXPECT_THROW(classes.children(bad), InputError) << bad;
+    EXPECT_THROW(classes.children_count(bad), InputError) << bad;
+    EXPECT_THROW(classes.is_ancestor_or_self(0, bad), InputError) << bad;
+  }
+  EXPECT_EQ(classes.name(classes.root()), "object");
+  const GridMap map({{"a", 0, 0, 2, 2}, {"b", 2, 0, 2, 2}}, {{1, 0, 2, 0}});
+  for (int bad : {-1, 2}) {
+    EXPECT_THROW(map.room(bad), InputError) << bad;
+    EXPECT_THROW(map.cells_of_room(bad), InputError) << bad;
+  }
+  EXPECT_EQ(map.cells_of_room(1).size(), 4u);
+  FreshKnowledgeBase reasoner(spec);
+  const asp::AnswerSet answer = reasoner.answer({{}, false});
+  for (int bad : {-1, static_cast<int>(spec.objects.size())})
+    EXPECT_THROW(excluded_rooms(spec, answer, bad, true), InputError) << bad;
 }
 
 }  // namespace

@@ -15,6 +15,10 @@ AnswerSetPriors::AnswerSetPriors(const KbSpec& kb) : kb_(one_step(kb)), counter_
 
 std::vector<bool> excluded_rooms(const KbSpec& kb, const asp::AnswerSet& hard, int object,
                                  bool defaults) {
+  if (object < 0 || static_cast<size_t>(object) >= kb.objects.size()) {
+    throw InputError("excluded_rooms: object index " + std::to_string(object) +
+                     " is not an object of the KB");
+  }
   const KbObject& o = kb.objects[static_cast<size_t>(object)];
   std::vector<bool> excluded(kb.rooms.size(), false);
   for (size_t r = 0; r < kb.rooms.size(); ++r) {

@@ -33,20 +33,27 @@ class ClassTree {
   ClassTree(std::vector<std::string> names, std::vector<int> parents, const std::string& where);
 
   size_t size() const { return names_.size(); }
-  const std::string& name(int c) const { return names_[c]; }
+  // Every function taking a class index throws InputError for one that is not a class (kNone,
+  // what find() returns for an unknown name, included).
+  const std::string& name(int c) const { return names_[checked(c, "name")]; }
   const std::vector<std::string>& names() const { return names_; }
   int find(std::string_view name) const;  // kNone when absent
-  int parent(int c) const { return parents_[c]; }
+  int parent(int c) const { return parents_[checked(c, "parent")]; }
   int root() const { return root_; }
-  int children_count(int c) const { return static_cast<int>(children_[c].size()); }
-  const std::vector<int>& children(int c) const { return children_[c]; }
-  // Both throw InputError for an index that is not a class (kNone included).
+  int children_count(int c) const {
+    return static_cast<int>(children_[checked(c, "children_count")].size());
+  }
+  const std::vector<int>& children(int c) const { return children_[checked(c, "children")]; }
   bool is_ancestor_or_self(int ancestor, int c) const;
   int lowest_common_ancestor(int a, int b) const;
   // InputError naming `what` unless 0 <= c < size().
   void check_class(int c, const char* what) const;
 
  private:
+  size_t checked(int c, const char* what) const {
+    if (c < 0 || static_cast<size_t>(c) >= names_.size()) check_class(c, what);
+    return static_cast<size_t>(c);
+  }
   std::vector<std::string> names_;
   std::vector<int> parents_;
   std::vector<std::vector<int>> children_;

@@ -6,7 +6,14 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/base/input_error.hpp"
+
 namespace aspomdp {
+
+void GridMap::refuse_room(int r) const {
+  throw InputError("room index " + std::to_string(r) + " is not a room of the map (0.." +
+                   std::to_string(rooms()) + " - 1)");
+}
 
 GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors)
     : rooms_(std::move(rooms)) {

@@ -38,10 +38,12 @@ class GridMap {
 
   int cells() const { return static_cast<int>(cell_room_.size()); }
   int rooms() const { return static_cast<int>(rooms_.size()); }
-  const RoomRect& room(int r) const { return rooms_[r]; }
+  // A room index that is not a room throws InputError. Cell indices (the planners' inner loops)
+  // are not checked: take them from this map.
+  const RoomRect& room(int r) const { return rooms_[checked_room(r)]; }
   int room_of(int cell) const { return cell_room_[cell]; }
   const std::vector<int>& cells_of_room(int r) const {
-    return room_cells_[r];
+    return room_cells_[checked_room(r)];
   }                                           // row by row from (x, y)
   std::vector<int> room_first_cells() const;  // each room's first cell: rooms are contiguous ranges
   int cell_x(int cell) const { return cell_x_[cell]; }
@@ -72,6 +74,11 @@ class GridMap {
   }
 
  private:
+  size_t checked_room(int r) const {
+    if (r < 0 || r >= rooms()) refuse_room(r);
+    return static_cast<size_t>(r);
+  }
+  [[noreturn]] void refuse_room(int r) const;
   void lay_out_cells();
   void connect_cells(const std::vector<Door>& doors);
   void check_reachable() const;

@@ -1,7 +1,8 @@
 # Installs the build tree BUILD_DIR into WORK/prefix, builds tests/consumer against that prefix
-# alone, and runs it on the Fig. 2 KB: the paper's alpha = [0.250, 1.141, 0.375] and prior
-# [0.142, 0.646, 0.212] must come out.
-# Usage: cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK=... [-DCXX_FLAGS=... -DLINKER_FLAGS=...] -P check.cmake
+# alone, and runs it: on the Fig. 2 KB the paper's alpha = [0.250, 1.141, 0.375] and prior
+# [0.142, 0.646, 0.212] must come out; a trial must equal `aspomdp trial`'s and a 3-trial sweep's
+# trials.csv must equal `aspomdp run`'s byte for byte.
+# Usage: cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK=... -DCLI=... [-DCXX_FLAGS=... -DLINKER_FLAGS=...] -P check.cmake
 # (the build's own flags: a sanitizer build's library needs its runtime in the consumer too)
 file(REMOVE_RECURSE ${WORK})
 function(run)
@@ -20,3 +21,27 @@ if(NOT output MATCHES "alpha 0.250 1.141 0.375\nprior 0.142 0.646 0.212\n")
   message(FATAL_ERROR "unexpected output:\n${output}")
 endif()
 message(STATUS "consumer: ${output}")
+
+set(domain ${SOURCE_DIR}/configs/domain_paper.json)
+run(${WORK}/build/run_trial ${domain} ${SOURCE_DIR}/configs/smoke.json ${WORK}/library_run)
+set(library "${output}")
+run(${CLI} trial --config ${domain} --strategy asp_pomdp --seed 1 --trial 0)
+set(cli "")
+foreach(key time scenes)
+  string(JSON value GET "${output}" ${key})
+  string(APPEND cli "${key} ${value}\n")
+endforeach()
+foreach(key reported_cell true_cell)  # the CLI prints a cell as {"index", "room", "x", "y"}
+  string(JSON value GET "${output}" ${key} index)
+  string(APPEND cli "${key} ${value}\n")
+endforeach()
+if(NOT library STREQUAL cli)
+  message(FATAL_ERROR "the library's trial differs from the CLI's:\n${library}CLI:\n${cli}")
+endif()
+run(${CLI} run ${SOURCE_DIR}/configs/smoke.json --trials 3 --threads 1 --quiet --out ${WORK}/cli_run)
+file(READ ${WORK}/library_run/smoke/trials.csv library_csv)
+file(READ ${WORK}/cli_run/smoke/trials.csv cli_csv)
+if(NOT library_csv STREQUAL cli_csv)
+  message(FATAL_ERROR "the library's sweep differs from `aspomdp run`'s trials.csv")
+endif()
+message(STATUS "consumer: the trial (${library}) and the sweep's trials.csv equal the CLI's")
