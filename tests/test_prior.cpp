@@ -179,8 +179,15 @@ TEST(Prior, EveryIndexTakingFunctionRefusesABadIndex) {
   EXPECT_EQ(map.cells_of_room(1).size(), 4u);
   FreshKnowledgeBase reasoner(spec);
   const asp::AnswerSet answer = reasoner.answer({{}, false});
-  for (int bad : {-1, static_cast<int>(spec.objects.size())})
+  AnswerSetPriors priors(spec);
+  for (int bad : {-1, static_cast<int>(spec.objects.size())}) {
     EXPECT_THROW(excluded_rooms(spec, answer, bad, true), InputError) << bad;
+    EXPECT_THROW(priors.prior({}, true, {bad, 0}, 0.05), InputError) << bad;
+    EXPECT_THROW(priors.places_observed_instance({}, {bad, 0}), InputError) << bad;
+  }
+  EXPECT_THROW(priors.prior({}, true, {0, ClassTree::kNone}, 0.05), InputError);
+  EXPECT_THROW(priors.places_observed_instance({}, {0, n}), InputError);
+  EXPECT_EQ(priors.prior({}, true, {0, 0}, 0.05).prior.prior.size(), 3u);
 }
 
 }  // namespace

@@ -9,16 +9,25 @@ KbSpec one_step(KbSpec kb) {
   return kb;
 }
 
+void check_object(const KbSpec& kb, int object, const char* what) {
+  if (object < 0 || static_cast<size_t>(object) >= kb.objects.size()) {
+    throw InputError(std::string(what) + ": object index " + std::to_string(object) +
+                     " is not an object of the KB");
+  }
+}
+
+void check_task(const KbSpec& kb, const SearchTask& task, const char* what) {
+  check_object(kb, task.object, what);
+  kb.classes.check_class(task.target_class, what);
+}
+
 }  // namespace
 
 AnswerSetPriors::AnswerSetPriors(const KbSpec& kb) : kb_(one_step(kb)), counter_(kb_.spec()) {}
 
 std::vector<bool> excluded_rooms(const KbSpec& kb, const asp::AnswerSet& hard, int object,
                                  bool defaults) {
-  if (object < 0 || static_cast<size_t>(object) >= kb.objects.size()) {
-    throw InputError("excluded_rooms: object index " + std::to_string(object) +
-                     " is not an object of the KB");
-  }
+  check_object(kb, object, "excluded_rooms");
   const KbObject& o = kb.objects[static_cast<size_t>(object)];
   std::vector<bool> excluded(kb.rooms.size(), false);
   for (size_t r = 0; r < kb.rooms.size(); ++r) {
@@ -36,6 +45,7 @@ std::vector<bool> excluded_rooms(const KbSpec& kb, const asp::AnswerSet& hard, i
 
 KbPrior AnswerSetPriors::prior(const std::vector<Observation>& known, bool defaults,
                                const SearchTask& task, double epsilon, bool exclusions) {
+  check_task(spec(), task, "AnswerSetPriors::prior");
   KbQuery query;
   query.use_defaults = defaults;
   query.observations = known;
@@ -58,6 +68,7 @@ KbPrior AnswerSetPriors::prior(const std::vector<Observation>& known, bool defau
 
 bool AnswerSetPriors::places_observed_instance(const std::vector<Observation>& known,
                                                const SearchTask& task) {
+  check_task(spec(), task, "places_observed_instance");
   KbQuery query;
   query.use_defaults = false;
   query.observations = known;
