@@ -240,5 +240,78 @@ class Extends(unittest.TestCase):
                 self.assertGreater(picture.size[0], 500)
 
 
+class Pictures(unittest.TestCase):
+    """What the pictures say and where they go: the verdict in the titles, the viewpoint numbers
+    above the markers, the map as wide as the page, the animation's end, --pair's --out."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.module = plot_trace_module()
+        cls.floor = cls.module.Floor(cls.module.load_domain(DOMAIN), DOMAIN)
+
+    def verdict(self, how, truth, reported):
+        return self.module.verdict(self.floor, {"terminated_by": how, "true_cell": truth, "reported_cell": reported})
+
+    def test_the_verdict_says_whether_the_claim_was_right_and_by_how_much_it_missed(self):
+        # Cells 0-24 the bedroom, row by row from (0, 0): 6 is (1, 1), 7 (2, 1), 9 (4, 1), 13 (3, 2).
+        cases = [(("claimed", 6, 6), "right: the claimed cell is the target's"),
+                 (("claimed", 6, 7), "wrong: the claim missed the target by 1 cell"),
+                 (("claimed", 6, 13), "wrong: the claim missed the target by 2.2 cells"),  # sqrt(5), error_cells
+                 (("claimed", None, 7), "wrong: it claimed a cell, but the target was absent"),
+                 (("stopped", None, None), "right: it gave up, and the target was absent"),
+                 (("stopped", 6, None), "wrong: it gave up (declared the target absent), but the target was there"),
+                 (("time_limit", 6, 9), "time limit hit, no claim: not found; its best guess missed the target by "
+                                        "3 cells"),
+                 (("time_limit", None, 10), "time limit hit, no claim: right, the target was absent"),
+                 (("settled", 6, 6), "settled, no claim: not found, though its best guess is the target's cell")]
+        for (how, truth, reported), text in cases:
+            self.assertEqual(self.verdict(how, truth, reported), text, (how, truth, reported))
+
+    def test_the_viewpoint_numbers_lie_above_every_marker_on_a_map_as_wide_as_the_page(self):
+        with tempfile.TemporaryDirectory() as out:
+            _, events, _ = trial(out, "miss.jsonl", "--strategy", "asp_pomdp", "--seed", "3", "--trial", "3",
+                                 "--trace-belief")
+        self.assertNotEqual(events[-1]["true_cell"], events[-1]["reported_cell"])  # the claim missed
+        fig, (ax,), _, _, (ncol, chars) = self.module.page(self.floor, 1)
+        self.module.draw_search(ax, self.floor, events, 1.0, ncol)
+        fig.canvas.draw()
+        numbers = [t for t in ax.texts if t.get_bbox_patch() is not None]
+        self.assertEqual(len(numbers), len({e["cell"] for e in events if e["event"] == "scene_analysed"}))
+        markers = [*ax.patches, *ax.lines, *ax.images]
+        self.assertGreater(min(t.get_zorder() for t in numbers), max(m.get_zorder() for m in markers))
+        truth, claim = [p for p in ax.patches if p.get_label() in ("target (true cell)", "claimed cell")]
+        self.assertFalse(truth.get_fill() or claim.get_fill())  # outlines: a number inside shows through
+        # The paper's 20 x 5 map spans the page, not a strip in white space beside the curves.
+        self.assertGreater(ax.get_window_extent().width, 0.8 * fig.bbox.width)
+        self.module.plt.close(fig)
+
+    def test_the_animation_ends_on_the_claim_and_pair_honours_out(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            traces, out = os.path.join(tmp, "traces"), os.path.join(tmp, "pictures")
+            os.makedirs(traces)
+            _, _, a = trial(traces, "a.jsonl", "--strategy", "dynamic_kb", "--seed", "3", "--trial", "3",
+                            "--trace-belief")
+            _, _, b = trial(traces, "b.jsonl", "--strategy", "trust_factor", "--seed", "3", "--trial", "3",
+                            "--trace-belief")
+            done = run_plot(a, "--domain", DOMAIN, "--out", out)
+            self.assertEqual(done.returncode, 0, done.stderr)
+            with Image.open(os.path.join(out, "trace.gif")) as gif:
+                frames = []
+                for k in (gif.n_frames - 2, gif.n_frames - 1):
+                    gif.seek(k)
+                    frames.append((gif.convert("RGB").tobytes(), gif.info["duration"]))
+            self.assertNotEqual(frames[0][0], frames[1][0])  # the claim and the verdict appear at the end
+            self.assertGreaterEqual(frames[1][1], 8 * 250)  # and stay 2 s (identical frames merged)
+            done = run_plot("--pair", a, b, "--domain", DOMAIN, "--out", out)
+            self.assertEqual(done.returncode, 0, done.stderr)
+            self.assertEqual(sorted(os.listdir(out)), ["pair.png", "trace.gif", "trace.png"])
+            self.assertEqual(sorted(os.listdir(traces)), ["a.jsonl", "b.jsonl"])
+            done = run_plot("--pair", a, b, "--domain", DOMAIN)  # no --out: the first trace's folder
+            self.assertEqual(done.returncode, 0, done.stderr)
+            self.assertIn("pair.png", os.listdir(traces))
+            done = run_plot("--pair", a, b, "--domain", DOMAIN, "--out", "")
+            self.assertEqual((done.returncode, done.stderr), (2, "plot-trace: --out: an empty folder name\n"))
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
