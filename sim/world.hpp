@@ -66,8 +66,10 @@ inline bool same_draws(const WorldOptions& a, const WorldOptions& b) {
 //                  another room uniformly); each instance stands in its class's room with
 //                  p_cluster, else in another room uniformly;
 //   independent -- each object in its own default room with p_default, else elsewhere.
-// An object standing on another shares its cell. When the target's class is absent, none of
-// its instances is in the world (nor what stands on them). Knowledge levels are nested: for
+// An object standing on another shares its cell. "Rooms" are those the KB's facts leave
+// (sim/kb_facts.hpp): an object whose room the KB gives stands there, is known in every trial,
+// is never the target, and its class is never absent. When the target's class is absent, none
+// of its instances is in the world (nor what stands on them). Knowledge levels are nested: for
 // one (seed, trial) the objects known at 20 % are among those known at 40 %. With `obeys_kb`
 // the placement is redrawn until the KB's rules hold; after max_world_draws an InputError
 // names the trial, the seed and the last conflict.
