@@ -242,11 +242,14 @@ nlohmann::json run_trial_request(const TrialRequest& given,
     sink = [&](const TraceEvent& e) {
       if (e.kind != "start") return trace(trace_line(domain, e, o.trace_belief));
       if (!o.trace_belief) return;
-      // Which trial this is, so that two traces drawn as a pair can be checked to be one.
+      // Which trial this is, so that two traces drawn as a pair can be checked to be one, and
+      // the thresholds it stops at, which a drawing of it shows.
       nlohmann::json line = trace_line(domain, e, true);
       line["seed"] = o.seed;
       line["trial"] = o.trial;
       line["strategy"] = o.strategy;
+      line["tau_plus"] = settings.tau_plus > 0 ? settings.tau_plus : domain.robot.search.tau_plus;
+      line["tau_minus"] = settings.tau_minus;
       trace(line);
     };
   }

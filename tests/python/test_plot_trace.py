@@ -59,6 +59,30 @@ class Traces(unittest.TestCase):
                 else:
                     self.assertIsNone(end["p_absent"])
 
+    def test_the_start_line_records_the_thresholds_and_plot_trace_draws_them(self):
+        with tempfile.TemporaryDirectory() as out:
+            _, events, _ = trial(out, "set.jsonl", "--strategy", "asp_pomdp", "--seed", "3", "--trace-belief",
+                                 "--set", "tau_minus=0.6", "--set", "tau_plus=0.9")
+            self.assertEqual((events[0]["tau_plus"], events[0]["tau_minus"]), (0.9, 0.6))
+            _, plain, _ = trial(out, "defaults.jsonl", "--strategy", "asp_pomdp", "--seed", "3", "--trace-belief")
+            self.assertEqual((plain[0]["tau_plus"], plain[0]["tau_minus"]), (0.8, 0.7))  # domain's, aspomdp's
+            module = plot_trace_module()
+            domain = module.load_domain(DOMAIN)
+
+            class Args:
+                pair, trace, domain = None, ["set.jsonl"], DOMAIN
+                tau_plus, tau_minus = None, None
+
+            module.choose_thresholds(Args, domain, [events])
+            self.assertEqual((Args.tau_plus, Args.tau_minus), (0.9, 0.6))
+            Args.tau_plus, Args.tau_minus = None, 0.75  # the command line wins
+            module.choose_thresholds(Args, domain, [events])
+            self.assertEqual((Args.tau_plus, Args.tau_minus), (0.9, 0.75))
+            Args.tau_plus, Args.tau_minus = None, None  # an older trace records neither
+            module.choose_thresholds(Args, domain, [[{k: v for k, v in events[0].items()
+                                                      if not k.startswith("tau")}]])
+            self.assertEqual((Args.tau_plus, Args.tau_minus), (0.8, 0.7))
+
     def test_without_the_flag_the_trace_is_as_before(self):
         with tempfile.TemporaryDirectory() as out:
             _, events, _ = trial(out, "plain.jsonl", "--strategy", "asp_pomdp", "--seed", "3")
