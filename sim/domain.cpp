@@ -371,9 +371,10 @@ DomainConfig parse_domain(const json& document, const std::string& source,
     throw InputError(source + ": the KB's defaults do not give one answer set: " + e.what());
   }
   d.world.kb_facts = kb_facts(d.kb);
+  const KbQuery given = initial_query(d.kb, false);
   try {
     // The rooms the KB gives must agree with its rules, or no world could keep both.
-    FreshKnowledgeBase(d.kb).answer(initial_query(d.kb, false));
+    if (!given.observations.empty()) FreshKnowledgeBase(d.kb).answer(given);
   } catch (const KbError& e) {
     throw InputError(source + ": the rooms the KB gives break its rules: " + e.what());
   }

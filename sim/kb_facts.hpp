@@ -21,10 +21,16 @@ struct KbFacts {
   std::vector<std::vector<int>> class_rooms;
   // Per object: whether the KB gives its room (its own, or that of a member of its stack).
   std::vector<bool> given;
+  // Per class: leaving the class out of a world would take an object the KB places with it
+  // (one of its instances, or what stands on one), so it is never absent.
+  std::vector<bool> never_absent;
 };
 
 // The object at the bottom of the stack `object` stands on (the KB refuses cycles).
 int support_of(const KbSpec& kb, int object);
+// Whether leaving class `cls` out of a world takes `object` with it: the object is of the class,
+// or stands (through its stack) on one of its instances.
+bool leaves_with(const KbSpec& kb, int cls, int object);
 
 // Throws InputError naming the objects when the KB's facts contradict each other: two given
 // rooms in one stack, a given room that a strong exception rules out, or a stack no room is

@@ -112,24 +112,6 @@ bool class_exists(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   return existence.bernoulli(h.rate);
 }
 
-// Whether taking `target_class` out of the world takes `object` with it: the object is of the
-// class, or stands (through its stack) on one of its instances.
-bool leaves_with(const KbSpec& kb, int target_class, int object) {
-  for (int at = object;; at = *kb.objects[static_cast<size_t>(at)].on) {
-    if (kb.objects[static_cast<size_t>(at)].cls == target_class) return true;
-    if (!kb.objects[static_cast<size_t>(at)].on) return false;
-  }
-}
-
-// A class the KB places an object of (or one on it) is never absent: the world keeps the fact.
-bool may_be_absent(const DomainConfig& domain, int target_class) {
-  for (size_t o = 0; o < domain.kb.objects.size(); ++o) {
-    if (domain.world.kb_facts.given[o] && leaves_with(domain.kb, target_class, static_cast<int>(o)))
-      return false;
-  }
-  return true;
-}
-
 // Takes the target's class out of the world, and whatever stands on its instances.
 void remove_class(const DomainConfig& domain, int target_class, World& world) {
   for (size_t o = 0; o < domain.kb.objects.size(); ++o) {
@@ -184,7 +166,7 @@ World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   World world;
   choose_target(domain, seed, trial, options, world);
   const bool exists = class_exists(domain, seed, trial, options, world) ||
-                      !may_be_absent(domain, world.target_class);
+                      domain.world.kb_facts.never_absent[static_cast<size_t>(world.target_class)];
   for (int attempt = 0;; ++attempt) {
     place_objects(domain, seed, trial, attempt, world);
     if (exists) {
