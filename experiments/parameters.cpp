@@ -69,7 +69,9 @@ namespace {
 std::vector<Parameter> trial_parameters() {
   using S = ParameterScope;
   return {
-      {"knowledge", S::trial, "0", "fraction of the other objects whose room the KB knows",
+      {"knowledge", S::trial, "0",
+       "fraction of the other objects whose room the robot is told (besides the rooms the KB "
+       "gives)",
        unit_closed(), field(&TrialSettings::knowledge), nullptr},
       {"p_target_absent", S::trial, "0",
        "probability that the target's class is left out of the world", unit_closed(),

@@ -63,7 +63,9 @@ void add_trial_command(CLI::App& app, Runner& run) {
       ->capture_default_str()
       ->check(unsigned_64());
   trial
-      ->add_option("--knowledge", o->knowledge, "fraction of the other objects whose room is known")
+      ->add_option(
+          "--knowledge", o->knowledge,
+          "fraction of the other objects whose room the robot is told, besides those the KB gives")
       ->capture_default_str();
   trial->add_flag("--no-defaults", o->no_defaults, "reason without the KB's default rules");
   trial->add_flag("--kb-view", o->kb_view,
