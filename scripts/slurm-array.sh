@@ -7,7 +7,8 @@
 #        scripts/slurm-array.sh merge  CONFIG N OUT [run options...]   (what the merge job runs)
 # Example: scripts/slurm-array.sh submit configs/fig8.json 16 /scratch/results --threads 8
 #
-# The binary: $ASPOMDP if set, else `aspomdp` on PATH (an installed prefix), else this tree's
+# The binary: $ASPOMDP if set, else the aspomdp beside this script (cmake --install puts the
+# script beside it as P/bin/aspomdp-slurm-array), else `aspomdp` on PATH, else this tree's
 # build/experiments/aspomdp. submit resolves it once, with CONFIG and OUT made absolute, and
 # exports ASPOMDP to the jobs: sbatch runs a copy of this script from its spool folder, where
 # nothing can be found relative to the script. OUT must be on a filesystem every node sees.
@@ -25,7 +26,7 @@
 #SBATCH --mem=2G
 #SBATCH --time=01:00:00
 set -euo pipefail
-usage() { sed -n '2,23p' "${BASH_SOURCE[0]}" >&2; exit 2; }
+usage() { sed -n '2,24p' "${BASH_SOURCE[0]}" >&2; exit 2; }
 if (($# < 4)); then usage; fi
 step="$1" config="$2" shards="$3" out="$4"
 shift 4
@@ -35,6 +36,8 @@ find_aspomdp() {
   if [[ -n "${ASPOMDP:-}" ]]; then
     [[ -x "$ASPOMDP" ]] || { echo "slurm-array.sh: ASPOMDP=$ASPOMDP is not an executable" >&2; exit 2; }
     echo "$ASPOMDP"
+  elif [[ -x "$(dirname "${BASH_SOURCE[0]}")/aspomdp" ]]; then  # installed: P/bin/aspomdp-slurm-array
+    realpath "$(dirname "${BASH_SOURCE[0]}")/aspomdp"
   elif command -v aspomdp >/dev/null; then
     command -v aspomdp
   else
@@ -43,19 +46,6 @@ find_aspomdp() {
     [[ -x "$tree" ]] || { echo "slurm-array.sh: no aspomdp binary: set ASPOMDP, put aspomdp on PATH, or build this tree (scripts/build)" >&2; exit 2; }
     echo "$tree"
   fi
-}
-
-# The experiment's name (its folder under OUT), following "extends" to the file that sets it.
-experiment_name() {
-  /usr/bin/python3 - "$1" <<'PY'
-import json, os, sys
-path = sys.argv[1]
-for _ in range(9):
-    document = json.load(open(path))
-    if "experiment" in document:
-        print(document["experiment"]); break
-    path = os.path.join(os.path.dirname(path), document["extends"])
-PY
 }
 
 case "$step" in
@@ -78,7 +68,8 @@ case "$step" in
     ;;
   merge)
     aspomdp="$(find_aspomdp)"
-    exec "$aspomdp" merge "$out/$(experiment_name "$config")" --config "$config"
+    # merge finds OUT/<experiment> itself from the config, and checks the config as run does.
+    exec "$aspomdp" merge "$out" --config "$config"
     ;;
   *) echo "slurm-array.sh: unknown step '$step' (submit, shard or merge)" >&2; exit 2 ;;
 esac

@@ -868,10 +868,14 @@ TEST(Cli, RunThenStatsReproducesTheSummaryPairs) {
   ASSERT_EQ(stats.status, 0) << stats.err;
   const auto tests = nlohmann::json::parse(stats.out);
   ASSERT_EQ(tests.size(), 2u);  // one per sweep point
+  EXPECT_EQ(stats.out.back(), '\n');
+  EXPECT_GT(std::count(stats.out.begin(), stats.out.end(), '\n'), 10) << "laid out to be read";
+  EXPECT_EQ(tests[1]["point_index"], 1);
   for (const auto& pair : summary["pairs"]) {
     if (pair["a"] != "pomdp_only" || pair["b"] != "asp_pomdp" || pair["metric"] != "time") continue;
     const double knowledge = pair["point"]["knowledge"].get<double>();
     const auto& mine = tests[knowledge < 0.5 ? 0 : 1];
+    EXPECT_EQ(mine["point"], pair["point"]);  // the swept values, as summary.json names them
     EXPECT_EQ(mine["n"], pair["n"]);
     EXPECT_DOUBLE_EQ(mine["mean_diff"].get<double>(), pair["mean_diff"].get<double>());
     EXPECT_DOUBLE_EQ(mine["p_t"].get<double>(), pair["p_t"].get<double>());

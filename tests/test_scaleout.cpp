@@ -695,5 +695,152 @@ TEST(ScaleOut, TheSlurmRecipeRunsAsSbatchRunsIt) {
   expect_same_result(plain, dir / "work" / "out" / "smoke");
 }
 
+// The shard example of README.md, word for word, with the built program on the PATH: from a
+// folder laid out as the repository's root (configs/ beside runs/) and, with the experiment
+// file named by its absolute path, from any other folder. Both merge to a plain run's bytes.
+TEST(ScaleOut, TheReadmeShardExampleMergesFromAnyFolder) {
+  const std::string readme = read_text(testing::source_dir() / "README.md");
+  const size_t at = readme.find("`for k in 0 1 2 3; do aspomdp run configs/fig4.json");
+  ASSERT_NE(at, std::string::npos) << "the README's shard example moved";
+  const std::string example = readme.substr(at + 1, readme.find('`', at + 1) - at - 1);
+  ASSERT_NE(example.find("aspomdp merge runs/fig4"), std::string::npos) << example;
+  const fs::path dir = testing::temp_dir("scaleout_readme_shards");
+  const std::string path =
+      "export PATH=" + fs::path(ASPOMDP_CLI).parent_path().string() + ":$PATH; ";
+  fs::create_directories(dir / "root");
+  fs::create_directory_symlink(testing::source_dir() / "configs", dir / "root" / "configs");
+  ASSERT_EQ(shell("cd " + (dir / "root").string() + " && " + path + "{ " + example + "; } 2>" +
+                  (dir / "err").string()),
+            0)
+      << read_text(dir / "err");
+  ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("fig4.json") + " --quiet --out " +
+                  (dir / "plain").string()),
+            0);
+  expect_same_result(dir / "plain" / "fig4", dir / "root" / "runs" / "fig4");
+  std::string elsewhere = example;
+  for (size_t k = elsewhere.find("configs/"); k != std::string::npos;
+       k = elsewhere.find("configs/", k + config("").size()))
+    elsewhere.replace(k, 8, config(""));
+  fs::create_directories(dir / "elsewhere");
+  ASSERT_EQ(shell("cd " + (dir / "elsewhere").string() + " && " + path + "{ " + elsewhere +
+                  "; } 2>" + (dir / "err").string()),
+            0)
+      << elsewhere << "\n"
+      << read_text(dir / "err");
+  expect_same_result(dir / "plain" / "fig4", dir / "elsewhere" / "runs" / "fig4");
+}
+
+// Shards run with a relative config path, merged with an absolute one (and the other way), from
+// another folder, with a trailing slash or as "." from inside the experiment's folder.
+TEST(ScaleOut, ShardsMergeWhateverPathsTheyWereGiven) {
+  const fs::path dir = testing::temp_dir("scaleout_shard_paths");
+  fs::create_directories(dir / "work" / "configs");
+  for (const char* file : {"smoke.json", "domain_paper.json", "kb_paper.json"})
+    fs::copy_file(config(file), dir / "work" / "configs" / file);
+  const fs::path plain = plain_run(dir, 4);
+  const std::string cli = std::string(ASPOMDP_CLI);
+  const std::string in_work = "cd " + (dir / "work").string() + " && ";
+  ASSERT_EQ(shell(in_work + cli + " run configs/smoke.json --trials 4 --quiet --shard 0/2"), 0);
+  ASSERT_EQ(shell(cli + " run " + (dir / "work" / "configs" / "smoke.json").string() +
+                  " --trials 4 --quiet --shard 1/2 --out " + (dir / "work" / "runs").string()),
+            0);
+  ASSERT_EQ(shell("cd " + dir.string() + " && " + cli + " merge work/runs/smoke/ 2>" +
+                  (dir / "err").string()),
+            0)
+      << read_text(dir / "err");
+  expect_same_result(plain, dir / "work" / "runs" / "smoke");
+  ASSERT_EQ(shell("cd " + (dir / "work" / "runs" / "smoke").string() + " && " + cli +
+                  " merge . 2>" + (dir / "err").string()),
+            0)
+      << read_text(dir / "err");
+  expect_same_result(plain, dir / "work" / "runs" / "smoke");
+  // An input edited since: the message names the file with its old and new hash.
+  std::ofstream(dir / "work" / "configs" / "kb_paper.json", std::ios::app) << "\n";
+  EXPECT_EQ(shell(in_work + cli + " merge runs/smoke 2>" + (dir / "err").string()), 2);
+  const std::string err = read_text(dir / "err");
+  EXPECT_NE(err.find("configs/kb_paper.json has changed (fnv1a "), std::string::npos) << err;
+  EXPECT_NE(err.find(" then, "), std::string::npos) << err;
+  EXPECT_NE(err.find("put the file back as it was, or run every shard again"), std::string::npos)
+      << err;
+}
+
+// --resume on a finished run or shard: nothing to do when nothing changed, refused (naming the
+// file) when an input did, so old results are never passed off as the edited configuration's.
+TEST(ScaleOut, ResumingAFinishedRunChecksItsInputs) {
+  const fs::path dir = testing::temp_dir("scaleout_resume_finished");
+  fs::create_directories(dir / "configs");
+  for (const char* file : {"smoke.json", "domain_paper.json", "kb_paper.json"})
+    fs::copy_file(config(file), dir / "configs" / file);
+  const std::string run =
+      "cd " + dir.string() + " && " + ASPOMDP_CLI + " run configs/smoke.json --trials 3 --out out";
+  const std::string shard = "cd " + dir.string() + " && " + ASPOMDP_CLI +
+                            " run configs/smoke.json --trials 3 --out split --shard 0/2";
+  ASSERT_EQ(shell(run + " --quiet"), 0);
+  ASSERT_EQ(shell(shard + " --quiet"), 0);
+  const std::string csv = read_text(dir / "out" / "smoke" / "trials.csv");
+  const std::string run_json = read_text(dir / "out" / "smoke" / "run.json");
+  ASSERT_EQ(shell(run + " --resume 2>" + (dir / "err").string()), 0);
+  EXPECT_NE(read_text(dir / "err").find("smoke: already complete in out/smoke/"), std::string::npos)
+      << read_text(dir / "err");
+  EXPECT_EQ(read_text(dir / "out" / "smoke" / "run.json"), run_json);  // nothing ran again
+  ASSERT_EQ(shell(shard + " --resume 2>" + (dir / "err").string()), 0);
+  EXPECT_NE(read_text(dir / "err").find("already complete in split/smoke/shards/0-of-2/"),
+            std::string::npos)
+      << read_text(dir / "err");
+  std::ofstream(dir / "configs" / "domain_paper.json", std::ios::app) << "\n";
+  for (const std::string& command : {run, shard}) {
+    EXPECT_EQ(shell(command + " --resume 2>" + (dir / "err").string()), 2) << command;
+    const std::string err = read_text(dir / "err");
+    EXPECT_NE(err.find(": finished, but configs/domain_paper.json has changed (fnv1a "),
+              std::string::npos)
+        << err;
+    EXPECT_NE(err.find("run without --resume to replace it"), std::string::npos) << err;
+  }
+  EXPECT_EQ(read_text(dir / "out" / "smoke" / "trials.csv"), csv);
+  ASSERT_EQ(shell(run + " --quiet --set tau_plus=0.9"), 0);  // replaced, as asked
+  EXPECT_EQ(shell(run + " --resume 2>" + (dir / "err").string()), 2);
+  EXPECT_NE(
+      read_text(dir / "err").find("the configuration, seed, trials or --set overrides differ"),
+      std::string::npos)
+      << read_text(dir / "err");
+}
+
+// One folder holds one split: a shard of a 3-way split beside those of a 2-way one would
+// overlap them, and the merge could only refuse.
+TEST(ScaleOut, AShardOfAnotherSplitIsRefusedWhenItIsRun) {
+  const fs::path dir = testing::temp_dir("scaleout_other_split");
+  const std::string run = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                          " --trials 3 --quiet --out " + dir.string();
+  ASSERT_EQ(shell(run + " --shard 0/2"), 0);
+  EXPECT_EQ(shell(run + " --shard 1/3 2>" + (dir / "err").string()), 2);
+  EXPECT_NE(read_text(dir / "err")
+                .find("holds shard 0-of-2 of a 2-way split, and this is shard "
+                      "1-of-3; one folder takes one split"),
+            std::string::npos)
+      << read_text(dir / "err");
+  EXPECT_FALSE(fs::exists(dir / "smoke" / "shards" / "1-of-3"));
+  EXPECT_FALSE(fs::exists(dir / "smoke" / "shards" / "1-of-3.checkpoint"));
+  EXPECT_EQ(shell(run + " --shard 1/2"), 0);
+}
+
+// The recipe's merge step on any experiment file: a file the CLI refuses is refused in the
+// CLI's one line, never a Python traceback.
+TEST(ScaleOut, TheSlurmMergeStepRefusesABadConfigInOneLine) {
+  const fs::path dir = testing::temp_dir("scaleout_slurm_bad_config");
+  nlohmann::json document = nlohmann::json::parse(read_text(config("smoke.json")));
+  document.erase("experiment");
+  document["domain"] = config("domain_paper.json");
+  testing::write_file(dir / "nameless.json", document.dump());
+  const std::string script = (testing::source_dir() / "scripts" / "slurm-array.sh").string();
+  EXPECT_EQ(shell("ASPOMDP=" + std::string(ASPOMDP_CLI) + " " + script + " merge " +
+                  (dir / "nameless.json").string() + " 2 " + (dir / "out").string() + " 2>" +
+                  (dir / "err").string()),
+            2);
+  const std::string err = read_text(dir / "err");
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_NE(err.find("\"experiment\""), std::string::npos) << err;
+  EXPECT_EQ(err.find("Traceback"), std::string::npos) << err;
+}
+
 }  // namespace
 }  // namespace aspomdp

@@ -138,6 +138,13 @@ int run_command(const RunCli& o, const std::vector<std::string>& argv) {
   std::signal(SIGTERM, on_stop_signal);
   try {
     const PipelineOutcome outcome = run_pipeline(config, options);
+    if (outcome.already_complete) {
+      std::fprintf(stderr,
+                   "%s: already complete in %s/ (same configuration and inputs); nothing "
+                   "to resume\n",
+                   config.name.c_str(), outcome.written.c_str());
+      return 0;
+    }
     if (o.quiet || !outcome.wrote) return 0;
     const size_t points = outcome.points;
     std::fprintf(
@@ -200,7 +207,27 @@ long index_cell(const std::string& csv, const std::string& cell, const std::stri
 
 struct StatsColumns {
   size_t point, trial, strategy, metric, count;
+  // The swept parameters' columns (between "seed" and "target_class") and their names.
+  std::vector<std::pair<size_t, std::string>> axes;
 };
+
+std::vector<std::pair<size_t, std::string>> sweep_columns(const std::vector<std::string>& header) {
+  std::vector<std::pair<size_t, std::string>> axes;
+  const auto seed = std::find(header.begin(), header.end(), "seed");
+  const auto outcome = std::find(seed, header.end(), "target_class");
+  if (outcome == header.end()) return axes;  // not a file of `aspomdp run`: points stay indices
+  for (auto i = seed + 1; i < outcome; ++i)
+    axes.emplace_back(static_cast<size_t>(i - header.begin()), *i);
+  return axes;
+}
+
+// A swept parameter's cell as summary.json writes it: a number, or the text (a class set).
+nlohmann::json axis_cell(const std::string& cell) {
+  double value = 0;
+  const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
+  if (!cell.empty() && ec == std::errc() && end == cell.data() + cell.size()) return value;
+  return cell;
+}
 
 // Every row's metric for strategies a and b by (point, trial); each strategy's row of a pair
 // once. `names` receives every strategy the file holds.
@@ -208,7 +235,8 @@ std::map<std::pair<long, long>, PairedValues> read_pairs(std::istream& in, const
                                                          const StatsColumns& column,
                                                          const std::string& metric,
                                                          const std::string& a, const std::string& b,
-                                                         std::vector<std::string>& names) {
+                                                         std::vector<std::string>& names,
+                                                         std::map<long, nlohmann::json>& points) {
   std::string line;
   std::map<std::pair<long, long>, PairedValues> values;  // (point, trial) -> the pair
   size_t row = 1;
@@ -223,8 +251,10 @@ std::map<std::pair<long, long>, PairedValues> read_pairs(std::istream& in, const
     if (std::find(names.begin(), names.end(), s) == names.end()) names.push_back(s);
     if (s != a && s != b) continue;
     const double v = metric_cell(csv, cells[column.metric], metric, row);
-    PairedValues& pair = values[{index_cell(csv, cells[column.point], "point", row),
-                                 index_cell(csv, cells[column.trial], "trial", row)}];
+    const long point = index_cell(csv, cells[column.point], "point", row);
+    nlohmann::json& at = points[point];
+    for (const auto& [axis, name] : column.axes) at[name] = axis_cell(cells[axis]);
+    PairedValues& pair = values[{point, index_cell(csv, cells[column.trial], "trial", row)}];
     size_t& seen = s == a ? pair.row_a : pair.row_b;
     if (seen != 0) {
       throw InputError(csv + ":" + std::to_string(row) + ": point " + cells[column.point] +
@@ -256,15 +286,16 @@ int stats_command(const StatsCli& o) {
     }
     throw InputError(o.csv + ": no column \"" + name + "\"" + did_you_mean(name, header));
   };
-  const StatsColumns columns{column("point"), column("trial"), column("strategy"), column(o.metric),
-                             header.size()};
+  const StatsColumns columns{column("point"),  column("trial"), column("strategy"),
+                             column(o.metric), header.size(),   sweep_columns(header)};
   const size_t comma = o.pair.find(',');
   if (comma == std::string::npos)
     throw InputError("--pair " + o.pair + ": expected A,B (two strategy names)");
   const std::string a = o.pair.substr(0, comma), b = o.pair.substr(comma + 1);
   if (a == b) throw InputError("--pair " + o.pair + ": name two different strategies");
   std::vector<std::string> names;
-  const auto values = read_pairs(in, o.csv, columns, o.metric, a, b, names);
+  std::map<long, nlohmann::json> points;  // each point's swept values, as summary.json has them
+  const auto values = read_pairs(in, o.csv, columns, o.metric, a, b, names, points);
   for (const std::string& name : {a, b}) {
     if (std::find(names.begin(), names.end(), name) == names.end()) {
       throw InputError(o.csv + ": no strategy \"" + name + "\"" + did_you_mean(name, names));
@@ -278,9 +309,11 @@ int stats_command(const StatsCli& o) {
     by_point[key.first].second.push_back(v.b);
   }
   for (const auto& [point, v] : by_point) {
-    out.push_back(paired_test_json(point, a, b, o.metric, paired_test(v.first, v.second)));
+    nlohmann::json at = points[point].is_null() ? nlohmann::json::object() : points[point];
+    out.push_back(paired_test_json(at, a, b, o.metric, paired_test(v.first, v.second)));
+    out.back()["point_index"] = point;
   }
-  std::cout << out.dump() << '\n';
+  std::cout << out.dump(1) << '\n';
   return 0;
 }
 
@@ -342,17 +375,37 @@ void add_run_command(CLI::App& app, Runner& run) {
   cmd->callback([&run, o] { run = [o] { return run_command(*o, command_line()); }; });
 }
 
+// merge's DIR as written: the experiment's folder (a trailing slash or "." included), or, with
+// --config, the run's --out folder that holds it, as the Slurm recipe passes it.
+std::filesystem::path experiment_folder(const std::filesystem::path& dir,
+                                        const std::string& config_path) {
+  namespace fs = std::filesystem;
+  fs::path folder = dir.lexically_normal();
+  if (folder.filename().empty()) folder = folder.parent_path();  // "runs/fig4/"
+  std::error_code ec;
+  if (folder.empty() || folder.filename() == "." || folder.filename() == "..")
+    folder = fs::weakly_canonical(fs::absolute(folder, ec), ec);
+  if (config_path.empty() || fs::is_directory(folder / "shards", ec)) return folder;
+  const std::string name = load_experiment(config_path).name;
+  return fs::is_directory(folder / name / "shards", ec) ? folder / name : folder;
+}
+
 void add_merge_command(CLI::App& app, Runner& run) {
   auto m = std::make_shared<std::pair<std::string, std::string>>();
   CLI::App* merge = app.add_subcommand(
       "merge",
       "join the shards of a run (OUT/<experiment>/shards/*) into trials.csv and summary.json");
-  merge->add_option("dir", m->first, "the experiment's folder, e.g. runs/fig4")->required();
+  merge
+      ->add_option("dir", m->first,
+                   "the experiment's folder, e.g. runs/fig4 (with --config also the --out "
+                   "folder, e.g. runs)")
+      ->required();
   merge->add_option("--config", m->second,
-                    "the experiment file, when it moved since the shards ran");
+                    "the experiment file (default: the one the shards recorded)");
   merge->callback([&run, m] {
     run = [m] {
-      const PipelineOutcome outcome = merge_shards(m->first, m->second, command_line());
+      const PipelineOutcome outcome =
+          merge_shards(experiment_folder(m->first, m->second), m->second, command_line());
       std::fprintf(stderr, "merged %zu trial rows (%d trials a point) -> %s/\n", outcome.rows,
                    outcome.trials, outcome.written.c_str());
       return 0;

@@ -54,6 +54,7 @@ OutputLocks take_output(const ExperimentConfig& config, const PipelineOptions& o
   locks.experiment =
       std::make_unique<OutputLock>(options.out, config.name, OutputLock::Mode::shared);
   locks.shard = std::make_unique<OutputLock>(paths.shards, shard_name(*options.shard));
+  refuse_other_splits(paths.shards, *options.shard);
   return locks;
 }
 
@@ -78,6 +79,53 @@ json checkpoint_manifest(const ExperimentConfig& config, const PipelineOptions& 
     manifest["shard"] =
         std::to_string(options.shard->index) + "/" + std::to_string(options.shard->count);
   return manifest;
+}
+
+// A finished result's record of how it was made: run.json of a whole run, the manifest of a
+// shard. Null when there is none (nothing finished there yet).
+json finished_record(const RunPaths& paths, const PipelineOptions& options) {
+  const fs::path file = options.shard ? paths.shards / shard_name(*options.shard) / "manifest.json"
+                                      : paths.experiment / "run.json";
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return nullptr;
+  json record = read_manifest(file, "run without --resume to replace it");
+  return record.is_object() ? record : json::object();
+}
+
+// --resume where the run already finished: nothing to do if it was made from the same
+// configuration and the same input files, else refused naming what changed (the result on disk
+// would not be this command's).
+bool finished_unchanged(const RunPaths& paths, const PipelineOptions& options,
+                        const json& manifest) {
+  std::error_code ec;
+  if (!options.resume || fs::exists(paths.checkpoint, ec)) return false;
+  const json record = finished_record(paths, options);
+  if (record.is_null()) return false;
+  const std::string where =
+      (options.shard ? paths.shards / shard_name(*options.shard) : paths.experiment).string();
+  auto refuse = [&](const std::string& why) {
+    throw InputError(where + ": finished, but " + why +
+                     "; run without --resume to replace it with this configuration's result");
+  };
+  if (!record.contains("identity") || !record.contains("inputs"))
+    refuse("it does not record its inputs (written by an older aspomdp)");
+  if (const std::string changed = changed_input(record["inputs"], manifest["inputs"]);
+      !changed.empty())
+    refuse(changed + " since it ran");
+  if (record["identity"] != manifest["identity"])
+    refuse("the configuration, seed, trials or --set overrides differ from those it ran with");
+  if (record.value("git_revision", json()) != manifest["git_revision"]) {
+    refuse("it was made by revision " + record.value("git_revision", json()).dump() +
+           " and this is " + manifest["git_revision"].dump());
+  }
+  return true;
+}
+
+PipelineOutcome already_complete(const RunPaths& paths, const PipelineOptions& options) {
+  PipelineOutcome complete;
+  complete.already_complete = true;
+  complete.written = options.shard ? paths.shards / shard_name(*options.shard) : paths.experiment;
+  return complete;
 }
 
 // Where a run's wall time went, for run.json: anyone can see it without a profiler.
@@ -187,6 +235,8 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
     refuse_beyond_disk(config.source, options.out, range.size() * config.strategies.size());
   // Step 3.
   const json manifest = checkpoint_manifest(config, options, plan, range);
+  if (writer && finished_unchanged(paths, options, manifest))
+    return already_complete(paths, options);
   Checkpoint checkpoint(paths.checkpoint, manifest, chunks.size());
   if (writer) {
     checkpoint.open(options.resume, options.force,
@@ -213,6 +263,8 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   run["jobs_run"] = outcome.jobs_run;
   run["jobs_resumed"] = outcome.jobs_reused;
   run["answer_cache"] = answer_cache_json(plan.answer_cache_stats());
+  run["identity"] = manifest["identity"];  // what a later --resume checks the result against
+  run["inputs"] = manifest["inputs"];
   if (options.shard) {
     commit_shard(paths.shards, *options.shard, manifest, checkpoint, chunks.size());
     checkpoint.remove();

@@ -47,6 +47,7 @@ struct PipelineOutcome {
   double seconds = 0;
   std::filesystem::path written;  // the folder the result went to
   bool wrote = true;              // false on MPI ranks other than 0
+  bool already_complete = false;  // --resume of a finished, unchanged run: nothing was run
 };
 
 PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& options);

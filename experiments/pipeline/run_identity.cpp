@@ -40,6 +40,31 @@ std::string fnv1a_hex(std::string_view text) {
   return hash.hex();
 }
 
+namespace {
+
+// An input as the manifest names it: its resolved absolute path, so that a run started from
+// another folder, or with a relative and then an absolute path, names the same file the same way.
+std::string resolved_name(const fs::path& path) {
+  std::error_code ec;
+  const fs::path resolved = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  return (ec ? path.lexically_normal() : resolved).string();
+}
+
+// A manifest's file as the user best recognises it: relative to the current folder when inside it.
+std::string shown_name(const std::string& file) {
+  std::error_code ec;
+  const fs::path relative = fs::path(file).lexically_relative(fs::current_path(ec));
+  if (ec || relative.empty() || *relative.begin() == "..") return file;
+  return relative.string();
+}
+
+std::string describe(const json& entry) {
+  return shown_name(entry.value("file", std::string("?"))) + " (fnv1a " +
+         entry.value("fnv1a", std::string("?")) + ")";
+}
+
+}  // namespace
+
 json input_files(const ExperimentConfig& config, const DomainConfig& domain) {
   std::vector<fs::path> paths = domain.files;
   for (const StrategyEntry& s : config.strategies) {
@@ -49,26 +74,31 @@ json input_files(const ExperimentConfig& config, const DomainConfig& domain) {
   json files = json::array();
   std::set<std::string> listed;
   for (const fs::path& p : paths) {
-    const std::string name = p.lexically_normal().string();
+    const std::string name = resolved_name(p);
     if (!listed.insert(name).second) continue;
     files.push_back({{"file", name}, {"fnv1a", fnv1a_hex(read_file(p))}});
   }
   return files;
 }
 
+// Inputs are the same when their contents are, in the same order: where a file lies is not part
+// of a result (a project folder moved, or a run started from elsewhere, reads the same bytes).
 std::string changed_input(const json& then, const json& now) {
-  if (then == now) return "";
   if (!then.is_array()) return "the input files are not recorded (an older checkpoint?)";
   for (size_t i = 0; i < then.size() && i < now.size(); ++i) {
-    const std::string file = then[i].value("file", std::string("?"));
-    if (then[i].value("file", json()) != now[i].value("file", json())) {
-      return file + " was read then, " + now[i].value("file", std::string("?")) +
-             " is read now (the domain or KB names other files)";
+    if (then[i].value("fnv1a", json()) == now[i].value("fnv1a", json())) continue;
+    if (resolved_name(then[i].value("file", std::string())) ==
+        resolved_name(now[i].value("file", std::string()))) {
+      return shown_name(then[i].value("file", std::string("?"))) + " has changed (fnv1a " +
+             then[i].value("fnv1a", std::string("?")) + " then, " +
+             now[i].value("fnv1a", std::string("?")) + " now)";
     }
-    if (then[i] != now[i]) return file + " has changed";
+    return describe(then[i]) + " was read then, " + describe(now[i]) +
+           " is read now (the domain or KB names other files)";
   }
+  if (then.size() == now.size()) return "";
   const json& longer = then.size() > now.size() ? then : now;
-  return longer[std::min(then.size(), now.size())].value("file", std::string("?")) +
+  return describe(longer[std::min(then.size(), now.size())]) +
          (then.size() > now.size() ? " is no longer read" : " is read now but was not then");
 }
 

@@ -42,6 +42,22 @@ void refuse_beside_shards(const fs::path& experiment_dir) {
                    experiment_dir.string() + "), move them away, or choose another --out");
 }
 
+void refuse_other_splits(const fs::path& shards_dir, const ShardSpec& shard) {
+  std::error_code ec;
+  if (!fs::is_directory(shards_dir, ec)) return;
+  const std::string suffix = "-of-" + std::to_string(shard.count);
+  for (const auto& entry : fs::directory_iterator(shards_dir, ec)) {
+    std::string name = entry.path().filename().string();
+    if (name.empty() || name.front() == '.') continue;
+    if (const size_t dot = name.find('.'); dot != std::string::npos) name.resize(dot);
+    const size_t of = name.find("-of-");
+    if (of == std::string::npos || name.substr(of) == suffix) continue;
+    throw InputError(shards_dir.string() + ": holds shard " + name + " of a " +
+                     name.substr(of + 4) + "-way split, and this is shard " + shard_name(shard) +
+                     "; one folder takes one split: finish and merge that one, or move it away");
+  }
+}
+
 // A finished shard: rows.csv (its rows, in job order) and manifest.json, swapped in whole.
 void commit_shard(const fs::path& shards_dir, const ShardSpec& shard, json manifest,
                   const Checkpoint& checkpoint, size_t chunks) {
@@ -169,7 +185,9 @@ void check_inputs_unchanged(const ExperimentConfig& config, const DomainConfig& 
   const json inputs = input_files(config, domain);
   if (const std::string changed = changed_input(first.manifest.value("inputs", json()), inputs);
       !changed.empty()) {
-    throw InputError(first.dir.string() + ": " + changed + " since the shards ran; run them again");
+    throw InputError(first.dir.string() + ": " + changed +
+                     " since the shards ran; put the file back as it was, or run every shard "
+                     "again (--force) to merge results of the file as it is now");
   }
   if (run_identity(config, overrides, inputs) != first.manifest.value("identity", json())) {
     throw InputError(source.string() +
@@ -224,6 +242,8 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
   outcome.points = layout.points.size();
   outcome.seconds = clock.seconds();
   json run = provenance(options, clock);
+  run["identity"] = first.at("identity");
+  run["inputs"] = first.value("inputs", json());
   run["merged_shards"] = json::array();
   for (const Shard& shard : shards) run["merged_shards"].push_back(shard.dir.filename().string());
   commit_results(

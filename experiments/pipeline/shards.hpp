@@ -31,6 +31,9 @@ void commit_shard(const std::filesystem::path& shards_dir, const ShardSpec& shar
 // A plain or --until run replaces its experiment's folder: refused while the folder holds
 // the shards of a split run (InputError naming them and how to merge).
 void refuse_beside_shards(const std::filesystem::path& experiment_dir);
+// A shard of an N-way split refused where shards (or their checkpoints) of another split are:
+// their job ranges would overlap and never merge.
+void refuse_other_splits(const std::filesystem::path& shards_dir, const ShardSpec& shard);
 
 // `aspomdp merge DIR/<experiment>`: the shards under DIR/<experiment>/shards/ checked for one
 // configuration and every job exactly once, then committed as a plain run's files.

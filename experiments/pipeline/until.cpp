@@ -172,6 +172,8 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
   outcome.seconds = clock.seconds();
   json run = provenance(options, clock);
   run["answer_cache"] = answer_cache_json(plan.answer_cache_stats());
+  run["inputs"] = input_files(config, plan.base_domain());
+  run["identity"] = run_identity(config, options.overrides, run["inputs"]);
   run["until"] = {{"metric", rule.metric}, {"ci95_half_width_below", rule.half_width},
                   {"batch", batch},        {"max_trials", max},
                   {"batches", history},    {"final_trials", trials}};
