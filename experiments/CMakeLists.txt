@@ -50,6 +50,12 @@ if(MPI_CXX_FOUND)
   target_compile_definitions(aspomdp PRIVATE ASPOMDP_HAVE_MPI=1)
 endif()
 target_compile_definitions(aspomdp PRIVATE ASPOMDP_VERSION="${PROJECT_VERSION}")
+# `cmake --install build --prefix P`: the program as P/bin/aspomdp (the KB axioms and the
+# policy kernel are compiled in, so it needs no file of this tree) and the Slurm recipe beside it
+# as P/bin/aspomdp-slurm-array, which finds the program in its own folder.
+install(TARGETS aspomdp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/slurm-array.sh DESTINATION ${CMAKE_INSTALL_BINDIR}
+        RENAME aspomdp-slurm-array)
 
 if(ASPOMDP_BUILD_BENCHMARKS)
   add_subdirectory(bench)

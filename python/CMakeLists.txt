@@ -21,3 +21,9 @@ add_custom_command(TARGET aspomdp_python POST_BUILD
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/aspomdp/__init__.py
           ${CMAKE_BINARY_DIR}/python/aspomdp/__init__.py
   COMMENT "Copying the aspomdp Python package")
+# `cmake --install`: the package as P/lib/python3/dist-packages/aspomdp (Debian's layout for
+# modules outside the interpreter's version: PYTHONPATH=P/lib/python3/dist-packages).
+set(ASPOMDP_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "where cmake --install puts the Python package, relative to the prefix")
+install(TARGETS aspomdp_python LIBRARY DESTINATION ${ASPOMDP_PYTHON_INSTALL_DIR}/aspomdp)
+install(FILES aspomdp/__init__.py DESTINATION ${ASPOMDP_PYTHON_INSTALL_DIR}/aspomdp)
