@@ -49,17 +49,20 @@ class Progress {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double rate = seconds > 0 ? done / seconds : 0;
-    const double eta = rate > 0 ? (total_ - done) / rate : 0;
+    // No estimate before the first trial is done: "ETA 0s" there would say the opposite.
+    char eta[32] = "ETA --";
+    if (done > 0 && rate > 0)
+      std::snprintf(eta, sizeof eta, "ETA %.0fs", static_cast<double>(total_ - done) / rate);
     const int percent = total_ ? static_cast<int>(100.0 * done / total_) : 100;
     if (tty_) {
       const int width = 30, filled = width * percent / 100;
-      std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% %zu/%zu trials %.0f/s ETA %.0fs%s", label_.c_str(),
+      std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% %zu/%zu trials %.0f/s %-10s%s", label_.c_str(),
                    filled, "##############################", width - filled, "", percent, done,
                    total_, rate, eta, final ? "\n" : "");
     } else if (final || percent >= last_percent_ + 10) {
       last_percent_ = percent;
-      std::fprintf(stderr, "%s: %d%% (%zu/%zu trials, %.0f/s, ETA %.0fs)\n", label_.c_str(),
-                   percent, done, total_, rate, eta);
+      std::fprintf(stderr, "%s: %d%% (%zu/%zu trials, %.0f/s, %s)\n", label_.c_str(), percent, done,
+                   total_, rate, eta);
     }
     std::fflush(stderr);
   }

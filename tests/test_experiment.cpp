@@ -1,15 +1,20 @@
 // Paired experiments end to end: thread-count invariance, a golden summary, bad input.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/until.hpp"
+#include "experiments/progress.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {
@@ -272,6 +277,33 @@ TEST(Metrics, EveryMetricOfTheTableReachesTheCsvTheSummaryAndUntil) {
   }
   EXPECT_THROW(parse_until("tme:ci95<5", 0), InputError);
   EXPECT_THROW(find_metric("events"), InputError);  // a column, not a metric
+}
+
+// Progress before the first trial is done has no rate to estimate from: it says so, rather
+// than "ETA 0s". Its lines go to stderr (fd 2), captured here in a file.
+TEST(Progress, GivesNoEstimateBeforeTheFirstTrialIsDone) {
+  const auto path = testing::temp_dir("progress") / "stderr";
+  std::fflush(stderr);
+  const int saved = ::dup(2);
+  const int file = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  ASSERT_GE(file, 0);
+  ::dup2(file, 2);
+  {
+    Progress progress(10, true, "test");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1300));  // one report a second
+    progress.add(10);
+  }
+  std::fflush(stderr);
+  ::dup2(saved, 2);
+  ::close(saved);
+  ::close(file);
+  std::ifstream in(path);
+  std::string first, last;
+  std::getline(in, first);
+  for (std::string line; std::getline(in, line);) last = line;
+  EXPECT_EQ(first, "test: 0% (0/10 trials, 0/s, ETA --)");
+  EXPECT_NE(last.find("test: 100% (10/10 trials, "), std::string::npos) << last;
+  EXPECT_NE(last.find("ETA 0s)"), std::string::npos) << last;
 }
 
 }  // namespace
