@@ -1,20 +1,34 @@
-"""Figures 4-8 and the reuse ablation from aspomdp's summary.json / trials.csv files.
+"""Figures 4-8, the ablations and the sensitivity runs from aspomdp's summary.json / trials.csv
+files, and a figure a metric of any other experiment.
 
-Each figure reads RESULTS/<experiment>/ and writes RESULTS/figures/<experiment>.png. Error
-bars are the 95 % confidence intervals of summary.json. Experiments that were not run are
-skipped with a note.
+Each paper figure reads RESULTS/<experiment>/ and writes RESULTS/figures/<experiment>.png. Error
+bars are the 95 % confidence intervals of summary.json. When RESULTS holds any of the paper's
+experiments (configs/paper.json), those not run are skipped with a note.
 
-Usage: scripts/plot [RESULTS_DIR]   (default: the repository's results). A RESULTS_DIR that is
-not a folder, or an input that is there but cannot be read (a summary.json cut short), is
-refused with one line on stderr and exit 2. Each file is written whole or not at all.
+Every other experiment, a folder of RESULTS with a summary.json (or RESULTS itself when it has
+one), gets RESULTS/figures/<experiment>_<metric>.png for each metric with a value: the swept
+parameter with the most values on x (a panel per value of the other swept parameters), a line
+a strategy with its 95 % CI, and below it the paired differences from the first strategy
+listed that has paired tests; without a sweep a bar a strategy, the differences beside. Titles,
+units and the x axis' meaning come from `aspomdp metrics --json` and `aspomdp parameters`
+($ASPOMDP_CLI, or build/experiments/aspomdp; without it the names alone). A folder that is
+neither is named and skipped.
+
+Usage: scripts/plot [RUN_DIR]   (default: the repository's results). A RUN_DIR that is not a
+folder, that holds no experiment at all, or an input that is there but cannot be read (a
+summary.json cut short), is refused with one line on stderr and exit 2. Each file is written
+whole or not at all.
 """
 import csv
 import io
 import json
 import math
 import os
+import re
+import subprocess
 import sys
 import tempfile
+import textwrap
 
 import matplotlib
 
@@ -854,14 +868,299 @@ def sensitivity_time(results):
     save(fig, results, "sensitivity_time")
 
 
+# Any other experiment: a user's own sweep, drawn from its summary.json alone.
+
+CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(REPOSITORY, "build", "experiments", "aspomdp")
+# Folders of a results directory that hold no summary.json by design: this script's output and
+# the benchmarks the policy ablation reads.
+NOT_EXPERIMENTS = {"figures", "bench"}
+
+
+def paper_experiments():
+    """The paper's experiments (configs/paper.json): the figures above draw them; every other
+    experiment is drawn by plot_experiment()."""
+    config = read_json(os.path.join(REPOSITORY, "configs", "paper.json"))
+    return set(config["experiments"])
+
+
+_TABLES = {}
+
+
+def cli_text(*args):
+    """aspomdp's stdout, or None (with a note) when it cannot be run: the figures then name their
+    metrics and parameters without the program's descriptions."""
+    if _TABLES.get("no_cli"):  # said once
+        return None
+    try:
+        done = subprocess.run([CLI, *args], capture_output=True, text=True)
+    except OSError as e:
+        print(f"plot: cannot run {CLI} ({e.strerror}); metrics and parameters labelled by name only "
+              "(build it with scripts/build or set ASPOMDP_CLI)")
+        _TABLES["no_cli"] = True
+        return None
+    if done.returncode != 0:
+        print(f"plot: {CLI} {' '.join(args)} failed; labelled by name only")
+        return None
+    return done.stdout
+
+
+def metric_table():
+    """{metric: {"name", "meaning", "unit", "paired"}} as aspomdp defines them, in its order."""
+    if "metrics" not in _TABLES:
+        text = cli_text("metrics", "--json")
+        try:
+            _TABLES["metrics"] = {m["name"]: m for m in json.loads(text)} if text else {}
+        except (ValueError, TypeError, KeyError):
+            print(f"plot: {CLI} metrics --json is not the metric table; metrics labelled by name only")
+            _TABLES["metrics"] = {}
+    return _TABLES["metrics"]
+
+
+def parameter_meanings():
+    """{parameter: its meaning} from `aspomdp parameters` (a markdown table), for the x labels."""
+    if "parameters" not in _TABLES:
+        text = cli_text("parameters") or ""
+        rows = (re.match(r"^\| `([^`]+)` \| [^|]* \| [^|]* \| (.*) \|$", line) for line in text.splitlines())
+        _TABLES["parameters"] = {m.group(1): m.group(2) for m in rows if m}
+    return _TABLES["parameters"]
+
+
+def strategy_names(summary):
+    """The strategies in the experiment file's order, the first the reference of the paired differences."""
+    listed = [s.get("name") or s.get("strategy") for s in summary.get("config", {}).get("strategies", [])]
+    present = list(summary["points"][0]["strategies"])
+    return [n for n in listed if n in present] + [n for n in present if n not in listed]
+
+
+def drawn_metrics(summary, experiment):
+    """The metrics with a value somewhere, in the metric table's order; those never defined
+    (existence_error without metareasoning, say) are named and left out."""
+    table = metric_table()
+    present = []
+    for p in summary["points"]:
+        for stats in p["strategies"].values():
+            present += [m for m in stats if m not in present]
+    ordered = [m for m in table if m in present] + [m for m in present if m not in table]
+    drawn = []
+    for metric in ordered:
+        if any((p["strategies"][s].get(metric) or {}).get("n") for p in summary["points"] for s in p["strategies"]):
+            drawn.append(metric)
+        else:
+            print(f"plot: {experiment}: {metric} has no values (undefined for these strategies), no figure")
+    return drawn
+
+
+def reference_of(summary, names, metric):
+    """The strategy the differences are taken from: the first listed that summary.json pairs in
+    `metric` (asp_only, first in many files, has no time to pair); None without paired tests."""
+    paired = {n for q in summary.get("pairs", []) if q["metric"] == metric for n in (q["a"], q["b"])}
+    return next((n for n in names if n in paired), None)
+
+
+def colour(index, count):
+    """A strategy's colour, the same in every panel; twenty distinct ones past ten strategies."""
+    return f"C{index % 10}" if count <= 10 else plt.cm.tab20(index % 20)
+
+
+def paired_difference(summary, point, strategy, reference, metric):
+    """(mean, [low, high]) of strategy − reference at `point`, from summary.json's paired tests."""
+    for q in summary.get("pairs", []):
+        if q["metric"] == metric and q["point"] == point and {q["a"], q["b"]} == {strategy, reference}:
+            if q["a"] == strategy:
+                return q["mean_diff"], q["ci95"]
+            return -q["mean_diff"], [-q["ci95"][1], -q["ci95"][0]]
+    return None
+
+
+def metric_label(metric):
+    unit = metric_table().get(metric, {}).get("unit")
+    return f"mean {metric} ({unit})" if unit else f"mean {metric}"
+
+
+def difference_label(metric, reference):
+    unit = metric_table().get(metric, {}).get("unit")
+    return f"{metric}: strategy − {reference}" + (f" ({unit})" if unit else "")
+
+
+def share_limits(ax, metric):
+    """A metric between 0 and 1 drawn on all of [0, 1]: its means compare on a fixed scale."""
+    if metric_table().get(metric, {}).get("unit") in ("0 to 1", "0 or 1"):
+        ax.set_ylim(-0.02, 1.05)
+
+
+def sweep_layout(summary):
+    """(x axis, other axes, their value combinations): on x the swept parameter with the most
+    values, numbers before names; each combination of the others a panel of its own."""
+    axes = list(summary["points"][0]["point"])
+    values = {a: [] for a in axes}
+    for p in summary["points"]:
+        for a in axes:
+            if p["point"][a] not in values[a]:
+                values[a].append(p["point"][a])
+    numeric = {a: all(isinstance(v, (int, float)) for v in values[a]) for a in axes}
+    x = max(axes, key=lambda a: (numeric[a], len(values[a]), -axes.index(a)))
+    xs = sorted(values[x]) if numeric[x] else values[x]
+    others = [a for a in axes if a != x]
+    combos = []
+    for p in summary["points"]:
+        combo = tuple(p["point"][a] for a in others)
+        if combo not in combos:
+            combos.append(combo)
+    return x, others, combos, xs, numeric[x]
+
+
+def nudged(bases, span, index, count):
+    """Each strategy's x, nudged apart so that overlapping error bars stay readable."""
+    return [b + (index - (count - 1) / 2) * 0.012 * span for b in bases]
+
+
+def draw_sweep_panel(ax, summary, metric, x, where, xs, numeric, names, reference=None):
+    """One panel: a line a strategy over x at the point `where`, the metric's mean and 95 % CI, or
+    with `reference` its paired difference from the reference strategy."""
+    for i, name in enumerate(names):
+        if name == reference:
+            continue
+        got = []
+        for p in summary["points"]:
+            if any(p["point"][k] != v for k, v in where.items()):
+                continue
+            if reference is None:
+                s = p["strategies"][name].get(metric) or {}
+                if s.get("n"):
+                    got.append((xs.index(p["point"][x]), s["mean"], s["ci95"]))
+            else:
+                d = paired_difference(summary, p["point"], name, reference, metric)
+                if d:
+                    got.append((xs.index(p["point"][x]), d[0], d[1]))
+        if not got:
+            continue
+        got.sort()
+        span = (max(xs) - min(xs) or 1.0) if numeric else len(xs) - 1 or 1.0
+        at = nudged([xs[j] if numeric else j for j, _, _ in got], span, i, len(names))
+        ax.errorbar(at, [m for _, m, _ in got], yerr=[[m - c[0] for _, m, c in got], [c[1] - m for _, m, c in got]],
+                    color=colour(i, len(names)), marker="osD^vx*P"[i % 8], capsize=3, markersize=4, label=name)
+    if not numeric:
+        ax.set_xticks(range(len(xs)))
+        ax.set_xticklabels([str(v) for v in xs])
+    ax.grid(alpha=0.3)
+
+
+def x_label(axis):
+    meaning = parameter_meanings().get(axis)
+    return f"{axis}: " + "\n".join(textwrap.wrap(meaning, 55)) if meaning else axis
+
+
+def plot_sweep(summary, experiment, metric, out_dir):
+    """A figure of one metric over a sweep: a panel per combination of the axes not on x, each
+    with the paired differences from the reference strategy below it when summary.json has them."""
+    x, others, combos, xs, numeric = sweep_layout(summary)
+    names = strategy_names(summary)
+    reference = reference_of(summary, names, metric)
+    paired = reference is not None
+    columns = min(len(combos), 3)
+    rows = math.ceil(len(combos) / columns)
+    per = 2 if paired else 1
+    fig, axes = plt.subplots(rows * per, columns, figsize=(4.6 * columns + 0.6, (3.3 if paired else 3.6) * rows * per),
+                             squeeze=False)
+    for k, combo in enumerate(combos):
+        where = dict(zip(others, combo))
+        r, c = divmod(k, columns)
+        heading = ", ".join(f"{a} = {v:g}" if isinstance(v, (int, float)) else f"{a} = {v}" for a, v in where.items())
+        ax = axes[r * per][c]
+        draw_sweep_panel(ax, summary, metric, x, where, xs, numeric, names)
+        ax.set_ylabel(metric_label(metric))
+        share_limits(ax, metric)
+        ax.set_title(heading, fontsize=9)
+        if paired:
+            below = axes[r * per + 1][c]
+            draw_sweep_panel(below, summary, metric, x, where, xs, numeric, names, reference)
+            below.axhline(0, color="black", linewidth=0.8)
+            below.set_ylabel(difference_label(metric, reference), fontsize=8)
+            below.set_title(f"paired difference from {reference}" + (f", {heading}" if heading else ""), fontsize=9)
+        for a in axes[r * per:(r + 1) * per, c]:
+            a.set_xlabel(x_label(x), fontsize=8)
+    for k in range(len(combos), rows * columns):
+        for a in axes[(k // columns) * per:(k // columns + 1) * per, k % columns]:
+            a.set_visible(False)
+    finish(fig, summary, experiment, metric, out_dir, axes[0][0], paired, reference)
+
+
+def plot_single_point(summary, experiment, metric, out_dir):
+    """A bar a strategy for an experiment without a sweep, and the paired differences beside it."""
+    names = strategy_names(summary)
+    point = summary["points"][0]
+    reference = reference_of(summary, names, metric)
+    paired = reference is not None
+    fig, axes = plt.subplots(1, 2 if paired else 1, figsize=(max(5.0, 0.8 * len(names) + 2.5) * (2 if paired else 1), 4.2),
+                             squeeze=False)
+    ax = axes[0][0]
+    for i, name in enumerate(names):
+        s = point["strategies"][name].get(metric) or {}
+        if s.get("n"):
+            ax.bar([i], [s["mean"]], yerr=error_bars([s]), capsize=4, color=colour(i, len(names)), label=name)
+    ax.set_xticks(range(len(names)))
+    ax.set_xticklabels(names, rotation=30 if len(names) > 3 else 0, ha="right" if len(names) > 3 else "center",
+                       fontsize=8)
+    ax.set_ylabel(metric_label(metric))
+    share_limits(ax, metric)
+    ax.grid(alpha=0.3, axis="y")
+    if paired:
+        right = axes[0][1]
+        others = [(i, n) for i, n in enumerate(names) if n != reference]
+        for k, (i, name) in enumerate(others):
+            d = paired_difference(summary, point["point"], name, reference, metric)
+            if d:
+                right.bar([k], [d[0]], yerr=[[d[0] - d[1][0]], [d[1][1] - d[0]]], capsize=4,
+                          color=colour(i, len(names)))
+        right.axhline(0, color="black", linewidth=0.8)
+        right.set_xticks(range(len(others)))
+        right.set_xticklabels([f"{n} − {reference}" for _, n in others], rotation=30 if len(names) > 3 else 0,
+                              ha="right" if len(names) > 3 else "center", fontsize=8)
+        right.set_ylabel(difference_label(metric, reference), fontsize=9)
+        right.set_title(f"paired difference from {reference} (95 % CI)", fontsize=9)
+        right.grid(alpha=0.3, axis="y")
+    finish(fig, summary, experiment, metric, out_dir, None, paired, reference, what="bars")
+
+
+def finish(fig, summary, experiment, metric, out_dir, legend_axes, paired, reference, what="points"):
+    """The figure's title from the metric table, its error bars explained, and one legend of the
+    strategies for all its panels (below them, over no data); written as OUT/<experiment>_<metric>.png."""
+    meaning = metric_table().get(metric, {}).get("meaning")
+    counts = summary_counts(summary, None, {metric})
+    note = ci_note(counts).replace("a point", "a bar" if what == "bars" else "a point")
+    if paired:
+        note += f"\ndifferences: strategy − {reference} on the same (paired) trials, with their 95 % CI"
+    title = f"{experiment}: {metric}" + ("\n" + "\n".join(textwrap.wrap(meaning.replace("`", ""), 90)) if meaning else "")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()  # before the legend is placed below the panels it lays out
+    if legend_axes is not None:
+        handles, labels = legend_axes.get_legend_handles_labels()
+        legend = fig.legend(handles, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                            ncol=min(len(labels), 4), title=note, title_fontsize=8)
+    else:
+        legend = fig.legend([], [], loc="upper center", bbox_to_anchor=(0.5, 0.0), title=note, title_fontsize=8,
+                            frameon=False)
+    legend.set_in_layout(False)
+    save(fig, out_dir, f"{experiment}_{metric}")
+
+
+def plot_experiment(folder, out_dir):
+    """Every metric of one experiment's summary.json: a figure each, in OUT_DIR/figures/."""
+    path = os.path.join(folder, "summary.json")
+    summary = read_json(path)
+    if not isinstance(summary, dict) or not isinstance(summary.get("points"), list) or not summary["points"]:
+        fail(f"{path}: not an aspomdp summary (no \"points\")")
+    experiment = summary.get("experiment") or os.path.basename(os.path.normpath(folder))
+    single = len(summary["points"]) == 1
+    for metric in drawn_metrics(summary, experiment):
+        (plot_single_point if single else plot_sweep)(summary, experiment, metric, out_dir)
+
+
 def independent_world(draw, name):
     return lambda results: draw(results, name + "_independent", INDEPENDENT)
 
 
-def main():
-    results = results_dir("plot", __doc__)
-    if results is None:
-        return
+def draw_paper(results):
     clustered = (fig4, fig5, fig6, fig7, fig7_office, fig8, ablation, ablation_trust, table1)
     independent = [independent_world(draw, name) for draw, name in
                    [(fig4, "fig4"), (fig5, "fig5"), (fig6, "fig6"), (fig8, "fig8"), (ablation, "ablation_reuse"),
@@ -872,6 +1171,29 @@ def main():
     for draw in (*clustered, *independent, *camera, sensitivity, sensitivity_time, policy_ablation, pouct_ablation, looks_2x2):
         draw(results)
 
+
+def main():
+    results = results_dir("plot", __doc__)
+    if results is None:
+        return
+    if os.path.isfile(os.path.join(results, "summary.json")):
+        plot_experiment(results, results)
+        return
+    paper = paper_experiments()
+    folders = sorted(d for d in os.listdir(results)
+                     if d not in NOT_EXPERIMENTS and os.path.isdir(os.path.join(results, d)))
+    summed = {d for d in folders if os.path.isfile(os.path.join(results, d, "summary.json"))}
+    own = [d for d in folders if d in summed and d not in paper]
+    paper_here = bool(summed & paper)
+    if not own and not paper_here:
+        fail(f"{results}: no experiment in it (no summary.json, in it or in a folder of it)")
+    if paper_here:  # the paper's figures say which of their runs are missing
+        draw_paper(results)
+    for d in own:
+        plot_experiment(os.path.join(results, d), results)
+    for d in folders:
+        if d not in summed and not (paper_here and d in paper):
+            print(f"plot: {os.path.join(results, d)}: no summary.json, not an experiment; skipping it")
 
 if __name__ == "__main__":
     main()

@@ -95,6 +95,10 @@ add_test(NAME claims_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<TARGE
 # (matplotlib and Pillow, /usr/bin/python3).
 add_test(NAME plot_figures_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_figures.py)
 
+# scripts/plot on a user's own runs of aspomdp: a figure a metric, and a folder with no experiment refused.
+add_test(NAME plot_own_sweep COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_sweep.py)
+set_tests_properties(plot_own_sweep PROPERTIES TIMEOUT 300 ENVIRONMENT "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>")
+
 # Traces with --trace-belief and scripts/plot-trace (matplotlib and Pillow, /usr/bin/python3).
 add_test(NAME plot_trace COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_trace.py)
 set_tests_properties(plot_trace PROPERTIES TIMEOUT 300

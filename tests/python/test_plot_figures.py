@@ -1,8 +1,8 @@
 """scripts/plot_figures.py on synthetic results directories: every figure it draws is written
 (a PNG that Pillow opens and that is not one flat colour) with its markdown tables, and a figure
-whose inputs are missing is skipped with a note while the others are still drawn; scripts/plot
-refuses a missing folder or a summary.json cut short with one line and exit 2, and reads a
-relative RESULTS_DIR from the caller's folder."""
+whose inputs are missing is skipped with a note while the others are still drawn; scripts/plot refuses a missing
+folder, one without any experiment, or a summary.json cut short with one line and exit 2, and
+reads a relative RESULTS_DIR from the caller's folder."""
 import csv
 import itertools
 import json
@@ -231,11 +231,22 @@ class EveryFigure(Drawing):
 
 
 class MissingInputs(Drawing):
-    def test_an_empty_directory_draws_nothing_and_says_so(self):
+    def test_an_empty_directory_is_refused_in_one_line(self):
         with tempfile.TemporaryDirectory() as results:
+            done = subprocess.run([sys.executable, SCRIPT, results], capture_output=True, text=True,
+                                  env={**os.environ, "MPLBACKEND": "Agg"})
+            self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+            self.assertEqual(done.stdout, "")
+            self.assertEqual(done.stderr.splitlines(),
+                             [f"plot: {results}: no experiment in it (no summary.json, in it or in a folder of it)"])
+            self.assertEqual(os.listdir(results), [])
+
+    def test_one_paper_run_names_the_others_missing(self):
+        with tempfile.TemporaryDirectory() as results:
+            write_run(results, "fig4", *RUNS["fig4"])
             stdout = plot(results)
-            self.assertEqual(written(results), set())
-            for name in ("fig4", "fig5_independent", "fig7_camera", "sensitivity_time",
+            self.assertEqual(written(results), {"fig4.png"})
+            for name in ("fig5_independent", "fig7_camera", "sensitivity_time",
                          "ablation_pouct_office", "table1_all_targets_camera"):
                 self.assertIn(f"missing, skipping {name}", stdout)
 
