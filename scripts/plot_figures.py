@@ -3,7 +3,8 @@ files, and a figure a metric of any other experiment.
 
 Each paper figure reads RESULTS/<experiment>/ and writes RESULTS/figures/<experiment>.png. Error
 bars are the 95 % confidence intervals of summary.json. When RESULTS holds any of the paper's
-experiments (configs/paper.json), those not run are skipped with a note.
+experiments (configs/paper.json), those not run are skipped with a note, and so are the
+figures drawn from trials.csv where it is missing (results/ keeps only the summaries).
 
 Every other experiment, a folder of RESULTS with a summary.json (or RESULTS itself when it has
 one), gets RESULTS/figures/<experiment>_<metric>.png for each metric with a value: the swept
@@ -227,8 +228,13 @@ def fig5(results, name="fig5", world=""):
     save(fig, results, name)
 
 
-def read_rows(results, name):
+def read_rows(results, name, figure=None):
+    """trials.csv's rows, or None (with a note) when it is not there: results/ keeps only the
+    summaries, so the figures drawn from trials are skipped there and the others still drawn."""
     path = os.path.join(results, name, "trials.csv")
+    if not os.path.lexists(path):
+        print(f"plot: {path} missing (scripts/reproduce writes it), skipping {figure or name}")
+        return None
     try:
         with open(path, newline="", encoding="utf-8") as f:
             text = f.read()
@@ -243,6 +249,8 @@ def fig6(results, name="fig6", world=""):
     if not load(results, name):
         return
     rows = read_rows(results, name)
+    if rows is None:
+        return
     fig, ax = plt.subplots(figsize=(6, 4))
     for strategy, label in [("dynamic_kb", "dynamic KB"), ("static_kb", "static KB"), ("trust_factor", "trust factor")]:
         errors = sorted(float(r["error_cells"]) for r in rows if r["strategy"] == strategy and r["error_cells"])
@@ -362,6 +370,8 @@ def ablation_trust(results):
     if not s:
         return
     rows = read_rows(results, "ablation_trust")
+    if rows is None:
+        return
     names = [e["name"] for e in s["config"]["strategies"]] if "config" in s else sorted({r["strategy"] for r in rows})
     fractions, low, high = [], [], []
     for name in names:
@@ -727,10 +737,10 @@ def time_to_accuracy(s, strategy, accuracy):
     return None
 
 
-def fig5_cell(results, run, strategy):
+def fig5_cell(trials, strategy):
     """Fig. 5 at all knowledge for one robot: accuracy, exact-cell share and the share cut by the
     limit at both limits (from trials.csv), and the mean time under the long limit."""
-    rows = [r for r in read_rows(results, run)
+    rows = [r for r in trials
             if r["strategy"] == strategy and abs(float(r["knowledge"]) - 1.0) < 1e-9]
     out = {}
     for limit in sorted({float(r["time_limit"]) for r in rows}):
@@ -763,6 +773,9 @@ def looks_2x2(results):
     runs = {name: load(results, name) for cell in LOOKS_CELLS for name in (*cell[1:4], ALL_TARGETS[cell[3]])}
     if any(v is None for v in runs.values()):
         return
+    trials = {run: read_rows(results, run, "looks_2x2") for run in dict.fromkeys(cell[1] for cell in LOOKS_CELLS)}
+    if any(v is None for v in trials.values()):
+        return
     lines = ["| world / robot | Fig. 5 accuracy at 100 (95 % CI) | at 1000 | exact cell at 1000 | cut by the limit at 100 / 1000 "
              "| settled at 1000 | time at 1000 | Table I microwave: heuristic / POMDP only | humanoid | order (heuristic > POMDP only > ASP+POMDP) "
              "| Fig. 7 time to 0.85: baseline / sampling |",
@@ -770,7 +783,7 @@ def looks_2x2(results):
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     colours = ["tab:blue", "tab:cyan", "tab:red", "tab:orange"]
     for i, (label, f5, f7, t1, suffix) in enumerate(LOOKS_CELLS):
-        cell = fig5_cell(results, f5, "asp_pomdp" + suffix)
+        cell = fig5_cell(trials[f5], "asp_pomdp" + suffix)
         short, long_ = cell[min(cell)], cell[max(cell)]
         factors = table1_cell(runs[t1], suffix)
         order = all(f["heuristic"] > f["pomdp_only"] > 1 for f in factors.values())
@@ -843,6 +856,8 @@ def sensitivity_time(results):
         return
     chosen = {"move_time": 1.0, "scene_time": 0.2, "operator_time_scale": 1.0}
     rows = read_rows(results, "sensitivity_time")
+    if rows is None:
+        return
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), sharey=True)
     for ax, (axis, label) in zip(axes, [("move_time", "move time (per cell)"), ("scene_time", "scene time"),
                                         ("operator_time_scale", "operator times (x the chosen ones)")]):

@@ -1,6 +1,7 @@
 """scripts/plot_figures.py on synthetic results directories: every figure it draws is written
 (a PNG that Pillow opens and that is not one flat colour) with its markdown tables, and a figure
-whose inputs are missing is skipped with a note while the others are still drawn; scripts/plot refuses a missing
+whose inputs are missing is skipped with a note while the others are still drawn (those drawn
+from trials.csv, too, where only the summaries are there); scripts/plot refuses a missing
 folder, one without any experiment, or a summary.json cut short with one line and exit 2, and
 reads a relative RESULTS_DIR from the caller's folder."""
 import csv
@@ -249,6 +250,20 @@ class MissingInputs(Drawing):
             for name in ("fig5_independent", "fig7_camera", "sensitivity_time",
                          "ablation_pouct_office", "table1_all_targets_camera"):
                 self.assertIn(f"missing, skipping {name}", stdout)
+
+    def test_without_trials_csv_the_figures_of_trials_are_skipped(self):
+        with tempfile.TemporaryDirectory() as results:
+            write_results(results)
+            for name in RUNS:
+                os.unlink(os.path.join(results, name, "trials.csv"))
+            stdout = plot(results)
+            from_trials = {"fig6", "fig6_independent", "ablation_trust", "sensitivity_time", "looks_2x2"}
+            self.assertEqual(written(results), expected(FIGURES - from_trials, TABLES - {"looks_2x2"}))
+            for name in ("fig6", "ablation_trust", "sensitivity_time"):
+                self.assertIn(f"plot: {os.path.join(results, name, 'trials.csv')} missing (scripts/reproduce writes it), "
+                              f"skipping {name}", stdout)
+            self.assertIn(f"{os.path.join(results, 'fig5_correlated', 'trials.csv')} missing (scripts/reproduce writes "
+                          "it), skipping looks_2x2", stdout)
 
     def test_a_figure_without_its_inputs_is_skipped_and_the_others_drawn(self):
         with tempfile.TemporaryDirectory() as results:
