@@ -776,10 +776,11 @@ def looks_2x2(results):
     trials = {run: read_rows(results, run, "looks_2x2") for run in dict.fromkeys(cell[1] for cell in LOOKS_CELLS)}
     if any(v is None for v in trials.values()):
         return
-    lines = ["| world / robot | Fig. 5 accuracy at 100 (95 % CI) | at 1000 | exact cell at 1000 | cut by the limit at 100 / 1000 "
-             "| settled at 1000 | time at 1000 | Table I microwave: heuristic / POMDP only | humanoid | order (heuristic > POMDP only > ASP+POMDP) "
-             "| Fig. 7 time to 0.85: baseline / sampling |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    header = ["world / robot", "Fig. 5 accuracy at 100 (95 % CI)", "at 1000", "exact cell at 1000",
+              "cut by the limit at 100 / 1000", "settled at 1000", "time at 1000",
+              "Table I microwave: heuristic / POMDP only", "humanoid", "mean over every target",
+              "order (heuristic > POMDP only > ASP+POMDP)", "Fig. 7 time to 0.85: baseline / sampling"]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     colours = ["tab:blue", "tab:cyan", "tab:red", "tab:orange"]
     for i, (label, f5, f7, t1, suffix) in enumerate(LOOKS_CELLS):

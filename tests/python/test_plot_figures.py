@@ -9,6 +9,7 @@ import itertools
 import json
 import os
 import random
+import re
 import shutil
 import subprocess
 import sys
@@ -188,6 +189,27 @@ class Drawing(unittest.TestCase):
         with open(path) as f:
             text = f.read()
         self.assertIn("|---|", text, path)
+        for table in table_blocks(text):
+            header = cells(table[0])
+            for row in table[1:]:
+                self.assertEqual(len(cells(row)), len(header), f"{path}: {row!r} under {header}")
+
+
+def table_blocks(text):
+    """The markdown tables of a text: each a list of its lines, the header first."""
+    blocks, block = [], []
+    for line in text.splitlines() + [""]:
+        if line.startswith("|"):
+            block.append(line)
+        elif block:
+            blocks.append(block)
+            block = []
+    return blocks
+
+
+def cells(row):
+    """A markdown table row's cells ("\\|" is a bar inside a cell)."""
+    return re.split(r"(?<!\\)\|", row.strip())[1:-1]
 
 
 class EveryFigure(Drawing):
@@ -229,6 +251,20 @@ class EveryFigure(Drawing):
         self.assertIn("| 1.50 |", policy)  # the one-step policy's cost from bench_search.json, in µs
         with open(os.path.join(self.figures, "ablation_pouct.md")) as f:
             self.assertIn("POUCT, GenMOS's values", f.read())
+
+    def test_the_looks_table_has_a_heading_a_column(self):
+        with open(os.path.join(self.figures, "looks_2x2.md")) as f:
+            table = table_blocks(f.read())[0]
+        self.assertEqual(len(table), 2 + 4)  # header, rule, the four cells of the 2 x 2
+        self.assertEqual([len(cells(line)) for line in table], [12] * 6)
+        self.assertEqual(cells(table[0])[9].strip(), "mean over every target")
+        # The committed tables (results/ has no trials.csv to redraw them from) have the same heading.
+        for path in ("figures/looks_2x2.md", "README.md"):
+            with open(os.path.join(REPOSITORY, "results", path)) as f:
+                committed = next(t for t in table_blocks(f.read()) if t[0].startswith("| world / robot |"))
+            with self.subTest(path=path):
+                self.assertEqual(committed[0], table[0])
+                self.assertEqual([len(cells(line)) for line in committed], [12] * 6)
 
 
 class MissingInputs(Drawing):
