@@ -849,19 +849,56 @@ def looks_2x2(results):
     print(f"plot: wrote {out}")
 
 
+def domain_value(domain, key):
+    """A top-level value of a domain file, through its "extends" chain (a JSON merge patch onto
+    the file it names, as aspomdp reads it); None when no file of the chain sets it."""
+    for _ in range(8):  # aspomdp's depth limit on "extends"
+        if not os.path.isfile(domain):
+            return None
+        config = read_json(domain)
+        if key in config or not isinstance(config.get("extends"), str):
+            return config.get(key)
+        domain = os.path.join(os.path.dirname(domain), config["extends"])
+    return None
+
+
+def chosen_value(summary, axis):
+    """The reproduction's value of a swept parameter: the experiment's setting, else its domain
+    file's (configs/, where the committed runs' files are), else the parameter's default as
+    `aspomdp parameters` gives it ("1", "the domain's (0.2)")."""
+    settings = summary.get("config", {}).get("settings", {})
+    if axis in settings:
+        return settings[axis]
+    domain = summary.get("config", {}).get("domain")
+    value = domain_value(os.path.join(REPOSITORY, "configs", domain), axis) if isinstance(domain, str) else None
+    if isinstance(value, (int, float)):
+        return value
+    found = re.search(r"([0-9.]+)\)?$", parameter_defaults().get(axis, ""))
+    return float(found.group(1)) if found else None
+
+
+# The chosen values stand apart from the paper's readings (horizontal, grey, dotted).
+CHOSEN_STYLE = dict(color="tab:green", linestyle="-.", linewidth=1.2)
+
+
 def sensitivity_time(results):
     """Fig. 5's all-knowledge accuracy at 100 units, and the share of trials the limit cuts,
     against each time value we chose, the other two at the reproduction's values."""
     s = load(results, "sensitivity_time")
     if not s:
         return
-    chosen = {"move_time": 1.0, "scene_time": 0.2, "operator_time_scale": 1.0}
     rows = read_rows(results, "sensitivity_time")
     if rows is None:
         return
+    chosen = {axis: chosen_value(s, axis) for axis in ("move_time", "scene_time", "operator_time_scale")}
+    unknown = [a for a, v in chosen.items() if v is None]
+    if unknown:  # each panel is the slice through the chosen values: without one, none is drawn
+        print(f"plot: sensitivity_time: our value of {', '.join(unknown)} is in neither its settings nor its "
+              "domain, and aspomdp parameters did not run; skipping sensitivity_time")
+        return
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), sharey=True)
     for ax, (axis, label) in zip(axes, [("move_time", "move time (per cell)"), ("scene_time", "scene time"),
-                                        ("operator_time_scale", "operator times (x the chosen ones)")]):
+                                        ("operator_time_scale", "operator times (× the domain's)")]):
         others = {k: v for k, v in chosen.items() if k != axis}
         x, y, err = series(s, "asp_pomdp", "accuracy", axis, others)
         ax.errorbar(x, y, yerr=err, marker="o", capsize=3, label="accuracy at 100 units (95 % CI)")
@@ -871,8 +908,14 @@ def sensitivity_time(results):
                   all(abs(float(r[k]) - w) < 1e-9 for k, w in others.items())]
             cut.append(sum(r["terminated_by"] == "time_limit" for r in at) / len(at))
         ax.plot(x, cut, marker="s", linestyle="--", color="tab:red", label="share cut by the limit")
-        ax.axhline(0.96, color="grey", linestyle=":", linewidth=1, label="paper: 0.96")
-        accuracy_panel(ax, chosen[axis], label, f"{label}")
+        ax.axhline(0.96, color="grey", linestyle=":", linewidth=1, label="paper: 0.96 (accuracy at 100 units)")
+        ax.axvline(chosen[axis], **CHOSEN_STYLE, label="our chosen value (each panel's own, in its x label)")
+        ax.text(chosen[axis], 0.5, f" ours: {chosen[axis]:g}", color=CHOSEN_STYLE["color"], fontsize=8,
+                rotation=90, va="center", ha="right")
+        ax.set_xlabel(f"{label} (ours: {chosen[axis]:g})")
+        ax.set_ylim(0, 1.02)
+        ax.set_title(label)
+        ax.grid(alpha=0.3)
         ax.set_ylabel("accuracy, or share of trials")
     # One legend for the three panels, whose series are the same, below them: it covers no data.
     handles, labels = axes[0].get_legend_handles_labels()
@@ -932,13 +975,23 @@ def metric_table():
     return _TABLES["metrics"]
 
 
-def parameter_meanings():
-    """{parameter: its meaning} from `aspomdp parameters` (a markdown table), for the x labels."""
+def parameter_rows():
+    """{parameter: (default, meaning)} from `aspomdp parameters` (a markdown table)."""
     if "parameters" not in _TABLES:
         text = cli_text("parameters") or ""
-        rows = (re.match(r"^\| `([^`]+)` \| [^|]* \| [^|]* \| (.*) \|$", line) for line in text.splitlines())
-        _TABLES["parameters"] = {m.group(1): m.group(2) for m in rows if m}
+        rows = (re.match(r"^\| `([^`]+)` \| [^|]* \| ([^|]*) \| (.*) \|$", line) for line in text.splitlines())
+        _TABLES["parameters"] = {m.group(1): (m.group(2), m.group(3)) for m in rows if m}
     return _TABLES["parameters"]
+
+
+def parameter_meanings():
+    """{parameter: its meaning}, for the x labels."""
+    return {name: meaning for name, (_, meaning) in parameter_rows().items()}
+
+
+def parameter_defaults():
+    """{parameter: its default as the table says it}."""
+    return {name: default for name, (default, _) in parameter_rows().items()}
 
 
 def strategy_names(summary):

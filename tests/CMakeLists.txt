@@ -92,8 +92,9 @@ add_test(NAME claims_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<TARGE
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
 
 # scripts/plot_figures.py on synthetic results: every figure written, missing inputs skipped
-# (matplotlib and Pillow, /usr/bin/python3).
+# (matplotlib and Pillow, /usr/bin/python3; aspomdp for the parameters' defaults).
 add_test(NAME plot_figures_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_figures.py)
+set_tests_properties(plot_figures_script PROPERTIES ENVIRONMENT "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>")
 
 # scripts/plot on a user's own runs of aspomdp: a figure a metric, and a folder with no experiment refused.
 add_test(NAME plot_own_sweep COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_sweep.py)

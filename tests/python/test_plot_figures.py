@@ -400,6 +400,35 @@ class FiguresExplainThemselves(unittest.TestCase):
                     self.assertNotIn("#", title)
                     self.assertNotIn("issue", title.lower())
 
+    def test_sensitivity_time_marks_each_chosen_value_apart_from_the_paper(self):
+        fig = self.kept["sensitivity_time"]
+        # domain_paper.json's move_time and scene_time, operator_time_scale's default (aspomdp parameters).
+        chosen = {"move time (per cell)": 1, "scene time": 0.2, "operator times (× the domain's)": 1}
+        self.assertEqual([ax.get_xlabel() for ax in fig.axes], [f"{k} (ours: {v:g})" for k, v in chosen.items()])
+        for ax, value in zip(fig.axes, chosen.values()):
+            with self.subTest(panel=ax.get_title()):
+                vertical = [line for line in ax.get_lines() if list(line.get_xdata()) == [value, value]]
+                paper = [line for line in ax.get_lines() if list(line.get_ydata()) == [0.96, 0.96]]
+                self.assertEqual(len(vertical), 1)
+                self.assertEqual(len(paper), 1)
+                self.assertNotEqual((vertical[0].get_color(), vertical[0].get_linestyle()),
+                                    (paper[0].get_color(), paper[0].get_linestyle()))
+                self.assertIn(f" ours: {value:g}", [t.get_text() for t in ax.texts])
+        self.assertNotIn("our chosen value, 1", legend_texts(fig))
+
+    def test_sensitivity_time_reads_the_chosen_values(self):
+        with tempfile.TemporaryDirectory() as results:
+            write_run(results, "sensitivity_time", *RUNS["sensitivity_time"])
+            path = os.path.join(results, "sensitivity_time", "summary.json")
+            with open(path) as f:
+                summary = json.load(f)
+            summary["config"].setdefault("settings", {})["scene_time"] = 0.4  # the experiment's own, over the domain's 0.2
+            with open(path, "w") as f:
+                json.dump(summary, f)
+            self.module.sensitivity_time(results)
+            self.assertEqual(self.kept["sensitivity_time"].axes[1].get_xlabel(), "scene time (ours: 0.4)")
+            self.module.sensitivity_time(self.tmp)  # the other tests' figure back
+
     def test_sensitivity_legends_are_outside_the_panels(self):
         for name in ("sensitivity", "sensitivity_time"):
             fig = self.kept[name]
