@@ -309,6 +309,34 @@ class Pictures(unittest.TestCase):
         self.assertGreater(ax.get_window_extent().width, 0.8 * fig.bbox.width)
         self.module.plt.close(fig)
 
+    def test_the_map_is_drawn_the_way_the_domain_file_numbers_it_with_its_axes_labelled(self):
+        # The office floor: main_office at y 7-11, kitchen at y 0-4, the corridor between.
+        office = os.path.join(SOURCE, "configs", "domain_office.json")
+        floor = self.module.Floor(self.module.load_domain(office), office)
+        fig, ax = self.module.plt.subplots()
+        belief = [0.0] * len(floor.xy)
+        belief[0] = 1.0  # main_office's first cell, its corner (0, 7)
+        self.module.draw_floor(ax, floor, belief, 1.0)
+        fig.canvas.draw()
+        self.assertEqual(ax.get_xlabel(), "x (cells)")
+        self.assertEqual(ax.get_ylabel(), "y (cells, as in the domain file)")
+        self.assertEqual([t.get_text() for t in ax.get_yticklabels()], [str(y) for y in range(12)])
+        self.assertEqual([t.get_text() for t in ax.get_xticklabels()], [str(x) for x in range(20)])
+        on_screen = ax.transData.transform  # display y grows upwards
+        row = {int(t.get_text()): on_screen((0, t.get_position()[1]))[1] for t in ax.get_yticklabels()}
+        self.assertTrue(all(row[y] > row[y + 1] for y in range(11)), row)  # y 0 on top, y 11 at the bottom
+        names = {t.get_text(): on_screen(t.get_position())[1] for t in ax.texts}
+        self.assertGreater(names["kitchen"], names["main_office"])  # y 0-4 above y 7-11
+        # The heat map under the outlines: the hot cell drawn at (0, 7), not at its mirror image (0, 4).
+        pixels = self.module.np.asarray(fig.canvas.buffer_rgba())
+
+        def shade(x, y):  # the red of the picture at a cell's centre (buffer rows run downwards)
+            px, py = on_screen((x + 0.5, y + 0.5))
+            return int(pixels[int(pixels.shape[0] - py), int(px), 0])
+        self.assertLess(shade(0, 7), 60)  # magma_r at the top of its scale: near black
+        self.assertGreater(shade(0, 4), 200)  # at 0: pale
+        self.module.plt.close(fig)
+
     def test_the_animation_ends_on_the_claim_and_pair_honours_out(self):
         with tempfile.TemporaryDirectory() as tmp:
             traces, out = os.path.join(tmp, "traces"), os.path.join(tmp, "pictures")
