@@ -1,20 +1,35 @@
-"""Figures 4-8 and the reuse ablation from aspomdp's summary.json / trials.csv files.
+"""Figures 4-8, the ablations and the sensitivity runs from aspomdp's summary.json / trials.csv
+files, and a figure a metric of any other experiment.
 
-Each figure reads RESULTS/<experiment>/ and writes RESULTS/figures/<experiment>.png. Error
-bars are the 95 % confidence intervals of summary.json. Experiments that were not run are
-skipped with a note.
+Each paper figure reads RESULTS/<experiment>/ and writes RESULTS/figures/<experiment>.png. Error
+bars are the 95 % confidence intervals of summary.json. When RESULTS holds any of the paper's
+experiments (configs/paper.json), those not run are skipped with a note, and so are the
+figures drawn from trials.csv where it is missing (results/ keeps only the summaries).
 
-Usage: scripts/plot [RESULTS_DIR]   (default: the repository's results). A RESULTS_DIR that is
-not a folder, or an input that is there but cannot be read (a summary.json cut short), is
-refused with one line on stderr and exit 2. Each file is written whole or not at all.
+Every other experiment, a folder of RESULTS with a summary.json (or RESULTS itself when it has
+one), gets RESULTS/figures/<experiment>_<metric>.png for each metric with a value: the swept
+parameter with the most values on x (a panel per value of the other swept parameters), a line
+a strategy with its 95 % CI, and below it the paired differences from the first strategy
+listed that has paired tests; without a sweep a bar a strategy, the differences beside. Titles,
+units and the x axis' meaning come from `aspomdp metrics --json` and `aspomdp parameters`
+($ASPOMDP_CLI, or build/experiments/aspomdp; without it the names alone). A folder that is
+neither is named and skipped.
+
+Usage: scripts/plot [RUN_DIR]   (default: the repository's results). A RUN_DIR that is not a
+folder, that holds no experiment at all, or an input that is there but cannot be read (a
+summary.json cut short), is refused with one line on stderr and exit 2. Each file is written
+whole or not at all.
 """
 import csv
 import io
 import json
 import math
 import os
+import re
+import subprocess
 import sys
 import tempfile
+import textwrap
 
 import matplotlib
 
@@ -213,8 +228,13 @@ def fig5(results, name="fig5", world=""):
     save(fig, results, name)
 
 
-def read_rows(results, name):
+def read_rows(results, name, figure=None):
+    """trials.csv's rows, or None (with a note) when it is not there: results/ keeps only the
+    summaries, so the figures drawn from trials are skipped there and the others still drawn."""
     path = os.path.join(results, name, "trials.csv")
+    if not os.path.lexists(path):
+        print(f"plot: {path} missing (scripts/reproduce writes it), skipping {figure or name}")
+        return None
     try:
         with open(path, newline="", encoding="utf-8") as f:
             text = f.read()
@@ -229,6 +249,8 @@ def fig6(results, name="fig6", world=""):
     if not load(results, name):
         return
     rows = read_rows(results, name)
+    if rows is None:
+        return
     fig, ax = plt.subplots(figsize=(6, 4))
     for strategy, label in [("dynamic_kb", "dynamic KB"), ("static_kb", "static KB"), ("trust_factor", "trust factor")]:
         errors = sorted(float(r["error_cells"]) for r in rows if r["strategy"] == strategy and r["error_cells"])
@@ -348,6 +370,8 @@ def ablation_trust(results):
     if not s:
         return
     rows = read_rows(results, "ablation_trust")
+    if rows is None:
+        return
     names = [e["name"] for e in s["config"]["strategies"]] if "config" in s else sorted({r["strategy"] for r in rows})
     fractions, low, high = [], [], []
     for name in names:
@@ -713,10 +737,10 @@ def time_to_accuracy(s, strategy, accuracy):
     return None
 
 
-def fig5_cell(results, run, strategy):
+def fig5_cell(trials, strategy):
     """Fig. 5 at all knowledge for one robot: accuracy, exact-cell share and the share cut by the
     limit at both limits (from trials.csv), and the mean time under the long limit."""
-    rows = [r for r in read_rows(results, run)
+    rows = [r for r in trials
             if r["strategy"] == strategy and abs(float(r["knowledge"]) - 1.0) < 1e-9]
     out = {}
     for limit in sorted({float(r["time_limit"]) for r in rows}):
@@ -749,14 +773,18 @@ def looks_2x2(results):
     runs = {name: load(results, name) for cell in LOOKS_CELLS for name in (*cell[1:4], ALL_TARGETS[cell[3]])}
     if any(v is None for v in runs.values()):
         return
-    lines = ["| world / robot | Fig. 5 accuracy at 100 (95 % CI) | at 1000 | exact cell at 1000 | cut by the limit at 100 / 1000 "
-             "| settled at 1000 | time at 1000 | Table I microwave: heuristic / POMDP only | humanoid | order (heuristic > POMDP only > ASP+POMDP) "
-             "| Fig. 7 time to 0.85: baseline / sampling |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    trials = {run: read_rows(results, run, "looks_2x2") for run in dict.fromkeys(cell[1] for cell in LOOKS_CELLS)}
+    if any(v is None for v in trials.values()):
+        return
+    header = ["world / robot", "Fig. 5 accuracy at 100 (95 % CI)", "at 1000", "exact cell at 1000",
+              "cut by the limit at 100 / 1000", "settled at 1000", "time at 1000",
+              "Table I microwave: heuristic / POMDP only", "humanoid", "mean over every target",
+              "order (heuristic > POMDP only > ASP+POMDP)", "Fig. 7 time to 0.85: baseline / sampling"]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     colours = ["tab:blue", "tab:cyan", "tab:red", "tab:orange"]
     for i, (label, f5, f7, t1, suffix) in enumerate(LOOKS_CELLS):
-        cell = fig5_cell(results, f5, "asp_pomdp" + suffix)
+        cell = fig5_cell(trials[f5], "asp_pomdp" + suffix)
         short, long_ = cell[min(cell)], cell[max(cell)]
         factors = table1_cell(runs[t1], suffix)
         order = all(f["heuristic"] > f["pomdp_only"] > 1 for f in factors.values())
@@ -821,17 +849,56 @@ def looks_2x2(results):
     print(f"plot: wrote {out}")
 
 
+def domain_value(domain, key):
+    """A top-level value of a domain file, through its "extends" chain (a JSON merge patch onto
+    the file it names, as aspomdp reads it); None when no file of the chain sets it."""
+    for _ in range(8):  # aspomdp's depth limit on "extends"
+        if not os.path.isfile(domain):
+            return None
+        config = read_json(domain)
+        if key in config or not isinstance(config.get("extends"), str):
+            return config.get(key)
+        domain = os.path.join(os.path.dirname(domain), config["extends"])
+    return None
+
+
+def chosen_value(summary, axis):
+    """The reproduction's value of a swept parameter: the experiment's setting, else its domain
+    file's (configs/, where the committed runs' files are), else the parameter's default as
+    `aspomdp parameters` gives it ("1", "the domain's (0.2)")."""
+    settings = summary.get("config", {}).get("settings", {})
+    if axis in settings:
+        return settings[axis]
+    domain = summary.get("config", {}).get("domain")
+    value = domain_value(os.path.join(REPOSITORY, "configs", domain), axis) if isinstance(domain, str) else None
+    if isinstance(value, (int, float)):
+        return value
+    found = re.search(r"([0-9.]+)\)?$", parameter_defaults().get(axis, ""))
+    return float(found.group(1)) if found else None
+
+
+# The chosen values stand apart from the paper's readings (horizontal, grey, dotted).
+CHOSEN_STYLE = dict(color="tab:green", linestyle="-.", linewidth=1.2)
+
+
 def sensitivity_time(results):
     """Fig. 5's all-knowledge accuracy at 100 units, and the share of trials the limit cuts,
     against each time value we chose, the other two at the reproduction's values."""
     s = load(results, "sensitivity_time")
     if not s:
         return
-    chosen = {"move_time": 1.0, "scene_time": 0.2, "operator_time_scale": 1.0}
     rows = read_rows(results, "sensitivity_time")
+    if rows is None:
+        return
+    chosen = {axis: chosen_value(s, axis) for axis in ("move_time", "scene_time", "operator_time_scale")}
+    unknown = [a for a, v in chosen.items() if v is None]
+    if unknown:  # each panel is the slice through the chosen values: without one, none is drawn
+        print(f"plot: sensitivity_time: our value of {', '.join(unknown)} is in neither its settings nor its "
+              "domain, and aspomdp parameters did not run; skipping sensitivity_time")
+        return
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), sharey=True)
     for ax, (axis, label) in zip(axes, [("move_time", "move time (per cell)"), ("scene_time", "scene time"),
-                                        ("operator_time_scale", "operator times (x the chosen ones)")]):
+                                        ("operator_time_scale", "operator times (× the domain's)")]):
         others = {k: v for k, v in chosen.items() if k != axis}
         x, y, err = series(s, "asp_pomdp", "accuracy", axis, others)
         ax.errorbar(x, y, yerr=err, marker="o", capsize=3, label="accuracy at 100 units (95 % CI)")
@@ -841,8 +908,14 @@ def sensitivity_time(results):
                   all(abs(float(r[k]) - w) < 1e-9 for k, w in others.items())]
             cut.append(sum(r["terminated_by"] == "time_limit" for r in at) / len(at))
         ax.plot(x, cut, marker="s", linestyle="--", color="tab:red", label="share cut by the limit")
-        ax.axhline(0.96, color="grey", linestyle=":", linewidth=1, label="paper: 0.96")
-        accuracy_panel(ax, chosen[axis], label, f"{label}")
+        ax.axhline(0.96, color="grey", linestyle=":", linewidth=1, label="paper: 0.96 (accuracy at 100 units)")
+        ax.axvline(chosen[axis], **CHOSEN_STYLE, label="our chosen value (each panel's own, in its x label)")
+        ax.text(chosen[axis], 0.5, f" ours: {chosen[axis]:g}", color=CHOSEN_STYLE["color"], fontsize=8,
+                rotation=90, va="center", ha="right")
+        ax.set_xlabel(f"{label} (ours: {chosen[axis]:g})")
+        ax.set_ylim(0, 1.02)
+        ax.set_title(label)
+        ax.grid(alpha=0.3)
         ax.set_ylabel("accuracy, or share of trials")
     # One legend for the three panels, whose series are the same, below them: it covers no data.
     handles, labels = axes[0].get_legend_handles_labels()
@@ -854,14 +927,309 @@ def sensitivity_time(results):
     save(fig, results, "sensitivity_time")
 
 
+# Any other experiment: a user's own sweep, drawn from its summary.json alone.
+
+CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(REPOSITORY, "build", "experiments", "aspomdp")
+# Folders of a results directory that hold no summary.json by design: this script's output and
+# the benchmarks the policy ablation reads.
+NOT_EXPERIMENTS = {"figures", "bench"}
+
+
+def paper_experiments():
+    """The paper's experiments (configs/paper.json): the figures above draw them; every other
+    experiment is drawn by plot_experiment()."""
+    config = read_json(os.path.join(REPOSITORY, "configs", "paper.json"))
+    return set(config["experiments"])
+
+
+_TABLES = {}
+
+
+def cli_text(*args):
+    """aspomdp's stdout, or None (with a note) when it cannot be run: the figures then name their
+    metrics and parameters without the program's descriptions."""
+    if _TABLES.get("no_cli"):  # said once
+        return None
+    try:
+        done = subprocess.run([CLI, *args], capture_output=True, text=True)
+    except OSError as e:
+        print(f"plot: cannot run {CLI} ({e.strerror}); metrics and parameters labelled by name only "
+              "(build it with scripts/build or set ASPOMDP_CLI)")
+        _TABLES["no_cli"] = True
+        return None
+    if done.returncode != 0:
+        print(f"plot: {CLI} {' '.join(args)} failed; labelled by name only")
+        return None
+    return done.stdout
+
+
+def metric_table():
+    """{metric: {"name", "meaning", "unit", "paired"}} as aspomdp defines them, in its order."""
+    if "metrics" not in _TABLES:
+        text = cli_text("metrics", "--json")
+        try:
+            _TABLES["metrics"] = {m["name"]: m for m in json.loads(text)} if text else {}
+        except (ValueError, TypeError, KeyError):
+            print(f"plot: {CLI} metrics --json is not the metric table; metrics labelled by name only")
+            _TABLES["metrics"] = {}
+    return _TABLES["metrics"]
+
+
+def parameter_rows():
+    """{parameter: (default, meaning)} from `aspomdp parameters` (a markdown table)."""
+    if "parameters" not in _TABLES:
+        text = cli_text("parameters") or ""
+        rows = (re.match(r"^\| `([^`]+)` \| [^|]* \| ([^|]*) \| (.*) \|$", line) for line in text.splitlines())
+        _TABLES["parameters"] = {m.group(1): (m.group(2), m.group(3)) for m in rows if m}
+    return _TABLES["parameters"]
+
+
+def parameter_meanings():
+    """{parameter: its meaning}, for the x labels."""
+    return {name: meaning for name, (_, meaning) in parameter_rows().items()}
+
+
+def parameter_defaults():
+    """{parameter: its default as the table says it}."""
+    return {name: default for name, (default, _) in parameter_rows().items()}
+
+
+def strategy_names(summary):
+    """The strategies in the experiment file's order, the first the reference of the paired differences."""
+    listed = [s.get("name") or s.get("strategy") for s in summary.get("config", {}).get("strategies", [])]
+    present = list(summary["points"][0]["strategies"])
+    return [n for n in listed if n in present] + [n for n in present if n not in listed]
+
+
+def drawn_metrics(summary, experiment):
+    """The metrics with a value somewhere, in the metric table's order; those never defined
+    (existence_error without metareasoning, say) are named and left out."""
+    table = metric_table()
+    present = []
+    for p in summary["points"]:
+        for stats in p["strategies"].values():
+            present += [m for m in stats if m not in present]
+    ordered = [m for m in table if m in present] + [m for m in present if m not in table]
+    drawn = []
+    for metric in ordered:
+        if any((p["strategies"][s].get(metric) or {}).get("n") for p in summary["points"] for s in p["strategies"]):
+            drawn.append(metric)
+        else:
+            print(f"plot: {experiment}: {metric} has no values (undefined for these strategies), no figure")
+    return drawn
+
+
+def reference_of(summary, names, metric):
+    """The strategy the differences are taken from: the first listed that summary.json pairs in
+    `metric` (asp_only, first in many files, has no time to pair); None without paired tests."""
+    paired = {n for q in summary.get("pairs", []) if q["metric"] == metric for n in (q["a"], q["b"])}
+    return next((n for n in names if n in paired), None)
+
+
+def colour(index, count):
+    """A strategy's colour, the same in every panel; twenty distinct ones past ten strategies."""
+    return f"C{index % 10}" if count <= 10 else plt.cm.tab20(index % 20)
+
+
+def paired_difference(summary, point, strategy, reference, metric):
+    """(mean, [low, high]) of strategy − reference at `point`, from summary.json's paired tests."""
+    for q in summary.get("pairs", []):
+        if q["metric"] == metric and q["point"] == point and {q["a"], q["b"]} == {strategy, reference}:
+            if q["a"] == strategy:
+                return q["mean_diff"], q["ci95"]
+            return -q["mean_diff"], [-q["ci95"][1], -q["ci95"][0]]
+    return None
+
+
+def metric_label(metric):
+    unit = metric_table().get(metric, {}).get("unit")
+    return f"mean {metric} ({unit})" if unit else f"mean {metric}"
+
+
+def difference_label(metric, reference):
+    unit = metric_table().get(metric, {}).get("unit")
+    return f"{metric}: strategy − {reference}" + (f" ({unit})" if unit else "")
+
+
+def share_limits(ax, metric):
+    """A metric between 0 and 1 drawn on all of [0, 1]: its means compare on a fixed scale."""
+    if metric_table().get(metric, {}).get("unit") in ("0 to 1", "0 or 1"):
+        ax.set_ylim(-0.02, 1.05)
+
+
+def sweep_layout(summary):
+    """(x axis, other axes, their value combinations): on x the swept parameter with the most
+    values, numbers before names; each combination of the others a panel of its own."""
+    axes = list(summary["points"][0]["point"])
+    values = {a: [] for a in axes}
+    for p in summary["points"]:
+        for a in axes:
+            if p["point"][a] not in values[a]:
+                values[a].append(p["point"][a])
+    numeric = {a: all(isinstance(v, (int, float)) for v in values[a]) for a in axes}
+    x = max(axes, key=lambda a: (numeric[a], len(values[a]), -axes.index(a)))
+    xs = sorted(values[x]) if numeric[x] else values[x]
+    others = [a for a in axes if a != x]
+    combos = []
+    for p in summary["points"]:
+        combo = tuple(p["point"][a] for a in others)
+        if combo not in combos:
+            combos.append(combo)
+    return x, others, combos, xs, numeric[x]
+
+
+def nudged(bases, span, index, count):
+    """Each strategy's x, nudged apart so that overlapping error bars stay readable."""
+    return [b + (index - (count - 1) / 2) * 0.012 * span for b in bases]
+
+
+def draw_sweep_panel(ax, summary, metric, x, where, xs, numeric, names, reference=None):
+    """One panel: a line a strategy over x at the point `where`, the metric's mean and 95 % CI, or
+    with `reference` its paired difference from the reference strategy."""
+    for i, name in enumerate(names):
+        if name == reference:
+            continue
+        got = []
+        for p in summary["points"]:
+            if any(p["point"][k] != v for k, v in where.items()):
+                continue
+            if reference is None:
+                s = p["strategies"][name].get(metric) or {}
+                if s.get("n"):
+                    got.append((xs.index(p["point"][x]), s["mean"], s["ci95"]))
+            else:
+                d = paired_difference(summary, p["point"], name, reference, metric)
+                if d:
+                    got.append((xs.index(p["point"][x]), d[0], d[1]))
+        if not got:
+            continue
+        got.sort()
+        span = (max(xs) - min(xs) or 1.0) if numeric else len(xs) - 1 or 1.0
+        at = nudged([xs[j] if numeric else j for j, _, _ in got], span, i, len(names))
+        ax.errorbar(at, [m for _, m, _ in got], yerr=[[m - c[0] for _, m, c in got], [c[1] - m for _, m, c in got]],
+                    color=colour(i, len(names)), marker="osD^vx*P"[i % 8], capsize=3, markersize=4, label=name)
+    if not numeric:
+        ax.set_xticks(range(len(xs)))
+        ax.set_xticklabels([str(v) for v in xs])
+    ax.grid(alpha=0.3)
+
+
+def x_label(axis):
+    meaning = parameter_meanings().get(axis)
+    return f"{axis}: " + "\n".join(textwrap.wrap(meaning, 55)) if meaning else axis
+
+
+def plot_sweep(summary, experiment, metric, out_dir):
+    """A figure of one metric over a sweep: a panel per combination of the axes not on x, each
+    with the paired differences from the reference strategy below it when summary.json has them."""
+    x, others, combos, xs, numeric = sweep_layout(summary)
+    names = strategy_names(summary)
+    reference = reference_of(summary, names, metric)
+    paired = reference is not None
+    columns = min(len(combos), 3)
+    rows = math.ceil(len(combos) / columns)
+    per = 2 if paired else 1
+    fig, axes = plt.subplots(rows * per, columns, figsize=(4.6 * columns + 0.6, (3.3 if paired else 3.6) * rows * per),
+                             squeeze=False)
+    for k, combo in enumerate(combos):
+        where = dict(zip(others, combo))
+        r, c = divmod(k, columns)
+        heading = ", ".join(f"{a} = {v:g}" if isinstance(v, (int, float)) else f"{a} = {v}" for a, v in where.items())
+        ax = axes[r * per][c]
+        draw_sweep_panel(ax, summary, metric, x, where, xs, numeric, names)
+        ax.set_ylabel(metric_label(metric))
+        share_limits(ax, metric)
+        ax.set_title(heading, fontsize=9)
+        if paired:
+            below = axes[r * per + 1][c]
+            draw_sweep_panel(below, summary, metric, x, where, xs, numeric, names, reference)
+            below.axhline(0, color="black", linewidth=0.8)
+            below.set_ylabel(difference_label(metric, reference), fontsize=8)
+            below.set_title(f"paired difference from {reference}" + (f", {heading}" if heading else ""), fontsize=9)
+        for a in axes[r * per:(r + 1) * per, c]:
+            a.set_xlabel(x_label(x), fontsize=8)
+    for k in range(len(combos), rows * columns):
+        for a in axes[(k // columns) * per:(k // columns + 1) * per, k % columns]:
+            a.set_visible(False)
+    finish(fig, summary, experiment, metric, out_dir, axes[0][0], paired, reference)
+
+
+def plot_single_point(summary, experiment, metric, out_dir):
+    """A bar a strategy for an experiment without a sweep, and the paired differences beside it."""
+    names = strategy_names(summary)
+    point = summary["points"][0]
+    reference = reference_of(summary, names, metric)
+    paired = reference is not None
+    fig, axes = plt.subplots(1, 2 if paired else 1, figsize=(max(5.0, 0.8 * len(names) + 2.5) * (2 if paired else 1), 4.2),
+                             squeeze=False)
+    ax = axes[0][0]
+    for i, name in enumerate(names):
+        s = point["strategies"][name].get(metric) or {}
+        if s.get("n"):
+            ax.bar([i], [s["mean"]], yerr=error_bars([s]), capsize=4, color=colour(i, len(names)), label=name)
+    ax.set_xticks(range(len(names)))
+    ax.set_xticklabels(names, rotation=30 if len(names) > 3 else 0, ha="right" if len(names) > 3 else "center",
+                       fontsize=8)
+    ax.set_ylabel(metric_label(metric))
+    share_limits(ax, metric)
+    ax.grid(alpha=0.3, axis="y")
+    if paired:
+        right = axes[0][1]
+        others = [(i, n) for i, n in enumerate(names) if n != reference]
+        for k, (i, name) in enumerate(others):
+            d = paired_difference(summary, point["point"], name, reference, metric)
+            if d:
+                right.bar([k], [d[0]], yerr=[[d[0] - d[1][0]], [d[1][1] - d[0]]], capsize=4,
+                          color=colour(i, len(names)))
+        right.axhline(0, color="black", linewidth=0.8)
+        right.set_xticks(range(len(others)))
+        right.set_xticklabels([f"{n} − {reference}" for _, n in others], rotation=30 if len(names) > 3 else 0,
+                              ha="right" if len(names) > 3 else "center", fontsize=8)
+        right.set_ylabel(difference_label(metric, reference), fontsize=9)
+        right.set_title(f"paired difference from {reference} (95 % CI)", fontsize=9)
+        right.grid(alpha=0.3, axis="y")
+    finish(fig, summary, experiment, metric, out_dir, None, paired, reference, what="bars")
+
+
+def finish(fig, summary, experiment, metric, out_dir, legend_axes, paired, reference, what="points"):
+    """The figure's title from the metric table, its error bars explained, and one legend of the
+    strategies for all its panels (below them, over no data); written as OUT/<experiment>_<metric>.png."""
+    meaning = metric_table().get(metric, {}).get("meaning")
+    counts = summary_counts(summary, None, {metric})
+    note = ci_note(counts).replace("a point", "a bar" if what == "bars" else "a point")
+    if paired:
+        note += f"\ndifferences: strategy − {reference} on the same (paired) trials, with their 95 % CI"
+    title = f"{experiment}: {metric}" + ("\n" + "\n".join(textwrap.wrap(meaning.replace("`", ""), 90)) if meaning else "")
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()  # before the legend is placed below the panels it lays out
+    if legend_axes is not None:
+        handles, labels = legend_axes.get_legend_handles_labels()
+        legend = fig.legend(handles, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                            ncol=min(len(labels), 4), title=note, title_fontsize=8)
+    else:
+        legend = fig.legend([], [], loc="upper center", bbox_to_anchor=(0.5, 0.0), title=note, title_fontsize=8,
+                            frameon=False)
+    legend.set_in_layout(False)
+    save(fig, out_dir, f"{experiment}_{metric}")
+
+
+def plot_experiment(folder, out_dir):
+    """Every metric of one experiment's summary.json: a figure each, in OUT_DIR/figures/."""
+    path = os.path.join(folder, "summary.json")
+    summary = read_json(path)
+    if not isinstance(summary, dict) or not isinstance(summary.get("points"), list) or not summary["points"]:
+        fail(f"{path}: not an aspomdp summary (no \"points\")")
+    experiment = summary.get("experiment") or os.path.basename(os.path.normpath(folder))
+    single = len(summary["points"]) == 1
+    for metric in drawn_metrics(summary, experiment):
+        (plot_single_point if single else plot_sweep)(summary, experiment, metric, out_dir)
+
+
 def independent_world(draw, name):
     return lambda results: draw(results, name + "_independent", INDEPENDENT)
 
 
-def main():
-    results = results_dir("plot", __doc__)
-    if results is None:
-        return
+def draw_paper(results):
     clustered = (fig4, fig5, fig6, fig7, fig7_office, fig8, ablation, ablation_trust, table1)
     independent = [independent_world(draw, name) for draw, name in
                    [(fig4, "fig4"), (fig5, "fig5"), (fig6, "fig6"), (fig8, "fig8"), (ablation, "ablation_reuse"),
@@ -872,6 +1240,29 @@ def main():
     for draw in (*clustered, *independent, *camera, sensitivity, sensitivity_time, policy_ablation, pouct_ablation, looks_2x2):
         draw(results)
 
+
+def main():
+    results = results_dir("plot", __doc__)
+    if results is None:
+        return
+    if os.path.isfile(os.path.join(results, "summary.json")):
+        plot_experiment(results, results)
+        return
+    paper = paper_experiments()
+    folders = sorted(d for d in os.listdir(results)
+                     if d not in NOT_EXPERIMENTS and os.path.isdir(os.path.join(results, d)))
+    summed = {d for d in folders if os.path.isfile(os.path.join(results, d, "summary.json"))}
+    own = [d for d in folders if d in summed and d not in paper]
+    paper_here = bool(summed & paper)
+    if not own and not paper_here:
+        fail(f"{results}: no experiment in it (no summary.json, in it or in a folder of it)")
+    if paper_here:  # the paper's figures say which of their runs are missing
+        draw_paper(results)
+    for d in own:
+        plot_experiment(os.path.join(results, d), results)
+    for d in folders:
+        if d not in summed and not (paper_here and d in paper):
+            print(f"plot: {os.path.join(results, d)}: no summary.json, not an experiment; skipping it")
 
 if __name__ == "__main__":
     main()

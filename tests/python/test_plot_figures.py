@@ -1,13 +1,15 @@
 """scripts/plot_figures.py on synthetic results directories: every figure it draws is written
 (a PNG that Pillow opens and that is not one flat colour) with its markdown tables, and a figure
-whose inputs are missing is skipped with a note while the others are still drawn; scripts/plot
-refuses a missing folder or a summary.json cut short with one line and exit 2, and reads a
-relative RESULTS_DIR from the caller's folder."""
+whose inputs are missing is skipped with a note while the others are still drawn (those drawn
+from trials.csv, too, where only the summaries are there); scripts/plot refuses a missing
+folder, one without any experiment, or a summary.json cut short with one line and exit 2, and
+reads a relative RESULTS_DIR from the caller's folder."""
 import csv
 import itertools
 import json
 import os
 import random
+import re
 import shutil
 import subprocess
 import sys
@@ -187,6 +189,27 @@ class Drawing(unittest.TestCase):
         with open(path) as f:
             text = f.read()
         self.assertIn("|---|", text, path)
+        for table in table_blocks(text):
+            header = cells(table[0])
+            for row in table[1:]:
+                self.assertEqual(len(cells(row)), len(header), f"{path}: {row!r} under {header}")
+
+
+def table_blocks(text):
+    """The markdown tables of a text: each a list of its lines, the header first."""
+    blocks, block = [], []
+    for line in text.splitlines() + [""]:
+        if line.startswith("|"):
+            block.append(line)
+        elif block:
+            blocks.append(block)
+            block = []
+    return blocks
+
+
+def cells(row):
+    """A markdown table row's cells ("\\|" is a bar inside a cell)."""
+    return re.split(r"(?<!\\)\|", row.strip())[1:-1]
 
 
 class EveryFigure(Drawing):
@@ -229,15 +252,54 @@ class EveryFigure(Drawing):
         with open(os.path.join(self.figures, "ablation_pouct.md")) as f:
             self.assertIn("POUCT, GenMOS's values", f.read())
 
+    def test_the_looks_table_has_a_heading_a_column(self):
+        with open(os.path.join(self.figures, "looks_2x2.md")) as f:
+            table = table_blocks(f.read())[0]
+        self.assertEqual(len(table), 2 + 4)  # header, rule, the four cells of the 2 x 2
+        self.assertEqual([len(cells(line)) for line in table], [12] * 6)
+        self.assertEqual(cells(table[0])[9].strip(), "mean over every target")
+        # The committed tables (results/ has no trials.csv to redraw them from) have the same heading.
+        for path in ("figures/looks_2x2.md", "README.md"):
+            with open(os.path.join(REPOSITORY, "results", path)) as f:
+                committed = next(t for t in table_blocks(f.read()) if t[0].startswith("| world / robot |"))
+            with self.subTest(path=path):
+                self.assertEqual(committed[0], table[0])
+                self.assertEqual([len(cells(line)) for line in committed], [12] * 6)
+
 
 class MissingInputs(Drawing):
-    def test_an_empty_directory_draws_nothing_and_says_so(self):
+    def test_an_empty_directory_is_refused_in_one_line(self):
         with tempfile.TemporaryDirectory() as results:
+            done = subprocess.run([sys.executable, SCRIPT, results], capture_output=True, text=True,
+                                  env={**os.environ, "MPLBACKEND": "Agg"})
+            self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
+            self.assertEqual(done.stdout, "")
+            self.assertEqual(done.stderr.splitlines(),
+                             [f"plot: {results}: no experiment in it (no summary.json, in it or in a folder of it)"])
+            self.assertEqual(os.listdir(results), [])
+
+    def test_one_paper_run_names_the_others_missing(self):
+        with tempfile.TemporaryDirectory() as results:
+            write_run(results, "fig4", *RUNS["fig4"])
             stdout = plot(results)
-            self.assertEqual(written(results), set())
-            for name in ("fig4", "fig5_independent", "fig7_camera", "sensitivity_time",
+            self.assertEqual(written(results), {"fig4.png"})
+            for name in ("fig5_independent", "fig7_camera", "sensitivity_time",
                          "ablation_pouct_office", "table1_all_targets_camera"):
                 self.assertIn(f"missing, skipping {name}", stdout)
+
+    def test_without_trials_csv_the_figures_of_trials_are_skipped(self):
+        with tempfile.TemporaryDirectory() as results:
+            write_results(results)
+            for name in RUNS:
+                os.unlink(os.path.join(results, name, "trials.csv"))
+            stdout = plot(results)
+            from_trials = {"fig6", "fig6_independent", "ablation_trust", "sensitivity_time", "looks_2x2"}
+            self.assertEqual(written(results), expected(FIGURES - from_trials, TABLES - {"looks_2x2"}))
+            for name in ("fig6", "ablation_trust", "sensitivity_time"):
+                self.assertIn(f"plot: {os.path.join(results, name, 'trials.csv')} missing (scripts/reproduce writes it), "
+                              f"skipping {name}", stdout)
+            self.assertIn(f"{os.path.join(results, 'fig5_correlated', 'trials.csv')} missing (scripts/reproduce writes "
+                          "it), skipping looks_2x2", stdout)
 
     def test_a_figure_without_its_inputs_is_skipped_and_the_others_drawn(self):
         with tempfile.TemporaryDirectory() as results:
@@ -337,6 +399,35 @@ class FiguresExplainThemselves(unittest.TestCase):
                 with self.subTest(figure=name, title=title):
                     self.assertNotIn("#", title)
                     self.assertNotIn("issue", title.lower())
+
+    def test_sensitivity_time_marks_each_chosen_value_apart_from_the_paper(self):
+        fig = self.kept["sensitivity_time"]
+        # domain_paper.json's move_time and scene_time, operator_time_scale's default (aspomdp parameters).
+        chosen = {"move time (per cell)": 1, "scene time": 0.2, "operator times (× the domain's)": 1}
+        self.assertEqual([ax.get_xlabel() for ax in fig.axes], [f"{k} (ours: {v:g})" for k, v in chosen.items()])
+        for ax, value in zip(fig.axes, chosen.values()):
+            with self.subTest(panel=ax.get_title()):
+                vertical = [line for line in ax.get_lines() if list(line.get_xdata()) == [value, value]]
+                paper = [line for line in ax.get_lines() if list(line.get_ydata()) == [0.96, 0.96]]
+                self.assertEqual(len(vertical), 1)
+                self.assertEqual(len(paper), 1)
+                self.assertNotEqual((vertical[0].get_color(), vertical[0].get_linestyle()),
+                                    (paper[0].get_color(), paper[0].get_linestyle()))
+                self.assertIn(f" ours: {value:g}", [t.get_text() for t in ax.texts])
+        self.assertNotIn("our chosen value, 1", legend_texts(fig))
+
+    def test_sensitivity_time_reads_the_chosen_values(self):
+        with tempfile.TemporaryDirectory() as results:
+            write_run(results, "sensitivity_time", *RUNS["sensitivity_time"])
+            path = os.path.join(results, "sensitivity_time", "summary.json")
+            with open(path) as f:
+                summary = json.load(f)
+            summary["config"].setdefault("settings", {})["scene_time"] = 0.4  # the experiment's own, over the domain's 0.2
+            with open(path, "w") as f:
+                json.dump(summary, f)
+            self.module.sensitivity_time(results)
+            self.assertEqual(self.kept["sensitivity_time"].axes[1].get_xlabel(), "scene time (ours: 0.4)")
+            self.module.sensitivity_time(self.tmp)  # the other tests' figure back
 
     def test_sensitivity_legends_are_outside_the_panels(self):
         for name in ("sensitivity", "sensitivity_time"):
