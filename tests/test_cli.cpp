@@ -412,6 +412,37 @@ TEST(Cli, TrialKbViewListsTheFactsGivenToClingo) {
                                              "obs(in(pillow2,hall),1)"}));
 }
 
+// The README's example of knowledge lowering the prior (configs/examples/flat_knowledge): told
+// drill1's room, the bedroom, the hammer's prior leaves the hall, where the hammer is. The drill
+// is a tool like the hammer (weight 1/2 in Eq. 3, as the screwdriver's in the hall), though the
+// world draws the two classes' rooms apart and the KB says power tools are never in the hall.
+TEST(Cli, TrialKbViewShowsAToldRelativeMovingThePrior) {
+  const auto trial = [](const std::string& knowledge) {
+    const CliRun run =
+        run_cli("trial --config " + config("examples/flat_knowledge/domain_flat.json") +
+                " --strategy asp_only --seed 11 --trial 34 --kb-view --knowledge " + knowledge);
+    EXPECT_EQ(run.status, 0) << run.err;
+    return nlohmann::json::parse(run.out);
+  };
+  const auto before = trial("0"), after = trial("0.4");
+  for (const auto& r : {before, after}) {
+    EXPECT_EQ(r["target"], "hammer1");
+    EXPECT_EQ(r["true_cell"]["room"], "hall");
+  }
+  const std::vector<double> hall_first = {0.314, 0.262, 0.195, 0.141, 0.087};
+  const std::vector<double> bedroom_first = {0.240, 0.201, 0.128, 0.109, 0.322};
+  for (size_t k = 0; k < 5; ++k) {
+    EXPECT_NEAR(before["room_prior"][k].get<double>(), hall_first[k], 5e-4) << k;
+    EXPECT_NEAR(after["room_prior"][k].get<double>(), bedroom_first[k], 5e-4) << k;
+  }
+  EXPECT_EQ(before["top1_correct"], true);
+  EXPECT_EQ(after["top1_correct"], false);
+  std::set<std::string> told;
+  for (const auto& fact : after["kb_view"]["observations"]) told.insert(fact.get<std::string>());
+  EXPECT_EQ(told.count("obs(in(drill1,bedroom),1)"), 1u);
+  EXPECT_EQ(told.size(), before["kb_view"]["observations"].size() + 4);  // round(0.4 * 10)
+}
+
 // Hostile inputs that once crashed or hung: each is now one clear line, exit 2, and a
 // run refused this way writes nothing.
 TEST(Cli, HostileInputsAreRefusedNotCrashedOrHung) {

@@ -102,6 +102,67 @@ TEST(Prior, DefaultForTheTargetClass) {
   EXPECT_NEAR(excluded.alpha[2], (std::log(2.0) + 1) / 2, 1e-12);
 }
 
+// Why knowing more of the other objects can lower the prior's accuracy (README, "When knowledge
+// helps the room prior"). Target plate1, the only plate; object -> {kitchenware, book, tool},
+// kitchenware -> {cup, plate}; "kitchenware is usually in r1"; book1 is given in r3.
+// A sibling class's instance counts (ln 1 + 1) / 2 (kitchenware has 2 children), book1
+// (ln 1 + 1) / 3 (LCA object, 3 children), a plate ln 1 + 1 = 1 (Eq. 3, W_1 = 1).
+std::string kitchen(bool second_plate) {
+  return std::string(R"({"rooms": ["r1", "r2", "r3"],
+    "classes": {"object": null, "kitchenware": "object", "cup": "kitchenware",
+                "plate": "kitchenware", "book": "object", "tool": "object"},
+    "defaults": [{"class": "kitchenware", "room": "r1"}],
+    "objects": [{"name": "plate1", "class": "plate"}, {"name": "cup1", "class": "cup"},
+                {"name": "book1", "class": "book", "room": "r3"})") +
+         (second_plate ? R"(, {"name": "plate2", "class": "plate"})" : "") + "]}";
+}
+
+// What a trial computes for target plate1 when it is told `known`, besides book1's given room
+// (a trial tells the robot the rooms the KB gives, sim/world.cpp).
+RoomPrior trial_prior(const KbSpec& spec, std::vector<Observation> known) {
+  known.push_back({spec.find_object("book1"), 2, 1});
+  AnswerSetPriors priors(spec);
+  const SearchTask task{spec.find_object("plate1"), spec.classes.find("plate")};
+  return priors.prior(known, true, task, 0.05).prior;
+}
+
+std::vector<double> trial_alpha(const KbSpec& spec, const std::vector<Observation>& known) {
+  return trial_prior(spec, known).alpha;
+}
+
+void expect_alpha(const std::vector<double>& got, const std::vector<double>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(got[k], want[k], 1e-12) << "room " << k;
+}
+
+TEST(Prior, ASingleInstanceTargetsDefaultReachesItOnlyThroughItsRelatives) {
+  const KbSpec spec = testing::kb_from_json(kitchen(false));
+  const int cup1 = spec.find_object("cup1");
+  // Nothing told: the default places cup1 in r1, and that sibling carries kitchenware's default
+  // to the plate (the plate itself is the target and never counts for itself).
+  const std::vector<double> untold = trial_alpha(spec, {});
+  expect_alpha(untold, {0.5, 0.0, 1.0 / 3.0});
+  const RoomPrior p = trial_prior(spec, {});
+  EXPECT_NEAR(p.prior[0], 0.6, 1e-12);
+  EXPECT_NEAR(p.prior_mixed[0], 0.95 * 0.6 + 0.05 / 3, 1e-12);
+  // cup1 told in r2: the whole sibling term moves with it, and r2 becomes the most likely room,
+  // whatever the plate's own default; a clustered world draws the plate's room without the cup's.
+  expect_alpha(trial_alpha(spec, {{cup1, 1, 1}}), {0.0, 0.5, 1.0 / 3.0});
+  // cup1 told in r1, where the default had put it: the prior is the untold one.
+  expect_alpha(trial_alpha(spec, {{cup1, 0, 1}}), untold);
+}
+
+TEST(Prior, AToldInstanceOfTheTargetsOwnClassOutweighsASibling) {
+  const KbSpec spec = testing::kb_from_json(kitchen(true));
+  const int cup1 = spec.find_object("cup1"), plate2 = spec.find_object("plate2");
+  // plate2 placed in r1 by the default: 1 + 1/2 there.
+  expect_alpha(trial_alpha(spec, {}), {1.5, 0.0, 1.0 / 3.0});
+  // The sibling told elsewhere no longer decides: r1 keeps 1 of 11/6.
+  expect_alpha(trial_alpha(spec, {{cup1, 1, 1}}), {1.0, 0.5, 1.0 / 3.0});
+  // The plate's own class told elsewhere does: the evidence a clustered world gives.
+  expect_alpha(trial_alpha(spec, {{plate2, 1, 1}}), {0.5, 1.0, 1.0 / 3.0});
+}
+
 TEST(Prior, NoKnowledgeGivesTheUniformPrior) {
   const KbSpec spec = testing::kb_from_json(R"({"rooms": ["r1", "r2", "r3", "r4"],
       "classes": {"object": null, "a": "object"}, "objects": [{"name": "a1", "class": "a"}]})");
