@@ -226,14 +226,19 @@ nlohmann::json kb_view(const DomainConfig& domain, const TrialRecord& record,
 
 }  // namespace
 
-nlohmann::json run_trial_request(const TrialRequest& given,
-                                 const std::function<void(const nlohmann::json&)>& trace,
-                                 const std::function<void(const DomainConfig&)>& loaded) {
+nlohmann::json run_trial_request(
+    const TrialRequest& given, const std::function<void(const nlohmann::json&)>& trace,
+    const std::function<void(const std::vector<std::filesystem::path>& inputs)>& loaded) {
   const TrialRequest o = route_sets(given);
   const Strategy& strategy = find_strategy(o.strategy);
   const StrategyOptions options = cli_strategy_options(o, strategy);
   DomainConfig domain = load_domain(o.config);
-  if (loaded) loaded(domain);
+  if (loaded) {
+    std::vector<std::filesystem::path> inputs = domain.files;
+    if (options.has("kernel_file") && !options.text("kernel_file").empty())
+      inputs.emplace_back(options.text("kernel_file"));
+    loaded(inputs);
+  }
   const TrialSettings settings = cli_trial_settings(o, domain);
   TraceSink sink;
   if (o.trace_belief && !trace) throw InputError("--trace-belief needs --trace FILE");

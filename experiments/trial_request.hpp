@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -33,11 +34,11 @@ struct TrialRequest {
 };
 
 // Runs the trial and returns what `aspomdp trial` prints; `trace`, when given, receives each
-// event's JSON line as it happens, and `loaded` (when given) the domain once it is read, before
-// the trial starts (where the trace is going can be checked against the files it came from).
-// Bad input throws InputError with the CLI's message.
-nlohmann::json run_trial_request(const TrialRequest& request,
-                                 const std::function<void(const nlohmann::json&)>& trace = {},
-                                 const std::function<void(const DomainConfig&)>& loaded = {});
+// event's JSON line as it happens, and `loaded` (when given) every file the trial reads (the
+// domain's, a kernel file) once they are read, before the trial starts (where the trace is
+// going can be checked against them). Bad input throws InputError with the CLI's message.
+nlohmann::json run_trial_request(
+    const TrialRequest& request, const std::function<void(const nlohmann::json&)>& trace = {},
+    const std::function<void(const std::vector<std::filesystem::path>& inputs)>& loaded = {});
 
 }  // namespace aspomdp

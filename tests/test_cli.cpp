@@ -998,5 +998,23 @@ TEST(Cli, OutputPathsAreNeverClobberedAndWriteErrorsAreErrors) {
     expect_input_error(run_cli(std::string(command) + " > /dev/full"), "cannot write");
 }
 
+// A kernel file is an input of the trial as much as the domain: a trace over it is refused and
+// the kernel stays as it was.
+TEST(Cli, ATraceNeverReplacesTheKernelFileTheTrialReads) {
+  const auto dir = testing::temp_dir("cli_trace_kernel");
+  std::filesystem::copy_file(testing::source_dir() / "configs" / "policy_kernel.json",
+                             dir / "k.json");
+  const std::string kernel = read_text(dir / "k.json");
+  const std::string trial = "trial --config " + config("domain_paper.json") +
+                            " --strategy pomdp_only --option policy=kernel --option kernel_file=" +
+                            (dir / "k.json").string() + " --trace ";
+  expect_input_error(run_cli(trial + (dir / "k.json").string()),
+                     "k.json: is an input of this command; name another file");
+  EXPECT_EQ(read_text(dir / "k.json"), kernel);
+  const CliRun traced = run_cli(trial + (dir / "t.jsonl").string());
+  EXPECT_EQ(traced.status, 0) << traced.err;
+  EXPECT_GT(read_text(dir / "t.jsonl").size(), 100u);
+}
+
 }  // namespace
 }  // namespace aspomdp

@@ -26,10 +26,10 @@ int run_trial_command(const TrialCli& cli) {
   // A failed trial leaves no half-written trace: the file is replaced only when complete.
   std::unique_ptr<OutputFile> trace_file;
   std::function<void(const nlohmann::json&)> trace;
-  std::function<void(const DomainConfig&)> open_trace;
+  std::function<void(const std::vector<std::filesystem::path>&)> open_trace;
   if (!cli.trace_path.empty()) {
-    open_trace = [&](const DomainConfig& domain) {
-      trace_file = std::make_unique<OutputFile>(cli.trace_path, domain.files);
+    open_trace = [&](const std::vector<std::filesystem::path>& inputs) {
+      trace_file = std::make_unique<OutputFile>(cli.trace_path, inputs);
     };
     trace = [&](const nlohmann::json& line) { trace_file->write(line.dump() + "\n"); };
   }
