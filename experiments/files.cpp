@@ -42,8 +42,54 @@ std::string read_file(const std::filesystem::path& path) {
   return text.str();
 }
 
+namespace {
+
+const char* kind_of(const struct stat& s) {
+  if (S_ISLNK(s.st_mode)) return "a symbolic link";
+  if (S_ISDIR(s.st_mode)) return "a folder";
+  if (S_ISFIFO(s.st_mode)) return "a FIFO";
+  if (S_ISCHR(s.st_mode) || S_ISBLK(s.st_mode)) return "a device";
+  if (S_ISSOCK(s.st_mode)) return "a socket";
+  return nullptr;
+}
+
+}  // namespace
+
+std::string entry_kind(const std::filesystem::path& path) {
+  struct stat s {};
+  if (::lstat(path.c_str(), &s) != 0) return "";
+  const char* kind = kind_of(s);
+  return kind ? kind : "a regular file";
+}
+
+void require_own_folders(const std::filesystem::path& root, const std::filesystem::path& dir) {
+  std::filesystem::path at = root;
+  for (const std::filesystem::path& part : dir.lexically_relative(root)) {
+    if (part.empty() || part == ".") continue;
+    at /= part;
+    const std::string kind = entry_kind(at);
+    if (kind.empty()) return;  // made by the run, below --out
+    if (kind == "a folder") continue;
+    throw InputError(at.string() + ": is " + kind +
+                     ", not a folder of its own; a run writes only inside --out (move it away, "
+                     "or name the other place as --out)");
+  }
+}
+
+std::filesystem::path named_folder(const std::filesystem::path& path) {
+  if (path.empty()) throw InputError("the folder's name is empty; name a folder");
+  std::filesystem::path folder = path.lexically_normal();
+  if (folder.filename().empty()) folder = folder.parent_path();  // "runs/fig4/"
+  // "." and "../.." name a folder only the working directory knows the name of.
+  if (folder.empty() || folder.filename() == "." || folder.filename() == "..")
+    folder = std::filesystem::absolute(folder.empty() ? "." : folder).lexically_normal();
+  if (folder.filename().empty() && folder.has_parent_path() && folder != folder.root_path())
+    folder = folder.parent_path();
+  return folder;
+}
+
 DurableFile::DurableFile(std::filesystem::path path) : path_(std::move(path)) {
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd_ < 0) fail_io(path_, "cannot create");
 }
 
@@ -81,19 +127,6 @@ void write_durably(const std::filesystem::path& path, std::string_view text) {
   file.write(text);
   file.close();
 }
-
-namespace {
-
-const char* kind_of(const struct stat& s) {
-  if (S_ISLNK(s.st_mode)) return "a symbolic link";
-  if (S_ISDIR(s.st_mode)) return "a folder";
-  if (S_ISFIFO(s.st_mode)) return "a FIFO";
-  if (S_ISCHR(s.st_mode) || S_ISBLK(s.st_mode)) return "a device";
-  if (S_ISSOCK(s.st_mode)) return "a socket";
-  return nullptr;
-}
-
-}  // namespace
 
 OutputFile::OutputFile(std::filesystem::path path, const std::vector<std::filesystem::path>& inputs)
     : path_(std::move(path)) {

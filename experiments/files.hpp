@@ -21,8 +21,19 @@ void require_regular_file(const std::filesystem::path& path);
 // The whole file, after require_regular_file; InputError "PATH: cannot open file".
 std::string read_file(const std::filesystem::path& path);
 
+// What `path` itself is, a symbolic link not followed: "" when nothing is there, else "a regular
+// file", "a folder", "a symbolic link", "a FIFO", "a device" or "a socket".
+std::string entry_kind(const std::filesystem::path& path);
+// Every folder from `root` down to `dir` that exists is a real folder, not a link or a file: a
+// run writes and replaces only inside its --out. InputError naming the first that is not.
+void require_own_folders(const std::filesystem::path& root, const std::filesystem::path& dir);
+// A folder named on the command line as a path whose last part is its name: "runs/fig4/" and
+// "." (inside it) are the folder fig4. InputError for "".
+std::filesystem::path named_folder(const std::filesystem::path& path);
+
 // A file written in pieces and made durable by close(): every write, the fsync and the close
-// are checked and errno reported. Without close() nothing is promised.
+// are checked and errno reported. Without close() nothing is promised. A symbolic link at the
+// path is refused, never followed: the bytes go where the caller named.
 class DurableFile {
  public:
   explicit DurableFile(std::filesystem::path path);

@@ -294,9 +294,29 @@ json paired_test_json(const json& point, const std::string& a, const std::string
           {"p_wilcoxon", test.p_wilcoxon}};
 }
 
+namespace {
+
+// The entries of the old result folder `dir` that the new one keeps: all but the files a commit
+// writes and the `consumed` ones.
+std::vector<std::string> carried_entries(const std::filesystem::path& dir,
+                                         const std::vector<std::string>& consumed) {
+  std::vector<std::string> carried;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const bool ours = name == "trials.csv" || name == "summary.json" || name == "run.json";
+    if (!ours && std::find(consumed.begin(), consumed.end(), name) == consumed.end())
+      carried.push_back(name);
+  }
+  std::sort(carried.begin(), carried.end());
+  return carried;
+}
+
+}  // namespace
+
 void commit_results(const ExperimentConfig& config, const ExperimentResult& layout,
                     const LineSource& lines, const std::filesystem::path& directory,
-                    const RunInfo& run_info, const std::vector<std::string>& carried) {
+                    const RunInfo& run_info, const std::vector<std::string>& consumed) {
   check_output_directory(directory, config.name);
   const std::filesystem::path dir = directory / config.name;
   const std::filesystem::path fresh = fresh_folder(directory, config.name);
@@ -305,6 +325,7 @@ void commit_results(const ExperimentConfig& config, const ExperimentResult& layo
     throw InputError(fresh.string() +
                      ": cannot create the folder for the new results: " + ec.message());
   }
+  std::vector<std::string> carried;
   try {
     const std::vector<Column> columns = trial_columns(config, layout);
     DurableFile csv(fresh / "trials.csv");
@@ -317,20 +338,16 @@ void commit_results(const ExperimentConfig& config, const ExperimentResult& layo
     csv.close();
     write_durably(fresh / "summary.json", summary.dump(1) + "\n");
     if (run_info) write_durably(fresh / "run.json", run_info().dump(1) + "\n");
-    // Folders of the old result that belong to the new one too (the shards a merge read).
-    for (const std::string& name : carried) {
-      if (std::filesystem::exists(dir / name, ec) &&
-          ::rename((dir / name).c_str(), (fresh / name).c_str()) != 0) {
-        fail_io(dir / name, "cannot carry the folder over to the new results");
-      }
+    // A rerun deletes nothing it did not write: the rest of the old folder moves over.
+    for (const std::string& name : carried_entries(dir, consumed)) {
+      if (::rename((dir / name).c_str(), (fresh / name).c_str()) != 0)
+        fail_io(dir / name, "cannot carry it over to the new results");
+      carried.push_back(name);
     }
     sync_directory(fresh);
     swap_in(fresh, dir);
   } catch (...) {
-    for (const std::string& name : carried) {
-      if (std::filesystem::exists(fresh / name, ec))
-        ::rename((fresh / name).c_str(), (dir / name).c_str());
-    }
+    for (const std::string& name : carried) ::rename((fresh / name).c_str(), (dir / name).c_str());
     std::filesystem::remove_all(fresh, ec);  // the old result stays as it was
     throw;
   }

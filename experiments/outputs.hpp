@@ -74,12 +74,13 @@ nlohmann::json paired_test_json(const nlohmann::json& point, const std::string& 
 
 // Writes trials.csv (header + lines), summary.json and, unless `run_info` is empty, run.json
 // (made when the other two are written, so it can say what writing them cost) into a fresh
-// folder and swaps it in for directory/<experiment>; `carried` subfolders of the old result
-// (a merge's shards) move into the new one.
+// folder and swaps it in for directory/<experiment>. Everything else in the old folder (a
+// merge's shards, the user's notes or figures) moves into the new one, but for the `consumed`
+// entries the result was made from (a plain run's checkpoint), which go with the old result.
 using RunInfo = std::function<nlohmann::json()>;
 void commit_results(const ExperimentConfig& config, const ExperimentResult& layout,
                     const LineSource& lines, const std::filesystem::path& directory,
-                    const RunInfo& run_info, const std::vector<std::string>& carried);
+                    const RunInfo& run_info, const std::vector<std::string>& consumed);
 // The rows of a run held in memory (run_experiment), committed as above without run.json.
 void write_outputs(const ExperimentConfig& config, const ExperimentResult& result,
                    const std::filesystem::path& directory);

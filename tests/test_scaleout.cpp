@@ -15,6 +15,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "tests/test_support.hpp"
@@ -87,8 +89,11 @@ size_t complete_records(const fs::path& checkpoint) {
   std::ifstream in(checkpoint / "chunks.csv", std::ios::binary);
   size_t n = 0;
   for (std::string header; std::getline(in, header);) {
-    size_t chunk = 0, bytes = 0;
-    if (std::sscanf(header.c_str(), "#chunk %zu %zu", &chunk, &bytes) != 2) break;
+    size_t chunk = 0, first = 0, end = 0, bytes = 0;
+    char identity[17] = {};
+    if (std::sscanf(header.c_str(), "#chunk %zu %zu %zu %16s %zu", &chunk, &first, &end, identity,
+                    &bytes) != 5)
+      break;
     std::string rows(bytes, '\0');
     if (!in.read(rows.data(), static_cast<std::streamsize>(bytes))) break;
     ++n;
@@ -693,6 +698,373 @@ TEST(ScaleOut, TheSlurmRecipeRunsAsSbatchRunsIt) {
                   out + " --trials 60 2>/dev/null"),
             0);
   expect_same_result(plain, dir / "work" / "out" / "smoke");
+}
+
+// Checkpoints built by hand, as an attacker or an accident would leave them: a record as the
+// run writes one names its chunk, the chunk's jobs [first, end) and the run's identity, and its
+// FNV-1a covers that header and the rows.
+std::string fnv1a(std::string_view text) {
+  uint64_t hash = 14695981039346656037ull;
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(hash));
+  return out;
+}
+
+std::string chunk_record(size_t chunk, size_t first, size_t end, const std::string& identity,
+                         const std::string& rows) {
+  const std::string head = "#chunk " + std::to_string(chunk) + " " + std::to_string(first) + " " +
+                           std::to_string(end) + " " + identity + " " +
+                           std::to_string(rows.size()) + " ";
+  return head + fnv1a(head + rows) + "\n" + rows;
+}
+
+// smoke.json at 8 trials in chunks of 2 jobs: 16 jobs, 8 chunks, 12 rows a job. A shard that
+// covers every job has the plain run's manifest and rows, which make its checkpoint.
+struct SmallRun {
+  nlohmann::json manifest;
+  std::vector<std::string> jobs;  // each job's rows
+
+  std::string identity() const { return manifest["identity"].get<std::string>(); }
+  std::string rows(size_t chunk) const { return jobs[2 * chunk] + jobs[2 * chunk + 1]; }
+  std::string record(size_t chunk) const {
+    return chunk_record(chunk, 2 * chunk, 2 * chunk + 2, identity(), rows(chunk));
+  }
+};
+
+std::string small_cli(const fs::path& dir) {
+  return std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+         " --trials 8 --chunk-jobs 2 --quiet --out " + (dir / "out").string();
+}
+
+SmallRun small_run(const fs::path& dir, const std::string& options = "") {
+  const fs::path whole = dir / "whole";
+  EXPECT_EQ(shell(std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                  " --trials 8 --chunk-jobs 2 --quiet --shard 0/1 --out " + whole.string() + " " +
+                  options),
+            0);
+  const fs::path shard = whole / "smoke" / "shards" / "0-of-1";
+  SmallRun run{nlohmann::json::parse(read_text(shard / "manifest.json")), {}};
+  std::istringstream rows(read_text(shard / "rows.csv"));
+  size_t n = 0;
+  for (std::string line; std::getline(rows, line); ++n) {
+    if (n % 12 == 0) run.jobs.emplace_back();
+    run.jobs.back() += line + "\n";
+  }
+  EXPECT_EQ(run.jobs.size(), 16u);
+  fs::remove_all(whole);
+  return run;
+}
+
+// DIR/out/smoke/checkpoint with `manifest` and `records` in chunks.csv.
+fs::path write_checkpoint(const fs::path& dir, const nlohmann::json& manifest,
+                          const std::string& records) {
+  const fs::path checkpoint = dir / "out" / "smoke" / "checkpoint";
+  fs::create_directories(checkpoint);
+  std::ofstream(checkpoint / "manifest.json", std::ios::binary) << manifest.dump(1);
+  std::ofstream(checkpoint / "chunks.csv", std::ios::binary) << records;
+  return checkpoint;
+}
+
+// --resume of the checkpoint in DIR/out, its stderr in DIR/err.
+int resume_small(const fs::path& dir) {
+  return shell(small_cli(dir) + " --resume 2>" + (dir / "err").string());
+}
+
+size_t jobs_resumed(const fs::path& dir) {
+  return nlohmann::json::parse(read_text(dir / "out" / "smoke" / "run.json"))["jobs_resumed"]
+      .get<size_t>();
+}
+
+// The records a run writes are the records the test builds: resumed, none is run again.
+TEST(ScaleOut, ResumeUsesTheRecordsOfItsOwnRun) {
+  const fs::path dir = testing::temp_dir("scaleout_own_records");
+  const fs::path plain = plain_run(dir, 8);
+  const SmallRun run = small_run(dir);
+  write_checkpoint(dir, run.manifest, run.record(0) + run.record(1) + run.record(2));
+  ASSERT_EQ(resume_small(dir), 0) << read_text(dir / "err");
+  EXPECT_EQ(read_text(dir / "err"), "");
+  EXPECT_EQ(jobs_resumed(dir), 6u);
+  expect_same_result(plain, dir / "out" / "smoke");
+  EXPECT_FALSE(fs::exists(dir / "out" / "smoke" / "checkpoint"));
+}
+
+// Two records' chunk numbers swapped (their headers no longer name their jobs, or, with the
+// jobs swapped too, fail their checksums), and a copy of record 0 relabelled as chunk 1 with a
+// checksum made anew: each is reported by number and its chunk runs again.
+TEST(ScaleOut, ASwappedOrRelabelledRecordIsRunAgain) {
+  const fs::path dir = testing::temp_dir("scaleout_relabelled");
+  const fs::path plain = plain_run(dir, 8);
+  const SmallRun run = small_run(dir);
+  auto relabel = [](std::string record, const std::string& from, const std::string& to) {
+    EXPECT_EQ(record.rfind(from, 0), 0u);
+    return to + record.substr(from.size());
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {run.record(0) + relabel(run.record(1), "#chunk 1 ", "#chunk 2 ") +
+           relabel(run.record(2), "#chunk 2 ", "#chunk 1 "),
+       "record 2 (chunk 2) is labelled jobs 2..3, but chunk 2 is jobs 4..5 (relabelled)"},
+      {run.record(0) + relabel(run.record(1), "#chunk 1 2 4 ", "#chunk 2 4 6 ") +
+           relabel(run.record(2), "#chunk 2 4 6 ", "#chunk 1 2 4 "),
+       "record 2 (chunk 2) fails its checksum"},
+      {run.record(0) + chunk_record(1, 2, 4, run.identity(), run.rows(0)) + run.record(2),
+       "record 2 (chunk 1): row 1 is not job 2's (\"smoke,0,2,asp_only,3,...\")"}};
+  for (const auto& [records, message] : cases) {
+    write_checkpoint(dir, run.manifest, records);
+    ASSERT_EQ(resume_small(dir), 0) << read_text(dir / "err");
+    const std::string err = read_text(dir / "err");
+    EXPECT_NE(err.find("chunks.csv: " + message), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_EQ(jobs_resumed(dir), 2u);  // record 0 only
+    expect_same_result(plain, dir / "out" / "smoke");
+  }
+}
+
+// chunks.csv of a --seed 2 run in the seed-3 checkpoint, as it is (another run's identity) or
+// relabelled with this run's and checksummed anew (rows of another seed): none is used.
+TEST(ScaleOut, RecordsOfAnotherRunAreRunAgain) {
+  const fs::path dir = testing::temp_dir("scaleout_other_run");
+  const fs::path plain = plain_run(dir, 8);
+  const SmallRun run = small_run(dir), other = small_run(dir, "--seed 2");
+  ASSERT_NE(other.identity(), run.identity());
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {other.record(0) + other.record(1), "record 1 (chunk 0) is of another run (identity " +
+                                              other.identity() + "; this run's is " +
+                                              run.identity() + ")"},
+      {chunk_record(0, 0, 2, run.identity(), other.rows(0)),
+       "record 1 (chunk 0): row 1 is not job 0's (\"smoke,0,0,asp_only,3,...\")"}};
+  for (const auto& [records, message] : cases) {
+    write_checkpoint(dir, run.manifest, records);
+    ASSERT_EQ(resume_small(dir), 0) << read_text(dir / "err");
+    EXPECT_NE(read_text(dir / "err").find("chunks.csv: " + message), std::string::npos)
+        << read_text(dir / "err");
+    EXPECT_EQ(jobs_resumed(dir), 0u);
+    expect_same_result(plain, dir / "out" / "smoke");
+  }
+}
+
+// A record checksummed anew over 3 of its rows, or over none: a row count short of its jobs'.
+TEST(ScaleOut, AShortenedOrEmptyRecordIsRunAgain) {
+  const fs::path dir = testing::temp_dir("scaleout_short_record");
+  const fs::path plain = plain_run(dir, 8);
+  const SmallRun run = small_run(dir);
+  const std::string rows = run.rows(1);
+  size_t end = 0;
+  for (int line = 0; line < 3; ++line) end = rows.find('\n', end) + 1;
+  const std::string three = rows.substr(0, end);
+  for (const auto& [kept, count] : std::vector<std::pair<std::string, int>>{{three, 3}, {"", 0}}) {
+    write_checkpoint(dir, run.manifest,
+                     run.record(0) + chunk_record(1, 2, 4, run.identity(), kept) + run.record(2));
+    ASSERT_EQ(resume_small(dir), 0) << read_text(dir / "err");
+    EXPECT_NE(read_text(dir / "err")
+                  .find("chunks.csv: record 2 (chunk 1): holds " + std::to_string(count) +
+                        " rows, its 2 jobs have 24"),
+              std::string::npos)
+        << read_text(dir / "err");
+    EXPECT_EQ(jobs_resumed(dir), 2u);
+    expect_same_result(plain, dir / "out" / "smoke");
+  }
+}
+
+// A header claiming 3 000 000 000 bytes (the file holds a few thousand) is damage, reported,
+// not a 2.8 GiB allocation: under a 1.5 GiB address-space limit the resume still succeeds.
+TEST(ScaleOut, ARecordLongerThanTheFileIsDamageNotAnAllocation) {
+  const fs::path dir = testing::temp_dir("scaleout_long_claim");
+  const fs::path plain = plain_run(dir, 8);
+  const SmallRun run = small_run(dir);
+  std::string second = run.record(1);
+  const std::string bytes = std::to_string(run.rows(1).size());
+  second.replace(second.find(" " + bytes + " "), bytes.size() + 2, " 3000000000 ");
+  const size_t rest = second.size() - second.find('\n') - 1 + run.record(2).size();
+  write_checkpoint(dir, run.manifest, run.record(0) + second + run.record(2));
+  ASSERT_EQ(shell("sh -c 'ulimit -v 1500000; exec " + small_cli(dir) + " --resume' 2>" +
+                  (dir / "err").string()),
+            0)
+      << read_text(dir / "err");
+  EXPECT_NE(read_text(dir / "err")
+                .find("record 2 (chunk 1) claims 3000000000 bytes, but only " +
+                      std::to_string(rest) + " follow"),
+            std::string::npos)
+      << read_text(dir / "err");
+  EXPECT_EQ(jobs_resumed(dir), 2u);
+  expect_same_result(plain, dir / "out" / "smoke");
+}
+
+// chunks.csv a link to a file outside --out, the checkpoint folder a link to another folder,
+// chunks.csv a FIFO: refused (exit 2, at once), and nothing outside --out is written.
+TEST(ScaleOut, CheckpointFilesThatAreNotItsOwnAreRefused) {
+  const fs::path dir = testing::temp_dir("scaleout_not_own");
+  const SmallRun run = small_run(dir);
+  const fs::path checkpoint = write_checkpoint(dir, run.manifest, run.record(0));
+  testing::write_file(dir / "precious.csv", "precious\n");
+  fs::remove(checkpoint / "chunks.csv");
+  fs::create_symlink(dir / "precious.csv", checkpoint / "chunks.csv");
+  for (const std::string& how : {" --resume", ""}) {
+    EXPECT_EQ(shell(small_cli(dir) + how + " 2>" + (dir / "err").string()), 2) << how;
+    EXPECT_NE(read_text(dir / "err")
+                  .find("checkpoint/chunks.csv: is a symbolic link, not a "
+                        "regular file of the checkpoint's own"),
+              std::string::npos)
+        << read_text(dir / "err");
+    EXPECT_EQ(read_text(dir / "precious.csv"), "precious\n");
+  }
+  // The checkpoint folder a link to a folder elsewhere: nothing is written there.
+  fs::remove_all(checkpoint);
+  fs::create_directory(dir / "elsewhere");
+  fs::create_directory_symlink(dir / "elsewhere", checkpoint);
+  for (const std::string& how : {"", " --resume", " --force"}) {
+    EXPECT_EQ(shell(small_cli(dir) + how + " 2>" + (dir / "err").string()), 2) << how;
+    EXPECT_NE(read_text(dir / "err")
+                  .find("smoke/checkpoint: is a symbolic link, not a folder of "
+                        "its own; a run writes only inside --out"),
+              std::string::npos)
+        << read_text(dir / "err");
+    EXPECT_TRUE(fs::is_empty(dir / "elsewhere")) << how;
+  }
+  // A FIFO once blocked the run in open(), deaf to the first SIGINT.
+  fs::remove(checkpoint);
+  write_checkpoint(dir, run.manifest, "");
+  fs::remove(checkpoint / "chunks.csv");
+  ASSERT_EQ(::mkfifo((checkpoint / "chunks.csv").c_str(), 0600), 0);
+  const pid_t pid = start_cli({"run", config("smoke.json"), "--trials", "8", "--chunk-jobs", "2",
+                               "--quiet", "--resume", "--out", (dir / "out").string()},
+                              dir / "err");
+  int raw = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (::waitpid(pid, &raw, WNOHANG) == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (std::chrono::steady_clock::now() >= deadline) {
+    ::kill(pid, SIGKILL);
+    wait_status(pid);
+    FAIL() << "the run blocked on the FIFO";
+  }
+  EXPECT_EQ(WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, 2);
+  EXPECT_NE(read_text(dir / "err").find("checkpoint/chunks.csv: is a FIFO, not a regular file"),
+            std::string::npos)
+      << read_text(dir / "err");
+}
+
+// Records without their manifest cannot be tied to a run: --resume (or a plain run) refuses and
+// leaves them; --force discards them. A checkpoint of the older record format is refused too.
+TEST(ScaleOut, RecordsWithoutTheirManifestOrOfAnOlderFormatAreRefused) {
+  const fs::path dir = testing::temp_dir("scaleout_no_manifest");
+  const fs::path plain = plain_run(dir, 8);
+  const SmallRun run = small_run(dir);
+  const std::string records = run.record(0) + run.record(1);
+  const fs::path checkpoint = write_checkpoint(dir, run.manifest, records);
+  fs::remove(checkpoint / "manifest.json");
+  for (const std::string& how : {" --resume", ""}) {
+    EXPECT_EQ(shell(small_cli(dir) + how + " 2>" + (dir / "err").string()), 2) << how;
+    EXPECT_NE(read_text(dir / "err")
+                  .find("checkpoint: holds chunks.csv but no manifest.json, so "
+                        "its records cannot be tied to a run; discard the "
+                        "checkpoint with --force"),
+              std::string::npos)
+        << read_text(dir / "err");
+    EXPECT_EQ(read_text(checkpoint / "chunks.csv"), records);
+  }
+  nlohmann::json older = run.manifest;
+  older.erase("record_format");
+  write_checkpoint(dir, older, records);
+  EXPECT_EQ(resume_small(dir), 2);
+  EXPECT_NE(read_text(dir / "err")
+                .find("cannot resume the run: its chunk records are of an older "
+                      "format, not tied to their run"),
+            std::string::npos)
+      << read_text(dir / "err");
+  EXPECT_EQ(read_text(checkpoint / "chunks.csv"), records);
+  ASSERT_EQ(shell(small_cli(dir) + " --force"), 0);
+  expect_same_result(plain, dir / "out" / "smoke");
+}
+
+// A partial plain run's checkpoint is never dropped unasked: --until, which keeps none, and a
+// shard, which keeps its own, refuse beside it; --force discards it.
+TEST(ScaleOut, UntilOrAShardBesideAPartialRunIsRefused) {
+  const fs::path dir = testing::temp_dir("scaleout_beside_partial");
+  const SmallRun run = small_run(dir);
+  const std::string records = run.record(0) + run.record(1);
+  const fs::path checkpoint = write_checkpoint(dir, run.manifest, records);
+  const std::string until = " --until 'time:ci95<40' --max-trials 16";
+  for (const auto& [how, flag] : std::vector<std::pair<std::string, std::string>>{
+           {until, "--until would discard"},
+           {" --shard 0/2", "--shard would leave unused beside the shards"}}) {
+    EXPECT_EQ(shell(small_cli(dir) + how + " 2>" + (dir / "err").string()), 2) << how;
+    EXPECT_NE(read_text(dir / "err")
+                  .find("checkpoint: holds the checkpoint of a partial run, "
+                        "which " +
+                        flag + "; continue that run with --resume (without " +
+                        flag.substr(0, flag.find(' ')) + "), or discard it with --force"),
+              std::string::npos)
+        << read_text(dir / "err");
+    EXPECT_EQ(read_text(checkpoint / "chunks.csv"), records);
+    EXPECT_FALSE(fs::exists(dir / "out" / "smoke" / "shards"));
+  }
+  ASSERT_EQ(shell(small_cli(dir) + until + " --force"), 0);
+  EXPECT_FALSE(fs::exists(checkpoint));
+  EXPECT_TRUE(fs::exists(dir / "out" / "smoke" / "trials.csv"));
+}
+
+// What the user put in an experiment's folder (notes, figures) survives a rerun, a resumed
+// run and --until; the checkpoint a run was committed from does not.
+TEST(ScaleOut, ARerunKeepsTheFilesItDidNotWrite) {
+  const fs::path dir = testing::temp_dir("scaleout_keeps_files");
+  const fs::path plain = plain_run(dir, 8);
+  const SmallRun run = small_run(dir);
+  const fs::path result = dir / "out" / "smoke";
+  ASSERT_EQ(shell(small_cli(dir)), 0);
+  testing::write_file(result / "notes.txt", "why this run\n");
+  fs::create_directory(result / "figures");
+  testing::write_file(result / "figures" / "a.svg", "<svg/>");
+  auto kept = [&](const std::string& after) {
+    EXPECT_EQ(read_text(result / "notes.txt"), "why this run\n") << after;
+    EXPECT_EQ(read_text(result / "figures" / "a.svg"), "<svg/>") << after;
+  };
+  ASSERT_EQ(shell(small_cli(dir)), 0);
+  kept("a rerun");
+  expect_same_result(plain, result);
+  write_checkpoint(dir, run.manifest, run.record(0));
+  ASSERT_EQ(resume_small(dir), 0) << read_text(dir / "err");
+  kept("a resume");
+  EXPECT_FALSE(fs::exists(result / "checkpoint"));
+  expect_same_result(plain, result);
+  ASSERT_EQ(shell(small_cli(dir) + " --until 'time:ci95<1000'"), 0);
+  kept("--until");
+}
+
+// `merge` takes the experiment's folder however it is named: with a trailing slash, or as "."
+// from inside it.
+TEST(ScaleOut, MergeTakesTheFolderHoweverItIsNamed) {
+  const fs::path dir = testing::temp_dir("scaleout_merge_names");
+  const fs::path plain = plain_run(dir, 2);
+  const std::string shard = std::string(ASPOMDP_CLI) + " run " + config("smoke.json") +
+                            " --trials 2 --quiet --out " + (dir / "t1").string();
+  for (int k : {0, 1}) ASSERT_EQ(shell(shard + " --shard " + std::to_string(k) + "/2"), 0);
+  const fs::path folder = dir / "t1" / "smoke";
+  ASSERT_EQ(shell(std::string(ASPOMDP_CLI) + " merge " + folder.string() + "/ 2>" +
+                  (dir / "err").string()),
+            0)
+      << read_text(dir / "err");
+  expect_same_result(plain, folder);
+  fs::remove(folder / "trials.csv");
+  ASSERT_EQ(shell("cd " + folder.string() + " && " + ASPOMDP_CLI + " merge . 2>" +
+                  (dir / "err").string()),
+            0)
+      << read_text(dir / "err");
+  expect_same_result(plain, folder);
+}
+
+// --out "" once wrote the experiment's folder into the working directory.
+TEST(ScaleOut, AnEmptyOutIsRefused) {
+  const fs::path dir = testing::temp_dir("scaleout_empty_out");
+  EXPECT_EQ(shell("cd " + dir.string() + " && " + ASPOMDP_CLI + " run " + config("smoke.json") +
+                  " --trials 1 --out '' 2>err"),
+            2);
+  EXPECT_EQ(read_text(dir / "err"),
+            "aspomdp: --out \"\": empty; name the output folder (default runs)\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);  // err
 }
 
 }  // namespace

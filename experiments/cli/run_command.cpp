@@ -68,6 +68,8 @@ PipelineOptions pipeline_options(const RunCli& o, const std::vector<std::string>
   if (o.resume && o.force)
     throw InputError("--resume and --force: choose one (continue the checkpoint, or discard it)");
   if (o.max_trials != 0 && o.until.empty()) throw InputError("--max-trials: only with --until");
+  // An empty name would put the results in the working directory, unasked.
+  if (o.out.empty()) throw InputError("--out \"\": empty; name the output folder (default runs)");
   PipelineOptions options;
   options.out = o.out;
   options.threads = o.threads;

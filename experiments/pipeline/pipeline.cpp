@@ -1,5 +1,6 @@
 #include "experiments/pipeline/pipeline.hpp"
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -36,6 +37,7 @@ struct OutputLocks {
 
 OutputLocks take_output(const ExperimentConfig& config, const PipelineOptions& options,
                         const RunPaths& paths) {
+  require_own_folders(options.out, paths.checkpoint);
   OutputLocks locks;
   if (!options.shard) {
     check_output_directory(options.out, config.name);
@@ -43,6 +45,10 @@ OutputLocks take_output(const ExperimentConfig& config, const PipelineOptions& o
     refuse_beside_shards(paths.experiment);
     return locks;
   }
+  // Refused before a folder is made; discarded (--force) only once the lock is held.
+  const fs::path plain_checkpoint = paths.experiment / "checkpoint";
+  const std::string why = "would leave unused beside the shards";
+  if (!options.force) refuse_beside_checkpoint(plain_checkpoint, "--shard", why, false);
   // Shards may start together: their common folders are made, never removed again.
   std::error_code ec;
   fs::create_directories(paths.shards, ec);
@@ -54,6 +60,7 @@ OutputLocks take_output(const ExperimentConfig& config, const PipelineOptions& o
   locks.experiment =
       std::make_unique<OutputLock>(options.out, config.name, OutputLock::Mode::shared);
   locks.shard = std::make_unique<OutputLock>(paths.shards, shard_name(*options.shard));
+  if (options.force) refuse_beside_checkpoint(plain_checkpoint, "--shard", why, true);
   return locks;
 }
 
@@ -63,6 +70,7 @@ json checkpoint_manifest(const ExperimentConfig& config, const PipelineOptions& 
   const json inputs = input_files(config, plan.base_domain());
   const size_t total_jobs = plan.jobs();
   json manifest = {{"experiment", config.name},
+                   {"record_format", kRecordFormat},
                    {"identity", run_identity(config, options.overrides, inputs)},
                    {"git_revision", git_revision()},
                    {"inputs", inputs},
@@ -78,6 +86,35 @@ json checkpoint_manifest(const ExperimentConfig& config, const PipelineOptions& 
     manifest["shard"] =
         std::to_string(options.shard->index) + "/" + std::to_string(options.shard->count);
   return manifest;
+}
+
+// A chunk's rows are its jobs', in order, one per strategy: each begins with the job's
+// "experiment,point,trial,strategy,seed," (trials.csv's first columns). A record with any other
+// rows (shortened, copied from another chunk, of another seed) is not this chunk's.
+RowCheck row_check(const ExperimentConfig& config) {
+  return [&config](const JobRange& jobs, std::string_view rows) -> std::string {
+    const size_t strategies = config.strategies.size(), want = jobs.size() * strategies;
+    const auto lines = static_cast<size_t>(std::count(rows.begin(), rows.end(), '\n'));
+    if (lines != want || (!rows.empty() && rows.back() != '\n')) {
+      return "holds " + std::to_string(lines) + " rows, its " + std::to_string(jobs.size()) +
+             " jobs have " + std::to_string(want);
+    }
+    const auto trials = static_cast<size_t>(config.trials);
+    const std::string seed = "," + std::to_string(config.seed) + ",";
+    size_t at = 0;
+    for (size_t row = 0; row < want; ++row) {
+      const size_t job = jobs.begin + row / strategies;
+      const std::string start = config.name + "," + std::to_string(job / trials) + "," +
+                                std::to_string(job % trials) + "," +
+                                config.strategies[row % strategies].name + seed;
+      if (rows.compare(at, start.size(), start) != 0) {
+        return "row " + std::to_string(row + 1) + " is not job " + std::to_string(job) + "'s (\"" +
+               start + "...\")";
+      }
+      at = rows.find('\n', at) + 1;
+    }
+    return "";
+  };
 }
 
 // Where a run's wall time went, for run.json: anyone can see it without a profiler.
@@ -164,7 +201,7 @@ void commit_run(const ExperimentConfig& config, const ExperimentPlan& plan,
         run["phases"] = phases_json(phases, plan.times());
         return run;
       },
-      {});
+      {"checkpoint"});
 }
 
 }  // namespace
@@ -187,7 +224,7 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
     refuse_beyond_disk(config.source, options.out, range.size() * config.strategies.size());
   // Step 3.
   const json manifest = checkpoint_manifest(config, options, plan, range);
-  Checkpoint checkpoint(paths.checkpoint, manifest, chunks.size());
+  Checkpoint checkpoint(paths.checkpoint, manifest, chunks, row_check(config));
   if (writer) {
     checkpoint.open(options.resume, options.force,
                     options.shard ? "shard " + shard_name(*options.shard) : "the run");

@@ -179,9 +179,10 @@ void check_inputs_unchanged(const ExperimentConfig& config, const DomainConfig& 
 
 }  // namespace
 
-PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& config_path,
+PipelineOutcome merge_shards(const fs::path& folder, const fs::path& config_path,
                              const std::vector<std::string>& argv) {
   const RunClock clock;
+  const fs::path experiment_dir = named_folder(folder);  // "runs/fig4/" or "." is fig4
   const fs::path shards_dir = experiment_dir / "shards";
   const std::vector<Shard> shards = collect_shards(shards_dir);
   const json& first = shards.front().manifest;
@@ -231,7 +232,7 @@ PipelineOutcome merge_shards(const fs::path& experiment_dir, const fs::path& con
       [&](const std::function<void(std::string_view)>& line) {
         for (const std::string& text : texts) for_each_line(text, line);
       },
-      out, [&run] { return run; }, {"shards"});
+      out, [&run] { return run; }, {});
   outcome.written = experiment_dir;
   return outcome;
 }

@@ -10,6 +10,7 @@
 #include "core/base/text.hpp"
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
+#include "experiments/pipeline/checkpoint.hpp"
 #include "experiments/pipeline/pipeline.hpp"
 #include "experiments/pipeline/run_identity.hpp"
 #include "experiments/pipeline/shards.hpp"
@@ -134,9 +135,12 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
   }
   const RunClock clock;
   const auto limit = thread_limit(options.threads);
+  require_own_folders(options.out, options.out / config.name);
   check_output_directory(options.out, config.name);
   const OutputLock lock(options.out, config.name);
   refuse_beside_shards(options.out / config.name);
+  refuse_beside_checkpoint(options.out / config.name / "checkpoint", "--until", "would discard",
+                           options.force);
   const UntilRule& rule = *options.until;
   const int batch = config.trials, max = trial_cap(rule, batch);
   const ExperimentPlan plan(config);
