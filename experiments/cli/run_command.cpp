@@ -68,6 +68,8 @@ PipelineOptions pipeline_options(const RunCli& o, const std::vector<std::string>
   if (o.resume && o.force)
     throw InputError("--resume and --force: choose one (continue the checkpoint, or discard it)");
   if (o.max_trials != 0 && o.until.empty()) throw InputError("--max-trials: only with --until");
+  // An empty name would put the results in the working directory, unasked.
+  if (o.out.empty()) throw InputError("--out \"\": empty; name the output folder (default runs)");
   PipelineOptions options;
   options.out = o.out;
   options.threads = o.threads;
@@ -375,19 +377,14 @@ void add_run_command(CLI::App& app, Runner& run) {
   cmd->callback([&run, o] { run = [o] { return run_command(*o, command_line()); }; });
 }
 
-// merge's DIR as written: the experiment's folder (a trailing slash or "." included), or, with
-// --config, the run's --out folder that holds it, as the Slurm recipe passes it.
+// merge's DIR: the experiment's folder or, with --config, the run's --out folder that holds it,
+// as the Slurm recipe passes it.
 std::filesystem::path experiment_folder(const std::filesystem::path& dir,
                                         const std::string& config_path) {
-  namespace fs = std::filesystem;
-  fs::path folder = dir.lexically_normal();
-  if (folder.filename().empty()) folder = folder.parent_path();  // "runs/fig4/"
   std::error_code ec;
-  if (folder.empty() || folder.filename() == "." || folder.filename() == "..")
-    folder = fs::weakly_canonical(fs::absolute(folder, ec), ec);
-  if (config_path.empty() || fs::is_directory(folder / "shards", ec)) return folder;
+  if (config_path.empty() || std::filesystem::is_directory(dir / "shards", ec)) return dir;
   const std::string name = load_experiment(config_path).name;
-  return fs::is_directory(folder / name / "shards", ec) ? folder / name : folder;
+  return std::filesystem::is_directory(dir / name / "shards", ec) ? dir / name : dir;
 }
 
 void add_merge_command(CLI::App& app, Runner& run) {
