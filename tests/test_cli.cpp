@@ -693,13 +693,16 @@ TEST(Cli, ResultsAreCommittedWholeOrNotAtAll) {
                        "another run is writing these results");
   }
   // Chunks the failed run saved wait in its checkpoint: a plain run says so, --resume completes
-  // it once there is room. A run that saved none left no checkpoint to resume.
+  // it once there is room. A run that saved none left no checkpoint: --resume finds the earlier
+  // finished result, of another seed, and refuses to pass it off; a plain run replaces it.
+  const std::string seed_9 = "run " + config("smoke.json") + " --quiet --seed 9 --out " + out;
   if (std::filesystem::exists(dir / "out/smoke/checkpoint")) {
-    expect_input_error(run_cli("run " + config("smoke.json") + " --quiet --seed 9 --out " + out),
-                       "holds a partial run");
+    expect_input_error(run_cli(seed_9), "holds a partial run");
+    ASSERT_EQ(run_cli(seed_9 + " --resume").status, 0);
+  } else {
+    expect_input_error(run_cli(seed_9 + " --resume"), "finished, but the configuration, seed");
+    ASSERT_EQ(run_cli(seed_9).status, 0);
   }
-  ASSERT_EQ(
-      run_cli("run " + config("smoke.json") + " --quiet --seed 9 --resume --out " + out).status, 0);
   EXPECT_NE(read_text(dir / "out/smoke/trials.csv"), csv);
 }
 

@@ -444,7 +444,10 @@ TEST(ScaleOut, AChangedDomainOrKbFileIsRefusedOnResumeAndMerge) {
   for (const std::string& a : run) resume += " " + a;
   resume = std::string(ASPOMDP_CLI) + resume + " --resume 2>" + (dir / "err").string();
   EXPECT_EQ(shell(resume), 2);
-  EXPECT_NE(read_text(dir / "err").find("domain_paper.json has changed since the checkpoint"),
+  EXPECT_NE(read_text(dir / "err").find("domain_paper.json has changed (fnv1a "),
+            std::string::npos)
+      << read_text(dir / "err");
+  EXPECT_NE(read_text(dir / "err").find(" now) since the checkpoint was written"),
             std::string::npos)
       << read_text(dir / "err");
   std::ofstream(cfg / "domain_paper.json", std::ios::trunc) << domain;
@@ -458,8 +461,9 @@ TEST(ScaleOut, AChangedDomainOrKbFileIsRefusedOnResumeAndMerge) {
   EXPECT_EQ(shell(std::string(ASPOMDP_CLI) + " merge " + (dir / "sharded" / "smoke").string() +
                   " 2>" + (dir / "err").string()),
             2);
-  EXPECT_NE(read_text(dir / "err").find("kb_paper.json has changed since the shards ran"),
-            std::string::npos)
+  EXPECT_NE(read_text(dir / "err").find(" now) since the shards ran"), std::string::npos)
+      << read_text(dir / "err");
+  EXPECT_NE(read_text(dir / "err").find("kb_paper.json has changed (fnv1a "), std::string::npos)
       << read_text(dir / "err");
   EXPECT_FALSE(fs::exists(dir / "sharded" / "smoke" / "trials.csv"));
 }
