@@ -26,11 +26,14 @@ struct CliRun {
   std::string out, err;
 };
 
-CliRun run_cli(const std::string& arguments) {
+// With `timeout_seconds`, a command that would hang is killed (status -1) instead.
+CliRun run_cli(const std::string& arguments, int timeout_seconds = 0) {
   const auto dir = std::filesystem::temp_directory_path();
   const auto err_file = dir / ("aspomdp_cli_stderr_" + std::to_string(::getpid()));
+  const std::string guard =
+      timeout_seconds > 0 ? "timeout -s KILL " + std::to_string(timeout_seconds) + " " : "";
   const std::string command =
-      std::string(ASPOMDP_CLI) + " " + arguments + " 2>" + err_file.string();
+      guard + std::string(ASPOMDP_CLI) + " " + arguments + " 2>" + err_file.string();
   CliRun run;
   FILE* pipe = ::popen(command.c_str(), "r");
   std::array<char, 4096> buffer{};
@@ -485,6 +488,20 @@ TEST(Cli, ProgramsIncludeOnlyRegularFilesInTheKbsFolderAndNoScripts) {
                      "main.lp:1: #include <incmode>: only #include \"file\"");
   expect_input_error(with_main("p.\n#script (python)\nimport os\n#end.\n"),
                      "main.lp:2: #script is refused: a KB's programs may not run code");
+  // An include behind a line break, and a /proc file as a program, reached clingo: the FIFO
+  // blocked the command for ever, /proc/self/environ was parsed.
+  ASSERT_EQ(::mkfifo((dir / "rules" / "fifo").c_str(), 0600), 0);
+  testing::write_file(dir / "main.lp", "#include\n\"rules/fifo\".\n");
+  expect_input_error(run_cli(answer, 60),
+                     "main.lp:1: #include \"rules/fifo\": " + (dir / "rules/fifo").string() +
+                         ": not a regular file");
+  kb["programs"] = {"/proc/self/environ"};
+  testing::write_file(dir / "kb.json", kb.dump());
+  expect_input_error(run_cli(answer),
+                     "kb.json: programs \"/proc/self/environ\": "
+                     "/proc/self/environ (/proc/");
+  kb["programs"] = {"main.lp"};
+  testing::write_file(dir / "kb.json", kb.dump());
   testing::write_file(dir / "rules" / "script.lp", "#script (lua) #end.\n");
   expect_input_error(with_main("#include \"rules/script.lp\".\n"),
                      "script.lp:1: #script is refused");

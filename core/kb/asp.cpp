@@ -302,4 +302,25 @@ std::string clingo_version() {
   return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(revision);
 }
 
+std::vector<std::string> files_clingo_reads(const std::string& path) {
+  require_clingo_5_4();
+  std::string quoted;
+  for (const char c : path) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  const std::string program = "#include \"" + quoted + "\".";
+  std::vector<std::string> files;
+  auto on_statement = [](const clingo_ast_statement_t* statement, void* data) {
+    auto& seen = *static_cast<std::vector<std::string>*>(data);
+    const std::string file = statement->location.begin_file;
+    if (file != "<string>" && std::find(seen.begin(), seen.end(), file) == seen.end())
+      seen.push_back(file);
+    return true;
+  };
+  auto quiet = [](clingo_warning_t, const char*, void*) {};
+  clingo_parse_program(program.c_str(), on_statement, &files, quiet, nullptr, 20);
+  return files;
+}
+
 }  // namespace aspomdp::asp

@@ -110,4 +110,11 @@ class Control {
 
 std::string clingo_version();
 
+// The files clingo's own parser reads for the program file `path` (itself and what it
+// includes, however deep), each once, in the order it reads them: those it parses at least
+// one statement from. It follows every #include as it goes, so it is only for files already
+// known to be safe: the tests and the fuzzer use it to check core/kb/program_file.hpp's
+// lexer against clingo's. Syntax errors do not stop it; the files read before them count.
+std::vector<std::string> files_clingo_reads(const std::string& path);
+
 }  // namespace aspomdp::asp

@@ -75,6 +75,23 @@ enum : unsigned {
   clingo_solve_result_interrupted = 8
 };
 
+// Only the statement's location is read: what clingo_parse_program reports is used to learn
+// which files clingo's own parser reads (asp::files_clingo_reads).
+struct clingo_location_t {
+  const char* begin_file;
+  const char* end_file;
+  size_t begin_line;
+  size_t end_line;
+  size_t begin_column;
+  size_t end_column;
+};
+struct clingo_ast_statement_t {
+  clingo_location_t location;
+  int type;
+  const void* data;
+};
+using clingo_ast_callback_t = bool (*)(const clingo_ast_statement_t* statement, void* data);
+
 void clingo_version(int* major, int* minor, int* revision);
 clingo_error_t clingo_error_code();
 const char* clingo_error_message();
@@ -95,6 +112,9 @@ bool clingo_control_symbolic_atoms(const clingo_control_t* control,
                                    const clingo_symbolic_atoms_t** atoms);
 bool clingo_control_assign_external(clingo_control_t* control, clingo_literal_t literal,
                                     clingo_truth_value_t value);
+
+bool clingo_parse_program(const char* program, clingo_ast_callback_t callback, void* callback_data,
+                          clingo_logger_t logger, void* logger_data, unsigned message_limit);
 
 bool clingo_symbolic_atoms_find(const clingo_symbolic_atoms_t* atoms, clingo_symbol_t symbol,
                                 clingo_symbolic_atom_iterator_t* iterator);

@@ -519,19 +519,6 @@ void parse_steps_and_programs(const Fields& top, const std::string& source,
     }
     kb.steps = steps.get<int>();
   }
-  for (const std::string& program : top.strings("programs", false)) {
-    std::filesystem::path p(program);
-    if (p.is_relative()) p = base_dir / p;
-    if (!std::filesystem::exists(p)) {
-      throw InputError(source + ": programs: \"" + program + "\": no such file (" + p.string() +
-                       ")");
-    }
-    if (!std::filesystem::is_regular_file(p)) {
-      throw InputError(source + ": programs: \"" + program + "\": not a regular file (" +
-                       p.string() + ")");
-    }
-    kb.programs.push_back(p);
-  }
   if (top.has("include_outside")) {
     if (!top.get("include_outside").is_boolean())
       top.fail("\"include_outside\" must be true or false");
@@ -539,9 +526,14 @@ void parse_steps_and_programs(const Fields& top, const std::string& source,
   }
   namespace fs = std::filesystem;
   const fs::path root = base_dir.empty() ? fs::current_path() : base_dir;
-  for (const fs::path& p : kb.programs) {
-    for (fs::path& included : check_program(p, {root, kb.include_outside, source + ": programs"}))
-      kb.included.push_back(std::move(included));
+  // A program obeys the rules its includes obey (program_file.hpp): naming a file in
+  // "programs" reaches no further than an #include of it would.
+  for (const std::string& program : top.strings("programs", false)) {
+    fs::path p(program);
+    if (p.is_relative()) p = base_dir / p;
+    const ProgramRules rules{root, kb.include_outside, source + ": programs \"" + program + "\""};
+    for (fs::path& included : check_program(p, rules)) kb.included.push_back(std::move(included));
+    kb.programs.push_back(p);
   }
 }
 

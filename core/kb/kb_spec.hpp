@@ -8,7 +8,7 @@
 //
 // "on", "steps" and "programs" are optional. Program paths are relative to the JSON file; a
 // program and what it includes are checked as core/kb/program_file.hpp says
-// ("include_outside": true lets an #include leave the KB's folder).
+// ("include_outside": true lets a program or an #include leave the KB's folder).
 #pragma once
 
 #include <filesystem>
@@ -84,7 +84,7 @@ struct KbSpec {
   int steps = 2;
   std::vector<std::filesystem::path> programs;  // user .lp files, absolute or cwd-relative
   std::vector<std::filesystem::path> included;  // the files they #include (checked, see below)
-  bool include_outside = false;  // may an #include leave the KB's folder (program_file.hpp)
+  bool include_outside = false;                 // may a program or #include leave the KB's folder
 
   int find_room(std::string_view name) const;    // -1 when absent
   int find_object(std::string_view name) const;  // -1 when absent
