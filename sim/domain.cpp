@@ -207,6 +207,7 @@ void parse_perception(const JsonFields& top, WorldTruth& world) {
       world.look_visibility = {1.0, c.probability("edge", 0.6), c.probability("diagonal", 0.35)};
   }
   if (!given) world.look_visibility = camera_coverages(world.camera_radius);
+  world.visibility_given = given;
 }
 
 GridMap parse_map(const JsonFields& top, const KbSpec& kb, const std::string& source) {
@@ -382,6 +383,11 @@ DomainConfig parse_domain(const json& document, const std::string& source,
 }
 
 void set_camera_radius(DomainConfig& domain, double radius) {
+  if (domain.world.visibility_given) {
+    throw InputError(domain.source + ": camera_radius = " + number_in_message(radius) +
+                     ": the domain gives the camera's \"edge\" and \"diagonal\" visibilities; "
+                     "give either a radius or visibilities, not both");
+  }
   domain.world.camera_radius = radius;
   domain.world.look_visibility = camera_coverages(radius);
 }

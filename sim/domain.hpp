@@ -54,6 +54,7 @@ struct WorldTruth {
   // The learned perception's visibilities by ring (centre, edge, corner): the share of a cell
   // the camera covers (core/search/camera.hpp), unless the domain gives them.
   std::array<double, 3> look_visibility{1, 0, 0};
+  bool visibility_given = false;  // the domain's "camera" gives "edge" / "diagonal"
   // Each class's long-run existence rate in comparable domains is drawn from this beta (the
   // history model of metareasoning trials).
   BetaPrior existence_hyper_prior{1, 1};
@@ -101,7 +102,8 @@ struct DomainConfig {
 };
 
 // A new camera radius: the camera world's and the learned world's looks follow it (the robot
-// learns its model again by calibration).
+// learns its model again by calibration). Refused (InputError) where the domain gives the
+// visibilities, as the domain file refuses a radius beside them.
 void set_camera_radius(DomainConfig& domain, double radius);
 
 // Reads and validates; throws InputError naming the file and the field.

@@ -254,6 +254,30 @@ TEST(Cli, TrialSetsExperimentParameters) {
       "unknown parameter \"tau_minu\" (did you mean \"tau_minus\"?)");
 }
 
+// A domain that gives the camera's visibilities takes no radius beside them, from its file or
+// from --set (which once replaced them silently).
+TEST(Cli, CameraRadiusIsRefusedWhereTheDomainGivesVisibilities) {
+  const auto dir = testing::temp_dir("cli_visibilities");
+  const auto given = testing::write_file(
+      dir / "given.json", R"({"extends": ")" + config("domain_paper.json") +
+                              R"(", "camera": {"radius": null, "edge": 0.5, "diagonal": 0.2}})");
+  const CliRun plain = run_cli("trial --config " + given.string() + " --set time_limit=5");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  expect_input_error(
+      run_cli("trial --config " + given.string() + " --set camera_radius=1"),
+      given.string() +
+          ": camera_radius = 1: the domain gives the camera's \"edge\" and "
+          "\"diagonal\" visibilities; give either a radius or visibilities, not both");
+  const auto both = testing::write_file(
+      dir / "both.json", R"({"extends": ")" + config("domain_paper.json") +
+                             R"(", "camera": {"radius": 1, "edge": 0.5, "diagonal": 0.2}})");
+  expect_input_error(run_cli("trial --config " + both.string()),
+                     "give either \"radius\" or \"edge\" and \"diagonal\", not both");
+  const CliRun radius = run_cli("trial --config " + config("domain_paper.json") +
+                                " --set camera_radius=1.2 --set time_limit=5");
+  EXPECT_EQ(radius.status, 0) << radius.err;
+}
+
 // Any row of a run can be rerun alone: `trial` with the row's seed, trial index, strategy, its
 // options and the point's parameters (all through --set) gives the same row. Fig. 6's setting
 // (dynamic KB, trust factor with its w and r, extra noise, a domain parameter) at 4 trials.
