@@ -264,11 +264,12 @@ TEST(KbPrograms, IncludesBehindWhitespaceAndCommentsAreChecked) {
 }
 
 // What clingo's lexer would misread (it reports an error and reads on, out of step) is refused
-// rather than guessed at: after \q the rest of the line has strings and code swapped.
+// rather than guessed at: after \q the rest of the line has strings and code swapped, and
+// clingo reads the include that stands inside quotes here (measured: a FIFO there blocks it).
 TEST(KbPrograms, TextClingoWouldReadOutOfStepIsRefused) {
   const IncludeFolders f;
   const std::string at = "test.json: programs \"main.lp\": " + f.k + "/main.lp:";
-  EXPECT_EQ(f.with_main("p(\"\\q\"). q(\" #include \"../secret/x.lp\". \").\n"),
+  EXPECT_EQ(f.with_main("p(\"\\q\"). q(\" . #include \"../secret/x.lp\". \").\n"),
             at + "1: \\q in a string: clingo knows only \\\" \\\\ and \\n, and reads on out of "
                  "step after any other");
   EXPECT_EQ(f.with_main("p(\"a\nb\").\n"),
