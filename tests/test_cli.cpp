@@ -26,11 +26,14 @@ struct CliRun {
   std::string out, err;
 };
 
-CliRun run_cli(const std::string& arguments) {
+// With `timeout_seconds`, a command that would hang is killed (status -1) instead.
+CliRun run_cli(const std::string& arguments, int timeout_seconds = 0) {
   const auto dir = std::filesystem::temp_directory_path();
   const auto err_file = dir / ("aspomdp_cli_stderr_" + std::to_string(::getpid()));
+  const std::string guard =
+      timeout_seconds > 0 ? "timeout -s KILL " + std::to_string(timeout_seconds) + " " : "";
   const std::string command =
-      std::string(ASPOMDP_CLI) + " " + arguments + " 2>" + err_file.string();
+      guard + std::string(ASPOMDP_CLI) + " " + arguments + " 2>" + err_file.string();
   CliRun run;
   FILE* pipe = ::popen(command.c_str(), "r");
   std::array<char, 4096> buffer{};
@@ -249,6 +252,30 @@ TEST(Cli, TrialSetsExperimentParameters) {
   expect_input_error(
       run_cli("trial --config " + config("domain_paper.json") + " --set tau_minu=0.5"),
       "unknown parameter \"tau_minu\" (did you mean \"tau_minus\"?)");
+}
+
+// A domain that gives the camera's visibilities takes no radius beside them, from its file or
+// from --set (which once replaced them silently).
+TEST(Cli, CameraRadiusIsRefusedWhereTheDomainGivesVisibilities) {
+  const auto dir = testing::temp_dir("cli_visibilities");
+  const auto given = testing::write_file(
+      dir / "given.json", R"({"extends": ")" + config("domain_paper.json") +
+                              R"(", "camera": {"radius": null, "edge": 0.5, "diagonal": 0.2}})");
+  const CliRun plain = run_cli("trial --config " + given.string() + " --set time_limit=5");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  expect_input_error(
+      run_cli("trial --config " + given.string() + " --set camera_radius=1"),
+      given.string() +
+          ": camera_radius = 1: the domain gives the camera's \"edge\" and "
+          "\"diagonal\" visibilities; give either a radius or visibilities, not both");
+  const auto both = testing::write_file(
+      dir / "both.json", R"({"extends": ")" + config("domain_paper.json") +
+                             R"(", "camera": {"radius": 1, "edge": 0.5, "diagonal": 0.2}})");
+  expect_input_error(run_cli("trial --config " + both.string()),
+                     "give either \"radius\" or \"edge\" and \"diagonal\", not both");
+  const CliRun radius = run_cli("trial --config " + config("domain_paper.json") +
+                                " --set camera_radius=1.2 --set time_limit=5");
+  EXPECT_EQ(radius.status, 0) << radius.err;
 }
 
 // Any row of a run can be rerun alone: `trial` with the row's seed, trial index, strategy, its
@@ -516,6 +543,20 @@ TEST(Cli, ProgramsIncludeOnlyRegularFilesInTheKbsFolderAndNoScripts) {
                      "main.lp:1: #include <incmode>: only #include \"file\"");
   expect_input_error(with_main("p.\n#script (python)\nimport os\n#end.\n"),
                      "main.lp:2: #script is refused: a KB's programs may not run code");
+  // An include behind a line break, and a /proc file as a program, reached clingo: the FIFO
+  // blocked the command for ever, /proc/self/environ was parsed.
+  ASSERT_EQ(::mkfifo((dir / "rules" / "fifo").c_str(), 0600), 0);
+  testing::write_file(dir / "main.lp", "#include\n\"rules/fifo\".\n");
+  expect_input_error(run_cli(answer, 60),
+                     "main.lp:1: #include \"rules/fifo\": " + (dir / "rules/fifo").string() +
+                         ": not a regular file");
+  kb["programs"] = {"/proc/self/environ"};
+  testing::write_file(dir / "kb.json", kb.dump());
+  expect_input_error(run_cli(answer),
+                     "kb.json: programs \"/proc/self/environ\": "
+                     "/proc/self/environ (/proc/");
+  kb["programs"] = {"main.lp"};
+  testing::write_file(dir / "kb.json", kb.dump());
   testing::write_file(dir / "rules" / "script.lp", "#script (lua) #end.\n");
   expect_input_error(with_main("#include \"rules/script.lp\".\n"),
                      "script.lp:1: #script is refused");
