@@ -40,7 +40,7 @@ const Calibration& DomainModels::calibration(int target_class) const {
 
 TrialContext::TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared,
                            AnswerCache* answers)
-    : domain_(domain), seed_(seed), shared_(shared), kb_(domain.kb) {
+    : domain_(domain), seed_(seed), shared_(shared), kb_(domain.kb), cameras_(domain.map) {
   kb_.share_answers(answers);
 }
 
@@ -184,7 +184,8 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
                               informant,
                               existence_prior(domain_, settings, world),
                               seed_,
-                              trial};
+                              trial,
+                              cameras_};
   StrategyPlan plan = strategy.compose(inputs);
   record.room_prior = plan.room_prior;
   record.defaults_used = plan.defaults_used;

@@ -89,6 +89,7 @@ class TrialContext {
   std::optional<DrawnWorld> last_world_;
   std::map<int, std::unique_ptr<SceneSimulator>> simulators_;
   std::map<int, Calibration> calibrations_;
+  CameraGeometryCache cameras_;
 };
 
 }  // namespace aspomdp

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "core/search/camera.hpp"
 
@@ -22,10 +21,8 @@ IndependentLooks::IndependentLooks(const SceneSensorModel& model) : visibility_(
   }
 }
 
-CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& model,
-                                 int subdivisions)
-    : map_(map), model_(model), s_(subdivisions), slot_(static_cast<size_t>(map.cells()), -1) {
-  const double camera_radius = model.camera_radius;
+CameraGeometry::CameraGeometry(const GridMap& map, double camera_radius, int subdivisions)
+    : map_(map), radius_(camera_radius), s_(subdivisions) {
   if (s_ < 1 || s_ > 64)
     throw std::invalid_argument("correlated looks: subdivisions must lie in [1, 64]");
   for (int dy = -1; dy <= 1; ++dy) {
@@ -45,6 +42,37 @@ CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& mod
   }
   if (!(coverage_[4] > 0))
     throw std::invalid_argument("correlated looks: the camera sees none of its own cell");
+  group_points();
+}
+
+std::shared_ptr<const CameraGeometry> CameraGeometryCache::get(double camera_radius,
+                                                               int subdivisions) {
+  for (const auto& geometry : built_) {
+    if (geometry->camera_radius() == camera_radius && geometry->subdivisions() == subdivisions)
+      return geometry;
+  }
+  built_.push_back(std::make_shared<const CameraGeometry>(map_, camera_radius, subdivisions));
+  return built_.back();
+}
+
+CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& model,
+                                 int subdivisions)
+    : CorrelatedLooks(
+          std::make_shared<const CameraGeometry>(map, model.camera_radius, subdivisions), model) {}
+
+CorrelatedLooks::CorrelatedLooks(std::shared_ptr<const CameraGeometry> geometry,
+                                 const SceneSensorModel& model)
+    : geometry_(std::move(geometry)),
+      map_(geometry_->map()),
+      model_(model),
+      s_(geometry_->subdivisions()),
+      masks_(geometry_->masks()),
+      coverage_(geometry_->coverage()),
+      slot_(static_cast<size_t>(map_.cells()), -1),
+      set_mass_(geometry_->sets()) {
+  if (geometry_->camera_radius() != model.camera_radius)
+    throw std::invalid_argument(
+        "correlated looks: the geometry's camera radius is not the model's");
   // The model's true-positive rate is the centre cell's, which the camera covers only in part
   // when its radius is below sqrt(2)/2: a seen target answers fp + (tp - fp) / coverage.
   p_present_seen_ = std::clamp(model.p_present(1.0 / coverage_[4]), 0.0, 1.0);
@@ -128,11 +156,12 @@ void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool 
 
 // A point is seen from the viewpoints of its room within the radius, all inside the 3 x 3 block
 // around its cell. The key names that set: its first viewpoint in row order (a cell) and the
-// others' offsets from it (dx in [-2, 2], dy in [0, 2]: 15 bits).
-void CorrelatedLooks::group_points() const {
-  groups_.assign(static_cast<size_t>(map_.cells()), {});
+// others' offsets from it (dx in [-2, 2], dy in [0, 2]: 15 bits). Sets are numbered in the order
+// of their keys.
+void CameraGeometry::group_points() {
+  std::vector<std::map<uint64_t, std::vector<int>>> by_cell(static_cast<size_t>(map_.cells()));
+  std::map<uint64_t, int> set_of_key;
   for (int c = 0; c < map_.cells(); ++c) {
-    std::map<uint64_t, std::vector<int>> by_key;
     const int x = map_.cell_x(c), y = map_.cell_y(c);
     for (int i = 0; i < s_ * s_; ++i) {
       int anchor = -1, anchor_x = 0, anchor_y = 0;
@@ -155,24 +184,28 @@ void CorrelatedLooks::group_points() const {
       // Unseen from everywhere (radius below 1/2): its own cell alone, never confused.
       const uint64_t key = anchor < 0 ? (uint64_t{1} << 63) | static_cast<uint64_t>(c)
                                       : (static_cast<uint64_t>(anchor) << 15) | bits;
-      by_key[key].push_back(i);
+      by_cell[static_cast<size_t>(c)][key].push_back(i);
+      set_of_key.emplace(key, 0);
     }
-    for (auto& [key, points] : by_key)
-      groups_[static_cast<size_t>(c)].push_back({key, std::move(points)});
+  }
+  int next = 0;
+  for (auto& [key, set] : set_of_key) set = next++;
+  sets_ = set_of_key.size();
+  groups_.resize(by_cell.size());
+  for (size_t c = 0; c < by_cell.size(); ++c) {
+    for (auto& [key, points] : by_cell[c])
+      groups_[c].push_back({set_of_key[key], std::move(points)});
   }
 }
 
+// Each set's mass is summed over its cells in cell order, as each cell adds its share once.
 double CorrelatedLooks::claimable_mass(const CellBelief& belief, double tau_plus) const {
-  if (groups_.empty()) group_points();
-  // A set's points lie in at most a few cells; each cell adds its mass in the set once.
-  std::unordered_map<uint64_t, std::vector<std::pair<int, double>>> sets;
-  sets.reserve(groups_.size() * 4);
   const double scale = 1 / belief.total_weight();
   for (int c = 0; c < map_.cells(); ++c) {
     const double weight = belief.weight(c) * scale;
     if (!(weight > 0)) continue;
     const int slot = slot_[static_cast<size_t>(c)];
-    for (const SeenFrom& g : groups_[static_cast<size_t>(c)]) {
+    for (const CameraGeometry::Group& g : geometry_->groups(c)) {
       double share = 0;
       if (slot < 0) {
         share = static_cast<double>(g.points.size()) / (s_ * s_);
@@ -180,18 +213,20 @@ double CorrelatedLooks::claimable_mass(const CellBelief& belief, double tau_plus
         const std::vector<double>& p = position_[static_cast<size_t>(slot)];
         for (int i : g.points) share += p[static_cast<size_t>(i)];
       }
-      sets[g.key].emplace_back(c, weight * share);
+      SetMass& set = set_mass_[static_cast<size_t>(g.set)];
+      if (!set.touched) touched_.push_back(g.set);
+      set.touched = true;
+      set.total += weight * share;
+      set.best = std::max(set.best, weight * share);
     }
   }
   double claimable = 0;
-  for (const auto& entry : sets) {
-    double total = 0, best = 0;
-    for (const auto& [cell, mass] : entry.second) {
-      total += mass;
-      best = std::max(best, mass);
-    }
-    if (best > tau_plus * total) claimable += total;
+  for (int set : touched_) {
+    SetMass& mass = set_mass_[static_cast<size_t>(set)];
+    if (mass.best > tau_plus * mass.total) claimable += mass.total;
+    mass = SetMass{};
   }
+  touched_.clear();
   return std::min(1.0, claimable);
 }
 

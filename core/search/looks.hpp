@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -69,6 +70,49 @@ class IndependentLooks final : public LookModel {
 // The binary entropy h(p) = -p ln p - (1 - p) ln(1 - p), in nats.
 double binary_entropy(double p);
 
+// What a disc camera of one radius fixes on a map, whatever the belief: which of a cell's s x s
+// points a viewpoint at each of the nine offsets sees, and each cell's points grouped by the
+// set of viewpoints that see them (the sets numbered densely). It depends on the map, the
+// radius and s alone, so one is built per domain and shared read-only by every trial's
+// CorrelatedLooks (building it walks every point of every cell).
+class CameraGeometry {
+ public:
+  CameraGeometry(const GridMap& map, double camera_radius, int subdivisions = 16);
+  struct Group {
+    int set;                  // the set of viewpoints that see these points, numbered densely
+    std::vector<int> points;  // indices i + s j of the cell's s x s grid
+  };
+  const GridMap& map() const { return map_; }
+  double camera_radius() const { return radius_; }
+  int subdivisions() const { return s_; }
+  const std::array<std::vector<uint8_t>, 9>& masks() const { return masks_; }
+  const std::array<double, 9>& coverage() const { return coverage_; }
+  const std::vector<Group>& groups(int cell) const { return groups_[static_cast<size_t>(cell)]; }
+  size_t sets() const { return sets_; }
+
+ private:
+  void group_points();
+  const GridMap& map_;
+  double radius_;
+  int s_;
+  std::array<std::vector<uint8_t>, 9> masks_;  // by offset (dx + 1) + 3 (dy + 1): 1 = seen
+  std::array<double, 9> coverage_{};           // each mask's share of points
+  std::vector<std::vector<Group>> groups_;     // by cell
+  size_t sets_ = 0;
+};
+
+// The geometries of one map, one per (camera radius, subdivisions), each built on first use:
+// the trials a thread runs on a domain share them. Not thread-safe: one per thread.
+class CameraGeometryCache {
+ public:
+  explicit CameraGeometryCache(const GridMap& map) : map_(map) {}
+  std::shared_ptr<const CameraGeometry> get(double camera_radius, int subdivisions = 16);
+
+ private:
+  const GridMap& map_;
+  std::vector<std::shared_ptr<const CameraGeometry>> built_;
+};
+
 // Each cell's target position is uniform over s x s points at first; a look from a viewpoint
 // sees exactly the points within the camera's radius of the viewpoint cell's centre. The
 // scene's answer on a look that sees the target has the probability the sensor model gives the
@@ -78,6 +122,8 @@ double binary_entropy(double p);
 class CorrelatedLooks final : public LookModel {
  public:
   CorrelatedLooks(const GridMap& map, const SceneSensorModel& model, int subdivisions = 16);
+  // With a geometry built beforehand for the model's camera radius on this map.
+  CorrelatedLooks(std::shared_ptr<const CameraGeometry> geometry, const SceneSensorModel& model);
   void visibilities(int viewpoint, std::span<const FovCell> fov,
                     std::span<double> out) const override;
   void answer_entropies(int viewpoint, std::span<const FovCell> fov,
@@ -98,12 +144,13 @@ class CorrelatedLooks final : public LookModel {
   // The index of `cell`'s offset from `viewpoint` in the 3 x 3 block (masks_, shares).
   size_t offset(int viewpoint, int cell) const;
 
+  std::shared_ptr<const CameraGeometry> geometry_;
   const GridMap& map_;
   SceneSensorModel model_;
   int s_;
   double p_present_seen_ = 1;  // P(the scene says present | the camera sees the target)
-  std::array<std::vector<uint8_t>, 9> masks_;  // by offset (dx + 1) + 3 (dy + 1): 1 = seen
-  std::array<double, 9> coverage_{};           // each mask's share of points
+  const std::array<std::vector<uint8_t>, 9>& masks_;  // the geometry's, by offset
+  std::array<double, 9> coverage_{};
   // Cells a look has covered get a slot (slot_[cell], -1 before: uniform positions): their
   // points' probabilities given the looks so far (summing to 1), and the share of them each
   // of the nine offsets' masks sees, kept with them so that the policy's questions cost O(1).
@@ -114,14 +161,13 @@ class CorrelatedLooks final : public LookModel {
   std::array<double, 9> coverage_entropy_{};
   double visibility_scale_ = 1;  // P(seen) -> the visibility of SceneSensorModel::likelihood
   double answer_entropy(double p_seen) const;
-  // Per cell, its points grouped by the set of viewpoints that see them (a key naming the
-  // set), built on first use.
-  struct SeenFrom {
-    uint64_t key;
-    std::vector<int> points;
+  // claimable_mass's per-set sums, kept between calls so that no call allocates.
+  struct SetMass {
+    double total = 0, best = 0;
+    bool touched = false;
   };
-  void group_points() const;
-  mutable std::vector<std::vector<SeenFrom>> groups_;
+  mutable std::vector<SetMass> set_mass_;
+  mutable std::vector<int> touched_;  // the sets with mass, in the order first reached
 };
 
 }  // namespace aspomdp
