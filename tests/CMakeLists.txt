@@ -75,6 +75,10 @@ endif()
 # The style CI keeps: clang-format's layout, and no function over 60 lines or complexity 15
 # (scripts/check-style; clang-format-14 and pmccabe come from scripts/setup).
 add_test(NAME style COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-style)
+# scripts/build and scripts/test take --jobs N (or ASPOMDP_JOBS) and refuse anything but a
+# positive whole number before they configure or build anything.
+add_test(NAME build_scripts_refuse_bad_jobs
+  COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts_refuse_bad_jobs.sh ${PROJECT_SOURCE_DIR})
 
 # README.md's C++ snippets compiled with the build's flags and its Python snippets run, so a
 # recipe cannot call what does not exist (tests/readme_snippets.py).
