@@ -24,6 +24,7 @@ add_library(aspomdp_core
   base/statistics.cpp
   base/text.cpp
   kb/asp.cpp
+  kb/clingo_watch.cpp
   kb/kb_spec.cpp
   kb/program_file.cpp
   kb/knowledge_base.cpp

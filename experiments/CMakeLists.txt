@@ -6,6 +6,7 @@ add_library(aspomdp_experiments
   metrics.cpp
   outputs.cpp
   parameters.cpp
+  run_bounds.cpp
   strategy.cpp
   trial_runner.cpp
   strategies/builtin.cpp

@@ -150,7 +150,7 @@ ExperimentConfig parse_experiment(nlohmann::json document, const std::string& so
   c.target_classes = top.strings("target_classes", false);
   parse_settings(top, c);
   parse_sweep(top, c);
-  expand_sweep(c);  // validates every value now, before anything runs
+  validate_sweep(c);  // every value now, before anything runs
   return c;
 }
 
@@ -198,12 +198,29 @@ void apply_override(ExperimentConfig& config, const std::string& assignment) {
     // A parameter set on the command line replaces its sweep axis.
     std::erase_if(config.sweep, [&key = key](const SweepAxis& a) { return a.parameter == key; });
   }
-  expand_sweep(config);
+  validate_sweep(config);
 }
 
 std::string axis_value_text(const SweepAxis& axis, double value) {
   if (axis.class_sets.empty()) return format_number(value);
   return join(axis.class_sets.at(static_cast<size_t>(value)), "|");
+}
+
+// Each axis's values on the settings alone: a parameter's check reads no other parameter, so
+// this finds what expanding the sweep would, without allocating its points (a sweep of 10^6
+// points would take 350 MB and seconds before the run's memory estimate could refuse it).
+void validate_sweep(const ExperimentConfig& config) {
+  PointSettings base;
+  for (const auto& [key, value] : config.settings.items()) {
+    set_parameter(base, key, value.get<double>(), config.source + ": settings");
+  }
+  for (const SweepAxis& axis : config.sweep) {
+    if (!axis.class_sets.empty()) continue;
+    for (double v : axis.values) {
+      PointSettings q = base;
+      set_parameter(q, axis.parameter, v, config.source + ": sweep");
+    }
+  }
 }
 
 std::vector<PointSettings> expand_sweep(const ExperimentConfig& config) {

@@ -55,6 +55,9 @@ ExperimentConfig parse_experiment(nlohmann::json document, const std::string& so
 // --set key=value (a parameter, or trials / seed). Throws InputError with a suggestion.
 void apply_override(ExperimentConfig& config, const std::string& assignment);
 
+// Every value of the settings and the sweep checked (tau in (0,1), beta > 0, ...), as
+// expand_sweep would, without expanding the sweep.
+void validate_sweep(const ExperimentConfig& config);
 // Every point of the sweep with its settings; validates values (tau in (0,1), beta > 0, ...).
 std::vector<PointSettings> expand_sweep(const ExperimentConfig& config);
 

@@ -7,6 +7,8 @@
 #include <array>
 #include <chrono>
 #include <map>
+#include <set>
+#include <tuple>
 
 #include "core/base/text.hpp"
 #include "experiments/files.hpp"
@@ -114,12 +116,16 @@ namespace {
 // bases ask the same questions, and an answer cache can give any back. Otherwise it would
 // only copy answers (fig4's knowledge sweep: no question asked twice).
 bool points_share_worlds(const std::vector<PointSettings>& points) {
-  for (size_t a = 0; a < points.size(); ++a) {
-    for (size_t b = a + 1; b < points.size(); ++b) {
-      if (points[a].domain == points[b].domain &&
-          same_draws(world_options(points[a].trial), world_options(points[b].trial)))
-        return true;
-    }
+  // same_draws compares fields for equality, so a repeated key is a shared pair: one pass over
+  // a set rather than every pair (a sweep of 10^4 points would compare 5 * 10^7 of them).
+  using Key = std::tuple<std::map<std::string, double>, double, double, int, std::vector<int>, int>;
+  std::set<Key> seen;
+  for (const PointSettings& p : points) {
+    const WorldOptions w = world_options(p.trial);
+    if (!seen.emplace(p.domain, w.knowledge, w.p_target_absent, w.start_cell, w.target_classes,
+                      w.history_domains)
+             .second)
+      return true;
   }
   return false;
 }

@@ -10,6 +10,7 @@
 
 #include "core/base/text.hpp"
 #include "experiments/experiment.hpp"
+#include "experiments/run_bounds.hpp"
 #include "experiments/trial_runner.hpp"
 
 namespace aspomdp {
@@ -233,6 +234,8 @@ nlohmann::json run_trial_request(const TrialRequest& given,
   const Strategy& strategy = find_strategy(o.strategy);
   const StrategyOptions options = cli_strategy_options(o, strategy);
   DomainConfig domain = load_domain(o.config);
+  refuse_beyond_memory_limit(trial_memory(options, domain.map.cells()), o.config, "the trial",
+                             "choose a smaller search, or --memory-limit GB to allow more");
   if (loaded) loaded(domain);
   const TrialSettings settings = cli_trial_settings(o, domain);
   TraceSink sink;

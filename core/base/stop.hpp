@@ -28,4 +28,11 @@ inline void stop_if_asked() {
   if (const int signal = stop_signal.load(std::memory_order_relaxed)) throw Interrupted(signal, "");
 }
 
+// The same for a flag handed to a role of core/ (null: never asked), which so reads no global
+// unless its owner wires one in.
+inline void stop_if_set(const std::atomic<int>* flag) {
+  if (flag == nullptr) return;
+  if (const int signal = flag->load(std::memory_order_relaxed)) throw Interrupted(signal, "");
+}
+
 }  // namespace aspomdp

@@ -1,8 +1,10 @@
 #include "core/kb/asp.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
+#include "core/base/stop.hpp"
 #include "core/kb/clingo_c_api.hpp"
 #include "core/kb/kb_spec.hpp"
 
@@ -203,13 +205,16 @@ Control::~Control() {
 }
 
 Control::Control(Control&& other) noexcept
-    : control_(std::exchange(other.control_, nullptr)), logger_(std::move(other.logger_)) {}
+    : control_(std::exchange(other.control_, nullptr)),
+      logger_(std::move(other.logger_)),
+      budget_(std::move(other.budget_)) {}
 
 Control& Control::operator=(Control&& other) noexcept {
   if (this != &other) {
     if (control_ != nullptr) clingo_control_free(control_);
     control_ = std::exchange(other.control_, nullptr);
     logger_ = std::move(other.logger_);
+    budget_ = std::move(other.budget_);
   }
   return *this;
 }
@@ -235,6 +240,7 @@ void Control::ground(const std::vector<std::string>& parts) {
   std::vector<clingo_part_t> raw_parts;
   raw_parts.reserve(parts.size());
   for (const std::string& p : parts) raw_parts.push_back({p.c_str(), nullptr, 0});
+  const Watch watch(budget_);
   if (!clingo_control_ground(control_, raw_parts.data(), raw_parts.size(), nullptr, nullptr)) {
     fail("grounding");
   }
@@ -263,6 +269,7 @@ void Control::assign_external(int32_t literal, Truth value) {
 
 SolveResult Control::solve() {
   logger_->since.clear();
+  const Watch watch(budget_, [control = control_] { clingo_control_interrupt(control); });
   clingo_solve_handle_t* handle = nullptr;
   if (!clingo_control_solve(control_, clingo_solve_mode_yield, nullptr, 0, nullptr, nullptr,
                             &handle)) {
@@ -289,6 +296,12 @@ SolveResult Control::solve() {
   clingo_solve_result_bitset_t bits = 0;
   if (ok) ok = clingo_solve_handle_get(handle, &bits);
   const bool closed = clingo_solve_handle_close(handle);
+  if (const int by = watch.interrupted_by(); by > 0) {
+    throw Interrupted(by, "clingo's solve was interrupted");
+  } else if (by == Watch::kOverTime) {
+    throw Error("solving took more than " + std::to_string(std::lround(budget_.seconds)) + " s" +
+                budget_.suspects + " (the KB's \"grounding_seconds\" bounds each solve too)");
+  }
   if (!ok || !closed) fail("solving");
   result.satisfiable = (bits & clingo_solve_result_satisfiable) != 0;
   return result;

@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/kb/clingo_watch.hpp"
+
 struct clingo_control;  // defined by libclingo
 
 namespace aspomdp::asp {
@@ -89,12 +91,17 @@ class Control {
   void add(std::string_view part, std::string_view program);
   // Parses a file into the base part; syntax errors name the file, line and column.
   void load(const std::string& path);
+  // Watched by core/kb/clingo_watch.hpp: over the budget, or on a stop signal, the process
+  // ends (clingo cannot interrupt a grounding).
   void ground(const std::vector<std::string>& parts = {"base"});
+  // The budget of every later ground() and solve() (none by default: only a stop signal).
+  void set_budget(Budget budget) { budget_ = std::move(budget); }
 
   // Literal of a ground atom, or 0 when grounding did not produce it.
   int32_t literal(Symbol atom) const;
   void assign_external(int32_t literal, Truth value);
 
+  // Interrupted by a stop signal (throws Interrupted) or over the budget's time (throws Error).
   SolveResult solve();
 
   // Messages clingo logged (warnings and errors) since construction.
@@ -106,6 +113,7 @@ class Control {
 
   ::clingo_control* control_ = nullptr;
   std::unique_ptr<Logger> logger_;  // on the heap: clingo keeps its address across moves
+  Budget budget_;
 };
 
 std::string clingo_version();

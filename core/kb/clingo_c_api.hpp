@@ -93,6 +93,7 @@ bool clingo_control_solve(clingo_control_t* control, clingo_solve_mode_bitset_t 
                           clingo_solve_handle_t** handle);
 bool clingo_control_symbolic_atoms(const clingo_control_t* control,
                                    const clingo_symbolic_atoms_t** atoms);
+void clingo_control_interrupt(clingo_control_t* control);
 bool clingo_control_assign_external(clingo_control_t* control, clingo_literal_t literal,
                                     clingo_truth_value_t value);
 

@@ -537,6 +537,8 @@ void parse_steps_and_programs(const Fields& top, const std::string& source,
       top.fail("\"include_outside\" must be true or false");
     kb.include_outside = top.get("include_outside").get<bool>();
   }
+  kb.grounding_seconds = top.number("grounding_seconds", kb.grounding_seconds, 0.01, 1e6);
+  kb.grounding_megabytes = top.number("grounding_megabytes", kb.grounding_megabytes, 1, 1e9);
   namespace fs = std::filesystem;
   const fs::path root = base_dir.empty() ? fs::current_path() : base_dir;
   for (const fs::path& p : kb.programs) {
@@ -553,7 +555,7 @@ KbSpec parse_kb(const json& document, const std::string& source,
   kb.source = source;
   Fields top(document, "top level", source,
              {"rooms", "classes", "defaults", "objects", "steps", "programs", "include_outside",
-              "description"});
+              "grounding_seconds", "grounding_megabytes", "description"});
   parse_rooms(top, source, kb);
   parse_classes(top, source, kb);
   parse_defaults(top, source, kb);

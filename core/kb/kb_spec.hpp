@@ -4,10 +4,10 @@
 //    "classes": {"pillow": "bedding", ..., "object": null},
 //    "defaults": [{"class": C, "room": R, "weak_exceptions": [..], "strong_exceptions": [..]}],
 //    "objects": [{"name": N, "class": C, "room": R (omitted when unknown), "on": N2}],
-//    "steps": 2, "programs": ["extra.lp"]}
+//    "steps": 2, "programs": ["extra.lp"], "grounding_seconds": 120, "grounding_megabytes": 4096}
 //
-// "on", "steps" and "programs" are optional. Program paths are relative to the JSON file; a
-// program and what it includes are checked as core/kb/program_file.hpp says
+// "on", "steps", "programs" and the grounding budget are optional. Program paths are relative to
+// the JSON file; a program and what it includes are checked as core/kb/program_file.hpp says
 // ("include_outside": true lets an #include leave the KB's folder).
 #pragma once
 
@@ -85,6 +85,10 @@ struct KbSpec {
   std::vector<std::filesystem::path> programs;  // user .lp files, absolute or cwd-relative
   std::vector<std::filesystem::path> included;  // the files they #include (checked, see below)
   bool include_outside = false;  // may an #include leave the KB's folder (program_file.hpp)
+  // clingo's budget for this KB (core/kb/clingo_watch.hpp): one grounding (or one solve) at
+  // most this long, and the process's memory grown by at most this much while it grounds.
+  double grounding_seconds = 120;
+  double grounding_megabytes = 4096;
 
   int find_room(std::string_view name) const;    // -1 when absent
   int find_object(std::string_view name) const;  // -1 when absent

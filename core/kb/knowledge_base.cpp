@@ -7,6 +7,8 @@
 #include <functional>
 #include <iterator>
 
+#include "core/base/text.hpp"
+
 namespace aspomdp {
 
 // Generated at build time from core/kb/*.lp (see core/CMakeLists.txt).
@@ -104,7 +106,22 @@ asp::AnswerSet unique_answer(const KbSpec& kb, const KbQuery& query, asp::SolveR
   return std::move(result.models.front());
 }
 
+// The KB's clingo budget. A grounding that explodes is almost always a user program (a rule
+// like q(X+1) :- q(X)); without one, it is the domain's size that grows the ground program.
+asp::Budget grounding_budget(const KbSpec& kb) {
+  asp::Budget budget{kb.grounding_seconds, kb.grounding_megabytes,
+                     "grounding " + kb.source + "'s programs", ""};
+  std::vector<std::string> names;
+  for (const auto& p : kb.programs) names.push_back(p.filename().string());
+  budget.suspects = names.empty() ? " (the KB's " + std::to_string(kb.objects.size()) +
+                                        " objects x " + std::to_string(kb.rooms.size()) +
+                                        " rooms x " + std::to_string(kb.steps) + " steps)"
+                                  : " (" + join(names) + "?)";
+  return budget;
+}
+
 void load_user_programs(const KbSpec& kb, asp::Control& control) {
+  control.set_budget(grounding_budget(kb));
   for (const auto& program : kb.programs) {
     try {
       control.load(program.string());

@@ -6,9 +6,12 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/base/stop.hpp"
+
 namespace aspomdp {
 
-LookaheadPolicy::LookaheadPolicy(int horizon, int width) : horizon_(horizon), width_(width) {
+LookaheadPolicy::LookaheadPolicy(int horizon, int width, const std::atomic<int>* stop)
+    : horizon_(horizon), width_(width), stop_(stop) {
   if (horizon < 1 || horizon > kMaxHorizon)
     throw std::invalid_argument("lookahead horizon must lie in [1, 4]");
   if (width < 1) throw std::invalid_argument("lookahead width must be at least 1");
@@ -77,6 +80,7 @@ void LookaheadPolicy::index_seen_cells(const SearchContext& context) {
 void LookaheadPolicy::expand(int node, int depth, double normaliser) {
   const SceneInformation& info = *info_;
   const int k = static_cast<int>(candidates_.size());
+  stop_if_set(stop_);
   const int first = static_cast<int>(choices_.size());
   nodes_[node].first_choice = first;
   choices_.resize(choices_.size() + static_cast<size_t>(k));
@@ -134,6 +138,7 @@ LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(double rate) {
   node_value_.resize(nodes_.size());
   const int k = static_cast<int>(candidates_.size());
   for (size_t node = nodes_.size(); node-- > 0;) {
+    if (node % 1024 == 0) stop_if_set(stop_);
     const int first = nodes_[node].first_choice;
     if (first < 0) continue;  // an answer that cannot come
     PlanValue result{-std::numeric_limits<double>::infinity(), 0, 0};

@@ -17,6 +17,7 @@
 // (2 width)^(H-1) nodes), which is how it stays fast on the paper's maps.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,9 @@ namespace aspomdp {
 class LookaheadPolicy final : public SearchPolicy {
  public:
   static constexpr int kMaxHorizon = 4;
-  // horizon in [1, kMaxHorizon], width >= 1.
-  LookaheadPolicy(int horizon, int width);
+  // horizon in [1, kMaxHorizon], width >= 1. `stop` is read while a decision expands and
+  // weighs its tree (non-zero throws Interrupted; null: never stop).
+  LookaheadPolicy(int horizon, int width, const std::atomic<int>* stop = nullptr);
   int next_scene(const SearchContext& context) override;
   std::string name() const override { return "lookahead"; }
 
@@ -68,6 +70,7 @@ class LookaheadPolicy final : public SearchPolicy {
   PlanValue plan_after(const Choice& c, double rate) const;
 
   int horizon_, width_;
+  const std::atomic<int>* stop_;
   const SceneInformation* info_ = nullptr;  // this decision's (SceneInformation::cached)
   std::vector<int> candidates_;
   Eigen::VectorXd gains_;              // one-step information of every viewpoint

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/base/stop.hpp"
 #include "core/scene/metareasoning.hpp"
 
 namespace aspomdp {
@@ -190,6 +191,7 @@ int PouctPolicy::next_scene(const SearchContext& context) {
   stats_.clear();
   const int root = add_node(static_cast<int>(candidates_.size()));
   for (int i = 0; i < settings_.simulations; ++i) {
+    stop_if_set(settings_.stop);
     Episode e = sample_episode(context);
     simulate(context, e, root, 0);
   }

@@ -21,6 +21,7 @@
 // same trial makes the same choices on any thread.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -39,6 +40,9 @@ struct PouctSettings {
   // > 0: the tree's viewpoints are the root's `width` best by one-step information per unit of
   // time (the horizon planner's beam) instead of every cell; 0: every cell (plain POUCT).
   int width = 0;
+  // Read before every simulation: a decision of 10^6 simulations would otherwise hold a stop
+  // request for half a minute. Non-zero throws Interrupted; null: never stop.
+  const std::atomic<int>* stop = nullptr;
 };
 
 class PouctPolicy final : public SearchPolicy {

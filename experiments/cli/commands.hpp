@@ -25,6 +25,9 @@ void add_run_commands(CLI::App& app, Runner& run);
 // CLI11 alone would read "-1" as 2^64 - 1 and clamp a longer number to it.
 const CLI::Validator& unsigned_64();
 
+// --memory-limit GB: what the up-front memory estimate may reach (experiments/run_bounds.hpp).
+void add_memory_limit_option(CLI::App& command, double& gigabytes);
+
 // The process's argv, for run.json.
 const std::vector<std::string>& command_line();
 void set_command_line(int argc, char** argv);

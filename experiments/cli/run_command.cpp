@@ -20,6 +20,7 @@
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/pipeline.hpp"
+#include "experiments/run_bounds.hpp"
 
 namespace aspomdp::cli {
 
@@ -38,6 +39,7 @@ struct RunCli {
   std::string until;
   int max_trials = 0;
   int chunk_jobs = 64;
+  double memory_limit_gb = 0;
 };
 
 ShardSpec parse_shard(const std::string& text) {
@@ -129,13 +131,18 @@ int run_command(const RunCli& o, const std::vector<std::string>& argv) {
   if (o.seed) config.seed = *o.seed;
   for (const std::string& s : o.sets) apply_override(config, s);
   PipelineOptions options = pipeline_options(o, argv);
+  // From here a signal is a request: the KB's grounding below ends with a message for it.
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  set_memory_limit_gb(o.memory_limit_gb);
+  check_run_bounds(config, o.threads);
   std::unique_ptr<Cluster> cluster;
   if (o.mpi) {
     cluster = connect_mpi();
     options.cluster = cluster.get();
+    std::signal(SIGINT, on_stop_signal);  // again: MPI's start-up may have set its own
+    std::signal(SIGTERM, on_stop_signal);
   }
-  std::signal(SIGINT, on_stop_signal);
-  std::signal(SIGTERM, on_stop_signal);
   try {
     const PipelineOutcome outcome = run_pipeline(config, options);
     if (o.quiet || !outcome.wrote) return 0;
@@ -339,6 +346,7 @@ void add_run_command(CLI::App& app, Runner& run) {
                 "spread the jobs over MPI ranks (start with mpirun); rank 0 writes");
   cmd->add_option("--chunk-jobs", o->chunk_jobs, "(point, trial) jobs per checkpoint chunk")
       ->capture_default_str();
+  add_memory_limit_option(*cmd, o->memory_limit_gb);
   cmd->callback([&run, o] { run = [o] { return run_command(*o, command_line()); }; });
 }
 

@@ -10,6 +10,7 @@
 #include "experiments/cli/commands.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/files.hpp"
+#include "experiments/run_bounds.hpp"
 #include "experiments/strategy.hpp"
 #include "experiments/trial_request.hpp"
 
@@ -20,9 +21,11 @@ namespace {
 struct TrialCli {
   TrialRequest request;
   std::string trace_path;
+  double memory_limit_gb = 0;
 };
 
 int run_trial_command(const TrialCli& cli) {
+  set_memory_limit_gb(cli.memory_limit_gb);
   // A failed trial leaves no half-written trace: the file is replaced only when complete.
   std::unique_ptr<OutputFile> trace_file;
   std::function<void(const nlohmann::json&)> trace;
@@ -40,6 +43,14 @@ int run_trial_command(const TrialCli& cli) {
 }
 
 }  // namespace
+
+void add_memory_limit_option(CLI::App& command, double& gigabytes) {
+  command
+      .add_option("--memory-limit", gigabytes,
+                  "GB: refuse up front what is estimated to need more (default: the memory this "
+                  "machine has available)")
+      ->check(CLI::Range(0.001, 1e6));
+}
 
 void add_trial_command(CLI::App& app, Runner& run) {
   auto cli = std::make_shared<TrialCli>();
@@ -87,6 +98,7 @@ void add_trial_command(CLI::App& app, Runner& run) {
       "option (w=0.7, observation_reuse=false) or target_classes=a|b: what a row of a run has");
   trial->add_option("--target-class", o->target_classes,
                     "draw the target among objects of this class (repeatable)");
+  add_memory_limit_option(*trial, cli->memory_limit_gb);
   trial->callback([&run, cli] { run = [cli] { return run_trial_command(*cli); }; });
 }
 

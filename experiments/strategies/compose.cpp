@@ -6,6 +6,7 @@
 #include <map>
 #include <mutex>
 
+#include "core/base/stop.hpp"
 #include "core/base/text.hpp"
 #include "core/kb/kb_spec.hpp"
 #include "core/scene/metareasoning.hpp"
@@ -89,6 +90,7 @@ std::unique_ptr<SearchPolicy> pouct_policy(const StrategyInputs& in) {
   s.rollout = in.options.text("rollout") == "random" ? PouctSettings::Rollout::random
                                                      : PouctSettings::Rollout::greedy;
   s.width = static_cast<int>(in.options.number("pouct_width"));
+  s.stop = &stop_signal;  // a long decision stops within a second of SIGINT or SIGTERM
   // The strategy stream with a key of its own: the existence reasoner draws from the plain one.
   return std::make_unique<PouctPolicy>(s, Rng(in.seed, in.trial, Stream::strategy, {0x70C7}));
 }
@@ -99,7 +101,8 @@ const std::vector<SearchPolicyChoice>& search_policy_choices() {
       {"lookahead",
        [](const StrategyInputs& in) {
          return std::make_unique<LookaheadPolicy>(static_cast<int>(in.options.number("horizon")),
-                                                  static_cast<int>(in.options.number("width")));
+                                                  static_cast<int>(in.options.number("width")),
+                                                  &stop_signal);
        }},
       {"kernel",
        [](const StrategyInputs& in) {
