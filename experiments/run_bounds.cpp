@@ -63,8 +63,7 @@ double available_bytes() {
 double pouct_bytes(const StrategyOptions& options, double cells) {
   const double width = options.number("pouct_width");
   const double actions = width > 0 ? std::min(width, cells) : cells;
-  return (options.number("simulations") + 1) *
-         (kPouctNodeBytes + actions * kPouctActionBytes);
+  return (options.number("simulations") + 1) * (kPouctNodeBytes + actions * kPouctActionBytes);
 }
 
 // The horizon planner's tree: (2k)^d nodes at depth d < horizon, k choices each.

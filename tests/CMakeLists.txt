@@ -9,6 +9,7 @@ add_executable(aspomdp_tests
   test_scene_pomdp.cpp
   test_cli.cpp
   test_belief.cpp
+  test_bounds.cpp
   test_search_policy.cpp
   test_lookahead.cpp
   test_perception.cpp

@@ -77,11 +77,24 @@ TEST(KbInput, MoreThanOneRoot) {
             std::string::npos);
 }
 
+TEST(KbInput, TheGroundingBudgetIsChecked) {
+  EXPECT_EQ(testing::kb_from_json(
+                R"({"rooms": ["r"], "classes": {"o": null}, "defaults": [], "objects": [],
+      "grounding_seconds": 5, "grounding_megabytes": 300})")
+                .grounding_megabytes,
+            300);
+  EXPECT_EQ(
+      error_of(
+          R"({"rooms": ["r"], "classes": {"o": null}, "defaults": [], "objects": [], "grounding_seconds": 0})"),
+      "test.json: top level: \"grounding_seconds\" = 0 is outside [0.01, 1e+06]");
+}
+
 TEST(KbInput, OtherMistakes) {
   EXPECT_EQ(error_of(with(kGood, R"("defaults")", R"("defualts")")),
             "test.json: top level: unknown key \"defualts\" (did you mean \"defaults\"?); valid "
             "keys: rooms, classes, "
-            "defaults, objects, steps, programs, include_outside, description");
+            "defaults, objects, steps, programs, include_outside, grounding_seconds, "
+            "grounding_megabytes, description");
   EXPECT_EQ(error_of(with(kGood, R"(["cookbook"])", R"(["object"])")),
             "test.json: defaults[0]: weak_exceptions: \"object\" is not a subclass of \"book\"");
   EXPECT_EQ(error_of(with(kGood, R"("name": "prml")", R"("name": "Prml")")),

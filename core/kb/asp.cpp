@@ -1,7 +1,7 @@
 #include "core/kb/asp.hpp"
 
 #include <algorithm>
-#include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "core/base/stop.hpp"
@@ -299,8 +299,10 @@ SolveResult Control::solve() {
   if (const int by = watch.interrupted_by(); by > 0) {
     throw Interrupted(by, "clingo's solve was interrupted");
   } else if (by == Watch::kOverTime) {
-    throw Error("solving took more than " + std::to_string(std::lround(budget_.seconds)) + " s" +
-                budget_.suspects + " (the KB's \"grounding_seconds\" bounds each solve too)");
+    char limit[32];
+    std::snprintf(limit, sizeof limit, "%.3g s", budget_.seconds);
+    throw Error("solving took more than " + std::string(limit) + budget_.suspects +
+                " (the KB's \"grounding_seconds\" bounds each solve too)");
   }
   if (!ok || !closed) fail("solving");
   result.satisfiable = (bits & clingo_solve_result_satisfiable) != 0;
