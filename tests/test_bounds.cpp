@@ -118,9 +118,9 @@ TEST(Bounds, AMillionPointSweepIsRefusedUpFrontWithItsEstimate) {
 // machine this runs on has.
 TEST(Bounds, TheDefaultLimitIsTheMachinesAvailableMemory) {
   const fs::path dir = testing::temp_dir("bounds_available");
-  const Ended end = run_to_end(
-      {"run", million_point_experiment(dir).string(), "--out", (dir / "out").string()},
-      dir / "err");
+  const Ended end =
+      run_to_end({"run", million_point_experiment(dir).string(), "--out", (dir / "out").string()},
+                 dir / "err");
   EXPECT_EQ(end.status, 2);
   EXPECT_NE(read_text(dir / "err").find("of this machine's available memory (MemAvailable)"),
             std::string::npos)
@@ -133,8 +133,8 @@ TEST(Bounds, ATrialsSearchTreeIsEstimatedAgainstTheLimit) {
   const fs::path dir = testing::temp_dir("bounds_trial");
   const Ended end =
       run_to_end({"trial", "--config", config("domain_paper.json"), "--strategy", "pomdp_only",
-                  "--option", "policy=pouct", "--option", "simulations=1000000",
-                  "--memory-limit", "1", "--trace", (dir / "trace.jsonl").string()},
+                  "--option", "policy=pouct", "--option", "simulations=1000000", "--memory-limit",
+                  "1", "--trace", (dir / "trace.jsonl").string()},
                  dir / "err");
   EXPECT_EQ(end.status, 2);
   EXPECT_EQ(read_text(dir / "err"),
@@ -160,10 +160,10 @@ TEST(Bounds, AnExplosiveProgramEndsAtTheKbsGroundingBudget) {
   Ended end = run_to_end({"prior", "--kb", kb.string(), "--target", "cup"}, dir / "err");
   EXPECT_EQ(end.status, 2);
   const std::string memory = read_text(dir / "err");
-  EXPECT_EQ(memory.rfind("aspomdp: grounding " + kb.string() +
-                             "'s programs exceeded 50 MB of memory after ",
-                         0),
-            0u)
+  EXPECT_EQ(
+      memory.rfind(
+          "aspomdp: grounding " + kb.string() + "'s programs exceeded 50 MB of memory after ", 0),
+      0u)
       << memory;
   EXPECT_NE(memory.find(" s (grows.lp?); the KB's \"grounding_megabytes\" raises the limit if "
                         "that is expected\n"),
@@ -190,9 +190,8 @@ TEST(Bounds, ARunOnAnExplosiveKbEndsBeforeItWritesAnything) {
   testing::write_file(dir / "domain.json", domain.dump());
   testing::write_file(dir / "grows.json", R"({"experiment": "grows", "domain": "domain.json",
     "trials": 2, "strategies": [{"strategy": "asp_pomdp"}]})");
-  const Ended end =
-      run_to_end({"run", (dir / "grows.json").string(), "--out", (dir / "out").string()},
-                 dir / "err");
+  const Ended end = run_to_end(
+      {"run", (dir / "grows.json").string(), "--out", (dir / "out").string()}, dir / "err");
   EXPECT_EQ(end.status, 2);
   EXPECT_NE(read_text(dir / "err").find("'s programs took more than 0.5 s (grows.lp?)"),
             std::string::npos)
