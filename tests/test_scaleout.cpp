@@ -444,8 +444,7 @@ TEST(ScaleOut, AChangedDomainOrKbFileIsRefusedOnResumeAndMerge) {
   for (const std::string& a : run) resume += " " + a;
   resume = std::string(ASPOMDP_CLI) + resume + " --resume 2>" + (dir / "err").string();
   EXPECT_EQ(shell(resume), 2);
-  EXPECT_NE(read_text(dir / "err").find("domain_paper.json has changed (fnv1a "),
-            std::string::npos)
+  EXPECT_NE(read_text(dir / "err").find("domain_paper.json has changed (fnv1a "), std::string::npos)
       << read_text(dir / "err");
   EXPECT_NE(read_text(dir / "err").find(" now) since the checkpoint was written"),
             std::string::npos)
