@@ -84,7 +84,7 @@ struct KbSpec {
   int steps = 2;
   std::vector<std::filesystem::path> programs;  // user .lp files, absolute or cwd-relative
   std::vector<std::filesystem::path> included;  // the files they #include (checked, see below)
-  bool include_outside = false;  // may a program or #include leave the KB's folder
+  bool include_outside = false;                 // may a program or #include leave the KB's folder
   // clingo's budget for this KB (core/kb/clingo_watch.hpp): one grounding (or one solve) at
   // most this long, and the process's memory grown by at most this much while it grounds.
   double grounding_seconds = 120;
