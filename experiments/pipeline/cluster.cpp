@@ -24,7 +24,7 @@ namespace {
 // A rank's main thread (the only one that may call MPI) looks for another's stop between jobs.
 std::string run_chunk(const ExperimentPlan& plan, const ExperimentConfig& config,
                       const std::vector<Column>& columns, JobRange range, Progress& progress,
-                      Cluster* cluster) {
+                      Cluster* cluster, const std::atomic<int>& stop) {
   const size_t strategies = config.strategies.size();
   std::vector<ExperimentRow> rows(range.size() * strategies);
   const std::thread::id main_thread = std::this_thread::get_id();
@@ -33,7 +33,7 @@ std::string run_chunk(const ExperimentPlan& plan, const ExperimentConfig& config
                       for (size_t job = r.begin(); job != r.end(); ++job) {
                         if (cluster && std::this_thread::get_id() == main_thread)
                           cluster->poll_stop();
-                        if (const int signal = stop_signal.load()) throw Interrupted(signal, "");
+                        if (const int signal = stop.load()) throw Interrupted(signal, "");
                         plan.run_job(job, &rows[(job - range.begin) * strategies]);
                         progress.add(1);
                       }
@@ -50,7 +50,8 @@ std::string run_chunk(const ExperimentPlan& plan, const ExperimentConfig& config
 
 void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
                 const std::vector<JobRange>& chunks, Checkpoint* checkpoint,
-                std::vector<uint8_t>& done, Cluster* cluster, Progress& progress) {
+                std::vector<uint8_t>& done, Cluster* cluster, Progress& progress,
+                const std::atomic<int>& stop) {
   const std::vector<Column> columns = trial_columns(config, plan.layout());
   const int rank = cluster ? cluster->rank() : 0, ranks = cluster ? cluster->size() : 1;
   auto store_arrivals = [&](bool wait) {
@@ -69,7 +70,7 @@ void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
   }
   for (size_t i = static_cast<size_t>(rank); i < pending.size(); i += static_cast<size_t>(ranks)) {
     const size_t c = pending[i];
-    std::string rows = run_chunk(plan, config, columns, chunks[c], progress, cluster);
+    std::string rows = run_chunk(plan, config, columns, chunks[c], progress, cluster, stop);
     if (rank == 0) {
       checkpoint->write(c, std::move(rows));
       store_arrivals(false);
@@ -78,13 +79,13 @@ void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
     }
   }
   while (rank == 0 && std::count(done.begin(), done.end(), 0) > 0) {
-    if (const int signal = stop_signal.load()) throw Interrupted(signal, "");
+    if (const int signal = stop.load()) throw Interrupted(signal, "");
     store_arrivals(true);
   }
   if (!cluster) return;
   cluster->finish();
   // A worker signalled after its last chunk has asked rank 0 to stop; it stops too.
-  if (const int signal = stop_signal.load(); signal && rank != 0) throw Interrupted(signal, "");
+  if (const int signal = stop.load(); signal && rank != 0) throw Interrupted(signal, "");
 }
 
 }  // namespace aspomdp

@@ -58,8 +58,10 @@ std::vector<JobRange> chunks_of(JobRange range, size_t chunk_jobs);
 
 // Computes the chunks not yet `done`: on rank 0 (or alone) into `checkpoint` as each finishes
 // (and the workers' as they arrive), on the other ranks sent to rank 0. `cluster` null: alone.
+// A signal in `stop` stops it between two jobs.
 void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
                 const std::vector<JobRange>& chunks, Checkpoint* checkpoint,
-                std::vector<uint8_t>& done, Cluster* cluster, Progress& progress);
+                std::vector<uint8_t>& done, Cluster* cluster, Progress& progress,
+                const std::atomic<int>& stop);
 
 }  // namespace aspomdp

@@ -159,7 +159,7 @@ PipelineOutcome run_missing_chunks(const ExperimentPlan& plan, const ExperimentC
     Progress progress(outcome.jobs_run, options.progress && writer, config.name);
     const RunClock running;
     run_chunks(plan, config, chunks, writer ? &checkpoint : nullptr,
-               writer ? checkpoint.done() : done, options.cluster, progress);
+               writer ? checkpoint.done() : done, options.cluster, progress, *options.stop);
     phases.trials = running.seconds();
     const RunClock waiting;
     if (writer) checkpoint.flush();

@@ -37,6 +37,9 @@ struct PipelineOptions {
   std::filesystem::path config_path;   // for a shard's manifest: merge reloads the file
   std::vector<std::string> overrides;  // --set, in order
   Cluster* cluster = nullptr;          // null: one process
+  // The signal that stops this run between jobs: the process's (the CLI's handlers set it), or
+  // one of the caller's own, so that one of several runs in a process stops alone.
+  std::atomic<int>* stop = &stop_signal;
 };
 
 struct PipelineOutcome {

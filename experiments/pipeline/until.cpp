@@ -112,11 +112,11 @@ int trial_cap(const UntilRule& rule, int batch) {
 
 // Trials [first, last) of every point, in parallel.
 std::vector<ExperimentRow> run_batch(const ExperimentPlan& plan, size_t strategies, int first,
-                                     int last, Progress& progress) {
+                                     int last, Progress& progress, const std::atomic<int>& stop) {
   const size_t points = plan.layout().points.size(), width = static_cast<size_t>(last - first);
   std::vector<ExperimentRow> rows(points * width * strategies);
   tbb::parallel_for(size_t{0}, points * width, [&](size_t job) {
-    if (const int signal = stop_signal.load())
+    if (const int signal = stop.load())
       throw Interrupted(signal, "--until runs keep no checkpoint; nothing was written");
     plan.run_trial(job / width, static_cast<uint64_t>(first) + job % width,
                    &rows[job * strategies]);
@@ -154,7 +154,7 @@ PipelineOutcome run_until(ExperimentConfig& config, const PipelineOptions& optio
   std::vector<int> history;
   do {
     const int next = std::min(max, trials + batch);
-    rows.add(run_batch(plan, strategies, trials, next, progress));
+    rows.add(run_batch(plan, strategies, trials, next, progress, *options.stop));
     history.push_back(trials = next);
     // Otherwise the rule holds at once, vacuously, and the run stops after one batch unasked.
     if (!rows.defined()) {

@@ -18,6 +18,7 @@ naming the parameter. Paths are taken relative to the current directory.
 
 import io
 import json
+import math
 import os
 
 from ._aspomdp import InputError
@@ -42,16 +43,116 @@ class Run:
         return f"<aspomdp.Run {self.summary.get('experiment')!r}: {len(self.trials)} trial rows>"
 
 
-def _assignments(mapping):
-    """{"time_limit": 200, "observation_reuse": False} -> ["time_limit=200", "observation_reuse=false"]."""
+def _text(value, where):
+    """A str's checks as the C++ side makes them, under the caller's name for it."""
+    try:
+        value.encode("utf-8")
+    except UnicodeEncodeError:
+        raise ValueError(f"{where} is not UTF-8 text (it holds a lone surrogate)") from None
+    if "\0" in value:
+        raise ValueError(f"{where} contains a NUL character")
+    return value
+
+
+def _shown(value):
+    # repr() of an int of thousands of digits raises; and would fill the screen
+    if isinstance(value, int) and value.bit_length() > 128:
+        return f"an int of {value.bit_length()} bits"
+    return repr(value)
+
+
+def _path(value, name):
+    if isinstance(value, (str, os.PathLike)):
+        value = os.fspath(value)
+        if isinstance(value, str):
+            return value
+    raise TypeError(f"{name} must be a path (a str or os.PathLike giving one), not {type(value).__name__}")
+
+
+def _setting(value, where):
+    """One --set/--option value as the CLI's text."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        if not -2**63 <= value < 2**64:
+            raise ValueError(f"{where} = {_shown(value)}: beyond 64 bits")
+        return str(value)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise ValueError(f"{where} = {value!r}: not a finite number")
+        return str(value)
+    if isinstance(value, str):
+        return _text(value, where)
+    raise TypeError(f"{where} must be a bool, int, float, str or a list of them, not {type(value).__name__}")
+
+
+def _assignments(mapping, name, where=None):
+    """{"time_limit": 200, "observation_reuse": False} -> ["time_limit=200", "observation_reuse=false"].
+    `name` is the parameter, `where(key)` what a value is called in a message."""
+    if mapping is None:
+        return []
+    if not isinstance(mapping, dict):
+        raise TypeError(f"{name} must be a dict of {{name: value}}, not {type(mapping).__name__}")
+    where = where or (lambda key: f"{name}[{key!r}]")
     out = []
-    for key, value in (mapping or {}).items():
-        if isinstance(value, bool):
-            value = "true" if value else "false"
-        elif isinstance(value, (list, tuple)):
-            value = "|".join(str(v) for v in value)
+    for key, value in mapping.items():
+        if not isinstance(key, str):
+            raise TypeError(f"{name} keys must be str, not {type(key).__name__} ({_shown(key)})")
+        _text(key, f"{name} key {key!r}")
+        if "=" in key:
+            raise ValueError(f"{name} key {key!r} contains '='")
+        if isinstance(value, (list, tuple)):
+            value = "|".join(_setting(v, f"{where(key)}[{i}]") for i, v in enumerate(value))
+        else:
+            value = _setting(value, where(key))
         out.append(f"{key}={value}")
     return out
+
+
+_MAX_DEPTH = 64  # experiment files nest a few levels; this is far beyond any
+
+
+def _check_json(value, where, depth=0):
+    """A config dict as JSON the CLI could read from a file, or the error naming the bad entry."""
+    if depth > _MAX_DEPTH:
+        raise ValueError(f"config: nested more than {_MAX_DEPTH} levels deep (at {where[:200]}...)")
+    if isinstance(value, dict):
+        for key, item in value.items():
+            if not isinstance(key, str):
+                raise TypeError(f"{where}: keys must be str, not {type(key).__name__} ({_shown(key)})")
+            _text(key, f"{where} key {key!r}")
+            _check_json(item, f"{where}[{key!r}]", depth + 1)
+    elif isinstance(value, (list, tuple)):
+        for i, item in enumerate(value):
+            _check_json(item, f"{where}[{i}]", depth + 1)
+    elif isinstance(value, str):
+        _text(value, where)
+    elif isinstance(value, bool) or value is None:
+        pass
+    elif isinstance(value, int):
+        if not -2**63 <= value < 2**64:
+            raise ValueError(f"{where} = {_shown(value)}: beyond JSON's 64-bit integers")
+    elif isinstance(value, float):
+        if not math.isfinite(value):
+            raise ValueError(f"{where} = {value!r}: not JSON (NaN and infinity are not JSON numbers)")
+    else:
+        raise TypeError(f"{where} must be JSON (a dict, list, str, int, float, bool or None), "
+                        f"not {type(value).__name__}")
+
+
+def _start(value):
+    if isinstance(value, str):
+        return value
+    if not isinstance(value, (tuple, list)):
+        raise TypeError(f'start must be (x, y) or "x,y", not {type(value).__name__}')
+    if len(value) != 2:
+        raise ValueError(f"start must be (x, y), two ints, not {len(value)} items")
+    for v in value:
+        if not isinstance(v, int) or isinstance(v, bool):
+            raise TypeError(f"start must be (x, y), two ints, not {type(v).__name__} items")
+        if not -2**63 <= v < 2**64:
+            raise ValueError(f"start = ({_shown(value[0])}, {_shown(value[1])}): beyond 64 bits")
+    return f"{value[0]},{value[1]}"
 
 
 def run(config, trials=None, threads=0, seed=None, set=None, progress=False):
@@ -69,9 +170,13 @@ def run(config, trials=None, threads=0, seed=None, set=None, progress=False):
     """
     import pandas as pd
 
-    if not isinstance(config, dict):
-        config = os.fspath(config)
-    csv_text, summary_text = _aspomdp.run(config, trials, threads, seed, _assignments(set), progress)
+    if isinstance(config, dict):
+        _check_json(config, "config")
+    elif isinstance(config, (str, os.PathLike)):
+        config = _path(config, "config")
+    else:
+        raise TypeError(f"config must be a path (a str or os.PathLike) or a dict, not {type(config).__name__}")
+    csv_text, summary_text = _aspomdp.run(config, trials, threads, seed, _assignments(set, "set"), progress)
     frame = pd.read_csv(io.StringIO(csv_text))
     return Run(frame, json.loads(summary_text))
 
@@ -87,13 +192,13 @@ def prior(kb, target, defaults=True, epsilon=0.05, exclusions=False):
     """The multinomial prior over rooms for a target class (Eq. 2-5), as `aspomdp prior --json`:
     a dict with rooms, alpha, prior, prior_mixed, answer_set_size, target, epsilon, defaults
     and excluded (a flag per room with exclusions=True, else None)."""
-    return _aspomdp.prior(os.fspath(kb), target, defaults, epsilon, exclusions)
+    return _aspomdp.prior(_path(kb, "kb"), target, defaults, epsilon, exclusions)
 
 
 def answer_set(kb, defaults=True):
     """The knowledge base's unique answer set, as `aspomdp answer-set --json`: a dict with
     answer_set (the holds/2 and -holds/2 literals, sorted) and size."""
-    return _aspomdp.answer_set(os.fspath(kb), defaults)
+    return _aspomdp.answer_set(_path(kb, "kb"), defaults)
 
 
 _TRIAL_FIELDS = {"knowledge", "p_absent", "metareasoning", "prior", "exclusions", "kb_view", "target_classes",
@@ -111,7 +216,7 @@ def trial(domain, strategy, seed, trial=0, trace=False, **settings):
                 options ({name: value}, as --option); anything else is a --set key=value: an
                 experiment parameter (time_limit=200) or a strategy option (w=0.7).
     """
-    fields = {"config": os.fspath(domain), "strategy": strategy, "seed": seed, "trial": trial}
+    fields = {"config": _path(domain, "domain"), "strategy": strategy, "seed": seed, "trial": trial}
     sets = {}
     for key, value in settings.items():
         if key == "target_classes" and isinstance(value, str):
@@ -120,15 +225,15 @@ def trial(domain, strategy, seed, trial=0, trace=False, **settings):
         if key in _TRIAL_FIELDS:
             fields[key] = list(value) if key == "target_classes" and isinstance(value, tuple) else value
         elif key == "start":
-            fields["start"] = value if isinstance(value, str) else f"{value[0]},{value[1]}"
+            fields["start"] = _start(value)
         elif key == "defaults":
             if not isinstance(value, bool):
                 raise TypeError(f"defaults must be True or False, not {type(value).__name__}")
             fields["no_defaults"] = not value
         elif key == "options":
-            fields["options"] = _assignments(value)
+            fields["options"] = _assignments(value, "options")
         else:
             sets[key] = value
-    fields["sets"] = _assignments(sets)
+    fields["sets"] = _assignments(sets, "settings", where=lambda key: key)
     result, events = _aspomdp.trial(fields, trace)
     return (result, events) if trace else result

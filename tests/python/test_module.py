@@ -142,7 +142,7 @@ class PythonModule(unittest.TestCase):
             (lambda: aspomdp.trial(domain, "pomdp_only", 2**64), "must be a whole number in 0 .. 2^64 - 1"),
             (lambda: aspomdp.trial(domain + "\0.json", "pomdp_only", 1), "domain contains a NUL character"),
             (lambda: aspomdp.answer_set("configs/kb_paper.json\0x"), "kb contains a NUL character"),
-            (lambda: aspomdp.run({"experiment": "x", "trials": float("nan")}), "config: not JSON"),
+            (lambda: aspomdp.run({"experiment": "x", "trials": float("nan")}), "config['trials'] = nan: not JSON"),
         ]
         for call, message in value_errors:
             with self.assertRaises(ValueError) as caught:
