@@ -172,10 +172,12 @@ struct Calls {
 };
 
 // Never destroyed: a detached worker may end after static destructors have run.
-Calls& calls() {
+Calls*& calls_slot() {
   static Calls* all = new Calls;
-  return *all;
+  return all;
 }
+
+Calls& calls() { return *calls_slot(); }
 
 // The process id in "aspomdp_python_<pid>_<random>", if `name` is such a name.
 std::optional<pid_t> folder_pid(const std::string& name) {
@@ -303,51 +305,32 @@ class TerminationGuard {
   TerminationGuard& operator=(const TerminationGuard&) = delete;
 };
 
-// The workers whose threads are alive. At exit a worker left running (detached after Ctrl-C, or
-// a daemon thread's) would go on using memory the static destructors free, and crash the
-// exiting process: each is parked first in a signal handler that never returns, and one that
-// ends its work after that blocks on the list's lock, which exit never releases.
-struct Workers {
-  std::mutex mutex;
-  std::set<pthread_t> alive;
-};
+// Workers whose threads have not ended. One still running at exit (abandoned after Ctrl-C, or a
+// daemon thread's) would go on using what exit() frees (function-local statics, memory whose
+// allocator lock it may hold) and crash or hang the exiting process; with one alive the process
+// ends without C++'s static destructors instead, as _exit would, with the status it was given.
+// Registered from Python's atexit, so that it runs first among C's exit handlers.
+std::atomic<int> workers_alive{0};
 
-Workers& workers() {
-  static Workers* all = new Workers;
-  return *all;
+void end_without_destructors(int status, void*) {
+  if (workers_alive.load() == 0) return;
+  std::fflush(nullptr);
+  std::_Exit(status);
 }
 
-extern "C" void park_forever(int) {
-  for (;;) pause();
+// A child forked while a call was under way (multiprocessing's fork) has none of its parent's
+// threads: it must neither wait for the parent's calls, nor remove their folders, nor count their
+// workers, nor keep SIGTERM from killing it. (The old list is left as it is: another thread may
+// have held its lock at the fork.)
+void forget_the_parents_calls() {
+  calls_slot() = new Calls;
+  workers_alive.store(0);
+  terminate_requested.store(0);
+  struct sigaction current {};
+  sigaction(SIGTERM, nullptr, &current);
+  if ((current.sa_flags & SA_SIGINFO) == 0 && current.sa_handler == aspomdp_python_on_sigterm)
+    std::signal(SIGTERM, SIG_DFL);
 }
-
-void park_workers_at_exit() {
-  Workers& all = workers();
-  all.mutex.lock();  // for good
-  if (all.alive.empty()) return;
-  const int park = SIGRTMIN + 7;
-  struct sigaction parking {};
-  parking.sa_handler = park_forever;
-  sigfillset(&parking.sa_mask);
-  sigaction(park, &parking, nullptr);
-  for (const pthread_t thread : all.alive) pthread_kill(thread, park);
-  // The signals are delivered before their threads run again; give them that moment.
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-}
-
-class WorkerListing {
- public:
-  WorkerListing() {
-    const std::lock_guard<std::mutex> lock(workers().mutex);
-    workers().alive.insert(pthread_self());
-  }
-  ~WorkerListing() {
-    const std::lock_guard<std::mutex> lock(workers().mutex);
-    workers().alive.erase(pthread_self());
-  }
-  WorkerListing(const WorkerListing&) = delete;
-  WorkerListing& operator=(const WorkerListing&) = delete;
-};
 
 bool on_main_thread() {
   py::module_ threading = py::module_::import("threading");
@@ -396,8 +379,8 @@ template <class Result, class Work>
 Result run_interruptibly(const std::shared_ptr<Call>& call, Work work) {
   auto result = std::make_shared<std::optional<Result>>();
   call->running = true;
+  ++workers_alive;
   std::thread worker([call, result, work = std::move(work)]() mutable {
-    const WorkerListing listed;
     std::exception_ptr failure;
     try {
       *result = work();
@@ -408,13 +391,11 @@ Result run_interruptibly(const std::shared_ptr<Call>& call, Work work) {
     call->failure = failure;
     call->running = false;
     call->finished.notify_all();
+    --workers_alive;
   });
   const bool main_thread = on_main_thread();
-  bool interrupted = false;
-  {
-    py::gil_scoped_release release;
-    interrupted = watch(*call, main_thread);
-  }
+  PyThreadState* const python = PyEval_SaveThread();
+  const bool interrupted = watch(*call, main_thread);
   bool abandoned = false;
   {
     const std::lock_guard<std::mutex> lock(call->mutex);
@@ -425,6 +406,10 @@ Result run_interruptibly(const std::shared_ptr<Call>& call, Work work) {
   } else {
     worker.join();
   }
+  // Not py::gil_scoped_release: a daemon thread that takes the GIL back while the interpreter
+  // exits is ended by pthread_exit, whose unwinding would end the process from a noexcept
+  // destructor; from here it unwinds this call like an exception (the worker already let go).
+  PyEval_RestoreThread(python);
   if (interrupted) throw py::error_already_set();
   if (call->failure) std::rethrow_exception(call->failure);
   return std::move(**result);
@@ -579,7 +564,9 @@ py::tuple trial(py::dict fields, py::object trace) {
 
 PYBIND11_MODULE(_aspomdp, m) {
   m.doc() = "The C++ side of aspomdp; use the aspomdp package, not this module.";
-  std::atexit(aspomdp::park_workers_at_exit);
+  py::module_::import("atexit").attr("register")(
+      py::cpp_function([] { on_exit(aspomdp::end_without_destructors, nullptr); }));
+  pthread_atfork(nullptr, nullptr, aspomdp::forget_the_parents_calls);
   static py::exception<aspomdp::InputError> input_error(m, "InputError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {

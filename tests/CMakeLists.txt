@@ -56,6 +56,9 @@ if(TARGET aspomdp_python)
   set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>"
                  "ASPOMDP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   add_test(NAME python_module COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+  # README's guarantees: bad values named, Ctrl-C for the main thread's call alone, no folder left.
+  add_test(NAME python_module_guarantees
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module_guarantees.py)
   # The example as a user runs it: without PYTHONPATH it finds the module this tree built in
   # build/python (given one only when the build is elsewhere).
   if(CMAKE_BINARY_DIR STREQUAL "${PROJECT_SOURCE_DIR}/build")
@@ -66,8 +69,8 @@ if(TARGET aspomdp_python)
   add_test(NAME python_fig5_example
     COMMAND ${CMAKE_COMMAND} -E env --unset=PYTHONPATH ${fig5_env}
             /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/examples/fig5.py 20 ${CMAKE_CURRENT_BINARY_DIR}/fig5_python.png)
-  set_tests_properties(python_module PROPERTIES ENVIRONMENT "${python_env}")
-  set_tests_properties(python_module python_fig5_example PROPERTIES
+  set_tests_properties(python_module python_module_guarantees PROPERTIES ENVIRONMENT "${python_env}")
+  set_tests_properties(python_module python_module_guarantees python_fig5_example PROPERTIES
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 300)
   set_tests_properties(python_fig5_example PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*fig5_python.png")
 endif()

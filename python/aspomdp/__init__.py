@@ -12,8 +12,14 @@ are the CLI's, value for value:
 
 Functions: run, prior, answer_set, trial, metrics. Bad input raises aspomdp.InputError (a ValueError)
 with the message the CLI prints; a parameter of the wrong type raises TypeError, and a value no
-option could take (a negative seed, a path with a NUL, NaN in a config dict) ValueError, each
-naming the parameter. Paths are taken relative to the current directory.
+option could take (a negative seed, NaN or infinity for a number, a path with a NUL or a lone
+surrogate, a non-str key or NaN in a config dict) ValueError, each naming the parameter. Paths
+are taken relative to the current directory.
+
+Calls release the GIL. Ctrl-C stops a call on the main thread alone (never another thread's) and
+raises KeyboardInterrupt within about 0.5 s, leaving a grounding clingo cannot stop running in
+the background until the interpreter exits. README.md ("From Python") says what happens to
+temporary folders on SIGTERM and SIGKILL.
 """
 
 import io
@@ -166,7 +172,8 @@ def run(config, trials=None, threads=0, seed=None, set=None, progress=False):
     set      -- {parameter: value} overrides, as `--set key=value`
     progress -- print progress lines to stderr
 
-    The GIL is released while trials run; Ctrl-C stops the run promptly (KeyboardInterrupt).
+    The GIL is released while trials run; on the main thread Ctrl-C stops this run alone
+    (KeyboardInterrupt).
     """
     import pandas as pd
 
