@@ -69,10 +69,13 @@ std::string shown(py::handle value) {
   return py::repr(value).cast<std::string>();
 }
 
+// An int, or what stands for one (numpy's integers: __index__); not a bool.
 uint64_t whole_number(py::handle value, const std::string& name) {
-  if (!PyLong_Check(value.ptr()) || PyBool_Check(value.ptr()))
+  if (!PyIndex_Check(value.ptr()) || PyBool_Check(value.ptr()))
     throw py::type_error(name + " must be an int, not " + type_name(value));
-  const unsigned long long n = PyLong_AsUnsignedLongLong(value.ptr());
+  const py::object number = py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr()));
+  if (!number) throw py::error_already_set();
+  const unsigned long long n = PyLong_AsUnsignedLongLong(number.ptr());
   if (PyErr_Occurred()) {  // negative, or beyond 64 bits
     PyErr_Clear();
     throw py::value_error(name + " = " + shown(value) +
@@ -83,7 +86,7 @@ uint64_t whole_number(py::handle value, const std::string& name) {
 
 // Every number parameter is a probability: infinity and NaN are no value of any.
 double real_number(py::handle value, const std::string& name) {
-  if (!(PyLong_Check(value.ptr()) || PyFloat_Check(value.ptr())) || PyBool_Check(value.ptr()))
+  if (!(PyIndex_Check(value.ptr()) || PyFloat_Check(value.ptr())) || PyBool_Check(value.ptr()))
     throw py::type_error(name + " must be a number, not " + type_name(value));
   const double x = PyFloat_AsDouble(value.ptr());
   if (PyErr_Occurred()) {  // an int beyond a double's range

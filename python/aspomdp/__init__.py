@@ -25,6 +25,7 @@ temporary folders on SIGTERM and SIGKILL.
 import io
 import json
 import math
+import numbers
 import os
 
 from ._aspomdp import InputError
@@ -79,7 +80,8 @@ def _setting(value, where):
     """One --set/--option value as the CLI's text."""
     if isinstance(value, bool):
         return "true" if value else "false"
-    if isinstance(value, int):
+    if isinstance(value, numbers.Integral):  # numpy's integers too
+        value = int(value)
         if not -2**63 <= value < 2**64:
             raise ValueError(f"{where} = {_shown(value)}: beyond 64 bits")
         return str(value)
@@ -154,11 +156,11 @@ def _start(value):
     if len(value) != 2:
         raise ValueError(f"start must be (x, y), two ints, not {len(value)} items")
     for v in value:
-        if not isinstance(v, int) or isinstance(v, bool):
+        if not isinstance(v, numbers.Integral) or isinstance(v, bool):
             raise TypeError(f"start must be (x, y), two ints, not {type(v).__name__} items")
-        if not -2**63 <= v < 2**64:
-            raise ValueError(f"start = ({_shown(value[0])}, {_shown(value[1])}): beyond 64 bits")
-    return f"{value[0]},{value[1]}"
+        if not -2**63 <= int(v) < 2**64:
+            raise ValueError(f"start = ({_shown(int(value[0]))}, {_shown(int(value[1]))}): beyond 64 bits")
+    return f"{int(value[0])},{int(value[1])}"
 
 
 def run(config, trials=None, threads=0, seed=None, set=None, progress=False):

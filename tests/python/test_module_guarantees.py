@@ -124,6 +124,12 @@ class ParameterErrors(unittest.TestCase):
         self.assertEqual(a, b)
         self.assertEqual(aspomdp.prior(pathlib.Path(KB), "printer", epsilon=0),
                          aspomdp.prior(KB, "printer", epsilon=0.0))
+        # numpy's numbers, as a DataFrame hands them out.
+        import numpy as np
+        c = aspomdp.trial(DOMAIN, "heuristic", np.int64(3), trial=np.uint8(0), knowledge=np.float64(0.5),
+                          target_classes=["book"], start=(np.int32(3), np.int64(2)), time_limit=np.int64(900))
+        self.assertEqual(c, aspomdp.trial(DOMAIN, "heuristic", 3, knowledge=0.5, target_classes=["book"],
+                                          start="3,2", time_limit=900))
 
 
 EXPLOSIVE_PROGRAM = "q(1).\nq(X+1) :- q(X).\n"  # grounds for ever
