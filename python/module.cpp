@@ -238,6 +238,13 @@ Call::~Call() {
   if (!folder.empty()) fs::remove_all(folder, ignored);
 }
 
+void remove_every_folder() {
+  const std::lock_guard<std::mutex> lock(calls().mutex);
+  std::error_code ignored;
+  for (Call* call : calls().live)
+    if (!call->folder.empty()) fs::remove_all(call->folder, ignored);
+}
+
 // SIGTERM's default kills the process at once, leaving a run's folder: instead every call is
 // stopped (given 2 s to wind down), every folder removed, and the process then killed by the
 // same SIGTERM, as if nothing had been in the way.
@@ -256,12 +263,7 @@ Call::~Call() {
       return call->running;
     });
   }
-  {
-    const std::lock_guard<std::mutex> lock(all.mutex);
-    std::error_code ignored;
-    for (Call* call : all.live)
-      if (!call->folder.empty()) fs::remove_all(call->folder, ignored);
-  }
+  remove_every_folder();
   std::signal(SIGTERM, SIG_DFL);
   sigset_t terminate;
   sigemptyset(&terminate);
@@ -317,6 +319,7 @@ std::atomic<int> workers_alive{0};
 
 void end_without_destructors(int status, void*) {
   if (workers_alive.load() == 0) return;
+  remove_every_folder();  // of the calls whose workers are still at it
   std::fflush(nullptr);
   std::_Exit(status);
 }

@@ -135,16 +135,27 @@ class ParameterErrors(unittest.TestCase):
 EXPLOSIVE_PROGRAM = "q(1).\nq(X+1) :- q(X).\n"  # grounds for ever
 
 
-def explosive_kb(folder):
-    with open(os.path.join(SOURCE, KB)) as f:
+def explosive_kb(folder, base=KB):
+    with open(os.path.join(SOURCE, base)) as f:
         kb = json.load(f)
-    kb["programs"] = ["explosive.lp"]
+    kb["programs"] = kb.get("programs", []) + ["explosive.lp"]
     with open(os.path.join(folder, "explosive.lp"), "w") as f:
         f.write(EXPLOSIVE_PROGRAM)
-    path = os.path.join(folder, "kb.json")
+    path = os.path.join(folder, os.path.basename(base))
     with open(path, "w") as f:
         json.dump(kb, f)
     return path
+
+
+def explosive_experiment(folder):
+    """An experiment whose domain's KB grounds for ever."""
+    with open(os.path.join(SOURCE, "configs/domain_paper.json")) as f:
+        domain = json.load(f)
+    domain["kb"] = explosive_kb(folder, os.path.join("configs", domain["kb"]))
+    path = os.path.join(folder, "domain.json")
+    with open(path, "w") as f:
+        json.dump(domain, f)
+    return {"experiment": "explosive", "domain": path, "trials": 2, "strategies": [{"strategy": "asp_pomdp"}]}
 
 
 def python(code, **env):
@@ -187,11 +198,13 @@ class Interruption(unittest.TestCase):
 
     def test_ctrl_c_ends_a_grounding_that_never_ends(self):
         # In a child process: the abandoned grounding goes on using memory until its process ends.
-        with tempfile.TemporaryDirectory() as folder:
+        with tempfile.TemporaryDirectory() as folder, tempfile.TemporaryDirectory() as tmp:
+            experiment = explosive_experiment(folder)
             kb = explosive_kb(folder)
             done = python(f"""
                 import json, os, signal, threading, time, aspomdp
-                for call in (lambda: aspomdp.prior({kb!r}, "printer"), lambda: aspomdp.answer_set({kb!r})):
+                for call in (lambda: aspomdp.prior({kb!r}, "printer"), lambda: aspomdp.answer_set({kb!r}),
+                             lambda: aspomdp.run({experiment!r}, threads=1)):
                     signalled = []
                     threading.Timer(0.5, lambda: (signalled.append(time.time()),
                                                   os.kill(os.getpid(), signal.SIGINT))).start()
@@ -202,14 +215,16 @@ class Interruption(unittest.TestCase):
                         print("interrupted after", round(time.time() - signalled[0], 1), "s")
                 print(json.dumps(aspomdp.prior({KB!r}, "printer")))
                 raise SystemExit(3)
-            """)
+            """, TMPDIR=tmp)
+            left = os.listdir(tmp)
         # The groundings still going do not crash the exit, nor change its status or lose output.
         self.assertEqual(done.returncode, 3, done.stderr)
         lines = done.stdout.splitlines()
-        self.assertEqual(len(lines), 3, done.stdout)
-        for line in lines[:2]:
+        self.assertEqual(len(lines), 4, done.stdout)
+        for line in lines[:3]:
             self.assertRegex(line, r"^interrupted after (0\.\d|1\.0) s$")
-        self.assertEqual(json.loads(lines[2]), aspomdp.prior(KB, "printer"))  # the module still works
+        self.assertEqual(json.loads(lines[3]), aspomdp.prior(KB, "printer"))  # the module still works
+        self.assertEqual(left, [])  # the abandoned run's folder went at the exit
 
     def test_a_child_forked_during_a_call_still_dies_of_sigterm(self):
         # The call's SIGTERM handler is its process's alone; and the parent's exit, its daemon
@@ -246,8 +261,8 @@ class TemporaryFolders(unittest.TestCase):
     def tearDown(self):
         subprocess.run(["rm", "-rf", self.tmp])
 
-    def kill_mid_run(self, sig):
-        child = subprocess.Popen([sys.executable, "-c", textwrap.dedent(self.CHILD_RUN)], cwd=SOURCE,
+    def kill_mid_run(self, sig, code=CHILD_RUN):
+        child = subprocess.Popen([sys.executable, "-c", textwrap.dedent(code)], cwd=SOURCE,
                                  stdout=subprocess.PIPE, text=True, env=dict(os.environ, TMPDIR=self.tmp))
         self.assertEqual(child.stdout.readline(), "started\n")
         time.sleep(1.0)
@@ -261,6 +276,18 @@ class TemporaryFolders(unittest.TestCase):
 
     def test_sigterm_mid_run_leaves_no_folder(self):
         self.kill_mid_run(signal.SIGTERM)
+        self.assertEqual(os.listdir(self.tmp), [])
+
+    def test_sigterm_during_a_grounding_that_never_ends_leaves_no_folder(self):
+        with tempfile.TemporaryDirectory() as folder:
+            experiment = explosive_experiment(folder)
+            start = time.time()
+            self.kill_mid_run(signal.SIGTERM, f"""
+                import aspomdp
+                print("started", flush=True)
+                aspomdp.run({experiment!r}, threads=1)
+            """)
+        self.assertLess(time.time() - start, 1.0 + 2.0 + 2.0)  # 2 s for the calls to stop
         self.assertEqual(os.listdir(self.tmp), [])
 
     def test_the_next_run_removes_what_sigkill_left(self):
