@@ -56,12 +56,14 @@ class Monitor {
   }
   void add(Watch::Entry* entry) {
     const std::lock_guard<std::mutex> lock(mutex_);
+    const bool idle = entries_.empty();
     entries_.push_back(entry);
     if (!started_) {
       started_ = true;
       std::thread([this] { loop(); }).detach();
     }
-    wake_.notify_one();
+    // Only an idle monitor sleeps until told: a solve a query (thousands a run) must not wake it.
+    if (idle) wake_.notify_one();
   }
   void remove(Watch::Entry* entry) {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -75,7 +77,11 @@ class Monitor {
       if (entries_.empty()) wake_.wait(lock);
       wake_.wait_for(lock, std::chrono::milliseconds(25));
       const int signal = stop_signal.load(std::memory_order_relaxed);
-      const double megabytes = entries_.empty() ? 0.0 : resident_megabytes();
+      // /proc is read only while a grounding with a memory budget is watched.
+      const bool weighs = std::any_of(entries_.begin(), entries_.end(), [](const Watch::Entry* e) {
+        return !e->interrupt && e->budget.megabytes > 0;
+      });
+      const double megabytes = weighs ? resident_megabytes() : 0.0;
       for (Watch::Entry* entry : entries_) check(*entry, signal, megabytes);
     }
   }
