@@ -196,8 +196,9 @@ TEST(KbInput, StepsAndProgramsAreCheckedNotCoerced) {
 // A folder kb/ holding the KB, beside secret/ which it may not reach.
 struct IncludeFolders {
   // A folder of each test's own: ctest runs the tests of this file side by side.
-  std::filesystem::path dir = testing::temp_dir(
-      std::string("kb_includes_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::filesystem::path dir =
+      testing::temp_dir(std::string("kb_includes_") +
+                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
   std::filesystem::path kb = dir / "kb";
   std::string k = kb.string();  // for expected messages
   IncludeFolders() {

@@ -1217,5 +1217,66 @@ TEST(ScaleOut, AnEmptyOutIsRefused) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);  // err
 }
 
+// One decision of a large POUCT takes tens of seconds. A signal to rank 1 reaches rank 0's
+// planner inside its decision (its main thread looks for stops while the jobs run elsewhere),
+// so the job ends in about a second, not after the 10 s a rank waits before it gives up on the
+// others (52 s once: the planner never looked).
+TEST(ScaleOut, ASignalToRankOneStopsRankZerosPlannerMidDecision) {
+  if (shell("command -v mpirun >/dev/null") != 0)
+    GTEST_SKIP() << "mpirun not installed (scripts/setup installs it)";
+  const fs::path dir = testing::temp_dir("scaleout_mpi_pouct");
+  testing::write_file(dir / "pouct.json",
+                      R"({"experiment": "pouct", "domain": ")" + config("domain_paper.json") +
+                          R"(", "trials": 4, "strategies": [{"strategy": "pomdp_only", )"
+                          R"("policy": "pouct", "simulations": 1000000, "depth": 1000}]})");
+  std::vector<std::string> argv = {"env",
+                                   "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0",
+                                   "OMPI_ALLOW_RUN_AS_ROOT=1",
+                                   "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1",
+                                   "OMPI_MCA_rmaps_base_oversubscribe=1",
+                                   "mpirun",
+                                   "--oversubscribe",
+                                   "-n",
+                                   "2",
+                                   ASPOMDP_CLI,
+                                   "run",
+                                   (dir / "pouct.json").string(),
+                                   "--mpi",
+                                   "--chunk-jobs",
+                                   "1",
+                                   "--threads",
+                                   "1",
+                                   "--quiet",
+                                   "--out",
+                                   (dir / "out").string()};
+  std::vector<char*> raw;
+  for (std::string& a : argv) raw.push_back(a.data());
+  raw.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  const std::string err = (dir / "err").string();
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t mpirun = -1;
+  ASSERT_EQ(posix_spawnp(&mpirun, "env", &actions, nullptr, raw.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  pid_t rank = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while ((rank = rank_pid((dir / "out").string(), 1)) < 0 &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_GT(rank, 0) << "rank 1 not found";
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // both ranks deep in a first decision
+  ASSERT_EQ(chunk_files(dir / "out" / "pouct" / "checkpoint"), 0u) << "a decision ended first";
+  const auto sent = std::chrono::steady_clock::now();
+  ::kill(rank, SIGTERM);
+  EXPECT_EQ(wait_status(mpirun), 143) << read_text(dir / "err");
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(),
+            2.0 + 2 * kStopSeconds)
+      << read_text(dir / "err");
+  EXPECT_NE(read_text(dir / "err").find("rank 0 stopped (SIGTERM sent to rank 1): "),
+            std::string::npos)
+      << read_text(dir / "err");
+}
+
 }  // namespace
 }  // namespace aspomdp

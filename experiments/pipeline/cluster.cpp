@@ -3,6 +3,10 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <functional>
 #include <thread>
 
 #include "experiments/outputs.hpp"
@@ -20,24 +24,49 @@ std::vector<JobRange> chunks_of(JobRange range, size_t chunk_jobs) {
 
 namespace {
 
+// Over MPI only the main thread may call MPI, and one decision of a trial can take seconds: so
+// the jobs run on another thread while the main thread looks for another rank's stop every few
+// milliseconds (a stop it finds sets stop_signal, which every job and planner checks).
+void with_stop_polling(Cluster& cluster, const std::function<void()>& work) {
+  std::exception_ptr failure;
+  std::atomic<bool> finished{false};
+  std::thread worker([&] {
+    try {
+      work();
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    finished = true;
+  });
+  while (!finished) {
+    cluster.poll_stop();
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  worker.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 // Runs jobs [range) with every thread and returns their trials.csv lines, in job order.
-// A rank's main thread (the only one that may call MPI) looks for another's stop between jobs.
 std::string run_chunk(const ExperimentPlan& plan, const ExperimentConfig& config,
                       const std::vector<Column>& columns, JobRange range, Progress& progress,
                       Cluster* cluster, const std::atomic<int>& stop) {
   const size_t strategies = config.strategies.size();
   std::vector<ExperimentRow> rows(range.size() * strategies);
-  const std::thread::id main_thread = std::this_thread::get_id();
-  tbb::parallel_for(tbb::blocked_range<size_t>(range.begin, range.end, 1),
-                    [&](const tbb::blocked_range<size_t>& r) {
-                      for (size_t job = r.begin(); job != r.end(); ++job) {
-                        if (cluster && std::this_thread::get_id() == main_thread)
-                          cluster->poll_stop();
-                        if (const int signal = stop.load()) throw Interrupted(signal, "");
-                        plan.run_job(job, &rows[(job - range.begin) * strategies]);
-                        progress.add(1);
-                      }
-                    });
+  auto run_jobs = [&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(range.begin, range.end, 1),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t job = r.begin(); job != r.end(); ++job) {
+                          if (const int signal = stop.load()) throw Interrupted(signal, "");
+                          plan.run_job(job, &rows[(job - range.begin) * strategies]);
+                          progress.add(1);
+                        }
+                      });
+  };
+  if (cluster) {
+    with_stop_polling(*cluster, run_jobs);
+  } else {
+    run_jobs();
+  }
   std::string text;
   for (const ExperimentRow& row : rows) {
     text += csv_line(columns, row);
