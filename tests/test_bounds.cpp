@@ -29,21 +29,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-// As tests/test_scaleout.cpp: a process under AddressSanitizer exits several times slower.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kStopSeconds = 3.0;
-#else
-constexpr double kStopSeconds = 1.0;
-#endif
-
-std::string config(const std::string& name) {
-  return (testing::source_dir() / "configs" / name).string();
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using testing::config;
+using testing::kStopSeconds;
+using testing::read_text;
 
 pid_t start_cli(const std::vector<std::string>& arguments, const fs::path& err) {
   std::vector<std::string> argv = {ASPOMDP_CLI};

@@ -28,24 +28,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// How long a stopped run may take to exit. Under AddressSanitizer a process frees memory
-// several times slower and LeakSanitizer scans the heap at exit: the long trial below (a map of
-// 640 000 cells, each with its own neighbour and field-of-view lists) measured 0.6-0.9 s there
-// on an idle machine and 1.1 s on a loaded one, against 0.1 s in the plain build.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kStopSeconds = 3.0;
-#else
-constexpr double kStopSeconds = 1.0;
-#endif
-
-std::string config(const std::string& name) {
-  return (testing::source_dir() / "configs" / name).string();
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
+using testing::config;
+using testing::kStopSeconds;
+using testing::read_text;
 
 int shell(const std::string& command) {
   const int raw = std::system(command.c_str());

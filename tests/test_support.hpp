@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "core/kb/kb_spec.hpp"
@@ -24,6 +25,27 @@ inline std::filesystem::path write_file(const std::filesystem::path& path,
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }
+
+// A file's bytes ("" when it cannot be read).
+inline std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// A shipped configuration file's path: configs/NAME.
+inline std::string config(const std::string& name) {
+  return (source_dir() / "configs" / name).string();
+}
+
+// How long a stopped process may take to exit. Under AddressSanitizer a process frees memory
+// several times slower and LeakSanitizer scans the heap at exit: a long trial (a map of 640 000
+// cells, each with its own neighbour and field-of-view lists) measured 0.6-0.9 s there on an
+// idle machine and 1.1 s on a loaded one, against 0.1 s in the plain build.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kStopSeconds = 3.0;
+#else
+constexpr double kStopSeconds = 1.0;
+#endif
 
 inline KbSpec kb_from_json(const std::string& text, const std::filesystem::path& base = {}) {
   return parse_kb_text(text, "test.json", base);
