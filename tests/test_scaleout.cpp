@@ -1005,7 +1005,7 @@ TEST(ScaleOut, AShortenedOrEmptyRecordIsRunAgain) {
 }
 
 // A header claiming 3 000 000 000 bytes (the file holds a few thousand) is damage, reported,
-// not a 2.8 GiB allocation: under a 1.5 GiB address-space limit the resume still succeeds.
+// not a 2.8 GiB allocation: under a 1.5 GiB memory cap the resume still succeeds.
 TEST(ScaleOut, ARecordLongerThanTheFileIsDamageNotAnAllocation) {
   const fs::path dir = testing::temp_dir("scaleout_long_claim");
   const fs::path plain = plain_run(dir, 8);
@@ -1015,8 +1015,14 @@ TEST(ScaleOut, ARecordLongerThanTheFileIsDamageNotAnAllocation) {
   second.replace(second.find(" " + bytes + " "), bytes.size() + 2, " 3000000000 ");
   const size_t rest = second.size() - second.find('\n') - 1 + run.record(2).size();
   write_checkpoint(dir, run.manifest, run.record(0) + second + run.record(2));
-  ASSERT_EQ(shell("sh -c 'ulimit -v 1500000; exec " + small_cli(dir) + " --resume' 2>" +
-                  (dir / "err").string()),
+  // AddressSanitizer reserves terabytes of address space, so there the cap is its own: an
+  // allocation over 1500 MB aborts the run.
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string cap = "ASAN_OPTIONS=abort_on_error=1:max_allocation_size_mb=1500 exec ";
+#else
+  const std::string cap = "ulimit -v 1500000; exec ";
+#endif
+  ASSERT_EQ(shell("sh -c '" + cap + small_cli(dir) + " --resume' 2>" + (dir / "err").string()),
             0)
       << read_text(dir / "err");
   EXPECT_NE(read_text(dir / "err")
