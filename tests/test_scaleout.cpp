@@ -1022,8 +1022,7 @@ TEST(ScaleOut, ARecordLongerThanTheFileIsDamageNotAnAllocation) {
 #else
   const std::string cap = "ulimit -v 1500000; exec ";
 #endif
-  ASSERT_EQ(shell("sh -c '" + cap + small_cli(dir) + " --resume' 2>" + (dir / "err").string()),
-            0)
+  ASSERT_EQ(shell("sh -c '" + cap + small_cli(dir) + " --resume' 2>" + (dir / "err").string()), 0)
       << read_text(dir / "err");
   EXPECT_NE(read_text(dir / "err")
                 .find("record 2 (chunk 1) claims 3000000000 bytes, but only " +
