@@ -10,6 +10,7 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -280,20 +281,19 @@ OutputLock::~OutputLock() {
   if (!created_.empty()) std::filesystem::remove(created_, ec);  // only removes it if empty
 }
 
-namespace {
-// "3.2 GiB", "40 MiB", "12 KiB": a small amount is not "0.0 GiB".
+// Three significant digits in the largest unit that keeps a whole part ("564 GiB", "2.25 GiB",
+// "0.577 MiB"): a small amount is not "0.0 GiB".
 std::string size_text(double bytes) {
   char text[48];
-  if (bytes >= 1073741824.0) {
-    std::snprintf(text, sizeof text, "%.1f GiB", bytes / 1073741824.0);
-  } else if (bytes >= 1048576.0) {
-    std::snprintf(text, sizeof text, "%.0f MiB", bytes / 1048576.0);
+  if (bytes >= 1099511627776.0) {
+    std::snprintf(text, sizeof text, "%.3g TiB", bytes / 1099511627776.0);
+  } else if (bytes >= 1073741824.0) {
+    std::snprintf(text, sizeof text, "%.3g GiB", bytes / 1073741824.0);
   } else {
-    std::snprintf(text, sizeof text, "%.0f KiB", std::ceil(bytes / 1024.0));
+    std::snprintf(text, sizeof text, "%.3g MiB", std::max(bytes, 0.0) / 1048576.0);
   }
   return text;
 }
-}  // namespace
 
 void refuse_beyond_memory(double bytes, const std::string& what, const std::string& advice) {
   const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) *

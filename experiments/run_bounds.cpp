@@ -10,6 +10,7 @@
 
 #include "core/base/input_error.hpp"
 #include "core/kb/knowledge_base.hpp"
+#include "experiments/files.hpp"
 #include "sim/domain.hpp"
 
 namespace aspomdp {
@@ -30,18 +31,6 @@ constexpr double kPouctActionBytes = 24, kPouctNodeBytes = 16;
 constexpr double kLookaheadChoiceBytes = 32, kLookaheadNodeBytes = 32;
 
 double limit_gigabytes = 0;
-
-std::string size_text(double bytes) {
-  char text[48];
-  if (bytes >= 1099511627776.0) {
-    std::snprintf(text, sizeof text, "%.3g TiB", bytes / 1099511627776.0);
-  } else if (bytes >= 1073741824.0) {
-    std::snprintf(text, sizeof text, "%.3g GiB", bytes / 1073741824.0);
-  } else {
-    std::snprintf(text, sizeof text, "%.3g MiB", std::max(bytes, 0.0) / 1048576.0);
-  }
-  return text;
-}
 
 std::string count_text(double n) {
   char text[48];

@@ -32,22 +32,7 @@ using Clock = std::chrono::steady_clock;
 using testing::config;
 using testing::kStopSeconds;
 using testing::read_text;
-
-pid_t start_cli(const std::vector<std::string>& arguments, const fs::path& err) {
-  std::vector<std::string> argv = {ASPOMDP_CLI};
-  argv.insert(argv.end(), arguments.begin(), arguments.end());
-  std::vector<char*> raw;
-  for (std::string& a : argv) raw.push_back(a.data());
-  raw.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  posix_spawn(&pid, raw[0], &actions, nullptr, raw.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
-}
+using testing::start_cli;
 
 struct Ended {
   int status;  // the exit status, or minus the signal that killed it
@@ -64,7 +49,7 @@ Ended wait_for(pid_t pid, Clock::time_point since) {
 
 Ended run_to_end(const std::vector<std::string>& arguments, const fs::path& err) {
   const auto start = Clock::now();
-  return wait_for(start_cli(arguments, err), start);
+  return wait_for(start_cli(arguments, err, true), start);
 }
 
 // Six parameters of ten values each: 10^6 sweep points, one trial each.
@@ -203,7 +188,7 @@ TEST(Bounds, SigintAndSigtermStopAGroundingWithinASecond) {
   for (const auto& [arguments, signal, status] :
        std::vector<std::tuple<std::vector<std::string>, int, int>>{
            {prior, SIGINT, -SIGINT}, {run, SIGINT, 130}, {run, SIGTERM, 143}}) {
-    const pid_t pid = start_cli(arguments, dir / "err");
+    const pid_t pid = start_cli(arguments, dir / "err", true);
     std::this_thread::sleep_for(std::chrono::seconds(1));  // well into the grounding
     const auto sent = Clock::now();
     ::kill(pid, signal);
@@ -230,7 +215,7 @@ TEST(Bounds, SigintStopsAPouctDecisionWithinASecond) {
       "policy": "pouct", "simulations": 1000000, "depth": 1000, "pouct_width": 10}]})");
   const pid_t pid = start_cli({"run", (dir / "pouct.json").string(), "--quiet", "--threads", "1",
                                "--out", (dir / "out").string()},
-                              dir / "err");
+                              dir / "err", true);
   // The checkpoint's manifest is written once start-up is over: then the trial is under way.
   const auto deadline = Clock::now() + std::chrono::seconds(60);
   while (!fs::exists(dir / "out" / "pouct" / "checkpoint" / "manifest.json") &&

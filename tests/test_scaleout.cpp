@@ -31,26 +31,11 @@ namespace fs = std::filesystem;
 using testing::config;
 using testing::kStopSeconds;
 using testing::read_text;
+using testing::start_cli;
 
 int shell(const std::string& command) {
   const int raw = std::system(command.c_str());
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-}
-
-// The CLI started in the background (stderr to `err`), to be signalled.
-pid_t start_cli(const std::vector<std::string>& arguments, const fs::path& err) {
-  std::vector<std::string> argv = {ASPOMDP_CLI};
-  argv.insert(argv.end(), arguments.begin(), arguments.end());
-  std::vector<char*> raw;
-  for (std::string& a : argv) raw.push_back(a.data());
-  raw.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = -1;
-  posix_spawn(&pid, raw[0], &actions, nullptr, raw.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
 }
 
 int wait_status(pid_t pid, bool* signalled = nullptr) {

@@ -1,10 +1,15 @@
 // Helpers shared by the tests.
 #pragma once
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <unistd.h>  // environ
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include "core/kb/kb_spec.hpp"
 
@@ -46,6 +51,25 @@ constexpr double kStopSeconds = 3.0;
 #else
 constexpr double kStopSeconds = 1.0;
 #endif
+
+// The CLI started in the background with `arguments`, its stderr to `err` (and its stdout to
+// /dev/null when `quiet`), to be signalled or waited for.
+inline pid_t start_cli(const std::vector<std::string>& arguments, const std::filesystem::path& err,
+                       bool quiet = false) {
+  std::vector<std::string> argv = {ASPOMDP_CLI};
+  argv.insert(argv.end(), arguments.begin(), arguments.end());
+  std::vector<char*> raw;
+  for (std::string& a : argv) raw.push_back(a.data());
+  raw.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet) posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  posix_spawn(&pid, raw[0], &actions, nullptr, raw.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
 
 inline KbSpec kb_from_json(const std::string& text, const std::filesystem::path& base = {}) {
   return parse_kb_text(text, "test.json", base);
