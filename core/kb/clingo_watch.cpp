@@ -18,7 +18,7 @@
 namespace aspomdp::asp {
 
 struct Watch::Entry {
-  Budget budget;
+  const Budget* budget = nullptr;
   std::function<void()> interrupt;  // empty: a grounding
   std::chrono::steady_clock::time_point start;
   double start_megabytes = 0;
@@ -79,7 +79,7 @@ class Monitor {
       const int signal = stop_signal.load(std::memory_order_relaxed);
       // /proc is read only while a grounding with a memory budget is watched.
       const bool weighs = std::any_of(entries_.begin(), entries_.end(), [](const Watch::Entry* e) {
-        return !e->interrupt && e->budget.megabytes > 0;
+        return !e->interrupt && e->budget->megabytes > 0;
       });
       const double megabytes = weighs ? resident_megabytes() : 0.0;
       for (Watch::Entry* entry : entries_) check(*entry, signal, megabytes);
@@ -89,7 +89,7 @@ class Monitor {
   static void check(Watch::Entry& e, int signal, double megabytes) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - e.start).count();
-    const bool over_time = e.budget.seconds > 0 && elapsed > e.budget.seconds;
+    const bool over_time = e.budget->seconds > 0 && elapsed > e.budget->seconds;
     if (e.interrupt) {
       if (e.interrupted_by.load() != 0 || !(signal != 0 || over_time)) return;
       e.interrupted_by.store(signal != 0 ? signal : Watch::kOverTime);
@@ -99,16 +99,16 @@ class Monitor {
     const BudgetExit exit = budget_exit.load();
     if (signal != 0) {
       exit(128 + signal, std::string("stopped by ") + (signal == SIGINT ? "SIGINT" : "SIGTERM") +
-                             " while " + e.budget.what +
+                             " while " + e.budget->what +
                              " (clingo cannot interrupt a grounding, so the process ends here; "
                              "a run's checkpoint keeps the chunks it had saved)");
     } else if (over_time) {
-      exit(2, e.budget.what + " took more than " + seconds_text(e.budget.seconds) +
-                  e.budget.suspects +
+      exit(2, e.budget->what + " took more than " + seconds_text(e.budget->seconds) +
+                  e.budget->suspects +
                   "; the KB's \"grounding_seconds\" raises the limit if that is expected");
-    } else if (e.budget.megabytes > 0 && megabytes - e.start_megabytes > e.budget.megabytes) {
-      exit(2, e.budget.what + " exceeded " + std::to_string(std::lround(e.budget.megabytes)) +
-                  " MB of memory after " + seconds_text(elapsed) + e.budget.suspects +
+    } else if (e.budget->megabytes > 0 && megabytes - e.start_megabytes > e.budget->megabytes) {
+      exit(2, e.budget->what + " exceeded " + std::to_string(std::lround(e.budget->megabytes)) +
+                  " MB of memory after " + seconds_text(elapsed) + e.budget->suspects +
                   "; the KB's \"grounding_megabytes\" raises the limit if that is expected");
     }
   }
@@ -135,7 +135,7 @@ double resident_megabytes() {
 }
 
 Watch::Watch(const Budget& budget, std::function<void()> interrupt) : entry_(new Entry) {
-  entry_->budget = budget;
+  entry_->budget = &budget;
   entry_->interrupt = std::move(interrupt);
   entry_->start = std::chrono::steady_clock::now();
   // A solve's memory is not watched, so it need not read /proc at every query.

@@ -34,6 +34,7 @@ void set_budget_exit(BudgetExit exit);
 
 // Watched while it lives. With `interrupt` empty it watches a grounding (the process ends on
 // a breach), otherwise a solve (interrupt is called once, from the monitor's thread).
+// `budget` must outlive the watch: it is read, not copied (a KB query solves thousands of times).
 class Watch {
  public:
   Watch(const Budget& budget, std::function<void()> interrupt = {});
