@@ -1,5 +1,6 @@
 """Every quantitative and qualitative claim of the paper's §IV-A and §III-C2, measured on a
-results directory with a verdict each, in four columns:
+results directory with a verdict each, in four columns, and the first column's verdict over the
+plausible range of every value the paper leaves unstated:
   clustered   -- the paper's simulation (learned perception: each look drawn afresh from the
                  learned models) with class-clustered placement: configs/<experiment>.json
   independent -- the same with independent placement: <experiment>_independent.json
@@ -8,21 +9,34 @@ results directory with a verdict each, in four columns:
                  <experiment>_camera.json, where that configuration exists
   camera, correlated -- the same runs' correlation-aware robot (strategies named *_correlated
                  stand in for their namesakes)
+  over the range -- the clustered column's verdict at each point of configs/robustness.json
+                 (RESULTS_DIR/robustness/<axis>/<point>/, written by scripts/robustness): the
+                 values vary one at a time, the others at the reproduction's
 
 Usage: scripts/claims [RESULTS_DIR]   (default: the repository's results; writes RESULTS_DIR/claims.md
        and prints it). A results directory none of whose claims could be measured, or with a
        summary.json that cannot be read, is refused (one line on stderr, exit 2, nothing written).
 
-Verdicts (defined once, applied by the code below):
-  holds   -- every part of the claim holds: a number the paper gives "≈ x" is within the
-             tolerance (0.05 for accuracies and shares, 15 % for times and time factors); a
-             direction the paper states has our sign and is significant (paired p < 0.05) where
-             it compares two strategies; a p-value the paper reports is matched by the same sign
-             and p < 0.001 (the paper's are all below 1e-8; their size depends on noise levels
-             and trial counts it does not give).
-  close   -- every part has the paper's direction, and numbers lie within twice the tolerance,
-             or a direction holds without significance.
-  differs -- anything else.
+Every measured value is given with its 95 % interval [lo, hi]: a mean's from summary.json, a
+paired difference's from its paired test, a ratio of means by the delta method over the paired
+trials, a value read off curves (Fig. 7) by a bootstrap over trials (1000 resamples, seed 1).
+Verdicts (defined once, applied by the code below) are taken over that interval, not its middle:
+  holds   -- every part of the claim holds over the whole interval: a number the paper gives
+             "≈ x" is within the tolerance (0.05 for accuracies and shares, 15 % for times and
+             time factors); a direction the paper states has our sign with the interval clear of
+             zero where it compares two strategies; a p-value the paper reports is matched by
+             the same sign and p < 0.001 (the paper's are all below 1e-8; their size depends on
+             noise levels and trial counts it does not give).
+  close   -- every part has the paper's direction, and numbers lie within twice the tolerance
+             over the whole interval; or a reported p lies in [0.001, 0.05).
+  differs -- a part fails over the whole interval: a number beyond twice the tolerance, a
+             direction reversed beyond noise, or a stated difference that our interval confines
+             within the tolerance of zero (no difference the paper's size could mean).
+  undecided at n = N -- the interval straddles a threshold between two of the above: more trials
+             decide it (`aspomdp run --until`), not a choice of ours.
+Table I's rows also give the share of disjoint blocks of 50 trials (the paper's count) in which
+the claim holds at the block's own means, so the reader sees how often the paper's trial count
+alone would have shown it.
 """
 import json
 import math
@@ -32,12 +46,13 @@ import subprocess
 import sys
 import tempfile
 
+import numpy as np
 import pandas as pd
 
 from results_dir import REPOSITORY, results_dir
 
-HOLDS, CLOSE, DIFFERS = "holds", "close", "differs"
-RANK = {HOLDS: 0, CLOSE: 1, DIFFERS: 2}
+HOLDS, CLOSE, DIFFERS, UNDECIDED = "holds", "close", "differs", "undecided"
+RANK = {HOLDS: 0, CLOSE: 1, UNDECIDED: 2, DIFFERS: 3}
 CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(REPOSITORY, "build", "experiments", "aspomdp")
 _METRICS = None
 
@@ -123,52 +138,185 @@ def check_metric(metric, paired=False):
         raise KeyError(f"{metric!r} has no paired tests in summary.json (aspomdp metrics)")
 
 
+class Est:
+    """A measured value with its 95 % interval [lo, hi] over n trials (paired trials, for a
+    difference)."""
+
+    def __init__(self, value, lo, hi, n):
+        self.value, self.lo, self.hi, self.n = value, min(lo, hi), max(lo, hi), n
+
+    @staticmethod
+    def exact(value, n=0):
+        return Est(value, value, value, n)
+
+    def __neg__(self):
+        return Est(-self.value, -self.hi, -self.lo, self.n)
+
+    def __sub__(self, other):
+        """Of two values measured apart (not paired): the interval adds in quadrature."""
+        half = math.hypot((self.hi - self.lo) / 2, (other.hi - other.lo) / 2)
+        value = self.value - other.value
+        return Est(value, value - half, value + half, min(self.n, other.n))
+
+    def missing(self):
+        return self.value is None or any(isinstance(x, float) and math.isnan(x) for x in (self.value, self.lo, self.hi))
+
+
+def as_est(x):
+    return x if isinstance(x, Est) else Est.exact(float("nan") if x is None else x)
+
+
+def undecided(n):
+    return f"{UNDECIDED} at n = {n}"
+
+
+def kind(verdict):
+    """holds / close / differs / undecided, without the "at n = ..." of an undecided one."""
+    return verdict.split(" at n")[0] if verdict else verdict
+
+
 def worst(*verdicts):
-    return max(verdicts, key=lambda v: RANK[v])
+    """A claim of several parts: any part that differs, else any undecided, else any close."""
+    chosen = max(verdicts, key=lambda v: RANK[kind(v)])
+    if kind(chosen) == UNDECIDED:  # the part with the fewest trials is the one to extend
+        return min((v for v in verdicts if kind(v) == UNDECIDED), key=lambda v: int(v.rsplit(" ", 1)[1]))
+    return chosen
+
+
+def over(interval_verdicts, n):
+    """One verdict where every point of the interval gives the same, else undecided."""
+    verdicts = set(interval_verdicts)
+    return verdicts.pop() if len(verdicts) == 1 else undecided(n)
 
 
 def near(ours, paper, tolerance):
-    """A number against the paper's "≈ paper", absolute tolerance."""
-    if ours is None or (isinstance(ours, float) and math.isnan(ours)):
+    """A number against the paper's "≈ paper", absolute tolerance, over the interval of ours."""
+    ours = as_est(ours)
+    if ours.missing():
         return DIFFERS
-    gap = abs(ours - paper)
-    return HOLDS if gap <= tolerance else CLOSE if gap <= 2 * tolerance else DIFFERS
+
+    def at(gap):
+        return HOLDS if gap <= tolerance + 1e-12 else CLOSE if gap <= 2 * tolerance + 1e-12 else DIFFERS
+
+    nearest = 0.0 if ours.lo <= paper <= ours.hi else min(abs(ours.lo - paper), abs(ours.hi - paper))
+    farthest = max(abs(ours.lo - paper), abs(ours.hi - paper))
+    return over((at(nearest), at(farthest)), ours.n)
 
 
 def near_relative(ours, paper, share=0.15):
     return near(ours, paper, share * abs(paper))
 
 
-def direction(difference, p, wanted_sign=1):
-    """A stated direction between two strategies: our mean difference's sign and its paired p."""
-    if difference * wanted_sign <= 0:
+def direction(difference, wanted_sign=1, equivalence=None):
+    """A stated direction between two strategies, over the paired difference's interval: our sign
+    clear of zero; the wrong sign clear of zero differs, and so does an interval confined within
+    ±equivalence (the claim's tolerance: no difference of a size the claim could mean)."""
+    d = as_est(difference)
+    if d.missing():
         return DIFFERS
-    return HOLDS if p < 0.05 else CLOSE
+    lo, hi = sorted((wanted_sign * d.lo, wanted_sign * d.hi))
+    if lo > 0:
+        return HOLDS
+    if hi < 0:
+        return DIFFERS
+    if equivalence is not None and -equivalence <= lo and hi <= equivalence:
+        return DIFFERS
+    return undecided(d.n)
 
 
-def reported_p(difference, p, wanted_sign=1):
-    if difference * wanted_sign <= 0:
+def reported_p(difference, p, wanted_sign=1, equivalence=None):
+    """A p-value the paper reports: our sign and p < 0.001 holds, p < 0.05 is close; the wrong
+    sign clear of zero, or no difference beyond ±equivalence, differs."""
+    d = as_est(difference)
+    if d.missing():
         return DIFFERS
-    return HOLDS if p < 1e-3 else CLOSE if p < 0.05 else DIFFERS
+    lo, hi = sorted((wanted_sign * d.lo, wanted_sign * d.hi))
+    if hi < 0:
+        return DIFFERS
+    if d.value * wanted_sign > 0 and p < 1e-3:
+        return HOLDS
+    if d.value * wanted_sign > 0 and p < 0.05:
+        return CLOSE
+    if equivalence is not None and -equivalence <= lo and hi <= equivalence:
+        return DIFFERS
+    return undecided(d.n)
+
+
+def above(e, threshold):
+    """e beyond threshold over its whole interval: holds; below it over the whole: differs."""
+    return HOLDS if e.lo > threshold else DIFFERS if e.hi <= threshold else undecided(e.n)
+
+
+def mean_est(values):
+    """The mean of per-trial values (a numpy array) with its normal 95 % interval."""
+    values = np.asarray(values, dtype=float)
+    n = len(values)
+    if n == 0:
+        return Est(float("nan"), float("nan"), float("nan"), 0)
+    m = float(values.mean())
+    half = 1.96 * float(values.std(ddof=1)) / math.sqrt(n) if n > 1 else float("inf")
+    return Est(m, m - half, m + half, n)
+
+
+def ratio_est(a, b):
+    """mean(a) / mean(b) over paired trials, its interval by the delta method (the covariance of
+    the pairs included): var(R) = (var a - 2 R cov(a, b) + R² var b) / (n mean(b)²)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    n = len(a)
+    r = float(a.mean() / b.mean())
+    cov = np.cov(a, b, ddof=1)
+    var = (cov[0, 0] - 2 * r * cov[0, 1] + r * r * cov[1, 1]) / (n * b.mean() ** 2)
+    half = 1.96 * math.sqrt(max(var, 0.0))
+    return Est(r, r - half, r + half, n), var
+
+
+def fmt_est(e, digits=3, scale=1.0, unit=""):
+    """"0.931 [0.924, 0.938]": the value and its 95 % interval."""
+    e = as_est(e)
+    if e.missing():
+        return "–"
+    if e.lo == e.hi:
+        return f"{scale * e.value:.{digits}f}{unit}"
+    return f"{scale * e.value:.{digits}f}{unit} [{scale * e.lo:.{digits}f}, {scale * e.hi:.{digits}f}]"
 
 
 # The robot of the column being measured: "" for each strategy as named, "_correlated" to read
 # each strategy X from its correlation-aware twin X_correlated where the run has one (a
 # strategy without a twin, the greedy heuristic, has no look model and stands for both).
 ROBOT = ""
+# The robustness point being measured (None: the results directory itself): which experiments
+# it ran (the others read the results directory's own runs, which its value does not touch),
+# the configuration each ran as, and strategies that stand in for their namesakes.
+POINT = None
 
 
 def _renaming(names):
-    """{name in the run: name the claims read} for the column's robot; twins replaced."""
-    if not ROBOT:
-        return {n: n for n in names}
+    """{name in the run: name the claims read} for the column's robot and the point's stand-ins."""
+    names = set(names)
     out = {}
     for n in names:
-        if n.endswith(ROBOT):
+        if ROBOT and n.endswith(ROBOT):
             out[n] = n[:-len(ROBOT)]
-        elif n + ROBOT not in names:
+        elif not (ROBOT and n + ROBOT in names):
             out[n] = n
+    if POINT:
+        for claimed, standing_in in POINT["strategies"].items():
+            if standing_in in out:
+                out = {k: v for k, v in out.items() if v != claimed}
+                out[standing_in] = claimed
     return out
+
+
+def run_folder(results, name):
+    if POINT and name in POINT["experiments"]:
+        return os.path.join(POINT["folder"], POINT["configs"].get(name, name))
+    return os.path.join(results, name)
+
+
+def same(value, wanted):
+    if isinstance(wanted, str) or isinstance(value, str):
+        return value == wanted
+    return value is not None and abs(value - wanted) < 1e-9
 
 
 class Run:
@@ -176,7 +324,7 @@ class Run:
 
     def __init__(self, results, name):
         self.name = name
-        self.dir = os.path.join(results, name)
+        self.dir = run_folder(results, name)
         self.summary = read_summary(os.path.join(self.dir, "summary.json"))
         names = {k for p in self.summary["points"] for k in p["strategies"]}
         self.renaming = _renaming(names)
@@ -197,7 +345,7 @@ class Run:
 
     def point(self, **where):
         for i, p in enumerate(self.summary["points"]):
-            if all(abs(p["point"].get(k, math.nan) - v) < 1e-9 for k, v in where.items()):
+            if all(same(p["point"].get(k), v) for k, v in where.items()):
                 return i, p
         raise KeyError(f"{self.name}: no point {where}")
 
@@ -209,17 +357,39 @@ class Run:
         check_metric(metric)
         return self.point(**where)[1]["strategies"][strategy][metric]
 
+    def est(self, strategy, metric, **where):
+        """A strategy's mean at a point with the 95 % interval summary.json gives it."""
+        s = self.stat(strategy, metric, **where)
+        lo, hi = s["ci95"] if s.get("ci95") else (s["mean"], s["mean"])
+        return Est(s["mean"], lo, hi, s["n"])
+
     def pair(self, a, b, metric, **where):
+        d, p = self.pair_est(a, b, metric, **where)
+        return d.value, p
+
+    def pair_est(self, a, b, metric, **where):
+        """mean(a - b) over the point's paired trials, with its interval and its paired t-test p."""
         check_metric(metric, paired=True)
         point = self.point(**where)[1]["point"]
         for p in self.summary["pairs"]:
             if p["point"] == point and p["metric"] == metric and {p["a"], p["b"]} == {a, b}:
                 sign = 1 if p["a"] == a else -1
-                return sign * p["mean_diff"], p["p_t"]
+                lo, hi = p["ci95"] if p.get("ci95") else (p["mean_diff"], p["mean_diff"])
+                return Est(sign * p["mean_diff"], sign * lo, sign * hi, p.get("n", 0)), p["p_t"]
         raise KeyError(f"{self.name}: no pair {a}, {b}, {metric}")
 
     def values(self, axis):
         return sorted({p["point"][axis] for p in self.summary["points"]})
+
+    def paired(self, metric, **where):
+        """{strategy: its per-trial values of metric at the point, ordered by trial}: one table
+        whose rows are the point's paired trials."""
+        rows = self.rows
+        for k, v in where.items():
+            rows = rows[rows[k] == v] if isinstance(v, str) else rows[(rows[k] - v).abs() < 1e-9]
+        if rows.empty:
+            raise KeyError(f"{self.name}: no trials at {where}")
+        return rows.pivot(index="trial", columns="strategy", values=metric).sort_index()
 
 
 def first_pairs_p(run, a, b, metric, trials, **where):
@@ -261,193 +431,295 @@ def interpolate(curve, x):
 # returns (what we measured, verdict).
 
 def fig4_all_knowledge(r, w):
-    run = Run(r, "fig4" + w)
-    top1 = run.mean("asp_no_defaults", "top1_correct", knowledge=1.0)
-    return f"top-1 {fmt(top1)}", near(top1, 1.0, 0.05)
+    top1 = Run(r, "fig4" + w).est("asp_no_defaults", "top1_correct", knowledge=1.0)
+    return f"top-1 {fmt_est(top1)}", near(top1, 1.0, 0.05)
 
 
 def fig4_falls_with_less_knowledge(r, w):
     run = Run(r, "fig4" + w)
     levels = run.values("knowledge")
-    top1 = [run.mean("asp_no_defaults", "top1_correct", knowledge=k) for k in levels]
-    steps_ok = all(b >= a - 0.02 for a, b in zip(top1, top1[1:]))
-    verdict = HOLDS if steps_ok and top1[-1] - top1[0] > 0.1 else DIFFERS
-    return f"top-1 {fmt(top1[0])} at 0 % → {fmt(top1[len(top1) // 2])} at {levels[len(levels) // 2]:.0%} → {fmt(top1[-1])} at 100 %", verdict
+    top1 = [run.est("asp_no_defaults", "top1_correct", knowledge=k) for k in levels]
+    # Each step down within 0.02 (a mean's noise at these counts), and the whole fall decided.
+    steps_ok = all(b.value >= a.value - 0.02 for a, b in zip(top1, top1[1:]))
+    verdict = worst(HOLDS if steps_ok else DIFFERS, above(top1[-1] - top1[0], 0.1))
+    mid = len(top1) // 2
+    return (f"top-1 {fmt_est(top1[0])} at 0 % → {fmt(top1[mid].value)} at {levels[mid]:.0%} → {fmt_est(top1[-1])} "
+            f"at 100 %"), verdict
 
 
 def fig4_forty_top1(r, w):
-    top1 = Run(r, "fig4" + w).mean("asp_no_defaults", "top1_correct", knowledge=0.4)
-    return f"{fmt(top1)}", near(top1, 0.7, 0.05)
+    top1 = Run(r, "fig4" + w).est("asp_no_defaults", "top1_correct", knowledge=0.4)
+    return fmt_est(top1), near(top1, 0.7, 0.05)
 
 
 def fig4_forty_top2(r, w):
-    top2 = Run(r, "fig4" + w).mean("asp_no_defaults", "top2_correct", knowledge=0.4)
-    return f"{fmt(top2)}", near(top2, 0.9, 0.05)
+    top2 = Run(r, "fig4" + w).est("asp_no_defaults", "top2_correct", knowledge=0.4)
+    return fmt_est(top2), near(top2, 0.9, 0.05)
 
 
 def fig4_defaults_help(r, w):
     run = Run(r, "fig4" + w)
     levels = run.values("knowledge")
-    gains = [run.mean("asp_defaults", "top1_correct", knowledge=k) - run.mean("asp_no_defaults", "top1_correct", knowledge=k)
-             for k in levels]
-    everywhere = all(g >= -0.01 for g in gains[:-1])
-    most_at_low = gains[0] == max(gains)
-    hurt = [f"{k:.0%}" for k, g in zip(levels, gains) if g < -0.01]
-    text = f"gain {fmt(gains[0], 2)} at 0 %, {fmt(gains[len(gains) // 2], 2)} at {levels[len(levels) // 2]:.0%}, {fmt(gains[-1], 2)} at 100 %"
+    gains = []
+    for k in levels:
+        t = run.paired("top1_correct", knowledge=k)
+        gains.append(mean_est(t["asp_defaults"] - t["asp_no_defaults"]))
+    # "Improve" everywhere but at all knowledge (where nothing is left to infer): no gain below
+    # -0.01 beyond noise; "most at small knowledge": the largest gain at 0 %, beyond noise.
+    hurt = [f"{k:.0%}" for k, g in zip(levels, gains) if g.hi < -0.01]
+    unsure = [g for g in gains[:-1] if g.lo < -0.01 <= g.hi]
+    rest = max(gains[1:], key=lambda g: g.value)
+    lead = gains[0] - rest
+    most_at_low = HOLDS if lead.lo > 0 else DIFFERS if lead.hi < 0 else undecided(lead.n)
+    everywhere = DIFFERS if hurt else undecided(unsure[0].n) if unsure else HOLDS
+    verdict = worst(most_at_low, everywhere)
+    if kind(verdict) == DIFFERS and most_at_low == HOLDS:
+        verdict = CLOSE  # the larger part holds: defaults help most where knowledge is scarce
+    mid = len(gains) // 2
+    text = f"gain {fmt_est(gains[0], 2)} at 0 %, {fmt(gains[mid].value, 2)} at {levels[mid]:.0%}, {fmt(gains[-1].value, 2)} at 100 %"
     if hurt:
         text += f"; defaults cost accuracy at {', '.join(hurt)}"
-    return text, HOLDS if everywhere and most_at_low else CLOSE if most_at_low else DIFFERS
+    return text, verdict
 
 
 def fig4_defaults_grow(r, w):
     run = Run(r, "fig4" + w)
-    low, high = run.mean("asp_defaults", "top1_correct", knowledge=0.0), run.mean("asp_defaults", "top1_correct", knowledge=1.0)
-    n = run.stat("asp_defaults", "top1_correct", knowledge=0.0)["n"]
-    se = math.sqrt(low * (1 - low) / n + high * (1 - high) / n)
-    return f"{fmt(low)} → {fmt(high)}", HOLDS if high - low > 2 * se else DIFFERS
+    low, high = run.est("asp_defaults", "top1_correct", knowledge=0.0), run.est("asp_defaults", "top1_correct", knowledge=1.0)
+    return f"{fmt_est(low)} → {fmt_est(high)}", direction(high - low)
 
 
 def fig5_accuracy_up(r, w):
     run = Run(r, "fig5" + w)
-    diff, p = run.pair("asp_pomdp", "pomdp_only", "accuracy", knowledge=0.4, time_limit=100)
+    diff, p = run.pair_est("asp_pomdp", "pomdp_only", "accuracy", knowledge=0.4, time_limit=100)
     return (f"at 40 %, 100 units: {fmt(run.mean('asp_pomdp', 'accuracy', knowledge=0.4, time_limit=100))} vs "
-            f"{fmt(run.mean('pomdp_only', 'accuracy', knowledge=0.4, time_limit=100))} (p_t {fmt_p(p)})"), direction(diff, p)
+            f"{fmt(run.mean('pomdp_only', 'accuracy', knowledge=0.4, time_limit=100))}, difference {fmt_est(diff)} "
+            f"(p_t {fmt_p(p)})"), direction(diff, equivalence=0.05)
 
 
 def fig5_time_down(r, w):
     run = Run(r, "fig5" + w)
     long_limit = max(run.values("time_limit"))
     diff, p = first_pairs_p(run, "asp_pomdp", "pomdp_only", "time", 1000, knowledge=0.4, time_limit=long_limit)
+    # The paper's p at its own 1000 trials: read at ours, the first 1000 pairs.
     verdict = HOLDS if diff < 0 and p < 1e-24 else CLOSE if diff < 0 and p < 0.05 else DIFFERS
+    whole = run.pair_est("asp_pomdp", "pomdp_only", "time", knowledge=0.4, time_limit=long_limit)[0]
     return (f"{fmt(run.mean('asp_pomdp', 'time', knowledge=0.4, time_limit=long_limit), 1)} vs "
-            f"{fmt(run.mean('pomdp_only', 'time', knowledge=0.4, time_limit=long_limit), 1)} units; first 1000 pairs p_t {fmt_p(p)}"), verdict
+            f"{fmt(run.mean('pomdp_only', 'time', knowledge=0.4, time_limit=long_limit), 1)} units "
+            f"(difference {fmt_est(whole, 1)}); first 1000 pairs p_t {fmt_p(p)}"), verdict
 
 
 def fig5_steadily(r, w):
     run = Run(r, "fig5" + w)
     levels = run.values("knowledge")
-    acc = [run.mean("asp_pomdp", "accuracy", knowledge=k, time_limit=100) for k in levels]
-    ok = all(b >= a - 0.02 for a, b in zip(acc, acc[1:])) and acc[-1] - acc[0] > 0.05
-    return " → ".join(fmt(a, 2) for a in acc), HOLDS if ok else DIFFERS
+    acc = [run.est("asp_pomdp", "accuracy", knowledge=k, time_limit=100) for k in levels]
+    steps_ok = all(b.value >= a.value - 0.02 for a, b in zip(acc, acc[1:]))
+    rise = acc[-1] - acc[0]
+    verdict = worst(HOLDS if steps_ok else DIFFERS, direction(rise))
+    widest = max((a.hi - a.lo) / 2 for a in acc)
+    return " → ".join(fmt(a.value, 2) for a in acc) + f" (each ± {widest:.2f} or less)", verdict
+
+
+def share_est(hits):
+    """A share of trials with its Wilson 95 % interval."""
+    hits = np.asarray(hits, dtype=bool)
+    n = len(hits)
+    if n == 0:
+        return Est(float("nan"), float("nan"), float("nan"), 0)
+    p, z = float(hits.mean()), 1.96
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return Est(p, centre - half, centre + half, n)
 
 
 def fig5_all_knowledge(r, w):
     run = Run(r, "fig5" + w)
-    acc = run.mean("asp_pomdp", "accuracy", knowledge=1.0, time_limit=100)
+    acc = run.est("asp_pomdp", "accuracy", knowledge=1.0, time_limit=100)
     rows = run.rows
     rows = rows[(rows.strategy == "asp_pomdp") & ((rows.knowledge - 1.0).abs() < 1e-9) & (rows.time_limit == 100)]
     wrong = rows[rows.error_cells > 1e-9]
-    neighbour = (wrong.error_cells <= 1.5).mean() if len(wrong) else float("nan")
+    neighbour = share_est(wrong.error_cells <= 1.5)
     timed_out = (rows.terminated_by == "time_limit").mean()
     # Both parts: the accuracy, and that the errors are a neighbouring cell's ("close to the
     # edge of two or more cells"): at least 90 % of the wrong answers one cell off.
-    verdict = worst(near(acc, 0.96, 0.05), HOLDS if neighbour >= 0.9 else CLOSE if neighbour >= 0.75 else DIFFERS)
-    return (f"{fmt(acc)}; {100 * len(wrong) / len(rows):.0f} % of trials wrong, {100 * neighbour:.0f} % of those a "
-            f"neighbour cell; {100 * timed_out:.0f} % at the limit"), verdict
+    edges = over(tuple(HOLDS if x >= 0.9 else CLOSE if x >= 0.75 else DIFFERS for x in (neighbour.lo, neighbour.hi)),
+                 neighbour.n)
+    verdict = worst(near(acc, 0.96, 0.05), edges)
+    return (f"{fmt_est(acc)}; {100 * len(wrong) / len(rows):.0f} % of trials wrong, {fmt_est(neighbour, 0, 100, ' %')} of those "
+            f"a neighbour cell; {100 * timed_out:.0f} % at the limit"), verdict
+
+
+def fig6_within_four(run, strategy):
+    errors = run.paired("error_cells")
+    return errors[strategy] <= 4
 
 
 def fig6_share(strategy, paper):
     def claim(r, w):
-        run = Run(r, "fig6" + w)
-        rows = run.rows
-        errors = rows[rows.strategy == strategy].error_cells
-        share = (errors <= 4).mean()
-        return f"{100 * share:.1f} % (n = {len(errors)})", near(share, paper, 0.05)
+        share = share_est(fig6_within_four(Run(r, "fig6" + w), strategy))
+        return fmt_est(share, 1, 100, " %") + f" (n = {share.n})", near(share, paper, 0.05)
     return claim
 
 
-def fig6_static_beats_trust(r, w):
-    run = Run(r, "fig6" + w)
-    rows = run.rows
-    share = {s: (rows[rows.strategy == s].error_cells <= 4).mean() for s in ("static_kb", "trust_factor")}
-    diff, p = run.pair("static_kb", "trust_factor", "error_cells")
-    return (f"≤ 4 cells {100 * share['static_kb']:.1f} % vs {100 * share['trust_factor']:.1f} %; error {fmt(diff, 2)} cells, "
-            f"p_t {fmt_p(p)}"), worst(direction(-diff, p), HOLDS if share["static_kb"] > share["trust_factor"] else DIFFERS)
+def fig6_beats(a, b):
+    """Fig. 6's "better": more trials within 4 cells, and a smaller error, beyond noise (paired);
+    a difference within 0.05 of the share (the tolerance) is none the figure could show."""
+    def claim(r, w):
+        run = Run(r, "fig6" + w)
+        errors = run.paired("error_cells")
+        within = (errors <= 4).astype(float)
+        share = mean_est(within[a] - within[b])
+        diff, p = run.pair_est(a, b, "error_cells")
+        verdict = worst(direction(share, equivalence=0.05),
+                        direction(-diff, equivalence=0.15 * run.mean(b, "error_cells")))
+        return (f"≤ 4 cells {100 * within[a].mean():.1f} % vs {100 * within[b].mean():.1f} % (difference "
+                f"{fmt_est(share, 1, 100, ' points')}); error {fmt_est(diff, 2)} cells, p_t {fmt_p(p)}"), verdict
+    return claim
 
 
 def fig6_p(a, b):
     def claim(r, w):
-        diff, p = Run(r, "fig6" + w).pair(a, b, "error_cells")
-        return f"p_t {fmt_p(p)} (error {fmt(diff, 2)} cells)", reported_p(-diff, p)
+        run = Run(r, "fig6" + w)
+        diff, p = run.pair_est(a, b, "error_cells")
+        return (f"p_t {fmt_p(p)} (error {fmt_est(diff, 2)} cells)",
+                reported_p(-diff, p, equivalence=0.15 * run.mean(b, "error_cells")))
     return claim
 
 
 def reuse(r, w):
     run = Run(r, "ablation_reuse" + w)
-    da, pa = run.pair("reuse", "discard", "accuracy")
-    dt, pt = run.pair("reuse", "discard", "time")
-    return (f"accuracy {fmt(run.mean('reuse', 'accuracy'))} vs {fmt(run.mean('discard', 'accuracy'))} (p {fmt_p(pa)}), time "
-            f"{fmt(run.mean('reuse', 'time'), 1)} vs {fmt(run.mean('discard', 'time'), 1)} (p {fmt_p(pt)})"), worst(direction(da, pa), direction(-dt, pt))
+    da, pa = run.pair_est("reuse", "discard", "accuracy")
+    dt, pt = run.pair_est("reuse", "discard", "time")
+    return (f"accuracy {fmt(run.mean('reuse', 'accuracy'))} vs {fmt(run.mean('discard', 'accuracy'))} (difference "
+            f"{fmt_est(da)}, p {fmt_p(pa)}), time {fmt(run.mean('reuse', 'time'), 1)} vs "
+            f"{fmt(run.mean('discard', 'time'), 1)} (difference {fmt_est(dt, 1)}, p {fmt_p(pt)})"), \
+        worst(direction(da, equivalence=0.05), direction(-dt, equivalence=0.15 * run.mean("discard", "time")))
 
 
 APPROACHES = ("expectation", "upper_bound", "sampling")
+BOOTSTRAP = 1000
 
 
-def fig7_run(r, w):
-    run = Run(r, "fig7" + w)
-    largest = max(run.values("time_limit"))
-    baseline = [(run.mean("baseline", "time", time_limit=t), run.mean("baseline", "accuracy", time_limit=t))
-                for t in run.values("time_limit")]
-    return run, largest, baseline
+class Curves:
+    """Fig. 7's means per (strategy, time limit), and the same over bootstrap resamples of the
+    trials (one resample of trial ids for every point and strategy, as the trials are paired)."""
+
+    def __init__(self, run):
+        self.run = run
+        self.limits = run.values("time_limit")
+        self.largest = max(self.limits)
+        rows = run.rows
+        self.time, self.accuracy = {}, {}
+        for t in self.limits:
+            at = rows[(rows.time_limit - t).abs() < 1e-9]
+            self.time[t] = at.pivot(index="trial", columns="strategy", values="time").sort_index()
+            self.accuracy[t] = at.pivot(index="trial", columns="strategy", values="accuracy").sort_index()
+        self.n = len(self.time[self.largest])
+
+    def means(self, sample=None):
+        """{(strategy, limit): (time, accuracy)} on the trials `sample` (all, if None)."""
+        out = {}
+        for t in self.limits:
+            tt, aa = self.time[t].to_numpy(), self.accuracy[t].to_numpy()
+            if sample is not None:
+                tt, aa = tt[sample], aa[sample]
+            mt, ma = tt.mean(axis=0), aa.mean(axis=0)
+            for j, s in enumerate(self.time[t].columns):
+                out[(s, t)] = (float(mt[j]), float(ma[j]))
+        return out
+
+    def est(self, statistic):
+        """statistic(means) with its bootstrap 95 % interval (percentiles; None counts as missing)."""
+        value = statistic(self.means())
+        rng = np.random.default_rng(1)
+        draws = []
+        for _ in range(BOOTSTRAP):
+            x = statistic(self.means(rng.integers(0, self.n, self.n)))
+            draws.append(float("nan") if x is None else x)
+        draws = np.asarray(draws)
+        if value is None or np.isnan(draws).mean() > 0.025:
+            return Est(float("nan") if value is None else value, float("nan"), float("nan"), self.n)
+        lo, hi = np.nanpercentile(draws, [2.5, 97.5])
+        return Est(value, float(lo), float(hi), self.n)
+
+
+def baseline_curve(m, limits):
+    return [m[("baseline", t)] for t in limits]
+
+
+def curve_gain(m, limits, strategy, largest):
+    """Accuracy over the baseline's time–accuracy curve at the strategy's own time."""
+    t, acc = m[(strategy, largest)]
+    on_curve = interpolate(baseline_curve(m, limits), t)
+    return None if on_curve is None else acc - on_curve
 
 
 def fig7_faster(r, w):
-    run, largest, _ = fig7_run(r, w)
+    run = Run(r, "fig7" + w)
+    largest = max(run.values("time_limit"))
     parts, verdicts = [], []
     for a in APPROACHES:
-        diff, p = run.pair(a, "baseline", "time", time_limit=largest)
-        parts.append(f"{a} {fmt(-diff, 1)}")
-        verdicts.append(direction(-diff, p))
+        diff, p = run.pair_est(a, "baseline", "time", time_limit=largest)
+        parts.append(f"{a} {fmt_est(-diff, 1)}")
+        verdicts.append(direction(-diff))
     return f"time saved at the {largest:g} limit: " + ", ".join(parts) + " units", worst(*verdicts)
 
 
 def fig7_more_accurate(r, w):
-    run, largest, baseline = fig7_run(r, w)
+    curves = Curves(Run(r, "fig7" + w))
     parts, verdicts = [], []
     for a in APPROACHES:
-        t, acc = run.mean(a, "time", time_limit=largest), run.mean(a, "accuracy", time_limit=largest)
-        on_curve = interpolate(baseline, t)
-        gain = acc - on_curve if on_curve is not None else float("nan")
-        parts.append(f"{a} {gain:+.3f}")
-        verdicts.append(HOLDS if gain > 0.01 else CLOSE if gain > 0 else DIFFERS)
+        gain = curves.est(lambda m, a=a: curve_gain(m, curves.limits, a, curves.largest))
+        parts.append(f"{a} {fmt_est(gain)}")
+        verdicts.append(direction(gain))
     return "accuracy over the baseline's curve at equal time: " + ", ".join(parts), worst(*verdicts)
 
 
+def time_at(curve, accuracy):
+    """The time at which a (time, accuracy) curve reaches `accuracy`, linearly; None if never."""
+    return interpolate([(a, t) for t, a in curve], accuracy)
+
+
 def fig7_headline(r, w):
-    run, _, baseline = fig7_run(r, w)
-    sampling = [(run.mean("sampling", "accuracy", time_limit=t), run.mean("sampling", "time", time_limit=t))
-                for t in run.values("time_limit")]
-    t_base = interpolate([(a, t) for t, a in baseline], 0.85)
-    t_samp = interpolate(sampling, 0.85)
-    best = max(a for a, _ in sampling)
-    text = f"baseline {fmt(t_base, 0)}, sampling {fmt(t_samp, 0)} units"
-    if t_samp is None:
+    curves = Curves(Run(r, "fig7" + w))
+    limits = curves.limits
+    t_base = curves.est(lambda m: time_at(baseline_curve(m, limits), 0.85))
+    t_samp = curves.est(lambda m: time_at([m[("sampling", t)] for t in limits], 0.85))
+    best = max(curves.means()[("sampling", t)][1] for t in limits)
+    text = f"baseline {fmt_est(t_base, 0)}, sampling {fmt_est(t_samp, 0)} units"
+    if t_samp.missing() and math.isnan(t_samp.value):
         text += f" (sampling never reaches 0.85: at most {fmt(best)})"
     return text, worst(near_relative(t_base, 85), near_relative(t_samp, 67))
 
 
 def fig7_order(r, w):
-    run, largest, _ = fig7_run(r, w)
-    t = {a: run.mean(a, "time", time_limit=largest) for a in APPROACHES}
-    acc = {a: run.mean(a, "accuracy", time_limit=largest) for a in APPROACHES}
-    ok = t["expectation"] < t["sampling"] < t["upper_bound"] and acc["expectation"] < acc["sampling"] < acc["upper_bound"]
-    return ("time " + " < ".join(f"{fmt(t[a], 1)}" for a in APPROACHES[::2] + APPROACHES[1:2]) +
-            ", accuracy " + " < ".join(f"{fmt(acc[a])}" for a in APPROACHES[::2] + APPROACHES[1:2]) +
-            " (expectation, sampling, upper bound)"), HOLDS if ok else DIFFERS
+    run = Run(r, "fig7" + w)
+    largest = max(run.values("time_limit"))
+    order = ("expectation", "sampling", "upper_bound")
+    verdicts = []
+    for low, high in zip(order, order[1:]):
+        verdicts.append(direction(run.pair_est(high, low, "time", time_limit=largest)[0]))
+        verdicts.append(direction(run.pair_est(high, low, "accuracy", time_limit=largest)[0]))
+    t = {a: run.mean(a, "time", time_limit=largest) for a in order}
+    acc = {a: run.mean(a, "accuracy", time_limit=largest) for a in order}
+    return ("time " + " < ".join(fmt(t[a], 1) for a in order) + ", accuracy " + " < ".join(fmt(acc[a]) for a in order) +
+            " (expectation, sampling, upper bound; each step a paired difference)"), worst(*verdicts)
 
 
 def fig7_variance_pays(r, w):
-    run, largest, baseline = fig7_run(r, w)
+    curves = Curves(Run(r, "fig7" + w))
+    limits, largest = curves.limits, curves.largest
 
-    def gain(a):
-        on_curve = interpolate(baseline, run.mean(a, "time", time_limit=largest))
-        return run.mean(a, "accuracy", time_limit=largest) - on_curve if on_curve is not None else float("nan")
+    def margin(m):
+        g = {a: curve_gain(m, limits, a, largest) for a in APPROACHES}
+        if any(v is None for v in g.values()):
+            return None
+        return min(g["sampling"], g["upper_bound"]) - g["expectation"]
 
-    g = {a: gain(a) for a in APPROACHES}
-    # "Better" beyond noise: an accuracy mean's standard error at 5000 trials is ~0.005.
-    margin = min(g["sampling"], g["upper_bound"]) - g["expectation"]
-    verdict = HOLDS if margin > 0.005 else CLOSE if margin > 0 else DIFFERS
-    return ", ".join(f"{a} {g[a]:+.3f}" for a in APPROACHES) + " over the baseline's curve", verdict
+    m = curves.means()
+    gains = {a: curve_gain(m, limits, a, largest) for a in APPROACHES}
+    est = curves.est(margin)
+    return (", ".join(f"{a} {gains[a]:+.3f}" for a in APPROACHES) + f" over the baseline's curve; the worse of "
+            f"sampling and upper bound over expectation {fmt_est(est)}"), direction(est)
 
 
 SETS = [(3, 1), (6, 2), (30, 10)]
@@ -461,7 +733,8 @@ def fig8_expectation_flat(r, w):
     run = Run(r, "fig8" + w)
     times = fig8_times(run, "expectation")
     overlap = max(t["ci95"][0] for t in times) <= min(t["ci95"][1] for t in times)
-    return " / ".join(fmt(t["mean"], 1) for t in times), HOLDS if overlap else DIFFERS
+    return " / ".join(fmt(t["mean"], 1) for t in times) + f" (each ± {max(t['ci95'][1] - t['mean'] for t in times):.1f})", \
+        HOLDS if overlap else DIFFERS
 
 
 def fig8_variance_shortens(r, w):
@@ -478,62 +751,118 @@ def fig8_variance_shortens(r, w):
 
 def fig8_towards_expectation(r, w):
     run = Run(r, "fig8" + w)
-    e = fig8_times(run, "expectation")
-    gaps = {s: [t["mean"] - x["mean"] for t, x in zip(fig8_times(run, s), e)] for s in ("upper_bound", "sampling")}
-    ok = all(g[-1] < g[0] for g in gaps.values())
-    return "; ".join(f"{s} − expectation {fmt(g[0], 1)} → {fmt(g[-1], 1)}" for s, g in gaps.items()), HOLDS if ok else DIFFERS
+    parts, verdicts = [], []
+    for s in ("upper_bound", "sampling"):
+        gaps = [run.pair_est(s, "expectation", "time", beta_alpha=a, beta_beta=b)[0] for a, b in SETS]
+        verdicts.append(direction(gaps[0] - gaps[-1]))
+        parts.append(f"{s} − expectation {fmt_est(gaps[0], 1)} → {fmt_est(gaps[-1], 1)}")
+    return "; ".join(parts), worst(*verdicts)
+
+
+# Table I's rows from its paired trials: each target's per-trial times as one table.
+TABLE1_TARGETS = ("microwave", "humanoid")
+BLOCK = 50
+
+
+def table1_times(run, target):
+    return run.paired("time", target_classes=target)
+
+
+def block_share(times, holds):
+    """In how many disjoint blocks of BLOCK paired trials `holds(block's times)` is true."""
+    blocks = [times.iloc[i:i + BLOCK] for i in range(0, len(times) - BLOCK + 1, BLOCK)]
+    return sum(bool(holds(b)) for b in blocks), len(blocks)
+
+
+def fmt_blocks(k, n):
+    return f"holds in {k} of {n} blocks of {BLOCK}" if n else f"fewer than {BLOCK} trials: no blocks"
+
+
+def factor(times, strategy):
+    return times[strategy].mean() / times["asp_pomdp"].mean()
 
 
 def table1_factor(target, strategy, paper):
     def claim(r, w):
         run = Run(r, "table1" + w)
-        point = next(p for p in run.summary["points"] if p["point"]["target_classes"] == target)
-        st = point["strategies"]
-        factor = st[strategy]["time"]["mean"] / st["asp_pomdp"]["time"]["mean"]
-        p = next(q["p_t"] for q in run.summary["pairs"]
-                 if q["point"] == point["point"] and q["metric"] == "time" and {q["a"], q["b"]} == {strategy, "asp_pomdp"})
-        text = f"{fmt(factor, 2)} (p_t {fmt_p(p)})"
-        if strategy == "heuristic":
-            asp = st["heuristic_asp"]["time"]["mean"] / st["asp_pomdp"]["time"]["mean"]
-            text += f"; with the answer-set prior {fmt(asp, 2)}"
-        return text, near_relative(factor, paper)
+        times = table1_times(run, target)
+        est, _ = ratio_est(times[strategy], times["asp_pomdp"])
+        p = run.pair(strategy, "asp_pomdp", "time", target_classes=target)[1]
+        k, n = block_share(times, lambda b: near_relative(factor(b, strategy), paper) == HOLDS)
+        text = f"{fmt_est(est, 2)} (p_t {fmt_p(p)})"
+        if strategy == "heuristic" and "heuristic_asp" in times:
+            text += f"; with the answer-set prior {fmt_est(ratio_est(times['heuristic_asp'], times['asp_pomdp'])[0], 2)}"
+        return text + f"; {fmt_blocks(k, n)}", near_relative(est, paper)
     return claim
 
 
+def in_order(times):
+    t = times.mean()
+    return t["heuristic"] > t["pomdp_only"] > t["asp_pomdp"]
+
+
 def table1_order(r, w):
-    parts, verdicts = [], []
-    for target in ("microwave", "humanoid"):
-        run = Run(r, "table1" + w)
-        st = next(p for p in run.summary["points"] if p["point"]["target_classes"] == target)["strategies"]
-        t = {s: st[s]["time"]["mean"] for s in ("heuristic", "pomdp_only", "asp_pomdp")}
-        ok = t["heuristic"] > t["pomdp_only"] > t["asp_pomdp"]
-        reversed_ = " (heuristic faster than POMDP only: reversed)" if t["heuristic"] < t["pomdp_only"] else ""
-        parts.append(f"{target}: {'yes' if ok else 'no'}{reversed_}")
-        verdicts.append(HOLDS if ok else DIFFERS)
-    return "; ".join(parts), worst(*verdicts)
+    parts, verdicts, shares = [], [], []
+    run = Run(r, "table1" + w)
+    for target in TABLE1_TARGETS:
+        times = table1_times(run, target)
+        steps = [mean_est(times["heuristic"] - times["pomdp_only"]), mean_est(times["pomdp_only"] - times["asp_pomdp"])]
+        verdict = worst(*(direction(d) for d in steps))
+        verdicts.append(verdict)
+        if kind(verdict) == HOLDS:
+            parts.append(f"{target}: yes")
+        else:
+            parts.append(f"{target}: heuristic − POMDP only {fmt_est(steps[0], 1)}, POMDP only − ASP+POMDP "
+                         f"{fmt_est(steps[1], 1)} units")
+        shares.append(block_share(times, in_order))
+    k, n = block_share(pd.concat([table1_times(run, t) for t in TABLE1_TARGETS], axis=1, keys=TABLE1_TARGETS),
+                       lambda b: all(in_order(b[t]) for t in TABLE1_TARGETS))
+    return "; ".join(parts) + f"; both targets in order: {fmt_blocks(k, n)}", worst(*verdicts)
 
 
 def table1_means(r, w):
     run = Run(r, "table1_all_targets" + w)
-    factors = {"heuristic": [], "pomdp_only": []}
-    for p in run.summary["points"]:
-        st = p["strategies"]
-        for s in factors:
-            factors[s].append(st[s]["time"]["mean"] / st["asp_pomdp"]["time"]["mean"])
-    mean = {s: sum(v) / len(v) for s, v in factors.items()}
-    return (f"{fmt(mean['heuristic'], 2)} / {fmt(mean['pomdp_only'], 2)} over {len(factors['heuristic'])} targets"), \
-        worst(near_relative(mean["heuristic"], 2.4), near_relative(mean["pomdp_only"], 1.6))
+    targets = [p["point"]["target_classes"] for p in run.summary["points"]]
+    tables = {t: table1_times(run, t) for t in targets}
+    parts, verdicts, means = [], [], {}
+    for s, paper in (("heuristic", 2.4), ("pomdp_only", 1.6)):
+        ratios = [ratio_est(tables[t][s], tables[t]["asp_pomdp"]) for t in targets]
+        m = sum(e.value for e, _ in ratios) / len(ratios)
+        half = 1.96 * math.sqrt(sum(v for _, v in ratios)) / len(ratios)  # the targets' trials are apart
+        means[s] = Est(m, m - half, m + half, min(e.n for e, _ in ratios))
+        verdicts.append(near_relative(means[s], paper))
+        parts.append(fmt_est(means[s], 2))
+
+    def block_holds(block):
+        return all(near_relative(np.mean([factor(block[t], s) for t in targets]), paper) == HOLDS
+                   for s, paper in (("heuristic", 2.4), ("pomdp_only", 1.6)))
+    k, n = block_share(pd.concat([tables[t] for t in targets], axis=1, keys=targets), block_holds)
+    return f"{' / '.join(parts)} over {len(targets)} targets; {fmt_blocks(k, n)}", worst(*verdicts)
+
+
+def block_p(run, target, a, b):
+    """The paired t-test's p in each block of BLOCK trials, by `aspomdp stats` (its blocks as points)."""
+    rows = run.rows
+    rows = rows[rows.target_classes == target].copy()
+    rows = rows[rows.trial < (rows.trial.max() + 1) // BLOCK * BLOCK]
+    rows["point"] = rows.trial // BLOCK
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "trials.csv")
+        rows.to_csv(path, index=False)
+        results = json.loads(run_cli("stats", path, "--metric", "time", "--pair", f"{a},{b}"))
+    return [(q["mean_diff"], q["p_t"]) for q in results]
 
 
 def table1_significance(r, w):
     run = Run(r, "table1" + w)
-    ps = []
-    for p in run.summary["points"]:
-        q = next(q for q in run.summary["pairs"]
-                 if q["point"] == p["point"] and q["metric"] == "time" and {q["a"], q["b"]} == {"pomdp_only", "asp_pomdp"})
-        sign = 1 if q["a"] == "pomdp_only" else -1
-        ps.append((p["point"]["target_classes"], sign * q["mean_diff"], q["p_t"]))
-    return "; ".join(f"{t} {fmt_p(p)}" for t, _, p in ps), worst(*(direction(d, p) for _, d, p in ps))
+    parts, verdicts = [], []
+    for target in TABLE1_TARGETS:
+        diff, p = run.pair_est("pomdp_only", "asp_pomdp", "time", target_classes=target)
+        verdicts.append(direction(diff))
+        blocks = block_p(run, target, "pomdp_only", "asp_pomdp")
+        k = sum(d > 0 and q < 0.05 for d, q in blocks)
+        parts.append(f"{target} {fmt_p(p)} (p < 0.05 in {k} of {len(blocks)} blocks of {BLOCK})")
+    return "; ".join(parts), worst(*verdicts)
 
 
 CLAIMS = [
@@ -549,7 +878,7 @@ CLAIMS = [
     ("Fig. 5", "all knowledge: accuracy at 100 units, errors at cell edges", "0.96, edges", fig5_all_knowledge),
     ("Fig. 6", "dynamic KB: error ≤ 4 cells", "≈ 80 %", fig6_share("dynamic_kb", 0.80)),
     ("Fig. 6", "trust factor: error ≤ 4 cells", "66 %", fig6_share("trust_factor", 0.66)),
-    ("Fig. 6", "even the static KB beats the trust factor", "yes", fig6_static_beats_trust),
+    ("Fig. 6", "even the static KB beats the trust factor", "yes", fig6_beats("static_kb", "trust_factor")),
     ("Fig. 6", "paired p, dynamic KB vs trust factor", "3.9e-69", fig6_p("dynamic_kb", "trust_factor")),
     ("Fig. 6", "paired p, dynamic vs static KB", "1.3e-9", fig6_p("dynamic_kb", "static_kb")),
     ("Fig. 6", "paired p, static KB vs trust factor", "2.4e-30", fig6_p("static_kb", "trust_factor")),
@@ -635,12 +964,81 @@ def main():
         fail(e)
 
 
+def robustness_axes():
+    """configs/robustness.json's axes (none if the file is absent)."""
+    path = os.path.join(REPOSITORY, "configs", "robustness.json")
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)["axes"]
+    except FileNotFoundError:
+        return []
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        raise InputError(f"{path}: cannot read its axes ({e})")
+
+
+def measure_at(claim, results, axis, point):
+    """The clustered world's verdict at one robustness point (the base point: the results' own)."""
+    global POINT
+    if point.get("base"):
+        return measure(claim, results, "", "")[1]
+    runs = "set" in point or "domain" in point
+    POINT = {"folder": os.path.join(results, "robustness", axis["axis"], point["point"]),
+             "experiments": set(axis.get("experiments", [])) if runs else set(),
+             "configs": {}, "strategies": point.get("strategies", {})}
+    try:
+        return measure(claim, results, "", "")[1]
+    finally:
+        POINT = None
+
+
+def grouped(points):
+    """[(label, verdict)] in the range's order as "differs at ×0.5–×1, holds at ×1.5–×2"."""
+    runs = []
+    for label, verdict in points:
+        if runs and runs[-1][0] == verdict:
+            runs[-1][2] = label
+        else:
+            runs.append([verdict, label, label])
+    return ", ".join(f"{v} at {a}" + (f"–{b}" if b != a else "") for v, a, b in runs)
+
+
+def over_the_range(claim, results, axes):
+    """The row's verdict over every axis: (cell text, summary verdict). The summary holds (or
+    differs, or is close) only where every measured point of every axis agrees; "depends" where
+    a value's range moves it."""
+    base = measure(claim, results, "", "")[1]
+    if base is None:
+        return "–", None
+    changed, unmeasured, kinds = [], [], {kind(base)}
+    for axis in axes:
+        points = []
+        for point in axis["points"]:
+            v = measure_at(claim, results, axis, point)
+            if v is None:
+                unmeasured.append(f"{axis['title']} {point['label']}")
+            else:
+                points.append((point["label"], kind(v)))
+        if len({v for _, v in points}) > 1:
+            changed.append(f"{axis['title']}: {grouped(points)}")
+        kinds |= {v for _, v in points}
+    if len(kinds) == 1:
+        text, summary = f"{kind(base)} throughout", kind(base)
+    else:
+        text, summary = "; ".join(changed), "depends"
+    if unmeasured:
+        text += f" (not run: {', '.join(unmeasured)})"
+    return text, summary
+
+
 def table(results):
+    axes = robustness_axes()
+    ranged = axes and os.path.isdir(os.path.join(results, "robustness"))
     lines = ["| # | figure | claim | paper | " + " | ".join(f"ours, {title}" for title, _, _ in COLUMNS) +
              " | verdict (" + " / ".join(title.split(",")[0].split(" (")[0] + ("" if not robot else ", correlated")
-                                           for title, _, robot in COLUMNS) + ") |",
-             "|---|---|---|---|" + "---|" * len(COLUMNS) + "---|"]
+                                           for title, _, robot in COLUMNS) + ") | clustered world over the range |",
+             "|---|---|---|---|" + "---|" * len(COLUMNS) + "---|---|"]
     counts = [{} for _ in COLUMNS]
+    range_counts = {}
     first_missing = None
     for i, (figure, claim, paper, measure_claim) in enumerate(CLAIMS, 1):
         cells, verdicts = [], []
@@ -653,18 +1051,29 @@ def table(results):
             cells.append(text)
             verdicts.append(verdict or "–")
             if verdict:
-                counts[c][verdict] = counts[c].get(verdict, 0) + 1
-        verdict_text = " / ".join(f"**{v}**" if v == DIFFERS else v for v in verdicts)
-        lines.append(f"| {i} | {figure} | {claim} | {paper} | " + " | ".join(cells) + f" | {verdict_text} |")
+                counts[c][kind(verdict)] = counts[c].get(kind(verdict), 0) + 1
+        verdict_text = " / ".join(f"**{v}**" if kind(v) == DIFFERS else v for v in verdicts)
+        if ranged:
+            range_text, range_verdict = over_the_range(measure_claim, results, axes)
+            if range_verdict:
+                range_counts[range_verdict] = range_counts.get(range_verdict, 0) + 1
+        else:
+            range_text = "not run (scripts/robustness)"
+        lines.append(f"| {i} | {figure} | {claim} | {paper} | " + " | ".join(cells) + f" | {verdict_text} | {range_text} |")
 
     def tally(c):
-        return ", ".join(f"{counts[c].get(v, 0)} {v}" for v in (HOLDS, CLOSE, DIFFERS))
+        return ", ".join(f"{counts[c].get(v, 0)} {v}" for v in (HOLDS, CLOSE, DIFFERS, UNDECIDED))
 
     # A table of nothing but "not run" is almost always the wrong folder: refused, not written.
     if not any(counts):
         raise InputError(f"{results}: nothing measured: none of the {len(CLAIMS)} claims found its run "
                          f"(the first: {first_missing}); nothing written")
     lines += [""] + [f"{title[0].upper() + title[1:]}: {tally(c)}." for c, (title, _, _) in enumerate(COLUMNS)]
+    if ranged:
+        lines.append("Clustered world over the range: " +
+                     ", ".join(f"{range_counts.get(v, 0)} {v}" for v in (HOLDS, CLOSE, DIFFERS, UNDECIDED, "depends")) +
+                     " (holds, close, differs and undecided: the same at every point of every range; depends: "
+                     "a value's range moves it).")
     text = "\n".join(lines) + "\n"
     write_replacing(os.path.join(results, "claims.md"), text)
     print(text)

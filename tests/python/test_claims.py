@@ -16,16 +16,30 @@ import claims  # noqa: E402
 SCRIPT = os.path.join(REPOSITORY, "scripts", "claims")
 
 
-def write_table1(results, name, times):
-    """A table1-shaped summary: `times` = {strategy: mean time} for the microwave point, with a
-    paired test of every strategy against every ASP+POMDP robot in it."""
+def write_table1(results, name, times, trials=100, spread=0.0):
+    """A table1-shaped run: `times` = {strategy: mean time} for the microwave point, with a
+    paired test of every strategy against every ASP+POMDP robot in it, and its trials.csv. Trial
+    i's times are each strategy's mean time times (1 + spread * z_i), z_i alternating +1 / -1, so
+    a ratio of two strategies is the same in every trial (an interval of zero width), except for
+    the strategies in NOISY, whose times add spread * mean * w_i (w_i = +1, +1, -1, -1, ...)."""
     point = {"target_classes": "microwave"}
-    strategies = {s: {"time": {"mean": t, "n": 50}} for s, t in times.items()}
+    strategies = {s: {"time": {"mean": t, "n": trials}} for s, t in times.items()}
     pairs = [{"point": point, "metric": "time", "a": s, "b": base, "p_t": 1e-5, "mean_diff": t - times[base]}
              for base in times if base.startswith("asp_pomdp") for s, t in times.items() if s != base]
     os.makedirs(os.path.join(results, name), exist_ok=True)
     with open(os.path.join(results, name, "summary.json"), "w") as f:
         json.dump({"points": [{"point": point, "strategies": strategies}], "pairs": pairs}, f)
+    with open(os.path.join(results, name, "trials.csv"), "w") as f:
+        f.write("experiment,point,trial,strategy,target_classes,time\n")
+        for i in range(trials):
+            z = 1 if i % 2 == 0 else -1
+            w = 1 if i % 4 < 2 else -1
+            for s, t in times.items():
+                value = t * (1 + spread * z) + (spread * t * w if s in NOISY else 0.0)
+                f.write(f"{name},0,{i},{s},microwave,{value!r}\n")
+
+
+NOISY = set()
 
 
 class VerdictRules(unittest.TestCase):
@@ -36,14 +50,48 @@ class VerdictRules(unittest.TestCase):
         self.assertEqual(claims.near(0.85, 0.96, 0.05), claims.DIFFERS)
         self.assertEqual(claims.near(float("nan"), 0.96, 0.05), claims.DIFFERS)
 
+    def test_near_over_an_interval(self):
+        # [0.90, 0.96] against 0.96 ± 0.05: its nearest point holds, its farthest (0.06 off) is close.
+        self.assertEqual(claims.near(claims.Est(0.93, 0.90, 0.96, 100), 0.96, 0.05), "undecided at n = 100")
+        self.assertEqual(claims.near(claims.Est(0.93, 0.92, 0.94, 100), 0.96, 0.05), claims.HOLDS)
+        self.assertEqual(claims.near(claims.Est(0.80, 0.78, 0.82, 100), 0.96, 0.05), claims.DIFFERS)
+
     def test_direction_and_reported_p(self):
-        self.assertEqual(claims.direction(1.0, 0.01), claims.HOLDS)
-        self.assertEqual(claims.direction(1.0, 0.2), claims.CLOSE)
-        self.assertEqual(claims.direction(-1.0, 1e-9), claims.DIFFERS)
-        self.assertEqual(claims.reported_p(1.0, 1e-4), claims.HOLDS)
-        self.assertEqual(claims.reported_p(1.0, 0.01), claims.CLOSE)
-        self.assertEqual(claims.reported_p(1.0, 0.2), claims.DIFFERS)
+        Est = claims.Est
+        self.assertEqual(claims.direction(Est(1.0, 0.5, 1.5, 50)), claims.HOLDS)
+        self.assertEqual(claims.direction(Est(1.0, -0.5, 2.5, 50)), "undecided at n = 50")
+        self.assertEqual(claims.direction(Est(-1.0, -2.0, -0.5, 50)), claims.DIFFERS)
+        self.assertEqual(claims.direction(Est(-1.0, -2.0, -0.5, 50), wanted_sign=-1), claims.HOLDS)
+        # Confined within the tolerance of zero: no difference of the claim's size.
+        self.assertEqual(claims.direction(Est(0.01, -0.02, 0.03, 5000), equivalence=0.05), claims.DIFFERS)
+        self.assertEqual(claims.direction(Est(0.01, -0.02, 0.06, 5000), equivalence=0.05), "undecided at n = 5000")
+        self.assertEqual(claims.reported_p(Est(1.0, 0.5, 1.5, 50), 1e-4), claims.HOLDS)
+        self.assertEqual(claims.reported_p(Est(1.0, 0.1, 1.9, 50), 0.01), claims.CLOSE)
+        self.assertEqual(claims.reported_p(Est(1.0, -1.0, 3.0, 50), 0.2), "undecided at n = 50")
+        self.assertEqual(claims.reported_p(Est(1.0, -1.0, 3.0, 50), 0.2, equivalence=5), claims.DIFFERS)
+        self.assertEqual(claims.reported_p(Est(-1.0, -2.0, -0.5, 50), 1e-9), claims.DIFFERS)
+
+    def test_worst_of_the_parts(self):
         self.assertEqual(claims.worst(claims.HOLDS, claims.CLOSE), claims.CLOSE)
+        self.assertEqual(claims.worst(claims.HOLDS, claims.undecided(50), claims.CLOSE), "undecided at n = 50")
+        self.assertEqual(claims.worst(claims.undecided(50), claims.DIFFERS), claims.DIFFERS)
+        # Of two undecided parts, the one with fewer trials is the one more trials must settle.
+        self.assertEqual(claims.worst(claims.undecided(50), claims.undecided(20)), "undecided at n = 20")
+
+    def test_intervals_by_hand(self):
+        # mean(a) / mean(b) for a = [2, 4], b = [1, 3]: R = 1.5; var a = var b = cov = 2, so
+        # var R = (2 - 2 * 1.5 * 2 + 1.5² * 2) / (2 * 2²) = 0.0625 and the half-width 1.96 * 0.25.
+        est, var = claims.ratio_est([2, 4], [1, 3])
+        self.assertAlmostEqual(est.value, 1.5)
+        self.assertAlmostEqual(var, 0.0625)
+        self.assertAlmostEqual(est.hi - est.value, 0.49)
+        # Wilson's interval of 8 in 10: (0.4902, 0.9433), as the textbooks give it.
+        share = claims.share_est([True] * 8 + [False] * 2)
+        self.assertAlmostEqual(share.lo, 0.4902, places=4)
+        self.assertAlmostEqual(share.hi, 0.9433, places=4)
+        # The mean of [1, 2, 3]: 2 ± 1.96 * 1 / sqrt(3).
+        m = claims.mean_est([1, 2, 3])
+        self.assertAlmostEqual(m.hi - m.value, 1.96 / 3 ** 0.5)
 
     def test_interpolate(self):
         self.assertAlmostEqual(claims.interpolate([(0, 0), (10, 1)], 2.5), 0.25)
@@ -73,9 +121,51 @@ class Table1Flips(unittest.TestCase):
         for factor, verdict in ((2.25, claims.HOLDS), (2.26, claims.CLOSE), (2.54, claims.CLOSE), (2.56, claims.DIFFERS)):
             with tempfile.TemporaryDirectory() as results:
                 write_table1(results, "table1", {"asp_pomdp": 100.0, "pomdp_only": 100.0 * factor,
-                                                 "heuristic": 250.0, "heuristic_asp": 110.0})
+                                                 "heuristic": 250.0, "heuristic_asp": 110.0}, spread=0.5)
                 text, got = claims.measure(claim, results, "", "")
                 self.assertEqual(got, verdict, f"factor {factor}: {text}")
+                self.assertIn("holds in 2 of 2 blocks of 50" if verdict == claims.HOLDS else "holds in 0 of 2", text)
+
+    def test_a_factor_whose_interval_straddles_the_tolerance_is_undecided(self):
+        claim = claims.table1_factor("microwave", "pomdp_only", 1.96)
+        NOISY.add("pomdp_only")
+        try:
+            with tempfile.TemporaryDirectory() as results:
+                write_table1(results, "table1", {"asp_pomdp": 100.0, "pomdp_only": 225.0, "heuristic": 250.0,
+                                                 "heuristic_asp": 110.0}, spread=0.5)
+                text, got = claims.measure(claim, results, "", "")
+                self.assertEqual(got, "undecided at n = 100", text)
+                self.assertTrue(text.startswith("2.25 ["), text)
+        finally:
+            NOISY.clear()
+
+
+class OverTheRange(unittest.TestCase):
+    def test_a_verdict_that_a_value_moves_is_shown_along_its_range(self):
+        claim = claims.table1_factor("microwave", "pomdp_only", 1.96)
+        axes = [{"axis": "time", "title": "times", "experiments": ["table1"],
+                 "points": [{"point": "x0.5", "label": "×0.5", "set": ["move_time=0.5"]},
+                            {"point": "x1", "label": "×1", "base": True},
+                            {"point": "x2", "label": "×2", "set": ["move_time=2"]}]},
+                {"axis": "start", "title": "the start", "points": [
+                    {"point": "uniform", "label": "uniform", "base": True},
+                    {"point": "answer_set", "label": "answer-set", "strategies": {"pomdp_only": "heuristic_asp"}}]}]
+        with tempfile.TemporaryDirectory() as results:
+            times = {"asp_pomdp": 100.0, "pomdp_only": 196.0, "heuristic": 250.0, "heuristic_asp": 110.0}
+            write_table1(results, "table1", times)
+            write_table1(os.path.join(results, "robustness", "time", "x0.5"), "table1", times)
+            write_table1(os.path.join(results, "robustness", "time", "x2"), "table1", dict(times, pomdp_only=300.0))
+            text, summary = claims.over_the_range(claim, results, axes)
+            self.assertEqual(summary, "depends")
+            # heuristic_asp stands in for POMDP only: 1.10 against 1.96 differs.
+            self.assertEqual(text, "times: holds at ×0.5–×1, differs at ×2; the start: holds at uniform, differs at answer-set")
+            self.assertIsNone(claims.POINT)
+            write_table1(os.path.join(results, "robustness", "time", "x2"), "table1", times)
+            axes.pop()
+            self.assertEqual(claims.over_the_range(claim, results, axes), ("holds throughout", claims.HOLDS))
+            os.remove(os.path.join(results, "robustness", "time", "x2", "table1", "summary.json"))
+            self.assertEqual(claims.over_the_range(claim, results, axes), ("holds throughout (not run: times ×2)",
+                                                                           claims.HOLDS))
 
 
 class CorrelatedColumn(unittest.TestCase):
@@ -165,7 +255,8 @@ class Refusals(unittest.TestCase):
             done = run_claims(name, cwd=caller)
             self.assertEqual(done.returncode, 0, done.stderr)
             with open(os.path.join(caller, name, "claims.md")) as f:
-                self.assertIn("| 27 | Table I | microwave: POMDP only | 1.96 | 1.96 (p_t 1.0e-05) |", f.read())
+                self.assertIn("| 27 | Table I | microwave: POMDP only | 1.96 | 1.96 (p_t 1.0e-05); holds in 2 of 2 blocks "
+                              "of 50 |", f.read())
             self.assertEqual(sorted(os.listdir(os.path.join(caller, name))), ["claims.md", "table1"])
             self.assertFalse(os.path.exists(os.path.join(REPOSITORY, name)))
             # And a missing one is reported as the caller gave it, not looked for in the repository.
