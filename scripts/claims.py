@@ -319,12 +319,31 @@ def same(value, wanted):
     return value is not None and abs(value - wanted) < 1e-9
 
 
+# The experiments the claim being measured has read, and every run read so far by (folder,
+# renaming): the table reads each run's files once, however many rows and points read it.
+OPENED, OPENED_STRATEGIES = set(), set()
+_RUNS = {}
+
+
+def read_run(results, name):
+    OPENED.add(name)
+    folder = run_folder(results, name)
+    stamps = tuple(os.stat(os.path.join(folder, f)).st_mtime_ns if os.path.exists(os.path.join(folder, f)) else None
+                   for f in ("summary.json", "trials.csv"))
+    key = (folder, stamps, ROBOT,
+           tuple(sorted(POINT["strategies"].items())) if POINT else ())
+    if key not in _RUNS:
+        _RUNS[key] = Run(folder, name)
+    OPENED_STRATEGIES.update(_RUNS[key].renaming.values())
+    return _RUNS[key]
+
+
 class Run:
     """One experiment's summary.json and trials.csv, its strategies renamed for the column's robot."""
 
-    def __init__(self, results, name):
+    def __init__(self, folder, name):
         self.name = name
-        self.dir = run_folder(results, name)
+        self.dir = folder
         self.summary = read_summary(os.path.join(self.dir, "summary.json"))
         names = {k for p in self.summary["points"] for k in p["strategies"]}
         self.renaming = _renaming(names)
@@ -431,12 +450,12 @@ def interpolate(curve, x):
 # returns (what we measured, verdict).
 
 def fig4_all_knowledge(r, w):
-    top1 = Run(r, "fig4" + w).est("asp_no_defaults", "top1_correct", knowledge=1.0)
+    top1 = read_run(r, "fig4" + w).est("asp_no_defaults", "top1_correct", knowledge=1.0)
     return f"top-1 {fmt_est(top1)}", near(top1, 1.0, 0.05)
 
 
 def fig4_falls_with_less_knowledge(r, w):
-    run = Run(r, "fig4" + w)
+    run = read_run(r, "fig4" + w)
     levels = run.values("knowledge")
     top1 = [run.est("asp_no_defaults", "top1_correct", knowledge=k) for k in levels]
     # Each step down within 0.02 (a mean's noise at these counts), and the whole fall decided.
@@ -448,17 +467,17 @@ def fig4_falls_with_less_knowledge(r, w):
 
 
 def fig4_forty_top1(r, w):
-    top1 = Run(r, "fig4" + w).est("asp_no_defaults", "top1_correct", knowledge=0.4)
+    top1 = read_run(r, "fig4" + w).est("asp_no_defaults", "top1_correct", knowledge=0.4)
     return fmt_est(top1), near(top1, 0.7, 0.05)
 
 
 def fig4_forty_top2(r, w):
-    top2 = Run(r, "fig4" + w).est("asp_no_defaults", "top2_correct", knowledge=0.4)
+    top2 = read_run(r, "fig4" + w).est("asp_no_defaults", "top2_correct", knowledge=0.4)
     return fmt_est(top2), near(top2, 0.9, 0.05)
 
 
 def fig4_defaults_help(r, w):
-    run = Run(r, "fig4" + w)
+    run = read_run(r, "fig4" + w)
     levels = run.values("knowledge")
     gains = []
     for k in levels:
@@ -483,13 +502,13 @@ def fig4_defaults_help(r, w):
 
 
 def fig4_defaults_grow(r, w):
-    run = Run(r, "fig4" + w)
+    run = read_run(r, "fig4" + w)
     low, high = run.est("asp_defaults", "top1_correct", knowledge=0.0), run.est("asp_defaults", "top1_correct", knowledge=1.0)
     return f"{fmt_est(low)} → {fmt_est(high)}", direction(high - low)
 
 
 def fig5_accuracy_up(r, w):
-    run = Run(r, "fig5" + w)
+    run = read_run(r, "fig5" + w)
     diff, p = run.pair_est("asp_pomdp", "pomdp_only", "accuracy", knowledge=0.4, time_limit=100)
     return (f"at 40 %, 100 units: {fmt(run.mean('asp_pomdp', 'accuracy', knowledge=0.4, time_limit=100))} vs "
             f"{fmt(run.mean('pomdp_only', 'accuracy', knowledge=0.4, time_limit=100))}, difference {fmt_est(diff)} "
@@ -497,7 +516,7 @@ def fig5_accuracy_up(r, w):
 
 
 def fig5_time_down(r, w):
-    run = Run(r, "fig5" + w)
+    run = read_run(r, "fig5" + w)
     long_limit = max(run.values("time_limit"))
     diff, p = first_pairs_p(run, "asp_pomdp", "pomdp_only", "time", 1000, knowledge=0.4, time_limit=long_limit)
     # The paper's p at its own 1000 trials: read at ours, the first 1000 pairs.
@@ -509,7 +528,7 @@ def fig5_time_down(r, w):
 
 
 def fig5_steadily(r, w):
-    run = Run(r, "fig5" + w)
+    run = read_run(r, "fig5" + w)
     levels = run.values("knowledge")
     acc = [run.est("asp_pomdp", "accuracy", knowledge=k, time_limit=100) for k in levels]
     steps_ok = all(b.value >= a.value - 0.02 for a, b in zip(acc, acc[1:]))
@@ -532,7 +551,7 @@ def share_est(hits):
 
 
 def fig5_all_knowledge(r, w):
-    run = Run(r, "fig5" + w)
+    run = read_run(r, "fig5" + w)
     acc = run.est("asp_pomdp", "accuracy", knowledge=1.0, time_limit=100)
     rows = run.rows
     rows = rows[(rows.strategy == "asp_pomdp") & ((rows.knowledge - 1.0).abs() < 1e-9) & (rows.time_limit == 100)]
@@ -555,7 +574,7 @@ def fig6_within_four(run, strategy):
 
 def fig6_share(strategy, paper):
     def claim(r, w):
-        share = share_est(fig6_within_four(Run(r, "fig6" + w), strategy))
+        share = share_est(fig6_within_four(read_run(r, "fig6" + w), strategy))
         return fmt_est(share, 1, 100, " %") + f" (n = {share.n})", near(share, paper, 0.05)
     return claim
 
@@ -564,7 +583,7 @@ def fig6_beats(a, b):
     """Fig. 6's "better": more trials within 4 cells, and a smaller error, beyond noise (paired);
     a difference within 0.05 of the share (the tolerance) is none the figure could show."""
     def claim(r, w):
-        run = Run(r, "fig6" + w)
+        run = read_run(r, "fig6" + w)
         errors = run.paired("error_cells")
         within = (errors <= 4).astype(float)
         share = mean_est(within[a] - within[b])
@@ -578,7 +597,7 @@ def fig6_beats(a, b):
 
 def fig6_p(a, b):
     def claim(r, w):
-        run = Run(r, "fig6" + w)
+        run = read_run(r, "fig6" + w)
         diff, p = run.pair_est(a, b, "error_cells")
         return (f"p_t {fmt_p(p)} (error {fmt_est(diff, 2)} cells)",
                 reported_p(-diff, p, equivalence=0.15 * run.mean(b, "error_cells")))
@@ -586,7 +605,7 @@ def fig6_p(a, b):
 
 
 def reuse(r, w):
-    run = Run(r, "ablation_reuse" + w)
+    run = read_run(r, "ablation_reuse" + w)
     da, pa = run.pair_est("reuse", "discard", "accuracy")
     dt, pt = run.pair_est("reuse", "discard", "time")
     return (f"accuracy {fmt(run.mean('reuse', 'accuracy'))} vs {fmt(run.mean('discard', 'accuracy'))} (difference "
@@ -604,42 +623,49 @@ class Curves:
     trials (one resample of trial ids for every point and strategy, as the trials are paired)."""
 
     def __init__(self, run):
-        self.run = run
         self.limits = run.values("time_limit")
         self.largest = max(self.limits)
         rows = run.rows
-        self.time, self.accuracy = {}, {}
+        self.arrays = []
         for t in self.limits:
             at = rows[(rows.time_limit - t).abs() < 1e-9]
-            self.time[t] = at.pivot(index="trial", columns="strategy", values="time").sort_index()
-            self.accuracy[t] = at.pivot(index="trial", columns="strategy", values="accuracy").sort_index()
-        self.n = len(self.time[self.largest])
+            time_ = at.pivot(index="trial", columns="strategy", values="time").sort_index()
+            accuracy = at.pivot(index="trial", columns="strategy", values="accuracy").sort_index()[time_.columns]
+            self.arrays.append((t, list(time_.columns), time_.to_numpy(), accuracy.to_numpy()))
+        self.n = len(self.arrays[-1][2])
+        self._resampled = None
 
     def means(self, sample=None):
         """{(strategy, limit): (time, accuracy)} on the trials `sample` (all, if None)."""
         out = {}
-        for t in self.limits:
-            tt, aa = self.time[t].to_numpy(), self.accuracy[t].to_numpy()
+        for t, names, tt, aa in self.arrays:
             if sample is not None:
                 tt, aa = tt[sample], aa[sample]
             mt, ma = tt.mean(axis=0), aa.mean(axis=0)
-            for j, s in enumerate(self.time[t].columns):
+            for j, s in enumerate(names):
                 out[(s, t)] = (float(mt[j]), float(ma[j]))
         return out
 
     def est(self, statistic):
         """statistic(means) with its bootstrap 95 % interval (percentiles; None counts as missing)."""
         value = statistic(self.means())
-        rng = np.random.default_rng(1)
-        draws = []
-        for _ in range(BOOTSTRAP):
-            x = statistic(self.means(rng.integers(0, self.n, self.n)))
-            draws.append(float("nan") if x is None else x)
-        draws = np.asarray(draws)
+        if self._resampled is None:
+            rng = np.random.default_rng(1)
+            self._resampled = [self.means(rng.integers(0, self.n, self.n)) for _ in range(BOOTSTRAP)]
+        draws = np.asarray([float("nan") if x is None else x for x in map(statistic, self._resampled)])
         if value is None or np.isnan(draws).mean() > 0.025:
             return Est(float("nan") if value is None else value, float("nan"), float("nan"), self.n)
         lo, hi = np.nanpercentile(draws, [2.5, 97.5])
         return Est(value, float(lo), float(hi), self.n)
+
+
+_CURVES = {}
+
+
+def curves_of(run):
+    if id(run) not in _CURVES:
+        _CURVES[id(run)] = (run, Curves(run))  # the run kept alive with its curves: ids stay unique
+    return _CURVES[id(run)][1]
 
 
 def baseline_curve(m, limits):
@@ -654,7 +680,7 @@ def curve_gain(m, limits, strategy, largest):
 
 
 def fig7_faster(r, w):
-    run = Run(r, "fig7" + w)
+    run = read_run(r, "fig7" + w)
     largest = max(run.values("time_limit"))
     parts, verdicts = [], []
     for a in APPROACHES:
@@ -665,7 +691,7 @@ def fig7_faster(r, w):
 
 
 def fig7_more_accurate(r, w):
-    curves = Curves(Run(r, "fig7" + w))
+    curves = curves_of(read_run(r, "fig7" + w))
     parts, verdicts = [], []
     for a in APPROACHES:
         gain = curves.est(lambda m, a=a: curve_gain(m, curves.limits, a, curves.largest))
@@ -680,7 +706,7 @@ def time_at(curve, accuracy):
 
 
 def fig7_headline(r, w):
-    curves = Curves(Run(r, "fig7" + w))
+    curves = curves_of(read_run(r, "fig7" + w))
     limits = curves.limits
     t_base = curves.est(lambda m: time_at(baseline_curve(m, limits), 0.85))
     t_samp = curves.est(lambda m: time_at([m[("sampling", t)] for t in limits], 0.85))
@@ -692,7 +718,7 @@ def fig7_headline(r, w):
 
 
 def fig7_order(r, w):
-    run = Run(r, "fig7" + w)
+    run = read_run(r, "fig7" + w)
     largest = max(run.values("time_limit"))
     order = ("expectation", "sampling", "upper_bound")
     verdicts = []
@@ -706,7 +732,7 @@ def fig7_order(r, w):
 
 
 def fig7_variance_pays(r, w):
-    curves = Curves(Run(r, "fig7" + w))
+    curves = curves_of(read_run(r, "fig7" + w))
     limits, largest = curves.limits, curves.largest
 
     def margin(m):
@@ -730,7 +756,7 @@ def fig8_times(run, strategy):
 
 
 def fig8_expectation_flat(r, w):
-    run = Run(r, "fig8" + w)
+    run = read_run(r, "fig8" + w)
     times = fig8_times(run, "expectation")
     overlap = max(t["ci95"][0] for t in times) <= min(t["ci95"][1] for t in times)
     return " / ".join(fmt(t["mean"], 1) for t in times) + f" (each ± {max(t['ci95'][1] - t['mean'] for t in times):.1f})", \
@@ -738,7 +764,7 @@ def fig8_expectation_flat(r, w):
 
 
 def fig8_variance_shortens(r, w):
-    run = Run(r, "fig8" + w)
+    run = read_run(r, "fig8" + w)
     parts, verdicts = [], []
     for s in ("upper_bound", "sampling"):
         times = fig8_times(run, s)
@@ -750,7 +776,7 @@ def fig8_variance_shortens(r, w):
 
 
 def fig8_towards_expectation(r, w):
-    run = Run(r, "fig8" + w)
+    run = read_run(r, "fig8" + w)
     parts, verdicts = [], []
     for s in ("upper_bound", "sampling"):
         gaps = [run.pair_est(s, "expectation", "time", beta_alpha=a, beta_beta=b)[0] for a, b in SETS]
@@ -784,7 +810,7 @@ def factor(times, strategy):
 
 def table1_factor(target, strategy, paper):
     def claim(r, w):
-        run = Run(r, "table1" + w)
+        run = read_run(r, "table1" + w)
         times = table1_times(run, target)
         est, _ = ratio_est(times[strategy], times["asp_pomdp"])
         p = run.pair(strategy, "asp_pomdp", "time", target_classes=target)[1]
@@ -803,7 +829,7 @@ def in_order(times):
 
 def table1_order(r, w):
     parts, verdicts, shares = [], [], []
-    run = Run(r, "table1" + w)
+    run = read_run(r, "table1" + w)
     for target in TABLE1_TARGETS:
         times = table1_times(run, target)
         steps = [mean_est(times["heuristic"] - times["pomdp_only"]), mean_est(times["pomdp_only"] - times["asp_pomdp"])]
@@ -821,7 +847,7 @@ def table1_order(r, w):
 
 
 def table1_means(r, w):
-    run = Run(r, "table1_all_targets" + w)
+    run = read_run(r, "table1_all_targets" + w)
     targets = [p["point"]["target_classes"] for p in run.summary["points"]]
     tables = {t: table1_times(run, t) for t in targets}
     parts, verdicts, means = [], [], {}
@@ -845,6 +871,8 @@ def block_p(run, target, a, b):
     rows = run.rows
     rows = rows[rows.target_classes == target].copy()
     rows = rows[rows.trial < (rows.trial.max() + 1) // BLOCK * BLOCK]
+    if rows.empty:
+        return []
     rows["point"] = rows.trial // BLOCK
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "trials.csv")
@@ -854,7 +882,7 @@ def block_p(run, target, a, b):
 
 
 def table1_significance(r, w):
-    run = Run(r, "table1" + w)
+    run = read_run(r, "table1" + w)
     parts, verdicts = [], []
     for target in TABLE1_TARGETS:
         diff, p = run.pair_est("pomdp_only", "asp_pomdp", "time", target_classes=target)
@@ -913,6 +941,8 @@ COLUMNS = [
 def measure(claim, results, world, robot):
     global ROBOT
     ROBOT = robot
+    OPENED.clear()
+    OPENED_STRATEGIES.clear()
     try:
         return claim(results, world)
     except (FileNotFoundError, KeyError, StopIteration) as e:
@@ -1009,22 +1039,34 @@ def over_the_range(claim, results, axes):
     base = measure(claim, results, "", "")[1]
     if base is None:
         return "–", None
-    changed, unmeasured, kinds = [], [], {kind(base)}
+    reads, strategies = set(OPENED), set(OPENED_STRATEGIES)
+    changed, unmeasured, open_points, kinds = [], [], [], {kind(base)}
     for axis in axes:
         points = []
         for point in axis["points"]:
-            v = measure_at(claim, results, axis, point)
+            untouched = not (set(point.get("strategies", {})) & strategies) and not (reads & set(axis.get("experiments", [])))
+            v = base if untouched else measure_at(claim, results, axis, point)
             if v is None:
                 unmeasured.append(f"{axis['title']} {point['label']}")
             else:
                 points.append((point["label"], kind(v)))
-        if len({v for _, v in points}) > 1:
+                if kind(v) == UNDECIDED and not untouched and not point.get("base"):
+                    open_points.append(f"{axis['title']} {point['label']}")
+        decided = {v for _, v in points} - {UNDECIDED}
+        if len(decided) > 1:
             changed.append(f"{axis['title']}: {grouped(points)}")
         kinds |= {v for _, v in points}
-    if len(kinds) == 1:
-        text, summary = f"{kind(base)} throughout", kind(base)
-    else:
+    if kind(base) == UNDECIDED:
+        open_points.insert(0, "our values")
+    decided = kinds - {UNDECIDED}
+    if len(decided) > 1:
         text, summary = "; ".join(changed), "depends"
+    elif not open_points and kind(base) != UNDECIDED:
+        text, summary = f"{kind(base)} throughout", kind(base)
+    elif decided:
+        text, summary = f"{decided.pop()} wherever decided; undecided at {', '.join(open_points)}", UNDECIDED
+    else:
+        text, summary = "undecided throughout", UNDECIDED
     if unmeasured:
         text += f" (not run: {', '.join(unmeasured)})"
     return text, summary
@@ -1072,8 +1114,9 @@ def table(results):
     if ranged:
         lines.append("Clustered world over the range: " +
                      ", ".join(f"{range_counts.get(v, 0)} {v}" for v in (HOLDS, CLOSE, DIFFERS, UNDECIDED, "depends")) +
-                     " (holds, close, differs and undecided: the same at every point of every range; depends: "
-                     "a value's range moves it).")
+                     " (holds, close, differs: the same at every point of every range; undecided: the same "
+                     "wherever decided, undecided at some point; depends: two verdicts, each decided, at two "
+                     "points of a range).")
     text = "\n".join(lines) + "\n"
     write_replacing(os.path.join(results, "claims.md"), text)
     print(text)

@@ -8,8 +8,9 @@ Usage: scripts/robustness [--quick] [--out RESULTS_DIR] [--only AXIS[,AXIS...]]
   --out     results directory (default: results/, or results/quick/ with --quick)
   --only    run only these axes (default: all)
 
-A point's run that is complete and unchanged is not rerun (aspomdp run --resume says so); one
-whose configuration, seed or overrides changed is refused by aspomdp, naming what changed.
+A point's run that is complete and unchanged is not run again (aspomdp run --resume finds it so);
+one whose configuration, inputs, seed, overrides or program revision changed since is run again
+in its place.
 A point that overrides the domain runs a configuration written beside its results
 (<point>/configs/<experiment>.json) that extends the repository's and names the other domain.
 """
@@ -118,9 +119,17 @@ def main():
                     command += ["--set", s]
                 if e in quick_trials:
                     command += ["--trials", str(quick_trials[e])]
-                if os.path.exists(os.path.join(folder, e, "summary.json")):
-                    command.append("--resume")
                 began = time.time()
+                if os.path.exists(os.path.join(folder, e, "summary.json")):
+                    # Finished before: kept if unchanged, run again if its configuration changed.
+                    done = subprocess.run(command + ["--resume"], capture_output=True, text=True)
+                    if done.returncode == 0:
+                        print(f"robustness: {a['title']} {p['label']}: {e} unchanged since it ran", flush=True)
+                        continue
+                    if ": finished, but " not in done.stderr:
+                        sys.stderr.write(done.stderr)
+                        sys.exit(done.returncode)
+                    print(f"robustness: {a['title']} {p['label']}: {e} changed since it ran: running it again", flush=True)
                 done = subprocess.run(command)
                 if done.returncode != 0:
                     sys.exit(done.returncode)

@@ -99,6 +99,10 @@ add_test(NAME readme_snippets
 add_test(NAME claims_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>"
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_claims.py)
 
+# scripts/robustness: a study's points run with their overrides, kept while unchanged.
+add_test(NAME robustness_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>"
+         /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_robustness.py)
+
 # scripts/plot_figures.py on synthetic results: every figure written, missing inputs skipped
 # (matplotlib and Pillow, /usr/bin/python3; aspomdp for the parameters' defaults).
 add_test(NAME plot_figures_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_figures.py)

@@ -105,7 +105,7 @@ class MetricTable(unittest.TestCase):
         self.assertTrue(table["time"]["paired"])
         with tempfile.TemporaryDirectory() as results:
             write_table1(results, "table1", {"asp_pomdp": 10.0, "pomdp_only": 20.0})
-            run = claims.Run(results, "table1")
+            run = claims.read_run(results, "table1")
             self.assertEqual(run.mean("pomdp_only", "time"), 20.0)
             self.assertEqual(run.pair("pomdp_only", "asp_pomdp", "time")[0], 10.0)
             with self.assertRaises(KeyError):
