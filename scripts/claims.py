@@ -286,7 +286,8 @@ def fmt_est(e, digits=3, scale=1.0, unit=""):
 ROBOT = ""
 # The robustness point being measured (None: the results directory itself): which experiments
 # it ran (the others read the results directory's own runs, which its value does not touch),
-# the configuration each ran as, and strategies that stand in for their namesakes.
+# which of the results' own runs stand in for an experiment, and which strategies for their
+# namesakes.
 POINT = None
 
 
@@ -309,7 +310,9 @@ def _renaming(names):
 
 def run_folder(results, name):
     if POINT and name in POINT["experiments"]:
-        return os.path.join(POINT["folder"], POINT["configs"].get(name, name))
+        return os.path.join(POINT["folder"], name)
+    if POINT and name in POINT["read"]:
+        return os.path.join(results, POINT["read"][name])  # another of the results' own runs
     return os.path.join(results, name)
 
 
@@ -1014,7 +1017,7 @@ def measure_at(claim, results, axis, point):
     runs = "set" in point or "domain" in point
     POINT = {"folder": os.path.join(results, "robustness", axis["axis"], point["point"]),
              "experiments": set(axis.get("experiments", [])) if runs else set(),
-             "configs": {}, "strategies": point.get("strategies", {})}
+             "read": point.get("read", {}), "strategies": point.get("strategies", {})}
     try:
         return measure(claim, results, "", "")[1]
     finally:
@@ -1044,7 +1047,8 @@ def over_the_range(claim, results, axes):
     for axis in axes:
         points = []
         for point in axis["points"]:
-            untouched = not (set(point.get("strategies", {})) & strategies) and not (reads & set(axis.get("experiments", [])))
+            touched = reads & (set(axis.get("experiments", [])) | set(point.get("read", {})))
+            untouched = not touched and not (set(point.get("strategies", {})) & strategies)
             v = base if untouched else measure_at(claim, results, axis, point)
             if v is None:
                 unmeasured.append(f"{axis['title']} {point['label']}")

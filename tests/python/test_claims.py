@@ -163,6 +163,13 @@ class OverTheRange(unittest.TestCase):
             write_table1(os.path.join(results, "robustness", "time", "x2"), "table1", times)
             axes.pop()
             self.assertEqual(claims.over_the_range(claim, results, axes), ("holds throughout", claims.HOLDS))
+            # A point that reads another of the results' own runs in the claim's experiment's place.
+            write_table1(results, "table1_elsewhere", dict(times, pomdp_only=300.0))
+            other = {"axis": "world", "title": "the world", "points": [
+                {"point": "ours", "label": "ours", "base": True},
+                {"point": "elsewhere", "label": "elsewhere", "read": {"table1": "table1_elsewhere"}}]}
+            self.assertEqual(claims.over_the_range(claim, results, [other]),
+                             ("the world: holds at ours, differs at elsewhere", "depends"))
             os.remove(os.path.join(results, "robustness", "time", "x2", "table1", "summary.json"))
             self.assertEqual(claims.over_the_range(claim, results, axes), ("holds throughout (not run: times ×2)",
                                                                            claims.HOLDS))
