@@ -766,15 +766,26 @@ def fig8_expectation_flat(r, w):
         HOLDS if overlap else DIFFERS
 
 
+def fig8_step(run, strategy, before, after):
+    """time at set `after` − at set `before`, paired by trial (each trial's world is the same at
+    every set; only the robot's beta prior differs)."""
+    t = {}
+    for a, b in (before, after):
+        rows = run.rows
+        rows = rows[(rows.strategy == strategy) & ((rows.beta_alpha - a).abs() < 1e-9) & ((rows.beta_beta - b).abs() < 1e-9)]
+        t[(a, b)] = rows.set_index("trial").time.sort_index()
+    return mean_est(t[after] - t[before])
+
+
 def fig8_variance_shortens(r, w):
     run = read_run(r, "fig8" + w)
     parts, verdicts = [], []
     for s in ("upper_bound", "sampling"):
         times = fig8_times(run, s)
-        falling = all(b["mean"] < a["mean"] for a, b in zip(times, times[1:]))
-        beyond = times[-1]["ci95"][1] < times[0]["ci95"][0]
-        verdicts.append(HOLDS if falling and beyond else CLOSE if beyond else DIFFERS)
-        parts.append(f"{s} " + " → ".join(fmt(t["mean"], 1) for t in times))
+        steps = [fig8_step(run, s, a, b) for a, b in zip(SETS, SETS[1:])]
+        verdicts += [direction(-d) for d in steps]
+        parts.append(f"{s} {fmt(times[0]['mean'], 1)} → {fmt(times[1]['mean'], 1)} → {fmt(times[2]['mean'], 1)} (steps "
+                     + ", ".join(fmt_est(d, 1) for d in steps) + ")")
     return "; ".join(parts), worst(*verdicts)
 
 
