@@ -206,9 +206,39 @@ std::string axis_value_text(const SweepAxis& axis, double value) {
   return join(axis.class_sets.at(static_cast<size_t>(value)), "|");
 }
 
+namespace {
+
+// The rules between parameters (settings_conflict) at every point, on the product of only the
+// axes they read: the other axes cannot change their verdict.
+void validate_conflicts(const ExperimentConfig& config, const PointSettings& base) {
+  std::vector<PointSettings> points = {base};
+  bool swept = false;
+  for (const SweepAxis& axis : config.sweep) {
+    if (!axis.class_sets.empty() || !read_by_settings_conflict(axis.parameter)) continue;
+    swept = true;
+    std::vector<PointSettings> next;
+    for (const PointSettings& p : points) {
+      for (double v : axis.values) {
+        PointSettings q = p;
+        set_parameter(q, axis.parameter, v, config.source + ": sweep");
+        next.push_back(std::move(q));
+      }
+    }
+    points = std::move(next);
+  }
+  for (const PointSettings& p : points) {
+    const std::string problem = settings_conflict(p.trial);
+    if (!problem.empty())
+      throw InputError(config.source + (swept ? ": sweep: " : ": settings: ") + problem);
+  }
+}
+
+}  // namespace
+
 // Each axis's values on the settings alone: a parameter's check reads no other parameter, so
 // this finds what expanding the sweep would, without allocating its points (a sweep of 10^6
-// points would take 350 MB and seconds before the run's memory estimate could refuse it).
+// points would take 350 MB and seconds before the run's memory estimate could refuse it). The
+// few rules between parameters are checked on the axes they read.
 void validate_sweep(const ExperimentConfig& config) {
   PointSettings base;
   for (const auto& [key, value] : config.settings.items()) {
@@ -221,6 +251,7 @@ void validate_sweep(const ExperimentConfig& config) {
       set_parameter(q, axis.parameter, v, config.source + ": sweep");
     }
   }
+  validate_conflicts(config, base);
 }
 
 std::vector<PointSettings> expand_sweep(const ExperimentConfig& config) {

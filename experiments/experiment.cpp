@@ -118,12 +118,13 @@ namespace {
 bool points_share_worlds(const std::vector<PointSettings>& points) {
   // same_draws compares fields for equality, so a repeated key is a shared pair: one pass over
   // a set rather than every pair (a sweep of 10^4 points would compare 5 * 10^7 of them).
-  using Key = std::tuple<std::map<std::string, double>, double, double, int, std::vector<int>, int>;
+  using Key =
+      std::tuple<std::map<std::string, double>, double, double, int, std::vector<int>, int, double>;
   std::set<Key> seen;
   for (const PointSettings& p : points) {
     const WorldOptions w = world_options(p.trial);
     if (!seen.emplace(p.domain, w.knowledge, w.p_target_absent, w.start_cell, w.target_classes,
-                      w.history_domains)
+                      w.history_domains, w.presence_rate)
              .second)
       return true;
   }

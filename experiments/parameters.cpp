@@ -82,6 +82,14 @@ std::vector<Parameter> trial_parameters() {
        "`beta_alpha`, `beta_beta`)",
        integer_at_least(-1, "must be -1 (off) or a non-negative integer"),
        field(&TrialSettings::history_domains), nullptr},
+      {"presence_rate", S::trial, "−1 (off)",
+       "history model only: the class is present in the searched world at this fixed rate, "
+       "whatever the rate its comparable domains were drawn from (a history that misleads); the "
+       "robot is not told it, its α′, β′ stay those of its history; −1: at that rate",
+       [](double v) {
+         return v == -1 || (v >= 0 && v <= 1) ? "" : "must be -1 (off) or lie in [0, 1]";
+       },
+       field(&TrialSettings::presence_rate), nullptr},
       {"time_limit", S::trial, "the domain's (1000)", "the search's time limit", positive(),
        field(&TrialSettings::time_limit), nullptr},
       {"tau_plus", S::trial, "the domain's (0.8)", "the posterior a cell needs to be claimed",
@@ -196,6 +204,20 @@ void set_parameter(PointSettings& point, const std::string& name, double value,
   p.set(point, value);
   TrialSettings& t = point.trial;
   if (t.max_samples < t.samples) t.max_samples = t.samples;
+}
+
+std::string settings_conflict(const TrialSettings& settings) {
+  if (settings.presence_rate >= 0 && settings.history_domains < 0) {
+    return "presence_rate = " + number_in_message(settings.presence_rate) +
+           " applies under the history model only (history_domains >= 0, here " +
+           std::to_string(settings.history_domains) +
+           "); without it, p_target_absent sets how often the target's class is absent";
+  }
+  return "";
+}
+
+bool read_by_settings_conflict(const std::string& name) {
+  return name == "presence_rate" || name == "history_domains";
 }
 
 void apply_domain_parameters(const PointSettings& point, DomainConfig& domain) {

@@ -23,8 +23,9 @@ struct TrialSettings {
   double tau_plus = -1;             // < 0: the domain's
   double tau_minus = 0.7;
   double beta_alpha = 6, beta_beta = 2;  // historical counts (alpha', beta' before the KB)
-  double kb_evidence = 1;    // added to alpha' when the answer set places an instance of the class
-  int history_domains = -1;  // >= 0: the history model of existence (sim/world.hpp)
+  double kb_evidence = 1;     // added to alpha' when the answer set places an instance of the class
+  int history_domains = -1;   // >= 0: the history model of existence (sim/world.hpp)
+  double presence_rate = -1;  // >= 0, history model: the world's presence rate (not the robot's)
   double value_ub = 0.9;
   int samples = 100;  // sampling: N_0
   int max_samples = 10000;
@@ -67,6 +68,11 @@ double parameter_default(const std::string& name);
 // Checks the range and sets; errors start with `where` and name the value.
 void set_parameter(PointSettings& point, const std::string& name, double value,
                    const std::string& where);
+// The rules between parameters, which a parameter's own check cannot see: "" when the trial's
+// settings agree, else the rule they break, naming the values.
+std::string settings_conflict(const TrialSettings& settings);
+// Whether settings_conflict reads the parameter (a sweep is checked on those axes' product).
+bool read_by_settings_conflict(const std::string& name);
 // The point's domain-level parameters applied to (a copy of) the domain.
 void apply_domain_parameters(const PointSettings& point, DomainConfig& domain);
 // The README's parameter table, from this one.

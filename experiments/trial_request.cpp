@@ -107,6 +107,8 @@ TrialSettings cli_trial_settings(const TrialRequest& o, DomainConfig& domain) {
     const auto [key, value] = parse_assignment(assignment);
     set_parameter(point, key, value, "--set");  // refuses unknown names, with a suggestion
   }
+  const std::string conflict = settings_conflict(point.trial);
+  if (!conflict.empty()) throw InputError("--set: " + conflict);
   apply_domain_parameters(point, domain);
   TrialSettings settings = point.trial;
   for (const std::string& name : o.target_classes)

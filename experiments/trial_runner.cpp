@@ -108,7 +108,8 @@ std::vector<Observation> briefing(const GridMap& map, const World& world) {
 // What the robot's history says about the target's existence, before the answer set's
 // evidence (alpha', beta' of Eq. 8): the experiment's fixed counts, or under the history
 // model the domain's hyper-prior updated with the found / not-found counts of the comparable
-// domains -- the exact posterior of the class's existence rate.
+// domains -- the exact posterior of the class's existence rate. It reads the robot's record
+// only: presence_rate, the world's rate when the history misleads, never reaches the robot.
 BetaPrior existence_prior(const DomainConfig& domain, const TrialSettings& settings,
                           const World& world) {
   if (settings.history_domains < 0) return {settings.beta_alpha, settings.beta_beta};
@@ -140,8 +141,13 @@ TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& o
 }
 
 WorldOptions world_options(const TrialSettings& settings) {
-  return {settings.knowledge,      settings.p_target_absent, settings.start_cell,
-          settings.target_classes, settings.history_domains, nullptr};
+  return {.knowledge = settings.knowledge,
+          .p_target_absent = settings.p_target_absent,
+          .start_cell = settings.start_cell,
+          .target_classes = settings.target_classes,
+          .history_domains = settings.history_domains,
+          .presence_rate = settings.presence_rate,
+          .obeys_kb = nullptr};
 }
 
 // The strategies of a job run on one world: drawn once, then copied.
@@ -172,17 +178,20 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
   const SearchTask task{world.searched_object, world.target_class};
   const std::vector<Observation> known = briefing(domain_.map, world);
   const WorldInformant informant(domain_, world, seed_, trial);
+  // The robot's settings are the trial's less the world's presence rate, which it is not told.
+  TrialSettings robot_settings = settings;
+  robot_settings.presence_rate = -1;
   const StrategyInputs inputs{domain_.map,
                               domain_.world.move_time,
                               domain_.robot.search.prior_epsilon,
                               task,
                               known,
-                              settings,
+                              robot_settings,
                               options,
                               record.calibration.model,
                               kb_,
                               informant,
-                              existence_prior(domain_, settings, world),
+                              existence_prior(domain_, robot_settings, world),
                               seed_,
                               trial,
                               cameras_};

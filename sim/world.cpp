@@ -97,7 +97,8 @@ void choose_target(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   world.target_class = domain.primary_class_of(world.searched_object);
 }
 
-// Whether the target's class exists here: a fixed rate, or the history model (§III-D).
+// Whether the target's class exists here: a fixed rate, or the history model (§III-D), whose
+// presence follows the history's rate unless presence_rate fixes it.
 bool class_exists(const DomainConfig& domain, uint64_t seed, uint64_t trial,
                   const WorldOptions& options, World& world) {
   if (options.history_domains < 0) {
@@ -109,7 +110,9 @@ bool class_exists(const DomainConfig& domain, uint64_t seed, uint64_t trial,
   h.rate = sample_beta(domain.world.existence_hyper_prior, existence);
   h.searches = options.history_domains;
   for (int d = 0; d < h.searches; ++d) h.found += existence.bernoulli(h.rate);
-  return existence.bernoulli(h.rate);
+  // The same draw of the stream, after the history, whichever rate it is compared with: a
+  // presence_rate changes no other draw, and leaves the record the robot reasons from as it is.
+  return existence.bernoulli(options.presence_rate >= 0 ? options.presence_rate : h.rate);
 }
 
 // Takes the target's class out of the world, and whatever stands on its instances.

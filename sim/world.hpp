@@ -48,6 +48,10 @@ struct WorldOptions {
   // from the domain's hyper-prior, the robot's history is this many comparable domains drawn
   // from that rate, and the class exists here with that rate (p_target_absent is not used).
   int history_domains = -1;
+  // >= 0, under the history model: the class exists here with this fixed rate instead, whatever
+  // the rate its history was drawn from -- a world the robot's history misleads it about. The
+  // robot is never told it (its beta comes from the history alone).
+  double presence_rate = -1;
   // Whether a drawn world obeys the KB's own rules ("" when it does, else the conflict). A world
   // that does not is drawn again, from the next attempt's stream, up to `max_world_draws` times.
   std::function<std::string(const World&)> obeys_kb;
@@ -58,7 +62,7 @@ inline constexpr int max_world_draws = 1000;
 inline bool same_draws(const WorldOptions& a, const WorldOptions& b) {
   return a.knowledge == b.knowledge && a.p_target_absent == b.p_target_absent &&
          a.start_cell == b.start_cell && a.target_classes == b.target_classes &&
-         a.history_domains == b.history_domains;
+         a.history_domains == b.history_domains && a.presence_rate == b.presence_rate;
 }
 
 // Placement (§IV-A, Postulate 1), per domain.world.placement:
