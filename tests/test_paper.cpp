@@ -53,6 +53,24 @@ TEST(Paper, EveryExperimentOfPaperJsonLoads) {
   }
 }
 
+// fig7_misspecified is fig7 in a world the history misleads about: the same trials, seed,
+// strategies and sweep, with the world's presence rate fixed at the paper's 50 %.
+TEST(Paper, Fig7MisspecifiedIsFig7WithAFixedPresenceRate) {
+  const auto configs = testing::source_dir() / "configs";
+  const ExperimentConfig matched = load_experiment(configs / "fig7.json");
+  const ExperimentConfig misspecified = load_experiment(configs / "fig7_misspecified.json");
+  EXPECT_EQ(misspecified.name, "fig7_misspecified");
+  EXPECT_EQ(misspecified.seed, matched.seed);
+  EXPECT_EQ(misspecified.trials, matched.trials);
+  EXPECT_EQ(misspecified.domain_path, matched.domain_path);
+  EXPECT_EQ(misspecified.document["strategies"], matched.document["strategies"]);
+  EXPECT_EQ(misspecified.document["sweep"], matched.document["sweep"]);
+  nlohmann::json settings = misspecified.settings;
+  EXPECT_EQ(settings["presence_rate"], 0.5);
+  settings.erase("presence_rate");
+  EXPECT_EQ(settings, matched.settings);
+}
+
 // Every experiment of paper.json, every strategy, end to end at a tiny scale: it runs, every
 // row has a finite time (asp_only: none), accuracies lie in [0, 1].
 TEST(Paper, EveryExperimentRunsEndToEndAtTinyScale) {
