@@ -608,6 +608,48 @@ TEST(Cli, NoSilentNoOps) {
       << shard.err;
 }
 
+// presence_rate: -1 (off) or a rate in [0, 1], and only under the history model (without it
+// p_target_absent is the setting); each refusal one line, exit 2, nothing written.
+TEST(Cli, PresenceRateIsRefusedOutOfRangeOrWithoutTheHistoryModel) {
+  const auto dir = testing::temp_dir("cli_presence_rate");
+  const std::string out = " --trials 2 --quiet --out " + (dir / "out").string();
+  for (const char* bad : {"1.5", "-0.5", "-2", "nan"}) {
+    expect_input_error(run_cli("run " + config("fig7.json") + " --set presence_rate=" + bad + out),
+                       ": must be -1 (off) or lie in [0, 1]");
+  }
+  const std::string needs =
+      "presence_rate = 0.5 applies under the history model only "
+      "(history_domains >= 0, here -1); without it, p_target_absent sets";
+  expect_input_error(run_cli("run " + config("fig8.json") + " --set presence_rate=0.5" + out),
+                     "fig8.json: settings: " + needs);
+  expect_input_error(
+      run_cli("run " + config("fig7_misspecified.json") + " --set history_domains=-1" + out),
+      "fig7_misspecified.json: settings: " + needs);
+  const auto swept = testing::write_file(dir / "swept.json",
+                                         R"({"extends": ")" + config("fig7_misspecified.json") +
+                                             R"(", "sweep": {"history_domains": [6, -1]}})");
+  expect_input_error(run_cli("run " + swept.string() + out), "swept.json: sweep: " + needs);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  expect_input_error(
+      run_cli("trial --config " + config("domain_paper.json") + " --set presence_rate=0.5"),
+      "--set: " + needs);
+  const CliRun history = run_cli("trial --config " + config("domain_paper.json") +
+                                 " --set presence_rate=0.5 --set history_domains=6");
+  EXPECT_EQ(history.status, 0) << history.err;
+}
+
+// presence_rate -1 is no setting at all: a history-model run's rows are the same bytes with it
+// given and without (the run's identity, which hashes the settings given, differs).
+TEST(Cli, PresenceRateOffIsByteIdentical) {
+  const auto dir = testing::temp_dir("cli_presence_off");
+  const std::string run = "run " + config("fig7.json") + " --trials 6 --quiet --set time_limit=50";
+  ASSERT_EQ(run_cli(run + " --out " + (dir / "plain").string()).status, 0);
+  ASSERT_EQ(run_cli(run + " --set presence_rate=-1 --out " + (dir / "off").string()).status, 0);
+  const std::string plain = testing::read_text(dir / "plain" / "fig7" / "trials.csv");
+  EXPECT_EQ(std::count(plain.begin(), plain.end(), '\n'), 6 * 5 + 1);
+  EXPECT_EQ(testing::read_text(dir / "off" / "fig7" / "trials.csv"), plain);
+}
+
 // Fig. 5's 0 % point: a KB that knows nothing and uses no defaults gives the uniform prior,
 // and asp_pomdp is then POMDP only trial for trial, in every column but the strategy's name
 // (the prior once differed from it by 1.7e-18, and 14 of 60 traces parted at the fifth event).

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "core/base/random.hpp"
+#include "core/scene/metareasoning.hpp"
 #include "experiments/trial_runner.hpp"
 #include "sim/domain.hpp"
 #include "sim/world.hpp"
@@ -184,6 +186,76 @@ TEST(World, TheHistoryBetaIsThePosteriorOfTheWorldsExistence) {
   }
   EXPECT_NEAR(mean_posterior / trials, static_cast<double>(total_present) / trials,
               4 * std::sqrt(0.25 / trials));
+}
+
+// presence_rate -1 is the history model as it always was: the class exists here when the
+// existence stream's draw after the record falls below the record's own rate. Rebuilt here from
+// the stream, in the order sim/world.cpp's class_exists draws it, over 2000 trials.
+TEST(World, PresenceRateOffDrawsThePresenceFromTheHistorysRate) {
+  const DomainConfig& d = paper_domain();
+  const int n = 6;
+  for (uint64_t t = 0; t < 2000; ++t) {
+    WorldOptions options;
+    options.history_domains = n;
+    const World w = generate_world(d, 11, t, options);
+    Rng existence(11, t, Stream::existence);
+    const double rate = sample_beta(d.world.existence_hyper_prior, existence);
+    int found = 0;
+    for (int k = 0; k < n; ++k) found += existence.bernoulli(rate);
+    const bool exists = existence.bernoulli(rate) ||
+                        d.world.kb_facts.never_absent[static_cast<size_t>(w.target_class)];
+    ASSERT_EQ(w.history.rate, rate) << "trial " << t;
+    ASSERT_EQ(w.history.found, found) << "trial " << t;
+    ASSERT_EQ(w.target_present(), exists) << "trial " << t;
+  }
+}
+
+// presence_rate fixes the world's presence whatever the rate the record came from, and changes
+// nothing else the trial draws: the record (what the robot's beta is made of), the target, the
+// start and the placement are those of presence_rate -1. Over 20000 trials each: the share
+// present has sigma = sqrt(p (1 - p) / 20000) <= 0.0036, bound 4 sigma; split by the record's
+// `found` (buckets of ~2900, sigma <= 0.0093, bound 4 sigma) it does not follow the record,
+// where with -1 it rises from 1/8 to 7/8 (the test above). Targets of a class the KB's given
+// rooms keep in every world are left out of the shares (none in the paper's domain).
+TEST(World, PresenceRateFixesThePresenceAndLeavesTheRecord) {
+  const DomainConfig& d = paper_domain();
+  const int n = 6, trials = 20000;
+  for (double p : {0.5, 0.2}) {
+    SCOPED_TRACE(p);
+    std::vector<int> count(n + 1), present(n + 1);
+    int total = 0, total_present = 0, differs = 0;
+    for (int t = 0; t < trials; ++t) {
+      WorldOptions matched;
+      matched.knowledge = 0.4;
+      matched.history_domains = n;
+      WorldOptions fixed = matched;
+      fixed.presence_rate = p;
+      const World a = generate_world(d, 11, static_cast<uint64_t>(t), matched);
+      const World b = generate_world(d, 11, static_cast<uint64_t>(t), fixed);
+      ASSERT_EQ(b.history.searches, a.history.searches);
+      ASSERT_EQ(b.history.found, a.history.found);
+      ASSERT_EQ(b.history.rate, a.history.rate);
+      ASSERT_EQ(b.searched_object, a.searched_object);
+      ASSERT_EQ(b.target_class, a.target_class);
+      ASSERT_EQ(b.start_cell, a.start_cell);
+      differs += a.target_present() != b.target_present();
+      if (a.target_present() == b.target_present()) ASSERT_EQ(b.object_cell, a.object_cell);
+      if (d.world.kb_facts.never_absent[static_cast<size_t>(b.target_class)]) continue;
+      ++total;
+      total_present += b.target_present();
+      ++count[static_cast<size_t>(b.history.found)];
+      present[static_cast<size_t>(b.history.found)] += b.target_present();
+    }
+    ASSERT_GT(total, trials * 9 / 10);
+    EXPECT_NEAR(static_cast<double>(total_present) / total, p, 4 * std::sqrt(p * (1 - p) / total));
+    EXPECT_GT(differs, trials / 10);  // the two worlds do differ, often
+    for (int k = 0; k <= n; ++k) {
+      const auto m = static_cast<double>(count[static_cast<size_t>(k)]);
+      ASSERT_GT(m, 1000) << "found = " << k;
+      EXPECT_NEAR(present[static_cast<size_t>(k)] / m, p, 4 * std::sqrt(p * (1 - p) / m))
+          << "found = " << k;
+    }
+  }
 }
 
 // An object standing on another shares its cell in every world, both placements.

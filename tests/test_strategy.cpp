@@ -1,11 +1,13 @@
 // The strategy registry and the parameter table: a strategy defined here alone runs end to
 // end; the README's tables are the registry's and the table's; no parameter can be accepted
-// and ignored; the dynamic KB learns what the robot sensed, not the truth.
+// and ignored; the robot is not told the world's presence rate; the dynamic KB learns what the
+// robot sensed, not the truth.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "core/agent/kb_prior.hpp"
@@ -14,6 +16,7 @@
 #include "experiments/outputs.hpp"
 #include "experiments/strategies/builtin.hpp"
 #include "experiments/strategies/compose.hpp"
+#include "experiments/trial_runner.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {
@@ -202,6 +205,62 @@ TEST(ParameterTable, EveryParameterHasAnEffect) {
   PointSettings point;
   EXPECT_THROW(set_parameter(point, "tau_minus", 1.5, "here"), InputError);
   EXPECT_THROW(set_parameter(point, "knowlege", 0.5, "here"), InputError);
+}
+
+// ---- the robot is not told the world's presence rate ----------------------------------------
+
+// What a strategy was composed from, per trial: its history beta and the settings it was given.
+struct Seen {
+  BetaPrior history;
+  TrialSettings settings;
+  bool present = false;
+};
+
+// A room ranking that records what the robot was handed (a test-only strategy, never registered).
+Strategy probe_strategy(std::map<uint64_t, Seen>& seen) {
+  return {"test_probe", "records its inputs", false, {}, [&seen](const StrategyInputs& in) {
+            seen[in.trial] = {in.history, in.settings, false};
+            StrategyPlan plan;
+            plan.room_prior = in.answer_set_prior(true).prior.prior_mixed;
+            return plan;
+          }};
+}
+
+// presence_rate is the world's, never the robot's: for the same trial the robot's history beta
+// (alpha', beta' before the answer set) and every setting it sees are those of presence_rate -1,
+// while the world's presence follows presence_rate (0 and 1: absent and present in every trial).
+TEST(PresenceRate, TheRobotIsNotToldIt) {
+  const DomainConfig domain = load_domain(testing::source_dir() / "configs/domain_paper.json");
+  TrialContext context(domain, 7);
+  TrialSettings matched;
+  matched.knowledge = 0.4;
+  matched.history_domains = 6;
+  matched.target_classes = {domain.kb.classes.find("printer")};  // one class: one calibration
+  std::map<double, std::map<uint64_t, Seen>> seen;
+  for (double rate : {-1.0, 0.0, 0.5, 1.0}) {
+    TrialSettings settings = matched;
+    settings.presence_rate = rate;
+    const Strategy probe = probe_strategy(seen[rate]);
+    for (uint64_t t = 0; t < 200; ++t) {
+      const TrialRecord record = context.run(probe, StrategyOptions(), t, settings);
+      seen[rate][t].present = record.world.target_present();
+    }
+  }
+  int differs = 0;
+  for (uint64_t t = 0; t < 200; ++t) {
+    const Seen& off = seen[-1.0][t];
+    EXPECT_TRUE(off.settings == matched);
+    for (double rate : {0.0, 0.5, 1.0}) {
+      const Seen& on = seen[rate][t];
+      EXPECT_EQ(on.history.alpha, off.history.alpha) << "trial " << t << ", rate " << rate;
+      EXPECT_EQ(on.history.beta, off.history.beta) << "trial " << t << ", rate " << rate;
+      EXPECT_TRUE(on.settings == matched) << "trial " << t << ", rate " << rate;
+      differs += on.present != off.present;
+    }
+    EXPECT_FALSE(seen[0.0][t].present);
+    EXPECT_TRUE(seen[1.0][t].present);
+  }
+  EXPECT_GT(differs, 100);  // the worlds differ in presence, often; the robot's inputs do not
 }
 
 // ---- the dynamic KB learns what it sensed --------------------------------------------------
