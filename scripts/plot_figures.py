@@ -322,6 +322,11 @@ def fig7_office(results):
     fig7(results, "fig7_office", "Metareasoning on the office floor (ours), tau- = 0.7", paper_points=False)
 
 
+def fig7_misspecified(results):
+    # The paper's readings stay: its text has the target present in half the trials, as here.
+    fig7(results, "fig7_misspecified", "Fig. 7, misspecified history: present in 50 %, tau- = 0.7")
+
+
 def fig8(results, name="fig8", world=""):
     s = load(results, name)
     if not s:
@@ -1230,7 +1235,7 @@ def independent_world(draw, name):
 
 
 def draw_paper(results):
-    clustered = (fig4, fig5, fig6, fig7, fig7_office, fig8, ablation, ablation_trust, table1)
+    clustered = (fig4, fig5, fig6, fig7, fig7_office, fig7_misspecified, fig8, ablation, ablation_trust, table1)
     independent = [independent_world(draw, name) for draw, name in
                    [(fig4, "fig4"), (fig5, "fig5"), (fig6, "fig6"), (fig8, "fig8"), (ablation, "ablation_reuse"),
                     (table1, "table1")]]

@@ -111,6 +111,7 @@ RUNS = {
     "fig6": (["dynamic_kb", "static_kb", "trust_factor"], None),
     "fig7": (["baseline", "exact", "expectation", "sampling", "upper_bound"], {"time_limit": LIMITS7}),
     "fig7_office": (["baseline", "exact", "expectation", "sampling", "upper_bound"], {"time_limit": LIMITS7}),
+    "fig7_misspecified": (["baseline", "exact", "expectation", "sampling", "upper_bound"], {"time_limit": LIMITS7}),
     "fig7_camera": (["baseline", "baseline_correlated", "sampling", "sampling_correlated"], {"time_limit": LIMITS7}),
     "fig7_correlated": (["baseline", "baseline_correlated", "sampling", "sampling_correlated"],
                         {"time_limit": LIMITS7}),
@@ -141,8 +142,8 @@ for _name in ("fig4", "fig5", "fig6", "fig7", "fig8", "ablation_reuse", "table1"
     RUNS[_name + "_independent"] = RUNS[_name]
 
 # What plot_figures.py writes to RESULTS/figures/ from all of RUNS.
-FIGURES = {"fig4", "fig5", "fig6", "fig7", "fig7_office", "fig8", "ablation_reuse", "ablation_trust", "table1",
-           "fig4_independent", "fig5_independent", "fig6_independent", "fig7_independent", "fig8_independent",
+FIGURES = {"fig4", "fig5", "fig6", "fig7", "fig7_office", "fig7_misspecified", "fig8", "ablation_reuse",
+           "ablation_trust", "table1", "fig4_independent", "fig5_independent", "fig6_independent", "fig7_independent", "fig8_independent",
            "ablation_reuse_independent", "table1_independent", "fig5_camera", "fig7_camera", "table1_camera",
            "sensitivity", "sensitivity_time", "ablation_policy", "ablation_pouct", "looks_2x2"}
 TABLES = {"table1", "table1_independent", "table1_camera", "ablation_policy", "ablation_pouct", "looks_2x2"}
