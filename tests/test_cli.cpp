@@ -218,6 +218,8 @@ TEST(Cli, TrialBadInput) {
       {paper + " --strategy trust_factor --option w=2", "--option w: 2 is outside [0, 1]"},
       {paper + " --strategy asp_pomdp --option w=0.5",
        "--option w applies to --strategy trust_factor only"},
+      {paper + " --strategy trust_factor --option merge=blend",
+       "--option merge: unknown merge \"blend\"; known: fresh, recursive"},
       {paper + " --option observaton_reuse=false",
        "--option observaton_reuse: not an option of any strategy (did you mean "
        "\"observation_reuse\"?)"},
@@ -238,6 +240,7 @@ TEST(Cli, TrialTakesTheStrategysOptions) {
   EXPECT_DOUBLE_EQ(out["options"]["w"].get<double>(), 0.7);
   EXPECT_DOUBLE_EQ(out["options"]["r"].get<double>(), 0.5);
   EXPECT_EQ(out["options"]["metareasoning"], "baseline");
+  EXPECT_EQ(out["options"]["merge"], "fresh");
   EXPECT_EQ(out["defaults"], false);
 }
 

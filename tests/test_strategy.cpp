@@ -1,6 +1,7 @@
 // The strategy registry and the parameter table: a strategy defined here alone runs end to
 // end; the README's tables are the registry's and the table's; no parameter can be accepted
-// and ignored; the dynamic KB learns what the robot sensed, not the truth.
+// and ignored; the dynamic KB learns what the robot sensed, not the truth; the trust factor's
+// two merges, by hand.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "experiments/outputs.hpp"
 #include "experiments/strategies/builtin.hpp"
 #include "experiments/strategies/compose.hpp"
+#include "experiments/strategies/trust_factor.hpp"
 #include "tests/test_support.hpp"
 
 namespace aspomdp {
@@ -111,6 +113,16 @@ TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
             "\"metareasoning\" applies to the search strategies; asp_only does not search");
   EXPECT_EQ(problem(find_strategy("trust_factor"), {{"defaults", true}}),
             "\"defaults\": trust_factor reasons without defaults, as ref. [2] did: must be false");
+  EXPECT_EQ(problem(find_strategy("trust_factor"), {{"merge", "recursiv"}}),
+            "\"merge\": unknown merge \"recursiv\" (did you mean \"recursive\"?); known: fresh, "
+            "recursive");
+  EXPECT_EQ(problem(find_strategy("trust_factor"), {{"merge", true}}),
+            "\"merge\": must be one of fresh, recursive");
+  EXPECT_EQ(problem(find_strategy("asp_pomdp"), {{"merge", "recursive"}}),
+            "\"merge\" applies to the trust_factor strategy only");
+  EXPECT_EQ(strategy_options(find_strategy("trust_factor"), nlohmann::json::object(), quoted, false)
+                .text("merge"),
+            "fresh");
   EXPECT_NE(problem(find_strategy("asp_pomdp"), {{"metareasoning", "oracle"}})
                 .find("unknown metareasoning \"oracle\""),
             std::string::npos);
@@ -281,6 +293,61 @@ TEST(Recognition, RatesFollowTheDomainsRecognitionModel) {
                p_wrong = r.true_positive * r.false_identity;
   EXPECT_NEAR(right / double(n), p_right, 4 * std::sqrt(p_right * (1 - p_right) / n));
   EXPECT_NEAR(wrong / double(n), p_wrong, 4 * std::sqrt(p_wrong * (1 - p_wrong) / n));
+}
+
+// The trust factor's two merges on two cells, by hand. One room of cells 0 and 1; the robot
+// looks from cell 0 and sees nothing twice (tp 0.9, fp 0.1, the neighbour unseen: each look's
+// likelihood is 0.1 for cell 0 and 0.9 for cell 1). The ASP belief a = (0.9, 0.1) is wrong:
+// the target is in cell 1. With w 0.5 and r 0 the merge is sqrt(a b), renormalised. In odds
+// o = p0 / p1 a look divides by 9 and a merge takes o to sqrt(9 o) = 3 sqrt(o):
+//   fresh      the POMDP belief keeps the looks alone: o = 1, 1/9, 1/81, merged at each
+//              decision to 3, 1, 1/3: (0.75, 0.25), (0.5, 0.5), (0.25, 0.75);
+//   recursive  the merge is the belief: o = 3, then 3 sqrt(3/9) = sqrt(3), then
+//              3 sqrt(sqrt(3)/9) = 3^(1/4), so p0 = 0.75, 0.634, 0.568. Each look's weight
+//              halves at every later step and the ASP belief's grows to its full a, so the
+//              odds tend to 1 (o = 3 sqrt(o / 9)): the wrong ASP belief keeps half the mass.
+struct TwoCells {
+  GridMap map = row_of_rooms({"r"}, 2, 1);
+  SceneSensorModel model{0.9, 0.1, 1.0, {0.0, 0.0}};
+  Agent agent(std::unique_ptr<MergeFeedback> feedback) const {
+    Agent robot(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)),
+                std::make_unique<InformationGainPolicy>(), model);
+    robot.merge_with(power_mean_merge(Eigen::Vector2d(0.9, 0.1), 0.5, 0.0), std::move(feedback));
+    return robot;
+  }
+};
+
+TEST(TrustFactor, ARecursiveMergeCompoundsTheAspBeliefByHand) {
+  const TwoCells two;
+  Agent robot = two.agent(std::make_unique<RecursiveMerge>());
+  EXPECT_NEAR(robot.belief().probability(0), 0.75, 1e-12);  // the prior's merge, before a look
+  EXPECT_EQ(robot.observe({0, false, {}}, 0.7), Agent::Verdict::search_on);
+  EXPECT_NEAR(robot.belief().probability(0), std::sqrt(3.0) / (1 + std::sqrt(3.0)), 1e-12);
+  EXPECT_EQ(robot.observe({0, false, {}}, 0.7), Agent::Verdict::search_on);
+  const double odds = std::pow(3.0, 0.25);
+  EXPECT_NEAR(robot.belief().probability(0), odds / (1 + odds), 1e-12);
+  // What decisions use is the belief itself: the ASP belief is not merged in twice.
+  EXPECT_NEAR(robot.decision_belief().probability(0), odds / (1 + odds), 1e-12);
+  EXPECT_EQ(robot.best_guess(), 0);
+}
+
+// The same looks, merged afresh: the POMDP belief is exactly Eq. (6)'s without a merge, and
+// only decisions see the ASP belief; the second look lets the robot claim cell 1 (0.75 > 0.7),
+// where the recursive robot above still searches with cell 0 its best guess.
+TEST(TrustFactor, AFreshMergeLeavesThePomdpBeliefAlone) {
+  const TwoCells two;
+  Agent robot = two.agent(std::make_unique<FreshMerge>());
+  CellBelief alone(Eigen::Vector2d::Constant(0.5));
+  EXPECT_NEAR(robot.decision_belief().probability(0), 0.75, 1e-12);
+  EXPECT_EQ(robot.observe({0, false, {}}, 0.7), Agent::Verdict::search_on);
+  alone.observe_scene(two.map.field_of_view(0), two.model, false);
+  EXPECT_NEAR(robot.decision_belief().probability(0), 0.5, 1e-12);
+  EXPECT_EQ(robot.observe({0, false, {}}, 0.7), Agent::Verdict::claim);
+  alone.observe_scene(two.map.field_of_view(0), two.model, false);
+  EXPECT_EQ(robot.claimed_cell(), 1);
+  EXPECT_NEAR(robot.decision_belief().probability(1), 0.75, 1e-12);
+  for (int c = 0; c < 2; ++c) EXPECT_EQ(robot.belief().probability(c), alone.probability(c)) << c;
+  EXPECT_NEAR(robot.belief().probability(0), 1.0 / 82, 1e-12);
 }
 
 }  // namespace

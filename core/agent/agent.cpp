@@ -44,13 +44,26 @@ Agent::Agent(const GridMap& map, double move_time, CellBelief belief,
   if (belief_.size() == map_.cells()) belief_.track_regions(map_.room_first_cells());
 }
 
+void Agent::merge_with(std::unique_ptr<BeliefMerge> merge,
+                       std::unique_ptr<MergeFeedback> feedback) {
+  if (merge && !feedback) throw std::invalid_argument("agent: a belief merge needs its feedback");
+  merge_ = std::move(merge);
+  feedback_ = std::move(feedback);
+  merged_stale_ = true;
+  // Taken now rather than at the first decision, so that a fed-back merge starts from the
+  // prior's merge whichever question the robot is asked first.
+  decision_belief();
+}
+
 // The merge is O(N) with a log and an exp per cell; it is taken once per belief change, not
-// once for the tau+ check and again for the next plan.
+// once for the tau+ check and again for the next plan. Once per change is also what makes a
+// fed-back merge compound once per step, not once per question.
 const CellBelief& Agent::decision_belief() {
   if (!merge_) return belief_;
   if (merged_stale_) {
     merged_.emplace(merge_->merge(belief_));
     merged_->track_regions(map_.room_first_cells());  // as belief_, for the policy's room bound
+    feedback_->taken(belief_, *merged_);
   }
   merged_stale_ = false;
   return *merged_;

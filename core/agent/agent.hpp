@@ -2,7 +2,8 @@
 // scene model, plus the optional roles a strategy composes into it:
 //
 //   BeliefMerge       -- decisions use a belief merged from the POMDP belief
-//                        (trust factor, ref. [2])
+//                        (trust factor, ref. [2]); a MergeFeedback says whether the merge
+//                        then replaces the POMDP belief
 //   PriorReviser      -- the KB is revised now and then, giving a new cell prior
 //                        (dynamic KB, Eq. 7)
 //   ExistenceMonitor  -- is the target in the domain at all? (metareasoning, §III-D)
@@ -39,6 +40,29 @@ class BeliefMerge {
   virtual ~BeliefMerge() = default;
   // The belief that decisions (the search policy, the tau+ check, the final guess) use.
   virtual Eigen::VectorXd merge(const CellBelief& belief) const = 0;
+};
+
+// What becomes of a merge once decisions have it. Ref. [2] fuses its two beliefs without saying
+// whether the fused one is kept, and the readings differ in how often the ASP belief enters:
+// once per decision, or compounded over every step before it.
+class MergeFeedback {
+ public:
+  virtual ~MergeFeedback() = default;
+  // `merged` was just taken from the POMDP belief `belief`, after a change of it.
+  virtual void taken(CellBelief& belief, const CellBelief& merged) const = 0;
+};
+
+// The POMDP belief stays the observations' own: each merge fuses them with the ASP belief once.
+class FreshMerge final : public MergeFeedback {
+ public:
+  void taken(CellBelief&, const CellBelief&) const override {}
+};
+
+// The merge becomes the POMDP belief, as a filter carries its fused estimate forward: the ASP
+// belief enters again at every step, and each observation's weight fades under it.
+class RecursiveMerge final : public MergeFeedback {
+ public:
+  void taken(CellBelief& belief, const CellBelief& merged) const override { belief = merged; }
 };
 
 class PriorReviser {
@@ -90,7 +114,7 @@ class Agent {
         std::unique_ptr<SearchPolicy> policy, SceneSensorModel model,
         std::unique_ptr<LookModel> looks = nullptr);
 
-  void merge_with(std::unique_ptr<BeliefMerge> merge) { merge_ = std::move(merge); }
+  void merge_with(std::unique_ptr<BeliefMerge> merge, std::unique_ptr<MergeFeedback> feedback);
   void revise_with(std::unique_ptr<PriorReviser> reviser) { reviser_ = std::move(reviser); }
   void monitor_existence(std::unique_ptr<ExistenceMonitor> monitor) {
     existence_ = std::move(monitor);
@@ -113,7 +137,10 @@ class Agent {
   // The decision belief's mode: what the robot reports when time runs out.
   int best_guess();
 
+  // The POMDP belief; with a RecursiveMerge, the last merge.
   const CellBelief& belief() const { return belief_; }
+  // What decisions use: the merge of belief() when there is a BeliefMerge, else belief().
+  const CellBelief& decision_belief();
   // p(not E | o) of the existence monitor; NaN for a robot that never gives up.
   double p_absent() const;
   const SceneSensorModel& model() const { return model_; }
@@ -128,8 +155,6 @@ class Agent {
   double existence_error() const;
 
  private:
-  const CellBelief& decision_belief();
-
   const GridMap& map_;
   double move_time_;
   CellBelief belief_;
@@ -137,6 +162,7 @@ class Agent {
   SceneSensorModel model_;
   std::unique_ptr<LookModel> looks_;
   std::unique_ptr<BeliefMerge> merge_;
+  std::unique_ptr<MergeFeedback> feedback_;
   std::unique_ptr<PriorReviser> reviser_;
   std::unique_ptr<ExistenceMonitor> existence_;
   std::optional<CellBelief> merged_;  // the merge of the current belief_, when up to date
