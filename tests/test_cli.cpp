@@ -283,7 +283,8 @@ TEST(Cli, CameraRadiusIsRefusedWhereTheDomainGivesVisibilities) {
 
 // Any row of a run can be rerun alone: `trial` with the row's seed, trial index, strategy, its
 // options and the point's parameters (all through --set) gives the same row. Fig. 6's setting
-// (dynamic KB, trust factor with its w and r, extra noise, a domain parameter) at 4 trials.
+// (dynamic KB, trust factor with its w, r and either merge, extra noise, a domain parameter) at
+// 4 trials.
 TEST(Cli, TrialRerunsAnyRowOfARun) {
   const auto dir = testing::temp_dir("cli_rerun");
   ASSERT_EQ(
@@ -299,7 +300,9 @@ TEST(Cli, TrialRerunsAnyRowOfARun) {
   const std::map<std::string, std::string> options = {
       {"dynamic_kb", "--strategy dynamic_kb --set defaults=false"},
       {"static_kb", "--strategy asp_pomdp --set defaults=false"},
-      {"trust_factor", "--strategy trust_factor --set defaults=false --set w=0.5 --set r=0"}};
+      {"trust_factor", "--strategy trust_factor --set defaults=false --set w=0.5 --set r=0"},
+      {"trust_factor_recursive",
+       "--strategy trust_factor --set defaults=false --set w=0.5 --set r=0 --set merge=recursive"}};
   int rows = 0;
   while (std::getline(csv, line)) {
     const std::vector<std::string> row = split(line, ",");
@@ -320,7 +323,7 @@ TEST(Cli, TrialRerunsAnyRowOfARun) {
     EXPECT_EQ(out["terminated_by"].get<std::string>(), row[column("terminated_by")]) << line;
     ++rows;
   }
-  EXPECT_EQ(rows, 12);
+  EXPECT_EQ(rows, 16);
   // A name is checked before its value.
   expect_input_error(
       run_cli("trial --config " + config("domain_paper.json") + " --set observation_reuse=maybe"),
