@@ -252,7 +252,10 @@ def fig6(results, name="fig6", world=""):
     if rows is None:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
-    for strategy, label in [("dynamic_kb", "dynamic KB"), ("static_kb", "static KB"), ("trust_factor", "trust factor")]:
+    # Both readings of ref. [2]'s merge: the paper does not say whether the fused belief is kept.
+    curves = [("dynamic_kb", "dynamic KB"), ("static_kb", "static KB"), ("trust_factor", "trust factor, fresh merge"),
+              ("trust_factor_recursive", "trust factor, recursive merge")]
+    for strategy, label in curves:
         errors = sorted(float(r["error_cells"]) for r in rows if r["strategy"] == strategy and r["error_cells"])
         if not errors:
             continue
