@@ -699,7 +699,7 @@ def fig7_more_accurate(r, w):
     for a in APPROACHES:
         gain = curves.est(lambda m, a=a: curve_gain(m, curves.limits, a, curves.largest))
         parts.append(f"{a} {fmt_est(gain)}")
-        verdicts.append(direction(gain))
+        verdicts.append(direction(gain, equivalence=0.05))
     return "accuracy over the baseline's curve at equal time: " + ", ".join(parts), worst(*verdicts)
 
 
@@ -748,7 +748,7 @@ def fig7_variance_pays(r, w):
     gains = {a: curve_gain(m, limits, a, largest) for a in APPROACHES}
     est = curves.est(margin)
     return (", ".join(f"{a} {gains[a]:+.3f}" for a in APPROACHES) + f" over the baseline's curve; the worse of "
-            f"sampling and upper bound over expectation {fmt_est(est)}"), direction(est)
+            f"sampling and upper bound over expectation {fmt_est(est)}"), direction(est, equivalence=0.05)
 
 
 SETS = [(3, 1), (6, 2), (30, 10)]

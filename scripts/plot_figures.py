@@ -1269,7 +1269,8 @@ def main():
     for d in own:
         plot_experiment(os.path.join(results, d), results)
     for d in folders:
-        if d not in summed and not (paper_here and d in paper):
+        # robustness/ holds the robustness study's runs, which scripts/claims reads.
+        if d not in summed and not (paper_here and d in paper) and d != "robustness":
             print(f"plot: {os.path.join(results, d)}: no summary.json, not an experiment; skipping it")
 
 if __name__ == "__main__":

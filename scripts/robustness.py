@@ -90,7 +90,10 @@ def config_for(point, experiment, folder):
         return source
     written = os.path.join(folder, "configs", f"{experiment}.json")
     os.makedirs(os.path.dirname(written), exist_ok=True)
-    text = json.dumps({"extends": source, "domain": os.path.join(REPOSITORY, "configs", point["domain"])}, indent=2) + "\n"
+    here = os.path.dirname(written)  # relative paths: the same file wherever the repository lies
+    text = json.dumps({"extends": os.path.relpath(source, here),
+                       "domain": os.path.relpath(os.path.join(REPOSITORY, "configs", point["domain"]), here)},
+                      indent=2) + "\n"
     if not (os.path.exists(written) and open(written, encoding="utf-8").read() == text):
         with open(written, "w", encoding="utf-8") as f:
             f.write(text)

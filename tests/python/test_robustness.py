@@ -45,8 +45,12 @@ class Robustness(unittest.TestCase):
             path = robustness.config_for({"domain": "domain_paper_fig2tree.json"}, "fig4", folder)
             with open(path) as f:
                 config = json.load(f)
-            self.assertEqual(config, {"extends": os.path.join(REPOSITORY, "configs", "fig4.json"),
-                                      "domain": os.path.join(REPOSITORY, "configs", "domain_paper_fig2tree.json")})
+            here = os.path.dirname(path)
+            self.assertEqual(os.path.normpath(os.path.join(here, config["extends"])),
+                             os.path.join(REPOSITORY, "configs", "fig4.json"))
+            self.assertEqual(os.path.normpath(os.path.join(here, config["domain"])),
+                             os.path.join(REPOSITORY, "configs", "domain_paper_fig2tree.json"))
+            self.assertFalse(os.path.isabs(config["extends"]) or os.path.isabs(config["domain"]))
             self.assertEqual(robustness.config_for({"set": ["p_cluster=1"]}, "fig4", folder),
                              os.path.join(REPOSITORY, "configs", "fig4.json"))
 
