@@ -264,14 +264,26 @@ class TemporaryFolders(unittest.TestCase):
     def kill_mid_run(self, sig, code=CHILD_RUN):
         child = subprocess.Popen([sys.executable, "-c", textwrap.dedent(code)], cwd=SOURCE,
                                  stdout=subprocess.PIPE, text=True, env=dict(os.environ, TMPDIR=self.tmp))
-        self.assertEqual(child.stdout.readline(), "started\n")
-        time.sleep(1.0)
-        during = os.listdir(self.tmp)
-        self.assertEqual(len(during), 1)
-        self.assertRegex(during[0], rf"^aspomdp_python_{child.pid}_\w+$")
-        child.send_signal(sig)
-        self.assertEqual(child.wait(timeout=30), -sig)  # killed by the signal, as by default
-        child.stdout.close()
+        try:
+            self.assertEqual(child.stdout.readline(), "started\n")
+            # The call's folder appears once its run has begun: waited for, not slept for, as a
+            # loaded machine can take seconds to get there; then a moment into the run.
+            deadline = time.time() + 60
+            while not os.listdir(self.tmp) and time.time() < deadline:
+                time.sleep(0.05)
+            time.sleep(0.5)
+            during = os.listdir(self.tmp)
+            self.assertEqual(len(during), 1)
+            self.assertRegex(during[0], rf"^aspomdp_python_{child.pid}_\w+$")
+            signalled = time.time()
+            child.send_signal(sig)
+            self.assertEqual(child.wait(timeout=30), -sig)  # killed by the signal, as by default
+            self.stopped_in = time.time() - signalled
+        finally:
+            if child.poll() is None:  # a failed check leaves no child running into the next test
+                child.kill()
+                child.wait()
+            child.stdout.close()
         return during[0]
 
     def test_sigterm_mid_run_leaves_no_folder(self):
@@ -281,13 +293,12 @@ class TemporaryFolders(unittest.TestCase):
     def test_sigterm_during_a_grounding_that_never_ends_leaves_no_folder(self):
         with tempfile.TemporaryDirectory() as folder:
             experiment = explosive_experiment(folder)
-            start = time.time()
             self.kill_mid_run(signal.SIGTERM, f"""
                 import aspomdp
                 print("started", flush=True)
                 aspomdp.run({experiment!r}, threads=1)
             """)
-        self.assertLess(time.time() - start, 1.0 + 2.0 + 2.0)  # 2 s for the calls to stop
+        self.assertLess(self.stopped_in, 2.0 + 2.0)  # 2 s for the calls to stop, 2 s of slack
         self.assertEqual(os.listdir(self.tmp), [])
 
     def test_the_next_run_removes_what_sigkill_left(self):
