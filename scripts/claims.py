@@ -1054,7 +1054,7 @@ def over_the_range(claim, results, axes):
     if base is None:
         return "–", None
     reads, strategies = set(OPENED), set(OPENED_STRATEGIES)
-    changed, unmeasured, open_points, kinds = [], [], [], {kind(base)}
+    changed, settled, unmeasured, open_points, kinds = [], [], [], [], {kind(base)}
     for axis in axes:
         points = []
         for point in axis["points"]:
@@ -1070,12 +1070,15 @@ def over_the_range(claim, results, axes):
         decided = {v for _, v in points} - {UNDECIDED}
         if len(decided) > 1:
             changed.append(f"{axis['title']}: {grouped(points)}")
+        elif decided:
+            settled.append(f"{axis['title']}: {grouped(points)}")
         kinds |= {v for _, v in points}
     if kind(base) == UNDECIDED:
         open_points.insert(0, "our values")
     decided = kinds - {UNDECIDED}
     if len(decided) > 1:
-        text, summary = "; ".join(changed), "depends"
+        # Two decided verdicts on two axes, ours undecided: each axis's points say which.
+        text, summary = "; ".join(changed or settled), "depends"
     elif not open_points and kind(base) != UNDECIDED:
         text, summary = f"{kind(base)} throughout", kind(base)
     elif decided:

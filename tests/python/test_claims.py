@@ -175,6 +175,25 @@ class OverTheRange(unittest.TestCase):
                                                                            claims.HOLDS))
 
 
+    def test_two_axes_each_deciding_what_ours_leaves_open(self):
+        claim = claims.table1_factor("microwave", "pomdp_only", 1.96)
+        axes = [{"axis": a, "title": a, "experiments": ["table1"],
+                 "points": [{"point": "ours", "label": "ours", "base": True}, {"point": "p", "label": "p", "set": []}]}
+                for a in ("a", "b")]
+        times = {"asp_pomdp": 100.0, "pomdp_only": 225.0, "heuristic": 250.0, "heuristic_asp": 110.0}
+        NOISY.add("pomdp_only")
+        try:
+            with tempfile.TemporaryDirectory() as results:
+                write_table1(results, "table1", times, spread=0.5)  # 2.25, its interval across 2.254
+                NOISY.clear()
+                write_table1(os.path.join(results, "robustness", "a", "p"), "table1", dict(times, pomdp_only=196.0))
+                write_table1(os.path.join(results, "robustness", "b", "p"), "table1", dict(times, pomdp_only=260.0))
+                self.assertEqual(claims.over_the_range(claim, results, axes),
+                                 ("a: undecided at ours, holds at p; b: undecided at ours, differs at p", "depends"))
+        finally:
+            NOISY.clear()
+
+
 class CorrelatedColumn(unittest.TestCase):
     def test_twins_stand_in_for_their_namesakes_and_the_heuristic_for_both(self):
         claim = claims.table1_factor("microwave", "pomdp_only", 1.96)
