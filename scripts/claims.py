@@ -842,7 +842,7 @@ def in_order(times):
 
 
 def table1_order(r, w):
-    parts, verdicts, shares = [], [], []
+    parts, verdicts = [], []
     run = read_run(r, "table1" + w)
     for target in TABLE1_TARGETS:
         times = table1_times(run, target)
@@ -854,7 +854,6 @@ def table1_order(r, w):
         else:
             parts.append(f"{target}: heuristic − POMDP only {fmt_est(steps[0], 1)}, POMDP only − ASP+POMDP "
                          f"{fmt_est(steps[1], 1)} units")
-        shares.append(block_share(times, in_order))
     k, n = block_share(pd.concat([table1_times(run, t) for t in TABLE1_TARGETS], axis=1, keys=TABLE1_TARGETS),
                        lambda b: all(in_order(b[t]) for t in TABLE1_TARGETS))
     return "; ".join(parts) + f"; both targets in order: {fmt_blocks(k, n)}", worst(*verdicts)
@@ -868,7 +867,7 @@ def table1_means(r, w):
     for s, paper in (("heuristic", 2.4), ("pomdp_only", 1.6)):
         ratios = [ratio_est(tables[t][s], tables[t]["asp_pomdp"]) for t in targets]
         m = sum(e.value for e, _ in ratios) / len(ratios)
-        half = 1.96 * math.sqrt(sum(v for _, v in ratios)) / len(ratios)  # the targets' trials are apart
+        half = 1.96 * math.sqrt(sum(v for _, v in ratios)) / len(ratios)  # targets taken as independent
         means[s] = Est(m, m - half, m + half, min(e.n for e, _ in ratios))
         verdicts.append(near_relative(means[s], paper))
         parts.append(fmt_est(means[s], 2))
