@@ -1240,7 +1240,9 @@ TEST(ScaleOut, ASignalToRankOneStopsRankZerosPlannerMidDecision) {
          std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_GT(rank, 0) << "rank 1 not found";
-  std::this_thread::sleep_for(std::chrono::seconds(3));  // both ranks deep in a first decision
+  // Both ranks past their start-up (calibration, grounding: seconds under a sanitizer on a busy
+  // machine) and deep in a first decision, which lasts far longer.
+  std::this_thread::sleep_for(std::chrono::seconds(8));
   ASSERT_EQ(chunk_files(dir / "out" / "pouct" / "checkpoint"), 0u) << "a decision ended first";
   const auto sent = std::chrono::steady_clock::now();
   ::kill(rank, SIGTERM);
