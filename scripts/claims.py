@@ -414,18 +414,21 @@ class Run:
         return rows.pivot(index="trial", columns="strategy", values=metric).sort_index()
 
 
-def first_pairs_p(run, a, b, metric, trials, **where):
-    """The paired t-test on the first `trials` pairs of a point, by `aspomdp stats` (the tool's
-    own tested statistics) on a filtered copy of trials.csv."""
-    rows = run.rows
-    for k, v in where.items():
-        rows = rows[(rows[k] - v).abs() < 1e-9]
-    rows = rows[rows["trial"] < trials]
+def paired_tests(rows, a, b, metric):
+    """`aspomdp stats` (the tool's own tested statistics) on `rows` written as a trials.csv: its
+    paired tests of a against b, one a point."""
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "trials.csv")
         rows.to_csv(path, index=False)
-        out = run_cli("stats", path, "--metric", metric, "--pair", f"{a},{b}")
-    result = json.loads(out)[0]
+        return json.loads(run_cli("stats", path, "--metric", metric, "--pair", f"{a},{b}"))
+
+
+def first_pairs_p(run, a, b, metric, trials, **where):
+    """The paired t-test on the first `trials` pairs of a point."""
+    rows = run.rows
+    for k, v in where.items():
+        rows = rows[(rows[k] - v).abs() < 1e-9]
+    result = paired_tests(rows[rows["trial"] < trials], a, b, metric)[0]
     return result["mean_diff"], result["p_t"]
 
 
@@ -887,11 +890,7 @@ def block_p(run, target, a, b):
     if rows.empty:
         return []
     rows["point"] = rows.trial // BLOCK
-    with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, "trials.csv")
-        rows.to_csv(path, index=False)
-        results = json.loads(run_cli("stats", path, "--metric", "time", "--pair", f"{a},{b}"))
-    return [(q["mean_diff"], q["p_t"]) for q in results]
+    return [(q["mean_diff"], q["p_t"]) for q in paired_tests(rows, a, b, "time")]
 
 
 def table1_significance(r, w):
@@ -1020,10 +1019,8 @@ def robustness_axes():
 
 
 def measure_at(claim, results, axis, point):
-    """The clustered world's verdict at one robustness point (the base point: the results' own)."""
+    """The clustered world's verdict at one robustness point other than ours."""
     global POINT
-    if point.get("base"):
-        return measure(claim, results, "", "")[1]
     runs = "set" in point or "domain" in point
     POINT = {"folder": os.path.join(results, "robustness", axis["axis"], point["point"]),
              "experiments": set(axis.get("experiments", [])) if runs else set(),
@@ -1059,7 +1056,7 @@ def over_the_range(claim, results, axes):
         for point in axis["points"]:
             touched = reads & (set(axis.get("experiments", [])) | set(point.get("read", {})))
             untouched = not touched and not (set(point.get("strategies", {})) & strategies)
-            v = base if untouched else measure_at(claim, results, axis, point)
+            v = base if untouched or point.get("base") else measure_at(claim, results, axis, point)
             if v is None:
                 unmeasured.append(f"{axis['title']} {point['label']}")
             else:
