@@ -398,10 +398,11 @@ def ablation_trust(results):
     ax.axhline(66, color="grey", linestyle="--", linewidth=1, label="paper: trust factor, 66 %")
     ax.axhline(80, color="grey", linestyle=":", linewidth=1, label="paper: dynamic KB, 80 %")
     ax.set_xticks(range(len(names)))
-    ax.set_xticklabels([n.replace("trust_", "trust\n").replace("_", " ") for n in names], fontsize=8)
+    ax.set_xticklabels([n.replace("trust_", "trust\n").replace("_recursive", "\nrecursive").replace("_", " ")
+                        for n in names], fontsize=8)
     ax.set_ylabel("% of trials with error ≤ 4 cells (95 % CI)")
     ax.set_ylim(0, 100)
-    ax.set_title("Trust factor: the merge's weight w and power r (Fig. 6 settings)")
+    ax.set_title("Trust factor: the merge's weight w, power r and feedback (Fig. 6 settings)")
     counts = [sum(1 for r in rows if r["strategy"] == name and r["error_cells"]) for name in names]
     # Above the bars, which stay below 85 %.
     ax.legend(fontsize=8, loc="upper center", ncol=2, title_fontsize=7,
