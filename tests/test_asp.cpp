@@ -2,6 +2,10 @@
 // here, because a wrong declaration links fine and fails only at run time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "core/kb/asp.hpp"
 #include "tests/test_support.hpp"
 
@@ -68,6 +72,34 @@ TEST(Asp, ExternalsRevise) {
   EXPECT_EQ(control.solve().models.at(0).to_strings(), std::vector<std::string>{"a"});
   control.assign_external(e, Truth::false_value);
   EXPECT_EQ(control.solve().models.at(0).to_strings(), std::vector<std::string>{"b"});
+}
+
+// A control lists a model's symbols into a buffer it keeps from solve to solve: a model larger
+// than any before (41 symbols after 1), smaller ones after it, and every subset of three atoms
+// (from none to all) in one solve must each come out whole.
+TEST(Asp, ModelsOfEverySizeAreListedWhole) {
+  Control control;
+  control.add("base", "#external e. p(1..40) :- e. q. #show p/1. #show q/0.");
+  control.ground();
+  const int32_t e = control.literal(Symbol::id("e"));
+  for (const bool on : {false, true, false, true}) {
+    control.assign_external(e, on ? Truth::true_value : Truth::false_value);
+    const AnswerSet answer = control.solve().models.at(0);
+    ASSERT_EQ(answer.size(), on ? 41u : 1u);
+    EXPECT_TRUE(answer.contains("q"));
+    EXPECT_EQ(answer.contains("p(40)"), on);
+  }
+  Control subsets({"--models=0"});
+  subsets.add("base", "{ a; b; c }.");
+  subsets.ground();
+  std::vector<std::string> seen;
+  for (const AnswerSet& model : subsets.solve().models) {
+    std::string atoms;
+    for (const std::string& a : model.to_strings()) atoms += a;
+    seen.push_back(atoms);
+  }
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(seen, (std::vector<std::string>{"", "a", "ab", "abc", "ac", "b", "bc", "c"}));
 }
 
 TEST(Asp, SyntaxErrorInAFileNamesFileLineAndColumn) {

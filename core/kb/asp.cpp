@@ -186,6 +186,26 @@ void require_clingo_5_4() {
   }
 }
 
+// clingo 5.4 lists a model's shown symbols afresh on every call, for the count as for the
+// symbols themselves: asking for the count first lists them twice, 6-7 % of a query's
+// instructions on the paper's KB. Instead the buffer is filled with a symbol no program text
+// can make (a constant whose name has spaces; only a script could) and given to clingo whole: the
+// symbols listed are those before the first filler. Only when a model lists more symbols than the
+// buffer holds (clingo refuses it) is the count asked for, and the buffer grows with room to spare.
+bool shown_symbols(const clingo_model_t* model, std::vector<uint64_t>& buffer, size_t& size) {
+  static const clingo_symbol_t filler = Symbol::id("aspomdp: not listed").raw();
+  if (!buffer.empty()) {
+    std::fill(buffer.begin(), buffer.end(), filler);
+    if (clingo_model_symbols(model, clingo_show_type_shown, buffer.data(), buffer.size())) {
+      size = static_cast<size_t>(std::find(buffer.begin(), buffer.end(), filler) - buffer.begin());
+      return true;
+    }
+  }
+  if (!clingo_model_symbols_size(model, clingo_show_type_shown, &size)) return false;
+  buffer.resize(size + size / 4 + 16);
+  return clingo_model_symbols(model, clingo_show_type_shown, buffer.data(), buffer.size());
+}
+
 }  // namespace
 
 Control::Control(const std::vector<std::string>& options) : logger_(std::make_unique<Logger>()) {
@@ -207,7 +227,8 @@ Control::~Control() {
 Control::Control(Control&& other) noexcept
     : control_(std::exchange(other.control_, nullptr)),
       logger_(std::move(other.logger_)),
-      budget_(std::move(other.budget_)) {}
+      budget_(std::move(other.budget_)),
+      shown_(std::move(other.shown_)) {}
 
 Control& Control::operator=(Control&& other) noexcept {
   if (this != &other) {
@@ -215,6 +236,7 @@ Control& Control::operator=(Control&& other) noexcept {
     control_ = std::exchange(other.control_, nullptr);
     logger_ = std::move(other.logger_);
     budget_ = std::move(other.budget_);
+    shown_ = std::move(other.shown_);
   }
   return *this;
 }
@@ -276,18 +298,15 @@ SolveResult Control::solve() {
     fail("solving");
   }
   SolveResult result;
-  std::vector<clingo_symbol_t> buffer;
   bool ok = true;
   for (;;) {
     const clingo_model_t* model = nullptr;
     if (!(ok = clingo_solve_handle_model(handle, &model)) || model == nullptr) break;
     size_t size = 0;
-    if (!(ok = clingo_model_symbols_size(model, clingo_show_type_shown, &size))) break;
-    buffer.resize(size);
-    if (!(ok = clingo_model_symbols(model, clingo_show_type_shown, buffer.data(), size))) break;
+    if (!(ok = shown_symbols(model, shown_, size))) break;
     AnswerSet answer;
     answer.atoms.reserve(size);
-    for (clingo_symbol_t s : buffer) answer.atoms.emplace_back(s);
+    for (size_t i = 0; i < size; ++i) answer.atoms.emplace_back(shown_[i]);
     std::sort(answer.atoms.begin(), answer.atoms.end(),
               [](Symbol a, Symbol b) { return a.raw() < b.raw(); });
     result.models.push_back(std::move(answer));

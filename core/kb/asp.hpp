@@ -114,6 +114,7 @@ class Control {
   ::clingo_control* control_ = nullptr;
   std::unique_ptr<Logger> logger_;  // on the heap: clingo keeps its address across moves
   Budget budget_;
+  std::vector<uint64_t> shown_;  // a model's shown symbols, reused from solve to solve
 };
 
 std::string clingo_version();
