@@ -2,8 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdint>
-#include <optional>
 #include <random>
 
 #include "core/search/grid_map.hpp"
@@ -180,100 +178,6 @@ TEST(InformationGain, PruningNeverChangesTheChoice) {
     cells += map.cells();
   }
   EXPECT_LT(evaluated, cells / 2);  // the pruning does prune
-}
-
-// The one-step policy keeps its window sums from decision to decision and sums again only the
-// windows the belief's last update touched. Over long searches on 120 random floors -- scenes at
-// the chosen viewpoint and elsewhere, new priors, discards, a perfect sensor's zeroing,
-// renormalisations (a sharp sensor's run of "present" answers drives the weights past 1e200) and
-// decisions on a copy of the belief that went its own way -- it chooses what a policy with no
-// sums kept chooses (a new one each decision), pruned and full, and scans and evaluates the same
-// viewpoints, which it would not if a kept sum were off by a bit where the bounds look.
-TEST(InformationGain, KeptWindowSumsChooseAsAFullRescan) {
-  std::mt19937_64 rng(29);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  int decisions = 0, renormalised = 0, on_copies = 0;
-  for (int floor = 0; floor < 120; ++floor) {
-    const GridMap map = random_floor(rng);
-    Eigen::VectorXd prior(map.cells());
-    for (int c = 0; c < map.cells(); ++c) prior[c] = floor % 3 == 0 ? 1.0 : u(rng);
-    CellBelief belief(prior);
-    if (floor % 2 == 0) belief.track_regions(map.room_first_cells());
-    std::optional<CellBelief> copy;
-    const SceneSensorModel model{0.9 + 0.1 * u(rng), 1e-4 + 0.01 * u(rng), 0.5 + u(rng)};
-    const double move_time = floor % 5 == 0 ? 0.0 : u(rng);
-    InformationGainPolicy kept, kept_full(false);
-    int robot = static_cast<int>(rng() % map.cells()), burst = 0;
-    for (int step = 0; step < 300; ++step) {
-      CellBelief& b = copy && step % 3 == 0 ? *copy : belief;
-      on_copies += &b != &belief;
-      const SearchContext context{map, b, model, robot, move_time};
-      InformationGainPolicy fresh, fresh_full(false);
-      const int choice = kept.next_scene(context);
-      ASSERT_EQ(choice, fresh.next_scene(context)) << "floor " << floor << ", step " << step;
-      ASSERT_EQ(kept.last_scanned(), fresh.last_scanned()) << "floor " << floor;
-      ASSERT_EQ(kept.last_evaluated(), fresh.last_evaluated()) << "floor " << floor;
-      ASSERT_EQ(kept_full.next_scene(context), fresh_full.next_scene(context)) << "floor " << floor;
-      ++decisions;
-      const int roll = burst > 0 ? (--burst, 4) : static_cast<int>(rng() % 40);
-      if (roll == 0) {
-        for (int c = 0; c < map.cells(); ++c) prior[c] = u(rng);
-        b.set_prior(prior);
-      } else if (roll == 1) {
-        b.discard_observations();
-      } else if (roll == 2) {
-        // At the mode, which has weight: the field of view keeps some.
-        const auto& fov = map.field_of_view(b.mode());
-        std::vector<double> inside(fov.size(), 0.5);
-        b.observe(fov, inside, 0.0);
-      } else if (roll == 3) {
-        copy = CellBelief(b);  // through a temporary: b may be the copy itself
-      } else if (roll == 4) {
-        // Then "present" where the mass is, scene after scene: the centre's weight grows by
-        // tp / fp > 89 a scene, so the weights pass 1e200 and are renormalised, between two
-        // decisions.
-        if (burst == 0) burst = 120;
-        const std::uint64_t before = b.version();
-        b.observe_scene(map.field_of_view(b.mode()), model, true);
-        renormalised += !b.changed_since(before).has_value();
-      } else {
-        const int viewpoint = roll < 30 ? choice : static_cast<int>(rng() % map.cells());
-        const std::uint64_t before = b.version();
-        b.observe_scene(map.field_of_view(viewpoint), model, u(rng) < 0.6);
-        renormalised += !b.changed_since(before).has_value();
-      }
-      robot = choice;
-    }
-  }
-  EXPECT_EQ(decisions, 120 * 300);
-  EXPECT_GT(renormalised, 100);  // the whole-belief path of an observation is exercised
-  EXPECT_GT(on_copies, 1000);
-}
-
-// What a belief reports of its changes: the field of view after a scene, nothing after none,
-// and no list after a change of every weight or for a version it did not come from.
-TEST(CellBelief, ReportsTheCellsAnUpdateChanged) {
-  const GridMap map = row_of_rooms({"a", "b"}, 4, 3);
-  CellBelief belief(Eigen::VectorXd::Constant(map.cells(), 1.0));
-  const SceneSensorModel model{0.9, 0.05, 1.0};
-  const std::uint64_t start = belief.version();
-  ASSERT_TRUE(belief.changed_since(start).has_value());
-  EXPECT_TRUE(belief.changed_since(start)->empty());
-  const auto& fov = map.field_of_view(map.cell_at(1, 1));
-  belief.observe_scene(fov, model, false);
-  const std::uint64_t seen = belief.version();
-  EXPECT_NE(seen, start);
-  const auto changed = belief.changed_since(start);
-  ASSERT_TRUE(changed.has_value());
-  ASSERT_EQ(changed->size(), fov.size());
-  for (size_t j = 0; j < fov.size(); ++j) EXPECT_EQ((*changed)[j], fov[j].cell);
-  const CellBelief copy = belief;  // the same weights: the same version
-  EXPECT_EQ(copy.version(), seen);
-  belief.observe_scene(fov, model, true);
-  EXPECT_FALSE(belief.changed_since(start).has_value());  // two updates ago
-  const std::uint64_t last = belief.version();
-  belief.set_prior(Eigen::VectorXd::Constant(map.cells(), 2.0));
-  EXPECT_FALSE(belief.changed_since(last).has_value());
 }
 
 // A belief that tracks the rooms keeps their sums and maxima, and so its mode, equal to a

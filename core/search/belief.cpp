@@ -1,7 +1,6 @@
 #include "core/search/belief.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -25,13 +24,6 @@ Eigen::VectorXd normalised(const Eigen::VectorXd& prior) {
   return prior / sum;
 }
 
-// Shared by every belief of the process, so that a version names one set of weights whichever
-// belief (or copy) holds it. Only caches read versions: no output depends on their values.
-std::uint64_t next_version() {
-  static std::atomic<std::uint64_t> last{0};
-  return last.fetch_add(1, std::memory_order_relaxed) + 1;
-}
-
 }  // namespace
 
 CellBelief::CellBelief(const Eigen::VectorXd& prior) : prior_(normalised(prior)) {
@@ -49,7 +41,6 @@ void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> i
     for (size_t j = 0; j < fov.size(); ++j) keep[fov[j].cell] = inside[j] * cells_(0, fov[j].cell);
     cells_.row(0) = keep.transpose();
     cells_.row(1) = cells_.row(0) * prior_.array().transpose();
-    changed_all();
     total_ = cells_.row(1).sum();
     if (!(total_ > 0))
       throw std::domain_error("belief: observation has probability 0 under the model");
@@ -70,7 +61,6 @@ void CellBelief::observe(std::span<const FovCell> fov, std::span<const double> i
     cells_(1, c) *= ratio;
     after += cells_(1, c);
   }
-  changed_cells(fov);
   const double updated = total_ - before + after;
   // Subtracting a mass that was nearly all of the total loses digits: then sum afresh.
   total_ = (updated < 1e-6 * total_) ? cells_.row(1).sum() : updated;
@@ -166,11 +156,8 @@ void CellBelief::rescale_if_needed() {
   if (total_ > 1e-200 && total_ < 1e200) return;
   const double max = cells_.row(0).maxCoeff();
   if (!(max > 0)) return;
-  // Dividing by max is no exact rescaling of the posterior weights (each is rounded again, and
-  // a sum of them is not the old sum over max): a renormalised belief counts as all new.
   cells_.row(0) /= max;
   cells_.row(1) = cells_.row(0) * prior_.array().transpose();
-  changed_all();
   total_ = cells_.row(1).sum();
   refresh_regions();
 }
@@ -182,7 +169,6 @@ void CellBelief::set_prior(const Eigen::VectorXd& prior) {
   }
   prior_ = normalised(prior);
   cells_.row(1) = cells_.row(0) * prior_.array().transpose();  // Eq. (7)
-  changed_all();
   total_ = cells_.row(1).sum();
   if (!(total_ > 0)) {
     // The new prior rules out every cell the observations allow: the KB and the sensors
@@ -196,30 +182,8 @@ void CellBelief::set_prior(const Eigen::VectorXd& prior) {
 void CellBelief::discard_observations() {
   cells_.row(0).setOnes();
   cells_.row(1) = prior_.array().transpose();
-  changed_all();
   total_ = cells_.row(1).sum();
   refresh_regions();
-}
-
-void CellBelief::changed_all() {
-  previous_version_ = version_;
-  version_ = next_version();
-  changed_count_ = -1;
-}
-
-void CellBelief::changed_cells(std::span<const FovCell> fov) {
-  previous_version_ = version_;
-  version_ = next_version();
-  const size_t kept = std::size(changed_);
-  changed_count_ = fov.size() <= kept ? static_cast<int>(fov.size()) : -1;
-  for (size_t j = 0; j < fov.size() && j < kept; ++j) changed_[j] = fov[j].cell;
-}
-
-std::optional<std::span<const int>> CellBelief::changed_since(std::uint64_t since) const {
-  if (since == version_) return std::span<const int>();
-  if (since == previous_version_ && changed_count_ >= 0)
-    return std::span<const int>(changed_, static_cast<size_t>(changed_count_));
-  return std::nullopt;
 }
 
 double CellBelief::total_in(std::span<const FovCell> fov) const {

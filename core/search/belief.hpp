@@ -13,8 +13,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <cstdint>
-#include <optional>
 #include <span>
 #include <vector>
 
@@ -103,19 +101,7 @@ class CellBelief {
   double region_weight(int r) const { return region_sum_[static_cast<size_t>(r)]; }
   double region_max_weight(int r) const { return region_max_[static_cast<size_t>(r)]; }
 
-  // For callers that keep sums of weights across updates (the one-step policy's windows): which
-  // weights an update changed. Every change of the weights draws a version no other belief of
-  // the process has had, so equal versions mean equal weights, bit for bit, copies included.
-  std::uint64_t version() const { return version_; }
-  // The cells whose weights may differ between version `since` and now, when the last update,
-  // an update of a field of view, led from `since` to now: every other weight is unchanged. No
-  // list (std::nullopt) when any weight may have changed: a new prior, a discard, a perfect
-  // sensor's zeroing, a renormalisation, or more than one update since `since`.
-  std::optional<std::span<const int>> changed_since(std::uint64_t since) const;
-
  private:
-  void changed_all();
-  void changed_cells(std::span<const FovCell> fov);
   void rescale_if_needed();
   void refresh_regions();
   void refresh_region(int r);
@@ -127,9 +113,6 @@ class CellBelief {
   double total_ = 1.0;  // sum of row 1, maintained incrementally
   std::vector<int> region_begin_, region_of_, region_argmax_;
   std::vector<double> region_sum_, region_max_;
-  std::uint64_t version_ = 0, previous_version_ = 0;
-  int changed_[16] = {};
-  int changed_count_ = -1;  // -1: every weight may have changed since previous_version_
 };
 
 // The field of view's share of a scene observation under a belief: Eq. (9)'s first sum,

@@ -132,16 +132,15 @@ double SceneInformation::bound(double effective_mass) const {
 
 namespace {
 
-// The edge and corner weights of the scene centred at (x, y) of a w x h room whose cells start
-// at `first` (row by row, GridMap's numbering): the 3 x 3 window clipped to the room, which is
+// The ring masses of the scene centred at (x, y) of a w x h room whose cells start at `first`
+// (row by row, GridMap's numbering): the 3 x 3 window clipped to the room, which is
 // GridMap::field_of_view, summed by index arithmetic instead of through the cell lists.
 template <class Weights>
-void window_sums(const Weights& weight, int first, int w, int h, int x, int y, double& edge,
-                 double& corner) {
+void window_masses(const Weights& weight, double scale, int first, int w, int h, int x, int y,
+                   double mass[3]) {
   const int c = first + y * w + x;
   const bool left = x > 0, right = x + 1 < w, down = y > 0, up = y + 1 < h;
-  edge = 0;
-  corner = 0;
+  double edge = 0, corner = 0;
   if (left) edge += weight(c - 1);
   if (right) edge += weight(c + 1);
   if (down) {
@@ -154,22 +153,10 @@ void window_sums(const Weights& weight, int first, int w, int h, int x, int y, d
     if (left) corner += weight(c + w - 1);
     if (right) corner += weight(c + w + 1);
   }
-}
-
-// The ring masses of that scene.
-template <class Weights>
-void window_masses(const Weights& weight, double scale, int first, int w, int h, int x, int y,
-                   double mass[3]) {
-  double edge, corner;
-  window_sums(weight, first, w, h, x, y, edge, corner);
-  mass[0] = weight(first + y * w + x) * scale;
+  mass[0] = weight(c) * scale;
   mass[1] = edge * scale;
   mass[2] = corner * scale;
 }
-
-// Marks a window not summed for the current weights: a sum of finite non-negative weights is
-// never NaN.
-constexpr double kStale = std::numeric_limits<double>::quiet_NaN();
 
 }  // namespace
 
@@ -224,20 +211,6 @@ int portal_walk(const std::vector<DistancesFrom::Portal>& portals, std::optional
 
 }  // namespace
 
-// Apart from window_at, which scan_room inlines: a kept sum costs a load and a compare.
-void InformationGainPolicy::sum_window(const CellBelief& belief, int first, const RoomRect& rect,
-                                       int x, int y, WindowSums& sums) {
-  window_sums(belief.weights(), first, rect.width, rect.height, x, y, sums.edge, sums.corner);
-}
-
-inline const InformationGainPolicy::WindowSums& InformationGainPolicy::window_at(
-    const CellBelief& belief, int first, const RoomRect& rect, int x, int y) {
-  WindowSums& sums = windows_[static_cast<size_t>(first + y * rect.width + x)];
-  if (std::isnan(sums.edge)) [[unlikely]]
-    sum_window(belief, first, rect, x, y, sums);
-  return sums;
-}
-
 // With pruning, a candidate is skipped when bound <= best value * time: compared as products,
 // which round differently from the quotient value = gain / time by an ulp, far inside the
 // bounds' 1e-12 margin.
@@ -263,8 +236,8 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
           by_portals ? portal_walk(portals_, rect.x + x, rect.y + y) : distances_.to(c);
       const double time = walk * context.move_time + scene_time;
       if (beaten(room_bound, time)) continue;
-      const WindowSums& sums = window_at(context.belief, first, rect, x, y);
-      const double mass[3] = {weight(c) * scale, sums.edge * scale, sums.corner * scale};
+      double mass[3];
+      window_masses(weight, scale, first, rect.width, rect.height, x, y, mass);
       ++scanned_;
       if (prune_) {
         const double effective =
@@ -277,25 +250,6 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
       if (value > best.value || (value == best.value && c < best.cell)) best = {value, c};
     }
   }
-}
-
-void InformationGainPolicy::forget_changed_windows(const SearchContext& context) {
-  const GridMap& map = context.map;
-  const std::optional<std::span<const int>> changed =
-      context.belief.changed_since(windows_version_);
-  if (!changed || windows_map_ != &map || windows_.size() != static_cast<size_t>(map.cells())) {
-    // Any weight may be new: O(N), as the belief's own change was.
-    windows_.assign(static_cast<size_t>(map.cells()), {kStale, kStale});
-    windows_map_ = &map;
-  } else {
-    // The windows holding c are the viewpoints in c's own window: both are the cells of the
-    // room at most one step away in x and y.
-    for (const int c : *changed) {
-      for (const FovCell& f : map.field_of_view(c))
-        windows_[static_cast<size_t>(f.cell)].edge = kStale;
-    }
-  }
-  windows_version_ = context.belief.version();
 }
 
 int InformationGainPolicy::scan_with_looks(const SearchContext& context) {
@@ -399,7 +353,6 @@ int InformationGainPolicy::next_scene(const SearchContext& context) {
   const SceneInformation& info = *info_;
   distances_.reset(map, context.robot_cell);
   scanned_ = evaluated_ = 0;
-  forget_changed_windows(context);
   Best best{-std::numeric_limits<double>::infinity(), -1};
   if (!prune_) {
     for (int r = 0; r < map.rooms(); ++r) scan_room(context, r, best);

@@ -2,7 +2,6 @@
 #pragma once
 
 #include <algorithm>
-#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -138,20 +137,8 @@ class InformationGainPolicy final : public SearchPolicy {
     double value;
     int cell;
   };
-  // The window sums of viewpoint c's scene: edge and corner weights, before the scaling.
-  struct WindowSums {
-    double edge, corner;
-  };
   int bound_rooms(const SearchContext& context, const SceneInformation& info, double scene_time);
   void scan_room(const SearchContext& context, int room, Best& best);
-  // The window sums of the viewpoint at (x, y) of the room `rect` whose cells start at `first`,
-  // summed if stale.
-  const WindowSums& window_at(const CellBelief& belief, int first, const RoomRect& rect, int x,
-                              int y);
-  void sum_window(const CellBelief& belief, int first, const RoomRect& rect, int x, int y,
-                  WindowSums& sums);
-  // Marks the window sums that the belief's changes since the last decision made stale.
-  void forget_changed_windows(const SearchContext& context);
   // Correlated looks: every viewpoint with the look model's visibilities, no pruning.
   int scan_with_looks(const SearchContext& context);
 
@@ -163,15 +150,6 @@ class InformationGainPolicy final : public SearchPolicy {
   // value, and the tight bound on I (set for the rooms that pass the quick one).
   std::vector<double> room_mass_, room_quick_, room_gain_bound_;
   std::vector<DistancesFrom::Portal> portals_;
-  // A belief update changes the weights of a field of view, a few cells, while a decision reads
-  // the windows of every viewpoint its bounds keep: the window sums are kept from decision to
-  // decision, for the belief of version windows_version_ on the map windows_map_, and a window
-  // is summed again (NaN edge: stale) only when a weight in it changed. A sum is that of the
-  // same weights in the same order either way, so the values, and so the choices, are the
-  // full scan's bit for bit.
-  std::vector<WindowSums> windows_;
-  const GridMap* windows_map_ = nullptr;
-  std::uint64_t windows_version_ = 0;
 };
 
 // Greedy heuristic (Table I): head for the most probable cell; ties go to the nearest.
