@@ -6,7 +6,9 @@
 
 #include "core/search/grid_map.hpp"
 #include "core/search/search_policy.hpp"
+#include "sim/domain.hpp"
 #include "tests/random_floor.hpp"
+#include "tests/test_support.hpp"
 
 namespace aspomdp {
 namespace {
@@ -108,6 +110,48 @@ TEST(GridMap, DoorTableDistancesEqualBreadthFirstSearch) {
     }
   }
   EXPECT_GT(checked, 100000);
+}
+
+// The walk table stands in for DistancesFrom in the greedy rollouts, whose choices must not
+// change: every pair of cells, and each room's nearest cell (the lowest among equals, as a
+// scan in cell order takes it), on the paper's and the office's maps and 200 random floors.
+TEST(GridMap, WalkTableEqualsDistancesFrom) {
+  std::vector<GridMap> maps = {
+      load_domain(testing::source_dir() / "configs/domain_paper.json").map,
+      load_domain(testing::source_dir() / "configs/domain_office.json").map};
+  std::mt19937_64 rng(13);
+  for (int floor = 0; floor < 200; ++floor) maps.push_back(random_floor(rng));
+  long checked = 0;
+  DistancesFrom from;
+  for (size_t m = 0; m < maps.size(); ++m) {
+    const GridMap& map = maps[m];
+    const WalkTable* table = map.walk_table();
+    ASSERT_NE(table, nullptr) << "map " << m << ", " << map.cells() << " cells";
+    for (int a = 0; a < map.cells(); ++a) {
+      from.reset(map, a);
+      for (int b = 0; b < map.cells(); ++b) {
+        ASSERT_EQ(table->walk(a, b), from.to(b)) << "map " << m << ", " << a << " to " << b;
+        ASSERT_EQ(table->from(a)[static_cast<size_t>(b)], from.to(b));
+        ++checked;
+      }
+      for (int r = 0; r < map.rooms(); ++r) {
+        int nearest = -1;
+        for (int c : map.cells_of_room(r))
+          if (nearest < 0 || from.to(c) < from.to(nearest)) nearest = c;
+        ASSERT_EQ(table->nearest(a, r).cell, nearest) << "map " << m << ", " << a << ", room " << r;
+        ASSERT_EQ(table->nearest(a, r).walk, from.to(nearest));
+      }
+    }
+  }
+  EXPECT_GT(checked, 100000);
+  const GridMap copy = maps[1];  // a run's points copy the domain: one table serves them all
+  EXPECT_EQ(copy.walk_table(), maps[1].walk_table());
+}
+
+TEST(GridMap, NoWalkTablePastItsSize) {
+  EXPECT_NE(GridMap({{"hall", 0, 0, 64, 32}}, {}).walk_table(), nullptr);  // 2048 cells
+  EXPECT_EQ(GridMap({{"hall", 0, 0, 64, 33}}, {}).walk_table(), nullptr);
+  EXPECT_EQ(GridMap().walk_table(), nullptr);
 }
 
 // The bound the pruning relies on: gain(M) <= bound(sum_k M_k v_k) for random ring masses,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 #include "core/base/input_error.hpp"
@@ -24,6 +25,39 @@ GridMap::GridMap(std::vector<RoomRect> rooms, const std::vector<Door>& doors)
   measure_diameter();
   build_fields_of_view();
   build_door_distances();
+  if (cells() <= WalkTable::kMaxCells) walks_ = std::make_shared<LazyWalkTable>();
+}
+
+// Built on first use, not with the map: most maps (the tests' thousands of random floors, every
+// run of the one-step policy) never ask for it.
+struct GridMap::LazyWalkTable {
+  std::once_flag built;
+  std::unique_ptr<const WalkTable> table;
+};
+
+const WalkTable* GridMap::walk_table() const {
+  if (!walks_) return nullptr;
+  std::call_once(walks_->built, [&] { walks_->table = std::make_unique<const WalkTable>(*this); });
+  return walks_->table.get();
+}
+
+WalkTable::WalkTable(const GridMap& map) : cells_(map.cells()), rooms_(map.rooms()) {
+  const auto n = static_cast<size_t>(cells_);
+  walk_.resize(n * n);
+  nearest_.resize(n * static_cast<size_t>(rooms_));
+  std::vector<int> walks;
+  for (int from = 0; from < cells_; ++from) {
+    map.distances_from(from, walks);
+    std::copy(walks.begin(), walks.end(), walk_.begin() + static_cast<std::ptrdiff_t>(from * n));
+    for (int room = 0; room < rooms_; ++room) {
+      Nearest best{0, std::numeric_limits<uint16_t>::max()};
+      for (int c : map.cells_of_room(room)) {
+        if (walks[static_cast<size_t>(c)] < best.walk)
+          best = {static_cast<uint16_t>(c), static_cast<uint16_t>(walks[static_cast<size_t>(c)])};
+      }
+      nearest_[static_cast<size_t>(from) * rooms_ + room] = best;
+    }
+  }
 }
 
 // Cells numbered room by room, each room row by row from its corner.

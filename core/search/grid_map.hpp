@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,8 @@ struct FovCell {
   int cell = 0;
   int ring = 0;  // 0 centre, 1 edge neighbour, 2 corner neighbour
 };
+
+class WalkTable;
 
 class GridMap {
  public:
@@ -55,6 +59,9 @@ class GridMap {
   void distances_from(int from, std::vector<int>& out) const;
   // The walking distance between two cells, O(doors of their two rooms) (see DistancesFrom).
   int distance(int from, int to) const;
+  // Every walk at once (WalkTable), built on the first call and then shared, read-only, by every
+  // thread and every copy of this map; null on maps too large for it (use DistancesFrom).
+  const WalkTable* walk_table() const;
   // Manhattan distance from `cell` to the nearest cell of `room`: a lower bound on the walk.
   int distance_to_room_at_least(int cell, int room) const;
   // Straight-line distance between cell centres, in cells: the localisation error.
@@ -108,6 +115,38 @@ class GridMap {
   std::vector<int> door_cells_;
   std::vector<std::vector<int>> room_doors_;
   std::vector<int> door_distance_;
+  struct LazyWalkTable;
+  std::shared_ptr<LazyWalkTable> walks_;  // null on maps past WalkTable::kMaxCells
+};
+
+// The walk between every two cells, and from every cell to the nearest cell of every room, as
+// the breadth-first search finds them. POUCT's greedy rollouts ask for ~10^8 walks a run, and
+// each from DistancesFrom is a loop over a room's doors; from here it is one load. Entries are
+// 16 bits (a map this small has no longer walk) so that the paper's and the office's tables
+// (20 and 115 KB) stay in the core's cache.
+class WalkTable {
+ public:
+  // 2048^2 walks are 8 MiB (the rooms' nearest cells at most 16 MiB more, on a floor of 1 x 1
+  // rooms) and a tenth of a second to build; past that the memory costs more than it saves.
+  static constexpr int kMaxCells = 2048;
+  explicit WalkTable(const GridMap& map);
+  // The walk from `cell` to each cell, by cell index.
+  std::span<const uint16_t> from(int cell) const {
+    return {walk_.data() + static_cast<size_t>(cell) * cells_, static_cast<size_t>(cells_)};
+  }
+  int walk(int from, int to) const { return walk_[static_cast<size_t>(from) * cells_ + to]; }
+  // The cell of `room` nearest to `from` (the lowest among equals) and the walk to it.
+  struct Nearest {
+    uint16_t cell, walk;
+  };
+  Nearest nearest(int from, int room) const {
+    return nearest_[static_cast<size_t>(from) * rooms_ + room];
+  }
+
+ private:
+  int cells_ = 0, rooms_ = 0;
+  std::vector<uint16_t> walk_;    // row-major, from x to
+  std::vector<Nearest> nearest_;  // row-major, from x room
 };
 
 // Walking distances from one cell, each O(doors of the target's room). Rooms are rectangles,
