@@ -349,5 +349,32 @@ TEST(Greedy, SkippingRoomsChoosesAsTheCellByCellRule) {
   EXPECT_GT(ties, 1000);  // decisions that a tie broken by distance settled
 }
 
+// Past the walk table's size the choice walks by the door table instead: the same rule.
+TEST(Greedy, WithoutTheWalkTableChoosesAsTheCellByCellRule) {
+  const GridMap map = row_of_rooms({"a", "b", "c", "d", "e", "f", "g", "h", "i"}, 16, 16);
+  ASSERT_EQ(map.walk_table(), nullptr);
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const SceneSensorModel model;
+  Eigen::VectorXd prior = Eigen::VectorXd::Constant(map.cells(), 1.0);
+  for (int c = 0; c < map.cells(); ++c)
+    if (u(rng) < 0.01) prior[c] = 3.0 * (1 + (u(rng) - 0.5) * 4e-12);
+  CellBelief tracked(prior), plain(prior);
+  tracked.track_regions(map.room_first_cells());
+  GreedyPolicy greedy;
+  for (int scene = 0; scene < 40; ++scene) {
+    for (int k = 0; k < 10; ++k) {
+      const int robot = static_cast<int>(u(rng) * map.cells());
+      const int rule = greedy_by_rule(map, plain, robot);
+      ASSERT_EQ(greedy.next_scene({map, tracked, model, robot, 1.0}), rule) << "scene " << scene;
+      ASSERT_EQ(greedy.next_scene({map, plain, model, robot, 1.0}), rule) << "scene " << scene;
+    }
+    const int viewpoint = greedy_by_rule(map, plain, static_cast<int>(u(rng) * map.cells()));
+    const bool present = u(rng) < 0.2;
+    tracked.observe_scene(map.field_of_view(viewpoint), model, present);
+    plain.observe_scene(map.field_of_view(viewpoint), model, present);
+  }
+}
+
 }  // namespace
 }  // namespace aspomdp

@@ -57,9 +57,8 @@ double PouctPolicy::step(const SearchContext& context, Episode& e, int viewpoint
                          bool& present) {
   const GridMap& map = context.map;
   const SceneSensorModel& model = context.model;
-  distances_.reset(map, e.robot);
   const double time =
-      distances_.to(viewpoint) * context.move_time + std::max(model.scene_time, 1e-9);
+      walk(map, e.robot, viewpoint) * context.move_time + std::max(model.scene_time, 1e-9);
   double p = model.false_positive;
   if (e.target >= 0) {
     const int ring = map.ring_in_view(viewpoint, e.target);
@@ -86,6 +85,12 @@ double PouctPolicy::step(const SearchContext& context, Episode& e, int viewpoint
       e.monitors_existence && 1 / (1 + std::exp(-e.absent_log_odds)) > context.tau_minus;
   terminal = claim || give_up || e.elapsed >= context.time_left;
   return -time;
+}
+
+int PouctPolicy::walk(const GridMap& map, int from, int to) {
+  if (const WalkTable* walks = map.walk_table()) return walks->walk(from, to);
+  distances_.reset(map, from);
+  return distances_.to(to);
 }
 
 // What an episode still going at the depth limit costs: the rest of the trial's time.

@@ -87,6 +87,7 @@ class PouctPolicy final : public SearchPolicy {
   double simulate(const SearchContext& context, Episode& e, int node, int depth);
   double rollout(const SearchContext& context, Episode& e, int depth);
   double unfinished(const SearchContext& context, const Episode& e) const;
+  int walk(const GridMap& map, int from, int to);
   int greedy(const SearchContext& context, const Episode& e);
 
   PouctSettings settings_;

@@ -402,7 +402,43 @@ void GreedyPolicy::scan(const SearchContext& context, int begin, int end, Choice
   }
 }
 
+void GreedyPolicy::scan(const CellBelief& belief, std::span<const uint16_t> walk, int begin,
+                        int end, Choice& choice) {
+  for (int c = begin; c < end; ++c) {
+    const double p = belief.probability(c);
+    const int distance = walk[static_cast<size_t>(c)];
+    if (p > choice.p * (1 + 1e-12) || (p >= choice.p * (1 - 1e-12) && distance < choice.distance))
+      choice = {std::max(p, choice.p), c, distance};
+  }
+}
+
+// Rooms are skipped as below, with the walk to a room's nearest cell as its floor.
+int GreedyPolicy::choose_by_table(const SearchContext& context, const WalkTable& walks) {
+  const CellBelief& belief = context.belief;
+  const GridMap& map = context.map;
+  const std::span<const uint16_t> walk = walks.from(context.robot_cell);
+  Choice choice{-1, 0, walk[0]};
+  if (!belief.tracks_regions()) {
+    scan(belief, walk, 0, belief.size(), choice);
+    return choice.cell;
+  }
+  const std::span<const int> begins = belief.region_begins();
+  for (size_t r = 0; r < begins.size(); ++r) {
+    const int end = r + 1 < begins.size() ? begins[r + 1] : belief.size();
+    const double largest = belief.region_max_weight(static_cast<int>(r)) / belief.total_weight();
+    if (largest < choice.p * (1 - 1e-12)) continue;
+    const int room = map.room_of(begins[r]);
+    if (room == map.room_of(end - 1)) {
+      const WalkTable::Nearest nearest = walks.nearest(context.robot_cell, room);
+      if (largest <= choice.p * (1 + 1e-12) && nearest.walk >= choice.distance) continue;
+    }
+    scan(belief, walk, begins[r], end, choice);
+  }
+  return choice.cell;
+}
+
 int GreedyPolicy::next_scene(const SearchContext& context) {
+  if (const WalkTable* walks = context.map.walk_table()) return choose_by_table(context, *walks);
   const CellBelief& belief = context.belief;
   distances_.reset(context.map, context.robot_cell);
   room_floor_.assign(static_cast<size_t>(context.map.rooms()), -1);

@@ -168,6 +168,10 @@ class GreedyPolicy final : public SearchPolicy {
   // nearer) than the choice so far.
   void scan(const SearchContext& context, int begin, int end, Choice& choice);
   int room_floor(const GridMap& map, int cell);  // the walk to cell's room, once per decision
+  // The same choice with the map's walk table: each walk a load.
+  static int choose_by_table(const SearchContext& context, const WalkTable& walks);
+  static void scan(const CellBelief& belief, std::span<const uint16_t> walk, int begin, int end,
+                   Choice& choice);
 
   DistancesFrom distances_;
   std::vector<int> room_floor_;  // -1: not yet taken
