@@ -267,6 +267,60 @@ TEST(CellBelief, TrackedRoomsMatchAFreshComputation) {
   }
 }
 
+// The tops a belief keeps (CellBelief::track_region_tops) equal a fresh computation through
+// the same updates, and a top said to stand apart does: priors flat, random, and with peaks a
+// rounding apart (which must read as not apart), on 300 random floors, 60 updates each.
+TEST(CellBelief, TrackedTopsMatchAFreshComputation) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long apart = 0, together = 0;
+  for (int floor = 0; floor < 300; ++floor) {
+    const GridMap map = random_floor(rng);
+    Eigen::VectorXd prior(map.cells());
+    for (int c = 0; c < map.cells(); ++c) {
+      const int kind = floor % 3;
+      prior[c] = kind == 0      ? 1.0
+                 : kind == 1    ? u(rng)
+                 : u(rng) < 0.3 ? 3 + (u(rng) - 0.5) * 4e-12
+                                : 1;
+    }
+    CellBelief tracked(prior);
+    tracked.track_regions(map.room_first_cells());
+    tracked.track_region_tops();
+    const SceneSensorModel model{0.6 + 0.4 * u(rng), 0.2 * u(rng), 1.0};
+    for (int step = 0; step < 60; ++step) {
+      const int roll = static_cast<int>(rng() % 20);
+      if (roll == 0) {
+        for (int c = 0; c < map.cells(); ++c) prior[c] = u(rng) < 0.5 ? 1.0 : u(rng);
+        tracked.set_prior(prior);
+      } else if (roll == 1) {
+        tracked.discard_observations();
+      } else {
+        const auto& fov = map.field_of_view(static_cast<int>(rng() % map.cells()));
+        tracked.observe_scene(fov, model, u(rng) < 0.2);
+      }
+      const std::span<const uint64_t> bits = tracked.top_bits();
+      for (int r = 0; r < map.rooms(); ++r) {
+        const double max = tracked.region_max_weight(r);
+        int count = 0;
+        bool clear = true;
+        for (int c : map.cells_of_room(r)) {
+          const bool top = (bits[static_cast<size_t>(c) / 64] >> (c % 64)) & 1;
+          ASSERT_EQ(top, tracked.weight(c) == max) << "floor " << floor << ", cell " << c;
+          count += top;
+          clear = clear && (top || tracked.weight(c) < max * (1 - CellBelief::kTopGap));
+        }
+        ASSERT_EQ(tracked.region_top_count(r), count) << "floor " << floor << ", room " << r;
+        ASSERT_TRUE(clear || !tracked.region_top_apart(r)) << "floor " << floor << ", room " << r;
+        apart += tracked.region_top_apart(r);
+        together += !clear;
+      }
+    }
+  }
+  EXPECT_GT(apart, 10000);    // the shortcut is there to take
+  EXPECT_GT(together, 1000);  // and the near ties that must not take it
+}
+
 // Two equally likely hot spots: the policy looks where the mass is, and of the two it takes
 // the nearer (information per unit of travel and analysis time).
 TEST(InformationGain, LooksWhereTheMassIsAndNearerFirst) {

@@ -81,6 +81,10 @@ void CellBelief::track_regions(std::vector<int> region_begin) {
         "belief: regions must start at cell 0 and ascend within the belief");
   }
   region_begin_ = std::move(region_begin);
+  if (tracks_region_tops()) {  // the new regions' tops, from the refresh below
+    top_count_.assign(region_begin_.size(), 0);
+    top_apart_.assign(region_begin_.size(), 0);
+  }
   region_of_.resize(static_cast<size_t>(size()));
   for (size_t r = 0; r < region_begin_.size(); ++r) {
     const int end = r + 1 < region_begin_.size() ? region_begin_[r + 1] : size();
@@ -101,6 +105,7 @@ void CellBelief::refresh_regions() {
 // The region's sum afresh, and its largest weight at the lowest such cell.
 void CellBelief::refresh_region(int r) {
   const auto ur = static_cast<size_t>(r);
+  if (tracks_region_tops()) return refresh_region_and_top(ur);
   const int end = ur + 1 < region_begin_.size() ? region_begin_[ur + 1] : size();
   double sum = 0, max = -1;
   int argmax = region_begin_[ur];
@@ -117,6 +122,82 @@ void CellBelief::refresh_region(int r) {
   region_argmax_[ur] = argmax;
 }
 
+// Region r's bits, a word at a time.
+inline void CellBelief::clear_top(size_t r) {
+  const int begin = region_begin_[r], last = region_end(r) - 1;
+  if (last < begin) return;
+  for (int w = begin / 64; w <= last / 64; ++w) {
+    uint64_t keep = 0;
+    if (w == begin / 64) keep |= ~(~uint64_t{0} << (begin % 64));
+    if (w == last / 64 && last % 64 < 63) keep |= ~uint64_t{0} << (last % 64 + 1);
+    top_bits_[static_cast<size_t>(w)] &= keep;
+  }
+  top_count_[r] = 0;
+}
+
+inline void CellBelief::add_top(size_t r, int cell) {
+  uint64_t& word = top_bits_[static_cast<size_t>(cell) / 64];
+  const uint64_t bit = uint64_t{1} << (cell % 64);
+  top_count_[r] += (word & bit) == 0;
+  word |= bit;
+}
+
+inline void CellBelief::remove_top(size_t r, int cell) {
+  uint64_t& word = top_bits_[static_cast<size_t>(cell) / 64];
+  const uint64_t bit = uint64_t{1} << (cell % 64);
+  top_count_[r] -= (word & bit) != 0;
+  word &= ~bit;
+}
+
+// The same pass, with the top: the pass waits on its running sum, so the top costs little.
+// Every cell off the top weighs at most `below`, the largest weight under the maximum.
+void CellBelief::refresh_region_and_top(size_t r) {
+  const int begin = region_begin_[r], end = region_end(r);
+  double sum = 0, max = -1, below = -1;
+  int argmax = begin;
+  for (int c = begin; c < end; ++c) {
+    const double w = cells_(1, c);
+    sum += w;
+    if (w > max) {
+      below = max;
+      max = w;
+      argmax = c;
+      clear_top(r);
+    } else if (w < max) {
+      below = std::max(below, w);
+    }
+    if (w == max) add_top(r, c);
+  }
+  region_sum_[r] = sum;
+  region_max_[r] = max;
+  region_argmax_[r] = argmax;
+  top_apart_[r] = below < max * (1 - kTopGap);
+}
+
+void CellBelief::track_region_tops() {
+  if (!tracks_regions()) throw std::logic_error("belief: region tops need regions");
+  top_bits_.assign((static_cast<size_t>(size()) + 63) / 64, 0);
+  top_count_.assign(region_begin_.size(), 0);
+  top_apart_.assign(region_begin_.size(), 0);
+  for (size_t r = 0; r < region_begin_.size(); ++r) refresh_region_and_top(r);
+}
+
+// One cell's new weight against the region's largest before it: above, it is the top alone,
+// and the old top (no cell lay higher) must clear the gap; at it, it joins the top; below, it
+// leaves it, and must clear the gap itself. A fallen largest cell refreshes the region later.
+inline void CellBelief::update_top(size_t r, int cell, double weight) {
+  const double max = region_max_[r];
+  if (weight > max) {
+    clear_top(r);
+    top_apart_[r] = max < weight * (1 - kTopGap);
+  } else if (weight < max) {
+    remove_top(r, cell);
+    if (!(weight < max * (1 - kTopGap))) top_apart_[r] = false;
+    return;
+  }
+  add_top(r, cell);
+}
+
 // After an update of the field of view: sums change by the cells' differences (summed afresh
 // when that cancels most of a region, as for total_); a maximum moves to a cell that passed it,
 // or is searched afresh when its own cell fell.
@@ -127,6 +208,7 @@ void CellBelief::update_regions(std::span<const FovCell> fov, std::span<const do
     const double w = cells_(1, c);
     const double updated = region_sum_[r] - before[j] + w;
     region_sum_[r] = updated;
+    if (tracks_region_tops()) update_top(r, c, w);
     if (w > region_max_[r] || (w == region_max_[r] && c < region_argmax_[r])) {
       region_max_[r] = w;
       region_argmax_[r] = c;

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -101,11 +102,34 @@ class CellBelief {
   double region_weight(int r) const { return region_sum_[static_cast<size_t>(r)]; }
   double region_max_weight(int r) const { return region_max_[static_cast<size_t>(r)]; }
 
+  // Optional on top of the regions (POUCT's simulated beliefs turn it on): each region's top,
+  // the cells at its largest weight, and whether every other cell of it lies below the top by
+  // more than a relative kTopGap. A tolerance for rounding (the greedy rule's 1e-12) then
+  // admits no cell but the top's, so the region's most probable cells are known without reading
+  // the rest: a rollout's greedy step reads a room's top instead of its cells. The cost is a
+  // little more work in each refresh of a region's maximum.
+  static constexpr double kTopGap = 1e-9;
+  void track_region_tops();
+  bool tracks_region_tops() const { return !top_bits_.empty(); }
+  // False as soon as a cell comes within the gap, until the region is next refreshed.
+  bool region_top_apart(int r) const { return top_apart_[static_cast<size_t>(r)] != 0; }
+  int region_top_count(int r) const { return top_count_[static_cast<size_t>(r)]; }
+  // Bit c % 64 of word c / 64 is set when cell c is at its region's largest weight.
+  std::span<const uint64_t> top_bits() const { return top_bits_; }
+
  private:
   void rescale_if_needed();
   void refresh_regions();
   void refresh_region(int r);
   void update_regions(std::span<const FovCell> fov, std::span<const double> before);
+  int region_end(size_t r) const {
+    return r + 1 < region_begin_.size() ? region_begin_[r + 1] : size();
+  }
+  void refresh_region_and_top(size_t r);
+  void update_top(size_t r, int cell, double weight);
+  void clear_top(size_t r);
+  void add_top(size_t r, int cell);
+  void remove_top(size_t r, int cell);
   Eigen::VectorXd prior_;  // b^KB, sums to 1
   // Per cell, side by side so that an update touches one cache line per cell:
   // row 0 = b^O up to a global factor, row 1 = row 0 * b^KB, the unnormalised posterior.
@@ -113,6 +137,9 @@ class CellBelief {
   double total_ = 1.0;  // sum of row 1, maintained incrementally
   std::vector<int> region_begin_, region_of_, region_argmax_;
   std::vector<double> region_sum_, region_max_;
+  std::vector<uint64_t> top_bits_;
+  std::vector<int> top_count_;
+  std::vector<char> top_apart_;
 };
 
 // The field of view's share of a scene observation under a belief: Eq. (9)'s first sum,
