@@ -365,9 +365,10 @@ int greedy_by_rule(const GridMap& map, const CellBelief& belief, int robot) {
   return best;
 }
 
-// The scan skips whole rooms by their largest cell and their distance: on random floors,
-// beliefs flat, with exact and near ties, and after scenes (which the rooms' maxima follow),
-// it must choose as the rule does from every start.
+// The scan skips whole rooms by their largest cell and their distance, and with the rooms'
+// tops reads a room's top alone: on random floors, beliefs flat, with exact and near ties, and
+// after scenes (which the rooms' maxima follow), it must choose as the rule does from every
+// start.
 TEST(Greedy, SkippingRoomsChoosesAsTheCellByCellRule) {
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -380,8 +381,10 @@ TEST(Greedy, SkippingRoomsChoosesAsTheCellByCellRule) {
     for (int c = 0; c < map.cells() && kind > 0; ++c) {
       if (u(rng) < 0.2) prior[c] = kind == 1 ? 3.0 : 3.0 * (1 + (u(rng) - 0.5) * 4e-12);
     }
-    CellBelief tracked(prior), plain(prior);
+    CellBelief tracked(prior), plain(prior), topped(prior);
     tracked.track_regions(map.room_first_cells());
+    topped.track_regions(map.room_first_cells());
+    topped.track_region_tops();
     GreedyPolicy greedy;
     for (int scene = 0; scene < 6; ++scene) {
       for (int robot = 0; robot < map.cells(); ++robot) {
@@ -389,6 +392,8 @@ TEST(Greedy, SkippingRoomsChoosesAsTheCellByCellRule) {
         ASSERT_EQ(greedy.next_scene({map, tracked, model, robot, 1.0}), rule)
             << "floor " << floor << ", scene " << scene << ", robot " << robot;
         ASSERT_EQ(greedy.next_scene({map, plain, model, robot, 1.0}), rule);
+        ASSERT_EQ(greedy.next_scene({map, topped, model, robot, 1.0}), rule)
+            << "floor " << floor << ", scene " << scene << ", robot " << robot;
         ties += map.distance(robot, rule) > 0 &&
                 plain.probability(rule) == plain.probability(plain.mode());
         ++checked;
@@ -397,6 +402,7 @@ TEST(Greedy, SkippingRoomsChoosesAsTheCellByCellRule) {
       const bool present = u(rng) < 0.3;
       tracked.observe_scene(map.field_of_view(viewpoint), model, present);
       plain.observe_scene(map.field_of_view(viewpoint), model, present);
+      topped.observe_scene(map.field_of_view(viewpoint), model, present);
     }
   }
   EXPECT_GT(checked, 10000);

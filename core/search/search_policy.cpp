@@ -412,7 +412,39 @@ void GreedyPolicy::scan(const CellBelief& belief, std::span<const uint16_t> walk
   }
 }
 
-// Rooms are skipped as below, with the walk to a room's nearest cell as its floor.
+// The nearest cell of region r's top, the lowest among equals: when the top is the whole of a
+// room, the table's; else by the top's bits.
+inline WalkTable::Nearest GreedyPolicy::nearest_top(const SearchContext& context,
+                                                    const WalkTable& walks, int r, int begin,
+                                                    int end) {
+  const GridMap& map = context.map;
+  const int room = map.room_of(begin);
+  if (context.belief.region_top_count(r) == end - begin &&
+      map.cells_of_room(room).front() == begin && map.cells_of_room(room).back() == end - 1)
+    return walks.nearest(context.robot_cell, room);
+  const std::span<const uint64_t> bits = context.belief.top_bits();
+  const std::span<const uint16_t> walk = walks.from(context.robot_cell);
+  WalkTable::Nearest best{0, std::numeric_limits<uint16_t>::max()};
+  for (int w = begin / 64; w <= (end - 1) / 64; ++w) {
+    uint64_t word = bits[static_cast<size_t>(w)];
+    if (w == begin / 64) word &= ~uint64_t{0} << (begin % 64);
+    if (w == (end - 1) / 64) word &= ~uint64_t{0} >> (63 - (end - 1) % 64);
+    for (; word != 0; word &= word - 1) {
+      const int c = 64 * w + std::countr_zero(word);
+      if (walk[static_cast<size_t>(c)] < best.walk)
+        best = {static_cast<uint16_t>(c), walk[static_cast<size_t>(c)]};
+    }
+  }
+  return best;
+}
+
+// Rooms are skipped as below, with the walk to a room's nearest cell as its floor. A region
+// whose top stands apart (CellBelief::region_top_apart) needs only its top. Its other cells
+// are below the top by more than the tolerance, so each is either passed over or beaten by the
+// top's first cell, which the scan takes when it beats the choice so far; then it takes each
+// nearer top cell and ends at the nearest (the lowest among equals). When the top only ties
+// the choice, it takes that nearest if it is nearer than the choice. Either way the
+// probability kept is the larger of the two.
 int GreedyPolicy::choose_by_table(const SearchContext& context, const WalkTable& walks) {
   const CellBelief& belief = context.belief;
   const GridMap& map = context.map;
@@ -422,15 +454,23 @@ int GreedyPolicy::choose_by_table(const SearchContext& context, const WalkTable&
     scan(belief, walk, 0, belief.size(), choice);
     return choice.cell;
   }
+  const bool tops = belief.tracks_region_tops();
   const std::span<const int> begins = belief.region_begins();
   for (size_t r = 0; r < begins.size(); ++r) {
     const int end = r + 1 < begins.size() ? begins[r + 1] : belief.size();
     const double largest = belief.region_max_weight(static_cast<int>(r)) / belief.total_weight();
-    if (largest < choice.p * (1 - 1e-12)) continue;
+    if (end == begins[r] || largest < choice.p * (1 - 1e-12)) continue;
+    const bool more = largest > choice.p * (1 + 1e-12);
     const int room = map.room_of(begins[r]);
-    if (room == map.room_of(end - 1)) {
-      const WalkTable::Nearest nearest = walks.nearest(context.robot_cell, room);
-      if (largest <= choice.p * (1 + 1e-12) && nearest.walk >= choice.distance) continue;
+    if (!more && room == map.room_of(end - 1) &&
+        walks.nearest(context.robot_cell, room).walk >= choice.distance)
+      continue;
+    if (tops && belief.region_top_apart(static_cast<int>(r))) {
+      const WalkTable::Nearest top =
+          nearest_top(context, walks, static_cast<int>(r), begins[r], end);
+      if (more || top.walk < choice.distance)
+        choice = {std::max(largest, choice.p), top.cell, top.walk};
+      continue;
     }
     scan(belief, walk, begins[r], end, choice);
   }

@@ -170,6 +170,8 @@ class GreedyPolicy final : public SearchPolicy {
   int room_floor(const GridMap& map, int cell);  // the walk to cell's room, once per decision
   // The same choice with the map's walk table: each walk a load.
   static int choose_by_table(const SearchContext& context, const WalkTable& walks);
+  static WalkTable::Nearest nearest_top(const SearchContext& context, const WalkTable& walks, int r,
+                                        int begin, int end);
   static void scan(const CellBelief& belief, std::span<const uint16_t> walk, int begin, int end,
                    Choice& choice);
 
