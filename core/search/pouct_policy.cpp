@@ -159,11 +159,18 @@ void PouctPolicy::choose_candidates(const SearchContext& context) {
 }
 
 // The root state from the exact belief: absent with p(not E | o), else a cell by its mass.
-PouctPolicy::Episode PouctPolicy::sample_episode(const SearchContext& context) {
+// The episode's buffers are the last episode's: a simulation allocates nothing.
+PouctPolicy::Episode& PouctPolicy::sample_episode(const SearchContext& context) {
   const bool monitors = !std::isnan(context.p_absent);
   const double p_absent = monitors ? std::clamp(context.p_absent, 1e-12, 1 - 1e-12) : 0.0;
-  Episode e{-1, context.robot_cell, context.belief,
-            monitors ? std::log(p_absent / (1 - p_absent)) : 0.0, monitors};
+  if (!episode_) episode_.emplace(Episode{.belief = *root_});
+  Episode& e = *episode_;
+  e.target = -1;
+  e.robot = context.robot_cell;
+  e.belief = *root_;
+  e.absent_log_odds = monitors ? std::log(p_absent / (1 - p_absent)) : 0.0;
+  e.monitors_existence = monitors;
+  e.elapsed = 0;
   if (!(monitors && rng_.uniform() < p_absent)) {
     double u = rng_.uniform() * context.belief.total_weight();
     int c = 0;
@@ -171,6 +178,23 @@ PouctPolicy::Episode PouctPolicy::sample_episode(const SearchContext& context) {
     e.target = c;
   }
   return e;
+}
+
+// The simulations' belief: the robot's, with the rooms' sums and maxima and (where the map has
+// a walk table, which the greedy choice needs to use them) their tops, for the greedy rollout
+// to skip rooms and read a room's top instead of its cells. They change no weight, so the
+// episodes are the ones the robot's own belief would give.
+void PouctPolicy::prepare_root(const SearchContext& context) {
+  const bool greedy = settings_.rollout == PouctSettings::Rollout::greedy;
+  if (!greedy) {
+    root_ = &context.belief;
+    return;
+  }
+  tracked_root_ = context.belief;
+  if (!tracked_root_->tracks_regions())
+    tracked_root_->track_regions(context.map.room_first_cells());
+  if (context.map.walk_table() != nullptr) tracked_root_->track_region_tops();
+  root_ = &*tracked_root_;
 }
 
 // The root's most visited viewpoint (ties: the better mean return); its stats kept for tests.
@@ -195,10 +219,10 @@ int PouctPolicy::next_scene(const SearchContext& context) {
   nodes_.clear();
   stats_.clear();
   const int root = add_node(static_cast<int>(candidates_.size()));
+  prepare_root(context);
   for (int i = 0; i < settings_.simulations; ++i) {
     stop_if_set(settings_.stop);
-    Episode e = sample_episode(context);
-    simulate(context, e, root, 0);
+    simulate(context, sample_episode(context), root, 0);
   }
   return root_choice(context);
 }

@@ -23,6 +23,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,7 +78,8 @@ class PouctPolicy final : public SearchPolicy {
     double elapsed = 0;
   };
 
-  Episode sample_episode(const SearchContext& context);
+  Episode& sample_episode(const SearchContext& context);
+  void prepare_root(const SearchContext& context);
   int root_choice(const SearchContext& context);
   int add_node(int actions);
   int choose(const Node& node, int actions);
@@ -102,6 +104,9 @@ class PouctPolicy final : public SearchPolicy {
   std::vector<double> root_values_;
   DistancesFrom distances_;
   GreedyPolicy greedy_;
+  const CellBelief* root_ = nullptr;        // what episodes start from: the robot's belief, or
+  std::optional<CellBelief> tracked_root_;  // its copy that tracks what the rollout reads
+  std::optional<Episode> episode_;
 };
 
 }  // namespace aspomdp
