@@ -268,7 +268,8 @@ TEST(CellBelief, TrackedRoomsMatchAFreshComputation) {
 }
 
 // The tops a belief keeps (CellBelief::track_region_tops) equal a fresh computation through
-// the same updates, and a top said to stand apart does: priors flat, random, and with peaks a
+// the same updates, and a top said to stand apart does; the rooms' maxima, sums and the mode,
+// which the tops keep without a fresh search, stay right: priors flat, random, and with peaks a
 // rounding apart (which must read as not apart), on 300 random floors, 60 updates each.
 TEST(CellBelief, TrackedTopsMatchAFreshComputation) {
   std::mt19937_64 rng(17);
@@ -284,7 +285,7 @@ TEST(CellBelief, TrackedTopsMatchAFreshComputation) {
                  : u(rng) < 0.3 ? 3 + (u(rng) - 0.5) * 4e-12
                                 : 1;
     }
-    CellBelief tracked(prior);
+    CellBelief tracked(prior), plain(prior);
     tracked.track_regions(map.room_first_cells());
     tracked.track_region_tops();
     const SceneSensorModel model{0.6 + 0.4 * u(rng), 0.2 * u(rng), 1.0};
@@ -293,15 +294,27 @@ TEST(CellBelief, TrackedTopsMatchAFreshComputation) {
       if (roll == 0) {
         for (int c = 0; c < map.cells(); ++c) prior[c] = u(rng) < 0.5 ? 1.0 : u(rng);
         tracked.set_prior(prior);
+        plain.set_prior(prior);
       } else if (roll == 1) {
         tracked.discard_observations();
+        plain.discard_observations();
       } else {
         const auto& fov = map.field_of_view(static_cast<int>(rng() % map.cells()));
-        tracked.observe_scene(fov, model, u(rng) < 0.2);
+        const bool present = u(rng) < 0.2;
+        tracked.observe_scene(fov, model, present);
+        plain.observe_scene(fov, model, present);
       }
+      ASSERT_EQ(tracked.mode(), plain.mode()) << "floor " << floor << ", step " << step;
       const std::span<const uint64_t> bits = tracked.top_bits();
       for (int r = 0; r < map.rooms(); ++r) {
         const double max = tracked.region_max_weight(r);
+        double fresh_max = 0, sum = 0;
+        for (int c : map.cells_of_room(r)) {
+          fresh_max = std::max(fresh_max, plain.weight(c));
+          sum += plain.weight(c);
+        }
+        ASSERT_EQ(max, fresh_max) << "floor " << floor << ", room " << r;
+        ASSERT_NEAR(tracked.region_weight(r), sum, 1e-12 * plain.total_weight());
         int count = 0;
         bool clear = true;
         for (int c : map.cells_of_room(r)) {

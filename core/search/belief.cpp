@@ -1,6 +1,7 @@
 #include "core/search/belief.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -200,7 +201,8 @@ inline void CellBelief::update_top(size_t r, int cell, double weight) {
 
 // After an update of the field of view: sums change by the cells' differences (summed afresh
 // when that cancels most of a region, as for total_); a maximum moves to a cell that passed it,
-// or is searched afresh when its own cell fell.
+// or is searched afresh when its own cell fell -- unless other cells of the top hold it still,
+// which, in a room the rollouts have barely looked into, they nearly always do.
 void CellBelief::update_regions(std::span<const FovCell> fov, std::span<const double> before) {
   for (size_t j = 0; j < fov.size(); ++j) {
     const int c = fov[j].cell;
@@ -219,7 +221,21 @@ void CellBelief::update_regions(std::span<const FovCell> fov, std::span<const do
     const auto r = static_cast<size_t>(region_of_[static_cast<size_t>(c)]);
     const bool max_fell = region_argmax_[r] == c && cells_(1, c) < before[j];
     // Cancellation: the running sum kept less than a millionth of what it subtracted.
-    if (max_fell || region_sum_[r] < 1e-6 * before[j]) refresh_region(static_cast<int>(r));
+    const bool cancelled = region_sum_[r] < 1e-6 * before[j];
+    if (max_fell && !cancelled && tracks_region_tops() && top_count_[r] > 0) {
+      region_argmax_[r] = first_top(r);
+    } else if (max_fell || cancelled) {
+      refresh_region(static_cast<int>(r));
+    }
+  }
+}
+
+int CellBelief::first_top(size_t r) const {
+  const int begin = region_begin_[r];
+  for (int w = begin / 64;; ++w) {
+    uint64_t word = top_bits_[static_cast<size_t>(w)];
+    if (w == begin / 64) word &= ~uint64_t{0} << (begin % 64);
+    if (word != 0) return 64 * w + std::countr_zero(word);
   }
 }
 

@@ -106,8 +106,9 @@ class CellBelief {
   // the cells at its largest weight, and whether every other cell of it lies below the top by
   // more than a relative kTopGap. A tolerance for rounding (the greedy rule's 1e-12) then
   // admits no cell but the top's, so the region's most probable cells are known without reading
-  // the rest: a rollout's greedy step reads a room's top instead of its cells. The cost is a
-  // little more work in each refresh of a region's maximum.
+  // the rest: a rollout's greedy step reads a room's top instead of its cells. A region whose
+  // largest cell falls while other cells hold the top is then not searched afresh, nor its sum
+  // summed afresh: it stays the running sum, accurate to rounding.
   static constexpr double kTopGap = 1e-9;
   void track_region_tops();
   bool tracks_region_tops() const { return !top_bits_.empty(); }
@@ -130,7 +131,8 @@ class CellBelief {
   void clear_top(size_t r);
   void add_top(size_t r, int cell);
   void remove_top(size_t r, int cell);
-  Eigen::VectorXd prior_;  // b^KB, sums to 1
+  int first_top(size_t r) const;  // the lowest cell of a top that has one
+  Eigen::VectorXd prior_;         // b^KB, sums to 1
   // Per cell, side by side so that an update touches one cache line per cell:
   // row 0 = b^O up to a global factor, row 1 = row 0 * b^KB, the unnormalised posterior.
   Eigen::Array2Xd cells_;
