@@ -23,25 +23,44 @@ PouctPolicy::PouctPolicy(PouctSettings settings, Rng rng) : settings_(settings),
 }
 
 int PouctPolicy::add_node(int actions) {
-  nodes_.push_back({0, stats_.size()});
+  nodes_.push_back({0, 0, stats_.size()});
   stats_.resize(stats_.size() + static_cast<size_t>(actions));
   return static_cast<int>(nodes_.size()) - 1;
 }
 
 // UCB1: every viewpoint once first (a uniformly drawn unvisited one), then the largest
-// mean + c sqrt(ln N / n); ties go to the lowest cell.
+// mean + c sqrt(ln N / n); ties go to the lowest cell. Within one choice the exploration term
+// depends on n alone, and most viewpoints have been tried a few times only: each small n's
+// term is worked out once per choice (the same expression, so the same value).
 int PouctPolicy::choose(const Node& node, int actions) {
-  unvisited_.clear();
-  for (int a = 0; a < actions; ++a) {
-    if (stats_[node.first + static_cast<size_t>(a)].visits == 0) unvisited_.push_back(a);
+  if (node.tried < actions) {
+    unvisited_.clear();
+    for (int a = 0; a < actions; ++a) {
+      if (stats_[node.first + static_cast<size_t>(a)].visits == 0) unvisited_.push_back(a);
+    }
+    return unvisited_[rng_.below(unvisited_.size())];
   }
-  if (!unvisited_.empty()) return unvisited_[rng_.below(unvisited_.size())];
   const double log_visits = std::log(static_cast<double>(std::max(node.visits, 1)));
+  const double c = settings_.exploration;
+  if (++bonus_stamp_ == 0) {
+    std::fill(std::begin(bonus_stamp_of_), std::end(bonus_stamp_of_), 0u);
+    bonus_stamp_ = 1;
+  }
   int best = 0;
   double best_score = -std::numeric_limits<double>::infinity();
   for (int a = 0; a < actions; ++a) {
     const ActionStats& s = stats_[node.first + static_cast<size_t>(a)];
-    const double score = s.value + settings_.exploration * std::sqrt(log_visits / s.visits);
+    double bonus;
+    if (s.visits < kBonusCache) {
+      if (bonus_stamp_of_[s.visits] != bonus_stamp_) {
+        bonus_[s.visits] = c * std::sqrt(log_visits / s.visits);
+        bonus_stamp_of_[s.visits] = bonus_stamp_;
+      }
+      bonus = bonus_[s.visits];
+    } else {
+      bonus = c * std::sqrt(log_visits / s.visits);
+    }
+    const double score = s.value + bonus;
     if (score > best_score) {
       best_score = score;
       best = a;
@@ -142,6 +161,7 @@ double PouctPolicy::simulate(const SearchContext& context, Episode& e, int node,
   Node& n = nodes_[static_cast<size_t>(node)];
   ++n.visits;
   ActionStats& s = stats_[n.first + static_cast<size_t>(a)];
+  n.tried += s.visits == 0;
   ++s.visits;
   s.value += (total - s.value) / s.visits;
   return total;

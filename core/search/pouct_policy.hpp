@@ -65,6 +65,7 @@ class PouctPolicy final : public SearchPolicy {
   };
   struct Node {
     int visits = 0;
+    int tried = 0;     // its actions with a visit
     size_t first = 0;  // its actions' stats: stats_[first .. first + cells)
   };
   // The simulated episode's state: the robot's position, the belief and the log-odds of
@@ -97,6 +98,11 @@ class PouctPolicy final : public SearchPolicy {
   std::vector<Node> nodes_;
   std::vector<ActionStats> stats_;
   std::vector<int> unvisited_;
+  // choose()'s exploration terms by visit count, valid where stamped with this choice.
+  static constexpr int kBonusCache = 64;
+  double bonus_[kBonusCache] = {};
+  uint32_t bonus_stamp_of_[kBonusCache] = {};
+  uint32_t bonus_stamp_ = 0;
   std::vector<int> candidates_;  // the tree's viewpoints (action a is candidates_[a])
   Eigen::VectorXd gains_;        // the beam's buffers (InformationGainPolicy::best_viewpoints)
   std::vector<double> rate_;
