@@ -120,10 +120,10 @@ class GridMap {
 };
 
 // The walk between every two cells, and from every cell to the nearest cell of every room, as
-// the breadth-first search finds them. POUCT's greedy rollouts ask for ~10^8 walks a run, and
-// each from DistancesFrom is a loop over a room's doors; from here it is one load. Entries are
-// 16 bits (a map this small has no longer walk) so that the paper's and the office's tables
-// (20 and 115 KB) stay in the core's cache.
+// the breadth-first search finds them. POUCT's greedy rollouts ask for hundreds of millions of
+// walks a run, and each from DistancesFrom is a loop over a room's doors; from here it is one
+// load. Entries are 16 bits (a map this small has no longer walk) so that the paper's and the
+// office's tables (20 and 115 KB) stay in the core's cache.
 class WalkTable {
  public:
   // 2048^2 walks are 8 MiB (the rooms' nearest cells at most 16 MiB more, on a floor of 1 x 1
