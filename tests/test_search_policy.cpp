@@ -6,7 +6,9 @@
 
 #include "core/search/grid_map.hpp"
 #include "core/search/search_policy.hpp"
+#include "sim/domain.hpp"
 #include "tests/random_floor.hpp"
+#include "tests/test_support.hpp"
 
 namespace aspomdp {
 namespace {
@@ -108,6 +110,48 @@ TEST(GridMap, DoorTableDistancesEqualBreadthFirstSearch) {
     }
   }
   EXPECT_GT(checked, 100000);
+}
+
+// The walk table stands in for DistancesFrom in the greedy rollouts, whose choices must not
+// change: every pair of cells, and each room's nearest cell (the lowest among equals, as a
+// scan in cell order takes it), on the paper's and the office's maps and 200 random floors.
+TEST(GridMap, WalkTableEqualsDistancesFrom) {
+  std::vector<GridMap> maps = {
+      load_domain(testing::source_dir() / "configs/domain_paper.json").map,
+      load_domain(testing::source_dir() / "configs/domain_office.json").map};
+  std::mt19937_64 rng(13);
+  for (int floor = 0; floor < 200; ++floor) maps.push_back(random_floor(rng));
+  long checked = 0;
+  DistancesFrom from;
+  for (size_t m = 0; m < maps.size(); ++m) {
+    const GridMap& map = maps[m];
+    const WalkTable* table = map.walk_table();
+    ASSERT_NE(table, nullptr) << "map " << m << ", " << map.cells() << " cells";
+    for (int a = 0; a < map.cells(); ++a) {
+      from.reset(map, a);
+      for (int b = 0; b < map.cells(); ++b) {
+        ASSERT_EQ(table->walk(a, b), from.to(b)) << "map " << m << ", " << a << " to " << b;
+        ASSERT_EQ(table->from(a)[static_cast<size_t>(b)], from.to(b));
+        ++checked;
+      }
+      for (int r = 0; r < map.rooms(); ++r) {
+        int nearest = -1;
+        for (int c : map.cells_of_room(r))
+          if (nearest < 0 || from.to(c) < from.to(nearest)) nearest = c;
+        ASSERT_EQ(table->nearest(a, r).cell, nearest) << "map " << m << ", " << a << ", room " << r;
+        ASSERT_EQ(table->nearest(a, r).walk, from.to(nearest));
+      }
+    }
+  }
+  EXPECT_GT(checked, 100000);
+  const GridMap copy = maps[1];  // a run's points copy the domain: one table serves them all
+  EXPECT_EQ(copy.walk_table(), maps[1].walk_table());
+}
+
+TEST(GridMap, NoWalkTablePastItsSize) {
+  EXPECT_NE(GridMap({{"hall", 0, 0, 64, 32}}, {}).walk_table(), nullptr);  // 2048 cells
+  EXPECT_EQ(GridMap({{"hall", 0, 0, 64, 33}}, {}).walk_table(), nullptr);
+  EXPECT_EQ(GridMap().walk_table(), nullptr);
 }
 
 // The bound the pruning relies on: gain(M) <= bound(sum_k M_k v_k) for random ring masses,
@@ -223,6 +267,73 @@ TEST(CellBelief, TrackedRoomsMatchAFreshComputation) {
   }
 }
 
+// The tops a belief keeps (CellBelief::track_region_tops) equal a fresh computation through
+// the same updates, and a top said to stand apart does; the rooms' maxima, sums and the mode,
+// which the tops keep without a fresh search, stay right: priors flat, random, and with peaks a
+// rounding apart (which must read as not apart), on 300 random floors, 60 updates each.
+TEST(CellBelief, TrackedTopsMatchAFreshComputation) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long apart = 0, together = 0;
+  for (int floor = 0; floor < 300; ++floor) {
+    const GridMap map = random_floor(rng);
+    Eigen::VectorXd prior(map.cells());
+    for (int c = 0; c < map.cells(); ++c) {
+      const int kind = floor % 3;
+      prior[c] = kind == 0      ? 1.0
+                 : kind == 1    ? u(rng)
+                 : u(rng) < 0.3 ? 3 + (u(rng) - 0.5) * 4e-12
+                                : 1;
+    }
+    CellBelief tracked(prior), plain(prior);
+    tracked.track_regions(map.room_first_cells());
+    tracked.track_region_tops();
+    const SceneSensorModel model{0.6 + 0.4 * u(rng), 0.2 * u(rng), 1.0};
+    for (int step = 0; step < 60; ++step) {
+      const int roll = static_cast<int>(rng() % 20);
+      if (roll == 0) {
+        for (int c = 0; c < map.cells(); ++c) prior[c] = u(rng) < 0.5 ? 1.0 : u(rng);
+        tracked.set_prior(prior);
+        plain.set_prior(prior);
+      } else if (roll == 1) {
+        tracked.discard_observations();
+        plain.discard_observations();
+      } else {
+        const auto& fov = map.field_of_view(static_cast<int>(rng() % map.cells()));
+        const bool present = u(rng) < 0.2;
+        tracked.observe_scene(fov, model, present);
+        plain.observe_scene(fov, model, present);
+      }
+      ASSERT_EQ(tracked.mode(), plain.mode()) << "floor " << floor << ", step " << step;
+      const std::span<const uint64_t> bits = tracked.top_bits();
+      for (int r = 0; r < map.rooms(); ++r) {
+        const double max = tracked.region_max_weight(r);
+        double fresh_max = 0, sum = 0;
+        for (int c : map.cells_of_room(r)) {
+          fresh_max = std::max(fresh_max, plain.weight(c));
+          sum += plain.weight(c);
+        }
+        ASSERT_EQ(max, fresh_max) << "floor " << floor << ", room " << r;
+        ASSERT_NEAR(tracked.region_weight(r), sum, 1e-12 * plain.total_weight());
+        int count = 0;
+        bool clear = true;
+        for (int c : map.cells_of_room(r)) {
+          const bool top = (bits[static_cast<size_t>(c) / 64] >> (c % 64)) & 1;
+          ASSERT_EQ(top, tracked.weight(c) == max) << "floor " << floor << ", cell " << c;
+          count += top;
+          clear = clear && (top || tracked.weight(c) < max * (1 - CellBelief::kTopGap));
+        }
+        ASSERT_EQ(tracked.region_top_count(r), count) << "floor " << floor << ", room " << r;
+        ASSERT_TRUE(clear || !tracked.region_top_apart(r)) << "floor " << floor << ", room " << r;
+        apart += tracked.region_top_apart(r);
+        together += !clear;
+      }
+    }
+  }
+  EXPECT_GT(apart, 10000);    // the shortcut is there to take
+  EXPECT_GT(together, 1000);  // and the near ties that must not take it
+}
+
 // Two equally likely hot spots: the policy looks where the mass is, and of the two it takes
 // the nearer (information per unit of travel and analysis time).
 TEST(InformationGain, LooksWhereTheMassIsAndNearerFirst) {
@@ -267,9 +378,10 @@ int greedy_by_rule(const GridMap& map, const CellBelief& belief, int robot) {
   return best;
 }
 
-// The scan skips whole rooms by their largest cell and their distance: on random floors,
-// beliefs flat, with exact and near ties, and after scenes (which the rooms' maxima follow),
-// it must choose as the rule does from every start.
+// The scan skips whole rooms by their largest cell and their distance, and with the rooms'
+// tops reads a room's top alone: on random floors, beliefs flat, with exact and near ties, and
+// after scenes (which the rooms' maxima follow), it must choose as the rule does from every
+// start.
 TEST(Greedy, SkippingRoomsChoosesAsTheCellByCellRule) {
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -282,8 +394,10 @@ TEST(Greedy, SkippingRoomsChoosesAsTheCellByCellRule) {
     for (int c = 0; c < map.cells() && kind > 0; ++c) {
       if (u(rng) < 0.2) prior[c] = kind == 1 ? 3.0 : 3.0 * (1 + (u(rng) - 0.5) * 4e-12);
     }
-    CellBelief tracked(prior), plain(prior);
+    CellBelief tracked(prior), plain(prior), topped(prior);
     tracked.track_regions(map.room_first_cells());
+    topped.track_regions(map.room_first_cells());
+    topped.track_region_tops();
     GreedyPolicy greedy;
     for (int scene = 0; scene < 6; ++scene) {
       for (int robot = 0; robot < map.cells(); ++robot) {
@@ -291,6 +405,8 @@ TEST(Greedy, SkippingRoomsChoosesAsTheCellByCellRule) {
         ASSERT_EQ(greedy.next_scene({map, tracked, model, robot, 1.0}), rule)
             << "floor " << floor << ", scene " << scene << ", robot " << robot;
         ASSERT_EQ(greedy.next_scene({map, plain, model, robot, 1.0}), rule);
+        ASSERT_EQ(greedy.next_scene({map, topped, model, robot, 1.0}), rule)
+            << "floor " << floor << ", scene " << scene << ", robot " << robot;
         ties += map.distance(robot, rule) > 0 &&
                 plain.probability(rule) == plain.probability(plain.mode());
         ++checked;
@@ -299,10 +415,38 @@ TEST(Greedy, SkippingRoomsChoosesAsTheCellByCellRule) {
       const bool present = u(rng) < 0.3;
       tracked.observe_scene(map.field_of_view(viewpoint), model, present);
       plain.observe_scene(map.field_of_view(viewpoint), model, present);
+      topped.observe_scene(map.field_of_view(viewpoint), model, present);
     }
   }
   EXPECT_GT(checked, 10000);
   EXPECT_GT(ties, 1000);  // decisions that a tie broken by distance settled
+}
+
+// Past the walk table's size the choice walks by the door table instead: the same rule.
+TEST(Greedy, WithoutTheWalkTableChoosesAsTheCellByCellRule) {
+  const GridMap map = row_of_rooms({"a", "b", "c", "d", "e", "f", "g", "h", "i"}, 16, 16);
+  ASSERT_EQ(map.walk_table(), nullptr);
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const SceneSensorModel model;
+  Eigen::VectorXd prior = Eigen::VectorXd::Constant(map.cells(), 1.0);
+  for (int c = 0; c < map.cells(); ++c)
+    if (u(rng) < 0.01) prior[c] = 3.0 * (1 + (u(rng) - 0.5) * 4e-12);
+  CellBelief tracked(prior), plain(prior);
+  tracked.track_regions(map.room_first_cells());
+  GreedyPolicy greedy;
+  for (int scene = 0; scene < 40; ++scene) {
+    for (int k = 0; k < 10; ++k) {
+      const int robot = static_cast<int>(u(rng) * map.cells());
+      const int rule = greedy_by_rule(map, plain, robot);
+      ASSERT_EQ(greedy.next_scene({map, tracked, model, robot, 1.0}), rule) << "scene " << scene;
+      ASSERT_EQ(greedy.next_scene({map, plain, model, robot, 1.0}), rule) << "scene " << scene;
+    }
+    const int viewpoint = greedy_by_rule(map, plain, static_cast<int>(u(rng) * map.cells()));
+    const bool present = u(rng) < 0.2;
+    tracked.observe_scene(map.field_of_view(viewpoint), model, present);
+    plain.observe_scene(map.field_of_view(viewpoint), model, present);
+  }
 }
 
 }  // namespace

@@ -23,25 +23,44 @@ PouctPolicy::PouctPolicy(PouctSettings settings, Rng rng) : settings_(settings),
 }
 
 int PouctPolicy::add_node(int actions) {
-  nodes_.push_back({0, stats_.size()});
+  nodes_.push_back({0, 0, stats_.size()});
   stats_.resize(stats_.size() + static_cast<size_t>(actions));
   return static_cast<int>(nodes_.size()) - 1;
 }
 
 // UCB1: every viewpoint once first (a uniformly drawn unvisited one), then the largest
-// mean + c sqrt(ln N / n); ties go to the lowest cell.
+// mean + c sqrt(ln N / n); ties go to the lowest cell. Within one choice the exploration term
+// depends on n alone, and most viewpoints have been tried a few times only: each small n's
+// term is worked out once per choice (the same expression, so the same value).
 int PouctPolicy::choose(const Node& node, int actions) {
-  unvisited_.clear();
-  for (int a = 0; a < actions; ++a) {
-    if (stats_[node.first + static_cast<size_t>(a)].visits == 0) unvisited_.push_back(a);
+  if (node.tried < actions) {
+    unvisited_.clear();
+    for (int a = 0; a < actions; ++a) {
+      if (stats_[node.first + static_cast<size_t>(a)].visits == 0) unvisited_.push_back(a);
+    }
+    return unvisited_[rng_.below(unvisited_.size())];
   }
-  if (!unvisited_.empty()) return unvisited_[rng_.below(unvisited_.size())];
   const double log_visits = std::log(static_cast<double>(std::max(node.visits, 1)));
+  const double c = settings_.exploration;
+  if (++bonus_stamp_ == 0) {
+    std::fill(std::begin(bonus_stamp_of_), std::end(bonus_stamp_of_), 0u);
+    bonus_stamp_ = 1;
+  }
   int best = 0;
   double best_score = -std::numeric_limits<double>::infinity();
   for (int a = 0; a < actions; ++a) {
     const ActionStats& s = stats_[node.first + static_cast<size_t>(a)];
-    const double score = s.value + settings_.exploration * std::sqrt(log_visits / s.visits);
+    double bonus;
+    if (s.visits < kBonusCache) {
+      if (bonus_stamp_of_[s.visits] != bonus_stamp_) {
+        bonus_[s.visits] = c * std::sqrt(log_visits / s.visits);
+        bonus_stamp_of_[s.visits] = bonus_stamp_;
+      }
+      bonus = bonus_[s.visits];
+    } else {
+      bonus = c * std::sqrt(log_visits / s.visits);
+    }
+    const double score = s.value + bonus;
     if (score > best_score) {
       best_score = score;
       best = a;
@@ -57,9 +76,8 @@ double PouctPolicy::step(const SearchContext& context, Episode& e, int viewpoint
                          bool& present) {
   const GridMap& map = context.map;
   const SceneSensorModel& model = context.model;
-  distances_.reset(map, e.robot);
   const double time =
-      distances_.to(viewpoint) * context.move_time + std::max(model.scene_time, 1e-9);
+      walk(map, e.robot, viewpoint) * context.move_time + std::max(model.scene_time, 1e-9);
   double p = model.false_positive;
   if (e.target >= 0) {
     const int ring = map.ring_in_view(viewpoint, e.target);
@@ -86,6 +104,12 @@ double PouctPolicy::step(const SearchContext& context, Episode& e, int viewpoint
       e.monitors_existence && 1 / (1 + std::exp(-e.absent_log_odds)) > context.tau_minus;
   terminal = claim || give_up || e.elapsed >= context.time_left;
   return -time;
+}
+
+int PouctPolicy::walk(const GridMap& map, int from, int to) {
+  if (const WalkTable* walks = map.walk_table()) return walks->walk(from, to);
+  distances_.reset(map, from);
+  return distances_.to(to);
 }
 
 // What an episode still going at the depth limit costs: the rest of the trial's time.
@@ -137,6 +161,7 @@ double PouctPolicy::simulate(const SearchContext& context, Episode& e, int node,
   Node& n = nodes_[static_cast<size_t>(node)];
   ++n.visits;
   ActionStats& s = stats_[n.first + static_cast<size_t>(a)];
+  n.tried += s.visits == 0;
   ++s.visits;
   s.value += (total - s.value) / s.visits;
   return total;
@@ -154,11 +179,18 @@ void PouctPolicy::choose_candidates(const SearchContext& context) {
 }
 
 // The root state from the exact belief: absent with p(not E | o), else a cell by its mass.
-PouctPolicy::Episode PouctPolicy::sample_episode(const SearchContext& context) {
+// The episode's buffers are the last episode's: a simulation allocates nothing.
+PouctPolicy::Episode& PouctPolicy::sample_episode(const SearchContext& context) {
   const bool monitors = !std::isnan(context.p_absent);
   const double p_absent = monitors ? std::clamp(context.p_absent, 1e-12, 1 - 1e-12) : 0.0;
-  Episode e{-1, context.robot_cell, context.belief,
-            monitors ? std::log(p_absent / (1 - p_absent)) : 0.0, monitors};
+  if (!episode_) episode_.emplace(Episode{.belief = *root_});
+  Episode& e = *episode_;
+  e.target = -1;
+  e.robot = context.robot_cell;
+  e.belief = *root_;
+  e.absent_log_odds = monitors ? std::log(p_absent / (1 - p_absent)) : 0.0;
+  e.monitors_existence = monitors;
+  e.elapsed = 0;
   if (!(monitors && rng_.uniform() < p_absent)) {
     double u = rng_.uniform() * context.belief.total_weight();
     int c = 0;
@@ -166,6 +198,23 @@ PouctPolicy::Episode PouctPolicy::sample_episode(const SearchContext& context) {
     e.target = c;
   }
   return e;
+}
+
+// The simulations' belief: the robot's, with the rooms' sums and maxima and (where the map has
+// a walk table, which the greedy choice needs to use them) their tops, for the greedy rollout
+// to skip rooms and read a room's top instead of its cells. They change no weight, so the
+// episodes are the ones the robot's own belief would give.
+void PouctPolicy::prepare_root(const SearchContext& context) {
+  const bool greedy = settings_.rollout == PouctSettings::Rollout::greedy;
+  if (!greedy) {
+    root_ = &context.belief;
+    return;
+  }
+  tracked_root_ = context.belief;
+  if (!tracked_root_->tracks_regions())
+    tracked_root_->track_regions(context.map.room_first_cells());
+  if (context.map.walk_table() != nullptr) tracked_root_->track_region_tops();
+  root_ = &*tracked_root_;
 }
 
 // The root's most visited viewpoint (ties: the better mean return); its stats kept for tests.
@@ -190,10 +239,10 @@ int PouctPolicy::next_scene(const SearchContext& context) {
   nodes_.clear();
   stats_.clear();
   const int root = add_node(static_cast<int>(candidates_.size()));
+  prepare_root(context);
   for (int i = 0; i < settings_.simulations; ++i) {
     stop_if_set(settings_.stop);
-    Episode e = sample_episode(context);
-    simulate(context, e, root, 0);
+    simulate(context, sample_episode(context), root, 0);
   }
   return root_choice(context);
 }

@@ -23,6 +23,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,7 @@ class PouctPolicy final : public SearchPolicy {
   };
   struct Node {
     int visits = 0;
+    int tried = 0;     // its actions with a visit
     size_t first = 0;  // its actions' stats: stats_[first .. first + cells)
   };
   // The simulated episode's state: the robot's position, the belief and the log-odds of
@@ -77,7 +79,8 @@ class PouctPolicy final : public SearchPolicy {
     double elapsed = 0;
   };
 
-  Episode sample_episode(const SearchContext& context);
+  Episode& sample_episode(const SearchContext& context);
+  void prepare_root(const SearchContext& context);
   int root_choice(const SearchContext& context);
   int add_node(int actions);
   int choose(const Node& node, int actions);
@@ -87,6 +90,7 @@ class PouctPolicy final : public SearchPolicy {
   double simulate(const SearchContext& context, Episode& e, int node, int depth);
   double rollout(const SearchContext& context, Episode& e, int depth);
   double unfinished(const SearchContext& context, const Episode& e) const;
+  int walk(const GridMap& map, int from, int to);
   int greedy(const SearchContext& context, const Episode& e);
 
   PouctSettings settings_;
@@ -94,6 +98,11 @@ class PouctPolicy final : public SearchPolicy {
   std::vector<Node> nodes_;
   std::vector<ActionStats> stats_;
   std::vector<int> unvisited_;
+  // choose()'s exploration terms by visit count, valid where stamped with this choice.
+  static constexpr int kBonusCache = 64;
+  double bonus_[kBonusCache] = {};
+  uint32_t bonus_stamp_of_[kBonusCache] = {};
+  uint32_t bonus_stamp_ = 0;
   std::vector<int> candidates_;  // the tree's viewpoints (action a is candidates_[a])
   Eigen::VectorXd gains_;        // the beam's buffers (InformationGainPolicy::best_viewpoints)
   std::vector<double> rate_;
@@ -101,6 +110,9 @@ class PouctPolicy final : public SearchPolicy {
   std::vector<double> root_values_;
   DistancesFrom distances_;
   GreedyPolicy greedy_;
+  const CellBelief* root_ = nullptr;        // what episodes start from: the robot's belief, or
+  std::optional<CellBelief> tracked_root_;  // its copy that tracks what the rollout reads
+  std::optional<Episode> episode_;
 };
 
 }  // namespace aspomdp
