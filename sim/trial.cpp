@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 #include <queue>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "core/base/stop.hpp"
@@ -50,6 +51,7 @@ class EventQueue {
     return e;
   }
   bool empty() const { return queue_.empty(); }
+  double next_time() const { return queue_.top().time; }
 
  private:
   std::priority_queue<Event, std::vector<Event>, std::greater<>> queue_;
@@ -89,7 +91,8 @@ class TrialLoop {
         trace_(trace),
         robot_cell_(world.start_cell) {}
 
-  TrialResult run(const TrialOptions& options) {
+  TrialResult run(const TrialOptions& options, std::span<const double> shorter_limits = {},
+                  std::vector<TrialSnapshot>* snapshots = nullptr) {
     refuse_endless(options.time_limit);
     result_.target_present = world_.target_present();
     result_.true_cell = world_.target_cell();
@@ -102,6 +105,10 @@ class TrialLoop {
     bool done = false;
     while (!done && !queue_.empty()) {
       stop_if_asked();  // a long trial (a large map, a slow policy) still stops on a signal
+      while (!shorter_limits.empty() && shorter_limits.front() <= queue_.next_time()) {
+        snapshots->push_back(snapshot(shorter_limits.front()));
+        shorter_limits = shorter_limits.subspan(1);
+      }
       const Event event = queue_.pop();
       now_ = event.time;
       // A backstop: no sensible trial comes near this (the paper's take tens to hundreds).
@@ -115,6 +122,17 @@ class TrialLoop {
     }
     result_.time = std::min(now_, options.time_limit);
     return result_;
+  }
+
+  // What a run with this time limit reports: its limit's event would be handled now, before
+  // any other at or after it.
+  TrialSnapshot snapshot(double time_limit) const {
+    TrialSnapshot s{time_limit, result_, agent_.existence_error()};
+    ++s.result.events;
+    s.result.terminated_by = Termination::time_limit;
+    s.result.reported_cell = agent_.best_guess_unchanged();
+    s.result.time = time_limit;
+    return s;
   }
 
   // Every scene takes at least scene_time and every revision revision_period, so these ratios
@@ -248,11 +266,21 @@ class TrialLoop {
 
 TrialResult run_trial(const DomainConfig& domain, const World& world,
                       const SceneSimulator& simulator, Agent& agent, const TrialOptions& options,
-                      uint64_t seed, uint64_t trial, const TraceSink* trace) {
+                      uint64_t seed, uint64_t trial, const TraceSink* trace,
+                      std::span<const double> shorter_limits,
+                      std::vector<TrialSnapshot>* snapshots) {
+  if (!shorter_limits.empty() &&
+      (snapshots == nullptr || shorter_limits.back() >= options.time_limit))
+    throw std::logic_error("run_trial: shorter limits need a snapshot list and must be shorter");
   TrialLoop loop(domain, world, simulator, agent, seed, trial, trace);
   loop.emit("start", -1, 0.0);  // where the robot stands and what it believes before it moves
-  TrialResult result = loop.run(options);
+  const size_t first = snapshots ? snapshots->size() : 0;
+  TrialResult result = loop.run(options, shorter_limits, snapshots);
   score(domain.map, world, options.accuracy_sigma, result);
+  if (snapshots) {
+    for (size_t i = first; i < snapshots->size(); ++i)
+      score(domain.map, world, options.accuracy_sigma, (*snapshots)[i].result);
+  }
   loop.emit("end", -1, result.time, &result);
   return result;
 }

@@ -26,6 +26,7 @@
 
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -78,10 +79,26 @@ struct TrialOptions {
   double accuracy_sigma = 1.0;
 };
 
+// How the trial would have ended at a shorter time limit: what it reports when that limit
+// comes before its own end.
+struct TrialSnapshot {
+  double time_limit = 0;
+  TrialResult result;
+  double existence_error = 0;  // the robot's Agent::existence_error() then
+};
+
 // The loop above, for one agent in one world; then score() judges where it ended.
+//
+// `shorter_limits` (ascending, each below options.time_limit): for each limit the trial
+// reaches before it ends, `snapshots` gets the result a run with that limit would give, taken
+// before any event at or after the limit is handled (the limit's event is scheduled first, so
+// it wins ties). For a robot whose choices do not read the time left, that is the shorter
+// run's result exactly, so one run serves every limit of a sweep.
 TrialResult run_trial(const DomainConfig& domain, const World& world,
                       const SceneSimulator& simulator, Agent& agent, const TrialOptions& options,
-                      uint64_t seed, uint64_t trial, const TraceSink* trace = nullptr);
+                      uint64_t seed, uint64_t trial, const TraceSink* trace = nullptr,
+                      std::span<const double> shorter_limits = {},
+                      std::vector<TrialSnapshot>* snapshots = nullptr);
 // Error and accuracy of a finished trial (`result` holds how it ended and the reported cell).
 void score(const GridMap& map, const World& world, double accuracy_sigma, TrialResult& result);
 

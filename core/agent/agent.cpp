@@ -119,6 +119,12 @@ bool Agent::revise(int revision) {
 
 int Agent::best_guess() { return decision_belief().mode(); }
 
+int Agent::best_guess_unchanged() const {
+  if (!merge_) return belief_.mode();
+  if (!merged_stale_) return merged_->mode();
+  return CellBelief(merge_->merge(belief_)).mode();
+}
+
 double Agent::p_absent() const { return existence_ ? existence_->p_absent() : std::nan(""); }
 
 double Agent::existence_error() const {

@@ -136,6 +136,11 @@ class Agent {
   bool revise(int revision);
   // The decision belief's mode: what the robot reports when time runs out.
   int best_guess();
+  // The mode best_guess() would report now, leaving the robot as it is: a fed-back merge is
+  // not taken (it compounds only when the robot's own questions take it).
+  int best_guess_unchanged() const;
+  // Whether the robot's choices read the time left before the limit (its search policy's).
+  bool reads_time_left() const { return policy_->reads_time_left(); }
 
   // The POMDP belief; with a RecursiveMerge, the last merge.
   const CellBelief& belief() const { return belief_; }

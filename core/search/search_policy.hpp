@@ -37,6 +37,9 @@ class SearchPolicy {
   virtual ~SearchPolicy() = default;
   virtual int next_scene(const SearchContext& context) = 0;
   virtual std::string name() const = 0;
+  // Whether next_scene reads context.time_left. A policy that does not decides the same
+  // whatever the trial's limit, so a sweep over limits can run a trial once, at the longest.
+  virtual bool reads_time_left() const { return false; }
 };
 
 // The expected entropy reduction of one scene is the mutual information between the target's
