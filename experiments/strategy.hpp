@@ -50,13 +50,33 @@ class StrategyOptions {
   nlohmann::json values_ = nlohmann::json::object();
 };
 
+// The rooms the robot is told at the start, read through facts(). A robot that never reads
+// them does not depend on how much it is told: a sweep over knowledge then runs its trials once
+// (ExperimentPlan), so there is no other way to them.
+class Briefing {
+ public:
+  explicit Briefing(const std::vector<Observation>& facts) : facts_(facts) {}
+  const std::vector<Observation>& facts() const {
+    read_ = true;
+    return facts_;
+  }
+  bool read() const { return read_; }
+
+ private:
+  const std::vector<Observation>& facts_;
+  mutable bool read_ = false;
+};
+
 // What a factory composes the robot from: the robot's knowledge and settings, never the world.
+// The settings hold what the robot is told as numbers; the trial's knowledge (told as facts,
+// `known`), time limit (told as the time left, at each decision) and the world's presence rate
+// (not told) are NaN there.
 struct StrategyInputs {
   const GridMap& map;
   double move_time;      // the robot's own speed, per cell
   double prior_epsilon;  // the uniform share mixed into the answer-set prior
   SearchTask task;
-  const std::vector<Observation>& known;  // the rooms the robot is told at the start
+  const Briefing& known;
   const TrialSettings& settings;
   const StrategyOptions& options;
   const SceneSensorModel& model;  // learned by calibration
@@ -67,7 +87,7 @@ struct StrategyInputs {
   CameraGeometryCache& cameras;  // the map's camera geometries, shared by the thread's trials
 
   KbPrior answer_set_prior(bool defaults, bool exclusions = false) const {
-    return kb.prior(known, defaults, task, prior_epsilon, exclusions);
+    return kb.prior(known.facts(), defaults, task, prior_epsilon, exclusions);
   }
 };
 

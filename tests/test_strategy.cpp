@@ -257,15 +257,23 @@ TEST(PresenceRate, TheRobotIsNotToldIt) {
       seen[rate][t].present = record.world.target_present();
     }
   }
+  // The knowledge and the time limit reach the robot as facts and as the time left, never as
+  // settings.
+  auto as_told = [&](TrialSettings seen_settings) {
+    EXPECT_TRUE(std::isnan(seen_settings.knowledge) && std::isnan(seen_settings.time_limit));
+    seen_settings.knowledge = matched.knowledge;
+    seen_settings.time_limit = matched.time_limit;
+    return seen_settings == matched;
+  };
   int differs = 0;
   for (uint64_t t = 0; t < 200; ++t) {
     const Seen& off = seen[-1.0][t];
-    EXPECT_TRUE(off.settings == matched);
+    EXPECT_TRUE(as_told(off.settings));
     for (double rate : {0.0, 0.5, 1.0}) {
       const Seen& on = seen[rate][t];
       EXPECT_EQ(on.history.alpha, off.history.alpha) << "trial " << t << ", rate " << rate;
       EXPECT_EQ(on.history.beta, off.history.beta) << "trial " << t << ", rate " << rate;
-      EXPECT_TRUE(on.settings == matched) << "trial " << t << ", rate " << rate;
+      EXPECT_TRUE(as_told(on.settings)) << "trial " << t << ", rate " << rate;
       differs += on.present != off.present;
     }
     EXPECT_FALSE(seen[0.0][t].present);

@@ -221,7 +221,7 @@ std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::Vecto
   const TrialSettings& t = in.settings;
   MetareasoningSettings m;
   m.approach = approach.name;
-  const bool evidence = uses_kb && in.kb.places_observed_instance(in.known, in.task);
+  const bool evidence = uses_kb && in.kb.places_observed_instance(in.known.facts(), in.task);
   m.prior = {in.history.alpha + (evidence ? t.kb_evidence : 0.0), in.history.beta};  // Eq. (8)
   m.value_ub = t.value_ub;
   m.initial_samples = t.samples;

@@ -32,8 +32,8 @@ Strategy dynamic_kb_strategy() {
         revision.exclusions = in.options.flag("exclusions");
         revision.discard_observations = !in.options.flag("observation_reuse");
         revision.epsilon = in.prior_epsilon;
-        plan.agent->revise_with(std::make_unique<KbReviser>(in.kb, in.map, in.informant, in.task,
-                                                            in.known, revision, in.seed, in.trial));
+        plan.agent->revise_with(std::make_unique<KbReviser>(
+            in.kb, in.map, in.informant, in.task, in.known.facts(), revision, in.seed, in.trial));
         return plan;
       }};
 }
