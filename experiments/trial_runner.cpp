@@ -123,8 +123,49 @@ BetaPrior existence_prior(const DomainConfig& domain, const TrialSettings& setti
 TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& options,
                               uint64_t trial, const TrialSettings& settings,
                               const TraceSink* trace) {
+  return run_checked(strategy, options, trial, settings, trace, {});
+}
+
+SharedTrial TrialContext::run_shared(const Strategy& strategy, const StrategyOptions& options,
+                                     uint64_t trial, const TrialSettings& settings,
+                                     std::span<const double> shorter_limits) {
+  SharedTrial shared;
+  shared.record = run_checked(strategy, options, trial, settings, nullptr,
+                              {shorter_limits, &shared.snapshots, &shared.reads, false});
+  return shared;
+}
+
+StrategyReads TrialContext::reads(const Strategy& strategy, const StrategyOptions& options,
+                                  uint64_t trial, const TrialSettings& settings) {
+  StrategyReads reads;
+  run_checked(strategy, options, trial, settings, nullptr, {{}, nullptr, &reads, true});
+  return reads;
+}
+
+TrialRecord TrialContext::derive(const SharedTrial& shared, uint64_t trial,
+                                 const TrialSettings& settings) {
+  TrialRecord record = shared.record;
+  // The world differs at most in the objects the robot is told, which this robot never read.
+  record.world = world_for(trial, settings);
+  const double limit = time_limit_of(domain_, settings);
+  for (const TrialSnapshot& s : shared.snapshots) {
+    if (s.time_limit == limit) {
+      record.result = s.result;
+      record.existence_error = s.existence_error;
+    }
+  }
+  return record;
+}
+
+double time_limit_of(const DomainConfig& domain, const TrialSettings& settings) {
+  return settings.time_limit >= 0 ? settings.time_limit : domain.robot.search.time_limit;
+}
+
+TrialRecord TrialContext::run_checked(const Strategy& strategy, const StrategyOptions& options,
+                                      uint64_t trial, const TrialSettings& settings,
+                                      const TraceSink* trace, const Extras& extras) {
   try {
-    return run_unchecked(strategy, options, trial, settings, trace);
+    return run_unchecked(strategy, options, trial, settings, trace, extras);
   } catch (const KbError& e) {
     // Which facts were whose: the robot's KB in a trial is the file's classes, defaults and
     // rules, with the rooms the simulated world told it (the file's own rooms among them).
@@ -150,6 +191,16 @@ WorldOptions world_options(const TrialSettings& settings) {
           .obeys_kb = nullptr};
 }
 
+// The world a trial at `settings` searches; the KB's facts hold by construction
+// (sim/kb_facts.hpp: given rooms, stacks, strong exceptions; one room each); rules of the user's
+// own .lp files are checked with clingo, and a world breaking one is drawn again.
+const World& TrialContext::world_for(uint64_t trial, const TrialSettings& settings) {
+  WorldOptions options = world_options(settings);
+  if (!domain_.kb.programs.empty())
+    options.obeys_kb = [this](const World& w) { return kb_.conflict(world_facts(w)); };
+  return world_of(trial, options);
+}
+
 // The strategies of a job run on one world: drawn once, then copied.
 const World& TrialContext::world_of(uint64_t trial, const WorldOptions& options) {
   if (!last_world_ || last_world_->trial != trial || !same_draws(last_world_->options, options)) {
@@ -160,15 +211,9 @@ const World& TrialContext::world_of(uint64_t trial, const WorldOptions& options)
 
 TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const StrategyOptions& options,
                                         uint64_t trial, const TrialSettings& settings,
-                                        const TraceSink* trace) {
+                                        const TraceSink* trace, const Extras& extras) {
   TrialRecord record;
-  WorldOptions world_options = aspomdp::world_options(settings);
-  // The KB's facts hold by construction (sim/kb_facts.hpp: given rooms, stacks, strong
-  // exceptions; one room each); rules of the user's own .lp files are checked with clingo, and a
-  // world breaking one is drawn again.
-  if (!domain_.kb.programs.empty())
-    world_options.obeys_kb = [this](const World& w) { return kb_.conflict(world_facts(w)); };
-  record.world = world_of(trial, world_options);
+  record.world = world_for(trial, settings);
   const World& world = record.world;
   record.true_room = world.target_present() ? domain_.map.room_of(world.target_cell()) : -1;
   const SceneSimulator& sim = simulator(world.target_class);
@@ -176,11 +221,15 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
 
   // The robot searches for its target object; when the world lacks it, for the one removed.
   const SearchTask task{world.searched_object, world.target_class};
-  const std::vector<Observation> known = briefing(domain_.map, world);
+  const std::vector<Observation> known_facts = briefing(domain_.map, world);
+  const Briefing known(known_facts);
   const WorldInformant informant(domain_, world, seed_, trial);
-  // The robot's settings are the trial's less the world's presence rate, which it is not told.
+  // The robot's settings are the trial's less the world's presence rate, which it is not told,
+  // and the knowledge and time limit, which it is told otherwise (as facts, as the time left).
   TrialSettings robot_settings = settings;
   robot_settings.presence_rate = -1;
+  robot_settings.knowledge = std::nan("");
+  robot_settings.time_limit = std::nan("");
   const StrategyInputs inputs{domain_.map,
                               domain_.world.move_time,
                               domain_.robot.search.prior_epsilon,
@@ -196,6 +245,9 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
                               trial,
                               cameras_};
   StrategyPlan plan = strategy.compose(inputs);
+  if (extras.reads)
+    *extras.reads = {known.read(), plan.agent != nullptr && plan.agent->reads_time_left()};
+  if (extras.compose_only) return record;
   record.room_prior = plan.room_prior;
   record.defaults_used = plan.defaults_used;
   rank_rooms(record);
@@ -204,10 +256,11 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
     return record;
   }
   const SearchSettings& search = domain_.robot.search;
-  const TrialOptions trial_options{
-      settings.time_limit >= 0 ? settings.time_limit : search.time_limit,
-      settings.tau_plus > 0 ? settings.tau_plus : search.tau_plus, search.accuracy_sigma};
-  record.result = run_trial(domain_, world, sim, *plan.agent, trial_options, seed_, trial, trace);
+  const TrialOptions trial_options{time_limit_of(domain_, settings),
+                                   settings.tau_plus > 0 ? settings.tau_plus : search.tau_plus,
+                                   search.accuracy_sigma};
+  record.result = run_trial(domain_, world, sim, *plan.agent, trial_options, seed_, trial, trace,
+                            extras.shorter_limits, extras.snapshots);
   record.existence_error = plan.agent->existence_error();
   return record;
 }

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,21 @@ struct TrialRecord {
   double existence_error = std::nan("");
 };
 
+// Which of the trial's inputs a strategy's robot read when it was composed: what its rows can
+// depend on beyond the world and the settings it is told.
+struct StrategyReads {
+  bool briefing = true;   // the rooms it was told (StrategyInputs::known), so the knowledge
+  bool time_left = true;  // the time before the limit, at each decision
+};
+
+// One trial of a strategy run at a time limit, with its state at shorter limits: what a sweep
+// over limits (and, for a robot that reads no briefing, over knowledge) derives its rows from.
+struct SharedTrial {
+  TrialRecord record;
+  std::vector<TrialSnapshot> snapshots;  // the shorter limits the trial reached, ascending
+  StrategyReads reads;
+};
+
 // The robot's scene models for every target class of a domain: SP-POMDP policies and
 // calibrations. Built once, in parallel over classes, then shared read-only by all threads.
 class DomainModels {
@@ -52,6 +68,9 @@ class DomainModels {
 // The world options a trial's settings give (without the KB check, which the context adds).
 WorldOptions world_options(const TrialSettings& settings);
 
+// The time limit a trial at `settings` runs to: the settings', else the domain's.
+double time_limit_of(const DomainConfig& domain, const TrialSettings& settings);
+
 class TrialContext {
  public:
   // `shared`: models built beforehand (a sweep); without, they are built on first use.
@@ -61,6 +80,15 @@ class TrialContext {
 
   TrialRecord run(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
                   const TrialSettings& settings, const TraceSink* trace = nullptr);
+  // The trial at settings' time limit, with snapshots at `shorter_limits` (ascending).
+  SharedTrial run_shared(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
+                         const TrialSettings& settings, std::span<const double> shorter_limits);
+  // The row a run at `settings` gives, from `shared`, a run of the same trial at settings that
+  // differ at most in what the robot did not read (`shared.reads`) and in a longer time limit.
+  TrialRecord derive(const SharedTrial& shared, uint64_t trial, const TrialSettings& settings);
+  // What the strategy's robot reads, from composing it for (trial, settings) without a search.
+  StrategyReads reads(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
+                      const TrialSettings& settings);
   // By name, with options given as {option: value} (defaults for the rest).
   TrialRecord run(const std::string& strategy, const nlohmann::json& options, uint64_t trial,
                   const TrialSettings& settings, const TraceSink* trace = nullptr);
@@ -75,9 +103,21 @@ class TrialContext {
   const DomainConfig& domain_;
   uint64_t seed_;
   std::vector<Observation> world_facts(const World& world) const;
+  // What run_unchecked does besides the plain run: snapshots, the reads, or only composing.
+  struct Extras {
+    std::span<const double> shorter_limits;
+    std::vector<TrialSnapshot>* snapshots = nullptr;
+    StrategyReads* reads = nullptr;
+    bool compose_only = false;
+  };
   TrialRecord run_unchecked(const Strategy& strategy, const StrategyOptions& options,
-                            uint64_t trial, const TrialSettings& settings, const TraceSink* trace);
+                            uint64_t trial, const TrialSettings& settings, const TraceSink* trace,
+                            const Extras& extras);
+  TrialRecord run_checked(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
+                          const TrialSettings& settings, const TraceSink* trace,
+                          const Extras& extras);
   const World& world_of(uint64_t trial, const WorldOptions& options);
+  const World& world_for(uint64_t trial, const TrialSettings& settings);
 
   const DomainModels* shared_;
   AnswerSetPriors kb_;

@@ -72,6 +72,37 @@ TEST(Cli, PriorJsonIsThePapersExample) {
   EXPECT_EQ(fresh.out, run.out);
 }
 
+// A sweep shares a trial's simulation between points where the robot reads neither the
+// knowledge nor the time left, and writes the same bytes as when every row runs alone: Fig. 5
+// (pomdp_only over its twelve points, asp_pomdp over its two limits), Fig. 7 (five strategies
+// over six limits) and a user's KB swept over knowledge (pomdp_only over three points). run.json
+// counts what was derived: 30 trials x (11 + 6), 30 x 5 x 5 and 30 x 2.
+TEST(Cli, SharedTrialsWriteTheBytesOfRowsRunAlone) {
+  const std::vector<std::pair<std::string, int>> runs = {
+      {config("fig5.json"), 30 * (11 + 6)},
+      {config("fig7.json"), 30 * 5 * 5},
+      {config("examples/flat_knowledge/knowledge.json"), 30 * 2}};
+  for (const auto& [file, derived] : runs) {
+    SCOPED_TRACE(file);
+    const auto shared = testing::temp_dir("shared_trials"), alone = testing::temp_dir("alone");
+    const std::string args = "run " + file + " --trials 30 --threads 2 --quiet --out ";
+    ASSERT_EQ(run_cli(args + shared.string()).status, 0);
+    const CliRun each = run_cli(args + alone.string() + " --each-row-alone");
+    ASSERT_EQ(each.status, 0) << each.err;
+    const std::string name = nlohmann::json::parse(testing::read_text(file))["experiment"];
+    EXPECT_EQ(testing::read_text(shared / name / "trials.csv"),
+              testing::read_text(alone / name / "trials.csv"));
+    EXPECT_EQ(testing::read_text(shared / name / "summary.json"),
+              testing::read_text(alone / name / "summary.json"));
+    const auto with = nlohmann::json::parse(testing::read_text(shared / name / "run.json"));
+    const auto without = nlohmann::json::parse(testing::read_text(alone / name / "run.json"));
+    EXPECT_EQ(with["trials_derived"], derived);
+    EXPECT_EQ(without["trials_derived"], 0);
+    EXPECT_EQ(with["trials_derived"].get<int>() + with["trials_simulated"].get<int>(),
+              without["trials_simulated"].get<int>());
+  }
+}
+
 TEST(Cli, PriorTableAndEpsilon) {
   const CliRun run =
       run_cli("prior --kb " + config("example_fig2.json") + " --target printer --epsilon 0");

@@ -241,6 +241,70 @@ TEST(AnswerCache, SharedAnswersLeaveEveryRowAsItWas) {
   EXPECT_GT(3 * stats.hits, stats.lookups);
 }
 
+// A sweep over knowledge and time limits simulates a trial once where the robot reads neither
+// (pomdp_only, the uniform heuristic: one run for the ten points) or once per knowledge where it
+// reads no time left (the answer-set strategies: at the longest limit, the shorter ones' rows
+// from its state there), and POUCT, which plans to the limit, at every point. The limits meet
+// the dynamic KB's revisions (every 20) and each other exactly, so ties are where they break.
+// Every row is the row of its own run, for one thread or two.
+TEST(SharedTrials, EveryRowIsTheRowItsOwnRunGives) {
+  const std::string text = R"({
+    "experiment": "shared", "domain": "domain_paper.json", "trials": 12, "seed": 9,
+    "strategies": [
+      {"strategy": "pomdp_only"},
+      {"name": "heuristic_uniform", "strategy": "heuristic", "prior": "uniform"},
+      {"name": "pomdp_sampling", "strategy": "pomdp_only", "metareasoning": "sampling"},
+      {"strategy": "asp_pomdp"},
+      {"strategy": "dynamic_kb"},
+      {"name": "trust_recursive", "strategy": "trust_factor", "merge": "recursive"},
+      {"name": "sampling", "strategy": "asp_pomdp", "metareasoning": "sampling"},
+      {"name": "correlated", "strategy": "asp_pomdp", "looks": "correlated"},
+      {"strategy": "asp_only"},
+      {"name": "pouct", "strategy": "asp_pomdp", "policy": "pouct", "simulations": 30}],
+    "settings": {"p_target_absent": 0.25, "revision_period": 20, "tau_minus": 0.7},
+    "sweep": {"knowledge": [0.2, 0.8], "time_limit": [20, 40, 60, 95.5, 300]}})";
+  const ExperimentConfig config = parse_experiment(nlohmann::json::parse(text), "shared.json",
+                                                   testing::source_dir() / "configs");
+  auto csv = [&config](const ExperimentResult& result) {
+    std::string out;
+    const std::vector<Column> columns = trial_columns(config, result);
+    for (const ExperimentRow& row : result.rows) out += csv_line(columns, row) + "\n";
+    return out;
+  };
+  const std::string alone = csv(run_experiment(config, {1, false, true, false}));
+  EXPECT_EQ(csv(run_experiment(config, {1, false, true, true})), alone);
+  EXPECT_EQ(csv(run_experiment(config, {2, false, true, true})), alone);
+
+  // Per trial: 9 rows derived for each of the three robots that read neither, 8 (two runs of
+  // five limits) for the five that read the briefing, 8 for asp_only (no search: its ranking
+  // is the same at every limit), none for POUCT.
+  const ExperimentPlan plan(config);
+  ASSERT_TRUE(plan.shares_trials());
+  plan.expect_jobs({{0, plan.jobs()}});
+  std::vector<ExperimentRow> rows(config.strategies.size());
+  for (uint64_t t = 0; t < 12; ++t) {
+    for (size_t p = 0; p < plan.layout().points.size(); ++p) plan.run_trial(p, t, rows.data());
+  }
+  const TrialCounts counts = plan.trial_counts();
+  EXPECT_EQ(counts.derived, 12u * (3 * 9 + 5 * 8 + 8));
+  EXPECT_EQ(counts.run + counts.derived, 10u * 12 * config.strategies.size());
+}
+
+// Without expect_jobs a plan shares nothing (a caller running jobs its own way, such as
+// --until), and a point whose partners will not run (another shard's) runs on its own.
+TEST(SharedTrials, OnlyExpectedPartnersShare) {
+  ExperimentConfig config = smoke();
+  config.sweep = {SweepAxis{"time_limit", {50, 300}, {}}};
+  const ExperimentPlan plan(config);
+  std::vector<ExperimentRow> rows(config.strategies.size());
+  plan.run_job(0, rows.data());
+  EXPECT_EQ(plan.trial_counts().derived, 0u);
+  plan.expect_jobs({{0, 6}});  // point 0's trials only
+  for (size_t job = 0; job < 6; ++job) plan.run_job(job, rows.data());
+  EXPECT_EQ(plan.trial_counts().derived, 0u);
+  EXPECT_EQ(plan.trial_counts().run, 7u * config.strategies.size());
+}
+
 // Nothing here names a metric: every row of the metric table must be a trials.csv column whose
 // cells are its value of the row's record, a summary entry of every strategy, a paired test
 // exactly when the table says so, and a rule `--until` accepts.

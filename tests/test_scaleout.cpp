@@ -249,7 +249,10 @@ TEST(ScaleOut, ASignalToAnyMpiRankStopsThemAllAndResumes) {
     ASSERT_EQ(posix_spawnp(&mpirun, "env", &actions, nullptr, raw.data(), environ), 0);
     posix_spawn_file_actions_destroy(&actions);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-    while (chunk_files(out / "smoke" / "checkpoint") < 3 &&
+    // Past every rank's start-up: each rank runs a trial range at both points in turn (they
+    // share trials), so by its second chunk it has grounded the KB for each; a signal during a
+    // grounding ends a rank at once (clingo cannot interrupt one), which another test covers.
+    while (chunk_files(out / "smoke" / "checkpoint") < 9 &&
            std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     const pid_t rank = rank_pid(out.string(), signalled);
@@ -369,9 +372,10 @@ TEST(ScaleOut, KillsAndDamagedRecordsResumeToTheUninterruptedRun) {
   expect_same_result(plain, dir / "out" / "smoke");
   // The damage is reported by record, once, on one line.
   const std::string err = read_text(dir / "err");
-  EXPECT_NE(err.find("chunks.csv: record 5 (chunk 4) fails its checksum (damaged on disk)"),
-            std::string::npos)
-      << err;
+  // (The records follow the order the chunks ran in: the trial ranges, each at every point,
+  // since the sweep's points share trials.)
+  EXPECT_NE(err.find("chunks.csv: record 5 (chunk "), std::string::npos) << err;
+  EXPECT_NE(err.find(") fails its checksum (damaged on disk)"), std::string::npos) << err;
   EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   // The four records before the changed one were reused; everything from it on ran again.
   const auto provenance = nlohmann::json::parse(read_text(dir / "out" / "smoke" / "run.json"));

@@ -40,6 +40,7 @@ struct RunCli {
   int max_trials = 0;
   int chunk_jobs = 64;
   double memory_limit_gb = 0;
+  bool each_row_alone = false;
 };
 
 ShardSpec parse_shard(const std::string& text) {
@@ -81,6 +82,7 @@ PipelineOptions pipeline_options(const RunCli& o, const std::vector<std::string>
   if (!o.shard.empty()) options.shard = parse_shard(o.shard);
   if (!o.until.empty()) options.until = parse_until(o.until, o.max_trials);
   options.chunk_jobs = static_cast<size_t>(o.chunk_jobs);
+  options.share_trials = !o.each_row_alone;
   options.argv = argv;
   options.config_path = o.config;
   options.overrides = o.sets;
@@ -379,6 +381,9 @@ void add_run_command(CLI::App& app, Runner& run) {
                   "with --until: stop at this many trials a point (default 100 batches)");
   cmd->add_flag("--mpi", o->mpi,
                 "spread the jobs over MPI ranks (start with mpirun); rank 0 writes");
+  cmd->add_flag("--each-row-alone", o->each_row_alone,
+                "simulate every row on its own, sharing no trial between sweep points (the rows "
+                "are the same; for timing the simulations)");
   cmd->add_option("--chunk-jobs", o->chunk_jobs, "(point, trial) jobs per checkpoint chunk")
       ->capture_default_str();
   add_memory_limit_option(*cmd, o->memory_limit_gb);

@@ -75,6 +75,34 @@ std::string run_chunk(const ExperimentPlan& plan, const ExperimentConfig& config
   return text;
 }
 
+// The chunks still to do that this rank runs, in order. They go round the ranks, fixed before
+// any arrives, so every rank agrees. Where points share a trial's simulation
+// (ExperimentPlan::shares_trials), the chunks of one trial range at the different points run
+// one after another, on one rank, so that a shared simulation is kept only until the same
+// range's chunks at the other points have taken their rows.
+std::vector<size_t> chunks_of_rank(const ExperimentPlan& plan, const ExperimentConfig& config,
+                                   const std::vector<JobRange>& chunks,
+                                   const std::vector<uint8_t>& done, int rank, int ranks) {
+  std::vector<size_t> pending;
+  for (size_t c = 0; c < chunks.size(); ++c) {
+    if (!done[c]) pending.push_back(c);
+  }
+  const auto trials = static_cast<size_t>(config.trials);
+  const bool by_range = plan.shares_trials();
+  if (by_range) {
+    std::stable_sort(pending.begin(), pending.end(), [&](size_t a, size_t b) {
+      return chunks[a].begin % trials < chunks[b].begin % trials;
+    });
+  }
+  const size_t range_jobs = std::max<size_t>(chunks.empty() ? 1 : chunks[0].size(), 1);
+  std::vector<size_t> mine;
+  for (size_t i = 0; i < pending.size(); ++i) {
+    const size_t turn = by_range ? chunks[pending[i]].begin % trials / range_jobs : i;
+    if (turn % static_cast<size_t>(ranks) == static_cast<size_t>(rank)) mine.push_back(pending[i]);
+  }
+  return mine;
+}
+
 }  // namespace
 
 void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
@@ -92,13 +120,11 @@ void run_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
       wait = false;
     }
   };
-  // Chunks still to do go round the ranks; fixed before any arrives, so every rank agrees.
-  std::vector<size_t> pending;
-  for (size_t c = 0; c < chunks.size(); ++c) {
-    if (!done[c]) pending.push_back(c);
-  }
-  for (size_t i = static_cast<size_t>(rank); i < pending.size(); i += static_cast<size_t>(ranks)) {
-    const size_t c = pending[i];
+  const std::vector<size_t> mine = chunks_of_rank(plan, config, chunks, done, rank, ranks);
+  std::vector<std::pair<size_t, size_t>> expected;
+  for (size_t c : mine) expected.emplace_back(chunks[c].begin, chunks[c].end);
+  plan.expect_jobs(expected);
+  for (size_t c : mine) {
     std::string rows = run_chunk(plan, config, columns, chunks[c], progress, cluster, stop);
     if (rank == 0) {
       checkpoint->write(c, std::move(rows));

@@ -182,6 +182,12 @@ json phases_json(const RunPhases& phases, const PlanTimes& times) {
           {"clingo_thread_seconds", times.clingo}};
 }
 
+// Strategy-trials simulated, and rows taken from another point's simulation of the trial.
+void add_trial_counts(json& run, const TrialCounts& counts) {
+  run["trials_simulated"] = counts.run;
+  run["trials_derived"] = counts.derived;
+}
+
 // Step 4: the chunks not done, on every rank; an interruption says how much was saved.
 PipelineOutcome run_missing_chunks(const ExperimentPlan& plan, const ExperimentConfig& config,
                                    const PipelineOptions& options,
@@ -262,7 +268,7 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   const RunPaths paths(options, config.name);
   const OutputLocks locks = writer ? take_output(config, options, paths) : OutputLocks{};
   // Step 2: this run's jobs, in chunks.
-  const ExperimentPlan plan(config);
+  const ExperimentPlan plan(config, true, options.share_trials);
   RunPhases phases;
   phases.start_up = clock.seconds();
   const JobRange range =
@@ -300,6 +306,7 @@ PipelineOutcome run_pipeline(ExperimentConfig& config, const PipelineOptions& op
   run["jobs_run"] = outcome.jobs_run;
   run["jobs_resumed"] = outcome.jobs_reused;
   run["answer_cache"] = answer_cache_json(plan.answer_cache_stats());
+  add_trial_counts(run, plan.trial_counts());
   run["identity"] = manifest["identity"];  // what a later --resume checks the result against
   run["inputs"] = manifest["inputs"];
   if (options.shard) {

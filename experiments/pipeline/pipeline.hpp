@@ -33,6 +33,7 @@ struct PipelineOptions {
   std::optional<ShardSpec> shard;
   std::optional<UntilRule> until;
   size_t chunk_jobs = 64;              // (point, trial) jobs per checkpoint chunk
+  bool share_trials = true;            // ExperimentPlan's shared trials (the rows are the same)
   std::vector<std::string> argv;       // for run.json
   std::filesystem::path config_path;   // for a shard's manifest: merge reloads the file
   std::vector<std::string> overrides;  // --set, in order
