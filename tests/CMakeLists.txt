@@ -103,6 +103,12 @@ add_test(NAME claims_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<TARGE
 add_test(NAME robustness_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>"
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_robustness.py)
 
+# scripts/bench_runs.py on two copies of the CLI and tiny runs: columns, load, medians of five,
+# byte-identity, the reproduction's totals, a refused configuration; scripts/bench's bad input.
+add_test(NAME bench_runs_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>"
+         /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bench_runs.py)
+set_tests_properties(bench_runs_script PROPERTIES TIMEOUT 120)
+
 # scripts/plot_figures.py on synthetic results: every figure written, missing inputs skipped
 # (matplotlib and Pillow, /usr/bin/python3; aspomdp for the parameters' defaults).
 add_test(NAME plot_figures_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_figures.py)
