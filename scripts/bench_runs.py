@@ -386,12 +386,16 @@ def provenance(report, loads):
     ]
 
 
-def method(repeat):
+def method(report):
+    repeat = report["repeat"]
+    if "before" in report["binaries"]:
+        runs = f"Each binary {repeat} times a set, the binaries alternately (before, after, …)."
+    else:
+        runs = f"The binary {repeat} times a set."
     return [
-        f"Each binary {repeat} times a set, the binaries alternately (before, after, before, after "
-        "…). Wall seconds are medians, the range (min–max) beside; CPU seconds are the process's "
-        "and its threads' user + system time. trials.csv is compared byte for byte over every run "
-        "of both binaries.",
+        f"{runs} Wall seconds are medians, the range (min–max) beside; CPU seconds are the "
+        "process's and its threads' user + system time. trials.csv is compared byte for byte over "
+        "every run of both binaries.",
         "",
     ]
 
@@ -528,7 +532,7 @@ def reproduce(args):
         "(`scripts/bench --reproduce`, scripts/bench_runs.py).",
         "",
     ]
-    lines += provenance(report, [r["load"] for r in report["runs"]]) + method(args.repeat)
+    lines += provenance(report, [r["load"] for r in report["runs"]]) + method(report)
     stem = "reproduce" if scale == 1 else f"reproduce_{scale:g}"
     write(args.out, stem, report, lines + reproduce_table(report))
 
@@ -542,7 +546,7 @@ def whole_runs(args):
         "`aspomdp run` timed whole (scripts/bench_runs.py).",
         "",
     ]
-    lines += provenance(report, [r["load"] for r in report["runs"]]) + method(args.repeat)
+    lines += provenance(report, [r["load"] for r in report["runs"]]) + method(report)
     write(args.out, "whole_runs", report, lines + whole_runs_table(report))
 
 
