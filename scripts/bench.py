@@ -452,7 +452,7 @@ def main(argv):
     )
     write_micro(sets, report, args["out"])
     if args["filter"] is not None:
-        where = os.path.relpath(args["out"], REPOSITORY)
+        where = bench_runs.shown_path(args["out"])
         print(f"bench: filtered run written to {where}/ (results/bench/ untouched)")
         return
     references(args["out"])
