@@ -93,6 +93,27 @@ TEST(StrategyRegistry, AStrategyDefinedInThisFileRunsThroughRunExperiment) {
   EXPECT_NE(text.find(",test_sweep,"), std::string::npos);
 }
 
+// A user's strategy over a sweep of time limits: its policy does not say whether it reads the
+// time left, so it is taken to, and every row of it is simulated (asp_pomdp's one-step policy
+// says it does not: one trial serves both limits).
+TEST(StrategyRegistry, APolicyThatDoesNotSayIsTakenToReadTheTimeLeft) {
+  registered_sweep();
+  const auto dir = testing::temp_dir("test_sweep_limits");
+  testing::write_file(dir / "x.json",
+                      R"({"experiment": "sweep", "domain": ")" +
+                          (testing::source_dir() / "configs/domain_paper.json").string() + R"(",
+    "trials": 4, "seed": 2, "settings": {"knowledge": 0.5},
+    "sweep": {"time_limit": [100, 400]},
+    "strategies": [{"strategy": "test_sweep", "stride": 7}, {"strategy": "asp_pomdp"}]})");
+  const ExperimentConfig config = load_experiment(dir / "x.json");
+  const ExperimentPlan plan(config);
+  plan.expect_jobs({{0, plan.jobs()}});
+  std::vector<ExperimentRow> rows(2);
+  for (size_t job = 0; job < plan.jobs(); ++job) plan.run_job(job, rows.data());
+  EXPECT_EQ(plan.trial_counts().derived, 4u);   // asp_pomdp's rows at the shorter limit
+  EXPECT_EQ(plan.trial_counts().run, 8u + 4u);  // every test_sweep row, asp_pomdp's at 400
+}
+
 TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
   const Strategy& sweep = registered_sweep();
   auto quoted = [](const std::string& o) { return "\"" + o + "\""; };

@@ -51,6 +51,7 @@ class KernelPolicy final : public SearchPolicy {
   explicit KernelPolicy(const PolicyKernel& kernel) : kernel_(kernel) {}
   int next_scene(const SearchContext& context) override;
   std::string name() const override { return "kernel"; }
+  bool reads_time_left() const override { return false; }
   // The orbit sums of the posterior around `viewpoint` (the features the weights multiply).
   static void features(const SearchContext& context, int radius, int viewpoint,
                        std::vector<double>& out);

@@ -33,6 +33,7 @@ class LookaheadPolicy final : public SearchPolicy {
   LookaheadPolicy(int horizon, int width, const std::atomic<int>* stop = nullptr);
   int next_scene(const SearchContext& context) override;
   std::string name() const override { return "lookahead"; }
+  bool reads_time_left() const override { return false; }
 
   // What the last next_scene found for each viewpoint it considered first: the expected
   // information and time of the best plan that starts there (at the final rate), the time

@@ -51,7 +51,6 @@ class PouctPolicy final : public SearchPolicy {
   PouctPolicy(PouctSettings settings, Rng rng);
   int next_scene(const SearchContext& context) override;
   std::string name() const override { return "pouct"; }
-  bool reads_time_left() const override { return true; }  // episodes end at the limit
 
   // The last decision's root: visits and mean return of every viewpoint (for tests).
   const std::vector<int>& root_visits() const { return root_visits_; }

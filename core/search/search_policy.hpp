@@ -37,9 +37,10 @@ class SearchPolicy {
   virtual ~SearchPolicy() = default;
   virtual int next_scene(const SearchContext& context) = 0;
   virtual std::string name() const = 0;
-  // Whether next_scene reads context.time_left. A policy that does not decides the same
-  // whatever the trial's limit, so a sweep over limits can run a trial once, at the longest.
-  virtual bool reads_time_left() const { return false; }
+  // Whether next_scene may read context.time_left. One that does not decides the same whatever
+  // the trial's limit, so a sweep over limits can run a trial once, at the longest; a policy
+  // that does not say is taken to read it.
+  virtual bool reads_time_left() const { return true; }
 };
 
 // The expected entropy reduction of one scene is the mutual information between the target's
@@ -118,6 +119,7 @@ class InformationGainPolicy final : public SearchPolicy {
   explicit InformationGainPolicy(bool prune = true) : prune_(prune) {}
   int next_scene(const SearchContext& context) override;
   std::string name() const override { return "information_gain"; }
+  bool reads_time_left() const override { return false; }
   // The expected information gain of every viewpoint (what next_scene ranks).
   static void information_gains(const SearchContext& context, Eigen::VectorXd& gains);
   // The `width` viewpoints of the largest one-step information per unit of time from the
@@ -160,6 +162,7 @@ class GreedyPolicy final : public SearchPolicy {
  public:
   int next_scene(const SearchContext& context) override;
   std::string name() const override { return "greedy"; }
+  bool reads_time_left() const override { return false; }
 
  private:
   struct Choice {
