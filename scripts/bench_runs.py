@@ -191,6 +191,10 @@ def run_set(binaries, spec, repeat, tmp):
         if done:
             row[label] = side_summary(done)
     row["phases"] = median_phases(results["after"])
+    # Strategy-trials the after binary simulated, and rows it took from another point's run.
+    after_run = results["after"][0]["run"] if results["after"] else {}
+    row["trials_simulated"] = after_run.get("trials_simulated")
+    row["trials_derived"] = after_run.get("trials_derived")
     hashes = {r["trials_sha256"] for done in results.values() for r in done}
     both = all(results[label] for label, _ in binaries) and len(binaries) == 2
     row["trials_identical"] = len(hashes) == 1 if both else None
@@ -468,13 +472,17 @@ def reproduce_table(report):
         "after wall (s)",
         "ratio",
         "trials.csv",
+        "after: strategy-trials simulated / derived",
         "load before → after; other running",
     )
     for r in report["runs"]:
+        shared = "–"
+        if r.get("trials_simulated") is not None:
+            shared = f"{r['trials_simulated']} / {r['trials_derived']}"
         lines.append(
             f"| {r['name']} | {r['group']} | {r['trials'] or 'file'} | "
             f"{seconds(r.get('before'))} | {seconds(r['after'])} | {ratio(r)} | {identical(r)} | "
-            f"{load_cell(r['load'])} |"
+            f"{shared} | {load_cell(r['load'])} |"
         )
     lines += [
         "",

@@ -115,6 +115,9 @@ class BenchRuns(unittest.TestCase):
             (row["name"], row["trials"]), ("table1_policy", 1)
         )  # 0.001 × 50, at least 1
         self.assertTrue(row["trials_identical"])
+        # Its sweep is over the target class: 2 points x 7 strategies, none shared.
+        self.assertEqual((row["trials_simulated"], row["trials_derived"]), (14, 0))
+        self.assertIn("| 14 / 0 |", text)
         self.assert_side(row["before"])
         self.assert_load(row)
         self.assert_provenance(report, text)
