@@ -73,6 +73,21 @@ void for_each_in_window(const RoomRect& rect, int first, int x, int y, int radiu
 
 }  // namespace
 
+KernelPolicy::KernelPolicy(const PolicyKernel& kernel) : kernel_(kernel) {
+  offset_weights(kernel_, offset_weights_);
+}
+
+void KernelPolicy::offset_weights(const PolicyKernel& kernel, std::vector<double>& out) {
+  const int r = kernel.radius, side = 2 * r + 1;
+  out.resize(static_cast<size_t>(side) * side);
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      out[static_cast<size_t>((dy + r) * side + dx + r)] =
+          kernel.weights[static_cast<size_t>(PolicyKernel::orbit(dx, dy))];
+    }
+  }
+}
+
 void KernelPolicy::features(const SearchContext& context, int radius, int viewpoint,
                             std::vector<double>& out) {
   const GridMap& map = context.map;
@@ -88,18 +103,34 @@ void KernelPolicy::features(const SearchContext& context, int radius, int viewpo
 
 void KernelPolicy::scores(const SearchContext& context, const PolicyKernel& kernel,
                           Eigen::VectorXd& out) {
+  std::vector<double> weights;
+  offset_weights(kernel, weights);
+  scores(context, kernel.radius, weights, out);
+}
+
+// The window's cells row by row and, within a row, by column, as for_each_in_window visits
+// them, each weight looked up by its offset: the sum in the same order, without an orbit()
+// per cell.
+void KernelPolicy::scores(const SearchContext& context, int radius,
+                          const std::vector<double>& offset_weight, Eigen::VectorXd& out) {
   const GridMap& map = context.map;
   out.resize(map.cells());
   const double scale = 1 / context.belief.total_weight();
+  const auto weight = context.belief.weights();
+  const int side = 2 * radius + 1;
   for (int room = 0; room < map.rooms(); ++room) {
     const RoomRect& rect = map.room(room);
     const int first = map.cells_of_room(room).front();
     for (int y = 0; y < rect.height; ++y) {
+      const int j_begin = std::max(0, y - radius), j_end = std::min(rect.height - 1, y + radius);
       for (int x = 0; x < rect.width; ++x) {
+        const int i_begin = std::max(0, x - radius), i_end = std::min(rect.width - 1, x + radius);
         double s = 0;
-        for_each_in_window(rect, first, x, y, kernel.radius, [&](int orbit, int cell) {
-          s += kernel.weights[static_cast<size_t>(orbit)] * context.belief.weight(cell);
-        });
+        for (int j = j_begin; j <= j_end; ++j) {
+          const double* w = offset_weight.data() + (j - y + radius) * side + radius;
+          const int row = first + j * rect.width;
+          for (int i = i_begin; i <= i_end; ++i) s += w[i - x] * weight(row + i);
+        }
         out[first + y * rect.width + x] = s * scale;
       }
     }
@@ -107,21 +138,28 @@ void KernelPolicy::scores(const SearchContext& context, const PolicyKernel& kern
 }
 
 // A negative score (the fit can give one where there is almost no mass) is worth nothing:
-// divided by time it would favour the farthest viewpoint.
+// divided by time it would favour the farthest viewpoint. The walks are the map's table's where
+// it has one (DistancesFrom's walks, one load each).
 int KernelPolicy::next_scene(const SearchContext& context) {
-  scores(context, kernel_, scores_);
-  distances_.reset(context.map, context.robot_cell);
+  scores(context, kernel_.radius, offset_weights_, scores_);
   const double scene_time = std::max(context.model.scene_time, 1e-9);
   int best = -1;
   double best_value = -1;
-  for (int c = 0; c < context.map.cells(); ++c) {
-    const double value =
-        std::max(scores_[c], 0.0) / (distances_.to(c) * context.move_time + scene_time);
+  auto consider = [&](int c, int walk) {
+    const double value = std::max(scores_[c], 0.0) / (walk * context.move_time + scene_time);
     if (value > best_value) {
       best_value = value;
       best = c;
     }
+  };
+  const int cells = context.map.cells();
+  if (const WalkTable* walks = context.map.walk_table()) {
+    const std::span<const uint16_t> walk = walks->from(context.robot_cell);
+    for (int c = 0; c < cells; ++c) consider(c, walk[static_cast<size_t>(c)]);
+    return best;
   }
+  distances_.reset(context.map, context.robot_cell);
+  for (int c = 0; c < cells; ++c) consider(c, distances_.to(c));
   return best;
 }
 

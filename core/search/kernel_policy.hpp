@@ -48,7 +48,7 @@ const PolicyKernel& default_policy_kernel();
 
 class KernelPolicy final : public SearchPolicy {
  public:
-  explicit KernelPolicy(const PolicyKernel& kernel) : kernel_(kernel) {}
+  explicit KernelPolicy(const PolicyKernel& kernel);
   int next_scene(const SearchContext& context) override;
   std::string name() const override { return "kernel"; }
   // The orbit sums of the posterior around `viewpoint` (the features the weights multiply).
@@ -59,7 +59,13 @@ class KernelPolicy final : public SearchPolicy {
                      Eigen::VectorXd& out);
 
  private:
+  // Each offset's weight (its orbit's), at [(dy + r)(2r + 1) + dx + r] for radius r.
+  static void offset_weights(const PolicyKernel& kernel, std::vector<double>& out);
+  static void scores(const SearchContext& context, int radius,
+                     const std::vector<double>& offset_weight, Eigen::VectorXd& out);
+
   const PolicyKernel& kernel_;
+  std::vector<double> offset_weights_;
   Eigen::VectorXd scores_;
   DistancesFrom distances_;
 };
