@@ -26,6 +26,15 @@ void LookaheadPolicy::choose_candidates(const SearchContext& context) {
                                          candidates_);
   const size_t k = candidates_.size();
   travel_.assign((k + 1) * k, 0.0);
+  if (const WalkTable* walks = map.walk_table()) {  // the same walks, one load each
+    for (size_t from = 0; from <= k; ++from) {
+      const int cell = from == 0 ? context.robot_cell : candidates_[from - 1];
+      for (size_t to = 0; to < k; ++to)
+        travel_[from * k + to] =
+            walks->walk(cell, candidates_[to]) * context.move_time + scene_time;
+    }
+    return;
+  }
   for (size_t to = 0; to < k; ++to)
     travel_[to] = distances_.to(candidates_[to]) * context.move_time + scene_time;
   for (size_t from = 0; from < k; ++from) {

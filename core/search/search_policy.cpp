@@ -187,8 +187,14 @@ void InformationGainPolicy::best_viewpoints(const SearchContext& context, int wi
   information_gains(context, gains);
   distances.reset(map, context.robot_cell);
   rate.resize(static_cast<size_t>(map.cells()));
-  for (int c = 0; c < map.cells(); ++c)
-    rate[c] = gains[c] / (distances.to(c) * context.move_time + scene_time);
+  if (const WalkTable* walks = map.walk_table()) {
+    const std::span<const uint16_t> walk = walks->from(context.robot_cell);
+    for (int c = 0; c < map.cells(); ++c)
+      rate[c] = gains[c] / (walk[static_cast<size_t>(c)] * context.move_time + scene_time);
+  } else {
+    for (int c = 0; c < map.cells(); ++c)
+      rate[c] = gains[c] / (distances.to(c) * context.move_time + scene_time);
+  }
   out.resize(static_cast<size_t>(map.cells()));
   std::iota(out.begin(), out.end(), 0);
   const size_t k = std::min(out.size(), static_cast<size_t>(std::max(width, 0)));
