@@ -1,7 +1,9 @@
 // The visual-search level: the map, and the policies' choices.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <random>
 
 #include "core/search/grid_map.hpp"
@@ -181,6 +183,79 @@ TEST(InformationGain, BoundHoldsForEverySplitOfTheMass) {
     tight += bound - gain < 1e-3 * bound;
   }
   EXPECT_GT(tight, 100);  // and it is not vacuous: often within 0.1 %
+}
+
+// The logarithm-free bound the beam and the horizon planner rank by: h(p) <= entropy_bound(p)
+// <= h(p) + 3.1e-5 (EntropyTangents' gap, plus its 1e-12 margin), with p drawn uniformly and
+// log-uniformly towards both ends, and +infinity (no bound) only below 2^-60 of an end.
+TEST(InformationGain, EntropyBoundHoldsAndIsTight) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 200000; ++i) {
+    double p = u(rng);
+    if (i % 3 == 1) p = std::exp2(-62 * u(rng));
+    if (i % 3 == 2) p = 1 - std::exp2(-52 * u(rng));
+    if (i % 1000 == 0) p = std::vector<double>{0.0, 1.0, 0.5, 0.25, std::exp2(-60)}[i / 1000 % 5];
+    const double h = binary_entropy(p), bound = SceneInformation::entropy_bound(p);
+    const double end = std::min(p, 1 - p);
+    if (!(end >= std::exp2(-60))) {
+      EXPECT_EQ(bound, std::numeric_limits<double>::infinity()) << p;
+      continue;
+    }
+    ASSERT_LE(h, bound) << p;
+    ASSERT_LE(bound - h, 3.1e-5) << p;
+  }
+  // And the gain's: gain(split) <= gain_bound(split) for random ring masses and models.
+  for (int i = 0; i < 100000; ++i) {
+    const SceneSensorModel model{u(rng), u(rng) * (i % 3 == 0 ? 1e-3 : 1.0), 1.0, {u(rng), u(rng)}};
+    const SceneInformation info(model);
+    double mass[3] = {u(rng), u(rng), u(rng)};
+    const double total = mass[0] + mass[1] + mass[2] + (i % 5 == 0 ? 0.0 : u(rng));
+    for (double& m : mass) m /= total;
+    const SceneInformation::Split split = info.split(mass);
+    ASSERT_EQ(SceneInformation::gain(split), info.gain(mass));
+    ASSERT_LE(info.gain(mass), SceneInformation::gain_bound(split));
+  }
+}
+
+// The beam (best_viewpoints) takes exact gains only of viewpoints whose bound could rank them:
+// the same viewpoints in the same order as ranking every viewpoint's exact rate, on random
+// floors, beliefs (with ties and zeros) and widths, with and without a walk table.
+TEST(InformationGain, BeamRanksAsTheFullRanking) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::VectorXd gains, all;
+  std::vector<double> rate;
+  std::vector<int> beam;
+  DistancesFrom distances;
+  for (int i = 0; i < 3000; ++i) {
+    const GridMap map = i % 10 == 0 ? row_of_rooms({"a", "b", "c"}, 40, 20) : random_floor(rng);
+    Eigen::VectorXd prior(map.cells());
+    for (int c = 0; c < map.cells(); ++c) {
+      prior[c] = i % 4 == 0 ? 1.0 : i % 4 == 1 ? (u(rng) < 0.2 ? u(rng) : 0.0) : u(rng);
+    }
+    if (prior.sum() == 0) prior[0] = 1;
+    const CellBelief belief(prior);
+    const SceneSensorModel model{
+        0.5 + 0.5 * u(rng), 0.2 * u(rng) + 1e-4, 0.5 + u(rng), {u(rng), u(rng)}};
+    const SearchContext context{map, belief, model, static_cast<int>(rng() % map.cells()),
+                                i % 5 == 0 ? 0.0 : u(rng)};
+    const int width = std::vector<int>{0, 1, 3, 8, 20, 1000}[i % 6];
+    InformationGainPolicy::best_viewpoints(context, width, gains, rate, distances, beam);
+    InformationGainPolicy::information_gains(context, all);
+    std::vector<double> exact(static_cast<size_t>(map.cells()));
+    for (int c = 0; c < map.cells(); ++c) {
+      exact[c] = all[c] / (map.distance(context.robot_cell, c) * context.move_time +
+                           context.model.scene_time);
+    }
+    std::vector<int> full(static_cast<size_t>(map.cells()));
+    std::iota(full.begin(), full.end(), 0);
+    std::sort(full.begin(), full.end(),
+              [&](int a, int b) { return exact[a] > exact[b] || (exact[a] == exact[b] && a < b); });
+    full.resize(std::min(full.size(), static_cast<size_t>(width)));
+    ASSERT_EQ(beam, full) << "case " << i;
+    for (int c : beam) ASSERT_EQ(gains[c], all[c]) << "case " << i;
+  }
 }
 
 // The pruned scan chooses exactly what the full scan does: 3000 random floors, beliefs

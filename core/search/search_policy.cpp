@@ -105,11 +105,58 @@ double SceneInformation::p_present(const double mass[3]) const {
   return std::clamp(present, 0.0, 1.0);
 }
 
-double SceneInformation::gain(const double mass[3]) const {
+SceneInformation::Split SceneInformation::split(const double mass[3]) const {
   const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
-  const double given_cell =
+  const double given_ring =
       mass[0] * entropy_[0] + mass[1] * entropy_[1] + mass[2] * entropy_[2] + rest * empty_entropy_;
-  return binary_entropy(p_present(mass)) - given_cell;
+  return {p_present(mass), given_ring};
+}
+
+namespace {
+
+// h is concave, so each of its tangents lies above it. For u = min(p, 1 - p) (h(p) = h(u), and
+// 1 - p is exact for p >= 1/2) in the octave [2^e, 2^(e+1)), e = -1 .. -kOctaves, the tangent
+// at the middle of the 1/kParts of the octave holding u: the gap is at most
+// (w/2)^2 max|h''| / 2 with w = 2^e / kParts and |h''| = 1 / (u (1 - u)) <= 2^(1-e), that is
+// 2^e / (4 kParts^2) <= 3.1e-5 (1.5e-5 for e = -2, and halving with each octave below). Each
+// tangent is kept as intercept + slope u; its rounding, and binary_entropy's, are ~1e-16
+// nats, far inside the margin added.
+class EntropyTangents {
+ public:
+  EntropyTangents() {
+    for (int o = 0; o < kOctaves; ++o) {
+      for (int j = 0; j < kParts; ++j) {
+        const double c = std::ldexp(1.0 + (j + 0.5) / kParts, -1 - o);
+        const double slope = std::log((1 - c) / c);  // h'(c)
+        tangents_[o * kParts + j] = {binary_entropy(c) - slope * c, slope};
+      }
+    }
+  }
+  double bound(double p) const {
+    const double u = p > 0.5 ? 1 - p : p;
+    const uint64_t bits = std::bit_cast<uint64_t>(u);
+    const int octave = 1022 - static_cast<int>(bits >> 52);  // u in [2^(-1-octave), 2^-octave)
+    if (!(u > 0) || octave < 0 || octave >= kOctaves)
+      return std::numeric_limits<double>::infinity();
+    const Tangent& t =
+        tangents_[octave * kParts + static_cast<int>((bits >> (52 - kPartBits)) & (kParts - 1))];
+    return t.intercept + t.slope * u + kMargin;
+  }
+
+ private:
+  static constexpr int kOctaves = 60, kPartBits = 6, kParts = 1 << kPartBits;
+  static constexpr double kMargin = 1e-12;
+  struct Tangent {
+    double intercept, slope;
+  };
+  Tangent tangents_[kOctaves * kParts];
+};
+
+}  // namespace
+
+double SceneInformation::entropy_bound(double p) {
+  static const EntropyTangents tangents;
+  return tangents.bound(p);
 }
 
 // f is concave, so every tangent lies above it: the bound is the lower of the tangents at the
@@ -179,28 +226,81 @@ void InformationGainPolicy::information_gains(const SearchContext& context,
   }
 }
 
+// The ranking needs the exact rate of few viewpoints: each one's gain bound over its time is
+// >= its rate (rounding is monotonic, so the bound's quotient is no smaller than the gain's).
+// The `width` largest bounds' exact rates have a minimum L that the width-th best rate is at
+// least, so a viewpoint of bound below L ranks below the beam; those left are ranked by the
+// exact rate, as before. Gains of the viewpoints not ranked are left NaN, their rates bounds.
 void InformationGainPolicy::best_viewpoints(const SearchContext& context, int width,
                                             Eigen::VectorXd& gains, std::vector<double>& rate,
                                             DistancesFrom& distances, std::vector<int>& out) {
   const GridMap& map = context.map;
+  const int cells = map.cells();
   const double scene_time = std::max(context.model.scene_time, 1e-9);
-  information_gains(context, gains);
+  const size_t k = std::min(static_cast<size_t>(cells), static_cast<size_t>(std::max(width, 0)));
   distances.reset(map, context.robot_cell);
-  rate.resize(static_cast<size_t>(map.cells()));
-  if (const WalkTable* walks = map.walk_table()) {
-    const std::span<const uint16_t> walk = walks->from(context.robot_cell);
-    for (int c = 0; c < map.cells(); ++c)
-      rate[c] = gains[c] / (walk[static_cast<size_t>(c)] * context.move_time + scene_time);
-  } else {
-    for (int c = 0; c < map.cells(); ++c)
-      rate[c] = gains[c] / (distances.to(c) * context.move_time + scene_time);
-  }
-  out.resize(static_cast<size_t>(map.cells()));
+  const WalkTable* walks = map.walk_table();
+  const std::span<const uint16_t> walk =
+      walks ? walks->from(context.robot_cell) : std::span<const uint16_t>();
+  auto time = [&](int c) {
+    return (walks ? walk[static_cast<size_t>(c)] : distances.to(c)) * context.move_time +
+           scene_time;
+  };
+  rate.resize(static_cast<size_t>(cells));
+  auto by_rate = [&](int a, int b) { return rate[a] > rate[b] || (rate[a] == rate[b] && a < b); };
+  out.resize(static_cast<size_t>(cells));
   std::iota(out.begin(), out.end(), 0);
-  const size_t k = std::min(out.size(), static_cast<size_t>(std::max(width, 0)));
-  std::partial_sort(out.begin(), out.begin() + static_cast<long>(k), out.end(), [&](int a, int b) {
-    return rate[a] > rate[b] || (rate[a] == rate[b] && a < b);
-  });
+  if (k == static_cast<size_t>(cells)) {  // every viewpoint ranked: no bound can skip one
+    information_gains(context, gains);
+    for (int c = 0; c < cells; ++c) rate[c] = gains[c] / time(c);
+    std::sort(out.begin(), out.end(), by_rate);
+    return;
+  }
+  const SceneInformation& info = SceneInformation::cached(context.model);
+  const auto weight = context.belief.weights();
+  const double scale = 1 / context.belief.total_weight();
+  gains.setConstant(cells, std::numeric_limits<double>::quiet_NaN());
+  // The gain of cell c exactly as information_gains takes it.
+  auto exact = [&](int c) {
+    const int room = map.room_of(c);
+    const RoomRect& rect = map.room(room);
+    double mass[3];
+    window_masses(weight, scale, map.cells_of_room(room).front(), rect.width, rect.height,
+                  map.cell_x(c) - rect.x, map.cell_y(c) - rect.y, mass);
+    gains[c] = info.gain(mass);
+    rate[c] = gains[c] / time(c);
+  };
+  for (int r = 0; r < map.rooms(); ++r) {
+    const RoomRect& rect = map.room(r);
+    const int first = map.cells_of_room(r).front();
+    for (int y = 0; y < rect.height; ++y) {
+      for (int x = 0; x < rect.width; ++x) {
+        double mass[3];
+        window_masses(weight, scale, first, rect.width, rect.height, x, y, mass);
+        const int c = first + y * rect.width + x;
+        rate[c] = SceneInformation::gain_bound(info.split(mass)) / time(c);
+      }
+    }
+  }
+  if (k == 0) {
+    out.clear();
+    return;
+  }
+  const auto beam = out.begin() + static_cast<long>(k);
+  std::nth_element(out.begin(), beam - 1, out.end(), by_rate);  // the k largest bounds first
+  double floor = std::numeric_limits<double>::infinity();
+  for (auto c = out.begin(); c != beam; ++c) {
+    exact(*c);
+    floor = std::min(floor, rate[*c]);
+  }
+  auto kept = beam;
+  for (auto c = beam; c != out.end(); ++c) {
+    if (!(rate[*c] < floor)) {
+      exact(*c);
+      *kept++ = *c;
+    }
+  }
+  std::partial_sort(out.begin(), beam, kept, by_rate);
   out.resize(k);
 }
 

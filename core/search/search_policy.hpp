@@ -64,9 +64,22 @@ class SceneInformation {
            model.visibility.edge == visibility_[1] && model.visibility.diagonal == visibility_[2];
   }
   // mass[k] = M_k, the belief mass in ring k of the field of view.
-  double gain(const double mass[3]) const;
+  double gain(const double mass[3]) const { return gain(split(mass)); }
   // P(z+), the scene's probability of answering "present" (clamped to [0, 1]).
   double p_present(const double mass[3]) const;
+  // The gain's two parts: P(z+), and the answer's entropy given the target's ring,
+  // sum_k M_k h(L_k) + (1 - m) h(fp). gain = h(present) - given_ring, its only logarithms h's.
+  struct Split {
+    double present, given_ring;
+  };
+  Split split(const double mass[3]) const;
+  static double gain(const Split& s) { return binary_entropy(s.present) - s.given_ring; }
+  // >= gain(s) as computed, within 3.1e-5 nats of it, without a logarithm: a bound that
+  // settles most comparisons between gains before either is taken (+infinity when P(z+) or
+  // 1 - P(z+) is below 2^-60, or 0).
+  static double gain_bound(const Split& s) { return entropy_bound(s.present) - s.given_ring; }
+  // >= binary_entropy(p) as computed, for p in [0, 1] (see gain_bound).
+  static double entropy_bound(double p);
   // >= gain(mass) for every split over the rings of every effective mass sum_k M_k v_k up to
   // `effective_mass`, allowing for rounding.
   double bound(double effective_mass) const;
@@ -119,8 +132,9 @@ class InformationGainPolicy final : public SearchPolicy {
   static void information_gains(const SearchContext& context, Eigen::VectorXd& gains);
   // The `width` viewpoints of the largest one-step information per unit of time from the
   // robot's cell, best first (ties: the lower cell), into `out`: the beam the horizon planner
-  // and POUCT search within. `gains`, `rate` and `distances` are the caller's buffers;
-  // `distances` is left reset at the robot's cell.
+  // and POUCT search within. `gains`, `rate` and `distances` are the caller's buffers: `gains`
+  // holds the exact gains and `rate` the rates of the viewpoints the ranking needed (the rest
+  // NaN and upper bounds); `distances` is left reset at the robot's cell.
   static void best_viewpoints(const SearchContext& context, int width, Eigen::VectorXd& gains,
                               std::vector<double>& rate, DistancesFrom& distances,
                               std::vector<int>& out);
