@@ -185,7 +185,7 @@ TEST(InformationGain, BoundHoldsForEverySplitOfTheMass) {
   EXPECT_GT(tight, 100);  // and it is not vacuous: often within 0.1 %
 }
 
-// The logarithm-free bound the beam and the horizon planner rank by: h(p) <= entropy_bound(p)
+// The logarithm-free bound the beam and the horizon planner rank by: h(p) <= bound(p)
 // <= h(p) + 3.1e-5 (EntropyTangents' gap, plus its 1e-12 margin), with p drawn uniformly and
 // log-uniformly towards both ends, and +infinity (no bound) only below 2^-60 of an end.
 TEST(InformationGain, EntropyBoundHoldsAndIsTight) {
@@ -196,7 +196,7 @@ TEST(InformationGain, EntropyBoundHoldsAndIsTight) {
     if (i % 3 == 1) p = std::exp2(-62 * u(rng));
     if (i % 3 == 2) p = 1 - std::exp2(-52 * u(rng));
     if (i % 1000 == 0) p = std::vector<double>{0.0, 1.0, 0.5, 0.25, std::exp2(-60)}[i / 1000 % 5];
-    const double h = binary_entropy(p), bound = SceneInformation::entropy_bound(p);
+    const double h = binary_entropy(p), bound = EntropyTangents::table().bound(p);
     const double end = std::min(p, 1 - p);
     if (!(end >= std::exp2(-60))) {
       EXPECT_EQ(bound, std::numeric_limits<double>::infinity()) << p;
@@ -214,7 +214,7 @@ TEST(InformationGain, EntropyBoundHoldsAndIsTight) {
     for (double& m : mass) m /= total;
     const SceneInformation::Split split = info.split(mass);
     ASSERT_EQ(SceneInformation::gain(split), info.gain(mass));
-    ASSERT_LE(info.gain(mass), SceneInformation::gain_bound(split));
+    ASSERT_LE(info.gain(mass), info.gain_bound(split));
   }
 }
 

@@ -98,65 +98,19 @@ double SceneInformation::tangent(int j, double q) const {
                                 : std::numeric_limits<double>::infinity();
 }
 
-double SceneInformation::p_present(const double mass[3]) const {
-  const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
-  const double present = mass[0] * present_[0] + mass[1] * present_[1] + mass[2] * present_[2] +
-                         rest * false_positive_;
-  return std::clamp(present, 0.0, 1.0);
-}
-
-SceneInformation::Split SceneInformation::split(const double mass[3]) const {
-  const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
-  const double given_ring =
-      mass[0] * entropy_[0] + mass[1] * entropy_[1] + mass[2] * entropy_[2] + rest * empty_entropy_;
-  return {p_present(mass), given_ring};
-}
-
-namespace {
-
-// h is concave, so each of its tangents lies above it. For u = min(p, 1 - p) (h(p) = h(u), and
-// 1 - p is exact for p >= 1/2) in the octave [2^e, 2^(e+1)), e = -1 .. -kOctaves, the tangent
-// at the middle of the 1/kParts of the octave holding u: the gap is at most
-// (w/2)^2 max|h''| / 2 with w = 2^e / kParts and |h''| = 1 / (u (1 - u)) <= 2^(1-e), that is
-// 2^e / (4 kParts^2) <= 3.1e-5 (1.5e-5 for e = -2, and halving with each octave below). Each
-// tangent is kept as intercept + slope u; its rounding, and binary_entropy's, are ~1e-16
-// nats, far inside the margin added.
-class EntropyTangents {
- public:
-  EntropyTangents() {
-    for (int o = 0; o < kOctaves; ++o) {
-      for (int j = 0; j < kParts; ++j) {
-        const double c = std::ldexp(1.0 + (j + 0.5) / kParts, -1 - o);
-        const double slope = std::log((1 - c) / c);  // h'(c)
-        tangents_[o * kParts + j] = {binary_entropy(c) - slope * c, slope};
-      }
+EntropyTangents::EntropyTangents() {
+  for (int o = 0; o < kOctaves; ++o) {
+    for (int j = 0; j < kParts; ++j) {
+      const double c = std::ldexp(1.0 + (j + 0.5) / kParts, -1 - o);
+      const double slope = std::log((1 - c) / c);  // h'(c)
+      tangents_[o * kParts + j] = {binary_entropy(c) - slope * c, slope};
     }
   }
-  double bound(double p) const {
-    const double u = p > 0.5 ? 1 - p : p;
-    const uint64_t bits = std::bit_cast<uint64_t>(u);
-    const int octave = 1022 - static_cast<int>(bits >> 52);  // u in [2^(-1-octave), 2^-octave)
-    if (!(u > 0) || octave < 0 || octave >= kOctaves)
-      return std::numeric_limits<double>::infinity();
-    const Tangent& t =
-        tangents_[octave * kParts + static_cast<int>((bits >> (52 - kPartBits)) & (kParts - 1))];
-    return t.intercept + t.slope * u + kMargin;
-  }
+}
 
- private:
-  static constexpr int kOctaves = 60, kPartBits = 6, kParts = 1 << kPartBits;
-  static constexpr double kMargin = 1e-12;
-  struct Tangent {
-    double intercept, slope;
-  };
-  Tangent tangents_[kOctaves * kParts];
-};
-
-}  // namespace
-
-double SceneInformation::entropy_bound(double p) {
+const EntropyTangents& EntropyTangents::table() {
   static const EntropyTangents tangents;
-  return tangents.bound(p);
+  return tangents;
 }
 
 // f is concave, so every tangent lies above it: the bound is the lower of the tangents at the
@@ -278,7 +232,7 @@ void InformationGainPolicy::best_viewpoints(const SearchContext& context, int wi
         double mass[3];
         window_masses(weight, scale, first, rect.width, rect.height, x, y, mass);
         const int c = first + y * rect.width + x;
-        rate[c] = SceneInformation::gain_bound(info.split(mass)) / time(c);
+        rate[c] = info.gain_bound(info.split(mass)) / time(c);
       }
     }
   }

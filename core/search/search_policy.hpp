@@ -2,6 +2,8 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -39,6 +41,39 @@ class SearchPolicy {
   virtual std::string name() const = 0;
 };
 
+// Tangents of the binary entropy h, which is concave, so each lies above it: for
+// u = min(p, 1 - p) (h(p) = h(u), and 1 - p is exact for p >= 1/2) in the octave
+// [2^e, 2^(e+1)), e = -1 .. -kOctaves, the tangent at the middle of the 1/kParts of the octave
+// holding u. Its gap is at most (w/2)^2 max|h''| / 2 with w = 2^e / kParts and
+// |h''| = 1 / (u (1 - u)) <= 2^(1-e): 2^e / (4 kParts^2) <= 3.1e-5 nats (1.5e-5 for e = -2,
+// halving with each octave below). Each tangent is kept as intercept + slope u; its rounding,
+// and binary_entropy's, are ~1e-16 nats, far inside the margin added.
+class EntropyTangents {
+ public:
+  static const EntropyTangents& table();  // built once per process
+  // >= binary_entropy(p) as computed, for p in [0, 1]; +infinity when min(p, 1 - p) is below
+  // 2^-kOctaves (or 0).
+  double bound(double p) const {
+    const double u = p > 0.5 ? 1 - p : p;
+    const uint64_t bits = std::bit_cast<uint64_t>(u);
+    const int octave = 1022 - static_cast<int>(bits >> 52);  // u in [2^(-1-octave), 2^-octave)
+    if (!(u > 0) || octave < 0 || octave >= kOctaves)
+      return std::numeric_limits<double>::infinity();
+    const Tangent& t =
+        tangents_[octave * kParts + static_cast<int>((bits >> (52 - kPartBits)) & (kParts - 1))];
+    return t.intercept + t.slope * u + kMargin;
+  }
+
+ private:
+  EntropyTangents();
+  static constexpr int kOctaves = 60, kPartBits = 6, kParts = 1 << kPartBits;
+  static constexpr double kMargin = 1e-12;
+  struct Tangent {
+    double intercept, slope;
+  };
+  Tangent tangents_[kOctaves * kParts];
+};
+
 // The expected entropy reduction of one scene is the mutual information between the target's
 // cell X and the scene's answer Z. The answer depends on X only through the ring of the field
 // of view X lies in (centre, edge, corner) or "outside", so I(X; Z) = I(G; Z) for G with the
@@ -66,20 +101,32 @@ class SceneInformation {
   // mass[k] = M_k, the belief mass in ring k of the field of view.
   double gain(const double mass[3]) const { return gain(split(mass)); }
   // P(z+), the scene's probability of answering "present" (clamped to [0, 1]).
-  double p_present(const double mass[3]) const;
+  double p_present(const double mass[3]) const {
+    const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
+    const double present = mass[0] * present_[0] + mass[1] * present_[1] + mass[2] * present_[2] +
+                           rest * false_positive_;
+    return std::clamp(present, 0.0, 1.0);
+  }
   // The gain's two parts: P(z+), and the answer's entropy given the target's ring,
   // sum_k M_k h(L_k) + (1 - m) h(fp). gain = h(present) - given_ring, its only logarithms h's.
+  // (Inline, as p_present: the planners take millions a run.)
   struct Split {
     double present, given_ring;
   };
-  Split split(const double mass[3]) const;
+  Split split(const double mass[3]) const {
+    const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
+    const double given_ring = mass[0] * entropy_[0] + mass[1] * entropy_[1] +
+                              mass[2] * entropy_[2] + rest * empty_entropy_;
+    return {p_present(mass), given_ring};
+  }
   static double gain(const Split& s) { return binary_entropy(s.present) - s.given_ring; }
   // >= gain(s) as computed, within 3.1e-5 nats of it, without a logarithm: a bound that
   // settles most comparisons between gains before either is taken (+infinity when P(z+) or
-  // 1 - P(z+) is below 2^-60, or 0).
-  static double gain_bound(const Split& s) { return entropy_bound(s.present) - s.given_ring; }
-  // >= binary_entropy(p) as computed, for p in [0, 1] (see gain_bound).
-  static double entropy_bound(double p);
+  // 1 - P(z+) is below 2^-60, or 0). Rounding is monotonic, so a gain's bound less any
+  // quantity is at least the gain less it, and the same holds for a quotient by a time.
+  double gain_bound(const Split& s) const {
+    return entropy_tangents_->bound(s.present) - s.given_ring;
+  }
   // >= gain(mass) for every split over the rings of every effective mass sum_k M_k v_k up to
   // `effective_mass`, allowing for rounding.
   double bound(double effective_mass) const;
@@ -94,6 +141,7 @@ class SceneInformation {
 
   double visibility_[3], present_[3], entropy_[3];
   double true_positive_, false_positive_, empty_entropy_;
+  const EntropyTangents* entropy_tangents_ = &EntropyTangents::table();
   static constexpr int kTangents = 48;
   // The gains are differences of O(1) terms: 1e-12 nats covers their rounding many times over.
   static constexpr double kRounding = 1e-12;
