@@ -207,6 +207,58 @@ TEST(Lookahead, ANarrowerBeamNeverPlansAHigherRate) {
   EXPECT_GT(cut, 0);
 }
 
+// The planner takes a leaf's gains only where their bounds could change its choice: the same
+// choice, rate and first-action plans, to the last bit, as taking every gain of the tree, for
+// horizons 1 to 3 and beams of 3, 8 and every cell. The beliefs are a search's: a prior flat
+// within rooms (as the KB's), or smooth, then up to 12 scenes at random viewpoints answered
+// by the model for a random target. Flat rooms give exact ties between mirrored viewpoints,
+// and such beliefs give gains closer than the bounds' slack (3e-5 nats), which the bounds
+// cannot settle. Such a leaf is about one in 5 000 (the office ablation meets thousands a run),
+// and few of them reach the root's plans: 3000 cases are needed for taking only the largest
+// bound's gain to fail here.
+TEST(Lookahead, PruningTheLeavesChangesNothing) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < 3000; ++i) {
+    const RandomCase r = random_case(rng, i);
+    const GridMap map = i % 2 ? row_of_rooms({"a", "b", "c"}, 5, 5) : random_floor(rng);
+    Eigen::VectorXd prior(map.cells());
+    std::vector<double> room(static_cast<size_t>(map.rooms()));
+    for (double& w : room) w = u(rng) < 0.3 ? 0.0 : u(rng);
+    room[0] += 0.1;
+    for (int c = 0; c < map.cells(); ++c)
+      prior[c] = i % 3 == 2 ? u(rng) : room[static_cast<size_t>(map.room_of(c))];
+    CellBelief belief(prior);
+    const int target = static_cast<int>(rng() % map.cells());
+    const int scenes = static_cast<int>(rng() % 13);
+    for (int s = 0; s < scenes; ++s) {
+      const int viewpoint = static_cast<int>(rng() % map.cells());
+      const int ring = map.ring_in_view(viewpoint, target);
+      const double p =
+          ring < 0 ? r.model.false_positive : r.model.p_present(r.model.visibility.of_ring(ring));
+      belief.observe_scene(map.field_of_view(viewpoint), r.model, u(rng) < p);
+    }
+    const int robot = static_cast<int>(rng() % map.cells());
+    const SearchContext context{map, belief, r.model, robot, i % 5 == 0 ? 0.0 : r.move_time};
+    const int width = std::vector<int>{3, 8, 1000}[i % 3];
+    if (width == 1000 && map.cells() > 12) continue;
+    for (int h = 1; h <= 3; ++h) {
+      LookaheadPolicy pruned(h, width), full(h, width, nullptr, false);
+      ASSERT_EQ(pruned.next_scene(context), full.next_scene(context)) << "case " << i << " H " << h;
+      ASSERT_EQ(pruned.last_rate(), full.last_rate()) << "case " << i << " H " << h;
+      const auto& p = pruned.last_first_actions();
+      const auto& f = full.last_first_actions();
+      ASSERT_EQ(p.size(), f.size());
+      for (size_t a = 0; a < p.size(); ++a) {
+        ASSERT_EQ(p[a].cell, f[a].cell);
+        ASSERT_EQ(p[a].information, f[a].information) << "case " << i << " H " << h;
+        ASSERT_EQ(p[a].time, f[a].time) << "case " << i << " H " << h;
+        ASSERT_EQ(p[a].value, f[a].value) << "case " << i << " H " << h;
+      }
+    }
+  }
+}
+
 TEST(Lookahead, RejectsBadSettings) {
   EXPECT_THROW(LookaheadPolicy(0, 4), std::invalid_argument);
   EXPECT_THROW(LookaheadPolicy(5, 4), std::invalid_argument);

@@ -10,8 +10,8 @@
 
 namespace aspomdp {
 
-LookaheadPolicy::LookaheadPolicy(int horizon, int width, const std::atomic<int>* stop)
-    : horizon_(horizon), width_(width), stop_(stop) {
+LookaheadPolicy::LookaheadPolicy(int horizon, int width, const std::atomic<int>* stop, bool prune)
+    : horizon_(horizon), width_(width), stop_(stop), prune_(prune) {
   if (horizon < 1 || horizon > kMaxHorizon)
     throw std::invalid_argument("lookahead horizon must lie in [1, 4]");
   if (width < 1) throw std::invalid_argument("lookahead width must be at least 1");
@@ -46,24 +46,33 @@ void LookaheadPolicy::choose_candidates(const SearchContext& context) {
   }
 }
 
-// The cells any candidate sees, once: each candidate's field of view as indices into them, and
-// the likelihood of each answer of each candidate's scene for each of them (Eq. 6's factors).
+// The cells any candidate sees, once: each candidate's field of view as indices into them,
+// ring by ring (in the field of view's order within a ring, the order its masses are summed
+// in), and the likelihood of each answer of each candidate's scene for each of them (Eq. 6's
+// factors).
 void LookaheadPolicy::index_seen_cells(const SearchContext& context) {
   const GridMap& map = context.map;
   seen_cells_.clear();
-  std::vector<int> index(static_cast<size_t>(map.cells()), -1);
+  cell_index_.resize(static_cast<size_t>(map.cells()), -1);
   const size_t k = candidates_.size();
-  views_.assign(k, {});
+  view_cells_.clear();
+  view_begin_.assign(1, 0);
   for (size_t a = 0; a < k; ++a) {
-    for (const FovCell& f : map.field_of_view(candidates_[a])) {
-      int& i = index[static_cast<size_t>(f.cell)];
-      if (i < 0) {
-        i = static_cast<int>(seen_cells_.size());
-        seen_cells_.push_back(f.cell);
+    const std::vector<FovCell>& fov = map.field_of_view(candidates_[a]);
+    for (int ring = 0; ring < 3; ++ring) {
+      for (const FovCell& f : fov) {
+        if (f.ring != ring) continue;
+        int& i = cell_index_[static_cast<size_t>(f.cell)];
+        if (i < 0) {
+          i = static_cast<int>(seen_cells_.size());
+          seen_cells_.push_back(f.cell);
+        }
+        view_cells_.push_back(i);
       }
-      views_[a].push_back({i, f.ring});
+      view_begin_.push_back(static_cast<int>(view_cells_.size()));
     }
   }
+  for (int c : seen_cells_) cell_index_[static_cast<size_t>(c)] = -1;  // clean for the next
   const size_t n = seen_cells_.size();
   answer_likelihood_.resize(2 * k * n);
   for (size_t a = 0; a < k; ++a) {
@@ -86,29 +95,55 @@ void LookaheadPolicy::index_seen_cells(const SearchContext& context) {
 // answers. The posterior weights of the seen cells are carried down the path, one level a
 // depth: each child multiplies its parent's by its answer's likelihoods (Eq. 6), in the order
 // the answers came, so they equal the product over the path recomputed at every node.
+//
+// A node at the last depth (below the root) only needs its best choice's information at each
+// rate evaluate() asks about: its choices keep the gain's parts and bound, and best_leaf takes
+// the logarithms of those the bound cannot rule out.
 void LookaheadPolicy::expand(int node, int depth, double normaliser) {
   const SceneInformation& info = *info_;
   const int k = static_cast<int>(candidates_.size());
   stop_if_set(stop_);
-  const int first = static_cast<int>(choices_.size());
+  const bool last = depth + 1 == horizon_;
+  const bool leaf = prune_ && last && depth > 0;
+  const int first = static_cast<int>(leaf ? leaf_upper_.size() : choices_.size());
   nodes_[node].first_choice = first;
-  choices_.resize(choices_.size() + static_cast<size_t>(k));
+  nodes_[node].leaf = leaf;
+  if (leaf) {
+    leaf_split_.resize(leaf_split_.size() + static_cast<size_t>(k));
+    leaf_upper_.resize(leaf_upper_.size() + static_cast<size_t>(k));
+    leaf_exact_.resize(leaf_exact_.size() + static_cast<size_t>(k));
+  } else {
+    choices_.resize(choices_.size() + static_cast<size_t>(k));
+  }
   const int from = nodes_[node].robot + 1;
   const size_t n = seen_cells_.size();
   const double* weights = &level_weights_[static_cast<size_t>(depth) * n];
   for (int a = 0; a < k; ++a) {
-    double mass[3] = {0, 0, 0};
-    for (const SeenCell& v : views_[static_cast<size_t>(a)]) mass[v.ring] += weights[v.index];
-    for (double& m : mass) m /= normaliser;
-    choices_[first + a] = {info.gain(mass), travel_[static_cast<size_t>(from * k + a)],
-                           info.p_present(mass), -1};
+    double mass[3];
+    for (int ring = 0; ring < 3; ++ring) {
+      double m = 0;
+      for (int j = view_begin_[3 * a + ring]; j < view_begin_[3 * a + ring + 1]; ++j)
+        m += weights[view_cells_[static_cast<size_t>(j)]];
+      mass[ring] = m / normaliser;
+    }
+    const SceneInformation::Split split = info.split(mass);
+    if (leaf) {
+      const auto i = static_cast<size_t>(first + a);
+      leaf_split_[i] = split;
+      leaf_upper_[i] = info.gain_bound(split);
+      leaf_exact_[i] = 0;
+    } else {
+      choices_[static_cast<size_t>(first + a)] = {SceneInformation::gain(split),
+                                                  travel_[static_cast<size_t>(from * k + a)],
+                                                  split.present, -1};
+    }
   }
-  if (depth + 1 == horizon_) return;
+  if (last) return;
   for (int a = 0; a < k; ++a) {
     const int children = static_cast<int>(nodes_.size());
     choices_[first + a].children = children;
-    nodes_.push_back({a, -1});
-    nodes_.push_back({a, -1});
+    nodes_.push_back({a, -1, false});
+    nodes_.push_back({a, -1, false});
     const double p_present = choices_[first + a].p_present;
     for (int z = 0; z < 2; ++z) {
       const double p = z == 1 ? p_present : 1 - p_present;
@@ -140,16 +175,62 @@ LookaheadPolicy::PlanValue LookaheadPolicy::plan_after(const Choice& c, double r
   return plan;
 }
 
+// A last-depth node's best choice by evaluate()'s rule (the largest I - rate time, ties to the
+// lower cell), from exact gains. A choice's bound less rate time is at least its value
+// (rounding is monotonic), so a choice whose bound's value is below the best exact one can
+// neither win nor tie. The open choice of the largest bound is taken first: after it, few
+// others' bounds reach the best value.
+LookaheadPolicy::PlanValue LookaheadPolicy::best_leaf(const Node& node, double rate) {
+  const size_t k = candidates_.size();
+  const auto first = static_cast<size_t>(node.first_choice);
+  const double* time = &travel_[static_cast<size_t>(node.robot + 1) * k];
+  double* upper = &leaf_upper_[first];
+  char* exact = &leaf_exact_[first];
+  const SceneInformation::Split* split = &leaf_split_[first];
+  double* value = leaf_values_.data();
+  for (size_t a = 0; a < k; ++a) value[a] = upper[a] - rate * time[a];
+  int chosen = -1, open = -1;  // the best exact choice; the open one of the largest bound
+  auto better = [&](size_t a) {
+    return chosen < 0 || value[a] > value[chosen] ||
+           (value[a] == value[chosen] && candidates_[a] < candidates_[chosen]);
+  };
+  for (size_t a = 0; a < k; ++a) {
+    if (exact[a]) {
+      if (better(a)) chosen = static_cast<int>(a);
+    } else if (open < 0 || value[a] > value[open]) {
+      open = static_cast<int>(a);
+    }
+  }
+  auto take = [&](size_t a) {
+    upper[a] = SceneInformation::gain(split[a]);
+    exact[a] = 1;
+    value[a] = upper[a] - rate * time[a];
+    if (better(a)) chosen = static_cast<int>(a);
+  };
+  if (open >= 0 && (chosen < 0 || !(value[open] < value[chosen]))) {
+    take(static_cast<size_t>(open));
+    for (size_t a = 0; a < k; ++a) {
+      if (!exact[a] && !(value[a] < value[chosen])) take(a);
+    }
+  }
+  return {value[chosen], upper[chosen], time[chosen]};
+}
+
 // Expectimax of E[I] - rate E[time] at every node, the root's last. A node's children come
 // after it (expand numbers them so), so one pass from the last node back has each child's
 // value ready when its parent needs it.
 LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(double rate) {
   node_value_.resize(nodes_.size());
+  leaf_values_.resize(candidates_.size());
   const int k = static_cast<int>(candidates_.size());
   for (size_t node = nodes_.size(); node-- > 0;) {
     if (node % 1024 == 0) stop_if_set(stop_);
     const int first = nodes_[node].first_choice;
     if (first < 0) continue;  // an answer that cannot come
+    if (nodes_[node].leaf) {
+      node_value_[node] = best_leaf(nodes_[node], rate);
+      continue;
+    }
     PlanValue result{-std::numeric_limits<double>::infinity(), 0, 0};
     int chosen = -1;
     for (int a = 0; a < k; ++a) {
@@ -169,8 +250,11 @@ LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(double rate) {
 int LookaheadPolicy::next_scene(const SearchContext& context) {
   info_ = &SceneInformation::cached(context.model);
   choose_candidates(context);
-  nodes_.assign(1, {-1, -1});
+  nodes_.assign(1, {-1, -1, false});
   choices_.clear();
+  leaf_split_.clear();
+  leaf_upper_.clear();
+  leaf_exact_.clear();
   index_seen_cells(context);
   expand(0, 0, context.belief.total_weight());
   // Dinkelbach: from rate 0 (the plan of most information) each step's plan has a ratio at

@@ -15,6 +15,12 @@
 // Exact when `width` is at least the number of cells. Otherwise every node chooses among the
 // `width` viewpoints of the best one-step value at the root (a beam: the tree has
 // (2 width)^(H-1) nodes), which is how it stays fast on the paper's maps.
+//
+// Most of the tree's nodes are leaves (the last depth), and a leaf's value at a rate needs the
+// information of its best choice alone. A leaf's choices keep a logarithm-free bound on their
+// information (SceneInformation::gain_bound, within 3.1e-5 nats) and take the logarithms only
+// when the bound cannot rule the choice out: the values, and so the choices, are the same to
+// the last bit as with every information taken (tested), at a fraction of the logarithms.
 #pragma once
 
 #include <atomic>
@@ -29,8 +35,11 @@ class LookaheadPolicy final : public SearchPolicy {
  public:
   static constexpr int kMaxHorizon = 4;
   // horizon in [1, kMaxHorizon], width >= 1. `stop` is read while a decision expands and
-  // weighs its tree (non-zero throws Interrupted; null: never stop).
-  LookaheadPolicy(int horizon, int width, const std::atomic<int>* stop = nullptr);
+  // weighs its tree (non-zero throws Interrupted; null: never stop). Without `prune` every
+  // gain of the tree is taken exactly (the reference the pruned planner is tested against;
+  // both choose alike).
+  LookaheadPolicy(int horizon, int width, const std::atomic<int>* stop = nullptr,
+                  bool prune = true);
   int next_scene(const SearchContext& context) override;
   std::string name() const override { return "lookahead"; }
 
@@ -47,17 +56,14 @@ class LookaheadPolicy final : public SearchPolicy {
   int width() const { return width_; }
 
  private:
-  struct SeenCell {  // a cell of a candidate's field of view
-    int index;       // into seen_cells_
-    int ring;
-  };
   struct Choice {  // one action at one node
     double information, time, p_present;
     int children;  // index of the absent child; present is next (or -1 at the last depth)
   };
   struct Node {
     int robot;         // index into candidates_, or -1 for the root's own position
-    int first_choice;  // choices_[first_choice + k] for candidate k
+    int first_choice;  // choices_[first_choice + k] (leaf_*_ at a leaf) for candidate k
+    bool leaf;         // a last-depth node below the root, its gains taken as best_leaf needs
   };
   struct PlanValue {
     double value, information, time;
@@ -68,9 +74,11 @@ class LookaheadPolicy final : public SearchPolicy {
   void expand(int node, int depth, double normaliser);
   PlanValue evaluate(double rate);
   PlanValue plan_after(const Choice& c, double rate) const;
+  PlanValue best_leaf(const Node& node, double rate);
 
   int horizon_, width_;
   const std::atomic<int>* stop_;
+  bool prune_;
   const SceneInformation* info_ = nullptr;  // this decision's (SceneInformation::cached)
   std::vector<int> candidates_;
   Eigen::VectorXd gains_;              // one-step information of every viewpoint
@@ -78,11 +86,20 @@ class LookaheadPolicy final : public SearchPolicy {
   std::vector<double> travel_;         // [from + 1][to] over candidates; row 0 from the robot
   std::vector<Node> nodes_;
   std::vector<Choice> choices_;
-  std::vector<PlanValue> node_value_;         // each node's best plan at the rate last evaluated
-  std::vector<int> seen_cells_;               // every cell some candidate sees
-  std::vector<std::vector<SeenCell>> views_;  // per candidate, its field of view in order
-  std::vector<double> answer_likelihood_;     // [candidate][absent, present][seen cell]
-  std::vector<double> level_weights_;         // [depth][seen cell]: posterior weights
+  // The leaves' choices (at last-depth nodes below the root): the gain's parts, the gain's
+  // bound until it is taken exactly and then the gain, and whether it is.
+  std::vector<SceneInformation::Split> leaf_split_;
+  std::vector<double> leaf_upper_;
+  std::vector<char> leaf_exact_;
+  std::vector<double> leaf_values_;    // best_leaf's buffer: each choice's value or bound
+  std::vector<PlanValue> node_value_;  // each node's best plan at the rate last evaluated
+  std::vector<int> seen_cells_;        // every cell some candidate sees
+  std::vector<int> cell_index_;        // cell -> index into seen_cells_, -1 between decisions
+  // Candidate a's field of view in ring r, as indices into seen_cells_:
+  // view_cells_[view_begin_[3a + r] .. view_begin_[3a + r + 1]).
+  std::vector<int> view_cells_, view_begin_;
+  std::vector<double> answer_likelihood_;  // [candidate][absent, present][seen cell]
+  std::vector<double> level_weights_;      // [depth][seen cell]: posterior weights
   std::vector<FirstAction> first_actions_;
   double rate_ = 0;
   DistancesFrom distances_;
