@@ -105,13 +105,13 @@ void LookaheadPolicy::expand(int node, int depth, double normaliser) {
   stop_if_set(stop_);
   const bool last = depth + 1 == horizon_;
   const bool leaf = prune_ && last && depth > 0;
-  const int first = static_cast<int>(leaf ? leaf_upper_.size() : choices_.size());
+  const int first = static_cast<int>(leaf ? leaf_split_.size() : choices_.size());
   nodes_[node].first_choice = first;
   nodes_[node].leaf = leaf;
   if (leaf) {
     leaf_split_.resize(leaf_split_.size() + static_cast<size_t>(k));
-    leaf_upper_.resize(leaf_upper_.size() + static_cast<size_t>(k));
-    leaf_exact_.resize(leaf_exact_.size() + static_cast<size_t>(k));
+    leaf_bound_.resize(leaf_bound_.size() + static_cast<size_t>(k));
+    leaf_gain_.resize(leaf_gain_.size() + static_cast<size_t>(k));
   } else {
     choices_.resize(choices_.size() + static_cast<size_t>(k));
   }
@@ -130,8 +130,8 @@ void LookaheadPolicy::expand(int node, int depth, double normaliser) {
     if (leaf) {
       const auto i = static_cast<size_t>(first + a);
       leaf_split_[i] = split;
-      leaf_upper_[i] = info.gain_bound(split);
-      leaf_exact_[i] = 0;
+      leaf_bound_[i] = info.gain_bound(split);
+      leaf_gain_[i] = -std::numeric_limits<double>::infinity();
     } else {
       choices_[static_cast<size_t>(first + a)] = {SceneInformation::gain(split),
                                                   travel_[static_cast<size_t>(from * k + a)],
@@ -178,42 +178,59 @@ LookaheadPolicy::PlanValue LookaheadPolicy::plan_after(const Choice& c, double r
 // A last-depth node's best choice by evaluate()'s rule (the largest I - rate time, ties to the
 // lower cell), from exact gains. A choice's bound less rate time is at least its value
 // (rounding is monotonic), so a choice whose bound's value is below the best exact one can
-// neither win nor tie. The open choice of the largest bound is taken first: after it, few
-// others' bounds reach the best value.
+// neither win nor tie. A choice is either open (its bound in leaf_bound_, -inf in leaf_gain_)
+// or taken (the reverse), so the largest of each kind is a maximum without a branch; in most
+// passes after the first the best taken choice's value beats every open bound, and only its
+// cell is looked for. Otherwise the open choice of the largest bound is taken first: after
+// it, few others' bounds reach the best value.
 LookaheadPolicy::PlanValue LookaheadPolicy::best_leaf(const Node& node, double rate) {
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
   const size_t k = candidates_.size();
   const auto first = static_cast<size_t>(node.first_choice);
   const double* time = &travel_[static_cast<size_t>(node.robot + 1) * k];
-  double* upper = &leaf_upper_[first];
-  char* exact = &leaf_exact_[first];
+  double* bound = &leaf_bound_[first];
+  double* gain = &leaf_gain_[first];
   const SceneInformation::Split* split = &leaf_split_[first];
-  double* value = leaf_values_.data();
-  for (size_t a = 0; a < k; ++a) value[a] = upper[a] - rate * time[a];
-  int chosen = -1, open = -1;  // the best exact choice; the open one of the largest bound
+  double* value = leaf_values_.data();  // of the taken choices (kNone for the open)
+  double* open = value + k;             // bounds' values of the open choices (kNone if taken)
+  double best_value = kNone, best_open = kNone;
+  for (size_t a = 0; a < k; ++a) {
+    const double cost = rate * time[a];
+    value[a] = gain[a] - cost;
+    open[a] = bound[a] - cost;
+    best_value = std::max(best_value, value[a]);
+    best_open = std::max(best_open, open[a]);
+  }
+  int chosen = -1;
   auto better = [&](size_t a) {
     return chosen < 0 || value[a] > value[chosen] ||
            (value[a] == value[chosen] && candidates_[a] < candidates_[chosen]);
   };
-  for (size_t a = 0; a < k; ++a) {
-    if (exact[a]) {
-      if (better(a)) chosen = static_cast<int>(a);
-    } else if (open < 0 || value[a] > value[open]) {
-      open = static_cast<int>(a);
+  if (best_open < best_value) {
+    for (size_t a = 0; a < k; ++a) {
+      if (value[a] == best_value && better(a)) chosen = static_cast<int>(a);
     }
+    return {value[chosen], gain[chosen], time[chosen]};
+  }
+  for (size_t a = 0; a < k; ++a) {
+    if (value[a] != kNone && better(a)) chosen = static_cast<int>(a);
   }
   auto take = [&](size_t a) {
-    upper[a] = SceneInformation::gain(split[a]);
-    exact[a] = 1;
-    value[a] = upper[a] - rate * time[a];
+    gain[a] = SceneInformation::gain(split[a]);
+    bound[a] = kNone;
+    value[a] = gain[a] - rate * time[a];
+    open[a] = kNone;
     if (better(a)) chosen = static_cast<int>(a);
   };
-  if (open >= 0 && (chosen < 0 || !(value[open] < value[chosen]))) {
-    take(static_cast<size_t>(open));
-    for (size_t a = 0; a < k; ++a) {
-      if (!exact[a] && !(value[a] < value[chosen])) take(a);
-    }
+  size_t top = 0;  // the open choice of the largest bound
+  for (size_t a = 1; a < k; ++a) {
+    if (open[a] > open[top]) top = a;
   }
-  return {value[chosen], upper[chosen], time[chosen]};
+  take(top);
+  for (size_t a = 0; a < k; ++a) {
+    if (open[a] != kNone && !(open[a] < value[chosen])) take(a);
+  }
+  return {value[chosen], gain[chosen], time[chosen]};
 }
 
 // Expectimax of E[I] - rate E[time] at every node, the root's last. A node's children come
@@ -221,7 +238,7 @@ LookaheadPolicy::PlanValue LookaheadPolicy::best_leaf(const Node& node, double r
 // value ready when its parent needs it.
 LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(double rate) {
   node_value_.resize(nodes_.size());
-  leaf_values_.resize(candidates_.size());
+  leaf_values_.resize(2 * candidates_.size());
   const int k = static_cast<int>(candidates_.size());
   for (size_t node = nodes_.size(); node-- > 0;) {
     if (node % 1024 == 0) stop_if_set(stop_);
@@ -253,8 +270,8 @@ int LookaheadPolicy::next_scene(const SearchContext& context) {
   nodes_.assign(1, {-1, -1, false});
   choices_.clear();
   leaf_split_.clear();
-  leaf_upper_.clear();
-  leaf_exact_.clear();
+  leaf_bound_.clear();
+  leaf_gain_.clear();
   index_seen_cells(context);
   expand(0, 0, context.belief.total_weight());
   // Dinkelbach: from rate 0 (the plan of most information) each step's plan has a ratio at

@@ -86,12 +86,12 @@ class LookaheadPolicy final : public SearchPolicy {
   std::vector<double> travel_;         // [from + 1][to] over candidates; row 0 from the robot
   std::vector<Node> nodes_;
   std::vector<Choice> choices_;
-  // The leaves' choices (at last-depth nodes below the root): the gain's parts, the gain's
-  // bound until it is taken exactly and then the gain, and whether it is.
+  // The leaves' choices (at last-depth nodes below the root): the gain's parts, and the gain's
+  // bound while the gain is not taken (then -inf) or the gain once taken (-inf before).
   std::vector<SceneInformation::Split> leaf_split_;
-  std::vector<double> leaf_upper_;
-  std::vector<char> leaf_exact_;
-  std::vector<double> leaf_values_;    // best_leaf's buffer: each choice's value or bound
+  std::vector<double> leaf_bound_, leaf_gain_;
+  std::vector<double> leaf_values_;    // best_leaf's buffer: the choices' values and bounds'
+
   std::vector<PlanValue> node_value_;  // each node's best plan at the rate last evaluated
   std::vector<int> seen_cells_;        // every cell some candidate sees
   std::vector<int> cell_index_;        // cell -> index into seen_cells_, -1 between decisions
