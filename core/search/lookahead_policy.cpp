@@ -108,6 +108,7 @@ void LookaheadPolicy::expand(int node, int depth, double normaliser) {
   const int first = static_cast<int>(leaf ? leaf_split_.size() : choices_.size());
   nodes_[node].first_choice = first;
   nodes_[node].leaf = leaf;
+  nodes_[node].above_leaves = prune_ && depth + 2 == horizon_ && depth > 0;
   if (leaf) {
     leaf_split_.resize(leaf_split_.size() + static_cast<size_t>(k));
     leaf_bound_.resize(leaf_bound_.size() + static_cast<size_t>(k));
@@ -138,12 +139,23 @@ void LookaheadPolicy::expand(int node, int depth, double normaliser) {
                                                   split.present, -1};
     }
   }
+  if (leaf) {  // the leaf's bound at any rate: its largest bound, its shortest time
+    const double* bound = &leaf_bound_[static_cast<size_t>(first)];
+    const double* time = &travel_[static_cast<size_t>(from * k)];
+    double top = bound[0], shortest = time[0];
+    for (int a = 1; a < k; ++a) {
+      top = std::max(top, bound[a]);
+      shortest = std::min(shortest, time[a]);
+    }
+    leaf_top_[static_cast<size_t>(node)] = {top, shortest};
+  }
   if (last) return;
   for (int a = 0; a < k; ++a) {
     const int children = static_cast<int>(nodes_.size());
     choices_[first + a].children = children;
-    nodes_.push_back({a, -1, false});
-    nodes_.push_back({a, -1, false});
+    nodes_.push_back({a, -1, false, false});
+    nodes_.push_back({a, -1, false, false});
+    leaf_top_.resize(nodes_.size());
     const double p_present = choices_[first + a].p_present;
     for (int z = 0; z < 2; ++z) {
       const double p = z == 1 ? p_present : 1 - p_present;
@@ -233,24 +245,77 @@ LookaheadPolicy::PlanValue LookaheadPolicy::best_leaf(const Node& node, double r
   return {value[chosen], gain[chosen], time[chosen]};
 }
 
+// The leaves below choice `c` valued at `rate`, for plan_after.
+void LookaheadPolicy::value_leaves(const Choice& c, double rate) {
+  if (c.children < 0) return;
+  for (int z = 0; z < 2; ++z) {
+    const Node& child = nodes_[static_cast<size_t>(c.children + z)];
+    if (child.leaf && child.first_choice >= 0)
+      node_value_[static_cast<size_t>(c.children + z)] = best_leaf(child, rate);
+  }
+}
+
+// The best plan at a node above leaves (below the root): a choice's plan with each leaf's
+// value replaced by the leaf's bound, its largest gain bound less rate times its shortest
+// time, is at least the plan's value (every leaf choice's value is at most that, and the
+// plan's sum is monotonic in it, as p >= 0). So the choices are valued exactly in the order
+// of their bounds until the best value beats every bound left: the others can neither win nor
+// tie, and their leaves are not valued at this rate.
+LookaheadPolicy::PlanValue LookaheadPolicy::best_above_leaves(const Node& node, double rate) {
+  const size_t k = candidates_.size();
+  for (size_t a = 0; a < k; ++a) {
+    const Choice& c = choices_[static_cast<size_t>(node.first_choice) + a];
+    double value = c.information - rate * c.time;  // plan_after's sum, in its order
+    for (int z = 0; z < 2; ++z) {
+      const auto child = static_cast<size_t>(c.children + z);
+      if (nodes_[child].first_choice < 0) continue;
+      const double p = z == 1 ? c.p_present : 1 - c.p_present;
+      value += p * (leaf_top_[child].bound - rate * leaf_top_[child].time);
+    }
+    above_bound_[a] = value;
+  }
+  PlanValue result{-std::numeric_limits<double>::infinity(), 0, 0};
+  int chosen = -1;
+  for (;;) {
+    int top = -1;
+    for (size_t a = 0; a < k; ++a) {
+      if (above_bound_[a] != kTaken && (top < 0 || above_bound_[a] > above_bound_[top]))
+        top = static_cast<int>(a);
+    }
+    if (top < 0 || (chosen >= 0 && above_bound_[top] < result.value)) break;
+    above_bound_[top] = kTaken;
+    const Choice& c = choices_[static_cast<size_t>(node.first_choice + top)];
+    value_leaves(c, rate);
+    const PlanValue plan = plan_after(c, rate);
+    if (chosen < 0 || plan.value > result.value ||
+        (plan.value == result.value && candidates_[top] < candidates_[chosen])) {
+      result = plan;
+      chosen = top;
+    }
+  }
+  return result;
+}
+
 // Expectimax of E[I] - rate E[time] at every node, the root's last. A node's children come
 // after it (expand numbers them so), so one pass from the last node back has each child's
-// value ready when its parent needs it.
+// value ready when its parent needs it; leaves are valued when their parent needs them.
 LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(double rate) {
   node_value_.resize(nodes_.size());
   leaf_values_.resize(2 * candidates_.size());
+  above_bound_.resize(candidates_.size());
   const int k = static_cast<int>(candidates_.size());
   for (size_t node = nodes_.size(); node-- > 0;) {
     if (node % 1024 == 0) stop_if_set(stop_);
     const int first = nodes_[node].first_choice;
-    if (first < 0) continue;  // an answer that cannot come
-    if (nodes_[node].leaf) {
-      node_value_[node] = best_leaf(nodes_[node], rate);
+    if (first < 0 || nodes_[node].leaf) continue;  // an answer that cannot come; a leaf
+    if (nodes_[node].above_leaves) {
+      node_value_[node] = best_above_leaves(nodes_[node], rate);
       continue;
     }
     PlanValue result{-std::numeric_limits<double>::infinity(), 0, 0};
     int chosen = -1;
     for (int a = 0; a < k; ++a) {
+      value_leaves(choices_[first + a], rate);
       const PlanValue plan = plan_after(choices_[first + a], rate);
       // Ties go to the lower cell, as in the one-step policy.
       if (chosen < 0 || plan.value > result.value ||
@@ -267,7 +332,8 @@ LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(double rate) {
 int LookaheadPolicy::next_scene(const SearchContext& context) {
   info_ = &SceneInformation::cached(context.model);
   choose_candidates(context);
-  nodes_.assign(1, {-1, -1, false});
+  nodes_.assign(1, {-1, -1, false, false});
+  leaf_top_.resize(1);
   choices_.clear();
   leaf_split_.clear();
   leaf_bound_.clear();

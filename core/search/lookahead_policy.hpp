@@ -24,6 +24,7 @@
 #pragma once
 
 #include <atomic>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -63,7 +64,11 @@ class LookaheadPolicy final : public SearchPolicy {
   struct Node {
     int robot;         // index into candidates_, or -1 for the root's own position
     int first_choice;  // choices_[first_choice + k] (leaf_*_ at a leaf) for candidate k
-    bool leaf;         // a last-depth node below the root, its gains taken as best_leaf needs
+    bool leaf;          // a last-depth node below the root, its gains taken as best_leaf needs
+    bool above_leaves;  // below the root, its children leaves: valued by best_above_leaves
+  };
+  struct LeafTop {  // a leaf's largest gain bound and shortest time
+    double bound, time;
   };
   struct PlanValue {
     double value, information, time;
@@ -75,6 +80,9 @@ class LookaheadPolicy final : public SearchPolicy {
   PlanValue evaluate(double rate);
   PlanValue plan_after(const Choice& c, double rate) const;
   PlanValue best_leaf(const Node& node, double rate);
+  void value_leaves(const Choice& c, double rate);
+  PlanValue best_above_leaves(const Node& node, double rate);
+  static constexpr double kTaken = -std::numeric_limits<double>::infinity();
 
   int horizon_, width_;
   const std::atomic<int>* stop_;
@@ -91,6 +99,8 @@ class LookaheadPolicy final : public SearchPolicy {
   std::vector<SceneInformation::Split> leaf_split_;
   std::vector<double> leaf_bound_, leaf_gain_;
   std::vector<double> leaf_values_;    // best_leaf's buffer: the choices' values and bounds'
+  std::vector<LeafTop> leaf_top_;      // per node (set at leaves)
+  std::vector<double> above_bound_;    // best_above_leaves' buffer: the plans' bounds
 
   std::vector<PlanValue> node_value_;  // each node's best plan at the rate last evaluated
   std::vector<int> seen_cells_;        // every cell some candidate sees
