@@ -322,6 +322,40 @@ TEST(PolicyKernel, ScoresConvolveTheBeliefWithinTheRoom) {
   }
 }
 
+// The scores are the window's sum in for_each_in_window's order (rows, then columns), each
+// weight its orbit's: bit for bit, for radii 0 to 3 (1 and 2 unrolled, 0 and 3 not) on random
+// floors and beliefs.
+TEST(PolicyKernel, ScoresAreTheWindowSumsInOrder) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const SceneSensorModel model;
+  for (int i = 0; i < 200; ++i) {
+    const GridMap map = random_floor(rng);
+    Eigen::VectorXd prior(map.cells());
+    for (int c = 0; c < map.cells(); ++c) prior[c] = u(rng) < 0.2 ? 0.0 : std::exp(4 * u(rng));
+    prior[0] += 1;
+    const CellBelief belief(prior);
+    PolicyKernel kernel;
+    kernel.radius = i % 4;
+    for (int o = 0; o < PolicyKernel::orbits(kernel.radius); ++o)
+      kernel.weights.push_back(u(rng) - 0.3);
+    Eigen::VectorXd scores;
+    KernelPolicy::scores({map, belief, model, 0, 1.0}, kernel, scores);
+    for (int c = 0; c < map.cells(); ++c) {
+      const RoomRect& rect = map.room(map.room_of(c));
+      double s = 0;
+      for (int y = rect.y; y < rect.y + rect.height; ++y) {
+        for (int x = rect.x; x < rect.x + rect.width; ++x) {
+          const int dx = x - map.cell_x(c), dy = y - map.cell_y(c);
+          if (std::abs(dx) > kernel.radius || std::abs(dy) > kernel.radius) continue;
+          s += kernel.weights[PolicyKernel::orbit(dx, dy)] * belief.weight(map.cell_at(x, y));
+        }
+      }
+      ASSERT_EQ(scores[c], s * (1 / belief.total_weight())) << "case " << i << " cell " << c;
+    }
+  }
+}
+
 TEST(PolicyKernel, FileErrorsNameTheProblem) {
   auto problem = [](const std::string& text) {
     try {

@@ -108,32 +108,53 @@ void KernelPolicy::scores(const SearchContext& context, const PolicyKernel& kern
   scores(context, kernel.radius, weights, out);
 }
 
-// The window's cells row by row and, within a row, by column, as for_each_in_window visits
-// them, each weight looked up by its offset: the sum in the same order, without an orbit()
-// per cell.
-void KernelPolicy::scores(const SearchContext& context, int radius,
-                          const std::vector<double>& offset_weight, Eigen::VectorXd& out) {
-  const GridMap& map = context.map;
-  out.resize(map.cells());
-  const double scale = 1 / context.belief.total_weight();
-  const auto weight = context.belief.weights();
+namespace {
+
+// The score of every viewpoint of every room: the window's cells row by row and, within a row,
+// by column, as for_each_in_window visits them, each weight looked up by its offset (the
+// orbit's weight, tabulated once), so the sum runs in the same order without an orbit() per
+// cell. With the radius fixed at compile time (R > 0) the window's loops unroll.
+template <int R, class Weights>
+void convolve(const GridMap& map, const Weights& weight, double scale, int radius,
+              const double* offset_weight, Eigen::VectorXd& out) {
+  if constexpr (R > 0) radius = R;
   const int side = 2 * radius + 1;
   for (int room = 0; room < map.rooms(); ++room) {
     const RoomRect& rect = map.room(room);
     const int first = map.cells_of_room(room).front();
     for (int y = 0; y < rect.height; ++y) {
-      const int j_begin = std::max(0, y - radius), j_end = std::min(rect.height - 1, y + radius);
       for (int x = 0; x < rect.width; ++x) {
-        const int i_begin = std::max(0, x - radius), i_end = std::min(rect.width - 1, x + radius);
         double s = 0;
-        for (int j = j_begin; j <= j_end; ++j) {
-          const double* w = offset_weight.data() + (j - y + radius) * side + radius;
-          const int row = first + j * rect.width;
-          for (int i = i_begin; i <= i_end; ++i) s += w[i - x] * weight(row + i);
+        for (int dy = -radius; dy <= radius; ++dy) {
+          if (y + dy < 0 || y + dy >= rect.height) continue;
+          const int row = first + (y + dy) * rect.width + x;
+          const double* w = offset_weight + (dy + radius) * side + radius;
+          for (int dx = -radius; dx <= radius; ++dx) {
+            if (x + dx < 0 || x + dx >= rect.width) continue;
+            s += w[dx] * weight(row + dx);
+          }
         }
         out[first + y * rect.width + x] = s * scale;
       }
     }
+  }
+}
+
+}  // namespace
+
+void KernelPolicy::scores(const SearchContext& context, int radius,
+                          const std::vector<double>& offset_weight, Eigen::VectorXd& out) {
+  out.resize(context.map.cells());
+  const double scale = 1 / context.belief.total_weight();
+  const auto weight = context.belief.weights();
+  const double* w = offset_weight.data();
+  switch (radius) {
+    case 1:
+      return convolve<1>(context.map, weight, scale, radius, w, out);
+    case 2:
+      return convolve<2>(context.map, weight, scale, radius, w, out);
+    default:
+      return convolve<0>(context.map, weight, scale, radius, w, out);
   }
 }
 
