@@ -100,56 +100,16 @@ void LookaheadPolicy::index_seen_cells(const SearchContext& context) {
 // rate evaluate() asks about: its choices keep the gain's parts and bound, and best_leaf takes
 // the logarithms of those the bound cannot rule out.
 void LookaheadPolicy::expand(int node, int depth, double normaliser) {
-  const SceneInformation& info = *info_;
   const int k = static_cast<int>(candidates_.size());
   stop_if_set(stop_);
   const bool last = depth + 1 == horizon_;
-  const bool leaf = prune_ && last && depth > 0;
-  const int first = static_cast<int>(leaf ? leaf_split_.size() : choices_.size());
-  nodes_[node].first_choice = first;
-  nodes_[node].leaf = leaf;
+  nodes_[node].leaf = prune_ && last && depth > 0;
   nodes_[node].above_leaves = prune_ && depth + 2 == horizon_ && depth > 0;
-  if (leaf) {
-    leaf_split_.resize(leaf_split_.size() + static_cast<size_t>(k));
-    leaf_bound_.resize(leaf_bound_.size() + static_cast<size_t>(k));
-    leaf_gain_.resize(leaf_gain_.size() + static_cast<size_t>(k));
-  } else {
-    choices_.resize(choices_.size() + static_cast<size_t>(k));
-  }
-  const int from = nodes_[node].robot + 1;
+  value_choices(node, depth, normaliser);
+  if (last) return;
+  const int first = nodes_[node].first_choice;
   const size_t n = seen_cells_.size();
   const double* weights = &level_weights_[static_cast<size_t>(depth) * n];
-  for (int a = 0; a < k; ++a) {
-    double mass[3];
-    for (int ring = 0; ring < 3; ++ring) {
-      double m = 0;
-      for (int j = view_begin_[3 * a + ring]; j < view_begin_[3 * a + ring + 1]; ++j)
-        m += weights[view_cells_[static_cast<size_t>(j)]];
-      mass[ring] = m / normaliser;
-    }
-    const SceneInformation::Split split = info.split(mass);
-    if (leaf) {
-      const auto i = static_cast<size_t>(first + a);
-      leaf_split_[i] = split;
-      leaf_bound_[i] = info.gain_bound(split);
-      leaf_gain_[i] = -std::numeric_limits<double>::infinity();
-    } else {
-      choices_[static_cast<size_t>(first + a)] = {SceneInformation::gain(split),
-                                                  travel_[static_cast<size_t>(from * k + a)],
-                                                  split.present, -1};
-    }
-  }
-  if (leaf) {  // the leaf's bound at any rate: its largest bound, its shortest time
-    const double* bound = &leaf_bound_[static_cast<size_t>(first)];
-    const double* time = &travel_[static_cast<size_t>(from * k)];
-    double top = bound[0], shortest = time[0];
-    for (int a = 1; a < k; ++a) {
-      top = std::max(top, bound[a]);
-      shortest = std::min(shortest, time[a]);
-    }
-    leaf_top_[static_cast<size_t>(node)] = {top, shortest};
-  }
-  if (last) return;
   for (int a = 0; a < k; ++a) {
     const int children = static_cast<int>(nodes_.size());
     choices_[first + a].children = children;
@@ -169,6 +129,47 @@ void LookaheadPolicy::expand(int node, int depth, double normaliser) {
       expand(children + z, depth + 1, normaliser * p);
     }
   }
+}
+
+// The node's choices from the posterior weights of its depth: each candidate's ring masses,
+// then its information, time and P(z+) (a leaf: the gain's parts and bound; and the leaf's
+// bound at any rate, its largest gain bound and its shortest time).
+void LookaheadPolicy::value_choices(int node, int depth, double normaliser) {
+  const SceneInformation& info = *info_;
+  const int k = static_cast<int>(candidates_.size());
+  const bool leaf = nodes_[node].leaf;
+  const int first = static_cast<int>(leaf ? leaf_split_.size() : choices_.size());
+  nodes_[node].first_choice = first;
+  if (leaf) {
+    leaf_split_.resize(leaf_split_.size() + static_cast<size_t>(k));
+    leaf_bound_.resize(leaf_bound_.size() + static_cast<size_t>(k));
+    leaf_gain_.resize(leaf_gain_.size() + static_cast<size_t>(k), kNone);
+  } else {
+    choices_.resize(choices_.size() + static_cast<size_t>(k));
+  }
+  const int from = nodes_[node].robot + 1;
+  const double* weights = &level_weights_[static_cast<size_t>(depth) * seen_cells_.size()];
+  const double* time = &travel_[static_cast<size_t>(from * k)];
+  LeafTop top{-std::numeric_limits<double>::infinity(), time[0]};
+  for (int a = 0; a < k; ++a) {
+    double mass[3];
+    for (int ring = 0; ring < 3; ++ring) {
+      double m = 0;
+      for (int j = view_begin_[3 * a + ring]; j < view_begin_[3 * a + ring + 1]; ++j)
+        m += weights[view_cells_[static_cast<size_t>(j)]];
+      mass[ring] = m / normaliser;
+    }
+    const SceneInformation::Split split = info.split(mass);
+    const auto i = static_cast<size_t>(first + a);
+    if (leaf) {
+      leaf_split_[i] = split;
+      leaf_bound_[i] = info.gain_bound(split);
+      top = {std::max(top.bound, leaf_bound_[i]), std::min(top.time, time[a])};
+    } else {
+      choices_[i] = {SceneInformation::gain(split), time[a], split.present, -1};
+    }
+  }
+  if (leaf) leaf_top_[static_cast<size_t>(node)] = top;
 }
 
 // The best plan that starts with choice `c`: its own scene, then the best plan below each
@@ -193,56 +194,55 @@ LookaheadPolicy::PlanValue LookaheadPolicy::plan_after(const Choice& c, double r
 // neither win nor tie. A choice is either open (its bound in leaf_bound_, -inf in leaf_gain_)
 // or taken (the reverse), so the largest of each kind is a maximum without a branch; in most
 // passes after the first the best taken choice's value beats every open bound, and only its
-// cell is looked for. Otherwise the open choice of the largest bound is taken first: after
-// it, few others' bounds reach the best value.
+// cell is looked for. Otherwise take_leaf_gains takes what the bounds cannot settle.
 LookaheadPolicy::PlanValue LookaheadPolicy::best_leaf(const Node& node, double rate) {
-  constexpr double kNone = -std::numeric_limits<double>::infinity();
   const size_t k = candidates_.size();
-  const auto first = static_cast<size_t>(node.first_choice);
-  const double* time = &travel_[static_cast<size_t>(node.robot + 1) * k];
-  double* bound = &leaf_bound_[first];
-  double* gain = &leaf_gain_[first];
-  const SceneInformation::Split* split = &leaf_split_[first];
-  double* value = leaf_values_.data();  // of the taken choices (kNone for the open)
-  double* open = value + k;             // bounds' values of the open choices (kNone if taken)
+  LeafPass pass{&travel_[static_cast<size_t>(node.robot + 1) * k],
+                static_cast<size_t>(node.first_choice), leaf_values_.data(),
+                leaf_values_.data() + k, rate};
   double best_value = kNone, best_open = kNone;
   for (size_t a = 0; a < k; ++a) {
-    const double cost = rate * time[a];
-    value[a] = gain[a] - cost;
-    open[a] = bound[a] - cost;
-    best_value = std::max(best_value, value[a]);
-    best_open = std::max(best_open, open[a]);
+    const double cost = rate * pass.time[a];
+    pass.value[a] = leaf_gain_[pass.first + a] - cost;
+    pass.open[a] = leaf_bound_[pass.first + a] - cost;
+    best_value = std::max(best_value, pass.value[a]);
+    best_open = std::max(best_open, pass.open[a]);
   }
-  int chosen = -1;
-  auto better = [&](size_t a) {
-    return chosen < 0 || value[a] > value[chosen] ||
-           (value[a] == value[chosen] && candidates_[a] < candidates_[chosen]);
-  };
   if (best_open < best_value) {
     for (size_t a = 0; a < k; ++a) {
-      if (value[a] == best_value && better(a)) chosen = static_cast<int>(a);
+      if (pass.value[a] == best_value) pass.consider(a, *this);
     }
-    return {value[chosen], gain[chosen], time[chosen]};
+  } else {
+    take_leaf_gains(pass);
   }
+  const auto c = static_cast<size_t>(pass.chosen);
+  return {pass.value[c], leaf_gain_[pass.first + c], pass.time[c]};
+}
+
+// The best taken choice so far, then the open choice of the largest bound exactly (after it,
+// few others' bounds reach the best value), then every open one whose bound still does.
+void LookaheadPolicy::take_leaf_gains(LeafPass& pass) {
+  const size_t k = candidates_.size();
   for (size_t a = 0; a < k; ++a) {
-    if (value[a] != kNone && better(a)) chosen = static_cast<int>(a);
+    if (pass.value[a] != kNone) pass.consider(a, *this);
   }
-  auto take = [&](size_t a) {
-    gain[a] = SceneInformation::gain(split[a]);
-    bound[a] = kNone;
-    value[a] = gain[a] - rate * time[a];
-    open[a] = kNone;
-    if (better(a)) chosen = static_cast<int>(a);
-  };
-  size_t top = 0;  // the open choice of the largest bound
+  size_t top = 0;
   for (size_t a = 1; a < k; ++a) {
-    if (open[a] > open[top]) top = a;
+    if (pass.open[a] > pass.open[top]) top = a;
   }
-  take(top);
+  take_leaf_gain(pass, top);
   for (size_t a = 0; a < k; ++a) {
-    if (open[a] != kNone && !(open[a] < value[chosen])) take(a);
+    if (pass.open[a] != kNone && !(pass.open[a] < pass.best)) take_leaf_gain(pass, a);
   }
-  return {value[chosen], gain[chosen], time[chosen]};
+}
+
+void LookaheadPolicy::take_leaf_gain(LeafPass& pass, size_t a) {
+  const size_t i = pass.first + a;
+  leaf_gain_[i] = SceneInformation::gain(leaf_split_[i]);
+  leaf_bound_[i] = kNone;
+  pass.value[a] = leaf_gain_[i] - pass.rate * pass.time[a];
+  pass.open[a] = kNone;
+  pass.consider(a, *this);
 }
 
 // The leaves below choice `c` valued at `rate`, for plan_after.
@@ -255,40 +255,42 @@ void LookaheadPolicy::value_leaves(const Choice& c, double rate) {
   }
 }
 
-// The best plan at a node above leaves (below the root): a choice's plan with each leaf's
-// value replaced by the leaf's bound, its largest gain bound less rate times its shortest
-// time, is at least the plan's value (every leaf choice's value is at most that, and the
-// plan's sum is monotonic in it, as p >= 0). So the choices are valued exactly in the order
-// of their bounds until the best value beats every bound left: the others can neither win nor
-// tie, and their leaves are not valued at this rate.
+// plan_after's value with each leaf's value replaced by the leaf's bound, its largest gain
+// bound less rate times its shortest time: at least the plan's value, since every leaf
+// choice's value is at most that and the sum, in plan_after's order, is monotonic in it
+// (p >= 0).
+double LookaheadPolicy::plan_bound(const Choice& c, double rate) const {
+  double value = c.information - rate * c.time;
+  for (int z = 0; z < 2; ++z) {
+    const auto child = static_cast<size_t>(c.children + z);
+    if (nodes_[child].first_choice < 0) continue;
+    const double p = z == 1 ? c.p_present : 1 - c.p_present;
+    value += p * (leaf_top_[child].bound - rate * leaf_top_[child].time);
+  }
+  return value;
+}
+
+// The best plan at a node above leaves (below the root): the choices are valued exactly in the
+// order of their plan bounds until the best value beats every bound left. The others can
+// neither win nor tie, and their leaves are not valued at this rate.
 LookaheadPolicy::PlanValue LookaheadPolicy::best_above_leaves(const Node& node, double rate) {
   const size_t k = candidates_.size();
-  for (size_t a = 0; a < k; ++a) {
-    const Choice& c = choices_[static_cast<size_t>(node.first_choice) + a];
-    double value = c.information - rate * c.time;  // plan_after's sum, in its order
-    for (int z = 0; z < 2; ++z) {
-      const auto child = static_cast<size_t>(c.children + z);
-      if (nodes_[child].first_choice < 0) continue;
-      const double p = z == 1 ? c.p_present : 1 - c.p_present;
-      value += p * (leaf_top_[child].bound - rate * leaf_top_[child].time);
-    }
-    above_bound_[a] = value;
-  }
-  PlanValue result{-std::numeric_limits<double>::infinity(), 0, 0};
+  for (size_t a = 0; a < k; ++a)
+    above_bound_[a] = plan_bound(choices_[static_cast<size_t>(node.first_choice) + a], rate);
+  PlanValue result{kNone, 0, 0};
   int chosen = -1;
   for (;;) {
     int top = -1;
     for (size_t a = 0; a < k; ++a) {
-      if (above_bound_[a] != kTaken && (top < 0 || above_bound_[a] > above_bound_[top]))
+      if (above_bound_[a] != kNone && (top < 0 || above_bound_[a] > above_bound_[top]))
         top = static_cast<int>(a);
     }
     if (top < 0 || (chosen >= 0 && above_bound_[top] < result.value)) break;
-    above_bound_[top] = kTaken;
+    above_bound_[top] = kNone;  // taken
     const Choice& c = choices_[static_cast<size_t>(node.first_choice + top)];
     value_leaves(c, rate);
     const PlanValue plan = plan_after(c, rate);
-    if (chosen < 0 || plan.value > result.value ||
-        (plan.value == result.value && candidates_[top] < candidates_[chosen])) {
+    if (beats(plan.value, top, result.value, chosen)) {
       result = plan;
       chosen = top;
     }
@@ -312,14 +314,12 @@ LookaheadPolicy::PlanValue LookaheadPolicy::evaluate(double rate) {
       node_value_[node] = best_above_leaves(nodes_[node], rate);
       continue;
     }
-    PlanValue result{-std::numeric_limits<double>::infinity(), 0, 0};
+    PlanValue result{kNone, 0, 0};
     int chosen = -1;
     for (int a = 0; a < k; ++a) {
       value_leaves(choices_[first + a], rate);
       const PlanValue plan = plan_after(choices_[first + a], rate);
-      // Ties go to the lower cell, as in the one-step policy.
-      if (chosen < 0 || plan.value > result.value ||
-          (plan.value == result.value && candidates_[a] < candidates_[chosen])) {
+      if (beats(plan.value, a, result.value, chosen)) {
         result = plan;
         chosen = a;
       }

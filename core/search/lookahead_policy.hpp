@@ -19,8 +19,10 @@
 // Most of the tree's nodes are leaves (the last depth), and a leaf's value at a rate needs the
 // information of its best choice alone. A leaf's choices keep a logarithm-free bound on their
 // information (SceneInformation::gain_bound, within 3.1e-5 nats) and take the logarithms only
-// when the bound cannot rule the choice out: the values, and so the choices, are the same to
-// the last bit as with every information taken (tested), at a fraction of the logarithms.
+// when the bound cannot rule the choice out. A node above leaves bounds each plan by its
+// leaves' bounds, and values exactly only the plans those bounds cannot rule out, with their
+// leaves. The values, and so the choices, are the same to the last bit as with every
+// information taken and every plan valued (tested), at a fraction of the logarithms.
 #pragma once
 
 #include <atomic>
@@ -62,8 +64,8 @@ class LookaheadPolicy final : public SearchPolicy {
     int children;  // index of the absent child; present is next (or -1 at the last depth)
   };
   struct Node {
-    int robot;         // index into candidates_, or -1 for the root's own position
-    int first_choice;  // choices_[first_choice + k] (leaf_*_ at a leaf) for candidate k
+    int robot;          // index into candidates_, or -1 for the root's own position
+    int first_choice;   // choices_[first_choice + k] (leaf_*_ at a leaf) for candidate k
     bool leaf;          // a last-depth node below the root, its gains taken as best_leaf needs
     bool above_leaves;  // below the root, its children leaves: valued by best_above_leaves
   };
@@ -79,10 +81,38 @@ class LookaheadPolicy final : public SearchPolicy {
   void expand(int node, int depth, double normaliser);
   PlanValue evaluate(double rate);
   PlanValue plan_after(const Choice& c, double rate) const;
+  static constexpr double kNone = -std::numeric_limits<double>::infinity();
+  // evaluate()'s rule: a plan of `value` starting with candidate a beats the best so far (of
+  // value `best`, starting with `chosen`; -1: none yet) when larger; ties go to the lower
+  // cell, as in the one-step policy.
+  bool beats(double value, int a, double best, int chosen) const {
+    return chosen < 0 || value > best ||
+           (value == best &&
+            candidates_[static_cast<size_t>(a)] < candidates_[static_cast<size_t>(chosen)]);
+  }
+  // One leaf at one rate: its choices' times, where they start in leaf_*_, their values
+  // (kNone for the open) and their bounds' (kNone for the taken), and the best taken so far.
+  struct LeafPass {
+    const double* time;
+    size_t first;
+    double *value, *open;
+    double rate;
+    int chosen = -1;
+    double best = kNone;
+    void consider(size_t a, const LookaheadPolicy& p) {
+      if (p.beats(value[a], static_cast<int>(a), best, chosen)) {
+        chosen = static_cast<int>(a);
+        best = value[a];
+      }
+    }
+  };
+  void value_choices(int node, int depth, double normaliser);
   PlanValue best_leaf(const Node& node, double rate);
+  void take_leaf_gains(LeafPass& pass);
+  void take_leaf_gain(LeafPass& pass, size_t a);
   void value_leaves(const Choice& c, double rate);
+  double plan_bound(const Choice& c, double rate) const;
   PlanValue best_above_leaves(const Node& node, double rate);
-  static constexpr double kTaken = -std::numeric_limits<double>::infinity();
 
   int horizon_, width_;
   const std::atomic<int>* stop_;
@@ -98,9 +128,9 @@ class LookaheadPolicy final : public SearchPolicy {
   // bound while the gain is not taken (then -inf) or the gain once taken (-inf before).
   std::vector<SceneInformation::Split> leaf_split_;
   std::vector<double> leaf_bound_, leaf_gain_;
-  std::vector<double> leaf_values_;    // best_leaf's buffer: the choices' values and bounds'
-  std::vector<LeafTop> leaf_top_;      // per node (set at leaves)
-  std::vector<double> above_bound_;    // best_above_leaves' buffer: the plans' bounds
+  std::vector<double> leaf_values_;  // best_leaf's buffer: the choices' values and bounds'
+  std::vector<LeafTop> leaf_top_;    // per node (set at leaves)
+  std::vector<double> above_bound_;  // best_above_leaves' buffer: the plans' bounds
 
   std::vector<PlanValue> node_value_;  // each node's best plan at the rate last evaluated
   std::vector<int> seen_cells_;        // every cell some candidate sees

@@ -180,50 +180,28 @@ void InformationGainPolicy::information_gains(const SearchContext& context,
   }
 }
 
-// The ranking needs the exact rate of few viewpoints: each one's gain bound over its time is
-// >= its rate (rounding is monotonic, so the bound's quotient is no smaller than the gain's).
-// The `width` largest bounds' exact rates have a minimum L that the width-th best rate is at
-// least, so a viewpoint of bound below L ranks below the beam; those left are ranked by the
-// exact rate, as before. Gains of the viewpoints not ranked are left NaN, their rates bounds.
-void InformationGainPolicy::best_viewpoints(const SearchContext& context, int width,
-                                            Eigen::VectorXd& gains, std::vector<double>& rate,
-                                            DistancesFrom& distances, std::vector<int>& out) {
-  const GridMap& map = context.map;
-  const int cells = map.cells();
-  const double scene_time = std::max(context.model.scene_time, 1e-9);
-  const size_t k = std::min(static_cast<size_t>(cells), static_cast<size_t>(std::max(width, 0)));
-  distances.reset(map, context.robot_cell);
-  const WalkTable* walks = map.walk_table();
-  const std::span<const uint16_t> walk =
-      walks ? walks->from(context.robot_cell) : std::span<const uint16_t>();
-  auto time = [&](int c) {
-    return (walks ? walk[static_cast<size_t>(c)] : distances.to(c)) * context.move_time +
+namespace {
+
+// The time to walk to each viewpoint from the robot and analyse its scene: the walks from the
+// map's table where it has one, else from `distances` (reset at the robot's cell).
+struct ViewpointTimes {
+  const SearchContext& context;
+  const DistancesFrom& distances;
+  std::span<const uint16_t> walk;  // empty without the table
+  double scene_time;
+  double operator()(int c) const {
+    return (walk.empty() ? distances.to(c) : walk[static_cast<size_t>(c)]) * context.move_time +
            scene_time;
-  };
-  rate.resize(static_cast<size_t>(cells));
-  auto by_rate = [&](int a, int b) { return rate[a] > rate[b] || (rate[a] == rate[b] && a < b); };
-  out.resize(static_cast<size_t>(cells));
-  std::iota(out.begin(), out.end(), 0);
-  if (k == static_cast<size_t>(cells)) {  // every viewpoint ranked: no bound can skip one
-    information_gains(context, gains);
-    for (int c = 0; c < cells; ++c) rate[c] = gains[c] / time(c);
-    std::sort(out.begin(), out.end(), by_rate);
-    return;
   }
-  const SceneInformation& info = SceneInformation::cached(context.model);
+};
+
+// Each viewpoint's gain bound over its time: >= its rate (gain / time), as rounding is
+// monotonic.
+void bound_rates(const SearchContext& context, const SceneInformation& info,
+                 const ViewpointTimes& time, std::vector<double>& rate) {
+  const GridMap& map = context.map;
   const auto weight = context.belief.weights();
   const double scale = 1 / context.belief.total_weight();
-  gains.setConstant(cells, std::numeric_limits<double>::quiet_NaN());
-  // The gain of cell c exactly as information_gains takes it.
-  auto exact = [&](int c) {
-    const int room = map.room_of(c);
-    const RoomRect& rect = map.room(room);
-    double mass[3];
-    window_masses(weight, scale, map.cells_of_room(room).front(), rect.width, rect.height,
-                  map.cell_x(c) - rect.x, map.cell_y(c) - rect.y, mass);
-    gains[c] = info.gain(mass);
-    rate[c] = gains[c] / time(c);
-  };
   for (int r = 0; r < map.rooms(); ++r) {
     const RoomRect& rect = map.room(r);
     const int first = map.cells_of_room(r).front();
@@ -236,6 +214,53 @@ void InformationGainPolicy::best_viewpoints(const SearchContext& context, int wi
       }
     }
   }
+}
+
+// The gain of viewpoint c exactly as information_gains takes it, and its rate.
+void exact_rate(const SearchContext& context, const SceneInformation& info,
+                const ViewpointTimes& time, int c, Eigen::VectorXd& gains,
+                std::vector<double>& rate) {
+  const GridMap& map = context.map;
+  const int room = map.room_of(c);
+  const RoomRect& rect = map.room(room);
+  double mass[3];
+  window_masses(context.belief.weights(), 1 / context.belief.total_weight(),
+                map.cells_of_room(room).front(), rect.width, rect.height, map.cell_x(c) - rect.x,
+                map.cell_y(c) - rect.y, mass);
+  gains[c] = info.gain(mass);
+  rate[c] = gains[c] / time(c);
+}
+
+}  // namespace
+
+// The ranking needs the exact rate of few viewpoints: each one's bound rate is >= its rate.
+// The `width` largest bounds' exact rates have a minimum L that the width-th best rate is at
+// least, so a viewpoint of bound below L ranks below the beam; those left are ranked by the
+// exact rate, as before. Gains of the viewpoints not ranked are left NaN, their rates bounds.
+void InformationGainPolicy::best_viewpoints(const SearchContext& context, int width,
+                                            Eigen::VectorXd& gains, std::vector<double>& rate,
+                                            DistancesFrom& distances, std::vector<int>& out) {
+  const GridMap& map = context.map;
+  const int cells = map.cells();
+  const size_t k = std::min(static_cast<size_t>(cells), static_cast<size_t>(std::max(width, 0)));
+  distances.reset(map, context.robot_cell);
+  const WalkTable* walks = map.walk_table();
+  const ViewpointTimes time{context, distances,
+                            walks ? walks->from(context.robot_cell) : std::span<const uint16_t>(),
+                            std::max(context.model.scene_time, 1e-9)};
+  rate.resize(static_cast<size_t>(cells));
+  auto by_rate = [&](int a, int b) { return rate[a] > rate[b] || (rate[a] == rate[b] && a < b); };
+  out.resize(static_cast<size_t>(cells));
+  std::iota(out.begin(), out.end(), 0);
+  if (k == static_cast<size_t>(cells)) {  // every viewpoint ranked: no bound can skip one
+    information_gains(context, gains);
+    for (int c = 0; c < cells; ++c) rate[c] = gains[c] / time(c);
+    std::sort(out.begin(), out.end(), by_rate);
+    return;
+  }
+  const SceneInformation& info = SceneInformation::cached(context.model);
+  gains.setConstant(cells, std::numeric_limits<double>::quiet_NaN());
+  bound_rates(context, info, time, rate);
   if (k == 0) {
     out.clear();
     return;
@@ -244,13 +269,13 @@ void InformationGainPolicy::best_viewpoints(const SearchContext& context, int wi
   std::nth_element(out.begin(), beam - 1, out.end(), by_rate);  // the k largest bounds first
   double floor = std::numeric_limits<double>::infinity();
   for (auto c = out.begin(); c != beam; ++c) {
-    exact(*c);
+    exact_rate(context, info, time, *c, gains, rate);
     floor = std::min(floor, rate[*c]);
   }
   auto kept = beam;
   for (auto c = beam; c != out.end(); ++c) {
     if (!(rate[*c] < floor)) {
-      exact(*c);
+      exact_rate(context, info, time, *c, gains, rate);
       *kept++ = *c;
     }
   }
