@@ -150,7 +150,7 @@ void LookaheadPolicy::value_choices(int node, int depth, double normaliser) {
   const int from = nodes_[node].robot + 1;
   const double* weights = &level_weights_[static_cast<size_t>(depth) * seen_cells_.size()];
   const double* time = &travel_[static_cast<size_t>(from * k)];
-  LeafTop top{-std::numeric_limits<double>::infinity(), time[0]};
+  double top = kNone, shortest = time[0];  // apart: a struct here went through the stack
   for (int a = 0; a < k; ++a) {
     double mass[3];
     for (int ring = 0; ring < 3; ++ring) {
@@ -164,12 +164,13 @@ void LookaheadPolicy::value_choices(int node, int depth, double normaliser) {
     if (leaf) {
       leaf_split_[i] = split;
       leaf_bound_[i] = info.gain_bound(split);
-      top = {std::max(top.bound, leaf_bound_[i]), std::min(top.time, time[a])};
+      top = std::max(top, leaf_bound_[i]);
+      shortest = std::min(shortest, time[a]);
     } else {
       choices_[i] = {SceneInformation::gain(split), time[a], split.present, -1};
     }
   }
-  if (leaf) leaf_top_[static_cast<size_t>(node)] = top;
+  if (leaf) leaf_top_[static_cast<size_t>(node)] = {top, shortest};
 }
 
 // The best plan that starts with choice `c`: its own scene, then the best plan below each
