@@ -73,6 +73,21 @@ void for_each_in_window(const RoomRect& rect, int first, int x, int y, int radiu
 
 }  // namespace
 
+KernelPolicy::KernelPolicy(const PolicyKernel& kernel) : kernel_(kernel) {
+  offset_weights(kernel_, offset_weights_);
+}
+
+void KernelPolicy::offset_weights(const PolicyKernel& kernel, std::vector<double>& out) {
+  const int r = kernel.radius, side = 2 * r + 1;
+  out.resize(static_cast<size_t>(side) * side);
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      out[static_cast<size_t>((dy + r) * side + dx + r)] =
+          kernel.weights[static_cast<size_t>(PolicyKernel::orbit(dx, dy))];
+    }
+  }
+}
+
 void KernelPolicy::features(const SearchContext& context, int radius, int viewpoint,
                             std::vector<double>& out) {
   const GridMap& map = context.map;
@@ -88,40 +103,84 @@ void KernelPolicy::features(const SearchContext& context, int radius, int viewpo
 
 void KernelPolicy::scores(const SearchContext& context, const PolicyKernel& kernel,
                           Eigen::VectorXd& out) {
-  const GridMap& map = context.map;
-  out.resize(map.cells());
-  const double scale = 1 / context.belief.total_weight();
+  std::vector<double> weights;
+  offset_weights(kernel, weights);
+  scores(context, kernel.radius, weights, out);
+}
+
+namespace {
+
+// The score of every viewpoint of every room: the window's cells row by row and, within a row,
+// by column, as for_each_in_window visits them, each weight looked up by its offset (the
+// orbit's weight, tabulated once), so the sum runs in the same order without an orbit() per
+// cell. With the radius fixed at compile time (R > 0) the window's loops unroll.
+template <int R, class Weights>
+void convolve(const GridMap& map, const Weights& weight, double scale, int radius,
+              const double* offset_weight, Eigen::VectorXd& out) {
+  if constexpr (R > 0) radius = R;
+  const int side = 2 * radius + 1;
   for (int room = 0; room < map.rooms(); ++room) {
     const RoomRect& rect = map.room(room);
     const int first = map.cells_of_room(room).front();
     for (int y = 0; y < rect.height; ++y) {
       for (int x = 0; x < rect.width; ++x) {
         double s = 0;
-        for_each_in_window(rect, first, x, y, kernel.radius, [&](int orbit, int cell) {
-          s += kernel.weights[static_cast<size_t>(orbit)] * context.belief.weight(cell);
-        });
+        for (int dy = -radius; dy <= radius; ++dy) {
+          if (y + dy < 0 || y + dy >= rect.height) continue;
+          const int row = first + (y + dy) * rect.width + x;
+          const double* w = offset_weight + (dy + radius) * side + radius;
+          for (int dx = -radius; dx <= radius; ++dx) {
+            if (x + dx < 0 || x + dx >= rect.width) continue;
+            s += w[dx] * weight(row + dx);
+          }
+        }
         out[first + y * rect.width + x] = s * scale;
       }
     }
   }
 }
 
+}  // namespace
+
+void KernelPolicy::scores(const SearchContext& context, int radius,
+                          const std::vector<double>& offset_weight, Eigen::VectorXd& out) {
+  out.resize(context.map.cells());
+  const double scale = 1 / context.belief.total_weight();
+  const auto weight = context.belief.weights();
+  const double* w = offset_weight.data();
+  switch (radius) {
+    case 1:
+      return convolve<1>(context.map, weight, scale, radius, w, out);
+    case 2:
+      return convolve<2>(context.map, weight, scale, radius, w, out);
+    default:
+      return convolve<0>(context.map, weight, scale, radius, w, out);
+  }
+}
+
 // A negative score (the fit can give one where there is almost no mass) is worth nothing:
-// divided by time it would favour the farthest viewpoint.
+// divided by time it would favour the farthest viewpoint. The walks are the map's table's where
+// it has one (DistancesFrom's walks, one load each).
 int KernelPolicy::next_scene(const SearchContext& context) {
-  scores(context, kernel_, scores_);
-  distances_.reset(context.map, context.robot_cell);
+  scores(context, kernel_.radius, offset_weights_, scores_);
   const double scene_time = std::max(context.model.scene_time, 1e-9);
   int best = -1;
   double best_value = -1;
-  for (int c = 0; c < context.map.cells(); ++c) {
-    const double value =
-        std::max(scores_[c], 0.0) / (distances_.to(c) * context.move_time + scene_time);
+  auto consider = [&](int c, int walk) {
+    const double value = std::max(scores_[c], 0.0) / (walk * context.move_time + scene_time);
     if (value > best_value) {
       best_value = value;
       best = c;
     }
+  };
+  const int cells = context.map.cells();
+  if (const WalkTable* walks = context.map.walk_table()) {
+    const std::span<const uint16_t> walk = walks->from(context.robot_cell);
+    for (int c = 0; c < cells; ++c) consider(c, walk[static_cast<size_t>(c)]);
+    return best;
   }
+  distances_.reset(context.map, context.robot_cell);
+  for (int c = 0; c < cells; ++c) consider(c, distances_.to(c));
   return best;
 }
 

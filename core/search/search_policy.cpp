@@ -98,18 +98,19 @@ double SceneInformation::tangent(int j, double q) const {
                                 : std::numeric_limits<double>::infinity();
 }
 
-double SceneInformation::p_present(const double mass[3]) const {
-  const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
-  const double present = mass[0] * present_[0] + mass[1] * present_[1] + mass[2] * present_[2] +
-                         rest * false_positive_;
-  return std::clamp(present, 0.0, 1.0);
+EntropyTangents::EntropyTangents() {
+  for (int o = 0; o < kOctaves; ++o) {
+    for (int j = 0; j < kParts; ++j) {
+      const double c = std::ldexp(1.0 + (j + 0.5) / kParts, -1 - o);
+      const double slope = std::log((1 - c) / c);  // h'(c)
+      tangents_[o * kParts + j] = {binary_entropy(c) - slope * c, slope};
+    }
+  }
 }
 
-double SceneInformation::gain(const double mass[3]) const {
-  const double rest = std::max(0.0, 1.0 - (mass[0] + mass[1] + mass[2]));
-  const double given_cell =
-      mass[0] * entropy_[0] + mass[1] * entropy_[1] + mass[2] * entropy_[2] + rest * empty_entropy_;
-  return binary_entropy(p_present(mass)) - given_cell;
+const EntropyTangents& EntropyTangents::table() {
+  static const EntropyTangents tangents;
+  return tangents;
 }
 
 // f is concave, so every tangent lies above it: the bound is the lower of the tangents at the
@@ -179,22 +180,106 @@ void InformationGainPolicy::information_gains(const SearchContext& context,
   }
 }
 
+namespace {
+
+// The time to walk to each viewpoint from the robot and analyse its scene: the walks from the
+// map's table where it has one, else from `distances` (reset at the robot's cell).
+struct ViewpointTimes {
+  const SearchContext& context;
+  const DistancesFrom& distances;
+  std::span<const uint16_t> walk;  // empty without the table
+  double scene_time;
+  double operator()(int c) const {
+    return (walk.empty() ? distances.to(c) : walk[static_cast<size_t>(c)]) * context.move_time +
+           scene_time;
+  }
+};
+
+// Each viewpoint's gain bound over its time: >= its rate (gain / time), as rounding is
+// monotonic.
+void bound_rates(const SearchContext& context, const SceneInformation& info,
+                 const ViewpointTimes& time, std::vector<double>& rate) {
+  const GridMap& map = context.map;
+  const auto weight = context.belief.weights();
+  const double scale = 1 / context.belief.total_weight();
+  for (int r = 0; r < map.rooms(); ++r) {
+    const RoomRect& rect = map.room(r);
+    const int first = map.cells_of_room(r).front();
+    for (int y = 0; y < rect.height; ++y) {
+      for (int x = 0; x < rect.width; ++x) {
+        double mass[3];
+        window_masses(weight, scale, first, rect.width, rect.height, x, y, mass);
+        const int c = first + y * rect.width + x;
+        rate[c] = info.gain_bound(info.split(mass)) / time(c);
+      }
+    }
+  }
+}
+
+// The gain of viewpoint c exactly as information_gains takes it, and its rate.
+void exact_rate(const SearchContext& context, const SceneInformation& info,
+                const ViewpointTimes& time, int c, Eigen::VectorXd& gains,
+                std::vector<double>& rate) {
+  const GridMap& map = context.map;
+  const int room = map.room_of(c);
+  const RoomRect& rect = map.room(room);
+  double mass[3];
+  window_masses(context.belief.weights(), 1 / context.belief.total_weight(),
+                map.cells_of_room(room).front(), rect.width, rect.height, map.cell_x(c) - rect.x,
+                map.cell_y(c) - rect.y, mass);
+  gains[c] = info.gain(mass);
+  rate[c] = gains[c] / time(c);
+}
+
+}  // namespace
+
+// The ranking needs the exact rate of few viewpoints: each one's bound rate is >= its rate.
+// The `width` largest bounds' exact rates have a minimum L that the width-th best rate is at
+// least, so a viewpoint of bound below L ranks below the beam; those left are ranked by the
+// exact rate, as before. Gains of the viewpoints not ranked are left NaN, their rates bounds.
 void InformationGainPolicy::best_viewpoints(const SearchContext& context, int width,
                                             Eigen::VectorXd& gains, std::vector<double>& rate,
                                             DistancesFrom& distances, std::vector<int>& out) {
   const GridMap& map = context.map;
-  const double scene_time = std::max(context.model.scene_time, 1e-9);
-  information_gains(context, gains);
+  const int cells = map.cells();
+  const size_t k = std::min(static_cast<size_t>(cells), static_cast<size_t>(std::max(width, 0)));
   distances.reset(map, context.robot_cell);
-  rate.resize(static_cast<size_t>(map.cells()));
-  for (int c = 0; c < map.cells(); ++c)
-    rate[c] = gains[c] / (distances.to(c) * context.move_time + scene_time);
-  out.resize(static_cast<size_t>(map.cells()));
+  const WalkTable* walks = map.walk_table();
+  const ViewpointTimes time{context, distances,
+                            walks ? walks->from(context.robot_cell) : std::span<const uint16_t>(),
+                            std::max(context.model.scene_time, 1e-9)};
+  rate.resize(static_cast<size_t>(cells));
+  auto by_rate = [&](int a, int b) { return rate[a] > rate[b] || (rate[a] == rate[b] && a < b); };
+  out.resize(static_cast<size_t>(cells));
   std::iota(out.begin(), out.end(), 0);
-  const size_t k = std::min(out.size(), static_cast<size_t>(std::max(width, 0)));
-  std::partial_sort(out.begin(), out.begin() + static_cast<long>(k), out.end(), [&](int a, int b) {
-    return rate[a] > rate[b] || (rate[a] == rate[b] && a < b);
-  });
+  if (k == static_cast<size_t>(cells)) {  // every viewpoint ranked: no bound can skip one
+    information_gains(context, gains);
+    for (int c = 0; c < cells; ++c) rate[c] = gains[c] / time(c);
+    std::sort(out.begin(), out.end(), by_rate);
+    return;
+  }
+  const SceneInformation& info = SceneInformation::cached(context.model);
+  gains.setConstant(cells, std::numeric_limits<double>::quiet_NaN());
+  bound_rates(context, info, time, rate);
+  if (k == 0) {
+    out.clear();
+    return;
+  }
+  const auto beam = out.begin() + static_cast<long>(k);
+  std::nth_element(out.begin(), beam - 1, out.end(), by_rate);  // the k largest bounds first
+  double floor = std::numeric_limits<double>::infinity();
+  for (auto c = out.begin(); c != beam; ++c) {
+    exact_rate(context, info, time, *c, gains, rate);
+    floor = std::min(floor, rate[*c]);
+  }
+  auto kept = beam;
+  for (auto c = beam; c != out.end(); ++c) {
+    if (!(rate[*c] < floor)) {
+      exact_rate(context, info, time, *c, gains, rate);
+      *kept++ = *c;
+    }
+  }
+  std::partial_sort(out.begin(), beam, kept, by_rate);
   out.resize(k);
 }
 
