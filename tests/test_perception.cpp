@@ -2,6 +2,7 @@
 // from each, and the robot's correlated-look model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -271,6 +272,143 @@ TEST(CorrelatedLooks, PruningNeverChangesTheChoice) {
     moved += pruned.last_evaluated() < full.last_evaluated();
   }
   EXPECT_GT(moved, 150);  // and the pruning does skip work
+}
+
+// The correlated-look model point by point, as it was first written: each looked-at cell keeps
+// its own s x s vector of point probabilities, updated and summed point by point. The shared
+// look states must give its numbers bit for bit.
+class PointByPoint {
+ public:
+  PointByPoint(const CameraGeometry& geometry, const SceneSensorModel& model)
+      : g_(geometry),
+        model_(model),
+        position_(static_cast<size_t>(geometry.map().cells())),
+        reset_(position_.size()) {
+    p_present_seen_ = std::clamp(model.p_present(1.0 / g_.coverage()[4]), 0.0, 1.0);
+    const double span = model.true_positive - model.false_positive;
+    scale_ = span != 0 ? (p_present_seen_ - model.false_positive) / span : 1.0;
+  }
+  size_t offset(int viewpoint, int cell) const {
+    const GridMap& map = g_.map();
+    return static_cast<size_t>((map.cell_x(cell) - map.cell_x(viewpoint) + 1) +
+                               3 * (map.cell_y(cell) - map.cell_y(viewpoint) + 1));
+  }
+  double p_seen(int viewpoint, int cell) const {
+    const std::vector<double>& p = position_[static_cast<size_t>(cell)];
+    if (p.empty() || reset_[static_cast<size_t>(cell)])
+      return g_.coverage()[offset(viewpoint, cell)];
+    const std::vector<uint8_t>& m = g_.masks()[offset(viewpoint, cell)];
+    double share = 0;
+    for (size_t i = 0; i < p.size(); ++i) share += m[i] ? p[i] : 0.0;
+    return share;
+  }
+  double entropy(int viewpoint, int cell) const {
+    return binary_entropy(std::clamp(model_.p_present(p_seen(viewpoint, cell) * scale_), 0.0, 1.0));
+  }
+  void observe(int viewpoint, bool present) {
+    const double seen = present ? p_present_seen_ : 1.0 - p_present_seen_;
+    const double unseen = model_.outside_likelihood(present);
+    for (const FovCell& f : g_.map().field_of_view(viewpoint)) {
+      std::vector<double>& p = position_[static_cast<size_t>(f.cell)];
+      if (p.empty()) p.assign(static_cast<size_t>(g_.points()), 1.0 / g_.points());
+      const std::vector<uint8_t>& m = g_.masks()[offset(viewpoint, f.cell)];
+      double total = 0;
+      for (size_t i = 0; i < p.size(); ++i) {
+        p[i] *= m[i] ? seen : unseen;
+        total += p[i];
+      }
+      reset_[static_cast<size_t>(f.cell)] = !(total > 0);
+      if (!(total > 0)) {
+        p.assign(p.size(), 1.0 / static_cast<double>(p.size()));
+        continue;
+      }
+      for (double& x : p) x /= total;
+    }
+  }
+  double claimable_mass(const CellBelief& belief, double tau_plus) const {
+    std::vector<double> total(g_.sets()), best(g_.sets());
+    std::vector<int> order;
+    std::vector<char> touched(g_.sets());
+    const double scale = 1 / belief.total_weight();
+    for (int c = 0; c < g_.map().cells(); ++c) {
+      const double weight = belief.weight(c) * scale;
+      if (!(weight > 0)) continue;
+      const std::vector<double>& p = position_[static_cast<size_t>(c)];
+      for (const CameraGeometry::Group& group : g_.groups(c)) {
+        double share = 0;
+        if (p.empty()) {
+          share = static_cast<double>(group.points.size()) / g_.points();
+        } else {
+          for (int i : group.points) share += p[static_cast<size_t>(i)];
+        }
+        const size_t set = static_cast<size_t>(group.set);
+        if (!touched[set]) order.push_back(group.set);
+        touched[set] = 1;
+        total[set] += weight * share;
+        best[set] = std::max(best[set], weight * share);
+      }
+    }
+    double claimable = 0;
+    for (int set : order) {
+      if (best[static_cast<size_t>(set)] > tau_plus * total[static_cast<size_t>(set)])
+        claimable += total[static_cast<size_t>(set)];
+    }
+    return std::min(1.0, claimable);
+  }
+
+ private:
+  const CameraGeometry& g_;
+  SceneSensorModel model_;
+  double p_present_seen_ = 1, scale_ = 1;
+  std::vector<std::vector<double>> position_;
+  std::vector<char> reset_;  // the last look left no mass: uniform again, shares the coverage
+};
+
+// One table of look states shared by successive trials (each a fresh CorrelatedLooks, as the
+// trials of a thread are), emptied after the second, gives every number the point-by-point
+// model gives: visibilities, entropies and claimable masses, == bit for bit. Radii below and
+// above sqrt(2)/2, noisy models and a noise-free one (whose impossible answers reset a cell),
+// and beliefs with and without empty cells.
+TEST(CorrelatedLooks, SharedLookStatesGiveThePointByPointNumbers) {
+  const GridMap map = row_of_rooms({"a", "b", "c", "d"}, 5, 5);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const double radius : {0.6, 1.0, 1.3}) {
+    const auto geometry = std::make_shared<const CameraGeometry>(map, radius);
+    for (int m = 0; m < 3; ++m) {
+      SceneSensorModel model{0.6 + 0.4 * u(rng), 0.1 * u(rng) + 1e-3, 1.0,
+                             camera_field_of_view(radius), radius};
+      if (m == 2) model.true_positive = 1, model.false_positive = 0;
+      auto states = std::make_shared<LookStates>(geometry, model);
+      for (int trial = 0; trial < 4; ++trial) {
+        if (trial == 2) states->clear();
+        CorrelatedLooks looks(states, model);
+        PointByPoint reference(*geometry, model);
+        Eigen::VectorXd prior(map.cells());
+        for (int c = 0; c < map.cells(); ++c) prior[c] = trial % 2 && c % 7 == 0 ? 0.0 : u(rng);
+        const CellBelief belief(prior);
+        for (int k = 0; k < 40; ++k) {
+          const int viewpoint = static_cast<int>(rng() % 100);
+          const auto& fov = map.field_of_view(viewpoint);
+          double v[16], h[16];
+          looks.visibilities(viewpoint, fov, std::span<double>(v, fov.size()));
+          looks.answer_entropies(viewpoint, fov, std::span<double>(h, fov.size()));
+          for (size_t j = 0; j < fov.size(); ++j) {
+            ASSERT_EQ(looks.p_seen(viewpoint, fov[j].cell),
+                      reference.p_seen(viewpoint, fov[j].cell));
+            ASSERT_EQ(h[j], reference.entropy(viewpoint, fov[j].cell));
+          }
+          for (const double tau : {0.5, 0.8, 0.999})
+            ASSERT_EQ(looks.claimable_mass(belief, tau), reference.claimable_mass(belief, tau))
+                << "radius " << radius << " model " << m << " trial " << trial << " look " << k;
+          const bool present = u(rng) < 0.3;
+          looks.observe(viewpoint, fov, present);
+          reference.observe(viewpoint, present);
+        }
+      }
+      EXPECT_GT(states->size(), 1u);
+    }
+  }
 }
 
 // Two cells side by side (radius 1): a point of cell 0 seen from viewpoint 1 is seen from both

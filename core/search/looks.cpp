@@ -43,6 +43,53 @@ CameraGeometry::CameraGeometry(const GridMap& map, double camera_radius, int sub
   if (!(coverage_[4] > 0))
     throw std::invalid_argument("correlated looks: the camera sees none of its own cell");
   group_points();
+  find_atoms();
+  find_layouts();
+  fov_offsets_.resize(static_cast<size_t>(map_.cells()));
+  for (int v = 0; v < map_.cells(); ++v) {
+    for (const FovCell& f : map_.field_of_view(v)) {
+      const int dx = map_.cell_x(f.cell) - map_.cell_x(v),
+                dy = map_.cell_y(f.cell) - map_.cell_y(v);
+      fov_offsets_[static_cast<size_t>(v)].push_back(static_cast<uint8_t>((dx + 1) + 3 * (dy + 1)));
+    }
+  }
+}
+
+void CameraGeometry::find_atoms() {
+  std::map<uint16_t, uint16_t> atom_of_offsets;
+  atom_of_.resize(static_cast<size_t>(s_ * s_));
+  for (size_t i = 0; i < atom_of_.size(); ++i) {
+    uint16_t offsets = 0;
+    for (size_t k = 0; k < masks_.size(); ++k) offsets |= static_cast<uint16_t>(masks_[k][i] << k);
+    const auto [it, added] =
+        atom_of_offsets.try_emplace(offsets, static_cast<uint16_t>(atom_offsets_.size()));
+    if (added) atom_offsets_.push_back(offsets);
+    atom_of_[i] = it->second;
+    for (size_t k = 0; k < masks_.size(); ++k) {
+      if (masks_[k][i]) mask_atoms_[k].push_back(it->second);
+    }
+  }
+}
+
+void CameraGeometry::find_layouts() {
+  auto same_points = [](const std::vector<Group>& a, const std::vector<Group>& b) {
+    if (a.size() != b.size()) return false;
+    for (size_t g = 0; g < a.size(); ++g) {
+      if (a[g].points != b[g].points) return false;
+    }
+    return true;
+  };
+  for (int c = 0; c < map_.cells(); ++c) {
+    int layout = 0;
+    while (layout < layouts() && !same_points(groups(c), layout_groups(layout))) ++layout;
+    if (layout == layouts()) {
+      layout_cell_.push_back(c);
+      std::vector<double>& uniform = uniform_shares_.emplace_back();
+      for (const Group& g : groups(c))
+        uniform.push_back(static_cast<double>(g.points.size()) / (s_ * s_));
+    }
+    layout_of_.push_back(layout);
+  }
 }
 
 std::shared_ptr<const CameraGeometry> CameraGeometryCache::get(double camera_radius,
@@ -55,6 +102,121 @@ std::shared_ptr<const CameraGeometry> CameraGeometryCache::get(double camera_rad
   return built_.back();
 }
 
+std::shared_ptr<LookStates> CameraGeometryCache::look_states(const SceneSensorModel& model,
+                                                             int subdivisions) {
+  for (const auto& states : states_) {
+    if (states->serves(model) && states->geometry().subdivisions() == subdivisions) {
+      if (states.use_count() == 1 && states->size() > kMaxStates) states->clear();
+      return states;
+    }
+  }
+  states_.push_back(std::make_shared<LookStates>(get(model.camera_radius, subdivisions), model));
+  return states_.back();
+}
+
+LookStates::LookStates(std::shared_ptr<const CameraGeometry> geometry,
+                       const SceneSensorModel& model)
+    : geometry_(std::move(geometry)), model_(model), atoms_(geometry_->atom_offsets().size()) {
+  if (geometry_->camera_radius() != model.camera_radius)
+    throw std::invalid_argument(
+        "correlated looks: the geometry's camera radius is not the model's");
+  const std::array<double, 9>& coverage = geometry_->coverage();
+  // The model's true-positive rate is the centre cell's, which the camera covers only in part
+  // when its radius is below sqrt(2)/2: a seen target answers fp + (tp - fp) / coverage.
+  p_present_seen_ = std::clamp(model.p_present(1.0 / coverage[4]), 0.0, 1.0);
+  const double span = model_.true_positive - model_.false_positive;
+  visibility_scale_ = span != 0 ? (p_present_seen_ - model_.false_positive) / span : 1.0;
+  for (size_t k = 0; k < coverage.size(); ++k) coverage_entropy_[k] = answer_entropy(coverage[k]);
+  scratch_.resize(atoms_);
+  clear();
+}
+
+bool LookStates::serves(const SceneSensorModel& model) const {
+  return model.true_positive == model_.true_positive &&
+         model.false_positive == model_.false_positive &&
+         model.camera_radius == geometry_->camera_radius();
+}
+
+void LookStates::clear() {
+  values_.clear();
+  next_.clear();
+  shares_.clear();
+  entropies_.clear();
+  group_share_at_.clear();
+  group_share_.clear();
+  scratch_.assign(atoms_, 1.0 / (geometry_->points()));
+  add_state(scratch_.data(), geometry_->coverage(), coverage_entropy_);
+}
+
+int LookStates::add_state(const double* values, const std::array<double, 9>& shares,
+                          const std::array<double, 9>& entropies) {
+  const int state = static_cast<int>(shares_.size());
+  values_.insert(values_.end(), values, values + atoms_);
+  std::array<int, 18> none;
+  none.fill(-1);
+  next_.push_back(none);
+  shares_.push_back(shares);
+  entropies_.push_back(entropies);
+  group_share_at_.resize(group_share_at_.size() + static_cast<size_t>(geometry_->layouts()), -1);
+  return state;
+}
+
+double LookStates::answer_entropy(double p_seen) const {
+  return binary_entropy(std::clamp(model_.p_present(p_seen * visibility_scale_), 0.0, 1.0));
+}
+
+// Bayes over the points: a seen point explains the answer as the centre cell does, an unseen
+// one as an empty scene does. Point by point in index order, as a cell's own vector of points
+// would be updated: each point's value is its atom's.
+int LookStates::after(int state, size_t k, bool present) {
+  const size_t edge = 2 * k + present;
+  if (const int known = next_[static_cast<size_t>(state)][edge]; known >= 0) return known;
+  const double seen_likelihood = present ? p_present_seen_ : 1.0 - p_present_seen_;
+  const double unseen = model_.outside_likelihood(present);
+  const std::span<const uint16_t> atom_of = geometry_->atom_of(),
+                                  offsets = geometry_->atom_offsets();
+  double* p = scratch_.data();
+  const double* before = values_.data() + static_cast<size_t>(state) * atoms_;
+  for (size_t a = 0; a < atoms_; ++a)
+    p[a] = before[a] * ((offsets[a] >> k & 1) ? seen_likelihood : unseen);
+  double total = 0;
+  for (const uint16_t a : atom_of) total += p[a];
+  // Both likelihoods 0 cannot happen for a sensor model with fp in (0, 1); start again from
+  // uniform positions rather than divide by 0 if it does.
+  int reached = kUniform;
+  if (total > 0) {
+    for (size_t a = 0; a < atoms_; ++a) p[a] /= total;
+    // Each share sums the points its mask sees in point order (the others would add +0).
+    std::array<double, 9> shares, entropies;
+    for (size_t m = 0; m < shares.size(); ++m) {
+      double share = 0;
+      for (const uint16_t a : geometry_->mask_atoms(m)) share += p[a];
+      shares[m] = share;
+      entropies[m] = answer_entropy(share);
+    }
+    reached = add_state(p, shares, entropies);
+  }
+  next_[static_cast<size_t>(state)][edge] = reached;
+  return reached;
+}
+
+std::span<const double> LookStates::group_shares(int state, int layout) {
+  int& at = group_share_at_[static_cast<size_t>(state) * static_cast<size_t>(geometry_->layouts()) +
+                            static_cast<size_t>(layout)];
+  const std::vector<CameraGeometry::Group>& groups = geometry_->layout_groups(layout);
+  if (at < 0) {
+    at = static_cast<int>(group_share_.size());
+    const double* p = values_.data() + static_cast<size_t>(state) * atoms_;
+    const std::span<const uint16_t> atom_of = geometry_->atom_of();
+    for (const CameraGeometry::Group& g : groups) {
+      double share = 0;
+      for (int i : g.points) share += p[atom_of[static_cast<size_t>(i)]];
+      group_share_.push_back(share);
+    }
+  }
+  return {group_share_.data() + at, groups.size()};
+}
+
 CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& model,
                                  int subdivisions)
     : CorrelatedLooks(
@@ -62,27 +224,19 @@ CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& mod
 
 CorrelatedLooks::CorrelatedLooks(std::shared_ptr<const CameraGeometry> geometry,
                                  const SceneSensorModel& model)
-    : geometry_(std::move(geometry)),
-      map_(geometry_->map()),
-      model_(model),
-      s_(geometry_->subdivisions()),
-      masks_(geometry_->masks()),
-      coverage_(geometry_->coverage()),
-      slot_(static_cast<size_t>(map_.cells()), -1),
-      set_mass_(geometry_->sets()) {
-  if (geometry_->camera_radius() != model.camera_radius)
-    throw std::invalid_argument(
-        "correlated looks: the geometry's camera radius is not the model's");
-  // The model's true-positive rate is the centre cell's, which the camera covers only in part
-  // when its radius is below sqrt(2)/2: a seen target answers fp + (tp - fp) / coverage.
-  p_present_seen_ = std::clamp(model.p_present(1.0 / coverage_[4]), 0.0, 1.0);
-  const double span = model_.true_positive - model_.false_positive;
-  visibility_scale_ = span != 0 ? (p_present_seen_ - model_.false_positive) / span : 1.0;
-  for (size_t k = 0; k < coverage_.size(); ++k) coverage_entropy_[k] = answer_entropy(coverage_[k]);
-}
+    : CorrelatedLooks(std::make_shared<LookStates>(std::move(geometry), model), model) {}
 
-double CorrelatedLooks::answer_entropy(double p_seen) const {
-  return binary_entropy(std::clamp(model_.p_present(p_seen * visibility_scale_), 0.0, 1.0));
+CorrelatedLooks::CorrelatedLooks(std::shared_ptr<LookStates> states, const SceneSensorModel& model)
+    : states_(std::move(states)),
+      geometry_(states_->geometry()),
+      map_(geometry_.map()),
+      coverage_(geometry_.coverage()),
+      coverage_entropy_(states_->entropies(LookStates::kUniform)),
+      visibility_scale_(states_->visibility_scale()),
+      state_(static_cast<size_t>(map_.cells()), -1),
+      set_mass_(geometry_.sets()) {
+  if (!states_->serves(model))
+    throw std::invalid_argument("correlated looks: the look states are not the model's");
 }
 
 size_t CorrelatedLooks::offset(int viewpoint, int cell) const {
@@ -92,65 +246,30 @@ size_t CorrelatedLooks::offset(int viewpoint, int cell) const {
 }
 
 double CorrelatedLooks::p_seen(int viewpoint, int cell) const {
-  const int slot = slot_[static_cast<size_t>(cell)];
-  const std::array<double, 9>& share =
-      slot < 0 ? coverage_ : seen_share_[static_cast<size_t>(slot)];
-  return share[offset(viewpoint, cell)];
+  return shares_of(cell)[offset(viewpoint, cell)];
 }
 
 // The visibility v with fp + (tp - fp) v = P(seen) P(present | seen) + (1 - P(seen)) fp.
 void CorrelatedLooks::visibilities(int viewpoint, std::span<const FovCell> fov,
                                    std::span<double> out) const {
-  for (size_t j = 0; j < fov.size(); ++j)
-    out[j] = p_seen(viewpoint, fov[j].cell) * visibility_scale_;
+  const std::span<const uint8_t> k = geometry_.fov_offsets(viewpoint);
+  for (size_t j = 0; j < fov.size(); ++j) out[j] = shares_of(fov[j].cell)[k[j]] * visibility_scale_;
 }
 
 void CorrelatedLooks::answer_entropies(int viewpoint, std::span<const FovCell> fov,
                                        std::span<double> out) const {
+  const std::span<const uint8_t> k = geometry_.fov_offsets(viewpoint);
   for (size_t j = 0; j < fov.size(); ++j) {
-    const int slot = slot_[static_cast<size_t>(fov[j].cell)];
-    const size_t k = offset(viewpoint, fov[j].cell);
-    out[j] = slot < 0 ? coverage_entropy_[k] : entropy_[static_cast<size_t>(slot)][k];
+    const int state = state_[static_cast<size_t>(fov[j].cell)];
+    out[j] = state < 0 ? coverage_entropy_[k[j]] : states_->entropies(state)[k[j]];
   }
 }
 
-// Bayes over each covered cell's points: a seen point explains the answer as the centre cell
-// does, an unseen one as an empty scene does.
 void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool present) {
-  const double seen_likelihood = present ? p_present_seen_ : 1.0 - p_present_seen_;
-  const double unseen = model_.outside_likelihood(present);
-  for (const FovCell& f : fov) {
-    int& slot = slot_[static_cast<size_t>(f.cell)];
-    if (slot < 0) {
-      slot = static_cast<int>(position_.size());
-      position_.emplace_back(static_cast<size_t>(s_ * s_), 1.0 / (s_ * s_));
-      seen_share_.push_back(coverage_);
-      entropy_.push_back(coverage_entropy_);
-    }
-    std::vector<double>& p = position_[static_cast<size_t>(slot)];
-    std::array<double, 9>& shares = seen_share_[static_cast<size_t>(slot)];
-    std::array<double, 9>& entropies = entropy_[static_cast<size_t>(slot)];
-    const std::vector<uint8_t>& m = masks_[offset(viewpoint, f.cell)];
-    double total = 0;
-    for (size_t i = 0; i < p.size(); ++i) {
-      p[i] *= m[i] ? seen_likelihood : unseen;
-      total += p[i];
-    }
-    // Both likelihoods 0 cannot happen for a sensor model with fp in (0, 1); start again from
-    // uniform positions rather than divide by 0 if it does.
-    if (!(total > 0)) {
-      p.assign(p.size(), 1.0 / static_cast<double>(p.size()));
-      shares = coverage_;
-      entropies = coverage_entropy_;
-      continue;
-    }
-    for (double& x : p) x /= total;
-    for (size_t k = 0; k < masks_.size(); ++k) {
-      double share = 0;
-      for (size_t i = 0; i < p.size(); ++i) share += masks_[k][i] ? p[i] : 0.0;
-      shares[k] = share;
-      entropies[k] = answer_entropy(share);
-    }
+  const std::span<const uint8_t> k = geometry_.fov_offsets(viewpoint);
+  for (size_t j = 0; j < fov.size(); ++j) {
+    int& state = state_[static_cast<size_t>(fov[j].cell)];
+    state = states_->after(state < 0 ? LookStates::kUniform : state, k[j], present);
   }
 }
 
@@ -204,20 +323,16 @@ double CorrelatedLooks::claimable_mass(const CellBelief& belief, double tau_plus
   for (int c = 0; c < map_.cells(); ++c) {
     const double weight = belief.weight(c) * scale;
     if (!(weight > 0)) continue;
-    const int slot = slot_[static_cast<size_t>(c)];
-    for (const CameraGeometry::Group& g : geometry_->groups(c)) {
-      double share = 0;
-      if (slot < 0) {
-        share = static_cast<double>(g.points.size()) / (s_ * s_);
-      } else {
-        const std::vector<double>& p = position_[static_cast<size_t>(slot)];
-        for (int i : g.points) share += p[static_cast<size_t>(i)];
-      }
-      SetMass& set = set_mass_[static_cast<size_t>(g.set)];
-      if (!set.touched) touched_.push_back(g.set);
+    const int state = state_[static_cast<size_t>(c)], layout = geometry_.layout_of(c);
+    const std::span<const double> shares =
+        state < 0 ? geometry_.uniform_shares(layout) : states_->group_shares(state, layout);
+    const std::vector<CameraGeometry::Group>& groups = geometry_.groups(c);
+    for (size_t g = 0; g < groups.size(); ++g) {
+      SetMass& set = set_mass_[static_cast<size_t>(groups[g].set)];
+      if (!set.touched) touched_.push_back(groups[g].set);
       set.touched = true;
-      set.total += weight * share;
-      set.best = std::max(set.best, weight * share);
+      set.total += weight * shares[g];
+      set.best = std::max(set.best, weight * shares[g]);
     }
   }
   double claimable = 0;

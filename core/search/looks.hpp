@@ -85,13 +85,38 @@ class CameraGeometry {
   const GridMap& map() const { return map_; }
   double camera_radius() const { return radius_; }
   int subdivisions() const { return s_; }
+  int points() const { return s_ * s_; }
   const std::array<std::vector<uint8_t>, 9>& masks() const { return masks_; }
   const std::array<double, 9>& coverage() const { return coverage_; }
   const std::vector<Group>& groups(int cell) const { return groups_[static_cast<size_t>(cell)]; }
   size_t sets() const { return sets_; }
+  // Points the nine masks see alike (the same offsets see them) form an atom: looks multiply
+  // every point of an atom by the same factors, so a belief over positions has one value per
+  // atom. atom_of(i) is point i's; atom_offsets(a) has bit k set when mask k sees atom a.
+  std::span<const uint16_t> atom_of() const { return atom_of_; }
+  std::span<const uint16_t> atom_offsets() const { return atom_offsets_; }
+  // The atoms of the points mask k sees, in point order.
+  std::span<const uint16_t> mask_atoms(size_t k) const { return mask_atoms_[k]; }
+  // Cells whose groups hold the same points in the same order share a layout (a room's inner
+  // cells one, each edge and corner its own): layout_of(cell), and each layout's groups.
+  int layouts() const { return static_cast<int>(layout_cell_.size()); }
+  int layout_of(int cell) const { return layout_of_[static_cast<size_t>(cell)]; }
+  const std::vector<Group>& layout_groups(int layout) const {
+    return groups(layout_cell_[static_cast<size_t>(layout)]);
+  }
+  // A layout's groups' shares of uniform positions: points / (s s).
+  std::span<const double> uniform_shares(int layout) const {
+    return uniform_shares_[static_cast<size_t>(layout)];
+  }
+  // The offset (dx + 1) + 3 (dy + 1) of each cell of field_of_view(viewpoint), in its order.
+  std::span<const uint8_t> fov_offsets(int viewpoint) const {
+    return fov_offsets_[static_cast<size_t>(viewpoint)];
+  }
 
  private:
   void group_points();
+  void find_atoms();
+  void find_layouts();
   const GridMap& map_;
   double radius_;
   int s_;
@@ -99,18 +124,81 @@ class CameraGeometry {
   std::array<double, 9> coverage_{};           // each mask's share of points
   std::vector<std::vector<Group>> groups_;     // by cell
   size_t sets_ = 0;
+  std::vector<uint16_t> atom_of_, atom_offsets_;
+  std::array<std::vector<uint16_t>, 9> mask_atoms_;
+  std::vector<int> layout_of_, layout_cell_;  // by cell; each layout's first cell
+  std::vector<std::vector<double>> uniform_shares_;
+  std::vector<std::vector<uint8_t>> fov_offsets_;
 };
 
-// The geometries of one map, one per (camera radius, subdivisions), each built on first use:
-// the trials a thread runs on a domain share them. Not thread-safe: one per thread.
+// The beliefs over a cell's positions that looks lead to, under one sensor model and camera
+// geometry. A cell's belief depends only on the looks that covered it (each one's offset from
+// its viewpoint and its answer), not on which cell it is nor on the trial, so each belief
+// reached is computed once, numbered, and kept with its successors and the shares the policy
+// and the claim check ask of it: a look then costs each covered cell one step in this table.
+// Every number is what the cell's own s x s vector would give, by the same operations in the
+// same order. The trials a thread runs with one model share one; not thread-safe.
+class LookStates {
+ public:
+  static constexpr int kUniform = 0;  // uniform positions, before any look (or after a reset)
+  LookStates(std::shared_ptr<const CameraGeometry> geometry, const SceneSensorModel& model);
+  const CameraGeometry& geometry() const { return *geometry_; }
+  // Whether a model gives this table's numbers: the same rates and camera radius.
+  bool serves(const SceneSensorModel& model) const;
+  // The belief after a look from offset k of the 3 x 3 block answered `present`.
+  int after(int state, size_t k, bool present);
+  // The share of the state's positions each offset's mask sees, and the answer's entropy there.
+  const std::array<double, 9>& seen_shares(int state) const {
+    return shares_[static_cast<size_t>(state)];
+  }
+  const std::array<double, 9>& entropies(int state) const {
+    return entropies_[static_cast<size_t>(state)];
+  }
+  // The state's shares in each group of a layout, in the layout's order.
+  std::span<const double> group_shares(int state, int layout);
+  double visibility_scale() const { return visibility_scale_; }
+  size_t size() const { return shares_.size(); }
+  // Back to the uniform belief alone (states numbered before are no longer valid).
+  void clear();
+
+ private:
+  int add_state(const double* values, const std::array<double, 9>& shares,
+                const std::array<double, 9>& entropies);
+  double answer_entropy(double p_seen) const;
+  std::shared_ptr<const CameraGeometry> geometry_;
+  SceneSensorModel model_;
+  size_t atoms_;
+  double p_present_seen_ = 1;    // P(the scene says present | the camera sees the target)
+  double visibility_scale_ = 1;  // P(seen) -> the visibility of SceneSensorModel::likelihood
+  std::array<double, 9> coverage_entropy_{};
+  // By state: each atom's probability (of a point in it), the successors by 2 k + present (-1
+  // until reached), the shares and entropies, and where its group shares start in
+  // group_share_ for each layout (-1 until asked for).
+  std::vector<double> values_;
+  std::vector<std::array<int, 18>> next_;
+  std::vector<std::array<double, 9>> shares_, entropies_;
+  std::vector<int> group_share_at_;
+  std::vector<double> group_share_;
+  std::vector<double> scratch_;
+};
+
+// The geometries of one map, one per (camera radius, subdivisions), each built on first use,
+// and the look states on them, one per sensor model: the trials a thread runs on a domain
+// share them. Not thread-safe: one per thread.
 class CameraGeometryCache {
  public:
   explicit CameraGeometryCache(const GridMap& map) : map_(map) {}
   std::shared_ptr<const CameraGeometry> get(double camera_radius, int subdivisions = 16);
+  // The look states for `model`'s rates on the geometry of its camera radius. A table nobody
+  // else holds is emptied first once it has more than kMaxStates states, so that memory stays
+  // bounded over any number of trials.
+  std::shared_ptr<LookStates> look_states(const SceneSensorModel& model, int subdivisions = 16);
+  static constexpr size_t kMaxStates = size_t{1} << 16;
 
  private:
   const GridMap& map_;
   std::vector<std::shared_ptr<const CameraGeometry>> built_;
+  std::vector<std::shared_ptr<LookStates>> states_;
 };
 
 // Each cell's target position is uniform over s x s points at first; a look from a viewpoint
@@ -124,6 +212,8 @@ class CorrelatedLooks final : public LookModel {
   CorrelatedLooks(const GridMap& map, const SceneSensorModel& model, int subdivisions = 16);
   // With a geometry built beforehand for the model's camera radius on this map.
   CorrelatedLooks(std::shared_ptr<const CameraGeometry> geometry, const SceneSensorModel& model);
+  // With look states built beforehand for the model (shared with other trials).
+  CorrelatedLooks(std::shared_ptr<LookStates> states, const SceneSensorModel& model);
   void visibilities(int viewpoint, std::span<const FovCell> fov,
                     std::span<double> out) const override;
   void answer_entropies(int viewpoint, std::span<const FovCell> fov,
@@ -138,29 +228,23 @@ class CorrelatedLooks final : public LookModel {
   // P(the camera sees the target from `viewpoint` | the target in `cell`, the looks so far),
   // absolute (not relative to the centre).
   double p_seen(int viewpoint, int cell) const;
-  int subdivisions() const { return s_; }
+  int subdivisions() const { return geometry_.subdivisions(); }
 
  private:
-  // The index of `cell`'s offset from `viewpoint` in the 3 x 3 block (masks_, shares).
+  // The index of `cell`'s offset from `viewpoint` in the 3 x 3 block (masks, shares).
   size_t offset(int viewpoint, int cell) const;
+  const std::array<double, 9>& shares_of(int cell) const {
+    const int state = state_[static_cast<size_t>(cell)];
+    return state < 0 ? coverage_ : states_->seen_shares(state);
+  }
 
-  std::shared_ptr<const CameraGeometry> geometry_;
+  std::shared_ptr<LookStates> states_;
+  const CameraGeometry& geometry_;
   const GridMap& map_;
-  SceneSensorModel model_;
-  int s_;
-  double p_present_seen_ = 1;  // P(the scene says present | the camera sees the target)
-  const std::array<std::vector<uint8_t>, 9>& masks_;  // the geometry's, by offset
-  std::array<double, 9> coverage_{};
-  // Cells a look has covered get a slot (slot_[cell], -1 before: uniform positions): their
-  // points' probabilities given the looks so far (summing to 1), and the share of them each
-  // of the nine offsets' masks sees, kept with them so that the policy's questions cost O(1).
-  std::vector<int> slot_;
-  std::vector<std::vector<double>> position_;
-  std::vector<std::array<double, 9>> seen_share_;
-  std::vector<std::array<double, 9>> entropy_;  // the answer's entropy for each share
-  std::array<double, 9> coverage_entropy_{};
-  double visibility_scale_ = 1;  // P(seen) -> the visibility of SceneSensorModel::likelihood
-  double answer_entropy(double p_seen) const;
+  std::array<double, 9> coverage_{}, coverage_entropy_{};
+  double visibility_scale_ = 1;
+  // Each cell's state in states_ once a look has covered it (-1 before: uniform positions).
+  std::vector<int> state_;
   // claimable_mass's per-set sums, kept between calls so that no call allocates.
   struct SetMass {
     double total = 0, best = 0;

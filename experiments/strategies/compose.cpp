@@ -212,7 +212,7 @@ std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::Vecto
                                     std::unique_ptr<SearchPolicy> policy, bool uses_kb) {
   std::unique_ptr<LookModel> looks;
   if (in.options.has("looks") && in.options.text("looks") == "correlated") {
-    looks = std::make_unique<CorrelatedLooks>(in.cameras.get(in.model.camera_radius), in.model);
+    looks = std::make_unique<CorrelatedLooks>(in.cameras.look_states(in.model), in.model);
   }
   auto agent = std::make_unique<Agent>(in.map, in.move_time, CellBelief(cell_prior),
                                        std::move(policy), in.model, std::move(looks));
