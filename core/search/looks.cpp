@@ -45,6 +45,7 @@ CameraGeometry::CameraGeometry(const GridMap& map, double camera_radius, int sub
   group_points();
   find_atoms();
   find_layouts();
+  order_sets();
   fov_offsets_.resize(static_cast<size_t>(map_.cells()));
   for (int v = 0; v < map_.cells(); ++v) {
     for (const FovCell& f : map_.field_of_view(v)) {
@@ -89,6 +90,29 @@ void CameraGeometry::find_layouts() {
         uniform.push_back(static_cast<double>(g.points.size()) / (s_ * s_));
     }
     layout_of_.push_back(layout);
+  }
+}
+
+void CameraGeometry::order_sets() {
+  std::vector<int> rank(sets_, -1);
+  std::vector<std::vector<int>> terms;  // by rank
+  first_term_.push_back(0);
+  for (int c = 0; c < map_.cells(); ++c) {
+    const std::vector<Group>& cell_groups = groups(c);
+    for (size_t g = 0; g < cell_groups.size(); ++g) {
+      int& r = rank[static_cast<size_t>(cell_groups[g].set)];
+      if (r < 0) {
+        r = static_cast<int>(terms.size());
+        terms.emplace_back();
+      }
+      terms[static_cast<size_t>(r)].push_back(first_term_.back() + static_cast<int>(g));
+    }
+    first_term_.push_back(first_term_.back() + static_cast<int>(cell_groups.size()));
+  }
+  set_term_begin_.push_back(0);
+  for (const std::vector<int>& t : terms) {
+    set_terms_.insert(set_terms_.end(), t.begin(), t.end());
+    set_term_begin_.push_back(static_cast<int>(set_terms_.size()));
   }
 }
 
@@ -234,6 +258,7 @@ CorrelatedLooks::CorrelatedLooks(std::shared_ptr<LookStates> states, const Scene
       coverage_entropy_(states_->entropies(LookStates::kUniform)),
       visibility_scale_(states_->visibility_scale()),
       state_(static_cast<size_t>(map_.cells()), -1),
+      terms_(geometry_.terms()),
       set_mass_(geometry_.sets()) {
   if (!states_->serves(model))
     throw std::invalid_argument("correlated looks: the look states are not the model's");
@@ -317,8 +342,36 @@ void CameraGeometry::group_points() {
   }
 }
 
+// With every cell's weight positive, the scan below reaches the sets in the geometry's order:
+// the same sums, term by term, set by set.
+bool CorrelatedLooks::claimable_mass_by_sets(const CellBelief& belief, double tau_plus,
+                                             double& claimable) const {
+  const double scale = 1 / belief.total_weight();
+  double* term = terms_.data();
+  for (int c = 0; c < map_.cells(); ++c) {
+    const double weight = belief.weight(c) * scale;
+    if (!(weight > 0)) return false;
+    const int state = state_[static_cast<size_t>(c)], layout = geometry_.layout_of(c);
+    const std::span<const double> shares =
+        state < 0 ? geometry_.uniform_shares(layout) : states_->group_shares(state, layout);
+    for (const double share : shares) *term++ = weight * share;
+  }
+  claimable = 0;
+  for (size_t r = 0; r < geometry_.sets(); ++r) {
+    double total = 0, best = 0;
+    for (const int t : geometry_.set_terms(r)) {
+      total += terms_[static_cast<size_t>(t)];
+      best = std::max(best, terms_[static_cast<size_t>(t)]);
+    }
+    if (best > tau_plus * total) claimable += total;
+  }
+  return true;
+}
+
 // Each set's mass is summed over its cells in cell order, as each cell adds its share once.
 double CorrelatedLooks::claimable_mass(const CellBelief& belief, double tau_plus) const {
+  if (double claimable = 0; claimable_mass_by_sets(belief, tau_plus, claimable))
+    return std::min(1.0, claimable);
   const double scale = 1 / belief.total_weight();
   for (int c = 0; c < map_.cells(); ++c) {
     const double weight = belief.weight(c) * scale;

@@ -108,6 +108,17 @@ class CameraGeometry {
   std::span<const double> uniform_shares(int layout) const {
     return uniform_shares_[static_cast<size_t>(layout)];
   }
+  // Every cell's groups numbered cell by cell, group g of cell c as term first_term(c) + g; and
+  // the sets in the order a scan of the cells in index order first reaches them, each with its
+  // terms in cell order (set_terms(r) for the r-th set reached): the order of claimable_mass's
+  // sums.
+  int first_term(int cell) const { return first_term_[static_cast<size_t>(cell)]; }
+  size_t terms() const { return static_cast<size_t>(first_term_.back()); }
+  std::span<const int> set_terms(size_t r) const {
+    return std::span<const int>(set_terms_)
+        .subspan(static_cast<size_t>(set_term_begin_[r]),
+                 static_cast<size_t>(set_term_begin_[r + 1] - set_term_begin_[r]));
+  }
   // The offset (dx + 1) + 3 (dy + 1) of each cell of field_of_view(viewpoint), in its order.
   std::span<const uint8_t> fov_offsets(int viewpoint) const {
     return fov_offsets_[static_cast<size_t>(viewpoint)];
@@ -117,6 +128,7 @@ class CameraGeometry {
   void group_points();
   void find_atoms();
   void find_layouts();
+  void order_sets();
   const GridMap& map_;
   double radius_;
   int s_;
@@ -129,6 +141,8 @@ class CameraGeometry {
   std::vector<int> layout_of_, layout_cell_;  // by cell; each layout's first cell
   std::vector<std::vector<double>> uniform_shares_;
   std::vector<std::vector<uint8_t>> fov_offsets_;
+  std::vector<int> first_term_;  // by cell, and the number of terms last
+  std::vector<int> set_term_begin_, set_terms_;
 };
 
 // The beliefs over a cell's positions that looks lead to, under one sensor model and camera
@@ -245,7 +259,11 @@ class CorrelatedLooks final : public LookModel {
   double visibility_scale_ = 1;
   // Each cell's state in states_ once a look has covered it (-1 before: uniform positions).
   std::vector<int> state_;
-  // claimable_mass's per-set sums, kept between calls so that no call allocates.
+  // claimable_mass when every cell has weight: each term weight * share cell by cell into
+  // terms_, then each set's sum over its terms; false (nothing summed) when some cell has none.
+  bool claimable_mass_by_sets(const CellBelief& belief, double tau_plus, double& claimable) const;
+  mutable std::vector<double> terms_;
+  // claimable_mass's per-set sums otherwise, kept between calls so that no call allocates.
   struct SetMass {
     double total = 0, best = 0;
     bool touched = false;
