@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <set>
 #include <tuple>
 
@@ -87,9 +88,12 @@ std::string point_text(const ExperimentConfig& config, const PointSettings& poin
 
 struct ExperimentPlan::Threads {
   // One context per thread and point: clingo controls are not shared between threads. A
-  // thread's contexts share its answers: trial i asks the same questions at every point.
+  // thread's contexts share its answers: trial i asks the same questions at every point. They
+  // share its camera geometries and look states too: the points' domains differ in the world's
+  // parameters, never in the map.
   struct Mine {
     AnswerCache answers;
+    std::optional<CameraGeometryCache> cameras;
     std::vector<std::unique_ptr<TrialContext>> contexts;
     double trial_seconds = 0;
   };
@@ -185,10 +189,11 @@ void ExperimentPlan::run_trial(size_t point, uint64_t trial, ExperimentRow* rows
   Threads::Mine& thread = threads_->mine.local();
   auto& mine = thread.contexts;
   if (mine.empty()) mine.resize(layout_.points.size());
+  if (!thread.cameras) thread.cameras.emplace(base_domain_->map);
   if (!mine[point]) {
-    mine[point] = std::make_unique<TrialContext>(domains_->domains[point], config_.seed,
-                                                 domains_->models[domains_->model_of[point]].get(),
-                                                 share_answers_ ? &thread.answers : nullptr);
+    mine[point] = std::make_unique<TrialContext>(
+        domains_->domains[point], config_.seed, domains_->models[domains_->model_of[point]].get(),
+        share_answers_ ? &thread.answers : nullptr, &*thread.cameras);
   }
   const auto start = std::chrono::steady_clock::now();
   for (size_t s = 0; s < config_.strategies.size(); ++s) {

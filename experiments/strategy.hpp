@@ -64,7 +64,7 @@ struct StrategyInputs {
   const Informant& informant;
   BetaPrior history;     // alpha', beta' from the robot's history, before the answer set (Eq. 8)
   uint64_t seed, trial;  // for the roles' own random streams
-  CameraGeometryCache& cameras;  // the map's camera geometries, shared by the thread's trials
+  CameraGeometryCache& cameras;  // camera geometries and look states, shared by the thread's trials
 
   KbPrior answer_set_prior(bool defaults, bool exclusions = false) const {
     return kb.prior(known, defaults, task, prior_epsilon, exclusions);

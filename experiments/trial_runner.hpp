@@ -56,8 +56,10 @@ class TrialContext {
  public:
   // `shared`: models built beforehand (a sweep); without, they are built on first use.
   // `answers`: the thread's answer cache, shared with its other contexts (null: none).
+  // `cameras`: the thread's camera geometries and look states, shared with its other contexts
+  // (null, or one on a map of other rooms: the context keeps its own).
   TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared = nullptr,
-               AnswerCache* answers = nullptr);
+               AnswerCache* answers = nullptr, CameraGeometryCache* cameras = nullptr);
 
   TrialRecord run(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
                   const TrialSettings& settings, const TraceSink* trace = nullptr);
@@ -89,7 +91,8 @@ class TrialContext {
   std::optional<DrawnWorld> last_world_;
   std::map<int, std::unique_ptr<SceneSimulator>> simulators_;
   std::map<int, Calibration> calibrations_;
-  CameraGeometryCache cameras_;
+  CameraGeometryCache own_cameras_;
+  CameraGeometryCache* cameras_;
 };
 
 }  // namespace aspomdp

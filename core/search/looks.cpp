@@ -126,13 +126,26 @@ std::shared_ptr<const CameraGeometry> CameraGeometryCache::get(double camera_rad
   return built_.back();
 }
 
+bool CameraGeometryCache::serves(const GridMap& map) const {
+  if (map.rooms() != map_.rooms()) return false;
+  for (int r = 0; r < map.rooms(); ++r) {
+    const RoomRect &a = map.room(r), &b = map_.room(r);
+    if (a.x != b.x || a.y != b.y || a.width != b.width || a.height != b.height) return false;
+  }
+  return true;
+}
+
 std::shared_ptr<LookStates> CameraGeometryCache::look_states(const SceneSensorModel& model,
                                                              int subdivisions) {
-  for (const auto& states : states_) {
-    if (states->serves(model) && states->geometry().subdivisions() == subdivisions) {
-      if (states.use_count() == 1 && states->size() > kMaxStates) states->clear();
-      return states;
+  size_t held = 0;
+  for (const auto& states : states_) held += states->size();
+  if (held > kMaxStates) {
+    for (const auto& states : states_) {
+      if (states.use_count() == 1) states->clear();
     }
+  }
+  for (const auto& states : states_) {
+    if (states->serves(model) && states->geometry().subdivisions() == subdivisions) return states;
   }
   states_.push_back(std::make_shared<LookStates>(get(model.camera_radius, subdivisions), model));
   return states_.back();

@@ -197,15 +197,18 @@ class LookStates {
 };
 
 // The geometries of one map, one per (camera radius, subdivisions), each built on first use,
-// and the look states on them, one per sensor model: the trials a thread runs on a domain
-// share them. Not thread-safe: one per thread.
+// and the look states on them, one per sensor model: the trials a thread runs share them, on
+// any domain with the map's rooms. Not thread-safe: one per thread.
 class CameraGeometryCache {
  public:
   explicit CameraGeometryCache(const GridMap& map) : map_(map) {}
+  // Whether `map` lays out the same cells (the same room rectangles in the same order): the
+  // geometries depend on nothing else of a map, so they serve it too.
+  bool serves(const GridMap& map) const;
   std::shared_ptr<const CameraGeometry> get(double camera_radius, int subdivisions = 16);
-  // The look states for `model`'s rates on the geometry of its camera radius. A table nobody
-  // else holds is emptied first once it has more than kMaxStates states, so that memory stays
-  // bounded over any number of trials.
+  // The look states for `model`'s rates on the geometry of its camera radius. Once the tables
+  // hold more than kMaxStates states in all, those nobody else holds are emptied first, so that
+  // memory stays bounded (a state is a few hundred bytes) over any number of trials.
   std::shared_ptr<LookStates> look_states(const SceneSensorModel& model, int subdivisions = 16);
   static constexpr size_t kMaxStates = size_t{1} << 16;
 
