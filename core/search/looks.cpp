@@ -109,10 +109,11 @@ void CameraGeometry::order_sets() {
     }
     first_term_.push_back(first_term_.back() + static_cast<int>(cell_groups.size()));
   }
-  set_term_begin_.push_back(0);
+  term_slot_.resize(static_cast<size_t>(first_term_.back()));
+  set_begin_.push_back(0);
   for (const std::vector<int>& t : terms) {
-    set_terms_.insert(set_terms_.end(), t.begin(), t.end());
-    set_term_begin_.push_back(static_cast<int>(set_terms_.size()));
+    set_begin_.push_back(set_begin_.back());
+    for (const int term : t) term_slot_[static_cast<size_t>(term)] = set_begin_.back()++;
   }
 }
 
@@ -181,6 +182,12 @@ void LookStates::clear() {
   entropies_.clear();
   group_share_at_.clear();
   group_share_.clear();
+  uniform_at_.clear();
+  for (int layout = 0; layout < geometry_->layouts(); ++layout) {
+    uniform_at_.push_back(static_cast<int>(group_share_.size()));
+    const std::span<const double> uniform = geometry_->uniform_shares(layout);
+    group_share_.insert(group_share_.end(), uniform.begin(), uniform.end());
+  }
   scratch_.assign(atoms_, 1.0 / (geometry_->points()));
   add_state(scratch_.data(), geometry_->coverage(), coverage_entropy_);
 }
@@ -237,21 +244,21 @@ int LookStates::after(int state, size_t k, bool present) {
   return reached;
 }
 
-std::span<const double> LookStates::group_shares(int state, int layout) {
+int LookStates::group_shares_at(int state, int layout) {
+  if (state < 0) return uniform_at_[static_cast<size_t>(layout)];
   int& at = group_share_at_[static_cast<size_t>(state) * static_cast<size_t>(geometry_->layouts()) +
                             static_cast<size_t>(layout)];
-  const std::vector<CameraGeometry::Group>& groups = geometry_->layout_groups(layout);
   if (at < 0) {
     at = static_cast<int>(group_share_.size());
     const double* p = values_.data() + static_cast<size_t>(state) * atoms_;
     const std::span<const uint16_t> atom_of = geometry_->atom_of();
-    for (const CameraGeometry::Group& g : groups) {
+    for (const CameraGeometry::Group& g : geometry_->layout_groups(layout)) {
       double share = 0;
       for (int i : g.points) share += p[atom_of[static_cast<size_t>(i)]];
       group_share_.push_back(share);
     }
   }
-  return {group_share_.data() + at, groups.size()};
+  return at;
 }
 
 CorrelatedLooks::CorrelatedLooks(const GridMap& map, const SceneSensorModel& model,
@@ -271,10 +278,12 @@ CorrelatedLooks::CorrelatedLooks(std::shared_ptr<LookStates> states, const Scene
       coverage_entropy_(states_->entropies(LookStates::kUniform)),
       visibility_scale_(states_->visibility_scale()),
       state_(static_cast<size_t>(map_.cells()), -1),
-      terms_(geometry_.terms()),
+      terms_(static_cast<size_t>(geometry_.first_terms().back())),
       set_mass_(geometry_.sets()) {
   if (!states_->serves(model))
     throw std::invalid_argument("correlated looks: the look states are not the model's");
+  for (int c = 0; c < map_.cells(); ++c)
+    share_at_.push_back(states_->group_shares_at(-1, geometry_.layout_of(c)));
 }
 
 size_t CorrelatedLooks::offset(int viewpoint, int cell) const {
@@ -306,8 +315,10 @@ void CorrelatedLooks::answer_entropies(int viewpoint, std::span<const FovCell> f
 void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool present) {
   const std::span<const uint8_t> k = geometry_.fov_offsets(viewpoint);
   for (size_t j = 0; j < fov.size(); ++j) {
-    int& state = state_[static_cast<size_t>(fov[j].cell)];
+    const size_t cell = static_cast<size_t>(fov[j].cell);
+    int& state = state_[cell];
     state = states_->after(state < 0 ? LookStates::kUniform : state, k[j], present);
+    share_at_[cell] = states_->group_shares_at(state, geometry_.layout_of(fov[j].cell));
   }
 }
 
@@ -360,21 +371,23 @@ void CameraGeometry::group_points() {
 bool CorrelatedLooks::claimable_mass_by_sets(const CellBelief& belief, double tau_plus,
                                              double& claimable) const {
   const double scale = 1 / belief.total_weight();
+  const double* pool = states_->group_share_pool();
+  const int* first = geometry_.first_terms().data();
+  const int* slot = geometry_.term_slots().data();
   double* term = terms_.data();
   for (int c = 0; c < map_.cells(); ++c) {
     const double weight = belief.weight(c) * scale;
     if (!(weight > 0)) return false;
-    const int state = state_[static_cast<size_t>(c)], layout = geometry_.layout_of(c);
-    const std::span<const double> shares =
-        state < 0 ? geometry_.uniform_shares(layout) : states_->group_shares(state, layout);
-    for (const double share : shares) *term++ = weight * share;
+    const double* share = pool + share_at_[static_cast<size_t>(c)] - first[c];
+    for (int t = first[c]; t < first[c + 1]; ++t) term[slot[t]] = weight * share[t];
   }
   claimable = 0;
-  for (size_t r = 0; r < geometry_.sets(); ++r) {
+  const std::span<const int> begin = geometry_.set_begins();
+  for (size_t r = 0; r + 1 < begin.size(); ++r) {
     double total = 0, best = 0;
-    for (const int t : geometry_.set_terms(r)) {
-      total += terms_[static_cast<size_t>(t)];
-      best = std::max(best, terms_[static_cast<size_t>(t)]);
+    for (int i = begin[r]; i < begin[r + 1]; ++i) {
+      total += term[i];
+      best = std::max(best, term[i]);
     }
     if (best > tau_plus * total) claimable += total;
   }
@@ -389,9 +402,7 @@ double CorrelatedLooks::claimable_mass(const CellBelief& belief, double tau_plus
   for (int c = 0; c < map_.cells(); ++c) {
     const double weight = belief.weight(c) * scale;
     if (!(weight > 0)) continue;
-    const int state = state_[static_cast<size_t>(c)], layout = geometry_.layout_of(c);
-    const std::span<const double> shares =
-        state < 0 ? geometry_.uniform_shares(layout) : states_->group_shares(state, layout);
+    const double* shares = states_->group_share_pool() + share_at_[static_cast<size_t>(c)];
     const std::vector<CameraGeometry::Group>& groups = geometry_.groups(c);
     for (size_t g = 0; g < groups.size(); ++g) {
       SetMass& set = set_mass_[static_cast<size_t>(groups[g].set)];

@@ -108,17 +108,14 @@ class CameraGeometry {
   std::span<const double> uniform_shares(int layout) const {
     return uniform_shares_[static_cast<size_t>(layout)];
   }
-  // Every cell's groups numbered cell by cell, group g of cell c as term first_term(c) + g; and
-  // the sets in the order a scan of the cells in index order first reaches them, each with its
-  // terms in cell order (set_terms(r) for the r-th set reached): the order of claimable_mass's
-  // sums.
-  int first_term(int cell) const { return first_term_[static_cast<size_t>(cell)]; }
-  size_t terms() const { return static_cast<size_t>(first_term_.back()); }
-  std::span<const int> set_terms(size_t r) const {
-    return std::span<const int>(set_terms_)
-        .subspan(static_cast<size_t>(set_term_begin_[r]),
-                 static_cast<size_t>(set_term_begin_[r + 1] - set_term_begin_[r]));
-  }
+  // Every cell's groups numbered cell by cell, group g of cell c as term first_term(c) + g
+  // (first_term(cells) is their number); and the terms laid out set by set, the sets in the
+  // order a scan of the cells in index order first reaches them, each set's terms in cell
+  // order: term t goes to term_slot(t), and the r-th set reached holds the slots
+  // [set_begin(r), set_begin(r + 1)). The order of claimable_mass's sums.
+  std::span<const int> first_terms() const { return first_term_; }
+  std::span<const int> term_slots() const { return term_slot_; }
+  std::span<const int> set_begins() const { return set_begin_; }
   // The offset (dx + 1) + 3 (dy + 1) of each cell of field_of_view(viewpoint), in its order.
   std::span<const uint8_t> fov_offsets(int viewpoint) const {
     return fov_offsets_[static_cast<size_t>(viewpoint)];
@@ -142,7 +139,7 @@ class CameraGeometry {
   std::vector<std::vector<double>> uniform_shares_;
   std::vector<std::vector<uint8_t>> fov_offsets_;
   std::vector<int> first_term_;  // by cell, and the number of terms last
-  std::vector<int> set_term_begin_, set_terms_;
+  std::vector<int> term_slot_, set_begin_;
 };
 
 // The beliefs over a cell's positions that looks lead to, under one sensor model and camera
@@ -168,8 +165,11 @@ class LookStates {
   const std::array<double, 9>& entropies(int state) const {
     return entropies_[static_cast<size_t>(state)];
   }
-  // The state's shares in each group of a layout, in the layout's order.
-  std::span<const double> group_shares(int state, int layout);
+  // Where group_share_pool() holds the state's shares in each group of a layout, in the
+  // layout's order; for state -1 (a cell no look has covered), the uniform shares
+  // CameraGeometry::uniform_shares. Valid until clear().
+  int group_shares_at(int state, int layout);
+  const double* group_share_pool() const { return group_share_.data(); }
   double visibility_scale() const { return visibility_scale_; }
   size_t size() const { return shares_.size(); }
   // Back to the uniform belief alone (states numbered before are no longer valid).
@@ -187,12 +187,13 @@ class LookStates {
   std::array<double, 9> coverage_entropy_{};
   // By state: each atom's probability (of a point in it), the successors by 2 k + present (-1
   // until reached), the shares and entropies, and where its group shares start in
-  // group_share_ for each layout (-1 until asked for).
+  // group_share_ for each layout (-1 until asked for); the uniform shares' start by layout.
   std::vector<double> values_;
   std::vector<std::array<int, 18>> next_;
   std::vector<std::array<double, 9>> shares_, entropies_;
   std::vector<int> group_share_at_;
   std::vector<double> group_share_;
+  std::vector<int> uniform_at_;
   std::vector<double> scratch_;
 };
 
@@ -260,10 +261,12 @@ class CorrelatedLooks final : public LookModel {
   const GridMap& map_;
   std::array<double, 9> coverage_{}, coverage_entropy_{};
   double visibility_scale_ = 1;
-  // Each cell's state in states_ once a look has covered it (-1 before: uniform positions).
-  std::vector<int> state_;
-  // claimable_mass when every cell has weight: each term weight * share cell by cell into
-  // terms_, then each set's sum over its terms; false (nothing summed) when some cell has none.
+  // Each cell's state in states_ once a look has covered it (-1 before: uniform positions),
+  // and where the state's group shares for the cell's layout lie in the pool.
+  std::vector<int> state_, share_at_;
+  // claimable_mass when every cell has weight: each term weight * share cell by cell into its
+  // slot of terms_, then each set's sum over its slots; false (nothing summed) when some cell
+  // has none.
   bool claimable_mass_by_sets(const CellBelief& belief, double tau_plus, double& claimable) const;
   mutable std::vector<double> terms_;
   // claimable_mass's per-set sums otherwise, kept between calls so that no call allocates.
