@@ -45,12 +45,26 @@ FovWeights camera_field_of_view(double radius) {
   return w;
 }
 
+namespace {
+
+// camera_field_of_view(radius).edge without the corner's coverage, and without the centre's
+// where the edge's is 0 (the weight is then 0 whatever the centre's): near some radii the
+// quadrature of either takes milliseconds.
+double edge_weight(double radius) {
+  const double edge = camera_coverage(radius, 1, 0);
+  if (edge == 0) return 0.0;
+  const double centre = camera_coverage(radius, 0, 0);
+  return centre > 0 ? edge / centre : 0.0;
+}
+
+}  // namespace
+
 double camera_radius_for_edge_weight(double edge) {
   double low = 0.05, high = 1.5;
-  if (edge <= camera_field_of_view(0.5).edge) high = 0.5;  // the edge weight is 0 below r = 0.5
+  if (edge <= edge_weight(0.5)) high = 0.5;  // the edge weight is 0 below r = 0.5
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (low + high);
-    (camera_field_of_view(mid).edge < edge ? low : high) = mid;
+    (edge_weight(mid) < edge ? low : high) = mid;
   }
   return 0.5 * (low + high);
 }
