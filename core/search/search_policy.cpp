@@ -252,43 +252,61 @@ void InformationGainPolicy::scan_room(const SearchContext& context, int room, Be
   }
 }
 
+struct InformationGainPolicy::LookScan {
+  const SearchContext& context;
+  const SceneInformation& info;
+  double empty_entropy, scale;
+};
+
+void InformationGainPolicy::consider_with_looks(const LookScan& scan, int c, double time,
+                                                Best& best) {
+  const SearchContext& context = scan.context;
+  const auto& fov = context.map.field_of_view(c);
+  double visibility[16], entropy[16];
+  context.looks->visibilities(c, fov, std::span<double>(visibility, fov.size()));
+  ++scanned_;
+  // The bound of SceneInformation holds for any visibilities in [0, 1]: a cell's answer is
+  // the centre's with its visibility and an empty scene's otherwise. The quick bound lies
+  // above it: where that is beaten already, so is the bound.
+  if (prune_) {
+    double effective = 0, largest = 0;
+    for (size_t j = 0; j < fov.size(); ++j) {
+      effective += context.belief.weight(fov[j].cell) * visibility[j];
+      largest = std::max(largest, visibility[j]);
+    }
+    const double limit = best.value * time, q = effective * scan.scale;
+    if (largest <= 1 && (scan.info.quick_bound(q) < limit || scan.info.bound(q) < limit)) return;
+  }
+  context.looks->answer_entropies(c, fov, std::span<double>(entropy, fov.size()));
+  const SceneSensorModel& model = context.model;
+  double mass = 0, present = 0, given_cell = 0;
+  for (size_t j = 0; j < fov.size(); ++j) {
+    const double p = context.belief.weight(fov[j].cell) * scan.scale;
+    mass += p;
+    present += p * std::clamp(model.p_present(visibility[j]), 0.0, 1.0);
+    given_cell += p * entropy[j];
+  }
+  const double rest = std::max(0.0, 1.0 - mass);
+  present = std::clamp(present + rest * model.false_positive, 0.0, 1.0);
+  const double value = (binary_entropy(present) - given_cell - rest * scan.empty_entropy) / time;
+  ++evaluated_;
+  if (value > best.value || (value == best.value && c < best.cell)) best = {value, c};
+}
+
 int InformationGainPolicy::scan_with_looks(const SearchContext& context) {
   const GridMap& map = context.map;
   const SceneSensorModel& model = context.model;
-  const SceneInformation& info = SceneInformation::cached(model);
+  const LookScan scan{context, SceneInformation::cached(model),
+                      binary_entropy(model.false_positive), 1 / context.belief.total_weight()};
   const double scene_time = std::max(model.scene_time, 1e-9);
-  const double empty_entropy = binary_entropy(model.false_positive);
-  const double scale = 1 / context.belief.total_weight();
+  // Walks from the map's table where it has one (DistancesFrom's, one load each).
+  const WalkTable* walks = map.walk_table();
+  const std::span<const uint16_t> walk =
+      walks != nullptr ? walks->from(context.robot_cell) : std::span<const uint16_t>();
   Best best{-std::numeric_limits<double>::infinity(), -1};
-  double visibility[16], entropy[16];
   auto consider = [&](int c) {
-    const auto& fov = map.field_of_view(c);
-    const double time = distances_.to(c) * context.move_time + scene_time;
-    context.looks->visibilities(c, fov, std::span<double>(visibility, fov.size()));
-    ++scanned_;
-    // The bound of SceneInformation holds for any visibilities in [0, 1]: a cell's answer is
-    // the centre's with its visibility and an empty scene's otherwise.
-    if (prune_) {
-      double effective = 0, largest = 0;
-      for (size_t j = 0; j < fov.size(); ++j) {
-        effective += context.belief.weight(fov[j].cell) * visibility[j];
-        largest = std::max(largest, visibility[j]);
-      }
-      if (largest <= 1 && info.bound(effective * scale) < best.value * time) return;
-    }
-    context.looks->answer_entropies(c, fov, std::span<double>(entropy, fov.size()));
-    double mass = 0, present = 0, given_cell = 0;
-    for (size_t j = 0; j < fov.size(); ++j) {
-      const double p = context.belief.weight(fov[j].cell) * scale;
-      mass += p;
-      present += p * std::clamp(model.p_present(visibility[j]), 0.0, 1.0);
-      given_cell += p * entropy[j];
-    }
-    const double rest = std::max(0.0, 1.0 - mass);
-    present = std::clamp(present + rest * model.false_positive, 0.0, 1.0);
-    const double value = (binary_entropy(present) - given_cell - rest * empty_entropy) / time;
-    ++evaluated_;
-    if (value > best.value || (value == best.value && c < best.cell)) best = {value, c};
+    const int steps = walks != nullptr ? walk[static_cast<size_t>(c)] : distances_.to(c);
+    consider_with_looks(scan, c, steps * context.move_time + scene_time, best);
   };
   // Where the robot stands and where the mode is first: good values early let the bound skip
   // more. The order cannot change the choice (ties go to the lowest cell whatever the order).

@@ -139,8 +139,11 @@ class InformationGainPolicy final : public SearchPolicy {
   };
   int bound_rooms(const SearchContext& context, const SceneInformation& info, double scene_time);
   void scan_room(const SearchContext& context, int room, Best& best);
-  // Correlated looks: every viewpoint with the look model's visibilities, no pruning.
+  // Correlated looks: every viewpoint with the look model's visibilities, each skipped only
+  // when its own bound is beaten.
   int scan_with_looks(const SearchContext& context);
+  struct LookScan;  // what scan_with_looks holds fixed over a decision
+  void consider_with_looks(const LookScan& scan, int c, double time, Best& best);
 
   bool prune_;
   const SceneInformation* info_ = nullptr;  // for the last model seen
