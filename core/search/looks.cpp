@@ -180,6 +180,7 @@ void LookStates::clear() {
   next_.clear();
   shares_.clear();
   entropies_.clear();
+  visibilities_.clear();
   group_share_at_.clear();
   group_share_.clear();
   uniform_at_.clear();
@@ -201,6 +202,8 @@ int LookStates::add_state(const double* values, const std::array<double, 9>& sha
   next_.push_back(none);
   shares_.push_back(shares);
   entropies_.push_back(entropies);
+  std::array<double, 9>& visibility = visibilities_.emplace_back();
+  for (size_t k = 0; k < shares.size(); ++k) visibility[k] = shares[k] * visibility_scale_;
   group_share_at_.resize(group_share_at_.size() + static_cast<size_t>(geometry_->layouts()), -1);
   return state;
 }
@@ -274,10 +277,7 @@ CorrelatedLooks::CorrelatedLooks(std::shared_ptr<LookStates> states, const Scene
     : states_(std::move(states)),
       geometry_(states_->geometry()),
       map_(geometry_.map()),
-      coverage_(geometry_.coverage()),
-      coverage_entropy_(states_->entropies(LookStates::kUniform)),
-      visibility_scale_(states_->visibility_scale()),
-      state_(static_cast<size_t>(map_.cells()), -1),
+      state_(static_cast<size_t>(map_.cells()), LookStates::kUniform),
       terms_(static_cast<size_t>(geometry_.first_terms().back())),
       set_mass_(geometry_.sets()) {
   if (!states_->serves(model))
@@ -293,23 +293,22 @@ size_t CorrelatedLooks::offset(int viewpoint, int cell) const {
 }
 
 double CorrelatedLooks::p_seen(int viewpoint, int cell) const {
-  return shares_of(cell)[offset(viewpoint, cell)];
+  return states_->seen_shares(state_[static_cast<size_t>(cell)])[offset(viewpoint, cell)];
 }
 
 // The visibility v with fp + (tp - fp) v = P(seen) P(present | seen) + (1 - P(seen)) fp.
 void CorrelatedLooks::visibilities(int viewpoint, std::span<const FovCell> fov,
                                    std::span<double> out) const {
   const std::span<const uint8_t> k = geometry_.fov_offsets(viewpoint);
-  for (size_t j = 0; j < fov.size(); ++j) out[j] = shares_of(fov[j].cell)[k[j]] * visibility_scale_;
+  for (size_t j = 0; j < fov.size(); ++j)
+    out[j] = states_->visibilities(state_[static_cast<size_t>(fov[j].cell)])[k[j]];
 }
 
 void CorrelatedLooks::answer_entropies(int viewpoint, std::span<const FovCell> fov,
                                        std::span<double> out) const {
   const std::span<const uint8_t> k = geometry_.fov_offsets(viewpoint);
-  for (size_t j = 0; j < fov.size(); ++j) {
-    const int state = state_[static_cast<size_t>(fov[j].cell)];
-    out[j] = state < 0 ? coverage_entropy_[k[j]] : states_->entropies(state)[k[j]];
-  }
+  for (size_t j = 0; j < fov.size(); ++j)
+    out[j] = states_->entropies(state_[static_cast<size_t>(fov[j].cell)])[k[j]];
 }
 
 void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool present) {
@@ -317,7 +316,7 @@ void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool 
   for (size_t j = 0; j < fov.size(); ++j) {
     const size_t cell = static_cast<size_t>(fov[j].cell);
     int& state = state_[cell];
-    state = states_->after(state < 0 ? LookStates::kUniform : state, k[j], present);
+    state = states_->after(state, k[j], present);
     share_at_[cell] = states_->group_shares_at(state, geometry_.layout_of(fov[j].cell));
   }
 }

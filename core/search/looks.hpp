@@ -165,6 +165,10 @@ class LookStates {
   const std::array<double, 9>& entropies(int state) const {
     return entropies_[static_cast<size_t>(state)];
   }
+  // Each share times visibility_scale(): what CorrelatedLooks::visibilities gives.
+  const std::array<double, 9>& visibilities(int state) const {
+    return visibilities_[static_cast<size_t>(state)];
+  }
   // Where group_share_pool() holds the state's shares in each group of a layout, in the
   // layout's order; for state -1 (a cell no look has covered), the uniform shares
   // CameraGeometry::uniform_shares. Valid until clear().
@@ -190,7 +194,7 @@ class LookStates {
   // group_share_ for each layout (-1 until asked for); the uniform shares' start by layout.
   std::vector<double> values_;
   std::vector<std::array<int, 18>> next_;
-  std::vector<std::array<double, 9>> shares_, entropies_;
+  std::vector<std::array<double, 9>> shares_, entropies_, visibilities_;
   std::vector<int> group_share_at_;
   std::vector<double> group_share_;
   std::vector<int> uniform_at_;
@@ -251,18 +255,13 @@ class CorrelatedLooks final : public LookModel {
  private:
   // The index of `cell`'s offset from `viewpoint` in the 3 x 3 block (masks, shares).
   size_t offset(int viewpoint, int cell) const;
-  const std::array<double, 9>& shares_of(int cell) const {
-    const int state = state_[static_cast<size_t>(cell)];
-    return state < 0 ? coverage_ : states_->seen_shares(state);
-  }
 
   std::shared_ptr<LookStates> states_;
   const CameraGeometry& geometry_;
   const GridMap& map_;
-  std::array<double, 9> coverage_{}, coverage_entropy_{};
-  double visibility_scale_ = 1;
-  // Each cell's state in states_ once a look has covered it (-1 before: uniform positions),
-  // and where the state's group shares for the cell's layout lie in the pool.
+  // Each cell's state in states_ (uniform positions before a look covers it, which have the
+  // coverage as shares), and where its group shares lie in the pool: the uniform shares until a
+  // look covers it, then its state's for the cell's layout.
   std::vector<int> state_, share_at_;
   // claimable_mass when every cell has weight: each term weight * share cell by cell into its
   // slot of terms_, then each set's sum over its slots; false (nothing summed) when some cell
