@@ -366,9 +366,10 @@ class PointByPoint {
 
 // One table of look states shared by successive trials (each a fresh CorrelatedLooks, as the
 // trials of a thread are), emptied after the second, gives every number the point-by-point
-// model gives: visibilities, entropies and claimable masses, == bit for bit. Radii below and
-// above sqrt(2)/2, noisy models and a noise-free one (whose impossible answers reset a cell),
-// and beliefs with and without empty cells.
+// model gives: visibilities, entropies and claimable masses, == bit for bit, and the claim
+// check's bound the verdict of the mass itself. Radii below and above sqrt(2)/2, noisy models
+// and a noise-free one (whose impossible answers reset a cell), and beliefs with and without
+// empty cells, fixed and moved by the looks.
 TEST(CorrelatedLooks, SharedLookStatesGiveThePointByPointNumbers) {
   const GridMap map = row_of_rooms({"a", "b", "c", "d"}, 5, 5);
   std::mt19937_64 rng(23);
@@ -386,11 +387,11 @@ TEST(CorrelatedLooks, SharedLookStatesGiveThePointByPointNumbers) {
         PointByPoint reference(*geometry, model);
         Eigen::VectorXd prior(map.cells());
         for (int c = 0; c < map.cells(); ++c) prior[c] = trial % 2 && c % 7 == 0 ? 0.0 : u(rng);
-        const CellBelief belief(prior);
+        CellBelief belief(prior);
         for (int k = 0; k < 40; ++k) {
           const int viewpoint = static_cast<int>(rng() % 100);
           const auto& fov = map.field_of_view(viewpoint);
-          double v[16], h[16];
+          double v[16], h[16], inside[16];
           looks.visibilities(viewpoint, fov, std::span<double>(v, fov.size()));
           looks.answer_entropies(viewpoint, fov, std::span<double>(h, fov.size()));
           for (size_t j = 0; j < fov.size(); ++j) {
@@ -398,10 +399,23 @@ TEST(CorrelatedLooks, SharedLookStatesGiveThePointByPointNumbers) {
                       reference.p_seen(viewpoint, fov[j].cell));
             ASSERT_EQ(h[j], reference.entropy(viewpoint, fov[j].cell));
           }
-          for (const double tau : {0.5, 0.8, 0.999})
-            ASSERT_EQ(looks.claimable_mass(belief, tau), reference.claimable_mass(belief, tau))
+          for (const double tau : {0.5, 0.8, 0.999}) {
+            const double mass = reference.claimable_mass(belief, tau);
+            ASSERT_EQ(looks.claimable_mass(belief, tau), mass)
                 << "radius " << radius << " model " << m << " trial " << trial << " look " << k;
+            // The bound's verdict is the mass's, the level just above or at it included.
+            for (const double level : {1 - tau, mass, std::nextafter(mass, 2.0), 0.5 * mass})
+              ASSERT_EQ(looks.claimable_below(belief, tau, level), mass < level)
+                  << "level " << level << " mass " << mass << " look " << k;
+          }
+          // Half the trials move the belief with the looks (of a noisy model: the noise-free one's
+          // random answers can be impossible), so that the bound sees weights change.
           const bool present = u(rng) < 0.3;
+          if (trial < 2 && m < 2) {
+            for (size_t j = 0; j < fov.size(); ++j) inside[j] = model.likelihood(v[j], present);
+            belief.observe(fov, std::span<const double>(inside, fov.size()),
+                           model.outside_likelihood(present));
+          }
           looks.observe(viewpoint, fov, present);
           reference.observe(viewpoint, present);
         }

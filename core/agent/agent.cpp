@@ -104,7 +104,7 @@ Agent::Verdict Agent::observe(const SceneReport& report, double tau_plus) {
   // The claim rule's own confidence, turned round: a robot more than tau+ sure that no looks
   // could justify a claim stops looking (only a look model with cells it cannot tell apart
   // says so).
-  if (looks_->claimable_mass(deciding, tau_plus) < 1 - tau_plus) return Verdict::settle;
+  if (looks_->claimable_below(deciding, tau_plus, 1 - tau_plus)) return Verdict::settle;
   return Verdict::search_on;
 }
 

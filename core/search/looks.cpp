@@ -110,11 +110,19 @@ void CameraGeometry::order_sets() {
     first_term_.push_back(first_term_.back() + static_cast<int>(cell_groups.size()));
   }
   term_slot_.resize(static_cast<size_t>(first_term_.back()));
+  term_set_.resize(term_slot_.size());
   set_begin_.push_back(0);
-  for (const std::vector<int>& t : terms) {
+  for (size_t r = 0; r < terms.size(); ++r) {
     set_begin_.push_back(set_begin_.back());
-    for (const int term : t) term_slot_[static_cast<size_t>(term)] = set_begin_.back()++;
+    for (const int term : terms[r]) {
+      term_slot_[static_cast<size_t>(term)] = set_begin_.back()++;
+      term_set_[static_cast<size_t>(term)] = static_cast<int>(r);
+      slot_term_.push_back(term);
+    }
   }
+  for (int c = 0; c < map_.cells(); ++c)
+    term_cell_.insert(term_cell_.end(), static_cast<size_t>(first_term_[c + 1] - first_term_[c]),
+                      c);
 }
 
 std::shared_ptr<const CameraGeometry> CameraGeometryCache::get(double camera_radius,
@@ -284,6 +292,15 @@ CorrelatedLooks::CorrelatedLooks(std::shared_ptr<LookStates> states, const Scene
     throw std::invalid_argument("correlated looks: the look states are not the model's");
   for (int c = 0; c < map_.cells(); ++c)
     share_at_.push_back(states_->group_shares_at(-1, geometry_.layout_of(c)));
+  const size_t cells = state_.size(), terms = terms_.size(),
+               sets = geometry_.set_begins().size() - 1;
+  bound_.weight.assign(cells, std::numeric_limits<double>::quiet_NaN());
+  bound_.share_at.assign(cells, -1);
+  bound_.term.assign(terms, 0.0);
+  bound_.sure.assign(sets, 0);
+  bound_.cell_sure.assign(cells, 0.0);
+  bound_.set_dirty.assign(sets, 0);
+  bound_.cell_dirty.assign(cells, 0);
 }
 
 size_t CorrelatedLooks::offset(int viewpoint, int cell) const {
@@ -391,6 +408,92 @@ bool CorrelatedLooks::claimable_mass_by_sets(const CellBelief& belief, double ta
     if (best > tau_plus * total) claimable += total;
   }
   return true;
+}
+
+// The bound. claimable_mass adds, set by set, each claimable set's total, the sum of its terms
+// (weight * scale) * share with scale = 1 / total weight. Each such term lies within a relative
+// 4u (u = 2^-53) of scale times weight * share, the unscaled term kept here; so a set's total
+// lies within 13u of scale times T, the sum of its unscaled terms, and its largest term within
+// 4u of scale times B, the largest of them (subnormal numbers add at most 1e-300 in all, far
+// below every margin here). A set with B > tau+ T (1 + 1e-12) is then claimable in
+// claimable_mass's own arithmetic, whatever the scale. A rounded sum of n nonnegative numbers
+// lies within a relative n u of the exact one, and leaving terms out never raises it, so
+// claimable_mass >= scale * L * (1 - 1e-9), L the unscaled terms of those sets summed cell by
+// cell: the rounding comes to about (sets + cells) u, far inside 1e-9 on any map.
+bool CorrelatedLooks::claimable_at_least(const CellBelief& belief, double tau_plus,
+                                         double level) const {
+  const double scale = 1 / belief.total_weight();
+  if (!(tau_plus > 0 && tau_plus < 1 && level <= 1 && scale > 0 && std::isfinite(scale)))
+    return false;
+  const bool retau = tau_plus != bound_.tau_plus;
+  for (int c = 0; c < map_.cells(); ++c) {
+    const double w = belief.weight(c);
+    if (!(w >= 0 && w <= std::numeric_limits<double>::max())) return false;
+  }
+  for (int c = 0; c < map_.cells(); ++c) {
+    const size_t cell = static_cast<size_t>(c);
+    const double w = belief.weight(c);
+    if (retau || w != bound_.weight[cell] || share_at_[cell] != bound_.share_at[cell])
+      bound_cell_terms(c, w);
+  }
+  bound_.tau_plus = tau_plus;
+  bound_sets(tau_plus);
+  double sure = 0;
+  for (const double mass : bound_.cell_sure) sure += mass;
+  return scale * sure * (1 - 1e-9) >= level;
+}
+
+void CorrelatedLooks::bound_cell_terms(int cell, double weight) const {
+  const size_t c = static_cast<size_t>(cell);
+  bound_.weight[c] = weight;
+  bound_.share_at[c] = share_at_[c];
+  const int* first = geometry_.first_terms().data();
+  const double* share = states_->group_share_pool() + share_at_[c] - first[cell];
+  for (int t = first[cell]; t < first[cell + 1]; ++t) {
+    bound_.term[static_cast<size_t>(t)] = weight > 0 ? weight * share[t] : 0.0;
+    const int r = geometry_.term_sets()[static_cast<size_t>(t)];
+    if (!bound_.set_dirty[static_cast<size_t>(r)]) bound_.dirty_sets.push_back(r);
+    bound_.set_dirty[static_cast<size_t>(r)] = 1;
+  }
+}
+
+// The dirty sets' verdicts afresh, then the sure mass of every cell of theirs.
+void CorrelatedLooks::bound_sets(double tau_plus) const {
+  const std::span<const int> begin = geometry_.set_begins(), term_of = geometry_.slot_terms(),
+                             cell_of = geometry_.term_cells(), set_of = geometry_.term_sets(),
+                             first = geometry_.first_terms();
+  for (const int r : bound_.dirty_sets) {
+    double total = 0, best = 0;
+    for (int i = begin[static_cast<size_t>(r)]; i < begin[static_cast<size_t>(r) + 1]; ++i) {
+      const double x = bound_.term[static_cast<size_t>(term_of[static_cast<size_t>(i)])];
+      total += x;
+      best = std::max(best, x);
+    }
+    bound_.sure[static_cast<size_t>(r)] = total > 0 && best > tau_plus * total * (1 + 1e-12);
+    bound_.set_dirty[static_cast<size_t>(r)] = 0;
+    for (int i = begin[static_cast<size_t>(r)]; i < begin[static_cast<size_t>(r) + 1]; ++i) {
+      const size_t c =
+          static_cast<size_t>(cell_of[static_cast<size_t>(term_of[static_cast<size_t>(i)])]);
+      if (!bound_.cell_dirty[c]) bound_.dirty_cells.push_back(static_cast<int>(c));
+      bound_.cell_dirty[c] = 1;
+    }
+  }
+  bound_.dirty_sets.clear();
+  for (const int c : bound_.dirty_cells) {
+    double mass = 0;
+    for (int t = first[static_cast<size_t>(c)]; t < first[static_cast<size_t>(c) + 1]; ++t) {
+      if (bound_.sure[static_cast<size_t>(set_of[static_cast<size_t>(t)])])
+        mass += bound_.term[static_cast<size_t>(t)];
+    }
+    bound_.cell_sure[static_cast<size_t>(c)] = mass;
+    bound_.cell_dirty[static_cast<size_t>(c)] = 0;
+  }
+  bound_.dirty_cells.clear();
+}
+
+bool CorrelatedLooks::claimable_below(const CellBelief& belief, double tau_plus,
+                                      double level) const {
+  return !claimable_at_least(belief, tau_plus, level) && claimable_mass(belief, tau_plus) < level;
 }
 
 // Each set's mass is summed over its cells in cell order, as each cell adds its share once.

@@ -48,6 +48,11 @@ class LookModel {
     (void)tau_plus;
     return 1.0;
   }
+  // Whether claimable_mass(belief, tau_plus) < level: a model may answer without working the
+  // mass out where a bound on it settles the question.
+  virtual bool claimable_below(const CellBelief& belief, double tau_plus, double level) const {
+    return claimable_mass(belief, tau_plus) < level;
+  }
 };
 
 class IndependentLooks final : public LookModel {
@@ -116,6 +121,11 @@ class CameraGeometry {
   std::span<const int> first_terms() const { return first_term_; }
   std::span<const int> term_slots() const { return term_slot_; }
   std::span<const int> set_begins() const { return set_begin_; }
+  // Back the other way: the term in each slot, and each term's cell and set (by the rank in
+  // which the scan reaches it).
+  std::span<const int> slot_terms() const { return slot_term_; }
+  std::span<const int> term_cells() const { return term_cell_; }
+  std::span<const int> term_sets() const { return term_set_; }
   // The offset (dx + 1) + 3 (dy + 1) of each cell of field_of_view(viewpoint), in its order.
   std::span<const uint8_t> fov_offsets(int viewpoint) const {
     return fov_offsets_[static_cast<size_t>(viewpoint)];
@@ -139,7 +149,7 @@ class CameraGeometry {
   std::vector<std::vector<double>> uniform_shares_;
   std::vector<std::vector<uint8_t>> fov_offsets_;
   std::vector<int> first_term_;  // by cell, and the number of terms last
-  std::vector<int> term_slot_, set_begin_;
+  std::vector<int> term_slot_, set_begin_, slot_term_, term_cell_, term_set_;
 };
 
 // The beliefs over a cell's positions that looks lead to, under one sensor model and camera
@@ -247,6 +257,9 @@ class CorrelatedLooks final : public LookModel {
   // cell holds at most tau_plus of its mass, no noise-free looks could raise a cell past
   // tau_plus. The claimable mass is that of the other sets.
   double claimable_mass(const CellBelief& belief, double tau_plus) const override;
+  // First by a lower bound on the mass kept from call to call (claimable_at_least), which
+  // settles nearly every call: the mass itself is worked out only where the bound falls short.
+  bool claimable_below(const CellBelief& belief, double tau_plus, double level) const override;
   // P(the camera sees the target from `viewpoint` | the target in `cell`, the looks so far),
   // absolute (not relative to the centre).
   double p_seen(int viewpoint, int cell) const;
@@ -275,6 +288,24 @@ class CorrelatedLooks final : public LookModel {
   };
   mutable std::vector<SetMass> set_mass_;
   mutable std::vector<int> touched_;  // the sets with mass, in the order first reached
+  // Whether claimable_mass(belief, tau_plus) >= level, proved from the mass of the sets that
+  // are claimable beyond doubt (false: not proved). Each set's terms are kept unscaled, weight
+  // times share, between calls; a call finds the cells whose weight or shares changed, updates
+  // their sets and the cells of those, then sums the cells' shares of such sets.
+  bool claimable_at_least(const CellBelief& belief, double tau_plus, double level) const;
+  void bound_cell_terms(int cell, double weight) const;
+  void bound_sets(double tau_plus) const;
+  struct ClaimBound {
+    double tau_plus = -1;           // the sets' verdicts are for this tau+ (-1: none yet)
+    std::vector<double> weight;     // by cell, as last seen (NaN: never)
+    std::vector<int> share_at;      // by cell, as last seen
+    std::vector<double> term;       // by term: weight * share (0 for a cell without weight)
+    std::vector<char> sure;         // by set rank: claimable beyond doubt
+    std::vector<double> cell_sure;  // by cell: its terms in sure sets, summed
+    std::vector<char> set_dirty, cell_dirty;
+    std::vector<int> dirty_sets, dirty_cells;
+  };
+  mutable ClaimBound bound_;
 };
 
 }  // namespace aspomdp
