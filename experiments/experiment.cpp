@@ -98,6 +98,9 @@ struct ExperimentPlan::Threads {
     double trial_seconds = 0;
   };
   tbb::enumerable_thread_specific<Mine> mine;
+  // Trial i's existence reasoners work on the same inputs at every point and for every strategy
+  // with the same prior: the run keeps their samples (up to 2^22, 32 MiB) and posteriors once.
+  ReasonerStore reasoners{size_t{1} << 22};
 };
 
 namespace {
@@ -193,7 +196,7 @@ void ExperimentPlan::run_trial(size_t point, uint64_t trial, ExperimentRow* rows
   if (!mine[point]) {
     mine[point] = std::make_unique<TrialContext>(
         domains_->domains[point], config_.seed, domains_->models[domains_->model_of[point]].get(),
-        share_answers_ ? &thread.answers : nullptr, &*thread.cameras);
+        share_answers_ ? &thread.answers : nullptr, &*thread.cameras, &threads_->reasoners);
   }
   const auto start = std::chrono::steady_clock::now();
   for (size_t s = 0; s < config_.strategies.size(); ++s) {

@@ -65,6 +65,7 @@ struct StrategyInputs {
   BetaPrior history;     // alpha', beta' from the robot's history, before the answer set (Eq. 8)
   uint64_t seed, trial;  // for the roles' own random streams
   CameraGeometryCache& cameras;  // camera geometries and look states, shared by the thread's trials
+  ReasonerStore* reasoners;      // what the run's existence reasoners share (null: nothing)
 
   KbPrior answer_set_prior(bool defaults, bool exclusions = false) const {
     return kb.prior(known, defaults, task, prior_epsilon, exclusions);

@@ -39,13 +39,15 @@ const Calibration& DomainModels::calibration(int target_class) const {
 }
 
 TrialContext::TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared,
-                           AnswerCache* answers, CameraGeometryCache* cameras)
+                           AnswerCache* answers, CameraGeometryCache* cameras,
+                           ReasonerStore* reasoners)
     : domain_(domain),
       seed_(seed),
       shared_(shared),
       kb_(domain.kb),
       own_cameras_(domain.map),
-      cameras_(cameras != nullptr && cameras->serves(domain.map) ? cameras : &own_cameras_) {
+      cameras_(cameras != nullptr && cameras->serves(domain.map) ? cameras : &own_cameras_),
+      reasoners_(reasoners) {
   kb_.share_answers(answers);
 }
 
@@ -199,7 +201,8 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
                               existence_prior(domain_, robot_settings, world),
                               seed_,
                               trial,
-                              *cameras_};
+                              *cameras_,
+                              reasoners_};
   StrategyPlan plan = strategy.compose(inputs);
   record.room_prior = plan.room_prior;
   record.defaults_used = plan.defaults_used;

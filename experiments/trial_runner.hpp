@@ -57,9 +57,11 @@ class TrialContext {
   // `shared`: models built beforehand (a sweep); without, they are built on first use.
   // `answers`: the thread's answer cache, shared with its other contexts (null: none).
   // `cameras`: the thread's camera geometries and look states, shared with its other contexts
-  // (null, or one on a map of other rooms: the context keeps its own).
+  // (null, or one on a map of other rooms: the context keeps its own). `reasoners`: what the
+  // run's existence reasoners share, by all its contexts (null: nothing).
   TrialContext(const DomainConfig& domain, uint64_t seed, const DomainModels* shared = nullptr,
-               AnswerCache* answers = nullptr, CameraGeometryCache* cameras = nullptr);
+               AnswerCache* answers = nullptr, CameraGeometryCache* cameras = nullptr,
+               ReasonerStore* reasoners = nullptr);
 
   TrialRecord run(const Strategy& strategy, const StrategyOptions& options, uint64_t trial,
                   const TrialSettings& settings, const TraceSink* trace = nullptr);
@@ -93,6 +95,7 @@ class TrialContext {
   std::map<int, Calibration> calibrations_;
   CameraGeometryCache own_cameras_;
   CameraGeometryCache* cameras_;
+  ReasonerStore* reasoners_;
 };
 
 }  // namespace aspomdp

@@ -680,5 +680,78 @@ TEST(MetareasoningSettingsValidation, InvalidSettingsThrow) {
   EXPECT_THROW(posterior_exists_exact({1, 0}, 0, 0), std::invalid_argument);
 }
 
+// ---- A run's store ------------------------------------------------------------------------------
+
+// The p_absent after each step of `steps`, from a reasoner built with `store` (or without).
+std::vector<double> trajectory(const MetareasoningSettings& s, uint64_t seed,
+                               const std::vector<StepLikelihood>& steps, ReasonerStore* store) {
+  auto r = make_existence_reasoner(s, test_rng(seed), store);
+  std::vector<double> p{r->p_absent()};
+  for (const StepLikelihood& st : steps) {
+    r->observe(st);
+    p.push_back(r->p_absent());
+  }
+  return p;
+}
+
+std::vector<StepLikelihood> steps_of(int n, double exists) {
+  return std::vector<StepLikelihood>(static_cast<size_t>(n), step(exists, 0.9));
+}
+
+// Sampling reasoners that share a store give, step by step, the numbers of reasoners without
+// one (==): on one stream, observations that ask for few samples, for many and for some in
+// between, in several orders, two reasoners alive at once, with a store that keeps everything
+// and one that can keep almost nothing; and on a stream of logits beyond the odds' range
+// (beta(1, 0.005)).
+TEST(ReasonerStore, SamplingReasonersThatShareAStoreGiveTheNumbersOfOnesWithout) {
+  const std::vector<std::vector<StepLikelihood>> runs = {steps_of(2, 0.8), steps_of(12, 0.3),
+                                                         steps_of(6, 0.5)};
+  for (const BetaPrior prior : {BetaPrior{6, 2}, BetaPrior{1, 0.005}}) {
+    MetareasoningSettings s = settings_for("sampling", prior.alpha, prior.beta);
+    s.initial_samples = 10;
+    s.max_samples = 5000;
+    for (const size_t room : {size_t{1} << 20, size_t{30}}) {
+      for (const std::vector<int>& order : {std::vector<int>{0, 1, 2}, {1, 0, 2}, {2, 1, 0}}) {
+        ReasonerStore store(room);
+        for (const int run : order) {
+          const auto& steps = runs[static_cast<size_t>(run)];
+          ASSERT_EQ(trajectory(s, 7, steps, &store), trajectory(s, 7, steps, nullptr))
+              << "run " << run << " room " << room;
+        }
+      }
+      // Two at once: the second starts before the first has kept anything.
+      ReasonerStore store(room);
+      auto a = make_existence_reasoner(s, test_rng(7), &store);
+      auto b = make_existence_reasoner(s, test_rng(7), &store);
+      for (const StepLikelihood& st : runs[1]) a->observe(st);
+      for (const StepLikelihood& st : runs[2]) b->observe(st);
+      EXPECT_EQ(a->p_absent(), trajectory(s, 7, runs[1], nullptr).back());
+      EXPECT_EQ(b->p_absent(), trajectory(s, 7, runs[2], nullptr).back());
+    }
+  }
+  // Another stream draws samples of its own.
+  const MetareasoningSettings s = settings_for("sampling", 6, 2);
+  ReasonerStore store(size_t{1} << 20);
+  trajectory(s, 7, runs[1], &store);
+  EXPECT_GT(store.samples_kept(), 0u);
+  EXPECT_EQ(trajectory(s, 8, runs[1], &store), trajectory(s, 8, runs[1], nullptr));
+}
+
+// Exact reasoners that share a store give the numbers of ones without: beta(1, 0.005) under
+// |D| of hundreds takes the quadrature (the grid's tails are too wide), as do posteriors near 0
+// and 1 for beta(6, 2); each sequence twice, so that the second asks for kept posteriors.
+TEST(ReasonerStore, ExactReasonersThatShareAStoreGiveTheNumbersOfOnesWithout) {
+  for (const BetaPrior prior : {BetaPrior{1, 0.005}, BetaPrior{6, 2}}) {
+    const MetareasoningSettings e = settings_for("exact", prior.alpha, prior.beta);
+    ReasonerStore store(0);
+    for (const double exists : {std::exp(-200.0), 1e-3, 0.5, 0.999}) {
+      const std::vector<StepLikelihood> steps = steps_of(4, exists);
+      for (int twice = 0; twice < 2; ++twice)
+        ASSERT_EQ(trajectory(e, 1, steps, &store), trajectory(e, 1, steps, nullptr))
+            << "prior " << prior.alpha << ", " << prior.beta << " exists " << exists;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace aspomdp

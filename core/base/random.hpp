@@ -4,6 +4,7 @@
 // standard libraries, and results must be byte-identical everywhere.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -66,6 +67,10 @@ class Rng {
   uint64_t below(uint64_t n) {
     return static_cast<uint64_t>((static_cast<unsigned __int128>(next()) * n) >> 64);
   }
+  // Two engines are equal when they will draw the same numbers from here on.
+  bool operator==(const Rng& other) const = default;
+  // The engine's state, to tell streams apart (equal states draw equal numbers).
+  std::array<uint64_t, 4> state() const { return {state_[0], state_[1], state_[2], state_[3]}; }
   // Standard normal by Box-Muller (one of the pair; simple beats fast here).
   double normal() {
     double u1 = uniform();

@@ -385,15 +385,20 @@ class PointThetaReasoner final : public ExistenceReasoner {
 // theta_j lies within 1e-152 of an end) the pass takes one exp per sample on the logits.
 //
 // Samples are drawn from the reasoner's own Rng in sequence (N_0 at construction, then every
-// addition), so sample j is always the j-th sample_beta draw on a copy of that Rng.
+// addition), so sample j is always the j-th sample_beta draw on a copy of that Rng: with a
+// ReasonerStore, the first ones are taken from what an earlier reasoner on the same prior and
+// stream drew, and the reasoner keeps what it drew beyond them when it ends.
 class SamplingReasoner final : public ExistenceReasoner {
  public:
-  SamplingReasoner(const MetareasoningSettings& settings, Rng rng)
+  SamplingReasoner(const MetareasoningSettings& settings, Rng rng, ReasonerStore* store)
       : prior_(settings.prior),
+        stream_(rng),
         rng_(rng),
         cap_(static_cast<size_t>(settings.max_samples)),
         z_(settings.z),
-        tau_minus_(settings.tau_minus) {
+        tau_minus_(settings.tau_minus),
+        store_(store) {
+    if (store_ != nullptr) kept_ = store_->samples(prior_, stream_);
     draw(static_cast<size_t>(settings.initial_samples));
     // Before any observation the posterior is the prior: mean of 1 - theta_j. Eq. (14) is
     // applied from the first observation on, as in the paper's loop (step 4 follows an update).
@@ -418,6 +423,13 @@ class SamplingReasoner final : public ExistenceReasoner {
     mean_absent_ = m.mean;
   }
 
+  ~SamplingReasoner() override {
+    if (store_ != nullptr && drew_)
+      store_->keep(prior_, stream_,
+                   std::make_shared<const ReasonerStore::Drawn>(
+                       ReasonerStore::Drawn{std::move(logits_), rng_}));
+  }
+
   double p_absent() const override { return mean_absent_; }
   std::string name() const override { return "sampling"; }
 
@@ -433,15 +445,28 @@ class SamplingReasoner final : public ExistenceReasoner {
 
   void draw(size_t count) {
     for (size_t i = 0; i < count; ++i) {
-      const GammaPair g = beta_draw(prior_, rng_);
-      // A draw of exactly 0 or 1 (tiny shapes) would give +-inf, and inf - inf = NaN against a
-      // ruled-out hypothesis; the largest finite logit gives the same posterior otherwise.
-      const double w = std::clamp(g.log_x - g.log_y, -std::numeric_limits<double>::max(),
-                                  std::numeric_limits<double>::max());
+      const double w = next_logit();
       if (std::abs(w) > kOddsRange) extreme_logits_ = true;
       logits_.push_back(w);
       odds_.push_back(std::exp(std::clamp(w, -kOddsRange, kOddsRange)));
     }
+  }
+
+  // The next sample's logit: the kept one while the store has it, else drawn (the stream then
+  // resuming where the kept ones ended).
+  double next_logit() {
+    const size_t j = logits_.size();
+    if (kept_ != nullptr) {
+      if (j < kept_->logits.size()) return kept_->logits[j];
+      rng_ = kept_->after;
+      kept_.reset();
+    }
+    drew_ = true;
+    const GammaPair g = beta_draw(prior_, rng_);
+    // A draw of exactly 0 or 1 (tiny shapes) would give +-inf, and inf - inf = NaN against a
+    // ruled-out hypothesis; the largest finite logit gives the same posterior otherwise.
+    return std::clamp(g.log_x - g.log_y, -std::numeric_limits<double>::max(),
+                      std::numeric_limits<double>::max());
   }
 
   // Adds samples [from, end) under evidence d to m; from == 0 starts afresh (and sets the
@@ -487,10 +512,14 @@ class SamplingReasoner final : public ExistenceReasoner {
   }
 
   BetaPrior prior_;
-  Rng rng_;
+  Rng stream_;  // as given: the store's key
+  Rng rng_;     // where the next drawn sample comes from
   size_t cap_;
   double z_;
   double tau_minus_;
+  ReasonerStore* store_;
+  std::shared_ptr<const ReasonerStore::Drawn> kept_;  // the store's, until used up
+  bool drew_ = false;  // some samples are the reasoner's own draws (kept at its end)
   std::vector<double> logits_;
   std::vector<double> odds_;
   bool extreme_logits_ = false;
@@ -501,9 +530,40 @@ class SamplingReasoner final : public ExistenceReasoner {
 // Eq. (10), recomputed after each observation (p_absent() is then a read, and the trial loop
 // asks after every observation anyway): on the prior's logit grid where that is exact to
 // ~1e-15, else by the adaptive quadrature (see LogitGridRule). The normaliser is computed once.
+}  // namespace
+
+// The exact approach's work for one prior: its grid, its quadrature (built when first asked
+// for), and the quadrature's posteriors by log-likelihood ratio.
+struct ReasonerStore::Exact {
+  explicit Exact(const BetaPrior& prior) : prior(prior), grid(prior) {}
+  // p(not E | o) by quadrature for the ratio d, from the kept ones where d was asked before.
+  double absent(double d);
+  const BetaPrior prior;
+  const LogitGridRule grid;
+  std::mutex mutex;
+  std::optional<BetaQuadrature> quadrature;
+  std::map<double, double> absent_by_ratio;
+  static constexpr size_t kMaxPosteriors = size_t{1} << 14;
+};
+
+double ReasonerStore::Exact::absent(double d) {
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (const auto it = absent_by_ratio.find(d); it != absent_by_ratio.end()) return it->second;
+  if (!quadrature) quadrature.emplace(prior);  // its normaliser alone costs tens of us
+  const double p = exact_posterior(*quadrature, d).absent;
+  if (!std::isnan(d) && absent_by_ratio.size() < kMaxPosteriors) absent_by_ratio.emplace(d, p);
+  return p;
+}
+
+namespace {
+
 class ExactReasoner final : public ExistenceReasoner {
  public:
-  explicit ExactReasoner(const BetaPrior& prior) : prior_(prior), grid_(prior) {
+  ExactReasoner(const BetaPrior& prior, ReasonerStore* store)
+      : prior_(prior),
+        shared_(store != nullptr ? store->exact(prior) : nullptr),
+        own_grid_(shared_ ? std::nullopt : std::optional<LogitGridRule>(prior)),
+        grid_(shared_ ? shared_->grid : *own_grid_) {
     p_absent_ = absent(0);
   }
   void observe(const StepLikelihood& step) override {
@@ -519,6 +579,7 @@ class ExactReasoner final : public ExistenceReasoner {
       const double p = grid_.absent(d);
       if (p > kKeepDigits && p < 1 - kKeepDigits) return p;
     }
+    if (shared_) return shared_->absent(d);
     if (!quadrature_) quadrature_.emplace(prior_);  // its normaliser alone costs tens of us
     return exact_posterior(*quadrature_, d).absent;
   }
@@ -526,7 +587,9 @@ class ExactReasoner final : public ExistenceReasoner {
 
   BetaPrior prior_;
   mutable std::optional<BetaQuadrature> quadrature_;
-  LogitGridRule grid_;
+  std::shared_ptr<ReasonerStore::Exact> shared_;  // the run's, with a store
+  std::optional<LogitGridRule> own_grid_;         // without one
+  const LogitGridRule& grid_;
   SequenceLikelihood likelihood_;
   double p_absent_;
 };
@@ -597,15 +660,16 @@ const std::vector<ExistenceApproach>& existence_approach_table() {
   using Make = ExistenceApproach::Make;
   static const std::vector<ExistenceApproach> table = {
       {"baseline", "never gives up (no existence reasoning)", false, false,
-       Make(
-           [](const MetareasoningSettings&, Rng) { return std::make_unique<BaselineReasoner>(); })},
+       Make([](const MetareasoningSettings&, Rng, ReasonerStore*) {
+         return std::make_unique<BaselineReasoner>();
+       })},
       {"expectation", "theta = alpha' / (alpha' + beta'), the beta's mean (§III-D1)", true, false,
-       Make([](const MetareasoningSettings& s, Rng) {
+       Make([](const MetareasoningSettings& s, Rng, ReasonerStore*) {
          return std::make_unique<PointThetaReasoner>(
              "expectation", s.prior.alpha / (s.prior.alpha + s.prior.beta));
        })},
       {"upper_bound", "theta = the value_ub quantile of the beta (§III-D2)", true, false,
-       Make([](const MetareasoningSettings& s, Rng) {
+       Make([](const MetareasoningSettings& s, Rng, ReasonerStore*) {
          // theta with integral_0^theta f = value_ub.
          const boost::math::beta_distribution<double> density(s.prior.alpha, s.prior.beta);
          return std::make_unique<PointThetaReasoner>("upper_bound",
@@ -613,13 +677,13 @@ const std::vector<ExistenceApproach>& existence_approach_table() {
        })},
       {"sampling",
        "Monte-Carlo over theta, N_0 = samples grown by Eq. (14) up to max_samples (§III-D3)", true,
-       false, Make([](const MetareasoningSettings& s, Rng rng) {
-         return std::make_unique<SamplingReasoner>(s, rng);
+       false, Make([](const MetareasoningSettings& s, Rng rng, ReasonerStore* store) {
+         return std::make_unique<SamplingReasoner>(s, rng, store);
        })},
       {"exact",
        "Eq. (10) by numerical quadrature (ours: the reference the others are measured against)",
-       true, true, Make([](const MetareasoningSettings& s, Rng) {
-         return std::make_unique<ExactReasoner>(s.prior);
+       true, true, Make([](const MetareasoningSettings& s, Rng, ReasonerStore* store) {
+         return std::make_unique<ExactReasoner>(s.prior, store);
        })},
   };
   return table;
@@ -636,9 +700,47 @@ const ExistenceApproach& find_existence_approach(const std::string& name) {
 
 std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSettings& settings,
                                                            Rng rng) {
+  return make_existence_reasoner(settings, rng, nullptr);
+}
+
+std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSettings& settings,
+                                                           Rng rng, ReasonerStore* store) {
   const ExistenceApproach& approach = find_existence_approach(settings.approach);
   check_settings(settings);
-  return approach.make(settings, rng);
+  return approach.make(settings, rng, store);
+}
+
+ReasonerStore::ReasonerStore(size_t max_samples) : max_samples_(max_samples) {}
+ReasonerStore::~ReasonerStore() = default;
+
+std::shared_ptr<const ReasonerStore::Drawn> ReasonerStore::samples(const BetaPrior& prior,
+                                                                   const Rng& stream) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = drawn_.find(Key{prior.alpha, prior.beta, stream.state()});
+  return it == drawn_.end() ? nullptr : it->second;
+}
+
+std::shared_ptr<ReasonerStore::Exact> ReasonerStore::exact(const BetaPrior& prior) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::shared_ptr<Exact>& exact = exact_[{prior.alpha, prior.beta}];
+  if (!exact) exact = std::make_shared<Exact>(prior);
+  return exact;
+}
+
+void ReasonerStore::keep(const BetaPrior& prior, const Rng& stream,
+                         std::shared_ptr<const Drawn> drawn) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const Key key{prior.alpha, prior.beta, stream.state()};
+  const auto it = drawn_.find(key);
+  const size_t had = it != drawn_.end() ? it->second->logits.size() : 0, has = drawn->logits.size();
+  if (has <= had || samples_ - had + has > max_samples_) return;
+  samples_ = samples_ - had + has;
+  drawn_.insert_or_assign(key, std::move(drawn));
+}
+
+size_t ReasonerStore::samples_kept() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return samples_;
 }
 
 }  // namespace aspomdp

@@ -8,9 +8,13 @@
 // computed by one of the approaches below; the robot stops when it exceeds tau-.
 #pragma once
 
+#include <array>
 #include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/base/random.hpp"
@@ -56,10 +60,45 @@ struct MetareasoningSettings {
   double tau_minus = 0.7;     // Eq. (14) uses it; stop when p(not E | o) > tau_minus
 };
 
+// What a run's existence reasoners compute is a function of their inputs alone, and a trial's
+// strategies, at every point of a sweep, build theirs on the same inputs: the sampling
+// approach's samples depend on its prior and random stream, the exact approach's grid and
+// quadrature on its prior, and a quadrature posterior on the prior and the log-likelihood
+// ratio, which trials sharing a prefix of observations share. A store keeps each once for the
+// run, and a reasoner takes from it what another computed before. The numbers are the same;
+// only the work is saved. Thread-safe: one per run, shared by its threads.
+class ReasonerStore {
+ public:
+  // At most `max_samples` samples are kept in all (8 bytes each), and 2^14 posteriors a prior;
+  // past that, new ones are computed and not kept.
+  explicit ReasonerStore(size_t max_samples);
+  ~ReasonerStore();
+  struct Drawn {
+    std::vector<double> logits;  // the sampling reasoner's logits, in the order drawn
+    Rng after;                   // the stream after them
+  };
+  // What was kept for (prior, stream); null when nothing was.
+  std::shared_ptr<const Drawn> samples(const BetaPrior& prior, const Rng& stream) const;
+  // Keeps `drawn` for (prior, stream) unless as many were kept already or the store is full.
+  void keep(const BetaPrior& prior, const Rng& stream, std::shared_ptr<const Drawn> drawn);
+  size_t samples_kept() const;
+  // The exact approach's (in metareasoning.cpp).
+  struct Exact;
+  std::shared_ptr<Exact> exact(const BetaPrior& prior);
+
+ private:
+  using Key = std::tuple<double, double, std::array<uint64_t, 4>>;
+  mutable std::mutex mutex_;
+  std::map<Key, std::shared_ptr<const Drawn>> drawn_;
+  std::map<std::pair<double, double>, std::shared_ptr<Exact>> exact_;
+  size_t max_samples_, samples_ = 0;
+};
+
 // The approaches, registered once by name: what each is, and a factory. `rng` feeds the
-// sampling approach (a trial's strategy stream).
+// sampling approach (a trial's strategy stream); `store` is the run's (null: none).
 struct ExistenceApproach {
-  using Make = std::function<std::unique_ptr<ExistenceReasoner>(const MetareasoningSettings&, Rng)>;
+  using Make = std::function<std::unique_ptr<ExistenceReasoner>(const MetareasoningSettings&, Rng,
+                                                                ReasonerStore*)>;
   std::string name;
   std::string description;
   bool can_give_up = true;  // false for the baseline, which never stops a search
@@ -77,6 +116,9 @@ const ExistenceApproach& find_existence_approach(const std::string& name);
 // approach is named.
 std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSettings& settings,
                                                            Rng rng);
+// The same, the reasoner sharing what it computes through the run's `store` (null: none).
+std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSettings& settings,
+                                                           Rng rng, ReasonerStore* store);
 
 // Building blocks, exposed for tests:
 // Eq. (11) in closed form for one theta: p_theta(E | o_1:t) from the log sequence likelihoods.

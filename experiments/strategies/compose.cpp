@@ -227,14 +227,16 @@ std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::Vecto
   m.initial_samples = t.samples;
   m.max_samples = t.max_samples;
   m.tau_minus = t.tau_minus;
-  auto reasoner = make_existence_reasoner(m, Rng(in.seed, in.trial, Stream::strategy));
+  auto reasoner =
+      make_existence_reasoner(m, Rng(in.seed, in.trial, Stream::strategy), in.reasoners);
   std::unique_ptr<ExistenceReasoner> reference;
   if (!approach.exact) {
     MetareasoningSettings exact = m;
     for (const ExistenceApproach& a : existence_approach_table()) {
       if (a.exact) exact.approach = a.name;
     }
-    reference = make_existence_reasoner(exact, Rng(in.seed, in.trial, Stream::strategy));
+    reference =
+        make_existence_reasoner(exact, Rng(in.seed, in.trial, Stream::strategy), in.reasoners);
   }
   agent->monitor_existence(
       std::make_unique<ExistenceMonitor>(std::move(reasoner), std::move(reference), t.tau_minus));
