@@ -42,8 +42,8 @@ CameraGeometry::CameraGeometry(const GridMap& map, double camera_radius, int sub
   }
   if (!(coverage_[4] > 0))
     throw std::invalid_argument("correlated looks: the camera sees none of its own cell");
-  group_points();
   find_atoms();
+  group_points();
   find_layouts();
   order_sets();
   fov_offsets_.resize(static_cast<size_t>(map_.cells()));
@@ -342,35 +342,51 @@ void CorrelatedLooks::observe(int viewpoint, std::span<const FovCell> fov, bool 
 // around its cell. The key names that set: its first viewpoint in row order (a cell) and the
 // others' offsets from it (dx in [-2, 2], dy in [0, 2]: 15 bits). Sets are numbered in the order
 // of their keys.
+uint64_t CameraGeometry::set_key(int cell, const std::array<int, 9>& viewpoint,
+                                 uint16_t offsets) const {
+  const int x = map_.cell_x(cell), y = map_.cell_y(cell);
+  int anchor = -1, anchor_x = 0, anchor_y = 0;
+  uint64_t bits = 0;
+  for (int dy = 1; dy >= -1; --dy) {  // viewpoint rows from the lowest y up
+    for (int dx = 1; dx >= -1; --dx) {
+      const int k = (dx + 1) + 3 * (dy + 1), vx = x - dx, vy = y - dy;
+      if (viewpoint[static_cast<size_t>(k)] < 0 || !(offsets >> k & 1)) continue;
+      if (anchor < 0) {
+        anchor = viewpoint[static_cast<size_t>(k)];
+        anchor_x = vx;
+        anchor_y = vy;
+      }
+      bits |= uint64_t{1} << ((vx - anchor_x + 2) + 5 * (vy - anchor_y));
+    }
+  }
+  // Unseen from everywhere (radius below 1/2): its own cell alone, never confused.
+  return anchor < 0 ? (uint64_t{1} << 63) | static_cast<uint64_t>(cell)
+                    : (static_cast<uint64_t>(anchor) << 15) | bits;
+}
+
 void CameraGeometry::group_points() {
   std::vector<std::map<uint64_t, std::vector<int>>> by_cell(static_cast<size_t>(map_.cells()));
   std::map<uint64_t, int> set_of_key;
+  std::vector<std::vector<int>*> group_of_atom(atom_offsets_.size());
   for (int c = 0; c < map_.cells(); ++c) {
     const int x = map_.cell_x(c), y = map_.cell_y(c);
-    for (int i = 0; i < s_ * s_; ++i) {
-      int anchor = -1, anchor_x = 0, anchor_y = 0;
-      uint64_t bits = 0;
-      for (int dy = 1; dy >= -1; --dy) {  // viewpoint rows from the lowest y up
-        for (int dx = 1; dx >= -1; --dx) {
-          // The viewpoint at (x - dx, y - dy) sees this cell at offset (dx, dy).
-          const int vx = x - dx, vy = y - dy, viewpoint = map_.cell_at(vx, vy);
-          if (viewpoint < 0 || map_.ring_in_view(viewpoint, c) < 0) continue;
-          if (!masks_[static_cast<size_t>((dx + 1) + 3 * (dy + 1))][static_cast<size_t>(i)])
-            continue;
-          if (anchor < 0) {
-            anchor = viewpoint;
-            anchor_x = vx;
-            anchor_y = vy;
-          }
-          bits |= uint64_t{1} << ((vx - anchor_x + 2) + 5 * (vy - anchor_y));
-        }
+    // The viewpoints around that see this cell, the same for all its points; then each atom's
+    // key (its points are seen alike), then the points in order into their atoms' groups.
+    std::array<int, 9> viewpoint{};
+    for (int dy = 1; dy >= -1; --dy) {
+      for (int dx = 1; dx >= -1; --dx) {
+        // The viewpoint at (x - dx, y - dy) sees this cell at offset (dx, dy).
+        const int v = map_.cell_at(x - dx, y - dy);
+        viewpoint[static_cast<size_t>((dx + 1) + 3 * (dy + 1))] =
+            v >= 0 && map_.ring_in_view(v, c) >= 0 ? v : -1;
       }
-      // Unseen from everywhere (radius below 1/2): its own cell alone, never confused.
-      const uint64_t key = anchor < 0 ? (uint64_t{1} << 63) | static_cast<uint64_t>(c)
-                                      : (static_cast<uint64_t>(anchor) << 15) | bits;
-      by_cell[static_cast<size_t>(c)][key].push_back(i);
+    }
+    for (size_t a = 0; a < atom_offsets_.size(); ++a) {
+      const uint64_t key = set_key(c, viewpoint, atom_offsets_[a]);
+      group_of_atom[a] = &by_cell[static_cast<size_t>(c)][key];
       set_of_key.emplace(key, 0);
     }
+    for (int i = 0; i < s_ * s_; ++i) group_of_atom[atom_of_[static_cast<size_t>(i)]]->push_back(i);
   }
   int next = 0;
   for (auto& [key, set] : set_of_key) set = next++;

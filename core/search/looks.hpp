@@ -133,6 +133,10 @@ class CameraGeometry {
 
  private:
   void group_points();
+  // The key of the set of viewpoints that see the points of `cell` whose offsets (bit k: mask k
+  // sees them) are `offsets`, `viewpoint[k]` the viewpoint at offset k from the cell (-1: none
+  // of the cell's room).
+  uint64_t set_key(int cell, const std::array<int, 9>& viewpoint, uint16_t offsets) const;
   void find_atoms();
   void find_layouts();
   void order_sets();
