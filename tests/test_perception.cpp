@@ -366,10 +366,10 @@ class PointByPoint {
 
 // One table of look states shared by successive trials (each a fresh CorrelatedLooks, as the
 // trials of a thread are), emptied after the second, gives every number the point-by-point
-// model gives: visibilities, entropies and claimable masses, == bit for bit, and the claim
-// check's bound the verdict of the mass itself. Radii below and above sqrt(2)/2, noisy models
-// and a noise-free one (whose impossible answers reset a cell), and beliefs with and without
-// empty cells, fixed and moved by the looks.
+// model gives: visibilities, entropies and claimable masses, == bit for bit; the claim check's
+// bound gives the mass's own verdict, and the viewpoints' kept sums are the sums afresh. Radii
+// below and above sqrt(2)/2, noisy models and a noise-free one (whose impossible answers reset
+// a cell), and beliefs with and without empty cells, fixed and moved by the looks.
 TEST(CorrelatedLooks, SharedLookStatesGiveThePointByPointNumbers) {
   const GridMap map = row_of_rooms({"a", "b", "c", "d"}, 5, 5);
   std::mt19937_64 rng(23);
@@ -398,6 +398,19 @@ TEST(CorrelatedLooks, SharedLookStatesGiveThePointByPointNumbers) {
             ASSERT_EQ(looks.p_seen(viewpoint, fov[j].cell),
                       reference.p_seen(viewpoint, fov[j].cell));
             ASSERT_EQ(h[j], reference.entropy(viewpoint, fov[j].cell));
+          }
+          // The viewpoints' kept sums are the sums over their views as they stand.
+          const LookModel::ViewpointSums sums = looks.viewpoint_sums(belief);
+          for (int c = 0; c < map.cells(); c += 7) {
+            const auto& view = map.field_of_view(c);
+            double w[16], effective = 0, largest = 0;
+            looks.visibilities(c, view, std::span<double>(w, view.size()));
+            for (size_t j = 0; j < view.size(); ++j) {
+              effective += belief.weight(view[j].cell) * w[j];
+              largest = std::max(largest, w[j]);
+            }
+            ASSERT_EQ(sums.effective[static_cast<size_t>(c)], effective) << "viewpoint " << c;
+            ASSERT_EQ(sums.largest[static_cast<size_t>(c)], largest) << "viewpoint " << c;
           }
           for (const double tau : {0.5, 0.8, 0.999}) {
             const double mass = reference.claimable_mass(belief, tau);

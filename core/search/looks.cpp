@@ -301,6 +301,11 @@ CorrelatedLooks::CorrelatedLooks(std::shared_ptr<LookStates> states, const Scene
   bound_.cell_sure.assign(cells, 0.0);
   bound_.set_dirty.assign(sets, 0);
   bound_.cell_dirty.assign(cells, 0);
+  sums_.weight.assign(cells, std::numeric_limits<double>::quiet_NaN());
+  sums_.state.assign(cells, -1);
+  sums_.effective.assign(cells, 0.0);
+  sums_.largest.assign(cells, 0.0);
+  sums_.dirty.assign(cells, 0);
 }
 
 size_t CorrelatedLooks::offset(int viewpoint, int cell) const {
@@ -505,6 +510,35 @@ void CorrelatedLooks::bound_sets(double tau_plus) const {
     bound_.cell_dirty[static_cast<size_t>(c)] = 0;
   }
   bound_.dirty_cells.clear();
+}
+
+LookModel::ViewpointSums CorrelatedLooks::viewpoint_sums(const CellBelief& belief) const {
+  for (int c = 0; c < map_.cells(); ++c) {
+    const size_t cell = static_cast<size_t>(c);
+    const double w = belief.weight(c);
+    // NaN never equals itself: such a cell's views are summed every time.
+    if (w == sums_.weight[cell] && state_[cell] == sums_.state[cell]) continue;
+    sums_.weight[cell] = w;
+    sums_.state[cell] = state_[cell];
+    // The views that hold this cell are those of the cells in its own.
+    for (const FovCell& f : map_.field_of_view(c)) sums_.dirty[static_cast<size_t>(f.cell)] = 1;
+  }
+  for (int v = 0; v < map_.cells(); ++v) {
+    if (!sums_.dirty[static_cast<size_t>(v)]) continue;
+    const auto& fov = map_.field_of_view(v);
+    const std::span<const uint8_t> k = geometry_.fov_offsets(v);
+    double effective = 0, largest = 0;
+    for (size_t j = 0; j < fov.size(); ++j) {
+      const double visibility =
+          states_->visibilities(state_[static_cast<size_t>(fov[j].cell)])[k[j]];
+      effective += belief.weight(fov[j].cell) * visibility;
+      largest = std::max(largest, visibility);
+    }
+    sums_.effective[static_cast<size_t>(v)] = effective;
+    sums_.largest[static_cast<size_t>(v)] = largest;
+    sums_.dirty[static_cast<size_t>(v)] = 0;
+  }
+  return {sums_.effective, sums_.largest};
 }
 
 bool CorrelatedLooks::claimable_below(const CellBelief& belief, double tau_plus,

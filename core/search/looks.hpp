@@ -53,6 +53,17 @@ class LookModel {
   virtual bool claimable_below(const CellBelief& belief, double tau_plus, double level) const {
     return claimable_mass(belief, tau_plus) < level;
   }
+  // For each viewpoint v (by cell), effective[v] = sum_j belief.weight(fov[j].cell) *
+  // visibility_j over its field of view in order, and largest[v] = the largest visibility_j:
+  // what the one-step policy bounds a look by. Empty when the model keeps none (the policy
+  // then sums them itself).
+  struct ViewpointSums {
+    std::span<const double> effective, largest;
+  };
+  virtual ViewpointSums viewpoint_sums(const CellBelief& belief) const {
+    (void)belief;
+    return {};
+  }
 };
 
 class IndependentLooks final : public LookModel {
@@ -264,6 +275,9 @@ class CorrelatedLooks final : public LookModel {
   // First by a lower bound on the mass kept from call to call (claimable_at_least), which
   // settles nearly every call: the mass itself is worked out only where the bound falls short.
   bool claimable_below(const CellBelief& belief, double tau_plus, double level) const override;
+  // Kept from call to call: a viewpoint's are summed again only when a cell of its view has
+  // changed weight or state since.
+  ViewpointSums viewpoint_sums(const CellBelief& belief) const override;
   // P(the camera sees the target from `viewpoint` | the target in `cell`, the looks so far),
   // absolute (not relative to the centre).
   double p_seen(int viewpoint, int cell) const;
@@ -310,6 +324,13 @@ class CorrelatedLooks final : public LookModel {
     std::vector<int> dirty_sets, dirty_cells;
   };
   mutable ClaimBound bound_;
+  struct Sums {
+    std::vector<double> weight;  // by cell, as last seen (NaN: never)
+    std::vector<int> state;      // by cell, as last seen
+    std::vector<double> effective, largest;
+    std::vector<char> dirty;  // by viewpoint
+  };
+  mutable Sums sums_;
 };
 
 }  // namespace aspomdp

@@ -256,6 +256,7 @@ struct InformationGainPolicy::LookScan {
   const SearchContext& context;
   const SceneInformation& info;
   double empty_entropy, scale;
+  LookModel::ViewpointSums sums;  // the look model's, if it keeps them (with pruning only)
 };
 
 void InformationGainPolicy::consider_with_looks(const LookScan& scan, int c, double time,
@@ -263,20 +264,27 @@ void InformationGainPolicy::consider_with_looks(const LookScan& scan, int c, dou
   const SearchContext& context = scan.context;
   const auto& fov = context.map.field_of_view(c);
   double visibility[16], entropy[16];
-  context.looks->visibilities(c, fov, std::span<double>(visibility, fov.size()));
+  const bool kept = !scan.sums.effective.empty();
+  if (!kept) context.looks->visibilities(c, fov, std::span<double>(visibility, fov.size()));
   ++scanned_;
   // The bound of SceneInformation holds for any visibilities in [0, 1]: a cell's answer is
   // the centre's with its visibility and an empty scene's otherwise. The quick bound lies
   // above it: where that is beaten already, so is the bound.
   if (prune_) {
     double effective = 0, largest = 0;
-    for (size_t j = 0; j < fov.size(); ++j) {
-      effective += context.belief.weight(fov[j].cell) * visibility[j];
-      largest = std::max(largest, visibility[j]);
+    if (kept) {
+      effective = scan.sums.effective[static_cast<size_t>(c)];
+      largest = scan.sums.largest[static_cast<size_t>(c)];
+    } else {
+      for (size_t j = 0; j < fov.size(); ++j) {
+        effective += context.belief.weight(fov[j].cell) * visibility[j];
+        largest = std::max(largest, visibility[j]);
+      }
     }
     const double limit = best.value * time, q = effective * scan.scale;
     if (largest <= 1 && (scan.info.quick_bound(q) < limit || scan.info.bound(q) < limit)) return;
   }
+  if (kept) context.looks->visibilities(c, fov, std::span<double>(visibility, fov.size()));
   context.looks->answer_entropies(c, fov, std::span<double>(entropy, fov.size()));
   const SceneSensorModel& model = context.model;
   double mass = 0, present = 0, given_cell = 0;
@@ -296,8 +304,10 @@ void InformationGainPolicy::consider_with_looks(const LookScan& scan, int c, dou
 int InformationGainPolicy::scan_with_looks(const SearchContext& context) {
   const GridMap& map = context.map;
   const SceneSensorModel& model = context.model;
-  const LookScan scan{context, SceneInformation::cached(model),
-                      binary_entropy(model.false_positive), 1 / context.belief.total_weight()};
+  const LookScan scan{
+      context, SceneInformation::cached(model), binary_entropy(model.false_positive),
+      1 / context.belief.total_weight(),
+      prune_ ? context.looks->viewpoint_sums(context.belief) : LookModel::ViewpointSums{}};
   const double scene_time = std::max(model.scene_time, 1e-9);
   // Walks from the map's table where it has one (DistancesFrom's, one load each).
   const WalkTable* walks = map.walk_table();
