@@ -91,14 +91,20 @@ std::string point_text(const ExperimentConfig& config, const PointSettings& poin
 
 struct ExperimentPlan::Threads {
   // One context per thread and point: clingo controls are not shared between threads. A
-  // thread's contexts share its answers: trial i asks the same questions at every point.
+  // thread's contexts share its answers: trial i asks the same questions at every point. They
+  // share its camera geometries and look states too: the points' domains differ in the world's
+  // parameters, never in the map.
   struct Mine {
     AnswerCache answers;
+    std::optional<CameraGeometryCache> cameras;
     std::vector<std::unique_ptr<TrialContext>> contexts;
     double trial_seconds = 0;
     TrialCounts counts;
   };
   tbb::enumerable_thread_specific<Mine> mine;
+  // Trial i's existence reasoners work on the same inputs at every point and for every strategy
+  // with the same prior: the run keeps their samples (up to 2^22, 32 MiB) and posteriors once.
+  ReasonerStore reasoners{size_t{1} << 22};
 };
 
 // Which points' rows each strategy takes from one simulation of the trial, and the simulations
@@ -329,10 +335,11 @@ TrialContext& ExperimentPlan::context(size_t point) const {
   Threads::Mine& thread = threads_->mine.local();
   auto& mine = thread.contexts;
   if (mine.empty()) mine.resize(layout_.points.size());
+  if (!thread.cameras) thread.cameras.emplace(base_domain_->map);
   if (!mine[point]) {
-    mine[point] = std::make_unique<TrialContext>(domains_->domains[point], config_.seed,
-                                                 domains_->models[domains_->model_of[point]].get(),
-                                                 share_answers_ ? &thread.answers : nullptr);
+    mine[point] = std::make_unique<TrialContext>(
+        domains_->domains[point], config_.seed, domains_->models[domains_->model_of[point]].get(),
+        share_answers_ ? &thread.answers : nullptr, &*thread.cameras, &threads_->reasoners);
   }
   return *mine[point];
 }

@@ -212,7 +212,7 @@ std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::Vecto
                                     std::unique_ptr<SearchPolicy> policy, bool uses_kb) {
   std::unique_ptr<LookModel> looks;
   if (in.options.has("looks") && in.options.text("looks") == "correlated") {
-    looks = std::make_unique<CorrelatedLooks>(in.cameras.get(in.model.camera_radius), in.model);
+    looks = std::make_unique<CorrelatedLooks>(in.cameras.look_states(in.model), in.model);
   }
   auto agent = std::make_unique<Agent>(in.map, in.move_time, CellBelief(cell_prior),
                                        std::move(policy), in.model, std::move(looks));
@@ -227,14 +227,16 @@ std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::Vecto
   m.initial_samples = t.samples;
   m.max_samples = t.max_samples;
   m.tau_minus = t.tau_minus;
-  auto reasoner = make_existence_reasoner(m, Rng(in.seed, in.trial, Stream::strategy));
+  auto reasoner =
+      make_existence_reasoner(m, Rng(in.seed, in.trial, Stream::strategy), in.reasoners);
   std::unique_ptr<ExistenceReasoner> reference;
   if (!approach.exact) {
     MetareasoningSettings exact = m;
     for (const ExistenceApproach& a : existence_approach_table()) {
       if (a.exact) exact.approach = a.name;
     }
-    reference = make_existence_reasoner(exact, Rng(in.seed, in.trial, Stream::strategy));
+    reference =
+        make_existence_reasoner(exact, Rng(in.seed, in.trial, Stream::strategy), in.reasoners);
   }
   agent->monitor_existence(
       std::make_unique<ExistenceMonitor>(std::move(reasoner), std::move(reference), t.tau_minus));
