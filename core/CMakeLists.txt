@@ -36,6 +36,7 @@ add_library(aspomdp_core
   search/lookahead_policy.cpp
   search/looks.cpp
   search/pouct_policy.cpp
+  search/episode_expectimax.cpp
   search/search_policy.cpp
   scene/metareasoning.cpp
   scene/scene_pomdp.cpp

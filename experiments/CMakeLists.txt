@@ -24,6 +24,7 @@ add_library(aspomdp_experiments
   pipeline/shards.cpp
   pipeline/until.cpp
   kb_report.cpp
+  pouct_convergence.cpp
   trial_request.cpp)
 add_library(aspomdp::experiments ALIAS aspomdp_experiments)
 target_link_libraries(aspomdp_experiments PUBLIC aspomdp::sim TBB::tbb
@@ -39,6 +40,7 @@ add_executable(aspomdp
   cli/main.cpp
   cli/kb_commands.cpp
   cli/kernel_command.cpp
+  cli/convergence_command.cpp
   cli/trial_command.cpp
   cli/run_command.cpp
   cli/mpi_cluster.cpp)

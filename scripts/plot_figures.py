@@ -574,7 +574,9 @@ def policy_decision_costs(results):
     names = {"BM_PolicyDecision/0/0": "one_step", "BM_PolicyDecision/1/0": "kernel",
              "BM_PolicyDecision/2/0": "lookahead2", "BM_PolicyDecision/3/0": "lookahead3",
              "BM_PolicyDecision/-1/150": "pouct_150", "BM_PolicyDecision/-1/1000": "pouct_1000",
-             "BM_PolicyDecision/-2/400": "pouct_genmos", "BM_PolicyDecision/-3/1000": "pouct_1000_beam8"}
+             "BM_PolicyDecision/-2/400": "pouct_genmos", "BM_PolicyDecision/-3/1000": "pouct_1000_beam8",
+             "BM_PolicyDecision/-4/150": "pouct_claims_150", "BM_PolicyDecision/-4/1000": "pouct_claims_1000",
+             "BM_PolicyDecision/-5/150": "pouct_spread_150", "BM_PolicyDecision/-5/1000": "pouct_spread_1000"}
     costs = {}
     bench = read_json(path)
     if not isinstance(bench, dict) or not isinstance(bench.get("benchmarks"), list):
@@ -665,7 +667,12 @@ PLANNERS = [("one_step", "one step (ours, default)", "one_step"), ("lookahead_h2
             ("kernel", "learned kernel", "kernel"), ("pouct_150", "POUCT, 150 simulations", "pouct_150"),
             ("pouct_1000", "POUCT, 1000 simulations", "pouct_1000"),
             ("pouct_1000_beam8", "POUCT, 1000 simulations, 8 viewpoints", "pouct_1000_beam8"),
-            ("pouct_genmos", "POUCT, GenMOS's values", "pouct_genmos"), ("greedy", "greedy heuristic", None),
+            ("pouct_genmos", "POUCT, GenMOS's values", "pouct_genmos"),
+            ("pouct_claims_150", "POUCT, COS-POMDP's reward, 150 simulations", "pouct_claims_150"),
+            ("pouct_claims_1000", "POUCT, COS-POMDP's reward, 1000 simulations", "pouct_claims_1000"),
+            ("pouct_spread_150", "POUCT, c = √2 of the spread, 150 simulations", "pouct_spread_150"),
+            ("pouct_spread_1000", "POUCT, c = √2 of the spread, 1000 simulations", "pouct_spread_1000"),
+            ("greedy", "greedy heuristic", None),
             ("heuristic", "greedy heuristic (uniform)", None)]
 
 
@@ -695,6 +702,8 @@ def pouct_ablation(results):
             ax.set_xticks(range(len(planners)))
             short = {"one_step": "one step", "lookahead_h2": "H = 2", "kernel": "kernel", "pouct_150": "POUCT\n150",
                      "pouct_1000": "POUCT\n1000", "pouct_1000_beam8": "POUCT 1000\nbeam 8", "pouct_genmos": "POUCT\nGenMOS",
+                     "pouct_claims_150": "COS\nreward\n150", "pouct_claims_1000": "COS\nreward\n1000",
+                     "pouct_spread_150": "spread\nc 150", "pouct_spread_1000": "spread\nc 1000",
                      "greedy": "greedy", "heuristic": "greedy\n(uniform)"}
             ax.set_xticklabels([short[k] for k, _, _ in planners], fontsize=8)
             ax.set_ylabel(f"mean {metric} (95 % CI)")
@@ -721,6 +730,57 @@ def pouct_ablation(results):
     path = os.path.join(results, "figures", "ablation_pouct.md")
     write_text(path, "\n".join(lines) + "\n")
     print(f"plot: wrote {path}")
+
+
+CONVERGENCE_SETTINGS = [("time_c100", "time reward, c = 100 (the ablation's POUCT)"),
+                        ("time_spread", "time reward, c = √2 of the returns' spread"),
+                        ("claims_c100", "COS-POMDP's reward (±100 claims), c = 100"),
+                        ("claims_spread", "COS-POMDP's reward, c = √2 of the spread")]
+
+
+def pouct_convergence(results):
+    """POUCT's first looks on small floors against the exact values of its episodes
+    (`aspomdp pouct-convergence`): the share of searches that choose the exact best look and
+    the mean regret, by simulation budget, for each setting."""
+    path = os.path.join(results, "pouct_convergence", "decisions.csv")
+    if not os.path.isfile(path):
+        return
+    by = {}  # (problem, setting) -> simulations -> [right count, regret sum, n]
+    floors = {}
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            floors[int(r["problem"])] = r["floor"]
+            cell = by.setdefault((int(r["problem"]), r["setting"]), {}).setdefault(int(r["simulations"]), [0, 0.0, 0])
+            regret = float(r["regret"])
+            cell[0] += regret <= 1e-12
+            cell[1] += regret
+            cell[2] += 1
+    problems = sorted({p for p, _ in by})
+    seeds = max(n for points in by.values() for _, _, n in points.values())
+    fig, axes = plt.subplots(2, len(problems), figsize=(4.2 * len(problems), 7), squeeze=False)
+    for col, problem in enumerate(problems):
+        for i, (setting, label) in enumerate(CONVERGENCE_SETTINGS):
+            points = sorted(by.get((problem, setting), {}).items())
+            if not points:
+                continue
+            budgets = [b for b, _ in points]
+            style = dict(color=f"C{i}", marker="o", markersize=3, label=label)
+            axes[0][col].plot(budgets, [c[0] / c[2] for _, c in points], **style)
+            axes[1][col].plot(budgets, [c[1] / c[2] for _, c in points], **style)
+        axes[0][col].set_title(f"floor {problem}: " + floors[problem].replace("; ", "\n"), fontsize=9)
+        axes[0][col].set_ylim(-0.03, 1.03)
+        axes[0][col].set_ylabel("share choosing the exact best look")
+        axes[1][col].set_ylabel("mean regret (exact value lost)")
+        axes[1][col].set_yscale("symlog", linthresh=0.01)
+        for ax in (axes[0][col], axes[1][col]):
+            ax.set_xscale("log")
+            ax.set_xlabel("simulations a decision")
+            ax.grid(alpha=0.3)
+    legend_below(axes[1][len(problems) // 2], ncol=2)
+    fig.suptitle("POUCT against the exact values of its own episodes (expectimax, 4 scenes ahead), "
+                 f"{seeds} searches a point\n"
+                 "aspomdp pouct-convergence (experiments/pouct_convergence.cpp)", fontsize=10)
+    save(fig, results, "pouct_convergence")
 
 
 # The world's perception x the robot's look model, each cell paired on the same trials:
@@ -941,7 +1001,7 @@ def sensitivity_time(results):
 CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(REPOSITORY, "build", "experiments", "aspomdp")
 # Folders of a results directory that hold no summary.json by design: this script's output and
 # the benchmarks the policy ablation reads.
-NOT_EXPERIMENTS = {"figures", "bench"}
+NOT_EXPERIMENTS = {"figures", "bench", "pouct_convergence"}
 
 
 def paper_experiments():
@@ -1246,7 +1306,8 @@ def draw_paper(results):
     independent.append(lambda r: fig7(r, "fig7_independent", "Fig. 7: metareasoning, tau- = 0.7" + INDEPENDENT))
     camera = [lambda r: fig5(r, "fig5_camera", " (camera world)"), lambda r: table1(r, "table1_camera", " (camera world)"),
               lambda r: fig7(r, "fig7_camera", "Fig. 7: metareasoning, tau- = 0.7 (camera world)")]
-    for draw in (*clustered, *independent, *camera, sensitivity, sensitivity_time, policy_ablation, pouct_ablation, looks_2x2):
+    for draw in (*clustered, *independent, *camera, sensitivity, sensitivity_time, policy_ablation, pouct_ablation, pouct_convergence,
+                 looks_2x2):
         draw(results)
 
 

@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <tuple>
 
+#include "core/search/episode_expectimax.hpp"
 #include "core/search/pouct_policy.hpp"
+#include "experiments/pouct_convergence.hpp"
 
 namespace aspomdp {
 namespace {
@@ -38,6 +42,109 @@ TEST(Pouct, TwoCellsByHand) {
   EXPECT_EQ(policy.root_visits()[0] + policy.root_visits()[1], 50);
   GreedyPolicy greedy;
   EXPECT_EQ(greedy.next_scene(context(f, model)), 1);
+  // The exact values are the same: every episode here is one scene long.
+  const EpisodeValues exact = exact_episode_values(context(f, model), {50, 5, 1.0, 0.95});
+  EXPECT_NEAR(exact.first[0], -0.1, 1e-12);
+  EXPECT_NEAR(exact.first[1], -1.1, 1e-12);
+  EXPECT_EQ(exact.best, 0);
+}
+
+// COS-POMDP's reward on the same floor, by hand. A look at cell 0 answers present with
+// 0.3 * 0.99 + 0.7 * 0.01 = 0.304 and claims cell 0, right with 0.297 / 0.304; absent, it
+// claims cell 1, right with 0.693 / 0.696. The claim earns 100 (2 P(right) - 1) on each side,
+// 100 ((0.594 - 0.304) + (1.386 - 0.696)) = 98 in all, less the 0.1 of the scene: 97.9. A look
+// at cell 1 ends with the same claims and the same 98, less the walk and the scene: 96.9.
+TEST(Pouct, ClaimsRewardByHand) {
+  const TwoCells f;
+  const SceneSensorModel model{0.99, 0.01, 0.1};
+  PouctSettings s{400, 5, 100.0, 0.95};
+  s.reward = PouctSettings::Reward::claims;
+  const EpisodeValues exact = exact_episode_values(context(f, model), s);
+  EXPECT_NEAR(exact.first[0], 97.9, 1e-9);
+  EXPECT_NEAR(exact.first[1], 96.9, 1e-9);
+  // POUCT's means: each claim is right or wrong, +-100, so they only approach these. Its
+  // returns lie in [-100 - 1.1, 100]; by Hoeffding a mean of n of them is within
+  // 201.1 sqrt(ln(2 / 1e-6) / 2n) of its expectation but for a chance of 1e-6.
+  PouctPolicy policy(s, Rng(3, 0, Stream::strategy));
+  EXPECT_EQ(policy.next_scene(context(f, model)), 0);
+  for (int a = 0; a < 2; ++a) {
+    const int n = policy.root_visits()[static_cast<size_t>(a)];
+    ASSERT_GT(n, 0);
+    EXPECT_NEAR(policy.root_values()[static_cast<size_t>(a)], exact.first[static_cast<size_t>(a)],
+                201.1 * std::sqrt(std::log(2 / 1e-6) / (2.0 * n)));
+  }
+}
+
+// One scene ahead, POUCT's mean return of a first look is the plain average of that look's
+// sampled episodes (no choice below it to bias it), so it must approach the exact value on
+// every small floor, under either reward: within Hoeffding's bound for the returns' range (the
+// walk and scene, the rest of the trial's time, and the claims' +-100), but for a chance of
+// 1e-6 a look. A large exploration constant spreads the visits over every look.
+TEST(Pouct, ExactValuesAreWhatOneSceneEpisodesAverage) {
+  for (const auto reward : {PouctSettings::Reward::time, PouctSettings::Reward::claims}) {
+    for (int problem = 0; problem < convergence_problems(); ++problem) {
+      const ConvergenceProblem& p = convergence_problem(problem);
+      const SearchContext c = p.context();
+      PouctSettings s{200000, 1, 1e4, 0.95};
+      s.reward = reward;
+      const std::string name = reward == PouctSettings::Reward::time ? "time" : "claims";
+      const EpisodeValues exact = exact_episode_values(c, s);
+      PouctPolicy policy(s, Rng(5, 0, Stream::strategy));
+      policy.next_scene(c);
+      const double time_range = 8 + (std::isfinite(c.time_left) ? c.time_left : 0);
+      const double range =
+          time_range + (s.reward == PouctSettings::Reward::claims ? 2 * s.claim_reward : 0);
+      for (int a = 0; a < p.map.cells(); ++a) {
+        const int n = policy.root_visits()[static_cast<size_t>(a)];
+        ASSERT_GT(n, 1000) << name << " problem " << problem << " cell " << a;
+        EXPECT_NEAR(policy.root_values()[static_cast<size_t>(a)],
+                    exact.first[static_cast<size_t>(a)],
+                    range * std::sqrt(std::log(2 / 1e-6) / (2.0 * n)))
+            << name << " problem " << problem << " cell " << a;
+      }
+    }
+  }
+}
+
+// The convergence study's small floors (experiments/pouct_convergence.hpp), four scenes ahead,
+// 20 searches a budget. Under the time reward (c = 100 in time units, or sqrt 2 in the
+// returns' spread) every search from 3000 simulations on chose the exact best first look:
+// required here at 10 000 of at least 18 of 20 on each floor (a search that picks the best with
+// probability 0.99 falls below that with probability 1e-3), and the mean regret at 10 000 at
+// most a fifth of that at 10. Under COS-POMDP's reward (+-100 for claims) the regret falls more
+// slowly -- the means of looks visited early stay below their worth, and UCB1 settles on
+// another look first -- at least by half here.
+TEST(Pouct, ConvergesToTheExactFirstLookOnSmallFloors) {
+  const std::vector<int> budgets = {10, 10000};
+  const int seeds = 20;
+  const std::vector<ConvergenceSetting> settings = convergence_settings();
+  const std::vector<ConvergenceRow> rows = pouct_convergence(budgets, seeds, settings);
+  ASSERT_EQ(rows.size(), settings.size() * convergence_problems() * budgets.size() * seeds);
+  std::map<std::tuple<std::string, int, int>, std::pair<int, double>> right_and_regret;
+  for (const ConvergenceRow& r : rows) {
+    auto& [right, regret] = right_and_regret[{r.setting, r.problem, r.simulations}];
+    right += r.choice == r.best || r.regret <= 1e-12;
+    regret += r.regret / seeds;
+    EXPECT_GE(r.regret, 0);
+  }
+  int checked = 0;
+  for (const ConvergenceSetting& s : settings) {
+    const bool time = s.settings.reward == PouctSettings::Reward::time;
+    for (int problem = 0; problem < convergence_problems(); ++problem) {
+      const auto [right_few, regret_few] = right_and_regret[{s.name, problem, 10}];
+      const auto [right_many, regret_many] = right_and_regret[{s.name, problem, 10000}];
+      SCOPED_TRACE(s.name + " problem " + std::to_string(problem));
+      EXPECT_GT(regret_few, 0);
+      if (time) {
+        EXPECT_GE(right_many, 18);
+        EXPECT_LE(regret_many, regret_few / 5);
+      } else {
+        EXPECT_LE(regret_many, regret_few / 2);
+      }
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 12);
 }
 
 // A noisy sensor (tp 0.8, fp 0.2): episodes take several scenes and returns vary. With two

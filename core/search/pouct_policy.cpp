@@ -20,6 +20,8 @@ PouctPolicy::PouctPolicy(PouctSettings settings, Rng rng) : settings_(settings),
   if (!(settings_.exploration >= 0) || !std::isfinite(settings_.exploration)) {
     throw std::invalid_argument("pouct: the exploration constant must be finite and >= 0");
   }
+  if (!(std::isfinite(settings_.claim_reward) && std::isfinite(settings_.time_cost)))
+    throw std::invalid_argument("pouct: the claim reward and the time cost must be finite");
 }
 
 int PouctPolicy::add_node(int actions) {
@@ -41,7 +43,10 @@ int PouctPolicy::choose(const Node& node, int actions) {
     return unvisited_[rng_.below(unvisited_.size())];
   }
   const double log_visits = std::log(static_cast<double>(std::max(node.visits, 1)));
-  const double c = settings_.exploration;
+  // Every action here has a visit, so some value has been backed up and the spread is finite.
+  const double c = settings_.exploration_units == PouctSettings::ExplorationUnits::spread
+                       ? settings_.exploration * (highest_value_ - lowest_value_)
+                       : settings_.exploration;
   if (++bonus_stamp_ == 0) {
     std::fill(std::begin(bonus_stamp_of_), std::end(bonus_stamp_of_), 0u);
     bonus_stamp_ = 1;
@@ -103,7 +108,16 @@ double PouctPolicy::step(const SearchContext& context, Episode& e, int viewpoint
   const bool give_up =
       e.monitors_existence && 1 / (1 + std::exp(-e.absent_log_odds)) > context.tau_minus;
   terminal = claim || give_up || e.elapsed >= context.time_left;
-  return -time;
+  if (settings_.reward == PouctSettings::Reward::time) return -time;
+  return -settings_.time_cost * time + ending_reward(e, claim, give_up);
+}
+
+// COS-POMDP's bonus or penalty for how the episode ended, if by a claim (checked first, as
+// the trial checks it) or by giving up; a time-out earns neither.
+double PouctPolicy::ending_reward(const Episode& e, bool claim, bool give_up) const {
+  if (claim) return e.target == e.belief.mode() ? settings_.claim_reward : -settings_.claim_reward;
+  if (give_up) return e.target < 0 ? settings_.claim_reward : -settings_.claim_reward;
+  return 0;
 }
 
 int PouctPolicy::walk(const GridMap& map, int from, int to) {
@@ -112,8 +126,10 @@ int PouctPolicy::walk(const GridMap& map, int from, int to) {
   return distances_.to(to);
 }
 
-// What an episode still going at the depth limit costs: the rest of the trial's time.
+// What an episode still going at the depth limit costs: the rest of the trial's time (under
+// COS-POMDP's reward, nothing).
 double PouctPolicy::unfinished(const SearchContext& context, const Episode& e) const {
+  if (settings_.reward == PouctSettings::Reward::claims) return 0;
   return std::isfinite(context.time_left) ? -std::max(0.0, context.time_left - e.elapsed) : 0.0;
 }
 
@@ -164,6 +180,8 @@ double PouctPolicy::simulate(const SearchContext& context, Episode& e, int node,
   n.tried += s.visits == 0;
   ++s.visits;
   s.value += (total - s.value) / s.visits;
+  lowest_value_ = std::min(lowest_value_, s.value);
+  highest_value_ = std::max(highest_value_, s.value);
   return total;
 }
 
@@ -238,6 +256,8 @@ int PouctPolicy::next_scene(const SearchContext& context) {
   choose_candidates(context);
   nodes_.clear();
   stats_.clear();
+  lowest_value_ = std::numeric_limits<double>::infinity();
+  highest_value_ = -std::numeric_limits<double>::infinity();
   const int root = add_node(static_cast<int>(candidates_.size()));
   prepare_root(context);
   for (int i = 0; i < settings_.simulations; ++i) {

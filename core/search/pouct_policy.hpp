@@ -11,7 +11,9 @@
 // passes tau+ (a claim), p(not E | o) passes tau- (giving up) or the trial's time runs out. An
 // episode still going at the depth limit is charged the rest of the trial's time, as a trial
 // that never ends is (without that charge, looking again from where the robot stands, the
-// cheapest scene, would look best whenever a claim lies beyond the depth). Past
+// cheapest scene, would look best whenever a claim lies beyond the depth). Or, as an option,
+// COS-POMDP's reward: a bonus for a right claim, a penalty for a wrong one, a cost per unit of
+// time (PouctSettings::Reward). Past
 // the tree's frontier (one node is added per simulation) the rollout policy finishes the
 // episode: the greedy heuristic (the most probable cell of the simulated belief) or a uniformly
 // random viewpoint. The decision is the root's most visited viewpoint (ties: the better mean
@@ -35,9 +37,23 @@ namespace aspomdp {
 struct PouctSettings {
   int simulations = 150;     // COS-POMDP's budget
   int depth = 20;            // COS-POMDP's planning depth
-  double exploration = 100;  // UCB1's constant c, in the return's units (time)
+  double exploration = 100;  // UCB1's constant c, in the return's units (or the spread's)
   double discount = 0.95;    // gamma
   enum class Rollout { greedy, random } rollout = Rollout::greedy;
+  // What an episode earns. time: minus the time each scene takes, and an episode still going at
+  // the depth limit is charged the rest of the trial's time. claims: the object-search reward
+  // of COS-POMDP (Zheng et al. 2022; its code's ObjectSearchRewardModel: hi 100, lo -100,
+  // step -1): +claim_reward for a right claim (the claimed cell holds the target; giving up
+  // when it is absent), -claim_reward for a wrong one, -time_cost a unit of time, and nothing
+  // at the depth limit (pomdp-py's POUCT values a history there at 0).
+  enum class Reward { time, claims } reward = Reward::time;
+  double claim_reward = 100;
+  double time_cost = 1;  // COS-POMDP's -1 a step; a step there is one cell's move, 1 time unit
+  // returns: c is in the return's units. spread: in units of the spread of the mean returns
+  // the search has held at any node so far (largest minus smallest), as MuZero measures its
+  // tree's values in their observed range (Schrittwieser et al. 2020); c = sqrt(2) is then
+  // UCB1's constant for rewards in [0, 1] (Auer et al. 2002), whatever the reward's scale.
+  enum class ExplorationUnits { returns, spread } exploration_units = ExplorationUnits::returns;
   // > 0: the tree's viewpoints are the root's `width` best by one-step information per unit of
   // time (the horizon planner's beam) instead of every cell; 0: every cell (plain POUCT).
   int width = 0;
@@ -90,6 +106,7 @@ class PouctPolicy final : public SearchPolicy {
   double simulate(const SearchContext& context, Episode& e, int node, int depth);
   double rollout(const SearchContext& context, Episode& e, int depth);
   double unfinished(const SearchContext& context, const Episode& e) const;
+  double ending_reward(const Episode& e, bool claim, bool give_up) const;
   int walk(const GridMap& map, int from, int to);
   int greedy(const SearchContext& context, const Episode& e);
 
@@ -103,6 +120,7 @@ class PouctPolicy final : public SearchPolicy {
   double bonus_[kBonusCache] = {};
   uint32_t bonus_stamp_of_[kBonusCache] = {};
   uint32_t bonus_stamp_ = 0;
+  double lowest_value_ = 0, highest_value_ = 0;  // of any mean return the decision has held
   std::vector<int> candidates_;  // the tree's viewpoints (action a is candidates_[a])
   Eigen::VectorXd gains_;        // the beam's buffers (InformationGainPolicy::best_viewpoints)
   std::vector<double> rate_;

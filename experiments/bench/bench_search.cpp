@@ -83,8 +83,9 @@ BENCHMARK(BM_ActionSelection)->Arg(100)->Arg(10000)->Unit(benchmark::kMicrosecon
 // domain's calibrated scene model. Arg: 0 one-step, 1 kernel, H >= 2 lookahead of horizon H
 // (beam width 8, the default); the second arg is the width when given; -1 POUCT with COS-POMDP's
 // values and the second arg's simulations (greedy rollouts), -2 the same with GenMOS's depth 6
-// and exploration 1000, -3 COS-POMDP's over the one-step policy's 8 best viewpoints (the
-// correlated-look scan is BM_CorrelatedDecision).
+// and exploration 1000, -3 COS-POMDP's over the one-step policy's 8 best viewpoints, -4
+// COS-POMDP's values and its reward (+-100 claims), -5 the time reward with c = sqrt 2 in the
+// returns' spread (the correlated-look scan is BM_CorrelatedDecision).
 void BM_PolicyDecision(benchmark::State& state) {
   const GridMap map = map_with(100);
   const SceneSensorModel model{0.975, 0.009, 1.74};
@@ -112,6 +113,16 @@ void BM_PolicyDecision(benchmark::State& state) {
     beam.width = 8;
     policy = std::make_unique<PouctPolicy>(beam, Rng(1, 0, Stream::strategy));
   }
+  if (kind == -4) {
+    PouctSettings claims{width, 20, 100, 0.95};
+    claims.reward = PouctSettings::Reward::claims;
+    policy = std::make_unique<PouctPolicy>(claims, Rng(1, 0, Stream::strategy));
+  }
+  if (kind == -5) {
+    PouctSettings spread{width, 20, std::sqrt(2.0), 0.95};
+    spread.exploration_units = PouctSettings::ExplorationUnits::spread;
+    policy = std::make_unique<PouctPolicy>(spread, Rng(1, 0, Stream::strategy));
+  }
   for (auto _ : state)
     benchmark::DoNotOptimize(policy->next_scene({map, belief, model, robot, 1.0}));
   state.SetLabel(policy->name());
@@ -126,6 +137,10 @@ BENCHMARK(BM_PolicyDecision)
     ->Args({-1, 1000})
     ->Args({-2, 400})
     ->Args({-3, 1000})
+    ->Args({-4, 150})
+    ->Args({-4, 1000})
+    ->Args({-5, 150})
+    ->Args({-5, 1000})
     ->Unit(benchmark::kMicrosecond);
 
 // The correlated-look robot's decision on the paper's map after 24 looks (a third of them

@@ -18,6 +18,8 @@ void add_kb_commands(CLI::App& app, Runner& run);
 void add_trial_command(CLI::App& app, Runner& run);
 // Adds `learn-kernel`.
 void add_kernel_command(CLI::App& app, Runner& run);
+// Adds `pouct-convergence`.
+void add_convergence_command(CLI::App& app, Runner& run);
 // Adds `run`, `merge`, `strategies`, `parameters`, `metrics` and `stats`.
 void add_run_commands(CLI::App& app, Runner& run);
 

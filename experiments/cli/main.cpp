@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
   aspomdp::cli::add_trial_command(app, run);
   aspomdp::cli::add_run_commands(app, run);
   aspomdp::cli::add_kernel_command(app, run);
+  aspomdp::cli::add_convergence_command(app, run);
 
   try {
     app.parse(argc, argv);

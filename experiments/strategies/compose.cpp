@@ -90,6 +90,13 @@ std::unique_ptr<SearchPolicy> pouct_policy(const StrategyInputs& in) {
   s.rollout = in.options.text("rollout") == "random" ? PouctSettings::Rollout::random
                                                      : PouctSettings::Rollout::greedy;
   s.width = static_cast<int>(in.options.number("pouct_width"));
+  s.reward = in.options.text("reward") == "claims" ? PouctSettings::Reward::claims
+                                                   : PouctSettings::Reward::time;
+  s.claim_reward = in.options.number("claim_reward");
+  s.time_cost = in.options.number("time_cost");
+  s.exploration_units = in.options.text("exploration_units") == "spread"
+                            ? PouctSettings::ExplorationUnits::spread
+                            : PouctSettings::ExplorationUnits::returns;
   s.stop = &stop_signal;  // a long decision stops within a second of SIGINT or SIGTERM
   // The strategy stream with a key of its own: the existence reasoner draws from the plain one.
   return std::make_unique<PouctPolicy>(s, Rng(in.seed, in.trial, Stream::strategy, {0x70C7}));
@@ -133,6 +140,43 @@ const PolicyKernel& policy_kernel(const std::string& path) {
   return *kernel;
 }
 
+// POUCT's defaults are COS-POMDP's (Zheng et al., ICRA 2022); GenMOS (ICRA 2023) used depth 6,
+// 400 simulations and exploration 1000.
+void with_pouct_options(std::vector<OptionSpec>& options) {
+  options.push_back(integer_option("simulations", 150, 1, 1000000,
+                                   "pouct: simulations a decision (COS-POMDP 150, GenMOS 400)"));
+  options.push_back(integer_option(
+      "depth", 20, 1, 1000, "pouct: scenes an episode plans ahead (COS-POMDP 20, GenMOS 6)"));
+  options.push_back(number_option(
+      "exploration", 100, 0, 1e9,
+      "pouct: UCB1's exploration constant, in the return's units or the spread's (COS-POMDP 100, "
+      "GenMOS 1000)"));
+  options.push_back(number_option("discount", 0.95, 1e-9, 1,
+                                  "pouct: the discount of later scenes' time (COS-POMDP 0.95)"));
+  options.push_back(
+      integer_option("pouct_width", 0, 0, 1000000,
+                     "pouct: > 0, the tree chooses among the root's best one-step viewpoints (the "
+                     "horizon planner's beam); 0, among every cell (plain POUCT)"));
+  options.push_back(choice_option(
+      "rollout", "greedy", {"greedy", "random"}, "rollout",
+      "pouct: the rollout policy past the tree (the greedy heuristic, or a random viewpoint)"));
+  options.push_back(choice_option(
+      "reward", "time", {"time", "claims"}, "reward",
+      "pouct: what an episode earns: minus its time (and the trial's rest at the depth limit), "
+      "or COS-POMDP's reward (+claim_reward for a right claim, -claim_reward for a wrong one, "
+      "-time_cost a unit of time)"));
+  options.push_back(number_option("claim_reward", 100, 0, 1e9,
+                                  "pouct, reward claims: a right claim's bonus and a wrong one's "
+                                  "penalty (COS-POMDP 100)"));
+  options.push_back(number_option(
+      "time_cost", 1, 0, 1e9,
+      "pouct, reward claims: the cost of a unit of time (COS-POMDP -1 a step of one cell)"));
+  options.push_back(choice_option(
+      "exploration_units", "returns", {"returns", "spread"}, "units",
+      "pouct: exploration in the return's units, or in the spread of the mean returns the "
+      "search has held (MuZero's normalisation; exploration 1.414 is then UCB1's constant)"));
+}
+
 }  // namespace
 
 std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> options) {
@@ -161,24 +205,7 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
          }
          return "";
        }});
-  // POUCT's defaults are COS-POMDP's (Zheng et al., ICRA 2022); GenMOS (ICRA 2023) used depth 6,
-  // 400 simulations and exploration 1000.
-  options.push_back(integer_option("simulations", 150, 1, 1000000,
-                                   "pouct: simulations a decision (COS-POMDP 150, GenMOS 400)"));
-  options.push_back(integer_option(
-      "depth", 20, 1, 1000, "pouct: scenes an episode plans ahead (COS-POMDP 20, GenMOS 6)"));
-  options.push_back(number_option(
-      "exploration", 100, 0, 1e9,
-      "pouct: UCB1's exploration constant, in time units (COS-POMDP 100, GenMOS 1000)"));
-  options.push_back(number_option("discount", 0.95, 1e-9, 1,
-                                  "pouct: the discount of later scenes' time (COS-POMDP 0.95)"));
-  options.push_back(
-      integer_option("pouct_width", 0, 0, 1000000,
-                     "pouct: > 0, the tree chooses among the root's best one-step viewpoints (the "
-                     "horizon planner's beam); 0, among every cell (plain POUCT)"));
-  options.push_back(choice_option(
-      "rollout", "greedy", {"greedy", "random"}, "rollout",
-      "pouct: the rollout policy past the tree (the greedy heuristic, or a random viewpoint)"));
+  with_pouct_options(options);
   OptionSpec looks = choice_option(
       "looks", "independent", {"independent", "correlated"}, "looks",
       "how the robot weighs successive looks: independent draws (the paper's model), or a camera "
