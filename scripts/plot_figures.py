@@ -491,7 +491,8 @@ def legend_below(ax, handles=None, labels=None, **options):
     it in the picture."""
     if handles is None:
         handles, labels = ax.get_legend_handles_labels()
-    legend = ax.legend(handles, labels, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16),
+    anchor = options.pop("bbox_to_anchor", (0.5, -0.16))
+    legend = ax.legend(handles, labels, fontsize=7, loc="upper center", bbox_to_anchor=anchor,
                        title_fontsize=7, **options)
     legend.set_in_layout(False)
 
@@ -686,7 +687,7 @@ def pouct_ablation(results):
         return
     costs = policy_decision_costs(results)
     panels = [(label, summary, p) for _, label, summary in runs for p in summary["points"]]
-    fig, axes = plt.subplots(len(panels), 2, figsize=(12, 3.2 * len(panels)), squeeze=False)
+    fig, axes = plt.subplots(len(panels), 2, figsize=(15, 3.4 * len(panels)), squeeze=False)
     lines = ["| floor | target | planner | time (95 % CI) | accuracy (95 % CI) | Δ time vs one step (p t) "
              "| Δ accuracy vs one step (p t) | µs per decision (paper map) |", "|---|---|---|---|---|---|---|---|"]
     for row, (label, summary, point) in enumerate(panels):
@@ -698,14 +699,15 @@ def pouct_ablation(results):
             ax = axes[row][col]
             stats = [st[k][metric] for k, _, _ in planners]
             ax.bar(range(len(planners)), [x["mean"] for x in stats], yerr=error_bars(stats), capsize=3,
-                   color=[f"C{i}" for i in range(len(planners))])
+                   color=[plt.cm.tab20(i % 20) for i in range(len(planners))])
             ax.set_xticks(range(len(planners)))
-            short = {"one_step": "one step", "lookahead_h2": "H = 2", "kernel": "kernel", "pouct_150": "POUCT\n150",
-                     "pouct_1000": "POUCT\n1000", "pouct_1000_beam8": "POUCT 1000\nbeam 8", "pouct_genmos": "POUCT\nGenMOS",
+            short = {"one_step": "one\nstep", "lookahead_h2": "H = 2", "kernel": "kernel", "pouct_150": "POUCT\n150",
+                     "pouct_1000": "POUCT\n1000", "pouct_1000_beam8": "POUCT\n1000\nbeam 8",
+                     "pouct_genmos": "POUCT\nGenMOS",
                      "pouct_claims_150": "COS\nreward\n150", "pouct_claims_1000": "COS\nreward\n1000",
-                     "pouct_spread_150": "spread\nc 150", "pouct_spread_1000": "spread\nc 1000",
+                     "pouct_spread_150": "spread\nc\n150", "pouct_spread_1000": "spread\nc\n1000",
                      "greedy": "greedy", "heuristic": "greedy\n(uniform)"}
-            ax.set_xticklabels([short[k] for k, _, _ in planners], fontsize=8)
+            ax.set_xticklabels([short[k] for k, _, _ in planners], fontsize=7)
             ax.set_ylabel(f"mean {metric} (95 % CI)")
             ax.set_title(f"{label}, target {target}: {metric}, {n} paired trials", fontsize=9)
             ax.grid(alpha=0.3, axis="y")
@@ -732,10 +734,46 @@ def pouct_ablation(results):
     print(f"plot: wrote {path}")
 
 
+KERNELS = [("one_step", "one step (ours)"), ("kernel", "learned kernel, 1 : 0.24 : 0.18"),
+           ("kernel_no_corner", "learned, corner weight 0"),
+           ("kernel_visibility", "a look's visibilities, 1 : 0.46 : 0.08"),
+           ("kernel_radius0", "the recipe's radius 0 (centre alone)")]
+
+
+def kernel_ablation(results):
+    """The learned kernel beside kernels of the same form with other neighbour weights
+    (configs/ablation_kernel.json): a markdown table, with the time a scene takes, which falls to
+    the scene's own time when the robot keeps looking from where it stands."""
+    summary = load(results, "ablation_kernel")
+    if not summary:
+        return
+    st = summary["points"][0]["strategies"]
+    lines = ["| policy (centre : edge : corner) | time (95 % CI) | scenes | time a scene | accuracy (95 % CI) "
+             "| Δ time vs one step (p t) |", "|---|---|---|---|---|---|"]
+    for key, label in KERNELS:
+        if key not in st:
+            continue
+        t, a, n = st[key]["time"], st[key]["accuracy"], st[key]["scenes"]
+        delta = "–"
+        if key != "one_step":
+            d = pair(summary, key, "one_step", "time")
+            delta = f"{d[0]:+.1f} ({d[1]:.2g})" if d else "?"
+        lines.append(f"| {label} | {t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}] | {n['mean']:.1f} "
+                     f"| {t['mean'] / n['mean']:.2f} | {a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}] "
+                     f"| {delta} |")
+    path = os.path.join(results, "figures", "ablation_kernel.md")
+    write_text(path, "\n".join(lines) + "\n")
+    print(f"plot: wrote {path}")
+
+
 CONVERGENCE_SETTINGS = [("time_c100", "time reward, c = 100 (the ablation's POUCT)"),
-                        ("time_spread", "time reward, c = √2 of the returns' spread"),
+                        ("time_spread", "time reward, c = √2 of the mean returns' spread"),
                         ("claims_c100", "COS-POMDP's reward (±100 claims), c = 100"),
                         ("claims_spread", "COS-POMDP's reward, c = √2 of the spread")]
+
+
+def budgets_of(by):
+    return sorted({b for points in by.values() for b in points})
 
 
 def pouct_convergence(results):
@@ -776,7 +814,19 @@ def pouct_convergence(results):
             ax.set_xscale("log")
             ax.set_xlabel("simulations a decision")
             ax.grid(alpha=0.3)
-    legend_below(axes[1][len(problems) // 2], ncol=2)
+    legend_below(axes[1][len(problems) // 2], ncol=2, bbox_to_anchor=(0.5, -0.22))
+    lines = ["| setting | " + " | ".join(f"{b:,}" for b in budgets_of(by)) + " |",
+             "|---|" + "---|" * len(budgets_of(by))]
+    for setting, label in CONVERGENCE_SETTINGS:
+        cells = []
+        for b in budgets_of(by):
+            here = [by[(p, setting)][b] for p in problems if b in by.get((p, setting), {})]
+            right, n = sum(c[0] for c in here), sum(c[2] for c in here)
+            cells.append(f"{right / n:.2f} / {sum(c[1] for c in here) / n:.3f}" if n else "–")
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    write_text(os.path.join(results, "figures", "pouct_convergence.md"),
+               "Share of searches choosing the exact best first look / mean regret, over the floors, by "
+               "simulations a decision\n\n" + "\n".join(lines) + "\n")
     fig.suptitle("POUCT against the exact values of its own episodes (expectimax, 4 scenes ahead), "
                  f"{seeds} searches a point\n"
                  "aspomdp pouct-convergence (experiments/pouct_convergence.cpp)", fontsize=10)
@@ -1306,8 +1356,8 @@ def draw_paper(results):
     independent.append(lambda r: fig7(r, "fig7_independent", "Fig. 7: metareasoning, tau- = 0.7" + INDEPENDENT))
     camera = [lambda r: fig5(r, "fig5_camera", " (camera world)"), lambda r: table1(r, "table1_camera", " (camera world)"),
               lambda r: fig7(r, "fig7_camera", "Fig. 7: metareasoning, tau- = 0.7 (camera world)")]
-    for draw in (*clustered, *independent, *camera, sensitivity, sensitivity_time, policy_ablation, pouct_ablation, pouct_convergence,
-                 looks_2x2):
+    for draw in (*clustered, *independent, *camera, sensitivity, sensitivity_time, policy_ablation, pouct_ablation,
+                 kernel_ablation, pouct_convergence, looks_2x2):
         draw(results)
 
 

@@ -137,6 +137,7 @@ RUNS = {
                         "pouct_genmos", "greedy"], None),
     "ablation_pouct_office": (["asp_pomdp", "heuristic", "one_step", "kernel", "pouct_150"],
                               {"target_classes": TARGETS}),
+    "ablation_kernel": (["one_step", "kernel", "kernel_no_corner", "kernel_visibility", "kernel_radius0"], None),
 }
 for _name in ("fig4", "fig5", "fig6", "fig7", "fig8", "ablation_reuse", "table1"):
     RUNS[_name + "_independent"] = RUNS[_name]
@@ -145,8 +146,26 @@ for _name in ("fig4", "fig5", "fig6", "fig7", "fig8", "ablation_reuse", "table1"
 FIGURES = {"fig4", "fig5", "fig6", "fig7", "fig7_office", "fig7_misspecified", "fig8", "ablation_reuse",
            "ablation_trust", "table1", "fig4_independent", "fig5_independent", "fig6_independent", "fig7_independent", "fig8_independent",
            "ablation_reuse_independent", "table1_independent", "fig5_camera", "fig7_camera", "table1_camera",
-           "sensitivity", "sensitivity_time", "ablation_policy", "ablation_pouct", "looks_2x2"}
-TABLES = {"table1", "table1_independent", "table1_camera", "ablation_policy", "ablation_pouct", "looks_2x2"}
+           "sensitivity", "sensitivity_time", "ablation_policy", "ablation_pouct", "looks_2x2", "pouct_convergence"}
+TABLES = {"table1", "table1_independent", "table1_camera", "ablation_policy", "ablation_pouct", "looks_2x2",
+          "ablation_kernel", "pouct_convergence"}
+
+
+def write_convergence(results):
+    """results/pouct_convergence/decisions.csv as `aspomdp pouct-convergence` writes it."""
+    rng = random.Random("convergence")
+    os.makedirs(os.path.join(results, "pouct_convergence"), exist_ok=True)
+    with open(os.path.join(results, "pouct_convergence", "decisions.csv"), "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["setting", "problem", "floor", "simulations", "seed", "choice", "best", "regret",
+                         "estimate", "choice_value"])
+        for setting in ("time_c100", "time_spread", "claims_c100", "claims_spread"):
+            for problem, floor in enumerate(("two rooms of 2 x 2; always present", "three rooms of 1 x 2")):
+                for simulations in (10, 100, 1000):
+                    for seed in range(3):
+                        regret = rng.choice((0.0, rng.uniform(0, 2)))
+                        writer.writerow([setting, problem, floor, simulations, seed, 1, 1 if regret == 0 else 2,
+                                         regret, -5.0, -4.0])
 
 
 def write_results(results, leave_out=(), bench=True):
@@ -155,6 +174,7 @@ def write_results(results, leave_out=(), bench=True):
             write_run(results, name, strategies, sweep)
     if bench:
         write_bench(results)
+    write_convergence(results)
 
 
 def plot(results):
