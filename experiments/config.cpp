@@ -14,7 +14,18 @@ using nlohmann::json;
 
 namespace {
 
-StrategyEntry parse_strategy(const json& value, const std::string& source, size_t index) {
+// The strategy's path options given relative, made relative to the experiment file's folder.
+void resolve_paths(const Strategy& strategy, const std::filesystem::path& base_dir,
+                   json& given) {
+  for (const OptionSpec& o : strategy.options) {
+    if (!o.path || !given.contains(o.name) || !given[o.name].is_string()) continue;
+    const std::filesystem::path p = given[o.name].get<std::string>();
+    if (!p.empty() && p.is_relative()) given[o.name] = (base_dir / p).string();
+  }
+}
+
+StrategyEntry parse_strategy(const json& value, const std::string& source, size_t index,
+                             const std::filesystem::path& base_dir) {
   std::vector<std::string> keys = {"name", "strategy"};
   for (const std::string& o : option_names()) keys.push_back(o);
   JsonFields f(value, "strategies[" + std::to_string(index) + "]", source, keys);
@@ -38,6 +49,7 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
     json given = value;
     given.erase("name");
     given.erase("strategy");
+    resolve_paths(*e.strategy, base_dir, given);
     e.options = strategy_options(
         *e.strategy, given, [](const std::string& o) { return "\"" + o + "\""; }, false);
   } catch (const InputError& error) {
@@ -46,12 +58,13 @@ StrategyEntry parse_strategy(const json& value, const std::string& source, size_
   return e;
 }
 
-void parse_strategies(const JsonFields& top, ExperimentConfig& c) {
+void parse_strategies(const JsonFields& top, ExperimentConfig& c,
+                      const std::filesystem::path& base_dir) {
   const json& strategies = top.get("strategies");
   if (!strategies.is_array() || strategies.empty())
     top.fail("\"strategies\" must be a non-empty list");
   for (size_t i = 0; i < strategies.size(); ++i)
-    c.strategies.push_back(parse_strategy(strategies[i], c.source, i));
+    c.strategies.push_back(parse_strategy(strategies[i], c.source, i, base_dir));
   for (size_t i = 0; i < c.strategies.size(); ++i) {
     for (size_t j = 0; j < i; ++j) {
       if (c.strategies[i].name == c.strategies[j].name) {
@@ -146,7 +159,7 @@ ExperimentConfig parse_experiment(nlohmann::json document, const std::string& so
     top.fail("\"domain\": " + c.domain_path.string() + ": not a regular file");
   c.trials = top.integer("trials", c.trials, 1, max_trials);
   c.seed = static_cast<uint64_t>(top.integer("seed", 1, 0, 2147483647));
-  parse_strategies(top, c);
+  parse_strategies(top, c, base_dir);
   c.target_classes = top.strings("target_classes", false);
   parse_settings(top, c);
   parse_sweep(top, c);

@@ -32,6 +32,10 @@ struct OptionSpec {
   // Optional: "" when the value fits the strategy's other options (every option filled in).
   std::function<std::string(const nlohmann::json& value, const nlohmann::json& all)>
       check_together = nullptr;
+  // A file's path. Written in an experiment file, a relative one is taken from that file's
+  // folder (as its "domain" is), so the experiment runs from any directory; given on the
+  // command line, from the current directory.
+  bool path = false;
 };
 
 // A strategy's options, every accepted one present (given or defaulted).

@@ -193,10 +193,12 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
       "width", 8, 1, 1000000,
       "lookahead: the viewpoints each node chooses among (the root's best one-step ones)"));
   options.push_back(
-      {"kernel_file",
-       "kernel: a file from `aspomdp learn-kernel`, from the current directory (\"\": the built-in "
-       "configs/policy_kernel.json)",
-       "", [](const nlohmann::json& v) -> std::string {
+      {.name = "kernel_file",
+       .doc = "kernel: a file from `aspomdp learn-kernel`, in an experiment file from that file's "
+              "folder, on the command line from the current directory (\"\": the built-in "
+              "configs/policy_kernel.json)",
+       .fallback = "",
+       .check = [](const nlohmann::json& v) -> std::string {
          if (!v.is_string()) return "must be a file name";
          try {
            policy_kernel(v.get<std::string>());
@@ -204,7 +206,8 @@ std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> optio
            return e.what();
          }
          return "";
-       }});
+       },
+       .path = true});
   with_pouct_options(options);
   OptionSpec looks = choice_option(
       "looks", "independent", {"independent", "correlated"}, "looks",
