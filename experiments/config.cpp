@@ -15,8 +15,7 @@ using nlohmann::json;
 namespace {
 
 // The strategy's path options given relative, made relative to the experiment file's folder.
-void resolve_paths(const Strategy& strategy, const std::filesystem::path& base_dir,
-                   json& given) {
+void resolve_paths(const Strategy& strategy, const std::filesystem::path& base_dir, json& given) {
   for (const OptionSpec& o : strategy.options) {
     if (!o.path || !given.contains(o.name) || !given[o.name].is_string()) continue;
     const std::filesystem::path p = given[o.name].get<std::string>();
