@@ -57,7 +57,8 @@ if(TARGET aspomdp_python)
   set(python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>"
                  "ASPOMDP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   add_test(NAME python_module COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
-  # README's guarantees: bad values named, Ctrl-C for the main thread's call alone, no folder left.
+  # docs/python-and-cpp.md's guarantees: bad values named, Ctrl-C for the main thread's call
+  # alone, no folder left.
   add_test(NAME python_module_guarantees
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module_guarantees.py)
   # The example as a user runs it: without PYTHONPATH it finds the module this tree built in
@@ -84,8 +85,9 @@ add_test(NAME style COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-style)
 add_test(NAME build_scripts_refuse_bad_jobs
   COMMAND /bin/sh ${CMAKE_CURRENT_SOURCE_DIR}/scripts_refuse_bad_jobs.sh ${PROJECT_SOURCE_DIR})
 
-# README.md's C++ snippets compiled with the build's flags and its Python snippets run, so a
-# recipe cannot call what does not exist (tests/readme_snippets.py).
+# The C++ snippets of README.md and of every docs/*.md page compiled with the build's flags and
+# their Python snippets run, so a recipe cannot call what does not exist; a failure names the
+# page and line (tests/readme_snippets.py, which finds the pages itself).
 if(TARGET aspomdp_python)
   set(readme_python "")
 else()

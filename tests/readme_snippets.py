@@ -1,5 +1,6 @@
-"""Every C++ and Python snippet of README.md, extracted and compiled or run, so a recipe a
-newcomer copies can never call a function that does not exist.
+"""Every C++ and Python snippet of README.md and of every docs/*.md page, extracted and compiled
+or run, so a recipe a newcomer copies can never call a function that does not exist. A failure
+names the page and the line its block opens on.
 
   C++     a block that opens a namespace is a file of its own; any other block is statements,
           wrapped in main() below its #include lines. Each compiles (-fsyntax-only) with the
@@ -10,6 +11,7 @@ newcomer copies can never call a function that does not exist.
 
 Usage: readme_snippets.py SOURCE_DIR BUILD_DIR [--no-python]
 """
+import glob
 import json
 import os
 import re
@@ -21,12 +23,20 @@ import tempfile
 BLOCK = re.compile(r"^```(\w+)\n(.*?)^```$", re.M | re.S)
 
 
-def snippets(readme):
-    with open(readme) as f:
-        text = f.read()
-    for match in BLOCK.finditer(text):
-        line = text.count("\n", 0, match.start()) + 1
-        yield match.group(1), match.group(2), line
+def pages(source):
+    """README.md, then docs/*.md in name order, as paths relative to the repository's root."""
+    docs = sorted(glob.glob(os.path.join(source, "docs", "*.md")))
+    return ["README.md"] + [os.path.relpath(d, source) for d in docs]
+
+
+def snippets(source):
+    """(page, language, code, line) of every fenced block of every page."""
+    for page in pages(source):
+        with open(os.path.join(source, page)) as f:
+            text = f.read()
+        for match in BLOCK.finditer(text):
+            line = text.count("\n", 0, match.start()) + 1
+            yield page, match.group(1), match.group(2), line
 
 
 def as_translation_unit(code):
@@ -60,9 +70,10 @@ def main():
     compiler, flags = compile_flags(build)
     failures, counts = [], {"cpp": 0, "python": 0}
     with tempfile.TemporaryDirectory() as tmp:
-        for language, code, line in snippets(os.path.join(source, "README.md")):
+        for page, language, code, line in snippets(source):
             if language == "cpp":
-                path = os.path.join(tmp, f"readme_line_{line}.cpp")
+                stem = page.replace("/", "_").replace(".", "_")
+                path = os.path.join(tmp, f"{stem}_line_{line}.cpp")
                 with open(path, "w") as f:
                     f.write(as_translation_unit(code))
                 done = subprocess.run([compiler, *flags, "-Werror", "-Wno-unused-variable", "-fsyntax-only", path],
@@ -75,13 +86,15 @@ def main():
                 continue
             counts[language] += 1
             if done.returncode != 0:
-                failures.append(f"README.md:{line} ({language}):\n{done.stderr[-3000:]}")
-    print(f"readme_snippets: {counts['cpp']} C++ compiled, {counts['python']} Python run")
+                failures.append(f"{page}:{line} ({language}):\n{done.stderr[-3000:]}")
+    print(f"readme_snippets: {counts['cpp']} C++ compiled, {counts['python']} Python run, "
+          f"over {len(pages(source))} pages")
     if failures:
         print("\n".join(failures), file=sys.stderr)
         sys.exit(1)
     if counts["cpp"] < 4 or (python and counts["python"] < 1):
-        sys.exit("readme_snippets: fewer snippets than the README's recipes; did the block syntax change?")
+        sys.exit("readme_snippets: fewer snippets than the recipes of README.md and docs/; "
+                 "did the block syntax change?")
 
 
 if __name__ == "__main__":

@@ -677,13 +677,14 @@ TEST(ScaleOut, TheSlurmRecipeRunsAsSbatchRunsIt) {
   expect_same_result(plain, dir / "work" / "out" / "smoke");
 }
 
-// The shard example of README.md, word for word, with the built program on the PATH: from a
-// folder laid out as the repository's root (configs/ beside runs/) and, with the experiment
-// file named by its absolute path, from any other folder. Both merge to a plain run's bytes.
-TEST(ScaleOut, TheReadmeShardExampleMergesFromAnyFolder) {
-  const std::string readme = read_text(testing::source_dir() / "README.md");
+// The shard example of docs/scale-out.md, word for word, with the built program on the PATH:
+// from a folder laid out as the repository's root (configs/ beside runs/) and, with the
+// experiment file named by its absolute path, from any other folder. Both merge to a plain
+// run's bytes.
+TEST(ScaleOut, TheDocsShardExampleMergesFromAnyFolder) {
+  const std::string readme = read_text(testing::source_dir() / "docs" / "scale-out.md");
   const size_t at = readme.find("`for k in 0 1 2 3; do aspomdp run configs/fig4.json");
-  ASSERT_NE(at, std::string::npos) << "the README's shard example moved";
+  ASSERT_NE(at, std::string::npos) << "docs/scale-out.md's shard example moved";
   const std::string example = readme.substr(at + 1, readme.find('`', at + 1) - at - 1);
   ASSERT_NE(example.find("aspomdp merge runs/fig4"), std::string::npos) << example;
   const fs::path dir = testing::temp_dir("scaleout_readme_shards");

@@ -1,7 +1,7 @@
 // The strategy registry and the parameter table: a strategy defined here alone runs end to
-// end; the README's tables are the registry's and the table's; no parameter can be accepted
-// and ignored; the robot is not told the world's presence rate; the dynamic KB learns what the
-// robot sensed, not the truth; the trust factor's two merges, by hand.
+// end; the tables of docs/experiments.md are the registry's and the table's; no parameter can
+// be accepted and ignored; the robot is not told the world's presence rate; the dynamic KB
+// learns what the robot sensed, not the truth; the trust factor's two merges, by hand.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -182,9 +182,10 @@ TEST(StrategyRegistry, OptionsAreCheckedByTheStrategyThatDeclaresThem) {
             "one_step");
 }
 
-// The README's table between its header row and the first line that is not a table row.
-std::string readme_table(const std::string& header) {
-  std::ifstream in(testing::source_dir() / "README.md");
+// A table of docs/experiments.md, which holds the strategy, parameter and metric tables: the
+// lines from its header row to the first line that is not a table row.
+std::string docs_table(const std::string& header) {
+  std::ifstream in(testing::source_dir() / "docs" / "experiments.md");
   std::string line, table;
   bool inside = false;
   while (std::getline(in, line)) {
@@ -196,23 +197,22 @@ std::string readme_table(const std::string& header) {
   return table;
 }
 
-TEST(StrategyRegistry, TheReadmeListsExactlyTheBuiltInStrategies) {
-  EXPECT_EQ(readme_table("| name | options | what |"),
-            strategy_table_markdown(builtin_strategies()))
-      << "README.md's strategy table differs from the registry; paste:\n"
+TEST(StrategyRegistry, TheDocsListExactlyTheBuiltInStrategies) {
+  EXPECT_EQ(docs_table("| name | options | what |"), strategy_table_markdown(builtin_strategies()))
+      << "docs/experiments.md's strategy table differs from the registry; paste:\n"
       << strategy_table_markdown(builtin_strategies());
 }
 
-TEST(ParameterTable, TheReadmeListsExactlyTheTable) {
-  EXPECT_EQ(readme_table("| parameter | applies to | default | meaning |"),
+TEST(ParameterTable, TheDocsListExactlyTheTable) {
+  EXPECT_EQ(docs_table("| parameter | applies to | default | meaning |"),
             parameter_table_markdown())
-      << "README.md's parameter table differs from experiments/parameters.cpp; paste:\n"
+      << "docs/experiments.md's parameter table differs from experiments/parameters.cpp; paste:\n"
       << parameter_table_markdown();
 }
 
-TEST(MetricTable, TheReadmeListsExactlyTheTable) {
-  EXPECT_EQ(readme_table("| metric | meaning | unit | paired |"), metric_table_markdown())
-      << "README.md's metric table differs from experiments/metrics.cpp; paste:\n"
+TEST(MetricTable, TheDocsListExactlyTheTable) {
+  EXPECT_EQ(docs_table("| metric | meaning | unit | paired |"), metric_table_markdown())
+      << "docs/experiments.md's metric table differs from experiments/metrics.cpp; paste:\n"
       << metric_table_markdown();
 }
 
