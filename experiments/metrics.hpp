@@ -30,8 +30,8 @@ inline double metric_value(const TrialRecord& record, std::string_view metric) {
   return find_metric(metric).value(record);
 }
 
-// The table as README.md shows it (`aspomdp metrics`), and as JSON (`aspomdp metrics --json`,
-// read by the Python module and scripts/claims.py).
+// The table as docs/experiments.md shows it (`aspomdp metrics`), and as JSON (`aspomdp metrics
+// --json`, read by the Python module and scripts/claims.py).
 std::string metric_table_markdown();
 std::string metric_table_json();
 

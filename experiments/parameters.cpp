@@ -170,7 +170,7 @@ std::vector<Parameter> domain_parameters() {
 
 }  // namespace
 
-// The table in README.md's order: trial, then strategy, then domain parameters.
+// The table in docs/experiments.md's order: trial, then strategy, then domain parameters.
 const std::vector<Parameter>& parameters() {
   static const std::vector<Parameter> table = [] {
     std::vector<Parameter> all = trial_parameters();

@@ -1,7 +1,7 @@
 // The experiment parameters, in one table: each one's name, where it applies, its default, its
 // range check and its setter. The config loader, --set, trial --set, the sweep, the scene-model
-// sharing key and the README's table all read this table, so a parameter cannot be accepted
-// and then ignored.
+// sharing key and docs/experiments.md's table all read this table, so a parameter cannot be
+// accepted and then ignored.
 #pragma once
 
 #include <functional>
@@ -51,7 +51,7 @@ const char* to_string(ParameterScope scope);
 struct Parameter {
   std::string name;
   ParameterScope scope;
-  std::string default_text;  // as the README shows it
+  std::string default_text;  // as docs/experiments.md shows it
   std::string doc;
   std::function<std::string(double)> check;  // "" when the value is fine, else the rule it breaks
   std::function<void(PointSettings&, double)> set;
@@ -75,7 +75,7 @@ std::string settings_conflict(const TrialSettings& settings);
 bool read_by_settings_conflict(const std::string& name);
 // The point's domain-level parameters applied to (a copy of) the domain.
 void apply_domain_parameters(const PointSettings& point, DomainConfig& domain);
-// The README's parameter table, from this one.
+// docs/experiments.md's parameter table, from this one.
 std::string parameter_table_markdown();
 
 // "key=value" with a number for value; throws InputError naming the assignment.

@@ -4,7 +4,7 @@
 // default and its check) and a factory that composes the robot from the roles of core/: a
 // prior (the answer set's, or none), a search policy, and optionally a belief merge, a KB
 // reviser and an existence monitor. The trial runner, the config loader, the CLI and the
-// README's table all read the registry; nothing compares strategy names.
+// table of docs/experiments.md all read the registry; nothing compares strategy names.
 //
 // Adding a strategy: write one file under experiments/strategies/ defining a function that
 // returns its Strategy, and add one line to the list in experiments/strategies/builtin.cpp
@@ -122,7 +122,7 @@ StrategyOptions strategy_options(const Strategy& strategy, const nlohmann::json&
                                  bool cli);
 // Every option name any strategy accepts.
 std::vector<std::string> option_names();
-// The README's strategy table, from a list of strategies (the registry's, by default).
+// docs/experiments.md's strategy table, from a list of strategies (the registry's, by default).
 std::string strategy_table_markdown(const std::vector<Strategy>& list = strategies());
 
 }  // namespace aspomdp

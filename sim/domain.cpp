@@ -221,7 +221,8 @@ GridMap parse_map(const JsonFields& top, const KbSpec& kb, const std::string& so
   }
 }
 
-// How the world places objects and how often the target's class exists (README, "Domain files").
+// How the world places objects and how often the target's class exists (docs/kb-and-domain.md,
+// "Domain files").
 void parse_placement(const JsonFields& top, WorldTruth& world) {
   if (top.has("placement")) {
     const std::string p = top.string("placement");

@@ -1,6 +1,7 @@
 // A simulated domain (§IV-A): the map, the objects and their classes (the KB file), how the
 // world places them, and the sensor's true behaviour. Every number comes from the JSON file;
-// see configs/domain_paper.json for the fields and README.md for which values are the paper's.
+// see configs/domain_paper.json for the fields and docs/values.md for which values are the
+// paper's.
 #pragma once
 
 #include <array>

@@ -1,8 +1,8 @@
-// What a KB states as fact, which every simulated world keeps (README "World truth and the
-// robot's belief"): a room given for an object, the `on` stacks (a stack stands in one cell),
-// and strong exceptions ("cookbooks are not in the study": no member of the class ever stands
-// there). Defaults and weak exceptions are the robot's belief only: the world follows a
-// default with p_default and p_cluster, and breaks it otherwise.
+// What a KB states as fact, which every simulated world keeps (docs/kb-and-domain.md, "What the
+// world keeps and what the robot believes"): a room given for an object, the `on` stacks (a
+// stack stands in one cell), and strong exceptions ("cookbooks are not in the study": no member
+// of the class ever stands there). Defaults and weak exceptions are the robot's belief only: the
+// world follows a default with p_default and p_cluster, and breaks it otherwise.
 #pragma once
 
 #include <vector>

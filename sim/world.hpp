@@ -44,9 +44,10 @@ struct WorldOptions {
   double p_target_absent = 0.0;  // the target's class is left out of the world (fixed rate)
   int start_cell = -1;           // -1: drawn uniformly
   std::vector<int> target_classes;  // draw the target among objects of these classes; empty: any
-  // >= 0: the history model (§III-D, README "Existence"): the class's existence rate is drawn
-  // from the domain's hyper-prior, the robot's history is this many comparable domains drawn
-  // from that rate, and the class exists here with that rate (p_target_absent is not used).
+  // >= 0: the history model (§III-D, docs/experiments.md "Strategies", metareasoning): the
+  // class's existence rate is drawn from the domain's hyper-prior, the robot's history is this
+  // many comparable domains drawn from that rate, and the class exists here with that rate
+  // (p_target_absent is not used).
   int history_domains = -1;
   // >= 0, under the history model: the class exists here with this fixed rate instead, whatever
   // the rate its history was drawn from -- a world the robot's history misleads it about. The

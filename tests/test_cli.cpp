@@ -476,10 +476,11 @@ TEST(Cli, TrialKbViewListsTheFactsGivenToClingo) {
                                              "obs(in(pillow2,hall),1)"}));
 }
 
-// The README's example of knowledge lowering the prior (configs/examples/flat_knowledge): told
-// drill1's room, the bedroom, the hammer's prior leaves the hall, where the hammer is. The drill
-// is a tool like the hammer (weight 1/2 in Eq. 3, as the screwdriver's in the hall), though the
-// world draws the two classes' rooms apart and the KB says power tools are never in the hall.
+// docs/kb-and-domain.md's example of knowledge lowering the prior
+// (configs/examples/flat_knowledge): told drill1's room, the bedroom, the hammer's prior leaves
+// the hall, where the hammer is. The drill is a tool like the hammer (weight 1/2 in Eq. 3, as the
+// screwdriver's in the hall), though the world draws the two classes' rooms apart and the KB
+// says power tools are never in the hall.
 TEST(Cli, TrialKbViewShowsAToldRelativeMovingThePrior) {
   const auto trial = [](const std::string& knowledge) {
     const CliRun run =

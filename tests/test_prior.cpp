@@ -102,9 +102,10 @@ TEST(Prior, DefaultForTheTargetClass) {
   EXPECT_NEAR(excluded.alpha[2], (std::log(2.0) + 1) / 2, 1e-12);
 }
 
-// Why knowing more of the other objects can lower the prior's accuracy (README, "When knowledge
-// helps the room prior"). Target plate1, the only plate; object -> {kitchenware, book, tool},
-// kitchenware -> {cup, plate}; "kitchenware is usually in r1"; book1 is given in r3.
+// Why knowing more of the other objects can lower the prior's accuracy (docs/kb-and-domain.md,
+// "When knowledge helps the room prior"). Target plate1, the only plate; object ->
+// {kitchenware, book, tool}, kitchenware -> {cup, plate}; "kitchenware is usually in r1"; book1
+// is given in r3.
 // A sibling class's instance counts (ln 1 + 1) / 2 (kitchenware has 2 children), book1
 // (ln 1 + 1) / 3 (LCA object, 3 children), a plate ln 1 + 1 = 1 (Eq. 3, W_1 = 1).
 std::string kitchen(bool second_plate) {

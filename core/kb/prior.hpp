@@ -62,8 +62,8 @@ double class_support(const ClassTree& classes, int cls, int target, int count, d
 // Eq. (4)-(5) and the epsilon mixture. epsilon keeps every room possible: with alpha_k = 0 the
 // robot could otherwise never find a target in room k (an assumption, SPEC §3; default 0.05).
 // `excluded` (optional, one flag per room): rooms where the answer set says the target cannot
-// be. They get no support before the epsilon mixture (README, "Negative knowledge"); the
-// paper's Eq. 2-5 have no such step, so it is off unless asked for.
+// be. They get no support before the epsilon mixture (docs/kb-and-domain.md, "Negative
+// knowledge"); the paper's Eq. 2-5 have no such step, so it is off unless asked for.
 RoomPrior room_prior(const ClassTree& classes, const RoomClassCounts& counts, int target,
                      double epsilon = 0.05, double xi = 1.0,
                      const std::vector<bool>& excluded = {});

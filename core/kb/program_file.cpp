@@ -247,8 +247,8 @@ std::string spelled(const std::string& name) {
 void check_directive(const Directive& d, const std::string& at) {
   if (d.kind == Directive::Kind::script) {
     throw InputError(at +
-                     "#script is refused: a KB's programs may not run code (see the README's "
-                     "note on security)");
+                     "#script is refused: a KB's programs may not run code (see docs/cli.md, "
+                     "\"Security\")");
   }
   if (d.kind == Directive::Kind::include_builtin) {
     throw InputError(at + "#include <" + d.argument +

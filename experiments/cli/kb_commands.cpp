@@ -17,7 +17,8 @@ struct KbOptions : KbRequest {
 };
 
 void add_kb_options(CLI::App& command, KbOptions& options) {
-  command.add_option("--kb", options.kb_path, "knowledge base (JSON; see README)")->required();
+  command.add_option("--kb", options.kb_path, "knowledge base (JSON; see docs/kb-and-domain.md)")
+      ->required();
   command.add_option("--lp", options.extra_programs,
                      "extra ASP program (.lp) added to the KB's own; repeatable");
   command.add_flag("--no-defaults", options.no_defaults, "answer without the KB's default rules");
@@ -81,7 +82,7 @@ void add_kb_commands(CLI::App& app, Runner& run) {
   prior->add_flag(
       "--exclusions", options->exclusions,
       "rooms where the answer set says a new instance of the target class cannot be get no support "
-      "(README, \"Negative knowledge\")");
+      "(docs/kb-and-domain.md, \"Negative knowledge\")");
   prior->callback([&run, options, target, epsilon] {
     run = [options, target, epsilon] { return run_prior(*options, *target, *epsilon); };
   });

@@ -80,7 +80,7 @@ void add_trial_command(CLI::App& app, Runner& run) {
       ->capture_default_str();
   trial->add_flag("--no-defaults", o->no_defaults, "reason without the KB's default rules");
   trial->add_flag("--kb-view", o->kb_view,
-                  "add kb_view: the facts this trial gave clingo (see README)");
+                  "add kb_view: the facts this trial gave clingo (see docs/experiments.md)");
   trial->add_flag("--exclusions", o->exclusions,
                   "negative knowledge: rooms the answer set rules out get no support");
   trial->add_option("--prior", o->prior,
@@ -94,8 +94,9 @@ void add_trial_command(CLI::App& app, Runner& run) {
                     "name=value, any option of the strategy (e.g. w=0.7 for trust_factor)");
   trial->add_option(
       "--set", o->sets,
-      "key=value: any experiment parameter (time_limit, tau_minus, ...; see README), any strategy "
-      "option (w=0.7, observation_reuse=false) or target_classes=a|b: what a row of a run has");
+      "key=value: any experiment parameter (time_limit, tau_minus, ...; see docs/experiments.md), "
+      "any strategy option (w=0.7, observation_reuse=false) or target_classes=a|b: what a row of "
+      "a run has");
   trial->add_option("--target-class", o->target_classes,
                     "draw the target among objects of this class (repeatable)");
   add_memory_limit_option(*trial, cli->memory_limit_gb);

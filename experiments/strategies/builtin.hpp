@@ -14,7 +14,7 @@ Strategy dynamic_kb_strategy();
 Strategy trust_factor_strategy();
 Strategy heuristic_strategy();
 
-// In the order the README and `--help` list them.
+// In the order docs/experiments.md and `--help` list them.
 std::vector<Strategy> builtin_strategies();
 
 }  // namespace aspomdp

@@ -47,8 +47,9 @@ struct MergeChoice {
   std::function<std::unique_ptr<MergeFeedback>()> make;
 };
 
-// The two readings of ref. [2]'s "weighted averaging" of the two beliefs (README, "Values a
-// claim hangs on"); the first is the default, so that Fig. 6 keeps the reading it was run with.
+// The two readings of ref. [2]'s "weighted averaging" of the two beliefs (docs/values.md,
+// "Values a claim hangs on"); the first is the default, so that Fig. 6 keeps the reading it was
+// run with.
 const std::vector<MergeChoice>& merge_choices() {
   static const std::vector<MergeChoice> choices = {
       {"fresh", [] { return std::make_unique<FreshMerge>(); }},

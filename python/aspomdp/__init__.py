@@ -18,8 +18,8 @@ are taken relative to the current directory.
 
 Calls release the GIL. Ctrl-C stops a call on the main thread alone (never another thread's) and
 raises KeyboardInterrupt within about 0.5 s, leaving a grounding clingo cannot stop running in
-the background until the interpreter exits. README.md ("From Python") says what happens to
-temporary folders on SIGTERM and SIGKILL.
+the background until the interpreter exits. docs/python-and-cpp.md ("From Python") says what
+happens to temporary folders on SIGTERM and SIGKILL.
 """
 
 import io

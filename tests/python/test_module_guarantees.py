@@ -1,7 +1,7 @@
-"""What README's "From Python" guarantees beyond the CLI's results (run by ctest as
-python_module_guarantees; needs build/python on PYTHONPATH): every parameter's bad values raise
-TypeError or ValueError naming it; Ctrl-C stops the main thread's call alone, grounding or not;
-temporary folders do not outlive their process."""
+"""What docs/python-and-cpp.md's "From Python" guarantees beyond the CLI's results (run by ctest
+as python_module_guarantees; needs build/python on PYTHONPATH): every parameter's bad values
+raise TypeError or ValueError naming it; Ctrl-C stops the main thread's call alone, grounding or
+not; temporary folders do not outlive their process."""
 import functools
 import json
 import os
