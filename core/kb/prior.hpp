@@ -60,7 +60,8 @@ struct RoomPrior {
 double class_support(const ClassTree& classes, int cls, int target, int count, double xi = 1.0);
 
 // Eq. (4)-(5) and the epsilon mixture. epsilon keeps every room possible: with alpha_k = 0 the
-// robot could otherwise never find a target in room k (an assumption, SPEC §3; default 0.05).
+// robot could otherwise never find a target in room k (our assumption, not the paper's;
+// default 0.05).
 // `excluded` (optional, one flag per room): rooms where the answer set says the target cannot
 // be. They get no support before the epsilon mixture (docs/kb-and-domain.md, "Negative
 // knowledge"); the paper's Eq. 2-5 have no such step, so it is off unless asked for.
