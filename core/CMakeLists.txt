@@ -5,7 +5,7 @@ include(GNUInstallDirs)
 #   base/    errors, RNG streams, JSON fields, statistics, text -- needs nothing else
 #   kb/      the ASP knowledge base: KB files, clingo, the answer-set prior (Eq. 2-5)
 #   search/  the room-and-cell search: map, camera, belief (Eq. 6), looks, search policies
-#   scene/   the scene POMDP (Eq. 8-12) and metareasoning over it (Eq. 13-14)
+#   scene/   the scene POMDP (SP-POMDP, §III-B) and metareasoning about existence (Eq. 8-14)
 #   agent/   the robot composed from the above, and the KB as a trial uses it
 # kb/ and scene/ know only base/, search/ also scene/ (Eq. 9's existence step); agent/ joins
 # them all (tests/check_core_layering.cmake).
