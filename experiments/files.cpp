@@ -171,8 +171,6 @@ void sync_directory(const std::filesystem::path& dir) {
   if (result != 0) fail_io(dir, "fsync of the folder failed");
 }
 
-// Puts the complete folder `fresh` where `target` is, in one step when the filesystem can
-// exchange two names atomically; the old result is then removed.
 std::filesystem::path fresh_folder(const std::filesystem::path& directory,
                                    const std::string& name) {
   const std::string prefix = "." + name + ".new-";
@@ -187,6 +185,8 @@ std::filesystem::path fresh_folder(const std::filesystem::path& directory,
   return directory / (prefix + std::to_string(::getpid()));
 }
 
+// Puts the complete folder `fresh` where `target` is, in one step when the filesystem can
+// exchange two names atomically; the old result is then removed.
 void swap_in(const std::filesystem::path& fresh, const std::filesystem::path& target) {
   std::error_code ec;
   if (!std::filesystem::exists(target, ec)) {
