@@ -1,6 +1,7 @@
 // A simulated domain (§IV-A): the map, the objects and their classes (the KB file), how the
 // world places them, and the sensor's true behaviour. Every number comes from the JSON file;
-// see configs/domain_paper.json for the fields and README.md for which values are the paper's.
+// see configs/domain_paper.json for the fields and docs/values.md for which values are the
+// paper's.
 #pragma once
 
 #include <array>
@@ -74,7 +75,7 @@ struct WorldTruth {
 struct SearchSettings {
   double tau_plus = 0.8;        // claim a cell when its posterior exceeds this (paper: 0.8)
   double time_limit = 1000;     // simulation time units
-  double prior_epsilon = 0.05;  // uniform mixture in the planning prior (SPEC §3)
+  double prior_epsilon = 0.05;  // uniform mixture in the planning prior: no room impossible (ours)
   double accuracy_sigma = 1.0;  // accuracy = exp(-d^2 / 2 sigma^2), d in cells
   int calibration_scenes = 4000;
 };
