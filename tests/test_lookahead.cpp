@@ -128,6 +128,7 @@ TEST(Lookahead, ExactOnSmallFloorsAgainstEveryPlan) {
   std::mt19937_64 rng(5);
   int checked = 0;
   for (int i = 0; checked < 150; ++i) {
+    ASSERT_LT(i, 20000) << "too few small cases";
     const RandomCase c = random_case(rng, i);
     const int n = c.map.cells();
     if (n > 8) continue;

@@ -340,6 +340,7 @@ TEST(Trial, SameSeedSameResult) {
 TEST(Trial, TimeLimitScoresAbsentTargetsAsNotFound) {
   const DomainConfig& d = paper_domain();
   TrialContext context(d, 3);
+  int timed_out = 0;  // present targets whose search the limit ended: the second half's cases
   for (uint64_t t = 0; t < 5; ++t) {
     TrialSettings absent;
     absent.p_target_absent = 1.0;
@@ -354,9 +355,12 @@ TEST(Trial, TimeLimitScoresAbsentTargetsAsNotFound) {
     present.time_limit = 15;
     const TrialResult q = context.run("pomdp_only", {}, t, present).result;
     if (q.terminated_by != Termination::time_limit) continue;
+    ++timed_out;
     EXPECT_GE(q.reported_cell, 0);
     EXPECT_NEAR(q.accuracy, std::exp(-q.error_cells * q.error_cells / 2), 1e-12);
   }
+  // Limit 15 is too short for any of the 5 present searches: every one is checked.
+  EXPECT_EQ(timed_out, 5);
 }
 
 // Table I's heuristic baseline without the KB: its room belief is uniform whatever is known,
