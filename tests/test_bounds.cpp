@@ -302,5 +302,23 @@ TEST(Bounds, ASolveIsInterruptedAtItsTimeOrByASignal) {
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - start).count(), 0.2 + kStopSeconds);
 }
 
+// A run solves thousands of times a second; the monitor checks every 25 ms and must not be
+// woken by each solve (before it was, a wake a solve cost speed.json 8 % of its wall time).
+// 2 000 watches in a burst wake it at most once a 25 ms of the burst, plus the first.
+TEST(Bounds, ABurstOfSolvesDoesNotWakeTheMonitorEachTime) {
+  const asp::Budget budget{10, 0, "solving", ""};
+  { const asp::Watch first(budget, [] {}); }  // the monitor's thread started and asleep
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const uint64_t before = asp::Watch::monitor_wakes();
+  const auto start = Clock::now();
+  for (int i = 0; i < 2000; ++i) {
+    const asp::Watch watch(budget, [] {});
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const uint64_t wakes = asp::Watch::monitor_wakes() - before;
+  EXPECT_GE(wakes, 1u);
+  EXPECT_LE(static_cast<double>(wakes), 2 + seconds / 0.025) << seconds << " s";
+}
+
 }  // namespace
 }  // namespace aspomdp

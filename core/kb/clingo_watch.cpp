@@ -7,6 +7,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
@@ -56,14 +57,23 @@ class Monitor {
   }
   void add(Watch::Entry* entry) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    const bool idle = entries_.empty();
     entries_.push_back(entry);
     if (!started_) {
       started_ = true;
       std::thread([this] { loop(); }).detach();
     }
-    // Only an idle monitor sleeps until told: a solve a query (thousands a run) must not wake it.
-    if (idle) wake_.notify_one();
+    // Only a monitor asleep with nothing to watch is told. One between its 25 ms checks will
+    // see the entry at the next: waking it there too would cost a context switch a solve,
+    // thousands a run, and cut its checks short.
+    if (asleep_) {
+      asleep_ = false;  // here, not by the monitor: the solves before it runs must not wake it
+      ++wakes_;
+      wake_.notify_one();
+    }
+  }
+  uint64_t wakes() {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return wakes_;
   }
   void remove(Watch::Entry* entry) {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -74,7 +84,10 @@ class Monitor {
   void loop() {
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
-      if (entries_.empty()) wake_.wait(lock);
+      if (entries_.empty()) {
+        asleep_ = true;
+        wake_.wait(lock, [this] { return !asleep_; });
+      }
       wake_.wait_for(lock, std::chrono::milliseconds(25));
       const int signal = stop_signal.load(std::memory_order_relaxed);
       // /proc is read only while a grounding with a memory budget is watched.
@@ -117,6 +130,8 @@ class Monitor {
   std::condition_variable wake_;
   std::vector<Watch::Entry*> entries_;
   bool started_ = false;
+  bool asleep_ = false;  // in the untimed wait, until an entry comes
+  uint64_t wakes_ = 0;
 };
 
 }  // namespace
@@ -147,6 +162,8 @@ Watch::~Watch() {
   Monitor::instance().remove(entry_);
   delete entry_;
 }
+
+uint64_t Watch::monitor_wakes() { return Monitor::instance().wakes(); }
 
 int Watch::interrupted_by() const { return entry_->interrupted_by.load(); }
 

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -45,6 +46,10 @@ class Watch {
   // 0, the stop signal that interrupted the solve, or kOverTime.
   static constexpr int kOverTime = -1;
   int interrupted_by() const;
+
+  // How often a new watch has woken the monitor from its sleep with nothing to watch: once a
+  // burst of solves, not once a solve (a wake is a context switch, thousands a run).
+  static uint64_t monitor_wakes();
 
   struct Entry;
 
