@@ -307,7 +307,9 @@ TEST(Bounds, ASolveIsInterruptedAtItsTimeOrByASignal) {
 // 2 000 watches in a burst wake it at most once a 25 ms of the burst, plus the first.
 TEST(Bounds, ABurstOfSolvesDoesNotWakeTheMonitorEachTime) {
   const asp::Budget budget{10, 0, "solving", ""};
-  { const asp::Watch first(budget, [] {}); }  // the monitor's thread started and asleep
+  {
+    const asp::Watch first(budget, [] {});
+  }  // the monitor's thread started and asleep
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   const uint64_t before = asp::Watch::monitor_wakes();
   const auto start = Clock::now();
