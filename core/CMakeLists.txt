@@ -31,10 +31,12 @@ add_library(aspomdp_core
   kb/prior.cpp
   search/belief.cpp
   search/camera.cpp
+  search/greedy_policy.cpp
   search/grid_map.cpp
   search/kernel_policy.cpp
   search/lookahead_policy.cpp
   search/looks.cpp
+  search/one_step_policy.cpp
   search/pouct_policy.cpp
   search/episode_expectimax.cpp
   search/search_policy.cpp

@@ -10,6 +10,7 @@
 
 #include "core/search/kernel_policy.hpp"
 #include "core/search/lookahead_policy.hpp"
+#include "core/search/one_step_policy.hpp"
 #include "tests/random_floor.hpp"
 #include "tests/test_support.hpp"
 

@@ -9,6 +9,7 @@
 #include "core/agent/agent.hpp"
 #include "core/search/camera.hpp"
 #include "core/search/looks.hpp"
+#include "core/search/one_step_policy.hpp"
 #include "sim/domain.hpp"
 #include "sim/perception.hpp"
 #include "sim/sensor.hpp"

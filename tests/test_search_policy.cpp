@@ -6,7 +6,9 @@
 #include <numeric>
 #include <random>
 
+#include "core/search/greedy_policy.hpp"
 #include "core/search/grid_map.hpp"
+#include "core/search/one_step_policy.hpp"
 #include "core/search/search_policy.hpp"
 #include "sim/domain.hpp"
 #include "tests/random_floor.hpp"

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/agent/kb_prior.hpp"
+#include "core/search/one_step_policy.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/base/stop.hpp"
+#include "core/search/one_step_policy.hpp"
 
 namespace aspomdp {
 

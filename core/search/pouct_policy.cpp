@@ -8,6 +8,7 @@
 
 #include "core/base/stop.hpp"
 #include "core/scene/metareasoning.hpp"
+#include "core/search/one_step_policy.hpp"
 
 namespace aspomdp {
 

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "core/base/random.hpp"
+#include "core/search/greedy_policy.hpp"
 #include "core/search/search_policy.hpp"
 
 namespace aspomdp {

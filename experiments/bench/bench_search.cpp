@@ -14,6 +14,7 @@
 #include "core/search/camera.hpp"
 #include "core/search/kernel_policy.hpp"
 #include "core/search/lookahead_policy.hpp"
+#include "core/search/one_step_policy.hpp"
 #include "core/search/pouct_policy.hpp"
 #include "core/search/search_policy.hpp"
 #include "experiments/trial_runner.hpp"

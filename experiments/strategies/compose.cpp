@@ -12,6 +12,7 @@
 #include "core/scene/metareasoning.hpp"
 #include "core/search/kernel_policy.hpp"
 #include "core/search/lookahead_policy.hpp"
+#include "core/search/one_step_policy.hpp"
 #include "core/search/pouct_policy.hpp"
 #include "experiments/experiment.hpp"
 

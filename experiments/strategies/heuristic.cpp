@@ -1,4 +1,5 @@
 // The greedy heuristic (Table I): head for the most probable cell.
+#include "core/search/greedy_policy.hpp"
 #include "experiments/strategies/builtin.hpp"
 #include "experiments/strategies/compose.hpp"
 
