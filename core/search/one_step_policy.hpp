@@ -32,7 +32,7 @@ class InformationGainPolicy final : public SearchPolicy {
  public:
   explicit InformationGainPolicy(bool prune = true) : prune_(prune) {}
   int next_scene(const SearchContext& context) override;
-  std::string name() const override { return "information_gain"; }
+  std::string name() const override { return "one_step"; }
   bool reads_time_left() const override { return false; }
   // The expected information gain of every viewpoint (what next_scene ranks).
   static void information_gains(const SearchContext& context, Eigen::VectorXd& gains);
