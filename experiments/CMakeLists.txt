@@ -17,6 +17,7 @@ add_library(aspomdp_experiments
   strategies/dynamic_kb.cpp
   strategies/trust_factor.cpp
   strategies/heuristic.cpp
+  strategies/search_policies.cpp
   pipeline/checkpoint.cpp
   pipeline/cluster.cpp
   pipeline/pipeline.cpp

@@ -11,6 +11,7 @@
 #include "core/base/input_error.hpp"
 #include "core/kb/knowledge_base.hpp"
 #include "experiments/files.hpp"
+#include "experiments/strategies/search_policies.hpp"
 #include "sim/domain.hpp"
 
 namespace aspomdp {
@@ -26,9 +27,6 @@ namespace {
 constexpr double kPointBytes = 0.56 * 1048576;
 constexpr double kPointCellBytes = 180;
 constexpr double kPointThreadBytes = 0.05 * 1048576;
-// sizeof of PouctPolicy's ActionStats and Node, LookaheadPolicy's Choice + Node + PlanValue.
-constexpr double kPouctActionBytes = 24, kPouctNodeBytes = 16;
-constexpr double kLookaheadChoiceBytes = 32, kLookaheadNodeBytes = 32;
 
 double limit_gigabytes = 0;
 
@@ -48,22 +46,6 @@ double available_bytes() {
          static_cast<double>(::sysconf(_SC_PAGE_SIZE));
 }
 
-// POUCT adds at most one node a simulation, each with a statistics entry per viewpoint.
-double pouct_bytes(const StrategyOptions& options, double cells) {
-  const double width = options.number("pouct_width");
-  const double actions = width > 0 ? std::min(width, cells) : cells;
-  return (options.number("simulations") + 1) * (kPouctNodeBytes + actions * kPouctActionBytes);
-}
-
-// The horizon planner's tree: (2k)^d nodes at depth d < horizon, k choices each.
-double lookahead_bytes(const StrategyOptions& options, double cells) {
-  const double k = std::min(options.number("width"), cells);
-  double nodes = 0, level = 1;
-  for (int d = 0; d < static_cast<int>(options.number("horizon")); ++d, level *= 2 * k)
-    nodes += level;
-  return nodes * (k * kLookaheadChoiceBytes + kLookaheadNodeBytes) + (k + 1) * k * 8;
-}
-
 }  // namespace
 
 void set_memory_limit_gb(double gigabytes) { limit_gigabytes = gigabytes; }
@@ -78,10 +60,8 @@ std::string memory_limit_source() {
 
 double policy_bytes(const StrategyOptions& options, double cells) {
   if (!options.has("policy")) return 0;
-  const std::string policy = options.text("policy");
-  if (policy == "pouct") return pouct_bytes(options, cells);
-  if (policy == "lookahead") return lookahead_bytes(options, cells);
-  return 0;
+  const SearchPolicyKind& policy = find_search_policy(options.text("policy"));
+  return policy.tree_bytes ? policy.tree_bytes(options, cells) : 0;
 }
 
 MemoryEstimate run_memory(const ExperimentConfig& config, double cells, int threads) {

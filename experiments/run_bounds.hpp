@@ -2,7 +2,8 @@
 // refused with the estimate when it exceeds what the machine has (MemAvailable) or what
 // --memory-limit allows. The estimates are upper-bound formulas over what grows with the
 // inputs -- sweep points, map cells, POUCT's tree, the horizon planner's tree -- with their
-// constants measured (experiments/run_bounds.cpp says how).
+// constants measured (experiments/run_bounds.cpp says how; a search policy's tree is its row's,
+// experiments/strategies/search_policies.cpp).
 #pragma once
 
 #include <string>

@@ -17,6 +17,7 @@
 #include "experiments/outputs.hpp"
 #include "experiments/strategies/builtin.hpp"
 #include "experiments/strategies/compose.hpp"
+#include "experiments/strategies/search_policies.hpp"
 #include "experiments/strategies/trust_factor.hpp"
 #include "experiments/trial_runner.hpp"
 #include "tests/test_support.hpp"
@@ -202,6 +203,48 @@ TEST(StrategyRegistry, TheDocsListExactlyTheBuiltInStrategies) {
   EXPECT_EQ(docs_table("| name | options | what |"), strategy_table_markdown(builtin_strategies()))
       << "docs/experiments.md's strategy table differs from the registry; paste:\n"
       << strategy_table_markdown(builtin_strategies());
+}
+
+// ---- the search policies: one row each ------------------------------------------------------
+
+// docs/experiments.md describes each row in a bullet of its own, "* `name`: ...".
+TEST(SearchPolicyTable, TheDocsDescribeEveryRow) {
+  std::ifstream in(testing::source_dir() / "docs" / "experiments.md");
+  const std::string docs((std::istreambuf_iterator<char>(in)), {});
+  for (const SearchPolicyKind& row : search_policy_kinds())
+    EXPECT_NE(docs.find("\n* `" + row.name + "`"), std::string::npos) << row.name;
+}
+
+// The policy a row makes names itself by the row (benchmarks label their results with name()),
+// and correlated looks are refused exactly with the rows that weigh looks as independent.
+TEST(SearchPolicyTable, EachRowsPolicyIsNamedByItsRow) {
+  const DomainConfig domain = load_domain(testing::source_dir() / "configs/domain_paper.json");
+  TrialContext context(domain, 3);
+  TrialSettings settings;
+  settings.target_classes = {domain.kb.classes.find("printer")};  // one class: one calibration
+  std::string made;
+  const Strategy probe = {"test_policy_probe", "makes its search policy", false,
+                          with_search_policy_options({}), [&made](const StrategyInputs& in) {
+                            made = search_policy(in)->name();
+                            StrategyPlan plan;
+                            plan.room_prior = uniform_rooms(in.map.rooms());
+                            return plan;
+                          }};
+  auto quoted = [](const std::string& o) { return "\"" + o + "\""; };
+  for (const SearchPolicyKind& row : search_policy_kinds()) {
+    const nlohmann::json given = {{"policy", row.name}};
+    context.run(probe, strategy_options(probe, given, quoted, false), 0, settings);
+    EXPECT_EQ(made, row.name);
+    nlohmann::json correlated = given;
+    correlated["looks"] = "correlated";
+    bool accepted = true;
+    try {
+      strategy_options(probe, correlated, quoted, false);
+    } catch (const InputError&) {
+      accepted = false;
+    }
+    EXPECT_EQ(accepted, row.looks == PolicyLooks::correlated) << row.name;
+  }
 }
 
 TEST(ParameterTable, TheDocsListExactlyTheTable) {

@@ -37,6 +37,8 @@ namespace aspomdp {
 class LookaheadPolicy final : public SearchPolicy {
  public:
   static constexpr int kMaxHorizon = 4;
+  // What a strategy's "horizon" and "width" default to.
+  static constexpr int kDefaultHorizon = 2, kDefaultWidth = 8;
   // horizon in [1, kMaxHorizon], width >= 1. `stop` is read while a decision expands and
   // weighs its tree (non-zero throws Interrupted; null: never stop). Without `prune` every
   // gain of the tree is taken exactly (the reference the pruned planner is tested against;

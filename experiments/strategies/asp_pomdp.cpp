@@ -1,7 +1,7 @@
 // ASP + POMDP with a static KB: the answer-set prior (Eq. 2-5, epsilon-mixed) spread over each
 // room's cells starts the POMDP hierarchy's belief.
 #include "experiments/strategies/builtin.hpp"
-#include "experiments/strategies/compose.hpp"
+#include "experiments/strategies/search_policies.hpp"
 
 namespace aspomdp {
 

@@ -22,11 +22,7 @@ OptionSpec metareasoning_option();  // "metareasoning": an approach of core/scen
 OptionSpec exclusions_option();     // "exclusions": negative knowledge zeroes a room's support
 OptionSpec integer_option(const std::string& name, int fallback, int low, int high,
                           const std::string& doc);
-// `options` followed by "policy" (one_step, lookahead, kernel), "horizon" and "width": how a
-// searching strategy's VS-POMDP picks scenes (§III-B).
-std::vector<OptionSpec> with_search_policy_options(std::vector<OptionSpec> options);
-// The search policy those options name.
-std::unique_ptr<SearchPolicy> search_policy(const StrategyInputs& in);
+// The search policies' options and the policy they name: search_policies.hpp.
 
 std::vector<double> uniform_rooms(int rooms);
 

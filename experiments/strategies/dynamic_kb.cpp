@@ -1,7 +1,7 @@
 // Dynamic KB (§III-C2): asp_pomdp whose KB is revised during the search with what the robot
 // is told and what it recognised; the new prior enters by Eq. (7).
 #include "experiments/strategies/builtin.hpp"
-#include "experiments/strategies/compose.hpp"
+#include "experiments/strategies/search_policies.hpp"
 
 namespace aspomdp {
 

@@ -1,6 +1,6 @@
 // POMDP only: the hierarchy of POMDPs without the KB, from a uniform belief over cells.
 #include "experiments/strategies/builtin.hpp"
-#include "experiments/strategies/compose.hpp"
+#include "experiments/strategies/search_policies.hpp"
 
 namespace aspomdp {
 

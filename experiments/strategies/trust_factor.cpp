@@ -10,7 +10,7 @@
 
 #include "core/base/input_error.hpp"
 #include "experiments/strategies/builtin.hpp"
-#include "experiments/strategies/compose.hpp"
+#include "experiments/strategies/search_policies.hpp"
 
 namespace aspomdp {
 
