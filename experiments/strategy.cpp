@@ -21,9 +21,50 @@ std::vector<Strategy>& registry() {
   return all;
 }
 
+using Label = std::function<std::string(const std::string&)>;
+
+bool lists(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
 bool accepts(const Strategy& s, const std::string& option) {
-  return std::any_of(s.options.begin(), s.options.end(),
-                     [&](const OptionSpec& o) { return o.name == option; });
+  return std::any_of(s.options.begin(), s.options.end(), [&](const OptionSpec& o) {
+    return o.name == option || lists(o.former_names, option);
+  });
+}
+
+const OptionSpec& governing(const OptionSpec& o, const nlohmann::json& given,
+                            const std::string& key) {
+  return o.follows ? o.follows(given, key) : o;
+}
+
+void check_value(const OptionSpec& spec, const nlohmann::json& value, const std::string& label) {
+  const std::string problem = spec.check ? spec.check(value) : "";
+  if (!problem.empty()) throw InputError(label + ": " + problem);
+}
+
+// Option `o` from `given`, or its default, as the spec that governs it says. A former name that
+// spec does not list belongs to another spec (another search policy's option): it is checked as
+// that one says and not read, as an option of a policy not chosen is.
+nlohmann::json option_value(const OptionSpec& o, const nlohmann::json& given, const Label& label) {
+  const OptionSpec& spec = governing(o, given, o.name);
+  std::string key = given.contains(o.name) ? o.name : "";
+  for (const std::string& former : o.former_names) {
+    if (!given.contains(former)) continue;
+    const OptionSpec& own = governing(o, given, former);
+    if (&own != &spec || !lists(spec.former_names, former)) {
+      check_value(own, given[former], label(former));
+      continue;
+    }
+    if (!key.empty()) {
+      throw InputError(label(former) + ": the former name of " + label(o.name) +
+                       "; give one of the two");
+    }
+    key = former;
+  }
+  const nlohmann::json& value = key.empty() ? spec.fallback : given[key];
+  check_value(spec, value, label(key.empty() ? o.name : key));
+  return value;
 }
 
 // Why `strategy` refuses `option`, worded from the strategies that do take it.
@@ -65,7 +106,10 @@ std::vector<std::string> option_names() {
   std::vector<std::string> names;
   for (const Strategy& s : strategies()) {
     for (const OptionSpec& o : s.options) {
-      if (std::find(names.begin(), names.end(), o.name) == names.end()) names.push_back(o.name);
+      if (!lists(names, o.name)) names.push_back(o.name);
+      for (const std::string& former : o.former_names) {
+        if (!lists(names, former)) names.push_back(former);
+      }
     }
   }
   return names;
@@ -89,14 +133,11 @@ StrategyOptions strategy_options(const Strategy& strategy, const nlohmann::json&
       throw InputError(label(name) + " " + scope_problem(strategy, name, cli));
     }
   }
+  for (const OptionSpec& o : strategy.options) values[o.name] = option_value(o, given, label);
   for (const OptionSpec& o : strategy.options) {
-    const nlohmann::json& value = given.contains(o.name) ? given[o.name] : o.fallback;
-    const std::string problem = o.check ? o.check(value) : "";
-    if (!problem.empty()) throw InputError(label(o.name) + ": " + problem);
-    values[o.name] = value;
-  }
-  for (const OptionSpec& o : strategy.options) {
-    const std::string problem = o.check_together ? o.check_together(values[o.name], values) : "";
+    const OptionSpec& spec = governing(o, given, o.name);
+    const std::string problem =
+        spec.check_together ? spec.check_together(values[o.name], values) : "";
     if (!problem.empty()) throw InputError(label(o.name) + ": " + problem);
   }
   return StrategyOptions(std::move(values));

@@ -36,6 +36,16 @@ struct OptionSpec {
   // folder (as its "domain" is), so the experiment runs from any directory; given on the
   // command line, from the current directory.
   bool path = false;
+  // Optional: the spec that governs the value given under `key` (this option's name or one of
+  // its former names) when the strategy's options are `given` -- its default, checks and former
+  // names; its name and path stay this one's. An option several search policies take follows
+  // the chosen policy's row (experiments/strategies/search_policies.hpp).
+  std::function<const OptionSpec&(const nlohmann::json& given, const std::string& key)> follows =
+      nullptr;
+  // Names the option had before a rename. One given stands for the option where the spec that
+  // governs it lists the name, so that a file written before keeps its meaning; given beside the
+  // option itself it is refused.
+  std::vector<std::string> former_names = {};
 };
 
 // A strategy's options, every accepted one present (given or defaulted).
@@ -124,7 +134,7 @@ const Strategy& find_strategy(const std::string& name);
 StrategyOptions strategy_options(const Strategy& strategy, const nlohmann::json& given,
                                  const std::function<std::string(const std::string&)>& label,
                                  bool cli);
-// Every option name any strategy accepts.
+// Every option name any strategy accepts, former names included.
 std::vector<std::string> option_names();
 // docs/experiments.md's strategy table, from a list of strategies (the registry's, by default).
 std::string strategy_table_markdown(const std::vector<Strategy>& list = strategies());

@@ -212,7 +212,7 @@ TEST(Bounds, SigintStopsAPouctDecisionWithinASecond) {
   testing::write_file(dir / "pouct.json",
                       R"({"experiment": "pouct", "domain": ")" + config("domain_paper.json") +
                           R"(", "trials": 1, "strategies": [{"strategy": "pomdp_only",
-      "policy": "pouct", "simulations": 1000000, "depth": 1000, "pouct_width": 10}]})");
+      "policy": "pouct", "simulations": 1000000, "depth": 1000, "width": 10}]})");
   const pid_t pid = start_cli({"run", (dir / "pouct.json").string(), "--quiet", "--threads", "1",
                                "--out", (dir / "out").string()},
                               dir / "err", true);

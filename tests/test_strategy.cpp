@@ -11,7 +11,9 @@
 #include <sstream>
 
 #include "core/agent/kb_prior.hpp"
+#include "core/search/lookahead_policy.hpp"
 #include "core/search/one_step_policy.hpp"
+#include "core/search/pouct_policy.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
@@ -245,6 +247,42 @@ TEST(SearchPolicyTable, EachRowsPolicyIsNamedByItsRow) {
     }
     EXPECT_EQ(accepted, row.looks == PolicyLooks::correlated) << row.name;
   }
+}
+
+// `width` is each row's own: its default and range follow the chosen policy, an option the
+// chosen policy does not take is checked as the first row that takes it says, and POUCT's former
+// name for it, `pouct_width`, still reads as it did.
+TEST(SearchPolicyTable, AnOptionSharedByTwoRowsFollowsTheChosenOne) {
+  const Strategy& s = find_strategy("asp_pomdp");
+  auto quoted = [](const std::string& o) { return "\"" + o + "\""; };
+  auto width = [&](const nlohmann::json& given) {
+    return strategy_options(s, given, quoted, false).number("width");
+  };
+  auto problem = [&](const nlohmann::json& given) {
+    try {
+      strategy_options(s, given, quoted, false);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(width({{"policy", "lookahead"}}), LookaheadPolicy::kDefaultWidth);
+  EXPECT_EQ(width({{"policy", "pouct"}}), PouctSettings{}.width);
+  EXPECT_EQ(width({{"policy", "pouct"}, {"width", 8}}), 8);
+  EXPECT_EQ(width({{"policy", "pouct"}, {"pouct_width", 8}}), 8);
+  EXPECT_EQ(problem({{"policy", "pouct"}, {"width", 0}}), "(accepted)");
+  EXPECT_EQ(problem({{"policy", "lookahead"}, {"width", 0}}),
+            "\"width\": 0 is outside [1, 1000000]");
+  EXPECT_EQ(problem({{"policy", "pouct"}, {"pouct_width", -1}}),
+            "\"pouct_width\": -1 is outside [0, 1000000]");
+  EXPECT_EQ(problem({{"policy", "pouct"}, {"width", 8}, {"pouct_width", 8}}),
+            "\"pouct_width\": the former name of \"width\"; give one of the two");
+  // Given with another policy, pouct_width is POUCT's: checked, and not read.
+  EXPECT_EQ(width({{"policy", "lookahead"}, {"pouct_width", 0}}), LookaheadPolicy::kDefaultWidth);
+  EXPECT_EQ(problem({{"pouct_width", -1}}), "\"pouct_width\": -1 is outside [0, 1000000]");
+  // The name a strategy takes, for --set and experiment files alike.
+  const std::vector<std::string> names = option_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), "pouct_width"), names.end());
 }
 
 TEST(ParameterTable, TheDocsListExactlyTheTable) {

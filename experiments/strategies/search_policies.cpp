@@ -104,6 +104,13 @@ std::vector<OptionSpec> lookahead_options() {
 // 400 simulations and exploration 1000.
 std::vector<OptionSpec> pouct_options() {
   const Pouct d;
+  OptionSpec width = integer_option(
+      "width", d.width, 0, 1000000,
+      "> 0, the tree chooses among the root's best one-step viewpoints (the horizon planner's "
+      "beam); 0, among every cell (plain POUCT)");
+  // Its name before it joined the horizon planner's: a file written then, as the committed runs'
+  // configs/ablation_pouct*.json are, reads as it did.
+  width.former_names = {"pouct_width"};
   return {
       integer_option("simulations", d.simulations, 1, 1000000,
                      "simulations a decision (COS-POMDP 150, GenMOS 400)"),
@@ -114,9 +121,7 @@ std::vector<OptionSpec> pouct_options() {
                     "(COS-POMDP 100, GenMOS 1000)"),
       number_option("discount", d.discount, 1e-9, 1,
                     "the discount of later scenes' time (COS-POMDP 0.95)"),
-      integer_option("pouct_width", d.width, 0, 1000000,
-                     "> 0, the tree chooses among the root's best one-step viewpoints (the "
-                     "horizon planner's beam); 0, among every cell (plain POUCT)"),
+      std::move(width),
       enum_option("rollout", d.rollout, rollouts, "rollout",
                   "the rollout policy past the tree (the greedy heuristic, or a random "
                   "viewpoint)"),
@@ -144,7 +149,7 @@ std::unique_ptr<SearchPolicy> make_pouct(const StrategyInputs& in) {
   s.exploration = o.number("exploration");
   s.discount = o.number("discount");
   s.rollout = value_of(rollouts, o.text("rollout"));
-  s.width = static_cast<int>(o.number("pouct_width"));
+  s.width = static_cast<int>(o.number("width"));
   s.reward = value_of(rewards, o.text("reward"));
   s.claim_reward = o.number("claim_reward");
   s.time_cost = o.number("time_cost");
@@ -160,7 +165,7 @@ constexpr double kLookaheadChoiceBytes = 32, kLookaheadNodeBytes = 32;
 
 // POUCT adds at most one node a simulation, each with a statistics entry per viewpoint.
 double pouct_bytes(const StrategyOptions& options, double cells) {
-  const double width = options.number("pouct_width");
+  const double width = options.number("width");
   const double actions = width > 0 ? std::min(width, cells) : cells;
   return (options.number("simulations") + 1) * (kPouctNodeBytes + actions * kPouctActionBytes);
 }
@@ -219,16 +224,58 @@ const SearchPolicyKind& find_search_policy(const std::string& name) {
 
 namespace {
 
-// Every row's options, in the rows' order, each named as its row's doc says.
+// The row's own spec of option `name`, or null when the row does not take it.
+const OptionSpec* row_option(const SearchPolicyKind& row, const std::string& name) {
+  for (const OptionSpec& o : row.options) {
+    if (o.name == name) return &o;
+  }
+  return nullptr;
+}
+
+// Whether `spec` reads the value given under `key`: its name or one of its former names.
+bool reads(const OptionSpec* spec, const std::string& key) {
+  return spec != nullptr &&
+         (spec->name == key || std::find(spec->former_names.begin(), spec->former_names.end(),
+                                         key) != spec->former_names.end());
+}
+
+// The spec of option `name` that governs the value given under `key`: the chosen policy's if it
+// reads it, else the first row's that does.
+const OptionSpec& policy_option(const std::string& name, const nlohmann::json& given,
+                                const std::string& key) {
+  const auto& kinds = search_policy_kinds();
+  const nlohmann::json chosen = given.value("policy", nlohmann::json(kinds.front().name));
+  for (const SearchPolicyKind& row : kinds) {
+    if (chosen == row.name && reads(row_option(row, name), key)) return *row_option(row, name);
+  }
+  for (const SearchPolicyKind& row : kinds) {
+    if (reads(row_option(row, name), key)) return *row_option(row, name);
+  }
+  throw std::logic_error("no search policy takes option \"" + name + "\"");
+}
+
+// Every row's options once, in the rows' order, each governed by the chosen policy's row.
 std::vector<OptionSpec> every_policy_option() {
-  std::vector<OptionSpec> all;
+  std::vector<OptionSpec> merged;
   for (const SearchPolicyKind& row : search_policy_kinds()) {
     for (const OptionSpec& o : row.options) {
-      all.push_back(o);
-      all.back().doc = row.name + ": " + o.doc;
+      auto same = std::find_if(merged.begin(), merged.end(),
+                               [&](const OptionSpec& m) { return m.name == o.name; });
+      if (same == merged.end()) {
+        same = merged.insert(merged.end(), o);
+        same->doc = row.name + ": " + o.doc;
+        same->follows = [name = o.name](const nlohmann::json& given,
+                                        const std::string& key) -> const OptionSpec& {
+          return policy_option(name, given, key);
+        };
+      } else {
+        same->doc += "; " + row.name + ": " + o.doc;
+        same->former_names.insert(same->former_names.end(), o.former_names.begin(),
+                                  o.former_names.end());
+      }
     }
   }
-  return all;
+  return merged;
 }
 
 // "a, b and c".

@@ -4,9 +4,12 @@
 // memory check before a run and docs/experiments.md's list read the table; nothing compares
 // policy names.
 //
-// Every searching strategy takes every row's options, each checked whichever policy is chosen
-// and read by its own row. Defaults come from the policy's own settings (PouctSettings{},
-// LookaheadPolicy's constants), so each is written once.
+// A row's options are its own, named so that one word means one thing in every row that takes
+// it, each row with its own default and range: `width` is the beam of the root's best one-step
+// viewpoints for the horizon planner (8) and for POUCT (0, no beam). Every searching strategy
+// takes every row's options; an option the chosen policy does not take is checked as the first
+// row that takes it says, and not read. Defaults come from the policy's own settings
+// (PouctSettings{}, LookaheadPolicy's constants), so each is written once.
 //
 // Adding a policy: its class in a file of its own, and its row in search_policy_kinds()
 // (experiments/strategies/search_policies.cpp); docs/experiments.md, "Adding a search policy".
