@@ -6,6 +6,9 @@ names the page and the line its block opens on.
           wrapped in main() below its #include lines. Each compiles (-fsyntax-only) with the
           flags the build uses for experiments/strategies/heuristic.cpp, warnings as errors
           except an unused variable (a fragment computes what the reader would go on to use).
+          A block whose first line is a header's path, "// core/search/x.hpp", is that new
+          header: written under a folder of its own on the include path, so that the blocks
+          after it include it as the tree would, and compiled through a file that includes it.
   Python  each block runs with PYTHONPATH=BUILD/python from the repository's root (skipped with
           --no-python, for builds without the module).
 
@@ -21,6 +24,7 @@ import sys
 import tempfile
 
 BLOCK = re.compile(r"^```(\w+)\n(.*?)^```$", re.M | re.S)
+HEADER = re.compile(r"// ([\w/]+\.hpp)\n")
 
 
 def pages(source):
@@ -47,6 +51,18 @@ def as_translation_unit(code):
     return "\n".join(includes) + "\nint main() {\n" + "\n".join(body) + "\n}\n"
 
 
+def translation_unit(code, headers):
+    """What compiles a C++ block; a header block is first written at its path under `headers`."""
+    header = HEADER.match(code)
+    if not header:
+        return as_translation_unit(code)
+    target = os.path.join(headers, header.group(1))
+    os.makedirs(os.path.dirname(target), exist_ok=True)
+    with open(target, "w") as f:
+        f.write(code)
+    return f'#include "{header.group(1)}"\n'
+
+
 def compile_flags(build):
     with open(os.path.join(build, "compile_commands.json")) as f:
         for entry in json.load(f):
@@ -70,14 +86,15 @@ def main():
     compiler, flags = compile_flags(build)
     failures, counts = [], {"cpp": 0, "python": 0}
     with tempfile.TemporaryDirectory() as tmp:
+        headers = os.path.join(tmp, "headers")
         for page, language, code, line in snippets(source):
             if language == "cpp":
                 stem = page.replace("/", "_").replace(".", "_")
                 path = os.path.join(tmp, f"{stem}_line_{line}.cpp")
                 with open(path, "w") as f:
-                    f.write(as_translation_unit(code))
-                done = subprocess.run([compiler, *flags, "-Werror", "-Wno-unused-variable", "-fsyntax-only", path],
-                                      capture_output=True, text=True)
+                    f.write(translation_unit(code, headers))
+                done = subprocess.run([compiler, *flags, "-I", headers, "-Werror", "-Wno-unused-variable",
+                                       "-fsyntax-only", path], capture_output=True, text=True)
             elif language == "python" and python:
                 env = dict(os.environ, PYTHONPATH=os.path.join(build, "python"))
                 done = subprocess.run(["/usr/bin/python3", "-c", code], cwd=source, env=env,
