@@ -1,4 +1,4 @@
-// The greedy heuristic of Table I, also the rollout policy of POUCT.
+// The heuristic strategy's policy, which POUCT also rolls out with.
 #pragma once
 
 #include <cstdint>

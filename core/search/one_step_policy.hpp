@@ -1,5 +1,5 @@
-// The one-step policy (VS-POMDP, §III-B): the viewpoint of the largest expected entropy
-// reduction per unit of time.
+// The one-step policy, "one_step", the strategies' default (VS-POMDP, §III-B). Its ranking is
+// also the beam the horizon planner and POUCT search within (best_viewpoints).
 #pragma once
 
 #include <string>

@@ -22,7 +22,6 @@ OptionSpec metareasoning_option();  // "metareasoning": an approach of core/scen
 OptionSpec exclusions_option();     // "exclusions": negative knowledge zeroes a room's support
 OptionSpec integer_option(const std::string& name, int fallback, int low, int high,
                           const std::string& doc);
-// The search policies' options and the policy they name: search_policies.hpp.
 
 std::vector<double> uniform_rooms(int rooms);
 

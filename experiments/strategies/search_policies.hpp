@@ -1,8 +1,8 @@
 // The search policies a searching strategy may be given (its "policy" option: how its VS-POMDP
 // picks the next scene, §III-B), one row each: its name, what it is, its options, the look
-// models it can weigh, and a factory. The option checks, the strategies' option lists, the
-// memory check before a run and docs/experiments.md's list read the table; nothing compares
-// policy names.
+// models it can weigh, and a factory. The option checks, the strategies' option lists and the
+// memory check before a run read the table, and a test holds docs/experiments.md's list of
+// policies to it; nothing compares policy names.
 //
 // A row's options are its own, named so that one word means one thing in every row that takes
 // it, each row with its own default and range: `width` is the beam of the root's best one-step
@@ -38,7 +38,8 @@ struct SearchPolicyKind {
   PolicyLooks looks = PolicyLooks::independent;
   std::function<std::unique_ptr<SearchPolicy>(const StrategyInputs&)> make;
   // The bytes the largest decision's tree can take on a map of `cells` cells, for the memory
-  // check before a run (docs/cli.md, "Limits"); null: nothing that grows with the options.
+  // check before a run (docs/cli.md, "Limits, and how inputs are tested"); null: nothing that
+  // grows with the options.
   std::function<double(const StrategyOptions& options, double cells)> tree_bytes = nullptr;
 };
 
