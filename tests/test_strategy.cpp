@@ -11,11 +11,15 @@
 #include <sstream>
 
 #include "core/agent/kb_prior.hpp"
+#include "core/search/lookahead_policy.hpp"
+#include "core/search/one_step_policy.hpp"
+#include "core/search/pouct_policy.hpp"
 #include "experiments/experiment.hpp"
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/strategies/builtin.hpp"
 #include "experiments/strategies/compose.hpp"
+#include "experiments/strategies/search_policies.hpp"
 #include "experiments/strategies/trust_factor.hpp"
 #include "experiments/trial_runner.hpp"
 #include "tests/test_support.hpp"
@@ -201,6 +205,84 @@ TEST(StrategyRegistry, TheDocsListExactlyTheBuiltInStrategies) {
   EXPECT_EQ(docs_table("| name | options | what |"), strategy_table_markdown(builtin_strategies()))
       << "docs/experiments.md's strategy table differs from the registry; paste:\n"
       << strategy_table_markdown(builtin_strategies());
+}
+
+// ---- the search policies: one row each ------------------------------------------------------
+
+// docs/experiments.md describes each row in a bullet of its own, "* `name`: ...".
+TEST(SearchPolicyTable, TheDocsDescribeEveryRow) {
+  std::ifstream in(testing::source_dir() / "docs" / "experiments.md");
+  const std::string docs((std::istreambuf_iterator<char>(in)), {});
+  for (const SearchPolicyKind& row : search_policy_kinds())
+    EXPECT_NE(docs.find("\n* `" + row.name + "`"), std::string::npos) << row.name;
+}
+
+// The policy a row makes names itself by the row (benchmarks label their results with name()),
+// and correlated looks are refused exactly with the rows that weigh looks as independent.
+TEST(SearchPolicyTable, EachRowsPolicyIsNamedByItsRow) {
+  const DomainConfig domain = load_domain(testing::source_dir() / "configs/domain_paper.json");
+  TrialContext context(domain, 3);
+  TrialSettings settings;
+  settings.target_classes = {domain.kb.classes.find("printer")};  // one class: one calibration
+  std::string made;
+  const Strategy probe = {"test_policy_probe", "makes its search policy", false,
+                          with_search_policy_options({}), [&made](const StrategyInputs& in) {
+                            made = search_policy(in)->name();
+                            StrategyPlan plan;
+                            plan.room_prior = uniform_rooms(in.map.rooms());
+                            return plan;
+                          }};
+  auto quoted = [](const std::string& o) { return "\"" + o + "\""; };
+  for (const SearchPolicyKind& row : search_policy_kinds()) {
+    const nlohmann::json given = {{"policy", row.name}};
+    context.run(probe, strategy_options(probe, given, quoted, false), 0, settings);
+    EXPECT_EQ(made, row.name);
+    nlohmann::json correlated = given;
+    correlated["looks"] = "correlated";
+    bool accepted = true;
+    try {
+      strategy_options(probe, correlated, quoted, false);
+    } catch (const InputError&) {
+      accepted = false;
+    }
+    EXPECT_EQ(accepted, row.looks == PolicyLooks::correlated) << row.name;
+  }
+}
+
+// `width` is each row's own: its default and range follow the chosen policy, an option the
+// chosen policy does not take is checked as the first row that takes it says, and POUCT's former
+// name for it, `pouct_width`, still reads as it did.
+TEST(SearchPolicyTable, AnOptionSharedByTwoRowsFollowsTheChosenOne) {
+  const Strategy& s = find_strategy("asp_pomdp");
+  auto quoted = [](const std::string& o) { return "\"" + o + "\""; };
+  auto width = [&](const nlohmann::json& given) {
+    return strategy_options(s, given, quoted, false).number("width");
+  };
+  auto problem = [&](const nlohmann::json& given) {
+    try {
+      strategy_options(s, given, quoted, false);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(width({{"policy", "lookahead"}}), LookaheadPolicy::kDefaultWidth);
+  EXPECT_EQ(width({{"policy", "pouct"}}), PouctSettings{}.width);
+  EXPECT_EQ(width({{"policy", "pouct"}, {"width", 8}}), 8);
+  EXPECT_EQ(width({{"policy", "pouct"}, {"pouct_width", 8}}), 8);
+  EXPECT_EQ(problem({{"policy", "pouct"}, {"width", 0}}), "(accepted)");
+  EXPECT_EQ(problem({{"policy", "lookahead"}, {"width", 0}}),
+            "\"width\": 0 is outside [1, 1000000]");
+  EXPECT_EQ(problem({{"policy", "pouct"}, {"pouct_width", -1}}),
+            "\"pouct_width\": -1 is outside [0, 1000000]");
+  EXPECT_EQ(problem({{"policy", "pouct"}, {"width", 8}, {"pouct_width", 8}}),
+            "\"pouct_width\": the former name of \"width\"; give one of the two");
+  // Given with another policy, pouct_width is POUCT's: checked, and not read.
+  EXPECT_EQ(width({{"policy", "lookahead"}, {"pouct_width", 0}}), LookaheadPolicy::kDefaultWidth);
+  EXPECT_EQ(problem({{"pouct_width", -1}}), "\"pouct_width\": -1 is outside [0, 1000000]");
+  // The name a strategy takes, for --set and experiment files alike.
+  const std::vector<std::string> names = option_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), "pouct_width"), names.end());
 }
 
 TEST(ParameterTable, TheDocsListExactlyTheTable) {
