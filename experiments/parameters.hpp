@@ -20,7 +20,7 @@ struct TrialSettings {
   int start_cell = -1;
   std::vector<int> target_classes;  // empty: any object may be the target
   double time_limit = -1;           // < 0: the domain's
-  double tau_plus = -1;             // < 0: the domain's
+  double tau_plus = -1;             // < 0: the domain's (resolved where the robot is composed)
   double tau_minus = 0.7;
   double beta_alpha = 6, beta_beta = 2;  // historical counts (alpha', beta' before the KB)
   double kb_evidence = 1;     // added to alpha' when the answer set places an instance of the class

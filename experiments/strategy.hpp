@@ -82,9 +82,10 @@ class Briefing {
 };
 
 // What a factory composes the robot from: the robot's knowledge and settings, never the world.
-// The settings hold what the robot is told as numbers; the trial's knowledge (told as facts,
-// `known`), time limit (told as the time left, at each decision) and the world's presence rate
-// (not told) are NaN there.
+// The settings hold what the robot is told as numbers, its claim threshold tau_plus resolved
+// (the domain's where the trial gives none); the trial's knowledge (told as facts, `known`) and
+// time limit (told as the time left, at each decision) are NaN there, and the world's presence
+// rate (not told) -1.
 struct StrategyInputs {
   const GridMap& map;
   double move_time;      // the robot's own speed, per cell

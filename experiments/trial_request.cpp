@@ -258,7 +258,7 @@ nlohmann::json run_trial_request(
       line["seed"] = o.seed;
       line["trial"] = o.trial;
       line["strategy"] = o.strategy;
-      line["tau_plus"] = settings.tau_plus > 0 ? settings.tau_plus : domain.robot.search.tau_plus;
+      line["tau_plus"] = e.tau_plus;
       line["tau_minus"] = settings.tau_minus;
       trace(line);
     };

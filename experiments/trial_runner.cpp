@@ -125,6 +125,19 @@ BetaPrior existence_prior(const DomainConfig& domain, const TrialSettings& setti
   return {hyper.alpha + h.found, hyper.beta + (h.searches - h.found)};
 }
 
+// The settings the robot is told: the trial's less the world's presence rate, which it is not
+// told, and the knowledge and time limit, which it is told otherwise (as facts, as the time
+// left); the claim threshold resolved here, once a trial, so that the robot composed from these
+// is the only holder of it.
+TrialSettings settings_told(const DomainConfig& domain, const TrialSettings& settings) {
+  TrialSettings told = settings;
+  told.presence_rate = -1;
+  told.knowledge = std::nan("");
+  told.time_limit = std::nan("");
+  if (!(told.tau_plus > 0)) told.tau_plus = domain.robot.search.tau_plus;
+  return told;
+}
+
 }  // namespace
 
 TrialRecord TrialContext::run(const Strategy& strategy, const StrategyOptions& options,
@@ -231,12 +244,7 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
   const std::vector<Observation> known_facts = briefing(domain_.map, world);
   const Briefing known(known_facts);
   const WorldInformant informant(domain_, world, seed_, trial);
-  // The robot's settings are the trial's less the world's presence rate, which it is not told,
-  // and the knowledge and time limit, which it is told otherwise (as facts, as the time left).
-  TrialSettings robot_settings = settings;
-  robot_settings.presence_rate = -1;
-  robot_settings.knowledge = std::nan("");
-  robot_settings.time_limit = std::nan("");
+  const TrialSettings robot_settings = settings_told(domain_, settings);
   const StrategyInputs inputs{domain_.map,
                               domain_.world.move_time,
                               domain_.robot.search.prior_epsilon,
@@ -263,10 +271,8 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
     score_room_ranking(record);
     return record;
   }
-  const SearchSettings& search = domain_.robot.search;
   const TrialOptions trial_options{time_limit_of(domain_, settings),
-                                   settings.tau_plus > 0 ? settings.tau_plus : search.tau_plus,
-                                   search.accuracy_sigma};
+                                   domain_.robot.search.accuracy_sigma};
   record.result = run_trial(domain_, world, sim, *plan.agent, trial_options, seed_, trial, trace,
                             extras.shorter_limits, extras.snapshots);
   record.existence_error = plan.agent->existence_error();

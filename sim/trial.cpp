@@ -99,7 +99,6 @@ class TrialLoop {
     queue_.schedule(options.time_limit, EventKind::time_limit);
     if (agent_.revision_period() > 0)
       queue_.schedule(agent_.revision_period(), EventKind::kb_revision);
-    tau_plus_ = options.tau_plus;
     time_limit_ = options.time_limit;
     plan();
     bool done = false;
@@ -118,7 +117,7 @@ class TrialLoop {
             std::to_string(seed_) + "): more than " + std::to_string(max_trial_events) +
             " events without ending; its time limit is too long for its move and scene times");
       }
-      done = handle(event, options);
+      done = handle(event);
     }
     result_.time = std::min(now_, options.time_limit);
     return result_;
@@ -166,25 +165,26 @@ class TrialLoop {
     e.committed = committed_;
     e.belief = &agent_.belief();
     e.p_absent = agent_.p_absent();
+    e.tau_plus = agent_.tau_plus();
     e.result = result;
     (*trace_)(e);
   }
 
  private:
   void plan() {
-    const int viewpoint = agent_.next_viewpoint(robot_cell_, tau_plus_, time_limit_ - now_);
+    const int viewpoint = agent_.next_viewpoint(robot_cell_, time_limit_ - now_);
     queue_.schedule(now_ + domain_.map.distance(robot_cell_, viewpoint) * domain_.world.move_time,
                     EventKind::move_complete, viewpoint);
   }
 
   // True when the trial ends.
-  bool handle(const Event& event, const TrialOptions& options) {
+  bool handle(const Event& event) {
     switch (event.kind) {
       case EventKind::move_complete:
         arrive(event.cell);
         return false;
       case EventKind::scene_analysed:
-        return analysed(options);
+        return analysed();
       case EventKind::kb_revision:
         revise();
         return false;
@@ -214,9 +214,9 @@ class TrialLoop {
     queue_.schedule(now_ + outcome.time, EventKind::scene_analysed, cell);
   }
 
-  bool analysed(const TrialOptions& options) {
+  bool analysed() {
     ++result_.scenes;
-    const Agent::Verdict verdict = agent_.observe(analysing_, options.tau_plus);
+    const Agent::Verdict verdict = agent_.observe(analysing_);
     emit("scene_analysed", analysing_.present ? 1 : 0, now_);
     if (verdict == Agent::Verdict::claim) {
       result_.terminated_by = Termination::claimed;
@@ -256,7 +256,7 @@ class TrialLoop {
   TrialResult result_;
   int robot_cell_;
   double now_ = 0;
-  double tau_plus_ = 0.8, time_limit_ = 0;
+  double time_limit_ = 0;
   std::unordered_map<int, uint64_t> visits_;    // per viewpoint: keys the sensor's random streams
   std::vector<std::pair<int, int>> committed_;  // the revision being traced
   SceneReport analysing_;  // the scene under analysis (one at a time: the robot plans after each)

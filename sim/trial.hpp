@@ -69,13 +69,15 @@ struct TraceEvent {
   // (NaN without metareasoning): for traces that draw the search.
   const CellBelief* belief = nullptr;
   double p_absent = 0;
+  double tau_plus = 0;  // the robot's claim threshold, which a drawing of the search marks
   const TrialResult* result = nullptr;  // the `end` event only
 };
 using TraceSink = std::function<void(const TraceEvent&)>;
 
+// The claim threshold is not here: the agent holds it (Agent::tau_plus), so that the loop and
+// the robot cannot stop at different ones.
 struct TrialOptions {
   double time_limit = 1000;
-  double tau_plus = 0.8;
   double accuracy_sigma = 1.0;
 };
 

@@ -218,11 +218,11 @@ TEST(CorrelatedLooks, TwoNoisyLooksByHand) {
   SceneSensorModel model{0.9, 0.1, 1.0, camera_field_of_view(1.0), 1.0};
   CorrelatedLooks looks(row.map, model);
   Agent agent(row.map, 1.0, CellBelief(Eigen::Vector3d::Constant(1.0 / 3)),
-              std::make_unique<InformationGainPolicy>(), model,
+              std::make_unique<InformationGainPolicy>(), model, 0.999,
               std::make_unique<CorrelatedLooks>(row.map, model));
   const double e = looks.p_seen(0, 1);
-  agent.observe({0, true, {}}, 0.999);
-  agent.observe({0, true, {}}, 0.999);
+  agent.observe({0, true, {}});
+  agent.observe({0, true, {}});
   const double w0 = 0.81, w1 = e * 0.81 + (1 - e) * 0.01, w2 = 0.01, total = w0 + w1 + w2;
   EXPECT_NEAR(agent.belief().probability(0), w0 / total, 1e-14);
   EXPECT_NEAR(agent.belief().probability(1), w1 / total, 1e-14);
@@ -238,11 +238,12 @@ TEST(CorrelatedLooks, ThePolicyStopsRepeatingALookThatCannotTellCellsApart) {
   Eigen::VectorXd prior(4);
   prior << 0.45, 0.45, 0.05, 0.05;
   Agent correlated(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model,
-                   std::make_unique<CorrelatedLooks>(map, model));
-  Agent independent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model);
+                   0.999, std::make_unique<CorrelatedLooks>(map, model));
+  Agent independent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model,
+                    0.999);
   for (int i = 0; i < 6; ++i) {
-    correlated.observe({0, true, {}}, 0.999);
-    independent.observe({0, true, {}}, 0.999);
+    correlated.observe({0, true, {}});
+    independent.observe({0, true, {}});
   }
   EXPECT_NE(correlated.next_viewpoint(0), 0);
   // The independent robot believes cell 0 ever more (each look is new evidence for it).
@@ -262,10 +263,10 @@ TEST(CorrelatedLooks, PruningNeverChangesTheChoice) {
     Eigen::VectorXd prior(map.cells());
     for (int c = 0; c < map.cells(); ++c) prior[c] = i % 2 ? u(rng) : std::exp(10 * u(rng));
     Agent agent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model,
-                std::make_unique<CorrelatedLooks>(map, model));
+                0.9999, std::make_unique<CorrelatedLooks>(map, model));
     const int looks = static_cast<int>(rng() % 41);
     for (int k = 0; k < looks; ++k)
-      agent.observe({static_cast<int>(rng() % 100), u(rng) < 0.3, {}}, 0.9999);
+      agent.observe({static_cast<int>(rng() % 100), u(rng) < 0.3, {}});
     const int robot = static_cast<int>(rng() % 100);
     InformationGainPolicy pruned, full(false);
     const SearchContext context{map, agent.belief(), model, robot, 1.0, &agent.looks()};
@@ -453,16 +454,16 @@ TEST(CorrelatedLooks, ARobotThatCannotTellTheCellsApartSettles) {
   const double e = looks.p_seen(1, 0);
   EXPECT_NEAR(looks.claimable_mass(uniform, 0.8), 1 - e, 1e-12);
   Agent agent(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)),
-              std::make_unique<InformationGainPolicy>(), model,
+              std::make_unique<InformationGainPolicy>(), model, 0.8,
               std::make_unique<CorrelatedLooks>(map, model));
-  EXPECT_EQ(agent.observe({0, true, {}}, 0.8), Agent::Verdict::search_on);
-  EXPECT_EQ(agent.observe({1, true, {}}, 0.8), Agent::Verdict::settle);
+  EXPECT_EQ(agent.observe({0, true, {}}), Agent::Verdict::search_on);
+  EXPECT_EQ(agent.observe({1, true, {}}), Agent::Verdict::settle);
   EXPECT_NEAR(agent.belief().probability(0), 0.5, 1e-12);
   EXPECT_NEAR(agent.looks().claimable_mass(agent.belief(), 0.8), 0.0, 1e-12);
   // The independent-look robot claims cell 0 or 1 on the same looks' evidence, never settles.
   Agent independent(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)),
-                    std::make_unique<InformationGainPolicy>(), model);
-  EXPECT_NE(independent.observe({0, true, {}}, 0.8), Agent::Verdict::settle);
+                    std::make_unique<InformationGainPolicy>(), model, 0.8);
+  EXPECT_NE(independent.observe({0, true, {}}), Agent::Verdict::settle);
 }
 
 // The independent-look model is the paper's Eq. (6): an agent without a look model updates
@@ -471,12 +472,12 @@ TEST(IndependentLooks, AreTheRingVisibilitiesOfEq6) {
   const GridMap map = row_of_rooms({"a", "b"}, 5, 5);
   const SceneSensorModel model{0.85, 0.04, 0.7, {0.456, 0.079}};
   Eigen::VectorXd prior = Eigen::VectorXd::LinSpaced(map.cells(), 1, 2);
-  Agent agent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model);
+  Agent agent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model, 0.999);
   CellBelief reference(prior);
   const int viewpoints[] = {12, 12, 7, 30, 44, 12};
   for (int i = 0; i < 6; ++i) {
     const bool present = i % 3 == 0;
-    agent.observe({viewpoints[i], present, {}}, 0.999);
+    agent.observe({viewpoints[i], present, {}});
     reference.observe_scene(map.field_of_view(viewpoints[i]), model, present);
   }
   for (int c = 0; c < map.cells(); ++c)

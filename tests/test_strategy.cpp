@@ -361,11 +361,13 @@ TEST(PresenceRate, TheRobotIsNotToldIt) {
     }
   }
   // The knowledge and the time limit reach the robot as facts and as the time left, never as
-  // settings.
+  // settings; the claim threshold the trial leaves to the domain arrives as the domain's.
   auto as_told = [&](TrialSettings seen_settings) {
     EXPECT_TRUE(std::isnan(seen_settings.knowledge) && std::isnan(seen_settings.time_limit));
+    EXPECT_EQ(seen_settings.tau_plus, domain.robot.search.tau_plus);
     seen_settings.knowledge = matched.knowledge;
     seen_settings.time_limit = matched.time_limit;
+    seen_settings.tau_plus = matched.tau_plus;
     return seen_settings == matched;
   };
   int differs = 0;
@@ -480,7 +482,7 @@ struct TwoCells {
   SceneSensorModel model{0.9, 0.1, 1.0, {0.0, 0.0}};
   Agent agent(std::unique_ptr<MergeFeedback> feedback) const {
     Agent robot(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)),
-                std::make_unique<InformationGainPolicy>(), model);
+                std::make_unique<InformationGainPolicy>(), model, 0.7);
     robot.merge_with(power_mean_merge(Eigen::Vector2d(0.9, 0.1), 0.5, 0.0), std::move(feedback));
     return robot;
   }
@@ -490,9 +492,9 @@ TEST(TrustFactor, ARecursiveMergeCompoundsTheAspBeliefByHand) {
   const TwoCells two;
   Agent robot = two.agent(std::make_unique<RecursiveMerge>());
   EXPECT_NEAR(robot.belief().probability(0), 0.75, 1e-12);  // the prior's merge, before a look
-  EXPECT_EQ(robot.observe({0, false, {}}, 0.7), Agent::Verdict::search_on);
+  EXPECT_EQ(robot.observe({0, false, {}}), Agent::Verdict::search_on);
   EXPECT_NEAR(robot.belief().probability(0), std::sqrt(3.0) / (1 + std::sqrt(3.0)), 1e-12);
-  EXPECT_EQ(robot.observe({0, false, {}}, 0.7), Agent::Verdict::search_on);
+  EXPECT_EQ(robot.observe({0, false, {}}), Agent::Verdict::search_on);
   const double odds = std::pow(3.0, 0.25);
   EXPECT_NEAR(robot.belief().probability(0), odds / (1 + odds), 1e-12);
   // What decisions use is the belief itself: the ASP belief is not merged in twice.
@@ -508,10 +510,10 @@ TEST(TrustFactor, AFreshMergeLeavesThePomdpBeliefAlone) {
   Agent robot = two.agent(std::make_unique<FreshMerge>());
   CellBelief alone(Eigen::Vector2d::Constant(0.5));
   EXPECT_NEAR(robot.decision_belief().probability(0), 0.75, 1e-12);
-  EXPECT_EQ(robot.observe({0, false, {}}, 0.7), Agent::Verdict::search_on);
+  EXPECT_EQ(robot.observe({0, false, {}}), Agent::Verdict::search_on);
   alone.observe_scene(two.map.field_of_view(0), two.model, false);
   EXPECT_NEAR(robot.decision_belief().probability(0), 0.5, 1e-12);
-  EXPECT_EQ(robot.observe({0, false, {}}, 0.7), Agent::Verdict::claim);
+  EXPECT_EQ(robot.observe({0, false, {}}), Agent::Verdict::claim);
   alone.observe_scene(two.map.field_of_view(0), two.model, false);
   EXPECT_EQ(robot.claimed_cell(), 1);
   EXPECT_NEAR(robot.decision_belief().probability(1), 0.75, 1e-12);

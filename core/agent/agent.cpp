@@ -32,13 +32,14 @@ double ExistenceMonitor::mean_error() const {
 }
 
 Agent::Agent(const GridMap& map, double move_time, CellBelief belief,
-             std::unique_ptr<SearchPolicy> policy, SceneSensorModel model,
+             std::unique_ptr<SearchPolicy> policy, SceneSensorModel model, double tau_plus,
              std::unique_ptr<LookModel> looks)
     : map_(map),
       move_time_(move_time),
       belief_(std::move(belief)),
       policy_(std::move(policy)),
       model_(model),
+      tau_plus_(tau_plus),
       looks_(looks ? std::move(looks) : std::make_unique<IndependentLooks>(model)) {
   // Room masses and the mode in O(rooms) a scene instead of O(cells) (the room bound, tau+).
   if (belief_.size() == map_.cells()) belief_.track_regions(map_.room_first_cells());
@@ -69,9 +70,9 @@ const CellBelief& Agent::decision_belief() {
   return *merged_;
 }
 
-int Agent::next_viewpoint(int robot_cell, double tau_plus, double time_left) {
+int Agent::next_viewpoint(int robot_cell, double time_left) {
   SearchContext context{map_, decision_belief(), model_, robot_cell, move_time_, looks_.get()};
-  context.tau_plus = tau_plus;
+  context.tau_plus = tau_plus_;
   context.time_left = time_left;
   if (existence_) {
     context.p_absent = existence_->p_absent();
@@ -80,7 +81,7 @@ int Agent::next_viewpoint(int robot_cell, double tau_plus, double time_left) {
   return policy_->next_scene(context);
 }
 
-Agent::Verdict Agent::observe(const SceneReport& report, double tau_plus) {
+Agent::Verdict Agent::observe(const SceneReport& report) {
   const auto& fov = map_.field_of_view(report.viewpoint);
   if (fov.size() > 16) throw std::invalid_argument("agent: field of view larger than 16 cells");
   double visibility[16], inside[16];
@@ -96,7 +97,7 @@ Agent::Verdict Agent::observe(const SceneReport& report, double tau_plus) {
   if (reviser_) reviser_->sensed(report);
   const CellBelief& deciding = decision_belief();
   const int mode = deciding.mode();
-  if (deciding.probability(mode) > tau_plus) {
+  if (deciding.probability(mode) > tau_plus_) {
     claimed_ = mode;
     return Verdict::claim;
   }
@@ -104,7 +105,7 @@ Agent::Verdict Agent::observe(const SceneReport& report, double tau_plus) {
   // The claim rule's own confidence, turned round: a robot more than tau+ sure that no looks
   // could justify a claim stops looking (only a look model with cells it cannot tell apart
   // says so).
-  if (looks_->claimable_below(deciding, tau_plus, 1 - tau_plus)) return Verdict::settle;
+  if (looks_->claimable_below(deciding, tau_plus_, 1 - tau_plus_)) return Verdict::settle;
   return Verdict::search_on;
 }
 

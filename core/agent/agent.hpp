@@ -109,9 +109,11 @@ class Agent {
   // noise-free ones would leave every cell at or below tau+): stop, and report the best guess.
   enum class Verdict { search_on, claim, give_up, settle };
 
+  // `tau_plus`: the trial's claim threshold, which whoever composes the robot resolves; the
+  // robot keeps it for the trial, so every question it is asked stops at the same one.
   // `looks` null: independent looks with the model's learned visibilities (the paper's model).
   Agent(const GridMap& map, double move_time, CellBelief belief,
-        std::unique_ptr<SearchPolicy> policy, SceneSensorModel model,
+        std::unique_ptr<SearchPolicy> policy, SceneSensorModel model, double tau_plus,
         std::unique_ptr<LookModel> looks = nullptr);
 
   void merge_with(std::unique_ptr<BeliefMerge> merge, std::unique_ptr<MergeFeedback> feedback);
@@ -120,18 +122,17 @@ class Agent {
     existence_ = std::move(monitor);
   }
 
-  // The viewpoint of the next scene, from where the robot stands; `tau_plus` is the trial's
-  // claim threshold and `time_left` the time before its limit (planners that simulate
-  // episodes end them there).
-  int next_viewpoint(int robot_cell, double tau_plus = 0.8,
-                     double time_left = std::numeric_limits<double>::infinity());
+  // The viewpoint of the next scene, from where the robot stands; `time_left` is the time
+  // before the trial's limit (planners that simulate episodes end them there, and at tau+).
+  int next_viewpoint(int robot_cell, double time_left = std::numeric_limits<double>::infinity());
   // The scene's observation: the existence monitor sees it with the belief before the update,
   // then Eq. (6) with the look model's visibilities, then the look model and the reviser are
   // told. A cell above tau+ is claimed (the claim wins over
   // giving up); otherwise the monitor's verdict; otherwise settle when the look model is
   // more than tau+ sure that no looks could justify a claim.
-  Verdict observe(const SceneReport& report, double tau_plus);
+  Verdict observe(const SceneReport& report);
   int claimed_cell() const { return claimed_; }
+  double tau_plus() const { return tau_plus_; }
   // A revision (Eq. 7). False when the KB learnt nothing new.
   bool revise(int revision);
   // The decision belief's mode: what the robot reports when time runs out.
@@ -165,6 +166,7 @@ class Agent {
   CellBelief belief_;
   std::unique_ptr<SearchPolicy> policy_;
   SceneSensorModel model_;
+  double tau_plus_;
   std::unique_ptr<LookModel> looks_;
   std::unique_ptr<BeliefMerge> merge_;
   std::unique_ptr<MergeFeedback> feedback_;

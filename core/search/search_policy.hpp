@@ -28,8 +28,8 @@ struct SearchContext {
   // How the robot weighs a look; null: independent looks with the model's visibilities.
   const LookModel* looks = nullptr;
   // The trial's stop rules, for planners that simulate episodes to their end: the claim
-  // threshold, and p(not E | o) with tau- (NaN: the robot never gives up).
-  double tau_plus = 0.8;
+  // threshold (the robot's; NaN: never met), and p(not E | o) with tau- (NaN: it never gives up).
+  double tau_plus = std::numeric_limits<double>::quiet_NaN();
   double p_absent = std::numeric_limits<double>::quiet_NaN();
   double tau_minus = 1.0;
   // Time before the trial's limit (a search that does not end costs all of it).

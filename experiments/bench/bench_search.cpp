@@ -151,12 +151,12 @@ void BM_CorrelatedDecision(benchmark::State& state) {
   SceneSensorModel model{0.975, 0.009, 1.74};
   model.visibility = camera_field_of_view(1.0);
   Agent agent(map, 1.0, CellBelief(Eigen::VectorXd::Constant(map.cells(), 1.0)),
-              std::make_unique<InformationGainPolicy>(), model,
+              std::make_unique<InformationGainPolicy>(), model, 0.999,
               std::make_unique<CorrelatedLooks>(map, model));
   int robot = 0;
   for (int s = 0; s < 24; ++s) {
     robot = agent.next_viewpoint(robot);
-    agent.observe({robot, s % 3 == 0, {}}, 0.999);
+    agent.observe({robot, s % 3 == 0, {}});
   }
   for (auto _ : state) benchmark::DoNotOptimize(agent.next_viewpoint(robot));
 }

@@ -73,8 +73,9 @@ std::unique_ptr<Agent> search_agent(const StrategyInputs& in, const Eigen::Vecto
   if (in.options.has("looks") && in.options.text("looks") == "correlated") {
     looks = std::make_unique<CorrelatedLooks>(in.cameras.look_states(in.model), in.model);
   }
-  auto agent = std::make_unique<Agent>(in.map, in.move_time, CellBelief(cell_prior),
-                                       std::move(policy), in.model, std::move(looks));
+  auto agent =
+      std::make_unique<Agent>(in.map, in.move_time, CellBelief(cell_prior), std::move(policy),
+                              in.model, in.settings.tau_plus, std::move(looks));
   const ExistenceApproach& approach = find_existence_approach(in.options.text("metareasoning"));
   if (!approach.can_give_up) return agent;
   const TrialSettings& t = in.settings;
