@@ -195,15 +195,31 @@ const Parameter& find_parameter(const std::string& name, const std::string& wher
   }
 }
 
+namespace {
+
+void assign(PointSettings& point, const Parameter& p, double value) {
+  p.set(point, value);
+  TrialSettings& t = point.trial;
+  if (t.max_samples < t.samples) t.max_samples = t.samples;
+}
+
+}  // namespace
+
 void set_parameter(PointSettings& point, const std::string& name, double value,
                    const std::string& where) {
   const Parameter& p = find_parameter(name, where);
   const std::string problem = p.check(value);
   if (!problem.empty())
     throw InputError(where + ": " + name + " = " + number_in_message(value) + ": " + problem);
-  p.set(point, value);
-  TrialSettings& t = point.trial;
-  if (t.max_samples < t.samples) t.max_samples = t.samples;
+  assign(point, p, value);
+}
+
+void set_parameter_flag(PointSettings& point, const std::string& name, double value,
+                        const std::string& flag) {
+  const Parameter& p = find_parameter(name, flag);
+  const std::string problem = p.check(value);
+  if (!problem.empty()) throw InputError(flag + " " + number_in_message(value) + ": " + problem);
+  assign(point, p, value);
 }
 
 std::string settings_conflict(const TrialSettings& settings) {

@@ -68,6 +68,10 @@ double parameter_default(const std::string& name);
 // Checks the range and sets; errors start with `where` and name the value.
 void set_parameter(PointSettings& point, const std::string& name, double value,
                    const std::string& where);
+// The same for a command's own flag of a parameter (`trial --knowledge`), checked by the same
+// row: errors read "<flag> <value>: <the rule>".
+void set_parameter_flag(PointSettings& point, const std::string& name, double value,
+                        const std::string& flag);
 // The rules between parameters, which a parameter's own check cannot see: "" when the trial's
 // settings agree, else the rule they break, naming the values.
 std::string settings_conflict(const TrialSettings& settings);

@@ -94,15 +94,9 @@ TrialRequest route_sets(TrialRequest o) {
 }
 
 TrialSettings cli_trial_settings(const TrialRequest& o, DomainConfig& domain) {
-  if (!(o.knowledge >= 0 && o.knowledge <= 1)) {
-    throw InputError("--knowledge " + number_in_message(o.knowledge) + ": must lie in [0, 1]");
-  }
-  if (!(o.p_absent >= 0 && o.p_absent <= 1)) {
-    throw InputError("--p-absent " + number_in_message(o.p_absent) + ": must lie in [0, 1]");
-  }
   PointSettings point;
-  point.trial.knowledge = o.knowledge;
-  point.trial.p_target_absent = o.p_absent;
+  set_parameter_flag(point, "knowledge", o.knowledge, "--knowledge");
+  set_parameter_flag(point, "p_target_absent", o.p_absent, "--p-absent");
   for (const std::string& assignment : o.sets) {
     const auto [key, value] = parse_assignment(assignment);
     set_parameter(point, key, value, "--set");  // refuses unknown names, with a suggestion

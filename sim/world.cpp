@@ -141,7 +141,6 @@ void choose_start(const DomainConfig& domain, uint64_t seed, uint64_t trial,
 // are nested.
 void choose_known(const DomainConfig& domain, uint64_t seed, uint64_t trial, double knowledge,
                   World& world) {
-  if (!(knowledge >= 0 && knowledge <= 1)) throw InputError("knowledge must lie in [0, 1]");
   std::vector<int> others;
   for (int o = 0; o < static_cast<int>(domain.kb.objects.size()); ++o) {
     if (o != world.searched_object) others.push_back(o);

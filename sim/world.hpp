@@ -40,6 +40,7 @@ struct World {
 };
 
 struct WorldOptions {
+  // Both in [0, 1], which the experiments' parameter table checks where a user gives them.
   double knowledge = 0.0;        // fraction of the other objects here whose room the robot is told
   double p_target_absent = 0.0;  // the target's class is left out of the world (fixed rate)
   int start_cell = -1;           // -1: drawn uniformly
