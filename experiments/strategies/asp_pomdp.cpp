@@ -6,19 +6,22 @@
 namespace aspomdp {
 
 Strategy asp_pomdp_strategy() {
-  return {
-      "asp_pomdp",
-      "the answer-set prior (Eq. 2–5, ε-mixed, spread over each room's cells), static KB", true,
-      with_search_policy_options({defaults_option(), metareasoning_option(), exclusions_option()}),
-      [](const StrategyInputs& in) {
-        StrategyPlan plan;
-        plan.defaults_used = in.options.flag("defaults");
-        const KbPrior kb = in.answer_set_prior(plan.defaults_used, in.options.flag("exclusions"));
-        plan.room_prior = kb.prior.prior_mixed;
-        plan.agent =
-            search_agent(in, spread_over_cells(in.map, plan.room_prior), search_policy(in), true);
-        return plan;
-      }};
+  return {.name = "asp_pomdp",
+          .description =
+              "the answer-set prior (Eq. 2–5, ε-mixed, spread over each room's cells), static KB",
+          .searches = true,
+          .options = with_search_policy_options(
+              {defaults_option(), metareasoning_option(), exclusions_option()}),
+          .compose = [](const StrategyInputs& in) {
+            StrategyPlan plan;
+            plan.defaults_used = in.options.flag("defaults");
+            const KbPrior kb =
+                in.answer_set_prior(plan.defaults_used, in.options.flag("exclusions"));
+            plan.room_prior = kb.prior.prior_mixed;
+            plan.agent = search_agent(in, spread_over_cells(in.map, plan.room_prior),
+                                      search_policy(in), true);
+            return plan;
+          }};
 }
 
 }  // namespace aspomdp

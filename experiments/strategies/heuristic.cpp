@@ -7,16 +7,17 @@ namespace aspomdp {
 
 Strategy heuristic_strategy() {
   return {
-      "heuristic",
-      "the greedy policy: head for the most probable cell; `\"prior\": \"answer_set\"` (default) "
-      "starts from "
-      "the answer-set prior, `\"uniform\"` from a uniform belief with no KB (Table I's baseline, "
-      "`configs/table1.json`)",
-      true,
-      {defaults_option(), metareasoning_option(), exclusions_option(),
-       choice_option("prior", "answer_set", {"answer_set", "uniform"}, "prior",
-                     "start from the answer-set prior or, without the KB, from a uniform belief")},
-      [](const StrategyInputs& in) {
+      .name = "heuristic",
+      .description =
+          "the greedy policy: head for the most probable cell; `\"prior\": \"answer_set\"` "
+          "(default) starts from the answer-set prior, `\"uniform\"` from a uniform belief with no "
+          "KB (Table I's baseline, `configs/table1.json`)",
+      .searches = true,
+      .options = {defaults_option(), metareasoning_option(), exclusions_option(),
+                  choice_option(
+                      "prior", "answer_set", {"answer_set", "uniform"}, "prior",
+                      "start from the answer-set prior or, without the KB, from a uniform belief")},
+      .compose = [](const StrategyInputs& in) {
         StrategyPlan plan;
         const bool uses_kb = in.options.text("prior") == "answer_set";
         if (!uses_kb) {

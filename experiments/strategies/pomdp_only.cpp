@@ -5,8 +5,11 @@
 namespace aspomdp {
 
 Strategy pomdp_only_strategy() {
-  return {"pomdp_only", "the hierarchy of POMDPs with a uniform prior over cells", true,
-          with_search_policy_options({metareasoning_option()}), [](const StrategyInputs& in) {
+  return {.name = "pomdp_only",
+          .description = "the hierarchy of POMDPs with a uniform prior over cells",
+          .searches = true,
+          .options = with_search_policy_options({metareasoning_option()}),
+          .compose = [](const StrategyInputs& in) {
             StrategyPlan plan;
             plan.room_prior = uniform_rooms(in.map.rooms());
             plan.agent = search_agent(in, Eigen::VectorXd::Constant(in.map.cells(), 1.0),

@@ -52,8 +52,8 @@ struct MergeChoice {
 // run with.
 const std::vector<MergeChoice>& merge_choices() {
   static const std::vector<MergeChoice> choices = {
-      {"fresh", [] { return std::make_unique<FreshMerge>(); }},
-      {"recursive", [] { return std::make_unique<RecursiveMerge>(); }},
+      {.name = "fresh", .make = [] { return std::make_unique<FreshMerge>(); }},
+      {.name = "recursive", .make = [] { return std::make_unique<RecursiveMerge>(); }},
   };
   return choices;
 }
@@ -88,39 +88,39 @@ Strategy trust_factor_strategy() {
     return v.get<bool>() ? "trust_factor reasons without defaults, as ref. [2] did: must be false"
                          : "";
   };
-  return {"trust_factor",
+  return {
+      .name = "trust_factor",
+      .description =
           "ref. [2]: no defaults; a heuristic room belief (1 + known instances of the target's "
-          "class per room) "
-          "merged with the POMDP belief by the weighted power mean (w·b₁ʳ + (1−w)·b₂ʳ)^(1/r), "
-          "renormalised (`w`, "
-          "`r`; r = 0 is the geometric mean, the default); `\"merge\": \"fresh\"` (default) "
-          "merges afresh at each decision, `\"recursive\"` makes the merge the POMDP belief, so "
-          "that the ASP belief compounds over the steps",
-          true,
-          with_search_policy_options(
-              {no_defaults, metareasoning_option(),
-               number_option("w", 0.5, 0, 1, "the weight of the ASP belief"),
-               number_option("r", 0.0, -100, 100, "the power of the mean (0: geometric)"),
-               merge_option()}),
-          [](const StrategyInputs& in) {
-            StrategyPlan plan;
-            const KbPrior kb = in.answer_set_prior(false);
-            // The heuristic ASP belief of ref. [2]: rooms ranked by the known instances of the
-            // target's class, plus one so that no room is ruled out.
-            double total = 0;
-            plan.room_prior.assign(static_cast<size_t>(in.map.rooms()), 0.0);
-            for (size_t r = 0; r < plan.room_prior.size(); ++r) {
-              total += plan.room_prior[r] = 1.0 + kb.counts_of_target_class[r];
-            }
-            for (double& p : plan.room_prior) p /= total;
-            // The POMDP belief starts uniform; the ASP belief enters only through the merge.
-            plan.agent = search_agent(in, Eigen::VectorXd::Constant(in.map.cells(), 1.0),
-                                      search_policy(in), true);
-            plan.agent->merge_with(power_mean_merge(spread_over_cells(in.map, plan.room_prior),
-                                                    in.options.number("w"), in.options.number("r")),
-                                   merge_feedback(in.options.text("merge")));
-            return plan;
-          }};
+          "class per room) merged with the POMDP belief by the weighted power mean (w·b₁ʳ + "
+          "(1−w)·b₂ʳ)^(1/r), renormalised (`w`, `r`; r = 0 is the geometric mean, the default); "
+          "`\"merge\": \"fresh\"` (default) merges afresh at each decision, `\"recursive\"` makes "
+          "the merge the POMDP belief, so that the ASP belief compounds over the steps",
+      .searches = true,
+      .options = with_search_policy_options(
+          {no_defaults, metareasoning_option(),
+           number_option("w", 0.5, 0, 1, "the weight of the ASP belief"),
+           number_option("r", 0.0, -100, 100, "the power of the mean (0: geometric)"),
+           merge_option()}),
+      .compose = [](const StrategyInputs& in) {
+        StrategyPlan plan;
+        const KbPrior kb = in.answer_set_prior(false);
+        // The heuristic ASP belief of ref. [2]: rooms ranked by the known instances of the
+        // target's class, plus one so that no room is ruled out.
+        double total = 0;
+        plan.room_prior.assign(static_cast<size_t>(in.map.rooms()), 0.0);
+        for (size_t r = 0; r < plan.room_prior.size(); ++r) {
+          total += plan.room_prior[r] = 1.0 + kb.counts_of_target_class[r];
+        }
+        for (double& p : plan.room_prior) p /= total;
+        // The POMDP belief starts uniform; the ASP belief enters only through the merge.
+        plan.agent = search_agent(in, Eigen::VectorXd::Constant(in.map.cells(), 1.0),
+                                  search_policy(in), true);
+        plan.agent->merge_with(power_mean_merge(spread_over_cells(in.map, plan.room_prior),
+                                                in.options.number("w"), in.options.number("r")),
+                               merge_feedback(in.options.text("merge")));
+        return plan;
+      }};
 }
 
 }  // namespace aspomdp
