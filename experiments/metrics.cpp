@@ -38,30 +38,49 @@ double existence_error(const TrialRecord& r) { return r.existence_error; }
 
 const std::vector<Metric>& metric_table() {
   static const std::vector<Metric> table = {
-      {"time",
-       "simulation time of the search: travel, scenes and their operators (empty for `asp_only`)",
-       "time units", search_time, true},
-      {"accuracy",
-       "exp(−d²/2σ²) of the reported cell's distance d; for an absent target 1 unless a cell was "
-       "claimed; for "
-       "`asp_only` the top-1 room hit",
-       "0 to 1", accuracy, true},
-      {"error_cells",
-       "Euclidean distance of the reported cell from the target's (empty for `asp_only`)", "cells",
-       error_cells, true},
-      {"found", "the claimed cell is the target's", "0 or 1", found},
-      {"claimed_present", "a cell was claimed while the target was there, right cell or not",
-       "0 or 1", claimed_while_present},
-      {"top1_correct",
-       "the true room is the planning prior's first room (empty when the target is absent)",
-       "0 or 1", top1_correct},
-      {"top2_correct", "the true room is the planning prior's first or second room", "0 or 1",
-       top2_correct},
-      {"scenes", "scenes analysed", "scenes", scenes},
-      {"existence_error",
-       "metareasoning approximations: mean \\|p(¬E \\| o) − exact Eq. 10\\| over the trial's "
-       "observations (empty otherwise)",
-       "probability", existence_error},
+      {.name = "time",
+       .meaning = "simulation time of the search: travel, scenes and their operators (empty for "
+                  "`asp_only`)",
+       .unit = "time units",
+       .value = search_time,
+       .paired = true},
+      {.name = "accuracy",
+       .meaning =
+           "exp(−d²/2σ²) of the reported cell's distance d; for an absent target 1 unless a cell "
+           "was claimed; for `asp_only` the top-1 room hit",
+       .unit = "0 to 1",
+       .value = accuracy,
+       .paired = true},
+      {.name = "error_cells",
+       .meaning =
+           "Euclidean distance of the reported cell from the target's (empty for `asp_only`)",
+       .unit = "cells",
+       .value = error_cells,
+       .paired = true},
+      {.name = "found",
+       .meaning = "the claimed cell is the target's",
+       .unit = "0 or 1",
+       .value = found},
+      {.name = "claimed_present",
+       .meaning = "a cell was claimed while the target was there, right cell or not",
+       .unit = "0 or 1",
+       .value = claimed_while_present},
+      {.name = "top1_correct",
+       .meaning =
+           "the true room is the planning prior's first room (empty when the target is absent)",
+       .unit = "0 or 1",
+       .value = top1_correct},
+      {.name = "top2_correct",
+       .meaning = "the true room is the planning prior's first or second room",
+       .unit = "0 or 1",
+       .value = top2_correct},
+      {.name = "scenes", .meaning = "scenes analysed", .unit = "scenes", .value = scenes},
+      {.name = "existence_error",
+       .meaning =
+           "metareasoning approximations: mean \\|p(¬E \\| o) − exact Eq. 10\\| over the trial's "
+           "observations (empty otherwise)",
+       .unit = "probability",
+       .value = existence_error},
   };
   return table;
 }

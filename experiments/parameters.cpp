@@ -69,102 +69,190 @@ namespace {
 std::vector<Parameter> trial_parameters() {
   using S = ParameterScope;
   return {
-      {"knowledge", S::trial, "0",
-       "fraction of the other objects whose room the robot is told (besides the rooms the KB "
-       "gives)",
-       unit_closed(), field(&TrialSettings::knowledge), nullptr},
-      {"p_target_absent", S::trial, "0",
-       "probability that the target's class is left out of the world", unit_closed(),
-       field(&TrialSettings::p_target_absent), nullptr},
-      {"history_domains", S::trial, "−1 (off)",
-       "≥ 0: the history model — comparable domains the robot has searched; the class's presence "
-       "and α′, β′ follow from the domain's `existence.hyper_prior` (replaces `p_target_absent`, "
-       "`beta_alpha`, `beta_beta`)",
-       integer_at_least(-1, "must be -1 (off) or a non-negative integer"),
-       field(&TrialSettings::history_domains), nullptr},
-      {"presence_rate", S::trial, "−1 (off)",
-       "history model only: the class is present in the searched world at this fixed rate, "
-       "whatever the rate its comparable domains were drawn from (a history that misleads); the "
-       "robot is not told it, its α′, β′ stay those of its history; −1: at that rate",
-       [](double v) {
-         return v == -1 || (v >= 0 && v <= 1) ? "" : "must be -1 (off) or lie in [0, 1]";
-       },
-       field(&TrialSettings::presence_rate), nullptr},
-      {"time_limit", S::trial, "the domain's (1000)", "the search's time limit", positive(),
-       field(&TrialSettings::time_limit), nullptr},
-      {"tau_plus", S::trial, "the domain's (0.8)", "the posterior a cell needs to be claimed",
-       unit_open(), field(&TrialSettings::tau_plus), nullptr},
+      {.name = "knowledge",
+       .scope = S::trial,
+       .default_text = "0",
+       .doc =
+           "fraction of the other objects whose room the robot is told (besides the rooms the KB "
+           "gives)",
+       .check = unit_closed(),
+       .set = field(&TrialSettings::knowledge)},
+      {.name = "p_target_absent",
+       .scope = S::trial,
+       .default_text = "0",
+       .doc = "probability that the target's class is left out of the world",
+       .check = unit_closed(),
+       .set = field(&TrialSettings::p_target_absent)},
+      {.name = "history_domains",
+       .scope = S::trial,
+       .default_text = "−1 (off)",
+       .doc = "≥ 0: the history model — comparable domains the robot has searched; the class's "
+              "presence and α′, β′ follow from the domain's `existence.hyper_prior` (replaces "
+              "`p_target_absent`, `beta_alpha`, `beta_beta`)",
+       .check = integer_at_least(-1, "must be -1 (off) or a non-negative integer"),
+       .set = field(&TrialSettings::history_domains)},
+      {.name = "presence_rate",
+       .scope = S::trial,
+       .default_text = "−1 (off)",
+       .doc = "history model only: the class is present in the searched world at this fixed rate, "
+              "whatever the rate its comparable domains were drawn from (a history that misleads); "
+              "the robot is not told it, its α′, β′ stay those of its history; −1: at that rate",
+       .check =
+           [](double v) {
+             return v == -1 || (v >= 0 && v <= 1) ? "" : "must be -1 (off) or lie in [0, 1]";
+           },
+       .set = field(&TrialSettings::presence_rate)},
+      {.name = "time_limit",
+       .scope = S::trial,
+       .default_text = "the domain's (1000)",
+       .doc = "the search's time limit",
+       .check = positive(),
+       .set = field(&TrialSettings::time_limit)},
+      {.name = "tau_plus",
+       .scope = S::trial,
+       .default_text = "the domain's (0.8)",
+       .doc = "the posterior a cell needs to be claimed",
+       .check = unit_open(),
+       .set = field(&TrialSettings::tau_plus)},
   };
 }
 
-// How the robot reasons: metareasoning about existence (Eq. 8-14) and the dynamic KB.
-std::vector<Parameter> strategy_parameters() {
+// How the robot reasons about existence: metareasoning (Eq. 8-14).
+std::vector<Parameter> metareasoning_parameters() {
   using S = ParameterScope;
   return {
-      {"tau_minus", S::strategy, "0.7", "metareasoning gives up when p(¬E \\| o) exceeds it",
-       unit_open(), field(&TrialSettings::tau_minus), nullptr},
-      {"beta_alpha", S::strategy, "6", "the historical beta count α′ (before the KB)",
-       beta_count(false), field(&TrialSettings::beta_alpha), nullptr},
-      {"beta_beta", S::strategy, "2", "the historical beta count β′", beta_count(false),
-       field(&TrialSettings::beta_beta), nullptr},
-      {"kb_evidence", S::strategy, "1",
-       "added to α′ when the answer set places an instance of the target's class from what the "
-       "robot was told",
-       beta_count(true), field(&TrialSettings::kb_evidence), nullptr},
-      {"value_ub", S::strategy, "0.9", "upper bound: the beta quantile taken as θ", unit_open(),
-       field(&TrialSettings::value_ub), nullptr},
-      {"samples", S::strategy, "100", "sampling: N₀",
-       integer_at_least(1, "must be a positive integer"), field(&TrialSettings::samples), nullptr},
-      {"max_samples", S::strategy, "10000",
-       "sampling: the cap of Eq. 14 (raised to `samples` if below)",
-       integer_at_least(1, "must be a positive integer"), field(&TrialSettings::max_samples),
-       nullptr},
-      {"revision_period", S::strategy, "20", "dynamic KB: time between revisions (at least 0.01)",
-       [](double v) {
-         return v >= 0.01 && std::isfinite(v)
-                    ? ""
-                    : "must be at least 0.01 (a revision has to let time pass)";
-       },
-       field(&TrialSettings::revision_period), nullptr},
-      {"revision_count", S::strategy, "2",
-       "dynamic KB: objects whose rooms the robot is told at each revision",
-       integer_at_least(0, "must be a non-negative integer"), field(&TrialSettings::revision_count),
-       nullptr},
+      {.name = "tau_minus",
+       .scope = S::strategy,
+       .default_text = "0.7",
+       .doc = "metareasoning gives up when p(¬E \\| o) exceeds it",
+       .check = unit_open(),
+       .set = field(&TrialSettings::tau_minus)},
+      {.name = "beta_alpha",
+       .scope = S::strategy,
+       .default_text = "6",
+       .doc = "the historical beta count α′ (before the KB)",
+       .check = beta_count(false),
+       .set = field(&TrialSettings::beta_alpha)},
+      {.name = "beta_beta",
+       .scope = S::strategy,
+       .default_text = "2",
+       .doc = "the historical beta count β′",
+       .check = beta_count(false),
+       .set = field(&TrialSettings::beta_beta)},
+      {.name = "kb_evidence",
+       .scope = S::strategy,
+       .default_text = "1",
+       .doc =
+           "added to α′ when the answer set places an instance of the target's class from what the "
+           "robot was told",
+       .check = beta_count(true),
+       .set = field(&TrialSettings::kb_evidence)},
+      {.name = "value_ub",
+       .scope = S::strategy,
+       .default_text = "0.9",
+       .doc = "upper bound: the beta quantile taken as θ",
+       .check = unit_open(),
+       .set = field(&TrialSettings::value_ub)},
+      {.name = "samples",
+       .scope = S::strategy,
+       .default_text = "100",
+       .doc = "sampling: N₀",
+       .check = integer_at_least(1, "must be a positive integer"),
+       .set = field(&TrialSettings::samples)},
+      {.name = "max_samples",
+       .scope = S::strategy,
+       .default_text = "10000",
+       .doc = "sampling: the cap of Eq. 14 (raised to `samples` if below)",
+       .check = integer_at_least(1, "must be a positive integer"),
+       .set = field(&TrialSettings::max_samples)},
   };
+}
+
+// How the dynamic KB revises the robot's knowledge.
+std::vector<Parameter> dynamic_kb_parameters() {
+  using S = ParameterScope;
+  return {
+      {.name = "revision_period",
+       .scope = S::strategy,
+       .default_text = "20",
+       .doc = "dynamic KB: time between revisions (at least 0.01)",
+       .check =
+           [](double v) {
+             return v >= 0.01 && std::isfinite(v)
+                        ? ""
+                        : "must be at least 0.01 (a revision has to let time pass)";
+           },
+       .set = field(&TrialSettings::revision_period)},
+      {.name = "revision_count",
+       .scope = S::strategy,
+       .default_text = "2",
+       .doc = "dynamic KB: objects whose rooms the robot is told at each revision",
+       .check = integer_at_least(0, "must be a non-negative integer"),
+       .set = field(&TrialSettings::revision_count)},
+  };
+}
+
+void scale_operator_times(DomainConfig& d, double scale) {
+  for (OperatorSpec& op : d.world.operators) op.time *= scale;
 }
 
 // What the world is: its noise, clustering, camera and times (each point may change them).
 std::vector<Parameter> domain_parameters() {
   using S = ParameterScope;
   return {
-      {"observation_noise_sigma", S::domain, "the domain's (0)",
-       "extra sensor noise on detector scores (Fig. 6)", non_negative(),
-       domain_value("observation_noise_sigma"),
-       [](DomainConfig& d, double v) { d.world.observation_noise_sigma = v; }},
-      {"p_cluster", S::domain, "the domain's (0.95)",
-       "clustered world: an instance stands in its class's room", unit_closed(),
-       domain_value("p_cluster"), [](DomainConfig& d, double v) { d.world.p_cluster = v; }},
-      {"camera_radius", S::domain, "the domain's (1)",
-       "how far (cells) from the viewpoint's centre the camera sees (the camera world's geometry, "
-       "the learned world's visibilities); the robot learns its field of view again",
-       [](double v) { return v >= 0.5 && v <= 1.5 ? "" : "must lie in [0.5, 1.5]"; },
-       domain_value("camera_radius"), [](DomainConfig& d, double v) { set_camera_radius(d, v); }},
-      {"move_time", S::domain, "the domain's (1)", "time per cell walked", non_negative(),
-       domain_value("move_time"), [](DomainConfig& d, double v) { d.world.move_time = v; }},
-      {"scene_time", S::domain, "the domain's (0.2)",
-       "time to capture a scene and extract its regions of interest, before any operator "
-       "(at least 0.001)",
-       [](double v) { return v >= 1e-3 && v <= 1e9 ? "" : "must lie in [0.001, 1e9]"; },
-       domain_value("scene_time"), [](DomainConfig& d, double v) { d.world.scene_time = v; }},
-      {"operator_time_scale", S::domain, "1",
-       "multiplies every visual operator's time (the robot plans with the scaled times)",
-       positive(), domain_value("operator_time_scale"),
-       [](DomainConfig& d, double v) {
-         for (OperatorSpec& op : d.world.operators) op.time *= v;
-       }},
-      {"p_default", S::domain, "the domain's (0.8)",
-       "a class (independent world: an object) is in its default room", unit_closed(),
-       domain_value("p_default"), [](DomainConfig& d, double v) { d.world.p_default = v; }},
+      {.name = "observation_noise_sigma",
+       .scope = S::domain,
+       .default_text = "the domain's (0)",
+       .doc = "extra sensor noise on detector scores (Fig. 6)",
+       .check = non_negative(),
+       .set = domain_value("observation_noise_sigma"),
+       .apply_to_domain = [](DomainConfig& d, double v) { d.world.observation_noise_sigma = v; }},
+      {.name = "p_cluster",
+       .scope = S::domain,
+       .default_text = "the domain's (0.95)",
+       .doc = "clustered world: an instance stands in its class's room",
+       .check = unit_closed(),
+       .set = domain_value("p_cluster"),
+       .apply_to_domain = [](DomainConfig& d, double v) { d.world.p_cluster = v; }},
+      {.name = "camera_radius",
+       .scope = S::domain,
+       .default_text = "the domain's (1)",
+       .doc =
+           "how far (cells) from the viewpoint's centre the camera sees (the camera world's "
+           "geometry, the learned world's visibilities); the robot learns its field of view again",
+       .check = [](double v) { return v >= 0.5 && v <= 1.5 ? "" : "must lie in [0.5, 1.5]"; },
+       .set = domain_value("camera_radius"),
+       .apply_to_domain = [](DomainConfig& d, double v) { set_camera_radius(d, v); }},
+      {.name = "move_time",
+       .scope = S::domain,
+       .default_text = "the domain's (1)",
+       .doc = "time per cell walked",
+       .check = non_negative(),
+       .set = domain_value("move_time"),
+       .apply_to_domain = [](DomainConfig& d, double v) { d.world.move_time = v; }},
+      {.name = "scene_time",
+       .scope = S::domain,
+       .default_text = "the domain's (0.2)",
+       .doc =
+           "time to capture a scene and extract its regions of interest, before any operator (at "
+           "least 0.001)",
+       .check = [](double v) { return v >= 1e-3 && v <= 1e9 ? "" : "must lie in [0.001, 1e9]"; },
+       .set = domain_value("scene_time"),
+       .apply_to_domain = [](DomainConfig& d, double v) { d.world.scene_time = v; }},
+      {.name = "operator_time_scale",
+       .scope = S::domain,
+       .default_text = "1",
+       .doc = "multiplies every visual operator's time (the robot plans with the scaled times)",
+       .check = positive(),
+       .set = domain_value("operator_time_scale"),
+       .apply_to_domain = scale_operator_times},
+      {.name = "p_default",
+       .scope = S::domain,
+       .default_text = "the domain's (0.8)",
+       .doc = "a class (independent world: an object) is in its default room",
+       .check = unit_closed(),
+       .set = domain_value("p_default"),
+       .apply_to_domain = [](DomainConfig& d, double v) { d.world.p_default = v; }},
   };
 }
 
@@ -174,7 +262,7 @@ std::vector<Parameter> domain_parameters() {
 const std::vector<Parameter>& parameters() {
   static const std::vector<Parameter> table = [] {
     std::vector<Parameter> all = trial_parameters();
-    for (auto more : {strategy_parameters(), domain_parameters()})
+    for (auto more : {metareasoning_parameters(), dynamic_kb_parameters(), domain_parameters()})
       all.insert(all.end(), more.begin(), more.end());
     return all;
   }();

@@ -55,7 +55,7 @@ struct Parameter {
   std::string doc;
   std::function<std::string(double)> check;  // "" when the value is fine, else the rule it breaks
   std::function<void(PointSettings&, double)> set;
-  std::function<void(DomainConfig&, double)> apply_to_domain;  // domain scope only
+  std::function<void(DomainConfig&, double)> apply_to_domain = nullptr;  // domain scope only
 };
 
 const std::vector<Parameter>& parameters();
