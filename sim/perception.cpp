@@ -38,10 +38,16 @@ class CameraPerception final : public Perception {
 
 const std::vector<PerceptionKind>& perception_kinds() {
   static const std::vector<PerceptionKind> kinds = {
-      {"learned", "each look drawn afresh from the learned models (the paper's simulation)",
-       [](const WorldTruth& w) { return std::make_unique<LearnedPerception>(w.look_visibility); }},
-      {"camera", "a geometric camera over object positions fixed for the trial (correlated looks)",
-       [](const WorldTruth& w) { return std::make_unique<CameraPerception>(w.camera_radius); }},
+      {.name = "learned",
+       .doc = "each look drawn afresh from the learned models (the paper's simulation)",
+       .make =
+           [](const WorldTruth& w) {
+             return std::make_unique<LearnedPerception>(w.look_visibility);
+           }},
+      {.name = "camera",
+       .doc = "a geometric camera over object positions fixed for the trial (correlated looks)",
+       .make =
+           [](const WorldTruth& w) { return std::make_unique<CameraPerception>(w.camera_radius); }},
   };
   return kinds;
 }

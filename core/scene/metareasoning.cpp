@@ -659,30 +659,45 @@ double sample_beta(const BetaPrior& prior, Rng& rng) {
 const std::vector<ExistenceApproach>& existence_approach_table() {
   using Make = ExistenceApproach::Make;
   static const std::vector<ExistenceApproach> table = {
-      {"baseline", "never gives up (no existence reasoning)", false, false,
-       Make([](const MetareasoningSettings&, Rng, ReasonerStore*) {
+      {.name = "baseline",
+       .description = "never gives up (no existence reasoning)",
+       .can_give_up = false,
+       .exact = false,
+       .make = Make([](const MetareasoningSettings&, Rng, ReasonerStore*) {
          return std::make_unique<BaselineReasoner>();
        })},
-      {"expectation", "theta = alpha' / (alpha' + beta'), the beta's mean (§III-D1)", true, false,
-       Make([](const MetareasoningSettings& s, Rng, ReasonerStore*) {
+      {.name = "expectation",
+       .description = "theta = alpha' / (alpha' + beta'), the beta's mean (§III-D1)",
+       .can_give_up = true,
+       .exact = false,
+       .make = Make([](const MetareasoningSettings& s, Rng, ReasonerStore*) {
          return std::make_unique<PointThetaReasoner>(
              "expectation", s.prior.alpha / (s.prior.alpha + s.prior.beta));
        })},
-      {"upper_bound", "theta = the value_ub quantile of the beta (§III-D2)", true, false,
-       Make([](const MetareasoningSettings& s, Rng, ReasonerStore*) {
+      {.name = "upper_bound",
+       .description = "theta = the value_ub quantile of the beta (§III-D2)",
+       .can_give_up = true,
+       .exact = false,
+       .make = Make([](const MetareasoningSettings& s, Rng, ReasonerStore*) {
          // theta with integral_0^theta f = value_ub.
          const boost::math::beta_distribution<double> density(s.prior.alpha, s.prior.beta);
          return std::make_unique<PointThetaReasoner>("upper_bound",
                                                      boost::math::quantile(density, s.value_ub));
        })},
-      {"sampling",
-       "Monte-Carlo over theta, N_0 = samples grown by Eq. (14) up to max_samples (§III-D3)", true,
-       false, Make([](const MetareasoningSettings& s, Rng rng, ReasonerStore* store) {
+      {.name = "sampling",
+       .description =
+           "Monte-Carlo over theta, N_0 = samples grown by Eq. (14) up to max_samples (§III-D3)",
+       .can_give_up = true,
+       .exact = false,
+       .make = Make([](const MetareasoningSettings& s, Rng rng, ReasonerStore* store) {
          return std::make_unique<SamplingReasoner>(s, rng, store);
        })},
-      {"exact",
-       "Eq. (10) by numerical quadrature (ours: the reference the others are measured against)",
-       true, true, Make([](const MetareasoningSettings& s, Rng, ReasonerStore* store) {
+      {.name = "exact",
+       .description =
+           "Eq. (10) by numerical quadrature (ours: the reference the others are measured against)",
+       .can_give_up = true,
+       .exact = true,
+       .make = Make([](const MetareasoningSettings& s, Rng, ReasonerStore* store) {
          return std::make_unique<ExactReasoner>(s.prior, store);
        })},
   };
