@@ -29,30 +29,33 @@ const std::vector<ConvergenceProblem>& problems() {
     const double never = std::numeric_limits<double>::quiet_NaN();
     const double unlimited = std::numeric_limits<double>::infinity();
     std::vector<ConvergenceProblem> p;
-    p.push_back({"three rooms of 2 x 1; may be absent; 20 time units left",
-                 row_of_rooms({"a", "b", "c"}, 2, 1),
-                 CellBelief(vector_of({0.05, 0.1, 0.3, 0.05, 0.4, 0.1})),
-                 {0.8, 0.2, 0.1},
-                 0,
-                 0.2,
-                 0.9,
-                 20});
-    p.push_back({"two rooms of 2 x 2; always present; no time limit",
-                 row_of_rooms({"a", "b"}, 2, 2),
-                 CellBelief(vector_of({0.2, 0.05, 0.05, 0.1, 0.1, 0.3, 0.1, 0.1})),
-                 {0.9, 0.1, 0.2, {0.46, 0.08}},
-                 3,
-                 never,
-                 1.0,
-                 unlimited});
-    p.push_back({"three rooms of 1 x 2; may be absent; 15 time units left",
-                 row_of_rooms({"a", "b", "c"}, 1, 2),
-                 CellBelief(vector_of({0.3, 0.1, 0.05, 0.25, 0.2, 0.1})),
-                 {0.7, 0.15, 0.3},
-                 2,
-                 0.1,
-                 0.95,
-                 15});
+    p.push_back({.name = "three rooms of 2 x 1; may be absent; 20 time units left",
+                 .map = row_of_rooms({"a", "b", "c"}, 2, 1),
+                 .belief = CellBelief(vector_of({0.05, 0.1, 0.3, 0.05, 0.4, 0.1})),
+                 .model = {.true_positive = 0.8, .false_positive = 0.2, .scene_time = 0.1},
+                 .robot = 0,
+                 .p_absent = 0.2,
+                 .tau_minus = 0.9,
+                 .time_left = 20});
+    p.push_back({.name = "two rooms of 2 x 2; always present; no time limit",
+                 .map = row_of_rooms({"a", "b"}, 2, 2),
+                 .belief = CellBelief(vector_of({0.2, 0.05, 0.05, 0.1, 0.1, 0.3, 0.1, 0.1})),
+                 .model = {.true_positive = 0.9,
+                           .false_positive = 0.1,
+                           .scene_time = 0.2,
+                           .visibility = {.edge = 0.46, .diagonal = 0.08}},
+                 .robot = 3,
+                 .p_absent = never,
+                 .tau_minus = 1.0,
+                 .time_left = unlimited});
+    p.push_back({.name = "three rooms of 1 x 2; may be absent; 15 time units left",
+                 .map = row_of_rooms({"a", "b", "c"}, 1, 2),
+                 .belief = CellBelief(vector_of({0.3, 0.1, 0.05, 0.25, 0.2, 0.1})),
+                 .model = {.true_positive = 0.7, .false_positive = 0.15, .scene_time = 0.3},
+                 .robot = 2,
+                 .p_absent = 0.1,
+                 .tau_minus = 0.95,
+                 .time_left = 15});
     return p;
   }();
   return all;
@@ -70,10 +73,10 @@ std::vector<ConvergenceSetting> convergence_settings() {
   claims.reward = PouctSettings::Reward::claims;
   PouctSettings claims_spread = time_spread;
   claims_spread.reward = PouctSettings::Reward::claims;
-  return {{"time_c100", time},
-          {"time_spread", time_spread},
-          {"claims_c100", claims},
-          {"claims_spread", claims_spread}};
+  return {{.name = "time_c100", .settings = time},
+          {.name = "time_spread", .settings = time_spread},
+          {.name = "claims_c100", .settings = claims},
+          {.name = "claims_spread", .settings = claims_spread}};
 }
 
 int convergence_problems() { return static_cast<int>(problems().size()); }

@@ -150,15 +150,16 @@ SharedTrial TrialContext::run_shared(const Strategy& strategy, const StrategyOpt
                                      uint64_t trial, const TrialSettings& settings,
                                      std::span<const double> shorter_limits) {
   SharedTrial shared;
-  shared.record = run_checked(strategy, options, trial, settings, nullptr,
-                              {shorter_limits, &shared.snapshots, &shared.reads, false});
+  shared.record = run_checked(
+      strategy, options, trial, settings, nullptr,
+      {.shorter_limits = shorter_limits, .snapshots = &shared.snapshots, .reads = &shared.reads});
   return shared;
 }
 
 StrategyReads TrialContext::reads(const Strategy& strategy, const StrategyOptions& options,
                                   uint64_t trial, const TrialSettings& settings) {
   StrategyReads reads;
-  run_checked(strategy, options, trial, settings, nullptr, {{}, nullptr, &reads, true});
+  run_checked(strategy, options, trial, settings, nullptr, {.reads = &reads, .compose_only = true});
   return reads;
 }
 
@@ -224,7 +225,9 @@ const World& TrialContext::world_for(uint64_t trial, const TrialSettings& settin
 // The strategies of a job run on one world: drawn once, then copied.
 const World& TrialContext::world_of(uint64_t trial, const WorldOptions& options) {
   if (!last_world_ || last_world_->trial != trial || !same_draws(last_world_->options, options)) {
-    last_world_.emplace(DrawnWorld{trial, options, generate_world(domain_, seed_, trial, options)});
+    last_world_.emplace(DrawnWorld{.trial = trial,
+                                   .options = options,
+                                   .world = generate_world(domain_, seed_, trial, options)});
   }
   return last_world_->world;
 }
@@ -240,29 +243,30 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
   record.calibration = calibration(world.target_class);
 
   // The robot searches for its target object; when the world lacks it, for the one removed.
-  const SearchTask task{world.searched_object, world.target_class};
+  const SearchTask task{.object = world.searched_object, .target_class = world.target_class};
   const std::vector<Observation> known_facts = briefing(domain_.map, world);
   const Briefing known(known_facts);
   const WorldInformant informant(domain_, world, seed_, trial);
   const TrialSettings robot_settings = settings_told(domain_, settings);
-  const StrategyInputs inputs{domain_.map,
-                              domain_.world.move_time,
-                              domain_.robot.search.prior_epsilon,
-                              task,
-                              known,
-                              robot_settings,
-                              options,
-                              record.calibration.model,
-                              kb_,
-                              informant,
-                              existence_prior(domain_, robot_settings, world),
-                              seed_,
-                              trial,
-                              *cameras_,
-                              reasoners_};
+  const StrategyInputs inputs{.map = domain_.map,
+                              .move_time = domain_.world.move_time,
+                              .prior_epsilon = domain_.robot.search.prior_epsilon,
+                              .task = task,
+                              .known = known,
+                              .settings = robot_settings,
+                              .options = options,
+                              .model = record.calibration.model,
+                              .kb = kb_,
+                              .informant = informant,
+                              .history = existence_prior(domain_, robot_settings, world),
+                              .seed = seed_,
+                              .trial = trial,
+                              .cameras = *cameras_,
+                              .reasoners = reasoners_};
   StrategyPlan plan = strategy.compose(inputs);
   if (extras.reads)
-    *extras.reads = {known.read(), plan.agent != nullptr && plan.agent->reads_time_left()};
+    *extras.reads = {.briefing = known.read(),
+                     .time_left = plan.agent != nullptr && plan.agent->reads_time_left()};
   if (extras.compose_only) return record;
   record.room_prior = plan.room_prior;
   record.defaults_used = plan.defaults_used;
@@ -271,8 +275,8 @@ TrialRecord TrialContext::run_unchecked(const Strategy& strategy, const Strategy
     score_room_ranking(record);
     return record;
   }
-  const TrialOptions trial_options{time_limit_of(domain_, settings),
-                                   domain_.robot.search.accuracy_sigma};
+  const TrialOptions trial_options{.time_limit = time_limit_of(domain_, settings),
+                                   .accuracy_sigma = domain_.robot.search.accuracy_sigma};
   record.result = run_trial(domain_, world, sim, *plan.agent, trial_options, seed_, trial, trace,
                             extras.shorter_limits, extras.snapshots);
   record.existence_error = plan.agent->existence_error();

@@ -109,7 +109,7 @@ class TrialContext {
   std::vector<Observation> world_facts(const World& world) const;
   // What run_unchecked does besides the plain run: snapshots, the reads, or only composing.
   struct Extras {
-    std::span<const double> shorter_limits;
+    std::span<const double> shorter_limits = {};
     std::vector<TrialSnapshot>* snapshots = nullptr;
     StrategyReads* reads = nullptr;
     bool compose_only = false;

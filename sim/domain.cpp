@@ -78,7 +78,7 @@ std::vector<int> default_rooms(const KbSpec& kb) {
     o.on.reset();
   }
   FreshKnowledgeBase reasoner(bare);
-  const asp::AnswerSet answer = reasoner.answer({{}, true});
+  const asp::AnswerSet answer = reasoner.answer({.observations = {}, .use_defaults = true});
   // Print the answer set once, sorted, rather than once per (object, room) looked up.
   const std::vector<std::string> atoms = answer.to_strings();
   std::vector<int> rooms(kb.objects.size(), -1);

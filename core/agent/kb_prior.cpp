@@ -81,7 +81,7 @@ bool AnswerSetPriors::places_observed_instance(const std::vector<Observation>& k
 
 std::string AnswerSetPriors::conflict(const std::vector<Observation>& facts) {
   try {
-    kb_.answer({facts, false});
+    kb_.answer({.observations = facts, .use_defaults = false});
     return "";
   } catch (const KbError& e) {
     return e.what();

@@ -36,7 +36,7 @@ struct SceneSensorModel {
   double true_positive = 0.9;    // target at the scene's centre
   double false_positive = 0.05;  // target not in the field of view
   double scene_time = 1.0;       // expected time to analyse one scene
-  FovWeights visibility;         // each ring's share of looks that see the target
+  FovWeights visibility{};       // each ring's share of looks that see the target
   // The disc camera whose geometry gives `visibility.edge` (core/search/camera.hpp): what the
   // correlated-look model (core/search/looks.hpp) assumes about where within a cell it sees.
   double camera_radius = 1.0;
