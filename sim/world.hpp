@@ -44,7 +44,7 @@ struct WorldOptions {
   double knowledge = 0.0;        // fraction of the other objects here whose room the robot is told
   double p_target_absent = 0.0;  // the target's class is left out of the world (fixed rate)
   int start_cell = -1;           // -1: drawn uniformly
-  std::vector<int> target_classes;  // draw the target among objects of these classes; empty: any
+  std::vector<int> target_classes = {};  // draw the target among these classes' objects; empty: any
   // >= 0: the history model (§III-D, docs/experiments.md "Strategies", metareasoning): the
   // class's existence rate is drawn from the domain's hyper-prior, the robot's history is this
   // many comparable domains drawn from that rate, and the class exists here with that rate
@@ -56,7 +56,7 @@ struct WorldOptions {
   double presence_rate = -1;
   // Whether a drawn world obeys the KB's own rules ("" when it does, else the conflict). A world
   // that does not is drawn again, from the next attempt's stream, up to `max_world_draws` times.
-  std::function<std::string(const World&)> obeys_kb;
+  std::function<std::string(const World&)> obeys_kb = nullptr;
 };
 inline constexpr int max_world_draws = 1000;
 // Whether two sets of options draw the same world for a trial of one domain and seed

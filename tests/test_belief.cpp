@@ -109,7 +109,10 @@ TEST(Belief, LongRandomSequencesMatchTheDirectProduct) {
 TEST(Belief, SceneObservationUsesTheSensorModel) {
   // P(present | visibility v) = fp + (tp - fp) v: with tp 0.9, fp 0.1, v = 0.5 gives 0.5.
   // Cell 1 is an edge neighbour (ring 1) of visibility 0.5.
-  SceneSensorModel model{0.9, 0.1, 1.0, {0.5, 0.25}};
+  SceneSensorModel model{.true_positive = 0.9,
+                         .false_positive = 0.1,
+                         .scene_time = 1.0,
+                         .visibility = {.edge = 0.5, .diagonal = 0.25}};
   EXPECT_DOUBLE_EQ(model.p_present(0.5), 0.5);
   CellBelief b(Eigen::Vector3d::Constant(1.0 / 3));
   const std::vector<FovCell> fov = {{0, 0}, {1, 1}};

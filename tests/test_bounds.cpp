@@ -237,8 +237,9 @@ TEST(Bounds, SigintStopsAPouctDecisionWithinASecond) {
 TEST(Bounds, PoliciesStopWhenTheirFlagIsSet) {
   const GridMap map = row_of_rooms({"a", "b"}, 3, 3);
   const CellBelief belief(Eigen::VectorXd::Constant(map.cells(), 1.0 / map.cells()));
-  const SceneSensorModel model{0.8, 0.2, 0.1};
-  SearchContext context{map, belief, model, 0, 1.0};
+  const SceneSensorModel model{.true_positive = 0.8, .false_positive = 0.2, .scene_time = 0.1};
+  SearchContext context{
+      .map = map, .belief = belief, .model = model, .robot_cell = 0, .move_time = 1.0};
   context.tau_plus = 0.8;
   std::atomic<int> flag{0};
   PouctSettings settings;
@@ -306,7 +307,7 @@ TEST(Bounds, ASolveIsInterruptedAtItsTimeOrByASignal) {
 // woken by each solve (before it was, a wake a solve cost speed.json 8 % of its wall time).
 // 2 000 watches in a burst wake it at most once a 25 ms of the burst, plus the first.
 TEST(Bounds, ABurstOfSolvesDoesNotWakeTheMonitorEachTime) {
-  const asp::Budget budget{10, 0, "solving", ""};
+  const asp::Budget budget{.seconds = 10, .megabytes = 0, .what = "solving", .suspects = ""};
   {
     const asp::Watch first(budget, [] {});
   }  // the monitor's thread started and asleep

@@ -220,7 +220,7 @@ TEST(Metrics, FoundMeansTheRightCell) {
 // cache or without, for one thread or two.
 TEST(AnswerCache, SharedAnswersLeaveEveryRowAsItWas) {
   ExperimentConfig config = smoke();
-  config.sweep = {SweepAxis{"time_limit", {100, 300}, {}}};
+  config.sweep = {SweepAxis{.parameter = "time_limit", .values = {100, 300}, .class_sets = {}}};
   config.settings["knowledge"] = 0.4;
   auto csv = [&config](const ExperimentResult& result) {
     std::string text;
@@ -294,7 +294,7 @@ TEST(SharedTrials, EveryRowIsTheRowItsOwnRunGives) {
 // --until), and a point whose partners will not run (another shard's) runs on its own.
 TEST(SharedTrials, OnlyExpectedPartnersShare) {
   ExperimentConfig config = smoke();
-  config.sweep = {SweepAxis{"time_limit", {50, 300}, {}}};
+  config.sweep = {SweepAxis{.parameter = "time_limit", .values = {50, 300}, .class_sets = {}}};
   const ExperimentPlan plan(config);
   std::vector<ExperimentRow> rows(config.strategies.size());
   plan.run_job(0, rows.data());

@@ -54,7 +54,7 @@ std::string books(const std::string& defaults, const std::string& more = "") {
 TEST_P(KbBehaviour, PrmlNonmonotonicRevision) {
   auto kb = make(R"({"rooms": ["bedroom", "study"], "classes": {"object": null, "book": "object"},
                      "objects": [{"name": "prml", "class": "book"}]})");
-  KbQuery query{{obs(*kb, "prml", "study", 1)}, true};
+  KbQuery query{.observations = {obs(*kb, "prml", "study", 1)}, .use_defaults = true};
   const asp::AnswerSet before = kb->answer(query);
   EXPECT_TRUE(before.contains("holds(in(prml,study),2)"));
   EXPECT_TRUE(before.contains("holds(exists(book,study),2)"));
@@ -114,7 +114,8 @@ TEST_P(KbBehaviour, StrongExceptionFalsifiesTheDefault) {
 // A cookbook seen in the study is in the study: the observation wins over the exception.
 TEST_P(KbBehaviour, ObservationOverridesAStrongException) {
   auto kb = make(books(R"({"class": "book", "room": "study", "strong_exceptions": ["cookbook"]})"));
-  const asp::AnswerSet answer = kb->answer({{obs(*kb, "spices", "study", 1)}, true});
+  const asp::AnswerSet answer =
+      kb->answer({.observations = {obs(*kb, "spices", "study", 1)}, .use_defaults = true});
   EXPECT_TRUE(answer.contains("holds(in(spices,study),1)"));
   EXPECT_FALSE(answer.contains("-holds(in(spices,study),1)"));
 }
@@ -131,7 +132,8 @@ TEST_P(KbBehaviour, ExceptionWithItsOwnDefault) {
 
 TEST_P(KbBehaviour, KnownLocationBeatsTheDefault) {
   auto kb = make(books(R"({"class": "book", "room": "study"})"));
-  const asp::AnswerSet answer = kb->answer({{obs(*kb, "prml", "bedroom", 1)}, true});
+  const asp::AnswerSet answer =
+      kb->answer({.observations = {obs(*kb, "prml", "bedroom", 1)}, .use_defaults = true});
   EXPECT_TRUE(answer.contains("holds(in(prml,bedroom),1)"));
   EXPECT_TRUE(answer.contains("-holds(in(prml,study),1)"));
   EXPECT_FALSE(answer.contains("holds(in(prml,study),1)"));
@@ -140,10 +142,12 @@ TEST_P(KbBehaviour, KnownLocationBeatsTheDefault) {
 
 TEST_P(KbBehaviour, DefaultsCanBeSwitchedOff) {
   auto kb = make(books(R"({"class": "book", "room": "study"})"));
-  EXPECT_TRUE(kb->answer({{}, true}).contains("holds(in(prml,study),1)"));
-  const asp::AnswerSet off = kb->answer({{}, false});
+  EXPECT_TRUE(
+      kb->answer({.observations = {}, .use_defaults = true}).contains("holds(in(prml,study),1)"));
+  const asp::AnswerSet off = kb->answer({.observations = {}, .use_defaults = false});
   EXPECT_TRUE(makes_no_claim_about(off, "prml"));
-  EXPECT_TRUE(kb->answer({{}, true}).contains("holds(in(prml,study),1)"));
+  EXPECT_TRUE(
+      kb->answer({.observations = {}, .use_defaults = true}).contains("holds(in(prml,study),1)"));
 }
 
 // "Books are on the bookshelf": an object standing on another shares its room.
@@ -177,9 +181,10 @@ TEST_P(KbBehaviour, TwoAnswerSetsAreAnError) {
 // Contradictory observations: the error names exactly the facts in conflict.
 TEST_P(KbBehaviour, UnsatisfiableNamesTheConflictingFacts) {
   auto kb = make(books(R"({"class": "book", "room": "study"})"));
-  const KbQuery query{{obs(*kb, "spices", "kitchen", 1), obs(*kb, "prml", "bedroom", 1),
+  const KbQuery query{
+      .observations = {obs(*kb, "spices", "kitchen", 1), obs(*kb, "prml", "bedroom", 1),
                        obs(*kb, "prml", "kitchen", 1)},
-                      true};
+      .use_defaults = true};
   try {
     kb->answer(query);
     FAIL() << "expected KbError";
@@ -193,8 +198,8 @@ TEST_P(KbBehaviour, UnsatisfiableNamesTheConflictingFacts) {
     EXPECT_EQ(message.find("spices"), std::string::npos) << message;
   }
   // The control is still usable after the error.
-  EXPECT_TRUE(
-      kb->answer({{obs(*kb, "prml", "bedroom", 1)}, true}).contains("holds(in(prml,bedroom),2)"));
+  EXPECT_TRUE(kb->answer({.observations = {obs(*kb, "prml", "bedroom", 1)}, .use_defaults = true})
+                  .contains("holds(in(prml,bedroom),2)"));
 }
 
 TEST_P(KbBehaviour, SyntaxErrorInAUserProgramNamesItsLine) {
@@ -205,7 +210,7 @@ TEST_P(KbBehaviour, SyntaxErrorInAUserProgramNamesItsLine) {
     auto kb = make(R"({"rooms": ["study"], "classes": {"object": null},
                        "objects": [{"name": "a", "class": "object"}], "programs": ["extra.lp"]})",
                    dir);
-    kb->answer({{}, true});
+    kb->answer({.observations = {}, .use_defaults = true});
     FAIL() << "expected KbError";
   } catch (const KbError& e) {
     EXPECT_EQ(e.kind(), KbError::Kind::program);

@@ -47,8 +47,9 @@ double binary_entropy(double p) {
 struct TwoCells {
   GridMap map = row_of_rooms({"a", "b"}, 1, 1);
   CellBelief belief{Eigen::Vector2d(0.3, 0.7)};
-  SceneSensorModel model{0.8, 0.05, 1.0};
-  SearchContext context{map, belief, model, 0, 1.0};
+  SceneSensorModel model{.true_positive = 0.8, .false_positive = 0.05, .scene_time = 1.0};
+  SearchContext context{
+      .map = map, .belief = belief, .model = model, .robot_cell = 0, .move_time = 1.0};
 };
 
 TEST(Lookahead, TwoCellsHorizonOne) {
@@ -88,19 +89,29 @@ struct RandomCase {
   SceneSensorModel model;
   int robot;
   double move_time;
-  SearchContext context() const { return {map, belief, model, robot, move_time}; }
+  SearchContext context() const {
+    return {
+        .map = map, .belief = belief, .model = model, .robot_cell = robot, .move_time = move_time};
+  }
 };
 
 RandomCase random_case(std::mt19937_64& rng, int i) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const FovWeights fov{u(rng), u(rng)};
+  const FovWeights fov{.edge = u(rng), .diagonal = u(rng)};
   GridMap map = random_floor(rng);
   Eigen::VectorXd prior(map.cells());
   for (int c = 0; c < map.cells(); ++c) prior[c] = i % 2 ? u(rng) : std::exp(8 * u(rng));
   CellBelief belief(prior);
-  const SceneSensorModel model{0.5 + 0.5 * u(rng), 0.2 * u(rng) + 1e-3, 0.5 + u(rng), fov};
+  const SceneSensorModel model{.true_positive = 0.5 + 0.5 * u(rng),
+                               .false_positive = 0.2 * u(rng) + 1e-3,
+                               .scene_time = 0.5 + u(rng),
+                               .visibility = fov};
   const int robot = static_cast<int>(rng() % map.cells());
-  return {std::move(map), std::move(belief), model, robot, u(rng)};
+  return {.map = std::move(map),
+          .belief = std::move(belief),
+          .model = model,
+          .robot = robot,
+          .move_time = u(rng)};
 }
 
 // At H = 1 the plan is one scene and its ratio is the one-step policy's value: the chosen
@@ -241,7 +252,11 @@ TEST(Lookahead, PruningTheLeavesChangesNothing) {
       belief.observe_scene(map.field_of_view(viewpoint), r.model, u(rng) < p);
     }
     const int robot = static_cast<int>(rng() % map.cells());
-    const SearchContext context{map, belief, r.model, robot, i % 5 == 0 ? 0.0 : r.move_time};
+    const SearchContext context{.map = map,
+                                .belief = belief,
+                                .model = r.model,
+                                .robot_cell = robot,
+                                .move_time = i % 5 == 0 ? 0.0 : r.move_time};
     const int width = std::vector<int>{3, 8, 1000}[i % 3];
     if (width == 1000 && map.cells() > 12) continue;
     for (int h = 1; h <= 3; ++h) {

@@ -706,7 +706,8 @@ std::vector<StepLikelihood> steps_of(int n, double exists) {
 TEST(ReasonerStore, SamplingReasonersThatShareAStoreGiveTheNumbersOfOnesWithout) {
   const std::vector<std::vector<StepLikelihood>> runs = {steps_of(2, 0.8), steps_of(12, 0.3),
                                                          steps_of(6, 0.5)};
-  for (const BetaPrior prior : {BetaPrior{6, 2}, BetaPrior{1, 0.005}}) {
+  for (const BetaPrior prior :
+       {BetaPrior{.alpha = 6, .beta = 2}, BetaPrior{.alpha = 1, .beta = 0.005}}) {
     MetareasoningSettings s = settings_for("sampling", prior.alpha, prior.beta);
     s.initial_samples = 10;
     s.max_samples = 5000;
@@ -741,7 +742,8 @@ TEST(ReasonerStore, SamplingReasonersThatShareAStoreGiveTheNumbersOfOnesWithout)
 // |D| of hundreds takes the quadrature (the grid's tails are too wide), as do posteriors near 0
 // and 1 for beta(6, 2); each sequence twice, so that the second asks for kept posteriors.
 TEST(ReasonerStore, ExactReasonersThatShareAStoreGiveTheNumbersOfOnesWithout) {
-  for (const BetaPrior prior : {BetaPrior{1, 0.005}, BetaPrior{6, 2}}) {
+  for (const BetaPrior prior :
+       {BetaPrior{.alpha = 1, .beta = 0.005}, BetaPrior{.alpha = 6, .beta = 2}}) {
     const MetareasoningSettings e = settings_for("exact", prior.alpha, prior.beta);
     ReasonerStore store(0);
     for (const double exists : {std::exp(-200.0), 1e-3, 0.5, 0.999}) {

@@ -52,7 +52,7 @@ TEST(OwnKb, EveryStrategyRunsAndNoWorldBreaksTheRule) {
   // Without the check, the same trials' placements do put tools in the bathroom.
   int broken = 0;
   for (uint64_t t = 0; t < 60; ++t) {
-    const World w = generate_world(domain, config.seed, t, {0.4});
+    const World w = generate_world(domain, config.seed, t, {.knowledge = 0.4});
     for (int o = 0; o < static_cast<int>(w.object_cell.size()); ++o) {
       broken += domain.kb.classes.is_ancestor_or_self(tool, domain.primary_class_of(o)) &&
                 domain.map.room_of(w.object_cell[static_cast<size_t>(o)]) == bathroom;
@@ -80,10 +80,11 @@ TEST(OwnKb, StacksFollowTheirSupport) {
   const KbSpec kb = load_kb(flat() / "kb_flat.json");
   FreshKnowledgeBase reasoner(kb);
   const int textbook1 = kb.find_object("textbook1"), bedroom = kb.find_room("bedroom");
-  const asp::AnswerSet seen = reasoner.answer({{{textbook1, bedroom, 1}}, true});
+  const asp::AnswerSet seen =
+      reasoner.answer({.observations = {{textbook1, bedroom, 1}}, .use_defaults = true});
   EXPECT_TRUE(holds(seen, "holds(in(shelf1,bedroom),1)"));
   EXPECT_FALSE(holds(seen, "holds(in(shelf1,office),1)"));
-  const asp::AnswerSet defaults = reasoner.answer({{}, true});
+  const asp::AnswerSet defaults = reasoner.answer({.observations = {}, .use_defaults = true});
   EXPECT_TRUE(holds(defaults, "holds(in(sofa1,hall),1)"));
   EXPECT_TRUE(holds(defaults, "holds(in(pillow2,hall),1)"));     // on pillow1, on sofa1
   EXPECT_TRUE(holds(defaults, "holds(in(pillow3,bedroom),1)"));  // on nothing: its default

@@ -180,7 +180,11 @@ struct Row {
 // count the second look again, moves.
 TEST(CorrelatedLooks, ASecondIdenticalLookUnderDeterministicSeeingChangesNothing) {
   const Row row;
-  SceneSensorModel model{1.0, 0.0, 1.0, camera_field_of_view(1.0), 1.0};
+  SceneSensorModel model{.true_positive = 1.0,
+                         .false_positive = 0.0,
+                         .scene_time = 1.0,
+                         .visibility = camera_field_of_view(1.0),
+                         .camera_radius = 1.0};
   CorrelatedLooks looks(row.map, model);
   CellBelief belief(Eigen::Vector3d::Constant(1.0 / 3));
   const auto& fov = row.map.field_of_view(0);  // cells 0 and 1
@@ -215,7 +219,11 @@ TEST(CorrelatedLooks, ASecondIdenticalLookUnderDeterministicSeeingChangesNothing
 // where the independent model would give cell 1 (e 0.9 + (1 - e) 0.1)^2.
 TEST(CorrelatedLooks, TwoNoisyLooksByHand) {
   const Row row;
-  SceneSensorModel model{0.9, 0.1, 1.0, camera_field_of_view(1.0), 1.0};
+  SceneSensorModel model{.true_positive = 0.9,
+                         .false_positive = 0.1,
+                         .scene_time = 1.0,
+                         .visibility = camera_field_of_view(1.0),
+                         .camera_radius = 1.0};
   CorrelatedLooks looks(row.map, model);
   Agent agent(row.map, 1.0, CellBelief(Eigen::Vector3d::Constant(1.0 / 3)),
               std::make_unique<InformationGainPolicy>(), model, 0.999,
@@ -234,7 +242,11 @@ TEST(CorrelatedLooks, TwoNoisyLooksByHand) {
 // the independent one keeps looking from where it stands.
 TEST(CorrelatedLooks, ThePolicyStopsRepeatingALookThatCannotTellCellsApart) {
   const GridMap map = row_of_rooms({"r"}, 4, 1);
-  SceneSensorModel model{0.9, 0.05, 1.0, camera_field_of_view(1.0), 1.0};
+  SceneSensorModel model{.true_positive = 0.9,
+                         .false_positive = 0.05,
+                         .scene_time = 1.0,
+                         .visibility = camera_field_of_view(1.0),
+                         .camera_radius = 1.0};
   Eigen::VectorXd prior(4);
   prior << 0.45, 0.45, 0.05, 0.05;
   Agent correlated(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model,
@@ -258,8 +270,11 @@ TEST(CorrelatedLooks, PruningNeverChangesTheChoice) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int moved = 0;
   for (int i = 0; i < 300; ++i) {
-    const SceneSensorModel model{0.6 + 0.4 * u(rng), 0.1 * u(rng) + 1e-3, 0.5 + u(rng),
-                                 camera_field_of_view(1.0), 1.0};
+    const SceneSensorModel model{.true_positive = 0.6 + 0.4 * u(rng),
+                                 .false_positive = 0.1 * u(rng) + 1e-3,
+                                 .scene_time = 0.5 + u(rng),
+                                 .visibility = camera_field_of_view(1.0),
+                                 .camera_radius = 1.0};
     Eigen::VectorXd prior(map.cells());
     for (int c = 0; c < map.cells(); ++c) prior[c] = i % 2 ? u(rng) : std::exp(10 * u(rng));
     Agent agent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model,
@@ -269,7 +284,12 @@ TEST(CorrelatedLooks, PruningNeverChangesTheChoice) {
       agent.observe({static_cast<int>(rng() % 100), u(rng) < 0.3, {}});
     const int robot = static_cast<int>(rng() % 100);
     InformationGainPolicy pruned, full(false);
-    const SearchContext context{map, agent.belief(), model, robot, 1.0, &agent.looks()};
+    const SearchContext context{.map = map,
+                                .belief = agent.belief(),
+                                .model = model,
+                                .robot_cell = robot,
+                                .move_time = 1.0,
+                                .looks = &agent.looks()};
     ASSERT_EQ(pruned.next_scene(context), full.next_scene(context)) << "case " << i;
     moved += pruned.last_evaluated() < full.last_evaluated();
   }
@@ -379,8 +399,11 @@ TEST(CorrelatedLooks, SharedLookStatesGiveThePointByPointNumbers) {
   for (const double radius : {0.6, 1.0, 1.3}) {
     const auto geometry = std::make_shared<const CameraGeometry>(map, radius);
     for (int m = 0; m < 3; ++m) {
-      SceneSensorModel model{0.6 + 0.4 * u(rng), 0.1 * u(rng) + 1e-3, 1.0,
-                             camera_field_of_view(radius), radius};
+      SceneSensorModel model{.true_positive = 0.6 + 0.4 * u(rng),
+                             .false_positive = 0.1 * u(rng) + 1e-3,
+                             .scene_time = 1.0,
+                             .visibility = camera_field_of_view(radius),
+                             .camera_radius = radius};
       if (m == 2) model.true_positive = 1, model.false_positive = 0;
       auto states = std::make_shared<LookStates>(geometry, model);
       for (int trial = 0; trial < 4; ++trial) {
@@ -448,7 +471,11 @@ TEST(CorrelatedLooks, SharedLookStatesGiveThePointByPointNumbers) {
 // reports a cell of the pair.
 TEST(CorrelatedLooks, ARobotThatCannotTellTheCellsApartSettles) {
   const GridMap map = row_of_rooms({"r"}, 2, 1);
-  const SceneSensorModel model{1.0, 0.0, 1.0, camera_field_of_view(1.0), 1.0};
+  const SceneSensorModel model{.true_positive = 1.0,
+                               .false_positive = 0.0,
+                               .scene_time = 1.0,
+                               .visibility = camera_field_of_view(1.0),
+                               .camera_radius = 1.0};
   const CorrelatedLooks looks(map, model);
   const CellBelief uniform(Eigen::Vector2d::Constant(0.5));
   const double e = looks.p_seen(1, 0);
@@ -470,7 +497,10 @@ TEST(CorrelatedLooks, ARobotThatCannotTellTheCellsApartSettles) {
 // exactly as CellBelief::observe_scene with the model's ring visibilities.
 TEST(IndependentLooks, AreTheRingVisibilitiesOfEq6) {
   const GridMap map = row_of_rooms({"a", "b"}, 5, 5);
-  const SceneSensorModel model{0.85, 0.04, 0.7, {0.456, 0.079}};
+  const SceneSensorModel model{.true_positive = 0.85,
+                               .false_positive = 0.04,
+                               .scene_time = 0.7,
+                               .visibility = {.edge = 0.456, .diagonal = 0.079}};
   Eigen::VectorXd prior = Eigen::VectorXd::LinSpaced(map.cells(), 1, 2);
   Agent agent(map, 1.0, CellBelief(prior), std::make_unique<InformationGainPolicy>(), model, 0.999);
   CellBelief reference(prior);

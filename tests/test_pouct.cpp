@@ -21,7 +21,8 @@ struct TwoCells {
 };
 
 SearchContext context(const TwoCells& f, const SceneSensorModel& model) {
-  SearchContext c{f.map, f.belief, model, 0, 1.0};
+  SearchContext c{
+      .map = f.map, .belief = f.belief, .model = model, .robot_cell = 0, .move_time = 1.0};
   c.tau_plus = 0.8;
   return c;
 }
@@ -34,7 +35,7 @@ SearchContext context(const TwoCells& f, const SceneSensorModel& model) {
 // (most probable cell) would not take.
 TEST(Pouct, TwoCellsByHand) {
   const TwoCells f;
-  const SceneSensorModel model{0.99, 0.01, 0.1};
+  const SceneSensorModel model{.true_positive = 0.99, .false_positive = 0.01, .scene_time = 0.1};
   PouctPolicy policy({50, 5, 1.0, 0.95}, Rng(1, 0, Stream::strategy));
   EXPECT_EQ(policy.next_scene(context(f, model)), 0);
   EXPECT_NEAR(policy.root_values()[0], -0.1, 1e-12);
@@ -56,8 +57,8 @@ TEST(Pouct, TwoCellsByHand) {
 // at cell 1 ends with the same claims and the same 98, less the walk and the scene: 96.9.
 TEST(Pouct, ClaimsRewardByHand) {
   const TwoCells f;
-  const SceneSensorModel model{0.99, 0.01, 0.1};
-  PouctSettings s{400, 5, 100.0, 0.95};
+  const SceneSensorModel model{.true_positive = 0.99, .false_positive = 0.01, .scene_time = 0.1};
+  PouctSettings s{.simulations = 400, .depth = 5, .exploration = 100.0, .discount = 0.95};
   s.reward = PouctSettings::Reward::claims;
   const EpisodeValues exact = exact_episode_values(context(f, model), s);
   EXPECT_NEAR(exact.first[0], 97.9, 1e-9);
@@ -85,7 +86,7 @@ TEST(Pouct, ExactValuesAreWhatOneSceneEpisodesAverage) {
     for (int problem = 0; problem < convergence_problems(); ++problem) {
       const ConvergenceProblem& p = convergence_problem(problem);
       const SearchContext c = p.context();
-      PouctSettings s{200000, 1, 1e4, 0.95};
+      PouctSettings s{.simulations = 200000, .depth = 1, .exploration = 1e4, .discount = 0.95};
       s.reward = reward;
       const std::string name = reward == PouctSettings::Reward::time ? "time" : "claims";
       const EpisodeValues exact = exact_episode_values(c, s);
@@ -155,7 +156,7 @@ TEST(Pouct, ConvergesToTheExactFirstLookOnSmallFloors) {
 // units); with c = 1 a single unlucky first return of cell 0 can keep UCB1 away from it.
 TEST(Pouct, ConvergesToTheCheaperFirstLookAsSimulationsGrow) {
   const TwoCells f;
-  const SceneSensorModel model{0.8, 0.2, 0.1};
+  const SceneSensorModel model{.true_positive = 0.8, .false_positive = 0.2, .scene_time = 0.1};
   std::vector<int> right;
   for (int simulations : {2, 20, 2000}) {
     int count = 0;
@@ -176,12 +177,13 @@ TEST(Pouct, ConvergesToTheCheaperFirstLookAsSimulationsGrow) {
 // -t1 - 0.95 t2 with t2 the walk to cell 1 plus 0.1; a random rollout goes to either.
 TEST(Pouct, TheRolloutPolicyIsRespected) {
   const TwoCells f;
-  const SceneSensorModel model{0.5, 0.5, 0.1};
+  const SceneSensorModel model{.true_positive = 0.5, .false_positive = 0.5, .scene_time = 0.1};
   auto time_to = [](int from, int to) { return (from == to ? 0.0 : 1.0) + 0.1; };
   int random_to_cell0 = 0, random_to_cell1 = 0;
   for (uint64_t seed = 0; seed < 60; ++seed) {
     for (auto rollout : {PouctSettings::Rollout::greedy, PouctSettings::Rollout::random}) {
-      PouctSettings s{1, 2, 1.0, 0.95, rollout};
+      PouctSettings s{
+          .simulations = 1, .depth = 2, .exploration = 1.0, .discount = 0.95, .rollout = rollout};
       PouctPolicy policy(s, Rng(seed, 0, Stream::strategy));
       policy.next_scene(context(f, model));
       const int first = policy.root_visits()[0] == 1 ? 0 : 1;
@@ -209,8 +211,11 @@ TEST(Pouct, GoldenTree) {
   Eigen::VectorXd prior(map.cells());
   for (int c = 0; c < map.cells(); ++c) prior[c] = 1.0 + c % 5;
   const CellBelief belief(prior);
-  const SceneSensorModel model{0.9, 0.05, 0.3, {0.46, 0.08}};
-  SearchContext c{map, belief, model, 4, 1.0};
+  const SceneSensorModel model{.true_positive = 0.9,
+                               .false_positive = 0.05,
+                               .scene_time = 0.3,
+                               .visibility = {.edge = 0.46, .diagonal = 0.08}};
+  SearchContext c{.map = map, .belief = belief, .model = model, .robot_cell = 4, .move_time = 1.0};
   c.tau_plus = 0.8;
   PouctPolicy policy({300, 10, 10.0, 0.95}, Rng(42, 7, Stream::strategy));
   const int choice = policy.next_scene(c);

@@ -123,7 +123,8 @@ std::string kitchen(bool second_plate) {
 RoomPrior trial_prior(const KbSpec& spec, std::vector<Observation> known) {
   known.push_back({spec.find_object("book1"), 2, 1});
   AnswerSetPriors priors(spec);
-  const SearchTask task{spec.find_object("plate1"), spec.classes.find("plate")};
+  const SearchTask task{.object = spec.find_object("plate1"),
+                        .target_class = spec.classes.find("plate")};
   return priors.prior(known, true, task, 0.05).prior;
 }
 
@@ -240,7 +241,7 @@ TEST(Prior, EveryIndexTakingFunctionRefusesABadIndex) {
   }
   EXPECT_EQ(map.cells_of_room(1).size(), 4u);
   FreshKnowledgeBase reasoner(spec);
-  const asp::AnswerSet answer = reasoner.answer({{}, false});
+  const asp::AnswerSet answer = reasoner.answer({.observations = {}, .use_defaults = false});
   AnswerSetPriors priors(spec);
   for (int bad : {-1, static_cast<int>(spec.objects.size())}) {
     EXPECT_THROW(excluded_rooms(spec, answer, bad, true), InputError) << bad;

@@ -56,8 +56,9 @@ TEST(InformationGain, MatchesTheDirectComputation) {
   Eigen::VectorXd prior(map.cells());
   for (int i = 0; i < map.cells(); ++i) prior[i] = u(rng);
   CellBelief belief(prior);
-  const SceneSensorModel model{0.85, 0.07, 1.0};
-  const SearchContext context{map, belief, model, 0, 1.0};
+  const SceneSensorModel model{.true_positive = 0.85, .false_positive = 0.07, .scene_time = 1.0};
+  const SearchContext context{
+      .map = map, .belief = belief, .model = model, .robot_cell = 0, .move_time = 1.0};
   double a = 0;
   for (int i = 0; i < map.cells(); ++i)
     a += belief.probability(i) * std::log(belief.probability(i));
@@ -165,8 +166,10 @@ TEST(InformationGain, BoundHoldsForEverySplitOfTheMass) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int tight = 0;
   for (int i = 0; i < 200000; ++i) {
-    SceneSensorModel model{u(rng), u(rng) * (i % 3 == 0 ? 1e-3 : 1.0), 1.0};
-    const FovWeights fov{u(rng), u(rng)};
+    SceneSensorModel model{.true_positive = u(rng),
+                           .false_positive = u(rng) * (i % 3 == 0 ? 1e-3 : 1.0),
+                           .scene_time = 1.0};
+    const FovWeights fov{.edge = u(rng), .diagonal = u(rng)};
     model.visibility = fov;
     const SceneInformation info(model);
     double mass[3] = {u(rng), u(rng), u(rng)};
@@ -209,7 +212,10 @@ TEST(InformationGain, EntropyBoundHoldsAndIsTight) {
   }
   // And the gain's: gain(split) <= gain_bound(split) for random ring masses and models.
   for (int i = 0; i < 100000; ++i) {
-    const SceneSensorModel model{u(rng), u(rng) * (i % 3 == 0 ? 1e-3 : 1.0), 1.0, {u(rng), u(rng)}};
+    const SceneSensorModel model{.true_positive = u(rng),
+                                 .false_positive = u(rng) * (i % 3 == 0 ? 1e-3 : 1.0),
+                                 .scene_time = 1.0,
+                                 .visibility = {.edge = u(rng), .diagonal = u(rng)}};
     const SceneInformation info(model);
     double mass[3] = {u(rng), u(rng), u(rng)};
     const double total = mass[0] + mass[1] + mass[2] + (i % 5 == 0 ? 0.0 : u(rng));
@@ -238,10 +244,15 @@ TEST(InformationGain, BeamRanksAsTheFullRanking) {
     }
     if (prior.sum() == 0) prior[0] = 1;
     const CellBelief belief(prior);
-    const SceneSensorModel model{
-        0.5 + 0.5 * u(rng), 0.2 * u(rng) + 1e-4, 0.5 + u(rng), {u(rng), u(rng)}};
-    const SearchContext context{map, belief, model, static_cast<int>(rng() % map.cells()),
-                                i % 5 == 0 ? 0.0 : u(rng)};
+    const SceneSensorModel model{.true_positive = 0.5 + 0.5 * u(rng),
+                                 .false_positive = 0.2 * u(rng) + 1e-4,
+                                 .scene_time = 0.5 + u(rng),
+                                 .visibility = {.edge = u(rng), .diagonal = u(rng)}};
+    const SearchContext context{.map = map,
+                                .belief = belief,
+                                .model = model,
+                                .robot_cell = static_cast<int>(rng() % map.cells()),
+                                .move_time = i % 5 == 0 ? 0.0 : u(rng)};
     const int width = std::vector<int>{0, 1, 3, 8, 20, 1000}[i % 6];
     InformationGainPolicy::best_viewpoints(context, width, gains, rate, distances, beam);
     InformationGainPolicy::information_gains(context, all);
@@ -267,7 +278,7 @@ TEST(InformationGain, PruningNeverChangesTheChoice) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   long evaluated = 0, cells = 0;
   for (int i = 0; i < 3000; ++i) {
-    const FovWeights fov{u(rng), u(rng)};
+    const FovWeights fov{.edge = u(rng), .diagonal = u(rng)};
     const GridMap map = random_floor(rng);
     Eigen::VectorXd prior(map.cells());
     for (int c = 0; c < map.cells(); ++c) {
@@ -288,11 +299,15 @@ TEST(InformationGain, PruningNeverChangesTheChoice) {
     }
     if (prior.sum() == 0) prior[0] = 1;
     CellBelief belief(prior);
-    const SceneSensorModel model{0.5 + 0.5 * u(rng), 0.2 * u(rng) + 1e-4, 0.5 + u(rng), fov};
+    const SceneSensorModel model{.true_positive = 0.5 + 0.5 * u(rng),
+                                 .false_positive = 0.2 * u(rng) + 1e-4,
+                                 .scene_time = 0.5 + u(rng),
+                                 .visibility = fov};
     const int robot = static_cast<int>(rng() % map.cells());
     const double move_time = i % 5 == 0 ? 0.0 : u(rng);
     InformationGainPolicy pruned, full(false);
-    const SearchContext context{map, belief, model, robot, move_time};
+    const SearchContext context{
+        .map = map, .belief = belief, .model = model, .robot_cell = robot, .move_time = move_time};
     ASSERT_EQ(pruned.next_scene(context), full.next_scene(context)) << "case " << i;
     EXPECT_EQ(full.last_evaluated(), map.cells());
     evaluated += pruned.last_evaluated();
@@ -313,7 +328,8 @@ TEST(CellBelief, TrackedRoomsMatchAFreshComputation) {
     for (int c = 0; c < map.cells(); ++c) prior[c] = floor % 3 == 0 ? 1.0 : u(rng);
     CellBelief tracked(prior), plain(prior);
     tracked.track_regions(map.room_first_cells());
-    const SceneSensorModel model{0.6 + 0.4 * u(rng), 0.2 * u(rng), 1.0};
+    const SceneSensorModel model{
+        .true_positive = 0.6 + 0.4 * u(rng), .false_positive = 0.2 * u(rng), .scene_time = 1.0};
     for (int step = 0; step < 60; ++step) {
       const int roll = static_cast<int>(rng() % 20);
       if (roll == 0) {
@@ -365,7 +381,8 @@ TEST(CellBelief, TrackedTopsMatchAFreshComputation) {
     CellBelief tracked(prior), plain(prior);
     tracked.track_regions(map.room_first_cells());
     tracked.track_region_tops();
-    const SceneSensorModel model{0.6 + 0.4 * u(rng), 0.2 * u(rng), 1.0};
+    const SceneSensorModel model{
+        .true_positive = 0.6 + 0.4 * u(rng), .false_positive = 0.2 * u(rng), .scene_time = 1.0};
     for (int step = 0; step < 60; ++step) {
       const int roll = static_cast<int>(rng() % 20);
       if (roll == 0) {
@@ -419,7 +436,7 @@ TEST(InformationGain, LooksWhereTheMassIsAndNearerFirst) {
   const int left = map.cell_at(2, 2), right = map.cell_at(7, 2);
   prior[left] = prior[right] = 5.0;
   CellBelief belief(prior);
-  const SceneSensorModel model{0.9, 0.05, 1.0};
+  const SceneSensorModel model{.true_positive = 0.9, .false_positive = 0.05, .scene_time = 1.0};
   InformationGainPolicy policy;
   EXPECT_EQ(policy.next_scene({map, belief, model, map.cell_at(1, 2), 1.0}), left);
   EXPECT_EQ(policy.next_scene({map, belief, model, map.cell_at(8, 2), 1.0}), right);

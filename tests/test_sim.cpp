@@ -36,14 +36,17 @@ TEST(Domain, PaperDomainLoads) {
 
 TEST(World, SameSeedSameWorldAndNestedKnowledge) {
   const DomainConfig& d = paper_domain();
-  const World a = generate_world(d, 42, 7, {0.4, 0, -1});
-  const World b = generate_world(d, 42, 7, {0.4, 0, -1});
+  const World a =
+      generate_world(d, 42, 7, {.knowledge = 0.4, .p_target_absent = 0, .start_cell = -1});
+  const World b =
+      generate_world(d, 42, 7, {.knowledge = 0.4, .p_target_absent = 0, .start_cell = -1});
   EXPECT_EQ(a.object_cell, b.object_cell);
   EXPECT_EQ(a.target, b.target);
   EXPECT_EQ(a.start_cell, b.start_cell);
   EXPECT_EQ(a.known_objects, b.known_objects);
   EXPECT_EQ(a.known_objects.size(), 20u);  // round(0.4 * 49)
-  const World more = generate_world(d, 42, 7, {0.8, 0, -1});
+  const World more =
+      generate_world(d, 42, 7, {.knowledge = 0.8, .p_target_absent = 0, .start_cell = -1});
   EXPECT_EQ(more.object_cell, a.object_cell);  // knowledge does not change the world
   for (size_t i = 0; i < a.known_objects.size(); ++i)
     EXPECT_EQ(more.known_objects[i], a.known_objects[i]);
@@ -59,7 +62,9 @@ TEST(World, TargetClassIncludesItsSubclasses) {
   const int book = d.kb.classes.find("book");
   std::set<std::string> drawn;
   for (uint64_t t = 0; t < 40; ++t) {
-    const World w = generate_world(d, 8, t, {0.4, 0, -1, {book}});
+    const World w = generate_world(
+        d, 8, t,
+        {.knowledge = 0.4, .p_target_absent = 0, .start_cell = -1, .target_classes = {book}});
     drawn.insert(d.kb.classes.name(w.target_class));
   }
   EXPECT_EQ(drawn, (std::set<std::string>{"cookbook", "textbook"}));
@@ -122,7 +127,9 @@ TEST(World, AbsentTargetsAtTheRequestedRate) {
   int absent = 0;
   const int n = 2000;
   for (int t = 0; t < n; ++t)
-    absent += !generate_world(d, 5, static_cast<uint64_t>(t), {0, 0.5, -1}).target_present();
+    absent += !generate_world(d, 5, static_cast<uint64_t>(t),
+                              {.knowledge = 0, .p_target_absent = 0.5, .start_cell = -1})
+                   .target_present();
   EXPECT_NEAR(static_cast<double>(absent) / n, 0.5, 4 * std::sqrt(0.25 / n));
 }
 
@@ -132,7 +139,8 @@ TEST(World, AnAbsentTargetTakesItsWholeClassAway) {
   const DomainConfig& d = paper_domain();
   int absent = 0;
   for (uint64_t t = 0; t < 200; ++t) {
-    const World w = generate_world(d, 6, t, {1.0, 0.5, -1});
+    const World w =
+        generate_world(d, 6, t, {.knowledge = 1.0, .p_target_absent = 0.5, .start_cell = -1});
     int siblings_here = 0;
     for (size_t o = 0; o < w.object_cell.size(); ++o) {
       if (static_cast<int>(o) != w.searched_object &&

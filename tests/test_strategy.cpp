@@ -44,11 +44,14 @@ class SweepPolicy final : public SearchPolicy {
 
 // The whole definition of a new strategy: a name, a description, its options, a factory.
 Strategy sweep_strategy() {
-  return {"test_sweep",
-          "visits cells in order, `stride` apart, from the answer-set prior (a test-only strategy)",
-          true,
-          {metareasoning_option(), number_option("stride", 3, 1, 1000, "cells between viewpoints")},
-          [](const StrategyInputs& in) {
+  return {.name = "test_sweep",
+          .description =
+              "visits cells in order, `stride` apart, from the answer-set prior (a test-only "
+              "strategy)",
+          .searches = true,
+          .options = {metareasoning_option(),
+                      number_option("stride", 3, 1, 1000, "cells between viewpoints")},
+          .compose = [](const StrategyInputs& in) {
             StrategyPlan plan;
             const KbPrior kb = in.answer_set_prior(true);
             plan.room_prior = kb.prior.prior_mixed;
@@ -332,7 +335,11 @@ struct Seen {
 
 // A room ranking that records what the robot was handed (a test-only strategy, never registered).
 Strategy probe_strategy(std::map<uint64_t, Seen>& seen) {
-  return {"test_probe", "records its inputs", false, {}, [&seen](const StrategyInputs& in) {
+  return {.name = "test_probe",
+          .description = "records its inputs",
+          .searches = false,
+          .options = {},
+          .compose = [&seen](const StrategyInputs& in) {
             seen[in.trial] = {in.history, in.settings, false};
             StrategyPlan plan;
             plan.room_prior = in.answer_set_prior(true).prior.prior_mixed;
@@ -417,7 +424,7 @@ TEST(KbReviser, CommitsTheRecognisedObjectsInTheScenesRoom) {
   KbRevisionSettings settings;
   settings.count = 0;  // no informant: only what the robot recognises
   settings.epsilon = 0;
-  const SearchTask task{0, kb.classes.find("book")};  // looking for book1
+  const SearchTask task{.object = 0, .target_class = kb.classes.find("book")};  // looking for book1
   KbReviser reviser(priors, map, informant, task, {}, settings, 1, 0);
   EXPECT_FALSE(reviser.revise(1).has_value());
   reviser.sensed({map.cell_at(4, 1), true, {0}});  // the target itself: not committed
@@ -479,7 +486,10 @@ TEST(Recognition, RatesFollowTheDomainsRecognitionModel) {
 //              odds tend to 1 (o = 3 sqrt(o / 9)): the wrong ASP belief keeps half the mass.
 struct TwoCells {
   GridMap map = row_of_rooms({"r"}, 2, 1);
-  SceneSensorModel model{0.9, 0.1, 1.0, {0.0, 0.0}};
+  SceneSensorModel model{.true_positive = 0.9,
+                         .false_positive = 0.1,
+                         .scene_time = 1.0,
+                         .visibility = {.edge = 0.0, .diagonal = 0.0}};
   Agent agent(std::unique_ptr<MergeFeedback> feedback) const {
     Agent robot(map, 1.0, CellBelief(Eigen::Vector2d::Constant(0.5)),
                 std::make_unique<InformationGainPolicy>(), model, 0.7);
