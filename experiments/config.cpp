@@ -109,7 +109,7 @@ SweepAxis parse_axis(const std::string& key, const json& values, const std::stri
                      values.dump() + "]");
   if (values.empty())
     throw InputError(source + ": sweep." + key + ": an empty sweep (give at least one value)");
-  SweepAxis axis{key, {}, {}};
+  SweepAxis axis{.parameter = key, .values = {}, .class_sets = {}};
   for (const json& v : values) {
     if (key == "target_classes") {
       axis.values.push_back(static_cast<double>(axis.class_sets.size()));

@@ -86,12 +86,15 @@ const ConvergenceProblem& convergence_problem(int problem) {
 }
 
 SearchContext ConvergenceProblem::context() const {
-  SearchContext c{map, belief, model, robot, 1.0};
-  c.tau_plus = 0.8;
-  c.p_absent = p_absent;
-  c.tau_minus = tau_minus;
-  c.time_left = time_left;
-  return c;
+  return {.map = map,
+          .belief = belief,
+          .model = model,
+          .robot_cell = robot,
+          .move_time = 1.0,
+          .tau_plus = 0.8,
+          .p_absent = p_absent,
+          .tau_minus = tau_minus,
+          .time_left = time_left};
 }
 
 std::vector<ConvergenceRow> pouct_convergence(const std::vector<int>& budgets, int seeds,

@@ -58,7 +58,7 @@ struct WorldTruth {
   bool visibility_given = false;  // the domain's "camera" gives "edge" / "diagonal"
   // Each class's long-run existence rate in comparable domains is drawn from this beta (the
   // history model of metareasoning trials).
-  BetaPrior existence_hyper_prior{1, 1};
+  BetaPrior existence_hyper_prior{.alpha = 1, .beta = 1};
   double move_time = 1.0;   // per cell walked
   double scene_time = 0.5;  // capturing a scene and extracting its ROIs, before any operator
   double observation_noise_sigma = 0.0;  // extra Gaussian noise on detector scores (Fig. 6)

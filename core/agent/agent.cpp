@@ -71,9 +71,14 @@ const CellBelief& Agent::decision_belief() {
 }
 
 int Agent::next_viewpoint(int robot_cell, double time_left) {
-  SearchContext context{map_, decision_belief(), model_, robot_cell, move_time_, looks_.get()};
-  context.tau_plus = tau_plus_;
-  context.time_left = time_left;
+  SearchContext context{.map = map_,
+                        .belief = decision_belief(),
+                        .model = model_,
+                        .robot_cell = robot_cell,
+                        .move_time = move_time_,
+                        .looks = looks_.get(),
+                        .tau_plus = tau_plus_,
+                        .time_left = time_left};
   if (existence_) {
     context.p_absent = existence_->p_absent();
     context.tau_minus = existence_->tau_minus();

@@ -109,8 +109,10 @@ asp::AnswerSet unique_answer(const KbSpec& kb, const KbQuery& query, asp::SolveR
 // The KB's clingo budget. A grounding that explodes is almost always a user program (a rule
 // like q(X+1) :- q(X)); without one, it is the domain's size that grows the ground program.
 asp::Budget grounding_budget(const KbSpec& kb) {
-  asp::Budget budget{kb.grounding_seconds, kb.grounding_megabytes,
-                     "grounding " + kb.source + "'s programs", ""};
+  asp::Budget budget{.seconds = kb.grounding_seconds,
+                     .megabytes = kb.grounding_megabytes,
+                     .what = "grounding " + kb.source + "'s programs",
+                     .suspects = ""};
   std::vector<std::string> names;
   for (const auto& p : kb.programs) names.push_back(p.filename().string());
   budget.suspects = names.empty() ? " (the KB's " + std::to_string(kb.objects.size()) +

@@ -26,7 +26,10 @@ struct LearnKernelCli {
 // objects use of what calibration learns for each (a trial uses its class's own).
 SceneSensorModel mean_learned_model(const DomainConfig& domain, uint64_t seed) {
   TrialContext context(domain, seed);
-  SceneSensorModel mean{0, 0, 0, {0, 0}};
+  SceneSensorModel mean{.true_positive = 0,
+                        .false_positive = 0,
+                        .scene_time = 0,
+                        .visibility = {.edge = 0, .diagonal = 0}};
   int classes = 0;
   for (int c = 0; c < static_cast<int>(domain.kb.classes.size()); ++c) {
     bool used = false;
