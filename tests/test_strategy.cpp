@@ -228,8 +228,11 @@ TEST(SearchPolicyTable, EachRowsPolicyIsNamedByItsRow) {
   TrialSettings settings;
   settings.target_classes = {domain.kb.classes.find("printer")};  // one class: one calibration
   std::string made;
-  const Strategy probe = {"test_policy_probe", "makes its search policy", false,
-                          with_search_policy_options({}), [&made](const StrategyInputs& in) {
+  const Strategy probe = {.name = "test_policy_probe",
+                          .description = "makes its search policy",
+                          .searches = false,
+                          .options = with_search_policy_options({}),
+                          .compose = [&made](const StrategyInputs& in) {
                             made = search_policy(in)->name();
                             StrategyPlan plan;
                             plan.room_prior = uniform_rooms(in.map.rooms());

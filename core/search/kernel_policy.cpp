@@ -228,7 +228,11 @@ Sample planner_sample(const GridMap& map, const KernelTraining& t, uint64_t inde
   int robot = 0;
   CellBelief belief = training_belief(map, t, rng, robot);
   Sample s{{}, {}, 0, std::move(belief), robot};
-  const SearchContext context{map, s.belief, t.model, s.robot, t.move_time};
+  const SearchContext context{.map = map,
+                              .belief = s.belief,
+                              .model = t.model,
+                              .robot_cell = s.robot,
+                              .move_time = t.move_time};
   LookaheadPolicy planner(t.horizon, map.cells());
   s.planner_choice = planner.next_scene(context);
   s.inputs.resize(static_cast<size_t>(map.cells()));

@@ -136,7 +136,11 @@ double PouctPolicy::unfinished(const SearchContext& context, const Episode& e) c
 
 int PouctPolicy::greedy(const SearchContext& context, const Episode& e) {
   // The heuristic of Table I on the simulated belief: the most probable cell, ties nearest.
-  const SearchContext here{context.map, e.belief, context.model, e.robot, context.move_time};
+  const SearchContext here{.map = context.map,
+                           .belief = e.belief,
+                           .model = context.model,
+                           .robot_cell = e.robot,
+                           .move_time = context.move_time};
   return greedy_.next_scene(here);
 }
 
