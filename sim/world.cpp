@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 
 #include "core/base/random.hpp"
@@ -165,6 +166,12 @@ void choose_known(const DomainConfig& domain, uint64_t seed, uint64_t trial, dou
 World generate_world(const DomainConfig& domain, uint64_t seed, uint64_t trial,
                      const WorldOptions& options) {
   if (domain.kb.objects.empty()) throw InputError(domain.source + ": the domain has no objects");
+  // A caller's contract, not a user's input (the parameter table checks those, with their own
+  // messages): outside [0, 1] the known objects would be counted past the end of the list.
+  if (!(options.knowledge >= 0 && options.knowledge <= 1) ||
+      !(options.p_target_absent >= 0 && options.p_target_absent <= 1)) {
+    throw std::invalid_argument("generate_world: knowledge and p_target_absent lie in [0, 1]");
+  }
   World world;
   choose_target(domain, seed, trial, options, world);
   const bool exists = class_exists(domain, seed, trial, options, world) ||

@@ -57,6 +57,17 @@ TEST(World, SameSeedSameWorldAndNestedKnowledge) {
 // Placement: P(object in its default room) = p_default = 0.8. Over 400 worlds x 50 objects
 // (n = 20000, sigma = sqrt(0.8 * 0.2 / n) = 0.0028) the fraction lies within 4 sigma.
 // A target class stands for its subclasses: "book" draws textbooks and cookbooks.
+// Users' values are checked by the parameter table; a C++ caller's are refused here, before
+// the known objects are counted past the end of their list.
+TEST(World, KnowledgeOutsideZeroToOneIsRefused) {
+  const DomainConfig& d = paper_domain();
+  for (const double k : {-0.1, 1.5, std::nan("")}) {
+    EXPECT_THROW(generate_world(d, 1, 0, {.knowledge = k}), std::invalid_argument) << k;
+    EXPECT_THROW(generate_world(d, 1, 0, {.p_target_absent = k}), std::invalid_argument) << k;
+  }
+  EXPECT_NO_THROW(generate_world(d, 1, 0, {.knowledge = 1, .p_target_absent = 1}));
+}
+
 TEST(World, TargetClassIncludesItsSubclasses) {
   const DomainConfig& d = paper_domain();
   const int book = d.kb.classes.find("book");
