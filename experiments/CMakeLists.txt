@@ -7,6 +7,7 @@ add_library(aspomdp_experiments
   outputs.cpp
   parameters.cpp
   run_bounds.cpp
+  stats.cpp
   strategy.cpp
   trial_runner.cpp
   strategies/builtin.cpp

@@ -81,12 +81,12 @@ SummaryBuilder::SummaryBuilder(const ExperimentConfig& config, const std::vector
 // numbers read back are the numbers the trial produced, and a summary built from shards or
 // chunks equals one built from the rows in memory.
 void SummaryBuilder::add_line(std::string_view line) {
-  auto cell = [&line](size_t index) {
-    size_t start = 0;
-    for (size_t i = 0; i < index; ++i) start = line.find(',', start) + 1;
-    return line.substr(start, line.find(',', start) - start);
-  };
-  const std::string_view point_cell = cell(point_column_);
+  std::string_view point_cell, strategy_cell, value_cell;
+  for_each_csv_cell(line, [&](size_t index, std::string_view cell) {
+    if (index == point_column_) point_cell = cell;
+    if (index == strategy_column_) strategy_cell = cell;
+    if (index == metric_column_) value_cell = cell;
+  });
   long point = -1;
   std::from_chars(point_cell.data(), point_cell.data() + point_cell.size(), point);
   if (point != current_point_) {
@@ -94,9 +94,8 @@ void SummaryBuilder::add_line(std::string_view line) {
     if (point != current_point_ + 1) throw std::logic_error("trials rows out of point order");
     current_point_ = point;
   }
-  const auto strategy = strategy_index_.find(std::string(cell(strategy_column_)));
+  const auto strategy = strategy_index_.find(std::string(strategy_cell));
   if (strategy == strategy_index_.end()) throw std::logic_error("a row of an unknown strategy");
-  const std::string_view value_cell = cell(metric_column_);
   double value = std::nan("");
   if (!value_cell.empty())
     std::from_chars(value_cell.data(), value_cell.data() + value_cell.size(), value);

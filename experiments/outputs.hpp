@@ -30,6 +30,21 @@ std::vector<Column> trial_columns(const ExperimentConfig& config, const Experime
 std::string csv_header(const std::vector<Column>& columns);
 std::string csv_line(const std::vector<Column>& columns, const ExperimentRow& row);  // no newline
 
+// Calls `cell(index, text)` for each cell of a trials.csv line, in order; an empty line has
+// none. No cell the run writes holds a comma or a quote, so every comma ends a cell. The one
+// reader of those lines: summary.json's builder and `aspomdp stats` read them alike.
+template <class F>
+void for_each_csv_cell(std::string_view line, F&& cell) {
+  if (line.empty()) return;
+  size_t start = 0;
+  for (size_t index = 0;; ++index) {
+    const size_t comma = line.find(',', start);
+    cell(index, line.substr(start, comma == std::string_view::npos ? comma : comma - start));
+    if (comma == std::string_view::npos) return;
+    start = comma + 1;
+  }
+}
+
 // Calls its argument once per trials.csv row, in order.
 using LineSource = std::function<void(const std::function<void(std::string_view)>&)>;
 
