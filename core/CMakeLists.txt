@@ -28,6 +28,7 @@ add_library(aspomdp_core
   kb/kb_spec.cpp
   kb/program_file.cpp
   kb/knowledge_base.cpp
+  kb/answer_cache.cpp
   kb/prior.cpp
   search/belief.cpp
   search/camera.cpp

@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "core/base/text.hpp"
+#include "core/kb/answer_cache.hpp"
 #include "experiments/files.hpp"
 #include "experiments/progress.hpp"
 
