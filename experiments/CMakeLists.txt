@@ -2,6 +2,7 @@
 add_library(aspomdp_experiments
   config.cpp
   experiment.cpp
+  budget.cpp
   files.cpp
   metrics.cpp
   outputs.cpp

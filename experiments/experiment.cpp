@@ -16,7 +16,7 @@
 
 #include "core/base/text.hpp"
 #include "core/kb/answer_cache.hpp"
-#include "experiments/files.hpp"
+#include "experiments/budget.hpp"
 #include "experiments/progress.hpp"
 
 namespace aspomdp {

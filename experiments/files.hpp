@@ -1,7 +1,6 @@
 // How a run's files reach the disk: whole files read with one clear error, durable writes
-// (every write, fsync and close checked), a complete folder swapped in atomically, a lock that
-// keeps a second run out of an output folder, and the checks that refuse a run the machine
-// cannot hold before it starts.
+// (every write, fsync and close checked), a complete folder swapped in atomically, and a lock
+// that keeps a second run out of an output folder.
 #pragma once
 
 #include <filesystem>
@@ -104,14 +103,5 @@ class OutputLock {
   std::filesystem::path created_;  // the output folder, when this lock created it
   int fd_ = -1;
 };
-
-// Refuses, before it starts, a run whose rows would need more than half this machine's memory:
-// InputError "`what` need about X GiB, more than half this machine's memory (Y GiB); `advice`".
-// An amount of memory or disk for a message: "564 GiB", "2.25 GiB", "0.577 MiB".
-std::string size_text(double bytes);
-void refuse_beyond_memory(double bytes, const std::string& what, const std::string& advice);
-// Refuses a run whose `rows` trial rows would not fit on the disk under `out` (at least 100
-// bytes a row of trials.csv, written twice: checkpoint and result). `source` labels the error.
-void refuse_beyond_disk(const std::string& source, const std::filesystem::path& out, size_t rows);
 
 }  // namespace aspomdp

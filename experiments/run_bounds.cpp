@@ -10,7 +10,7 @@
 
 #include "core/base/input_error.hpp"
 #include "core/kb/knowledge_base.hpp"
-#include "experiments/files.hpp"
+#include "experiments/budget.hpp"
 #include "sim/domain.hpp"
 
 namespace aspomdp {

@@ -6,6 +6,7 @@
 
 #include "core/base/input_error.hpp"
 #include "core/base/text.hpp"
+#include "experiments/budget.hpp"
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/checkpoint.hpp"

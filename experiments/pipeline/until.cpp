@@ -8,6 +8,7 @@
 
 #include "core/base/statistics.hpp"
 #include "core/base/text.hpp"
+#include "experiments/budget.hpp"
 #include "experiments/files.hpp"
 #include "experiments/outputs.hpp"
 #include "experiments/pipeline/checkpoint.hpp"
