@@ -39,6 +39,7 @@ add_library(aspomdp_core
   search/pouct_policy.cpp
   search/episode_expectimax.cpp
   search/search_policy.cpp
+  scene/beta_quadrature.cpp
   scene/metareasoning.cpp
   scene/scene_pomdp.cpp
   agent/agent.cpp

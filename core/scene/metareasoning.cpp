@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <boost/math/distributions/beta.hpp>
-#include <boost/math/quadrature/exp_sinh.hpp>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -12,23 +11,10 @@
 
 #include "core/base/input_error.hpp"
 #include "core/base/text.hpp"
+#include "core/scene/beta_quadrature.hpp"
 
 namespace aspomdp {
 namespace {
-
-// 1 / (1 + e^-x): exact 0 and 1 at -inf and +inf, and full relative precision for the small
-// tail, which is what lets p(not E | o) keep its digits when it is tiny.
-double logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
-
-void check_prior(const BetaPrior& prior) {
-  // `!(x > 0)` also rejects NaN; an infinite parameter has no density.
-  if (!(prior.alpha > 0) || !std::isfinite(prior.alpha))
-    throw std::invalid_argument("metareasoning: beta prior alpha must be finite and > 0, got " +
-                                std::to_string(prior.alpha));
-  if (!(prior.beta > 0) || !std::isfinite(prior.beta))
-    throw std::invalid_argument("metareasoning: beta prior beta must be finite and > 0, got " +
-                                std::to_string(prior.beta));
-}
 
 // ---- Beta draws -------------------------------------------------------------------------------
 
@@ -67,211 +53,6 @@ GammaPair beta_draw(const BetaPrior& prior, Rng& rng) {
   const double log_x = log_gamma_draw(prior.alpha, rng);
   const double log_y = log_gamma_draw(prior.beta, rng);
   return {log_x, log_y};
-}
-
-// ---- Eq. (10) by quadrature --------------------------------------------------------------------
-
-// softplus(x) = log(1 + e^x), without overflow for large x or loss for very negative x.
-double softplus(double x) { return std::max(x, 0.0) + std::log1p(std::exp(-std::abs(x))); }
-
-// The Beta(a, b) prior of theta = logistic(l) as a density over the logit l, up to a constant:
-// theta^a (1 - theta)^b, the Jacobian included.
-double beta_log_kernel(double a, double b, double l) { return -a * softplus(-l) - b * softplus(l); }
-
-// Eq. (10) integrated over the prior logit l = log(theta / (1 - theta)) instead of theta.
-//
-// Why the logit: in theta, the beta density has endpoint singularities for alpha < 1 or
-// beta < 1, and strong evidence moves the features of p_theta(E | o) to within
-// ~L_E / L_A of an end -- 1 - theta ~ 1e-300 for D = log L_E - log L_A = -700, far below double
-// spacing near 1 and far below where any quadrature in theta puts nodes. In l, with
-// theta = logistic(l), the density is theta^alpha (1 - theta)^beta / B(alpha, beta) dl: smooth
-// for every alpha, beta > 0 and decaying like e^(alpha l) and e^(-beta l) in the tails, and
-// p_theta(E | o) = logistic(l + D) (Eq. 11 unrolled) is a unit-width front at l = -D, however
-// large |D|. log theta = -softplus(-l) and log(1 - theta) = -softplus(l) come out exactly.
-//
-// Each integrand f = kernel * g (g = logistic(+-(l + D)), or 1 for the normaliser) is
-// log-concave, so it has one peak: we find it by bisection on (log f)', split the real line
-// there, scale by f(peak) (nothing underflows, even for posteriors of e^-1000 or alpha + beta
-// in the thousands, whose B(alpha, beta) underflows), and integrate both halves outwards with
-// exp-sinh, in units of the peak's curvature width. Double-exponential nodes then cover the
-// near-Gaussian peak and tails of scale 1 / alpha or 1 / beta (hundreds for tiny shapes)
-// alike. Its error estimate is the difference of successive levels and the rule converges
-// quadratically, so a 1e-10 estimate means errors near rounding (~1e-16 against scipy, mpmath
-// and closed forms; the tests demand 1e-11 or better).
-class BetaQuadrature {
- public:
-  explicit BetaQuadrature(const BetaPrior& prior) : a_(prior.alpha), b_(prior.beta) {
-    const Peak p = integrate(0, 0, /*with_evidence=*/false);
-    log_norm_peak_ = p.log_peak;
-    norm_ = p.integral;
-  }
-
-  // E[logistic(sign * (l + d))] over the prior: p(E | o) for sign = +1, p(not E | o) for -1.
-  double expectation(double sign, double d) const {
-    const Peak p = integrate(sign, d, /*with_evidence=*/true);
-    return std::exp(p.log_peak - log_norm_peak_) * (p.integral / norm_);
-  }
-
- private:
-  struct Peak {
-    double log_peak, integral;  // log f at the peak; integral of f / f(peak)
-  };
-
-  double log_kernel(double l) const { return beta_log_kernel(a_, b_, l); }
-
-  Peak integrate(double sign, double d, bool with_evidence) const {
-    auto log_f = [&](double l) {
-      return log_kernel(l) - (with_evidence ? softplus(-sign * (l + d)) : 0.0);
-    };
-    // (log f)' = alpha - (alpha + beta) logistic(l) + sign * logistic(-sign (l + d)): strictly
-    // decreasing; the kernel's part vanishes at log(alpha / beta), the evidence's part has the
-    // sign of `sign`, so the peak lies on that side of it.
-    auto slope = [&](double l) {
-      double s = a_ - (a_ + b_) * logistic(l);
-      if (with_evidence) s += sign * logistic(-sign * (l + d));
-      return s;
-    };
-    double lo = std::log(a_) - std::log(b_), hi = lo;
-    if (with_evidence) {
-      double step = 1;
-      double& moving = sign > 0 ? hi : lo;
-      for (int i = 0; i < 64 && (slope(moving) > 0) == (sign > 0); ++i) {
-        (sign > 0 ? lo : hi) = moving;
-        moving += sign * step;
-        step *= 2;
-      }
-      for (int i = 0; i < 100 && hi - lo > 1e-9 * (1 + std::abs(lo)); ++i) {
-        const double mid = 0.5 * (lo + hi);
-        (slope(mid) > 0 ? lo : hi) = mid;
-      }
-    }
-    const double peak = 0.5 * (lo + hi);
-    const double log_peak = log_f(peak);
-    // Curvature width: -(log f)'' = (alpha + beta) th (1 - th) + q (1 - q), q = g at the peak.
-    const double th = logistic(peak);
-    double curvature = (a_ + b_) * th * (1 - th);
-    if (with_evidence) {
-      const double q = logistic(sign * (peak + d));
-      curvature += q * (1 - q);
-    }
-    // Floor: where theta (1 - theta) and q (1 - q) both underflow (|peak| > 745), the tails'
-    // own scale 1 / min(alpha, beta, 1) is the width that matters.
-    const double shape = std::min({a_, b_, 1.0});
-    const double width = 1 / std::sqrt(std::max(curvature, 0.01 * shape * shape));
-    auto side = [&](double direction) {
-      return rule().integrate(
-          [&](double u) { return std::exp(log_f(peak + direction * width * u) - log_peak); },
-          kTolerance);
-    };
-    return {log_peak, width * (side(1) + side(-1))};
-  }
-
-  // Boost 1.74 declares integrate() const but defines it non-const, so the rule cannot be a
-  // shared const object; one per thread (its node tables are built once per thread and
-  // extended lazily) keeps trial threads from ever sharing mutable tables.
-  static boost::math::quadrature::exp_sinh<double>& rule() {
-    thread_local boost::math::quadrature::exp_sinh<double> instance;
-    return instance;
-  }
-  static constexpr double kTolerance = 1e-10;
-
-  double a_, b_;
-  double log_norm_peak_ = 0;
-  double norm_ = 1;
-};
-
-// Eq. (10) for one prior on a fixed grid in the prior logit l, for the exact reasoner: with
-// t_k = e^(l_k), p(not E | o) = sum_k W_k / (1 + t_k e^D) -- one exp per observation, then a
-// multiply-add and a division per node. The weights W_k = K(l_k) / sum_j K(l_j) are the beta
-// density in l (BetaQuadrature's kernel) on an even grid, normalised on the grid, so no
-// evidence gives exactly sum W = 1. The trapezoid rule converges geometrically for functions
-// analytic in a strip: K and the evidence factor 1 / (1 + e^(l + D)) are analytic for
-// |Im l| < pi, so a step of 0.4 leaves ~e^(-2 pi 2.8 / 0.4) ~ 1e-19 of the evidence's front.
-// The grid spans K down to e^-46 of its peak either side. Its error is absolute (~1e-15,
-// tested against two independent quadratures): ExactReasoner keeps the adaptive quadrature
-// for posteriors within 1e-4 of 0 or 1, whose small side needs its relative digits, and for
-// priors whose tails are too wide for a grid (shapes below ~0.07 reach past |l| = 700).
-class LogitGridRule {
- public:
-  explicit LogitGridRule(const BetaPrior& prior) {
-    const double a = prior.alpha, b = prior.beta;
-    auto log_kernel = [&](double l) { return beta_log_kernel(a, b, l); };
-    const double centre = std::log(a) - std::log(b);
-    const double top = log_kernel(centre);
-    // log K is concave: step out until it is 46 below its peak, then bisect.
-    auto edge = [&](double direction) {
-      double inside = centre, step = 1;
-      double outside = centre + direction * step;
-      while (log_kernel(outside) > top - kTailDrop) {
-        inside = outside;
-        step *= 2;
-        outside = centre + direction * step;
-        if (std::abs(outside) > kMaxLogit) return std::nan("");
-      }
-      for (int i = 0; i < 60; ++i) {
-        const double mid = 0.5 * (inside + outside);
-        (log_kernel(mid) > top - kTailDrop ? inside : outside) = mid;
-      }
-      return outside;
-    };
-    const double lo = edge(-1), hi = edge(1);
-    if (!std::isfinite(lo) || !std::isfinite(hi)) return;
-    // The step: 0.4 for the evidence factor's unit-width front; for a concentrated prior, half
-    // its width; and for a lopsided one, whose steep side falls at rate max(alpha, beta),
-    // 0.8 / sqrt(that) (measured: these keep the error below 3e-11 for shapes 0.3 to 2000).
-    const double h =
-        std::min({0.4, 0.5 * std::sqrt(1 / a + 1 / b), 0.8 / std::sqrt(std::max(a, b))});
-    const auto nodes = static_cast<size_t>(std::ceil((hi - lo) / h)) + 1;
-    if (nodes > kMaxNodes) return;
-    weights_.resize(nodes);
-    odds_.resize(nodes);
-    double total = 0;
-    for (size_t k = 0; k < nodes; ++k) {
-      const double l = lo + static_cast<double>(k) * h;
-      weights_[k] = std::exp(log_kernel(l) - top);
-      odds_[k] = std::exp(l);
-      total += weights_[k];
-    }
-    for (double& w : weights_) w /= total;
-  }
-
-  bool usable() const { return !weights_.empty(); }
-
-  double absent(double d) const {
-    const double evidence = std::exp(d);
-    // Four partial sums: independent divisions overlap in the pipeline.
-    double sum[4] = {0, 0, 0, 0};
-    const size_t n = weights_.size();
-    size_t k = 0;
-    for (; k + 4 <= n; k += 4) {
-      for (size_t j = 0; j < 4; ++j) sum[j] += weights_[k + j] / (1 + odds_[k + j] * evidence);
-    }
-    for (; k < n; ++k) sum[0] += weights_[k] / (1 + odds_[k] * evidence);
-    return (sum[0] + sum[1]) + (sum[2] + sum[3]);
-  }
-
- private:
-  static constexpr double kTailDrop = 46;   // e^-46 ~ 1e-20 of the peak
-  static constexpr double kMaxLogit = 700;  // e^700 and e^-700 stay finite and nonzero
-  static constexpr size_t kMaxNodes = size_t{1} << 14;
-  std::vector<double> weights_, odds_;
-};
-
-struct Posterior {
-  double exists, absent;
-};
-
-// Eq. (10) for the log-likelihood ratio d = log L_E - log L_A. The smaller of p(E | o) and
-// p(not E | o) is always the one integrated, so it keeps its relative precision however close
-// the other is to 1; the larger is its complement.
-Posterior exact_posterior(const BetaQuadrature& quadrature, double d) {
-  if (std::isnan(d)) return {d, d};
-  if (d == HUGE_VAL) return {1, 0};  // not-E ruled out
-  if (d == -HUGE_VAL) return {0, 1};
-  const double exists = quadrature.expectation(1, d);
-  if (exists <= 0.5) return {exists, 1.0 - exists};
-  const double absent = quadrature.expectation(-1, d);
-  return {1.0 - absent, absent};
 }
 
 // The sampling reasoner's inner loop: adds e_j = 1 / (1 + odds_j * evidence) - shift and e_j^2
@@ -597,7 +378,7 @@ class ExactReasoner final : public ExistenceReasoner {
 void check_settings(const MetareasoningSettings& s) {
   // Every field is checked whatever the approach: a bad value in a config is an error even
   // where the chosen approach would ignore it.
-  check_prior(s.prior);
+  check_beta_prior(s.prior);
   auto unit = [](double x) { return x > 0 && x < 1; };
   if (!unit(s.value_ub))
     throw std::invalid_argument("metareasoning: value_ub must be in (0, 1), got " +
@@ -635,22 +416,8 @@ double posterior_exists(double theta, double log_likelihood_exists, double log_l
                   (std::log1p(-theta) + log_likelihood_absent));
 }
 
-double posterior_exists_exact(const BetaPrior& prior, double log_likelihood_exists,
-                              double log_likelihood_absent) {
-  check_prior(prior);
-  // +-inf when one hypothesis is ruled out; NaN (returned as such) when both are.
-  const double d = log_likelihood_exists - log_likelihood_absent;
-  return exact_posterior(BetaQuadrature(prior), d).exists;
-}
-
-double posterior_absent_on_grid(const BetaPrior& prior, double log_likelihood_ratio) {
-  check_prior(prior);
-  const LogitGridRule grid(prior);
-  return grid.usable() ? grid.absent(log_likelihood_ratio) : std::nan("");
-}
-
 double sample_beta(const BetaPrior& prior, Rng& rng) {
-  check_prior(prior);
+  check_beta_prior(prior);
   const GammaPair g = beta_draw(prior, rng);
   // X / (X + Y) from the logs: X and Y may underflow for tiny shapes, their ratio need not.
   return logistic(g.log_x - g.log_y);

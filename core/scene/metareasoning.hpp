@@ -18,13 +18,9 @@
 #include <vector>
 
 #include "core/base/random.hpp"
+#include "core/scene/beta_quadrature.hpp"
 
 namespace aspomdp {
-
-struct BetaPrior {
-  double alpha = 1;  // support for existence (alpha' of Eq. 8), > 0
-  double beta = 1;   // support for non-existence (beta'), > 0
-};
 
 // Eq. (9). `in_fov_likelihood` is sum_{i in FoV} O(o_t, a_t, s_i) b_t(i) and `outside_mass`
 // is sum_{i not in FoV} b_t(i), with b_t the cell belief (assuming existence) before the
@@ -123,12 +119,8 @@ std::unique_ptr<ExistenceReasoner> make_existence_reasoner(const MetareasoningSe
 // Building blocks, exposed for tests:
 // Eq. (11) in closed form for one theta: p_theta(E | o_1:t) from the log sequence likelihoods.
 double posterior_exists(double theta, double log_likelihood_exists, double log_likelihood_absent);
-// Eq. (10): integral of p_theta(E | o) over the beta density, by numerical quadrature.
-double posterior_exists_exact(const BetaPrior& prior, double log_likelihood_exists,
-                              double log_likelihood_absent);
-// Eq. (10)'s p(not E | o) on the prior's logit grid, what the exact reasoner uses away from 0
-// and 1 (absolute error ~1e-15); NaN for priors whose tails are too wide for the grid.
-double posterior_absent_on_grid(const BetaPrior& prior, double log_likelihood_ratio);
+// Eq. (10) by quadrature: posterior_exists_exact and posterior_absent_on_grid
+// (core/scene/beta_quadrature.hpp).
 // A beta(alpha, beta) draw from our own gamma sampler (Marsaglia-Tsang), deterministic per Rng.
 double sample_beta(const BetaPrior& prior, Rng& rng);
 
