@@ -38,6 +38,7 @@ Table I's rows also give the share of disjoint blocks of 50 trials (the paper's 
 the claim holds at the block's own means, so the reader sees how often the paper's trial count
 alone would have shown it.
 """
+import functools
 import json
 import math
 import os
@@ -54,7 +55,6 @@ from results_dir import REPOSITORY, results_dir
 HOLDS, CLOSE, DIFFERS, UNDECIDED = "holds", "close", "differs", "undecided"
 RANK = {HOLDS: 0, CLOSE: 1, UNDECIDED: 2, DIFFERS: 3}
 CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(REPOSITORY, "build", "experiments", "aspomdp")
-_METRICS = None
 
 
 class InputError(Exception):
@@ -74,15 +74,13 @@ def run_cli(*args):
     return done.stdout
 
 
+@functools.cache  # the program's table does not change while the table is measured
 def metric_table():
     """The metrics as the program defines them (`aspomdp metrics --json`): {name: its row}."""
-    global _METRICS
-    if _METRICS is None:
-        try:
-            _METRICS = {m["name"]: m for m in json.loads(run_cli("metrics", "--json"))}
-        except (ValueError, TypeError, KeyError) as e:
-            raise InputError(f"{CLI} metrics --json: not the metric table ({e})")
-    return _METRICS
+    try:
+        return {m["name"]: m for m in json.loads(run_cli("metrics", "--json"))}
+    except (ValueError, TypeError, KeyError) as e:
+        raise InputError(f"{CLI} metrics --json: not the metric table ({e})")
 
 
 def read_summary(path):
@@ -280,40 +278,52 @@ def fmt_est(e, digits=3, scale=1.0, unit=""):
     return f"{scale * e.value:.{digits}f}{unit} [{scale * e.lo:.{digits}f}, {scale * e.hi:.{digits}f}]"
 
 
-# The robot of the column being measured: "" for each strategy as named, "_correlated" to read
-# each strategy X from its correlation-aware twin X_correlated where the run has one (a
-# strategy without a twin, the greedy heuristic, has no look model and stands for both).
-ROBOT = ""
-# The robustness point being measured (None: the results directory itself): which experiments
-# it ran (the others read the results directory's own runs, which its value does not touch),
-# which of the results' own runs stand in for an experiment, and which strategies for their
-# namesakes.
-POINT = None
+class Reading:
+    """What one measurement of a claim reads, and what it has read.
+
+    robot: the column's robot: "" for each strategy as named, "_correlated" to read each
+      strategy X from its correlation-aware twin X_correlated where the run has one (a strategy
+      without a twin, the greedy heuristic, has no look model and stands for both).
+    point: the robustness point being measured (None: the results directory itself): which
+      experiments it ran (the others read the results directory's own runs, which its value does
+      not touch), which of the results' own runs stand in for an experiment, and which
+      strategies for their namesakes.
+    runs: every run read so far by (folder, renaming), shared by the readings of one table: the
+      table reads each run's files once, however many rows and points read it.
+    opened, opened_strategies: the experiments and strategies the claim has read."""
+
+    def __init__(self, results, robot="", point=None, runs=None):
+        self.results = results
+        self.robot = robot
+        self.point = point
+        self.runs = {} if runs is None else runs
+        self.opened, self.opened_strategies = set(), set()
 
 
-def _renaming(names):
+def _renaming(names, robot, point):
     """{name in the run: name the claims read} for the column's robot and the point's stand-ins."""
     names = set(names)
     out = {}
     for n in names:
-        if ROBOT and n.endswith(ROBOT):
-            out[n] = n[:-len(ROBOT)]
-        elif not (ROBOT and n + ROBOT in names):
+        if robot and n.endswith(robot):
+            out[n] = n[:-len(robot)]
+        elif not (robot and n + robot in names):
             out[n] = n
-    if POINT:
-        for claimed, standing_in in POINT["strategies"].items():
+    if point:
+        for claimed, standing_in in point["strategies"].items():
             if standing_in in out:
                 out = {k: v for k, v in out.items() if v != claimed}
                 out[standing_in] = claimed
     return out
 
 
-def run_folder(results, name):
-    if POINT and name in POINT["experiments"]:
-        return os.path.join(POINT["folder"], name)
-    if POINT and name in POINT["read"]:
-        return os.path.join(results, POINT["read"][name])  # another of the results' own runs
-    return os.path.join(results, name)
+def run_folder(reading, name):
+    point = reading.point
+    if point and name in point["experiments"]:
+        return os.path.join(point["folder"], name)
+    if point and name in point["read"]:
+        return os.path.join(reading.results, point["read"][name])  # another of the results' own runs
+    return os.path.join(reading.results, name)
 
 
 def same(value, wanted):
@@ -322,34 +332,30 @@ def same(value, wanted):
     return value is not None and abs(value - wanted) < 1e-9
 
 
-# The experiments the claim being measured has read, and every run read so far by (folder,
-# renaming): the table reads each run's files once, however many rows and points read it.
-OPENED, OPENED_STRATEGIES = set(), set()
-_RUNS = {}
-
-
-def read_run(results, name):
-    OPENED.add(name)
-    folder = run_folder(results, name)
+def read_run(reading, name):
+    reading.opened.add(name)
+    folder = run_folder(reading, name)
     stamps = tuple(os.stat(os.path.join(folder, f)).st_mtime_ns if os.path.exists(os.path.join(folder, f)) else None
                    for f in ("summary.json", "trials.csv"))
-    key = (folder, stamps, ROBOT,
-           tuple(sorted(POINT["strategies"].items())) if POINT else ())
-    if key not in _RUNS:
-        _RUNS[key] = Run(folder, name)
-    OPENED_STRATEGIES.update(_RUNS[key].renaming.values())
-    return _RUNS[key]
+    point = reading.point
+    key = (folder, stamps, reading.robot,
+           tuple(sorted(point["strategies"].items())) if point else ())
+    if key not in reading.runs:
+        reading.runs[key] = Run(folder, name, reading.robot, point)
+    run = reading.runs[key]
+    reading.opened_strategies.update(run.renaming.values())
+    return run
 
 
 class Run:
     """One experiment's summary.json and trials.csv, its strategies renamed for the column's robot."""
 
-    def __init__(self, folder, name):
+    def __init__(self, folder, name, robot, point):
         self.name = name
         self.dir = folder
         self.summary = read_summary(os.path.join(self.dir, "summary.json"))
         names = {k for p in self.summary["points"] for k in p["strategies"]}
-        self.renaming = _renaming(names)
+        self.renaming = _renaming(names, robot, point)
         for p in self.summary["points"]:
             p["strategies"] = {self.renaming[k]: v for k, v in p["strategies"].items() if k in self.renaming}
         self.summary["pairs"] = [dict(q, a=self.renaming[q["a"]], b=self.renaming[q["b"]]) for q in self.summary["pairs"]
@@ -950,17 +956,16 @@ COLUMNS = [
 ]
 
 
-def measure(claim, results, world, robot):
-    global ROBOT
-    ROBOT = robot
-    OPENED.clear()
-    OPENED_STRATEGIES.clear()
+def measure(claim, results, world, robot, runs=None):
+    """The claim in one column: (text, verdict), or ("not run (...)", None) when its run is missing."""
+    return measure_reading(claim, Reading(results, robot, runs=runs), world)
+
+
+def measure_reading(claim, reading, world):
     try:
-        return claim(results, world)
+        return claim(reading, world)
     except (FileNotFoundError, KeyError, StopIteration) as e:
         return f"not run ({type(e).__name__}: {e})", None
-    finally:
-        ROBOT = ""
 
 
 def fail(message):
@@ -1018,17 +1023,13 @@ def robustness_axes():
         raise InputError(f"{path}: cannot read its axes ({e})")
 
 
-def measure_at(claim, results, axis, point):
+def measure_at(claim, results, axis, point, runs):
     """The clustered world's verdict at one robustness point other than ours."""
-    global POINT
-    runs = "set" in point or "domain" in point
-    POINT = {"folder": os.path.join(results, "robustness", axis["axis"], point["point"]),
-             "experiments": set(axis.get("experiments", [])) if runs else set(),
-             "read": point.get("read", {}), "strategies": point.get("strategies", {})}
-    try:
-        return measure(claim, results, "", "")[1]
-    finally:
-        POINT = None
+    runs_here = "set" in point or "domain" in point
+    at = {"folder": os.path.join(results, "robustness", axis["axis"], point["point"]),
+          "experiments": set(axis.get("experiments", [])) if runs_here else set(),
+          "read": point.get("read", {}), "strategies": point.get("strategies", {})}
+    return measure_reading(claim, Reading(results, "", at, runs), "")[1]
 
 
 def grouped(points):
@@ -1042,21 +1043,23 @@ def grouped(points):
     return ", ".join(f"{v} at {a}" + (f"–{b}" if b != a else "") for v, a, b in runs)
 
 
-def over_the_range(claim, results, axes):
+def over_the_range(claim, results, axes, runs=None):
     """The row's verdict over every axis: (cell text, summary verdict). The summary holds (or
     differs, or is close) only where every measured point of every axis agrees; "depends" where
     a value's range moves it."""
-    base = measure(claim, results, "", "")[1]
+    runs = {} if runs is None else runs
+    reading = Reading(results, "", runs=runs)
+    base = measure_reading(claim, reading, "")[1]
     if base is None:
         return "–", None
-    reads, strategies = set(OPENED), set(OPENED_STRATEGIES)
+    reads, strategies = reading.opened, reading.opened_strategies
     changed, settled, unmeasured, open_points, kinds = [], [], [], [], {kind(base)}
     for axis in axes:
         points = []
         for point in axis["points"]:
             touched = reads & (set(axis.get("experiments", [])) | set(point.get("read", {})))
             untouched = not touched and not (set(point.get("strategies", {})) & strategies)
-            v = base if untouched or point.get("base") else measure_at(claim, results, axis, point)
+            v = base if untouched or point.get("base") else measure_at(claim, results, axis, point, runs)
             if v is None:
                 unmeasured.append(f"{axis['title']} {point['label']}")
             else:
@@ -1096,10 +1099,11 @@ def table(results):
     counts = [{} for _ in COLUMNS]
     range_counts = {}
     first_missing = None
+    runs = {}  # every run read, shared by every row, column and point
     for i, (figure, claim, paper, measure_claim) in enumerate(CLAIMS, 1):
         cells, verdicts = [], []
         for c, (_, world, robot) in enumerate(COLUMNS):
-            text, verdict = measure(measure_claim, results, world, robot)
+            text, verdict = measure(measure_claim, results, world, robot, runs)
             if verdict is None and first_missing is None:
                 first_missing = not_run_reason(text)
             if verdict is None and world == "_camera":
@@ -1110,7 +1114,7 @@ def table(results):
                 counts[c][kind(verdict)] = counts[c].get(kind(verdict), 0) + 1
         verdict_text = " / ".join(f"**{v}**" if kind(v) == DIFFERS else v for v in verdicts)
         if ranged:
-            range_text, range_verdict = over_the_range(measure_claim, results, axes)
+            range_text, range_verdict = over_the_range(measure_claim, results, axes, runs)
             if range_verdict:
                 range_counts[range_verdict] = range_counts.get(range_verdict, 0) + 1
         else:

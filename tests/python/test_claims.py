@@ -105,7 +105,7 @@ class MetricTable(unittest.TestCase):
         self.assertTrue(table["time"]["paired"])
         with tempfile.TemporaryDirectory() as results:
             write_table1(results, "table1", {"asp_pomdp": 10.0, "pomdp_only": 20.0})
-            run = claims.read_run(results, "table1")
+            run = claims.read_run(claims.Reading(results), "table1")
             self.assertEqual(run.mean("pomdp_only", "time"), 20.0)
             self.assertEqual(run.pair("pomdp_only", "asp_pomdp", "time")[0], 10.0)
             with self.assertRaises(KeyError):
@@ -159,7 +159,8 @@ class OverTheRange(unittest.TestCase):
             self.assertEqual(summary, "depends")
             # heuristic_asp stands in for POMDP only: 1.10 against 1.96 differs.
             self.assertEqual(text, "times: holds at ×0.5–×1, differs at ×2; the start: holds at uniform, differs at answer-set")
-            self.assertIsNone(claims.POINT)
+            # The points measured leave nothing behind: the results' own run reads as before.
+            self.assertEqual(claims.measure(claim, results, "", "")[1], claims.HOLDS)
             write_table1(os.path.join(results, "robustness", "time", "x2"), "table1", times)
             axes.pop()
             self.assertEqual(claims.over_the_range(claim, results, axes), ("holds throughout", claims.HOLDS))
@@ -211,7 +212,8 @@ class CorrelatedColumn(unittest.TestCase):
             heuristic = claims.measure(claims.table1_factor("microwave", "heuristic", 2.96), results, "_camera",
                                        "_correlated")
             self.assertTrue(heuristic[0].startswith("2.50"), heuristic[0])
-            self.assertEqual(claims.ROBOT, "")  # measure() puts the column back
+            # One column's robot does not reach the next: the namesakes read as before.
+            self.assertEqual(claims.measure(claim, results, "_camera", ""), independent)
 
     def test_a_run_that_is_missing_is_not_run(self):
         with tempfile.TemporaryDirectory() as results:
