@@ -36,6 +36,7 @@ import sys
 import tempfile
 
 import bench_runs
+from script_io import failing
 
 REPOSITORY = bench_runs.REPOSITORY
 COMMITTED = bench_runs.COMMITTED
@@ -52,9 +53,7 @@ STRUCTURE = {
 }
 
 
-def fail(message):
-    print(f"bench: {message}", file=sys.stderr)
-    sys.exit(2)
+fail = failing("bench")
 
 
 def arguments(argv):

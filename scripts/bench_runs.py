@@ -33,6 +33,8 @@ import sys
 import tempfile
 import time
 
+from script_io import failing
+
 REPOSITORY = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 COMMITTED = os.path.join(REPOSITORY, "results", "bench")
 # Fewer runs than this and one slow moment of a shared machine moves the median.
@@ -46,9 +48,7 @@ GROUPS = [
 ]
 
 
-def fail(message):
-    print(f"bench_runs: {message}", file=sys.stderr)
-    sys.exit(2)
+fail = failing("bench_runs")
 
 
 def now():

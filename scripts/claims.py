@@ -51,15 +51,16 @@ import numpy as np
 import pandas as pd
 
 from results_dir import REPOSITORY, results_dir
+# InputError: a results directory or tool that cannot be read, or claims.md that cannot be
+# written. The whole table is refused, where a missing run only leaves its claims "not run"
+# (measure() does not catch it).
+from script_io import InputError, failing, write_text
+
+fail = failing("claims")
 
 HOLDS, CLOSE, DIFFERS, UNDECIDED = "holds", "close", "differs", "undecided"
 RANK = {HOLDS: 0, CLOSE: 1, UNDECIDED: 2, DIFFERS: 3}
 CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(REPOSITORY, "build", "experiments", "aspomdp")
-
-
-class InputError(Exception):
-    """A results directory or tool that cannot be read: the whole table is refused, where a
-    missing run only leaves its claims "not run" (measure() does not catch this)."""
 
 
 def run_cli(*args):
@@ -968,32 +969,6 @@ def measure_reading(claim, reading, world):
         return f"not run ({type(e).__name__}: {e})", None
 
 
-def fail(message):
-    print(f"claims: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-def write_replacing(path, text):
-    """`text` into `path` through a temporary file beside it, so a failed write leaves the old
-    file whole; like aspomdp's outputs, a `path` that is not a regular file is not replaced."""
-    if os.path.lexists(path) and (os.path.islink(path) or not os.path.isfile(path)):
-        raise InputError(f"{path}: exists and is not a regular file; not replacing it")
-    fd, temporary = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix="." + os.path.basename(path) + ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)  # mkstemp's 0600 would hide the table from the group
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
-
-
 def not_run_reason(text):
     """measure()'s "not run (...)" as a clause: a missing file by its path."""
     reason = text[len("not run ("):-1] if text.startswith("not run (") else text
@@ -1136,7 +1111,7 @@ def table(results):
                      "wherever decided, undecided at some point; depends: two verdicts, each decided, at two "
                      "points of a range).")
     text = "\n".join(lines) + "\n"
-    write_replacing(os.path.join(results, "claims.md"), text)
+    write_text(os.path.join(results, "claims.md"), text)
     print(text)
 
 

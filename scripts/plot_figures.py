@@ -28,7 +28,6 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
 import textwrap
 
 import matplotlib
@@ -38,11 +37,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.legend_handler import HandlerTuple  # noqa: E402
 
 from results_dir import REPOSITORY, results_dir  # noqa: E402
+from script_io import InputError, failing, write_replacing, write_text  # noqa: E402
 
 
-def fail(message):
-    print(f"plot: {message}", file=sys.stderr)
-    sys.exit(2)
+fail = failing("plot")
 
 
 def read_json(path):
@@ -75,37 +73,6 @@ def figures_folder(results):
     except OSError as e:
         fail(f"{out}: cannot make the folder ({e.strerror})")
     return out
-
-
-def write_replacing(path, write):
-    """write(temporary) fills a temporary file beside `path`, which then replaces it: an
-    interrupted or failed drawing leaves the previous file whole, never half a PNG."""
-    if os.path.lexists(path) and (os.path.islink(path) or not os.path.isfile(path)):
-        fail(f"{path}: exists and is not a regular file; not replacing it")
-    stem, extension = os.path.splitext(os.path.basename(path))
-    # The extension kept last: matplotlib and Pillow pick the format from it.
-    fd, temporary = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=f".{stem}.", suffix=extension)
-    os.close(fd)
-    try:
-        write(temporary)
-        with open(temporary, "rb") as f:
-            os.fsync(f.fileno())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(temporary, 0o666 & ~umask)  # mkstemp's 0600 would hide the figure from the group
-        os.replace(temporary, path)
-    except OSError as e:
-        fail(f"{path}: cannot write it ({e.strerror or e})")
-    finally:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-
-
-def write_text(path, text):
-    def write(temporary):
-        with open(temporary, "w", encoding="utf-8") as f:
-            f.write(text)
-    write_replacing(path, write)
 
 
 def error_bars(stats):
@@ -1365,6 +1332,13 @@ def main():
     results = results_dir("plot", __doc__)
     if results is None:
         return
+    try:
+        plot_results(results)
+    except InputError as e:  # an output that cannot be written
+        fail(e)
+
+
+def plot_results(results):
     if os.path.isfile(os.path.join(results, "summary.json")):
         plot_experiment(results, results)
         return

@@ -4,15 +4,15 @@ missing path or a file is refused with one line on stderr and exit 2."""
 import os
 import sys
 
+from script_io import failing
+
 REPOSITORY = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def results_dir(name, doc):
     """The folder named on the command line (relative to where the script was called), or None
     after printing `doc` for --help."""
-    def fail(message):
-        print(f"{name}: {message}", file=sys.stderr)
-        sys.exit(2)
+    fail = failing(name)
     if len(sys.argv) > 2:
         fail(f"give at most one RESULTS_DIR (usage: scripts/{name} [RESULTS_DIR])")
     if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):

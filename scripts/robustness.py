@@ -20,13 +20,13 @@ import subprocess
 import sys
 import time
 
+from script_io import failing
+
 REPOSITORY = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CLI = os.environ.get("ASPOMDP_CLI") or os.path.join(REPOSITORY, "build", "experiments", "aspomdp")
 
 
-def fail(message):
-    print(f"robustness: {message}", file=sys.stderr)
-    sys.exit(2)
+fail = failing("robustness")
 
 
 def load(name):

@@ -111,6 +111,9 @@ add_test(NAME bench_runs_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<T
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bench_runs.py)
 set_tests_properties(bench_runs_script PROPERTIES TIMEOUT 120)
 
+# scripts/script_io.py: every script's outputs replaced whole or not at all, and its refusals.
+add_test(NAME script_io_python COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_script_io.py)
+
 # scripts/plot_figures.py on synthetic results: every figure written, missing inputs skipped
 # (matplotlib and Pillow, /usr/bin/python3; aspomdp for the parameters' defaults).
 add_test(NAME plot_figures_script COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_figures.py)
