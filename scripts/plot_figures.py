@@ -29,6 +29,7 @@ import re
 import subprocess
 import sys
 import textwrap
+import typing
 
 import matplotlib
 
@@ -135,11 +136,13 @@ def save(fig, results, name):
     print(f"plot: wrote {path}")
 
 
+# A paper figure drawn again in another world ends its title with the world.
 INDEPENDENT = " (independent world)"
+CAMERA = " (camera world)"
 
 
-def fig4(results, name="fig4", world=""):
-    s = load(results, name)
+def fig4(results, spec):
+    s = load(results, spec.inputs[0])
     if not s:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -151,15 +154,15 @@ def fig4(results, name="fig4", world=""):
     ax.set_xlabel("domain knowledge (% of objects with known room)")
     ax.set_ylabel("room-level accuracy (ASP only)")
     ax.set_ylim(0, 1.02)
-    ax.set_title("Fig. 4: ASP-only target room accuracy" + world)
+    ax.set_title("Fig. 4: ASP-only target room accuracy" + spec.world)
     counts = summary_counts(s, {"asp_defaults", "asp_no_defaults"}, {"top1_correct", "top2_correct"})
     ax.legend(fontsize=8, title=ci_note(counts), title_fontsize=7)
     ax.grid(alpha=0.3)
-    save(fig, results, name)
+    save(fig, results, spec.name)
 
 
-def fig5(results, name="fig5", world=""):
-    s = load(results, name)
+def fig5(results, spec):
+    s = load(results, spec.inputs[0])
     if not s:
         return
     fig, left = plt.subplots(figsize=(6.5, 4))
@@ -190,9 +193,9 @@ def fig5(results, name="fig5", world=""):
     fig.set_size_inches(6.5, 5.6 if len(lines) > 4 else 5.0)
     left.legend(lines, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2,
                 title=note, title_fontsize=7)
-    left.set_title("Fig. 5: ASP+POMDP vs POMDP only" + world)
+    left.set_title("Fig. 5: ASP+POMDP vs POMDP only" + spec.world)
     left.grid(alpha=0.3)
-    save(fig, results, name)
+    save(fig, results, spec.name)
 
 
 def read_rows(results, name, figure=None):
@@ -212,10 +215,11 @@ def read_rows(results, name, figure=None):
     return list(csv.DictReader(io.StringIO(text, newline="")))
 
 
-def fig6(results, name="fig6", world=""):
-    if not load(results, name):
+def fig6(results, spec):
+    run = spec.inputs[0]
+    if not load(results, run):
         return
-    rows = read_rows(results, name)
+    rows = read_rows(results, run)
     if rows is None:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -238,14 +242,28 @@ def fig6(results, name="fig6", world=""):
     ax.set_xlim(0, 12)
     ax.set_ylim(0, 100)
     ax.axvline(4, color="grey", linewidth=0.8, linestyle=":", label="4 cells: the paper's error threshold")
-    ax.set_title("Fig. 6: error CDF, 20 % knowledge, extra noise" + world)
+    ax.set_title("Fig. 6: error CDF, 20 % knowledge, extra noise" + spec.world)
     ax.legend(fontsize=8, loc="lower right", title="shaded: 95 % confidence band of the curve (DKW)", title_fontsize=7)
     ax.grid(alpha=0.3)
-    save(fig, results, name)
+    save(fig, results, spec.name)
 
 
-def fig7(results, name="fig7", title="Fig. 7: metareasoning, tau- = 0.7", paper_points=True):
-    s = load(results, name)
+def fig7(results, spec):
+    metareasoning_curves(results, spec, "Fig. 7: metareasoning, tau- = 0.7" + spec.world, paper_points=True)
+
+
+def fig7_office(results, spec):
+    metareasoning_curves(results, spec, "Metareasoning on the office floor (ours), tau- = 0.7", paper_points=False)
+
+
+def fig7_misspecified(results, spec):
+    # The paper's readings stay: its text has the target present in half the trials, as here.
+    metareasoning_curves(results, spec, "Fig. 7, misspecified history: present in 50 %, tau- = 0.7", paper_points=True)
+
+
+def metareasoning_curves(results, spec, title, paper_points):
+    """Fig. 7's drawing: accuracy against time, the baseline's time limits against each approach."""
+    s = load(results, spec.inputs[0])
     if not s:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
@@ -285,20 +303,11 @@ def fig7(results, name="fig7", title="Fig. 7: metareasoning, tau- = 0.7", paper_
     ax.legend(handles, labels, handler_map={tuple: HandlerTuple(ndivide=1)}, fontsize=7, loc="lower right",
               title=ci_note(summary_counts(s, None, {"time", "accuracy"})), title_fontsize=7)
     ax.grid(alpha=0.3)
-    save(fig, results, name)
+    save(fig, results, spec.name)
 
 
-def fig7_office(results):
-    fig7(results, "fig7_office", "Metareasoning on the office floor (ours), tau- = 0.7", paper_points=False)
-
-
-def fig7_misspecified(results):
-    # The paper's readings stay: its text has the target present in half the trials, as here.
-    fig7(results, "fig7_misspecified", "Fig. 7, misspecified history: present in 50 %, tau- = 0.7")
-
-
-def fig8(results, name="fig8", world=""):
-    s = load(results, name)
+def fig8(results, spec):
+    s = load(results, spec.inputs[0])
     if not s:
         return
     sets = [(p["point"]["beta_alpha"], p["point"]["beta_beta"]) for p in s["points"]]
@@ -315,17 +324,17 @@ def fig8(results, name="fig8", world=""):
     ax.set_xticklabels([f"({a:g}, {b:g})" for a, b in diagonal])
     ax.set_xlabel("beta prior (alpha', beta'), all with mean 0.75")
     ax.set_ylabel("localization time (simulation units)")
-    ax.set_title("Fig. 8: time vs beta parameters, tau- = 0.85" + world)
+    ax.set_title("Fig. 8: time vs beta parameters, tau- = 0.85" + spec.world)
     # Headroom above the bars for a one-row legend, so it hides none of them.
     ax.set_ylim(0, ax.get_ylim()[1] * 1.15)
     ax.legend(fontsize=8, loc="upper center", ncol=len(strategies), title_fontsize=7,
               title=ci_note(summary_counts(s, set(strategies), {"time"})).replace("a point", "a bar"))
     ax.grid(alpha=0.3, axis="y")
-    save(fig, results, name)
+    save(fig, results, spec.name)
 
 
-def ablation(results, name="ablation_reuse", world=""):
-    s = load(results, name)
+def ablation(results, spec):
+    s = load(results, spec.inputs[0])
     if not s:
         return
     fig, axes = plt.subplots(1, 2, figsize=(6.5, 3.7))
@@ -335,16 +344,16 @@ def ablation(results, name="ablation_reuse", world=""):
         ax.bar(names, [v["mean"] for v in stats], yerr=error_bars(stats), capsize=4, color=["tab:green", "tab:grey"])
         ax.set_ylabel(label)
         ax.grid(alpha=0.3, axis="y")
-    fig.suptitle("Observation reuse vs discard on KB revision" + world + "\n"
+    fig.suptitle("Observation reuse vs discard on KB revision" + spec.world + "\n"
                  + ci_note(summary_counts(s, set(names), {"accuracy", "time"})).replace("a point", "a bar"), fontsize=10)
-    save(fig, results, name)
+    save(fig, results, spec.name)
 
 
-def ablation_trust(results):
-    s = load(results, "ablation_trust")
+def ablation_trust(results, spec):
+    s = load(results, spec.inputs[0])
     if not s:
         return
-    rows = read_rows(results, "ablation_trust")
+    rows = read_rows(results, spec.inputs[0])
     if rows is None:
         return
     names = [e["name"] for e in s["config"]["strategies"]] if "config" in s else sorted({r["strategy"] for r in rows})
@@ -375,11 +384,11 @@ def ablation_trust(results):
     ax.legend(fontsize=8, loc="upper center", ncol=2, title_fontsize=7,
               title=f"error bars: 95 % Wilson interval of the share, {trials_text(counts)} trials a bar")
     ax.grid(alpha=0.3, axis="y")
-    save(fig, results, "ablation_trust")
+    save(fig, results, spec.name)
 
 
-def table1(results, experiment="table1", world=""):
-    summary = load(results, experiment)
+def table1(results, spec):
+    summary = load(results, spec.inputs[0])
     if not summary:
         return
     paper = {"microwave": {"heuristic": 2.96, "pomdp_only": 1.96, "asp_pomdp": 1},
@@ -408,10 +417,10 @@ def table1(results, experiment="table1", world=""):
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     out = figures_folder(results)
     n = summary["points"][0]["strategies"]["asp_pomdp"]["time"]["n"]
-    write_text(os.path.join(out, experiment + ".md"),
-               f"Table I{world}: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
+    write_text(os.path.join(out, spec.name + ".md"),
+               f"Table I{spec.world}: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
                + "\n".join(lines) + "\n")
-    print(f"plot: wrote {os.path.join(out, experiment + '.md')}")
+    print(f"plot: wrote {os.path.join(out, spec.name + '.md')}")
     fig, ax = plt.subplots(figsize=(7.5, 2.0))
     ax.axis("off")
     header = ["strategy"] + [f"{t}: ours / paper" for t in targets]
@@ -422,8 +431,8 @@ def table1(results, experiment="table1", world=""):
     table.auto_set_font_size(False)
     table.set_fontsize(10)
     table.scale(1, 1.4)
-    ax.set_title(f"Table I{world}: time as a factor of ASP + POMDP's ({n} paired trials per target)")
-    save(fig, results, experiment)
+    ax.set_title(f"Table I{spec.world}: time as a factor of ASP + POMDP's ({n} paired trials per target)")
+    save(fig, results, spec.name)
 
 
 def baseline_time_at(s, accuracy, where=None):
@@ -464,10 +473,9 @@ def legend_below(ax, handles=None, labels=None, **options):
     legend.set_in_layout(False)
 
 
-def sensitivity(results):
+def sensitivity(results, spec):
     """The headline numbers of Fig. 4, 5 and 7 against the values they depend on."""
-    cluster, history, camera = (load(results, n) for n in ("sensitivity_cluster", "sensitivity_history",
-                                                           "sensitivity_camera"))
+    cluster, history, camera = (load(results, n) for n in spec.inputs)
     if not (cluster and history and camera):
         return
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
@@ -519,7 +527,7 @@ def sensitivity(results):
     ax.axhline(0.96, color="grey", linestyle="--", linewidth=1, label="paper: 0.96 (limit 100)")
     accuracy_panel(ax, 1.0, "camera radius, cells (ours: 1, dotted)", "Fig. 5 against the camera's reach")
     legend_below(ax, title=ci_note(summary_counts(camera, {"asp_pomdp"}, {"accuracy"})))
-    save(fig, results, "sensitivity")
+    save(fig, results, spec.name)
 
 POLICIES = [("one_step", "one-step (default)"), ("lookahead2", "lookahead H=2"), ("lookahead3", "lookahead H=3"),
             ("kernel", "kernel")]
@@ -533,9 +541,8 @@ def pair(summary, a, b, metric):
     return None
 
 
-def policy_decision_costs(results):
+def policy_decision_costs(path):
     """Median µs per decision of each policy from results/bench/bench_search.json, if run."""
-    path = os.path.join(results, "bench", "bench_search.json")
     if not os.path.exists(path):
         return {}
     scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3}
@@ -555,14 +562,14 @@ def policy_decision_costs(results):
     return costs
 
 
-def policy_ablation(results):
+def policy_ablation(results, spec):
     """The search policies under POMDP only and ASP+POMDP, paper domain and office."""
-    domains = [(name, label, load(results, name)) for name, label in
-               [("ablation_policy", "paper domain"), ("ablation_policy_office", "office floor")]]
+    paper, office, rerun, bench = spec.inputs
+    domains = [(name, label, load(results, name)) for name, label in [(paper, "paper domain"), (office, "office floor")]]
     domains = [d for d in domains if d[2]]
     if not domains:
         return
-    costs = policy_decision_costs(results)
+    costs = policy_decision_costs(os.path.join(results, bench))
     fig, axes = plt.subplots(len(domains), 2, figsize=(11, 3.6 * len(domains)), squeeze=False)
     lines = ["| domain | strategy | policy | time (95 % CI) | accuracy (95 % CI) | Δ time vs one-step (p t / p Wilcoxon) "
              "| Δ accuracy vs one-step (p t) | µs per decision |", "|---|---|---|---|---|---|---|---|"]
@@ -601,8 +608,8 @@ def policy_ablation(results):
                 lines.append("| " + " | ".join(cells) + " |")
     fig.suptitle("The VS-POMDP's search policy (one-step information, horizon planner, learned kernel)\n"
                  "error bars: 95 % CI of the mean over the paired trials", fontsize=11)
-    save(fig, results, "ablation_policy")
-    table = load(results, "table1_policy")
+    save(fig, results, spec.name)
+    table = load(results, rerun)
     if table:
         n = table["points"][0]["strategies"]["heuristic"]["time"]["n"]
         lines += ["", f"Table I rerun with each policy in both POMDP strategies (office floor, {n} paired trials per "
@@ -625,7 +632,7 @@ def policy_ablation(results):
                 gap = f"{sign * diff['mean_diff']:+.1f} ({diff['p_t']:.2g})" if diff else "?"
                 lines.append(f"| {policy_label} | {point['point']['target_classes']} | {heuristic:.3f} | {pomdp:.3f} | {gap} "
                              f"| {order} |")
-    path = os.path.join(results, "figures", "ablation_policy.md")
+    path = os.path.join(results, "figures", spec.name + ".md")
     write_text(path, "\n".join(lines) + "\n")
     print(f"plot: wrote {path}")
 
@@ -644,15 +651,16 @@ PLANNERS = [("one_step", "one step (ours, default)", "one_step"), ("lookahead_h2
             ("heuristic", "greedy heuristic (uniform)", None)]
 
 
-def pouct_ablation(results):
+def pouct_ablation(results, spec):
     """Every planner on the same paired trials: the paper domain (ASP+POMDP) and Table I's office
     floor (POMDP only against the heuristic); a figure and a markdown table."""
+    paper, office, bench = spec.inputs
     runs = [(name, label, load(results, name)) for name, label in
-            [("ablation_pouct", "paper domain, ASP+POMDP"), ("ablation_pouct_office", "office floor, POMDP only")]]
+            [(paper, "paper domain, ASP+POMDP"), (office, "office floor, POMDP only")]]
     runs = [r for r in runs if r[2]]
     if not runs:
         return
-    costs = policy_decision_costs(results)
+    costs = policy_decision_costs(os.path.join(results, bench))
     panels = [(label, summary, p) for _, label, summary in runs for p in summary["points"]]
     fig, axes = plt.subplots(len(panels), 2, figsize=(15, 3.4 * len(panels)), squeeze=False)
     lines = ["| floor | target | planner | time (95 % CI) | accuracy (95 % CI) | Δ time vs one step (p t) "
@@ -695,8 +703,8 @@ def pouct_ablation(results):
             lines.append("| " + " | ".join(cells) + " |")
     fig.suptitle("The field's planner (POUCT) beside ours, on the same paired trials (the paper's simulation)\n"
                  "error bars: 95 % CI of the mean over the paired trials", fontsize=11)
-    save(fig, results, "ablation_pouct")
-    path = os.path.join(results, "figures", "ablation_pouct.md")
+    save(fig, results, spec.name)
+    path = os.path.join(results, "figures", spec.name + ".md")
     write_text(path, "\n".join(lines) + "\n")
     print(f"plot: wrote {path}")
 
@@ -707,11 +715,11 @@ KERNELS = [("one_step", "one step (ours)"), ("kernel", "learned kernel, 1 : 0.24
            ("kernel_radius0", "the recipe's radius 0 (centre alone)")]
 
 
-def kernel_ablation(results):
+def kernel_ablation(results, spec):
     """The learned kernel beside kernels of the same form with other neighbour weights
     (configs/ablation_kernel.json): a markdown table, with the time a scene takes, which falls to
     the scene's own time when the robot keeps looking from where it stands."""
-    summary = load(results, "ablation_kernel")
+    summary = load(results, spec.inputs[0])
     if not summary:
         return
     st = summary["points"][0]["strategies"]
@@ -728,7 +736,7 @@ def kernel_ablation(results):
         lines.append(f"| {label} | {t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}] | {n['mean']:.1f} "
                      f"| {t['mean'] / n['mean']:.2f} | {a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}] "
                      f"| {delta} |")
-    path = os.path.join(results, "figures", "ablation_kernel.md")
+    path = os.path.join(results, "figures", spec.name + ".md")
     write_text(path, "\n".join(lines) + "\n")
     print(f"plot: wrote {path}")
 
@@ -743,11 +751,11 @@ def budgets_of(by):
     return sorted({b for points in by.values() for b in points})
 
 
-def pouct_convergence(results):
+def pouct_convergence(results, spec):
     """POUCT's first looks on small floors against the exact values of its episodes
     (`aspomdp pouct-convergence`): the share of searches that choose the exact best look and
     the mean regret, by simulation budget, for each setting."""
-    path = os.path.join(results, "pouct_convergence", "decisions.csv")
+    path = os.path.join(results, spec.inputs[0])
     if not os.path.isfile(path):
         return
     by = {}  # (problem, setting) -> simulations -> [right count, regret sum, n]
@@ -791,13 +799,13 @@ def pouct_convergence(results):
             right, n = sum(c[0] for c in here), sum(c[2] for c in here)
             cells.append(f"{right / n:.2f} / {sum(c[1] for c in here) / n:.3f}" if n else "–")
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
-    write_text(os.path.join(results, "figures", "pouct_convergence.md"),
+    write_text(os.path.join(results, "figures", spec.name + ".md"),
                "Share of searches choosing the exact best first look / mean regret, over the floors, by "
                "simulations a decision\n\n" + "\n".join(lines) + "\n")
     fig.suptitle("POUCT against the exact values of its own episodes (expectimax, 4 scenes ahead), "
                  f"{seeds} searches a point\n"
                  "aspomdp pouct-convergence (experiments/pouct_convergence.cpp)", fontsize=10)
-    save(fig, results, "pouct_convergence")
+    save(fig, results, spec.name)
 
 
 # The world's perception x the robot's look model, each cell paired on the same trials:
@@ -853,13 +861,13 @@ def table1_cell(summary, suffix):
     return factors
 
 
-def looks_2x2(results):
+def looks_2x2(results, spec):
     """The world's perception x the robot's look model: Fig. 5 at all knowledge, Table I and
     Fig. 7, each cell on the same paired trials; a figure and a markdown table."""
-    runs = {name: load(results, name) for cell in LOOKS_CELLS for name in (*cell[1:4], ALL_TARGETS[cell[3]])}
+    runs = {name: load(results, name) for name in spec.inputs}
     if any(v is None for v in runs.values()):
         return
-    trials = {run: read_rows(results, run, "looks_2x2") for run in dict.fromkeys(cell[1] for cell in LOOKS_CELLS)}
+    trials = {run: read_rows(results, run, spec.name) for run in dict.fromkeys(cell[1] for cell in LOOKS_CELLS)}
     if any(v is None for v in trials.values()):
         return
     header = ["world / robot", "Fig. 5 accuracy at 100 (95 % CI)", "at 1000", "exact cell at 1000",
@@ -926,8 +934,8 @@ def looks_2x2(results):
     n7 = runs[LOOKS_CELLS[0][2]]["points"][0]["strategies"]["baseline"]["time"]["n"]
     fig.suptitle(f"World perception x robot look model (paired trials: Fig. 5 {n5}, Table I {n1} per target, Fig. 7 {n7})",
                  fontsize=10)
-    save(fig, results, "looks_2x2")
-    out = os.path.join(results, "figures", "looks_2x2.md")
+    save(fig, results, spec.name)
+    out = os.path.join(results, "figures", spec.name + ".md")
     write_text(out, "World perception x robot look model, paired on the same trials (learned: configs/*_correlated.json; "
                f"camera: configs/*_camera.json). Fig. 5: ASP+POMDP, all knowledge, {n5} trials; Table I: {n1} trials per "
                f"target (the mean over all targets: 100 per target), factors of the same robot's ASP+POMDP time (the heuristic has no look model); Fig. 7: {n7} trials "
@@ -967,20 +975,20 @@ def chosen_value(summary, axis):
 CHOSEN_STYLE = dict(color="tab:green", linestyle="-.", linewidth=1.2)
 
 
-def sensitivity_time(results):
+def sensitivity_time(results, spec):
     """Fig. 5's all-knowledge accuracy at 100 units, and the share of trials the limit cuts,
     against each time value we chose, the other two at the reproduction's values."""
-    s = load(results, "sensitivity_time")
+    s = load(results, spec.inputs[0])
     if not s:
         return
-    rows = read_rows(results, "sensitivity_time")
+    rows = read_rows(results, spec.inputs[0])
     if rows is None:
         return
     chosen = {axis: chosen_value(s, axis) for axis in ("move_time", "scene_time", "operator_time_scale")}
     unknown = [a for a, v in chosen.items() if v is None]
     if unknown:  # each panel is the slice through the chosen values: without one, none is drawn
-        print(f"plot: sensitivity_time: our value of {', '.join(unknown)} is in neither its settings nor its "
-              "domain, and aspomdp parameters did not run; skipping sensitivity_time")
+        print(f"plot: {spec.name}: our value of {', '.join(unknown)} is in neither its settings nor its "
+              f"domain, and aspomdp parameters did not run; skipping {spec.name}")
         return
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), sharey=True)
     for ax, (axis, label) in zip(axes, [("move_time", "move time (per cell)"), ("scene_time", "scene time"),
@@ -1010,7 +1018,7 @@ def sensitivity_time(results):
                title=ci_note(summary_counts(s, {"asp_pomdp"}, {"accuracy"})), title_fontsize=8)
     n = s["points"][0]["strategies"]["asp_pomdp"]["accuracy"]["n"]
     fig.suptitle(f"Fig. 5 at all knowledge, 100 units, against the time values (n = {n} a point)", fontsize=10)
-    save(fig, results, "sensitivity_time")
+    save(fig, results, spec.name)
 
 
 # Any other experiment: a user's own sweep, drawn from its summary.json alone.
@@ -1311,21 +1319,62 @@ def plot_experiment(folder, out_dir):
         (plot_single_point if single else plot_sweep)(summary, experiment, metric, out_dir)
 
 
-def independent_world(draw, name):
-    return lambda results: draw(results, name + "_independent", INDEPENDENT)
+class Figure(typing.NamedTuple):
+    """A row of FIGURES."""
+
+    name: str  # figures/NAME.png, and figures/NAME.md beside a table
+    inputs: tuple  # what it reads in RESULTS: runs (RESULTS/RUN/) or files, as its drawing uses them
+    draw: typing.Callable  # draw(results, the row)
+    world: str = ""  # the paper's figure again in another world: the title says which
+
+
+# The runs of looks_2x2, in the order its cells name them.
+LOOKS_RUNS = tuple(dict.fromkeys(name for cell in LOOKS_CELLS for name in (*cell[1:4], ALL_TARGETS[cell[3]])))
+BENCH = "bench/bench_search.json"  # the policies' decision costs (scripts/bench)
+
+# Every figure of the paper's experiments and of ours beside them, in the order they are drawn:
+# the paper's simulation (classes clustered in rooms), the independent world, the camera world,
+# then the sensitivity runs, the ablations and the worlds x look models.
+FIGURES = [
+    Figure("fig4", ("fig4",), fig4),
+    Figure("fig5", ("fig5",), fig5),
+    Figure("fig6", ("fig6",), fig6),
+    Figure("fig7", ("fig7",), fig7),
+    Figure("fig7_office", ("fig7_office",), fig7_office),
+    Figure("fig7_misspecified", ("fig7_misspecified",), fig7_misspecified),
+    Figure("fig8", ("fig8",), fig8),
+    Figure("ablation_reuse", ("ablation_reuse",), ablation),
+    Figure("ablation_trust", ("ablation_trust",), ablation_trust),
+    Figure("table1", ("table1",), table1),
+    Figure("fig4_independent", ("fig4_independent",), fig4, INDEPENDENT),
+    Figure("fig5_independent", ("fig5_independent",), fig5, INDEPENDENT),
+    Figure("fig6_independent", ("fig6_independent",), fig6, INDEPENDENT),
+    Figure("fig8_independent", ("fig8_independent",), fig8, INDEPENDENT),
+    Figure("ablation_reuse_independent", ("ablation_reuse_independent",), ablation, INDEPENDENT),
+    Figure("table1_independent", ("table1_independent",), table1, INDEPENDENT),
+    Figure("fig7_independent", ("fig7_independent",), fig7, INDEPENDENT),
+    Figure("fig5_camera", ("fig5_camera",), fig5, CAMERA),
+    Figure("table1_camera", ("table1_camera",), table1, CAMERA),
+    Figure("fig7_camera", ("fig7_camera",), fig7, CAMERA),
+    Figure("sensitivity", ("sensitivity_cluster", "sensitivity_history", "sensitivity_camera"), sensitivity),
+    Figure("sensitivity_time", ("sensitivity_time",), sensitivity_time),
+    Figure("ablation_policy", ("ablation_policy", "ablation_policy_office", "table1_policy", BENCH), policy_ablation),
+    Figure("ablation_pouct", ("ablation_pouct", "ablation_pouct_office", BENCH), pouct_ablation),
+    Figure("ablation_kernel", ("ablation_kernel",), kernel_ablation),
+    Figure("pouct_convergence", ("pouct_convergence/decisions.csv",), pouct_convergence),
+    Figure("looks_2x2", LOOKS_RUNS, looks_2x2),
+]
+
+
+def draw_figure(results, name):
+    """One figure of FIGURES, by name."""
+    spec = next(f for f in FIGURES if f.name == name)
+    spec.draw(results, spec)
 
 
 def draw_paper(results):
-    clustered = (fig4, fig5, fig6, fig7, fig7_office, fig7_misspecified, fig8, ablation, ablation_trust, table1)
-    independent = [independent_world(draw, name) for draw, name in
-                   [(fig4, "fig4"), (fig5, "fig5"), (fig6, "fig6"), (fig8, "fig8"), (ablation, "ablation_reuse"),
-                    (table1, "table1")]]
-    independent.append(lambda r: fig7(r, "fig7_independent", "Fig. 7: metareasoning, tau- = 0.7" + INDEPENDENT))
-    camera = [lambda r: fig5(r, "fig5_camera", " (camera world)"), lambda r: table1(r, "table1_camera", " (camera world)"),
-              lambda r: fig7(r, "fig7_camera", "Fig. 7: metareasoning, tau- = 0.7 (camera world)")]
-    for draw in (*clustered, *independent, *camera, sensitivity, sensitivity_time, policy_ablation, pouct_ablation,
-                 kernel_ablation, pouct_convergence, looks_2x2):
-        draw(results)
+    for spec in FIGURES:
+        spec.draw(results, spec)
 
 
 def main():

@@ -371,6 +371,23 @@ def legend_texts(fig):
             for t in [legend.get_title(), *legend.get_texts()]]
 
 
+class FigureTable(unittest.TestCase):
+    """FIGURES names each figure once, and reads only runs the reproduction makes (or files it
+    writes): a figure's input misspelt would be skipped as a run not made."""
+
+    def test_every_input_is_a_run_of_the_reproduction(self):
+        module, _ = load_script()
+        paper = module.paper_experiments()
+        names = [spec.name for spec in module.FIGURES]
+        self.assertEqual(len(names), len(set(names)))
+        for spec in module.FIGURES:
+            for name in spec.inputs:
+                self.assertTrue(name in paper or "/" in name, f"{spec.name} reads {name}")
+        read = {name for spec in module.FIGURES for name in spec.inputs}
+        # Table I over every target is read by scripts/claims alone, except in looks_2x2's worlds.
+        self.assertEqual(paper - read, {"table1_all_targets", "table1_all_targets_independent"})
+
+
 class FiguresExplainThemselves(unittest.TestCase):
     """What a reader needs is on the figures: what the error bars are and their n, every drawn
     series in a legend, and the sensitivity figures' legends clear of their panels."""
@@ -380,9 +397,9 @@ class FiguresExplainThemselves(unittest.TestCase):
         cls.tmp = tempfile.mkdtemp(prefix="plot_figures_legends_")
         write_results(cls.tmp)
         cls.module, cls.kept = load_script()
-        for draw in ("fig4", "fig5", "fig6", "fig7", "fig8", "ablation", "ablation_trust", "sensitivity",
+        for name in ("fig4", "fig5", "fig6", "fig7", "fig8", "ablation_reuse", "ablation_trust", "sensitivity",
                      "sensitivity_time"):
-            getattr(cls.module, draw)(cls.tmp)
+            cls.module.draw_figure(cls.tmp, name)
 
     @classmethod
     def tearDownClass(cls):
@@ -446,9 +463,9 @@ class FiguresExplainThemselves(unittest.TestCase):
             summary["config"].setdefault("settings", {})["scene_time"] = 0.4  # the experiment's own, over the domain's 0.2
             with open(path, "w") as f:
                 json.dump(summary, f)
-            self.module.sensitivity_time(results)
+            self.module.draw_figure(results, "sensitivity_time")
             self.assertEqual(self.kept["sensitivity_time"].axes[1].get_xlabel(), "scene time (ours: 0.4)")
-            self.module.sensitivity_time(self.tmp)  # the other tests' figure back
+            self.module.draw_figure(self.tmp, "sensitivity_time")  # the other tests' figure back
 
     def test_sensitivity_legends_are_outside_the_panels(self):
         for name in ("sensitivity", "sensitivity_time"):
