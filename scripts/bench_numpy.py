@@ -51,6 +51,7 @@ def eq6_update(n):
         belief = belief * likelihood
         belief /= belief.sum()
         likelihood[fov] = outside
+
     return median_seconds(update)
 
 
@@ -70,6 +71,7 @@ def eq6_local(n):
         after = before * ratio
         weights[fov] = after
         total += float(after.sum() - before.sum())
+
     return median_seconds(update)
 
 
@@ -106,6 +108,7 @@ def gain_scan(n):
         given = centre * entropy[0] + edge * entropy[1] + corner * entropy[2] + rest * empty
         value = (h(p_present) - given) / (walk + 1.0)
         return int(np.argmax(value))
+
     return median_seconds(scan)
 
 

@@ -51,6 +51,7 @@ import numpy as np
 import pandas as pd
 
 from results_dir import REPOSITORY, results_dir
+
 # InputError: a results directory or tool that cannot be read, or claims.md that cannot be
 # written. The whole table is refused, where a missing run only leaves its claims "not run"
 # (measure() does not catch it).
@@ -68,7 +69,9 @@ def run_cli(*args):
     try:
         done = subprocess.run([CLI, *args], capture_output=True, text=True)
     except OSError as e:
-        raise InputError(f"{CLI}: cannot run it ({e.strerror}); build it with scripts/build or set ASPOMDP_CLI")
+        raise InputError(
+            f"{CLI}: cannot run it ({e.strerror}); build it with scripts/build or set ASPOMDP_CLI"
+        )
     if done.returncode != 0:
         lines = done.stderr.strip().splitlines() or [f"exit code {done.returncode}"]
         raise InputError(f"aspomdp {args[0]} failed: {lines[-1]}")
@@ -94,20 +97,32 @@ def read_summary(path):
     except FileNotFoundError:
         raise
     except json.JSONDecodeError as e:
-        raise InputError(f"{path}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg} (a truncated file?)")
+        raise InputError(
+            f"{path}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg} (a truncated file?)"
+        )
     except (OSError, ValueError) as e:
         raise InputError(f"{path}: cannot read it ({getattr(e, 'strerror', None) or e})")
     if not isinstance(summary, dict):
-        raise InputError(f"{path}: not an aspomdp summary (a JSON {type(summary).__name__}, not an object)")
+        raise InputError(
+            f"{path}: not an aspomdp summary (a JSON {type(summary).__name__}, not an object)"
+        )
     for key in ("points", "pairs"):
         if not isinstance(summary.get(key), list):
-            raise InputError(f"{path}: not an aspomdp summary (no \"{key}\" list)")
+            raise InputError(f'{path}: not an aspomdp summary (no "{key}" list)')
     for p in summary["points"]:
-        if not (isinstance(p, dict) and isinstance(p.get("point"), dict) and isinstance(p.get("strategies"), dict)):
-            raise InputError(f"{path}: not an aspomdp summary (a point without \"point\" and \"strategies\")")
+        if not (
+            isinstance(p, dict)
+            and isinstance(p.get("point"), dict)
+            and isinstance(p.get("strategies"), dict)
+        ):
+            raise InputError(
+                f'{path}: not an aspomdp summary (a point without "point" and "strategies")'
+            )
     for q in summary["pairs"]:
-        if not (isinstance(q, dict) and isinstance(q.get("a"), str) and isinstance(q.get("b"), str)):
-            raise InputError(f"{path}: not an aspomdp summary (a pair without \"a\" and \"b\")")
+        if not (
+            isinstance(q, dict) and isinstance(q.get("a"), str) and isinstance(q.get("b"), str)
+        ):
+            raise InputError(f'{path}: not an aspomdp summary (a pair without "a" and "b")')
     return summary
 
 
@@ -120,19 +135,25 @@ def read_trials(path):
             if f.tell() > 0:
                 f.seek(-1, os.SEEK_END)
                 if f.read(1) != b"\n":
-                    raise InputError(f"{path}: its last line is cut short (no newline at its end): a truncated file?")
+                    raise InputError(
+                        f"{path}: its last line is cut short (no newline at its end): a truncated file?"
+                    )
         return pd.read_csv(path)
     except FileNotFoundError:
         raise
     except (OSError, ValueError, pd.errors.ParserError) as e:
-        raise InputError(f"{path}: cannot read it ({getattr(e, 'strerror', None) or str(e).strip().splitlines()[0]})")
+        raise InputError(
+            f"{path}: cannot read it ({getattr(e, 'strerror', None) or str(e).strip().splitlines()[0]})"
+        )
 
 
 def check_metric(metric, paired=False):
     """A claim reads only what summary.json holds: a metric of the table, paired where it pairs."""
     table = metric_table()
     if metric not in table:
-        raise KeyError(f"{metric!r} is not a metric of summary.json (aspomdp metrics: {', '.join(table)})")
+        raise KeyError(
+            f"{metric!r} is not a metric of summary.json (aspomdp metrics: {', '.join(table)})"
+        )
     if paired and not table[metric]["paired"]:
         raise KeyError(f"{metric!r} has no paired tests in summary.json (aspomdp metrics)")
 
@@ -158,7 +179,9 @@ class Est:
         return Est(value, value - half, value + half, min(self.n, other.n))
 
     def missing(self):
-        return self.value is None or any(isinstance(x, float) and math.isnan(x) for x in (self.value, self.lo, self.hi))
+        return self.value is None or any(
+            isinstance(x, float) and math.isnan(x) for x in (self.value, self.lo, self.hi)
+        )
 
 
 def as_est(x):
@@ -178,7 +201,9 @@ def worst(*verdicts):
     """A claim of several parts: any part that differs, else any undecided, else any close."""
     chosen = max(verdicts, key=lambda v: RANK[kind(v)])
     if kind(chosen) == UNDECIDED:  # the part with the fewest trials is the one to extend
-        return min((v for v in verdicts if kind(v) == UNDECIDED), key=lambda v: int(v.rsplit(" ", 1)[1]))
+        return min(
+            (v for v in verdicts if kind(v) == UNDECIDED), key=lambda v: int(v.rsplit(" ", 1)[1])
+        )
     return chosen
 
 
@@ -195,9 +220,17 @@ def near(ours, paper, tolerance):
         return DIFFERS
 
     def at(gap):
-        return HOLDS if gap <= tolerance + 1e-12 else CLOSE if gap <= 2 * tolerance + 1e-12 else DIFFERS
+        return (
+            HOLDS
+            if gap <= tolerance + 1e-12
+            else CLOSE
+            if gap <= 2 * tolerance + 1e-12
+            else DIFFERS
+        )
 
-    nearest = 0.0 if ours.lo <= paper <= ours.hi else min(abs(ours.lo - paper), abs(ours.hi - paper))
+    nearest = (
+        0.0 if ours.lo <= paper <= ours.hi else min(abs(ours.lo - paper), abs(ours.hi - paper))
+    )
     farthest = max(abs(ours.lo - paper), abs(ours.hi - paper))
     return over((at(nearest), at(farthest)), ours.n)
 
@@ -270,13 +303,15 @@ def ratio_est(a, b):
 
 
 def fmt_est(e, digits=3, scale=1.0, unit=""):
-    """"0.931 [0.924, 0.938]": the value and its 95 % interval."""
+    """ "0.931 [0.924, 0.938]": the value and its 95 % interval."""
     e = as_est(e)
     if e.missing():
         return "–"
     if e.lo == e.hi:
         return f"{scale * e.value:.{digits}f}{unit}"
-    return f"{scale * e.value:.{digits}f}{unit} [{scale * e.lo:.{digits}f}, {scale * e.hi:.{digits}f}]"
+    return (
+        f"{scale * e.value:.{digits}f}{unit} [{scale * e.lo:.{digits}f}, {scale * e.hi:.{digits}f}]"
+    )
 
 
 class Reading:
@@ -307,7 +342,7 @@ def _renaming(names, robot, point):
     out = {}
     for n in names:
         if robot and n.endswith(robot):
-            out[n] = n[:-len(robot)]
+            out[n] = n[: -len(robot)]
         elif not (robot and n + robot in names):
             out[n] = n
     if point:
@@ -323,7 +358,9 @@ def run_folder(reading, name):
     if point and name in point["experiments"]:
         return os.path.join(point["folder"], name)
     if point and name in point["read"]:
-        return os.path.join(reading.results, point["read"][name])  # another of the results' own runs
+        return os.path.join(
+            reading.results, point["read"][name]
+        )  # another of the results' own runs
     return os.path.join(reading.results, name)
 
 
@@ -336,11 +373,19 @@ def same(value, wanted):
 def read_run(reading, name):
     reading.opened.add(name)
     folder = run_folder(reading, name)
-    stamps = tuple(os.stat(os.path.join(folder, f)).st_mtime_ns if os.path.exists(os.path.join(folder, f)) else None
-                   for f in ("summary.json", "trials.csv"))
+    stamps = tuple(
+        os.stat(os.path.join(folder, f)).st_mtime_ns
+        if os.path.exists(os.path.join(folder, f))
+        else None
+        for f in ("summary.json", "trials.csv")
+    )
     point = reading.point
-    key = (folder, stamps, reading.robot,
-           tuple(sorted(point["strategies"].items())) if point else ())
+    key = (
+        folder,
+        stamps,
+        reading.robot,
+        tuple(sorted(point["strategies"].items())) if point else (),
+    )
     if key not in reading.runs:
         reading.runs[key] = Run(folder, name, reading.robot, point)
     run = reading.runs[key]
@@ -358,9 +403,14 @@ class Run:
         names = {k for p in self.summary["points"] for k in p["strategies"]}
         self.renaming = _renaming(names, robot, point)
         for p in self.summary["points"]:
-            p["strategies"] = {self.renaming[k]: v for k, v in p["strategies"].items() if k in self.renaming}
-        self.summary["pairs"] = [dict(q, a=self.renaming[q["a"]], b=self.renaming[q["b"]]) for q in self.summary["pairs"]
-                                 if q["a"] in self.renaming and q["b"] in self.renaming]
+            p["strategies"] = {
+                self.renaming[k]: v for k, v in p["strategies"].items() if k in self.renaming
+            }
+        self.summary["pairs"] = [
+            dict(q, a=self.renaming[q["a"]], b=self.renaming[q["b"]])
+            for q in self.summary["pairs"]
+            if q["a"] in self.renaming and q["b"] in self.renaming
+        ]
         self._rows = None
 
     @property
@@ -462,6 +512,7 @@ def interpolate(curve, x):
 # Each takes a results directory and a world suffix ("", "_independent" or "_camera") and
 # returns (what we measured, verdict).
 
+
 def fig4_all_knowledge(r, w):
     top1 = read_run(r, "fig4" + w).est("asp_no_defaults", "top1_correct", knowledge=1.0)
     return f"top-1 {fmt_est(top1)}", near(top1, 1.0, 0.05)
@@ -475,8 +526,10 @@ def fig4_falls_with_less_knowledge(r, w):
     steps_ok = all(b.value >= a.value - 0.02 for a, b in zip(top1, top1[1:]))
     verdict = worst(HOLDS if steps_ok else DIFFERS, above(top1[-1] - top1[0], 0.1))
     mid = len(top1) // 2
-    return (f"top-1 {fmt_est(top1[0])} at 0 % → {fmt(top1[mid].value)} at {levels[mid]:.0%} → {fmt_est(top1[-1])} "
-            f"at 100 %"), verdict
+    return (
+        f"top-1 {fmt_est(top1[0])} at 0 % → {fmt(top1[mid].value)} at {levels[mid]:.0%} → {fmt_est(top1[-1])} "
+        f"at 100 %"
+    ), verdict
 
 
 def fig4_forty_top1(r, w):
@@ -516,28 +569,36 @@ def fig4_defaults_help(r, w):
 
 def fig4_defaults_grow(r, w):
     run = read_run(r, "fig4" + w)
-    low, high = run.est("asp_defaults", "top1_correct", knowledge=0.0), run.est("asp_defaults", "top1_correct", knowledge=1.0)
+    low, high = run.est("asp_defaults", "top1_correct", knowledge=0.0), run.est(
+        "asp_defaults", "top1_correct", knowledge=1.0
+    )
     return f"{fmt_est(low)} → {fmt_est(high)}", direction(high - low)
 
 
 def fig5_accuracy_up(r, w):
     run = read_run(r, "fig5" + w)
     diff, p = run.pair_est("asp_pomdp", "pomdp_only", "accuracy", knowledge=0.4, time_limit=100)
-    return (f"at 40 %, 100 units: {fmt(run.mean('asp_pomdp', 'accuracy', knowledge=0.4, time_limit=100))} vs "
-            f"{fmt(run.mean('pomdp_only', 'accuracy', knowledge=0.4, time_limit=100))}, difference {fmt_est(diff)} "
-            f"(p_t {fmt_p(p)})"), direction(diff, equivalence=0.05)
+    return (
+        f"at 40 %, 100 units: {fmt(run.mean('asp_pomdp', 'accuracy', knowledge=0.4, time_limit=100))} vs "
+        f"{fmt(run.mean('pomdp_only', 'accuracy', knowledge=0.4, time_limit=100))}, difference {fmt_est(diff)} "
+        f"(p_t {fmt_p(p)})"
+    ), direction(diff, equivalence=0.05)
 
 
 def fig5_time_down(r, w):
     run = read_run(r, "fig5" + w)
     long_limit = max(run.values("time_limit"))
-    diff, p = first_pairs_p(run, "asp_pomdp", "pomdp_only", "time", 1000, knowledge=0.4, time_limit=long_limit)
+    diff, p = first_pairs_p(
+        run, "asp_pomdp", "pomdp_only", "time", 1000, knowledge=0.4, time_limit=long_limit
+    )
     # The paper's p at its own 1000 trials: read at ours, the first 1000 pairs.
     verdict = HOLDS if diff < 0 and p < 1e-24 else CLOSE if diff < 0 and p < 0.05 else DIFFERS
     whole = run.pair_est("asp_pomdp", "pomdp_only", "time", knowledge=0.4, time_limit=long_limit)[0]
-    return (f"{fmt(run.mean('asp_pomdp', 'time', knowledge=0.4, time_limit=long_limit), 1)} vs "
-            f"{fmt(run.mean('pomdp_only', 'time', knowledge=0.4, time_limit=long_limit), 1)} units "
-            f"(difference {fmt_est(whole, 1)}); first 1000 pairs p_t {fmt_p(p)}"), verdict
+    return (
+        f"{fmt(run.mean('asp_pomdp', 'time', knowledge=0.4, time_limit=long_limit), 1)} vs "
+        f"{fmt(run.mean('pomdp_only', 'time', knowledge=0.4, time_limit=long_limit), 1)} units "
+        f"(difference {fmt_est(whole, 1)}); first 1000 pairs p_t {fmt_p(p)}"
+    ), verdict
 
 
 def fig5_steadily(r, w):
@@ -567,17 +628,28 @@ def fig5_all_knowledge(r, w):
     run = read_run(r, "fig5" + w)
     acc = run.est("asp_pomdp", "accuracy", knowledge=1.0, time_limit=100)
     rows = run.rows
-    rows = rows[(rows.strategy == "asp_pomdp") & ((rows.knowledge - 1.0).abs() < 1e-9) & (rows.time_limit == 100)]
+    rows = rows[
+        (rows.strategy == "asp_pomdp")
+        & ((rows.knowledge - 1.0).abs() < 1e-9)
+        & (rows.time_limit == 100)
+    ]
     wrong = rows[rows.error_cells > 1e-9]
     neighbour = share_est(wrong.error_cells <= 1.5)
     timed_out = (rows.terminated_by == "time_limit").mean()
     # Both parts: the accuracy, and that the errors are a neighbouring cell's ("close to the
     # edge of two or more cells"): at least 90 % of the wrong answers one cell off.
-    edges = over(tuple(HOLDS if x >= 0.9 else CLOSE if x >= 0.75 else DIFFERS for x in (neighbour.lo, neighbour.hi)),
-                 neighbour.n)
+    edges = over(
+        tuple(
+            HOLDS if x >= 0.9 else CLOSE if x >= 0.75 else DIFFERS
+            for x in (neighbour.lo, neighbour.hi)
+        ),
+        neighbour.n,
+    )
     verdict = worst(near(acc, 0.96, 0.05), edges)
-    return (f"{fmt_est(acc)}; {100 * len(wrong) / len(rows):.0f} % of trials wrong, {fmt_est(neighbour, 0, 100, ' %')} of those "
-            f"a neighbour cell; {100 * timed_out:.0f} % at the limit"), verdict
+    return (
+        f"{fmt_est(acc)}; {100 * len(wrong) / len(rows):.0f} % of trials wrong, {fmt_est(neighbour, 0, 100, ' %')} of those "
+        f"a neighbour cell; {100 * timed_out:.0f} % at the limit"
+    ), verdict
 
 
 def fig6_within_four(run, strategy):
@@ -589,22 +661,29 @@ def fig6_share(strategy, paper):
     def claim(r, w):
         share = share_est(fig6_within_four(read_run(r, "fig6" + w), strategy))
         return fmt_est(share, 1, 100, " %") + f" (n = {share.n})", near(share, paper, 0.05)
+
     return claim
 
 
 def fig6_beats(a, b):
     """Fig. 6's "better": more trials within 4 cells, and a smaller error, beyond noise (paired);
     a difference within 0.05 of the share (the tolerance) is none the figure could show."""
+
     def claim(r, w):
         run = read_run(r, "fig6" + w)
         errors = run.paired("error_cells")
         within = (errors <= 4).astype(float)
         share = mean_est(within[a] - within[b])
         diff, p = run.pair_est(a, b, "error_cells")
-        verdict = worst(direction(share, equivalence=0.05),
-                        direction(-diff, equivalence=0.15 * run.mean(b, "error_cells")))
-        return (f"≤ 4 cells {100 * within[a].mean():.1f} % vs {100 * within[b].mean():.1f} % (difference "
-                f"{fmt_est(share, 1, 100, ' points')}); error {fmt_est(diff, 2)} cells, p_t {fmt_p(p)}"), verdict
+        verdict = worst(
+            direction(share, equivalence=0.05),
+            direction(-diff, equivalence=0.15 * run.mean(b, "error_cells")),
+        )
+        return (
+            f"≤ 4 cells {100 * within[a].mean():.1f} % vs {100 * within[b].mean():.1f} % (difference "
+            f"{fmt_est(share, 1, 100, ' points')}); error {fmt_est(diff, 2)} cells, p_t {fmt_p(p)}"
+        ), verdict
+
     return claim
 
 
@@ -612,8 +691,11 @@ def fig6_p(a, b):
     def claim(r, w):
         run = read_run(r, "fig6" + w)
         diff, p = run.pair_est(a, b, "error_cells")
-        return (f"p_t {fmt_p(p)} (error {fmt_est(diff, 2)} cells)",
-                reported_p(-diff, p, equivalence=0.15 * run.mean(b, "error_cells")))
+        return (
+            f"p_t {fmt_p(p)} (error {fmt_est(diff, 2)} cells)",
+            reported_p(-diff, p, equivalence=0.15 * run.mean(b, "error_cells")),
+        )
+
     return claim
 
 
@@ -621,10 +703,14 @@ def reuse(r, w):
     run = read_run(r, "ablation_reuse" + w)
     da, pa = run.pair_est("reuse", "discard", "accuracy")
     dt, pt = run.pair_est("reuse", "discard", "time")
-    return (f"accuracy {fmt(run.mean('reuse', 'accuracy'))} vs {fmt(run.mean('discard', 'accuracy'))} (difference "
-            f"{fmt_est(da)}, p {fmt_p(pa)}), time {fmt(run.mean('reuse', 'time'), 1)} vs "
-            f"{fmt(run.mean('discard', 'time'), 1)} (difference {fmt_est(dt, 1)}, p {fmt_p(pt)})"), \
-        worst(direction(da, equivalence=0.05), direction(-dt, equivalence=0.15 * run.mean("discard", "time")))
+    return (
+        f"accuracy {fmt(run.mean('reuse', 'accuracy'))} vs {fmt(run.mean('discard', 'accuracy'))} (difference "
+        f"{fmt_est(da)}, p {fmt_p(pa)}), time {fmt(run.mean('reuse', 'time'), 1)} vs "
+        f"{fmt(run.mean('discard', 'time'), 1)} (difference {fmt_est(dt, 1)}, p {fmt_p(pt)})"
+    ), worst(
+        direction(da, equivalence=0.05),
+        direction(-dt, equivalence=0.15 * run.mean("discard", "time")),
+    )
 
 
 APPROACHES = ("expectation", "upper_bound", "sampling")
@@ -643,7 +729,9 @@ class Curves:
         for t in self.limits:
             at = rows[(rows.time_limit - t).abs() < 1e-9]
             time_ = at.pivot(index="trial", columns="strategy", values="time").sort_index()
-            accuracy = at.pivot(index="trial", columns="strategy", values="accuracy").sort_index()[time_.columns]
+            accuracy = at.pivot(index="trial", columns="strategy", values="accuracy").sort_index()[
+                time_.columns
+            ]
             self.arrays.append((t, list(time_.columns), time_.to_numpy(), accuracy.to_numpy()))
         self.n = len(self.arrays[-1][2])
         self._resampled = None
@@ -664,8 +752,12 @@ class Curves:
         value = statistic(self.means())
         if self._resampled is None:
             rng = np.random.default_rng(1)
-            self._resampled = [self.means(rng.integers(0, self.n, self.n)) for _ in range(BOOTSTRAP)]
-        draws = np.asarray([float("nan") if x is None else x for x in map(statistic, self._resampled)])
+            self._resampled = [
+                self.means(rng.integers(0, self.n, self.n)) for _ in range(BOOTSTRAP)
+            ]
+        draws = np.asarray(
+            [float("nan") if x is None else x for x in map(statistic, self._resampled)]
+        )
         if value is None or np.isnan(draws).mean() > 0.025:
             return Est(float("nan") if value is None else value, float("nan"), float("nan"), self.n)
         lo, hi = np.nanpercentile(draws, [2.5, 97.5])
@@ -740,8 +832,13 @@ def fig7_order(r, w):
         verdicts.append(direction(run.pair_est(high, low, "accuracy", time_limit=largest)[0]))
     t = {a: run.mean(a, "time", time_limit=largest) for a in order}
     acc = {a: run.mean(a, "accuracy", time_limit=largest) for a in order}
-    return ("time " + " < ".join(fmt(t[a], 1) for a in order) + ", accuracy " + " < ".join(fmt(acc[a]) for a in order) +
-            " (expectation, sampling, upper bound; each step a paired difference)"), worst(*verdicts)
+    return (
+        "time "
+        + " < ".join(fmt(t[a], 1) for a in order)
+        + ", accuracy "
+        + " < ".join(fmt(acc[a]) for a in order)
+        + " (expectation, sampling, upper bound; each step a paired difference)"
+    ), worst(*verdicts)
 
 
 def fig7_variance_pays(r, w):
@@ -757,8 +854,11 @@ def fig7_variance_pays(r, w):
     m = curves.means()
     gains = {a: curve_gain(m, limits, a, largest) for a in APPROACHES}
     est = curves.est(margin)
-    return (", ".join(f"{a} {gains[a]:+.3f}" for a in APPROACHES) + f" over the baseline's curve; the worse of "
-            f"sampling and upper bound over expectation {fmt_est(est)}"), direction(est, equivalence=0.05)
+    return (
+        ", ".join(f"{a} {gains[a]:+.3f}" for a in APPROACHES)
+        + f" over the baseline's curve; the worse of "
+        f"sampling and upper bound over expectation {fmt_est(est)}"
+    ), direction(est, equivalence=0.05)
 
 
 SETS = [(3, 1), (6, 2), (30, 10)]
@@ -772,8 +872,11 @@ def fig8_expectation_flat(r, w):
     run = read_run(r, "fig8" + w)
     times = fig8_times(run, "expectation")
     overlap = max(t["ci95"][0] for t in times) <= min(t["ci95"][1] for t in times)
-    return " / ".join(fmt(t["mean"], 1) for t in times) + f" (each ± {max(t['ci95'][1] - t['mean'] for t in times):.1f})", \
-        HOLDS if overlap else DIFFERS
+    return (
+        " / ".join(fmt(t["mean"], 1) for t in times)
+        + f" (each ± {max(t['ci95'][1] - t['mean'] for t in times):.1f})",
+        HOLDS if overlap else DIFFERS,
+    )
 
 
 def fig8_step(run, strategy, before, after):
@@ -782,7 +885,11 @@ def fig8_step(run, strategy, before, after):
     t = {}
     for a, b in (before, after):
         rows = run.rows
-        rows = rows[(rows.strategy == strategy) & ((rows.beta_alpha - a).abs() < 1e-9) & ((rows.beta_beta - b).abs() < 1e-9)]
+        rows = rows[
+            (rows.strategy == strategy)
+            & ((rows.beta_alpha - a).abs() < 1e-9)
+            & ((rows.beta_beta - b).abs() < 1e-9)
+        ]
         t[(a, b)] = rows.set_index("trial").time.sort_index()
     return mean_est(t[after] - t[before])
 
@@ -794,8 +901,11 @@ def fig8_variance_shortens(r, w):
         times = fig8_times(run, s)
         steps = [fig8_step(run, s, a, b) for a, b in zip(SETS, SETS[1:])]
         verdicts += [direction(-d) for d in steps]
-        parts.append(f"{s} {fmt(times[0]['mean'], 1)} → {fmt(times[1]['mean'], 1)} → {fmt(times[2]['mean'], 1)} (steps "
-                     + ", ".join(fmt_est(d, 1) for d in steps) + ")")
+        parts.append(
+            f"{s} {fmt(times[0]['mean'], 1)} → {fmt(times[1]['mean'], 1)} → {fmt(times[2]['mean'], 1)} (steps "
+            + ", ".join(fmt_est(d, 1) for d in steps)
+            + ")"
+        )
     return "; ".join(parts), worst(*verdicts)
 
 
@@ -803,7 +913,9 @@ def fig8_towards_expectation(r, w):
     run = read_run(r, "fig8" + w)
     parts, verdicts = [], []
     for s in ("upper_bound", "sampling"):
-        gaps = [run.pair_est(s, "expectation", "time", beta_alpha=a, beta_beta=b)[0] for a, b in SETS]
+        gaps = [
+            run.pair_est(s, "expectation", "time", beta_alpha=a, beta_beta=b)[0] for a, b in SETS
+        ]
         verdicts.append(direction(gaps[0] - gaps[-1]))
         parts.append(f"{s} − expectation {fmt_est(gaps[0], 1)} → {fmt_est(gaps[-1], 1)}")
     return "; ".join(parts), worst(*verdicts)
@@ -820,12 +932,14 @@ def table1_times(run, target):
 
 def block_share(times, holds):
     """In how many disjoint blocks of BLOCK paired trials `holds(block's times)` is true."""
-    blocks = [times.iloc[i:i + BLOCK] for i in range(0, len(times) - BLOCK + 1, BLOCK)]
+    blocks = [times.iloc[i : i + BLOCK] for i in range(0, len(times) - BLOCK + 1, BLOCK)]
     return sum(bool(holds(b)) for b in blocks), len(blocks)
 
 
 def fmt_blocks(k, n):
-    return f"holds in {k} of {n} blocks of {BLOCK}" if n else f"fewer than {BLOCK} trials: no blocks"
+    return (
+        f"holds in {k} of {n} blocks of {BLOCK}" if n else f"fewer than {BLOCK} trials: no blocks"
+    )
 
 
 def factor(times, strategy):
@@ -843,6 +957,7 @@ def table1_factor(target, strategy, paper):
         if strategy == "heuristic" and "heuristic_asp" in times:
             text += f"; with the answer-set prior {fmt_est(ratio_est(times['heuristic_asp'], times['asp_pomdp'])[0], 2)}"
         return text + f"; {fmt_blocks(k, n)}", near_relative(est, paper)
+
     return claim
 
 
@@ -856,16 +971,23 @@ def table1_order(r, w):
     run = read_run(r, "table1" + w)
     for target in TABLE1_TARGETS:
         times = table1_times(run, target)
-        steps = [mean_est(times["heuristic"] - times["pomdp_only"]), mean_est(times["pomdp_only"] - times["asp_pomdp"])]
+        steps = [
+            mean_est(times["heuristic"] - times["pomdp_only"]),
+            mean_est(times["pomdp_only"] - times["asp_pomdp"]),
+        ]
         verdict = worst(*(direction(d) for d in steps))
         verdicts.append(verdict)
         if kind(verdict) == HOLDS:
             parts.append(f"{target}: yes")
         else:
-            parts.append(f"{target}: heuristic − POMDP only {fmt_est(steps[0], 1)}, POMDP only − ASP+POMDP "
-                         f"{fmt_est(steps[1], 1)} units")
-    k, n = block_share(pd.concat([table1_times(run, t) for t in TABLE1_TARGETS], axis=1, keys=TABLE1_TARGETS),
-                       lambda b: all(in_order(b[t]) for t in TABLE1_TARGETS))
+            parts.append(
+                f"{target}: heuristic − POMDP only {fmt_est(steps[0], 1)}, POMDP only − ASP+POMDP "
+                f"{fmt_est(steps[1], 1)} units"
+            )
+    k, n = block_share(
+        pd.concat([table1_times(run, t) for t in TABLE1_TARGETS], axis=1, keys=TABLE1_TARGETS),
+        lambda b: all(in_order(b[t]) for t in TABLE1_TARGETS),
+    )
     return "; ".join(parts) + f"; both targets in order: {fmt_blocks(k, n)}", worst(*verdicts)
 
 
@@ -877,14 +999,19 @@ def table1_means(r, w):
     for s, paper in (("heuristic", 2.4), ("pomdp_only", 1.6)):
         ratios = [ratio_est(tables[t][s], tables[t]["asp_pomdp"]) for t in targets]
         m = sum(e.value for e, _ in ratios) / len(ratios)
-        half = 1.96 * math.sqrt(sum(v for _, v in ratios)) / len(ratios)  # targets taken as independent
+        half = (
+            1.96 * math.sqrt(sum(v for _, v in ratios)) / len(ratios)
+        )  # targets taken as independent
         means[s] = Est(m, m - half, m + half, min(e.n for e, _ in ratios))
         verdicts.append(near_relative(means[s], paper))
         parts.append(fmt_est(means[s], 2))
 
     def block_holds(block):
-        return all(near_relative(np.mean([factor(block[t], s) for t in targets]), paper) == HOLDS
-                   for s, paper in (("heuristic", 2.4), ("pomdp_only", 1.6)))
+        return all(
+            near_relative(np.mean([factor(block[t], s) for t in targets]), paper) == HOLDS
+            for s, paper in (("heuristic", 2.4), ("pomdp_only", 1.6))
+        )
+
     k, n = block_share(pd.concat([tables[t] for t in targets], axis=1, keys=targets), block_holds)
     return f"{' / '.join(parts)} over {len(targets)} targets; {fmt_blocks(k, n)}", worst(*verdicts)
 
@@ -913,37 +1040,117 @@ def table1_significance(r, w):
 
 
 CLAIMS = [
-    ("Fig. 4", "no defaults, all knowledge: \"it can correctly infer the room location of the target\"", "≈ 1", fig4_all_knowledge),
-    ("Fig. 4", "no defaults: accuracy decreases as knowledge decreases", "yes", fig4_falls_with_less_knowledge),
+    (
+        "Fig. 4",
+        'no defaults, all knowledge: "it can correctly infer the room location of the target"',
+        "≈ 1",
+        fig4_all_knowledge,
+    ),
+    (
+        "Fig. 4",
+        "no defaults: accuracy decreases as knowledge decreases",
+        "yes",
+        fig4_falls_with_less_knowledge,
+    ),
     ("Fig. 4", "no defaults, 40 % knowledge: top-1", "≈ 0.7", fig4_forty_top1),
     ("Fig. 4", "40 % knowledge: the true room in the top two", "≈ 0.9", fig4_forty_top2),
     ("Fig. 4", "defaults improve accuracy, most at small knowledge", "yes", fig4_defaults_help),
-    ("Fig. 4", "with defaults, accuracy grows with knowledge (the figure)", "yes", fig4_defaults_grow),
+    (
+        "Fig. 4",
+        "with defaults, accuracy grows with knowledge (the figure)",
+        "yes",
+        fig4_defaults_grow,
+    ),
     ("Fig. 5", "ASP+POMDP more accurate than POMDP only (100-unit limit)", "yes", fig5_accuracy_up),
     ("Fig. 5", "ASP+POMDP faster; paired test at 40 %, 1000 trials", "p < 1e-24", fig5_time_down),
-    ("Fig. 5", "accuracy steadily improves with knowledge (100 units; 0 % … 100 %)", "yes", fig5_steadily),
-    ("Fig. 5", "all knowledge: accuracy at 100 units, errors at cell edges", "0.96, edges", fig5_all_knowledge),
+    (
+        "Fig. 5",
+        "accuracy steadily improves with knowledge (100 units; 0 % … 100 %)",
+        "yes",
+        fig5_steadily,
+    ),
+    (
+        "Fig. 5",
+        "all knowledge: accuracy at 100 units, errors at cell edges",
+        "0.96, edges",
+        fig5_all_knowledge,
+    ),
     ("Fig. 6", "dynamic KB: error ≤ 4 cells", "≈ 80 %", fig6_share("dynamic_kb", 0.80)),
     ("Fig. 6", "trust factor: error ≤ 4 cells", "66 %", fig6_share("trust_factor", 0.66)),
-    ("Fig. 6", "even the static KB beats the trust factor", "yes", fig6_beats("static_kb", "trust_factor")),
-    ("Fig. 6", "paired p, dynamic KB vs trust factor", "3.9e-69", fig6_p("dynamic_kb", "trust_factor")),
+    (
+        "Fig. 6",
+        "even the static KB beats the trust factor",
+        "yes",
+        fig6_beats("static_kb", "trust_factor"),
+    ),
+    (
+        "Fig. 6",
+        "paired p, dynamic KB vs trust factor",
+        "3.9e-69",
+        fig6_p("dynamic_kb", "trust_factor"),
+    ),
     ("Fig. 6", "paired p, dynamic vs static KB", "1.3e-9", fig6_p("dynamic_kb", "static_kb")),
-    ("Fig. 6", "paired p, static KB vs trust factor", "2.4e-30", fig6_p("static_kb", "trust_factor")),
+    (
+        "Fig. 6",
+        "paired p, static KB vs trust factor",
+        "2.4e-30",
+        fig6_p("static_kb", "trust_factor"),
+    ),
     ("§III-C2", "observation reuse vs discard: higher accuracy, lower time", "yes", reuse),
-    ("Fig. 7", "all three approaches: significantly lower time than the baseline", "yes", fig7_faster),
+    (
+        "Fig. 7",
+        "all three approaches: significantly lower time than the baseline",
+        "yes",
+        fig7_faster,
+    ),
     ("Fig. 7", "… and (indirectly) higher accuracy", "yes", fig7_more_accurate),
     ("Fig. 7", "accuracy 0.85: baseline / sampling", "≈ 85 / ≈ 67 units", fig7_headline),
-    ("Fig. 7", "expectation fastest and least accurate, upper bound slowest and most accurate, sampling between", "yes", fig7_order),
-    ("Fig. 7", "sampling and upper bound perform better (they use the beta's variance)", "yes", fig7_variance_pays),
+    (
+        "Fig. 7",
+        "expectation fastest and least accurate, upper bound slowest and most accurate, sampling between",
+        "yes",
+        fig7_order,
+    ),
+    (
+        "Fig. 7",
+        "sampling and upper bound perform better (they use the beta's variance)",
+        "yes",
+        fig7_variance_pays,
+    ),
     ("Fig. 8", "expectation does not change with the variance", "yes", fig8_expectation_flat),
-    ("Fig. 8", "lower variance, shorter time: upper bound and sampling", "yes", fig8_variance_shortens),
-    ("Fig. 8", "upper bound and sampling approach expectation with more historical data", "yes", fig8_towards_expectation),
-    ("Table I", "microwave: heuristic, time factor", "2.96", table1_factor("microwave", "heuristic", 2.96)),
+    (
+        "Fig. 8",
+        "lower variance, shorter time: upper bound and sampling",
+        "yes",
+        fig8_variance_shortens,
+    ),
+    (
+        "Fig. 8",
+        "upper bound and sampling approach expectation with more historical data",
+        "yes",
+        fig8_towards_expectation,
+    ),
+    (
+        "Table I",
+        "microwave: heuristic, time factor",
+        "2.96",
+        table1_factor("microwave", "heuristic", 2.96),
+    ),
     ("Table I", "microwave: POMDP only", "1.96", table1_factor("microwave", "pomdp_only", 1.96)),
     ("Table I", "humanoid: heuristic", "1.78", table1_factor("humanoid", "heuristic", 1.78)),
     ("Table I", "humanoid: POMDP only", "1.32", table1_factor("humanoid", "pomdp_only", 1.32)),
-    ("Table I", "order: heuristic slower than POMDP only, slower than ASP+POMDP", "yes", table1_order),
-    ("Table I", "mean factors over all targets: heuristic / POMDP only", "≈ 2.4 / ≈ 1.6", table1_means),
+    (
+        "Table I",
+        "order: heuristic slower than POMDP only, slower than ASP+POMDP",
+        "yes",
+        table1_order,
+    ),
+    (
+        "Table I",
+        "mean factors over all targets: heuristic / POMDP only",
+        "≈ 2.4 / ≈ 1.6",
+        table1_means,
+    ),
     ("Table I", "POMDP only vs ASP+POMDP significant", "p ∈ [0.008, 0.03]", table1_significance),
 ]
 
@@ -971,7 +1178,7 @@ def measure_reading(claim, reading, world):
 
 def not_run_reason(text):
     """measure()'s "not run (...)" as a clause: a missing file by its path."""
-    reason = text[len("not run ("):-1] if text.startswith("not run (") else text
+    reason = text[len("not run (") : -1] if text.startswith("not run (") else text
     missing = re.fullmatch(r"FileNotFoundError: \[Errno \d+\] [^:]*: '(.*)'", reason)
     return f"{missing.group(1)}: no such file" if missing else reason
 
@@ -1001,9 +1208,12 @@ def robustness_axes():
 def measure_at(claim, results, axis, point, runs):
     """The clustered world's verdict at one robustness point other than ours."""
     runs_here = "set" in point or "domain" in point
-    at = {"folder": os.path.join(results, "robustness", axis["axis"], point["point"]),
-          "experiments": set(axis.get("experiments", [])) if runs_here else set(),
-          "read": point.get("read", {}), "strategies": point.get("strategies", {})}
+    at = {
+        "folder": os.path.join(results, "robustness", axis["axis"], point["point"]),
+        "experiments": set(axis.get("experiments", [])) if runs_here else set(),
+        "read": point.get("read", {}),
+        "strategies": point.get("strategies", {}),
+    }
     return measure_reading(claim, Reading(results, "", at, runs), "")[1]
 
 
@@ -1034,7 +1244,11 @@ def over_the_range(claim, results, axes, runs=None):
         for point in axis["points"]:
             touched = reads & (set(axis.get("experiments", [])) | set(point.get("read", {})))
             untouched = not touched and not (set(point.get("strategies", {})) & strategies)
-            v = base if untouched or point.get("base") else measure_at(claim, results, axis, point, runs)
+            v = (
+                base
+                if untouched or point.get("base")
+                else measure_at(claim, results, axis, point, runs)
+            )
             if v is None:
                 unmeasured.append(f"{axis['title']} {point['label']}")
             else:
@@ -1056,7 +1270,10 @@ def over_the_range(claim, results, axes, runs=None):
     elif not open_points and kind(base) != UNDECIDED:
         text, summary = f"{kind(base)} throughout", kind(base)
     elif decided:
-        text, summary = f"{decided.pop()} wherever decided; undecided at {', '.join(open_points)}", UNDECIDED
+        text, summary = (
+            f"{decided.pop()} wherever decided; undecided at {', '.join(open_points)}",
+            UNDECIDED,
+        )
     else:
         text, summary = "undecided throughout", UNDECIDED
     if unmeasured:
@@ -1067,10 +1284,17 @@ def over_the_range(claim, results, axes, runs=None):
 def table(results):
     axes = robustness_axes()
     ranged = axes and os.path.isdir(os.path.join(results, "robustness"))
-    lines = ["| # | figure | claim | paper | " + " | ".join(f"ours, {title}" for title, _, _ in COLUMNS) +
-             " | verdict (" + " / ".join(title.split(",")[0].split(" (")[0] + ("" if not robot else ", correlated")
-                                           for title, _, robot in COLUMNS) + ") | clustered world over the range |",
-             "|---|---|---|---|" + "---|" * len(COLUMNS) + "---|---|"]
+    lines = [
+        "| # | figure | claim | paper | "
+        + " | ".join(f"ours, {title}" for title, _, _ in COLUMNS)
+        + " | verdict ("
+        + " / ".join(
+            title.split(",")[0].split(" (")[0] + ("" if not robot else ", correlated")
+            for title, _, robot in COLUMNS
+        )
+        + ") | clustered world over the range |",
+        "|---|---|---|---|" + "---|" * len(COLUMNS) + "---|---|",
+    ]
     counts = [{} for _ in COLUMNS]
     range_counts = {}
     first_missing = None
@@ -1094,22 +1318,35 @@ def table(results):
                 range_counts[range_verdict] = range_counts.get(range_verdict, 0) + 1
         else:
             range_text = "not run (scripts/robustness)"
-        lines.append(f"| {i} | {figure} | {claim} | {paper} | " + " | ".join(cells) + f" | {verdict_text} | {range_text} |")
+        lines.append(
+            f"| {i} | {figure} | {claim} | {paper} | "
+            + " | ".join(cells)
+            + f" | {verdict_text} | {range_text} |"
+        )
 
     def tally(c):
         return ", ".join(f"{counts[c].get(v, 0)} {v}" for v in (HOLDS, CLOSE, DIFFERS, UNDECIDED))
 
     # A table of nothing but "not run" is almost always the wrong folder: refused, not written.
     if not any(counts):
-        raise InputError(f"{results}: nothing measured: none of the {len(CLAIMS)} claims found its run "
-                         f"(the first: {first_missing}); nothing written")
-    lines += [""] + [f"{title[0].upper() + title[1:]}: {tally(c)}." for c, (title, _, _) in enumerate(COLUMNS)]
+        raise InputError(
+            f"{results}: nothing measured: none of the {len(CLAIMS)} claims found its run "
+            f"(the first: {first_missing}); nothing written"
+        )
+    lines += [""] + [
+        f"{title[0].upper() + title[1:]}: {tally(c)}." for c, (title, _, _) in enumerate(COLUMNS)
+    ]
     if ranged:
-        lines.append("Clustered world over the range: " +
-                     ", ".join(f"{range_counts.get(v, 0)} {v}" for v in (HOLDS, CLOSE, DIFFERS, UNDECIDED, "depends")) +
-                     " (holds, close, differs: the same at every point of every range; undecided: the same "
-                     "wherever decided, undecided at some point; depends: two verdicts, each decided, at two "
-                     "points of a range).")
+        lines.append(
+            "Clustered world over the range: "
+            + ", ".join(
+                f"{range_counts.get(v, 0)} {v}"
+                for v in (HOLDS, CLOSE, DIFFERS, UNDECIDED, "depends")
+            )
+            + " (holds, close, differs: the same at every point of every range; undecided: the same "
+            "wherever decided, undecided at some point; depends: two verdicts, each decided, at two "
+            "points of a range)."
+        )
     text = "\n".join(lines) + "\n"
     write_text(os.path.join(results, "claims.md"), text)
     print(text)

@@ -51,7 +51,9 @@ def read_json(path):
         with open(path, encoding="utf-8") as f:
             return json.load(f)
     except json.JSONDecodeError as e:
-        fail(f"{path}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg} (a truncated file?)")
+        fail(
+            f"{path}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg} (a truncated file?)"
+        )
     except (OSError, ValueError) as e:
         fail(f"{path}: cannot read it ({getattr(e, 'strerror', None) or e})")
 
@@ -62,8 +64,12 @@ def load(results, name):
         print(f"plot: {path} missing, skipping {name}")
         return None
     summary = read_json(path)
-    if not isinstance(summary, dict) or not isinstance(summary.get("points"), list) or not summary["points"]:
-        fail(f"{path}: not an aspomdp summary (no \"points\")")
+    if (
+        not isinstance(summary, dict)
+        or not isinstance(summary.get("points"), list)
+        or not summary["points"]
+    ):
+        fail(f'{path}: not an aspomdp summary (no "points")')
     return summary
 
 
@@ -127,11 +133,18 @@ def save(fig, results, name):
     fig.tight_layout()
     # bbox_inches="tight": a legend placed outside the axes is kept in the picture, not cut off,
     # including those left out of tight_layout (legend_below's), named here since it skips them.
-    outside = [legend for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)]
-               if legend is not None and not legend.get_in_layout()]
+    outside = [
+        legend
+        for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)]
+        if legend is not None and not legend.get_in_layout()
+    ]
     extra = fig.get_default_bbox_extra_artists() + outside if outside else None
-    write_replacing(path, lambda temporary: fig.savefig(temporary, dpi=120, format="png", bbox_inches="tight",
-                                                        bbox_extra_artists=extra))
+    write_replacing(
+        path,
+        lambda temporary: fig.savefig(
+            temporary, dpi=120, format="png", bbox_inches="tight", bbox_extra_artists=extra
+        ),
+    )
     plt.close(fig)
     print(f"plot: wrote {path}")
 
@@ -146,16 +159,31 @@ def fig4(results, spec):
     if not s:
         return
     fig, ax = plt.subplots(figsize=(6, 4))
-    for strategy, label, style in [("asp_defaults", "with defaults", "-"), ("asp_no_defaults", "without defaults", "--")]:
-        for metric, marker, rank in [("top1_correct", "o", "top-1"), ("top2_correct", "s", "top-2")]:
+    for strategy, label, style in [
+        ("asp_defaults", "with defaults", "-"),
+        ("asp_no_defaults", "without defaults", "--"),
+    ]:
+        for metric, marker, rank in [
+            ("top1_correct", "o", "top-1"),
+            ("top2_correct", "s", "top-2"),
+        ]:
             x, y, err = series(s, strategy, metric, "knowledge")
-            ax.errorbar([100 * v for v in x], y, yerr=err, linestyle=style, marker=marker, capsize=3,
-                        label=f"{rank}, {label}")
+            ax.errorbar(
+                [100 * v for v in x],
+                y,
+                yerr=err,
+                linestyle=style,
+                marker=marker,
+                capsize=3,
+                label=f"{rank}, {label}",
+            )
     ax.set_xlabel("domain knowledge (% of objects with known room)")
     ax.set_ylabel("room-level accuracy (ASP only)")
     ax.set_ylim(0, 1.02)
     ax.set_title("Fig. 4: ASP-only target room accuracy" + spec.world)
-    counts = summary_counts(s, {"asp_defaults", "asp_no_defaults"}, {"top1_correct", "top2_correct"})
+    counts = summary_counts(
+        s, {"asp_defaults", "asp_no_defaults"}, {"top1_correct", "top2_correct"}
+    )
     ax.legend(fontsize=8, title=ci_note(counts), title_fontsize=7)
     ax.grid(alpha=0.3)
     save(fig, results, spec.name)
@@ -170,29 +198,58 @@ def fig5(results, spec):
     limits = sorted({p["point"]["time_limit"] for p in s["points"]})
     long_limit, short_limit = max(limits), min(limits)
     present = s["points"][0]["strategies"]
-    for strategy, label, style in [("asp_pomdp", "ASP+POMDP", "-"), ("pomdp_only", "POMDP only", ":"),
-                                   ("asp_pomdp_correlated", "ASP+POMDP, correlated looks", "--"),
-                                   ("pomdp_only_correlated", "POMDP only, correlated looks", "-.")]:
+    for strategy, label, style in [
+        ("asp_pomdp", "ASP+POMDP", "-"),
+        ("pomdp_only", "POMDP only", ":"),
+        ("asp_pomdp_correlated", "ASP+POMDP, correlated looks", "--"),
+        ("pomdp_only_correlated", "POMDP only, correlated looks", "-."),
+    ]:
         if strategy not in present:
             continue
         x, y, err = series(s, strategy, "time", "knowledge", {"time_limit": long_limit})
-        left.errorbar([100 * v for v in x], y, yerr=err, color="tab:blue", marker="^",
-                      linestyle=style, capsize=3, label=f"time, {label}")
+        left.errorbar(
+            [100 * v for v in x],
+            y,
+            yerr=err,
+            color="tab:blue",
+            marker="^",
+            linestyle=style,
+            capsize=3,
+            label=f"time, {label}",
+        )
         x, y, err = series(s, strategy, "accuracy", "knowledge", {"time_limit": short_limit})
-        right.errorbar([100 * v for v in x], y, yerr=err, color="tab:red", marker="*",
-                       linestyle=style, capsize=3, label=f"accuracy, {label}")
+        right.errorbar(
+            [100 * v for v in x],
+            y,
+            yerr=err,
+            color="tab:red",
+            marker="*",
+            linestyle=style,
+            capsize=3,
+            label=f"accuracy, {label}",
+        )
     left.set_xlabel("domain knowledge (%)")
     left.set_ylabel(f"localization time (simulation units, limit {long_limit:g})", color="tab:blue")
     right.set_ylabel(f"accuracy at {short_limit:g} time units", color="tab:red")
     right.set_ylim(0, 1.02)
     lines = left.get_legend_handles_labels()[0] + right.get_legend_handles_labels()[0]
     labels = left.get_legend_handles_labels()[1] + right.get_legend_handles_labels()[1]
-    drawn = {"asp_pomdp", "pomdp_only", "asp_pomdp_correlated", "pomdp_only_correlated"} & set(present)
+    drawn = {"asp_pomdp", "pomdp_only", "asp_pomdp_correlated", "pomdp_only_correlated"} & set(
+        present
+    )
     note = ci_note(summary_counts(s, drawn, {"time", "accuracy"}))
     # The legend goes below the axes, clear of the data (and of the right axis' curves, drawn above it).
     fig.set_size_inches(6.5, 5.6 if len(lines) > 4 else 5.0)
-    left.legend(lines, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2,
-                title=note, title_fontsize=7)
+    left.legend(
+        lines,
+        labels,
+        fontsize=8,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.15),
+        ncol=2,
+        title=note,
+        title_fontsize=7,
+    )
     left.set_title("Fig. 5: ASP+POMDP vs POMDP only" + spec.world)
     left.grid(alpha=0.3)
     save(fig, results, spec.name)
@@ -224,10 +281,16 @@ def fig6(results, spec):
         return
     fig, ax = plt.subplots(figsize=(6, 4))
     # Both readings of ref. [2]'s merge: the paper does not say whether the fused belief is kept.
-    curves = [("dynamic_kb", "dynamic KB"), ("static_kb", "static KB"), ("trust_factor", "trust factor, fresh merge"),
-              ("trust_factor_recursive", "trust factor, recursive merge")]
+    curves = [
+        ("dynamic_kb", "dynamic KB"),
+        ("static_kb", "static KB"),
+        ("trust_factor", "trust factor, fresh merge"),
+        ("trust_factor_recursive", "trust factor, recursive merge"),
+    ]
     for strategy, label in curves:
-        errors = sorted(float(r["error_cells"]) for r in rows if r["strategy"] == strategy and r["error_cells"])
+        errors = sorted(
+            float(r["error_cells"]) for r in rows if r["strategy"] == strategy and r["error_cells"]
+        )
         if not errors:
             continue
         n = len(errors)
@@ -235,30 +298,53 @@ def fig6(results, spec):
         line = ax.step(errors, cdf, where="post", label=f"{label} (n={n})")[0]
         # 95 % confidence band of the whole curve (Dvoretzky-Kiefer-Wolfowitz).
         half = 100 * math.sqrt(math.log(2 / 0.05) / (2 * n))
-        ax.fill_between(errors, [max(0, c - half) for c in cdf], [min(100, c + half) for c in cdf],
-                        step="post", color=line.get_color(), alpha=0.15, linewidth=0)
+        ax.fill_between(
+            errors,
+            [max(0, c - half) for c in cdf],
+            [min(100, c + half) for c in cdf],
+            step="post",
+            color=line.get_color(),
+            alpha=0.15,
+            linewidth=0,
+        )
     ax.set_xlabel("localization error (grid cells)")
     ax.set_ylabel("% of trials with error at most x (95 % band)")
     ax.set_xlim(0, 12)
     ax.set_ylim(0, 100)
-    ax.axvline(4, color="grey", linewidth=0.8, linestyle=":", label="4 cells: the paper's error threshold")
+    ax.axvline(
+        4, color="grey", linewidth=0.8, linestyle=":", label="4 cells: the paper's error threshold"
+    )
     ax.set_title("Fig. 6: error CDF, 20 % knowledge, extra noise" + spec.world)
-    ax.legend(fontsize=8, loc="lower right", title="shaded: 95 % confidence band of the curve (DKW)", title_fontsize=7)
+    ax.legend(
+        fontsize=8,
+        loc="lower right",
+        title="shaded: 95 % confidence band of the curve (DKW)",
+        title_fontsize=7,
+    )
     ax.grid(alpha=0.3)
     save(fig, results, spec.name)
 
 
 def fig7(results, spec):
-    metareasoning_curves(results, spec, "Fig. 7: metareasoning, tau- = 0.7" + spec.world, paper_points=True)
+    metareasoning_curves(
+        results, spec, "Fig. 7: metareasoning, tau- = 0.7" + spec.world, paper_points=True
+    )
 
 
 def fig7_office(results, spec):
-    metareasoning_curves(results, spec, "Metareasoning on the office floor (ours), tau- = 0.7", paper_points=False)
+    metareasoning_curves(
+        results, spec, "Metareasoning on the office floor (ours), tau- = 0.7", paper_points=False
+    )
 
 
 def fig7_misspecified(results, spec):
     # The paper's readings stay: its text has the target present in half the trials, as here.
-    metareasoning_curves(results, spec, "Fig. 7, misspecified history: present in 50 %, tau- = 0.7", paper_points=True)
+    metareasoning_curves(
+        results,
+        spec,
+        "Fig. 7, misspecified history: present in 50 %, tau- = 0.7",
+        paper_points=True,
+    )
 
 
 def metareasoning_curves(results, spec, title, paper_points):
@@ -272,36 +358,68 @@ def metareasoning_curves(results, spec, title, paper_points):
     handles = [ax.errorbar(times, y, yerr=yerr, color="black", marker="+", capsize=3)]
     labels = ["baseline, one point per time limit"]
     largest = max(p["point"]["time_limit"] for p in s["points"])
-    for strategy, marker in [("expectation", "o"), ("upper_bound", "s"), ("sampling", "D"), ("exact", "x")]:
+    for strategy, marker in [
+        ("expectation", "o"),
+        ("upper_bound", "s"),
+        ("sampling", "D"),
+        ("exact", "x"),
+    ]:
         points = [p for p in s["points"] if strategy in p["strategies"]]
         if not points:
             continue
         # The approach at every time limit, faint: where giving up early pays off.
-        curve = ax.plot([p["strategies"][strategy]["time"]["mean"] for p in points],
-                        [p["strategies"][strategy]["accuracy"]["mean"] for p in points],
-                        linestyle=":", alpha=0.5, marker=marker, markersize=3)[0]
+        curve = ax.plot(
+            [p["strategies"][strategy]["time"]["mean"] for p in points],
+            [p["strategies"][strategy]["accuracy"]["mean"] for p in points],
+            linestyle=":",
+            alpha=0.5,
+            marker=marker,
+            markersize=3,
+        )[0]
         marked = None
         for p in points:
             if p["point"]["time_limit"] != largest:
                 continue
             t, a = p["strategies"][strategy]["time"], p["strategies"][strategy]["accuracy"]
-            marked = ax.errorbar([t["mean"]], [a["mean"]], xerr=error_bars([t]), yerr=error_bars([a]), marker=marker,
-                                 color=curve.get_color(), linestyle="none", capsize=3)
+            marked = ax.errorbar(
+                [t["mean"]],
+                [a["mean"]],
+                xerr=error_bars([t]),
+                yerr=error_bars([a]),
+                marker=marker,
+                color=curve.get_color(),
+                linestyle="none",
+                capsize=3,
+            )
         # One legend entry for both: the faint dotted curve with the point at the largest limit on it.
         handles.append((curve, marked) if marked else curve)
-        labels.append(f"{strategy}: faint dotted, every limit; bars, limit {largest:g}" if marked
-                      else f"{strategy}: faint dotted, every limit")
+        labels.append(
+            f"{strategy}: faint dotted, every limit; bars, limit {largest:g}"
+            if marked
+            else f"{strategy}: faint dotted, every limit"
+        )
     if paper_points:
         # The paper's two readings of its Fig. 7 (text of §IV-A): accuracy 0.85 at these times.
-        handles.append(ax.plot([85], [0.85], marker="P", color="grey", linestyle="none", markersize=9)[0])
+        handles.append(
+            ax.plot([85], [0.85], marker="P", color="grey", linestyle="none", markersize=9)[0]
+        )
         labels.append("paper: baseline, 0.85 at 85")
-        handles.append(ax.plot([67], [0.85], marker="*", color="grey", linestyle="none", markersize=11)[0])
+        handles.append(
+            ax.plot([67], [0.85], marker="*", color="grey", linestyle="none", markersize=11)[0]
+        )
         labels.append("paper: sampling, 0.85 at 67")
     ax.set_xlabel("mean localization time (simulation units)")
     ax.set_ylabel("accuracy (absent target: 1 unless a cell is claimed)")
     ax.set_title(title)
-    ax.legend(handles, labels, handler_map={tuple: HandlerTuple(ndivide=1)}, fontsize=7, loc="lower right",
-              title=ci_note(summary_counts(s, None, {"time", "accuracy"})), title_fontsize=7)
+    ax.legend(
+        handles,
+        labels,
+        handler_map={tuple: HandlerTuple(ndivide=1)},
+        fontsize=7,
+        loc="lower right",
+        title=ci_note(summary_counts(s, None, {"time", "accuracy"})),
+        title_fontsize=7,
+    )
     ax.grid(alpha=0.3)
     save(fig, results, spec.name)
 
@@ -316,10 +434,20 @@ def fig8(results, spec):
     strategies = ["expectation", "upper_bound", "sampling"]
     width = 0.8 / len(strategies)
     for i, strategy in enumerate(strategies):
-        times = [next(p for p in s["points"] if (p["point"]["beta_alpha"], p["point"]["beta_beta"]) == ab)
-                 ["strategies"][strategy]["time"] for ab in diagonal]
-        ax.bar([j + i * width for j in range(len(diagonal))], [t["mean"] for t in times], width,
-               yerr=error_bars(times), capsize=3, label=strategy)
+        times = [
+            next(
+                p for p in s["points"] if (p["point"]["beta_alpha"], p["point"]["beta_beta"]) == ab
+            )["strategies"][strategy]["time"]
+            for ab in diagonal
+        ]
+        ax.bar(
+            [j + i * width for j in range(len(diagonal))],
+            [t["mean"] for t in times],
+            width,
+            yerr=error_bars(times),
+            capsize=3,
+            label=strategy,
+        )
     ax.set_xticks([j + width for j in range(len(diagonal))])
     ax.set_xticklabels([f"({a:g}, {b:g})" for a, b in diagonal])
     ax.set_xlabel("beta prior (alpha', beta'), all with mean 0.75")
@@ -327,8 +455,13 @@ def fig8(results, spec):
     ax.set_title("Fig. 8: time vs beta parameters, tau- = 0.85" + spec.world)
     # Headroom above the bars for a one-row legend, so it hides none of them.
     ax.set_ylim(0, ax.get_ylim()[1] * 1.15)
-    ax.legend(fontsize=8, loc="upper center", ncol=len(strategies), title_fontsize=7,
-              title=ci_note(summary_counts(s, set(strategies), {"time"})).replace("a point", "a bar"))
+    ax.legend(
+        fontsize=8,
+        loc="upper center",
+        ncol=len(strategies),
+        title_fontsize=7,
+        title=ci_note(summary_counts(s, set(strategies), {"time"})).replace("a point", "a bar"),
+    )
     ax.grid(alpha=0.3, axis="y")
     save(fig, results, spec.name)
 
@@ -339,13 +472,27 @@ def ablation(results, spec):
         return
     fig, axes = plt.subplots(1, 2, figsize=(6.5, 3.7))
     names = ["reuse", "discard"]
-    for ax, metric, label in [(axes[0], "accuracy", "accuracy"), (axes[1], "time", "time (simulation units)")]:
+    for ax, metric, label in [
+        (axes[0], "accuracy", "accuracy"),
+        (axes[1], "time", "time (simulation units)"),
+    ]:
         stats = [s["points"][0]["strategies"][n][metric] for n in names]
-        ax.bar(names, [v["mean"] for v in stats], yerr=error_bars(stats), capsize=4, color=["tab:green", "tab:grey"])
+        ax.bar(
+            names,
+            [v["mean"] for v in stats],
+            yerr=error_bars(stats),
+            capsize=4,
+            color=["tab:green", "tab:grey"],
+        )
         ax.set_ylabel(label)
         ax.grid(alpha=0.3, axis="y")
-    fig.suptitle("Observation reuse vs discard on KB revision" + spec.world + "\n"
-                 + ci_note(summary_counts(s, set(names), {"accuracy", "time"})).replace("a point", "a bar"), fontsize=10)
+    fig.suptitle(
+        "Observation reuse vs discard on KB revision"
+        + spec.world
+        + "\n"
+        + ci_note(summary_counts(s, set(names), {"accuracy", "time"})).replace("a point", "a bar"),
+        fontsize=10,
+    )
     save(fig, results, spec.name)
 
 
@@ -356,10 +503,16 @@ def ablation_trust(results, spec):
     rows = read_rows(results, spec.inputs[0])
     if rows is None:
         return
-    names = [e["name"] for e in s["config"]["strategies"]] if "config" in s else sorted({r["strategy"] for r in rows})
+    names = (
+        [e["name"] for e in s["config"]["strategies"]]
+        if "config" in s
+        else sorted({r["strategy"] for r in rows})
+    )
     fractions, low, high = [], [], []
     for name in names:
-        errors = [float(r["error_cells"]) for r in rows if r["strategy"] == name and r["error_cells"]]
+        errors = [
+            float(r["error_cells"]) for r in rows if r["strategy"] == name and r["error_cells"]
+        ]
         n, k = len(errors), sum(e <= 4 for e in errors)
         # Wilson score interval, 95 %.
         z, p = 1.96, k / n
@@ -374,15 +527,25 @@ def ablation_trust(results, spec):
     ax.axhline(66, color="grey", linestyle="--", linewidth=1, label="paper: trust factor, 66 %")
     ax.axhline(80, color="grey", linestyle=":", linewidth=1, label="paper: dynamic KB, 80 %")
     ax.set_xticks(range(len(names)))
-    ax.set_xticklabels([n.replace("trust_", "trust\n").replace("_recursive", "\nrecursive").replace("_", " ")
-                        for n in names], fontsize=8)
+    ax.set_xticklabels(
+        [
+            n.replace("trust_", "trust\n").replace("_recursive", "\nrecursive").replace("_", " ")
+            for n in names
+        ],
+        fontsize=8,
+    )
     ax.set_ylabel("% of trials with error ≤ 4 cells (95 % CI)")
     ax.set_ylim(0, 100)
     ax.set_title("Trust factor: the merge's weight w, power r and feedback (Fig. 6 settings)")
     counts = [sum(1 for r in rows if r["strategy"] == name and r["error_cells"]) for name in names]
     # Above the bars, which stay below 85 %.
-    ax.legend(fontsize=8, loc="upper center", ncol=2, title_fontsize=7,
-              title=f"error bars: 95 % Wilson interval of the share, {trials_text(counts)} trials a bar")
+    ax.legend(
+        fontsize=8,
+        loc="upper center",
+        ncol=2,
+        title_fontsize=7,
+        title=f"error bars: 95 % Wilson interval of the share, {trials_text(counts)} trials a bar",
+    )
     ax.grid(alpha=0.3, axis="y")
     save(fig, results, spec.name)
 
@@ -391,10 +554,16 @@ def table1(results, spec):
     summary = load(results, spec.inputs[0])
     if not summary:
         return
-    paper = {"microwave": {"heuristic": 2.96, "pomdp_only": 1.96, "asp_pomdp": 1},
-             "humanoid": {"heuristic": 1.78, "pomdp_only": 1.32, "asp_pomdp": 1}}
-    rows = [("Heuristic (uniform belief)", "heuristic"), ("POMDP only", "pomdp_only"),
-            ("ASP + POMDP", "asp_pomdp"), ("Heuristic, answer-set prior (ours)", "heuristic_asp")]
+    paper = {
+        "microwave": {"heuristic": 2.96, "pomdp_only": 1.96, "asp_pomdp": 1},
+        "humanoid": {"heuristic": 1.78, "pomdp_only": 1.32, "asp_pomdp": 1},
+    }
+    rows = [
+        ("Heuristic (uniform belief)", "heuristic"),
+        ("POMDP only", "pomdp_only"),
+        ("ASP + POMDP", "asp_pomdp"),
+        ("Heuristic, answer-set prior (ours)", "heuristic_asp"),
+    ]
     targets, factors = [], {}
     for point in summary["points"]:
         target = point["point"]["target_classes"]
@@ -408,8 +577,10 @@ def table1(results, spec):
         value = paper.get(target, {}).get(name)
         return "–" if value is None else f"{value:g}"
 
-    lines = ["| strategy | " + " | ".join(f"{t} (ours) | {t} (paper)" for t in targets) + " |",
-             "|---|" + "---|---|" * len(targets)]
+    lines = [
+        "| strategy | " + " | ".join(f"{t} (ours) | {t} (paper)" for t in targets) + " |",
+        "|---|" + "---|---|" * len(targets),
+    ]
     for label, name in rows:
         cells = []
         for t in targets:
@@ -417,21 +588,31 @@ def table1(results, spec):
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
     out = figures_folder(results)
     n = summary["points"][0]["strategies"]["asp_pomdp"]["time"]["n"]
-    write_text(os.path.join(out, spec.name + ".md"),
-               f"Table I{spec.world}: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
-               + "\n".join(lines) + "\n")
+    write_text(
+        os.path.join(out, spec.name + ".md"),
+        f"Table I{spec.world}: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
+        + "\n".join(lines)
+        + "\n",
+    )
     print(f"plot: wrote {os.path.join(out, spec.name + '.md')}")
     fig, ax = plt.subplots(figsize=(7.5, 2.0))
     ax.axis("off")
     header = ["strategy"] + [f"{t}: ours / paper" for t in targets]
-    body = [[label] + [f"{factors[t][name]:.2f} / {paper_value(t, name)}" for t in targets] for label, name in rows]
+    body = [
+        [label] + [f"{factors[t][name]:.2f} / {paper_value(t, name)}" for t in targets]
+        for label, name in rows
+    ]
     first = 0.4
     widths = [first] + [(1 - first) / len(targets)] * len(targets)
-    table = ax.table(cellText=body, colLabels=header, loc="center", cellLoc="center", colWidths=widths)
+    table = ax.table(
+        cellText=body, colLabels=header, loc="center", cellLoc="center", colWidths=widths
+    )
     table.auto_set_font_size(False)
     table.set_fontsize(10)
     table.scale(1, 1.4)
-    ax.set_title(f"Table I{spec.world}: time as a factor of ASP + POMDP's ({n} paired trials per target)")
+    ax.set_title(
+        f"Table I{spec.world}: time as a factor of ASP + POMDP's ({n} paired trials per target)"
+    )
     save(fig, results, spec.name)
 
 
@@ -468,8 +649,15 @@ def legend_below(ax, handles=None, labels=None, **options):
     if handles is None:
         handles, labels = ax.get_legend_handles_labels()
     anchor = options.pop("bbox_to_anchor", (0.5, -0.16))
-    legend = ax.legend(handles, labels, fontsize=7, loc="upper center", bbox_to_anchor=anchor,
-                       title_fontsize=7, **options)
+    legend = ax.legend(
+        handles,
+        labels,
+        fontsize=7,
+        loc="upper center",
+        bbox_to_anchor=anchor,
+        title_fontsize=7,
+        **options,
+    )
     legend.set_in_layout(False)
 
 
@@ -481,33 +669,78 @@ def sensitivity(results, spec):
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
     ax = axes[0]
     for strategy, metric, knowledge, label, style in [
-            ("asp_no_defaults", "top1_correct", 1.0, "Fig. 4 top-1, no defaults, all knowledge (paper ≈ 1)", "-o"),
-            ("asp_no_defaults", "top1_correct", 0.4, "Fig. 4 top-1, no defaults, 40 % (paper ≈ 0.7)", "-s"),
-            ("asp_no_defaults", "top2_correct", 0.4, "Fig. 4 top-2, 40 % (paper ≈ 0.9)", "-^"),
-            ("asp_pomdp", "accuracy", 1.0, "Fig. 5 accuracy at 100 units, all knowledge (paper 0.96)", "-D")]:
+        (
+            "asp_no_defaults",
+            "top1_correct",
+            1.0,
+            "Fig. 4 top-1, no defaults, all knowledge (paper ≈ 1)",
+            "-o",
+        ),
+        (
+            "asp_no_defaults",
+            "top1_correct",
+            0.4,
+            "Fig. 4 top-1, no defaults, 40 % (paper ≈ 0.7)",
+            "-s",
+        ),
+        ("asp_no_defaults", "top2_correct", 0.4, "Fig. 4 top-2, 40 % (paper ≈ 0.9)", "-^"),
+        (
+            "asp_pomdp",
+            "accuracy",
+            1.0,
+            "Fig. 5 accuracy at 100 units, all knowledge (paper 0.96)",
+            "-D",
+        ),
+    ]:
         x, y, err = series(cluster, strategy, metric, "p_cluster", {"knowledge": knowledge})
         ax.errorbar(x, y, yerr=err, fmt=style, capsize=3, markersize=4, label=label)
-    accuracy_panel(ax, 0.95, "p_cluster (ours: 0.95, dotted)", "Clustered world: Fig. 4 / 5 against p_cluster")
-    legend_below(ax, title=ci_note(summary_counts(cluster, {"asp_no_defaults", "asp_pomdp"},
-                                                  {"top1_correct", "top2_correct", "accuracy"})))
+    accuracy_panel(
+        ax, 0.95, "p_cluster (ours: 0.95, dotted)", "Clustered world: Fig. 4 / 5 against p_cluster"
+    )
+    legend_below(
+        ax,
+        title=ci_note(
+            summary_counts(
+                cluster,
+                {"asp_no_defaults", "asp_pomdp"},
+                {"top1_correct", "top2_correct", "accuracy"},
+            )
+        ),
+    )
 
     ax = axes[1]
     largest = max(p["point"]["time_limit"] for p in history["points"])
     domains = sorted({p["point"]["history_domains"] for p in history["points"]})
     ratios, accuracies = [], []
     for n in domains:
-        point = next(p for p in history["points"]
-                     if p["point"]["history_domains"] == n and p["point"]["time_limit"] == largest)
+        point = next(
+            p
+            for p in history["points"]
+            if p["point"]["history_domains"] == n and p["point"]["time_limit"] == largest
+        )
         st = point["strategies"]["sampling"]
         t = baseline_time_at(history, st["accuracy"]["mean"], {"history_domains": n})
         ratios.append(t / st["time"]["mean"] if t else float("nan"))
         accuracies.append(st["accuracy"]["mean"])
-    ax.plot(domains, ratios, "-o", label=f"baseline time at sampling's accuracy ÷ sampling's time (limit {largest:g})")
-    ax.axhline(85 / 67, color="grey", linestyle="--", linewidth=1, label="paper: 85 / 67 = 1.27 (at accuracy 0.85)")
+    ax.plot(
+        domains,
+        ratios,
+        "-o",
+        label=f"baseline time at sampling's accuracy ÷ sampling's time (limit {largest:g})",
+    )
+    ax.axhline(
+        85 / 67,
+        color="grey",
+        linestyle="--",
+        linewidth=1,
+        label="paper: 85 / 67 = 1.27 (at accuracy 0.85)",
+    )
     ax.axhline(1, color="black", linewidth=0.6, label="no time saved (ratio 1)")
     ax.axvline(6, color="grey", linestyle=":", linewidth=1, label="our chosen value, 6")
     twin = ax.twinx()
-    twin.plot(domains, accuracies, "--s", color="tab:red", markersize=4, label="sampling's accuracy")
+    twin.plot(
+        domains, accuracies, "--s", color="tab:red", markersize=4, label="sampling's accuracy"
+    )
     twin.set_ylabel("sampling's accuracy", color="tab:red")
     twin.set_ylim(0.5, 1.0)
     ax.set_xlabel("history_domains (ours: 6, dotted)")
@@ -522,15 +755,29 @@ def sensitivity(results, spec):
     limits = sorted({p["point"]["time_limit"] for p in camera["points"]})
     for limit, style in zip(limits, ["-D", "-o"]):
         x, y, err = series(camera, "asp_pomdp", "accuracy", "camera_radius", {"time_limit": limit})
-        ax.errorbar(x, y, yerr=err, fmt=style, capsize=3, markersize=4,
-                    label=f"Fig. 5 accuracy, all knowledge, limit {limit:g}")
+        ax.errorbar(
+            x,
+            y,
+            yerr=err,
+            fmt=style,
+            capsize=3,
+            markersize=4,
+            label=f"Fig. 5 accuracy, all knowledge, limit {limit:g}",
+        )
     ax.axhline(0.96, color="grey", linestyle="--", linewidth=1, label="paper: 0.96 (limit 100)")
-    accuracy_panel(ax, 1.0, "camera radius, cells (ours: 1, dotted)", "Fig. 5 against the camera's reach")
+    accuracy_panel(
+        ax, 1.0, "camera radius, cells (ours: 1, dotted)", "Fig. 5 against the camera's reach"
+    )
     legend_below(ax, title=ci_note(summary_counts(camera, {"asp_pomdp"}, {"accuracy"})))
     save(fig, results, spec.name)
 
-POLICIES = [("one_step", "one-step (default)"), ("lookahead2", "lookahead H=2"), ("lookahead3", "lookahead H=3"),
-            ("kernel", "kernel")]
+
+POLICIES = [
+    ("one_step", "one-step (default)"),
+    ("lookahead2", "lookahead H=2"),
+    ("lookahead3", "lookahead H=3"),
+    ("kernel", "kernel"),
+]
 
 
 def pair(summary, a, b, metric):
@@ -546,16 +793,24 @@ def policy_decision_costs(path):
     if not os.path.exists(path):
         return {}
     scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3}
-    names = {"BM_PolicyDecision/0/0": "one_step", "BM_PolicyDecision/1/0": "kernel",
-             "BM_PolicyDecision/2/0": "lookahead2", "BM_PolicyDecision/3/0": "lookahead3",
-             "BM_PolicyDecision/-1/150": "pouct_150", "BM_PolicyDecision/-1/1000": "pouct_1000",
-             "BM_PolicyDecision/-2/400": "pouct_genmos", "BM_PolicyDecision/-3/1000": "pouct_1000_beam8",
-             "BM_PolicyDecision/-4/150": "pouct_claims_150", "BM_PolicyDecision/-4/1000": "pouct_claims_1000",
-             "BM_PolicyDecision/-5/150": "pouct_spread_150", "BM_PolicyDecision/-5/1000": "pouct_spread_1000"}
+    names = {
+        "BM_PolicyDecision/0/0": "one_step",
+        "BM_PolicyDecision/1/0": "kernel",
+        "BM_PolicyDecision/2/0": "lookahead2",
+        "BM_PolicyDecision/3/0": "lookahead3",
+        "BM_PolicyDecision/-1/150": "pouct_150",
+        "BM_PolicyDecision/-1/1000": "pouct_1000",
+        "BM_PolicyDecision/-2/400": "pouct_genmos",
+        "BM_PolicyDecision/-3/1000": "pouct_1000_beam8",
+        "BM_PolicyDecision/-4/150": "pouct_claims_150",
+        "BM_PolicyDecision/-4/1000": "pouct_claims_1000",
+        "BM_PolicyDecision/-5/150": "pouct_spread_150",
+        "BM_PolicyDecision/-5/1000": "pouct_spread_1000",
+    }
     costs = {}
     bench = read_json(path)
     if not isinstance(bench, dict) or not isinstance(bench.get("benchmarks"), list):
-        fail(f"{path}: not a Google Benchmark JSON report (no \"benchmarks\" list)")
+        fail(f'{path}: not a Google Benchmark JSON report (no "benchmarks" list)')
     for b in bench["benchmarks"]:
         if b.get("aggregate_name") == "median" and b["run_name"] in names:
             costs[names[b["run_name"]]] = b["real_time"] * scale[b["time_unit"]]
@@ -565,14 +820,20 @@ def policy_decision_costs(path):
 def policy_ablation(results, spec):
     """The search policies under POMDP only and ASP+POMDP, paper domain and office."""
     paper, office, rerun, bench = spec.inputs
-    domains = [(name, label, load(results, name)) for name, label in [(paper, "paper domain"), (office, "office floor")]]
+    domains = [
+        (name, label, load(results, name))
+        for name, label in [(paper, "paper domain"), (office, "office floor")]
+    ]
     domains = [d for d in domains if d[2]]
     if not domains:
         return
     costs = policy_decision_costs(os.path.join(results, bench))
     fig, axes = plt.subplots(len(domains), 2, figsize=(11, 3.6 * len(domains)), squeeze=False)
-    lines = ["| domain | strategy | policy | time (95 % CI) | accuracy (95 % CI) | Δ time vs one-step (p t / p Wilcoxon) "
-             "| Δ accuracy vs one-step (p t) | µs per decision |", "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| domain | strategy | policy | time (95 % CI) | accuracy (95 % CI) | Δ time vs one-step (p t / p Wilcoxon) "
+        "| Δ accuracy vs one-step (p t) | µs per decision |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for row, (name, label, summary) in enumerate(domains):
         st = summary["points"][0]["strategies"]
         n = st["pomdp_one_step"]["time"]["n"]
@@ -581,8 +842,14 @@ def policy_ablation(results, spec):
             for k, (policy, policy_label) in enumerate(POLICIES):
                 stats = [st[f"{base}_{policy}"][metric] for base in ("pomdp", "asp")]
                 xs = [b * (len(POLICIES) + 1) + k for b in range(2)]
-                ax.bar(xs, [x["mean"] for x in stats], yerr=error_bars(stats), capsize=3, label=policy_label,
-                       color=f"C{k}")
+                ax.bar(
+                    xs,
+                    [x["mean"] for x in stats],
+                    yerr=error_bars(stats),
+                    capsize=3,
+                    label=policy_label,
+                    color=f"C{k}",
+                )
             ax.set_xticks([1.5, 1.5 + len(POLICIES) + 1])
             ax.set_xticklabels(["POMDP only", "ASP + POMDP"])
             ax.set_ylabel("mean time (95 % CI)" if metric == "time" else "mean accuracy (95 % CI)")
@@ -595,28 +862,43 @@ def policy_ablation(results, spec):
             for policy, policy_label in POLICIES:
                 s = st[f"{base}_{policy}"]
                 t, a = s["time"], s["accuracy"]
-                cells = [label, base_label, policy_label, f"{t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}]",
-                         f"{a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}]"]
+                cells = [
+                    label,
+                    base_label,
+                    policy_label,
+                    f"{t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}]",
+                    f"{a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}]",
+                ]
                 if policy == "one_step":
                     cells += ["–", "–"]
                 else:
                     dt = pair(summary, f"{base}_{policy}", f"{base}_one_step", "time")
                     da = pair(summary, f"{base}_{policy}", f"{base}_one_step", "accuracy")
-                    cells += [f"{dt[0]:+.1f} ({dt[1]:.2g} / {dt[2]:.2g})" if dt else "?",
-                              f"{da[0]:+.3f} ({da[1]:.2g})" if da else "?"]
+                    cells += [
+                        f"{dt[0]:+.1f} ({dt[1]:.2g} / {dt[2]:.2g})" if dt else "?",
+                        f"{da[0]:+.3f} ({da[1]:.2g})" if da else "?",
+                    ]
                 cells.append(f"{costs[policy]:.2f}" if policy in costs else "–")
                 lines.append("| " + " | ".join(cells) + " |")
-    fig.suptitle("The VS-POMDP's search policy (one-step information, horizon planner, learned kernel)\n"
-                 "error bars: 95 % CI of the mean over the paired trials", fontsize=11)
+    fig.suptitle(
+        "The VS-POMDP's search policy (one-step information, horizon planner, learned kernel)\n"
+        "error bars: 95 % CI of the mean over the paired trials",
+        fontsize=11,
+    )
     save(fig, results, spec.name)
     table = load(results, rerun)
     if table:
         n = table["points"][0]["strategies"]["heuristic"]["time"]["n"]
-        lines += ["", f"Table I rerun with each policy in both POMDP strategies (office floor, {n} paired trials per "
-                  "target; times as factors of ASP + POMDP's with the same policy; the paper: microwave 2.96 / 1.96, "
-                  "humanoid 1.78 / 1.32):", "",
-                  "| policy | target | heuristic | POMDP only | heuristic − POMDP only, time (p t) "
-                  "| order heuristic > POMDP only > ASP + POMDP |", "|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            f"Table I rerun with each policy in both POMDP strategies (office floor, {n} paired trials per "
+            "target; times as factors of ASP + POMDP's with the same policy; the paper: microwave 2.96 / 1.96, "
+            "humanoid 1.78 / 1.32):",
+            "",
+            "| policy | target | heuristic | POMDP only | heuristic − POMDP only, time (p t) "
+            "| order heuristic > POMDP only > ASP + POMDP |",
+            "|---|---|---|---|---|---|",
+        ]
         for policy, policy_label in POLICIES:
             for point in table["points"]:
                 st = point["strategies"]
@@ -626,45 +908,67 @@ def policy_ablation(results, spec):
                 heuristic = st["heuristic"]["time"]["mean"] / base
                 pomdp = st[f"pomdp_only_{policy}"]["time"]["mean"] / base
                 order = "yes" if heuristic > pomdp > 1 else "no"
-                diff = next((q for q in table["pairs"] if q["metric"] == "time" and q["point"] == point["point"]
-                             and {q["a"], q["b"]} == {"heuristic", f"pomdp_only_{policy}"}), None)
+                diff = next(
+                    (
+                        q
+                        for q in table["pairs"]
+                        if q["metric"] == "time"
+                        and q["point"] == point["point"]
+                        and {q["a"], q["b"]} == {"heuristic", f"pomdp_only_{policy}"}
+                    ),
+                    None,
+                )
                 sign = 1 if diff and diff["a"] == "heuristic" else -1
                 gap = f"{sign * diff['mean_diff']:+.1f} ({diff['p_t']:.2g})" if diff else "?"
-                lines.append(f"| {policy_label} | {point['point']['target_classes']} | {heuristic:.3f} | {pomdp:.3f} | {gap} "
-                             f"| {order} |")
+                lines.append(
+                    f"| {policy_label} | {point['point']['target_classes']} | {heuristic:.3f} | {pomdp:.3f} | {gap} "
+                    f"| {order} |"
+                )
     path = os.path.join(results, "figures", spec.name + ".md")
     write_text(path, "\n".join(lines) + "\n")
     print(f"plot: wrote {path}")
 
 
 # The planners of the POUCT ablation: (strategy name, label, decision-cost key).
-PLANNERS = [("one_step", "one step (ours, default)", "one_step"), ("lookahead_h2", "horizon H = 2", "lookahead2"),
-            ("kernel", "learned kernel", "kernel"), ("pouct_150", "POUCT, 150 simulations", "pouct_150"),
-            ("pouct_1000", "POUCT, 1000 simulations", "pouct_1000"),
-            ("pouct_1000_beam8", "POUCT, 1000 simulations, 8 viewpoints", "pouct_1000_beam8"),
-            ("pouct_genmos", "POUCT, GenMOS's values", "pouct_genmos"),
-            ("pouct_claims_150", "POUCT, COS-POMDP's reward, 150 simulations", "pouct_claims_150"),
-            ("pouct_claims_1000", "POUCT, COS-POMDP's reward, 1000 simulations", "pouct_claims_1000"),
-            ("pouct_spread_150", "POUCT, c = √2 of the spread, 150 simulations", "pouct_spread_150"),
-            ("pouct_spread_1000", "POUCT, c = √2 of the spread, 1000 simulations", "pouct_spread_1000"),
-            ("greedy", "greedy heuristic", None),
-            ("heuristic", "greedy heuristic (uniform)", None)]
+PLANNERS = [
+    ("one_step", "one step (ours, default)", "one_step"),
+    ("lookahead_h2", "horizon H = 2", "lookahead2"),
+    ("kernel", "learned kernel", "kernel"),
+    ("pouct_150", "POUCT, 150 simulations", "pouct_150"),
+    ("pouct_1000", "POUCT, 1000 simulations", "pouct_1000"),
+    ("pouct_1000_beam8", "POUCT, 1000 simulations, 8 viewpoints", "pouct_1000_beam8"),
+    ("pouct_genmos", "POUCT, GenMOS's values", "pouct_genmos"),
+    ("pouct_claims_150", "POUCT, COS-POMDP's reward, 150 simulations", "pouct_claims_150"),
+    ("pouct_claims_1000", "POUCT, COS-POMDP's reward, 1000 simulations", "pouct_claims_1000"),
+    ("pouct_spread_150", "POUCT, c = √2 of the spread, 150 simulations", "pouct_spread_150"),
+    ("pouct_spread_1000", "POUCT, c = √2 of the spread, 1000 simulations", "pouct_spread_1000"),
+    ("greedy", "greedy heuristic", None),
+    ("heuristic", "greedy heuristic (uniform)", None),
+]
 
 
 def pouct_ablation(results, spec):
     """Every planner on the same paired trials: the paper domain (ASP+POMDP) and Table I's office
     floor (POMDP only against the heuristic); a figure and a markdown table."""
     paper, office, bench = spec.inputs
-    runs = [(name, label, load(results, name)) for name, label in
-            [(paper, "paper domain, ASP+POMDP"), (office, "office floor, POMDP only")]]
+    runs = [
+        (name, label, load(results, name))
+        for name, label in [
+            (paper, "paper domain, ASP+POMDP"),
+            (office, "office floor, POMDP only"),
+        ]
+    ]
     runs = [r for r in runs if r[2]]
     if not runs:
         return
     costs = policy_decision_costs(os.path.join(results, bench))
     panels = [(label, summary, p) for _, label, summary in runs for p in summary["points"]]
     fig, axes = plt.subplots(len(panels), 2, figsize=(15, 3.4 * len(panels)), squeeze=False)
-    lines = ["| floor | target | planner | time (95 % CI) | accuracy (95 % CI) | Δ time vs one step (p t) "
-             "| Δ accuracy vs one step (p t) | µs per decision (paper map) |", "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| floor | target | planner | time (95 % CI) | accuracy (95 % CI) | Δ time vs one step (p t) "
+        "| Δ accuracy vs one step (p t) | µs per decision (paper map) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for row, (label, summary, point) in enumerate(panels):
         st = point["strategies"]
         target = point["point"].get("target_classes", "any")
@@ -673,15 +977,29 @@ def pouct_ablation(results, spec):
         for col, metric in enumerate(("time", "accuracy")):
             ax = axes[row][col]
             stats = [st[k][metric] for k, _, _ in planners]
-            ax.bar(range(len(planners)), [x["mean"] for x in stats], yerr=error_bars(stats), capsize=3,
-                   color=[plt.cm.tab20(i % 20) for i in range(len(planners))])
+            ax.bar(
+                range(len(planners)),
+                [x["mean"] for x in stats],
+                yerr=error_bars(stats),
+                capsize=3,
+                color=[plt.cm.tab20(i % 20) for i in range(len(planners))],
+            )
             ax.set_xticks(range(len(planners)))
-            short = {"one_step": "one\nstep", "lookahead_h2": "H = 2", "kernel": "kernel", "pouct_150": "POUCT\n150",
-                     "pouct_1000": "POUCT\n1000", "pouct_1000_beam8": "POUCT\n1000\nbeam 8",
-                     "pouct_genmos": "POUCT\nGenMOS",
-                     "pouct_claims_150": "COS\nreward\n150", "pouct_claims_1000": "COS\nreward\n1000",
-                     "pouct_spread_150": "spread\nc\n150", "pouct_spread_1000": "spread\nc\n1000",
-                     "greedy": "greedy", "heuristic": "greedy\n(uniform)"}
+            short = {
+                "one_step": "one\nstep",
+                "lookahead_h2": "H = 2",
+                "kernel": "kernel",
+                "pouct_150": "POUCT\n150",
+                "pouct_1000": "POUCT\n1000",
+                "pouct_1000_beam8": "POUCT\n1000\nbeam 8",
+                "pouct_genmos": "POUCT\nGenMOS",
+                "pouct_claims_150": "COS\nreward\n150",
+                "pouct_claims_1000": "COS\nreward\n1000",
+                "pouct_spread_150": "spread\nc\n150",
+                "pouct_spread_1000": "spread\nc\n1000",
+                "greedy": "greedy",
+                "heuristic": "greedy\n(uniform)",
+            }
             ax.set_xticklabels([short[k] for k, _, _ in planners], fontsize=7)
             ax.set_ylabel(f"mean {metric} (95 % CI)")
             ax.set_title(f"{label}, target {target}: {metric}, {n} paired trials", fontsize=9)
@@ -690,29 +1008,43 @@ def pouct_ablation(results, spec):
                 ax.set_ylim(0, 1.05)
         for k, l, c in planners:
             t, a = st[k]["time"], st[k]["accuracy"]
-            cells = [label, str(target), l, f"{t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}]",
-                     f"{a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}]"]
+            cells = [
+                label,
+                str(target),
+                l,
+                f"{t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}]",
+                f"{a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}]",
+            ]
             if k == "one_step":
                 cells += ["–", "–"]
             else:
                 at = [q for q in summary["pairs"] if q["point"] == point["point"]]
                 dt = pair({"pairs": at}, k, "one_step", "time")
                 da = pair({"pairs": at}, k, "one_step", "accuracy")
-                cells += [f"{dt[0]:+.1f} ({dt[1]:.2g})" if dt else "?", f"{da[0]:+.3f} ({da[1]:.2g})" if da else "?"]
+                cells += [
+                    f"{dt[0]:+.1f} ({dt[1]:.2g})" if dt else "?",
+                    f"{da[0]:+.3f} ({da[1]:.2g})" if da else "?",
+                ]
             cells.append(f"{costs[c]:.1f}" if c in costs else "–")
             lines.append("| " + " | ".join(cells) + " |")
-    fig.suptitle("The field's planner (POUCT) beside ours, on the same paired trials (the paper's simulation)\n"
-                 "error bars: 95 % CI of the mean over the paired trials", fontsize=11)
+    fig.suptitle(
+        "The field's planner (POUCT) beside ours, on the same paired trials (the paper's simulation)\n"
+        "error bars: 95 % CI of the mean over the paired trials",
+        fontsize=11,
+    )
     save(fig, results, spec.name)
     path = os.path.join(results, "figures", spec.name + ".md")
     write_text(path, "\n".join(lines) + "\n")
     print(f"plot: wrote {path}")
 
 
-KERNELS = [("one_step", "one step (ours)"), ("kernel", "learned kernel, 1 : 0.24 : 0.18"),
-           ("kernel_no_corner", "learned, corner weight 0"),
-           ("kernel_visibility", "a look's visibilities, 1 : 0.46 : 0.08"),
-           ("kernel_radius0", "the recipe's radius 0 (centre alone)")]
+KERNELS = [
+    ("one_step", "one step (ours)"),
+    ("kernel", "learned kernel, 1 : 0.24 : 0.18"),
+    ("kernel_no_corner", "learned, corner weight 0"),
+    ("kernel_visibility", "a look's visibilities, 1 : 0.46 : 0.08"),
+    ("kernel_radius0", "the recipe's radius 0 (centre alone)"),
+]
 
 
 def kernel_ablation(results, spec):
@@ -723,8 +1055,11 @@ def kernel_ablation(results, spec):
     if not summary:
         return
     st = summary["points"][0]["strategies"]
-    lines = ["| policy (centre : edge : corner) | time (95 % CI) | scenes | time a scene | accuracy (95 % CI) "
-             "| Δ time vs one step (p t) |", "|---|---|---|---|---|---|"]
+    lines = [
+        "| policy (centre : edge : corner) | time (95 % CI) | scenes | time a scene | accuracy (95 % CI) "
+        "| Δ time vs one step (p t) |",
+        "|---|---|---|---|---|---|",
+    ]
     for key, label in KERNELS:
         if key not in st:
             continue
@@ -733,18 +1068,22 @@ def kernel_ablation(results, spec):
         if key != "one_step":
             d = pair(summary, key, "one_step", "time")
             delta = f"{d[0]:+.1f} ({d[1]:.2g})" if d else "?"
-        lines.append(f"| {label} | {t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}] | {n['mean']:.1f} "
-                     f"| {t['mean'] / n['mean']:.2f} | {a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}] "
-                     f"| {delta} |")
+        lines.append(
+            f"| {label} | {t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}] | {n['mean']:.1f} "
+            f"| {t['mean'] / n['mean']:.2f} | {a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}] "
+            f"| {delta} |"
+        )
     path = os.path.join(results, "figures", spec.name + ".md")
     write_text(path, "\n".join(lines) + "\n")
     print(f"plot: wrote {path}")
 
 
-CONVERGENCE_SETTINGS = [("time_c100", "time reward, c = 100 (the ablation's POUCT)"),
-                        ("time_spread", "time reward, c = √2 of the mean returns' spread"),
-                        ("claims_c100", "COS-POMDP's reward (±100 claims), c = 100"),
-                        ("claims_spread", "COS-POMDP's reward, c = √2 of the spread")]
+CONVERGENCE_SETTINGS = [
+    ("time_c100", "time reward, c = 100 (the ablation's POUCT)"),
+    ("time_spread", "time reward, c = √2 of the mean returns' spread"),
+    ("claims_c100", "COS-POMDP's reward (±100 claims), c = 100"),
+    ("claims_spread", "COS-POMDP's reward, c = √2 of the spread"),
+]
 
 
 def budgets_of(by):
@@ -763,7 +1102,9 @@ def pouct_convergence(results, spec):
     with open(path, newline="") as f:
         for r in csv.DictReader(f):
             floors[int(r["problem"])] = r["floor"]
-            cell = by.setdefault((int(r["problem"]), r["setting"]), {}).setdefault(int(r["simulations"]), [0, 0.0, 0])
+            cell = by.setdefault((int(r["problem"]), r["setting"]), {}).setdefault(
+                int(r["simulations"]), [0, 0.0, 0]
+            )
             regret = float(r["regret"])
             cell[0] += regret <= 1e-12
             cell[1] += regret
@@ -780,7 +1121,9 @@ def pouct_convergence(results, spec):
             style = dict(color=f"C{i}", marker="o", markersize=3, label=label)
             axes[0][col].plot(budgets, [c[0] / c[2] for _, c in points], **style)
             axes[1][col].plot(budgets, [c[1] / c[2] for _, c in points], **style)
-        axes[0][col].set_title(f"floor {problem}: " + floors[problem].replace("; ", "\n"), fontsize=9)
+        axes[0][col].set_title(
+            f"floor {problem}: " + floors[problem].replace("; ", "\n"), fontsize=9
+        )
         axes[0][col].set_ylim(-0.03, 1.03)
         axes[0][col].set_ylabel("share choosing the exact best look")
         axes[1][col].set_ylabel("mean regret (exact value lost)")
@@ -790,8 +1133,10 @@ def pouct_convergence(results, spec):
             ax.set_xlabel("simulations a decision")
             ax.grid(alpha=0.3)
     legend_below(axes[1][len(problems) // 2], ncol=2, bbox_to_anchor=(0.5, -0.22))
-    lines = ["| setting | " + " | ".join(f"{b:,}" for b in budgets_of(by)) + " |",
-             "|---|" + "---|" * len(budgets_of(by))]
+    lines = [
+        "| setting | " + " | ".join(f"{b:,}" for b in budgets_of(by)) + " |",
+        "|---|" + "---|" * len(budgets_of(by)),
+    ]
     for setting, label in CONVERGENCE_SETTINGS:
         cells = []
         for b in budgets_of(by):
@@ -799,32 +1144,60 @@ def pouct_convergence(results, spec):
             right, n = sum(c[0] for c in here), sum(c[2] for c in here)
             cells.append(f"{right / n:.2f} / {sum(c[1] for c in here) / n:.3f}" if n else "–")
         lines.append(f"| {label} | " + " | ".join(cells) + " |")
-    write_text(os.path.join(results, "figures", spec.name + ".md"),
-               "Share of searches choosing the exact best first look / mean regret, over the floors, by "
-               "simulations a decision\n\n" + "\n".join(lines) + "\n")
-    fig.suptitle("POUCT against the exact values of its own episodes (expectimax, 4 scenes ahead), "
-                 f"{seeds} searches a point\n"
-                 "aspomdp pouct-convergence (experiments/pouct_convergence.cpp)", fontsize=10)
+    write_text(
+        os.path.join(results, "figures", spec.name + ".md"),
+        "Share of searches choosing the exact best first look / mean regret, over the floors, by "
+        "simulations a decision\n\n" + "\n".join(lines) + "\n",
+    )
+    fig.suptitle(
+        "POUCT against the exact values of its own episodes (expectimax, 4 scenes ahead), "
+        f"{seeds} searches a point\n"
+        "aspomdp pouct-convergence (experiments/pouct_convergence.cpp)",
+        fontsize=10,
+    )
     save(fig, results, spec.name)
 
 
 # The world's perception x the robot's look model, each cell paired on the same trials:
 # (label, Fig. 5 run, Fig. 7 run, Table I run, strategy suffix).
 LOOKS_CELLS = [
-    ("learned world, independent looks", "fig5_correlated", "fig7_correlated", "table1_correlated", ""),
-    ("learned world, correlated looks", "fig5_correlated", "fig7_correlated", "table1_correlated", "_correlated"),
+    (
+        "learned world, independent looks",
+        "fig5_correlated",
+        "fig7_correlated",
+        "table1_correlated",
+        "",
+    ),
+    (
+        "learned world, correlated looks",
+        "fig5_correlated",
+        "fig7_correlated",
+        "table1_correlated",
+        "_correlated",
+    ),
     ("camera world, independent looks", "fig5_camera", "fig7_camera", "table1_camera", ""),
-    ("camera world, correlated looks", "fig5_camera", "fig7_camera", "table1_camera", "_correlated"),
+    (
+        "camera world, correlated looks",
+        "fig5_camera",
+        "fig7_camera",
+        "table1_camera",
+        "_correlated",
+    ),
 ]
 # Table I over every target of the office KB, per Table I run above.
-ALL_TARGETS = {"table1_correlated": "table1_all_targets_correlated", "table1_camera": "table1_all_targets_camera"}
+ALL_TARGETS = {
+    "table1_correlated": "table1_all_targets_correlated",
+    "table1_camera": "table1_all_targets_camera",
+}
 
 
 def time_to_accuracy(s, strategy, accuracy):
     """A strategy's mean time on its time-limit curve where its accuracy reaches `accuracy`
     (linear interpolation), None where the curve never does."""
-    curve = sorted((p["strategies"][strategy]["accuracy"]["mean"], p["strategies"][strategy]["time"]["mean"])
-                   for p in s["points"])
+    curve = sorted(
+        (p["strategies"][strategy]["accuracy"]["mean"], p["strategies"][strategy]["time"]["mean"])
+        for p in s["points"]
+    )
     for (a0, t0), (a1, t1) in zip(curve, curve[1:]):
         if a0 <= accuracy <= a1 and a1 > a0:
             return t0 + (t1 - t0) * (accuracy - a0) / (a1 - a0)
@@ -834,8 +1207,9 @@ def time_to_accuracy(s, strategy, accuracy):
 def fig5_cell(trials, strategy):
     """Fig. 5 at all knowledge for one robot: accuracy, exact-cell share and the share cut by the
     limit at both limits (from trials.csv), and the mean time under the long limit."""
-    rows = [r for r in trials
-            if r["strategy"] == strategy and abs(float(r["knowledge"]) - 1.0) < 1e-9]
+    rows = [
+        r for r in trials if r["strategy"] == strategy and abs(float(r["knowledge"]) - 1.0) < 1e-9
+    ]
     out = {}
     for limit in sorted({float(r["time_limit"]) for r in rows}):
         at = [r for r in rows if float(r["time_limit"]) == limit]
@@ -843,11 +1217,15 @@ def fig5_cell(trials, strategy):
         acc = [float(r["accuracy"]) for r in at]
         mean = sum(acc) / n
         sd = math.sqrt(sum((a - mean) ** 2 for a in acc) / (n - 1))
-        out[limit] = {"n": n, "accuracy": mean, "ci": 1.96 * sd / math.sqrt(n),
-                      "exact": sum(float(r["error_cells"]) == 0 for r in at) / n,
-                      "cut": sum(r["terminated_by"] == "time_limit" for r in at) / n,
-                      "settled": sum(r["terminated_by"] == "settled" for r in at) / n,
-                      "time": sum(float(r["time"]) for r in at) / n}
+        out[limit] = {
+            "n": n,
+            "accuracy": mean,
+            "ci": 1.96 * sd / math.sqrt(n),
+            "exact": sum(float(r["error_cells"]) == 0 for r in at) / n,
+            "cut": sum(r["terminated_by"] == "time_limit" for r in at) / n,
+            "settled": sum(r["terminated_by"] == "settled" for r in at) / n,
+            "time": sum(float(r["time"]) for r in at) / n,
+        }
     return out
 
 
@@ -856,8 +1234,10 @@ def table1_cell(summary, suffix):
     for p in summary["points"]:
         st = p["strategies"]
         base = st["asp_pomdp" + suffix]["time"]["mean"]
-        factors[p["point"]["target_classes"]] = {"heuristic": st["heuristic"]["time"]["mean"] / base,
-                                                 "pomdp_only": st["pomdp_only" + suffix]["time"]["mean"] / base}
+        factors[p["point"]["target_classes"]] = {
+            "heuristic": st["heuristic"]["time"]["mean"] / base,
+            "pomdp_only": st["pomdp_only" + suffix]["time"]["mean"] / base,
+        }
     return factors
 
 
@@ -867,13 +1247,26 @@ def looks_2x2(results, spec):
     runs = {name: load(results, name) for name in spec.inputs}
     if any(v is None for v in runs.values()):
         return
-    trials = {run: read_rows(results, run, spec.name) for run in dict.fromkeys(cell[1] for cell in LOOKS_CELLS)}
+    trials = {
+        run: read_rows(results, run, spec.name)
+        for run in dict.fromkeys(cell[1] for cell in LOOKS_CELLS)
+    }
     if any(v is None for v in trials.values()):
         return
-    header = ["world / robot", "Fig. 5 accuracy at 100 (95 % CI)", "at 1000", "exact cell at 1000",
-              "cut by the limit at 100 / 1000", "settled at 1000", "time at 1000",
-              "Table I microwave: heuristic / POMDP only", "humanoid", "mean over every target",
-              "order (heuristic > POMDP only > ASP+POMDP)", "Fig. 7 time to 0.85: baseline / sampling"]
+    header = [
+        "world / robot",
+        "Fig. 5 accuracy at 100 (95 % CI)",
+        "at 1000",
+        "exact cell at 1000",
+        "cut by the limit at 100 / 1000",
+        "settled at 1000",
+        "time at 1000",
+        "Table I microwave: heuristic / POMDP only",
+        "humanoid",
+        "mean over every target",
+        "order (heuristic > POMDP only > ASP+POMDP)",
+        "Fig. 7 time to 0.85: baseline / sampling",
+    ]
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.4))
     colours = ["tab:blue", "tab:cyan", "tab:red", "tab:orange"]
@@ -888,42 +1281,83 @@ def looks_2x2(results, spec):
         t_base = time_to_accuracy(runs[f7], "baseline" + suffix, 0.85)
         t_samp = time_to_accuracy(runs[f7], "sampling" + suffix, 0.85)
         t_text = lambda t: "never" if t is None else f"{t:.0f}"
-        lines.append(f"| {label} | {short['accuracy']:.3f} ± {short['ci']:.3f} | {long_['accuracy']:.3f} ± {long_['ci']:.3f} "
-                     f"| {100 * long_['exact']:.0f} % | {100 * short['cut']:.0f} % / {100 * long_['cut']:.0f} % "
-                     f"| {100 * long_['settled']:.0f} % | {long_['time']:.1f} | {factors['microwave']['heuristic']:.2f} / {factors['microwave']['pomdp_only']:.2f} "
-                     f"| {factors['humanoid']['heuristic']:.2f} / {factors['humanoid']['pomdp_only']:.2f} "
-                     f"| {mean_h:.2f} / {mean_p:.2f} "
-                     f"| {'yes' if order else 'no'} | {t_text(t_base)} / {t_text(t_samp)} |")
+        lines.append(
+            f"| {label} | {short['accuracy']:.3f} ± {short['ci']:.3f} | {long_['accuracy']:.3f} ± {long_['ci']:.3f} "
+            f"| {100 * long_['exact']:.0f} % | {100 * short['cut']:.0f} % / {100 * long_['cut']:.0f} % "
+            f"| {100 * long_['settled']:.0f} % | {long_['time']:.1f} | {factors['microwave']['heuristic']:.2f} / {factors['microwave']['pomdp_only']:.2f} "
+            f"| {factors['humanoid']['heuristic']:.2f} / {factors['humanoid']['pomdp_only']:.2f} "
+            f"| {mean_h:.2f} / {mean_p:.2f} "
+            f"| {'yes' if order else 'no'} | {t_text(t_base)} / {t_text(t_samp)} |"
+        )
         # Panel 1: Fig. 5's accuracy at both limits.
-        axes[0].bar([i - 0.2, i + 0.2], [short["accuracy"], long_["accuracy"]], width=0.38, color=colours[i],
-                    yerr=[short["ci"], long_["ci"]], capsize=3, hatch=None)
-        axes[0].text(i + 0.2, 0.03, f"exact\n{100 * long_['exact']:.0f} %", ha="center", fontsize=7, color="white")
+        axes[0].bar(
+            [i - 0.2, i + 0.2],
+            [short["accuracy"], long_["accuracy"]],
+            width=0.38,
+            color=colours[i],
+            yerr=[short["ci"], long_["ci"]],
+            capsize=3,
+            hatch=None,
+        )
+        axes[0].text(
+            i + 0.2,
+            0.03,
+            f"exact\n{100 * long_['exact']:.0f} %",
+            ha="center",
+            fontsize=7,
+            color="white",
+        )
         # Panel 2: Table I's factors.
         for j, target in enumerate(("microwave", "humanoid")):
             x = j * 5 + i
-            axes[1].bar([x - 0.2, x + 0.2], [factors[target]["heuristic"], factors[target]["pomdp_only"]], width=0.38,
-                        color=colours[i], edgecolor="black", hatch="", label=label if j == 0 else None)
+            axes[1].bar(
+                [x - 0.2, x + 0.2],
+                [factors[target]["heuristic"], factors[target]["pomdp_only"]],
+                width=0.38,
+                color=colours[i],
+                edgecolor="black",
+                hatch="",
+                label=label if j == 0 else None,
+            )
             axes[1].text(x - 0.2, 0.05, "H", ha="center", fontsize=7, color="white")
             axes[1].text(x + 0.2, 0.05, "P", ha="center", fontsize=7, color="white")
         # Panel 3: Fig. 7's curves.
         for strategy, style in (("baseline", "-"), ("sampling", "--")):
-            pts = sorted((p["strategies"][strategy + suffix]["time"]["mean"], p["strategies"][strategy + suffix]["accuracy"]["mean"])
-                         for p in runs[f7]["points"])
-            axes[2].plot([t for t, _ in pts], [a for _, a in pts], linestyle=style, marker=".", color=colours[i],
-                         label=f"{strategy}, {label}")
+            pts = sorted(
+                (
+                    p["strategies"][strategy + suffix]["time"]["mean"],
+                    p["strategies"][strategy + suffix]["accuracy"]["mean"],
+                )
+                for p in runs[f7]["points"]
+            )
+            axes[2].plot(
+                [t for t, _ in pts],
+                [a for _, a in pts],
+                linestyle=style,
+                marker=".",
+                color=colours[i],
+                label=f"{strategy}, {label}",
+            )
     axes[0].set_xticks(range(4))
     axes[0].set_xticklabels([c[0].replace(", ", "\n") for c in LOOKS_CELLS], fontsize=7)
     axes[0].set_ylim(0, 1.02)
     axes[0].set_ylabel("ASP+POMDP accuracy, all knowledge")
-    axes[0].set_title("Fig. 5 at all knowledge: left bar 100 units, right 1000\n(95 % CI of the mean; exact-cell share at 1000)",
-                      fontsize=9)
+    axes[0].set_title(
+        "Fig. 5 at all knowledge: left bar 100 units, right 1000\n(95 % CI of the mean; exact-cell share at 1000)",
+        fontsize=9,
+    )
     axes[1].axhline(1, color="grey", linewidth=1)
     axes[1].set_xticks([1.5, 6.5])
     axes[1].set_xticklabels(["microwave", "humanoid"])
     axes[1].set_ylabel("time as a factor of ASP+POMDP's (same robot)")
-    axes[1].set_title("Table I: H = heuristic, P = POMDP only\n(paper: microwave 2.96 / 1.96, humanoid 1.78 / 1.32)", fontsize=9)
+    axes[1].set_title(
+        "Table I: H = heuristic, P = POMDP only\n(paper: microwave 2.96 / 1.96, humanoid 1.78 / 1.32)",
+        fontsize=9,
+    )
     axes[1].legend(fontsize=7, loc="upper right")
-    axes[2].axhline(0.85, color="grey", linestyle=":", linewidth=1, label="accuracy 0.85 (paper: 85 / 67 units)")
+    axes[2].axhline(
+        0.85, color="grey", linestyle=":", linewidth=1, label="accuracy 0.85 (paper: 85 / 67 units)"
+    )
     axes[2].set_xlabel("mean time (simulation units), one point per time limit")
     axes[2].set_ylabel("accuracy")
     axes[2].set_title("Fig. 7: baseline (solid) and sampling (dashed)", fontsize=9)
@@ -932,14 +1366,21 @@ def looks_2x2(results, spec):
     n5 = short["n"]
     n1 = runs[LOOKS_CELLS[0][3]]["points"][0]["strategies"]["asp_pomdp"]["time"]["n"]
     n7 = runs[LOOKS_CELLS[0][2]]["points"][0]["strategies"]["baseline"]["time"]["n"]
-    fig.suptitle(f"World perception x robot look model (paired trials: Fig. 5 {n5}, Table I {n1} per target, Fig. 7 {n7})",
-                 fontsize=10)
+    fig.suptitle(
+        f"World perception x robot look model (paired trials: Fig. 5 {n5}, Table I {n1} per target, Fig. 7 {n7})",
+        fontsize=10,
+    )
     save(fig, results, spec.name)
     out = os.path.join(results, "figures", spec.name + ".md")
-    write_text(out, "World perception x robot look model, paired on the same trials (learned: configs/*_correlated.json; "
-               f"camera: configs/*_camera.json). Fig. 5: ASP+POMDP, all knowledge, {n5} trials; Table I: {n1} trials per "
-               f"target (the mean over all targets: 100 per target), factors of the same robot's ASP+POMDP time (the heuristic has no look model); Fig. 7: {n7} trials "
-               "a time limit, interpolated on each strategy's time-limit curve.\n\n" + "\n".join(lines) + "\n")
+    write_text(
+        out,
+        "World perception x robot look model, paired on the same trials (learned: configs/*_correlated.json; "
+        f"camera: configs/*_camera.json). Fig. 5: ASP+POMDP, all knowledge, {n5} trials; Table I: {n1} trials per "
+        f"target (the mean over all targets: 100 per target), factors of the same robot's ASP+POMDP time (the heuristic has no look model); Fig. 7: {n7} trials "
+        "a time limit, interpolated on each strategy's time-limit curve.\n\n"
+        + "\n".join(lines)
+        + "\n",
+    )
     print(f"plot: wrote {out}")
 
 
@@ -964,7 +1405,11 @@ def chosen_value(summary, axis):
     if axis in settings:
         return settings[axis]
     domain = summary.get("config", {}).get("domain")
-    value = domain_value(os.path.join(REPOSITORY, "configs", domain), axis) if isinstance(domain, str) else None
+    value = (
+        domain_value(os.path.join(REPOSITORY, "configs", domain), axis)
+        if isinstance(domain, str)
+        else None
+    )
     if isinstance(value, (int, float)):
         return value
     found = re.search(r"([0-9.]+)\)?$", parameter_defaults().get(axis, ""))
@@ -984,28 +1429,60 @@ def sensitivity_time(results, spec):
     rows = read_rows(results, spec.inputs[0])
     if rows is None:
         return
-    chosen = {axis: chosen_value(s, axis) for axis in ("move_time", "scene_time", "operator_time_scale")}
+    chosen = {
+        axis: chosen_value(s, axis) for axis in ("move_time", "scene_time", "operator_time_scale")
+    }
     unknown = [a for a, v in chosen.items() if v is None]
     if unknown:  # each panel is the slice through the chosen values: without one, none is drawn
-        print(f"plot: {spec.name}: our value of {', '.join(unknown)} is in neither its settings nor its "
-              f"domain, and aspomdp parameters did not run; skipping {spec.name}")
+        print(
+            f"plot: {spec.name}: our value of {', '.join(unknown)} is in neither its settings nor its "
+            f"domain, and aspomdp parameters did not run; skipping {spec.name}"
+        )
         return
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), sharey=True)
-    for ax, (axis, label) in zip(axes, [("move_time", "move time (per cell)"), ("scene_time", "scene time"),
-                                        ("operator_time_scale", "operator times (× the domain's)")]):
+    for ax, (axis, label) in zip(
+        axes,
+        [
+            ("move_time", "move time (per cell)"),
+            ("scene_time", "scene time"),
+            ("operator_time_scale", "operator times (× the domain's)"),
+        ],
+    ):
         others = {k: v for k, v in chosen.items() if k != axis}
         x, y, err = series(s, "asp_pomdp", "accuracy", axis, others)
         ax.errorbar(x, y, yerr=err, marker="o", capsize=3, label="accuracy at 100 units (95 % CI)")
         cut = []
         for v in x:
-            at = [r for r in rows if abs(float(r[axis]) - v) < 1e-9 and
-                  all(abs(float(r[k]) - w) < 1e-9 for k, w in others.items())]
+            at = [
+                r
+                for r in rows
+                if abs(float(r[axis]) - v) < 1e-9
+                and all(abs(float(r[k]) - w) < 1e-9 for k, w in others.items())
+            ]
             cut.append(sum(r["terminated_by"] == "time_limit" for r in at) / len(at))
         ax.plot(x, cut, marker="s", linestyle="--", color="tab:red", label="share cut by the limit")
-        ax.axhline(0.96, color="grey", linestyle=":", linewidth=1, label="paper: 0.96 (accuracy at 100 units)")
-        ax.axvline(chosen[axis], **CHOSEN_STYLE, label="our chosen value (each panel's own, in its x label)")
-        ax.text(chosen[axis], 0.5, f" ours: {chosen[axis]:g}", color=CHOSEN_STYLE["color"], fontsize=8,
-                rotation=90, va="center", ha="right")
+        ax.axhline(
+            0.96,
+            color="grey",
+            linestyle=":",
+            linewidth=1,
+            label="paper: 0.96 (accuracy at 100 units)",
+        )
+        ax.axvline(
+            chosen[axis],
+            **CHOSEN_STYLE,
+            label="our chosen value (each panel's own, in its x label)",
+        )
+        ax.text(
+            chosen[axis],
+            0.5,
+            f" ours: {chosen[axis]:g}",
+            color=CHOSEN_STYLE["color"],
+            fontsize=8,
+            rotation=90,
+            va="center",
+            ha="right",
+        )
         ax.set_xlabel(f"{label} (ours: {chosen[axis]:g})")
         ax.set_ylim(0, 1.02)
         ax.set_title(label)
@@ -1014,10 +1491,21 @@ def sensitivity_time(results, spec):
     # One legend for the three panels, whose series are the same, below them: it covers no data.
     handles, labels = axes[0].get_legend_handles_labels()
     fig.tight_layout()
-    fig.legend(handles, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=len(labels),
-               title=ci_note(summary_counts(s, {"asp_pomdp"}, {"accuracy"})), title_fontsize=8)
+    fig.legend(
+        handles,
+        labels,
+        fontsize=8,
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.0),
+        ncol=len(labels),
+        title=ci_note(summary_counts(s, {"asp_pomdp"}, {"accuracy"})),
+        title_fontsize=8,
+    )
     n = s["points"][0]["strategies"]["asp_pomdp"]["accuracy"]["n"]
-    fig.suptitle(f"Fig. 5 at all knowledge, 100 units, against the time values (n = {n} a point)", fontsize=10)
+    fig.suptitle(
+        f"Fig. 5 at all knowledge, 100 units, against the time values (n = {n} a point)",
+        fontsize=10,
+    )
     save(fig, results, spec.name)
 
 
@@ -1047,8 +1535,10 @@ def cli_text(*args):
     try:
         done = subprocess.run([CLI, *args], capture_output=True, text=True)
     except OSError as e:
-        print(f"plot: cannot run {CLI} ({e.strerror}); metrics and parameters labelled by name only "
-              "(build it with scripts/build or set ASPOMDP_CLI)")
+        print(
+            f"plot: cannot run {CLI} ({e.strerror}); metrics and parameters labelled by name only "
+            "(build it with scripts/build or set ASPOMDP_CLI)"
+        )
         _TABLES["no_cli"] = True
         return None
     if done.returncode != 0:
@@ -1064,7 +1554,9 @@ def metric_table():
         try:
             _TABLES["metrics"] = {m["name"]: m for m in json.loads(text)} if text else {}
         except (ValueError, TypeError, KeyError):
-            print(f"plot: {CLI} metrics --json is not the metric table; metrics labelled by name only")
+            print(
+                f"plot: {CLI} metrics --json is not the metric table; metrics labelled by name only"
+            )
             _TABLES["metrics"] = {}
     return _TABLES["metrics"]
 
@@ -1073,7 +1565,10 @@ def parameter_rows():
     """{parameter: (default, meaning)} from `aspomdp parameters` (a markdown table)."""
     if "parameters" not in _TABLES:
         text = cli_text("parameters") or ""
-        rows = (re.match(r"^\| `([^`]+)` \| [^|]* \| ([^|]*) \| (.*) \|$", line) for line in text.splitlines())
+        rows = (
+            re.match(r"^\| `([^`]+)` \| [^|]* \| ([^|]*) \| (.*) \|$", line)
+            for line in text.splitlines()
+        )
         _TABLES["parameters"] = {m.group(1): (m.group(2), m.group(3)) for m in rows if m}
     return _TABLES["parameters"]
 
@@ -1090,7 +1585,9 @@ def parameter_defaults():
 
 def strategy_names(summary):
     """The strategies in the experiment file's order, the first the reference of the paired differences."""
-    listed = [s.get("name") or s.get("strategy") for s in summary.get("config", {}).get("strategies", [])]
+    listed = [
+        s.get("name") or s.get("strategy") for s in summary.get("config", {}).get("strategies", [])
+    ]
     present = list(summary["points"][0]["strategies"])
     return [n for n in listed if n in present] + [n for n in present if n not in listed]
 
@@ -1106,17 +1603,25 @@ def drawn_metrics(summary, experiment):
     ordered = [m for m in table if m in present] + [m for m in present if m not in table]
     drawn = []
     for metric in ordered:
-        if any((p["strategies"][s].get(metric) or {}).get("n") for p in summary["points"] for s in p["strategies"]):
+        if any(
+            (p["strategies"][s].get(metric) or {}).get("n")
+            for p in summary["points"]
+            for s in p["strategies"]
+        ):
             drawn.append(metric)
         else:
-            print(f"plot: {experiment}: {metric} has no values (undefined for these strategies), no figure")
+            print(
+                f"plot: {experiment}: {metric} has no values (undefined for these strategies), no figure"
+            )
     return drawn
 
 
 def reference_of(summary, names, metric):
     """The strategy the differences are taken from: the first listed that summary.json pairs in
     `metric` (asp_only, first in many files, has no time to pair); None without paired tests."""
-    paired = {n for q in summary.get("pairs", []) if q["metric"] == metric for n in (q["a"], q["b"])}
+    paired = {
+        n for q in summary.get("pairs", []) if q["metric"] == metric for n in (q["a"], q["b"])
+    }
     return next((n for n in names if n in paired), None)
 
 
@@ -1128,7 +1633,11 @@ def colour(index, count):
 def paired_difference(summary, point, strategy, reference, metric):
     """(mean, [low, high]) of strategy − reference at `point`, from summary.json's paired tests."""
     for q in summary.get("pairs", []):
-        if q["metric"] == metric and q["point"] == point and {q["a"], q["b"]} == {strategy, reference}:
+        if (
+            q["metric"] == metric
+            and q["point"] == point
+            and {q["a"], q["b"]} == {strategy, reference}
+        ):
             if q["a"] == strategy:
                 return q["mean_diff"], q["ci95"]
             return -q["mean_diff"], [-q["ci95"][1], -q["ci95"][0]]
@@ -1200,8 +1709,16 @@ def draw_sweep_panel(ax, summary, metric, x, where, xs, numeric, names, referenc
         got.sort()
         span = (max(xs) - min(xs) or 1.0) if numeric else len(xs) - 1 or 1.0
         at = nudged([xs[j] if numeric else j for j, _, _ in got], span, i, len(names))
-        ax.errorbar(at, [m for _, m, _ in got], yerr=[[m - c[0] for _, m, c in got], [c[1] - m for _, m, c in got]],
-                    color=colour(i, len(names)), marker="osD^vx*P"[i % 8], capsize=3, markersize=4, label=name)
+        ax.errorbar(
+            at,
+            [m for _, m, _ in got],
+            yerr=[[m - c[0] for _, m, c in got], [c[1] - m for _, m, c in got]],
+            color=colour(i, len(names)),
+            marker="osD^vx*P"[i % 8],
+            capsize=3,
+            markersize=4,
+            label=name,
+        )
     if not numeric:
         ax.set_xticks(range(len(xs)))
         ax.set_xticklabels([str(v) for v in xs])
@@ -1223,12 +1740,19 @@ def plot_sweep(summary, experiment, metric, out_dir):
     columns = min(len(combos), 3)
     rows = math.ceil(len(combos) / columns)
     per = 2 if paired else 1
-    fig, axes = plt.subplots(rows * per, columns, figsize=(4.6 * columns + 0.6, (3.3 if paired else 3.6) * rows * per),
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        rows * per,
+        columns,
+        figsize=(4.6 * columns + 0.6, (3.3 if paired else 3.6) * rows * per),
+        squeeze=False,
+    )
     for k, combo in enumerate(combos):
         where = dict(zip(others, combo))
         r, c = divmod(k, columns)
-        heading = ", ".join(f"{a} = {v:g}" if isinstance(v, (int, float)) else f"{a} = {v}" for a, v in where.items())
+        heading = ", ".join(
+            f"{a} = {v:g}" if isinstance(v, (int, float)) else f"{a} = {v}"
+            for a, v in where.items()
+        )
         ax = axes[r * per][c]
         draw_sweep_panel(ax, summary, metric, x, where, xs, numeric, names)
         ax.set_ylabel(metric_label(metric))
@@ -1239,11 +1763,14 @@ def plot_sweep(summary, experiment, metric, out_dir):
             draw_sweep_panel(below, summary, metric, x, where, xs, numeric, names, reference)
             below.axhline(0, color="black", linewidth=0.8)
             below.set_ylabel(difference_label(metric, reference), fontsize=8)
-            below.set_title(f"paired difference from {reference}" + (f", {heading}" if heading else ""), fontsize=9)
-        for a in axes[r * per:(r + 1) * per, c]:
+            below.set_title(
+                f"paired difference from {reference}" + (f", {heading}" if heading else ""),
+                fontsize=9,
+            )
+        for a in axes[r * per : (r + 1) * per, c]:
             a.set_xlabel(x_label(x), fontsize=8)
     for k in range(len(combos), rows * columns):
-        for a in axes[(k // columns) * per:(k // columns + 1) * per, k % columns]:
+        for a in axes[(k // columns) * per : (k // columns + 1) * per, k % columns]:
             a.set_visible(False)
     finish(fig, summary, experiment, metric, out_dir, axes[0][0], paired, reference)
 
@@ -1254,16 +1781,31 @@ def plot_single_point(summary, experiment, metric, out_dir):
     point = summary["points"][0]
     reference = reference_of(summary, names, metric)
     paired = reference is not None
-    fig, axes = plt.subplots(1, 2 if paired else 1, figsize=(max(5.0, 0.8 * len(names) + 2.5) * (2 if paired else 1), 4.2),
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        1,
+        2 if paired else 1,
+        figsize=(max(5.0, 0.8 * len(names) + 2.5) * (2 if paired else 1), 4.2),
+        squeeze=False,
+    )
     ax = axes[0][0]
     for i, name in enumerate(names):
         s = point["strategies"][name].get(metric) or {}
         if s.get("n"):
-            ax.bar([i], [s["mean"]], yerr=error_bars([s]), capsize=4, color=colour(i, len(names)), label=name)
+            ax.bar(
+                [i],
+                [s["mean"]],
+                yerr=error_bars([s]),
+                capsize=4,
+                color=colour(i, len(names)),
+                label=name,
+            )
     ax.set_xticks(range(len(names)))
-    ax.set_xticklabels(names, rotation=30 if len(names) > 3 else 0, ha="right" if len(names) > 3 else "center",
-                       fontsize=8)
+    ax.set_xticklabels(
+        names,
+        rotation=30 if len(names) > 3 else 0,
+        ha="right" if len(names) > 3 else "center",
+        fontsize=8,
+    )
     ax.set_ylabel(metric_label(metric))
     share_limits(ax, metric)
     ax.grid(alpha=0.3, axis="y")
@@ -1273,36 +1815,67 @@ def plot_single_point(summary, experiment, metric, out_dir):
         for k, (i, name) in enumerate(others):
             d = paired_difference(summary, point["point"], name, reference, metric)
             if d:
-                right.bar([k], [d[0]], yerr=[[d[0] - d[1][0]], [d[1][1] - d[0]]], capsize=4,
-                          color=colour(i, len(names)))
+                right.bar(
+                    [k],
+                    [d[0]],
+                    yerr=[[d[0] - d[1][0]], [d[1][1] - d[0]]],
+                    capsize=4,
+                    color=colour(i, len(names)),
+                )
         right.axhline(0, color="black", linewidth=0.8)
         right.set_xticks(range(len(others)))
-        right.set_xticklabels([f"{n} − {reference}" for _, n in others], rotation=30 if len(names) > 3 else 0,
-                              ha="right" if len(names) > 3 else "center", fontsize=8)
+        right.set_xticklabels(
+            [f"{n} − {reference}" for _, n in others],
+            rotation=30 if len(names) > 3 else 0,
+            ha="right" if len(names) > 3 else "center",
+            fontsize=8,
+        )
         right.set_ylabel(difference_label(metric, reference), fontsize=9)
         right.set_title(f"paired difference from {reference} (95 % CI)", fontsize=9)
         right.grid(alpha=0.3, axis="y")
     finish(fig, summary, experiment, metric, out_dir, None, paired, reference, what="bars")
 
 
-def finish(fig, summary, experiment, metric, out_dir, legend_axes, paired, reference, what="points"):
+def finish(
+    fig, summary, experiment, metric, out_dir, legend_axes, paired, reference, what="points"
+):
     """The figure's title from the metric table, its error bars explained, and one legend of the
-    strategies for all its panels (below them, over no data); written as OUT/<experiment>_<metric>.png."""
+    strategies for all its panels (below them, over no data); written as OUT/<experiment>_<metric>.png.
+    """
     meaning = metric_table().get(metric, {}).get("meaning")
     counts = summary_counts(summary, None, {metric})
     note = ci_note(counts).replace("a point", "a bar" if what == "bars" else "a point")
     if paired:
-        note += f"\ndifferences: strategy − {reference} on the same (paired) trials, with their 95 % CI"
-    title = f"{experiment}: {metric}" + ("\n" + "\n".join(textwrap.wrap(meaning.replace("`", ""), 90)) if meaning else "")
+        note += (
+            f"\ndifferences: strategy − {reference} on the same (paired) trials, with their 95 % CI"
+        )
+    title = f"{experiment}: {metric}" + (
+        "\n" + "\n".join(textwrap.wrap(meaning.replace("`", ""), 90)) if meaning else ""
+    )
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()  # before the legend is placed below the panels it lays out
     if legend_axes is not None:
         handles, labels = legend_axes.get_legend_handles_labels()
-        legend = fig.legend(handles, labels, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 0.0),
-                            ncol=min(len(labels), 4), title=note, title_fontsize=8)
+        legend = fig.legend(
+            handles,
+            labels,
+            fontsize=8,
+            loc="upper center",
+            bbox_to_anchor=(0.5, 0.0),
+            ncol=min(len(labels), 4),
+            title=note,
+            title_fontsize=8,
+        )
     else:
-        legend = fig.legend([], [], loc="upper center", bbox_to_anchor=(0.5, 0.0), title=note, title_fontsize=8,
-                            frameon=False)
+        legend = fig.legend(
+            [],
+            [],
+            loc="upper center",
+            bbox_to_anchor=(0.5, 0.0),
+            title=note,
+            title_fontsize=8,
+            frameon=False,
+        )
     legend.set_in_layout(False)
     save(fig, out_dir, f"{experiment}_{metric}")
 
@@ -1311,8 +1884,12 @@ def plot_experiment(folder, out_dir):
     """Every metric of one experiment's summary.json: a figure each, in OUT_DIR/figures/."""
     path = os.path.join(folder, "summary.json")
     summary = read_json(path)
-    if not isinstance(summary, dict) or not isinstance(summary.get("points"), list) or not summary["points"]:
-        fail(f"{path}: not an aspomdp summary (no \"points\")")
+    if (
+        not isinstance(summary, dict)
+        or not isinstance(summary.get("points"), list)
+        or not summary["points"]
+    ):
+        fail(f'{path}: not an aspomdp summary (no "points")')
     experiment = summary.get("experiment") or os.path.basename(os.path.normpath(folder))
     single = len(summary["points"]) == 1
     for metric in drawn_metrics(summary, experiment):
@@ -1329,7 +1906,9 @@ class Figure(typing.NamedTuple):
 
 
 # The runs of looks_2x2, in the order its cells name them.
-LOOKS_RUNS = tuple(dict.fromkeys(name for cell in LOOKS_CELLS for name in (*cell[1:4], ALL_TARGETS[cell[3]])))
+LOOKS_RUNS = tuple(
+    dict.fromkeys(name for cell in LOOKS_CELLS for name in (*cell[1:4], ALL_TARGETS[cell[3]]))
+)
 BENCH = "bench/bench_search.json"  # the policies' decision costs (scripts/bench)
 
 # Every figure of the paper's experiments and of ours beside them, in the order they are drawn:
@@ -1356,9 +1935,17 @@ FIGURES = [
     Figure("fig5_camera", ("fig5_camera",), fig5, CAMERA),
     Figure("table1_camera", ("table1_camera",), table1, CAMERA),
     Figure("fig7_camera", ("fig7_camera",), fig7, CAMERA),
-    Figure("sensitivity", ("sensitivity_cluster", "sensitivity_history", "sensitivity_camera"), sensitivity),
+    Figure(
+        "sensitivity",
+        ("sensitivity_cluster", "sensitivity_history", "sensitivity_camera"),
+        sensitivity,
+    ),
     Figure("sensitivity_time", ("sensitivity_time",), sensitivity_time),
-    Figure("ablation_policy", ("ablation_policy", "ablation_policy_office", "table1_policy", BENCH), policy_ablation),
+    Figure(
+        "ablation_policy",
+        ("ablation_policy", "ablation_policy_office", "table1_policy", BENCH),
+        policy_ablation,
+    ),
     Figure("ablation_pouct", ("ablation_pouct", "ablation_pouct_office", BENCH), pouct_ablation),
     Figure("ablation_kernel", ("ablation_kernel",), kernel_ablation),
     Figure("pouct_convergence", ("pouct_convergence/decisions.csv",), pouct_convergence),
@@ -1392,8 +1979,11 @@ def plot_results(results):
         plot_experiment(results, results)
         return
     paper = paper_experiments()
-    folders = sorted(d for d in os.listdir(results)
-                     if d not in NOT_EXPERIMENTS and os.path.isdir(os.path.join(results, d)))
+    folders = sorted(
+        d
+        for d in os.listdir(results)
+        if d not in NOT_EXPERIMENTS and os.path.isdir(os.path.join(results, d))
+    )
     summed = {d for d in folders if os.path.isfile(os.path.join(results, d, "summary.json"))}
     own = [d for d in folders if d in summed and d not in paper]
     paper_here = bool(summed & paper)
@@ -1406,7 +1996,10 @@ def plot_results(results):
     for d in folders:
         # robustness/ holds the robustness study's runs, which scripts/claims reads.
         if d not in summed and not (paper_here and d in paper) and d != "robustness":
-            print(f"plot: {os.path.join(results, d)}: no summary.json, not an experiment; skipping it")
+            print(
+                f"plot: {os.path.join(results, d)}: no summary.json, not an experiment; skipping it"
+            )
+
 
 if __name__ == "__main__":
     main()

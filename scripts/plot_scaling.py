@@ -30,7 +30,7 @@ def fit(ax, x, y, label, style):
     x, y = np.asarray(x, float), np.asarray(y, float)
     slope, intercept = np.polyfit(np.log(x), np.log(y), 1)
     ax.loglog(x, y, style, label=f"{label}: exponent {slope:.2f}")
-    ax.loglog(x, np.exp(intercept) * x ** slope, ":", color=ax.lines[-1].get_color())
+    ax.loglog(x, np.exp(intercept) * x**slope, ":", color=ax.lines[-1].get_color())
     return slope
 
 
@@ -47,10 +47,21 @@ def main():
     cells = [b["cells"] for b in scene]
     ax = axes[0]
     fit(ax, cells, [b["real_time"] * UNIT[b["time_unit"]] * 1e6 for b in scene], "one scene", "o-")
-    ax.loglog(cells, [scene[0]["real_time"] * UNIT[scene[0]["time_unit"]] * 1e6 * (c / cells[0]) ** 0.5 for c in cells],
-              "--", color="grey", label="∝ √N (the target's bound)")
-    ax.set(xlabel="map cells N (5 x 5 rooms in a square block)", ylabel="µs per scene",
-           title="search: decide, observe, check τ+")
+    ax.loglog(
+        cells,
+        [
+            scene[0]["real_time"] * UNIT[scene[0]["time_unit"]] * 1e6 * (c / cells[0]) ** 0.5
+            for c in cells
+        ],
+        "--",
+        color="grey",
+        label="∝ √N (the target's bound)",
+    )
+    ax.set(
+        xlabel="map cells N (5 x 5 rooms in a square block)",
+        ylabel="µs per scene",
+        title="search: decide, observe, check τ+",
+    )
     ax.legend(fontsize=8)
     ax = axes[1]
     fit(ax, cells, [b["map_and_belief_bytes"] / 1e6 for b in scene], "map + belief", "s-")
@@ -58,9 +69,19 @@ def main():
     ax.legend(fontsize=8)
     ax = axes[2]
     objects = [b["objects"] for b in ground]
-    fit(ax, objects, [b["real_time"] * UNIT[b["time_unit"]] * 1e3 for b in ground], "grounding", "o-")
-    fit(ax, objects, [b["real_time"] * UNIT[b["time_unit"]] * 1e3 for b in query], "one query", "s-")
-    ax.set(xlabel="KB objects (4 rooms, 10 classes)", ylabel="ms", title="clingo, multi-shot, one step")
+    fit(
+        ax,
+        objects,
+        [b["real_time"] * UNIT[b["time_unit"]] * 1e3 for b in ground],
+        "grounding",
+        "o-",
+    )
+    fit(
+        ax, objects, [b["real_time"] * UNIT[b["time_unit"]] * 1e3 for b in query], "one query", "s-"
+    )
+    ax.set(
+        xlabel="KB objects (4 rooms, 10 classes)", ylabel="ms", title="clingo, multi-shot, one step"
+    )
     ax.legend(fontsize=8)
     for a in axes:
         a.grid(True, which="both", alpha=0.3)

@@ -42,18 +42,24 @@ def study():
     """configs/robustness.json, checked: every axis names its points and experiments."""
     axes = load("robustness.json").get("axes")
     if not isinstance(axes, list) or not axes:
-        fail("configs/robustness.json: no \"axes\" list")
+        fail('configs/robustness.json: no "axes" list')
     for a in axes:
         for key in ("axis", "title", "points"):
             if key not in a:
-                fail(f"configs/robustness.json: an axis without \"{key}\"")
+                fail(f'configs/robustness.json: an axis without "{key}"')
         for p in a["points"]:
             if "point" not in p or "label" not in p:
-                fail(f"configs/robustness.json: axis {a['axis']}: a point without \"point\" and \"label\"")
+                fail(
+                    f"configs/robustness.json: axis {a['axis']}: a point without \"point\" and \"label\""
+                )
             if ("set" in p or "domain" in p) and not a.get("experiments"):
-                fail(f"configs/robustness.json: axis {a['axis']}: overrides without \"experiments\" to run")
+                fail(
+                    f"configs/robustness.json: axis {a['axis']}: overrides without \"experiments\" to run"
+                )
         if sum(bool(p.get("base")) for p in a["points"]) != 1:
-            fail(f"configs/robustness.json: axis {a['axis']}: not one point marked \"base\" (the reproduction's value)")
+            fail(
+                f"configs/robustness.json: axis {a['axis']}: not one point marked \"base\" (the reproduction's value)"
+            )
     return axes
 
 
@@ -91,9 +97,18 @@ def config_for(point, experiment, folder):
     written = os.path.join(folder, "configs", f"{experiment}.json")
     os.makedirs(os.path.dirname(written), exist_ok=True)
     here = os.path.dirname(written)  # relative paths: the same file wherever the repository lies
-    text = json.dumps({"extends": os.path.relpath(source, here),
-                       "domain": os.path.relpath(os.path.join(REPOSITORY, "configs", point["domain"]), here)},
-                      indent=2) + "\n"
+    text = (
+        json.dumps(
+            {
+                "extends": os.path.relpath(source, here),
+                "domain": os.path.relpath(
+                    os.path.join(REPOSITORY, "configs", point["domain"]), here
+                ),
+            },
+            indent=2,
+        )
+        + "\n"
+    )
     if not (os.path.exists(written) and open(written, encoding="utf-8").read() == text):
         with open(written, "w", encoding="utf-8") as f:
             f.write(text)
@@ -106,7 +121,9 @@ def main():
     known = {a["axis"] for a in axes}
     for name in only or []:
         if name not in known:
-            fail(f"--only: no axis '{name}' in configs/robustness.json (axes: {', '.join(sorted(known))})")
+            fail(
+                f"--only: no axis '{name}' in configs/robustness.json (axes: {', '.join(sorted(known))})"
+            )
     quick_trials = load("paper.json").get("quick_trials", {}) if quick else {}
     start = time.time()
     for a in axes:
@@ -127,17 +144,28 @@ def main():
                     # Finished before: kept if unchanged, run again if its configuration changed.
                     done = subprocess.run(command + ["--resume"], capture_output=True, text=True)
                     if done.returncode == 0:
-                        print(f"robustness: {a['title']} {p['label']}: {e} unchanged since it ran", flush=True)
+                        print(
+                            f"robustness: {a['title']} {p['label']}: {e} unchanged since it ran",
+                            flush=True,
+                        )
                         continue
                     if ": finished, but " not in done.stderr:
                         sys.stderr.write(done.stderr)
                         sys.exit(done.returncode)
-                    print(f"robustness: {a['title']} {p['label']}: {e} changed since it ran: running it again", flush=True)
+                    print(
+                        f"robustness: {a['title']} {p['label']}: {e} changed since it ran: running it again",
+                        flush=True,
+                    )
                 done = subprocess.run(command)
                 if done.returncode != 0:
                     sys.exit(done.returncode)
-                print(f"robustness: {a['title']} {p['label']}: {e} in {time.time() - began:.1f} s", flush=True)
-    print(f"robustness: done in {time.time() - start:.0f} s (results in {os.path.join(out, 'robustness')}/)")
+                print(
+                    f"robustness: {a['title']} {p['label']}: {e} in {time.time() - began:.1f} s",
+                    flush=True,
+                )
+    print(
+        f"robustness: done in {time.time() - start:.0f} s (results in {os.path.join(out, 'robustness')}/)"
+    )
 
 
 if __name__ == "__main__":

@@ -76,25 +76,37 @@ def main():
                 path = os.path.join(tmp, f"{stem}_line_{line}.cpp")
                 with open(path, "w") as f:
                     f.write(as_translation_unit(code))
-                done = subprocess.run([compiler, *flags, "-Werror", "-Wno-unused-variable", "-fsyntax-only", path],
-                                      capture_output=True, text=True)
+                done = subprocess.run(
+                    [compiler, *flags, "-Werror", "-Wno-unused-variable", "-fsyntax-only", path],
+                    capture_output=True,
+                    text=True,
+                )
             elif language == "python" and python:
                 env = dict(os.environ, PYTHONPATH=os.path.join(build, "python"))
-                done = subprocess.run(["/usr/bin/python3", "-c", code], cwd=source, env=env,
-                                      capture_output=True, text=True)
+                done = subprocess.run(
+                    ["/usr/bin/python3", "-c", code],
+                    cwd=source,
+                    env=env,
+                    capture_output=True,
+                    text=True,
+                )
             else:
                 continue
             counts[language] += 1
             if done.returncode != 0:
                 failures.append(f"{page}:{line} ({language}):\n{done.stderr[-3000:]}")
-    print(f"readme_snippets: {counts['cpp']} C++ compiled, {counts['python']} Python run, "
-          f"over {len(pages(source))} pages")
+    print(
+        f"readme_snippets: {counts['cpp']} C++ compiled, {counts['python']} Python run, "
+        f"over {len(pages(source))} pages"
+    )
     if failures:
         print("\n".join(failures), file=sys.stderr)
         sys.exit(1)
     if counts["cpp"] < 4 or (python and counts["python"] < 1):
-        sys.exit("readme_snippets: fewer snippets than the recipes of README.md and docs/; "
-                 "did the block syntax change?")
+        sys.exit(
+            "readme_snippets: fewer snippets than the recipes of README.md and docs/; "
+            "did the block syntax change?"
+        )
 
 
 if __name__ == "__main__":

@@ -73,7 +73,9 @@ def _path(value, name):
         value = os.fspath(value)
         if isinstance(value, str):
             return value
-    raise TypeError(f"{name} must be a path (a str or os.PathLike giving one), not {type(value).__name__}")
+    raise TypeError(
+        f"{name} must be a path (a str or os.PathLike giving one), not {type(value).__name__}"
+    )
 
 
 def _setting(value, where):
@@ -82,7 +84,7 @@ def _setting(value, where):
         return "true" if value else "false"
     if isinstance(value, numbers.Integral):  # numpy's integers too
         value = int(value)
-        if not -2**63 <= value < 2**64:
+        if not -(2**63) <= value < 2**64:
             raise ValueError(f"{where} = {_shown(value)}: beyond 64 bits")
         return str(value)
     if isinstance(value, float):
@@ -91,7 +93,9 @@ def _setting(value, where):
         return str(value)
     if isinstance(value, str):
         return _text(value, where)
-    raise TypeError(f"{where} must be a bool, int, float, str or a list of them, not {type(value).__name__}")
+    raise TypeError(
+        f"{where} must be a bool, int, float, str or a list of them, not {type(value).__name__}"
+    )
 
 
 def _assignments(mapping, name, where=None):
@@ -127,7 +131,9 @@ def _check_json(value, where, depth=0):
     if isinstance(value, dict):
         for key, item in value.items():
             if not isinstance(key, str):
-                raise TypeError(f"{where}: keys must be str, not {type(key).__name__} ({_shown(key)})")
+                raise TypeError(
+                    f"{where}: keys must be str, not {type(key).__name__} ({_shown(key)})"
+                )
             _text(key, f"{where} key {key!r}")
             _check_json(item, f"{where}[{key!r}]", depth + 1)
     elif isinstance(value, (list, tuple)):
@@ -138,14 +144,18 @@ def _check_json(value, where, depth=0):
     elif isinstance(value, bool) or value is None:
         pass
     elif isinstance(value, int):
-        if not -2**63 <= value < 2**64:
+        if not -(2**63) <= value < 2**64:
             raise ValueError(f"{where} = {_shown(value)}: beyond JSON's 64-bit integers")
     elif isinstance(value, float):
         if not math.isfinite(value):
-            raise ValueError(f"{where} = {value!r}: not JSON (NaN and infinity are not JSON numbers)")
+            raise ValueError(
+                f"{where} = {value!r}: not JSON (NaN and infinity are not JSON numbers)"
+            )
     else:
-        raise TypeError(f"{where} must be JSON (a dict, list, str, int, float, bool or None), "
-                        f"not {type(value).__name__}")
+        raise TypeError(
+            f"{where} must be JSON (a dict, list, str, int, float, bool or None), "
+            f"not {type(value).__name__}"
+        )
 
 
 def _start(value):
@@ -158,8 +168,10 @@ def _start(value):
     for v in value:
         if not isinstance(v, numbers.Integral) or isinstance(v, bool):
             raise TypeError(f"start must be (x, y), two ints, not {type(v).__name__} items")
-        if not -2**63 <= int(v) < 2**64:
-            raise ValueError(f"start = ({_shown(int(value[0]))}, {_shown(int(value[1]))}): beyond 64 bits")
+        if not -(2**63) <= int(v) < 2**64:
+            raise ValueError(
+                f"start = ({_shown(int(value[0]))}, {_shown(int(value[1]))}): beyond 64 bits"
+            )
     return f"{int(value[0])},{int(value[1])}"
 
 
@@ -184,8 +196,12 @@ def run(config, trials=None, threads=0, seed=None, set=None, progress=False):
     elif isinstance(config, (str, os.PathLike)):
         config = _path(config, "config")
     else:
-        raise TypeError(f"config must be a path (a str or os.PathLike) or a dict, not {type(config).__name__}")
-    csv_text, summary_text = _aspomdp.run(config, trials, threads, seed, _assignments(set, "set"), progress)
+        raise TypeError(
+            f"config must be a path (a str or os.PathLike) or a dict, not {type(config).__name__}"
+        )
+    csv_text, summary_text = _aspomdp.run(
+        config, trials, threads, seed, _assignments(set, "set"), progress
+    )
     frame = pd.read_csv(io.StringIO(csv_text))
     return Run(frame, json.loads(summary_text))
 
@@ -210,8 +226,16 @@ def answer_set(kb, defaults=True):
     return _aspomdp.answer_set(_path(kb, "kb"), defaults)
 
 
-_TRIAL_FIELDS = {"knowledge", "p_absent", "metareasoning", "prior", "exclusions", "kb_view", "target_classes",
-                 "trace_belief"}
+_TRIAL_FIELDS = {
+    "knowledge",
+    "p_absent",
+    "metareasoning",
+    "prior",
+    "exclusions",
+    "kb_view",
+    "target_classes",
+    "trace_belief",
+}
 
 
 def trial(domain, strategy, seed, trial=0, trace=False, **settings):
@@ -230,9 +254,13 @@ def trial(domain, strategy, seed, trial=0, trace=False, **settings):
     for key, value in settings.items():
         if key == "target_classes" and isinstance(value, str):
             # list("book") would be four one-letter classes
-            raise TypeError(f"target_classes must be a list of class names, not a str (say [{value!r}])")
+            raise TypeError(
+                f"target_classes must be a list of class names, not a str (say [{value!r}])"
+            )
         if key in _TRIAL_FIELDS:
-            fields[key] = list(value) if key == "target_classes" and isinstance(value, tuple) else value
+            fields[key] = (
+                list(value) if key == "target_classes" and isinstance(value, tuple) else value
+            )
         elif key == "start":
             fields["start"] = _start(value)
         elif key == "defaults":

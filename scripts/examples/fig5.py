@@ -18,7 +18,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 try:
     import aspomdp  # noqa: E402
 except ImportError:
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "python"))
+    sys.path.insert(
+        0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "python")
+    )
     import aspomdp  # noqa: E402
 
 trials = int(sys.argv[1]) if len(sys.argv) > 1 else 200
@@ -36,15 +38,22 @@ print(f"{trials} paired trials a point: ASP + POMDP against POMDP only, time to 
 for pair in run.summary["pairs"]:
     point = pair["point"]
     if pair["metric"] == "time" and point["time_limit"] == 1000:
-        print(f"  knowledge {point['knowledge']:.1f}: {pair['a']} - {pair['b']} = {pair['mean_diff']:+7.1f} "
-              f"(95 % CI {pair['ci95'][0]:+.1f} to {pair['ci95'][1]:+.1f}), paired t p = {pair['p_t']:.2g}")
+        print(
+            f"  knowledge {point['knowledge']:.1f}: {pair['a']} - {pair['b']} = {pair['mean_diff']:+7.1f} "
+            f"(95 % CI {pair['ci95'][0]:+.1f} to {pair['ci95'][1]:+.1f}), paired t p = {pair['p_t']:.2g}"
+        )
 
 fig, (left, right) = plt.subplots(1, 2, figsize=(9, 3.5))
 for strategy in time.columns:
     left.plot(time.index * 100, time[strategy], marker="o", label=strategy)
     right.plot(accuracy.index * 100, accuracy[strategy], marker="o", label=strategy)
 left.set(xlabel="domain knowledge (%)", ylabel="mean time to τ+", title="Fig. 5: time")
-right.set(xlabel="domain knowledge (%)", ylabel="mean accuracy at 100 units", title="Fig. 5: accuracy", ylim=(0, 1))
+right.set(
+    xlabel="domain knowledge (%)",
+    ylabel="mean accuracy at 100 units",
+    title="Fig. 5: accuracy",
+    ylim=(0, 1),
+)
 for ax in (left, right):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

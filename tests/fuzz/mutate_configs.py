@@ -57,19 +57,89 @@ SMALL_EXPERIMENT = {
     "sweep": {"knowledge": [0.2, 0.8]},
 }
 
-EXTREME_NUMBERS = [0, -1, -0.0, 1, 2, 0.5, -0.5, 1e-320, 1e-300, 1e-9, 1e9, 1e12, 1e18, 1e308,
-                   -1e308, 2**31, 2**31 - 1, -2**31, 2**32 + 2, 2**53 + 1, 2**63, 2**64, 2**64 + 1,
-                   -2**63, 10**30, 4294967300, 0.999999999, 1.0000001, 3.7]
+EXTREME_NUMBERS = [
+    0,
+    -1,
+    -0.0,
+    1,
+    2,
+    0.5,
+    -0.5,
+    1e-320,
+    1e-300,
+    1e-9,
+    1e9,
+    1e12,
+    1e18,
+    1e308,
+    -1e308,
+    2**31,
+    2**31 - 1,
+    -(2**31),
+    2**32 + 2,
+    2**53 + 1,
+    2**63,
+    2**64,
+    2**64 + 1,
+    -(2**63),
+    10**30,
+    4294967300,
+    0.999999999,
+    1.0000001,
+    3.7,
+]
 RAW_NUMBERS = ["NaN", "Infinity", "-Infinity", "1e999", "-1e999", "01", "0x10", "1.", ".5", "+1"]
-NAMES = ["", " ", "a b", "Cap", "_x", "x,y", "x\ny", "a).\n#false.", "in(a,b)", "#include \"/etc/passwd\".",
-         "\u00c4rger", "\u2603", "\u0000", "a\"b", "a'b", "-a", "1a", "a" * 300, "x:-y.", "%comment",
-         "bedroom", "object", "cup", "kitchen.", "\ud83d\ude00"]
-LP_INJECTIONS = [":- .", "#false.", "a :- not a.", "holds(in(cup1,kitchen),0).", "#include \"rules.lp\".",
-                 "#program base.", "p(X) :- q.", "{ a; b }.", "#const n=1000000000.", "x(1..1000000).",
-                 "holds(in(X,R),0) :- room(R), object(X).", "%*", "\x00", "#script (python) x #end.",
-                 "#script (lua) x #end.", "#include \"fifo.lp\".", "#include \"../outside.lp\".",
-                 "#include \"/etc/hostname\".", "#include <incmode>.", "#include \".\".",
-                 "% #include \"fifo.lp\".", "p(\"#script\")."]
+NAMES = [
+    "",
+    " ",
+    "a b",
+    "Cap",
+    "_x",
+    "x,y",
+    "x\ny",
+    "a).\n#false.",
+    "in(a,b)",
+    '#include "/etc/passwd".',
+    "\u00c4rger",
+    "\u2603",
+    "\u0000",
+    'a"b',
+    "a'b",
+    "-a",
+    "1a",
+    "a" * 300,
+    "x:-y.",
+    "%comment",
+    "bedroom",
+    "object",
+    "cup",
+    "kitchen.",
+    "\ud83d\ude00",
+]
+LP_INJECTIONS = [
+    ":- .",
+    "#false.",
+    "a :- not a.",
+    "holds(in(cup1,kitchen),0).",
+    '#include "rules.lp".',
+    "#program base.",
+    "p(X) :- q.",
+    "{ a; b }.",
+    "#const n=1000000000.",
+    "x(1..1000000).",
+    "holds(in(X,R),0) :- room(R), object(X).",
+    "%*",
+    "\x00",
+    "#script (python) x #end.",
+    "#script (lua) x #end.",
+    '#include "fifo.lp".',
+    '#include "../outside.lp".',
+    '#include "/etc/hostname".',
+    "#include <incmode>.",
+    '#include ".".',
+    '% #include "fifo.lp".',
+    'p("#script").',
+]
 # Command-line seeds beyond what an unsigned 64-bit number holds, or signed.
 BAD_SEEDS = ["-1", "18446744073709551616", "99999999999999999999999", "1e3", "0x10", ""]
 
@@ -96,8 +166,21 @@ def replace_at(document, path, value):
 
 
 def random_value(rng):
-    return rng.choice([None, True, False, "", "text", [], {}, [1, 2], {"x": 1},
-                       rng.choice(EXTREME_NUMBERS), rng.choice(NAMES)])
+    return rng.choice(
+        [
+            None,
+            True,
+            False,
+            "",
+            "text",
+            [],
+            {},
+            [1, 2],
+            {"x": 1},
+            rng.choice(EXTREME_NUMBERS),
+            rng.choice(NAMES),
+        ]
+    )
 
 
 def mutate_tree(rng, document, name):
@@ -105,26 +188,50 @@ def mutate_tree(rng, document, name):
     document = copy.deepcopy(document)
     every = list(nodes(document))
     path, value = rng.choice(every)
-    kind = rng.choice(["type", "number", "number", "name", "nest", "empty", "remove", "add",
-                       "duplicate", "raw_number", "cycle", "zero_sizes", "on_cycle", "fifo_file"])
+    kind = rng.choice(
+        [
+            "type",
+            "number",
+            "number",
+            "name",
+            "nest",
+            "empty",
+            "remove",
+            "add",
+            "duplicate",
+            "raw_number",
+            "cycle",
+            "zero_sizes",
+            "on_cycle",
+            "fifo_file",
+        ]
+    )
     where = "/".join(map(str, path))
     if kind == "number":
-        numbers = [(p, v) for p, v in every if isinstance(v, (int, float)) and not isinstance(v, bool)]
+        numbers = [
+            (p, v) for p, v in every if isinstance(v, (int, float)) and not isinstance(v, bool)
+        ]
         if numbers:
             path, _ = rng.choice(numbers)
             where = "/".join(map(str, path))
         new = rng.choice(EXTREME_NUMBERS)
         return json.dumps(replace_at(document, path, new)), f"number {where}={new}"
     if kind == "raw_number":
-        marker = "\"@@RAW@@\""
+        marker = '"@@RAW@@"'
         new = rng.choice(RAW_NUMBERS)
-        return json.dumps(replace_at(document, path, "@@RAW@@")).replace(marker, new), f"raw {where}={new}"
+        return (
+            json.dumps(replace_at(document, path, "@@RAW@@")).replace(marker, new),
+            f"raw {where}={new}",
+        )
     if kind == "name":
         strings = [(p, v) for p, v in every if isinstance(v, str)]
         new = rng.choice(NAMES)
         if strings and rng.random() < 0.6:
             path, _ = rng.choice(strings)
-            return json.dumps(replace_at(document, path, new)), f"name {'/'.join(map(str, path))}={new!r}"
+            return (
+                json.dumps(replace_at(document, path, new)),
+                f"name {'/'.join(map(str, path))}={new!r}",
+            )
         objects = [(p, v) for p, v in every if isinstance(v, dict) and v]
         if objects:
             path, obj = rng.choice(objects)
@@ -134,7 +241,7 @@ def mutate_tree(rng, document, name):
     if kind == "nest":
         depth = rng.choice([10, 63, 64, 65, 200, 100000])
         text = json.dumps(replace_at(document, path, "@@NEST@@"))
-        return text.replace("\"@@NEST@@\"", "[" * depth + "1" + "]" * depth), f"nest {where} x{depth}"
+        return text.replace('"@@NEST@@"', "[" * depth + "1" + "]" * depth), f"nest {where} x{depth}"
     if kind == "empty":
         new = [] if isinstance(value, list) else {} if isinstance(value, dict) else ""
         return json.dumps(replace_at(document, path, new)), f"empty {where}"
@@ -153,13 +260,17 @@ def mutate_tree(rng, document, name):
         text = json.dumps(document)
         brace = text.find("{", rng.randrange(len(text)))
         if brace >= 0:
-            dup = "\"experiment\": \"dup\", " if rng.random() < 0.5 else "\"trials\": 1, "
-            return text[:brace + 1] + dup + text[brace + 1:], "duplicate key"
+            dup = '"experiment": "dup", ' if rng.random() < 0.5 else '"trials": 1, '
+            return text[: brace + 1] + dup + text[brace + 1 :], "duplicate key"
     if kind == "cycle" and isinstance(document, dict):
         target = rng.choice([name, "cycle_b.json", "/", ".", "/dev/zero", "missing.json", ""])
         document["extends"] = target
         return json.dumps(document), f"extends {target!r}"
-    if kind == "on_cycle" and isinstance(document, dict) and isinstance(document.get("objects"), list):
+    if (
+        kind == "on_cycle"
+        and isinstance(document, dict)
+        and isinstance(document.get("objects"), list)
+    ):
         # Objects standing on each other in a ring of 1 to 4: no room can be derived for them.
         objects = [o for o in document["objects"] if isinstance(o, dict) and "name" in o]
         ring = rng.sample(objects, min(len(objects), rng.randint(1, 4)))
@@ -172,7 +283,9 @@ def mutate_tree(rng, document, name):
         document[key] = ["fifo.lp"] if key == "programs" else "fifo.json"
         return json.dumps(document), f"{key} names a FIFO"
     if kind == "zero_sizes":
-        numbers = [(p, v) for p, v in every if isinstance(v, (int, float)) and not isinstance(v, bool)]
+        numbers = [
+            (p, v) for p, v in every if isinstance(v, (int, float)) and not isinstance(v, bool)
+        ]
         for p, _ in rng.sample(numbers, min(len(numbers), rng.randint(1, 8))):
             replace_at(document, p, 0)
         return json.dumps(document), "zeros"
@@ -184,16 +297,21 @@ def mutate_bytes(rng, text):
     data = bytearray(text.encode())
     kind = rng.choice(["truncate", "flip", "insert", "delete_span"])
     if kind == "truncate":
-        return bytes(data[:rng.randrange(len(data) + 1)]), "truncate"
+        return bytes(data[: rng.randrange(len(data) + 1)]), "truncate"
     if kind == "flip":
         for _ in range(rng.randint(1, 6)):
             data[rng.randrange(len(data))] = rng.randrange(256)
         return bytes(data), "byte flips"
     if kind == "insert":
         at = rng.randrange(len(data) + 1)
-        return bytes(data[:at]) + rng.choice([b"\x00", b"\xff\xfe", b"{", b"]", b"\"", b",", b"\\u0000"]) + bytes(data[at:]), "insert"
+        return (
+            bytes(data[:at])
+            + rng.choice([b"\x00", b"\xff\xfe", b"{", b"]", b'"', b",", b"\\u0000"])
+            + bytes(data[at:]),
+            "insert",
+        )
     start = rng.randrange(len(data))
-    return bytes(data[:start] + data[start + rng.randint(1, 40):]), "delete span"
+    return bytes(data[:start] + data[start + rng.randint(1, 40) :]), "delete span"
 
 
 def mutate_program(rng, text):
@@ -205,23 +323,45 @@ def mutate_program(rng, text):
         return "\n".join(lines[:at] + [injection] + lines[at:]).encode(), f"lp inject {injection!r}"
     if kind == "drop_line" and lines:
         at = rng.randrange(len(lines))
-        return "\n".join(lines[:at] + lines[at + 1:]).encode(), f"lp drop line {at}"
+        return "\n".join(lines[:at] + lines[at + 1 :]).encode(), f"lp drop line {at}"
     return mutate_bytes(rng, text)
 
 
 # Which commands read a mutated file (argv after the CLI; OUT is the case's output folder).
 def commands_for(target, rng):
     seed = str(rng.randrange(1000)) if rng.random() < 0.9 else rng.choice(BAD_SEEDS)
-    trial = lambda domain: ["trial", "--config", domain, "--seed", seed,
-                            "--strategy", rng.choice(["asp_pomdp", "dynamic_kb", "heuristic", "pomdp_only"])]
-    run = lambda config: ["run", config, "--trials", "1", "--threads", "1", "--out", "OUT", "--quiet"]
+    trial = lambda domain: [
+        "trial",
+        "--config",
+        domain,
+        "--seed",
+        seed,
+        "--strategy",
+        rng.choice(["asp_pomdp", "dynamic_kb", "heuristic", "pomdp_only"]),
+    ]
+    run = lambda config: [
+        "run",
+        config,
+        "--trials",
+        "1",
+        "--threads",
+        "1",
+        "--out",
+        "OUT",
+        "--quiet",
+    ]
     if target == "kb_paper.json":
-        return [["prior", "--kb", target, "--target", rng.choice(["cup", "book", "pillow", "object"])],
-                ["answer-set", "--kb", target], trial("domain_paper.json")]
+        return [
+            ["prior", "--kb", target, "--target", rng.choice(["cup", "book", "pillow", "object"])],
+            ["answer-set", "--kb", target],
+            trial("domain_paper.json"),
+        ]
     if target in ("kb_flat.json", "rules.lp"):
         return [["answer-set", "--kb", "kb_flat.json"], trial("domain_flat.json")]
     if target in ("domain_paper.json", "domain_paper_independent.json", "domain_flat.json"):
-        return [trial(target), run("fuzz.json")] if target == "domain_paper.json" else [trial(target)]
+        return (
+            [trial(target), run("fuzz.json")] if target == "domain_paper.json" else [trial(target)]
+        )
     return [run("fuzz.json")]
 
 
@@ -318,39 +458,65 @@ def main():
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     parser.add_argument("--timeout", type=float, default=60)
     parser.add_argument("--keep", help="folder for failing cases (default: a new temporary one)")
-    parser.add_argument("--log", help="write every command, its verdict and its message to this file")
+    parser.add_argument(
+        "--log", help="write every command, its verdict and its message to this file"
+    )
     args = parser.parse_args()
     cli, configs = os.path.abspath(args.cli), pathlib.Path(args.configs).resolve()
-    counts = {"cases": args.cases, "commands": 0, "clear errors": 0, "accepted": 0, "crashes": 0,
-              "hangs": 0, "other failures": 0}
+    counts = {
+        "cases": args.cases,
+        "commands": 0,
+        "clear errors": 0,
+        "accepted": 0,
+        "crashes": 0,
+        "hangs": 0,
+        "other failures": 0,
+    }
     failures, log = [], []
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-        futures = [pool.submit(run_case, cli, configs, args.seed, i, args.timeout) for i in range(args.cases)]
+        futures = [
+            pool.submit(run_case, cli, configs, args.seed, i, args.timeout)
+            for i in range(args.cases)
+        ]
         for future in concurrent.futures.as_completed(futures):
             index, target, what, folder, outcomes = future.result()
             failed = False
             for argv, verdict, message in outcomes:
                 counts["commands"] += 1
-                log.append(f"{index}\t{target}: {what}\t{' '.join(argv[:3])}\t{verdict}\t{message[:400]!r}")
+                log.append(
+                    f"{index}\t{target}: {what}\t{' '.join(argv[:3])}\t{verdict}\t{message[:400]!r}"
+                )
                 if verdict in ("accepted", "clear error"):
                     counts["clear errors" if verdict == "clear error" else "accepted"] += 1
                     continue
                 failed = True
-                bucket = "crashes" if verdict.startswith("crash") else "hangs" if verdict.startswith("hang") else "other failures"
+                bucket = (
+                    "crashes"
+                    if verdict.startswith("crash")
+                    else "hangs"
+                    if verdict.startswith("hang")
+                    else "other failures"
+                )
                 counts[bucket] += 1
                 failures.append(f"case {index} ({target}: {what}): {' '.join(argv)} -> {verdict}")
             if failed:
-                keep = pathlib.Path(args.keep or tempfile.gettempdir()) / f"fuzz-failures-{args.seed}"
+                keep = (
+                    pathlib.Path(args.keep or tempfile.gettempdir()) / f"fuzz-failures-{args.seed}"
+                )
                 keep.mkdir(parents=True, exist_ok=True)
                 shutil.copytree(folder, keep / f"case{index}", dirs_exist_ok=True)
             shutil.rmtree(folder, ignore_errors=True)
     if args.log:
-        pathlib.Path(args.log).write_text("\n".join(sorted(log, key=lambda l: int(l.split("\t")[0]))) + "\n")
+        pathlib.Path(args.log).write_text(
+            "\n".join(sorted(log, key=lambda l: int(l.split("\t")[0]))) + "\n"
+        )
     for line in sorted(failures):
         print(line)
     print(json.dumps(counts))
     if failures:
-        print(f"failing cases kept under {pathlib.Path(args.keep or tempfile.gettempdir()) / f'fuzz-failures-{args.seed}'}")
+        print(
+            f"failing cases kept under {pathlib.Path(args.keep or tempfile.gettempdir()) / f'fuzz-failures-{args.seed}'}"
+        )
     return 1 if failures else 0
 
 

@@ -21,13 +21,21 @@ def main():
     out = pathlib.Path(tempfile.mkdtemp()) / "out"
     verdicts = {
         "accepted": fuzz.check(result(0), FILES, out),
-        "clear error": fuzz.check(result(2, b"aspomdp: fuzz.json: trials: must be positive\n"), FILES, out),
+        "clear error": fuzz.check(
+            result(2, b"aspomdp: fuzz.json: trials: must be positive\n"), FILES, out
+        ),
         "crash (signal 11)": fuzz.check(result(-11), FILES, out),
-        "exit 1: aspomdp: internal error: x": fuzz.check(result(1, b"aspomdp: internal error: x\n"), FILES, out),
+        "exit 1: aspomdp: internal error: x": fuzz.check(
+            result(1, b"aspomdp: internal error: x\n"), FILES, out
+        ),
         "error not one line": fuzz.check(result(2, b"aspomdp: fuzz.json: a\nb\n"), FILES, out),
         "error names no file": fuzz.check(result(2, b"aspomdp: something failed\n"), FILES, out),
     }
-    failures = [f"expected {want!r}, got {got!r}" for want, got in verdicts.items() if not got.startswith(want)]
+    failures = [
+        f"expected {want!r}, got {got!r}"
+        for want, got in verdicts.items()
+        if not got.startswith(want)
+    ]
     out.mkdir()
     (out / "fuzz").mkdir()
     (out / "fuzz" / "trials.csv").write_text("x")

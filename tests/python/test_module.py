@@ -29,7 +29,17 @@ class PythonModule(unittest.TestCase):
 
     def test_run_equals_the_cli_files(self):
         with tempfile.TemporaryDirectory() as out:
-            done = cli("run", "configs/smoke.json", "--trials", "3", "--set", "time_limit=150", "--out", out, "--quiet")
+            done = cli(
+                "run",
+                "configs/smoke.json",
+                "--trials",
+                "3",
+                "--set",
+                "time_limit=150",
+                "--out",
+                out,
+                "--quiet",
+            )
             self.assertEqual(done.returncode, 0, done.stderr)
             result = aspomdp.run("configs/smoke.json", trials=3, set={"time_limit": 150})
             expected = pd.read_csv(os.path.join(out, "smoke", "trials.csv"))
@@ -75,36 +85,101 @@ class PythonModule(unittest.TestCase):
 
     def test_answer_set_equals_the_cli(self):
         done = cli("answer-set", "--kb", "configs/example_fig2.json", "--json", "--no-defaults")
-        self.assertEqual(aspomdp.answer_set("configs/example_fig2.json", defaults=False), json.loads(done.stdout))
+        self.assertEqual(
+            aspomdp.answer_set("configs/example_fig2.json", defaults=False), json.loads(done.stdout)
+        )
 
     def test_trial_and_its_trace_equal_the_cli(self):
         with tempfile.TemporaryDirectory() as out:
             trace = os.path.join(out, "trace.jsonl")
-            done = cli("trial", "--config", "configs/domain_paper.json", "--strategy", "trust_factor", "--seed", "4",
-                       "--trial", "2", "--knowledge", "0.3", "--option", "w=0.7", "--set", "time_limit=300",
-                       "--start", "3,2", "--trace", trace)
+            done = cli(
+                "trial",
+                "--config",
+                "configs/domain_paper.json",
+                "--strategy",
+                "trust_factor",
+                "--seed",
+                "4",
+                "--trial",
+                "2",
+                "--knowledge",
+                "0.3",
+                "--option",
+                "w=0.7",
+                "--set",
+                "time_limit=300",
+                "--start",
+                "3,2",
+                "--trace",
+                trace,
+            )
             self.assertEqual(done.returncode, 0, done.stderr)
             with open(trace) as f:
                 lines = [json.loads(line) for line in f]
-        result, events = aspomdp.trial("configs/domain_paper.json", "trust_factor", 4, trial=2, trace=True,
-                                       knowledge=0.3, options={"w": 0.7}, time_limit=300, start=(3, 2))
+        result, events = aspomdp.trial(
+            "configs/domain_paper.json",
+            "trust_factor",
+            4,
+            trial=2,
+            trace=True,
+            knowledge=0.3,
+            options={"w": 0.7},
+            time_limit=300,
+            start=(3, 2),
+        )
         self.assertEqual(result, json.loads(done.stdout))
         self.assertEqual(events, lines)
-        self.assertEqual(aspomdp.trial("configs/domain_paper.json", "trust_factor", 4, trial=2, knowledge=0.3,
-                                       options={"w": 0.7}, time_limit=300, start="3,2"), result)
+        self.assertEqual(
+            aspomdp.trial(
+                "configs/domain_paper.json",
+                "trust_factor",
+                4,
+                trial=2,
+                knowledge=0.3,
+                options={"w": 0.7},
+                time_limit=300,
+                start="3,2",
+            ),
+            result,
+        )
 
     def test_bad_input_raises_the_clis_message(self):
         cases = [
-            (lambda: aspomdp.prior("configs/example_fig2.json", "printr"),
-             ["prior", "--kb", "configs/example_fig2.json", "--target", "printr"]),
-            (lambda: aspomdp.prior("configs/nonexistent.json", "printer"),
-             ["prior", "--kb", "configs/nonexistent.json", "--target", "printer"]),
-            (lambda: aspomdp.run("configs/smoke.json", set={"time_limt": 3}),
-             ["run", "configs/smoke.json", "--set", "time_limt=3", "--out", "/nonexistent/never"]),
-            (lambda: aspomdp.trial("configs/domain_paper.json", "asp_pomdpp", 1),
-             ["trial", "--config", "configs/domain_paper.json", "--strategy", "asp_pomdpp"]),
-            (lambda: aspomdp.trial("configs/domain_paper.json", "pomdp_only", 1, horizon=7),
-             ["trial", "--config", "configs/domain_paper.json", "--strategy", "pomdp_only", "--set", "horizon=7"]),
+            (
+                lambda: aspomdp.prior("configs/example_fig2.json", "printr"),
+                ["prior", "--kb", "configs/example_fig2.json", "--target", "printr"],
+            ),
+            (
+                lambda: aspomdp.prior("configs/nonexistent.json", "printer"),
+                ["prior", "--kb", "configs/nonexistent.json", "--target", "printer"],
+            ),
+            (
+                lambda: aspomdp.run("configs/smoke.json", set={"time_limt": 3}),
+                [
+                    "run",
+                    "configs/smoke.json",
+                    "--set",
+                    "time_limt=3",
+                    "--out",
+                    "/nonexistent/never",
+                ],
+            ),
+            (
+                lambda: aspomdp.trial("configs/domain_paper.json", "asp_pomdpp", 1),
+                ["trial", "--config", "configs/domain_paper.json", "--strategy", "asp_pomdpp"],
+            ),
+            (
+                lambda: aspomdp.trial("configs/domain_paper.json", "pomdp_only", 1, horizon=7),
+                [
+                    "trial",
+                    "--config",
+                    "configs/domain_paper.json",
+                    "--strategy",
+                    "pomdp_only",
+                    "--set",
+                    "horizon=7",
+                ],
+            ),
         ]
         for call, args in cases:
             done = cli(*args)
@@ -114,7 +189,7 @@ class PythonModule(unittest.TestCase):
             with self.assertRaises(aspomdp.InputError) as caught:
                 call()
             self.assertIsInstance(caught.exception, ValueError)
-            self.assertEqual(str(caught.exception), line[len("aspomdp: "):])
+            self.assertEqual(str(caught.exception), line[len("aspomdp: ") :])
 
     def test_wrong_types_and_values_name_the_parameter(self):
         domain = "configs/domain_paper.json"
@@ -122,27 +197,57 @@ class PythonModule(unittest.TestCase):
             (lambda: aspomdp.trial(domain, None, 1), "strategy must be a str, not NoneType"),
             (lambda: aspomdp.trial(domain, "pomdp_only", "1"), "seed must be an int, not str"),
             (lambda: aspomdp.trial(domain, "pomdp_only", True), "seed must be an int, not bool"),
-            (lambda: aspomdp.trial(domain, "pomdp_only", 1, knowledge="a"),
-             "knowledge must be a number, not str"),
-            (lambda: aspomdp.trial(domain, "pomdp_only", 1, kb_view=1), "kb_view must be True or False, not int"),
-            (lambda: aspomdp.trial(domain, "asp_pomdp", 1, defaults="no"), "defaults must be True or False, not str"),
-            (lambda: aspomdp.trial(domain, "heuristic", 1, target_classes="book"),
-             "target_classes must be a list of class names, not a str (say ['book'])"),
-            (lambda: aspomdp.run("configs/smoke.json", trials="5"), "trials must be an int, not str"),
-            (lambda: aspomdp.prior("configs/example_fig2.json", 3), "target must be a str, not int"),
-            (lambda: aspomdp.prior("configs/example_fig2.json", "printer", epsilon=None),
-             "epsilon must be a number, not NoneType"),
+            (
+                lambda: aspomdp.trial(domain, "pomdp_only", 1, knowledge="a"),
+                "knowledge must be a number, not str",
+            ),
+            (
+                lambda: aspomdp.trial(domain, "pomdp_only", 1, kb_view=1),
+                "kb_view must be True or False, not int",
+            ),
+            (
+                lambda: aspomdp.trial(domain, "asp_pomdp", 1, defaults="no"),
+                "defaults must be True or False, not str",
+            ),
+            (
+                lambda: aspomdp.trial(domain, "heuristic", 1, target_classes="book"),
+                "target_classes must be a list of class names, not a str (say ['book'])",
+            ),
+            (
+                lambda: aspomdp.run("configs/smoke.json", trials="5"),
+                "trials must be an int, not str",
+            ),
+            (
+                lambda: aspomdp.prior("configs/example_fig2.json", 3),
+                "target must be a str, not int",
+            ),
+            (
+                lambda: aspomdp.prior("configs/example_fig2.json", "printer", epsilon=None),
+                "epsilon must be a number, not NoneType",
+            ),
         ]
         for call, message in type_errors:
             with self.assertRaises(TypeError) as caught:
                 call()
             self.assertEqual(str(caught.exception), message)
         value_errors = [
-            (lambda: aspomdp.trial(domain, "pomdp_only", -1), "seed = -1: must be a whole number in 0 .. 2^64 - 1"),
-            (lambda: aspomdp.trial(domain, "pomdp_only", 2**64), "must be a whole number in 0 .. 2^64 - 1"),
-            (lambda: aspomdp.trial(domain + "\0.json", "pomdp_only", 1), "domain contains a NUL character"),
+            (
+                lambda: aspomdp.trial(domain, "pomdp_only", -1),
+                "seed = -1: must be a whole number in 0 .. 2^64 - 1",
+            ),
+            (
+                lambda: aspomdp.trial(domain, "pomdp_only", 2**64),
+                "must be a whole number in 0 .. 2^64 - 1",
+            ),
+            (
+                lambda: aspomdp.trial(domain + "\0.json", "pomdp_only", 1),
+                "domain contains a NUL character",
+            ),
             (lambda: aspomdp.answer_set("configs/kb_paper.json\0x"), "kb contains a NUL character"),
-            (lambda: aspomdp.run({"experiment": "x", "trials": float("nan")}), "config['trials'] = nan: not JSON"),
+            (
+                lambda: aspomdp.run({"experiment": "x", "trials": float("nan")}),
+                "config['trials'] = nan: not JSON",
+            ),
         ]
         for call, message in value_errors:
             with self.assertRaises(ValueError) as caught:
@@ -150,14 +255,31 @@ class PythonModule(unittest.TestCase):
             self.assertIn(message, str(caught.exception))
         # A dict's errors name the dict, not the temporary file it was written to.
         with self.assertRaises(aspomdp.InputError) as caught:
-            aspomdp.run({"experiment": "x", "domain": "configs/nonexistent.json", "trials": 1,
-                         "strategies": [{"strategy": "pomdp_only"}]})
-        self.assertTrue(str(caught.exception).startswith("the config dict: "), str(caught.exception))
+            aspomdp.run(
+                {
+                    "experiment": "x",
+                    "domain": "configs/nonexistent.json",
+                    "trials": 1,
+                    "strategies": [{"strategy": "pomdp_only"}],
+                }
+            )
+        self.assertTrue(
+            str(caught.exception).startswith("the config dict: "), str(caught.exception)
+        )
         self.assertNotIn("aspomdp_python_", str(caught.exception))
         # Any 64-bit seed is a seed, as with --seed (a --set seed= override stops at 2^53).
         big = aspomdp.run("configs/smoke.json", trials=2, seed=2**64 - 1)
-        done = cli("run", "configs/smoke.json", "--trials", "2", "--seed", str(2**64 - 1), "--quiet", "--out",
-                   tempfile.mkdtemp())
+        done = cli(
+            "run",
+            "configs/smoke.json",
+            "--trials",
+            "2",
+            "--seed",
+            str(2**64 - 1),
+            "--quiet",
+            "--out",
+            tempfile.mkdtemp(),
+        )
         self.assertEqual(done.returncode, 0, done.stderr)
         self.assertEqual(big.summary["seed"], 2**64 - 1)
 

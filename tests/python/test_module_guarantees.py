@@ -39,54 +39,119 @@ def answer_set(**kw):
 
 
 def trial(**kw):
-    return aspomdp.trial(kw.pop("domain", DOMAIN), kw.pop("strategy", "pomdp_only"), kw.pop("seed", 1), **kw)
+    return aspomdp.trial(
+        kw.pop("domain", DOMAIN), kw.pop("strategy", "pomdp_only"), kw.pop("seed", 1), **kw
+    )
 
 
 def cases(call, name, type_errors, value_errors, message_name=None):
-    return ([(call, name, v, TypeError, message_name or name) for v in type_errors] +
-            [(call, name, v, ValueError, message_name or name) for v in value_errors])
+    return [(call, name, v, TypeError, message_name or name) for v in type_errors] + [
+        (call, name, v, ValueError, message_name or name) for v in value_errors
+    ]
 
 
-PATHS = dict(type_errors=[None, b"configs/x.json", 3, ["a.json"]], value_errors=[SURROGATE, "a\0.json"])
+PATHS = dict(
+    type_errors=[None, b"configs/x.json", 3, ["a.json"]], value_errors=[SURROGATE, "a\0.json"]
+)
 NAMES = dict(type_errors=[None, 3, b"x", ["x"]], value_errors=[SURROGATE, "x\0y"])
 FLAGS = dict(type_errors=[1, 0, None, "True"], value_errors=[])
 COUNTS = dict(type_errors=["1", 1.0, True, b"1"], value_errors=[-1, 2**64, HUGE, 10**5000])
-PROBABILITIES = dict(type_errors=["0.1", None, True, [0.1]],
-                     value_errors=[HUGE, float("inf"), float("-inf"), float("nan")])
-ASSIGNMENTS = dict(type_errors=[["time_limit=100"], ("time_limit=100",), "time_limit=100", {1: 2},
-                                {"time_limit": None}, {"time_limit": b"100"}, {"time_limit": [[100]]}],
-                   value_errors=[{"time_limit": float("nan")}, {"time_limit": float("inf")},
-                                 {"time_limit": HUGE}, {"time_limit": SURROGATE}, {"time_limit": "1\0"},
-                                 {SURROGATE: 1}, {"time_limit=1": 2}])
+PROBABILITIES = dict(
+    type_errors=["0.1", None, True, [0.1]],
+    value_errors=[HUGE, float("inf"), float("-inf"), float("nan")],
+)
+ASSIGNMENTS = dict(
+    type_errors=[
+        ["time_limit=100"],
+        ("time_limit=100",),
+        "time_limit=100",
+        {1: 2},
+        {"time_limit": None},
+        {"time_limit": b"100"},
+        {"time_limit": [[100]]},
+    ],
+    value_errors=[
+        {"time_limit": float("nan")},
+        {"time_limit": float("inf")},
+        {"time_limit": HUGE},
+        {"time_limit": SURROGATE},
+        {"time_limit": "1\0"},
+        {SURROGATE: 1},
+        {"time_limit=1": 2},
+    ],
+)
 # A bad setting keyword of trial() is named by its own name.
-SETTING = dict(type_errors=[None, b"100", {1}, [None]],
-               value_errors=[float("nan"), float("inf"), HUGE, SURROGATE, [float("nan")]])
+SETTING = dict(
+    type_errors=[None, b"100", {1}, [None]],
+    value_errors=[float("nan"), float("inf"), HUGE, SURROGATE, [float("nan")]],
+)
 
 TABLE = (
-    cases(run, "config", [None, b"configs/smoke.json", 3, ["configs/smoke.json"], {1: 2}, {"a": {1, 2}},
-                          {"a": b"x"}, {"a": object()}],
-          [SURROGATE, "configs/smoke.json\0", {"trials": float("nan")}, {"trials": float("inf")},
-           {"trials": HUGE}, {"description": SURROGATE}, {SURROGATE: 1}, DEEP]) +
-    cases(run, "trials", **COUNTS) + cases(run, "threads", **COUNTS) +
-    cases(run, "threads", [None], [5000]) + cases(run, "seed", **COUNTS) +
-    cases(run, "set", **ASSIGNMENTS) + cases(run, "progress", **FLAGS) +
-    cases(prior, "kb", **PATHS) + cases(prior, "target", **NAMES) + cases(prior, "defaults", **FLAGS) +
-    cases(prior, "epsilon", **PROBABILITIES) + cases(prior, "epsilon", [], [2.0, -0.5]) +
-    cases(prior, "exclusions", **FLAGS) +
-    cases(answer_set, "kb", **PATHS) + cases(answer_set, "defaults", **FLAGS) +
-    cases(trial, "domain", **PATHS) + cases(trial, "strategy", **NAMES) + cases(trial, "seed", **COUNTS) +
-    cases(trial, "seed", [None], []) + cases(trial, "trial", **COUNTS) + cases(trial, "trial", [None], []) +
-    cases(trial, "trace", **FLAGS) +
-    cases(trial, "knowledge", **PROBABILITIES) + cases(trial, "p_absent", **PROBABILITIES) +
-    cases(trial, "metareasoning", **NAMES) + cases(trial, "prior", **NAMES) +
-    cases(trial, "exclusions", **FLAGS) + cases(trial, "kb_view", **FLAGS) +
-    cases(trial, "trace_belief", **FLAGS) + cases(trial, "defaults", **FLAGS) +
-    cases(trial, "target_classes", ["book", None, 3, [1], [None], {"book"}], [[SURROGATE], ["bo\0ok"]]) +
-    cases(trial, "start", [None, 3, 1.5, (1.5, 2), [1, "2"], (True, 1), b"3,2"],
-          [(1,), (1, 2, 3), (), (HUGE, 1), SURROGATE]) +
-    cases(trial, "options", **ASSIGNMENTS) +
-    cases(trial, "time_limit", **SETTING) +
-    cases(trial, SURROGATE, [], [1], message_name="settings")
+    cases(
+        run,
+        "config",
+        [
+            None,
+            b"configs/smoke.json",
+            3,
+            ["configs/smoke.json"],
+            {1: 2},
+            {"a": {1, 2}},
+            {"a": b"x"},
+            {"a": object()},
+        ],
+        [
+            SURROGATE,
+            "configs/smoke.json\0",
+            {"trials": float("nan")},
+            {"trials": float("inf")},
+            {"trials": HUGE},
+            {"description": SURROGATE},
+            {SURROGATE: 1},
+            DEEP,
+        ],
+    )
+    + cases(run, "trials", **COUNTS)
+    + cases(run, "threads", **COUNTS)
+    + cases(run, "threads", [None], [5000])
+    + cases(run, "seed", **COUNTS)
+    + cases(run, "set", **ASSIGNMENTS)
+    + cases(run, "progress", **FLAGS)
+    + cases(prior, "kb", **PATHS)
+    + cases(prior, "target", **NAMES)
+    + cases(prior, "defaults", **FLAGS)
+    + cases(prior, "epsilon", **PROBABILITIES)
+    + cases(prior, "epsilon", [], [2.0, -0.5])
+    + cases(prior, "exclusions", **FLAGS)
+    + cases(answer_set, "kb", **PATHS)
+    + cases(answer_set, "defaults", **FLAGS)
+    + cases(trial, "domain", **PATHS)
+    + cases(trial, "strategy", **NAMES)
+    + cases(trial, "seed", **COUNTS)
+    + cases(trial, "seed", [None], [])
+    + cases(trial, "trial", **COUNTS)
+    + cases(trial, "trial", [None], [])
+    + cases(trial, "trace", **FLAGS)
+    + cases(trial, "knowledge", **PROBABILITIES)
+    + cases(trial, "p_absent", **PROBABILITIES)
+    + cases(trial, "metareasoning", **NAMES)
+    + cases(trial, "prior", **NAMES)
+    + cases(trial, "exclusions", **FLAGS)
+    + cases(trial, "kb_view", **FLAGS)
+    + cases(trial, "trace_belief", **FLAGS)
+    + cases(trial, "defaults", **FLAGS)
+    + cases(
+        trial, "target_classes", ["book", None, 3, [1], [None], {"book"}], [[SURROGATE], ["bo\0ok"]]
+    )
+    + cases(
+        trial,
+        "start",
+        [None, 3, 1.5, (1.5, 2), [1, "2"], (True, 1), b"3,2"],
+        [(1,), (1, 2, 3), (), (HUGE, 1), SURROGATE],
+    )
+    + cases(trial, "options", **ASSIGNMENTS)
+    + cases(trial, "time_limit", **SETTING)
+    + cases(trial, SURROGATE, [], [1], message_name="settings")
 )
 
 
@@ -119,17 +184,41 @@ class ParameterErrors(unittest.TestCase):
     def test_good_values_of_the_same_kinds_still_work(self):
         # Tuples where lists are named, PathLike paths, a list of setting values.
         import pathlib
-        a = aspomdp.trial(pathlib.Path(DOMAIN), "heuristic", 3, target_classes=("book",), start=[3, 2])
+
+        a = aspomdp.trial(
+            pathlib.Path(DOMAIN), "heuristic", 3, target_classes=("book",), start=[3, 2]
+        )
         b = aspomdp.trial(DOMAIN, "heuristic", 3, target_classes=["book"], start="3,2")
         self.assertEqual(a, b)
-        self.assertEqual(aspomdp.prior(pathlib.Path(KB), "printer", epsilon=0),
-                         aspomdp.prior(KB, "printer", epsilon=0.0))
+        self.assertEqual(
+            aspomdp.prior(pathlib.Path(KB), "printer", epsilon=0),
+            aspomdp.prior(KB, "printer", epsilon=0.0),
+        )
         # numpy's numbers, as a DataFrame hands them out.
         import numpy as np
-        c = aspomdp.trial(DOMAIN, "heuristic", np.int64(3), trial=np.uint8(0), knowledge=np.float64(0.5),
-                          target_classes=["book"], start=(np.int32(3), np.int64(2)), time_limit=np.int64(900))
-        self.assertEqual(c, aspomdp.trial(DOMAIN, "heuristic", 3, knowledge=0.5, target_classes=["book"],
-                                          start="3,2", time_limit=900))
+
+        c = aspomdp.trial(
+            DOMAIN,
+            "heuristic",
+            np.int64(3),
+            trial=np.uint8(0),
+            knowledge=np.float64(0.5),
+            target_classes=["book"],
+            start=(np.int32(3), np.int64(2)),
+            time_limit=np.int64(900),
+        )
+        self.assertEqual(
+            c,
+            aspomdp.trial(
+                DOMAIN,
+                "heuristic",
+                3,
+                knowledge=0.5,
+                target_classes=["book"],
+                start="3,2",
+                time_limit=900,
+            ),
+        )
 
 
 EXPLOSIVE_PROGRAM = "q(1).\nq(X+1) :- q(X).\n"  # grounds for ever
@@ -155,13 +244,24 @@ def explosive_experiment(folder):
     path = os.path.join(folder, "domain.json")
     with open(path, "w") as f:
         json.dump(domain, f)
-    return {"experiment": "explosive", "domain": path, "trials": 2, "strategies": [{"strategy": "asp_pomdp"}]}
+    return {
+        "experiment": "explosive",
+        "domain": path,
+        "trials": 2,
+        "strategies": [{"strategy": "asp_pomdp"}],
+    }
 
 
 def python(code, **env):
     """A child interpreter running `code` with the module; its result."""
-    return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], cwd=SOURCE, capture_output=True,
-                          text=True, timeout=120, env=dict(os.environ, **env))
+    return subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)],
+        cwd=SOURCE,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=dict(os.environ, **env),
+    )
 
 
 class Interruption(unittest.TestCase):
@@ -183,7 +283,9 @@ class Interruption(unittest.TestCase):
         thread = threading.Thread(target=other)
         thread.start()
         signalled = []
-        timer = threading.Timer(0.5, lambda: (signalled.append(time.time()), os.kill(os.getpid(), signal.SIGINT)))
+        timer = threading.Timer(
+            0.5, lambda: (signalled.append(time.time()), os.kill(os.getpid(), signal.SIGINT))
+        )
         timer.start()
         with self.assertRaises(KeyboardInterrupt):
             aspomdp.run("configs/fig7.json", threads=1)  # minutes
@@ -201,7 +303,8 @@ class Interruption(unittest.TestCase):
         with tempfile.TemporaryDirectory() as folder, tempfile.TemporaryDirectory() as tmp:
             experiment = explosive_experiment(folder)
             kb = explosive_kb(folder)
-            done = python(f"""
+            done = python(
+                f"""
                 import json, os, signal, threading, time, aspomdp
                 for call in (lambda: aspomdp.prior({kb!r}, "printer"), lambda: aspomdp.answer_set({kb!r}),
                              lambda: aspomdp.run({experiment!r}, threads=1)):
@@ -215,7 +318,9 @@ class Interruption(unittest.TestCase):
                         print("interrupted after", round(time.time() - signalled[0], 1), "s")
                 print(json.dumps(aspomdp.prior({KB!r}, "printer")))
                 raise SystemExit(3)
-            """, TMPDIR=tmp)
+            """,
+                TMPDIR=tmp,
+            )
             left = os.listdir(tmp)
         # The groundings still going do not crash the exit, nor change its status or lose output.
         self.assertEqual(done.returncode, 3, done.stderr)
@@ -223,13 +328,16 @@ class Interruption(unittest.TestCase):
         self.assertEqual(len(lines), 4, done.stdout)
         for line in lines[:3]:
             self.assertRegex(line, r"^interrupted after (0\.\d|1\.0) s$")
-        self.assertEqual(json.loads(lines[3]), aspomdp.prior(KB, "printer"))  # the module still works
+        self.assertEqual(
+            json.loads(lines[3]), aspomdp.prior(KB, "printer")
+        )  # the module still works
         self.assertEqual(left, [])  # the abandoned run's folder went at the exit
 
     def test_a_child_forked_during_a_call_still_dies_of_sigterm(self):
         # The call's SIGTERM handler is its process's alone; and the parent's exit, its daemon
         # thread's run still going, is clean.
-        done = python("""
+        done = python(
+            """
             import os, signal, sys, threading, time, aspomdp
             threading.Thread(target=lambda: aspomdp.run("configs/fig7.json", threads=1), daemon=True).start()
             time.sleep(0.5)
@@ -242,7 +350,8 @@ class Interruption(unittest.TestCase):
             os.kill(child, signal.SIGTERM)
             _, status = os.waitpid(child, 0)
             print(os.WIFSIGNALED(status) and os.WTERMSIG(status) == signal.SIGTERM)
-        """)
+        """
+        )
         self.assertEqual(done.returncode, 0, done.stderr)
         self.assertEqual(done.stdout, "True\n")
 
@@ -262,8 +371,13 @@ class TemporaryFolders(unittest.TestCase):
         subprocess.run(["rm", "-rf", self.tmp])
 
     def kill_mid_run(self, sig, code=CHILD_RUN):
-        child = subprocess.Popen([sys.executable, "-c", textwrap.dedent(code)], cwd=SOURCE,
-                                 stdout=subprocess.PIPE, text=True, env=dict(os.environ, TMPDIR=self.tmp))
+        child = subprocess.Popen(
+            [sys.executable, "-c", textwrap.dedent(code)],
+            cwd=SOURCE,
+            stdout=subprocess.PIPE,
+            text=True,
+            env=dict(os.environ, TMPDIR=self.tmp),
+        )
         try:
             self.assertEqual(child.stdout.readline(), "started\n")
             # The call's folder appears once its run has begun: waited for, not slept for, as a
@@ -293,11 +407,14 @@ class TemporaryFolders(unittest.TestCase):
     def test_sigterm_during_a_grounding_that_never_ends_leaves_no_folder(self):
         with tempfile.TemporaryDirectory() as folder:
             experiment = explosive_experiment(folder)
-            self.kill_mid_run(signal.SIGTERM, f"""
+            self.kill_mid_run(
+                signal.SIGTERM,
+                f"""
                 import aspomdp
                 print("started", flush=True)
                 aspomdp.run({experiment!r}, threads=1)
-            """)
+            """,
+            )
         self.assertLess(self.stopped_in, 2.0 + 2.0)  # 2 s for the calls to stop, 2 s of slack
         self.assertEqual(os.listdir(self.tmp), [])
 
@@ -306,15 +423,22 @@ class TemporaryFolders(unittest.TestCase):
         self.assertEqual(os.listdir(self.tmp), [left])
         # Kept: a live process's folder, a name not of the pattern, a file of the pattern.
         sleeper = subprocess.Popen(["sleep", "60"])
-        kept = [f"aspomdp_python_{sleeper.pid}_live", "aspomdp_python_x_1", "aspomdp_python_999999999_file"]
+        kept = [
+            f"aspomdp_python_{sleeper.pid}_live",
+            "aspomdp_python_x_1",
+            "aspomdp_python_999999999_file",
+        ]
         os.mkdir(os.path.join(self.tmp, kept[0]))
         os.mkdir(os.path.join(self.tmp, kept[1]))
         open(os.path.join(self.tmp, kept[2]), "w").close()
-        done = python("""
+        done = python(
+            """
             import os, aspomdp
             aspomdp.run("configs/smoke.json", trials=1)
             print(sorted(os.listdir(os.environ["TMPDIR"])))
-        """, TMPDIR=self.tmp)
+        """,
+            TMPDIR=self.tmp,
+        )
         sleeper.kill()
         sleeper.wait()
         self.assertEqual(done.returncode, 0, done.stderr)

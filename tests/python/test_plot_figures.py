@@ -23,11 +23,36 @@ SCRIPT = os.path.join(REPOSITORY, "scripts", "plot_figures.py")
 WRAPPER = os.path.join(REPOSITORY, "scripts", "plot")
 
 # The metrics of every strategy in a summary.json, as aspomdp writes them.
-METRICS = ("accuracy", "claimed_present", "error_cells", "existence_error", "found", "scenes", "time",
-           "top1_correct", "top2_correct")
-TRIAL_COLUMNS = ("target_class", "target_present", "true_room", "true_cell", "reported_cell", "error_cells",
-                 "accuracy", "time", "terminated_by", "scenes", "events", "revisions", "found", "claimed_present",
-                 "top1_correct", "top2_correct", "existence_error")
+METRICS = (
+    "accuracy",
+    "claimed_present",
+    "error_cells",
+    "existence_error",
+    "found",
+    "scenes",
+    "time",
+    "top1_correct",
+    "top2_correct",
+)
+TRIAL_COLUMNS = (
+    "target_class",
+    "target_present",
+    "true_room",
+    "true_cell",
+    "reported_cell",
+    "error_cells",
+    "accuracy",
+    "time",
+    "terminated_by",
+    "scenes",
+    "events",
+    "revisions",
+    "found",
+    "claimed_present",
+    "top1_correct",
+    "top2_correct",
+    "existence_error",
+)
 TRIALS = 4  # trials a point a strategy in trials.csv
 
 
@@ -50,46 +75,113 @@ def write_run(results, name, strategies, sweep=None, bench=False):
     sweep = sweep or {}
     axes = sorted(sweep)
     points = [dict(zip(axes, values)) for values in itertools.product(*(sweep[a] for a in axes))]
-    summary = {"config": {"description": f"A synthetic {name}.", "domain": "domain_paper.json", "experiment": name,
-                          "seed": 1, "strategies": [{"name": s, "strategy": s} for s in strategies],
-                          "sweep": sweep, "trials": TRIALS},
-               "experiment": name, "git_revision": "0123456789ab", "pairs": [], "points": [], "seed": 1,
-               "settings": {}, "trials": TRIALS}
+    summary = {
+        "config": {
+            "description": f"A synthetic {name}.",
+            "domain": "domain_paper.json",
+            "experiment": name,
+            "seed": 1,
+            "strategies": [{"name": s, "strategy": s} for s in strategies],
+            "sweep": sweep,
+            "trials": TRIALS,
+        },
+        "experiment": name,
+        "git_revision": "0123456789ab",
+        "pairs": [],
+        "points": [],
+        "seed": 1,
+        "settings": {},
+        "trials": TRIALS,
+    }
     rows = []
     for index, point in enumerate(points):
-        summary["points"].append({"point": point, "strategies": {
-            s: {m: statistic(rng, m, TRIALS) for m in METRICS} for s in strategies}})
+        summary["points"].append(
+            {
+                "point": point,
+                "strategies": {
+                    s: {m: statistic(rng, m, TRIALS) for m in METRICS} for s in strategies
+                },
+            }
+        )
         for a, b in itertools.combinations(strategies, 2):
             for metric in ("accuracy", "time"):
                 diff = rng.uniform(-5, 5)
-                summary["pairs"].append({"a": a, "b": b, "ci95": [diff - 1, diff + 1], "mean_diff": diff,
-                                         "metric": metric, "n": TRIALS, "p_t": rng.uniform(1e-6, 0.5),
-                                         "p_wilcoxon": rng.uniform(1e-6, 0.5), "point": point, "t": 1.0,
-                                         "wilcoxon_w": 3.0})
+                summary["pairs"].append(
+                    {
+                        "a": a,
+                        "b": b,
+                        "ci95": [diff - 1, diff + 1],
+                        "mean_diff": diff,
+                        "metric": metric,
+                        "n": TRIALS,
+                        "p_t": rng.uniform(1e-6, 0.5),
+                        "p_wilcoxon": rng.uniform(1e-6, 0.5),
+                        "point": point,
+                        "t": 1.0,
+                        "wilcoxon_w": 3.0,
+                    }
+                )
         for trial, strategy in itertools.product(range(TRIALS), strategies):
             error = rng.randint(0, 8)
-            rows.append({"experiment": name, "point": index, "trial": trial, "strategy": strategy, "seed": 1,
-                         **point, "target_class": "printer", "target_present": 1, "true_room": "study",
-                         "true_cell": 31, "reported_cell": 31 + error, "error_cells": error,
-                         "accuracy": rng.choice((0, 0.5, 1)), "time": round(rng.uniform(10, 300), 2),
-                         "terminated_by": rng.choice(("claimed", "time_limit", "settled")), "scenes": 20,
-                         "events": 40, "revisions": 0, "found": 1, "claimed_present": 1, "top1_correct": 1,
-                         "top2_correct": 1, "existence_error": ""})
+            rows.append(
+                {
+                    "experiment": name,
+                    "point": index,
+                    "trial": trial,
+                    "strategy": strategy,
+                    "seed": 1,
+                    **point,
+                    "target_class": "printer",
+                    "target_present": 1,
+                    "true_room": "study",
+                    "true_cell": 31,
+                    "reported_cell": 31 + error,
+                    "error_cells": error,
+                    "accuracy": rng.choice((0, 0.5, 1)),
+                    "time": round(rng.uniform(10, 300), 2),
+                    "terminated_by": rng.choice(("claimed", "time_limit", "settled")),
+                    "scenes": 20,
+                    "events": 40,
+                    "revisions": 0,
+                    "found": 1,
+                    "claimed_present": 1,
+                    "top1_correct": 1,
+                    "top2_correct": 1,
+                    "existence_error": "",
+                }
+            )
     os.makedirs(os.path.join(results, name), exist_ok=True)
     with open(os.path.join(results, name, "summary.json"), "w") as f:
         json.dump(summary, f, indent=2, sort_keys=True)
     with open(os.path.join(results, name, "trials.csv"), "w", newline="") as f:
-        writer = csv.DictWriter(f, ["experiment", "point", "trial", "strategy", "seed", *axes, *TRIAL_COLUMNS])
+        writer = csv.DictWriter(
+            f, ["experiment", "point", "trial", "strategy", "seed", *axes, *TRIAL_COLUMNS]
+        )
         writer.writeheader()
         writer.writerows(rows)
 
 
 def write_bench(results):
     """results/bench/bench_search.json with the policies' decision costs (medians)."""
-    runs = ["BM_PolicyDecision/0/0", "BM_PolicyDecision/1/0", "BM_PolicyDecision/2/0", "BM_PolicyDecision/3/0",
-            "BM_PolicyDecision/-1/150", "BM_PolicyDecision/-1/1000"]
-    benchmarks = [{"name": f"{r}_{agg}", "run_name": r, "aggregate_name": agg, "real_time": 1500.0 + i,
-                   "time_unit": "ns"} for i, r in enumerate(runs) for agg in ("mean", "median")]
+    runs = [
+        "BM_PolicyDecision/0/0",
+        "BM_PolicyDecision/1/0",
+        "BM_PolicyDecision/2/0",
+        "BM_PolicyDecision/3/0",
+        "BM_PolicyDecision/-1/150",
+        "BM_PolicyDecision/-1/1000",
+    ]
+    benchmarks = [
+        {
+            "name": f"{r}_{agg}",
+            "run_name": r,
+            "aggregate_name": agg,
+            "real_time": 1500.0 + i,
+            "time_unit": "ns",
+        }
+        for i, r in enumerate(runs)
+        for agg in ("mean", "median")
+    ]
     os.makedirs(os.path.join(results, "bench"), exist_ok=True)
     with open(os.path.join(results, "bench", "bench_search.json"), "w") as f:
         json.dump({"benchmarks": benchmarks}, f)
@@ -100,55 +192,147 @@ TARGETS = ["microwave", "humanoid"]
 LIMITS7 = [25, 50, 100]
 TABLE1 = ["asp_pomdp", "heuristic", "heuristic_asp", "pomdp_only"]
 CORRELATED = ["asp_pomdp_correlated", "pomdp_only_correlated"]
-POLICIES = [f"{base}_{p}" for base in ("pomdp", "asp") for p in ("one_step", "lookahead2", "lookahead3", "kernel")]
+POLICIES = [
+    f"{base}_{p}"
+    for base in ("pomdp", "asp")
+    for p in ("one_step", "lookahead2", "lookahead3", "kernel")
+]
 
 # Every run plot_figures.py reads: name -> (strategies, sweep).
 RUNS = {
     "fig4": (["asp_defaults", "asp_no_defaults"], {"knowledge": KNOWLEDGE}),
     "fig5": (["asp_pomdp", "pomdp_only"], {"knowledge": KNOWLEDGE, "time_limit": [100, 1000]}),
-    "fig5_camera": (["asp_pomdp", "pomdp_only", *CORRELATED], {"knowledge": KNOWLEDGE, "time_limit": [100, 1000]}),
-    "fig5_correlated": (["asp_pomdp", "pomdp_only", *CORRELATED], {"knowledge": KNOWLEDGE, "time_limit": [100, 1000]}),
+    "fig5_camera": (
+        ["asp_pomdp", "pomdp_only", *CORRELATED],
+        {"knowledge": KNOWLEDGE, "time_limit": [100, 1000]},
+    ),
+    "fig5_correlated": (
+        ["asp_pomdp", "pomdp_only", *CORRELATED],
+        {"knowledge": KNOWLEDGE, "time_limit": [100, 1000]},
+    ),
     "fig6": (["dynamic_kb", "static_kb", "trust_factor", "trust_factor_recursive"], None),
-    "fig7": (["baseline", "exact", "expectation", "sampling", "upper_bound"], {"time_limit": LIMITS7}),
-    "fig7_office": (["baseline", "exact", "expectation", "sampling", "upper_bound"], {"time_limit": LIMITS7}),
-    "fig7_misspecified": (["baseline", "exact", "expectation", "sampling", "upper_bound"], {"time_limit": LIMITS7}),
-    "fig7_camera": (["baseline", "baseline_correlated", "sampling", "sampling_correlated"], {"time_limit": LIMITS7}),
-    "fig7_correlated": (["baseline", "baseline_correlated", "sampling", "sampling_correlated"],
-                        {"time_limit": LIMITS7}),
-    "fig8": (["expectation", "sampling", "upper_bound"], {"beta_alpha": [3, 6], "beta_beta": [1, 2]}),
+    "fig7": (
+        ["baseline", "exact", "expectation", "sampling", "upper_bound"],
+        {"time_limit": LIMITS7},
+    ),
+    "fig7_office": (
+        ["baseline", "exact", "expectation", "sampling", "upper_bound"],
+        {"time_limit": LIMITS7},
+    ),
+    "fig7_misspecified": (
+        ["baseline", "exact", "expectation", "sampling", "upper_bound"],
+        {"time_limit": LIMITS7},
+    ),
+    "fig7_camera": (
+        ["baseline", "baseline_correlated", "sampling", "sampling_correlated"],
+        {"time_limit": LIMITS7},
+    ),
+    "fig7_correlated": (
+        ["baseline", "baseline_correlated", "sampling", "sampling_correlated"],
+        {"time_limit": LIMITS7},
+    ),
+    "fig8": (
+        ["expectation", "sampling", "upper_bound"],
+        {"beta_alpha": [3, 6], "beta_beta": [1, 2]},
+    ),
     "ablation_reuse": (["discard", "reuse"], None),
-    "ablation_trust": (["static_kb", "trust_w0.5_r0", "trust_w0.7_r0", "trust_w0.5_r0_recursive"], None),
+    "ablation_trust": (
+        ["static_kb", "trust_w0.5_r0", "trust_w0.7_r0", "trust_w0.5_r0_recursive"],
+        None,
+    ),
     "table1": (TABLE1, {"target_classes": TARGETS}),
     "table1_camera": (TABLE1 + CORRELATED, {"target_classes": TARGETS}),
     "table1_correlated": (TABLE1 + CORRELATED, {"target_classes": TARGETS}),
     "table1_all_targets_camera": (TABLE1 + CORRELATED, {"target_classes": ["chair", *TARGETS]}),
     "table1_all_targets_correlated": (TABLE1 + CORRELATED, {"target_classes": ["chair", *TARGETS]}),
-    "sensitivity_cluster": (["asp_defaults", "asp_no_defaults", "asp_pomdp"],
-                            {"knowledge": [0.4, 1.0], "p_cluster": [0.5, 0.95]}),
-    "sensitivity_history": (["baseline", "sampling"], {"history_domains": [0, 6], "time_limit": [25, 100]}),
+    "sensitivity_cluster": (
+        ["asp_defaults", "asp_no_defaults", "asp_pomdp"],
+        {"knowledge": [0.4, 1.0], "p_cluster": [0.5, 0.95]},
+    ),
+    "sensitivity_history": (
+        ["baseline", "sampling"],
+        {"history_domains": [0, 6], "time_limit": [25, 100]},
+    ),
     "sensitivity_camera": (["asp_pomdp"], {"camera_radius": [0.5, 1.0], "time_limit": [100, 1000]}),
-    "sensitivity_time": (["asp_pomdp"], {"move_time": [0.5, 1.0], "operator_time_scale": [0.5, 1.0],
-                                         "scene_time": [0.2, 0.4]}),
+    "sensitivity_time": (
+        ["asp_pomdp"],
+        {"move_time": [0.5, 1.0], "operator_time_scale": [0.5, 1.0], "scene_time": [0.2, 0.4]},
+    ),
     "ablation_policy": (POLICIES, None),
     "ablation_policy_office": (POLICIES, None),
-    "table1_policy": (["heuristic"] + [f"{base}_{p}" for base in ("asp_pomdp", "pomdp_only")
-                                       for p in ("one_step", "lookahead2", "kernel")], {"target_classes": TARGETS}),
-    "ablation_pouct": (["one_step", "lookahead_h2", "kernel", "pouct_150", "pouct_1000", "pouct_1000_beam8",
-                        "pouct_genmos", "greedy"], None),
-    "ablation_pouct_office": (["asp_pomdp", "heuristic", "one_step", "kernel", "pouct_150"],
-                              {"target_classes": TARGETS}),
-    "ablation_kernel": (["one_step", "kernel", "kernel_no_corner", "kernel_visibility", "kernel_radius0"], None),
+    "table1_policy": (
+        ["heuristic"]
+        + [
+            f"{base}_{p}"
+            for base in ("asp_pomdp", "pomdp_only")
+            for p in ("one_step", "lookahead2", "kernel")
+        ],
+        {"target_classes": TARGETS},
+    ),
+    "ablation_pouct": (
+        [
+            "one_step",
+            "lookahead_h2",
+            "kernel",
+            "pouct_150",
+            "pouct_1000",
+            "pouct_1000_beam8",
+            "pouct_genmos",
+            "greedy",
+        ],
+        None,
+    ),
+    "ablation_pouct_office": (
+        ["asp_pomdp", "heuristic", "one_step", "kernel", "pouct_150"],
+        {"target_classes": TARGETS},
+    ),
+    "ablation_kernel": (
+        ["one_step", "kernel", "kernel_no_corner", "kernel_visibility", "kernel_radius0"],
+        None,
+    ),
 }
 for _name in ("fig4", "fig5", "fig6", "fig7", "fig8", "ablation_reuse", "table1"):
     RUNS[_name + "_independent"] = RUNS[_name]
 
 # What plot_figures.py writes to RESULTS/figures/ from all of RUNS.
-FIGURES = {"fig4", "fig5", "fig6", "fig7", "fig7_office", "fig7_misspecified", "fig8", "ablation_reuse",
-           "ablation_trust", "table1", "fig4_independent", "fig5_independent", "fig6_independent", "fig7_independent", "fig8_independent",
-           "ablation_reuse_independent", "table1_independent", "fig5_camera", "fig7_camera", "table1_camera",
-           "sensitivity", "sensitivity_time", "ablation_policy", "ablation_pouct", "looks_2x2", "pouct_convergence"}
-TABLES = {"table1", "table1_independent", "table1_camera", "ablation_policy", "ablation_pouct", "looks_2x2",
-          "ablation_kernel", "pouct_convergence"}
+FIGURES = {
+    "fig4",
+    "fig5",
+    "fig6",
+    "fig7",
+    "fig7_office",
+    "fig7_misspecified",
+    "fig8",
+    "ablation_reuse",
+    "ablation_trust",
+    "table1",
+    "fig4_independent",
+    "fig5_independent",
+    "fig6_independent",
+    "fig7_independent",
+    "fig8_independent",
+    "ablation_reuse_independent",
+    "table1_independent",
+    "fig5_camera",
+    "fig7_camera",
+    "table1_camera",
+    "sensitivity",
+    "sensitivity_time",
+    "ablation_policy",
+    "ablation_pouct",
+    "looks_2x2",
+    "pouct_convergence",
+}
+TABLES = {
+    "table1",
+    "table1_independent",
+    "table1_camera",
+    "ablation_policy",
+    "ablation_pouct",
+    "looks_2x2",
+    "ablation_kernel",
+    "pouct_convergence",
+}
 
 
 def write_convergence(results):
@@ -157,15 +341,41 @@ def write_convergence(results):
     os.makedirs(os.path.join(results, "pouct_convergence"), exist_ok=True)
     with open(os.path.join(results, "pouct_convergence", "decisions.csv"), "w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(["setting", "problem", "floor", "simulations", "seed", "choice", "best", "regret",
-                         "estimate", "choice_value"])
+        writer.writerow(
+            [
+                "setting",
+                "problem",
+                "floor",
+                "simulations",
+                "seed",
+                "choice",
+                "best",
+                "regret",
+                "estimate",
+                "choice_value",
+            ]
+        )
         for setting in ("time_c100", "time_spread", "claims_c100", "claims_spread"):
-            for problem, floor in enumerate(("two rooms of 2 x 2; always present", "three rooms of 1 x 2")):
+            for problem, floor in enumerate(
+                ("two rooms of 2 x 2; always present", "three rooms of 1 x 2")
+            ):
                 for simulations in (10, 100, 1000):
                     for seed in range(3):
                         regret = rng.choice((0.0, rng.uniform(0, 2)))
-                        writer.writerow([setting, problem, floor, simulations, seed, 1, 1 if regret == 0 else 2,
-                                         regret, -5.0, -4.0])
+                        writer.writerow(
+                            [
+                                setting,
+                                problem,
+                                floor,
+                                simulations,
+                                seed,
+                                1,
+                                1 if regret == 0 else 2,
+                                regret,
+                                -5.0,
+                                -4.0,
+                            ]
+                        )
 
 
 def write_results(results, leave_out=(), bench=True):
@@ -178,8 +388,12 @@ def write_results(results, leave_out=(), bench=True):
 
 
 def plot(results):
-    done = subprocess.run([sys.executable, SCRIPT, results], capture_output=True, text=True,
-                          env={**os.environ, "MPLBACKEND": "Agg"})
+    done = subprocess.run(
+        [sys.executable, SCRIPT, results],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+    )
     assert done.returncode == 0, done.stdout + done.stderr
     return done.stdout
 
@@ -269,7 +483,9 @@ class EveryFigure(Drawing):
             policy = f.read()
         self.assertIn("office floor", policy)
         self.assertIn("Table I rerun with each policy", policy)
-        self.assertIn("| 1.50 |", policy)  # the one-step policy's cost from bench_search.json, in µs
+        self.assertIn(
+            "| 1.50 |", policy
+        )  # the one-step policy's cost from bench_search.json, in µs
         with open(os.path.join(self.figures, "ablation_pouct.md")) as f:
             self.assertIn("POUCT, GenMOS's values", f.read())
 
@@ -282,7 +498,9 @@ class EveryFigure(Drawing):
         # The committed tables (results/ has no trials.csv to redraw them from) have the same heading.
         for path in ("figures/looks_2x2.md", "README.md"):
             with open(os.path.join(REPOSITORY, "results", path)) as f:
-                committed = next(t for t in table_blocks(f.read()) if t[0].startswith("| world / robot |"))
+                committed = next(
+                    t for t in table_blocks(f.read()) if t[0].startswith("| world / robot |")
+                )
             with self.subTest(path=path):
                 self.assertEqual(committed[0], table[0])
                 self.assertEqual([len(cells(line)) for line in committed], [12] * 6)
@@ -291,12 +509,20 @@ class EveryFigure(Drawing):
 class MissingInputs(Drawing):
     def test_an_empty_directory_is_refused_in_one_line(self):
         with tempfile.TemporaryDirectory() as results:
-            done = subprocess.run([sys.executable, SCRIPT, results], capture_output=True, text=True,
-                                  env={**os.environ, "MPLBACKEND": "Agg"})
+            done = subprocess.run(
+                [sys.executable, SCRIPT, results],
+                capture_output=True,
+                text=True,
+                env={**os.environ, "MPLBACKEND": "Agg"},
+            )
             self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
             self.assertEqual(done.stdout, "")
-            self.assertEqual(done.stderr.splitlines(),
-                             [f"plot: {results}: no experiment in it (no summary.json, in it or in a folder of it)"])
+            self.assertEqual(
+                done.stderr.splitlines(),
+                [
+                    f"plot: {results}: no experiment in it (no summary.json, in it or in a folder of it)"
+                ],
+            )
             self.assertEqual(os.listdir(results), [])
 
     def test_one_paper_run_names_the_others_missing(self):
@@ -304,8 +530,13 @@ class MissingInputs(Drawing):
             write_run(results, "fig4", *RUNS["fig4"])
             stdout = plot(results)
             self.assertEqual(written(results), {"fig4.png"})
-            for name in ("fig5_independent", "fig7_camera", "sensitivity_time",
-                         "ablation_pouct_office", "table1_all_targets_camera"):
+            for name in (
+                "fig5_independent",
+                "fig7_camera",
+                "sensitivity_time",
+                "ablation_pouct_office",
+                "table1_all_targets_camera",
+            ):
                 self.assertIn(f"missing, skipping {name}", stdout)
 
     def test_without_trials_csv_the_figures_of_trials_are_skipped(self):
@@ -314,13 +545,27 @@ class MissingInputs(Drawing):
             for name in RUNS:
                 os.unlink(os.path.join(results, name, "trials.csv"))
             stdout = plot(results)
-            from_trials = {"fig6", "fig6_independent", "ablation_trust", "sensitivity_time", "looks_2x2"}
-            self.assertEqual(written(results), expected(FIGURES - from_trials, TABLES - {"looks_2x2"}))
+            from_trials = {
+                "fig6",
+                "fig6_independent",
+                "ablation_trust",
+                "sensitivity_time",
+                "looks_2x2",
+            }
+            self.assertEqual(
+                written(results), expected(FIGURES - from_trials, TABLES - {"looks_2x2"})
+            )
             for name in ("fig6", "ablation_trust", "sensitivity_time"):
-                self.assertIn(f"plot: {os.path.join(results, name, 'trials.csv')} missing (scripts/reproduce writes it), "
-                              f"skipping {name}", stdout)
-            self.assertIn(f"{os.path.join(results, 'fig5_correlated', 'trials.csv')} missing (scripts/reproduce writes "
-                          "it), skipping looks_2x2", stdout)
+                self.assertIn(
+                    f"plot: {os.path.join(results, name, 'trials.csv')} missing (scripts/reproduce writes it), "
+                    f"skipping {name}",
+                    stdout,
+                )
+            self.assertIn(
+                f"{os.path.join(results, 'fig5_correlated', 'trials.csv')} missing (scripts/reproduce writes "
+                "it), skipping looks_2x2",
+                stdout,
+            )
 
     def test_a_figure_without_its_inputs_is_skipped_and_the_others_drawn(self):
         with tempfile.TemporaryDirectory() as results:
@@ -328,15 +573,31 @@ class MissingInputs(Drawing):
             # eight runs of the 2x2: the figure and its table are; the paper domain's policy and
             # POUCT ablations, Table I with each policy and the benchmark: those figures are
             # drawn from what remains.
-            write_results(results, leave_out=("fig8", "sensitivity_camera", "table1_all_targets_camera",
-                                              "ablation_policy", "table1_policy", "ablation_pouct_office"),
-                          bench=False)
+            write_results(
+                results,
+                leave_out=(
+                    "fig8",
+                    "sensitivity_camera",
+                    "table1_all_targets_camera",
+                    "ablation_policy",
+                    "table1_policy",
+                    "ablation_pouct_office",
+                ),
+                bench=False,
+            )
             stdout = plot(results)
             self.assertIn("missing, skipping fig8", stdout)
             self.assertIn("missing, skipping sensitivity_camera", stdout)
-            self.assertEqual(written(results), expected(FIGURES - {"fig8", "sensitivity", "looks_2x2"},
-                                                        TABLES - {"looks_2x2"}))
-            for name in ("fig8_independent", "sensitivity_time", "ablation_policy", "ablation_pouct"):
+            self.assertEqual(
+                written(results),
+                expected(FIGURES - {"fig8", "sensitivity", "looks_2x2"}, TABLES - {"looks_2x2"}),
+            )
+            for name in (
+                "fig8_independent",
+                "sensitivity_time",
+                "ablation_policy",
+                "ablation_pouct",
+            ):
                 self.assert_picture(os.path.join(results, "figures", name + ".png"))
             with open(os.path.join(results, "figures", "ablation_policy.md")) as f:
                 policy = f.read()
@@ -350,6 +611,7 @@ def load_script():
     """scripts/plot_figures.py as a module, its save() keeping each figure (by name) instead of writing it."""
     import importlib.util
     import matplotlib
+
     matplotlib.use("Agg")
     sys.path.insert(0, os.path.dirname(SCRIPT))
     spec = importlib.util.spec_from_file_location("plot_figures_under_test", SCRIPT)
@@ -361,14 +623,19 @@ def load_script():
         fig.tight_layout()
         fig.canvas.draw()
         kept[name] = fig
+
     module.save = keep
     return module, kept
 
 
 def legend_texts(fig):
     legends = [*fig.legends, *(ax.get_legend() for ax in fig.axes)]
-    return [t.get_text() for legend in legends if legend is not None
-            for t in [legend.get_title(), *legend.get_texts()]]
+    return [
+        t.get_text()
+        for legend in legends
+        if legend is not None
+        for t in [legend.get_title(), *legend.get_texts()]
+    ]
 
 
 class FigureTable(unittest.TestCase):
@@ -397,22 +664,41 @@ class FiguresExplainThemselves(unittest.TestCase):
         cls.tmp = tempfile.mkdtemp(prefix="plot_figures_legends_")
         write_results(cls.tmp)
         cls.module, cls.kept = load_script()
-        for name in ("fig4", "fig5", "fig6", "fig7", "fig8", "ablation_reuse", "ablation_trust", "sensitivity",
-                     "sensitivity_time"):
+        for name in (
+            "fig4",
+            "fig5",
+            "fig6",
+            "fig7",
+            "fig8",
+            "ablation_reuse",
+            "ablation_trust",
+            "sensitivity",
+            "sensitivity_time",
+        ):
             cls.module.draw_figure(cls.tmp, name)
 
     @classmethod
     def tearDownClass(cls):
         import matplotlib.pyplot as plt
+
         plt.close("all")
         shutil.rmtree(cls.tmp)
 
     def all_texts(self, name):
         import matplotlib.text
+
         return " ".join(t.get_text() for t in self.kept[name].findobj(matplotlib.text.Text))
 
     def test_error_bars_are_explained_with_their_n(self):
-        for name in ("fig4", "fig5", "fig7", "fig8", "ablation_reuse", "sensitivity", "sensitivity_time"):
+        for name in (
+            "fig4",
+            "fig5",
+            "fig7",
+            "fig8",
+            "ablation_reuse",
+            "sensitivity",
+            "sensitivity_time",
+        ):
             with self.subTest(figure=name):
                 text = self.all_texts(name)
                 self.assertIn("error bars: 95 % CI of the mean", text)
@@ -432,7 +718,9 @@ class FiguresExplainThemselves(unittest.TestCase):
 
     def test_no_title_names_an_issue(self):
         for name, fig in self.kept.items():
-            titles = [fig._suptitle.get_text() if fig._suptitle else ""] + [ax.get_title() for ax in fig.axes]
+            titles = [fig._suptitle.get_text() if fig._suptitle else ""] + [
+                ax.get_title() for ax in fig.axes
+            ]
             for title in titles:
                 with self.subTest(figure=name, title=title):
                     self.assertNotIn("#", title)
@@ -441,16 +729,26 @@ class FiguresExplainThemselves(unittest.TestCase):
     def test_sensitivity_time_marks_each_chosen_value_apart_from_the_paper(self):
         fig = self.kept["sensitivity_time"]
         # domain_paper.json's move_time and scene_time, operator_time_scale's default (aspomdp parameters).
-        chosen = {"move time (per cell)": 1, "scene time": 0.2, "operator times (× the domain's)": 1}
-        self.assertEqual([ax.get_xlabel() for ax in fig.axes], [f"{k} (ours: {v:g})" for k, v in chosen.items()])
+        chosen = {
+            "move time (per cell)": 1,
+            "scene time": 0.2,
+            "operator times (× the domain's)": 1,
+        }
+        self.assertEqual(
+            [ax.get_xlabel() for ax in fig.axes], [f"{k} (ours: {v:g})" for k, v in chosen.items()]
+        )
         for ax, value in zip(fig.axes, chosen.values()):
             with self.subTest(panel=ax.get_title()):
-                vertical = [line for line in ax.get_lines() if list(line.get_xdata()) == [value, value]]
+                vertical = [
+                    line for line in ax.get_lines() if list(line.get_xdata()) == [value, value]
+                ]
                 paper = [line for line in ax.get_lines() if list(line.get_ydata()) == [0.96, 0.96]]
                 self.assertEqual(len(vertical), 1)
                 self.assertEqual(len(paper), 1)
-                self.assertNotEqual((vertical[0].get_color(), vertical[0].get_linestyle()),
-                                    (paper[0].get_color(), paper[0].get_linestyle()))
+                self.assertNotEqual(
+                    (vertical[0].get_color(), vertical[0].get_linestyle()),
+                    (paper[0].get_color(), paper[0].get_linestyle()),
+                )
                 self.assertIn(f" ours: {value:g}", [t.get_text() for t in ax.texts])
         self.assertNotIn("our chosen value, 1", legend_texts(fig))
 
@@ -460,18 +758,24 @@ class FiguresExplainThemselves(unittest.TestCase):
             path = os.path.join(results, "sensitivity_time", "summary.json")
             with open(path) as f:
                 summary = json.load(f)
-            summary["config"].setdefault("settings", {})["scene_time"] = 0.4  # the experiment's own, over the domain's 0.2
+            summary["config"].setdefault("settings", {})[
+                "scene_time"
+            ] = 0.4  # the experiment's own, over the domain's 0.2
             with open(path, "w") as f:
                 json.dump(summary, f)
             self.module.draw_figure(results, "sensitivity_time")
-            self.assertEqual(self.kept["sensitivity_time"].axes[1].get_xlabel(), "scene time (ours: 0.4)")
+            self.assertEqual(
+                self.kept["sensitivity_time"].axes[1].get_xlabel(), "scene time (ours: 0.4)"
+            )
             self.module.draw_figure(self.tmp, "sensitivity_time")  # the other tests' figure back
 
     def test_sensitivity_legends_are_outside_the_panels(self):
         for name in ("sensitivity", "sensitivity_time"):
             fig = self.kept[name]
             renderer = fig.canvas.get_renderer()
-            legends = [legend for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)] if legend]
+            legends = [
+                legend for legend in [*fig.legends, *(ax.get_legend() for ax in fig.axes)] if legend
+            ]
             self.assertGreater(len(legends), 0, name)
             for legend in legends:
                 box = legend.get_window_extent(renderer)
@@ -481,8 +785,13 @@ class FiguresExplainThemselves(unittest.TestCase):
 
 
 def run_wrapper(*args, cwd=None):
-    return subprocess.run([WRAPPER, *args], capture_output=True, text=True, cwd=cwd,
-                          env={**os.environ, "MPLBACKEND": "Agg"})
+    return subprocess.run(
+        [WRAPPER, *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+    )
 
 
 class Refusals(Drawing):
@@ -506,12 +815,15 @@ class Refusals(Drawing):
             with open(path) as f:
                 text = f.read()
             with open(path, "w") as f:
-                f.write(text[:len(text) // 2])
+                f.write(text[: len(text) // 2])
             done = run_wrapper(results)
             self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
             self.assertEqual(len(done.stderr.strip().splitlines()), 1, done.stderr)
-            self.assertRegex(done.stderr.strip(), rf"^plot: {path}: malformed JSON at line \d+, column \d+: .* "
-                                                  r"\(a truncated file\?\)$")
+            self.assertRegex(
+                done.stderr.strip(),
+                rf"^plot: {path}: malformed JSON at line \d+, column \d+: .* "
+                r"\(a truncated file\?\)$",
+            )
             # Only the figure drawn before it, whole: no temporary file beside it.
             self.assertEqual(written(results), {"fig4.png"})
             self.assert_picture(os.path.join(results, "figures", "fig4.png"))
@@ -525,7 +837,9 @@ class Refusals(Drawing):
             self.assertIn(f"plot: wrote {name}/figures/fig4.png", done.stdout)
             self.assertEqual(written(os.path.join(caller, name)), {"fig4.png"})
             self.assertFalse(os.path.exists(os.path.join(REPOSITORY, name)))
-            self.assert_refused(run_wrapper("results_nowhere", cwd=caller), "plot: results_nowhere: no such folder")
+            self.assert_refused(
+                run_wrapper("results_nowhere", cwd=caller), "plot: results_nowhere: no such folder"
+            )
 
 
 if __name__ == "__main__":

@@ -50,7 +50,10 @@ class WriteReplacing(unittest.TestCase):
             for path in (link, os.path.join(folder, "dir.md")):
                 with self.subTest(path=path), self.assertRaises(script_io.InputError) as refused:
                     script_io.write_text(path, "ours")
-                self.assertEqual(str(refused.exception), f"{path}: exists and is not a regular file; not replacing it")
+                self.assertEqual(
+                    str(refused.exception),
+                    f"{path}: exists and is not a regular file; not replacing it",
+                )
             with open(target) as f:
                 self.assertEqual(f.read(), "theirs")
             self.assertEqual(sorted(os.listdir(folder)), ["dir.md", "link.md", "target"])
@@ -60,14 +63,20 @@ class WriteReplacing(unittest.TestCase):
             path = os.path.join(folder, "missing", "claims.md")
             with self.assertRaises(script_io.InputError) as refused:
                 script_io.write_text(path, "x")
-            self.assertTrue(str(refused.exception).startswith(f"{path}: cannot write it ("), refused.exception)
+            self.assertTrue(
+                str(refused.exception).startswith(f"{path}: cannot write it ("), refused.exception
+            )
 
 
 class Failing(unittest.TestCase):
     def test_one_line_on_stderr_and_exit_2(self):
         code = "import script_io; script_io.failing('plot')('results: no such folder')"
-        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                              cwd=os.path.join(REPOSITORY, "scripts"))
+        done = subprocess.run(
+            [sys.executable, "-c", code],
+            capture_output=True,
+            text=True,
+            cwd=os.path.join(REPOSITORY, "scripts"),
+        )
         self.assertEqual(done.returncode, 2)
         self.assertEqual(done.stderr, "plot: results: no such folder\n")
         self.assertEqual(done.stdout, "")
