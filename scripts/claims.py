@@ -44,7 +44,6 @@ import math
 import os
 import re
 import subprocess
-import sys
 import tempfile
 
 import numpy as np

@@ -27,7 +27,6 @@ import math
 import os
 import re
 import subprocess
-import sys
 import textwrap
 import typing
 
@@ -1280,7 +1279,10 @@ def looks_2x2(results, spec):
         mean_p = sum(f["pomdp_only"] for f in every.values()) / len(every)
         t_base = time_to_accuracy(runs[f7], "baseline" + suffix, 0.85)
         t_samp = time_to_accuracy(runs[f7], "sampling" + suffix, 0.85)
-        t_text = lambda t: "never" if t is None else f"{t:.0f}"
+
+        def t_text(t):
+            return "never" if t is None else f"{t:.0f}"
+
         lines.append(
             f"| {label} | {short['accuracy']:.3f} ± {short['ci']:.3f} | {long_['accuracy']:.3f} ± {long_['ci']:.3f} "
             f"| {100 * long_['exact']:.0f} % | {100 * short['cut']:.0f} % / {100 * long_['cut']:.0f} % "

@@ -42,8 +42,8 @@ def snippets(source):
 def as_translation_unit(code):
     if re.search(r"^namespace \w+", code, re.M):
         return code
-    includes = [l for l in code.splitlines() if l.startswith("#include")]
-    body = [l for l in code.splitlines() if not l.startswith("#include")]
+    includes = [line for line in code.splitlines() if line.startswith("#include")]
+    body = [line for line in code.splitlines() if not line.startswith("#include")]
     return "\n".join(includes) + "\nint main() {\n" + "\n".join(body) + "\n}\n"
 
 

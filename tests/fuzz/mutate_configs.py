@@ -330,26 +330,14 @@ def mutate_program(rng, text):
 # Which commands read a mutated file (argv after the CLI; OUT is the case's output folder).
 def commands_for(target, rng):
     seed = str(rng.randrange(1000)) if rng.random() < 0.9 else rng.choice(BAD_SEEDS)
-    trial = lambda domain: [
-        "trial",
-        "--config",
-        domain,
-        "--seed",
-        seed,
-        "--strategy",
-        rng.choice(["asp_pomdp", "dynamic_kb", "heuristic", "pomdp_only"]),
-    ]
-    run = lambda config: [
-        "run",
-        config,
-        "--trials",
-        "1",
-        "--threads",
-        "1",
-        "--out",
-        "OUT",
-        "--quiet",
-    ]
+
+    def trial(domain):
+        strategy = rng.choice(["asp_pomdp", "dynamic_kb", "heuristic", "pomdp_only"])
+        return ["trial", "--config", domain, "--seed", seed, "--strategy", strategy]
+
+    def run(config):
+        return ["run", config, "--trials", "1", "--threads", "1", "--out", "OUT", "--quiet"]
+
     if target == "kb_paper.json":
         return [
             ["prior", "--kb", target, "--target", rng.choice(["cup", "book", "pillow", "object"])],
@@ -508,7 +496,7 @@ def main():
             shutil.rmtree(folder, ignore_errors=True)
     if args.log:
         pathlib.Path(args.log).write_text(
-            "\n".join(sorted(log, key=lambda l: int(l.split("\t")[0]))) + "\n"
+            "\n".join(sorted(log, key=lambda line: int(line.split("\t")[0]))) + "\n"
         )
     for line in sorted(failures):
         print(line)

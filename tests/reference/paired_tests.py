@@ -335,7 +335,10 @@ def t975_accurate(df):
     with mpmath.workdps(40):
         df = mpmath.mpf(df)
         half = mpmath.mpf(1) / 2
-        cdf = lambda t: 1 - mpmath.betainc(df / 2, half, 0, df / (df + t * t), regularized=True) / 2
+
+        def cdf(t):
+            return 1 - mpmath.betainc(df / 2, half, 0, df / (df + t * t), regularized=True) / 2
+
         return float(mpmath.findroot(lambda t: cdf(t) - mpmath.mpf("0.975"), 2.0))
 
 
