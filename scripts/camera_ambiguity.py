@@ -39,7 +39,8 @@ def main():
     )
     best = sum(max(c.values()) for c in seen_from.values())
     print(
-        f"radius {a.radius:g}, {w} x {h} room: {100 * unclaimable / total:.1f} % of positions can never be claimed at "
+        f"radius {a.radius:g}, {w} x {h} room: {100 * unclaimable / total:.1f} % of positions can "
+        "never be claimed at "
         f"tau+ {a.tau_plus:g}; the best guess is the exact cell for {100 * best / total:.1f} %"
     )
 

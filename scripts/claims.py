@@ -13,9 +13,10 @@ plausible range of every value the paper leaves unstated:
                  (RESULTS_DIR/robustness/<axis>/<point>/, written by scripts/robustness): the
                  values vary one at a time, the others at the reproduction's
 
-Usage: scripts/claims [RESULTS_DIR]   (default: the repository's results; writes RESULTS_DIR/claims.md
-       and prints it). A results directory none of whose claims could be measured, or with a
-       summary.json that cannot be read, is refused (one line on stderr, exit 2, nothing written).
+Usage: scripts/claims [RESULTS_DIR]   (default: the repository's results; writes
+       RESULTS_DIR/claims.md and prints it). A results directory none of whose claims could be
+       measured, or with a summary.json that cannot be read, is refused (one line on stderr,
+       exit 2, nothing written).
 
 Every measured value is given with its 95 % interval [lo, hi]: a mean's from summary.json, a
 paired difference's from its paired test, a ratio of means by the delta method over the paired
@@ -97,7 +98,8 @@ def read_summary(path):
         raise
     except json.JSONDecodeError as e:
         raise InputError(
-            f"{path}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg} (a truncated file?)"
+            f"{path}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg} (a truncated "
+            "file?)"
         )
     except (OSError, ValueError) as e:
         raise InputError(f"{path}: cannot read it ({getattr(e, 'strerror', None) or e})")
@@ -135,14 +137,16 @@ def read_trials(path):
                 f.seek(-1, os.SEEK_END)
                 if f.read(1) != b"\n":
                     raise InputError(
-                        f"{path}: its last line is cut short (no newline at its end): a truncated file?"
+                        f"{path}: its last line is cut short (no newline at its end): a truncated "
+                        "file?"
                     )
         return pd.read_csv(path)
     except FileNotFoundError:
         raise
     except (OSError, ValueError, pd.errors.ParserError) as e:
         raise InputError(
-            f"{path}: cannot read it ({getattr(e, 'strerror', None) or str(e).strip().splitlines()[0]})"
+            f"{path}: cannot read it "
+            f"({getattr(e, 'strerror', None) or str(e).strip().splitlines()[0]})"
         )
 
 
@@ -393,7 +397,8 @@ def read_run(reading, name):
 
 
 class Run:
-    """One experiment's summary.json and trials.csv, its strategies renamed for the column's robot."""
+    """One experiment's summary.json and trials.csv, its strategies renamed for the column's
+    robot."""
 
     def __init__(self, folder, name, robot, point):
         self.name = name
@@ -526,7 +531,8 @@ def fig4_falls_with_less_knowledge(r, w):
     verdict = worst(HOLDS if steps_ok else DIFFERS, above(top1[-1] - top1[0], 0.1))
     mid = len(top1) // 2
     return (
-        f"top-1 {fmt_est(top1[0])} at 0 % → {fmt(top1[mid].value)} at {levels[mid]:.0%} → {fmt_est(top1[-1])} "
+        f"top-1 {fmt_est(top1[0])} at 0 % → {fmt(top1[mid].value)} at {levels[mid]:.0%} → "
+        f"{fmt_est(top1[-1])} "
         f"at 100 %"
     ), verdict
 
@@ -560,7 +566,10 @@ def fig4_defaults_help(r, w):
     if kind(verdict) == DIFFERS and most_at_low == HOLDS:
         verdict = CLOSE  # the larger part holds: defaults help most where knowledge is scarce
     mid = len(gains) // 2
-    text = f"gain {fmt_est(gains[0], 2)} at 0 %, {fmt(gains[mid].value, 2)} at {levels[mid]:.0%}, {fmt(gains[-1].value, 2)} at 100 %"
+    text = (
+        f"gain {fmt_est(gains[0], 2)} at 0 %, {fmt(gains[mid].value, 2)} at {levels[mid]:.0%}, "
+        f"{fmt(gains[-1].value, 2)} at 100 %"
+    )
     if hurt:
         text += f"; defaults cost accuracy at {', '.join(hurt)}"
     return text, verdict
@@ -578,8 +587,10 @@ def fig5_accuracy_up(r, w):
     run = read_run(r, "fig5" + w)
     diff, p = run.pair_est("asp_pomdp", "pomdp_only", "accuracy", knowledge=0.4, time_limit=100)
     return (
-        f"at 40 %, 100 units: {fmt(run.mean('asp_pomdp', 'accuracy', knowledge=0.4, time_limit=100))} vs "
-        f"{fmt(run.mean('pomdp_only', 'accuracy', knowledge=0.4, time_limit=100))}, difference {fmt_est(diff)} "
+        "at 40 %, 100 units: "
+        f"{fmt(run.mean('asp_pomdp', 'accuracy', knowledge=0.4, time_limit=100))} vs "
+        f"{fmt(run.mean('pomdp_only', 'accuracy', knowledge=0.4, time_limit=100))}, difference "
+        f"{fmt_est(diff)} "
         f"(p_t {fmt_p(p)})"
     ), direction(diff, equivalence=0.05)
 
@@ -646,7 +657,8 @@ def fig5_all_knowledge(r, w):
     )
     verdict = worst(near(acc, 0.96, 0.05), edges)
     return (
-        f"{fmt_est(acc)}; {100 * len(wrong) / len(rows):.0f} % of trials wrong, {fmt_est(neighbour, 0, 100, ' %')} of those "
+        f"{fmt_est(acc)}; {100 * len(wrong) / len(rows):.0f} % of trials wrong, "
+        f"{fmt_est(neighbour, 0, 100, ' %')} of those "
         f"a neighbour cell; {100 * timed_out:.0f} % at the limit"
     ), verdict
 
@@ -679,7 +691,8 @@ def fig6_beats(a, b):
             direction(-diff, equivalence=0.15 * run.mean(b, "error_cells")),
         )
         return (
-            f"≤ 4 cells {100 * within[a].mean():.1f} % vs {100 * within[b].mean():.1f} % (difference "
+            f"≤ 4 cells {100 * within[a].mean():.1f} % vs {100 * within[b].mean():.1f} % "
+            "(difference "
             f"{fmt_est(share, 1, 100, ' points')}); error {fmt_est(diff, 2)} cells, p_t {fmt_p(p)}"
         ), verdict
 
@@ -703,7 +716,8 @@ def reuse(r, w):
     da, pa = run.pair_est("reuse", "discard", "accuracy")
     dt, pt = run.pair_est("reuse", "discard", "time")
     return (
-        f"accuracy {fmt(run.mean('reuse', 'accuracy'))} vs {fmt(run.mean('discard', 'accuracy'))} (difference "
+        f"accuracy {fmt(run.mean('reuse', 'accuracy'))} vs {fmt(run.mean('discard', 'accuracy'))} "
+        "(difference "
         f"{fmt_est(da)}, p {fmt_p(pa)}), time {fmt(run.mean('reuse', 'time'), 1)} vs "
         f"{fmt(run.mean('discard', 'time'), 1)} (difference {fmt_est(dt, 1)}, p {fmt_p(pt)})"
     ), worst(
@@ -747,7 +761,8 @@ class Curves:
         return out
 
     def est(self, statistic):
-        """statistic(means) with its bootstrap 95 % interval (percentiles; None counts as missing)."""
+        """statistic(means) with its bootstrap 95 % interval (percentiles; None counts as
+        missing)."""
         value = statistic(self.means())
         if self._resampled is None:
             rng = np.random.default_rng(1)
@@ -901,9 +916,8 @@ def fig8_variance_shortens(r, w):
         steps = [fig8_step(run, s, a, b) for a, b in zip(SETS, SETS[1:])]
         verdicts += [direction(-d) for d in steps]
         parts.append(
-            f"{s} {fmt(times[0]['mean'], 1)} → {fmt(times[1]['mean'], 1)} → {fmt(times[2]['mean'], 1)} (steps "
-            + ", ".join(fmt_est(d, 1) for d in steps)
-            + ")"
+            f"{s} {fmt(times[0]['mean'], 1)} → {fmt(times[1]['mean'], 1)} → "
+            f"{fmt(times[2]['mean'], 1)} (steps " + ", ".join(fmt_est(d, 1) for d in steps) + ")"
         )
     return "; ".join(parts), worst(*verdicts)
 
@@ -954,7 +968,8 @@ def table1_factor(target, strategy, paper):
         k, n = block_share(times, lambda b: near_relative(factor(b, strategy), paper) == HOLDS)
         text = f"{fmt_est(est, 2)} (p_t {fmt_p(p)})"
         if strategy == "heuristic" and "heuristic_asp" in times:
-            text += f"; with the answer-set prior {fmt_est(ratio_est(times['heuristic_asp'], times['asp_pomdp'])[0], 2)}"
+            prior = ratio_est(times["heuristic_asp"], times["asp_pomdp"])[0]
+            text += f"; with the answer-set prior {fmt_est(prior, 2)}"
         return text + f"; {fmt_blocks(k, n)}", near_relative(est, paper)
 
     return claim
@@ -1016,7 +1031,8 @@ def table1_means(r, w):
 
 
 def block_p(run, target, a, b):
-    """The paired t-test's p in each block of BLOCK trials, by `aspomdp stats` (its blocks as points)."""
+    """The paired t-test's p in each block of BLOCK trials, by `aspomdp stats` (its blocks as
+    points)."""
     rows = run.rows
     rows = rows[rows.target_classes == target].copy()
     rows = rows[rows.trial < (rows.trial.max() + 1) // BLOCK * BLOCK]
@@ -1106,7 +1122,8 @@ CLAIMS = [
     ("Fig. 7", "accuracy 0.85: baseline / sampling", "≈ 85 / ≈ 67 units", fig7_headline),
     (
         "Fig. 7",
-        "expectation fastest and least accurate, upper bound slowest and most accurate, sampling between",
+        "expectation fastest and least accurate, upper bound slowest and most accurate, sampling "
+        "between",
         "yes",
         fig7_order,
     ),
@@ -1164,7 +1181,8 @@ COLUMNS = [
 
 
 def measure(claim, results, world, robot, runs=None):
-    """The claim in one column: (text, verdict), or ("not run (...)", None) when its run is missing."""
+    """The claim in one column: (text, verdict), or ("not run (...)", None) when its run is
+    missing."""
     return measure_reading(claim, Reading(results, robot, runs=runs), world)
 
 
@@ -1342,8 +1360,10 @@ def table(results):
                 f"{range_counts.get(v, 0)} {v}"
                 for v in (HOLDS, CLOSE, DIFFERS, UNDECIDED, "depends")
             )
-            + " (holds, close, differs: the same at every point of every range; undecided: the same "
-            "wherever decided, undecided at some point; depends: two verdicts, each decided, at two "
+            + " (holds, close, differs: the same at every point of every range; undecided: the "
+            "same "
+            "wherever decided, undecided at some point; depends: two verdicts, each decided, at "
+            "two "
             "points of a range)."
         )
     text = "\n".join(lines) + "\n"

@@ -51,7 +51,8 @@ def read_json(path):
             return json.load(f)
     except json.JSONDecodeError as e:
         fail(
-            f"{path}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg} (a truncated file?)"
+            f"{path}: malformed JSON at line {e.lineno}, column {e.colno}: {e.msg} (a truncated "
+            "file?)"
         )
     except (OSError, ValueError) as e:
         fail(f"{path}: cannot read it ({getattr(e, 'strerror', None) or e})")
@@ -237,7 +238,8 @@ def fig5(results, spec):
         present
     )
     note = ci_note(summary_counts(s, drawn, {"time", "accuracy"}))
-    # The legend goes below the axes, clear of the data (and of the right axis' curves, drawn above it).
+    # The legend goes below the axes, clear of the data (and of the right axis' curves, drawn
+    # above it).
     fig.set_size_inches(6.5, 5.6 if len(lines) > 4 else 5.0)
     left.legend(
         lines,
@@ -390,7 +392,8 @@ def metareasoning_curves(results, spec, title, paper_points):
                 linestyle="none",
                 capsize=3,
             )
-        # One legend entry for both: the faint dotted curve with the point at the largest limit on it.
+        # One legend entry for both: the faint dotted curve with the point at the largest limit
+        # on it.
         handles.append((curve, marked) if marked else curve)
         labels.append(
             f"{strategy}: faint dotted, every limit; bars, limit {largest:g}"
@@ -589,9 +592,8 @@ def table1(results, spec):
     n = summary["points"][0]["strategies"]["asp_pomdp"]["time"]["n"]
     write_text(
         os.path.join(out, spec.name + ".md"),
-        f"Table I{spec.world}: localization time as a factor of ASP + POMDP's (office domain, {n} paired trials per target)\n\n"
-        + "\n".join(lines)
-        + "\n",
+        f"Table I{spec.world}: localization time as a factor of ASP + POMDP's (office domain, {n} "
+        "paired trials per target)\n\n" + "\n".join(lines) + "\n",
     )
     print(f"plot: wrote {os.path.join(out, spec.name + '.md')}")
     fig, ax = plt.subplots(figsize=(7.5, 2.0))
@@ -632,7 +634,8 @@ def baseline_time_at(s, accuracy, where=None):
 
 
 def accuracy_panel(ax, ours, xlabel, title):
-    """A sensitivity panel's frame: accuracy in [0, 1], our chosen value dotted (its legend is the caller's)."""
+    """A sensitivity panel's frame: accuracy in [0, 1], our chosen value dotted (its legend is
+    the caller's)."""
     ax.axvline(ours, color="grey", linestyle=":", linewidth=1, label=f"our chosen value, {ours:g}")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("accuracy")
@@ -829,7 +832,8 @@ def policy_ablation(results, spec):
     costs = policy_decision_costs(os.path.join(results, bench))
     fig, axes = plt.subplots(len(domains), 2, figsize=(11, 3.6 * len(domains)), squeeze=False)
     lines = [
-        "| domain | strategy | policy | time (95 % CI) | accuracy (95 % CI) | Δ time vs one-step (p t / p Wilcoxon) "
+        "| domain | strategy | policy | time (95 % CI) | accuracy (95 % CI) | Δ time vs one-step "
+        "(p t / p Wilcoxon) "
         "| Δ accuracy vs one-step (p t) | µs per decision |",
         "|---|---|---|---|---|---|---|---|",
     ]
@@ -890,8 +894,10 @@ def policy_ablation(results, spec):
         n = table["points"][0]["strategies"]["heuristic"]["time"]["n"]
         lines += [
             "",
-            f"Table I rerun with each policy in both POMDP strategies (office floor, {n} paired trials per "
-            "target; times as factors of ASP + POMDP's with the same policy; the paper: microwave 2.96 / 1.96, "
+            f"Table I rerun with each policy in both POMDP strategies (office floor, {n} paired "
+            "trials per "
+            "target; times as factors of ASP + POMDP's with the same policy; the paper: microwave "
+            "2.96 / 1.96, "
             "humanoid 1.78 / 1.32):",
             "",
             "| policy | target | heuristic | POMDP only | heuristic − POMDP only, time (p t) "
@@ -920,7 +926,8 @@ def policy_ablation(results, spec):
                 sign = 1 if diff and diff["a"] == "heuristic" else -1
                 gap = f"{sign * diff['mean_diff']:+.1f} ({diff['p_t']:.2g})" if diff else "?"
                 lines.append(
-                    f"| {policy_label} | {point['point']['target_classes']} | {heuristic:.3f} | {pomdp:.3f} | {gap} "
+                    f"| {policy_label} | {point['point']['target_classes']} | {heuristic:.3f} | "
+                    f"{pomdp:.3f} | {gap} "
                     f"| {order} |"
                 )
     path = os.path.join(results, "figures", spec.name + ".md")
@@ -964,7 +971,8 @@ def pouct_ablation(results, spec):
     panels = [(label, summary, p) for _, label, summary in runs for p in summary["points"]]
     fig, axes = plt.subplots(len(panels), 2, figsize=(15, 3.4 * len(panels)), squeeze=False)
     lines = [
-        "| floor | target | planner | time (95 % CI) | accuracy (95 % CI) | Δ time vs one step (p t) "
+        "| floor | target | planner | time (95 % CI) | accuracy (95 % CI) | Δ time vs one step (p "
+        "t) "
         "| Δ accuracy vs one step (p t) | µs per decision (paper map) |",
         "|---|---|---|---|---|---|---|---|",
     ]
@@ -1027,7 +1035,8 @@ def pouct_ablation(results, spec):
             cells.append(f"{costs[c]:.1f}" if c in costs else "–")
             lines.append("| " + " | ".join(cells) + " |")
     fig.suptitle(
-        "The field's planner (POUCT) beside ours, on the same paired trials (the paper's simulation)\n"
+        "The field's planner (POUCT) beside ours, on the same paired trials (the paper's "
+        "simulation)\n"
         "error bars: 95 % CI of the mean over the paired trials",
         fontsize=11,
     )
@@ -1055,7 +1064,8 @@ def kernel_ablation(results, spec):
         return
     st = summary["points"][0]["strategies"]
     lines = [
-        "| policy (centre : edge : corner) | time (95 % CI) | scenes | time a scene | accuracy (95 % CI) "
+        "| policy (centre : edge : corner) | time (95 % CI) | scenes | time a scene | accuracy "
+        "(95 % CI) "
         "| Δ time vs one step (p t) |",
         "|---|---|---|---|---|---|",
     ]
@@ -1068,8 +1078,10 @@ def kernel_ablation(results, spec):
             d = pair(summary, key, "one_step", "time")
             delta = f"{d[0]:+.1f} ({d[1]:.2g})" if d else "?"
         lines.append(
-            f"| {label} | {t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}] | {n['mean']:.1f} "
-            f"| {t['mean'] / n['mean']:.2f} | {a['mean']:.3f} [{a['ci95'][0]:.3f}, {a['ci95'][1]:.3f}] "
+            f"| {label} | {t['mean']:.1f} [{t['ci95'][0]:.1f}, {t['ci95'][1]:.1f}] | "
+            f"{n['mean']:.1f} "
+            f"| {t['mean'] / n['mean']:.2f} | {a['mean']:.3f} [{a['ci95'][0]:.3f}, "
+            f"{a['ci95'][1]:.3f}] "
             f"| {delta} |"
         )
     path = os.path.join(results, "figures", spec.name + ".md")
@@ -1284,9 +1296,12 @@ def looks_2x2(results, spec):
             return "never" if t is None else f"{t:.0f}"
 
         lines.append(
-            f"| {label} | {short['accuracy']:.3f} ± {short['ci']:.3f} | {long_['accuracy']:.3f} ± {long_['ci']:.3f} "
-            f"| {100 * long_['exact']:.0f} % | {100 * short['cut']:.0f} % / {100 * long_['cut']:.0f} % "
-            f"| {100 * long_['settled']:.0f} % | {long_['time']:.1f} | {factors['microwave']['heuristic']:.2f} / {factors['microwave']['pomdp_only']:.2f} "
+            f"| {label} | {short['accuracy']:.3f} ± {short['ci']:.3f} | {long_['accuracy']:.3f} ± "
+            f"{long_['ci']:.3f} "
+            f"| {100 * long_['exact']:.0f} % | {100 * short['cut']:.0f} % / "
+            f"{100 * long_['cut']:.0f} % "
+            f"| {100 * long_['settled']:.0f} % | {long_['time']:.1f} | "
+            f"{factors['microwave']['heuristic']:.2f} / {factors['microwave']['pomdp_only']:.2f} "
             f"| {factors['humanoid']['heuristic']:.2f} / {factors['humanoid']['pomdp_only']:.2f} "
             f"| {mean_h:.2f} / {mean_p:.2f} "
             f"| {'yes' if order else 'no'} | {t_text(t_base)} / {t_text(t_samp)} |"
@@ -1345,7 +1360,8 @@ def looks_2x2(results, spec):
     axes[0].set_ylim(0, 1.02)
     axes[0].set_ylabel("ASP+POMDP accuracy, all knowledge")
     axes[0].set_title(
-        "Fig. 5 at all knowledge: left bar 100 units, right 1000\n(95 % CI of the mean; exact-cell share at 1000)",
+        "Fig. 5 at all knowledge: left bar 100 units, right 1000\n(95 % CI of the mean; "
+        "exact-cell share at 1000)",
         fontsize=9,
     )
     axes[1].axhline(1, color="grey", linewidth=1)
@@ -1353,7 +1369,8 @@ def looks_2x2(results, spec):
     axes[1].set_xticklabels(["microwave", "humanoid"])
     axes[1].set_ylabel("time as a factor of ASP+POMDP's (same robot)")
     axes[1].set_title(
-        "Table I: H = heuristic, P = POMDP only\n(paper: microwave 2.96 / 1.96, humanoid 1.78 / 1.32)",
+        "Table I: H = heuristic, P = POMDP only\n(paper: microwave 2.96 / 1.96, humanoid 1.78 / "
+        "1.32)",
         fontsize=9,
     )
     axes[1].legend(fontsize=7, loc="upper right")
@@ -1369,16 +1386,20 @@ def looks_2x2(results, spec):
     n1 = runs[LOOKS_CELLS[0][3]]["points"][0]["strategies"]["asp_pomdp"]["time"]["n"]
     n7 = runs[LOOKS_CELLS[0][2]]["points"][0]["strategies"]["baseline"]["time"]["n"]
     fig.suptitle(
-        f"World perception x robot look model (paired trials: Fig. 5 {n5}, Table I {n1} per target, Fig. 7 {n7})",
+        f"World perception x robot look model (paired trials: Fig. 5 {n5}, Table I {n1} per "
+        f"target, Fig. 7 {n7})",
         fontsize=10,
     )
     save(fig, results, spec.name)
     out = os.path.join(results, "figures", spec.name + ".md")
     write_text(
         out,
-        "World perception x robot look model, paired on the same trials (learned: configs/*_correlated.json; "
-        f"camera: configs/*_camera.json). Fig. 5: ASP+POMDP, all knowledge, {n5} trials; Table I: {n1} trials per "
-        f"target (the mean over all targets: 100 per target), factors of the same robot's ASP+POMDP time (the heuristic has no look model); Fig. 7: {n7} trials "
+        "World perception x robot look model, paired on the same trials (learned: "
+        "configs/*_correlated.json; "
+        f"camera: configs/*_camera.json). Fig. 5: ASP+POMDP, all knowledge, {n5} trials; Table I: "
+        f"{n1} trials per "
+        "target (the mean over all targets: 100 per target), factors of the same robot's "
+        f"ASP+POMDP time (the heuristic has no look model); Fig. 7: {n7} trials "
         "a time limit, interpolated on each strategy's time-limit curve.\n\n"
         + "\n".join(lines)
         + "\n",
@@ -1437,7 +1458,8 @@ def sensitivity_time(results, spec):
     unknown = [a for a, v in chosen.items() if v is None]
     if unknown:  # each panel is the slice through the chosen values: without one, none is drawn
         print(
-            f"plot: {spec.name}: our value of {', '.join(unknown)} is in neither its settings nor its "
+            f"plot: {spec.name}: our value of {', '.join(unknown)} is in neither its settings nor "
+            "its "
             f"domain, and aspomdp parameters did not run; skipping {spec.name}"
         )
         return
@@ -1586,7 +1608,8 @@ def parameter_defaults():
 
 
 def strategy_names(summary):
-    """The strategies in the experiment file's order, the first the reference of the paired differences."""
+    """The strategies in the experiment file's order, the first the reference of the paired
+    differences."""
     listed = [
         s.get("name") or s.get("strategy") for s in summary.get("config", {}).get("strategies", [])
     ]
@@ -1613,7 +1636,8 @@ def drawn_metrics(summary, experiment):
             drawn.append(metric)
         else:
             print(
-                f"plot: {experiment}: {metric} has no values (undefined for these strategies), no figure"
+                f"plot: {experiment}: {metric} has no values (undefined for these strategies), no "
+                "figure"
             )
     return drawn
 
@@ -1842,8 +1866,8 @@ def finish(
     fig, summary, experiment, metric, out_dir, legend_axes, paired, reference, what="points"
 ):
     """The figure's title from the metric table, its error bars explained, and one legend of the
-    strategies for all its panels (below them, over no data); written as OUT/<experiment>_<metric>.png.
-    """
+    strategies for all its panels (below them, over no data); written as
+    OUT/<experiment>_<metric>.png."""
     meaning = metric_table().get(metric, {}).get("meaning")
     counts = summary_counts(summary, None, {metric})
     note = ci_note(counts).replace("a point", "a bar" if what == "bars" else "a point")
@@ -1902,7 +1926,7 @@ class Figure(typing.NamedTuple):
     """A row of FIGURES."""
 
     name: str  # figures/NAME.png, and figures/NAME.md beside a table
-    inputs: tuple  # what it reads in RESULTS: runs (RESULTS/RUN/) or files, as its drawing uses them
+    inputs: tuple  # what it reads in RESULTS, runs (RESULTS/RUN/) or files, in its drawing's order
     draw: typing.Callable  # draw(results, the row)
     world: str = ""  # the paper's figure again in another world: the title says which
 

@@ -50,15 +50,18 @@ def study():
         for p in a["points"]:
             if "point" not in p or "label" not in p:
                 fail(
-                    f"configs/robustness.json: axis {a['axis']}: a point without \"point\" and \"label\""
+                    f"configs/robustness.json: axis {a['axis']}: a point without \"point\" and "
+                    '"label"'
                 )
             if ("set" in p or "domain" in p) and not a.get("experiments"):
                 fail(
-                    f"configs/robustness.json: axis {a['axis']}: overrides without \"experiments\" to run"
+                    f"configs/robustness.json: axis {a['axis']}: overrides without "
+                    '"experiments" to run'
                 )
         if sum(bool(p.get("base")) for p in a["points"]) != 1:
             fail(
-                f"configs/robustness.json: axis {a['axis']}: not one point marked \"base\" (the reproduction's value)"
+                f"configs/robustness.json: axis {a['axis']}: not one point marked \"base\" (the "
+                "reproduction's value)"
             )
     return axes
 
@@ -122,7 +125,8 @@ def main():
     for name in only or []:
         if name not in known:
             fail(
-                f"--only: no axis '{name}' in configs/robustness.json (axes: {', '.join(sorted(known))})"
+                f"--only: no axis '{name}' in configs/robustness.json (axes: "
+                f"{', '.join(sorted(known))})"
             )
     quick_trials = load("paper.json").get("quick_trials", {}) if quick else {}
     start = time.time()
@@ -153,7 +157,8 @@ def main():
                         sys.stderr.write(done.stderr)
                         sys.exit(done.returncode)
                     print(
-                        f"robustness: {a['title']} {p['label']}: {e} changed since it ran: running it again",
+                        f"robustness: {a['title']} {p['label']}: {e} changed since it ran: "
+                        "running it again",
                         flush=True,
                     )
                 done = subprocess.run(command)
@@ -164,7 +169,8 @@ def main():
                     flush=True,
                 )
     print(
-        f"robustness: done in {time.time() - start:.0f} s (results in {os.path.join(out, 'robustness')}/)"
+        f"robustness: done in {time.time() - start:.0f} s (results in "
+        f"{os.path.join(out, 'robustness')}/)"
     )
 
 

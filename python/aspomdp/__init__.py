@@ -10,11 +10,11 @@ are the CLI's, value for value:
     >>> r.trials.groupby("strategy")["time"].mean()
     >>> r.summary["pairs"][0]["p_t"]
 
-Functions: run, prior, answer_set, trial, metrics. Bad input raises aspomdp.InputError (a ValueError)
-with the message the CLI prints; a parameter of the wrong type raises TypeError, and a value no
-option could take (a negative seed, NaN or infinity for a number, a path with a NUL or a lone
-surrogate, a non-str key or NaN in a config dict) ValueError, each naming the parameter. Paths
-are taken relative to the current directory.
+Functions: run, prior, answer_set, trial, metrics. Bad input raises aspomdp.InputError (a
+ValueError) with the message the CLI prints; a parameter of the wrong type raises TypeError, and
+a value no option could take (a negative seed, NaN or infinity for a number, a path with a NUL or
+a lone surrogate, a non-str key or NaN in a config dict) ValueError, each naming the parameter.
+Paths are taken relative to the current directory.
 
 Calls release the GIL. Ctrl-C stops a call on the main thread alone (never another thread's) and
 raises KeyboardInterrupt within about 0.5 s, leaving a grounding clingo cannot stop running in
@@ -33,8 +33,9 @@ from . import _aspomdp
 
 __all__ = ["run", "prior", "answer_set", "trial", "metrics", "Run", "InputError"]
 
-InputError.__doc__ = """Bad input: a file, a field, a value or a name the CLI would refuse with exit status 2.
-A ValueError; its message is the one line the CLI prints (without the "aspomdp: " prefix)."""
+InputError.__doc__ = """Bad input: a file, a field, a value or a name the CLI would refuse with
+exit status 2. A ValueError; its message is the one line the CLI prints (without the "aspomdp: "
+prefix)."""
 
 
 class Run:
@@ -99,7 +100,8 @@ def _setting(value, where):
 
 
 def _assignments(mapping, name, where=None):
-    """{"time_limit": 200, "observation_reuse": False} -> ["time_limit=200", "observation_reuse=false"].
+    """{"time_limit": 200, "observation_reuse": False}
+    -> ["time_limit=200", "observation_reuse=false"].
     `name` is the parameter, `where(key)` what a value is called in a message."""
     if mapping is None:
         return []

@@ -39,8 +39,10 @@ for pair in run.summary["pairs"]:
     point = pair["point"]
     if pair["metric"] == "time" and point["time_limit"] == 1000:
         print(
-            f"  knowledge {point['knowledge']:.1f}: {pair['a']} - {pair['b']} = {pair['mean_diff']:+7.1f} "
-            f"(95 % CI {pair['ci95'][0]:+.1f} to {pair['ci95'][1]:+.1f}), paired t p = {pair['p_t']:.2g}"
+            f"  knowledge {point['knowledge']:.1f}: {pair['a']} - {pair['b']} = "
+            f"{pair['mean_diff']:+7.1f} "
+            f"(95 % CI {pair['ci95'][0]:+.1f} to {pair['ci95'][1]:+.1f}), paired t p = "
+            f"{pair['p_t']:.2g}"
         )
 
 fig, (left, right) = plt.subplots(1, 2, figsize=(9, 3.5))

@@ -503,7 +503,8 @@ def main():
     print(json.dumps(counts))
     if failures:
         print(
-            f"failing cases kept under {pathlib.Path(args.keep or tempfile.gettempdir()) / f'fuzz-failures-{args.seed}'}"
+            "failing cases kept under "
+            f"{pathlib.Path(args.keep or tempfile.gettempdir()) / f'fuzz-failures-{args.seed}'}"
         )
     return 1 if failures else 0
 

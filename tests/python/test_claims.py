@@ -63,7 +63,8 @@ class VerdictRules(unittest.TestCase):
         self.assertEqual(claims.near(float("nan"), 0.96, 0.05), claims.DIFFERS)
 
     def test_near_over_an_interval(self):
-        # [0.90, 0.96] against 0.96 ± 0.05: its nearest point holds, its farthest (0.06 off) is close.
+        # [0.90, 0.96] against 0.96 ± 0.05: its nearest point holds, its farthest (0.06 off) is
+        # close.
         self.assertEqual(
             claims.near(claims.Est(0.93, 0.90, 0.96, 100), 0.96, 0.05), "undecided at n = 100"
         )
@@ -142,7 +143,8 @@ class MetricTable(unittest.TestCase):
 class Table1Flips(unittest.TestCase):
     def test_the_verdict_flips_as_the_factor_crosses_15_percent(self):
         claim = claims.table1_factor("microwave", "pomdp_only", 1.96)
-        # 1.96 * 1.15 = 2.254 and 1.96 * 1.30 = 2.548: holds below the first, close below the second.
+        # 1.96 * 1.15 = 2.254 and 1.96 * 1.30 = 2.548: holds below the first, close below the
+        # second.
         for factor, verdict in (
             (2.25, claims.HOLDS),
             (2.26, claims.CLOSE),
@@ -239,7 +241,8 @@ class OverTheRange(unittest.TestCase):
             # heuristic_asp stands in for POMDP only: 1.10 against 1.96 differs.
             self.assertEqual(
                 text,
-                "times: holds at ×0.5–×1, differs at ×2; the start: holds at uniform, differs at answer-set",
+                "times: holds at ×0.5–×1, differs at ×2; the start: holds at uniform, differs at "
+                "answer-set",
             )
             # The points measured leave nothing behind: the results' own run reads as before.
             self.assertEqual(claims.measure(claim, results, "", "")[1], claims.HOLDS)
@@ -365,7 +368,8 @@ def run_claims(*args, cwd=None):
 
 
 class Refusals(unittest.TestCase):
-    """A results directory the table cannot be made from: one line on stderr, exit 2, no claims.md."""
+    """A results directory the table cannot be made from: one line on stderr, exit 2, no
+    claims.md."""
 
     def assert_refused(self, done, line):
         self.assertEqual(done.returncode, 2, done.stdout + done.stderr)
@@ -448,7 +452,8 @@ class Refusals(unittest.TestCase):
             self.assertEqual(done.returncode, 0, done.stderr)
             with open(os.path.join(caller, name, "claims.md")) as f:
                 self.assertIn(
-                    "| 27 | Table I | microwave: POMDP only | 1.96 | 1.96 (p_t 1.0e-05); holds in 2 of 2 blocks "
+                    "| 27 | Table I | microwave: POMDP only | 1.96 | 1.96 (p_t 1.0e-05); holds in "
+                    "2 of 2 blocks "
                     "of 50 |",
                     f.read(),
                 )

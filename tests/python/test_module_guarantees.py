@@ -306,7 +306,8 @@ class Interruption(unittest.TestCase):
             done = python(
                 f"""
                 import json, os, signal, threading, time, aspomdp
-                for call in (lambda: aspomdp.prior({kb!r}, "printer"), lambda: aspomdp.answer_set({kb!r}),
+                for call in (lambda: aspomdp.prior({kb!r}, "printer"),
+                             lambda: aspomdp.answer_set({kb!r}),
                              lambda: aspomdp.run({experiment!r}, threads=1)):
                     signalled = []
                     threading.Timer(0.5, lambda: (signalled.append(time.time()),
@@ -339,7 +340,8 @@ class Interruption(unittest.TestCase):
         done = python(
             """
             import os, signal, sys, threading, time, aspomdp
-            threading.Thread(target=lambda: aspomdp.run("configs/fig7.json", threads=1), daemon=True).start()
+            threading.Thread(target=lambda: aspomdp.run("configs/fig7.json", threads=1),
+                             daemon=True).start()
             time.sleep(0.5)
             child = os.fork()
             if child == 0:

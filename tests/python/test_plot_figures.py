@@ -495,7 +495,8 @@ class EveryFigure(Drawing):
         self.assertEqual(len(table), 2 + 4)  # header, rule, the four cells of the 2 x 2
         self.assertEqual([len(cells(line)) for line in table], [12] * 6)
         self.assertEqual(cells(table[0])[9].strip(), "mean over every target")
-        # The committed tables (results/ has no trials.csv to redraw them from) have the same heading.
+        # The committed tables (results/ has no trials.csv to redraw them from) have the same
+        # heading.
         for path in ("figures/looks_2x2.md", "README.md"):
             with open(os.path.join(REPOSITORY, "results", path)) as f:
                 committed = next(
@@ -520,7 +521,8 @@ class MissingInputs(Drawing):
             self.assertEqual(
                 done.stderr.splitlines(),
                 [
-                    f"plot: {results}: no experiment in it (no summary.json, in it or in a folder of it)"
+                    f"plot: {results}: no experiment in it (no summary.json, in it or in a folder "
+                    "of it)"
                 ],
             )
             self.assertEqual(os.listdir(results), [])
@@ -557,12 +559,14 @@ class MissingInputs(Drawing):
             )
             for name in ("fig6", "ablation_trust", "sensitivity_time"):
                 self.assertIn(
-                    f"plot: {os.path.join(results, name, 'trials.csv')} missing (scripts/reproduce writes it), "
+                    f"plot: {os.path.join(results, name, 'trials.csv')} missing "
+                    "(scripts/reproduce writes it), "
                     f"skipping {name}",
                     stdout,
                 )
             self.assertIn(
-                f"{os.path.join(results, 'fig5_correlated', 'trials.csv')} missing (scripts/reproduce writes "
+                f"{os.path.join(results, 'fig5_correlated', 'trials.csv')} missing "
+                "(scripts/reproduce writes "
                 "it), skipping looks_2x2",
                 stdout,
             )
@@ -608,7 +612,8 @@ class MissingInputs(Drawing):
 
 
 def load_script():
-    """scripts/plot_figures.py as a module, its save() keeping each figure (by name) instead of writing it."""
+    """scripts/plot_figures.py as a module, its save() keeping each figure (by name) instead of
+    writing it."""
     import importlib.util
     import matplotlib
 
@@ -728,7 +733,8 @@ class FiguresExplainThemselves(unittest.TestCase):
 
     def test_sensitivity_time_marks_each_chosen_value_apart_from_the_paper(self):
         fig = self.kept["sensitivity_time"]
-        # domain_paper.json's move_time and scene_time, operator_time_scale's default (aspomdp parameters).
+        # domain_paper.json's move_time and scene_time, operator_time_scale's default (aspomdp
+        # parameters).
         chosen = {
             "move time (per cell)": 1,
             "scene time": 0.2,

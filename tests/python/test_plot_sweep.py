@@ -31,7 +31,8 @@ DRAWN = [
 
 
 def experiment(name, sweep=None, trials=3):
-    """configs/smoke.json cut to two strategies and `trials` trials, with `sweep` (none: one point)."""
+    """configs/smoke.json cut to two strategies and `trials` trials, with `sweep` (none: one
+    point)."""
     with open(os.path.join(REPOSITORY, "configs", "smoke.json")) as f:
         config = json.load(f)
     config.update(
@@ -140,7 +141,8 @@ class OwnSweep(unittest.TestCase):
         )
         for name in ("own_grid", "own_point", "own_sweep"):
             self.assertIn(
-                f"plot: {name}: existence_error has no values (undefined for these strategies), no figure",
+                f"plot: {name}: existence_error has no values (undefined for these strategies), "
+                "no figure",
                 lines,
             )
 
@@ -159,7 +161,8 @@ class OwnSweep(unittest.TestCase):
         self.assertTrue(
             fig._suptitle.get_text().startswith("own_sweep: time\nsimulation time of the search")
         )
-        # One difference line: asp_pomdp - pomdp_only, at both knowledge values, as summary.json has it.
+        # One difference line: asp_pomdp - pomdp_only, at both knowledge values, as summary.json
+        # has it.
         with open(os.path.join(self.runs, "own_sweep", "summary.json")) as f:
             summary = json.load(f)
         want = {}
@@ -224,7 +227,8 @@ class NoExperiment(unittest.TestCase):
             self.assertEqual(
                 done.stderr.splitlines(),
                 [
-                    f"plot: {empty}: no experiment in it (no summary.json, in it or in a folder of it)"
+                    f"plot: {empty}: no experiment in it (no summary.json, in it or in a folder "
+                    "of it)"
                 ],
             )
             self.assertEqual(sorted(os.listdir(empty)), ["notes"])

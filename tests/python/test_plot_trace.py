@@ -159,7 +159,8 @@ class Traces(unittest.TestCase):
             self.assertEqual(done.returncode, 2, done.stderr)
             self.assertEqual(
                 done.stderr.strip(),
-                f"plot-trace: {a} (seed 3, trial 0) and {other} (seed 9, trial 0) are not one paired "
+                f"plot-trace: {a} (seed 3, trial 0) and {other} (seed 9, trial 0) are not one "
+                "paired "
                 "trial; draw each alone",
             )
             # A trace written without --trace-belief is refused with one line, exit 2.
@@ -225,7 +226,8 @@ class Refusals(unittest.TestCase):
         cut = self.write_trace("cut.jsonl", self.lines[:5])
         self.assert_refused(
             [cut, "--domain", DOMAIN],
-            rf'{re.escape(cut)}: the last event \(line 5\) is "{self.events[4]["event"]}", not the trial\'s '
+            rf'{re.escape(cut)}: the last event \(line 5\) is "{self.events[4]["event"]}", not '
+            r"the trial\'s "
             r'"end": the trace is cut short',
         )
 
@@ -246,7 +248,8 @@ class Refusals(unittest.TestCase):
                 line = len(events) if key == "true_cell" else 4
                 self.assert_refused(
                     [bad, "--domain", DOMAIN],
-                    rf'{re.escape(bad)}: line {line}: "{key}" {value} is not a cell of the domain\'s map '
+                    rf'{re.escape(bad)}: line {line}: "{key}" {value} is not a cell of the '
+                    r"domain\'s map "
                     r"\(0 to 99\)",
                 )
 
@@ -385,7 +388,8 @@ class Pictures(unittest.TestCase):
         )
 
     def test_the_verdict_says_whether_the_claim_was_right_and_by_how_much_it_missed(self):
-        # Cells 0-24 the bedroom, row by row from (0, 0): 6 is (1, 1), 7 (2, 1), 9 (4, 1), 13 (3, 2).
+        # Cells 0-24 the bedroom, row by row from (0, 0): 6 is (1, 1), 7 (2, 1), 9 (4, 1),
+        # 13 (3, 2).
         cases = [
             (("claimed", 6, 6), "right: the claimed cell is the target's"),
             (("claimed", 6, 7), "wrong: the claim missed the target by 1 cell"),
@@ -472,7 +476,8 @@ class Pictures(unittest.TestCase):
         )  # y 0 on top, y 11 at the bottom
         names = {t.get_text(): on_screen(t.get_position())[1] for t in ax.texts}
         self.assertGreater(names["kitchen"], names["main_office"])  # y 0-4 above y 7-11
-        # The heat map under the outlines: the hot cell drawn at (0, 7), not at its mirror image (0, 4).
+        # The heat map under the outlines: the hot cell drawn at (0, 7), not at its mirror image
+        # (0, 4).
         pixels = self.module.np.asarray(fig.canvas.buffer_rgba())
 
         def shade(x, y):  # the red of the picture at a cell's centre (buffer rows run downwards)

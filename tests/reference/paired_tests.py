@@ -13,7 +13,8 @@ Debian's python3-mpmath, installed here alongside python3-sympy -- apt-get it if
 the CI built from it; the test holds the C++ CI to that tightly and to SciPy's CI only within
 SciPy's own quantile error.
 
-The datasets are written out in this file (not drawn here) so the output does not depend on NumPy's RNG.
+The datasets are written out in this file (not drawn here) so the output does not depend on
+NumPy's RNG.
 Each one is chosen to reach a distinct branch of scipy.stats.wilcoxon's method='auto':
   exact8       8 pairs, distinct non-zero |d|            -> exact null distribution
   ties10       10 pairs, tied |d|, no zero difference    -> still "exact": SciPy 1.10 only
