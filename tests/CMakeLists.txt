@@ -77,8 +77,9 @@ if(TARGET aspomdp_python)
   set_tests_properties(python_fig5_example PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*fig5_python.png")
 endif()
 
-# The style CI keeps: clang-format's layout, and no function over 60 lines or complexity 15
-# (scripts/check-style; clang-format-14 and pmccabe come from scripts/setup).
+# The style CI keeps: clang-format's layout, no function over 60 lines or complexity 15, and the
+# Python as black lays it out and clean under flake8 (scripts/check-style; clang-format-14,
+# pmccabe, black and flake8 come from scripts/setup).
 add_test(NAME style COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-style)
 # scripts/build and scripts/test take --jobs N (or ASPOMDP_JOBS) and refuse anything but a
 # positive whole number before they configure or build anything.
