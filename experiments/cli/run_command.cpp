@@ -1,4 +1,5 @@
-// `aspomdp run` (a paired sweep in parallel) and `aspomdp stats` (a paired test from a CSV).
+// The options of `aspomdp run`, `merge`, the tables and `stats`; what `stats` computes is in
+// experiments/stats.hpp.
 #include <charconv>
 #include <csignal>
 #include <cstdio>
