@@ -28,6 +28,7 @@ add_library(aspomdp_core
   kb/kb_spec.cpp
   kb/program_file.cpp
   kb/knowledge_base.cpp
+  kb/answer_cache.cpp
   kb/prior.cpp
   search/belief.cpp
   search/camera.cpp
@@ -40,6 +41,7 @@ add_library(aspomdp_core
   search/pouct_policy.cpp
   search/episode_expectimax.cpp
   search/search_policy.cpp
+  scene/beta_quadrature.cpp
   scene/metareasoning.cpp
   scene/scene_pomdp.cpp
   agent/agent.cpp

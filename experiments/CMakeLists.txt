@@ -2,11 +2,13 @@
 add_library(aspomdp_experiments
   config.cpp
   experiment.cpp
+  budget.cpp
   files.cpp
   metrics.cpp
   outputs.cpp
   parameters.cpp
   run_bounds.cpp
+  stats.cpp
   strategy.cpp
   trial_runner.cpp
   strategies/builtin.cpp

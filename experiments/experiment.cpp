@@ -15,7 +15,8 @@
 #include <tuple>
 
 #include "core/base/text.hpp"
-#include "experiments/files.hpp"
+#include "core/kb/answer_cache.hpp"
+#include "experiments/budget.hpp"
 #include "experiments/progress.hpp"
 
 namespace aspomdp {

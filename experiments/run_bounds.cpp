@@ -10,7 +10,7 @@
 
 #include "core/base/input_error.hpp"
 #include "core/kb/knowledge_base.hpp"
-#include "experiments/files.hpp"
+#include "experiments/budget.hpp"
 #include "experiments/strategies/search_policies.hpp"
 #include "sim/domain.hpp"
 

@@ -77,8 +77,9 @@ if(TARGET aspomdp_python)
   set_tests_properties(python_fig5_example PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*fig5_python.png")
 endif()
 
-# The style CI keeps: clang-format's layout, and no function over 60 lines or complexity 15
-# (scripts/check-style; clang-format-14 and pmccabe come from scripts/setup).
+# The style CI keeps: clang-format's layout, no function over 60 lines or complexity 15, and the
+# Python as black lays it out and clean under flake8 (scripts/check-style; clang-format-14,
+# pmccabe, black and flake8 come from scripts/setup).
 add_test(NAME style COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-style)
 # scripts/build and scripts/test take --jobs N (or ASPOMDP_JOBS) and refuse anything but a
 # positive whole number before they configure or build anything.
@@ -110,6 +111,9 @@ add_test(NAME robustness_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<T
 add_test(NAME bench_runs_script COMMAND ${CMAKE_COMMAND} -E env "ASPOMDP_CLI=$<TARGET_FILE:aspomdp>"
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bench_runs.py)
 set_tests_properties(bench_runs_script PROPERTIES TIMEOUT 120)
+
+# scripts/script_io.py: every script's outputs replaced whole or not at all, and its refusals.
+add_test(NAME script_io_python COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_script_io.py)
 
 # scripts/plot_figures.py on synthetic results: every figure written, missing inputs skipped
 # (matplotlib and Pillow, /usr/bin/python3; aspomdp for the parameters' defaults).
