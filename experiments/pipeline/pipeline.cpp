@@ -49,7 +49,14 @@ OutputLocks take_output(const ExperimentConfig& config, const PipelineOptions& o
   // Refused before a folder is made; discarded (--force) only once the lock is held.
   const fs::path plain_checkpoint = paths.experiment / "checkpoint";
   const std::string why = "would leave unused beside the shards";
-  if (!options.force) refuse_beside_checkpoint(plain_checkpoint, "--shard", why, false);
+  if (!options.force) {
+    // A checkpoint that a live plain run is still writing: say so first, as for any folder
+    // another run holds (the folder exists already, so the probe makes none).
+    std::error_code exists_error;
+    if (fs::exists(plain_checkpoint, exists_error))
+      const OutputLock probe(options.out, config.name, OutputLock::Mode::shared);
+    refuse_beside_checkpoint(plain_checkpoint, "--shard", why, false);
+  }
   // Shards may start together: their common folders are made, never removed again.
   std::error_code ec;
   fs::create_directories(paths.shards, ec);
