@@ -143,6 +143,13 @@ OutputFile::OutputFile(std::filesystem::path path, const std::vector<std::filesy
     }
   }
   const std::filesystem::path dir = path_.parent_path().empty() ? "." : path_.parent_path();
+  // Named here: the temporary file the failure would otherwise name is not the user's path.
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    throw InputError(path_.string() + ": " + dir.string() +
+                     (std::filesystem::exists(dir, ec) ? " is not a folder" : " does not exist") +
+                     "; name a file in an existing folder");
+  }
   temporary_ = dir / ("." + path_.filename().string() + ".tmp-" + std::to_string(::getpid()));
   file_ = std::make_unique<DurableFile>(temporary_);
 }

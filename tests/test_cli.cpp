@@ -1130,6 +1130,11 @@ TEST(Cli, OutputPathsAreNeverClobberedAndWriteErrorsAreErrors) {
   expect_input_error(run_cli(trial + (dir / "link").string()), "is a symbolic link");
   ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
   expect_input_error(run_cli(trial + (dir / "fifo").string()), "is a FIFO");
+  expect_input_error(run_cli(trial + (dir / "nowhere" / "t.jsonl").string()),
+                     "t.jsonl: " + (dir / "nowhere").string() +
+                         " does not exist; name a file in an existing folder");
+  expect_input_error(run_cli(trial + (dir / "fifo" / "t.jsonl").string()), "fifo is not a folder");
+  EXPECT_FALSE(fs::exists(dir / "nowhere"));
   expect_input_error(run_cli("learn-kernel --domain " + (dir / "domain_paper.json").string() +
                              " --out " + (dir / "kb_paper.json").string()),
                      "is an input of this command");
