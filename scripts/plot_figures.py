@@ -206,28 +206,21 @@ def fig5(results, spec):
     ]:
         if strategy not in present:
             continue
-        x, y, err = series(s, strategy, "time", "knowledge", {"time_limit": long_limit})
-        left.errorbar(
-            [100 * v for v in x],
-            y,
-            yerr=err,
-            color="tab:blue",
-            marker="^",
-            linestyle=style,
-            capsize=3,
-            label=f"time, {label}",
-        )
-        x, y, err = series(s, strategy, "accuracy", "knowledge", {"time_limit": short_limit})
-        right.errorbar(
-            [100 * v for v in x],
-            y,
-            yerr=err,
-            color="tab:red",
-            marker="*",
-            linestyle=style,
-            capsize=3,
-            label=f"accuracy, {label}",
-        )
+        for axis, metric, limit, color, marker in [
+            (left, "time", long_limit, "tab:blue", "^"),
+            (right, "accuracy", short_limit, "tab:red", "*"),
+        ]:
+            x, y, err = series(s, strategy, metric, "knowledge", {"time_limit": limit})
+            axis.errorbar(
+                [100 * v for v in x],
+                y,
+                yerr=err,
+                color=color,
+                marker=marker,
+                linestyle=style,
+                capsize=3,
+                label=f"{metric}, {label}",
+            )
     left.set_xlabel("domain knowledge (%)")
     left.set_ylabel(f"localization time (simulation units, limit {long_limit:g})", color="tab:blue")
     right.set_ylabel(f"accuracy at {short_limit:g} time units", color="tab:red")
