@@ -21,6 +21,7 @@ summary.json cut short), is refused with one line on stderr and exit 2. Each fil
 whole or not at all.
 """
 import csv
+import functools
 import io
 import json
 import math
@@ -1541,22 +1542,21 @@ def paper_experiments():
     return set(config["experiments"])
 
 
-_TABLES = {}
+@functools.cache
+def say_once(text):
+    print(text)
 
 
 def cli_text(*args):
     """aspomdp's stdout, or None (with a note) when it cannot be run: the figures then name their
     metrics and parameters without the program's descriptions."""
-    if _TABLES.get("no_cli"):  # said once
-        return None
     try:
         done = subprocess.run([CLI, *args], capture_output=True, text=True)
     except OSError as e:
-        print(
+        say_once(
             f"plot: cannot run {CLI} ({e.strerror}); metrics and parameters labelled by name only "
             "(build it with scripts/build or set ASPOMDP_CLI)"
         )
-        _TABLES["no_cli"] = True
         return None
     if done.returncode != 0:
         print(f"plot: {CLI} {' '.join(args)} failed; labelled by name only")
@@ -1564,30 +1564,26 @@ def cli_text(*args):
     return done.stdout
 
 
+@functools.cache
 def metric_table():
     """{metric: {"name", "meaning", "unit", "paired"}} as aspomdp defines them, in its order."""
-    if "metrics" not in _TABLES:
-        text = cli_text("metrics", "--json")
-        try:
-            _TABLES["metrics"] = {m["name"]: m for m in json.loads(text)} if text else {}
-        except (ValueError, TypeError, KeyError):
-            print(
-                f"plot: {CLI} metrics --json is not the metric table; metrics labelled by name only"
-            )
-            _TABLES["metrics"] = {}
-    return _TABLES["metrics"]
+    text = cli_text("metrics", "--json")
+    try:
+        return {m["name"]: m for m in json.loads(text)} if text else {}
+    except (ValueError, TypeError, KeyError):
+        print(f"plot: {CLI} metrics --json is not the metric table; metrics labelled by name only")
+        return {}
 
 
+@functools.cache
 def parameter_rows():
     """{parameter: (default, meaning)} from `aspomdp parameters` (a markdown table)."""
-    if "parameters" not in _TABLES:
-        text = cli_text("parameters") or ""
-        rows = (
-            re.match(r"^\| `([^`]+)` \| [^|]* \| ([^|]*) \| (.*) \|$", line)
-            for line in text.splitlines()
-        )
-        _TABLES["parameters"] = {m.group(1): (m.group(2), m.group(3)) for m in rows if m}
-    return _TABLES["parameters"]
+    text = cli_text("parameters") or ""
+    rows = (
+        re.match(r"^\| `([^`]+)` \| [^|]* \| ([^|]*) \| (.*) \|$", line)
+        for line in text.splitlines()
+    )
+    return {m.group(1): (m.group(2), m.group(3)) for m in rows if m}
 
 
 def parameter_meanings():
